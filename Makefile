@@ -1,0 +1,38 @@
+# nao-coop: the commands a user types. See README.md.
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+PYTEST_ARGS ?=
+
+.PHONY: help setup build test demo bench freeze clean
+
+help:
+	@echo "make setup   install everything (.venv, ROS 2 wheels, colcon build)"
+	@echo "make test    run the whole test suite"
+	@echo "make demo    the main job"
+	@echo "make bench   run the benchmarks (print and write JSON to bench/results/)"
+	@echo "make clean   remove the colcon build (keeps .venv)"
+
+setup:
+	@tools/setup.sh
+
+# Rebuild the workspace after a source change (setup does this too).
+build:
+	@source setup.bash && cd ros2_ws && colcon --log-base log build --event-handlers console_direct- summary+ \
+	    --cmake-args -DPython3_EXECUTABLE="$$VIRTUAL_ENV/bin/python" -DBUILD_TESTING=OFF
+
+test: build
+	@source setup.bash && python -m pytest tests $(PYTEST_ARGS)
+
+demo:
+	@source setup.bash && tools/demo.sh
+
+bench:
+	@source setup.bash && for b in bench/bench_*.py; do python "$$b" || exit 1; done
+
+# Regenerate requirements.txt from the current .venv.
+freeze:
+	@{ echo "# Every wheel of the venv, pinned (pip freeze of a working set-up; regenerate with 'make freeze')."; \
+	   .venv/bin/python -m pip freeze --exclude-editable; } > requirements.txt
+
+clean:
+	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log

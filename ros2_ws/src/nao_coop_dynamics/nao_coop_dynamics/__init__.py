@@ -1,0 +1,1 @@
+"""nao-coop dynamics: closed-loop inverse and direct dynamics (issue 4 builds it)."""

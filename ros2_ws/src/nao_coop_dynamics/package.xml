@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>nao_coop_dynamics</name>
+  <version>0.1.0</version>
+  <description>Closed-loop inverse and direct dynamics of NAO's two cooperating arms, the actuation-scheme study and the controller node.</description>
+  <maintainer email="maintainers@nao-coop.example.org">nao-coop maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>nao_coop_kinematics</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>nao_coop_msgs</exec_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,21 @@
+"""ament_python package: console scripts go to lib/nao_coop_dynamics (setup.cfg)."""
+from setuptools import find_packages, setup
+
+package_name = "nao_coop_dynamics"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=False,
+    maintainer="nao-coop maintainers",
+    maintainer_email="maintainers@nao-coop.example.org",
+    description="Closed-loop dynamics of NAO's two cooperating arms.",
+    license="Apache-2.0",
+    entry_points={"console_scripts": []},
+)

@@ -1,0 +1,33 @@
+"""ament_python package: console scripts go to lib/nao_coop_kinematics (setup.cfg), so
+that ``ros2 run nao_coop_kinematics <name>`` finds them; the config files are installed
+to share/nao_coop_kinematics/config, where the loader looks for them."""
+import glob
+import os
+
+from setuptools import find_packages, setup
+
+package_name = "nao_coop_kinematics"
+here = os.path.dirname(os.path.abspath(__file__))
+config_files = sorted(glob.glob(os.path.join(here, "..", "..", "..", "config", "*")))
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", [os.path.relpath(f, here) for f in config_files]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=False,
+    maintainer="nao-coop maintainers",
+    maintainer_email="maintainers@nao-coop.example.org",
+    description="Model and closed-chain kinematics of NAO's two cooperating arms.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "nao-coop = nao_coop_kinematics.cli:main",
+        ],
+    },
+)
