@@ -57,7 +57,8 @@ motors:
 # NAO's own description of the arms: ros-naoqi/nao_robot,
 # nao_description/urdf/naoV33_generated_urdf/nao_arms.xacro (NAO V3.3).
 # For joint j: its NAO name; its origin in the parent link frame (all rpy are zero in
-# the file); its axis in its own link frame; its range in NAO's angle convention.
+# the file); its axis in its own link frame; its range in NAO's angle convention and
+# its velocity limit (rad/s; used only to cross-check Table 4's derived speeds).
 # The MDH angle and NAO's angle differ by a sign and an offset per joint:
 #   q_nao = nao_offset + nao_sign * q_mdh
 # found by matching the MDH forward kinematics with this description (tools/
@@ -67,16 +68,16 @@ nao_description:
   source: "ros-naoqi/nao_robot: nao_description/urdf/naoV33_generated_urdf/nao_arms.xacro"
   units: {length: m, angle: rad, mass: kg, inertia: kg m^2}
   joints:
-    - {j: 1,  name: RShoulderPitch, origin: [0.0, -0.098, 0.1], axis: [0, 1, 0], lower: -2.08567,  upper: 2.08567,    nao_sign: 1,  nao_offset: 0}
-    - {j: 2,  name: RShoulderRoll,  origin: [0.0, 0.0, 0.0],    axis: [0, 0, 1], lower: -1.32645,  upper: 0.314159,   nao_sign: 1,  nao_offset: -pi/2}
-    - {j: 3,  name: RElbowYaw,      origin: [0.105, -0.015, 0], axis: [1, 0, 0], lower: -2.08567,  upper: 2.08567,    nao_sign: 1,  nao_offset: 0}
-    - {j: 4,  name: RElbowRoll,     origin: [0.0, 0.0, 0.0],    axis: [0, 0, 1], lower: 0.0349066, upper: 1.54462,    nao_sign: 1,  nao_offset: 0}
-    - {j: 5,  name: RWristYaw,      origin: [0.05595, 0.0, 0],  axis: [1, 0, 0], lower: -1.82387,  upper: 1.82387,    nao_sign: 1,  nao_offset: 0}
-    - {j: 6,  name: LShoulderPitch, origin: [0.0, 0.098, 0.1],  axis: [0, 1, 0], lower: -2.08567,  upper: 2.08567,    nao_sign: 1,  nao_offset: 0}
-    - {j: 7,  name: LShoulderRoll,  origin: [0.0, 0.0, 0.0],    axis: [0, 0, 1], lower: -0.314159, upper: 1.32645,    nao_sign: 1,  nao_offset: -pi/2}
-    - {j: 8,  name: LElbowYaw,      origin: [0.105, 0.015, 0],  axis: [1, 0, 0], lower: -2.08567,  upper: 2.08567,    nao_sign: 1,  nao_offset: 0}
-    - {j: 9,  name: LElbowRoll,     origin: [0.0, 0.0, 0.0],    axis: [0, 0, 1], lower: -1.54462,  upper: -0.0349066, nao_sign: 1,  nao_offset: 0}
-    - {j: 10, name: LWristYaw,      origin: [0.05595, 0.0, 0],  axis: [1, 0, 0], lower: -1.82387,  upper: 1.82387,    nao_sign: 1,  nao_offset: 0}
+    - {j: 1,  name: RShoulderPitch, origin: [0.0, -0.098, 0.1], axis: [0, 1, 0], lower: -2.08567,  upper: 2.08567,    velocity: 8.26797,  nao_sign: 1,  nao_offset: 0}
+    - {j: 2,  name: RShoulderRoll,  origin: [0.0, 0.0, 0.0],    axis: [0, 0, 1], lower: -1.32645,  upper: 0.314159,   velocity: 7.19407,  nao_sign: 1,  nao_offset: -pi/2}
+    - {j: 3,  name: RElbowYaw,      origin: [0.105, -0.015, 0], axis: [1, 0, 0], lower: -2.08567,  upper: 2.08567,    velocity: 8.26797,  nao_sign: 1,  nao_offset: 0}
+    - {j: 4,  name: RElbowRoll,     origin: [0.0, 0.0, 0.0],    axis: [0, 0, 1], lower: 0.0349066, upper: 1.54462,    velocity: 7.19407,  nao_sign: 1,  nao_offset: 0}
+    - {j: 5,  name: RWristYaw,      origin: [0.05595, 0.0, 0],  axis: [1, 0, 0], lower: -1.82387,  upper: 1.82387,    velocity: 24.6229,  nao_sign: 1,  nao_offset: 0}
+    - {j: 6,  name: LShoulderPitch, origin: [0.0, 0.098, 0.1],  axis: [0, 1, 0], lower: -2.08567,  upper: 2.08567,    velocity: 8.26797,  nao_sign: 1,  nao_offset: 0}
+    - {j: 7,  name: LShoulderRoll,  origin: [0.0, 0.0, 0.0],    axis: [0, 0, 1], lower: -0.314159, upper: 1.32645,    velocity: 7.19407,  nao_sign: 1,  nao_offset: -pi/2}
+    - {j: 8,  name: LElbowYaw,      origin: [0.105, 0.015, 0],  axis: [1, 0, 0], lower: -2.08567,  upper: 2.08567,    velocity: 8.26797,  nao_sign: 1,  nao_offset: 0}
+    - {j: 9,  name: LElbowRoll,     origin: [0.0, 0.0, 0.0],    axis: [0, 0, 1], lower: -1.54462,  upper: -0.0349066, velocity: 7.19407,  nao_sign: 1,  nao_offset: 0}
+    - {j: 10, name: LWristYaw,      origin: [0.05595, 0.0, 0],  axis: [1, 0, 0], lower: -1.82387,  upper: 1.82387,    velocity: 24.6229,  nao_sign: 1,  nao_offset: 0}
   # Inertial data of each link, in NAO's link axes: mass, centre of mass, and the
   # inertia about the centre of mass [ixx, ixy, ixz, iyy, iyz, izz]. Link 5 and 10 are
   # the wrists (r_wrist, l_wrist). Right and left are not copies (signs differ).

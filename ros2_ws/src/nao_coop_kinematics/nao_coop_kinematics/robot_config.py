@@ -76,6 +76,7 @@ class NaoJoint:
     axis: np.ndarray  # (3,) unit, in the joint's own link frame
     lower: float
     upper: float
+    velocity: float  # NAO's velocity limit, rad/s
     nao_sign: int
     nao_offset: float
 
@@ -348,11 +349,14 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
         upper = reader.number(reader.get(row, "upper", where), f"{where}.upper") * nao_angle
         if not lower < upper:
             raise reader.fail(f"{where}.upper", f"must exceed lower ({lower} >= {upper})")
+        velocity = reader.number(reader.get(row, "velocity", where), f"{where}.velocity")
+        if velocity <= 0.0:
+            raise reader.fail(f"{where}.velocity", f"must be positive, got {velocity}")
         sign = reader.integer(reader.get(row, "nao_sign", where), f"{where}.nao_sign")
         if sign not in (-1, 1):
             raise reader.fail(f"{where}.nao_sign", f"must be 1 or -1, got {sign}")
         joints.append(NaoJoint(
-            j=j, name=name, axis=axis, lower=lower, upper=upper, nao_sign=sign,
+            j=j, name=name, axis=axis, lower=lower, upper=upper, velocity=velocity * nao_angle, nao_sign=sign,
             origin=reader.vector(reader.get(row, "origin", where), 3, f"{where}.origin") * nao_length,
             nao_offset=reader.number(reader.get(row, "nao_offset", where), f"{where}.nao_offset") * nao_angle))
 

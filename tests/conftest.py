@@ -1,0 +1,33 @@
+"""Shared fixtures. ``make test`` runs pytest inside ``source setup.bash``."""
+from __future__ import annotations
+
+import os
+import pathlib
+import random
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+# ROS tests of this run talk only among themselves: a domain of their own, loopback only.
+os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(100, 200)))
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+
+@pytest.fixture(scope="session")
+def config():
+    from nao_coop_kinematics.config_io import load_robot_config
+
+    return load_robot_config()
+
+
+@pytest.fixture(scope="session")
+def model(config):
+    from nao_coop_kinematics.model import build_model
+
+    return build_model(config)
+
+
+@pytest.fixture(scope="session")
+def robot_yaml_text() -> str:
+    return (REPO / "config" / "nao_t14.yaml").read_text()
