@@ -31,8 +31,7 @@ bench:
 
 # Regenerate requirements.txt from the current .venv.
 freeze:
-	@{ echo "# Every wheel of the venv, pinned (pip freeze of a working set-up; regenerate with 'make freeze')."; \
-	   .venv/bin/python -m pip freeze --exclude-editable; } > requirements.txt
+	@.venv/bin/python tools/freeze_requirements.py
 
 clean:
 	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log
