@@ -1,0 +1,205 @@
+"""Loop closure of the two-arm chain (eq. 2, 7-15), for any actuation scheme.
+
+The closure is ``0T11(q) = 0T10(q)``: frame 11 (on link 5, placed at the grasp) and
+frame 10 (the left hand) coincide. For a scheme, the 4 actuated joints are given and the
+other 6 (the paper's passive q_p and cut q_c together) are the dependent set, so every
+one of the 210 schemes, joint 10 actuated or not, is one formulation:
+
+- J_s = [J_s,act  J_s,dep] is the 6x10 constraint Jacobian of eq. 7,
+  ``J_s = J_10 - J_11`` (twists of the two frames, world axes, at their common origin);
+- qd_dep = -J_s,dep^-1 J_s,act qd_act (eq. 10-11), by a linear solve;
+- qdd_dep from J_s qdd + Jdot_s qd = 0 (eq. 9);
+- J_act = J_obj,act + J_obj,dep W (eq. 14-15), W = -J_s,dep^-1 J_s,act.
+
+Twists are in Pinocchio's order, [linear; angular]. The residual is the norm of
+log6(11T10) (metres and radians).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .model import GRASP_FRAME
+from .schemes import Scheme
+
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+LOCAL = pin.ReferenceFrame.LOCAL
+
+# Below this smallest singular value of J_s,dep [rad/s per rad/s, m/s per rad/s] the
+# dependent joints are not determined by the actuated ones: a singularity of the scheme.
+SINGULAR_SIGMA = 1e-7
+
+
+class ClosureError(RuntimeError):
+    """A closure problem that has no regular solution (singular J_s,dep)."""
+
+
+@dataclass(frozen=True)
+class ClosureResult:
+    """Outcome of a position solve. ``status``: "ok", "singular" (J_s,dep degenerate at
+    the end) or "unreachable" (the residual would not go below the tolerance)."""
+
+    q: np.ndarray
+    residual: float
+    iterations: int
+    status: str
+    min_sigma: float
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+class ClosedChain:
+    """The closed chain of a grasped model (one with frame ``mdh_11``).
+
+    Holds Pinocchio's workspace (``data``); every method takes and returns arrays.
+    """
+
+    def __init__(self, model: pin.Model):
+        self.model = model
+        self.data = model.createData()
+        self.frame_10 = model.getFrameId("mdh_10")
+        self.frame_11 = model.getFrameId(GRASP_FRAME)
+        if self.frame_11 >= model.nframes:
+            raise ValueError(f"the model has no frame {GRASP_FRAME}: build it with model.with_grasp")
+
+    # ------------------------------------------------------------------ positions
+    def _update(self, q: np.ndarray) -> None:
+        pin.computeJointJacobians(self.model, self.data, q)  # also does the forward kinematics
+        pin.updateFramePlacements(self.model, self.data)
+
+    def closure_error(self, q: np.ndarray) -> np.ndarray:
+        """log6(11T10) at q, [linear; angular] in frame 11: zero when the loop is closed."""
+        self._update(q)
+        return self._error()
+
+    def _error(self) -> np.ndarray:
+        error = self.data.oMf[self.frame_11].actInv(self.data.oMf[self.frame_10])
+        return pin.log6(error).vector
+
+    def residual(self, q: np.ndarray) -> float:
+        return float(np.linalg.norm(self.closure_error(q)))
+
+    def _error_jacobian(self) -> np.ndarray:
+        """d log6(11T10) / dq (6x10), exact: Jlog6 times the relative body twist."""
+        m10, m11 = self.data.oMf[self.frame_10], self.data.oMf[self.frame_11]
+        j10 = pin.getFrameJacobian(self.model, self.data, self.frame_10, LOCAL)
+        j11 = pin.getFrameJacobian(self.model, self.data, self.frame_11, LOCAL)
+        relative = m10.actInv(m11)  # 10T11
+        body_twist = j10 - relative.toActionMatrix() @ j11
+        return pin.Jlog6(m11.actInv(m10)) @ body_twist
+
+    def solve_positions(self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray,
+                        tol: float = 1e-12, max_iterations: int = 50) -> ClosureResult:
+        """Solve eq. 2 for the dependent joints by damped Newton (Levenberg-Marquardt).
+
+        ``q_warm`` (10 values) is the starting point; its actuated entries are replaced
+        by ``q_act``. Never returns a silently wrong answer: ``status`` says whether the
+        residual went below ``tol`` and whether J_s,dep is regular there.
+        """
+        actuated, dependent = list(scheme.actuated), list(scheme.dependent)
+        q = np.array(q_warm, dtype=float, copy=True)
+        q[actuated] = q_act
+        self._update(q)
+        error = self._error()
+        norm = float(np.linalg.norm(error))
+        damping = 1e-9
+        iterations = 0
+        while norm > tol and iterations < max_iterations:
+            iterations += 1
+            jacobian = self._error_jacobian()[:, dependent]
+            step = np.linalg.solve(jacobian.T @ jacobian + damping * np.eye(6), -jacobian.T @ error)
+            trial = q.copy()
+            trial[dependent] += step
+            self._update(trial)
+            trial_error = self._error()
+            trial_norm = float(np.linalg.norm(trial_error))
+            if trial_norm < norm:
+                q, error, norm = trial, trial_error, trial_norm
+                damping = max(damping * 0.1, 1e-12)
+            else:
+                damping *= 100.0
+                self._update(q)
+                if damping > 1e6:
+                    break
+        self._update(q)
+        sigma = float(np.linalg.svd(self.constraint_jacobian_at_current()[:, dependent], compute_uv=False)[-1])
+        if norm > tol:
+            status = "unreachable"
+        elif sigma < SINGULAR_SIGMA:
+            status = "singular"
+        else:
+            status = "ok"
+        return ClosureResult(q=q, residual=norm, iterations=iterations, status=status, min_sigma=sigma)
+
+    # ------------------------------------------------------------------ Jacobians
+    def constraint_jacobian(self, q: np.ndarray) -> np.ndarray:
+        """J_s (eq. 7), 6x10: J_s qd is the twist of frame 10 relative to frame 11."""
+        self._update(q)
+        return self.constraint_jacobian_at_current()
+
+    def constraint_jacobian_at_current(self) -> np.ndarray:
+        j10 = pin.getFrameJacobian(self.model, self.data, self.frame_10, LWA)
+        j11 = pin.getFrameJacobian(self.model, self.data, self.frame_11, LWA)
+        return j10 - j11
+
+    def object_jacobian(self, q: np.ndarray) -> np.ndarray:
+        """The object's twist (frame 10 = frame 11), world axes, 6x10: J_obj qd.
+
+        Eq. 12 averages the two hands' Jacobians; on the closure manifold both give the
+        same twist, so frame 10's own Jacobian is used.
+        """
+        self._update(q)
+        return pin.getFrameJacobian(self.model, self.data, self.frame_10, LWA).copy()
+
+    def drift(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """Jdot_s qd (eq. 9): relative classical acceleration of the frames at qdd = 0."""
+        pin.forwardKinematics(self.model, self.data, q, qd, np.zeros(self.model.nv))
+        a10 = pin.getFrameClassicalAcceleration(self.model, self.data, self.frame_10, LWA).vector
+        a11 = pin.getFrameClassicalAcceleration(self.model, self.data, self.frame_11, LWA).vector
+        return a10 - a11
+
+    # ------------------------------------------------------------------ rates
+    def dependency_matrix(self, q: np.ndarray, scheme: Scheme) -> np.ndarray:
+        """W = d q_dep / d q_act = -J_s,dep^-1 J_s,act (6x4), by a linear solve.
+
+        Raises ClosureError where J_s,dep is singular for this scheme.
+        """
+        constraint = self.constraint_jacobian(q)
+        return self._dependency(constraint, scheme)
+
+    @staticmethod
+    def _dependency(constraint: np.ndarray, scheme: Scheme) -> np.ndarray:
+        dep = constraint[:, list(scheme.dependent)]
+        sigma = np.linalg.svd(dep, compute_uv=False)
+        if sigma[-1] < SINGULAR_SIGMA:
+            raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma[-1]:.2e})")
+        return -np.linalg.solve(dep, constraint[:, list(scheme.actuated)])
+
+    def velocities(self, q: np.ndarray, scheme: Scheme, qd_act: np.ndarray) -> np.ndarray:
+        """All 10 joint rates from the actuated ones (eq. 10-11)."""
+        qd = np.zeros(self.model.nv)
+        qd[list(scheme.actuated)] = qd_act
+        qd[list(scheme.dependent)] = self.dependency_matrix(q, scheme) @ np.asarray(qd_act, float)
+        return qd
+
+    def accelerations(self, q: np.ndarray, qd: np.ndarray, scheme: Scheme, qdd_act: np.ndarray) -> np.ndarray:
+        """All 10 joint accelerations from the actuated ones (eq. 9):
+        J_s,dep qdd_dep = -(J_s,act qdd_act + Jdot_s qd)."""
+        constraint = self.constraint_jacobian(q)
+        dep, act = list(scheme.dependent), list(scheme.actuated)
+        self._dependency(constraint, scheme)  # raises at a singularity
+        drift = self.drift(q, qd)
+        qdd = np.zeros(self.model.nv)
+        qdd[act] = qdd_act
+        qdd[dep] = np.linalg.solve(constraint[:, dep], -(constraint[:, act] @ np.asarray(qdd_act, float) + drift))
+        return qdd
+
+    def actuated_jacobian(self, q: np.ndarray, scheme: Scheme) -> np.ndarray:
+        """J_act (eq. 14-15), 6x4: object twist from the actuated joint rates."""
+        w = self.dependency_matrix(q, scheme)
+        j_obj = self.object_jacobian(q)
+        return j_obj[:, list(scheme.actuated)] + j_obj[:, list(scheme.dependent)] @ w

@@ -1,0 +1,131 @@
+"""Actuation schemes: which 4 of the 10 joints are actuated.
+
+Notation of the paper: a mask "10100-10001" (joints 1-5, a dash, joints 6-10; 1 =
+actuated). Internally a scheme is the sorted tuple of its 0-based actuated joint indices.
+The left/right mirror maps joint i to i+5 (and back); Table 2 numbers each mirror pair
+once. Pure: Table 2 is passed in as rows (see ``config_io.load_table2``).
+"""
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+N_JOINTS = 10
+N_ACTUATED = 4
+ARM = 5
+
+_MASK = re.compile(r"^[01]{5}-[01]{5}$")
+
+
+class SchemeError(ValueError):
+    """A scheme that cannot be parsed: the message says what was wrong."""
+
+
+@dataclass(frozen=True, order=True)
+class Scheme:
+    actuated: tuple[int, ...]  # sorted 0-based joint indices
+
+    def __post_init__(self) -> None:
+        if (len(self.actuated) != N_ACTUATED or len(set(self.actuated)) != N_ACTUATED
+                or any(not 0 <= j < N_JOINTS for j in self.actuated)
+                or tuple(sorted(self.actuated)) != self.actuated):
+            raise SchemeError(f"a scheme actuates 4 distinct joints of 0-9 in order, got {self.actuated}")
+
+    @property
+    def dependent(self) -> tuple[int, ...]:
+        """The 6 non-actuated joints (the paper's passive and cut joints together)."""
+        return tuple(j for j in range(N_JOINTS) if j not in self.actuated)
+
+    @property
+    def mask(self) -> str:
+        bits = "".join("1" if j in self.actuated else "0" for j in range(N_JOINTS))
+        return f"{bits[:ARM]}-{bits[ARM:]}"
+
+    @property
+    def joint_numbers(self) -> list[int]:
+        """1-based joint numbers, as the paper writes q_a = [q_i q_j q_k q_l]."""
+        return [j + 1 for j in self.actuated]
+
+    def mirror(self) -> "Scheme":
+        return Scheme(tuple(sorted((j + ARM) % N_JOINTS for j in self.actuated)))
+
+    @property
+    def self_symmetric(self) -> bool:
+        return self.mirror() == self
+
+    @property
+    def cooperative(self) -> bool:
+        """Both arms carry at least one actuator."""
+        return any(j < ARM for j in self.actuated) and any(j >= ARM for j in self.actuated)
+
+    def __str__(self) -> str:
+        return self.mask
+
+
+def all_schemes() -> list[Scheme]:
+    """The 210 schemes, in lexicographic order of their joint indices."""
+    return [Scheme(c) for c in itertools.combinations(range(N_JOINTS), N_ACTUATED)]
+
+
+def parse_mask(text: str) -> Scheme:
+    text = text.strip()
+    if not _MASK.match(text):
+        raise SchemeError(f"mask {text!r} is not 5+5 bits separated by a dash (like 10100-10001)")
+    bits = text.replace("-", "")
+    actuated = tuple(j for j, bit in enumerate(bits) if bit == "1")
+    if len(actuated) != N_ACTUATED:
+        raise SchemeError(f"mask {text!r} actuates {len(actuated)} joints, not 4")
+    return Scheme(actuated)
+
+
+class SchemeTable:
+    """Table 2 of the paper: its numbers for the 110 mirror classes of the 210 schemes."""
+
+    def __init__(self, rows: Iterable[tuple[int, str, bool]]):
+        self.printed: dict[int, Scheme] = {}
+        self.number_of: dict[Scheme, int] = {}
+        for number, mask, self_symmetric in rows:
+            scheme = parse_mask(mask)
+            if scheme.self_symmetric != self_symmetric:
+                raise SchemeError(f"Table 2 row {number}: {mask} self_symmetric={self_symmetric} is wrong")
+            for member in (scheme, scheme.mirror()):
+                if member in self.number_of:
+                    raise SchemeError(f"Table 2 row {number}: {member} already numbered {self.number_of[member]}")
+                self.number_of[member] = number
+            self.printed[number] = scheme
+        if len(self.number_of) != 210 or len(self.printed) != 110:
+            raise SchemeError(f"Table 2 must cover the 210 schemes in 110 rows, got {len(self.number_of)} "
+                              f"in {len(self.printed)}")
+
+    def number(self, scheme: Scheme) -> int:
+        return self.number_of[scheme]
+
+    def distinct(self) -> list[Scheme]:
+        """The 110 schemes as printed in Table 2, in its order."""
+        return [self.printed[n] for n in sorted(self.printed)]
+
+    def parse(self, text: str, joint_names: Sequence[str] | None = None) -> Scheme:
+        """A mask, a Table 2 number (the mask printed there) or comma-separated joint names."""
+        text = text.strip()
+        if not text:
+            raise SchemeError("empty scheme")
+        if text.isdigit() or (text[0] in "+-" and text[1:].isdigit()):
+            number = int(text)
+            if number not in self.printed:
+                raise SchemeError(f"scheme number {number} is not in Table 2 (1-110)")
+            return self.printed[number]
+        if "," in text or (joint_names is not None and text in joint_names):
+            if joint_names is None:
+                raise SchemeError("joint names given but no joint names known")
+            names = [name.strip() for name in text.split(",")]
+            unknown = [name for name in names if name not in joint_names]
+            if unknown:
+                raise SchemeError(f"unknown joint names {unknown} (known: {', '.join(joint_names)})")
+            if len(set(names)) != len(names):
+                raise SchemeError(f"duplicated joint names in {text!r}")
+            if len(names) != N_ACTUATED:
+                raise SchemeError(f"{len(names)} joint names given, a scheme actuates 4")
+            return Scheme(tuple(sorted(list(joint_names).index(name) for name in names)))
+        return parse_mask(text)
