@@ -135,6 +135,19 @@ class ClosedChain:
             status = "ok"
         return ClosureResult(q=q, residual=norm, iterations=iterations, status=status, min_sigma=sigma)
 
+    def joint_axes(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], np.ndarray]:
+        """Joint axes (10x3, unit z of each MDH frame), a point on each (10x3, the frame
+        origins), the points A1, B1, A2, B2 of Section 2, and the object origin, in frame 0.
+
+        A is the U-joint centre (origin of frames 1-2), B the S-joint centre (origin of
+        frames 3-4, where axes 3, 4, 5 meet)."""
+        self._update(q)
+        placements = [self.data.oMi[j] for j in range(1, 11)]
+        axes = np.array([m.rotation[:, 2] for m in placements])
+        points = np.array([m.translation for m in placements])
+        named = {"A1": points[0], "B1": points[3], "A2": points[5], "B2": points[8]}
+        return axes, points, named, self.data.oMf[self.frame_10].translation.copy()
+
     # ------------------------------------------------------------------ Jacobians
     def constraint_jacobian(self, q: np.ndarray) -> np.ndarray:
         """J_s (eq. 7), 6x10: J_s qd is the twist of frame 10 relative to frame 11."""

@@ -90,7 +90,7 @@ class SchemeTable:
             scheme = parse_mask(mask)
             if scheme.self_symmetric != self_symmetric:
                 raise SchemeError(f"Table 2 row {number}: {mask} self_symmetric={self_symmetric} is wrong")
-            for member in (scheme, scheme.mirror()):
+            for member in {scheme, scheme.mirror()}:
                 if member in self.number_of:
                     raise SchemeError(f"Table 2 row {number}: {member} already numbered {self.number_of[member]}")
                 self.number_of[member] = number
