@@ -87,9 +87,13 @@ def test_motion_type_from_constraint_force_geometry():
     assert motion_type(reciprocal(intersecting)) == "1T3R"
     assert constraint_force_geometry(skew) == "skew"
     assert motion_type(reciprocal(skew)) == "1T3R"
-    # constraint singularity: two extra forces, parallel (1T2R) or not (0T3R), eq. 42-43
-    assert motion_type(reciprocal(np.column_stack([parallel, zero_pitch(x, z), zero_pitch(x, -z)]))) == "1T2R"
-    assert motion_type(reciprocal(np.column_stack([parallel, zero_pitch(x, z), zero_pitch(y, -z)]))) == "0T3R"
+    # constraint singularity (eq. 41-43): both constraint forces on one line through B1 and
+    # B2, plus the forces of the two arm singularities through B1 and B2: a 3-system
+    same_line = np.column_stack([zero_pitch(z, np.zeros(3)), zero_pitch(z, np.zeros(3))])
+    parallel_extra = np.column_stack([same_line, zero_pitch(x, z), zero_pitch(x, -z)])
+    assert rank(parallel_extra) == 3
+    assert motion_type(reciprocal(parallel_extra)) == "1T2R"
+    assert motion_type(reciprocal(np.column_stack([same_line, zero_pitch(x, z), zero_pitch(y, -z)]))) == "0T3R"
 
 
 @pytest.fixture(scope="module")
