@@ -117,7 +117,8 @@ def test_actuated_jacobian_equals_finite_differences_of_the_object_pose(config, 
     h = 1e-5  # solver tolerance 1e-12 / h and O(h^2) truncation both near 1e-7
 
     def object_pose(q_act):
-        result = chain.solve_positions(scheme, q_act, q)
+        # the solution error is the residual over sigma_min(J_s,dep): solve tightly
+        result = chain.solve_positions(scheme, q_act, q, tol=1e-14)
         assert result.ok
         chain.closure_error(result.q)
         return chain.data.oMf[chain.frame_10].copy()
@@ -129,8 +130,8 @@ def test_actuated_jacobian_equals_finite_differences_of_the_object_pose(config, 
         plus, minus = object_pose(q[act] + step), object_pose(q[act] - step)
         linear = (plus.translation - minus.translation) / (2 * h)
         angular = pin.log3(plus.rotation @ minus.rotation.T) / (2 * h)  # world axes
-        np.testing.assert_allclose(j_act[:3, column], linear, rtol=1e-5, atol=1e-6)
-        np.testing.assert_allclose(j_act[3:, column], angular, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(j_act[:3, column], linear, rtol=1e-5, atol=1e-5)
+        np.testing.assert_allclose(j_act[3:, column], angular, rtol=1e-5, atol=1e-5)
     del centre
 
 

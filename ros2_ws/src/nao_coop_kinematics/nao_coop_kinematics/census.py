@@ -12,8 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import pinocchio as pin
+
 from .closure import ClosedChain
-from .screws import (describe_free_motion, reciprocal, scale, screw_system,
+from .model import with_grasp
+from .sampling import random_grasp
+from .screws import (LENGTH_SCALE, describe_free_motion, reciprocal, screw_system,
                      smallest_singular_value)
 from .schemes import Scheme
 
@@ -35,8 +39,6 @@ def scaled_dependent_sigma(constraint: np.ndarray, scheme: Scheme) -> float:
     """Smallest singular value of J_s,dep with its linear rows divided by LENGTH_SCALE
     (Pinocchio order: linear rows first)."""
     dep = constraint[:, list(scheme.dependent)].copy()
-    from .screws import LENGTH_SCALE
-
     dep[:3] /= LENGTH_SCALE
     return float(np.linalg.svd(dep, compute_uv=False)[-1])
 
@@ -70,3 +72,15 @@ def census(chains_and_configurations: list[tuple[ClosedChain, np.ndarray]], sche
                                       max_min_sigma_dep=best_dep[scheme],
                                       samples=len(chains_and_configurations)))
     return verdicts
+
+
+def sample_closed_configurations(model: pin.Model, lower: np.ndarray, upper: np.ndarray, count: int,
+                                 seed: int) -> list[tuple[ClosedChain, np.ndarray]]:
+    """``count`` random objects: grasp configurations uniform within the ranges, each
+    closed by construction, with the chain of its own object."""
+    rng = np.random.default_rng(seed)
+    samples = []
+    for _ in range(count):
+        q = random_grasp(lower, upper, rng)
+        samples.append((ClosedChain(with_grasp(model, q, None)), q))
+    return samples

@@ -1,50 +1,265 @@
-"""The ``nao-coop`` command line.
+"""The ``nao-coop`` command line: the model, the scheme census, analysis at a
+configuration, the reproduced Table 3, a picture.
 
-Exit codes: 0 success, 2 bad input (one line on stderr naming the problem).
+Angles on the command line are MDH angles (theta_j of Table 1, rad) unless
+``--angles nao`` is given. Exit codes: 0 success, 2 bad input (one line on stderr
+naming the problem).
 """
 from __future__ import annotations
 
 import argparse
+import csv
+import io
 import json
+import math
 import sys
 
-from .config_io import load_robot_config
-from .model import build_model
+import numpy as np
+
+from .census import census, sample_closed_configurations
+from .closure import ClosedChain
+from .config_io import load_robot_config, load_table2
+from .model import build_model, with_grasp
 from .robot_config import ConfigError
+from .schemes import SchemeError, SchemeTable, all_schemes
+from .singularities import analyze
 from .summary import format_summary, model_summary
+
+CLOSED_TOL = 1e-9
 
 
 class UsageError(Exception):
     """Bad input from the user: reported in one line, exit code 2."""
 
 
-def _cmd_summary(args: argparse.Namespace) -> int:
+class _ArgumentParser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, exit code 2
+        raise UsageError(message)
+
+
+def _load(args):
+    config = load_robot_config(args.config, inertia_source=args.inertia_source)
+    return config, build_model(config), SchemeTable(load_table2())
+
+
+def _angles(values: list[str] | None, what: str, config, convention: str) -> np.ndarray | None:
+    if values is None:
+        return None
+    if len(values) != 10:
+        raise UsageError(f"{what} needs 10 joint values, got {len(values)}")
+    try:
+        q = np.array([float(v) for v in values])
+    except ValueError:
+        raise UsageError(f"{what} values must be numbers, got {' '.join(values)}") from None
+    if not np.all(np.isfinite(q)):
+        raise UsageError(f"{what} values must be finite")
+    return config.from_nao(q) if convention == "nao" else q
+
+
+def _scheme(text: str, table: SchemeTable, config):
+    try:
+        return table.parse(text, config.joint_names)
+    except SchemeError as error:
+        raise UsageError(str(error)) from None
+
+
+def _closed_chain(model, q, grasp):
+    chain = ClosedChain(with_grasp(model, q if grasp is None else grasp, None))
+    residual = chain.residual(q)
+    if residual > CLOSED_TOL:
+        raise UsageError(f"q does not close the loop for the given grasp (residual {residual:.3e})")
+    return chain
+
+
+# ------------------------------------------------------------------ commands
+def _cmd_summary(args) -> int:
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     summary = model_summary(config, build_model(config))
     print(json.dumps(summary, indent=2) if args.format == "json" else format_summary(summary))
     return 0
 
 
+def scheme_records(config, model, table: SchemeTable, samples: int, seed: int, distinct: bool) -> list[dict]:
+    schemes = table.distinct() if distinct else all_schemes()
+    configurations = sample_closed_configurations(model, config.lower_mdh, config.upper_mdh, samples, seed)
+    verdicts = {v.scheme: v for v in census(configurations, all_schemes())}
+    records = []
+    for scheme in schemes:
+        verdict = verdicts[scheme]
+        records.append({
+            "mask": scheme.mask, "actuated": scheme.joint_numbers, "paper_number": table.number(scheme),
+            "mirror_mask": scheme.mirror().mask, "self_symmetric": scheme.self_symmetric,
+            "admissible": verdict.admissible, "reason": verdict.reason, "cooperative": scheme.cooperative,
+            "min_sigma": verdict.max_min_sigma_dep, "min_sigma_wrench": verdict.max_min_sigma_wrench,
+        })
+    return records
+
+
+def census_totals(records: list[dict], samples: int) -> dict:
+    admissible = [r for r in records if r["admissible"]]
+    return {"schemes": len(records), "admissible": len(admissible),
+            "inadmissible": len(records) - len(admissible),
+            "cooperative_admissible": sum(r["cooperative"] for r in admissible),
+            "samples": samples,
+            "reasons": {reason: sum(r["reason"] == reason for r in records)
+                        for reason in sorted({r["reason"] for r in records if r["reason"]})}}
+
+
+def _cmd_schemes(args) -> int:
+    config, model, table = _load(args)
+    if args.samples < 1:
+        raise UsageError("--samples must be at least 1")
+    records = scheme_records(config, model, table, args.samples, args.seed, args.distinct)
+    if args.format == "json":
+        print(json.dumps(records, indent=1))
+        return 0
+    if args.format == "csv":
+        out = io.StringIO()
+        writer = csv.DictWriter(out, fieldnames=list(records[0]))
+        writer.writeheader()
+        for record in records:
+            writer.writerow({**record, "actuated": " ".join(map(str, record["actuated"]))})
+        print(out.getvalue(), end="")
+        return 0
+    print(f"{'no.':>4}  mask         actuated       adm  coop  min_sigma  reason")
+    for r in records:
+        print(f"{r['paper_number']:4d}  {r['mask']}  {str(r['actuated']):13s}  {'yes' if r['admissible'] else 'no ':3s}  "
+              f"{'yes' if r['cooperative'] else 'no ':4s}  {r['min_sigma']:9.3g}  {r['reason'] or ''}")
+    totals = census_totals(records, args.samples)
+    print(f"\n{totals['schemes']} schemes{' (one per mirror pair, Table 2)' if args.distinct else ''}: "
+          f"{totals['admissible']} admissible, {totals['inadmissible']} inadmissible "
+          f"({', '.join(f'{n} {k}' for k, n in totals['reasons'].items())}); "
+          f"{totals['cooperative_admissible']} admissible and cooperative; "
+          f"checked over {args.samples} random closed configurations (seed {args.seed})")
+    return 0
+
+
+def status_record(status) -> dict:
+    return {"scheme": status.scheme, "kind": status.kind, "dof": status.dof, "motion_type": status.motion_type,
+            "rank_J_s": status.rank_J_s, "rank_global_wrenches": status.rank_global_wrenches,
+            "min_sigma_dep": status.min_sigma_dep, "condition_dep": status.condition_dep,
+            "rank_J_act": status.rank_J_act, "J_act_by_least_squares": status.J_act_by_least_squares,
+            "rank_G_p": status.rank_G_p, "Jp_NGp": status.Jp_NGp,
+            "serial_singular_arms": status.serial_singular_arms, "constraint_singular": status.constraint_singular}
+
+
+def _cmd_analyze(args) -> int:
+    config, model, table = _load(args)
+    q = _angles(args.q, "--q", config, args.angles)
+    grasp = _angles(args.grasp, "--grasp", config, args.angles)
+    scheme = _scheme(args.scheme, table, config)
+    chain = _closed_chain(model, q, grasp)
+    record = {"mask": scheme.mask, "paper_number": table.number(scheme), "closure_residual": chain.residual(q),
+              **status_record(analyze(chain, q, scheme))}
+    cond = record["condition_dep"]
+    if args.format == "json":
+        print(json.dumps(record, indent=1, default=lambda x: None if isinstance(x, float) and math.isinf(x) else x))
+    else:
+        record["condition_dep"] = f"{cond:.4g}"
+        for key, value in record.items():
+            print(f"{key:24s} {value}")
+    return 0
+
+
+def table3_records(config, model, table) -> list[dict]:
+    from .table3 import ROWS, row_configuration
+
+    records = []
+    for row in ROWS:
+        q = row_configuration(row, config)
+        scheme = table.printed[row.paper_number]
+        chain = ClosedChain(with_grasp(model, q, None))
+        status = analyze(chain, q, scheme)
+        records.append({
+            "name": row.name, "condition": row.condition, "paper_number": row.paper_number, "mask": scheme.mask,
+            "q": q.tolist(), "rank_J_act": status.rank_J_act, "rank_G_p": status.rank_G_p,
+            "Jp_NGp": status.Jp_NGp, "J_act_by_least_squares": status.J_act_by_least_squares,
+            "kind": status.kind, "motion_type": status.motion_type,
+            "paper": {"rank_J_act": row.paper_rank_J_act, "rank_G_p": row.paper_rank_G_p, "Jp_NGp": row.paper_Jp_NGp},
+            "agrees_with_paper": (status.rank_J_act, status.rank_G_p, status.Jp_NGp)
+            == (row.paper_rank_J_act, row.paper_rank_G_p, row.paper_Jp_NGp),
+        })
+    return records
+
+
+def _cmd_singularities(args) -> int:
+    config, model, table = _load(args)
+    records = table3_records(config, model, table)
+    if args.format == "json":
+        print(json.dumps(records, indent=1))
+        return 0
+    print(f"{'name':24s} {'no.':>3}  mask         rank(J_act) rank(G_p) JpN(Gp)   paper      kind")
+    for r in records:
+        p = r["paper"]
+        mark = "" if r["agrees_with_paper"] else "  <- differs"
+        print(f"{r['name']:24s} {r['paper_number']:3d}  {r['mask']}  {r['rank_J_act']:^11d} {r['rank_G_p']:^9d} "
+              f"{r['Jp_NGp']:^7s}  {p['rank_J_act']} {p['rank_G_p']} {p['Jp_NGp']:4s}  {r['kind']}{mark}")
+    agree = sum(r["agrees_with_paper"] for r in records)
+    print(f"\n{agree} of {len(records)} rows agree with the paper's Table 3 (conditions: see docs/kinematics.md)")
+    return 0
+
+
+def _cmd_draw(args) -> int:
+    config, model, _ = _load(args)
+    q = _angles(args.q, "--q", config, args.angles)
+    grasp = _angles(args.grasp, "--grasp", config, args.angles)
+    chain = _closed_chain(model, q, grasp)
+    from .draw import figure
+
+    fig = figure(chain, q, args.title)
+    try:
+        fig.savefig(args.out, dpi=110)
+    except OSError as error:
+        raise UsageError(f"cannot write {args.out}: {error.strerror or error}") from None
+    print(f"wrote {args.out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="nao-coop", description=__doc__.splitlines()[0])
+    parser = _ArgumentParser(prog="nao-coop", description=__doc__.splitlines()[0])
     parser.add_argument("--config", help="robot YAML (default: config/nao_t14.yaml)")
     parser.add_argument("--inertia-source", choices=["nao_urdf", "paper_literal"],
                         help="override the config's inertia_source")
-    commands = parser.add_subparsers(dest="command", required=True)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_ArgumentParser)
+
     summary = commands.add_parser("summary", help="print the model: joints, limits, masses")
     summary.add_argument("--format", choices=["table", "json"], default="table")
     summary.set_defaults(run=_cmd_summary)
+
+    schemes = commands.add_parser("schemes", help="the census of the 210 (or 110 distinct) schemes")
+    schemes.add_argument("--distinct", action="store_true", help="the 110 of Table 2, in its order")
+    schemes.add_argument("--format", choices=["table", "json", "csv"], default="table")
+    schemes.add_argument("--samples", type=int, default=100, help="random closed configurations (default 100)")
+    schemes.add_argument("--seed", type=int, default=0)
+    schemes.set_defaults(run=_cmd_schemes)
+
+    for name, run, help_text in (("analyze", _cmd_analyze, "status of a scheme at a configuration"),
+                                 ("draw", _cmd_draw, "a 3-D PNG of the arms at a configuration")):
+        sub = commands.add_parser(name, help=help_text)
+        if name == "analyze":
+            sub.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")
+            sub.add_argument("--format", choices=["table", "json"], default="table")
+        else:
+            sub.add_argument("--out", required=True, help="PNG file to write")
+            sub.add_argument("--title", default="")
+        sub.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
+        sub.add_argument("--grasp", nargs="+", metavar="G",
+                         help="the grasp configuration defining the object (default: q itself)")
+        sub.add_argument("--angles", choices=["mdh", "nao"], default="mdh",
+                         help="MDH angles of Table 1 (default) or NAO's joint angles")
+        sub.set_defaults(run=run)
+
+    singularities = commands.add_parser("singularities", help="the reproduced Table 3")
+    singularities.add_argument("--format", choices=["table", "json"], default="table")
+    singularities.set_defaults(run=_cmd_singularities)
     return parser
 
 
-
-
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
     try:
+        args = build_parser().parse_args(argv)
         return args.run(args)
-    except (ConfigError, UsageError) as error:
+    except (ConfigError, UsageError, SchemeError) as error:
         print(f"nao-coop: {error}", file=sys.stderr)
         return 2
 
