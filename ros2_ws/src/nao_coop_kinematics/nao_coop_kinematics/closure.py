@@ -92,13 +92,23 @@ class ClosedChain:
         body_twist = j10 - relative.toActionMatrix() @ j11
         return pin.Jlog6(m11.actInv(m10)) @ body_twist
 
+    def _world_error(self) -> np.ndarray:
+        """log6(11T10) with both parts turned into world axes: the quantity J_s maps to
+        (to first order in the error, which is all Newton needs near the solution)."""
+        error = self._error()
+        rotation = self.data.oMf[self.frame_11].rotation
+        return np.concatenate([rotation @ error[:3], rotation @ error[3:]])
+
     def solve_positions(self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray,
                         tol: float = 1e-12, max_iterations: int = 50) -> ClosureResult:
-        """Solve eq. 2 for the dependent joints by damped Newton (Levenberg-Marquardt).
+        """Solve eq. 2 for the dependent joints by damped Newton from a warm start.
 
         ``q_warm`` (10 values) is the starting point; its actuated entries are replaced
-        by ``q_act``. Never returns a silently wrong answer: ``status`` says whether the
-        residual went below ``tol`` and whether J_s,dep is regular there.
+        by ``q_act``. Each step is a Newton step on J_s,dep (cheap: the Jacobian of the
+        closure error up to terms of the order of the error); when it fails to reduce the
+        error, Levenberg-Marquardt steps on the exact Jacobian of log6 take over.
+        Never returns a silently wrong answer: ``status`` says whether the residual went
+        below ``tol`` and whether J_s,dep is regular there.
         """
         actuated, dependent = list(scheme.actuated), list(scheme.dependent)
         q = np.array(q_warm, dtype=float, copy=True)
@@ -106,26 +116,34 @@ class ClosedChain:
         self._update(q)
         error = self._error()
         norm = float(np.linalg.norm(error))
-        damping = 1e-9
+        damping = 0.0  # 0: plain Newton; > 0: Levenberg-Marquardt
         iterations = 0
         while norm > tol and iterations < max_iterations:
             iterations += 1
-            jacobian = self._error_jacobian()[:, dependent]
-            step = np.linalg.solve(jacobian.T @ jacobian + damping * np.eye(6), -jacobian.T @ error)
             trial = q.copy()
-            trial[dependent] += step
+            try:
+                if damping == 0.0:
+                    jacobian = self.constraint_jacobian_at_current()[:, dependent]
+                    trial[dependent] -= np.linalg.solve(jacobian, self._world_error())
+                else:
+                    jacobian = self._error_jacobian()[:, dependent]
+                    trial[dependent] += np.linalg.solve(jacobian.T @ jacobian + damping * np.eye(6),
+                                                        -jacobian.T @ error)
+            except np.linalg.LinAlgError:
+                damping = max(damping * 100.0, 1e-9)
+                continue
             self._update(trial)
             trial_error = self._error()
             trial_norm = float(np.linalg.norm(trial_error))
             if trial_norm < norm:
                 q, error, norm = trial, trial_error, trial_norm
-                damping = max(damping * 0.1, 1e-12)
+                damping = damping * 0.1 if damping > 1e-12 else 0.0
             else:
-                damping *= 100.0
+                damping = max(damping * 100.0, 1e-9)
                 self._update(q)
                 if damping > 1e6:
                     break
-        self._update(q)
+        # the workspace holds q here (the last accepted iterate)
         sigma = float(np.linalg.svd(self.constraint_jacobian_at_current()[:, dependent], compute_uv=False)[-1])
         if norm > tol:
             status = "unreachable"

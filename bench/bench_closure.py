@@ -1,0 +1,69 @@
+"""Loop closure along a 200-sample trajectory with warm start.
+
+Prints the median microseconds and Newton iterations per sample, and the ratio to a
+floor measured in the same run on the same model: one Pinocchio forwardKinematics +
+computeJointJacobians call (the least a Newton iteration must do). Goal: <= 4x.
+"""
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+import pinocchio as pin
+
+from common import timed, write
+from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.config_io import load_robot_config
+from nao_coop_kinematics.model import build_model, with_grasp
+from nao_coop_kinematics.sampling import nearby_closed_configuration, random_grasp
+from nao_coop_kinematics.schemes import parse_mask
+
+SAMPLES = 200
+
+
+def main() -> None:
+    config = load_robot_config()
+    rng = np.random.default_rng(0)
+    scheme = parse_mask("10100-10001")
+    q0 = random_grasp(config.lower_mdh, config.upper_mdh, rng)
+    model = with_grasp(build_model(config), q0, None)
+    chain = ClosedChain(model)
+    end = nearby_closed_configuration(chain, scheme, q0, rng, 0.4)
+    act = list(scheme.actuated)
+    s = np.linspace(0.0, 1.0, SAMPLES)
+    r = 10 * s**3 - 15 * s**4 + 6 * s**5  # the quintic of Appendix C
+    path = q0[act] + r[:, None] * (end.q[act] - q0[act])
+
+    per_sample, iterations = [], []
+    for _ in range(5):
+        previous = current = q0.copy()
+        for q_act in path:
+            warm = 2.0 * current - previous  # linear extrapolation of the last two solutions
+            start = time.perf_counter()
+            result = chain.solve_positions(scheme, q_act, warm)
+            per_sample.append(time.perf_counter() - start)
+            assert result.ok, result.status
+            iterations.append(result.iterations)
+            previous, current = current, result.q
+
+    data = model.createData()
+    def floor():
+        pin.computeJointJacobians(model, data, q0)  # does the forward kinematics too
+        pin.framesForwardKinematics(model, data, q0)
+    floor_times = []
+    for _ in range(20):
+        floor_times += [t for t in timed(floor, 100)]
+    median_us = statistics.median(per_sample) * 1e6
+    floor_us = statistics.median(floor_times) * 1e6
+    result = {"samples": SAMPLES, "repeats": 5, "median_us_per_sample": median_us,
+              "median_iterations": statistics.median(iterations), "mean_iterations": statistics.mean(iterations),
+              "floor_us": floor_us, "ratio_to_floor": median_us / floor_us, "goal_ratio": 4.0}
+    print(f"closure: {median_us:.1f} us/sample (median), {result['mean_iterations']:.2f} Newton iterations/sample; "
+          f"floor (computeJointJacobians + framesForwardKinematics) {floor_us:.2f} us; "
+          f"ratio {result['ratio_to_floor']:.1f} (goal <= 4)")
+    print(f"wrote {write('closure', result)}")
+
+
+if __name__ == "__main__":
+    main()
