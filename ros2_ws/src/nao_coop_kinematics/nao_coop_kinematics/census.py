@@ -14,10 +14,10 @@ import numpy as np
 
 import pinocchio as pin
 
-from .closure import ClosedChain
+from .closure import ClosedChain, dependent_sigma
 from .model import with_grasp
 from .sampling import random_grasp
-from .screws import (LENGTH_SCALE, describe_free_motion, reciprocal, screw_system,
+from .screws import (describe_free_motion, reciprocal, screw_system,
                      smallest_singular_value)
 from .schemes import Scheme
 
@@ -33,14 +33,6 @@ class SchemeVerdict:
     max_min_sigma_wrench: float  # largest smallest singular value of W over the samples
     max_min_sigma_dep: float  # same for J_s,dep (scaled by the characteristic length)
     samples: int
-
-
-def scaled_dependent_sigma(constraint: np.ndarray, scheme: Scheme) -> float:
-    """Smallest singular value of J_s,dep with its linear rows divided by LENGTH_SCALE
-    (Pinocchio order: linear rows first)."""
-    dep = constraint[:, list(scheme.dependent)].copy()
-    dep[:3] /= LENGTH_SCALE
-    return float(np.linalg.svd(dep, compute_uv=False)[-1])
 
 
 def census(chains_and_configurations: list[tuple[ClosedChain, np.ndarray]], schemes: list[Scheme]
@@ -59,7 +51,7 @@ def census(chains_and_configurations: list[tuple[ClosedChain, np.ndarray]], sche
             wrenches = np.hstack([constraint, np.column_stack([actuation[j] for j in scheme.actuated])])
             sigma = smallest_singular_value(wrenches)
             best_wrench[scheme] = max(best_wrench[scheme], sigma)
-            best_dep[scheme] = max(best_dep[scheme], scaled_dependent_sigma(jacobian, scheme))
+            best_dep[scheme] = max(best_dep[scheme], dependent_sigma(jacobian, scheme.dependent))
             if scheme not in reasons and sigma < ADMISSIBLE_SIGMA:
                 free = reciprocal(wrenches, tol=1e-6)
                 reasons[scheme] = describe_free_motion(free, system.points)

@@ -21,15 +21,25 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .linalg import singular_values, solve
 from .model import GRASP_FRAME
 from .schemes import Scheme
+from .screws import LENGTH_SCALE
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 LOCAL = pin.ReferenceFrame.LOCAL
 
-# Below this smallest singular value of J_s,dep [rad/s per rad/s, m/s per rad/s] the
-# dependent joints are not determined by the actuated ones: a singularity of the scheme.
+# Below this smallest singular value of J_s,dep (its linear rows divided by LENGTH_SCALE,
+# so dimensionless) the dependent joints are not determined by the actuated ones.
 SINGULAR_SIGMA = 1e-7
+
+
+def dependent_sigma(constraint: np.ndarray, dependent: list[int] | tuple[int, ...]) -> float:
+    """Smallest singular value of J_s,dep, linear rows divided by the characteristic length
+    (Pinocchio order: linear rows first), so that it does not depend on the unit of length."""
+    dep = constraint[:, list(dependent)].copy()
+    dep[:3] /= LENGTH_SCALE
+    return float(singular_values(dep)[-1])
 
 
 class ClosureError(RuntimeError):
@@ -110,12 +120,12 @@ class ClosedChain:
         Never returns a silently wrong answer: ``status`` says whether the residual went
         below ``tol`` and whether J_s,dep is regular there.
         """
-        actuated, dependent = list(scheme.actuated), list(scheme.dependent)
+        actuated, dependent = scheme.act_index, scheme.dep_index
         q = np.array(q_warm, dtype=float, copy=True)
         q[actuated] = q_act
         self._update(q)
         error = self._error()
-        norm = float(np.linalg.norm(error))
+        norm = float(np.sqrt(error @ error))
         damping = 0.0  # 0: plain Newton; > 0: Levenberg-Marquardt
         iterations = 0
         while norm > tol and iterations < max_iterations:
@@ -124,17 +134,17 @@ class ClosedChain:
             try:
                 if damping == 0.0:
                     jacobian = self.constraint_jacobian_at_current()[:, dependent]
-                    trial[dependent] -= np.linalg.solve(jacobian, self._world_error())
+                    trial[dependent] -= solve(jacobian, self._world_error())
                 else:
                     jacobian = self._error_jacobian()[:, dependent]
-                    trial[dependent] += np.linalg.solve(jacobian.T @ jacobian + damping * np.eye(6),
+                    trial[dependent] += solve(jacobian.T @ jacobian + damping * np.eye(6),
                                                         -jacobian.T @ error)
             except np.linalg.LinAlgError:
                 damping = max(damping * 100.0, 1e-9)
                 continue
             self._update(trial)
             trial_error = self._error()
-            trial_norm = float(np.linalg.norm(trial_error))
+            trial_norm = float(np.sqrt(trial_error @ trial_error))
             if trial_norm < norm:
                 q, error, norm = trial, trial_error, trial_norm
                 damping = damping * 0.1 if damping > 1e-12 else 0.0
@@ -144,7 +154,7 @@ class ClosedChain:
                 if damping > 1e6:
                     break
         # the workspace holds q here (the last accepted iterate)
-        sigma = float(np.linalg.svd(self.constraint_jacobian_at_current()[:, dependent], compute_uv=False)[-1])
+        sigma = dependent_sigma(self.constraint_jacobian_at_current(), dependent)
         if norm > tol:
             status = "unreachable"
         elif sigma < SINGULAR_SIGMA:
@@ -204,33 +214,32 @@ class ClosedChain:
 
     @staticmethod
     def _dependency(constraint: np.ndarray, scheme: Scheme) -> np.ndarray:
-        dep = constraint[:, list(scheme.dependent)]
-        sigma = np.linalg.svd(dep, compute_uv=False)
-        if sigma[-1] < SINGULAR_SIGMA:
-            raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma[-1]:.2e})")
-        return -np.linalg.solve(dep, constraint[:, list(scheme.actuated)])
+        sigma = dependent_sigma(constraint, scheme.dependent)
+        if sigma < SINGULAR_SIGMA:
+            raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma:.2e})")
+        return -solve(constraint[:, scheme.dep_index], constraint[:, scheme.act_index])
 
     def velocities(self, q: np.ndarray, scheme: Scheme, qd_act: np.ndarray) -> np.ndarray:
         """All 10 joint rates from the actuated ones (eq. 10-11)."""
         qd = np.zeros(self.model.nv)
-        qd[list(scheme.actuated)] = qd_act
-        qd[list(scheme.dependent)] = self.dependency_matrix(q, scheme) @ np.asarray(qd_act, float)
+        qd[scheme.act_index] = qd_act
+        qd[scheme.dep_index] = self.dependency_matrix(q, scheme) @ np.asarray(qd_act, float)
         return qd
 
     def accelerations(self, q: np.ndarray, qd: np.ndarray, scheme: Scheme, qdd_act: np.ndarray) -> np.ndarray:
         """All 10 joint accelerations from the actuated ones (eq. 9):
         J_s,dep qdd_dep = -(J_s,act qdd_act + Jdot_s qd)."""
         constraint = self.constraint_jacobian(q)
-        dep, act = list(scheme.dependent), list(scheme.actuated)
+        dep, act = scheme.dep_index, scheme.act_index
         self._dependency(constraint, scheme)  # raises at a singularity
         drift = self.drift(q, qd)
         qdd = np.zeros(self.model.nv)
         qdd[act] = qdd_act
-        qdd[dep] = np.linalg.solve(constraint[:, dep], -(constraint[:, act] @ np.asarray(qdd_act, float) + drift))
+        qdd[dep] = solve(constraint[:, dep], -(constraint[:, act] @ np.asarray(qdd_act, float) + drift))
         return qdd
 
     def actuated_jacobian(self, q: np.ndarray, scheme: Scheme) -> np.ndarray:
         """J_act (eq. 14-15), 6x4: object twist from the actuated joint rates."""
         w = self.dependency_matrix(q, scheme)
         j_obj = self.object_jacobian(q)
-        return j_obj[:, list(scheme.actuated)] + j_obj[:, list(scheme.dependent)] @ w
+        return j_obj[:, scheme.act_index] + j_obj[:, scheme.dep_index] @ w

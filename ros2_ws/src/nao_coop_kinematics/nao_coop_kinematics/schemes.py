@@ -7,6 +7,7 @@ once. Pure: Table 2 is passed in as rows (see ``config_io.load_table2``).
 """
 from __future__ import annotations
 
+import functools
 import itertools
 import re
 from dataclasses import dataclass
@@ -33,10 +34,19 @@ class Scheme:
                 or tuple(sorted(self.actuated)) != self.actuated):
             raise SchemeError(f"a scheme actuates 4 distinct joints of 0-9 in order, got {self.actuated}")
 
-    @property
+    @functools.cached_property
     def dependent(self) -> tuple[int, ...]:
         """The 6 non-actuated joints (the paper's passive and cut joints together)."""
         return tuple(j for j in range(N_JOINTS) if j not in self.actuated)
+
+    @functools.cached_property
+    def act_index(self) -> list[int]:
+        """The actuated joints as a list, to index arrays (a tuple would index dimensions)."""
+        return list(self.actuated)
+
+    @functools.cached_property
+    def dep_index(self) -> list[int]:
+        return list(self.dependent)
 
     @property
     def mask(self) -> str:

@@ -1,0 +1,177 @@
+"""Random trajectories (Appendix C) and their evaluation under a scheme.
+
+A case: a random object grasped at a random configuration q_start within NAO's ranges,
+and a second closed configuration q_end of the same object (the actuated joints of a
+randomly chosen admissible scheme moved by up to ``end_spread``, the others by closure,
+within the ranges). "The same object and the same trajectory for each actuation scheme"
+is taken as: the same object and the same two end configurations; under scheme S the
+actuated joints of S follow the quintic r(t) between their values at the two ends and the
+other joints follow by closure at every sample.
+
+A path is flagged: "out_of_range" when it leaves NAO's ranges, "near_singular" when J_s,dep
+comes close to singular (its torques are large but computed; at an exact singularity they
+are infinite). Its status is "closure_failure" when a sample cannot be solved, or
+"branch_jump" when it jumps to another closure branch (a sample-to-sample jump above
+``branch_jump``, or an end that is not q_end): those have no power loss (NaN).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from nao_coop_kinematics.closure import SINGULAR_SIGMA, ClosedChain
+from nao_coop_kinematics.model import GraspedObject, with_grasp
+from nao_coop_kinematics.sampling import nearby_closed_configuration, random_grasp, within
+from nao_coop_kinematics.linalg import solve
+from nao_coop_kinematics.schemes import Scheme
+
+from .clidm import PassiveFriction
+from .objects import random_object
+from .power import check_limits, power_loss
+
+
+def quintic(t: np.ndarray, t_final: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """r(t) of Appendix C and its derivatives: 0 -> 1 with zero rate and acceleration at both ends."""
+    s = np.asarray(t, float) / t_final
+    r = 10 * s**3 - 15 * s**4 + 6 * s**5
+    rd = (30 * s**2 - 60 * s**3 + 30 * s**4) / t_final
+    rdd = (60 * s - 180 * s**2 + 120 * s**3) / t_final**2
+    return r, rd, rdd
+
+
+@dataclass(frozen=True)
+class Case:
+    """One random object and its two end configurations."""
+
+    index: int
+    q_start: np.ndarray
+    q_end: np.ndarray
+    grasped: GraspedObject
+    end_scheme: Scheme  # the scheme used to sample q_end (any admissible one would do)
+
+
+def random_case(model: pin.Model, lower: np.ndarray, upper: np.ndarray, admissible: list[Scheme],
+                mass_range: tuple[float, float], side_range: tuple[float, float], end_spread: float,
+                rng: np.random.Generator, index: int = 0, attempts: int = 50) -> Case:
+    """Draw a case; retries until the second configuration is regular and within range."""
+    for _ in range(attempts):
+        q_start = random_grasp(lower, upper, rng)
+        grasped = random_object(model, q_start, mass_range, side_range, rng)
+        chain = ClosedChain(with_grasp(model, q_start, None))
+        end_scheme = admissible[rng.integers(len(admissible))]
+        end = nearby_closed_configuration(chain, end_scheme, q_start, rng, end_spread, lower, upper, attempts=5)
+        if end is not None:
+            return Case(index=index, q_start=q_start, q_end=end.q, grasped=grasped, end_scheme=end_scheme)
+    raise RuntimeError(f"no regular second configuration found in {attempts} objects")
+
+
+@dataclass
+class PathResult:
+    scheme: Scheme
+    status: str  # "ok", "closure_failure", "branch_jump"
+    flags: set[str] = field(default_factory=set)
+    t: np.ndarray | None = None
+    q: np.ndarray | None = None
+    qd: np.ndarray | None = None
+    qdd: np.ndarray | None = None
+    tau: np.ndarray | None = None
+    min_sigma: float = np.nan
+    eta: float = np.nan
+    peak_exceeded: bool = False
+    nominal_exceeded: bool = False
+    speed_exceeded: bool = False
+    max_torque_ratio: float = np.nan  # max over samples and joints of |tau| / peak
+    reason: str = ""
+
+
+class PathEvaluator:
+    """Evaluates cases under schemes: closure at every sample, then the CLIDM.
+
+    The per-sample work is fused (one closure solve warm-started by a second-order
+    predictor, two linear solves on J_s,dep, one RNEA) because the study runs it millions
+    of times; :class:`ClosedLoopDynamics` is the reference it is tested against.
+    """
+
+    def __init__(self, model: pin.Model, lower: np.ndarray, upper: np.ndarray, peak: np.ndarray,
+                 nominal: np.ndarray, speed: np.ndarray, friction: PassiveFriction | None = None,
+                 near_singular_sigma: float = 1e-3, branch_jump: float = 0.2):
+        self.base_model = model
+        self.lower, self.upper = lower, upper
+        self.peak, self.nominal, self.speed = peak, nominal, speed
+        self.friction = friction or PassiveFriction()
+        self.near_singular_sigma = near_singular_sigma
+        self.branch_jump = branch_jump
+
+    def grasped_model(self, case: Case) -> pin.Model:
+        return with_grasp(self.base_model, case.q_start, case.grasped)
+
+    def evaluate(self, case: Case, scheme: Scheme, t_final: float, samples: int,
+                 model: pin.Model | None = None, keep_samples: bool = False) -> PathResult:
+        model = model if model is not None else self.grasped_model(case)
+        chain = ClosedChain(model)
+        data = model.createData()
+        act, dep = scheme.act_index, scheme.dep_index
+        t = np.linspace(0.0, t_final, samples)
+        r, rd, rdd = quintic(t, t_final)
+        delta = case.q_end[act] - case.q_start[act]
+        q_act, qd_act, qdd_act = (case.q_start[act] + r[:, None] * delta, rd[:, None] * delta,
+                                  rdd[:, None] * delta)
+        q_all, qd_all, qdd_all = (np.zeros((samples, 10)) for _ in range(3))
+        tau = np.zeros((samples, 10))
+        result = PathResult(scheme=scheme, status="ok")
+        min_sigma = np.inf
+        q, qd, qdd = case.q_start.copy(), np.zeros(10), np.zeros(10)
+        dt = t[1] - t[0]
+        for k in range(samples):
+            warm = q + qd * dt + 0.5 * qdd * dt * dt if k else q
+            solved = chain.solve_positions(scheme, q_act[k], warm)
+            if solved.status == "unreachable":
+                result.status, result.reason = "closure_failure", f"no closure at t = {t[k]:.3f} s"
+                return result
+            if k and np.abs(solved.q - q).max() > self.branch_jump:
+                result.status, result.reason = "branch_jump", f"jump of {np.abs(solved.q - q).max():.2f} rad at t = {t[k]:.3f} s"
+                return result
+            q = solved.q
+            min_sigma = min(min_sigma, solved.min_sigma)
+            if solved.min_sigma < SINGULAR_SIGMA:
+                # W does not exist here: the torque is unbounded; go on with a plain predictor
+                result.flags.add("near_singular")
+                tau[k, act] = np.inf
+                q_all[k] = q
+                qd, qdd = np.zeros(10), np.zeros(10)
+                continue
+            # the workspace of chain holds q: J_s there
+            constraint = chain.constraint_jacobian_at_current()
+            j_dep = constraint[:, dep]
+            w = -solve(j_dep, constraint[:, act])
+            qd = np.empty(10)
+            qd[act], qd[dep] = qd_act[k], w @ qd_act[k]
+            drift = chain.drift(q, qd)
+            qdd = np.empty(10)
+            qdd[act] = qdd_act[k]
+            qdd[dep] = w @ qdd_act[k] - solve(j_dep, drift)
+            gamma = pin.rnea(model, data, q, qd, qdd)
+            gamma_dep = gamma[dep]
+            if self.friction.active:
+                gamma_dep = gamma_dep - self.friction.torque(qd[dep])
+            tau[k, act] = gamma[act] + w.T @ gamma_dep
+            q_all[k], qd_all[k], qdd_all[k] = q, qd, qdd
+        if np.abs(q - case.q_end).max() > 1e-6:
+            result.status, result.reason = "branch_jump", "the path ends on another closure branch than q_end"
+            return result
+        if min_sigma < self.near_singular_sigma:
+            result.flags.add("near_singular")
+        if not all(within(q_k, self.lower, self.upper) for q_k in q_all):
+            result.flags.add("out_of_range")
+        result.min_sigma = float(min_sigma)
+        with np.errstate(invalid="ignore", over="ignore"):
+            result.eta = power_loss(t, tau)
+        limits = check_limits(tau, qd_all, self.peak, self.nominal, self.speed)
+        result.peak_exceeded, result.nominal_exceeded = limits.any_peak, limits.any_nominal
+        result.speed_exceeded = limits.any_speed
+        result.max_torque_ratio = float(np.max(np.abs(tau[:, act]) / self.peak[act]))
+        if keep_samples:
+            result.t, result.q, result.qd, result.qdd, result.tau = t, q_all, qd_all, qdd_all, tau
+        return result
