@@ -19,8 +19,11 @@ trajectory:
   t_final: 1.0                 # s
   samples: 200                 # samples along the path, both ends included
   # the second end configuration: the actuated joints of a randomly chosen admissible
-  # scheme moved by up to this much (uniform), the others by closure, within the ranges
-  end_spread: 0.6              # rad
+  # scheme moved by up to this much (uniform), the others followed by continuation, within
+  # the ranges. Larger moves cross more singularities of the other schemes: with 0.6 rad,
+  # 23 % of the (trajectory, scheme) paths end on another closure branch or fail to close
+  # against 12 % with 0.3 rad (20 trajectories x 71 schemes); docs/study.md.
+  end_spread: 0.3              # rad
   # a sample-to-sample jump of any joint larger than this (rad), or an end that is not
   # the second configuration, is a jump to another closure branch
   branch_jump: 0.2             # rad

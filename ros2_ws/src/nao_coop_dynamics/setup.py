@@ -17,5 +17,5 @@ setup(
     maintainer_email="maintainers@nao-coop.example.org",
     description="Closed-loop dynamics of NAO's two cooperating arms.",
     license="Apache-2.0",
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["nao-coop = nao_coop_dynamics.cli:main"]},
 )

@@ -25,9 +25,7 @@ setup(
     maintainer_email="maintainers@nao-coop.example.org",
     description="Model and closed-chain kinematics of NAO's two cooperating arms.",
     license="Apache-2.0",
-    entry_points={
-        "console_scripts": [
-            "nao-coop = nao_coop_kinematics.cli:main",
-        ],
-    },
+    # the nao-coop console script is installed by nao_coop_dynamics (it adds the dynamics
+    # commands); `python -m nao_coop_kinematics.cli` runs the kinematics commands alone
+    entry_points={"console_scripts": []},
 )

@@ -1,0 +1,193 @@
+"""``nao-coop``: the kinematics commands plus the dynamics ones (study, trajectory).
+
+The entry point lives here because the dynamics package depends on the kinematics one,
+not the other way round.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+from nao_coop_kinematics import cli as kinematics_cli
+from nao_coop_kinematics.cli import UsageError, _load, _scheme
+from nao_coop_kinematics.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.inertia import pinocchio_to_table5
+from nao_coop_kinematics.robot_config import ConfigError
+from nao_coop_kinematics.schemes import SchemeError, SchemeTable
+
+from .study_config import load_study_config
+
+
+def _study_config(args):
+    study = load_study_config(args.study_config)
+    for name in ("samples", "t_final"):
+        value = getattr(args, name, None)
+        if value is not None and not value > (2 if name == "samples" else 0):
+            raise UsageError(f"--{name.replace('_', '-')} must be {'at least 3' if name == 'samples' else 'positive'}")
+    return study.with_overrides(samples=args.samples, t_final=args.t_final)
+
+
+def _cmd_study(args) -> int:
+    from . import study_io
+    from .study import (StudySettings, band_counts, band_labels, mirror_comparison, ranking, recommend,
+                        run_study, settings_record, torque_violations)
+
+    config = load_robot_config(args.config, inertia_source=args.inertia_source)
+    table = SchemeTable(load_table2())
+    study = _study_config(args)
+    if args.trajectories < 1:
+        raise UsageError("--trajectories must be at least 1")
+    if args.workers is not None and args.workers < 1:
+        raise UsageError("--workers must be at least 1")
+    out = pathlib.Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as error:
+        raise UsageError(f"cannot write to {out}: {error.strerror or error}") from None
+    from .study import default_workers
+
+    settings = StudySettings(trajectories=args.trajectories, seed=args.seed, schemes=args.schemes,
+                             samples=study.samples, t_final=study.t_final,
+                             workers=args.workers or default_workers())
+    start = time.perf_counter()
+    schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty())
+    wall = time.perf_counter() - start
+    bands = band_counts(rows, schemes, study.bands)
+    violations = torque_violations(rows, schemes)
+    ranked = ranking(bands, violations)
+    study_io.write_csv(out / "power_loss.csv", rows)
+    study_io.write_csv(out / "bands.csv", bands)
+    study_io.write_csv(out / "torque_violations.csv", violations)
+    title = (f"{settings.trajectories} trajectories, t_final {settings.t_final:g} s, "
+             f"inertia {config.inertia_source}")
+    study_io.figure14(bands, band_labels(study.bands), out / "fig14.png", "Power loss: " + title)
+    study_io.figure15(violations, out / "fig15.png", "Torque limits: " + title)
+    import mcap
+    import pinocchio
+    import scipy
+
+    summary = {
+        "settings": settings_record(settings, study), "inertia_source": config.inertia_source,
+        "robot_config": config.source,
+        "versions": {"numpy": np.__version__, "pinocchio": pinocchio.__version__, "scipy": scipy.__version__,
+                     "mcap": getattr(mcap, "__version__", "unknown"), "python": sys.version.split()[0]},
+        "wall_time_s": wall, "schemes": len(schemes), "rows": len(rows),
+        "failed": sum(r["status"] != "ok" for r in rows),
+        "ranking": ranked, "recommended": recommend(ranked),
+        "mirror_pairs": mirror_comparison(rows, schemes) if args.schemes == "all" else [],
+    }
+    study_io.write_json(out / "summary.json", summary)
+    best = summary["recommended"]
+    print(f"study: {settings.trajectories} trajectories x {len(schemes)} schemes x {settings.samples} samples "
+          f"in {wall:.1f} s ({settings.workers} workers); {summary['failed']} closure failures or branch jumps")
+    if best:
+        print(f"recommended: no. {best['paper_number']} {best['run_mask']} "
+              f"({best['peak_violations']} peak-torque violations, median eta {best['median_eta']:.3g})")
+    print(f"wrote {out}/power_loss.csv, bands.csv, torque_violations.csv, fig14.png, fig15.png, summary.json")
+    return 0
+
+
+def trajectory_record(config, table, study, scheme, seed: int) -> dict:
+    """One trajectory with all that is needed to recompute it independently."""
+    from nao_coop_kinematics.model import build_model
+    from .study import admissible_schemes
+    from .trajectory import PathEvaluator, random_case
+
+    model = build_model(config)
+    admissible = admissible_schemes(model, config)
+    if scheme not in admissible:
+        raise UsageError(f"scheme {scheme} is inadmissible: it cannot move the object")
+    rng = np.random.default_rng([seed, 0])
+    case = random_case(model, config.lower_mdh, config.upper_mdh, admissible, study.mass_range,
+                       study.side_range, study.end_spread, rng)
+    evaluator = PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque,
+                              config.nominal_torque, config.speed_limit, friction=study.friction,
+                              near_singular_sigma=study.near_singular_sigma, branch_jump=study.branch_jump)
+    grasped = evaluator.grasped_model(case)
+    result = evaluator.evaluate(case, scheme, study.t_final, study.samples, model=grasped, keep_samples=True)
+    if result.status != "ok":
+        raise UsageError(f"scheme {scheme} on seed {seed}: {result.status} ({result.reason})")
+    bodies = []
+    for j in range(1, 11):
+        # the links as the model has them, without the object (it is listed on its own)
+        inertia = model.inertias[j]
+        column = pinocchio_to_table5(inertia, j)
+        bodies.append({"name": f"link{j}", "frame": f"mdh_{j}", "mass": column.mass,
+                       "first_moment": column.first_moment.tolist(), "inertia_origin": column.inertia_origin.tolist()})
+    obj = pinocchio_to_table5(case.grasped.as_pinocchio(), 5)
+    bodies.append({"name": "object", "frame": "mdh_5", "mass": obj.mass, "first_moment": obj.first_moment.tolist(),
+                   "inertia_origin": obj.inertia_origin.tolist()})
+    placement = grasped.frames[grasped.getFrameId("mdh_11")].placement
+    return {
+        "scheme": {"mask": scheme.mask, "actuated": scheme.joint_numbers, "paper_number": table.number(scheme)},
+        "seed": seed, "t_final": study.t_final, "inertia_source": config.inertia_source,
+        "gravity": config.gravity.tolist(), "bodies": bodies, "T_5_11": placement.homogeneous.tolist(),
+        "eta": result.eta, "flags": sorted(result.flags),
+        "samples": [{"t": float(t), "q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "tau": tau.tolist()}
+                    for t, q, qd, qdd, tau in zip(result.t, result.q, result.qd, result.qdd, result.tau)],
+    }
+
+
+def _cmd_trajectory(args) -> int:
+    config, _, table = _load(args)
+    study = _study_config(args)
+    scheme = _scheme(args.scheme, table, config)
+    record = trajectory_record(config, table, study, scheme, args.seed)
+    if args.format == "json":
+        print(json.dumps(record))
+        return 0
+    out = io.StringIO()
+    writer = csv.writer(out)
+    writer.writerow(["t"] + [f"{k}{j}" for k in ("q", "qd", "qdd", "tau") for j in range(1, 11)])
+    for sample in record["samples"]:
+        writer.writerow([sample["t"], *sample["q"], *sample["qd"], *sample["qdd"], *sample["tau"]])
+    print(out.getvalue(), end="")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = kinematics_cli.build_parser()
+    parser.add_argument("--study-config", help="study YAML (default: config/study.yaml)")
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+
+    study = commands.add_parser("study", help="power loss and torque limits of every scheme (Fig. 14-15)")
+    study.add_argument("--trajectories", type=int, default=300)
+    study.add_argument("--seed", type=int, default=0)
+    study.add_argument("--schemes", choices=["admissible", "paper64", "all"], default="admissible")
+    study.add_argument("--samples", type=int, help="samples per trajectory (default: config/study.yaml)")
+    study.add_argument("--t-final", type=float, help="duration of a trajectory, s (default: config/study.yaml)")
+    study.add_argument("--workers", type=int, help="processes (default: all cores)")
+    study.add_argument("--out", required=True, help="directory for the results")
+    study.set_defaults(run=_cmd_study)
+
+    trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")
+    trajectory.add_argument("--scheme", required=True)
+    trajectory.add_argument("--seed", type=int, required=True)
+    trajectory.add_argument("--t-final", type=float)
+    trajectory.add_argument("--samples", type=int)
+    trajectory.add_argument("--format", choices=["json", "csv"], default="json")
+    trajectory.set_defaults(run=_cmd_trajectory)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        return args.run(args)
+    except (ConfigError, UsageError, SchemeError) as error:
+        print(f"nao-coop: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
