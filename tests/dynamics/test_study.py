@@ -12,7 +12,7 @@ from nao_coop_dynamics.cli import main
 from nao_coop_dynamics.study import (PAPER_UNTESTED, StudySettings, admissible_schemes, band_counts,
                                      mirror_comparison, run_study, select_schemes, torque_violations)
 from nao_coop_dynamics.study_config import load_study_config
-from nao_coop_dynamics.trajectory import quintic
+from nao_coop_kinematics.reference import quintic
 
 
 @pytest.fixture(scope="module")

@@ -17,5 +17,10 @@ setup(
     maintainer_email="maintainers@nao-coop.example.org",
     description="Closed-loop dynamics of NAO's two cooperating arms.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["nao-coop = nao_coop_dynamics.cli:main"]},
+    entry_points={"console_scripts": [
+        "nao-coop = nao_coop_dynamics.cli:main",
+        "controller = nao_coop_dynamics.controller_node:main",
+        "scheme_manager = nao_coop_dynamics.scheme_manager_node:main",
+        "sim_driver = nao_coop_dynamics.sim_driver_node:main",
+    ]},
 )

@@ -9,6 +9,9 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ActuationScheme.msg"
   "msg/ClosedChainState.msg"
   "msg/SchemeInfo.msg"
+  "msg/EffortCommand.msg"
+  "msg/ControllerStatus.msg"
+  "msg/KinematicsStatus.msg"
   "srv/SetScheme.srv"
   "srv/ListSchemes.srv"
   DEPENDENCIES builtin_interfaces

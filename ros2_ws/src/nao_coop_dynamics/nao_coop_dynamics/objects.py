@@ -37,3 +37,12 @@ def random_object(model: pin.Model, q_grasp: np.ndarray, mass_range: tuple[float
     rotation_5 = right.rotation.T @ orientation  # box axes seen from frame 5
     return GraspedObject(mass=float(mass), com=right.actInv(com_world),
                          inertia_com=rotation_5 @ box_inertia(mass, sides) @ rotation_5.T)
+
+
+def box_object(model: pin.Model, q_grasp: np.ndarray, mass: float, sides: np.ndarray) -> GraspedObject:
+    """A box held between the hands: its centre midway between them, its axes those of frame 5."""
+    data = model.createData()
+    pin.forwardKinematics(model, data, q_grasp)
+    right, left = data.oMi[RIGHT_HAND_JOINT], data.oMi[LEFT_HAND_JOINT]
+    centre = 0.5 * (right.translation + left.translation)
+    return GraspedObject(mass=float(mass), com=right.actInv(centre), inertia_com=box_inertia(mass, np.asarray(sides)))

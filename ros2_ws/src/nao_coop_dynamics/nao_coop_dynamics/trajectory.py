@@ -23,6 +23,7 @@ import pinocchio as pin
 
 from nao_coop_kinematics.closure import SINGULAR_SIGMA, ClosedChain
 from nao_coop_kinematics.model import GraspedObject, with_grasp
+from nao_coop_kinematics.reference import quintic
 from nao_coop_kinematics.sampling import nearby_closed_configuration, random_grasp, within
 from nao_coop_kinematics.linalg import solve
 from nao_coop_kinematics.schemes import Scheme
@@ -30,15 +31,6 @@ from nao_coop_kinematics.schemes import Scheme
 from .clidm import PassiveFriction
 from .objects import random_object
 from .power import check_limits, power_loss
-
-
-def quintic(t: np.ndarray, t_final: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """r(t) of Appendix C and its derivatives: 0 -> 1 with zero rate and acceleration at both ends."""
-    s = np.asarray(t, float) / t_final
-    r = 10 * s**3 - 15 * s**4 + 6 * s**5
-    rd = (30 * s**2 - 60 * s**3 + 30 * s**4) / t_final
-    rdd = (60 * s - 180 * s**2 + 120 * s**3) / t_final**2
-    return r, rd, rdd
 
 
 @dataclass(frozen=True)

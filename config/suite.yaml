@@ -1,0 +1,40 @@
+# Parameters of the node suite (ros__parameters). `/**` is shared by every node: the grasp
+# (which defines the object frame 11), the object and the scheme at start. Angles in NAO's
+# convention [rad]. Pass with --ros-args --params-file config/suite.yaml. The node entries
+# are /**/name so that they apply in any namespace (-r __ns:=/x).
+/**:
+  ros__parameters:
+    grasp_nao: [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]
+    object_mass: 0.2            # kg
+    object_sides: [0.1, 0.05, 0.05]   # m, a box between the hands
+    initial_scheme: "4"         # Table 2 no. 4, 11100-00100
+
+/**/sim_driver:
+  ros__parameters:
+    rate: 100.0                 # Hz, NAO's own control rate
+    passive_viscous_friction: 0.0
+    stale_damping: 0.05         # N m s / rad when no command arrives
+    command_timeout: 0.05       # s
+    lockstep_timeout: 1.0       # s of wall time
+
+/**/controller:
+  ros__parameters:
+    kp: 400.0                   # 1/s^2: 20 rad/s natural frequency, well under the 50 Hz Nyquist rate
+    kd: 40.0                    # 1/s: critical damping, 2 sqrt(kp)
+    reference_tolerance: 0.006  # s
+
+/**/kinematics:
+  ros__parameters:
+    rate: 100.0
+    lookahead: 10
+    singularity_margin: 0.01
+    demo_offsets: [0.2, 0.1, 0.1, 0.1]
+    demo_duration: 1.5
+    demo_moves: 4
+
+/**/scheme_manager:
+  ros__parameters:
+    default_strictness: 2       # STRICT
+    default_timeout: 2.0        # s
+    singularity_margin: 0.01
+    rest_velocity: 1.0e-6

@@ -1,0 +1,47 @@
+"""Computed-torque control of the closed chain (the controller node's law). Pure.
+
+tau_act = CLIDM at the measured state with the commanded actuated acceleration
+qdd_cmd = qdd_ref + Kd (qd_ref - qd) + Kp (q_ref - q) on the actuated joints, the dependent
+accelerations following by closure at the measured state; clamped at the peak torque.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from nao_coop_kinematics.closure import ClosureError
+from nao_coop_kinematics.schemes import Scheme
+
+from .clidm import ClosedLoopDynamics
+
+
+@dataclass(frozen=True)
+class ControlOutput:
+    tau: np.ndarray  # (10,) MDH sign convention, zero on passive joints
+    saturated: np.ndarray  # (10,) bool
+    tracking_error: float  # |q_ref - q| over the actuated joints, rad
+    status: str  # "ok", "near_singular", "singular"
+
+
+def computed_torque(dynamics: ClosedLoopDynamics, scheme: Scheme, q: np.ndarray, qd: np.ndarray,
+                    q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray, kp: float, kd: float,
+                    peak: np.ndarray) -> ControlOutput:
+    act = scheme.act_index
+    error = q_ref[act] - q[act]
+    qdd_cmd = qdd_ref[act] + kd * (qd_ref[act] - qd[act]) + kp * error
+    tracking = float(np.linalg.norm(error))
+    try:
+        # measured dependent rates are replaced by those the closure implies (consistent state)
+        qd_closed = dynamics.chain.velocities(q, scheme, qd[act])
+        qdd = dynamics.chain.accelerations(q, qd_closed, scheme, qdd_cmd)
+    except ClosureError:
+        return ControlOutput(tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking,
+                             status="singular")
+    result = dynamics.inverse(q, qd_closed, qdd, scheme)
+    if result.status == "singular":
+        return ControlOutput(tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking,
+                             status="singular")
+    tau = np.clip(result.tau, -peak, peak)
+    return ControlOutput(tau=tau, saturated=np.abs(result.tau) > peak, tracking_error=tracking,
+                         status=result.status)

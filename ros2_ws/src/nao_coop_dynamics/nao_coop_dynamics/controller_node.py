@@ -1,0 +1,139 @@
+"""``ros2 run nao_coop_dynamics controller``: computed-torque control of the closed chain.
+
+On every ``joint_states`` message: tau_act = CLIDM at the measured state with the commanded
+actuated acceleration (control.computed_torque), the reference sample for that stamp taken
+from the buffered ``reference`` stream; clamped at the peak torque. The command carries the
+joint_states stamp and the scheme sequence. Nothing on this path waits for another node.
+A new scheme from ``actuation_scheme`` is adopted at the next cycle.
+"""
+from __future__ import annotations
+
+import bisect
+
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from nao_coop_kinematics.joint_states import JointStateError, measured_state, order_by_name
+from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, ThrottledLog, declare_grasp,
+                                            spin, stamp_seconds)
+from nao_coop_kinematics.schemes import SchemeError
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
+
+from .clidm import ClosedLoopDynamics
+from .control import computed_torque
+from .suite import grasped_suite_model, load_suite
+
+
+class Controller(Node):
+    def __init__(self):
+        super().__init__("controller")
+        p = self.params = Parameters(self)
+        self.kp = p.declare("kp", 400.0, "position gain [1/s^2]", 0.0, 1e5)
+        self.kd = p.declare("kd", 40.0, "velocity gain [1/s]", 0.0, 1e4)
+        self.tolerance = p.declare("reference_tolerance", 0.006,
+                                   "largest gap between a joint_states stamp and its reference sample [s]", 0.0, 1.0)
+        self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
+        grasp, mass, sides = declare_grasp(p)
+        self.config, self.table = load_suite()
+        try:
+            self.scheme = self.table.parse(self.initial_scheme, self.config.joint_names)
+        except SchemeError as error:
+            raise ValueError(f"initial_scheme: {error}") from None
+        self.sequence = 0
+        self.pending: tuple[int, object] | None = None
+        model, _ = grasped_suite_model(self.config, grasp, mass, sides)
+        self.dynamics = ClosedLoopDynamics(model)
+        self.log = ThrottledLog(self)
+        self.ref_times: list[float] = []
+        self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self.eta = 0.0
+        self.last_time: float | None = None
+        self.last_stamp: float | None = None
+        self.command_pub = self.create_publisher(EffortCommand, "controller/commands", STREAM)
+        self.status_pub = self.create_publisher(ControllerStatus, "controller/status", STREAM)
+        self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
+        self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED)
+
+    def on_scheme(self, msg: ActuationScheme) -> None:
+        try:
+            scheme = self.table.parse(msg.mask)
+        except SchemeError as error:
+            self.log.warn("bad_scheme", f"actuation_scheme ignored: {error}")
+            return
+        if msg.sequence != self.sequence:
+            self.pending = (msg.sequence, scheme)
+
+    def on_reference(self, msg: ClosedChainState) -> None:
+        try:
+            names = list(msg.name)
+            q = order_by_name(names, list(msg.position), self.config.joint_names, "reference position")
+            qd = order_by_name(names, list(msg.velocity), self.config.joint_names, "reference velocity")
+            qdd = order_by_name(names, list(msg.acceleration), self.config.joint_names, "reference acceleration")
+        except JointStateError as error:
+            self.log.warn(error.kind, f"reference dropped: {error}")
+            return
+        t = stamp_seconds(msg.stamp)
+        sample = (self.config.from_nao(q), self.config.rate_from_nao(qd), self.config.rate_from_nao(qdd))
+        if self.ref_times and t <= self.ref_times[-1]:
+            # a re-planned reference replaces what it overlaps
+            cut = bisect.bisect_left(self.ref_times, t)
+            del self.ref_times[cut:], self.ref_samples[cut:]
+        self.ref_times.append(t)
+        self.ref_samples.append(sample)
+
+    def reference_at(self, t: float):
+        """The buffered sample for time t (the last one at or before it, within the tolerance)."""
+        k = bisect.bisect_right(self.ref_times, t + 1e-9) - 1
+        if k < 0:
+            return None
+        # drop what is past, keep the current sample
+        if k > 0:
+            del self.ref_times[:k], self.ref_samples[:k]
+        if t - self.ref_times[0] > self.tolerance:
+            return None  # the reference stream stopped: stale
+        return self.ref_samples[0]
+
+    def on_joint_states(self, msg: JointState) -> None:
+        t = stamp_seconds(msg.header.stamp)
+        try:
+            q, qd = measured_state(self.config, list(msg.name), list(msg.position), list(msg.velocity))
+        except JointStateError as error:
+            self.log.warn(error.kind, f"joint_states dropped: {error}")
+            return
+        if self.last_stamp is not None and t < self.last_stamp:
+            self.log.warn("out_of_order", f"joint_states stamp {t:.3f} s before the last {self.last_stamp:.3f} s")
+            return
+        if self.pending is not None:  # adopt the new scheme at this cycle
+            self.sequence, self.scheme = self.pending
+            self.pending = None
+        reference = self.reference_at(t)
+        status = ControllerStatus(stamp=self.get_clock().now().to_msg(), scheme_sequence=self.sequence)
+        if reference is None:
+            status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
+            self.status_pub.publish(status)
+            return
+        out = computed_torque(self.dynamics, self.scheme, q, qd, *reference, self.kp, self.kd,
+                              self.config.peak_torque)
+        if out.status == "singular":
+            status.message = f"singular configuration for {self.scheme}: no torque commanded"
+        if self.last_time is not None:
+            self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
+        self.last_time, self.last_stamp = t, t
+        command = EffortCommand(stamp=self.get_clock().now().to_msg(), joint_states_stamp=msg.header.stamp,
+                                scheme_sequence=self.sequence, name=self.config.joint_names,
+                                effort=self.config.rate_to_nao(out.tau).tolist())
+        self.command_pub.publish(command)
+        status.eta, status.tracking_error = self.eta, out.tracking_error
+        status.saturated = bool(out.saturated.any())
+        status.saturated_joints = [n for n, s in zip(self.config.joint_names, out.saturated) if s]
+        self.status_pub.publish(status)
+
+
+def main(args=None) -> int:
+    return spin(Controller, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,225 @@
+"""``ros2 run nao_coop_dynamics scheme_manager``: switches actuation schemes.
+
+``scheme_manager/set_scheme`` (SetScheme) validates a request (switching.check_switch),
+optionally waits for the reference to be at rest, publishes ``actuation_scheme`` with the
+next sequence and answers ``ok: true`` only once ``sim_driver/applied_scheme`` reports it
+applied, within the timeout; otherwise it publishes the previous scheme again (a new
+sequence) and answers ``ok: false`` with the reason. ``scheme_manager/list_schemes``
+(ListSchemes) lists the schemes with their admissibility.
+"""
+from __future__ import annotations
+
+import numpy as np
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.task import Future
+from sensor_msgs.msg import JointState
+
+from nao_coop_kinematics.census import census, sample_closed_configurations
+from nao_coop_kinematics.joint_states import JointStateError, measured_state, order_by_name
+from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, ThrottledLog, declare_grasp,
+                                            spin, stamp_seconds)
+from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
+from nao_coop_msgs.srv import ListSchemes, SetScheme
+
+from .clidm import ClosedLoopDynamics
+from .suite import grasped_suite_model, load_suite
+from .switching import BEST_EFFORT, STRICT, check_switch
+
+STEADY = Clock(clock_type=ClockType.STEADY_TIME)
+
+
+class SchemeManager(Node):
+    def __init__(self):
+        super().__init__("scheme_manager")
+        p = self.params = Parameters(self)
+        initial = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
+        self.default_strictness = p.declare("default_strictness", STRICT, "strictness when a request gives 0", 1, 2)
+        self.default_timeout = p.declare("default_timeout", 2.0, "wait for the driver when a request gives 0 [s]",
+                                         0.01, 600.0)
+        p.declare("singularity_margin", 1e-2, "unit-free sigma of J_s,dep a switch must keep", 0.0, 1.0)
+        p.declare("rest_velocity", 1e-6, "the reference is at rest below this joint rate [rad/s]", 0.0, 10.0)
+        p.declare("census_samples", 30, "random configurations of the admissibility census", 1, 10000)
+        grasp, mass, sides = declare_grasp(p)
+        self.config, self.table = load_suite()
+        try:
+            scheme = self.table.parse(initial, self.config.joint_names)
+        except SchemeError as error:
+            raise ValueError(f"initial_scheme: {error}") from None
+        model, _ = grasped_suite_model(self.config, grasp, mass, sides)
+        self.dynamics = ClosedLoopDynamics(model)
+        base = build_model(self.config)
+        samples = sample_closed_configurations(base, self.config.lower_mdh, self.config.upper_mdh,
+                                               p.get("census_samples"), 0)
+        self.verdicts = {v.scheme: v for v in census(samples, all_schemes())}
+        self.admissible = {s for s, v in self.verdicts.items() if v.admissible}
+        if scheme not in self.admissible:
+            raise ValueError(f"initial_scheme: {scheme} is inadmissible")
+        self.log = ThrottledLog(self)
+        self.active = self._message(scheme, 0)
+        self.applied_sequence = 0
+        self.applied_futures: dict[int, Future] = {}
+        self.busy = False
+        self.q_measured: np.ndarray | None = None
+        self.reference: list[tuple[float, tuple]] = []
+        self.now = 0.0
+        self.scheme_pub = self.create_publisher(ActuationScheme, "actuation_scheme", LATCHED)
+        self.scheme_pub.publish(self.active)
+        # a switch awaits the driver inside the service callback: everything it waits on
+        # must run meanwhile, so it is kept out of the service's mutually exclusive group
+        self.inputs = ReentrantCallbackGroup()
+        self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED,
+                                 callback_group=self.inputs)
+        self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM, callback_group=self.inputs)
+        self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE,
+                                 callback_group=self.inputs)
+        self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme)
+        self.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes)
+
+    def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
+        return ActuationScheme(stamp=self.get_clock().now().to_msg(), mask=scheme.mask,
+                               actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated],
+                               paper_number=self.table.number(scheme), sequence=sequence)
+
+    # ---------------------------------------------------------------- inputs
+    def on_applied(self, msg: ActuationScheme) -> None:
+        self.applied_sequence = max(self.applied_sequence, msg.sequence)
+        future = self.applied_futures.pop(msg.sequence, None)
+        if future is not None and not future.done():
+            future.set_result(True)
+
+    def on_joint_states(self, msg: JointState) -> None:
+        try:
+            self.q_measured, _ = measured_state(self.config, list(msg.name), list(msg.position), list(msg.velocity))
+        except JointStateError as error:
+            self.log.warn(error.kind, f"joint_states dropped: {error}")
+            return
+        self.now = stamp_seconds(msg.header.stamp)
+        self.reference = [(t, s) for t, s in self.reference if t >= self.now - 1e-9]
+
+    def on_reference(self, msg: ClosedChainState) -> None:
+        try:
+            names = list(msg.name)
+            sample = tuple(order_by_name(names, list(v), self.config.joint_names, "reference")
+                           for v in (msg.position, msg.velocity, msg.acceleration))
+        except JointStateError as error:
+            self.log.warn(error.kind, f"reference dropped: {error}")
+            return
+        q, qd, qdd = sample
+        t = stamp_seconds(msg.stamp)
+        self.reference = [(tt, s) for tt, s in self.reference if tt < t]
+        self.reference.append((t, (self.config.from_nao(q), self.config.rate_from_nao(qd),
+                                   self.config.rate_from_nao(qdd))))
+
+    # ---------------------------------------------------------------- services
+    def on_list_schemes(self, request: ListSchemes.Request, response: ListSchemes.Response) -> ListSchemes.Response:
+        schemes = self.table.distinct() if request.distinct else all_schemes()
+        for scheme in schemes:
+            verdict = self.verdicts[scheme]
+            if request.admissible_only and not verdict.admissible:
+                continue
+            response.schemes.append(SchemeInfo(
+                mask=scheme.mask, paper_number=self.table.number(scheme), mirror_mask=scheme.mirror().mask,
+                self_symmetric=scheme.self_symmetric, admissible=verdict.admissible, reason=verdict.reason or "",
+                cooperative=scheme.cooperative))
+        return response
+
+    async def _sleep(self, seconds: float) -> None:
+        future = Future()
+        timer = None
+
+        def fire():
+            timer.cancel()
+            if not future.done():
+                future.set_result(True)
+        timer = self.create_timer(seconds, fire, callback_group=self.inputs, clock=STEADY)
+        await future
+        self.destroy_timer(timer)
+
+    async def _wait(self, future: Future, timeout: float) -> bool:
+        deadline = STEADY.now().nanoseconds * 1e-9 + timeout
+        while not future.done():
+            if STEADY.now().nanoseconds * 1e-9 >= deadline:
+                return False
+            await self._sleep(0.005)
+        return True
+
+    async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
+        response.active = self.active
+        strictness = request.strictness or self.default_strictness
+        if strictness not in (BEST_EFFORT, STRICT):
+            response.message = f"refused: strictness {request.strictness} is not 0, 1 (BEST_EFFORT) or 2 (STRICT)"
+            return response
+        timeout = request.timeout.sec + request.timeout.nanosec * 1e-9
+        if request.timeout.sec < 0 or timeout < 0:
+            response.message = f"refused: negative timeout {timeout:g} s"
+            return response
+        timeout = timeout or self.params.get("default_timeout")
+        try:
+            scheme = self.table.parse(request.scheme, self.config.joint_names)
+        except SchemeError as error:
+            response.message = f"refused: {error}"
+            return response
+        if scheme.mask == self.active.mask:
+            response.ok, response.message = True, f"{scheme} is already active"
+            return response
+        if self.busy:
+            response.message = "refused: another switch is in progress"
+            return response
+        if self.q_measured is None:
+            response.message = "refused: no joint_states received yet"
+            return response
+        check = check_switch(self.dynamics, scheme, self.admissible, self.q_measured,
+                             [s for _, s in self.reference], self.params.get("singularity_margin"),
+                             self.config.peak_torque)
+        if check.refused(strictness):
+            response.message = check.message(strictness)
+            return response
+        self.busy = True
+        try:
+            start = STEADY.now().nanoseconds * 1e-9
+            if not request.activate_asap:
+                while not self._reference_at_rest():
+                    if STEADY.now().nanoseconds * 1e-9 - start > timeout:
+                        response.message = f"refused: the reference did not come to rest within {timeout:g} s"
+                        return response
+                    await self._sleep(0.005)
+            previous = self.active
+            sequence = max(previous.sequence, self.applied_sequence) + 1
+            future = Future()
+            self.applied_futures[sequence] = future
+            candidate = self._message(scheme, sequence)
+            self.scheme_pub.publish(candidate)
+            remaining = max(0.0, timeout - (STEADY.now().nanoseconds * 1e-9 - start))
+            if await self._wait(future, remaining):
+                self.active = candidate
+                response.ok = True
+                waited = STEADY.now().nanoseconds * 1e-9 - start
+                response.message = (f"switched to {scheme} (no. {candidate.paper_number}) in {waited * 1e3:.1f} ms"
+                                    + (f"; {check.message(strictness)}" if check.message(strictness) else ""))
+            else:
+                self.applied_futures.pop(sequence, None)
+                revert = self._message(self.table.parse(previous.mask), sequence + 1)
+                self.scheme_pub.publish(revert)
+                self.active = revert
+                response.message = (f"refused: the driver did not apply {scheme} within {timeout:g} s; "
+                                    f"{previous.mask} stays (sequence {revert.sequence})")
+            response.active = self.active
+            return response
+        finally:
+            self.busy = False
+
+    def _reference_at_rest(self) -> bool:
+        limit = self.params.get("rest_velocity")
+        return all(np.abs(qd).max() <= limit for _, (_, qd, _) in self.reference)
+
+
+def main(args=None) -> int:
+    return spin(SchemeManager, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,223 @@
+"""``ros2 run nao_coop_dynamics sim_driver``: the simulated NAO arms.
+
+Integrates the closed chain's direct dynamics in full coordinates (KKT, RK4 + projection)
+with the commanded torques on the actuated joints and none on the passive ones (optional
+viscous friction there). Joint modes follow the switch protocol: a new scheme announced on
+``actuation_scheme`` is applied exactly when the first command carrying its sequence
+arrives, and announced on ``sim_driver/applied_scheme``. Commands for any other sequence
+are never applied. Publishes ``joint_states`` (position, velocity, effort) at ``rate``.
+
+Modes: ``realtime`` (a wall-clock timer) or ``lockstep`` (each step waits for the command
+computed from the previous joint_states; simulated time on ``/clock``), for deterministic tests.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from nao_coop_kinematics.joint_states import JointStateError, order_by_name
+from nao_coop_kinematics.ros_common import (LATCHED, STREAM, Parameters, ThrottledLog, declare_grasp, spin,
+                                            stamp_seconds, to_stamp)
+from nao_coop_kinematics.schemes import SchemeError
+from nao_coop_msgs.msg import ActuationScheme, EffortCommand
+
+from .clidm import PassiveFriction
+from .direct import ClosedChainDynamics
+from .suite import grasped_suite_model, load_suite
+
+
+class SimDriver(Node):
+    def __init__(self):
+        super().__init__("sim_driver")
+        self.params = Parameters(self)
+        p = self.params
+        self.rate = p.declare("rate", 100.0, "simulation and joint_states rate [Hz]", 1.0, 5000.0)
+        self.mode = p.declare("mode", "realtime", "realtime or lockstep", choices=("realtime", "lockstep"),
+                              read_only=True)
+        self.friction = p.declare("passive_viscous_friction", 0.0, "viscous friction of passive joints [N m s/rad]",
+                                  0.0, 10.0)
+        self.damping = p.declare("stale_damping", 0.05, "joint damping when no command arrives [N m s/rad]",
+                                 0.0, 10.0)
+        self.command_timeout = p.declare("command_timeout", 0.05, "realtime: a command older than this is stale [s]",
+                                         0.001, 10.0)
+        self.lockstep_timeout = p.declare("lockstep_timeout", 1.0,
+                                          "lockstep: wall time to wait for a command before stepping without one [s]",
+                                          0.01, 60.0)
+        self.start_subscribers = p.declare("start_subscribers", 0,
+                                           "lockstep: wait for this many joint_states subscribers before the "
+                                           "first step (all participants connected: a deterministic start)", 0, 100)
+        self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
+        grasp, mass, sides = declare_grasp(p)
+        self.config, self.table = load_suite()
+        try:
+            scheme = self.table.parse(self.initial_scheme, self.config.joint_names)
+        except SchemeError as error:
+            raise ValueError(f"initial_scheme: {error}") from None
+        self.model, self.q = grasped_suite_model(self.config, grasp, mass, sides)
+        self.qd = np.zeros(10)
+        self.applied = ActuationScheme(mask=scheme.mask, paper_number=self.table.number(scheme), sequence=0,
+                                       actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated])
+        self.scheme = scheme
+        self.pending: ActuationScheme | None = None
+        self.sim = self._simulator()
+        self.log = ThrottledLog(self)
+        self.step_count = 0
+        self.last_effort = np.zeros(10)
+        self.command: tuple[float, np.ndarray] | None = None  # (wall receive time, tau MDH)
+        self.waiting_since = time.monotonic()
+        self.silent = False
+
+        self.joint_pub = self.create_publisher(JointState, "joint_states", STREAM)
+        self.applied_pub = self.create_publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
+        self.clock_pub = self.create_publisher(Clock, "/clock", 10) if self.mode == "lockstep" else None
+        self.create_subscription(EffortCommand, "controller/commands", self.on_command, STREAM)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED)
+        self.applied.stamp = to_stamp(self.t)
+        self.applied_pub.publish(self.applied)
+        if self.mode == "realtime":
+            self.create_timer(1.0 / self.rate, self.realtime_step)
+        else:
+            self.publish_state()
+            self.create_timer(0.05, self.lockstep_watch)  # re-offer the state, detect a silent controller
+        self.get_logger().info(f"sim_driver: {self.mode} at {self.rate:g} Hz, scheme {scheme.mask}")
+
+    def _simulator(self) -> ClosedChainDynamics:
+        passive = np.ones(10, bool)
+        passive[self.scheme.act_index] = False
+        return ClosedChainDynamics(self.model, PassiveFriction(viscous=self.params.get("passive_viscous_friction")),
+                                   passive=passive)
+
+    # ---------------------------------------------------------------- inputs
+    def on_scheme(self, msg: ActuationScheme) -> None:
+        if msg.sequence == self.applied.sequence:
+            return
+        try:
+            self.table.parse(msg.mask)
+        except SchemeError as error:
+            self.log.warn("bad_scheme", f"actuation_scheme ignored: {error}")
+            return
+        self.pending = msg
+
+    def _command_torque(self, msg: EffortCommand) -> np.ndarray | None:
+        if self.pending is not None and msg.scheme_sequence == self.pending.sequence:
+            self.applied, self.pending = self.pending, None
+            self.scheme = self.table.parse(self.applied.mask)
+            self.sim = self._simulator()
+            self.applied.stamp = to_stamp(self.t)
+            self.applied_pub.publish(self.applied)
+            self.get_logger().info(f"applied scheme {self.applied.mask} (sequence {self.applied.sequence})")
+        if msg.scheme_sequence != self.applied.sequence:
+            self.log.warn("wrong_sequence", f"command for scheme sequence {msg.scheme_sequence} dropped; "
+                                            f"applying sequence {self.applied.sequence}")
+            return None
+        try:
+            effort = order_by_name(list(msg.name), list(msg.effort), self.config.joint_names, "effort")
+        except JointStateError as error:
+            self.log.warn(error.kind, f"command dropped: {error}")
+            return None
+        tau = np.zeros(10)
+        act = self.scheme.act_index
+        tau[act] = self.config.rate_from_nao(effort)[act]  # passive joints carry no motor torque
+        return np.clip(tau, -self.config.peak_torque, self.config.peak_torque)
+
+    def on_command(self, msg: EffortCommand) -> None:
+        if self.mode == "lockstep" and self.t == 0.0 and not self._participants_ready():
+            return
+        tau = self._command_torque(msg)
+        if tau is None:
+            return
+        if self.mode == "realtime":
+            self.command = (time.monotonic(), tau)
+            return
+        if abs(stamp_seconds(msg.joint_states_stamp) - self.t) > 0.5 / self.rate:
+            self.log.warn("old_command", "lock-step command for another step dropped")
+            return
+        if self.silent:
+            self.get_logger().info("commands are back: control resumes")
+            self.silent = False
+        self.advance(tau)
+
+    # ---------------------------------------------------------------- stepping
+    @property
+    def t(self) -> float:
+        """Simulated time: a step count, so that stamps are exact multiples of the step."""
+        return self.step_count / self.rate
+
+    def advance(self, tau: np.ndarray) -> None:
+        dt = 1.0 / self.rate
+        try:
+            q, qd, residual = self.sim.step(self.q, self.qd, tau, dt)
+        except np.linalg.LinAlgError:
+            q, qd, residual = self.q, self.qd, np.inf
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))) or residual > 1e-6:
+            # a singular KKT system (the chain at a constraint singularity) or a blow-up:
+            # keep the last state, stop the arms, and say so
+            self.log.warn("integration", f"step failed (closure residual {residual:.2e}): state held at rest")
+            qd = np.zeros(10)
+            q = self.q
+        elif residual > 1e-9:
+            self.log.warn("closure", f"closure residual {residual:.2e} after the projection")
+        self.q, self.qd = q, qd
+        self.last_effort = tau
+        self.step_count += 1
+        self.publish_state()
+        self.waiting_since = time.monotonic()
+
+    def damped(self) -> np.ndarray:
+        """No command: zero motor torque, joint damping so that the arms come to rest."""
+        return -self.params.get("stale_damping") * self.qd
+
+    def realtime_step(self) -> None:
+        if self.command is None:
+            # before the first command the arms are held where they are (motors stiff, as NAO
+            # holds its pose before a controller takes over): offer the state, do not integrate
+            self.publish_state()
+            return
+        fresh = time.monotonic() - self.command[0] <= self.params.get("command_timeout")
+        if fresh:
+            if self.silent:
+                self.get_logger().info("commands are back: control resumes")
+                self.silent = False
+            self.advance(self.command[1])
+        else:
+            if not self.silent:
+                self.get_logger().warning("no command from the controller: zero torque with joint damping")
+                self.silent = True
+            self.advance(self.damped())
+
+    def _participants_ready(self) -> bool:
+        return self.joint_pub.get_subscription_count() >= self.start_subscribers
+
+    def lockstep_watch(self) -> None:
+        waited = time.monotonic() - self.waiting_since
+        if self.t > 0.0 and waited > self.params.get("lockstep_timeout"):
+            if not self.silent:
+                self.get_logger().warning("no command from the controller: stepping with zero torque and damping")
+                self.silent = True
+            self.advance(self.damped())
+        elif waited > 0.1:
+            self.publish_state(clock=self.t == 0.0)  # offer the state again (a subscriber may have joined late)
+
+    def publish_state(self, clock: bool = True) -> None:
+        stamp = to_stamp(self.t) if self.mode == "lockstep" else self.get_clock().now().to_msg()
+        if self.clock_pub is not None and clock:
+            self.clock_pub.publish(Clock(clock=stamp))
+        msg = JointState()
+        msg.header.stamp = stamp
+        msg.name = self.config.joint_names
+        msg.position = self.config.to_nao(self.q).tolist()
+        msg.velocity = self.config.rate_to_nao(self.qd).tolist()
+        msg.effort = self.config.rate_to_nao(self.last_effort).tolist()
+        self.joint_pub.publish(msg)
+
+
+def main(args=None) -> int:
+    return spin(SimDriver, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

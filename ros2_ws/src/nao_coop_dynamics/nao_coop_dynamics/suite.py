@@ -1,0 +1,25 @@
+"""The suite's shared set-up: the robot config and the grasped model from node parameters."""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from nao_coop_kinematics.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.model import build_model, with_grasp
+from nao_coop_kinematics.robot_config import RobotConfig
+from nao_coop_kinematics.schemes import SchemeTable
+
+from .objects import box_object
+
+
+def grasped_suite_model(config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float]
+                        ) -> tuple[pin.Model, np.ndarray]:
+    """The grasped model (object on link 5) and the grasp configuration in MDH angles."""
+    base = build_model(config)
+    q_grasp = config.from_nao(np.asarray(grasp_nao, float))
+    grasped = box_object(base, q_grasp, mass, np.asarray(sides, float)) if mass > 0 else None
+    return with_grasp(base, q_grasp, grasped), q_grasp
+
+
+def load_suite() -> tuple[RobotConfig, SchemeTable]:
+    return load_robot_config(), SchemeTable(load_table2())

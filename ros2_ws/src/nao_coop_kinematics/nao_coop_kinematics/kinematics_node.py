@@ -1,0 +1,216 @@
+"""``ros2 run nao_coop_kinematics kinematics``: owns the reference and the passive joints.
+
+- Streams ``reference`` (ClosedChainState): one sample per control step, stamped with the
+  time it is for, ``lookahead`` steps ahead of the measured time; the demo trajectory from
+  parameters, then goals from ``kinematics/joint_trajectory`` (refused with a logged reason
+  when they cannot be followed under the active scheme).
+- On every ``joint_states``: solves the closure from the measured actuated joints, publishes
+  ``passive_joint_states`` and ``kinematics/status`` (disagreement with the measured passive
+  joints; a closure failure or a near-singular pose is flagged with the nearest singularity
+  type and never published as valid).
+"""
+from __future__ import annotations
+
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+
+from .closure import ClosedChain, dependent_sigma
+from .joint_states import JointStateError, measured_state
+from .config_io import load_robot_config, load_table2
+from .model import build_model, with_grasp
+from .reference import PlanningError, plan_path
+from .ros_common import (LATCHED, REFERENCE, STREAM, Parameters, ThrottledLog, declare_grasp, spin, stamp_seconds,
+                         to_stamp)
+from .schemes import SchemeError, SchemeTable
+from .singularities import analyze
+from .timeline import Timeline
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
+
+
+class Kinematics(Node):
+    def __init__(self):
+        super().__init__("kinematics")
+        p = self.params = Parameters(self)
+        self.rate = p.declare("rate", 100.0, "control rate: one reference sample per step [Hz]", 1.0, 5000.0)
+        self.lookahead = p.declare("lookahead", 10, "reference samples published ahead of the measured time", 1, 1000)
+        self.margin = p.declare("singularity_margin", 1e-2,
+                                "smallest singular value of J_s,dep (unit-free) below which a pose is near-singular",
+                                0.0, 1.0)
+        self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
+        self.demo_offsets = p.declare("demo_offsets", [0.2, 0.1, 0.1, 0.1],
+                                      "demo: moves of the initial scheme's actuated joints, NAO angles [rad]",
+                                      -1.0, 1.0, length=4)
+        self.demo_duration = p.declare("demo_duration", 1.5, "demo: duration of each move [s]", 0.05, 60.0)
+        self.demo_moves = p.declare("demo_moves", 4, "demo: number of moves (out and back alternately); 0: none",
+                                    0, 1000)
+        grasp, _, _ = declare_grasp(p)
+        self.config = load_robot_config()
+        self.table = SchemeTable(load_table2())
+        try:
+            self.scheme = self.table.parse(self.initial_scheme, self.config.joint_names)
+        except SchemeError as error:
+            raise ValueError(f"initial_scheme: {error}") from None
+        self.sequence = 0
+        self.pending = None
+        q_grasp = self.config.from_nao(np.asarray(grasp, float))
+        self.chain = ClosedChain(with_grasp(build_model(self.config), q_grasp, None))
+        self.q_grasp = q_grasp
+        self.timeline = Timeline(q_grasp)
+        self.dt = 1.0 / self.rate
+        self.t0: float | None = None
+        self.next_k = 0
+        self.q_solved = q_grasp.copy()
+        self.log = ThrottledLog(self)
+        self.reference_pub = self.create_publisher(ClosedChainState, "reference", REFERENCE)
+        self.passive_pub = self.create_publisher(JointState, "passive_joint_states", STREAM)
+        self.status_pub = self.create_publisher(KinematicsStatus, "kinematics/status", STREAM)
+        self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED)
+        self.create_subscription(JointTrajectory, "kinematics/joint_trajectory", self.on_trajectory, STREAM)
+
+    # ---------------------------------------------------------------- planning
+    def plan_demo(self, start: float) -> None:
+        act = self.scheme.act_index
+        offsets = np.array(self.demo_offsets) * self.config.nao_sign[act]  # NAO -> MDH
+        q = self.q_grasp
+        base = q[act].copy()
+        for move in range(self.demo_moves):
+            goal = base + (offsets if move % 2 == 0 else 0.0)
+            try:
+                path = self._plan(q, goal, self.demo_duration)
+            except PlanningError as error:
+                self.get_logger().error(f"demo trajectory refused: {error}")
+                return
+            self.timeline.append(start, path)
+            start += path.duration
+            q = path.q[-1]
+
+    def _plan(self, q_start, goal, duration):
+        return plan_path(self.chain, self.scheme, q_start, goal, duration, self.dt, self.config.lower_mdh,
+                         self.config.upper_mdh, self.margin)
+
+    def on_trajectory(self, msg: JointTrajectory) -> None:
+        if not msg.points:
+            self.get_logger().warning("joint_trajectory refused: no points")
+            return
+        point = msg.points[-1]
+        names = list(msg.joint_names)
+        duration = point.time_from_start.sec + point.time_from_start.nanosec * 1e-9
+        act_names = [self.config.joint_names[j] for j in self.scheme.actuated]
+        missing = [n for n in act_names if n not in names]
+        problems = []
+        if len(set(names)) != len(names):
+            problems.append("duplicated joint names")
+        if len(point.positions) != len(names):
+            problems.append(f"{len(point.positions)} positions for {len(names)} joint names")
+        if missing:
+            problems.append(f"the actuated joints {missing} of {self.scheme} are missing")
+        if not duration > 0:
+            problems.append("time_from_start of the last point must be positive")
+        if not problems and not np.all(np.isfinite(point.positions)):
+            problems.append("positions not finite")
+        if problems:
+            self.get_logger().warning(f"joint_trajectory refused: {'; '.join(problems)}")
+            return
+        goal_nao = np.zeros(10)
+        for name, value in zip(names, point.positions):
+            if name in self.config.joint_names:
+                goal_nao[self.config.joint_names.index(name)] = value
+        act = self.scheme.act_index
+        goal = self.config.from_nao(goal_nao)[act]
+        now = self.now_time()
+        start = max(now, self.timeline.end_time or now)
+        try:
+            path = self._plan(self.timeline.end_configuration(), goal, duration)
+        except PlanningError as error:
+            self.get_logger().warning(f"joint_trajectory refused: {error}")
+            return
+        self.timeline.append(start, path)
+        self.get_logger().info(f"joint_trajectory accepted: {duration:.2f} s from t = {start:.2f} s")
+
+    def now_time(self) -> float:
+        if self.t0 is None:
+            return 0.0
+        return self.t0 + (self.next_k - self.lookahead) * self.dt
+
+    # ---------------------------------------------------------------- cycle
+    def on_scheme(self, msg: ActuationScheme) -> None:
+        try:
+            scheme = self.table.parse(msg.mask)
+        except SchemeError as error:
+            self.log.warn("bad_scheme", f"actuation_scheme ignored: {error}")
+            return
+        if msg.sequence != self.sequence:
+            self.pending = (msg.sequence, scheme)
+
+    def on_joint_states(self, msg: JointState) -> None:
+        t = stamp_seconds(msg.header.stamp)
+        try:
+            q, qd = measured_state(self.config, list(msg.name), list(msg.position), list(msg.velocity))
+        except JointStateError as error:
+            self.log.warn(error.kind, f"joint_states dropped: {error}")
+            return
+        if self.pending is not None:
+            self.sequence, self.scheme = self.pending
+            self.pending = None
+        if self.t0 is None:
+            self.t0 = t
+            self.plan_demo(t)
+        self.stream_reference(t)
+        self.solve_passive(msg, q, qd)
+
+    def stream_reference(self, t: float) -> None:
+        actuated = [j in self.scheme.actuated for j in range(10)]
+        horizon = int(np.floor((t - self.t0) / self.dt + 1e-9)) + self.lookahead
+        while self.next_k <= horizon:
+            stamp = self.t0 + self.next_k * self.dt
+            q, qd, qdd = self.timeline.sample(stamp)
+            msg = ClosedChainState(stamp=to_stamp(stamp), name=self.config.joint_names,
+                                   position=self.config.to_nao(q).tolist(),
+                                   velocity=self.config.rate_to_nao(qd).tolist(),
+                                   acceleration=self.config.rate_to_nao(qdd).tolist(), actuated=actuated,
+                                   scheme_sequence=self.sequence, closure_residual=self.chain.residual(q))
+            msg.min_singular_value = float(self._sigma(q))
+            self.reference_pub.publish(msg)
+            self.next_k += 1
+        self.timeline.prune(t)
+
+    def _sigma(self, q):
+        return dependent_sigma(self.chain.constraint_jacobian(q), self.scheme.dependent)
+
+    def solve_passive(self, msg: JointState, q: np.ndarray, qd: np.ndarray) -> None:
+        act, dep = self.scheme.act_index, self.scheme.dep_index
+        solved = self.chain.solve_positions(self.scheme, q[act], self.q_solved)
+        status = KinematicsStatus(stamp=msg.header.stamp, scheme_sequence=self.sequence,
+                                  closure_residual=solved.residual, min_singular_value=solved.min_sigma,
+                                  nearest_singularity="none")
+        names = [self.config.joint_names[j] for j in dep]
+        if not solved.ok or solved.min_sigma < self.margin:
+            kind = analyze(self.chain, solved.q if solved.status != "unreachable" else q, self.scheme).kind
+            status.nearest_singularity = kind if kind != "regular" else "actuation"
+            status.message = (f"closure {solved.status}" if not solved.ok else
+                              f"near a singularity (sigma {solved.min_sigma:.2e} < {self.margin:.2e})")
+            self.log.warn("singular", f"passive joints not valid: {status.message}")
+            self.status_pub.publish(status)
+            return  # never published as valid
+        self.q_solved = solved.q
+        qd_solved = self.chain.velocities(solved.q, self.scheme, qd[act])
+        out = JointState()
+        out.header.stamp = msg.header.stamp
+        out.name = names
+        out.position = self.config.to_nao(solved.q)[dep].tolist()
+        out.velocity = self.config.rate_to_nao(qd_solved)[dep].tolist()
+        self.passive_pub.publish(out)
+        status.valid = True
+        status.passive_disagreement = float(np.abs(solved.q[dep] - q[dep]).max())
+        self.status_pub.publish(status)
+
+
+def main(args=None) -> int:
+    return spin(Kinematics, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,161 @@
+"""What every nao-coop node shares: parameters with descriptors and ranges, throttled
+logs per kind of problem, QoS profiles, the grasped model from parameters, clean shutdown.
+
+Only ROS plumbing lives here; the mathematics is in the pure modules.
+"""
+from __future__ import annotations
+
+import signal
+import time
+from typing import Any, Callable, Sequence
+
+import numpy as np
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+# The scheme in force: late joiners get the last one.
+LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE,
+                     history=HistoryPolicy.KEEP_LAST)
+# Streams: reliable, a few samples of slack (the controller buffers the reference).
+STREAM = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+REFERENCE = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+
+
+class Parameters:
+    """Declares parameters with descriptors, validates every change, reads them typed."""
+
+    def __init__(self, node: Node):
+        self.node = node
+        self.checks: dict[str, Callable[[Any], str | None]] = {}
+        node.add_on_set_parameters_callback(self._on_set)
+
+    def declare(self, name: str, default: Any, description: str, low: float | None = None,
+                high: float | None = None, length: int | None = None, choices: Sequence[str] | None = None,
+                read_only: bool = False) -> Any:
+        descriptor = ParameterDescriptor(description=description, read_only=read_only)
+        if low is not None and high is not None:
+            if isinstance(default, bool) or not isinstance(default, (int, float)):
+                pass
+            elif isinstance(default, int):
+                descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=0)]
+            else:
+                descriptor.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high),
+                                                                      step=0.0)]
+        if choices is not None:
+            descriptor.additional_constraints = f"one of: {', '.join(choices)}"
+
+        def check(value: Any) -> str | None:
+            if length is not None and len(value) != length:
+                return f"{name}: expected {length} values, got {len(value)}"
+            if isinstance(value, (list, tuple)) and not all(np.isfinite(v) for v in value if isinstance(v, float)):
+                return f"{name}: values must be finite"
+            if isinstance(value, float) and not np.isfinite(value):
+                return f"{name}: must be finite"
+            if choices is not None and value not in choices:
+                return f"{name}: {value!r} is not one of {', '.join(choices)}"
+            if low is not None and high is not None and isinstance(value, (list, tuple)):
+                bad = [v for v in value if not low <= v <= high]
+                if bad:
+                    return f"{name}: values {bad} outside [{low}, {high}]"
+            return None
+
+        self.checks[name] = check
+        self.node.declare_parameter(name, default, descriptor)
+        problem = check(self.get(name))
+        if problem:
+            raise ValueError(f"parameter {problem}")
+        return self.get(name)
+
+    def get(self, name: str) -> Any:
+        value = self.node.get_parameter(name).value
+        return list(value) if isinstance(value, (list, tuple)) or hasattr(value, "tolist") else value
+
+    def _on_set(self, parameters) -> SetParametersResult:
+        for parameter in parameters:
+            check = self.checks.get(parameter.name)
+            if check is None:
+                continue
+            value = parameter.value
+            value = list(value) if hasattr(value, "tolist") or isinstance(value, (list, tuple)) else value
+            try:
+                problem = check(value)
+            except TypeError as error:
+                problem = f"{parameter.name}: wrong type ({error})"
+            if problem:
+                return SetParametersResult(successful=False, reason=problem)
+        return SetParametersResult(successful=True)
+
+
+class ThrottledLog:
+    """One warning per kind of problem per period, with the count of the suppressed ones."""
+
+    def __init__(self, node: Node, period: float = 2.0):
+        self.node, self.period = node, period
+        self.last: dict[str, float] = {}
+        self.suppressed: dict[str, int] = {}
+        self.counts: dict[str, int] = {}
+
+    def warn(self, kind: str, message: str) -> None:
+        self.counts[kind] = self.counts.get(kind, 0) + 1
+        now = time.monotonic()
+        if now - self.last.get(kind, -1e9) >= self.period:
+            extra = self.suppressed.pop(kind, 0)
+            suffix = f" ({extra} more since the last report)" if extra else ""
+            self.node.get_logger().warning(f"[{kind}] {message}{suffix}")
+            self.last[kind] = now
+        else:
+            self.suppressed[kind] = self.suppressed.get(kind, 0) + 1
+
+
+def stamp_seconds(stamp) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def to_stamp(seconds: float):
+    from builtin_interfaces.msg import Time
+
+    sec, nanosec = divmod(int(round(seconds * 1e9)), 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def declare_grasp(parameters: Parameters) -> tuple[list[float], float, list[float]]:
+    """The shared grasp parameters (config/suite.yaml, section /**)."""
+    grasp = parameters.declare("grasp_nao", [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0],
+                               "grasp configuration, NAO's joint angles [rad]: defines the object frame 11",
+                               -3.2, 3.2, length=10, read_only=True)
+    mass = parameters.declare("object_mass", 0.2, "mass of the grasped box [kg]", 0.0, 5.0, read_only=True)
+    sides = parameters.declare("object_sides", [0.1, 0.05, 0.05], "sides of the grasped box [m]", 0.0, 1.0,
+                               length=3, read_only=True)
+    return grasp, mass, sides
+
+
+def spin(node_factory: Callable[[], Node], args: list[str] | None = None, executor=None) -> int:
+    """Init, spin until SIGINT or SIGTERM, shut down cleanly; a bad parameter is exit code 2."""
+    rclpy.init(args=args)
+    signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
+    try:
+        node = node_factory()
+    except ValueError as error:
+        print(f"error: {error}", flush=True)
+        rclpy.try_shutdown()
+        return 2
+    try:
+        if executor is not None:
+            executor.add_node(node)
+            executor.spin()
+        else:
+            rclpy.spin(node)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
+    except Exception:  # a callback caught by the shutdown (its context is gone): not an error
+        if rclpy.ok():
+            raise
+    finally:
+        closer = getattr(node, "close", None)
+        if closer is not None:
+            closer()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

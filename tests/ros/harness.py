@@ -1,0 +1,142 @@
+"""Launch-free integration harness: the suite's executables as subprocesses.
+
+Each test gets its own ROS_DOMAIN_ID (loopback only), waits on the ROS graph rather than
+sleeping, and stops the processes with SIGINT, keeping their logs for the assertions.
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+import signal
+import subprocess
+import time
+from typing import Callable
+
+import threading
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+INSTALL = REPO / "ros2_ws" / "install"
+PARAMS = REPO / "config" / "suite.yaml"
+_domain = [int(os.environ.get("ROS_DOMAIN_ID", "100"))]
+
+
+def executable(package: str, name: str) -> pathlib.Path:
+    path = INSTALL / package / "lib" / package / name
+    assert path.is_file(), f"{path} not built: run make build"
+    return path
+
+
+class Suite:
+    """Processes started with a private domain; ``probe`` is an rclpy node in this process."""
+
+    def __init__(self, tmp_path: pathlib.Path):
+        _domain[0] = _domain[0] % 200 + 1
+        self.env = dict(os.environ, ROS_DOMAIN_ID=str(_domain[0]), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                        PYTHONUNBUFFERED="1")
+        self.tmp = tmp_path
+        self.processes: dict[str, tuple[subprocess.Popen, pathlib.Path]] = {}
+        os.environ["ROS_DOMAIN_ID"] = self.env["ROS_DOMAIN_ID"]
+        rclpy.init()
+        self.probe = Node("test_probe")
+        # the probe spins in its own thread, so that no message is missed while a test waits
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.probe)
+        self.spinner = threading.Thread(target=self._spin, daemon=True)
+        self.spinner.start()
+
+    def _spin(self) -> None:
+        try:
+            self.executor.spin()
+        except Exception:  # shutdown while spinning
+            pass
+
+    def start(self, package: str, name: str, *ros_args: str, params_file: bool = True, label: str | None = None,
+              extra: tuple[str, ...] = ()) -> subprocess.Popen:
+        label = label or name
+        log = self.tmp / f"{label}.log"
+        args = [str(executable(package, name)), *extra, "--ros-args"]
+        overrides = [item for item in ros_args if ":=" in item and not item.startswith("_")]
+        others = [item for item in ros_args if item not in overrides]
+        if params_file:
+            args += ["--params-file", str(PARAMS)]
+        if overrides:
+            # a node-specific entry of a params file wins over -p (which is global), so the
+            # test's values go in a second file, under the node's name, read last
+            node_name = name
+            lines = [f"/**/{node_name}:", "  ros__parameters:"]  # any namespace
+            for item in overrides:
+                key, value = item.split(":=", 1)
+                lines.append(f"    {key}: {value}")
+            override_file = self.tmp / f"{label}.params.yaml"
+            override_file.write_text("\n".join(lines) + "\n")
+            args += ["--params-file", str(override_file)]
+        args += others
+        process = subprocess.Popen(args, env=self.env, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+        self.processes[label] = (process, log)
+        return process
+
+    def lockstep(self, *extra_nodes: str, driver_args: tuple[str, ...] = (), node_args: tuple[str, ...] = ()):
+        """Driver in lock-step, the others on simulated time."""
+        # the first step waits for every subscriber of joint_states: the nodes and this probe
+        subscribers = len([n for n in extra_nodes if n in ("kinematics", "controller", "scheme_manager")]) + 1
+        self.start("nao_coop_dynamics", "sim_driver", "mode:=lockstep", f"start_subscribers:={subscribers}",
+                   *driver_args)
+        for name in extra_nodes:
+            package = "nao_coop_kinematics" if name == "kinematics" else "nao_coop_dynamics"
+            self.start(package, name, "use_sim_time:=true", *node_args)
+
+    def log(self, label: str) -> str:
+        return self.processes[label][1].read_text()
+
+    def wait_for(self, predicate: Callable[[], bool], timeout: float = 30.0, what: str = "") -> None:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            time.sleep(0.01)
+            if predicate():
+                return
+            for label, (process, _) in self.processes.items():
+                if process.poll() is not None and process.returncode not in (0, None):
+                    raise AssertionError(f"{label} exited with {process.returncode}:\n{self.log(label)[-3000:]}")
+        raise AssertionError(f"timed out waiting for {what or predicate}\n" +
+                             "\n".join(f"--- {k}\n{self.log(k)[-1500:]}" for k in self.processes))
+
+    def wait_for_nodes(self, *names: str, timeout: float = 30.0) -> None:
+        self.wait_for(lambda: set(names) <= set(self.probe.get_node_names()), timeout, f"nodes {names}")
+
+    def call(self, client, request, timeout: float = 30.0):
+        assert client.wait_for_service(timeout_sec=timeout), f"service {client.srv_name} not available"
+        future = client.call_async(request)
+        self.wait_for(future.done, timeout, f"answer of {client.srv_name}")
+        return future.result()
+
+    def stop(self, label: str, sig=signal.SIGINT, timeout: float = 15.0) -> int:
+        process, _ = self.processes[label]
+        if process.poll() is None:
+            process.send_signal(sig)
+            try:
+                process.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+                raise AssertionError(f"{label} did not stop on {sig!r}:\n{self.log(label)[-2000:]}")
+        return process.returncode
+
+    def close(self) -> dict[str, int]:
+        """Stop what still runs with SIGINT; the exit codes of those (others exited on their own)."""
+        codes = {}
+        for label, (process, _) in list(self.processes.items()):
+            if process.poll() is not None:
+                continue
+            try:
+                codes[label] = self.stop(label)
+            except AssertionError:
+                codes[label] = -9
+        self.executor.shutdown(timeout_sec=1.0)
+        self.probe.destroy_node()
+        rclpy.try_shutdown()
+        self.spinner.join(timeout=5)
+        return codes

@@ -1,0 +1,163 @@
+"""The node suite in lock-step on simulated time: the loop closes, the switch protocol holds,
+services answer good and bad requests, parameters are validated, shutdown is clean."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from sensor_msgs.msg import JointState
+
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, KinematicsStatus
+from nao_coop_msgs.srv import ListSchemes, SetScheme
+
+from .harness import Suite
+
+NODES = ("kinematics", "controller", "scheme_manager")
+LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def stamp(msg_stamp) -> float:
+    return msg_stamp.sec + msg_stamp.nanosec * 1e-9
+
+
+@pytest.fixture
+def suite(tmp_path):
+    s = Suite(tmp_path)
+    yield s
+    codes = s.close()
+    assert all(code == 0 for code in codes.values()), codes
+
+
+def record(suite, msg_type, topic, qos=50):
+    box = []
+    suite.probe.create_subscription(msg_type, topic, box.append, qos)
+    return box
+
+
+def test_loop_closes_and_tracks_the_demo_reference(suite):
+    status = record(suite, ControllerStatus, "controller/status", 500)
+    joints = record(suite, JointState, "joint_states", 500)
+    passive = record(suite, JointState, "passive_joint_states", 500)
+    kinematic = record(suite, KinematicsStatus, "kinematics/status", 500)
+    reference = record(suite, ClosedChainState, "reference", 500)
+    suite.lockstep(*NODES)
+    suite.wait_for(lambda: joints and stamp(joints[-1].header.stamp) > 3.0, 120, "3 s of simulated time")
+    live = [s for s in status if not s.stale_input]
+    assert len(live) > 200
+    # computed torque on the exact model: the error comes only from holding each torque over
+    # the 10 ms step; a bound of 5 mrad is 50 times what a 1.5 s, 0.2 rad quintic needs
+    assert max(s.tracking_error for s in live) < 5e-3
+    assert any(s.tracking_error > 1e-6 for s in live)  # the arms did move
+    assert all(len(m.name) == 10 and len(m.position) == 10 for m in reference)
+    assert max(m.closure_residual for m in reference) < 1e-9
+    assert passive and all(len(m.name) == 6 for m in passive)
+    valid = [k for k in kinematic if k.valid]
+    assert valid and max(k.closure_residual for k in valid) < 1e-10
+    assert max(k.passive_disagreement for k in valid) < 1e-6
+    positions = np.array([m.position for m in joints])
+    assert np.abs(positions - positions[0]).max() > 0.05  # the demo moves out and back
+
+
+def test_switch_protocol(suite):
+    commands = record(suite, EffortCommand, "controller/commands", 1000)
+    joints = record(suite, JointState, "joint_states", 1000)
+    applied = record(suite, ActuationScheme, "sim_driver/applied_scheme", LATCHED)
+    suite.lockstep(*NODES)
+    suite.wait_for(lambda: commands, 60, "the first command")
+    client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
+    request = SetScheme.Request(scheme="41", activate_asap=True)
+    request.timeout.sec = 10
+    response = suite.call(client, request)
+    assert response.ok, response.message
+    assert response.active.mask == "10100-10001" and response.active.sequence == 1
+    assert response.active.paper_number == 41
+    # ok only once applied: the driver had announced it
+    suite.wait_for(lambda: any(a.sequence == 1 for a in applied), 10, "applied_scheme")
+    n_before = len(joints)
+    suite.wait_for(lambda: len(joints) > n_before + 50, 60, "50 more steps")
+    sequences = [c.scheme_sequence for c in commands]
+    assert sequences == sorted(sequences) and set(sequences) == {0, 1}  # one switch, never back
+    old = {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "LElbowYaw"}
+    new = {"RShoulderPitch", "RElbowYaw", "LShoulderPitch", "LWristYaw"}
+    # every applied cycle's torques belong to one scheme: old ones, then new ones, no mix
+    phase = "old"
+    for message in joints:
+        loaded = {n for n, e in zip(message.name, message.effort) if abs(e) > 0.0}
+        if phase == "old" and not loaded <= old:
+            phase = "new"
+        if phase == "new":
+            assert loaded <= new, loaded
+    assert phase == "new"
+    # asking for the active scheme is a no-op success
+    again = suite.call(client, SetScheme.Request(scheme="10100-10001"))
+    assert again.ok and "already active" in again.message
+
+
+@pytest.mark.parametrize("scheme, strictness, fragment", [
+    ("1111-00000", 0, "not 5+5 bits"),
+    ("111", 0, "not in Table 2"),
+    ("83", 0, "inadmissible"),
+    ("01100-01100", 0, "inadmissible"),
+    ("41", 7, "strictness 7"),
+    ("RShoulderPitch,Bogus,LElbowYaw,LWristYaw", 0, "unknown joint names"),
+])
+def test_bad_set_scheme_requests_are_refused_with_the_reason(suite, scheme, strictness, fragment):
+    suite.lockstep(*NODES)
+    client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
+    joints = record(suite, JointState, "joint_states")
+    suite.wait_for(lambda: joints, 60, "joint_states")
+    response = suite.call(client, SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=True))
+    assert not response.ok and fragment in response.message, response.message
+    assert response.active.mask == "11100-00100"  # the previous scheme stays
+
+
+def test_list_schemes(suite):
+    suite.start("nao_coop_dynamics", "scheme_manager")
+    client = suite.probe.create_client(ListSchemes, "scheme_manager/list_schemes")
+    distinct = suite.call(client, ListSchemes.Request(distinct=True))
+    assert len(distinct.schemes) == 110 and distinct.schemes[0].mask == "11110-00000"
+    assert sum(s.admissible for s in distinct.schemes) == 71
+    everything = suite.call(client, ListSchemes.Request(distinct=False, admissible_only=True))
+    assert len(everything.schemes) == 139
+    by_mask = {s.mask: s for s in suite.call(client, ListSchemes.Request()).schemes}
+    assert by_mask["11000-11000"].reason == "free rotation about B1B2"
+
+
+def test_parameters_are_validated(suite):
+    suite.start("nao_coop_dynamics", "controller")
+    client = suite.probe.create_client(SetParameters, "controller/set_parameters")
+
+    def set_param(name, value):
+        if isinstance(value, float):
+            pv = ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=value)
+        else:
+            pv = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value)
+        return suite.call(client, SetParameters.Request(parameters=[Parameter(name=name, value=pv)])).results[0]
+
+    assert set_param("kp", 100.0).successful
+    out_of_range = set_param("kp", -5.0)
+    assert not out_of_range.successful and out_of_range.reason
+    wrong_type = set_param("kp", "fast")
+    assert not wrong_type.successful and wrong_type.reason
+
+
+def test_bad_parameter_at_start_is_a_clear_error(suite):
+    process = suite.start("nao_coop_dynamics", "sim_driver", "initial_scheme:=0110-01100", label="driver")
+    assert process.wait(timeout=60) == 2
+    assert "initial_scheme" in suite.log("driver") and "not 5+5 bits" in suite.log("driver")
+    process = suite.start("nao_coop_dynamics", "scheme_manager", "initial_scheme:=01100-01100", label="manager")
+    assert process.wait(timeout=60) == 2
+    assert "initial_scheme" in suite.log("manager") and "inadmissible" in suite.log("manager")
+    process = suite.start("nao_coop_dynamics", "controller", "kp:=-3.0", label="controller")
+    assert process.wait(timeout=60) != 0
+
+
+def test_a_namespace_moves_the_whole_suite(suite):
+    suite.start("nao_coop_dynamics", "sim_driver", "mode:=lockstep", "-r", "__ns:=/lab")
+    joints = record(suite, JointState, "/lab/joint_states")
+    suite.wait_for(lambda: joints, 60, "/lab/joint_states")
+    topics = dict(suite.probe.get_topic_names_and_types())
+    assert "/lab/joint_states" in topics and "/joint_states" not in topics
+    assert "/clock" in topics  # stays absolute, as in ROS
