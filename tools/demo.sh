@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# `make demo`: the main job. The running node suite comes with the node-suite issue;
-# until then the demo prints the model summary (never a fake run).
+# `make demo`: the node suite on the demo trajectory with a live scheme switch, recorded
+# to bags/demo_<time>/, then the run's summary and a plot (nao-coop demo).
 set -euo pipefail
-nao-coop summary
+cd "$(dirname "$0")/.."
+nao-coop summary > /dev/null  # fails early, with a clear message, on a broken config
+exec nao-coop demo

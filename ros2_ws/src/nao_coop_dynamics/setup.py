@@ -22,5 +22,7 @@ setup(
         "controller = nao_coop_dynamics.controller_node:main",
         "scheme_manager = nao_coop_dynamics.scheme_manager_node:main",
         "sim_driver = nao_coop_dynamics.sim_driver_node:main",
+        "recorder = nao_coop_dynamics.recorder_node:main",
+        "replay = nao_coop_dynamics.replay_node:main",
     ]},
 )

@@ -155,6 +155,61 @@ def _cmd_trajectory(args) -> int:
     return 0
 
 
+def _cmd_demo(args) -> int:
+    from .demo import main as demo_main
+
+    return demo_main(lockstep=args.lockstep, out=args.out)
+
+
+def _suite_parameters(path: str | None) -> dict:
+    """Node parameters from a suite params file: the shared /** ones and the controller's."""
+    import yaml
+
+    from nao_coop_kinematics.config_io import config_dir
+
+    file = pathlib.Path(path) if path else config_dir() / "suite.yaml"
+    try:
+        data = yaml.safe_load(file.read_text())
+    except (OSError, yaml.YAMLError) as error:
+        raise UsageError(f"cannot read {file}: {error}") from None
+    shared = (data.get("/**") or {}).get("ros__parameters", {})
+    controller = (data.get("/**/controller") or data.get("controller") or {}).get("ros__parameters", {})
+    return {**shared, **controller}
+
+
+def _cmd_bag(args) -> int:
+    from .bag_reader import BagFormatError, read_messages, verify
+
+    try:
+        contents = verify(args.bag)
+    except BagFormatError as error:
+        raise UsageError(str(error)) from None
+    if args.action in ("verify", "info"):
+        for topic in sorted(contents.counts):
+            print(f"{topic:32s} {contents.types[topic]:40s} {contents.counts[topic]:7d}")
+        print(f"{args.bag}: {contents.messages} messages on {len(contents.counts)} topics; metadata.yaml agrees; "
+              f"every message decodes (rclpy) and rosbags reads it")
+        return 0
+    from .bag_analysis import recompute_torques
+    from .clidm import ClosedLoopDynamics
+    from .suite import grasped_suite_model, load_suite
+
+    params = _suite_parameters(args.params_file)
+    config, table = load_suite()
+    model, _ = grasped_suite_model(config, params.get("grasp_nao"), params.get("object_mass", 0.2),
+                                   params.get("object_sides", [0.1, 0.05, 0.05]))
+    result = recompute_torques(list(read_messages(args.bag)), config, table, ClosedLoopDynamics(model),
+                               float(params.get("kp", 400.0)), float(params.get("kd", 40.0)),
+                               str(params.get("initial_scheme", "4")), float(params.get("reference_tolerance", 0.006)))
+    print(f"{args.bag}: {result.compared} commands recomputed from the recorded joint_states and reference "
+          f"({result.skipped} without their inputs in the bag); largest difference {result.max_abs_difference:.3e} N m")
+    if result.compared == 0 or result.max_abs_difference > args.tolerance:
+        print(f"nao-coop: recomputed torques differ from the recorded ones by more than {args.tolerance:g} N m"
+              if result.compared else "nao-coop: no command could be recomputed", file=sys.stderr)
+        return 1
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = kinematics_cli.build_parser()
     parser.add_argument("--study-config", help="study YAML (default: config/study.yaml)")
@@ -177,6 +232,18 @@ def build_parser() -> argparse.ArgumentParser:
     trajectory.add_argument("--samples", type=int)
     trajectory.add_argument("--format", choices=["json", "csv"], default="json")
     trajectory.set_defaults(run=_cmd_trajectory)
+
+    demo = commands.add_parser("demo", help="the node suite on the demo trajectory, with a scheme switch")
+    demo.add_argument("--lockstep", action="store_true", help="on simulated time, deterministic steps")
+    demo.add_argument("--out", help="bag directory (default: bags/demo_<time>)")
+    demo.set_defaults(run=_cmd_demo)
+
+    bag = commands.add_parser("bag", help="check a recorded bag, or recompute its torques")
+    bag.add_argument("action", choices=["verify", "info", "recompute"])
+    bag.add_argument("bag", help="the rosbag2 directory")
+    bag.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
+    bag.add_argument("--tolerance", type=float, default=1e-9, help="recompute: largest accepted difference [N m]")
+    bag.set_defaults(run=_cmd_bag)
     return parser
 
 

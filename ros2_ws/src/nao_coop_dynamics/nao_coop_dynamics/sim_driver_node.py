@@ -48,8 +48,8 @@ class SimDriver(Node):
                                           "lockstep: wall time to wait for a command before stepping without one [s]",
                                           0.01, 60.0)
         self.start_subscribers = p.declare("start_subscribers", 0,
-                                           "lockstep: wait for this many joint_states subscribers before the "
-                                           "first step (all participants connected: a deterministic start)", 0, 100)
+                                           "wait for this many joint_states subscribers before the first step "
+                                           "(all participants, a recorder among them, connected)", 0, 100)
         self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
         grasp, mass, sides = declare_grasp(p)
         self.config, self.table = load_suite()
@@ -107,7 +107,7 @@ class SimDriver(Node):
             self.applied, self.pending = self.pending, None
             self.scheme = self.table.parse(self.applied.mask)
             self.sim = self._simulator()
-            self.applied.stamp = to_stamp(self.t)
+            self.applied.stamp = self.now_stamp()
             self.applied_pub.publish(self.applied)
             self.get_logger().info(f"applied scheme {self.applied.mask} (sequence {self.applied.sequence})")
         if msg.scheme_sequence != self.applied.sequence:
@@ -172,6 +172,8 @@ class SimDriver(Node):
         return -self.params.get("stale_damping") * self.qd
 
     def realtime_step(self) -> None:
+        if self.step_count == 0 and not self._participants_ready():
+            return
         if self.command is None:
             # before the first command the arms are held where they are (motors stiff, as NAO
             # holds its pose before a controller takes over): offer the state, do not integrate
@@ -202,8 +204,12 @@ class SimDriver(Node):
         elif waited > 0.1:
             self.publish_state(clock=self.t == 0.0)  # offer the state again (a subscriber may have joined late)
 
+    def now_stamp(self):
+        """Simulated time in lock-step, the node's clock in real time."""
+        return to_stamp(self.t) if self.mode == "lockstep" else self.get_clock().now().to_msg()
+
     def publish_state(self, clock: bool = True) -> None:
-        stamp = to_stamp(self.t) if self.mode == "lockstep" else self.get_clock().now().to_msg()
+        stamp = self.now_stamp()
         if self.clock_pub is not None and clock:
             self.clock_pub.publish(Clock(clock=stamp))
         msg = JointState()

@@ -1,0 +1,135 @@
+"""``ros2 run nao_coop_dynamics recorder``: records the suite's topics into a rosbag2 directory.
+
+``bags/<name>_<time>/`` by default, or the ``output`` parameter: metadata.yaml (version 9)
+and one MCAP file (profile ros2, ros2msg schemas with their dependencies, cdr messages,
+QoS profiles and type hashes in the channel metadata). Messages are kept as raw bytes
+(no decoding on the hot path); chunks are flushed every ``flush_period`` so that a killed
+recorder loses at most that much. A topic is subscribed to once a publisher shows its type.
+"""
+from __future__ import annotations
+
+import datetime
+import importlib
+import pathlib
+import time
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from nao_coop_kinematics.ros_common import Parameters, spin
+
+from .bag_format import qos_records
+from .bag_writer import BagError, BagWriter
+
+# The suite's topics and their types: subscribed to at start, before any publisher exists,
+# so that nothing published after the recorder is up is missed. Other topics are found by
+# discovery.
+SUITE_TYPES = {
+    "joint_states": "sensor_msgs/msg/JointState", "reference": "nao_coop_msgs/msg/ClosedChainState",
+    "passive_joint_states": "sensor_msgs/msg/JointState", "controller/commands": "nao_coop_msgs/msg/EffortCommand",
+    "controller/status": "nao_coop_msgs/msg/ControllerStatus", "actuation_scheme": "nao_coop_msgs/msg/ActuationScheme",
+    "sim_driver/applied_scheme": "nao_coop_msgs/msg/ActuationScheme",
+    "kinematics/status": "nao_coop_msgs/msg/KinematicsStatus", "/clock": "rosgraph_msgs/msg/Clock",
+}
+LATCHED_TOPICS = {"actuation_scheme", "sim_driver/applied_scheme"}
+SUITE_TOPICS = list(SUITE_TYPES)
+
+
+def message_class(type_name: str):
+    package, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+
+
+class Recorder(Node):
+    def __init__(self):
+        super().__init__("recorder")
+        p = self.params = Parameters(self)
+        output = p.declare("output", "", "bag directory (default: bags/<name>_<time>)", read_only=True)
+        name = p.declare("name", "run", "bag name prefix when output is not given", read_only=True)
+        self.wanted = p.declare("topics", SUITE_TOPICS, "topics to record (relative names follow the namespace)",
+                                read_only=True)
+        self.flush_period = p.declare("flush_period", 0.5, "chunk flush period [s]", 0.01, 10.0)
+        if not output:
+            output = f"bags/{name}_{datetime.datetime.now().strftime('%Y%m%d_%H%M%S')}"
+        try:
+            self.bag = BagWriter(output)
+        except BagError as error:
+            raise ValueError(str(error)) from None
+        self.subscriptions_by_topic: dict[str, object] = {}
+        self.types: dict[str, str] = {}
+        self.failed = False
+        for topic in self.wanted:
+            if topic in SUITE_TYPES:
+                self.subscribe(self.resolved(topic), SUITE_TYPES[topic], topic in LATCHED_TOPICS)
+        self.create_timer(0.1, self.discover)
+        self.create_timer(self.flush_period, self.flush)
+        self.get_logger().info(f"recording to {self.bag.directory}")
+
+    def resolved(self, topic: str) -> str:
+        return self.resolve_topic_name(topic)
+
+    def discover(self) -> None:
+        for topic in self.wanted:
+            full = self.resolved(topic)
+            if full in self.subscriptions_by_topic:
+                continue
+            publishers = self.get_publishers_info_by_topic(full)
+            if publishers:
+                latched = any(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
+                self.subscribe(full, publishers[0].topic_type, latched)
+
+    def subscribe(self, full: str, type_name: str, latched: bool) -> None:
+        try:
+            cls = message_class(type_name)
+        except (ImportError, AttributeError, ValueError):
+            self.get_logger().error(f"cannot record {full}: type {type_name} is not installed")
+            self.subscriptions_by_topic[full] = None
+            return
+        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+        self.types[full] = type_name
+        self.subscriptions_by_topic[full] = self.create_subscription(
+            cls, full, lambda data, t=full: self.on_message(t, data), qos, raw=True)
+
+    def register(self, topic: str) -> None:
+        """The channel, on the first message: the publishers' QoS and type hash from the graph."""
+        publishers = self.get_publishers_info_by_topic(topic)
+        type_hash = str(publishers[0].topic_type_hash) if publishers else ""
+        self.bag.add_topic(topic, self.types[topic], qos_records([p.qos_profile for p in publishers]), type_hash)
+
+    def on_message(self, topic: str, data: bytes) -> None:
+        if self.failed:
+            return
+        if topic not in self.bag.channels:
+            self.register(topic)
+        try:
+            self.bag.write(topic, time.time_ns(), data)
+        except BagError as error:
+            self.fail(error)
+
+    def flush(self) -> None:
+        if self.failed:
+            return
+        try:
+            self.bag.flush()
+        except BagError as error:
+            self.fail(error)
+
+    def fail(self, error: Exception) -> None:
+        self.failed = True
+        self.get_logger().error(f"recording stopped: {error}")
+
+    def close(self) -> None:
+        try:
+            path = self.bag.close()
+            print(f"recorder: wrote {path} ({sum(self.bag.counts.values())} messages)", flush=True)
+        except (OSError, ValueError) as error:
+            print(f"recorder: could not finish the bag: {error}", flush=True)
+
+
+def main(args=None) -> int:
+    return spin(Recorder, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

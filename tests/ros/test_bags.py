@@ -1,0 +1,129 @@
+"""Bags: the committed sample verifies and recomputes; bad bags get clear errors; the
+recorder writes complete bags on SIGINT; replay plays a bag's messages."""
+from __future__ import annotations
+
+import pathlib
+import shutil
+
+import pytest
+from mcap.writer import Writer
+
+from nao_coop_dynamics.bag_reader import BagFormatError, verify
+from nao_coop_dynamics.cli import main
+from nao_coop_msgs.msg import EffortCommand
+from sensor_msgs.msg import JointState
+
+from .harness import REPO, Suite
+
+SAMPLE = REPO / "bags" / "sample_lockstep"
+
+
+def test_the_committed_bag_verifies(capsys):
+    contents = verify(SAMPLE)
+    assert contents.counts["/joint_states"] > 100
+    assert contents.types["/controller/commands"] == "nao_coop_msgs/msg/EffortCommand"
+    assert set(contents.counts) >= {"/joint_states", "/reference", "/controller/commands", "/actuation_scheme",
+                                    "/sim_driver/applied_scheme", "/clock"}
+    assert main(["bag", "verify", str(SAMPLE)]) == 0
+
+
+def test_recompute_of_the_committed_bag_matches_its_torques(capsys):
+    assert main(["bag", "recompute", str(SAMPLE)]) == 0
+    out, _ = capsys.readouterr()
+    assert "largest difference 0.000e+00" in out or "e-1" in out
+
+
+def copy_sample(tmp_path) -> pathlib.Path:
+    target = tmp_path / "bag"
+    shutil.copytree(SAMPLE, target)
+    return target
+
+
+def test_bad_bags_get_clear_errors(tmp_path):
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(BagFormatError, match="no .mcap file"):
+        verify(tmp_path / "empty")
+    with pytest.raises(BagFormatError, match="no such directory"):
+        verify(tmp_path / "absent")
+    truncated = copy_sample(tmp_path)
+    mcap = next(truncated.glob("*.mcap"))
+    data = mcap.read_bytes()
+    mcap.write_bytes(data[: len(data) // 2])
+    with pytest.raises(BagFormatError, match="truncated|disagree|messages"):
+        verify(truncated)
+    not_a_bag = tmp_path / "text"
+    not_a_bag.mkdir()
+    (not_a_bag / "x.mcap").write_text("hello, not an mcap file")
+    (not_a_bag / "metadata.yaml").write_text((SAMPLE / "metadata.yaml").read_text())
+    with pytest.raises(BagFormatError, match="unreadable or truncated"):
+        verify(not_a_bag)
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    with open(foreign / "foreign_0.mcap", "wb") as stream:
+        writer = Writer(stream)
+        writer.start(profile="ros2", library="test")
+        schema = writer.register_schema(name="x", encoding="jsonschema", data=b"{}")
+        channel = writer.register_channel(topic="/x", message_encoding="json", schema_id=schema)
+        writer.add_message(channel, log_time=1, data=b"{}", publish_time=1)
+        writer.finish()
+    (foreign / "metadata.yaml").write_text("rosbag2_bagfile_information: {topics_with_message_count: []}\n")
+    with pytest.raises(BagFormatError, match="foreign schema"):
+        verify(foreign)
+    no_metadata = copy_sample(tmp_path / "m")
+    (no_metadata / "metadata.yaml").unlink()
+    with pytest.raises(BagFormatError, match="bag repair"):
+        verify(no_metadata)
+
+
+def test_cli_bag_errors_are_one_line_exit_2(tmp_path, capsys):
+    assert main(["bag", "verify", str(tmp_path)]) == 2
+    _, err = capsys.readouterr()
+    assert "no .mcap file" in err and len(err.strip().splitlines()) == 1
+
+
+def test_recorder_writes_a_complete_bag_on_sigint(tmp_path):
+    suite = Suite(tmp_path)
+    try:
+        bag = tmp_path / "run"
+        suite.start("nao_coop_dynamics", "recorder", f"output:={bag}", params_file=False)
+        joints = []
+        suite.probe.create_subscription(JointState, "joint_states", joints.append, 100)
+        suite.wait_for_nodes("recorder")
+        suite.lockstep("kinematics", "controller", "scheme_manager",
+                       driver_args=("start_subscribers:=5",))
+        suite.wait_for(lambda: len(joints) > 150, 120, "150 steps")
+        for label in ("sim_driver", "kinematics", "controller", "scheme_manager"):
+            suite.stop(label)
+        assert suite.stop("recorder") == 0
+    finally:
+        suite.close()
+    contents = verify(bag)
+    assert (bag / "metadata.yaml").is_file()
+    assert contents.counts["/joint_states"] >= 140  # the probe also counts states offered twice
+    # every step's command is there: the recorder was connected before the first step
+    assert contents.counts["/controller/commands"] >= contents.counts["/joint_states"] - 2
+
+
+def test_unwritable_bag_path_is_a_clear_error(tmp_path):
+    suite = Suite(tmp_path)
+    try:
+        process = suite.start("nao_coop_dynamics", "recorder", "output:=/proc/nao_coop_bag", params_file=False)
+        assert process.wait(timeout=60) == 2
+        assert "cannot write the bag" in suite.log("recorder")
+    finally:
+        suite.close()
+
+
+def test_replay_plays_the_bag(tmp_path):
+    suite = Suite(tmp_path)
+    try:
+        commands = []
+        suite.probe.create_subscription(EffortCommand, "controller/commands", commands.append, 1000)
+        expected = verify(SAMPLE).counts["/controller/commands"]
+        process = suite.start("nao_coop_dynamics", "replay", "rate:=5.0", "topics:=['/controller/commands']", "wait_for_subscribers:=1",
+                              params_file=False, extra=(str(SAMPLE),))
+        assert process.wait(timeout=120) == 0, suite.log("replay")
+        suite.wait_for(lambda: len(commands) >= expected, 10, f"{expected} replayed commands")
+        assert len(commands) == expected
+    finally:
+        suite.close()
