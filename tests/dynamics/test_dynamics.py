@@ -71,7 +71,7 @@ def test_direct_dynamics_of_clidm_torques_returns_the_accelerations(config, mode
         return
     qd, qdd, result = state
     solution = ClosedChainDynamics(grasped).accelerations(q, qd, result.tau)
-    np.testing.assert_allclose(solution.qdd, qdd, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(solution.qdd, qdd, rtol=1e-7, atol=1e-10 * max(1.0, np.abs(qdd).max()))
 
 
 @pytest.mark.parametrize("seed", range(4))

@@ -39,6 +39,7 @@ class Suite:
                         PYTHONUNBUFFERED="1")
         self.tmp = tmp_path
         self.processes: dict[str, tuple[subprocess.Popen, pathlib.Path]] = {}
+        self.recorded_topics: list[str] = []
         os.environ["ROS_DOMAIN_ID"] = self.env["ROS_DOMAIN_ID"]
         rclpy.init()
         self.probe = Node("test_probe")
@@ -49,8 +50,11 @@ class Suite:
         self.spinner.start()
 
     def _spin(self) -> None:
+        # spin_once in a loop rebuilds the wait set often, so that subscriptions a test
+        # creates while this thread spins are picked up at once
         try:
-            self.executor.spin()
+            while rclpy.ok():
+                self.executor.spin_once(timeout_sec=0.05)
         except Exception:  # shutdown while spinning
             pass
 
@@ -79,15 +83,26 @@ class Suite:
         self.processes[label] = (process, log)
         return process
 
+    def record(self, msg_type, topic: str, depth: int = 500) -> list:
+        """Messages of ``topic`` as this probe receives them."""
+        box: list = []
+        self.probe.create_subscription(msg_type, topic, box.append, depth)
+        self.recorded_topics.append(topic)
+        return box
+
     def lockstep(self, *extra_nodes: str, driver_args: tuple[str, ...] = (), node_args: tuple[str, ...] = ()):
-        """Driver in lock-step, the others on simulated time."""
+        """The nodes on simulated time, then the driver in lock-step once the probe sees every
+        publisher it listens to (a lock-step run is faster than real time: a late match would
+        miss its start)."""
+        for name in extra_nodes:
+            package = "nao_coop_kinematics" if name == "kinematics" else "nao_coop_dynamics"
+            self.start(package, name, "use_sim_time:=true", *node_args)
+        driven = [t for t in self.recorded_topics if t not in ("joint_states", "/clock", "sim_driver/applied_scheme")]
+        self.wait_for(lambda: all(self.probe.count_publishers(t) > 0 for t in driven), 60, f"publishers of {driven}")
         # the first step waits for every subscriber of joint_states: the nodes and this probe
         subscribers = len([n for n in extra_nodes if n in ("kinematics", "controller", "scheme_manager")]) + 1
         self.start("nao_coop_dynamics", "sim_driver", "mode:=lockstep", f"start_subscribers:={subscribers}",
                    *driver_args)
-        for name in extra_nodes:
-            package = "nao_coop_kinematics" if name == "kinematics" else "nao_coop_dynamics"
-            self.start(package, name, "use_sim_time:=true", *node_args)
 
     def log(self, label: str) -> str:
         return self.processes[label][1].read_text()

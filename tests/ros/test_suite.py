@@ -31,9 +31,7 @@ def suite(tmp_path):
 
 
 def record(suite, msg_type, topic, qos=50):
-    box = []
-    suite.probe.create_subscription(msg_type, topic, box.append, qos)
-    return box
+    return suite.record(msg_type, topic, qos)
 
 
 def test_loop_closes_and_tracks_the_demo_reference(suite):
