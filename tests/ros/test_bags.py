@@ -100,8 +100,18 @@ def test_recorder_writes_a_complete_bag_on_sigint(tmp_path):
     contents = verify(bag)
     assert (bag / "metadata.yaml").is_file()
     assert contents.counts["/joint_states"] >= 140  # the probe also counts states offered twice
-    # every step's command is there: the recorder was connected before the first step
-    assert contents.counts["/controller/commands"] >= contents.counts["/joint_states"] - 2
+    # every step and its command are there: the recorder was connected before the first step
+    from nao_coop_dynamics.bag_analysis import seconds
+    from nao_coop_dynamics.bag_reader import read_messages
+
+    steps, answered = set(), set()
+    for topic, _, msg in read_messages(bag, {"/joint_states", "/controller/commands"}):
+        if topic == "/joint_states":
+            steps.add(round(seconds(msg.header.stamp), 6))
+        else:
+            answered.add(round(seconds(msg.joint_states_stamp), 6))
+    assert min(steps) == 0.0
+    assert len(steps - answered) <= 2  # the last states, published as the driver was stopped
 
 
 def test_unwritable_bag_path_is_a_clear_error(tmp_path):
