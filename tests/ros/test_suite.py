@@ -159,3 +159,16 @@ def test_a_namespace_moves_the_whole_suite(suite):
     topics = dict(suite.probe.get_topic_names_and_types())
     assert "/lab/joint_states" in topics and "/joint_states" not in topics
     assert "/clock" in topics  # stays absolute, as in ROS
+
+
+def test_automatic_mode_switches_to_a_scheme_that_loses_less_power(suite):
+    applied = record(suite, ActuationScheme, "sim_driver/applied_scheme", LATCHED)
+    joints = record(suite, JointState, "joint_states", 100)
+    suite.lockstep("kinematics", "controller")
+    suite.start("nao_coop_dynamics", "scheme_manager", "use_sim_time:=true", "auto:=true", "auto_dwell:=0.5",
+                "auto_period:=0.2", label="manager")
+    suite.wait_for(lambda: any(a.sequence >= 1 for a in applied), 120, "an automatic switch")
+    log = suite.log("manager")
+    assert "auto: 11100-00100 ->" in log and "saving" in log
+    chosen = next(a for a in applied if a.sequence == 1)
+    assert chosen.mask != "11100-00100"

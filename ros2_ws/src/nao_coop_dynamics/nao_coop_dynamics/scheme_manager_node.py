@@ -27,7 +27,7 @@ from nao_coop_msgs.srv import ListSchemes, SetScheme
 
 from .clidm import ClosedLoopDynamics
 from .suite import grasped_suite_model, load_suite
-from .switching import BEST_EFFORT, STRICT, check_switch
+from .switching import BEST_EFFORT, STRICT, best_scheme, check_switch
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
 
@@ -43,6 +43,11 @@ class SchemeManager(Node):
         p.declare("singularity_margin", 1e-2, "unit-free sigma of J_s,dep a switch must keep", 0.0, 1.0)
         p.declare("rest_velocity", 1e-6, "the reference is at rest below this joint rate [rad/s]", 0.0, 10.0)
         p.declare("census_samples", 30, "random configurations of the admissibility census", 1, 10000)
+        p.declare("auto", False, "automatic mode: switch to the scheme predicted to lose the least power")
+        p.declare("auto_threshold", 0.1, "automatic mode: the smallest saving of eta worth a switch (fraction)",
+                  0.0, 1.0)
+        p.declare("auto_dwell", 2.0, "automatic mode: least time between two switches [s]", 0.0, 3600.0)
+        p.declare("auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0)
         grasp, mass, sides = declare_grasp(p)
         self.config, self.table = load_suite()
         try:
@@ -78,6 +83,9 @@ class SchemeManager(Node):
                                  callback_group=self.inputs)
         self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme)
         self.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes)
+        self.last_switch = -1e9
+        self.candidates = sorted(s for s in self.admissible if s.cooperative)
+        self.create_timer(p.get("auto_period"), self.auto_step, clock=STEADY)
 
     def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
         return ActuationScheme(stamp=self.get_clock().now().to_msg(), mask=scheme.mask,
@@ -211,6 +219,28 @@ class SchemeManager(Node):
             return response
         finally:
             self.busy = False
+
+    async def auto_step(self) -> None:
+        """The automatic mode (the paper's future work): along the known reference, switch
+        to the admissible cooperative scheme predicted to lose the least power, when the
+        saving exceeds ``auto_threshold``, no sooner than ``auto_dwell`` after the last switch
+        and never to one that comes nearer a singularity than the margin."""
+        now = STEADY.now().nanoseconds * 1e-9
+        if not self.params.get("auto") or self.busy or now - self.last_switch < self.params.get("auto_dwell"):
+            return
+        if len(self.reference) < 2 or self.q_measured is None:
+            return
+        current = self.table.parse(self.active.mask)
+        choice, info = best_scheme(self.dynamics, current, self.candidates, list(self.reference),
+                                   self.params.get("singularity_margin"), self.config.peak_torque,
+                                   self.params.get("auto_threshold"))
+        if choice is None:
+            return
+        request = SetScheme.Request(scheme=choice.mask, strictness=STRICT, activate_asap=True)
+        response = await self.on_set_scheme(request, SetScheme.Response())
+        self.last_switch = STEADY.now().nanoseconds * 1e-9
+        self.get_logger().info(f"auto: {current} -> {choice} (predicted eta {info['current_eta']:.3g} -> "
+                               f"{info['best_eta']:.3g}, saving {100 * info['saving']:.0f} %): {response.message}")
 
     def _reference_at_rest(self) -> bool:
         limit = self.params.get("rest_velocity")

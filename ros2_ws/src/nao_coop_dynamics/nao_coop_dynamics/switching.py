@@ -59,3 +59,42 @@ def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[S
         check.failures.append(f"the remaining reference needs {worst:.2f} x the peak torque under {scheme} "
                               f"(over by {100 * (worst - 1):.0f} %)")
     return check
+
+
+def predicted_eta(dynamics: ClosedLoopDynamics, scheme: Scheme,
+                  reference: list[tuple[float, tuple[np.ndarray, np.ndarray, np.ndarray]]]) -> tuple[float, float]:
+    """(eta, smallest sigma) of ``scheme`` over a reference [(t, (q, qd, qdd))]: eq. 48 by the
+    trapezoidal rule; inf when the scheme is singular somewhere on it."""
+    if len(reference) < 2:
+        return float("nan"), float("nan")
+    squares, times, sigma = [], [], np.inf
+    for t, (q, qd, qdd) in reference:
+        result = dynamics.inverse(q, qd, qdd, scheme)
+        if result.status == "singular":
+            return float("inf"), 0.0
+        squares.append(float(result.tau @ result.tau))
+        times.append(t)
+        sigma = min(sigma, result.min_sigma)
+    return float(np.trapezoid(squares, times)), float(sigma)
+
+
+def best_scheme(dynamics: ClosedLoopDynamics, current: Scheme, candidates: list[Scheme],
+                reference: list[tuple[float, tuple]], margin: float, peak: np.ndarray, threshold: float
+                ) -> tuple[Scheme | None, dict]:
+    """The automatic mode's choice: the candidate with the lowest predicted eta over the
+    reference, if it saves more than ``threshold`` (a fraction) against the current scheme,
+    never comes nearer a singularity than ``margin`` and stays within the peak torque."""
+    current_eta, _ = predicted_eta(dynamics, current, reference)
+    best, best_eta = None, current_eta
+    for scheme in candidates:
+        if scheme == current:
+            continue
+        eta, sigma = predicted_eta(dynamics, scheme, reference)
+        if not np.isfinite(eta) or sigma < margin or eta >= best_eta:
+            continue
+        if any(np.max(np.abs(dynamics.inverse(q, qd, qdd, scheme).tau) / peak) > 1.0 for _, (q, qd, qdd) in reference):
+            continue
+        best, best_eta = scheme, eta
+    saving = 1.0 - best_eta / current_eta if best is not None and current_eta > 0 else 0.0
+    info = {"current_eta": current_eta, "best_eta": best_eta, "saving": saving}
+    return (best if best is not None and saving > threshold else None), info
