@@ -101,8 +101,9 @@ class Suite:
         self.wait_for(lambda: all(self.probe.count_publishers(t) > 0 for t in driven), 60, f"publishers of {driven}")
         # the first step waits for every subscriber of joint_states: the nodes and this probe
         subscribers = len([n for n in extra_nodes if n in ("kinematics", "controller", "scheme_manager")]) + 1
-        self.start("nao_coop_dynamics", "sim_driver", "mode:=lockstep", f"start_subscribers:={subscribers}",
-                   *driver_args)
+        settings = {"mode": "lockstep", "start_subscribers": str(subscribers)}
+        settings.update(dict(item.split(":=", 1) for item in driver_args))  # the test's values win
+        self.start("nao_coop_dynamics", "sim_driver", *(f"{k}:={v}" for k, v in settings.items()))
 
     def log(self, label: str) -> str:
         return self.processes[label][1].read_text()

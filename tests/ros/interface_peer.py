@@ -4,7 +4,6 @@ Run as a script by the test; it exits on SIGTERM/SIGINT.
 """
 from __future__ import annotations
 
-import signal
 import sys
 
 import rclpy
@@ -51,7 +50,6 @@ class InterfacePeer(Node):
 def main() -> int:
     rclpy.init()
     node = InterfacePeer()
-    signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -168,7 +168,68 @@ def test_automatic_mode_switches_to_a_scheme_that_loses_less_power(suite):
     suite.start("nao_coop_dynamics", "scheme_manager", "use_sim_time:=true", "auto:=true", "auto_dwell:=0.5",
                 "auto_period:=0.2", label="manager")
     suite.wait_for(lambda: any(a.sequence >= 1 for a in applied), 120, "an automatic switch")
+    suite.wait_for(lambda: "auto:" in suite.log("manager"), 30, "the manager's report of it")
     log = suite.log("manager")
     assert "auto: 11100-00100 ->" in log and "saving" in log
     chosen = next(a for a in applied if a.sequence == 1)
     assert chosen.mask != "11100-00100"
+
+
+def test_joint_trajectory_goals_are_accepted_or_refused_with_a_reason(suite):
+    from builtin_interfaces.msg import Duration
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    joints = record(suite, JointState, "joint_states", 100)
+    suite.lockstep("kinematics", "controller")
+    suite.wait_for(lambda: joints, 60, "joint_states")
+    publisher = suite.probe.create_publisher(JointTrajectory, "kinematics/joint_trajectory", 10)
+    suite.wait_for(lambda: publisher.get_subscription_count() > 0, 30, "the kinematics node's subscription")
+    names = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "LElbowYaw"]  # scheme 4's actuated joints
+    start = list(joints[-1].position)
+    index = [list(joints[-1].name).index(n) for n in names]
+    bad = JointTrajectory(joint_names=names[:3],
+                          points=[JointTrajectoryPoint(positions=[start[i] for i in index[:3]],
+                                                       time_from_start=Duration(sec=1))])
+    publisher.publish(bad)
+    suite.wait_for(lambda: "refused" in suite.log("kinematics"), 30, "a refusal")
+    assert "LElbowYaw" in suite.log("kinematics") and "missing" in suite.log("kinematics")
+    far = JointTrajectory(joint_names=names, points=[JointTrajectoryPoint(
+        positions=[start[index[0]] + 3.0] + [start[i] for i in index[1:]], time_from_start=Duration(sec=1))])
+    publisher.publish(far)
+    suite.wait_for(lambda: suite.log("kinematics").count("refused") >= 2, 30, "a second refusal")
+    good = JointTrajectory(joint_names=names, points=[JointTrajectoryPoint(
+        positions=[start[i] + 0.05 for i in index], time_from_start=Duration(sec=1))])
+    publisher.publish(good)
+    suite.wait_for(lambda: "accepted" in suite.log("kinematics"), 30, "an acceptance")
+
+
+def test_switch_without_a_driver_times_out_and_the_previous_scheme_stays(suite):
+    suite.start("nao_coop_dynamics", "scheme_manager")
+    publisher = suite.probe.create_publisher(JointState, "joint_states", 10)
+    client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
+    assert client.wait_for_service(timeout_sec=60)
+    from nao_coop_kinematics.config_io import load_robot_config
+
+    config = load_robot_config()
+    grasp = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]
+    message = JointState(name=config.joint_names, position=grasp, velocity=[0.0] * 10)
+    suite.wait_for(lambda: publisher.get_subscription_count() > 0, 30, "the manager's subscription")
+    publisher.publish(message)
+    request = SetScheme.Request(scheme="41", activate_asap=True)
+    request.timeout.nanosec = 300_000_000
+    response = None
+    for _ in range(20):  # until the manager has seen the joint state
+        publisher.publish(message)
+        response = suite.call(client, request)
+        if "no joint_states" not in response.message:
+            break
+    assert not response.ok and "did not apply" in response.message, response.message
+    assert response.active.mask == "11100-00100" and response.active.sequence == 2
+
+
+def test_sigterm_is_a_clean_shutdown(suite):
+    import signal
+
+    suite.start("nao_coop_dynamics", "controller")
+    suite.wait_for_nodes("controller")
+    assert suite.stop("controller", signal.SIGTERM) == 0

@@ -47,8 +47,12 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
     processes: list[tuple[str, subprocess.Popen]] = []
 
+    extra_params = os.environ.get("NAO_COOP_EXTRA_PARAMS")  # a second params file, read last (benchmarks)
+
     def start(package, name, *args):
         command = [_executable(install, package, name), "--ros-args", "--params-file", str(params), *args]
+        if extra_params:
+            command += ["--params-file", extra_params]
         log = open(logs / f"{name}.log", "w")
         processes.append((name, subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT)))
 

@@ -90,10 +90,7 @@ def main(args=None) -> int:
     if len(positional) != 1:
         print("usage: replay BAG [--ros-args -p rate:=1.0 -p topics:=[...] -p loop:=false]", file=sys.stderr)
         return 2
-    rclpy.init(args=argv)
-    import signal
-
-    signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
+    rclpy.init(args=argv)  # SIGINT and SIGTERM shut the context down: play() then stops
     try:
         node = Replay(positional[0])
     except ValueError as error:

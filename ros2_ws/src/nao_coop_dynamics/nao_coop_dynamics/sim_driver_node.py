@@ -70,6 +70,7 @@ class SimDriver(Node):
         self.command: tuple[float, np.ndarray] | None = None  # (wall receive time, tau MDH)
         self.waiting_since = time.monotonic()
         self.silent = False
+        self.offered_to_all = False
 
         self.joint_pub = self.create_publisher(JointState, "joint_states", STREAM)
         self.applied_pub = self.create_publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
@@ -125,8 +126,15 @@ class SimDriver(Node):
         return np.clip(tau, -self.config.peak_torque, self.config.peak_torque)
 
     def on_command(self, msg: EffortCommand) -> None:
-        if self.mode == "lockstep" and self.t == 0.0 and not self._participants_ready():
-            return
+        if self.mode == "lockstep" and self.t == 0.0:
+            if not self._participants_ready():
+                return
+            if not self.offered_to_all:
+                # offer the first state once more, now that everyone listens (a recorder
+                # among them), and step on the command computed from that offer
+                self.offered_to_all = True
+                self.publish_state()
+                return
         tau = self._command_torque(msg)
         if tau is None:
             return

@@ -133,8 +133,7 @@ def declare_grasp(parameters: Parameters) -> tuple[list[float], float, list[floa
 
 def spin(node_factory: Callable[[], Node], args: list[str] | None = None, executor=None) -> int:
     """Init, spin until SIGINT or SIGTERM, shut down cleanly; a bad parameter is exit code 2."""
-    rclpy.init(args=args)
-    signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
+    rclpy.init(args=args)  # rclpy handles SIGINT and SIGTERM: both shut the context down
     try:
         node = node_factory()
     except ValueError as error:
@@ -153,9 +152,14 @@ def spin(node_factory: Callable[[], Node], args: list[str] | None = None, execut
         if rclpy.ok():
             raise
     finally:
+        # a second signal during the clean-up must not interrupt it (a bag being finished)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
         closer = getattr(node, "close", None)
         if closer is not None:
             closer()
-        node.destroy_node()
-        rclpy.try_shutdown()
+        try:
+            node.destroy_node()
+        finally:
+            rclpy.try_shutdown()
     return 0
