@@ -19,8 +19,7 @@ from nao_coop_kinematics import cli as kinematics_cli
 from nao_coop_kinematics.cli import UsageError, _load, _scheme
 from nao_coop_kinematics.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.inertia import pinocchio_to_table5
-from nao_coop_kinematics.robot_config import ConfigError
-from nao_coop_kinematics.schemes import SchemeError, SchemeTable
+from nao_coop_kinematics.schemes import SchemeTable
 
 from .study_config import load_study_config
 
@@ -248,12 +247,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    try:
-        args = build_parser().parse_args(argv)
-        return args.run(args)
-    except (ConfigError, UsageError, SchemeError) as error:
-        print(f"nao-coop: {error}", file=sys.stderr)
-        return 2
+    return kinematics_cli.run(build_parser(), argv)
 
 
 if __name__ == "__main__":

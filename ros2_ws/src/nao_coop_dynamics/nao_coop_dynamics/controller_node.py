@@ -15,9 +15,8 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.joint_states import JointStateError, measured_state, order_by_name
-from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, ThrottledLog, declare_grasp,
-                                            spin, stamp_seconds)
-from nao_coop_kinematics.schemes import SchemeError
+from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, SchemeFollower, ThrottledLog,
+                                            declare_grasp, spin, stamp_seconds)
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
 from .clidm import ClosedLoopDynamics
@@ -33,18 +32,12 @@ class Controller(Node):
         self.kd = p.declare("kd", 40.0, "velocity gain [1/s]", 0.0, 1e4)
         self.tolerance = p.declare("reference_tolerance", 0.006,
                                    "largest gap between a joint_states stamp and its reference sample [s]", 0.0, 1.0)
-        self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
         grasp, mass, sides = declare_grasp(p)
         self.config, self.table = load_suite()
-        try:
-            self.scheme = self.table.parse(self.initial_scheme, self.config.joint_names)
-        except SchemeError as error:
-            raise ValueError(f"initial_scheme: {error}") from None
-        self.sequence = 0
-        self.pending: tuple[int, object] | None = None
+        self.log = ThrottledLog(self)
+        self.follower = SchemeFollower(p, self.table, self.config.joint_names, self.log)
         model, _ = grasped_suite_model(self.config, grasp, mass, sides)
         self.dynamics = ClosedLoopDynamics(model)
-        self.log = ThrottledLog(self)
         self.ref_times: list[float] = []
         self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.eta = 0.0
@@ -54,16 +47,7 @@ class Controller(Node):
         self.status_pub = self.create_publisher(ControllerStatus, "controller/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
-        self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED)
-
-    def on_scheme(self, msg: ActuationScheme) -> None:
-        try:
-            scheme = self.table.parse(msg.mask)
-        except SchemeError as error:
-            self.log.warn("bad_scheme", f"actuation_scheme ignored: {error}")
-            return
-        if msg.sequence != self.sequence:
-            self.pending = (msg.sequence, scheme)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED)
 
     def on_reference(self, msg: ClosedChainState) -> None:
         try:
@@ -105,24 +89,22 @@ class Controller(Node):
         if self.last_stamp is not None and t < self.last_stamp:
             self.log.warn("out_of_order", f"joint_states stamp {t:.3f} s before the last {self.last_stamp:.3f} s")
             return
-        if self.pending is not None:  # adopt the new scheme at this cycle
-            self.sequence, self.scheme = self.pending
-            self.pending = None
+        self.follower.adopt()  # a new scheme is adopted at this cycle
         reference = self.reference_at(t)
-        status = ControllerStatus(stamp=self.get_clock().now().to_msg(), scheme_sequence=self.sequence)
+        status = ControllerStatus(stamp=self.get_clock().now().to_msg(), scheme_sequence=self.follower.sequence)
         if reference is None:
             status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
             self.status_pub.publish(status)
             return
-        out = computed_torque(self.dynamics, self.scheme, q, qd, *reference, self.kp, self.kd,
+        out = computed_torque(self.dynamics, self.follower.scheme, q, qd, *reference, self.kp, self.kd,
                               self.config.peak_torque)
         if out.status == "singular":
-            status.message = f"singular configuration for {self.scheme}: no torque commanded"
+            status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time, self.last_stamp = t, t
         command = EffortCommand(stamp=self.get_clock().now().to_msg(), joint_states_stamp=msg.header.stamp,
-                                scheme_sequence=self.sequence, name=self.config.joint_names,
+                                scheme_sequence=self.follower.sequence, name=self.config.joint_names,
                                 effort=self.config.rate_to_nao(out.tau).tolist())
         self.command_pub.publish(command)
         status.eta, status.tracking_error = self.eta, out.tracking_error

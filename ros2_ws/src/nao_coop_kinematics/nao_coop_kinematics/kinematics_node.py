@@ -21,9 +21,9 @@ from .joint_states import JointStateError, measured_state
 from .config_io import load_robot_config, load_table2
 from .model import build_model, with_grasp
 from .reference import PlanningError, plan_path
-from .ros_common import (LATCHED, REFERENCE, STREAM, Parameters, ThrottledLog, declare_grasp, spin, stamp_seconds,
-                         to_stamp)
-from .schemes import SchemeError, SchemeTable
+from .ros_common import (LATCHED, REFERENCE, STREAM, Parameters, SchemeFollower, ThrottledLog, declare_grasp, spin,
+                         stamp_seconds, to_stamp)
+from .schemes import SchemeTable
 from .singularities import analyze
 from .timeline import Timeline
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
@@ -38,7 +38,6 @@ class Kinematics(Node):
         self.margin = p.declare("singularity_margin", 1e-2,
                                 "smallest singular value of J_s,dep (unit-free) below which a pose is near-singular",
                                 0.0, 1.0)
-        self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
         self.demo_offsets = p.declare("demo_offsets", [0.2, 0.1, 0.1, 0.1],
                                       "demo: moves of the initial scheme's actuated joints, NAO angles [rad]",
                                       -1.0, 1.0, length=4)
@@ -48,12 +47,8 @@ class Kinematics(Node):
         grasp, _, _ = declare_grasp(p)
         self.config = load_robot_config()
         self.table = SchemeTable(load_table2())
-        try:
-            self.scheme = self.table.parse(self.initial_scheme, self.config.joint_names)
-        except SchemeError as error:
-            raise ValueError(f"initial_scheme: {error}") from None
-        self.sequence = 0
-        self.pending = None
+        self.log = ThrottledLog(self)
+        self.follower = SchemeFollower(p, self.table, self.config.joint_names, self.log)
         q_grasp = self.config.from_nao(np.asarray(grasp, float))
         self.chain = ClosedChain(with_grasp(build_model(self.config), q_grasp, None))
         self.q_grasp = q_grasp
@@ -62,17 +57,16 @@ class Kinematics(Node):
         self.t0: float | None = None
         self.next_k = 0
         self.q_solved = q_grasp.copy()
-        self.log = ThrottledLog(self)
         self.reference_pub = self.create_publisher(ClosedChainState, "reference", REFERENCE)
         self.passive_pub = self.create_publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.create_publisher(KinematicsStatus, "kinematics/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
-        self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED)
         self.create_subscription(JointTrajectory, "kinematics/joint_trajectory", self.on_trajectory, STREAM)
 
     # ---------------------------------------------------------------- planning
     def plan_demo(self, start: float) -> None:
-        act = self.scheme.act_index
+        act = self.follower.scheme.act_index
         offsets = np.array(self.demo_offsets) * self.config.nao_sign[act]  # NAO -> MDH
         q = self.q_grasp
         base = q[act].copy()
@@ -88,7 +82,7 @@ class Kinematics(Node):
             q = path.q[-1]
 
     def _plan(self, q_start, goal, duration):
-        return plan_path(self.chain, self.scheme, q_start, goal, duration, self.dt, self.config.lower_mdh,
+        return plan_path(self.chain, self.follower.scheme, q_start, goal, duration, self.dt, self.config.lower_mdh,
                          self.config.upper_mdh, self.margin)
 
     def on_trajectory(self, msg: JointTrajectory) -> None:
@@ -98,7 +92,7 @@ class Kinematics(Node):
         point = msg.points[-1]
         names = list(msg.joint_names)
         duration = point.time_from_start.sec + point.time_from_start.nanosec * 1e-9
-        act_names = [self.config.joint_names[j] for j in self.scheme.actuated]
+        act_names = [self.config.joint_names[j] for j in self.follower.scheme.actuated]
         missing = [n for n in act_names if n not in names]
         problems = []
         if len(set(names)) != len(names):
@@ -106,7 +100,7 @@ class Kinematics(Node):
         if len(point.positions) != len(names):
             problems.append(f"{len(point.positions)} positions for {len(names)} joint names")
         if missing:
-            problems.append(f"the actuated joints {missing} of {self.scheme} are missing")
+            problems.append(f"the actuated joints {missing} of {self.follower.scheme} are missing")
         if not duration > 0:
             problems.append("time_from_start of the last point must be positive")
         if not problems and not np.all(np.isfinite(point.positions)):
@@ -118,7 +112,7 @@ class Kinematics(Node):
         for name, value in zip(names, point.positions):
             if name in self.config.joint_names:
                 goal_nao[self.config.joint_names.index(name)] = value
-        act = self.scheme.act_index
+        act = self.follower.scheme.act_index
         goal = self.config.from_nao(goal_nao)[act]
         now = self.now_time()
         start = max(now, self.timeline.end_time or now)
@@ -136,15 +130,6 @@ class Kinematics(Node):
         return self.t0 + (self.next_k - self.lookahead) * self.dt
 
     # ---------------------------------------------------------------- cycle
-    def on_scheme(self, msg: ActuationScheme) -> None:
-        try:
-            scheme = self.table.parse(msg.mask)
-        except SchemeError as error:
-            self.log.warn("bad_scheme", f"actuation_scheme ignored: {error}")
-            return
-        if msg.sequence != self.sequence:
-            self.pending = (msg.sequence, scheme)
-
     def on_joint_states(self, msg: JointState) -> None:
         t = stamp_seconds(msg.header.stamp)
         try:
@@ -152,9 +137,7 @@ class Kinematics(Node):
         except JointStateError as error:
             self.log.warn(error.kind, f"joint_states dropped: {error}")
             return
-        if self.pending is not None:
-            self.sequence, self.scheme = self.pending
-            self.pending = None
+        self.follower.adopt()  # a new scheme is adopted at this cycle
         if self.t0 is None:
             self.t0 = t
             self.plan_demo(t)
@@ -162,7 +145,7 @@ class Kinematics(Node):
         self.solve_passive(msg, q, qd)
 
     def stream_reference(self, t: float) -> None:
-        actuated = [j in self.scheme.actuated for j in range(10)]
+        actuated = [j in self.follower.scheme.actuated for j in range(10)]
         horizon = int(np.floor((t - self.t0) / self.dt + 1e-9)) + self.lookahead
         while self.next_k <= horizon:
             stamp = self.t0 + self.next_k * self.dt
@@ -171,24 +154,24 @@ class Kinematics(Node):
                                    position=self.config.to_nao(q).tolist(),
                                    velocity=self.config.rate_to_nao(qd).tolist(),
                                    acceleration=self.config.rate_to_nao(qdd).tolist(), actuated=actuated,
-                                   scheme_sequence=self.sequence, closure_residual=self.chain.residual(q))
+                                   scheme_sequence=self.follower.sequence, closure_residual=self.chain.residual(q))
             msg.min_singular_value = float(self._sigma(q))
             self.reference_pub.publish(msg)
             self.next_k += 1
         self.timeline.prune(t)
 
     def _sigma(self, q):
-        return dependent_sigma(self.chain.constraint_jacobian(q), self.scheme.dependent)
+        return dependent_sigma(self.chain.constraint_jacobian(q), self.follower.scheme.dependent)
 
     def solve_passive(self, msg: JointState, q: np.ndarray, qd: np.ndarray) -> None:
-        act, dep = self.scheme.act_index, self.scheme.dep_index
-        solved = self.chain.solve_positions(self.scheme, q[act], self.q_solved)
-        status = KinematicsStatus(stamp=msg.header.stamp, scheme_sequence=self.sequence,
+        act, dep = self.follower.scheme.act_index, self.follower.scheme.dep_index
+        solved = self.chain.solve_positions(self.follower.scheme, q[act], self.q_solved)
+        status = KinematicsStatus(stamp=msg.header.stamp, scheme_sequence=self.follower.sequence,
                                   closure_residual=solved.residual, min_singular_value=solved.min_sigma,
                                   nearest_singularity="none")
         names = [self.config.joint_names[j] for j in dep]
         if not solved.ok or solved.min_sigma < self.margin:
-            kind = analyze(self.chain, solved.q if solved.status != "unreachable" else q, self.scheme).kind
+            kind = analyze(self.chain, solved.q if solved.status != "unreachable" else q, self.follower.scheme).kind
             status.nearest_singularity = kind if kind != "regular" else "actuation"
             status.message = (f"closure {solved.status}" if not solved.ok else
                               f"near a singularity (sigma {solved.min_sigma:.2e} < {self.margin:.2e})")
@@ -196,7 +179,7 @@ class Kinematics(Node):
             self.status_pub.publish(status)
             return  # never published as valid
         self.q_solved = solved.q
-        qd_solved = self.chain.velocities(solved.q, self.scheme, qd[act])
+        qd_solved = self.chain.velocities(solved.q, self.follower.scheme, qd[act])
         out = JointState()
         out.header.stamp = msg.header.stamp
         out.name = names

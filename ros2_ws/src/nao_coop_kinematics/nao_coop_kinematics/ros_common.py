@@ -163,3 +163,37 @@ def spin(node_factory: Callable[[], Node], args: list[str] | None = None, execut
         finally:
             rclpy.try_shutdown()
     return 0
+
+
+class SchemeFollower:
+    """The actuation scheme a node works under (kinematics, controller): the initial one from
+    the ``initial_scheme`` parameter; a new one from ``actuation_scheme`` is adopted at the
+    node's next cycle (:meth:`adopt`), with its sequence number."""
+
+    def __init__(self, parameters: Parameters, table, joint_names: Sequence[str], log: ThrottledLog):
+        from .schemes import SchemeError
+
+        text = parameters.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
+        try:
+            self.scheme = table.parse(text, joint_names)
+        except SchemeError as error:
+            raise ValueError(f"initial_scheme: {error}") from None
+        self.table, self.log = table, log
+        self.sequence = 0
+        self.pending = None
+
+    def on_message(self, msg) -> None:
+        from .schemes import SchemeError
+
+        try:
+            scheme = self.table.parse(msg.mask)
+        except SchemeError as error:
+            self.log.warn("bad_scheme", f"actuation_scheme ignored: {error}")
+            return
+        if msg.sequence != self.sequence:
+            self.pending = (msg.sequence, scheme)
+
+    def adopt(self) -> None:
+        if self.pending is not None:
+            self.sequence, self.scheme = self.pending
+            self.pending = None
