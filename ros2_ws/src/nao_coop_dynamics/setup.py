@@ -19,10 +19,10 @@ setup(
     license="Apache-2.0",
     entry_points={"console_scripts": [
         "nao-coop = nao_coop_dynamics.cli:main",
-        "controller = nao_coop_dynamics.controller_node:main",
-        "scheme_manager = nao_coop_dynamics.scheme_manager_node:main",
-        "sim_driver = nao_coop_dynamics.sim_driver_node:main",
-        "recorder = nao_coop_dynamics.recorder_node:main",
-        "replay = nao_coop_dynamics.replay_node:main",
+        "controller = nao_coop_dynamics.entry:controller",
+        "scheme_manager = nao_coop_dynamics.entry:scheme_manager",
+        "sim_driver = nao_coop_dynamics.entry:sim_driver",
+        "recorder = nao_coop_dynamics.entry:recorder",
+        "replay = nao_coop_dynamics.entry:replay",
     ]},
 )

@@ -140,8 +140,14 @@ def spin(node_factory: Callable[[], Node], args: list[str] | None = None, execut
         print(f"error: {error}", flush=True)
         rclpy.try_shutdown()
         return 2
+    except Exception:
+        if rclpy.ok():
+            raise
+        return 0  # the context was shut down by a signal during start-up
     try:
-        if executor is not None:
+        if not rclpy.ok():
+            pass  # a signal arrived while the node was starting: stop at once, cleanly
+        elif executor is not None:
             executor.add_node(node)
             executor.spin()
         else:
