@@ -40,6 +40,7 @@ class Suite:
         self.tmp = tmp_path
         self.processes: dict[str, tuple[subprocess.Popen, pathlib.Path]] = {}
         self.recorded_topics: list[str] = []
+        self.stopped: set[str] = set()
         os.environ["ROS_DOMAIN_ID"] = self.env["ROS_DOMAIN_ID"]
         rclpy.init()
         self.probe = Node("test_probe")
@@ -115,6 +116,8 @@ class Suite:
             if predicate():
                 return
             for label, (process, _) in self.processes.items():
+                if label in self.stopped:
+                    continue
                 if process.poll() is not None and process.returncode not in (0, None):
                     raise AssertionError(f"{label} exited with {process.returncode}:\n{self.log(label)[-3000:]}")
         raise AssertionError(f"timed out waiting for {what or predicate}\n" +
@@ -131,6 +134,7 @@ class Suite:
 
     def stop(self, label: str, sig=signal.SIGINT, timeout: float = 15.0) -> int:
         process, _ = self.processes[label]
+        self.stopped.add(label)
         if process.poll() is None:
             process.send_signal(sig)
             try:

@@ -141,3 +141,32 @@ def test_replay_plays_the_bag(tmp_path):
         assert len(commands) == expected
     finally:
         suite.close()
+
+
+def test_a_killed_recorder_loses_at_most_a_second_and_bag_repair_rebuilds_it(tmp_path):
+    import signal
+    import time
+
+    suite = Suite(tmp_path)
+    bag = tmp_path / "killed"
+    try:
+        suite.start("nao_coop_dynamics", "recorder", f"output:={bag}", params_file=False)
+        suite.wait_for_nodes("recorder")
+        suite.start("nao_coop_dynamics", "replay", "rate:=1.0", "wait_for_subscribers:=1", "loop:=true",
+                    params_file=False, extra=(str(SAMPLE),))
+        mcap = bag / "killed_0.mcap"
+        suite.wait_for(lambda: mcap.exists() and mcap.stat().st_size > 50_000, 60, "a recording under way")
+        time.sleep(1.5)
+        killed_at = time.time_ns()
+        suite.stop("recorder", signal.SIGKILL)
+    finally:
+        suite.close()
+    with pytest.raises(BagFormatError, match="bag repair"):
+        verify(bag)
+    assert main(["bag", "repair", str(bag)]) == 0
+    contents = verify(bag)  # rosbags and the mcap reader open it
+    assert contents.messages > 100
+    from nao_coop_dynamics.bag_reader import iter_raw
+
+    last = max(log_time for _, _, log_time, _ in iter_raw(contents.mcap))
+    assert (killed_at - last) * 1e-9 <= 1.0  # chunks are flushed every 0.5 s

@@ -233,3 +233,34 @@ def test_sigterm_is_a_clean_shutdown(suite):
     suite.start("nao_coop_dynamics", "controller")
     suite.wait_for_nodes("controller")
     assert suite.stop("controller", signal.SIGTERM) == 0
+
+
+def test_watchdog_counts_cycles():
+    from nao_coop_kinematics.ros_common import Watchdog
+
+    dog = Watchdog(period=0.01, cycles=3)
+    assert not dog.stale(5.0)  # nothing received yet: not stale, simply not started
+    dog.feed(1.0)
+    assert not dog.stale(1.029) and dog.stale(1.0301)
+    assert dog.missed_cycles(1.055) == 5
+    dog.feed(1.06)
+    assert not dog.stale(1.07)
+
+
+def test_controller_notices_a_killed_driver_and_resumes(suite):
+    import signal
+
+    status = record(suite, ControllerStatus, "controller/status", 2000)
+    joints = record(suite, JointState, "joint_states", 100)
+    suite.lockstep("kinematics", "controller")
+    suite.wait_for(lambda: len(joints) > 50, 60, "50 steps")
+    suite.stop("sim_driver", signal.SIGKILL)
+    count = len(status)
+    suite.wait_for(lambda: any(s.stale_input and "no joint_states" in s.message for s in status[count:]), 30,
+                   "a stale-input status")
+    assert "no joint_states for" in suite.log("controller")
+    # the driver comes back: control resumes
+    before = len(joints)
+    suite.start("nao_coop_dynamics", "sim_driver", "mode:=lockstep", label="sim_driver_2")
+    suite.wait_for(lambda: len(joints) > before + 20, 60, "steps after the restart")
+    suite.wait_for(lambda: "control resumes" in suite.log("controller"), 30, "the controller resuming")

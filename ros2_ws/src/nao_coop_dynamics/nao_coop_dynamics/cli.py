@@ -179,11 +179,20 @@ def _suite_parameters(path: str | None) -> dict:
 def _cmd_bag(args) -> int:
     from .bag_reader import BagFormatError, read_messages, verify
 
+    if args.action == "repair":
+        from .bag_repair import repair
+
+        try:
+            result = repair(args.bag)
+        except BagFormatError as error:
+            raise UsageError(str(error)) from None
+        print(f"{args.bag}: rebuilt with {result['messages']} messages on {result['topics']} topics"
+              + (" (the file was cut: its last, incomplete record dropped)" if result["file_was_cut"] else ""))
     try:
         contents = verify(args.bag)
     except BagFormatError as error:
         raise UsageError(str(error)) from None
-    if args.action in ("verify", "info"):
+    if args.action in ("verify", "info", "repair"):
         for topic in sorted(contents.counts):
             print(f"{topic:32s} {contents.types[topic]:40s} {contents.counts[topic]:7d}")
         print(f"{args.bag}: {contents.messages} messages on {len(contents.counts)} topics; metadata.yaml agrees; "
@@ -238,7 +247,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.set_defaults(run=_cmd_demo)
 
     bag = commands.add_parser("bag", help="check a recorded bag, or recompute its torques")
-    bag.add_argument("action", choices=["verify", "info", "recompute"])
+    bag.add_argument("action", choices=["verify", "info", "recompute", "repair"])
     bag.add_argument("bag", help="the rosbag2 directory")
     bag.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
     bag.add_argument("--tolerance", type=float, default=1e-9, help="recompute: largest accepted difference [N m]")

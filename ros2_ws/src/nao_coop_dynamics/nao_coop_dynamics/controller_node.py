@@ -11,12 +11,14 @@ from __future__ import annotations
 import bisect
 
 import numpy as np
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.joint_states import JointStateError, measured_state, order_by_name
+
 from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, SchemeFollower, ThrottledLog,
-                                            declare_grasp, spin, stamp_seconds)
+                                            Watchdog, declare_grasp, spin, stamp_seconds)
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
 from .clidm import ClosedLoopDynamics
@@ -30,6 +32,9 @@ class Controller(Node):
         p = self.params = Parameters(self)
         self.kp = p.declare("kp", 400.0, "position gain [1/s^2]", 0.0, 1e5)
         self.kd = p.declare("kd", 40.0, "velocity gain [1/s]", 0.0, 1e4)
+        self.rate = p.declare("rate", 100.0, "control rate, for the joint_states watchdog [Hz]", 1.0, 5000.0)
+        self.stale_cycles = p.declare("stale_cycles", 3, "joint_states missing for this many cycles: stale input",
+                                      1, 1000)
         self.tolerance = p.declare("reference_tolerance", 0.006,
                                    "largest gap between a joint_states stamp and its reference sample [s]", 0.0, 1.0)
         grasp, mass, sides = declare_grasp(p)
@@ -48,6 +53,24 @@ class Controller(Node):
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED)
+        # the watchdog runs on the steady clock: when the driver (the source of simulated
+        # time) dies, simulated time stops too
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.watchdog = Watchdog(1.0 / self.rate, self.stale_cycles)
+        self.reported_stale = False
+        self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
+
+    def watch(self) -> None:
+        now = self.steady.now().nanoseconds * 1e-9
+        if not self.watchdog.stale(now):
+            return
+        if not self.reported_stale:
+            self.get_logger().warning(f"no joint_states for {self.watchdog.missed_cycles(now)} cycles: "
+                                      f"no torque commanded until they come back")
+            self.reported_stale = True
+        self.status_pub.publish(ControllerStatus(
+            stamp=self.get_clock().now().to_msg(), scheme_sequence=self.follower.sequence, eta=self.eta,
+            stale_input=True, message=f"no joint_states for {self.watchdog.missed_cycles(now)} cycles"))
 
     def on_reference(self, msg: ClosedChainState) -> None:
         try:
@@ -89,6 +112,10 @@ class Controller(Node):
         if self.last_stamp is not None and t < self.last_stamp:
             self.log.warn("out_of_order", f"joint_states stamp {t:.3f} s before the last {self.last_stamp:.3f} s")
             return
+        self.watchdog.feed(self.steady.now().nanoseconds * 1e-9)
+        if self.reported_stale:
+            self.get_logger().info("joint_states are back: control resumes")
+            self.reported_stale = False
         self.follower.adopt()  # a new scheme is adopted at this cycle
         reference = self.reference_at(t)
         status = ControllerStatus(stamp=self.get_clock().now().to_msg(), scheme_sequence=self.follower.sequence)

@@ -203,3 +203,21 @@ class SchemeFollower:
         if self.pending is not None:
             self.sequence, self.scheme = self.pending
             self.pending = None
+
+
+class Watchdog:
+    """Input freshness by cycles: stale when nothing arrived for ``cycles`` periods. Pure
+    (times are passed in), so that it can be tested without a clock."""
+
+    def __init__(self, period: float, cycles: int):
+        self.period, self.cycles = period, cycles
+        self.last: float | None = None
+
+    def feed(self, now: float) -> None:
+        self.last = now
+
+    def stale(self, now: float) -> bool:
+        return self.last is not None and now - self.last > self.cycles * self.period
+
+    def missed_cycles(self, now: float) -> int:
+        return 0 if self.last is None else int((now - self.last) / self.period)
