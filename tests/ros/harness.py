@@ -34,7 +34,7 @@ class Suite:
     """Processes started with a private domain; ``probe`` is an rclpy node in this process."""
 
     def __init__(self, tmp_path: pathlib.Path):
-        _domain[0] = _domain[0] % 200 + 1
+        _domain[0] = _domain[0] % 101 + 1  # 1-101: higher domains use ephemeral ports on Linux
         self.env = dict(os.environ, ROS_DOMAIN_ID=str(_domain[0]), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
                         PYTHONUNBUFFERED="1")
         self.tmp = tmp_path

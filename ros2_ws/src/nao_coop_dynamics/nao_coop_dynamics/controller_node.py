@@ -62,8 +62,8 @@ class Controller(Node):
 
     def watch(self) -> None:
         now = self.steady.now().nanoseconds * 1e-9
-        if not self.watchdog.stale(now):
-            return
+        if self.last_time is None or not self.watchdog.stale(now):
+            return  # not controlling yet, or the input is fresh
         if not self.reported_stale:
             self.get_logger().warning(f"no joint_states for {self.watchdog.missed_cycles(now)} cycles: "
                                       f"no torque commanded until they come back")
@@ -110,8 +110,15 @@ class Controller(Node):
             self.log.warn(error.kind, f"joint_states dropped: {error}")
             return
         if self.last_stamp is not None and t < self.last_stamp:
-            self.log.warn("out_of_order", f"joint_states stamp {t:.3f} s before the last {self.last_stamp:.3f} s")
-            return
+            if not self.reported_stale:
+                self.log.warn("out_of_order", f"joint_states stamp {t:.3f} s before the last {self.last_stamp:.3f} s")
+                return
+            # after an outage, time going back is a restarted driver (simulated time from 0):
+            # start afresh; the reference is re-streamed for the new time line
+            self.get_logger().info(f"time went back to {t:.3f} s after an outage: the driver restarted")
+            self.last_stamp = self.last_time = None
+            self.ref_times.clear()
+            self.ref_samples.clear()
         self.watchdog.feed(self.steady.now().nanoseconds * 1e-9)
         if self.reported_stale:
             self.get_logger().info("joint_states are back: control resumes")

@@ -42,7 +42,7 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
     logs = bag.parent / f"{bag.name}_logs"
     logs.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    env.setdefault("ROS_DOMAIN_ID", str(random.randint(101, 200)))
+    env.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))  # above 101: ephemeral ports
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
     processes: list[tuple[str, subprocess.Popen]] = []

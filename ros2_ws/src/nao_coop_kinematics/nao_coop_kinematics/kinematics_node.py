@@ -55,6 +55,7 @@ class Kinematics(Node):
         self.timeline = Timeline(q_grasp)
         self.dt = 1.0 / self.rate
         self.t0: float | None = None
+        self.last_t: float | None = None
         self.next_k = 0
         self.q_solved = q_grasp.copy()
         self.reference_pub = self.create_publisher(ClosedChainState, "reference", REFERENCE)
@@ -138,6 +139,12 @@ class Kinematics(Node):
             self.log.warn(error.kind, f"joint_states dropped: {error}")
             return
         self.follower.adopt()  # a new scheme is adopted at this cycle
+        if self.last_t is not None and t < self.last_t - 0.5 * self.dt:
+            # time went back: a restarted driver (simulated time from 0); start afresh
+            self.get_logger().info(f"time went back to {t:.3f} s: the reference starts again")
+            self.t0, self.next_k = None, 0
+            self.timeline = Timeline(self.q_grasp)
+        self.last_t = t
         if self.t0 is None:
             self.t0 = t
             self.plan_demo(t)
