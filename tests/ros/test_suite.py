@@ -67,7 +67,10 @@ def test_switch_protocol(suite):
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     request = SetScheme.Request(scheme="41", activate_asap=True)
     request.timeout.sec = 10
-    response = suite.call(client, request)
+    for _ in range(50):  # the manager may not have its first joint_states yet
+        response = suite.call(client, request)
+        if "no joint_states received yet" not in response.message:
+            break
     assert response.ok, response.message
     assert response.active.mask == "10100-10001" and response.active.sequence == 1
     assert response.active.paper_number == 41
@@ -106,7 +109,10 @@ def test_bad_set_scheme_requests_are_refused_with_the_reason(suite, scheme, stri
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     joints = record(suite, JointState, "joint_states")
     suite.wait_for(lambda: joints, 60, "joint_states")
-    response = suite.call(client, SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=True))
+    for _ in range(50):  # the manager may not have its first joint_states yet
+        response = suite.call(client, SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=True))
+        if "no joint_states received yet" not in response.message:
+            break
     assert not response.ok and fragment in response.message, response.message
     assert response.active.mask == "11100-00100"  # the previous scheme stays
 
