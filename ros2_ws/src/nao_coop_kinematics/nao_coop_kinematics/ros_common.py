@@ -155,6 +155,8 @@ def spin(node_factory: Callable[[], Node], args: list[str] | None = None, execut
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
     except Exception:  # a callback caught by the shutdown (its context is gone): not an error
+        # rclpy's signal handler may still be shutting the context down: give it a moment
+        time.sleep(0.2)
         if rclpy.ok():
             raise
     finally:

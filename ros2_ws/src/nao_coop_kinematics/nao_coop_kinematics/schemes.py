@@ -121,7 +121,7 @@ class SchemeTable:
         text = text.strip()
         if not text:
             raise SchemeError("empty scheme")
-        if text.isdigit() or (text[0] in "+-" and text[1:].isdigit()):
+        if re.fullmatch(r"[+-]?[0-9]+", text):  # ASCII digits only ("²".isdigit() is True)
             number = int(text)
             if number not in self.printed:
                 raise SchemeError(f"scheme number {number} is not in Table 2 (1-110)")
