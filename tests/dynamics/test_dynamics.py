@@ -36,16 +36,22 @@ def regular_state(dynamics, q, scheme, rng, sigma=1e-2):
     return qd, qdd, result
 
 
-@settings(max_examples=40, deadline=None)
-@given(seed=seeds, mask=st.sampled_from(ADMISSIBLE))
-def test_clidm_equals_the_kkt_solution_with_the_same_actuated_joints(config, model, seed, mask):
+def random_regular_state(config, model, seed, mask):
+    """A random object, scheme and closed state (q, qd, qdd) with its CLIDM; None near a singularity."""
     grasped, q, rng = grasped_model(config, model, seed)
     scheme = parse_mask(mask)
     dynamics = ClosedLoopDynamics(grasped)
     state = regular_state(dynamics, q, scheme, rng)
-    if state is None:
+    return None if state is None else (grasped, dynamics, scheme, q, *state)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=seeds, mask=st.sampled_from(ADMISSIBLE))
+def test_clidm_equals_the_kkt_solution_with_the_same_actuated_joints(config, model, seed, mask):
+    drawn = random_regular_state(config, model, seed, mask)
+    if drawn is None:
         return
-    qd, qdd, result = state
+    grasped, dynamics, scheme, q, qd, qdd, result = drawn
     assert result.status == "ok"
     assert np.all(result.tau[scheme.dep_index] == 0.0)
     # the same motion by Lagrange multipliers: M qdd + h = S^T tau + J_s^T lambda, solved
@@ -63,13 +69,10 @@ def test_clidm_equals_the_kkt_solution_with_the_same_actuated_joints(config, mod
 @settings(max_examples=30, deadline=None)
 @given(seed=seeds, mask=st.sampled_from(ADMISSIBLE))
 def test_direct_dynamics_of_clidm_torques_returns_the_accelerations(config, model, seed, mask):
-    grasped, q, rng = grasped_model(config, model, seed)
-    scheme = parse_mask(mask)
-    dynamics = ClosedLoopDynamics(grasped)
-    state = regular_state(dynamics, q, scheme, rng)
-    if state is None:
+    drawn = random_regular_state(config, model, seed, mask)
+    if drawn is None:
         return
-    qd, qdd, result = state
+    grasped, _, _, q, qd, qdd, result = drawn
     solution = ClosedChainDynamics(grasped).accelerations(q, qd, result.tau)
     np.testing.assert_allclose(solution.qdd, qdd, rtol=1e-7, atol=1e-10 * max(1.0, np.abs(qdd).max()))
 

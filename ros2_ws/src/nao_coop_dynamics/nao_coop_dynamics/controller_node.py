@@ -15,10 +15,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from nao_coop_kinematics.joint_states import JointStateError, measured_state, order_by_name
-
+from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, SchemeFollower, ThrottledLog,
-                                            Watchdog, declare_grasp, spin, stamp_seconds)
+                                            Watchdog, declare_grasp, measured_joint_states, spin, stamp_seconds)
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
 from .clidm import ClosedLoopDynamics
@@ -103,12 +102,10 @@ class Controller(Node):
         return self.ref_samples[0]
 
     def on_joint_states(self, msg: JointState) -> None:
-        t = stamp_seconds(msg.header.stamp)
-        try:
-            q, qd = measured_state(self.config, list(msg.name), list(msg.position), list(msg.velocity))
-        except JointStateError as error:
-            self.log.warn(error.kind, f"joint_states dropped: {error}")
+        measured = measured_joint_states(self.config, msg, self.log)
+        if measured is None:
             return
+        t, q, qd = measured
         if self.last_stamp is not None and t < self.last_stamp:
             if not self.reported_stale:
                 self.log.warn("out_of_order", f"joint_states stamp {t:.3f} s before the last {self.last_stamp:.3f} s")

@@ -17,10 +17,10 @@ from rclpy.task import Future
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.census import census, sample_closed_configurations
-from nao_coop_kinematics.joint_states import JointStateError, measured_state, order_by_name
+from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, ThrottledLog, declare_grasp,
-                                            spin, stamp_seconds)
+                                            measured_joint_states, spin, stamp_seconds)
 from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
@@ -100,12 +100,10 @@ class SchemeManager(Node):
             future.set_result(True)
 
     def on_joint_states(self, msg: JointState) -> None:
-        try:
-            self.q_measured, _ = measured_state(self.config, list(msg.name), list(msg.position), list(msg.velocity))
-        except JointStateError as error:
-            self.log.warn(error.kind, f"joint_states dropped: {error}")
+        measured = measured_joint_states(self.config, msg, self.log)
+        if measured is None:
             return
-        self.now = stamp_seconds(msg.header.stamp)
+        self.now, self.q_measured, _ = measured
         self.reference = [(t, s) for t, s in self.reference if t >= self.now - 1e-9]
 
     def on_reference(self, msg: ClosedChainState) -> None:

@@ -17,12 +17,11 @@ from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
 from .closure import ClosedChain, dependent_sigma
-from .joint_states import JointStateError, measured_state
 from .config_io import load_robot_config, load_table2
 from .model import build_model, with_grasp
 from .reference import PlanningError, plan_path
-from .ros_common import (LATCHED, REFERENCE, STREAM, Parameters, SchemeFollower, ThrottledLog, declare_grasp, spin,
-                         stamp_seconds, to_stamp)
+from .ros_common import (LATCHED, REFERENCE, STREAM, Parameters, SchemeFollower, ThrottledLog, declare_grasp,
+                         measured_joint_states, spin, stamp_seconds, to_stamp)
 from .schemes import SchemeTable
 from .singularities import analyze
 from .timeline import Timeline
@@ -132,12 +131,10 @@ class Kinematics(Node):
 
     # ---------------------------------------------------------------- cycle
     def on_joint_states(self, msg: JointState) -> None:
-        t = stamp_seconds(msg.header.stamp)
-        try:
-            q, qd = measured_state(self.config, list(msg.name), list(msg.position), list(msg.velocity))
-        except JointStateError as error:
-            self.log.warn(error.kind, f"joint_states dropped: {error}")
+        measured = measured_joint_states(self.config, msg, self.log)
+        if measured is None:
             return
+        t, q, qd = measured
         self.follower.adopt()  # a new scheme is adopted at this cycle
         if self.last_t is not None and t < self.last_t - 0.5 * self.dt:
             # time went back: a restarted driver (simulated time from 0); start afresh

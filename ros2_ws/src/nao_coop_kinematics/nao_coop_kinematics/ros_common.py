@@ -223,3 +223,16 @@ class Watchdog:
 
     def missed_cycles(self, now: float) -> int:
         return 0 if self.last is None else int((now - self.last) / self.period)
+
+
+def measured_joint_states(config, msg, log: ThrottledLog):
+    """(stamp seconds, q, qd) in MDH angles from a JointState, or None, logged (throttled per
+    kind of problem) when it cannot be used."""
+    from .joint_states import JointStateError, measured_state
+
+    try:
+        q, qd = measured_state(config, list(msg.name), list(msg.position), list(msg.velocity))
+    except JointStateError as error:
+        log.warn(error.kind, f"joint_states dropped: {error}")
+        return None
+    return stamp_seconds(msg.header.stamp), q, qd
