@@ -41,6 +41,7 @@ class Suite:
         self.processes: dict[str, tuple[subprocess.Popen, pathlib.Path]] = {}
         self.recorded_topics: list[str] = []
         self.stopped: set[str] = set()
+        self.node_names: dict[str, str] = {}
         os.environ["ROS_DOMAIN_ID"] = self.env["ROS_DOMAIN_ID"]
         rclpy.init()
         self.probe = Node("test_probe")
@@ -82,6 +83,7 @@ class Suite:
         args += others
         process = subprocess.Popen(args, env=self.env, stdout=open(log, "w"), stderr=subprocess.STDOUT)
         self.processes[label] = (process, log)
+        self.node_names[label] = name  # each executable's node is named after it
         return process
 
     def record(self, msg_type, topic: str, depth: int = 500) -> list:
@@ -148,6 +150,15 @@ class Suite:
     def close(self) -> dict[str, int]:
         """Stop what still runs with SIGINT; the exit codes of those (others exited on their own)."""
         codes = {}
+        # a node is stopped only once it is up (in the graph): a SIGINT while the interpreter
+        # is still starting would kill it before it could install its handlers
+        names = {label: self.node_names.get(label) for label in self.processes}
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline:
+            running = {n for label, n in names.items() if n and self.processes[label][0].poll() is None}
+            if running <= set(self.probe.get_node_names()):
+                break
+            time.sleep(0.05)
         for label, (process, _) in list(self.processes.items()):
             if process.poll() is not None:
                 continue
