@@ -2,6 +2,8 @@
 services answer good and bad requests, parameters are validated, shutdown is clean."""
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
@@ -67,10 +69,11 @@ def test_switch_protocol(suite):
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     request = SetScheme.Request(scheme="41", activate_asap=True)
     request.timeout.sec = 10
-    for _ in range(50):  # the manager may not have its first joint_states yet
+    for _ in range(100):  # the manager may not have its first joint_states yet
         response = suite.call(client, request)
         if "no joint_states received yet" not in response.message:
             break
+        time.sleep(0.1)
     assert response.ok, response.message
     assert response.active.mask == "10100-10001" and response.active.sequence == 1
     assert response.active.paper_number == 41
@@ -113,6 +116,7 @@ def test_bad_set_scheme_requests_are_refused_with_the_reason(suite, scheme, stri
         response = suite.call(client, SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=True))
         if "no joint_states received yet" not in response.message:
             break
+        time.sleep(0.1)
     assert not response.ok and fragment in response.message, response.message
     assert response.active.mask == "11100-00100"  # the previous scheme stays
 
@@ -259,7 +263,8 @@ def test_controller_notices_a_killed_driver_and_resumes(suite):
     status = record(suite, ControllerStatus, "controller/status", 2000)
     joints = record(suite, JointState, "joint_states", 100)
     suite.lockstep("kinematics", "controller")
-    suite.wait_for(lambda: len(joints) > 50, 60, "50 steps")
+    steps = lambda: {(m.header.stamp.sec, m.header.stamp.nanosec) for m in joints}  # noqa: E731
+    suite.wait_for(lambda: len(steps()) > 50, 60, "50 steps")  # distinct: a waiting driver re-offers its state
     suite.stop("sim_driver", signal.SIGKILL)
     count = len(status)
     suite.wait_for(lambda: any(s.stale_input and "no joint_states" in s.message for s in status[count:]), 30,
