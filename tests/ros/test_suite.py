@@ -224,11 +224,11 @@ def test_switch_without_a_driver_times_out_and_the_previous_scheme_stays(suite):
     grasp = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]
     message = JointState(name=config.joint_names, position=grasp, velocity=[0.0] * 10)
     suite.wait_for(lambda: publisher.get_subscription_count() > 0, 30, "the manager's subscription")
-    publisher.publish(message)
     request = SetScheme.Request(scheme="41", activate_asap=True)
     request.timeout.nanosec = 300_000_000
     response = None
     for _ in range(20):  # until the manager has seen the joint state
+        message.header.stamp = suite.probe.get_clock().now().to_msg()  # older ones are stale
         publisher.publish(message)
         response = suite.call(client, request)
         if "no joint_states" not in response.message:

@@ -16,8 +16,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
-from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, SchemeFollower, ThrottledLog,
-                                            Watchdog, declare_grasp, measured_joint_states, spin, stamp_seconds)
+from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Health, Parameters, SchemeFollower,
+                                            ThrottledLog, Watchdog, declare_grasp, declare_stamp_gate,
+                                            measured_joint_states, spin, stamp_seconds)
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
 from .clidm import ClosedLoopDynamics
@@ -37,8 +38,10 @@ class Controller(Node):
         self.tolerance = p.declare("reference_tolerance", 0.006,
                                    "largest gap between a joint_states stamp and its reference sample [s]", 0.0, 1.0)
         grasp, mass, sides = declare_grasp(p)
+        self.gate = declare_stamp_gate(p, self.stale_cycles / self.rate)
         self.config, self.table = load_suite()
         self.log = ThrottledLog(self)
+        self.health = Health(self, self.log)
         self.follower = SchemeFollower(p, self.table, self.config.joint_names, self.log)
         model, _ = grasped_suite_model(self.config, grasp, mass, sides)
         self.dynamics = ClosedLoopDynamics(model)
@@ -46,9 +49,8 @@ class Controller(Node):
         self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.eta = 0.0
         self.last_time: float | None = None
-        self.last_stamp: float | None = None
-        self.command_pub = self.create_publisher(EffortCommand, "controller/commands", STREAM)
-        self.status_pub = self.create_publisher(ControllerStatus, "controller/status", STREAM)
+        self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
+        self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED)
@@ -78,7 +80,7 @@ class Controller(Node):
             qd = order_by_name(names, list(msg.velocity), self.config.joint_names, "reference velocity")
             qdd = order_by_name(names, list(msg.acceleration), self.config.joint_names, "reference acceleration")
         except JointStateError as error:
-            self.log.warn(error.kind, f"reference dropped: {error}")
+            self.log.warn(f"reference/{error.kind}", f"reference dropped: {error}")
             return
         t = stamp_seconds(msg.stamp)
         sample = (self.config.from_nao(q), self.config.rate_from_nao(qd), self.config.rate_from_nao(qdd))
@@ -106,17 +108,20 @@ class Controller(Node):
         if measured is None:
             return
         t, q, qd = measured
-        if self.last_stamp is not None and t < self.last_stamp:
-            if not self.reported_stale:
-                self.log.warn("out_of_order", f"joint_states stamp {t:.3f} s before the last {self.last_stamp:.3f} s")
-                return
+        now, steady = self.get_clock().now().nanoseconds * 1e-9, self.steady.now().nanoseconds * 1e-9
+        verdict = self.gate.check(t, now, steady)
+        if verdict == "restart":
             # after an outage, time going back is a restarted driver (simulated time from 0):
             # start afresh; the reference is re-streamed for the new time line
             self.get_logger().info(f"time went back to {t:.3f} s after an outage: the driver restarted")
-            self.last_stamp = self.last_time = None
+            self.last_time = None
             self.ref_times.clear()
             self.ref_samples.clear()
-        self.watchdog.feed(self.steady.now().nanoseconds * 1e-9)
+        elif verdict != "ok":
+            self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
+            return
+        self.gate.accept(t, steady)
+        self.watchdog.feed(steady)
         if self.reported_stale:
             self.get_logger().info("joint_states are back: control resumes")
             self.reported_stale = False
@@ -133,7 +138,7 @@ class Controller(Node):
             status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
-        self.last_time, self.last_stamp = t, t
+        self.last_time = t
         command = EffortCommand(stamp=self.get_clock().now().to_msg(), joint_states_stamp=msg.header.stamp,
                                 scheme_sequence=self.follower.sequence, name=self.config.joint_names,
                                 effort=self.config.rate_to_nao(out.tau).tolist())

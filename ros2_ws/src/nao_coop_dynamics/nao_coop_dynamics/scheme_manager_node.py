@@ -19,15 +19,16 @@ from sensor_msgs.msg import JointState
 from nao_coop_kinematics.census import census, sample_closed_configurations
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.model import build_model
-from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Parameters, ThrottledLog, declare_grasp,
-                                            measured_joint_states, spin, stamp_seconds)
+from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Health, Parameters, ThrottledLog,
+                                            declare_grasp, declare_stamp_gate, measured_joint_states, spin,
+                                            stamp_seconds)
 from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
 from .clidm import ClosedLoopDynamics
 from .suite import grasped_suite_model, load_suite
-from .switching import BEST_EFFORT, STRICT, best_scheme, check_switch
+from .switching import BEST_EFFORT, STRICT, best_scheme, check_switch, inadmissible_message
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
 
@@ -49,6 +50,7 @@ class SchemeManager(Node):
         p.declare("auto_dwell", 2.0, "automatic mode: least time between two switches [s]", 0.0, 3600.0)
         p.declare("auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0)
         grasp, mass, sides = declare_grasp(p)
+        self.gate = declare_stamp_gate(p, 0.05)  # an outage: 50 ms without input
         self.config, self.table = load_suite()
         try:
             scheme = self.table.parse(initial, self.config.joint_names)
@@ -64,6 +66,7 @@ class SchemeManager(Node):
         if scheme not in self.admissible:
             raise ValueError(f"initial_scheme: {scheme} is inadmissible")
         self.log = ThrottledLog(self)
+        self.health = Health(self, self.log)
         self.active = self._message(scheme, 0)
         self.applied_sequence = 0
         self.applied_futures: dict[int, Future] = {}
@@ -71,7 +74,7 @@ class SchemeManager(Node):
         self.q_measured: np.ndarray | None = None
         self.reference: list[tuple[float, tuple]] = []
         self.now = 0.0
-        self.scheme_pub = self.create_publisher(ActuationScheme, "actuation_scheme", LATCHED)
+        self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.scheme_pub.publish(self.active)
         # a switch awaits the driver inside the service callback: everything it waits on
         # must run meanwhile, so it is kept out of the service's mutually exclusive group
@@ -103,7 +106,14 @@ class SchemeManager(Node):
         measured = measured_joint_states(self.config, msg, self.log)
         if measured is None:
             return
-        self.now, self.q_measured, _ = measured
+        t, q, _ = measured
+        now, steady = self.get_clock().now().nanoseconds * 1e-9, STEADY.now().nanoseconds * 1e-9
+        verdict = self.gate.check(t, now, steady)
+        if verdict not in ("ok", "restart"):
+            self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
+            return
+        self.gate.accept(t, steady)
+        self.now, self.q_measured = t, q
         self.reference = [(t, s) for t, s in self.reference if t >= self.now - 1e-9]
 
     def on_reference(self, msg: ClosedChainState) -> None:
@@ -112,7 +122,7 @@ class SchemeManager(Node):
             sample = tuple(order_by_name(names, list(v), self.config.joint_names, "reference")
                            for v in (msg.position, msg.velocity, msg.acceleration))
         except JointStateError as error:
-            self.log.warn(error.kind, f"reference dropped: {error}")
+            self.log.warn(f"reference/{error.kind}", f"reference dropped: {error}")
             return
         q, qd, qdd = sample
         t = stamp_seconds(msg.stamp)
@@ -171,6 +181,9 @@ class SchemeManager(Node):
             return response
         if scheme.mask == self.active.mask:
             response.ok, response.message = True, f"{scheme} is already active"
+            return response
+        if scheme not in self.admissible:  # known without any measurement: say so first
+            response.message = f"refused: {inadmissible_message(scheme)}"
             return response
         if self.busy:
             response.message = "refused: another switch is in progress"

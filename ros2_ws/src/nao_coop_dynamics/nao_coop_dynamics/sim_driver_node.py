@@ -20,8 +20,8 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
-from nao_coop_kinematics.ros_common import (LATCHED, STREAM, Parameters, ThrottledLog, declare_grasp, spin,
-                                            stamp_seconds, to_stamp)
+from nao_coop_kinematics.ros_common import (LATCHED, STREAM, Health, Parameters, ThrottledLog, declare_grasp,
+                                            spin, stamp_seconds, to_stamp)
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
@@ -65,6 +65,7 @@ class SimDriver(Node):
         self.pending: ActuationScheme | None = None
         self.sim = self._simulator()
         self.log = ThrottledLog(self)
+        self.health = Health(self, self.log)
         self.step_count = 0
         self.last_effort = np.zeros(10)
         self.command: tuple[float, np.ndarray] | None = None  # (wall receive time, tau MDH)
@@ -72,9 +73,9 @@ class SimDriver(Node):
         self.silent = False
         self.offered_to_all = False
 
-        self.joint_pub = self.create_publisher(JointState, "joint_states", STREAM)
-        self.applied_pub = self.create_publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
-        self.clock_pub = self.create_publisher(Clock, "/clock", 10) if self.mode == "lockstep" else None
+        self.joint_pub = self.health.publisher(JointState, "joint_states", STREAM)
+        self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
+        self.clock_pub = self.health.publisher(Clock, "/clock", 10) if self.mode == "lockstep" else None
         self.create_subscription(EffortCommand, "controller/commands", self.on_command, STREAM)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED)
         self.applied.stamp = to_stamp(self.t)
@@ -99,11 +100,25 @@ class SimDriver(Node):
         try:
             self.table.parse(msg.mask)
         except SchemeError as error:
-            self.log.warn("bad_scheme", f"actuation_scheme ignored: {error}")
+            self.log.warn("actuation_scheme/bad_scheme", f"actuation_scheme ignored: {error}")
             return
         self.pending = msg
 
     def _command_torque(self, msg: EffortCommand) -> np.ndarray | None:
+        """The torque of a command, or None (dropped, logged): checked whole before a
+        pending scheme is applied on its sequence, so that a bad command changes nothing."""
+        try:
+            effort = order_by_name(list(msg.name), list(msg.effort), self.config.joint_names, "effort")
+        except JointStateError as error:
+            self.log.warn(f"controller/commands/{error.kind}", f"command dropped: {error}")
+            return None
+        answered = stamp_seconds(msg.joint_states_stamp)
+        now = stamp_seconds(self.now_stamp())
+        window = 0.5 / self.rate if self.mode == "lockstep" else self.params.get("command_timeout")
+        if abs(answered - now) > window:
+            self.log.warn("controller/commands/old_command", f"command for the joint_states of {answered:.3f} s "
+                                                             f"dropped at {now:.3f} s (window {window:g} s)")
+            return None
         if self.pending is not None and msg.scheme_sequence == self.pending.sequence:
             self.applied, self.pending = self.pending, None
             self.scheme = self.table.parse(self.applied.mask)
@@ -112,13 +127,8 @@ class SimDriver(Node):
             self.applied_pub.publish(self.applied)
             self.get_logger().info(f"applied scheme {self.applied.mask} (sequence {self.applied.sequence})")
         if msg.scheme_sequence != self.applied.sequence:
-            self.log.warn("wrong_sequence", f"command for scheme sequence {msg.scheme_sequence} dropped; "
-                                            f"applying sequence {self.applied.sequence}")
-            return None
-        try:
-            effort = order_by_name(list(msg.name), list(msg.effort), self.config.joint_names, "effort")
-        except JointStateError as error:
-            self.log.warn(error.kind, f"command dropped: {error}")
+            self.log.warn("controller/commands/wrong_sequence", f"command for scheme sequence {msg.scheme_sequence} "
+                                                                f"dropped; applying sequence {self.applied.sequence}")
             return None
         tau = np.zeros(10)
         act = self.scheme.act_index
@@ -140,9 +150,6 @@ class SimDriver(Node):
             return
         if self.mode == "realtime":
             self.command = (time.monotonic(), tau)
-            return
-        if abs(stamp_seconds(msg.joint_states_stamp) - self.t) > 0.5 / self.rate:
-            self.log.warn("old_command", "lock-step command for another step dropped")
             return
         if self.silent:
             self.get_logger().info("commands are back: control resumes")

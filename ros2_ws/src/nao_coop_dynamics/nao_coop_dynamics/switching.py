@@ -36,12 +36,16 @@ class SwitchCheck:
         return "; ".join(f"warning: {w}" for w in self.failures + self.warnings)
 
 
+def inadmissible_message(scheme: Scheme) -> str:
+    return f"{scheme} is inadmissible: the object would not be controllable"
+
+
 def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[Scheme], q_measured: np.ndarray,
                  reference: list[tuple[np.ndarray, np.ndarray, np.ndarray]], margin: float, peak: np.ndarray
                  ) -> SwitchCheck:
     check = SwitchCheck()
     if scheme not in admissible:
-        check.fatal.append(f"{scheme} is inadmissible: the object would not be controllable")
+        check.fatal.append(inadmissible_message(scheme))
         return check
     check.sigma = dependent_sigma(dynamics.chain.constraint_jacobian(q_measured), scheme.dependent)
     if check.sigma < margin:

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import numpy as np
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
@@ -20,8 +21,8 @@ from .closure import ClosedChain, dependent_sigma
 from .config_io import load_robot_config, load_table2
 from .model import build_model, with_grasp
 from .reference import PlanningError, plan_path
-from .ros_common import (LATCHED, REFERENCE, STREAM, Parameters, SchemeFollower, ThrottledLog, declare_grasp,
-                         measured_joint_states, spin, stamp_seconds, to_stamp)
+from .ros_common import (LATCHED, REFERENCE, STREAM, Health, Parameters, SchemeFollower, ThrottledLog, declare_grasp,
+                         declare_stamp_gate, measured_joint_states, spin, to_stamp)
 from .schemes import SchemeTable
 from .singularities import analyze
 from .timeline import Timeline
@@ -44,9 +45,12 @@ class Kinematics(Node):
         self.demo_moves = p.declare("demo_moves", 4, "demo: number of moves (out and back alternately); 0: none",
                                     0, 1000)
         grasp, _, _ = declare_grasp(p)
+        self.gate = declare_stamp_gate(p, 3.0 / self.rate)  # an outage: 3 cycles without input
         self.config = load_robot_config()
         self.table = SchemeTable(load_table2())
         self.log = ThrottledLog(self)
+        self.health = Health(self, self.log)
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.follower = SchemeFollower(p, self.table, self.config.joint_names, self.log)
         q_grasp = self.config.from_nao(np.asarray(grasp, float))
         self.chain = ClosedChain(with_grasp(build_model(self.config), q_grasp, None))
@@ -54,12 +58,11 @@ class Kinematics(Node):
         self.timeline = Timeline(q_grasp)
         self.dt = 1.0 / self.rate
         self.t0: float | None = None
-        self.last_t: float | None = None
         self.next_k = 0
         self.q_solved = q_grasp.copy()
-        self.reference_pub = self.create_publisher(ClosedChainState, "reference", REFERENCE)
-        self.passive_pub = self.create_publisher(JointState, "passive_joint_states", STREAM)
-        self.status_pub = self.create_publisher(KinematicsStatus, "kinematics/status", STREAM)
+        self.reference_pub = self.health.publisher(ClosedChainState, "reference", REFERENCE)
+        self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
+        self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED)
         self.create_subscription(JointTrajectory, "kinematics/joint_trajectory", self.on_trajectory, STREAM)
@@ -87,7 +90,7 @@ class Kinematics(Node):
 
     def on_trajectory(self, msg: JointTrajectory) -> None:
         if not msg.points:
-            self.get_logger().warning("joint_trajectory refused: no points")
+            self.log.warn("joint_trajectory/invalid", "joint_trajectory refused: no points")
             return
         point = msg.points[-1]
         names = list(msg.joint_names)
@@ -106,7 +109,7 @@ class Kinematics(Node):
         if not problems and not np.all(np.isfinite(point.positions)):
             problems.append("positions not finite")
         if problems:
-            self.get_logger().warning(f"joint_trajectory refused: {'; '.join(problems)}")
+            self.log.warn("joint_trajectory/invalid", f"joint_trajectory refused: {'; '.join(problems)}")
             return
         goal_nao = np.zeros(10)
         for name, value in zip(names, point.positions):
@@ -119,7 +122,7 @@ class Kinematics(Node):
         try:
             path = self._plan(self.timeline.end_configuration(), goal, duration)
         except PlanningError as error:
-            self.get_logger().warning(f"joint_trajectory refused: {error}")
+            self.log.warn("joint_trajectory/unplannable", f"joint_trajectory refused: {error}")
             return
         self.timeline.append(start, path)
         self.get_logger().info(f"joint_trajectory accepted: {duration:.2f} s from t = {start:.2f} s")
@@ -135,13 +138,18 @@ class Kinematics(Node):
         if measured is None:
             return
         t, q, qd = measured
-        self.follower.adopt()  # a new scheme is adopted at this cycle
-        if self.last_t is not None and t < self.last_t - 0.5 * self.dt:
-            # time went back: a restarted driver (simulated time from 0); start afresh
+        now, steady = self.get_clock().now().nanoseconds * 1e-9, self.steady.now().nanoseconds * 1e-9
+        verdict = self.gate.check(t, now, steady)
+        if verdict == "restart":
+            # time went back after an outage: a restarted driver (simulated time from 0)
             self.get_logger().info(f"time went back to {t:.3f} s: the reference starts again")
             self.t0, self.next_k = None, 0
             self.timeline = Timeline(self.q_grasp)
-        self.last_t = t
+        elif verdict != "ok":
+            self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
+            return
+        self.gate.accept(t, steady)
+        self.follower.adopt()  # a new scheme is adopted at this cycle
         if self.t0 is None:
             self.t0 = t
             self.plan_demo(t)

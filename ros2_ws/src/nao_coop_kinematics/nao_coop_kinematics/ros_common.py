@@ -109,6 +109,62 @@ class ThrottledLog:
             self.suppressed[kind] = self.suppressed.get(kind, 0) + 1
 
 
+class CountedPublisher:
+    """A publisher that counts what it sent: the soak compares the counts with the bag."""
+
+    def __init__(self, publisher):
+        self.publisher, self.count = publisher, 0
+
+    def publish(self, msg) -> None:
+        self.publisher.publish(msg)
+        self.count += 1
+
+    def __getattr__(self, name: str):
+        return getattr(self.publisher, name)
+
+
+class Health:
+    """What a node has dropped (by kind, from its ThrottledLog) and published (by topic), on
+    ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) every ``period`` of steady time, and
+    printed at shutdown. A robotics lab's monitors (rqt_runtime_monitor, aggregators) read it."""
+
+    def __init__(self, node: Node, log: ThrottledLog, period: float = 1.0):
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rclpy.clock import Clock, ClockType
+
+        self.node, self.log = node, log
+        self.publishers: dict[str, CountedPublisher] = {}
+        self.diagnostics_pub = node.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.timer = node.create_timer(period, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def publisher(self, msg_type, topic: str, qos) -> CountedPublisher:
+        counted = CountedPublisher(self.node.create_publisher(msg_type, topic, qos))
+        self.publishers[counted.topic_name] = counted
+        return counted
+
+    def values(self) -> dict[str, int]:
+        # input rejections are "topic/kind"; other warnings (a failed step, a singular pose) plain
+        out = {f"{'dropped' if '/' in kind else 'warned'} {kind}": n for kind, n in sorted(self.log.counts.items())}
+        out.update({f"published {topic}": p.count for topic, p in sorted(self.publishers.items())})
+        return out
+
+    def publish(self) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+        dropped = sum(n for kind, n in self.log.counts.items() if "/" in kind)
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.WARN if dropped else DiagnosticStatus.OK,
+            name=self.node.get_fully_qualified_name(), hardware_id="nao_t14",
+            message=f"{dropped} inputs dropped" if dropped else "ok",
+            values=[KeyValue(key=k, value=str(v)) for k, v in self.values().items()])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.node.get_clock().now().to_msg()
+        self.diagnostics_pub.publish(array)
+
+    def report(self) -> str:
+        return "; ".join(f"{k} {v}" for k, v in self.values().items())
+
+
 def stamp_seconds(stamp) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
@@ -166,6 +222,9 @@ def spin(node_factory: Callable[[], Node], args: list[str] | None = None, execut
         closer = getattr(node, "close", None)
         if closer is not None:
             closer()
+        health = getattr(node, "health", None)
+        if health is not None:
+            print(f"{node.get_name()}: {health.report()}", flush=True)
         try:
             node.destroy_node()
         finally:
@@ -196,7 +255,7 @@ class SchemeFollower:
         try:
             scheme = self.table.parse(msg.mask)
         except SchemeError as error:
-            self.log.warn("bad_scheme", f"actuation_scheme ignored: {error}")
+            self.log.warn("actuation_scheme/bad_scheme", f"actuation_scheme ignored: {error}")
             return
         if msg.sequence != self.sequence:
             self.pending = (msg.sequence, scheme)
@@ -225,14 +284,52 @@ class Watchdog:
         return 0 if self.last is None else int((now - self.last) / self.period)
 
 
-def measured_joint_states(config, msg, log: ThrottledLog):
+class StampGate:
+    """Which joint_states a node uses: recent (within ``max_age`` of the node's clock, either
+    way) and in order. Time going back is taken only after an outage (nothing accepted for
+    ``outage`` seconds of steady time): a restarted driver, whose simulated time starts again
+    from 0. A single stamp from the future would otherwise make every later state look out of
+    order. Pure: the times are passed in."""
+
+    def __init__(self, max_age: float, outage: float):
+        self.max_age, self.outage = max_age, outage
+        self.last: float | None = None
+        self.last_steady = 0.0
+
+    def check(self, t: float, now: float, steady: float) -> str:
+        """"ok", "restart" (time went back after an outage) or the kind of a drop."""
+        if now - t > self.max_age:
+            return "stale"
+        if t - now > self.max_age:
+            return "from_the_future"
+        if self.last is not None and t < self.last:
+            return "restart" if steady - self.last_steady > self.outage else "out_of_order"
+        return "ok"
+
+    def accept(self, t: float, steady: float) -> None:
+        self.last, self.last_steady = t, steady
+
+    def explain(self, kind: str, t: float, now: float) -> str:
+        if kind == "out_of_order":
+            return f"joint_states stamp {t:.3f} s is before the last one, {self.last:.3f} s"
+        return f"joint_states stamp {t:.3f} s is {abs(now - t):.3f} s from the node's clock {now:.3f} s " \
+               f"(max_input_age {self.max_age:g} s)"
+
+
+def declare_stamp_gate(parameters: Parameters, outage: float) -> StampGate:
+    age = parameters.declare("max_input_age", 0.25, "joint_states further than this from the node's clock "
+                             "(either way) are dropped as stale [s]", 1e-3, 3600.0)
+    return StampGate(age, outage)
+
+
+def measured_joint_states(config, msg, log: ThrottledLog, topic: str = "joint_states"):
     """(stamp seconds, q, qd) in MDH angles from a JointState, or None, logged (throttled per
-    kind of problem) when it cannot be used."""
+    kind of problem, ``topic/kind``) when it cannot be used."""
     from .joint_states import JointStateError, measured_state
 
     try:
         q, qd = measured_state(config, list(msg.name), list(msg.position), list(msg.velocity))
     except JointStateError as error:
-        log.warn(error.kind, f"joint_states dropped: {error}")
+        log.warn(f"{topic}/{error.kind}", f"{topic} dropped: {error}")
         return None
     return stamp_seconds(msg.header.stamp), q, qd
