@@ -61,7 +61,7 @@ class Suite:
             pass
 
     def start(self, package: str, name: str, *ros_args: str, params_file: bool = True, label: str | None = None,
-              extra: tuple[str, ...] = ()) -> subprocess.Popen:
+              extra: tuple[str, ...] = (), preexec: Callable[[], None] | None = None) -> subprocess.Popen:
         label = label or name
         log = self.tmp / f"{label}.log"
         args = [str(executable(package, name)), *extra, "--ros-args"]
@@ -81,7 +81,8 @@ class Suite:
             override_file.write_text("\n".join(lines) + "\n")
             args += ["--params-file", str(override_file)]
         args += others
-        process = subprocess.Popen(args, env=self.env, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+        process = subprocess.Popen(args, env=self.env, stdout=open(log, "w"), stderr=subprocess.STDOUT,
+                                   preexec_fn=preexec)
         self.processes[label] = (process, log)
         self.node_names[label] = name  # each executable's node is named after it
         return process
@@ -122,6 +123,7 @@ class Suite:
                     continue
                 if process.poll() is not None and process.returncode not in (0, None):
                     raise AssertionError(f"{label} exited with {process.returncode}:\n{self.log(label)[-3000:]}")
+        what = what() if callable(what) else what
         raise AssertionError(f"timed out waiting for {what or predicate}\n" +
                              "\n".join(f"--- {k}\n{self.log(k)[-1500:]}" for k in self.processes))
 

@@ -16,7 +16,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
-from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Health, Parameters, SchemeFollower,
+from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, REFERENCE, STREAM, Health, Parameters, SchemeFollower,
                                             ThrottledLog, Watchdog, declare_grasp, declare_stamp_gate,
                                             measured_joint_states, spin, stamp_seconds)
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
@@ -30,15 +30,17 @@ class Controller(Node):
     def __init__(self):
         super().__init__("controller")
         p = self.params = Parameters(self)
-        self.kp = p.declare("kp", 400.0, "position gain [1/s^2]", 0.0, 1e5)
-        self.kd = p.declare("kd", 40.0, "velocity gain [1/s]", 0.0, 1e4)
-        self.rate = p.declare("rate", 100.0, "control rate, for the joint_states watchdog [Hz]", 1.0, 5000.0)
+        # gains and tolerance apply at the next cycle; the rest is fixed at start (read-only)
+        p.declare("kp", 400.0, "position gain [1/s^2]", 0.0, 1e5)
+        p.declare("kd", 40.0, "velocity gain [1/s]", 0.0, 1e4)
+        self.rate = p.declare("rate", 100.0, "control rate, for the joint_states watchdog [Hz]", 1.0, 5000.0,
+                              read_only=True)
         self.stale_cycles = p.declare("stale_cycles", 3, "joint_states missing for this many cycles: stale input",
-                                      1, 1000)
-        self.tolerance = p.declare("reference_tolerance", 0.006,
+                                      1, 1000, read_only=True)
+        p.declare("reference_tolerance", 0.006,
                                    "largest gap between a joint_states stamp and its reference sample [s]", 0.0, 1.0)
         grasp, mass, sides = declare_grasp(p)
-        self.gate = declare_stamp_gate(p, self.stale_cycles / self.rate)
+        self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
@@ -53,7 +55,7 @@ class Controller(Node):
         self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
-        self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED_IN)
         # the watchdog runs on the steady clock: when the driver (the source of simulated
         # time) dies, simulated time stops too
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -99,7 +101,7 @@ class Controller(Node):
         # drop what is past, keep the current sample
         if k > 0:
             del self.ref_times[:k], self.ref_samples[:k]
-        if t - self.ref_times[0] > self.tolerance:
+        if t - self.ref_times[0] > self.params.get("reference_tolerance"):
             return None  # the reference stream stopped: stale
         return self.ref_samples[0]
 
@@ -109,18 +111,18 @@ class Controller(Node):
             return
         t, q, qd = measured
         now, steady = self.get_clock().now().nanoseconds * 1e-9, self.steady.now().nanoseconds * 1e-9
-        verdict = self.gate.check(t, now, steady)
+        verdict = self.gate.check(t, now)
         if verdict == "restart":
-            # after an outage, time going back is a restarted driver (simulated time from 0):
+            # time going back with the clock is a restarted driver (simulated time from 0):
             # start afresh; the reference is re-streamed for the new time line
-            self.get_logger().info(f"time went back to {t:.3f} s after an outage: the driver restarted")
+            self.get_logger().info(f"time went back to {t:.3f} s with the clock: the driver restarted")
             self.last_time = None
             self.ref_times.clear()
             self.ref_samples.clear()
         elif verdict != "ok":
             self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
             return
-        self.gate.accept(t, steady)
+        self.gate.accept(t)
         self.watchdog.feed(steady)
         if self.reported_stale:
             self.get_logger().info("joint_states are back: control resumes")
@@ -132,7 +134,7 @@ class Controller(Node):
             status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
             self.status_pub.publish(status)
             return
-        out = computed_torque(self.dynamics, self.follower.scheme, q, qd, *reference, self.kp, self.kd,
+        out = computed_torque(self.dynamics, self.follower.scheme, q, qd, *reference, self.params.get("kp"), self.params.get("kd"),
                               self.config.peak_torque)
         if out.status == "singular":
             status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"

@@ -48,7 +48,7 @@ class Recorder(Node):
         name = p.declare("name", "run", "bag name prefix when output is not given", read_only=True)
         self.wanted = p.declare("topics", SUITE_TOPICS, "topics to record (relative names follow the namespace)",
                                 read_only=True)
-        self.flush_period = p.declare("flush_period", 0.5, "chunk flush period [s]", 0.01, 10.0)
+        self.flush_period = p.declare("flush_period", 0.5, "chunk flush period [s]", 0.01, 10.0, read_only=True)
         if not output:
             output = f"bags/{name}_{datetime.datetime.now().strftime('%Y%m%d_%H%M%S')}"
         try:
@@ -116,6 +116,8 @@ class Recorder(Node):
             self.fail(error)
 
     def fail(self, error: Exception) -> None:
+        # a full disk or a lost mount: stop writing (each write would fail again), keep the
+        # node up so that the failure is visible; the control loop does not depend on it
         self.failed = True
         self.get_logger().error(f"recording stopped: {error}")
 
@@ -124,7 +126,8 @@ class Recorder(Node):
             path = self.bag.close()
             print(f"recorder: wrote {path} ({sum(self.bag.counts.values())} messages)", flush=True)
         except (OSError, ValueError) as error:
-            print(f"recorder: could not finish the bag: {error}", flush=True)
+            print(f"recorder: could not finish the bag: {error}; what was written is kept: "
+                  f"`nao-coop bag repair {self.bag.directory}` rebuilds its summary and metadata.yaml", flush=True)
 
 
 def main(args=None) -> int:

@@ -39,11 +39,13 @@ class Replay(Node):
     def __init__(self, bag: str):
         super().__init__("replay")
         p = Parameters(self)
-        self.rate = p.declare("rate", 1.0, "time factor (2.0: twice as fast)", 0.001, 1000.0)
-        self.topics = set(p.declare("topics", [""], "topics to play (empty: all)")) - {""}
-        self.loop = p.declare("loop", False, "start again at the end")
+        self.rate = p.declare("rate", 1.0, "time factor (2.0: twice as fast)", 0.001, 1000.0,
+                              read_only=True)
+        self.topics = set(p.declare("topics", [""], "topics to play (empty: all)", read_only=True)) - {""}
+        self.loop = p.declare("loop", False, "start again at the end", read_only=True)
         self.wait_for = p.declare("wait_for_subscribers", 0,
-                                  "wait (up to 30 s) until every topic has this many subscribers", 0, 100)
+                                  "wait (up to 30 s) until every topic has this many subscribers", 0, 100,
+                                  read_only=True)
         try:
             path = mcap_file(pathlib.Path(bag))
             self.records = [r for r in iter_raw(path) if not self.topics or r[0] in self.topics]

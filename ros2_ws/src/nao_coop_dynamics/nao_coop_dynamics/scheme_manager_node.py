@@ -13,13 +13,14 @@ import numpy as np
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.task import Future
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.census import census, sample_closed_configurations
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.model import build_model
-from nao_coop_kinematics.ros_common import (LATCHED, REFERENCE, STREAM, Health, Parameters, ThrottledLog,
+from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, REFERENCE, STREAM, Health, Parameters, ThrottledLog,
                                             declare_grasp, declare_stamp_gate, measured_joint_states, spin,
                                             stamp_seconds)
 from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
@@ -31,26 +32,30 @@ from .suite import grasped_suite_model, load_suite
 from .switching import BEST_EFFORT, STRICT, best_scheme, check_switch, inadmissible_message
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
+SERVICE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)
 
 
 class SchemeManager(Node):
     def __init__(self):
         super().__init__("scheme_manager")
         p = self.params = Parameters(self)
-        initial = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
-        self.default_strictness = p.declare("default_strictness", STRICT, "strictness when a request gives 0", 1, 2)
-        self.default_timeout = p.declare("default_timeout", 2.0, "wait for the driver when a request gives 0 [s]",
+        initial = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)",
+                            read_only=True)
+        p.declare("default_strictness", STRICT, "strictness when a request gives 0", 1, 2)
+        p.declare("default_timeout", 2.0, "wait for the driver when a request gives 0 [s]",
                                          0.01, 600.0)
         p.declare("singularity_margin", 1e-2, "unit-free sigma of J_s,dep a switch must keep", 0.0, 1.0)
         p.declare("rest_velocity", 1e-6, "the reference is at rest below this joint rate [rad/s]", 0.0, 10.0)
-        p.declare("census_samples", 30, "random configurations of the admissibility census", 1, 10000)
+        p.declare("census_samples", 30, "random configurations of the admissibility census", 1, 10000,
+                  read_only=True)
         p.declare("auto", False, "automatic mode: switch to the scheme predicted to lose the least power")
         p.declare("auto_threshold", 0.1, "automatic mode: the smallest saving of eta worth a switch (fraction)",
                   0.0, 1.0)
         p.declare("auto_dwell", 2.0, "automatic mode: least time between two switches [s]", 0.0, 3600.0)
-        p.declare("auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0)
+        p.declare("auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0,
+                  read_only=True)
         grasp, mass, sides = declare_grasp(p)
-        self.gate = declare_stamp_gate(p, 0.05)  # an outage: 50 ms without input
+        self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
         try:
             scheme = self.table.parse(initial, self.config.joint_names)
@@ -79,13 +84,14 @@ class SchemeManager(Node):
         # a switch awaits the driver inside the service callback: everything it waits on
         # must run meanwhile, so it is kept out of the service's mutually exclusive group
         self.inputs = ReentrantCallbackGroup()
-        self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED,
+        self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN,
                                  callback_group=self.inputs)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM, callback_group=self.inputs)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE,
                                  callback_group=self.inputs)
-        self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme)
-        self.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes)
+        # every request queued: a burst is answered, not lost (the default keeps the last 10)
+        self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, qos_profile=SERVICE)
+        self.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes, qos_profile=SERVICE)
         self.last_switch = -1e9
         self.candidates = sorted(s for s in self.admissible if s.cooperative)
         self.create_timer(p.get("auto_period"), self.auto_step, clock=STEADY)
@@ -107,12 +113,12 @@ class SchemeManager(Node):
         if measured is None:
             return
         t, q, _ = measured
-        now, steady = self.get_clock().now().nanoseconds * 1e-9, STEADY.now().nanoseconds * 1e-9
-        verdict = self.gate.check(t, now, steady)
+        now = self.get_clock().now().nanoseconds * 1e-9
+        verdict = self.gate.check(t, now)
         if verdict not in ("ok", "restart"):
             self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
             return
-        self.gate.accept(t, steady)
+        self.gate.accept(t)
         self.now, self.q_measured = t, q
         self.reference = [(t, s) for t, s in self.reference if t >= self.now - 1e-9]
 
@@ -165,7 +171,7 @@ class SchemeManager(Node):
 
     async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
         response.active = self.active
-        strictness = request.strictness or self.default_strictness
+        strictness = request.strictness or self.params.get("default_strictness")
         if strictness not in (BEST_EFFORT, STRICT):
             response.message = f"refused: strictness {request.strictness} is not 0, 1 (BEST_EFFORT) or 2 (STRICT)"
             return response

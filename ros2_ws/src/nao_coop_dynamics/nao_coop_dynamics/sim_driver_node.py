@@ -20,7 +20,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
-from nao_coop_kinematics.ros_common import (LATCHED, STREAM, Health, Parameters, ThrottledLog, declare_grasp,
+from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, STREAM, Health, Parameters, ThrottledLog, declare_grasp,
                                             spin, stamp_seconds, to_stamp)
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
@@ -35,22 +35,29 @@ class SimDriver(Node):
         super().__init__("sim_driver")
         self.params = Parameters(self)
         p = self.params
-        self.rate = p.declare("rate", 100.0, "simulation and joint_states rate [Hz]", 1.0, 5000.0)
+        self.rate = p.declare("rate", 100.0, "simulation and joint_states rate [Hz]", 1.0, 5000.0,
+                              read_only=True)
         self.mode = p.declare("mode", "realtime", "realtime or lockstep", choices=("realtime", "lockstep"),
                               read_only=True)
-        self.friction = p.declare("passive_viscous_friction", 0.0, "viscous friction of passive joints [N m s/rad]",
+        p.declare("passive_viscous_friction", 0.0, "viscous friction of passive joints [N m s/rad]",
                                   0.0, 10.0)
-        self.damping = p.declare("stale_damping", 0.05, "joint damping when no command arrives [N m s/rad]",
+        p.declare("stale_damping", 0.05, "joint damping when no command arrives [N m s/rad]",
                                  0.0, 10.0)
-        self.command_timeout = p.declare("command_timeout", 0.05, "realtime: a command older than this is stale [s]",
+        p.declare("command_timeout", 0.05, "realtime: a command older than this is stale [s]",
                                          0.001, 10.0)
-        self.lockstep_timeout = p.declare("lockstep_timeout", 1.0,
+        p.declare("lockstep_timeout", 1.0,
                                           "lockstep: wall time to wait for a command before stepping without one [s]",
                                           0.01, 60.0)
+        p.declare("free_substep", 0.001, "longest integration step while no command arrives [s]: with every "
+                  "joint free the chain has a fast mode (the light wrist links) that RK4 at 10 ms cannot follow",
+                  1e-5, 0.1)
+        p.declare("runaway_speed", 20.0, "a joint faster than this is a failed step: the state is held [rad/s]",
+                  0.1, 1000.0)
         self.start_subscribers = p.declare("start_subscribers", 0,
                                            "wait for this many joint_states subscribers before the first step "
-                                           "(all participants, a recorder among them, connected)", 0, 100)
-        self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
+                                           "(all participants, a recorder among them, connected)", 0, 100, read_only=True)
+        self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)",
+                                        read_only=True)
         grasp, mass, sides = declare_grasp(p)
         self.config, self.table = load_suite()
         try:
@@ -77,7 +84,7 @@ class SimDriver(Node):
         self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
         self.clock_pub = self.health.publisher(Clock, "/clock", 10) if self.mode == "lockstep" else None
         self.create_subscription(EffortCommand, "controller/commands", self.on_command, STREAM)
-        self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         self.applied.stamp = to_stamp(self.t)
         self.applied_pub.publish(self.applied)
         if self.mode == "realtime":
@@ -162,16 +169,28 @@ class SimDriver(Node):
         """Simulated time: a step count, so that stamps are exact multiples of the step."""
         return self.step_count / self.rate
 
-    def advance(self, tau: np.ndarray) -> None:
+    def advance(self, tau: np.ndarray | None) -> None:
+        """One step under the commanded torque, or, when ``tau`` is None, under joint damping
+        alone (in substeps of at most ``free_substep``: the damping follows the velocity)."""
         dt = 1.0 / self.rate
         try:
-            q, qd, residual = self.sim.step(self.q, self.qd, tau, dt)
+            if tau is not None:
+                q, qd, residual = self.sim.step(self.q, self.qd, tau, dt)
+            else:
+                q, qd, residual = self.q, self.qd, 0.0
+                substeps = int(np.ceil(dt / self.params.get("free_substep") - 1e-9))
+                for _ in range(substeps):
+                    q, qd, residual = self.sim.step(q, qd, self.damped(qd), dt / substeps)
+                tau = self.damped(qd)
         except np.linalg.LinAlgError:
             q, qd, residual = self.q, self.qd, np.inf
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))) or residual > 1e-6:
+        finite = np.all(np.isfinite(q)) and np.all(np.isfinite(qd))
+        if not finite or residual > 1e-6 or np.abs(qd).max() > self.params.get("runaway_speed"):
             # a singular KKT system (the chain at a constraint singularity) or a blow-up:
             # keep the last state, stop the arms, and say so
-            self.log.warn("integration", f"step failed (closure residual {residual:.2e}): state held at rest")
+            speed = np.abs(qd).max() if finite else np.inf
+            self.log.warn("integration", f"step failed (closure residual {residual:.2e}, top speed {speed:.3g} "
+                                         f"rad/s): state held at rest")
             qd = np.zeros(10)
             q = self.q
         elif residual > 1e-9:
@@ -182,9 +201,9 @@ class SimDriver(Node):
         self.publish_state()
         self.waiting_since = time.monotonic()
 
-    def damped(self) -> np.ndarray:
+    def damped(self, qd: np.ndarray) -> np.ndarray:
         """No command: zero motor torque, joint damping so that the arms come to rest."""
-        return -self.params.get("stale_damping") * self.qd
+        return -self.params.get("stale_damping") * qd
 
     def realtime_step(self) -> None:
         if self.step_count == 0 and not self._participants_ready():
@@ -204,7 +223,7 @@ class SimDriver(Node):
             if not self.silent:
                 self.get_logger().warning("no command from the controller: zero torque with joint damping")
                 self.silent = True
-            self.advance(self.damped())
+            self.advance(None)
 
     def _participants_ready(self) -> bool:
         return self.joint_pub.get_subscription_count() >= self.start_subscribers
@@ -215,7 +234,7 @@ class SimDriver(Node):
             if not self.silent:
                 self.get_logger().warning("no command from the controller: stepping with zero torque and damping")
                 self.silent = True
-            self.advance(self.damped())
+            self.advance(None)
         elif waited > 0.1:
             self.publish_state(clock=self.t == 0.0)  # offer the state again (a subscriber may have joined late)
 

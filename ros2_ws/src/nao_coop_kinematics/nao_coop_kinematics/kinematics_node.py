@@ -12,7 +12,6 @@
 from __future__ import annotations
 
 import numpy as np
-from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
@@ -21,7 +20,7 @@ from .closure import ClosedChain, dependent_sigma
 from .config_io import load_robot_config, load_table2
 from .model import build_model, with_grasp
 from .reference import PlanningError, plan_path
-from .ros_common import (LATCHED, REFERENCE, STREAM, Health, Parameters, SchemeFollower, ThrottledLog, declare_grasp,
+from .ros_common import (LATCHED_IN, REFERENCE, STREAM, Health, Parameters, SchemeFollower, ThrottledLog, declare_grasp,
                          declare_stamp_gate, measured_joint_states, spin, to_stamp)
 from .schemes import SchemeTable
 from .singularities import analyze
@@ -33,24 +32,28 @@ class Kinematics(Node):
     def __init__(self):
         super().__init__("kinematics")
         p = self.params = Parameters(self)
-        self.rate = p.declare("rate", 100.0, "control rate: one reference sample per step [Hz]", 1.0, 5000.0)
-        self.lookahead = p.declare("lookahead", 10, "reference samples published ahead of the measured time", 1, 1000)
-        self.margin = p.declare("singularity_margin", 1e-2,
+        self.rate = p.declare("rate", 100.0, "control rate: one reference sample per step [Hz]", 1.0, 5000.0,
+                              read_only=True)
+        self.lookahead = p.declare("lookahead", 10, "reference samples published ahead of the measured time", 1, 1000,
+                                   read_only=True)
+        p.declare("singularity_margin", 1e-2,
                                 "smallest singular value of J_s,dep (unit-free) below which a pose is near-singular",
                                 0.0, 1.0)
         self.demo_offsets = p.declare("demo_offsets", [0.2, 0.1, 0.1, 0.1],
                                       "demo: moves of the initial scheme's actuated joints, NAO angles [rad]",
-                                      -1.0, 1.0, length=4)
-        self.demo_duration = p.declare("demo_duration", 1.5, "demo: duration of each move [s]", 0.05, 60.0)
+                                      -1.0, 1.0, length=4, read_only=True)
+        self.demo_duration = p.declare("demo_duration", 1.5, "demo: duration of each move [s]", 0.05, 60.0,
+                                       read_only=True)
         self.demo_moves = p.declare("demo_moves", 4, "demo: number of moves (out and back alternately); 0: none",
-                                    0, 1000)
+                                    0, 1000, read_only=True)
+        # a goal is planned whole on arrival: its length bounds the planning time and memory
+        p.declare("max_goal_duration", 30.0, "longest joint_trajectory goal accepted [s]", 0.01, 3600.0)
         grasp, _, _ = declare_grasp(p)
-        self.gate = declare_stamp_gate(p, 3.0 / self.rate)  # an outage: 3 cycles without input
+        self.gate = declare_stamp_gate(p)
         self.config = load_robot_config()
         self.table = SchemeTable(load_table2())
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
-        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.follower = SchemeFollower(p, self.table, self.config.joint_names, self.log)
         q_grasp = self.config.from_nao(np.asarray(grasp, float))
         self.chain = ClosedChain(with_grasp(build_model(self.config), q_grasp, None))
@@ -64,7 +67,7 @@ class Kinematics(Node):
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
-        self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED_IN)
         self.create_subscription(JointTrajectory, "kinematics/joint_trajectory", self.on_trajectory, STREAM)
 
     # ---------------------------------------------------------------- planning
@@ -86,11 +89,11 @@ class Kinematics(Node):
 
     def _plan(self, q_start, goal, duration):
         return plan_path(self.chain, self.follower.scheme, q_start, goal, duration, self.dt, self.config.lower_mdh,
-                         self.config.upper_mdh, self.margin)
+                         self.config.upper_mdh, self.params.get("singularity_margin"))
 
     def on_trajectory(self, msg: JointTrajectory) -> None:
         if not msg.points:
-            self.log.warn("joint_trajectory/invalid", "joint_trajectory refused: no points")
+            self.log.warn("kinematics/joint_trajectory/invalid", "joint_trajectory refused: no points")
             return
         point = msg.points[-1]
         names = list(msg.joint_names)
@@ -106,10 +109,13 @@ class Kinematics(Node):
             problems.append(f"the actuated joints {missing} of {self.follower.scheme} are missing")
         if not duration > 0:
             problems.append("time_from_start of the last point must be positive")
+        elif duration > self.params.get("max_goal_duration"):
+            problems.append(f"time_from_start {duration:g} s exceeds max_goal_duration "
+                            f"{self.params.get('max_goal_duration'):g} s")
         if not problems and not np.all(np.isfinite(point.positions)):
             problems.append("positions not finite")
         if problems:
-            self.log.warn("joint_trajectory/invalid", f"joint_trajectory refused: {'; '.join(problems)}")
+            self.log.warn("kinematics/joint_trajectory/invalid", f"joint_trajectory refused: {'; '.join(problems)}")
             return
         goal_nao = np.zeros(10)
         for name, value in zip(names, point.positions):
@@ -122,7 +128,7 @@ class Kinematics(Node):
         try:
             path = self._plan(self.timeline.end_configuration(), goal, duration)
         except PlanningError as error:
-            self.log.warn("joint_trajectory/unplannable", f"joint_trajectory refused: {error}")
+            self.log.warn("kinematics/joint_trajectory/unplannable", f"joint_trajectory refused: {error}")
             return
         self.timeline.append(start, path)
         self.get_logger().info(f"joint_trajectory accepted: {duration:.2f} s from t = {start:.2f} s")
@@ -138,8 +144,8 @@ class Kinematics(Node):
         if measured is None:
             return
         t, q, qd = measured
-        now, steady = self.get_clock().now().nanoseconds * 1e-9, self.steady.now().nanoseconds * 1e-9
-        verdict = self.gate.check(t, now, steady)
+        now = self.get_clock().now().nanoseconds * 1e-9
+        verdict = self.gate.check(t, now)
         if verdict == "restart":
             # time went back after an outage: a restarted driver (simulated time from 0)
             self.get_logger().info(f"time went back to {t:.3f} s: the reference starts again")
@@ -148,7 +154,7 @@ class Kinematics(Node):
         elif verdict != "ok":
             self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
             return
-        self.gate.accept(t, steady)
+        self.gate.accept(t)
         self.follower.adopt()  # a new scheme is adopted at this cycle
         if self.t0 is None:
             self.t0 = t
@@ -182,11 +188,12 @@ class Kinematics(Node):
                                   closure_residual=solved.residual, min_singular_value=solved.min_sigma,
                                   nearest_singularity="none")
         names = [self.config.joint_names[j] for j in dep]
-        if not solved.ok or solved.min_sigma < self.margin:
+        margin = self.params.get("singularity_margin")
+        if not solved.ok or solved.min_sigma < margin:
             kind = analyze(self.chain, solved.q if solved.status != "unreachable" else q, self.follower.scheme).kind
             status.nearest_singularity = kind if kind != "regular" else "actuation"
             status.message = (f"closure {solved.status}" if not solved.ok else
-                              f"near a singularity (sigma {solved.min_sigma:.2e} < {self.margin:.2e})")
+                              f"near a singularity (sigma {solved.min_sigma:.2e} < {margin:.2e})")
             self.log.warn("singular", f"passive joints not valid: {status.message}")
             self.status_pub.publish(status)
             return  # never published as valid

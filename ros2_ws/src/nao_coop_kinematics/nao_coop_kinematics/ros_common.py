@@ -18,6 +18,9 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 # The scheme in force: late joiners get the last one.
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE,
                      history=HistoryPolicy.KEEP_LAST)
+# Its subscribers: a few of slack, so that a burst (bad ones among them) does not hide the last.
+LATCHED_IN = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE,
+                        history=HistoryPolicy.KEEP_LAST)
 # Streams: reliable, a few samples of slack (the controller buffers the reference).
 STREAM = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 REFERENCE = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
@@ -240,7 +243,8 @@ class SchemeFollower:
     def __init__(self, parameters: Parameters, table, joint_names: Sequence[str], log: ThrottledLog):
         from .schemes import SchemeError
 
-        text = parameters.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)")
+        text = parameters.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)",
+                                  read_only=True)
         try:
             self.scheme = table.parse(text, joint_names)
         except SchemeError as error:
@@ -286,28 +290,27 @@ class Watchdog:
 
 class StampGate:
     """Which joint_states a node uses: recent (within ``max_age`` of the node's clock, either
-    way) and in order. Time going back is taken only after an outage (nothing accepted for
-    ``outage`` seconds of steady time): a restarted driver, whose simulated time starts again
-    from 0. A single stamp from the future would otherwise make every later state look out of
-    order. Pure: the times are passed in."""
+    way) and in order. Time going back is taken only when the node's own clock went back
+    too: simulated time starting again from 0 (a restarted lock-step driver). A single stamp
+    from the future would otherwise make every later state look out of order. Pure: the
+    times are passed in."""
 
-    def __init__(self, max_age: float, outage: float):
-        self.max_age, self.outage = max_age, outage
+    def __init__(self, max_age: float):
+        self.max_age = max_age
         self.last: float | None = None
-        self.last_steady = 0.0
 
-    def check(self, t: float, now: float, steady: float) -> str:
-        """"ok", "restart" (time went back after an outage) or the kind of a drop."""
+    def check(self, t: float, now: float) -> str:
+        """"ok", "restart" (time went back with the clock) or the kind of a drop."""
         if now - t > self.max_age:
             return "stale"
         if t - now > self.max_age:
             return "from_the_future"
         if self.last is not None and t < self.last:
-            return "restart" if steady - self.last_steady > self.outage else "out_of_order"
+            return "restart" if now < self.last else "out_of_order"
         return "ok"
 
-    def accept(self, t: float, steady: float) -> None:
-        self.last, self.last_steady = t, steady
+    def accept(self, t: float) -> None:
+        self.last = t
 
     def explain(self, kind: str, t: float, now: float) -> str:
         if kind == "out_of_order":
@@ -316,10 +319,10 @@ class StampGate:
                f"(max_input_age {self.max_age:g} s)"
 
 
-def declare_stamp_gate(parameters: Parameters, outage: float) -> StampGate:
+def declare_stamp_gate(parameters: Parameters) -> StampGate:
     age = parameters.declare("max_input_age", 0.25, "joint_states further than this from the node's clock "
-                             "(either way) are dropped as stale [s]", 1e-3, 3600.0)
-    return StampGate(age, outage)
+                             "(either way) are dropped as stale [s]", 1e-3, 3600.0, read_only=True)
+    return StampGate(age)
 
 
 def measured_joint_states(config, msg, log: ThrottledLog, topic: str = "joint_states"):

@@ -1,0 +1,393 @@
+"""Random bad inputs through the running nodes' interfaces (issue 6), while the loop runs in
+real time: malformed messages on every topic the suite listens to, SetScheme requests,
+parameter changes, and a flood of 1000 SetScheme requests per second. Hypothesis is the
+generator. Every message must be dropped and counted by kind (the nodes' ``/diagnostics``),
+every request answered with a reason, every parameter change accepted within its range or
+refused with one; no node may crash, and the loop must still control afterwards.
+
+About 12,000 inputs in all: 7,000 messages, 1,500 requests, 1,500 parameter changes, 2,000
+flooded requests.
+"""
+from __future__ import annotations
+
+import math
+import time
+from collections import Counter
+
+import pytest
+from builtin_interfaces.msg import Duration, Time
+from diagnostic_msgs.msg import DiagnosticArray
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from nao_coop_kinematics.config_io import load_table2
+from nao_coop_kinematics.schemes import SchemeError, SchemeTable
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
+from nao_coop_msgs.srv import SetScheme
+
+from ros.harness import Suite
+
+NAMES = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw",
+         "LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"]
+TABLE = SchemeTable(load_table2())
+LATCHED = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+GENERATOR = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck))
+# which running node drops what is sent on each topic
+LISTENERS = {"joint_states": ("kinematics", "controller", "scheme_manager"), "reference": ("controller", "scheme_manager"),
+             "controller/commands": ("sim_driver",), "actuation_scheme": ("kinematics", "controller", "sim_driver"),
+             "kinematics/joint_trajectory": ("kinematics",)}
+NODES = ("kinematics", "controller", "scheme_manager", "sim_driver")
+
+
+@pytest.fixture
+def suite(tmp_path):
+    s = Suite(tmp_path)
+    yield s
+    codes = s.close()
+    assert all(code == 0 for code in codes.values()), codes
+
+
+def start_realtime(suite: Suite):
+    """The suite in real time (the controller on the driver's stamps); the live status and the
+    latest /diagnostics of every node are recorded."""
+    status = suite.record(ControllerStatus, "controller/status", 2000)
+    joints = suite.record(JointState, "joint_states", 50)
+    diagnostics: dict[str, dict[str, str]] = {}
+
+    def on_diagnostics(msg: DiagnosticArray) -> None:
+        for item in msg.status:
+            diagnostics[item.name.rsplit("/", 1)[-1]] = {kv.key: kv.value for kv in item.values}
+    suite.probe.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 50)
+    for name in ("kinematics", "controller", "scheme_manager"):
+        suite.start("nao_coop_kinematics" if name == "kinematics" else "nao_coop_dynamics", name,
+                    "demo_moves:=0" if name == "kinematics" else "use_sim_time:=false")
+    suite.start("nao_coop_dynamics", "sim_driver", "start_subscribers:=4")  # the three nodes and the probe
+    suite.wait_for(lambda: sum(not s.stale_input for s in status) > 50, 90, "the loop under control")
+    return status, joints, diagnostics
+
+
+def dropped(diagnostics, node: str, topic: str) -> int:
+    return sum(int(v) for k, v in diagnostics.get(node, {}).items() if k.startswith(f"dropped {topic}/"))
+
+
+def kinds(diagnostics, node: str) -> set[str]:
+    return {k.split("/")[-1] for k in diagnostics.get(node, {}) if k.startswith("dropped ")}
+
+
+def now_seconds(suite) -> float:
+    return suite.probe.get_clock().now().nanoseconds * 1e-9
+
+
+def stamp_of(seconds: float) -> Time:
+    seconds = min(max(seconds, 0.0), 2.0e9)
+    return Time(sec=int(seconds), nanosec=int((seconds % 1) * 1e9) % 1_000_000_000)
+
+
+# ---------------------------------------------------------------------------- strategies
+bad_float = st.sampled_from([math.nan, math.inf, -math.inf])
+some_float = st.floats(-3, 3)
+
+
+@st.composite
+def damaged_names(draw):
+    """NAO's ten names with one or more of: one missing, one duplicated, one unknown."""
+    names = list(NAMES)
+    for defect in draw(st.lists(st.sampled_from(["missing", "duplicated", "unknown"]), min_size=1, max_size=3)):
+        k = draw(st.integers(0, len(names) - 1))
+        if defect == "missing" and len(names) > 1:
+            del names[k]
+        elif defect == "duplicated":
+            names.append(names[k])
+        else:
+            names[k] = draw(st.text(max_size=12).filter(lambda n: n not in NAMES))
+    if sorted(names) == sorted(NAMES):  # a duplicate then its removal gives the names back
+        names.append(names[0])
+    return names
+
+
+def fit(values, names, keep_length: bool):
+    """``values`` for ``names`` (cut or padded), or as they were: wrong_length is checked first."""
+    values = list(values)
+    return values if keep_length else (values + [0.0] * len(names))[:len(names)]
+
+
+@st.composite
+def bad_values(draw, names):
+    """Values for ``names``: the right number with a NaN or an infinity, or the wrong number."""
+    values = draw(st.lists(some_float, min_size=len(names), max_size=len(names)))
+    if draw(st.booleans()):
+        values[draw(st.integers(0, len(values) - 1))] = draw(bad_float)
+    else:
+        values = draw(st.lists(some_float, max_size=14).filter(lambda v: len(v) != len(names)))
+    return values
+
+
+@st.composite
+def bad_joint_state(draw, now, position):
+    """A JointState the nodes must drop: its fields damaged, or whole but stale, from the
+    future, or older than the last one (out of order)."""
+    msg = JointState(name=list(NAMES), position=list(position), velocity=[0.0] * 10)
+    defect = draw(st.sampled_from(["names", "position", "velocity", "stale", "future", "out_of_order"]))
+    t = now()
+    if defect == "names":
+        msg.name = draw(damaged_names())
+        keep = draw(st.booleans())
+        msg.position, msg.velocity = fit(msg.position, msg.name, keep), fit(msg.velocity, msg.name, keep)
+    elif defect in ("position", "velocity"):
+        setattr(msg, defect, draw(bad_values(msg.name)))
+    elif defect == "stale":
+        t -= draw(st.floats(1.0, 1e6))
+    elif defect == "future":
+        t += draw(st.floats(1.0, 1e6))
+    else:
+        t -= draw(st.floats(0.12, 0.2))  # within max_input_age, before the driver's last state
+    msg.header.stamp = stamp_of(t)
+    return msg
+
+
+@st.composite
+def bad_reference(draw, position):
+    msg = ClosedChainState(name=list(NAMES), position=list(position), velocity=[0.0] * 10, acceleration=[0.0] * 10)
+    field = draw(st.sampled_from(["name", "position", "velocity", "acceleration"]))
+    if field == "name":
+        msg.name = draw(damaged_names())
+        keep = draw(st.booleans())
+        for name in ("position", "velocity", "acceleration"):
+            setattr(msg, name, fit(getattr(msg, name), msg.name, keep))
+    else:
+        setattr(msg, field, draw(bad_values(msg.name)))
+    return msg
+
+
+@st.composite
+def bad_command(draw, last_stamp):
+    msg = EffortCommand(name=list(NAMES), effort=[0.0] * 10, scheme_sequence=0, joint_states_stamp=last_stamp())
+    defect = draw(st.sampled_from(["name", "effort", "sequence", "old"]))
+    if defect == "name":
+        msg.name = draw(damaged_names())
+        msg.effort = fit(msg.effort, msg.name, draw(st.booleans()))
+    elif defect == "effort":
+        msg.effort = draw(bad_values(msg.name))
+    elif defect == "sequence":
+        msg.scheme_sequence = draw(st.integers(1000, 2**31 - 1))
+    else:
+        msg.joint_states_stamp = stamp_of(draw(st.floats(0, 1.7e9)))
+    return msg
+
+
+def unparsable(text: str) -> bool:
+    try:
+        TABLE.parse(text)
+    except SchemeError:
+        return True
+    return False
+
+
+bad_mask = st.one_of(st.text(max_size=16), st.from_regex(r"[01]{0,6}-?[01]{0,6}", fullmatch=True)).filter(unparsable)
+
+
+@st.composite
+def bad_trajectory(draw, position):
+    """A goal the kinematics node must refuse: malformed, or a 3 rad move it cannot plan."""
+    names = list(NAMES)
+    positions = list(position)
+    seconds = 1.0
+    defect = draw(st.sampled_from(["names", "positions", "time", "long", "empty", "far"]))
+    if defect == "names":
+        names = draw(damaged_names())
+        # a goal may leave out passive joints: only a missing actuated one or a duplicate is bad
+        if len(set(names)) == len(names) and {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "LElbowYaw"} <= set(names):
+            names.append(names[0])
+        positions = positions[:len(names)] + [0.0] * (len(names) - len(positions))
+    elif defect == "positions":
+        positions = draw(bad_values(names))
+    elif defect == "time":
+        seconds = -draw(st.floats(0, 100))
+    elif defect == "long":
+        seconds = draw(st.floats(31, 2e9))
+    elif defect == "far":
+        positions[0] += 3.0
+    points = [] if defect == "empty" else [JointTrajectoryPoint(
+        positions=positions, time_from_start=Duration(sec=int(math.floor(seconds)),
+                                                      nanosec=int((seconds % 1) * 1e9) % 1_000_000_000))]
+    return JointTrajectory(joint_names=names, points=points)
+
+
+# ---------------------------------------------------------------------------- tests
+def test_random_bad_messages_are_dropped_and_counted(suite):
+    status, joints, diagnostics = start_realtime(suite)
+    publishers = {"joint_states": suite.probe.create_publisher(JointState, "joint_states", 100),
+                  "reference": suite.probe.create_publisher(ClosedChainState, "reference", 100),
+                  "controller/commands": suite.probe.create_publisher(EffortCommand, "controller/commands", 100),
+                  "actuation_scheme": suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED),
+                  "kinematics/joint_trajectory": suite.probe.create_publisher(JointTrajectory,
+                                                                              "kinematics/joint_trajectory", 100)}
+    for topic, publisher in publishers.items():
+        suite.wait_for(lambda p=publisher, t=topic: p.get_subscription_count() >= len(LISTENERS[t]), 30,
+                       f"the subscribers of {topic}")
+    suite.wait_for(lambda: set(NODES) <= set(diagnostics), 30, "diagnostics of every node")
+    before = {(node, topic): dropped(diagnostics, node, topic) for topic in LISTENERS for node in LISTENERS[topic]}
+    sent: Counter = Counter()
+    position = lambda: list(joints[-1].position)  # noqa: E731
+    last_stamp = lambda: joints[-1].header.stamp  # noqa: E731
+    messages = st.one_of(
+        st.tuples(st.just("joint_states"), bad_joint_state(lambda: now_seconds(suite), position())),
+        st.tuples(st.just("reference"), bad_reference(position())),
+        st.tuples(st.just("controller/commands"), bad_command(last_stamp)),
+        st.tuples(st.just("actuation_scheme"), st.builds(ActuationScheme, mask=bad_mask,
+                                                         sequence=st.integers(1000, 2**31 - 1))),
+        st.tuples(st.just("kinematics/joint_trajectory"), bad_trajectory(position())))
+
+    @settings(max_examples=7000, **GENERATOR)
+    @given(item=messages)
+    def send(item):
+        topic, msg = item
+        publishers[topic].publish(msg)
+        sent[topic] += 1
+        time.sleep(0.0005 if topic != "kinematics/joint_trajectory" else 0.005)  # a 3 rad goal is planned
+
+    send()
+    assert sum(sent.values()) == 7000 and set(sent) == set(LISTENERS)
+
+    def counted() -> dict:
+        return {(node, topic): dropped(diagnostics, node, topic) - before[node, topic]
+                for topic in LISTENERS for node in LISTENERS[topic]}
+    expected = {(node, topic): sent[topic] for topic in LISTENERS for node in LISTENERS[topic]}
+
+    def all_counted() -> bool:
+        # the driver may also drop a real command that came late on this loaded machine
+        # (old_command): every bad one counted, and perhaps a few more
+        got = counted()
+        return all(got[key] == n if key[1] != "controller/commands" else got[key] >= n for key, n in expected.items())
+    try:
+        suite.wait_for(all_counted, 60, "every bad message counted")
+    except AssertionError:
+        raise AssertionError(f"sent {dict(sent)}; counted {counted()}") from None
+    assert kinds(diagnostics, "controller") >= {"stale", "from_the_future", "out_of_order", "not_finite",
+                                                "wrong_length", "unknown_names", "missing_names", "duplicated_names"}
+    assert kinds(diagnostics, "kinematics") >= {"invalid", "unplannable", "bad_scheme"}
+    assert kinds(diagnostics, "sim_driver") >= {"wrong_sequence", "old_command", "not_finite", "bad_scheme"}
+    for node in NODES:  # throttled: a few lines per kind, each naming its reason, for 7,000 drops
+        log = suite.log(node)
+        assert "more since the last report" in log or node == "scheme_manager"
+        assert log.count("dropped") + log.count("refused") + log.count("ignored") < 200, node
+    # the loop never stopped: the controller kept commanding on the driver's states
+    count = len(status)
+    suite.wait_for(lambda: sum(not s.stale_input for s in status[count:]) > 20, 30, "control after the messages")
+    assert max(s.tracking_error for s in status[count:]) < 0.01
+
+
+def test_random_set_scheme_requests_are_answered_with_a_reason(suite):
+    status, joints, _ = start_realtime(suite)
+    client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
+    assert client.wait_for_service(timeout_sec=30)
+    answers: Counter = Counter()
+    requests = st.builds(
+        SetScheme.Request,
+        scheme=st.one_of(st.text(max_size=16), st.integers(-3, 120).map(str), st.sampled_from(["4", "41", "83", "23"]),
+                         st.from_regex(r"[01]{5}-[01]{5}", fullmatch=True),
+                         st.lists(st.sampled_from(NAMES + ["Bogus"]), max_size=5).map(",".join)),
+        strictness=st.one_of(st.integers(-2**31, 2**31 - 1), st.integers(-1, 3)),
+        activate_asap=st.booleans(),
+        timeout=st.builds(Duration, sec=st.integers(-5, 0), nanosec=st.integers(0, 300_000_000)))
+
+    @settings(max_examples=1500, **GENERATOR)
+    @given(request=requests)
+    def ask(request):
+        response = suite.call(client, request, timeout=10)
+        assert response.message, request  # a reason, always
+        assert response.ok == (not response.message.startswith("refused")), response.message
+        assert response.active.mask and TABLE.parse(response.active.mask)
+        answers["ok" if response.ok else response.message.split(":")[1].split()[0]] += 1
+
+    ask()
+    assert sum(answers.values()) == 1500 and answers["ok"] > 0 and len(answers) > 4, answers
+    count = len(status)
+    suite.wait_for(lambda: sum(not s.stale_input for s in status[count:]) > 20, 30, "control after the requests")
+
+
+PARAMETER_NAMES = {
+    "controller": ["kp", "kd", "rate", "stale_cycles", "reference_tolerance", "initial_scheme", "max_input_age",
+                   "grasp_nao", "use_sim_time"],
+    "kinematics": ["singularity_margin", "lookahead", "demo_offsets", "max_goal_duration", "rate"],
+    "scheme_manager": ["default_strictness", "default_timeout", "singularity_margin", "auto", "auto_threshold",
+                       "census_samples"],
+    "sim_driver": ["stale_damping", "command_timeout", "passive_viscous_friction", "mode", "rate"],
+}
+
+values = st.one_of(
+    st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=v),
+              st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-2, 2))),
+    st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_INTEGER, integer_value=v),
+              st.integers(-2**63, 2**63 - 1)),
+    st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=v), st.text(max_size=8)),
+    st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_BOOL, bool_value=v), st.booleans()),
+    st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=v),
+              st.lists(st.floats(allow_nan=True), max_size=12)),
+    st.just(ParameterValue(type=ParameterType.PARAMETER_NOT_SET)))
+
+
+def test_random_parameter_changes_are_validated(suite):
+    status, _, _ = start_realtime(suite)
+    clients = {node: suite.probe.create_client(SetParameters, f"{node}/set_parameters") for node in PARAMETER_NAMES}
+    outcomes: Counter = Counter()
+    changes = st.sampled_from(sorted(PARAMETER_NAMES)).flatmap(lambda node: st.tuples(
+        st.just(node), st.one_of(st.sampled_from(PARAMETER_NAMES[node]), st.text(min_size=1, max_size=8)), values))
+
+    @settings(max_examples=1500, **GENERATOR)
+    @given(change=changes)
+    def set_parameter(change):
+        node, name, value = change
+        result = suite.call(clients[node], SetParameters.Request(parameters=[Parameter(name=name, value=value)]),
+                            timeout=10).results[0]
+        outcomes[result.successful] += 1
+        if not result.successful:
+            assert result.reason, (node, name, value)
+        elif name in PARAMETER_NAMES[node] and value.type == ParameterType.PARAMETER_DOUBLE:
+            assert math.isfinite(value.double_value), (node, name, value)  # never a NaN gain
+
+    set_parameter()
+    assert sum(outcomes.values()) == 1500 and outcomes[True] > 0 and outcomes[False] > 0, outcomes
+    # whatever was accepted, the nodes are up and answer
+    for node, client in clients.items():
+        assert suite.call(client, SetParameters.Request(parameters=[]), timeout=10) is not None, node
+
+
+def test_a_flood_of_set_scheme_requests_is_answered(suite):
+    """1000 requests per second for 2 s, a mix of bad, no-op and real switches: each answered
+    within its timeout; the manager neither crashes nor hangs."""
+    status, _, _ = start_realtime(suite)
+    deep = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)  # this client takes 2000 answers at once
+    client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme", qos_profile=deep)
+    assert client.wait_for_service(timeout_sec=30)
+    texts = ["41", "4", "83", "111", "1111-00000", "RShoulderPitch", "", "61"]
+    futures, latencies = [], []
+    start = time.monotonic()
+    for k in range(2000):
+        request = SetScheme.Request(scheme=texts[k % len(texts)], strictness=k % 4, activate_asap=True)
+        request.timeout.nanosec = 500_000_000
+        future = client.call_async(request)
+        future.add_done_callback(lambda f, sent=time.monotonic(): latencies.append(time.monotonic() - sent))
+        futures.append(future)
+        time.sleep(max(0.0, start + (k + 1) * 1e-3 - time.monotonic()))
+    rate = 2000 / (time.monotonic() - start)
+    suite.wait_for(lambda: all(f.done() for f in futures), 120,
+                   lambda: f"every flooded request answered ({sum(f.done() for f in futures)} of 2000)")
+    responses = [f.result() for f in futures]
+    assert rate > 500, rate
+    # each answered within the timeout a client of this rate would give (10 s for 2000 queued)
+    assert len(latencies) == 2000 and max(latencies) < 10.0, max(latencies)
+    print(f"flood: {rate:.0f} requests/s, latency median {sorted(latencies)[1000] * 1e3:.1f} ms, "
+          f"max {max(latencies) * 1e3:.1f} ms")
+    assert all(r.message for r in responses)
+    assert sum(r.ok for r in responses) > 0 and sum(not r.ok for r in responses) > 0
+    # still in charge: a last request is answered at once
+    final = suite.call(client, SetScheme.Request(scheme="4", activate_asap=True), timeout=10)
+    assert final.message
+    count = len(status)
+    suite.wait_for(lambda: sum(not s.stale_input for s in status[count:]) > 20, 30, "control after the flood")
