@@ -160,6 +160,9 @@ def test_bad_parameter_at_start_is_a_clear_error(suite):
     assert "initial_scheme" in suite.log("manager") and "inadmissible" in suite.log("manager")
     process = suite.start("nao_coop_dynamics", "controller", "kp:=-3.0", label="controller")
     assert process.wait(timeout=60) != 0
+    process = suite.start("nao_coop_dynamics", "controller", "initial_scheme:=41", label="typed")  # an int
+    assert process.wait(timeout=60) == 2
+    assert "initial_scheme" in suite.log("typed") and "Traceback" not in suite.log("typed")
 
 
 def test_a_namespace_moves_the_whole_suite(suite):

@@ -17,7 +17,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.task import Future
 from sensor_msgs.msg import JointState
 
-from nao_coop_kinematics.census import census, sample_closed_configurations
+from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, REFERENCE, STREAM, Health, Parameters, ThrottledLog,
@@ -63,10 +63,8 @@ class SchemeManager(Node):
             raise ValueError(f"initial_scheme: {error}") from None
         model, _ = grasped_suite_model(self.config, grasp, mass, sides)
         self.dynamics = ClosedLoopDynamics(model)
-        base = build_model(self.config)
-        samples = sample_closed_configurations(base, self.config.lower_mdh, self.config.upper_mdh,
-                                               p.get("census_samples"), 0)
-        self.verdicts = {v.scheme: v for v in census(samples, all_schemes())}
+        self.verdicts = admissibility(build_model(self.config), self.config.lower_mdh, self.config.upper_mdh,
+                                      p.get("census_samples"))
         self.admissible = {s for s, v in self.verdicts.items() if v.admissible}
         if scheme not in self.admissible:
             raise ValueError(f"initial_scheme: {scheme} is inadmissible")

@@ -76,3 +76,13 @@ def sample_closed_configurations(model: pin.Model, lower: np.ndarray, upper: np.
         q = random_grasp(lower, upper, rng)
         samples.append((ClosedChain(with_grasp(model, q, None)), q))
     return samples
+
+
+def admissibility(model: pin.Model, lower: np.ndarray, upper: np.ndarray, samples: int = 30, seed: int = 0
+                  ) -> dict[Scheme, SchemeVerdict]:
+    """The verdict of every four-joint scheme over ``samples`` random closed configurations
+    (the scheme manager's and the kinematics node's: same samples, same verdicts)."""
+    from .schemes import all_schemes
+
+    return {v.scheme: v for v in census(sample_closed_configurations(model, lower, upper, samples, seed),
+                                        all_schemes())}

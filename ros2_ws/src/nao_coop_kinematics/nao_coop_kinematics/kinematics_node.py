@@ -11,11 +11,14 @@
 """
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
+from .census import admissibility
 from .closure import ClosedChain, dependent_sigma
 from .config_io import load_robot_config, load_table2
 from .model import build_model, with_grasp
@@ -26,6 +29,7 @@ from .schemes import SchemeTable
 from .singularities import analyze
 from .timeline import Timeline
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
+from nao_coop_msgs.srv import SetScheme
 
 
 class Kinematics(Node):
@@ -48,6 +52,10 @@ class Kinematics(Node):
                                     0, 1000, read_only=True)
         # a goal is planned whole on arrival: its length bounds the planning time and memory
         p.declare("max_goal_duration", 30.0, "longest joint_trajectory goal accepted [s]", 0.01, 3600.0)
+        p.declare("auto_scheme", False, "a goal the active scheme cannot follow (a singularity on the way) is "
+                  "planned under another admissible cooperative scheme, switched to before the goal starts")
+        p.declare("auto_search_time", 0.08, "automatic mode: longest search for that scheme [s] (the reference "
+                  "streams ahead by lookahead samples meanwhile)", 0.0, 10.0)
         grasp, _, _ = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config = load_robot_config()
@@ -56,7 +64,11 @@ class Kinematics(Node):
         self.health = Health(self, self.log)
         self.follower = SchemeFollower(p, self.table, self.config.joint_names, self.log)
         q_grasp = self.config.from_nao(np.asarray(grasp, float))
-        self.chain = ClosedChain(with_grasp(build_model(self.config), q_grasp, None))
+        base = build_model(self.config)
+        self.chain = ClosedChain(with_grasp(base, q_grasp, None))
+        verdicts = admissibility(base, self.config.lower_mdh, self.config.upper_mdh)
+        self.cooperative = sorted(s for s, v in verdicts.items() if v.admissible and s.cooperative)
+        self.set_scheme = self.create_client(SetScheme, "scheme_manager/set_scheme")
         self.q_grasp = q_grasp
         self.timeline = Timeline(q_grasp)
         self.dt = 1.0 / self.rate
@@ -87,9 +99,9 @@ class Kinematics(Node):
             start += path.duration
             q = path.q[-1]
 
-    def _plan(self, q_start, goal, duration):
-        return plan_path(self.chain, self.follower.scheme, q_start, goal, duration, self.dt, self.config.lower_mdh,
-                         self.config.upper_mdh, self.params.get("singularity_margin"))
+    def _plan(self, q_start, goal, duration, scheme=None):
+        return plan_path(self.chain, scheme or self.follower.scheme, q_start, goal, duration, self.dt,
+                         self.config.lower_mdh, self.config.upper_mdh, self.params.get("singularity_margin"))
 
     def on_trajectory(self, msg: JointTrajectory) -> None:
         if not msg.points:
@@ -107,6 +119,9 @@ class Kinematics(Node):
             problems.append(f"{len(point.positions)} positions for {len(names)} joint names")
         if missing:
             problems.append(f"the actuated joints {missing} of {self.follower.scheme} are missing")
+        unknown = [n for n in names if n not in self.config.joint_names]
+        if unknown:
+            problems.append(f"unknown joint names {unknown}")
         if not duration > 0:
             problems.append("time_from_start of the last point must be positive")
         elif duration > self.params.get("max_goal_duration"):
@@ -119,19 +134,72 @@ class Kinematics(Node):
             return
         goal_nao = np.zeros(10)
         for name, value in zip(names, point.positions):
-            if name in self.config.joint_names:
-                goal_nao[self.config.joint_names.index(name)] = value
-        act = self.follower.scheme.act_index
-        goal = self.config.from_nao(goal_nao)[act]
+            goal_nao[self.config.joint_names.index(name)] = value
+        given = {self.config.joint_names.index(name) for name in names}
+        goal = self.config.from_nao(goal_nao)
         now = self.now_time()
         start = max(now, self.timeline.end_time or now)
         try:
-            path = self._plan(self.timeline.end_configuration(), goal, duration)
+            path = self._plan(self.timeline.end_configuration(), goal[self.follower.scheme.act_index], duration)
         except PlanningError as error:
-            self.log.warn("kinematics/joint_trajectory/unplannable", f"joint_trajectory refused: {error}")
+            if self.params.get("auto_scheme"):
+                self.cross(goal, given, duration, error)
+            else:
+                self.log.warn("kinematics/joint_trajectory/unplannable", f"joint_trajectory refused: {error}")
             return
         self.timeline.append(start, path)
         self.get_logger().info(f"joint_trajectory accepted: {duration:.2f} s from t = {start:.2f} s")
+
+    def cross(self, goal: np.ndarray, given: set[int], duration: float, error: PlanningError) -> None:
+        """Automatic mode: the goal under another admissible cooperative scheme whose actuated
+        joints it gives, planned with the same checks (margin, ranges, branch); that scheme is
+        requested from the scheme manager (STRICT: it checks the pose and the torques) and the
+        goal starts once it is applied. A refused switch moves on to the next scheme."""
+        active = self.follower.scheme
+        # the schemes sharing most actuated joints with the active one first: the least change
+        candidates = sorted((s for s in self.cooperative if s != active and set(s.act_index) <= given),
+                            key=lambda s: (-len(set(s.actuated) & set(active.actuated)), s.mask))
+        deadline = time.monotonic() + self.params.get("auto_search_time")
+        self._search(candidates, goal, duration, error, self.timeline.end_configuration(),
+                     len(self.timeline.segments), deadline, [])
+
+    def _search(self, candidates, goal, duration, error, q_from, version, deadline, refusals) -> None:
+        while candidates and time.monotonic() <= deadline + 0.5 * len(refusals):  # each refusal: a new budget
+            scheme, candidates = candidates[0], candidates[1:]
+            try:
+                path = self._plan(q_from, goal[scheme.act_index], duration, scheme)
+            except PlanningError:
+                continue
+            if not self.set_scheme.service_is_ready():
+                refusals.append("no scheme manager")
+                break
+            request = SetScheme.Request(scheme=scheme.mask, strictness=SetScheme.Request.STRICT, activate_asap=True)
+            future = self.set_scheme.call_async(request)
+            future.add_done_callback(lambda f: self._crossed(f, scheme, path, (candidates, goal, duration, error,
+                                                                               q_from, version, deadline, refusals)))
+            self.get_logger().info(f"joint_trajectory: not followable under {self.follower.scheme} ({error}); "
+                                   f"planned under {scheme}, switching")
+            return
+        self.log.warn("kinematics/joint_trajectory/unplannable",
+                      f"joint_trajectory refused: {error}; no other admissible scheme takes it"
+                      + (f" (switches refused: {'; '.join(refusals)})" if refusals else ""))
+
+    def _crossed(self, future, scheme, path, search) -> None:
+        candidates, goal, duration, error, q_from, version, deadline, refusals = search
+        response = future.result()
+        if not response.ok:
+            self._search(candidates, goal, duration, error, q_from, version, deadline,
+                         refusals + [f"{scheme}: {response.message}"])
+            return
+        if len(self.timeline.segments) != version or not np.array_equal(self.timeline.end_configuration(), q_from):
+            self.log.warn("kinematics/joint_trajectory/superseded",
+                          "joint_trajectory dropped: another goal came first while the scheme was switched")
+            return
+        now = self.now_time()
+        start = max(now, self.timeline.end_time or now)
+        self.timeline.append(start, path)
+        self.get_logger().info(f"joint_trajectory accepted under {scheme}: {path.duration:.2f} s from "
+                               f"t = {start:.2f} s ({response.message})")
 
     def now_time(self) -> float:
         if self.t0 is None:

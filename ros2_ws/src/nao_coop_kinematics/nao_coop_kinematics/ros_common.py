@@ -23,7 +23,10 @@ LATCHED_IN = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, r
                         history=HistoryPolicy.KEEP_LAST)
 # Streams: reliable, a few samples of slack (the controller buffers the reference).
 STREAM = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-REFERENCE = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+# The reference: kept for late joiners too (a controller matched after the first samples
+# were streamed would otherwise wait for them forever in lock-step, where time stands still).
+REFERENCE = QoSProfile(depth=200, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE,
+                       history=HistoryPolicy.KEEP_LAST)
 
 
 class Parameters:
@@ -65,7 +68,10 @@ class Parameters:
             return None
 
         self.checks[name] = check
-        self.node.declare_parameter(name, default, descriptor)
+        try:
+            self.node.declare_parameter(name, default, descriptor)
+        except rclpy.exceptions.ParameterException as error:  # e.g. a params file with 31 for "31"
+            raise ValueError(f"parameter {name}: {error}") from None
         problem = check(self.get(name))
         if problem:
             raise ValueError(f"parameter {problem}")

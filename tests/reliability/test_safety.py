@@ -1,0 +1,147 @@
+"""Physical safety (issue 6): a goal through a singularity of the active scheme is refused,
+or, in automatic mode, crossed under a scheme regular along it; torques never exceed the
+peak torque; a closure failure holds the last safe state."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from builtin_interfaces.msg import Duration
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from nao_coop_dynamics.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.control import computed_torque
+from nao_coop_dynamics.suite import grasped_suite_model, load_suite
+from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.reference import PlanningError, plan_path
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
+
+from ros.harness import Suite
+
+GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml
+CONFIG, TABLE = load_suite()
+MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
+# Under 10100-00110 (Table 2 no. 37) the move from the grasp to this configuration comes
+# within 8.9e-3 of a singularity (margin 1e-2); under 11100-00100 (no. 4) it does not: the
+# goal was reached under no. 4, and no. 37 found among the schemes that fail, by a random search
+ACTIVE = TABLE.parse("10100-00110")
+GOAL_NAO = [0.2034, -0.3133, 1.0033, 0.9926, 0.1629, 0.6033, 0.1602, -1.4751, -1.2594, 0.0627]
+
+
+@pytest.fixture
+def suite(tmp_path):
+    s = Suite(tmp_path)
+    yield s
+    codes = s.close()
+    assert all(code == 0 for code in codes.values()), codes
+
+
+def singular_goal_nao() -> list[float]:
+    """The goal, checked: refused under the active scheme for a singularity, fine under no. 4."""
+    chain = ClosedChain(MODEL)
+    goal = CONFIG.from_nao(np.array(GOAL_NAO))
+    args = (0.01, CONFIG.lower_mdh, CONFIG.upper_mdh, 1e-2)
+    with pytest.raises(PlanningError, match="singularity of 10100-00110"):
+        plan_path(chain, ACTIVE, Q_GRASP, goal[ACTIVE.act_index], 1.0, *args)
+    regular = TABLE.parse("4")
+    plan_path(chain, regular, Q_GRASP, goal[regular.act_index], 1.0, *args)
+    return GOAL_NAO
+
+
+def run_goal(suite, auto: bool):
+    applied = suite.record(ActuationScheme, "sim_driver/applied_scheme", 50)
+    reference = suite.record(ClosedChainState, "reference", 2000)
+    joints = suite.record(JointState, "joint_states", 200)
+    common = ("initial_scheme:=10100-00110",)
+    suite.start("nao_coop_dynamics", "scheme_manager", *common)
+    suite.start("nao_coop_kinematics", "kinematics", *common, "demo_moves:=0", f"auto_scheme:={str(auto).lower()}")
+    suite.start("nao_coop_dynamics", "controller", *common)
+    suite.start("nao_coop_dynamics", "sim_driver", *common, "start_subscribers:=4")
+    suite.wait_for(lambda: len(joints) > 50, 90, "the loop running")
+    publisher = suite.probe.create_publisher(JointTrajectory, "kinematics/joint_trajectory", 10)
+    suite.wait_for(lambda: publisher.get_subscription_count() > 0, 30, "the kinematics node's subscription")
+    goal = singular_goal_nao()
+    publisher.publish(JointTrajectory(joint_names=CONFIG.joint_names, points=[
+        JointTrajectoryPoint(positions=goal, time_from_start=Duration(sec=1))]))
+    return applied, reference, joints, goal
+
+
+def test_a_goal_through_a_singularity_is_refused(suite):
+    applied, _, joints, _ = run_goal(suite, auto=False)
+    suite.wait_for(lambda: "refused" in suite.log("kinematics"), 30, "the refusal")
+    assert "singularity of 10100-00110" in suite.log("kinematics")
+    time.sleep(0.5)
+    assert {a.mask for a in applied} == {"10100-00110"}  # nothing switched, nothing moved
+    recent = np.array([m.position for m in joints[-20:]])
+    assert np.abs(recent - recent[0]).max() < 1e-3
+
+
+def test_automatic_mode_crosses_it_under_a_regular_scheme(suite):
+    applied, reference, joints, goal = run_goal(suite, auto=True)
+    suite.wait_for(lambda: "accepted under" in suite.log("kinematics"), 60, "the goal accepted under another scheme")
+    log = suite.log("kinematics")
+    assert "not followable under 10100-00110" in log and "switching" in log
+    new = [a for a in applied if a.mask != "10100-00110"]
+    assert new, "the driver applied another scheme"
+    scheme = TABLE.parse(new[-1].mask)
+    # the goal is reached; every reference sample of the move keeps the margin of the new scheme
+    suite.wait_for(lambda: np.abs(np.array(joints[-1].position) - goal).max() < 0.02, 60, "the goal reached")
+    moving = [r for r in reference if r.scheme_sequence == new[-1].sequence and max(map(abs, r.velocity)) > 1e-6]
+    assert moving and min(r.min_singular_value for r in moving) >= 1e-2, scheme
+    assert "refused" not in log
+
+
+@settings(max_examples=300, deadline=None)
+@given(error=st.lists(st.floats(-0.5, 0.5), min_size=10, max_size=10),
+       rate=st.lists(st.floats(-20, 20), min_size=10, max_size=10), gain=st.floats(0, 1e5))
+def test_the_commanded_torque_never_exceeds_the_peak_torque(error, rate, gain):
+    """Whatever the tracking error, rates and gains, the command is within the peak torque
+    (or zero when singular), and saturation is reported where it clamps."""
+    dynamics = ClosedLoopDynamics(MODEL)
+    scheme = TABLE.parse("4")
+    q_ref = Q_GRASP
+    out = computed_torque(dynamics, scheme, Q_GRASP, np.zeros(10), q_ref + np.array(error), np.array(rate),
+                          np.zeros(10), gain, gain / 10, CONFIG.peak_torque)
+    assert np.all(np.abs(out.tau) <= CONFIG.peak_torque + 1e-12)
+    assert np.all(out.tau[scheme.dep_index] == 0.0)
+    if out.saturated.any():
+        assert np.allclose(np.abs(out.tau[out.saturated]), CONFIG.peak_torque[out.saturated])
+
+
+def test_a_closure_failure_holds_the_last_safe_state(suite):
+    """The kinematics node given actuated joints the chain cannot close at: the status says
+    so, nothing is published as valid, the last solution is kept and used again after."""
+    status = suite.record(KinematicsStatus, "kinematics/status", 100)
+    passive = suite.record(JointState, "passive_joint_states", 100)
+    suite.start("nao_coop_kinematics", "kinematics", "demo_moves:=0")
+    publisher = suite.probe.create_publisher(JointState, "joint_states", 10)
+    suite.wait_for(lambda: publisher.get_subscription_count() > 0, 30, "the kinematics node's subscription")
+
+    def send(position):
+        msg = JointState(name=CONFIG.joint_names, position=list(position), velocity=[0.0] * 10)
+        msg.header.stamp = suite.probe.get_clock().now().to_msg()
+        publisher.publish(msg)
+
+    for _ in range(5):  # the grasp itself: valid
+        send(GRASP)
+        time.sleep(0.05)
+    suite.wait_for(lambda: any(s.valid for s in status), 30, "a valid solution")
+    valid_before = len(passive)
+    far = list(GRASP)
+    far[1] += 1.5  # the right shoulder roll 1.5 rad out: the hands cannot keep the object
+    for _ in range(5):
+        send(far)
+        time.sleep(0.05)
+    suite.wait_for(lambda: any(not s.valid and "closure" in s.message for s in status), 30, "an invalid status")
+    time.sleep(0.2)
+    assert len(passive) == valid_before  # nothing published as valid
+    for _ in range(5):
+        send(GRASP)
+        time.sleep(0.05)
+    suite.wait_for(lambda: len(passive) > valid_before, 30, "valid again")
+    assert status[-1].valid and status[-1].closure_residual < 1e-10
+    assert "passive joints not valid" in suite.log("kinematics")
