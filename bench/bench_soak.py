@@ -79,8 +79,14 @@ def main() -> None:
                 command += ["-p", item]
             processes[name] = subprocess.Popen(command, env=env, stdout=open(work / f"{name}.log", "w"),
                                                stderr=subprocess.STDOUT)
-            if name == "recorder":
-                time.sleep(2.0)
+            if name == "kinematics":
+                # the driver's first step waits for its own subscribers only: let the other
+                # matches (the recorder with every publisher) settle first
+                deadline = time.monotonic() + 60
+                while time.monotonic() < deadline and not {"recorder", "scheme_manager", "controller",
+                                                            "kinematics"} <= set(probe.get_node_names()):
+                    rclpy.spin_once(probe, timeout_sec=0.1)
+                time.sleep(3.0)
         deadline = time.monotonic() + 60
         while not joints and time.monotonic() < deadline:
             rclpy.spin_once(probe, timeout_sec=0.1)
@@ -131,7 +137,7 @@ def main() -> None:
         rclpy.try_shutdown()
 
     published: dict[str, int] = {}
-    for name, _ in NODES:
+    for _, name in NODES:
         for topic, count in re.findall(r"published (\S+) (\d+)", (work / f"{name}.log").read_text()):
             published[topic] = published.get(topic, 0) + int(count)
     contents = verify(bag)

@@ -31,7 +31,8 @@ SUITE_TYPES = {
     "sim_driver/applied_scheme": "nao_coop_msgs/msg/ActuationScheme",
     "kinematics/status": "nao_coop_msgs/msg/KinematicsStatus", "/clock": "rosgraph_msgs/msg/Clock",
 }
-LATCHED_TOPICS = {"actuation_scheme", "sim_driver/applied_scheme"}
+# offered transient-local: subscribed so too, so that a late match still gets the history
+LATCHED_TOPICS = {"actuation_scheme", "sim_driver/applied_scheme", "reference"}
 SUITE_TOPICS = list(SUITE_TYPES)
 
 
