@@ -11,23 +11,16 @@ against what the nodes published (each prints its counts at shutdown; goal: noth
 from __future__ import annotations
 
 import argparse
-import os
 import pathlib
-import random
 import re
 import shutil
-import signal
-import subprocess
 import tempfile
 import time
 
 from common import write
+from processes import Processes
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-INSTALL = ROOT / "ros2_ws" / "install"
-NODES = [("nao_coop_dynamics", "recorder"), ("nao_coop_dynamics", "scheme_manager"),
-         ("nao_coop_dynamics", "controller"), ("nao_coop_kinematics", "kinematics"),
-         ("nao_coop_dynamics", "sim_driver")]
+NODES = ["recorder", "scheme_manager", "controller", "kinematics", "sim_driver"]
 
 
 def rss_kib(pid: int) -> int:
@@ -54,10 +47,8 @@ def main() -> None:
 
     work = pathlib.Path(tempfile.mkdtemp(prefix="nao_coop_soak_"))
     bag = work / "soak"
-    env = dict(os.environ, PYTHONUNBUFFERED="1", ROS_DOMAIN_ID=str(random.randint(1, 101)),
-               ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
-    processes: dict[str, subprocess.Popen] = {}
+    suite = Processes(work)
+    processes = suite.running
     overrides = {"recorder": [f"output:={bag}"], "kinematics": ["demo_moves:=0"],
                  "sim_driver": ["start_subscribers:=5"]}
     rclpy.init()
@@ -72,13 +63,8 @@ def main() -> None:
     memory: dict[str, list[tuple[float, int]]] = {}
     switches = {"ok": 0, "refused": 0}
     try:
-        for package, name in NODES:
-            command = [str(INSTALL / package / "lib" / package / name), "--ros-args", "--params-file",
-                       str(ROOT / "config" / "suite.yaml")]
-            for item in overrides.get(name, []):
-                command += ["-p", item]
-            processes[name] = subprocess.Popen(command, env=env, stdout=open(work / f"{name}.log", "w"),
-                                               stderr=subprocess.STDOUT)
+        for name in NODES:
+            suite.start(name, *overrides.get(name, []))
             if name == "kinematics":
                 # the driver's first step waits for its own subscribers only: let the other
                 # matches (the recorder with every publisher) settle first
@@ -124,21 +110,15 @@ def main() -> None:
     finally:
         # publishers first, the recorder last (it drains what is in flight)
         for name in ("sim_driver", "kinematics", "controller", "scheme_manager", "recorder"):
-            process = processes.get(name)
-            if process is not None and process.poll() is None:
-                if name == "recorder":
-                    time.sleep(1.0)
-                process.send_signal(signal.SIGINT)
-                try:
-                    process.wait(timeout=30)
-                except subprocess.TimeoutExpired:
-                    process.kill()
+            if name == "recorder":
+                time.sleep(1.0)
+            suite.stop(name)
         probe.destroy_node()
         rclpy.try_shutdown()
 
     published: dict[str, int] = {}
-    for _, name in NODES:
-        for topic, count in re.findall(r"published (\S+) (\d+)", (work / f"{name}.log").read_text()):
+    for name in NODES:
+        for topic, count in re.findall(r"published (\S+) (\d+)", suite.log(name)):
             published[topic] = published.get(topic, 0) + int(count)
     contents = verify(bag)
     recorded = {topic: contents.counts.get(topic, 0) for topic in published if topic != "/diagnostics"}
