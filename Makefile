@@ -3,13 +3,14 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test demo bench freeze clean
+.PHONY: help setup build test demo bench soak freeze clean
 
 help:
 	@echo "make setup   install everything (.venv, ROS 2 wheels, colcon build)"
 	@echo "make test    run the whole test suite"
 	@echo "make demo    the main job"
 	@echo "make bench   run the benchmarks (print and write JSON to bench/results/)"
+	@echo "make soak    the 10-minute soak of the whole suite (bench/bench_soak.py)"
 	@echo "make clean   remove the colcon build (keeps .venv)"
 
 setup:
@@ -27,7 +28,10 @@ demo:
 	@source setup.bash && tools/demo.sh
 
 bench:
-	@source setup.bash && for b in bench/bench_*.py; do python "$$b" || exit 1; done
+	@source setup.bash && for b in bench/bench_*.py; do [ "$$b" = bench/bench_soak.py ] || python "$$b" || exit 1; done
+
+soak:
+	@source setup.bash && python bench/bench_soak.py
 
 # Regenerate requirements.txt from the current .venv.
 freeze:

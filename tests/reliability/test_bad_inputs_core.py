@@ -2,7 +2,7 @@
 joint state by name, a scheme request, a config mapping. Each must be accepted or refused
 with its own error type and a reason; nothing else may escape. Three properties, 3,400
 examples each (about 10,000 inputs; some damaged-config draws miss the tree and are skipped).
-The same through the running nodes' interfaces is still to come (issue 6)."""
+The same through the running nodes' interfaces: test_bad_inputs_nodes.py."""
 from __future__ import annotations
 
 import pathlib

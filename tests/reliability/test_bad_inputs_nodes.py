@@ -222,7 +222,7 @@ def bad_trajectory(draw, position):
 def test_random_bad_messages_are_dropped_and_counted(suite):
     status, joints, diagnostics = start_realtime(suite)
     publishers = {"joint_states": suite.probe.create_publisher(JointState, "joint_states", 100),
-                  "reference": suite.probe.create_publisher(ClosedChainState, "reference", 100),
+                  "reference": suite.probe.create_publisher(ClosedChainState, "reference", LATCHED),
                   "controller/commands": suite.probe.create_publisher(EffortCommand, "controller/commands", 100),
                   "actuation_scheme": suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED),
                   "kinematics/joint_trajectory": suite.probe.create_publisher(JointTrajectory,

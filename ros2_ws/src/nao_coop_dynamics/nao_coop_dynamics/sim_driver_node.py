@@ -6,6 +6,8 @@ viscous friction there). Joint modes follow the switch protocol: a new scheme an
 ``actuation_scheme`` is applied exactly when the first command carrying its sequence
 arrives, and announced on ``sim_driver/applied_scheme``. Commands for any other sequence
 are never applied. Publishes ``joint_states`` (position, velocity, effort) at ``rate``.
+Without fresh commands: zero motor torque with joint damping, integrated in substeps of at
+most ``free_substep`` (the free chain has a fast mode a 10 ms RK4 step cannot follow).
 
 Modes: ``realtime`` (a wall-clock timer) or ``lockstep`` (each step waits for the command
 computed from the previous joint_states; simulated time on ``/clock``), for deterministic tests.

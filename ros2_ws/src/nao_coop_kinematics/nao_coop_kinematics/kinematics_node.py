@@ -3,7 +3,8 @@
 - Streams ``reference`` (ClosedChainState): one sample per control step, stamped with the
   time it is for, ``lookahead`` steps ahead of the measured time; the demo trajectory from
   parameters, then goals from ``kinematics/joint_trajectory`` (refused with a logged reason
-  when they cannot be followed under the active scheme).
+  when they cannot be followed under the active scheme; with ``auto_scheme``, planned under
+  another admissible cooperative scheme, switched to through the scheme manager first).
 - On every ``joint_states``: solves the closure from the measured actuated joints, publishes
   ``passive_joint_states`` and ``kinematics/status`` (disagreement with the measured passive
   joints; a closure failure or a near-singular pose is flagged with the nearest singularity
