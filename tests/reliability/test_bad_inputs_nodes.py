@@ -11,9 +11,11 @@ flooded requests.
 from __future__ import annotations
 
 import math
+import re
 import time
 from collections import Counter
 
+import numpy as np
 import pytest
 from builtin_interfaces.msg import Duration, Time
 from diagnostic_msgs.msg import DiagnosticArray
@@ -272,10 +274,15 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
                                                 "wrong_length", "unknown_names", "missing_names", "duplicated_names"}
     assert kinds(diagnostics, "kinematics") >= {"invalid", "unplannable", "bad_scheme"}
     assert kinds(diagnostics, "sim_driver") >= {"wrong_sequence", "old_command", "not_finite", "bad_scheme"}
-    for node in NODES:  # throttled: a few lines per kind, each naming its reason, for 7,000 drops
+    for node in NODES:  # throttled: a line per kind at most every 2 s, naming its reason
         log = suite.log(node)
         assert "more since the last report" in log or node == "scheme_manager"
-        assert log.count("dropped") + log.count("refused") + log.count("ignored") < 200, node
+        times: dict[str, list[float]] = {}
+        for stamp_text, kind in re.findall(r"\[(\d+\.\d+)\] \[\w+\]: \[([\w/]+)\] ", log):
+            times.setdefault(kind, []).append(float(stamp_text))
+        assert times, node
+        for kind, seen in times.items():
+            assert min(np.diff(seen), default=2.0) > 1.95, (node, kind, seen)
     # the loop never stopped: the controller kept commanding on the driver's states
     count = len(status)
     suite.wait_for(lambda: sum(not s.stale_input for s in status[count:]) > 20, 30, "control after the messages")
