@@ -10,6 +10,7 @@ import pytest
 from builtin_interfaces.msg import Duration
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -18,18 +19,19 @@ from nao_coop_dynamics.control import computed_torque
 from nao_coop_dynamics.suite import grasped_suite_model, load_suite
 from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.reference import PlanningError, plan_path
-from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, KinematicsStatus
 
 from ros.harness import Suite
 
 GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml
 CONFIG, TABLE = load_suite()
 MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
-# Under 10100-00110 (Table 2 no. 37) the move from the grasp to this configuration comes
-# within 8.9e-3 of a singularity (margin 1e-2); under 11100-00100 (no. 4) it does not: the
-# goal was reached under no. 4, and no. 37 found among the schemes that fail, by a random search
-ACTIVE = TABLE.parse("10100-00110")
-GOAL_NAO = [0.2034, -0.3133, 1.0033, 0.9926, 0.1629, 0.6033, 0.1602, -1.4751, -1.2594, 0.0627]
+# Under 10101-00010 the move from the grasp to this configuration comes nearer a singularity
+# than the margin (1e-2); under 11100-00100 (no. 4) it does not, and under 10001-10010, the
+# scheme the kinematics node finds first, it needs at most 0.42 x the peak torque. Found by a
+# random search from the grasp (goals reached under no. 4).
+ACTIVE = TABLE.parse("10101-00010")
+GOAL_NAO = [-0.07915, 0.09674, 0.90414, 0.37293, 0.18131, 0.40324, 0.59659, -1.09762, -0.95666, -0.49071]
 
 
 @pytest.fixture
@@ -45,7 +47,7 @@ def singular_goal_nao() -> list[float]:
     chain = ClosedChain(MODEL)
     goal = CONFIG.from_nao(np.array(GOAL_NAO))
     args = (0.01, CONFIG.lower_mdh, CONFIG.upper_mdh, 1e-2)
-    with pytest.raises(PlanningError, match="singularity of 10100-00110"):
+    with pytest.raises(PlanningError, match="singularity of 10101-00010"):
         plan_path(chain, ACTIVE, Q_GRASP, goal[ACTIVE.act_index], 1.0, *args)
     regular = TABLE.parse("4")
     plan_path(chain, regular, Q_GRASP, goal[regular.act_index], 1.0, *args)
@@ -53,15 +55,17 @@ def singular_goal_nao() -> list[float]:
 
 
 def run_goal(suite, auto: bool):
-    applied = suite.record(ActuationScheme, "sim_driver/applied_scheme", 50)
+    applied = suite.record(ActuationScheme, "sim_driver/applied_scheme",
+                           QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL))  # the initial one too
     reference = suite.record(ClosedChainState, "reference", 2000)
     joints = suite.record(JointState, "joint_states", 200)
-    common = ("initial_scheme:=10100-00110",)
-    suite.start("nao_coop_dynamics", "scheme_manager", *common)
-    suite.start("nao_coop_kinematics", "kinematics", *common, "demo_moves:=0", f"auto_scheme:={str(auto).lower()}")
-    suite.start("nao_coop_dynamics", "controller", *common)
-    suite.start("nao_coop_dynamics", "sim_driver", *common, "start_subscribers:=4")
-    suite.wait_for(lambda: len(joints) > 50, 90, "the loop running")
+    # lock-step: deterministic (in real time a late command on this shared machine may leave
+    # the free chain damped for a moment, from which a scheme near its torque limits may not
+    # recover: that is the driver's and the scheme's business, not what is tested here)
+    common = ("initial_scheme:=10101-00010",)
+    suite.lockstep("kinematics", "controller", "scheme_manager",
+                   node_args=(*common, "demo_moves:=0", f"auto_scheme:={str(auto).lower()}"), driver_args=common)
+    suite.wait_for(lambda: len({m.header.stamp.nanosec for m in joints}) > 50, 90, "the loop running")
     publisher = suite.probe.create_publisher(JointTrajectory, "kinematics/joint_trajectory", 10)
     suite.wait_for(lambda: publisher.get_subscription_count() > 0, 30, "the kinematics node's subscription")
     goal = singular_goal_nao()
@@ -73,9 +77,9 @@ def run_goal(suite, auto: bool):
 def test_a_goal_through_a_singularity_is_refused(suite):
     applied, _, joints, _ = run_goal(suite, auto=False)
     suite.wait_for(lambda: "refused" in suite.log("kinematics"), 30, "the refusal")
-    assert "singularity of 10100-00110" in suite.log("kinematics")
+    assert "singularity of 10101-00010" in suite.log("kinematics")
     time.sleep(0.5)
-    assert {a.mask for a in applied} == {"10100-00110"}  # nothing switched, nothing moved
+    assert {a.mask for a in applied} == {"10101-00010"}  # nothing switched, nothing moved
     recent = np.array([m.position for m in joints[-20:]])
     assert np.abs(recent - recent[0]).max() < 1e-3
 
@@ -84,12 +88,16 @@ def test_automatic_mode_crosses_it_under_a_regular_scheme(suite):
     applied, reference, joints, goal = run_goal(suite, auto=True)
     suite.wait_for(lambda: "accepted under" in suite.log("kinematics"), 60, "the goal accepted under another scheme")
     log = suite.log("kinematics")
-    assert "not followable under 10100-00110" in log and "switching" in log
-    new = [a for a in applied if a.mask != "10100-00110"]
+    assert "not followable under 10101-00010" in log and "switching" in log
+    new = [a for a in applied if a.mask != "10101-00010"]
     assert new, "the driver applied another scheme"
     scheme = TABLE.parse(new[-1].mask)
     # the goal is reached; every reference sample of the move keeps the margin of the new scheme
-    suite.wait_for(lambda: np.abs(np.array(joints[-1].position) - goal).max() < 0.02, 60, "the goal reached")
+    status = suite.record(ControllerStatus, "controller/status", 2000)
+    suite.wait_for(lambda: np.abs(np.array(joints[-1].position) - goal).max() < 0.02, 60, lambda: (
+        f"the goal reached: off by {np.round(np.array(joints[-1].position) - goal, 3).tolist()}; tracking error max "
+        f"{max((m.tracking_error for m in status), default=0):.3g}, saturated "
+        f"{sorted({j for m in status for j in m.saturated_joints})}, stale {sum(m.stale_input for m in status)}"))
     moving = [r for r in reference if r.scheme_sequence == new[-1].sequence and max(map(abs, r.velocity)) > 1e-6]
     assert moving and min(r.min_singular_value for r in moving) >= 1e-2, scheme
     assert "refused" not in log

@@ -3,7 +3,6 @@ rate, latency; and the controller's torques recomputed from the recorded inputs.
 takes decoded messages (see bag_reader.read_messages)."""
 from __future__ import annotations
 
-import bisect
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -13,7 +12,7 @@ from nao_coop_kinematics.robot_config import RobotConfig
 from nao_coop_kinematics.schemes import SchemeTable
 
 from .clidm import ClosedLoopDynamics
-from .control import computed_torque
+from .control import computed_torque, reference_sample
 
 
 def seconds(stamp) -> float:
@@ -106,8 +105,7 @@ def recompute_torques(messages: list[tuple[str, int, object]], config: RobotConf
                       dynamics: ClosedLoopDynamics, kp: float, kd: float, initial_scheme: str,
                       tolerance: float) -> Recomputation:
     """Replay the controller's law on the recorded joint_states and reference; compare with
-    the recorded commands (the reference sample used is the one the controller had: the last
-    received, at or before the stamp)."""
+    the recorded commands (the reference as the controller takes it: control.reference_sample)."""
     names = config.joint_names
     schemes = {0: table.parse(initial_scheme, names)}
     states: dict[float, object] = {}
@@ -129,17 +127,17 @@ def recompute_torques(messages: list[tuple[str, int, object]], config: RobotConf
         elif key == "controller/commands":
             commands.append(msg)
     ref_times = sorted(references)
+    ref_samples = [references[t] for t in ref_times]
     compared, skipped, worst = 0, 0, 0.0
     for msg in commands:
         t = seconds(msg.joint_states_stamp)
         state = states.get(round(t, 6))
-        k = bisect.bisect_right(ref_times, t + 1e-9) - 1
-        if state is None or k < 0 or t - ref_times[k] > tolerance or msg.scheme_sequence not in schemes:
+        reference = reference_sample(ref_times, ref_samples, t, tolerance)
+        if state is None or reference is None or msg.scheme_sequence not in schemes:
             skipped += 1
             continue
         q, qd = measured_state(config, list(state.name), list(state.position), list(state.velocity))
-        out = computed_torque(dynamics, schemes[msg.scheme_sequence], q, qd, *references[ref_times[k]], kp, kd,
-                              config.peak_torque)
+        out = computed_torque(dynamics, schemes[msg.scheme_sequence], q, qd, *reference, kp, kd, config.peak_torque)
         recorded = config.rate_from_nao(order_by_name(list(msg.name), list(msg.effort), names, "effort"))
         worst = max(worst, float(np.abs(out.tau - recorded).max()))
         compared += 1

@@ -6,7 +6,9 @@ accelerations following by closure at the measured state; clamped at the peak to
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
@@ -45,3 +47,19 @@ def computed_torque(dynamics: ClosedLoopDynamics, scheme: Scheme, q: np.ndarray,
     tau = np.clip(result.tau, -peak, peak)
     return ControlOutput(tau=tau, saturated=np.abs(result.tau) > peak, tracking_error=tracking,
                          status=result.status)
+
+
+def reference_sample(times: Sequence[float], samples: Sequence[tuple], t: float, tolerance: float):
+    """The reference (q, qd, qdd) for time t from samples at increasing ``times``: the sample
+    itself when t falls on one (lock-step: exact); between the two around t, linearly (in real
+    time the driver's stamps and the kinematics node's grid differ by a phase); the last one
+    when t is past it by at most ``tolerance``; None when there is none (the stream stopped)."""
+    k = bisect.bisect_right(times, t + 1e-9) - 1
+    if k < 0:
+        return None
+    if t - times[k] <= 1e-9:
+        return samples[k]
+    if k + 1 < len(times):
+        w = (t - times[k]) / (times[k + 1] - times[k])
+        return tuple((1.0 - w) * a + w * b for a, b in zip(samples[k], samples[k + 1]))
+    return samples[k] if t - times[k] <= tolerance else None

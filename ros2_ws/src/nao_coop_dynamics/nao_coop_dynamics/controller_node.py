@@ -22,7 +22,7 @@ from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, REFERENCE, STRE
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
 from .clidm import ClosedLoopDynamics
-from .control import computed_torque
+from .control import computed_torque, reference_sample
 from .suite import grasped_suite_model, load_suite
 
 
@@ -38,7 +38,7 @@ class Controller(Node):
         self.stale_cycles = p.declare("stale_cycles", 3, "joint_states missing for this many cycles: stale input",
                                       1, 1000, read_only=True)
         p.declare("reference_tolerance", 0.006,
-                                   "largest gap between a joint_states stamp and its reference sample [s]", 0.0, 1.0)
+                                   "largest gap between a joint_states stamp and the last reference sample when no later one has come [s]", 0.0, 1.0)
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
@@ -94,16 +94,11 @@ class Controller(Node):
         self.ref_samples.append(sample)
 
     def reference_at(self, t: float):
-        """The buffered sample for time t (the last one at or before it, within the tolerance)."""
+        """The reference for time t (control.reference_sample); what is past is dropped."""
         k = bisect.bisect_right(self.ref_times, t + 1e-9) - 1
-        if k < 0:
-            return None
-        # drop what is past, keep the current sample
-        if k > 0:
+        if k > 0:  # keep the sample at or before t
             del self.ref_times[:k], self.ref_samples[:k]
-        if t - self.ref_times[0] > self.params.get("reference_tolerance"):
-            return None  # the reference stream stopped: stale
-        return self.ref_samples[0]
+        return reference_sample(self.ref_times, self.ref_samples, t, self.params.get("reference_tolerance"))
 
     def on_joint_states(self, msg: JointState) -> None:
         measured = measured_joint_states(self.config, msg, self.log)

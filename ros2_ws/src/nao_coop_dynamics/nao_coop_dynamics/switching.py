@@ -52,7 +52,9 @@ def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[S
         check.failures.append(f"the measured configuration is {check.sigma:.3g} from a singularity of {scheme} "
                               f"(margin {margin:.3g}, short by {margin - check.sigma:.3g})")
     worst = 0.0
-    for q, qd, qdd in reference:
+    # the pose it is switched at, held, and the remaining reference (which may be empty)
+    at_rest = (q_measured, np.zeros_like(q_measured), np.zeros_like(q_measured))
+    for q, qd, qdd in [at_rest, *reference]:
         result = dynamics.inverse(q, qd, qdd, scheme)
         if result.status == "singular":
             worst = np.inf
@@ -60,7 +62,7 @@ def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[S
         worst = max(worst, float(np.max(np.abs(result.tau) / peak)))
     check.torque_ratio = worst
     if worst > 1.0:
-        check.failures.append(f"the remaining reference needs {worst:.2f} x the peak torque under {scheme} "
+        check.failures.append(f"holding the pose and the remaining reference need {worst:.2f} x the peak torque under {scheme} "
                               f"(over by {100 * (worst - 1):.0f} %)")
     return check
 
