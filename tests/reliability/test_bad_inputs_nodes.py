@@ -40,7 +40,8 @@ TABLE = SchemeTable(load_table2())
 LATCHED = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
 GENERATOR = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck))
 # which running node drops what is sent on each topic
-LISTENERS = {"joint_states": ("kinematics", "controller", "scheme_manager"), "reference": ("controller", "scheme_manager"),
+LISTENERS = {"joint_states": ("kinematics", "controller", "scheme_manager"),
+             "reference": ("controller", "scheme_manager"),
              "controller/commands": ("sim_driver",), "actuation_scheme": ("kinematics", "controller", "sim_driver"),
              "kinematics/joint_trajectory": ("kinematics",)}
 NODES = ("kinematics", "controller", "scheme_manager", "sim_driver")
@@ -203,7 +204,8 @@ def bad_trajectory(draw, position):
     if defect == "names":
         names = draw(damaged_names())
         # a goal may leave out passive joints: only a missing actuated one or a duplicate is bad
-        if len(set(names)) == len(names) and {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "LElbowYaw"} <= set(names):
+        actuated = {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "LElbowYaw"}  # scheme 4's
+        if len(set(names)) == len(names) and actuated <= set(names):
             names.append(names[0])
         positions = positions[:len(names)] + [0.0] * (len(names) - len(positions))
     elif defect == "positions":
@@ -369,7 +371,8 @@ def test_a_flood_of_set_scheme_requests_is_answered(suite):
     """1000 requests per second for 2 s, a mix of bad, no-op and real switches: each answered
     within its timeout; the manager neither crashes nor hangs."""
     status, _, _ = start_realtime(suite)
-    deep = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)  # this client takes 2000 answers at once
+    # this client takes 2000 answers at once
+    deep = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme", qos_profile=deep)
     assert client.wait_for_service(timeout_sec=30)
     texts = ["41", "4", "83", "111", "1111-00000", "RShoulderPitch", "", "61"]

@@ -1,8 +1,9 @@
 """``ros2 run nao_coop_dynamics controller``: computed-torque control of the closed chain.
 
 On every ``joint_states`` message: tau_act = CLIDM at the measured state with the commanded
-actuated acceleration (control.computed_torque), the reference sample for that stamp taken
-from the buffered ``reference`` stream; clamped at the peak torque. The command carries the
+actuated acceleration (control.computed_torque), the reference for that stamp taken from
+the buffered ``reference`` stream (control.reference_sample); clamped at the peak torque.
+joint_states are used only when whole, recent and in order (ros_common.StampGate). The command carries the
 joint_states stamp and the scheme sequence. Nothing on this path waits for another node.
 A new scheme from ``actuation_scheme`` is adopted at the next cycle.
 """
@@ -38,7 +39,8 @@ class Controller(Node):
         self.stale_cycles = p.declare("stale_cycles", 3, "joint_states missing for this many cycles: stale input",
                                       1, 1000, read_only=True)
         p.declare("reference_tolerance", 0.006,
-                                   "largest gap between a joint_states stamp and the last reference sample when no later one has come [s]", 0.0, 1.0)
+                  "largest gap between a joint_states stamp and the last reference sample, when no later one "
+                  "has come [s]", 0.0, 1.0)
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
@@ -129,7 +131,8 @@ class Controller(Node):
             status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
             self.status_pub.publish(status)
             return
-        out = computed_torque(self.dynamics, self.follower.scheme, q, qd, *reference, self.params.get("kp"), self.params.get("kd"),
+        gains = self.params.get("kp"), self.params.get("kd")  # live: a change applies at this cycle
+        out = computed_torque(self.dynamics, self.follower.scheme, q, qd, *reference, *gains,
                               self.config.peak_torque)
         if out.status == "singular":
             status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"

@@ -22,8 +22,8 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
-from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, STREAM, Health, Parameters, ThrottledLog, declare_grasp,
-                                            spin, stamp_seconds, to_stamp)
+from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, STREAM, Health, Parameters, ThrottledLog,
+                                            declare_grasp, spin, stamp_seconds, to_stamp)
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
@@ -57,7 +57,8 @@ class SimDriver(Node):
                   0.1, 1000.0)
         self.start_subscribers = p.declare("start_subscribers", 0,
                                            "wait for this many joint_states subscribers before the first step "
-                                           "(all participants, a recorder among them, connected)", 0, 100, read_only=True)
+                                           "(all participants, a recorder among them, connected)", 0, 100,
+                                           read_only=True)
         self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)",
                                         read_only=True)
         grasp, mass, sides = declare_grasp(p)

@@ -62,7 +62,8 @@ def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[S
         worst = max(worst, float(np.max(np.abs(result.tau) / peak)))
     check.torque_ratio = worst
     if worst > 1.0:
-        check.failures.append(f"holding the pose and the remaining reference need {worst:.2f} x the peak torque under {scheme} "
+        check.failures.append(f"holding the pose and the remaining reference need {worst:.2f} x the peak torque "
+                              f"under {scheme} "
                               f"(over by {100 * (worst - 1):.0f} %)")
     return check
 

@@ -42,8 +42,7 @@ class Kinematics(Node):
         self.lookahead = p.declare("lookahead", 10, "reference samples published ahead of the measured time", 1, 1000,
                                    read_only=True)
         p.declare("singularity_margin", 1e-2,
-                                "smallest singular value of J_s,dep (unit-free) below which a pose is near-singular",
-                                0.0, 1.0)
+                  "smallest singular value of J_s,dep (unit-free) below which a pose is near-singular", 0.0, 1.0)
         self.demo_offsets = p.declare("demo_offsets", [0.2, 0.1, 0.1, 0.1],
                                       "demo: moves of the initial scheme's actuated joints, NAO angles [rad]",
                                       -1.0, 1.0, length=4, read_only=True)
@@ -55,8 +54,8 @@ class Kinematics(Node):
         p.declare("max_goal_duration", 30.0, "longest joint_trajectory goal accepted [s]", 0.01, 3600.0)
         p.declare("auto_scheme", False, "a goal the active scheme cannot follow (a singularity on the way) is "
                   "planned under another admissible cooperative scheme, switched to before the goal starts")
-        p.declare("auto_search_time", 0.08, "automatic mode: longest search for that scheme [s] (the reference "
-                  "streams ahead by lookahead samples meanwhile)", 0.0, 10.0)
+        p.declare("auto_search_time", 0.08, "automatic mode: longest search for that scheme [s] (it plans in the "
+                  "callback: the lookahead must cover it)", 0.0, 10.0)
         grasp, _, _ = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config = load_robot_config()

@@ -125,8 +125,10 @@ class CountedPublisher:
         self.publisher, self.count = publisher, 0
 
     def publish(self, msg) -> None:
-        self.publisher.publish(msg)
+        # counted first: a signal between the two must not hide a message that was sent (a
+        # failed publish raises anyway)
         self.count += 1
+        self.publisher.publish(msg)
 
     def __getattr__(self, name: str):
         return getattr(self.publisher, name)
