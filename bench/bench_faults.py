@@ -123,9 +123,11 @@ def main() -> None:
             shutil.rmtree(work, ignore_errors=True)
         r = runs[-1]
         d, c, b = r["driver_killed"], r["controller_killed"], r["recorder_killed"]
+        # None: the driver was already damping (a late command just before the kill)
+        damping = "already damping" if c["damping_after_kill_ms"] is None else f"{c['damping_after_kill_ms']:.0f} ms"
         print(f"run {k}: driver killed -> stale input {d['stale_after_last_state_ms']:.0f} ms after the last state "
               f"({d['reported_missed_cycles']} cycles reported), control {d['control_again_after_restart_s']:.2f} s "
-              f"after the restart; controller killed -> damping after {c['damping_after_kill_ms']:.0f} ms, top "
+              f"after the restart; controller killed -> damping after {damping}, top "
               f"speed {c['max_speed_rad_s']:.2f} rad/s ({c['max_speed_last_second_rad_s']:.2f} in the last second), "
               f"sag {c['largest_sag_rad']:.2f} rad; recorder killed -> {b['lost_before_kill_s']:.2f} s lost, "
               f"{b['messages_kept']} messages kept")
