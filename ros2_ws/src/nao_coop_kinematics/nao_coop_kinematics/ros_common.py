@@ -207,6 +207,11 @@ def spin(node_factory: Callable[[], Node], args: list[str] | None = None, execut
         print(f"error: {error}", flush=True)
         rclpy.try_shutdown()
         return 2
+    except KeyboardInterrupt:
+        # SIGINT while the node is being built (it is in the graph before its constructor
+        # ends: the kinematics node's census takes a moment): a clean exit
+        rclpy.try_shutdown()
+        return 0
     except Exception:
         if rclpy.ok():
             raise
