@@ -32,3 +32,14 @@ def model(config):
 @pytest.fixture(scope="session")
 def robot_yaml_text() -> str:
     return (REPO / "config" / "nao_t14.yaml").read_text()
+
+
+@pytest.fixture
+def suite(tmp_path):
+    """The launch-free harness (tests/ros/harness.py); every node must exit 0 at the end."""
+    from ros.harness import Suite
+
+    s = Suite(tmp_path)
+    yield s
+    codes = s.close()
+    assert all(code == 0 for code in codes.values()), codes

@@ -16,7 +16,6 @@ import time
 from collections import Counter
 
 import numpy as np
-import pytest
 from builtin_interfaces.msg import Duration, Time
 from diagnostic_msgs.msg import DiagnosticArray
 from hypothesis import HealthCheck, given, settings
@@ -45,14 +44,6 @@ LISTENERS = {"joint_states": ("kinematics", "controller", "scheme_manager"),
              "controller/commands": ("sim_driver",), "actuation_scheme": ("kinematics", "controller", "sim_driver"),
              "kinematics/joint_trajectory": ("kinematics",)}
 NODES = ("kinematics", "controller", "scheme_manager", "sim_driver")
-
-
-@pytest.fixture
-def suite(tmp_path):
-    s = Suite(tmp_path)
-    yield s
-    codes = s.close()
-    assert all(code == 0 for code in codes.values()), codes
 
 
 def start_realtime(suite: Suite):

@@ -7,22 +7,11 @@ import resource
 import signal
 
 import numpy as np
-import pytest
 from sensor_msgs.msg import JointState
 
 from nao_coop_dynamics.bag_reader import verify
 from nao_coop_dynamics.cli import main
 from nao_coop_msgs.msg import ControllerStatus
-
-from ros.harness import Suite
-
-
-@pytest.fixture
-def suite(tmp_path):
-    s = Suite(tmp_path)
-    yield s
-    codes = s.close()
-    assert all(code == 0 for code in codes.values()), codes
 
 
 def stamp(msg) -> float:

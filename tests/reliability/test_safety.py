@@ -21,7 +21,6 @@ from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.reference import PlanningError, plan_path
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, KinematicsStatus
 
-from ros.harness import Suite
 
 GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml
 CONFIG, TABLE = load_suite()
@@ -32,14 +31,6 @@ MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
 # random search from the grasp (goals reached under no. 4).
 ACTIVE = TABLE.parse("10101-00010")
 GOAL_NAO = [-0.07915, 0.09674, 0.90414, 0.37293, 0.18131, 0.40324, 0.59659, -1.09762, -0.95666, -0.49071]
-
-
-@pytest.fixture
-def suite(tmp_path):
-    s = Suite(tmp_path)
-    yield s
-    codes = s.close()
-    assert all(code == 0 for code in codes.values()), codes
 
 
 def singular_goal_nao() -> list[float]:

@@ -14,7 +14,6 @@ from sensor_msgs.msg import JointState
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, KinematicsStatus
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
-from .harness import Suite
 
 NODES = ("kinematics", "controller", "scheme_manager")
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -22,14 +21,6 @@ LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 def stamp(msg_stamp) -> float:
     return msg_stamp.sec + msg_stamp.nanosec * 1e-9
-
-
-@pytest.fixture
-def suite(tmp_path):
-    s = Suite(tmp_path)
-    yield s
-    codes = s.close()
-    assert all(code == 0 for code in codes.values()), codes
 
 
 def record(suite, msg_type, topic, qos=50):

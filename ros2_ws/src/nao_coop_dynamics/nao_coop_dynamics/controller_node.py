@@ -108,7 +108,9 @@ class Controller(Node):
             return
         t, q, qd = measured
         now, steady = self.get_clock().now().nanoseconds * 1e-9, self.steady.now().nanoseconds * 1e-9
-        verdict = self.gate.check(t, now)
+        verdict = self.gate.admit(t, now, self.log)
+        if verdict is None:
+            return
         if verdict == "restart":
             # time going back with the clock is a restarted driver (simulated time from 0):
             # start afresh; the reference is re-streamed for the new time line
@@ -116,10 +118,6 @@ class Controller(Node):
             self.last_time = None
             self.ref_times.clear()
             self.ref_samples.clear()
-        elif verdict != "ok":
-            self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
-            return
-        self.gate.accept(t)
         self.watchdog.feed(steady)
         if self.reported_stale:
             self.get_logger().info("joint_states are back: control resumes")

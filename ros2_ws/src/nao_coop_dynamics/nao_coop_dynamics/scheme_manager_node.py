@@ -111,12 +111,8 @@ class SchemeManager(Node):
         if measured is None:
             return
         t, q, _ = measured
-        now = self.get_clock().now().nanoseconds * 1e-9
-        verdict = self.gate.check(t, now)
-        if verdict not in ("ok", "restart"):
-            self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
+        if self.gate.admit(t, self.get_clock().now().nanoseconds * 1e-9, self.log) is None:
             return
-        self.gate.accept(t)
         self.now, self.q_measured = t, q
         self.reference = [(t, s) for t, s in self.reference if t >= self.now - 1e-9]
 

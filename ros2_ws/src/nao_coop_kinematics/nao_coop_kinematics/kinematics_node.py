@@ -213,16 +213,14 @@ class Kinematics(Node):
             return
         t, q, qd = measured
         now = self.get_clock().now().nanoseconds * 1e-9
-        verdict = self.gate.check(t, now)
+        verdict = self.gate.admit(t, now, self.log)
+        if verdict is None:
+            return
         if verdict == "restart":
-            # time went back after an outage: a restarted driver (simulated time from 0)
+            # time went back with the clock: a restarted driver (simulated time from 0)
             self.get_logger().info(f"time went back to {t:.3f} s: the reference starts again")
             self.t0, self.next_k = None, 0
             self.timeline = Timeline(self.q_grasp)
-        elif verdict != "ok":
-            self.log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.gate.explain(verdict, t, now)}")
-            return
-        self.gate.accept(t)
         self.follower.adopt()  # a new scheme is adopted at this cycle
         if self.t0 is None:
             self.t0 = t

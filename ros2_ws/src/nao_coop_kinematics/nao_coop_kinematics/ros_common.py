@@ -325,6 +325,16 @@ class StampGate:
     def accept(self, t: float) -> None:
         self.last = t
 
+    def admit(self, t: float, now: float, log: "ThrottledLog") -> str | None:
+        """``check`` then, for a drop, the throttled log and None; otherwise the state is
+        accepted and "ok" or "restart" returned."""
+        verdict = self.check(t, now)
+        if verdict not in ("ok", "restart"):
+            log.warn(f"joint_states/{verdict}", f"joint_states dropped: {self.explain(verdict, t, now)}")
+            return None
+        self.accept(t)
+        return verdict
+
     def explain(self, kind: str, t: float, now: float) -> str:
         if kind == "out_of_order":
             return f"joint_states stamp {t:.3f} s is before the last one, {self.last:.3f} s"
