@@ -45,8 +45,8 @@ def one_run(work: pathlib.Path) -> dict:
     from rclpy.node import Node
     from sensor_msgs.msg import JointState
 
-    from nao_coop_dynamics.bag_reader import iter_raw, verify
-    from nao_coop_dynamics.bag_repair import repair
+    from nao_coop_dynamics.bags.reader import iter_raw, verify
+    from nao_coop_dynamics.bags.repair import repair
     from nao_coop_msgs.msg import ControllerStatus
 
     suite = Processes(work)

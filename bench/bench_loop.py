@@ -20,9 +20,9 @@ from common import write
 def run_at(rate: float, seconds: float, root: pathlib.Path) -> dict:
     from dataclasses import asdict
 
-    from nao_coop_dynamics.bag_analysis import summarize
-    from nao_coop_dynamics.bag_reader import read_messages
-    from nao_coop_dynamics.demo import run_demo
+    from nao_coop_dynamics.bags.analysis import summarize
+    from nao_coop_dynamics.bags.reader import read_messages
+    from nao_coop_dynamics.cli.demo import run_demo
 
     work = pathlib.Path(tempfile.mkdtemp(prefix="nao_coop_loop_"))
     params = work / "rate.yaml"

@@ -41,7 +41,7 @@ def main() -> None:
     from sensor_msgs.msg import JointState
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-    from nao_coop_dynamics.bag_reader import read_messages, verify
+    from nao_coop_dynamics.bags.reader import read_messages, verify
     from nao_coop_msgs.msg import ActuationScheme
     from nao_coop_msgs.srv import SetScheme
 

@@ -53,7 +53,7 @@ def test_clidm_equals_the_kkt_solution_with_the_same_actuated_joints(config, mod
         return
     grasped, dynamics, scheme, q, qd, qdd, result = drawn
     assert result.status == "ok"
-    assert np.all(result.tau[scheme.dep_index] == 0.0)
+    assert np.all(result.tau[scheme.dependent] == 0.0)
     # the same motion by Lagrange multipliers: M qdd + h = S^T tau + J_s^T lambda, solved
     # for the 4 actuator torques and the 6 multipliers together
     data = grasped.createData()
@@ -61,9 +61,9 @@ def test_clidm_equals_the_kkt_solution_with_the_same_actuated_joints(config, mod
     mass = np.triu(mass) + np.triu(mass, 1).T
     bias = pin.nonLinearEffects(grasped, data, q, qd)
     constraint = dynamics.chain.constraint_jacobian(q)
-    selection = np.eye(10)[:, scheme.act_index]
+    selection = np.eye(10)[:, scheme.actuated]
     unknowns = np.linalg.solve(np.hstack([selection, constraint.T]), mass @ qdd + bias)
-    np.testing.assert_allclose(result.tau[scheme.act_index], unknowns[:4], rtol=1e-8, atol=1e-9)
+    np.testing.assert_allclose(result.tau[scheme.actuated], unknowns[:4], rtol=1e-8, atol=1e-9)
 
 
 @settings(max_examples=30, deadline=None)
@@ -87,7 +87,7 @@ def test_power_balance_along_an_integrated_motion(config, model, seed):
     qd = ClosedChain(grasped).velocities(q, scheme, rng.normal(size=4) * 0.2)
     tau = np.zeros(10)
     # small torques: the arms weigh 1 kg, and a large torque spins them up within the run
-    tau[scheme.act_index] = rng.normal(size=4) * 0.02
+    tau[scheme.actuated] = rng.normal(size=4) * 0.02
     dt = 1e-3
 
     def energy(q_k, qd_k):
@@ -129,7 +129,7 @@ def test_friction_off_by_default_changes_nothing(config, model):
     with_friction = ClosedLoopDynamics(grasped, PassiveFriction(viscous=0.01)).inverse(q, qd, qdd, scheme)
     assert not np.allclose(with_friction.tau, plain.tau)
     # friction on passive joints: its power is the dissipation, tau.qd grows by viscous |qd_dep|^2
-    dep = scheme.dep_index
+    dep = scheme.dependent
     extra = (with_friction.tau - plain.tau) @ qd
     assert np.isclose(extra, 0.01 * qd[dep] @ qd[dep])
 

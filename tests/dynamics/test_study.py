@@ -8,7 +8,7 @@ import pytest
 
 from nao_coop_kinematics.config_io import load_table2
 from nao_coop_kinematics.schemes import SchemeTable, parse_mask
-from nao_coop_dynamics.cli import main
+from nao_coop_dynamics.cli.main import main
 from nao_coop_dynamics.study import (PAPER_UNTESTED, StudySettings, admissible_schemes, band_counts,
                                      mirror_comparison, run_study, select_schemes, torque_violations)
 from nao_coop_dynamics.study_config import load_study_config
@@ -137,9 +137,9 @@ def test_trajectory_export_recomputes_independently(capsys):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["study", "--trajectories", "0", "--out", "/tmp/x"], "at least 1"),
-    (["study", "--trajectories", "1", "--samples", "2", "--out", "/tmp/x"], "at least 3"),
-    (["study", "--trajectories", "1", "--t-final", "-1", "--out", "/tmp/x"], "positive"),
+    (["study", "--trajectories", "0", "--out", "/tmp/x"], "--trajectories: 0 is outside [1,"),
+    (["study", "--trajectories", "1", "--samples", "2", "--out", "/tmp/x"], "--samples: 2 is outside [3,"),
+    (["study", "--trajectories", "1", "--t-final", "-1", "--out", "/tmp/x"], "--t-final: -1 is outside"),
     (["study", "--trajectories", "1", "--out", "/proc/nao-coop"], "cannot write"),
     (["study", "--schemes", "some", "--out", "/tmp/x"], "invalid choice"),
     (["trajectory", "--scheme", "83", "--seed", "1"], "inadmissible"),

@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from nao_coop_kinematics.cli import main
+from nao_coop_kinematics.cli.main import main
 
 Q = "0.1 0.5 0.2 0.8 0 0.1 2.5 -0.2 -0.8 0".split()
 
@@ -65,7 +65,7 @@ def test_singularities_json(capsys):
     (["analyze", "--scheme", "41", "--q", *Q, "--grasp", *(["0"] * 10)], "does not close the loop"),
     (["analyze", "--scheme", "RShoulderPitch,Nope,LElbowYaw,LWristYaw", "--q", *Q], "unknown joint names"),
     (["analyze", "--q", *Q], "required"),
-    (["schemes", "--samples", "0"], "at least 1"),
+    (["schemes", "--samples", "0"], "outside [1, 100000]"),
 ])
 def test_bad_input_is_exit_code_2_with_one_line(capsys, argv, fragment):
     code, out, err = run(capsys, *argv)

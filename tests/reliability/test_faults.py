@@ -9,8 +9,8 @@ import signal
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from nao_coop_dynamics.bag_reader import verify
-from nao_coop_dynamics.cli import main
+from nao_coop_dynamics.bags.reader import verify
+from nao_coop_dynamics.cli.main import main
 from nao_coop_msgs.msg import ControllerStatus
 
 

@@ -39,9 +39,9 @@ def singular_goal_nao() -> list[float]:
     goal = CONFIG.from_nao(np.array(GOAL_NAO))
     args = (0.01, CONFIG.lower_mdh, CONFIG.upper_mdh, 1e-2)
     with pytest.raises(PlanningError, match="singularity of 10101-00010"):
-        plan_path(chain, ACTIVE, Q_GRASP, goal[ACTIVE.act_index], 1.0, *args)
+        plan_path(chain, ACTIVE, Q_GRASP, goal[ACTIVE.actuated], 1.0, *args)
     regular = TABLE.parse("4")
-    plan_path(chain, regular, Q_GRASP, goal[regular.act_index], 1.0, *args)
+    plan_path(chain, regular, Q_GRASP, goal[regular.actuated], 1.0, *args)
     return GOAL_NAO
 
 
@@ -106,7 +106,7 @@ def test_the_commanded_torque_never_exceeds_the_peak_torque(error, rate, gain):
     out = computed_torque(dynamics, scheme, Q_GRASP, np.zeros(10), q_ref + np.array(error), np.array(rate),
                           np.zeros(10), gain, gain / 10, CONFIG.peak_torque)
     assert np.all(np.abs(out.tau) <= CONFIG.peak_torque + 1e-12)
-    assert np.all(out.tau[scheme.dep_index] == 0.0)
+    assert np.all(out.tau[scheme.dependent] == 0.0)
     if out.saturated.any():
         assert np.allclose(np.abs(out.tau[out.saturated]), CONFIG.peak_torque[out.saturated])
 

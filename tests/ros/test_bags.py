@@ -8,8 +8,8 @@ import shutil
 import pytest
 from mcap.writer import Writer
 
-from nao_coop_dynamics.bag_reader import BagFormatError, verify
-from nao_coop_dynamics.cli import main
+from nao_coop_dynamics.bags.reader import BagFormatError, verify
+from nao_coop_dynamics.cli.main import main
 from nao_coop_msgs.msg import EffortCommand
 from sensor_msgs.msg import JointState
 
@@ -102,8 +102,8 @@ def test_recorder_writes_a_complete_bag_on_sigint(tmp_path):
     assert (bag / "metadata.yaml").is_file()
     assert contents.counts["/joint_states"] >= 150
     # every step and its command are there: the recorder was connected before the first step
-    from nao_coop_dynamics.bag_analysis import seconds
-    from nao_coop_dynamics.bag_reader import read_messages
+    from nao_coop_dynamics.bags.analysis import seconds
+    from nao_coop_dynamics.bags.reader import read_messages
 
     steps, answered = set(), set()
     for topic, _, msg in read_messages(bag, {"/joint_states", "/controller/commands"}):
@@ -166,7 +166,7 @@ def test_a_killed_recorder_loses_at_most_a_second_and_bag_repair_rebuilds_it(tmp
     assert main(["bag", "repair", str(bag)]) == 0
     contents = verify(bag)  # rosbags and the mcap reader open it
     assert contents.messages > 100
-    from nao_coop_dynamics.bag_reader import iter_raw
+    from nao_coop_dynamics.bags.reader import iter_raw
 
     last = max(log_time for _, _, log_time, _ in iter_raw(contents.mcap))
     assert (killed_at - last) * 1e-9 <= 1.0  # chunks are flushed every 0.5 s

@@ -240,7 +240,7 @@ def test_sigterm_is_a_clean_shutdown(suite):
 
 
 def test_watchdog_counts_cycles():
-    from nao_coop_kinematics.ros_common import Watchdog
+    from nao_coop_kinematics.watchdog import Watchdog
 
     dog = Watchdog(period=0.01, cycles=3)
     assert not dog.stale(5.0)  # nothing received yet: not stale, simply not started
@@ -272,7 +272,7 @@ def test_controller_notices_a_killed_driver_and_resumes(suite):
 
 
 def test_stamp_gate_takes_recent_states_in_order():
-    from nao_coop_kinematics.ros_common import StampGate
+    from nao_coop_kinematics.stamp_gate import StampGate
 
     gate = StampGate(max_age=0.25)
     assert gate.check(10.0, 10.0) == "ok"

@@ -18,11 +18,11 @@ setup(
     description="Closed-loop dynamics of NAO's two cooperating arms.",
     license="Apache-2.0",
     entry_points={"console_scripts": [
-        "nao-coop = nao_coop_dynamics.cli:main",
-        "controller = nao_coop_dynamics.entry:controller",
-        "scheme_manager = nao_coop_dynamics.entry:scheme_manager",
-        "sim_driver = nao_coop_dynamics.entry:sim_driver",
-        "recorder = nao_coop_dynamics.entry:recorder",
-        "replay = nao_coop_dynamics.entry:replay",
+        "nao-coop = nao_coop_dynamics.cli.main:main",
+        "controller = nao_coop_dynamics.nodes.controller:main",
+        "scheme_manager = nao_coop_dynamics.nodes.scheme_manager:main",
+        "sim_driver = nao_coop_dynamics.nodes.sim_driver:main",
+        "recorder = nao_coop_dynamics.nodes.recorder:main",
+        "replay = nao_coop_dynamics.nodes.replay:main",
     ]},
 )

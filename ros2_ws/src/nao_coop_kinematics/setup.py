@@ -26,6 +26,6 @@ setup(
     description="Model and closed-chain kinematics of NAO's two cooperating arms.",
     license="Apache-2.0",
     # the nao-coop console script is installed by nao_coop_dynamics (it adds the dynamics
-    # commands); `python -m nao_coop_kinematics.cli` runs the kinematics commands alone
-    entry_points={"console_scripts": ["kinematics = nao_coop_kinematics.entry:kinematics"]},
+    # commands); `python -m nao_coop_kinematics.cli.main` runs the kinematics commands alone
+    entry_points={"console_scripts": ["kinematics = nao_coop_kinematics.ros.kinematics_node:main"]},
 )

@@ -72,7 +72,7 @@ class ClosedLoopDynamics:
 
     def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, scheme: Scheme) -> ClidmResult:
         """Eq. 44-47 at a closed state (q, qd, qdd of all 10 joints, consistent with the closure)."""
-        act, dep = scheme.act_index, scheme.dep_index
+        act, dep = scheme.actuated, scheme.dependent
         constraint = self.chain.constraint_jacobian(q)
         sigma = dependent_sigma(constraint, dep)
         gamma = self.tree_torques(q, qd, qdd)

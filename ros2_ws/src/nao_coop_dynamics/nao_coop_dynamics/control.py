@@ -29,7 +29,7 @@ class ControlOutput:
 def computed_torque(dynamics: ClosedLoopDynamics, scheme: Scheme, q: np.ndarray, qd: np.ndarray,
                     q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray, kp: float, kd: float,
                     peak: np.ndarray) -> ControlOutput:
-    act = scheme.act_index
+    act = scheme.actuated
     error = q_ref[act] - q[act]
     qdd_cmd = qdd_ref[act] + kd * (qd_ref[act] - qd[act]) + kp * error
     tracking = float(np.linalg.norm(error))

@@ -104,7 +104,7 @@ class PathEvaluator:
         model = model if model is not None else self.grasped_model(case)
         chain = ClosedChain(model)
         data = model.createData()
-        act, dep = scheme.act_index, scheme.dep_index
+        act, dep = scheme.actuated, scheme.dependent
         t = np.linspace(0.0, t_final, samples)
         r, rd, rdd = quintic(t, t_final)
         delta = case.q_end[act] - case.q_start[act]

@@ -120,7 +120,7 @@ class ClosedChain:
         Never returns a silently wrong answer: ``status`` says whether the residual went
         below ``tol`` and whether J_s,dep is regular there.
         """
-        actuated, dependent = scheme.act_index, scheme.dep_index
+        actuated, dependent = scheme.actuated, scheme.dependent
         q = np.array(q_warm, dtype=float, copy=True)
         q[actuated] = q_act
         self._update(q)
@@ -217,20 +217,20 @@ class ClosedChain:
         sigma = dependent_sigma(constraint, scheme.dependent)
         if sigma < SINGULAR_SIGMA:
             raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma:.2e})")
-        return -solve(constraint[:, scheme.dep_index], constraint[:, scheme.act_index])
+        return -solve(constraint[:, scheme.dependent], constraint[:, scheme.actuated])
 
     def velocities(self, q: np.ndarray, scheme: Scheme, qd_act: np.ndarray) -> np.ndarray:
         """All 10 joint rates from the actuated ones (eq. 10-11)."""
         qd = np.zeros(self.model.nv)
-        qd[scheme.act_index] = qd_act
-        qd[scheme.dep_index] = self.dependency_matrix(q, scheme) @ np.asarray(qd_act, float)
+        qd[scheme.actuated] = qd_act
+        qd[scheme.dependent] = self.dependency_matrix(q, scheme) @ np.asarray(qd_act, float)
         return qd
 
     def accelerations(self, q: np.ndarray, qd: np.ndarray, scheme: Scheme, qdd_act: np.ndarray) -> np.ndarray:
         """All 10 joint accelerations from the actuated ones (eq. 9):
         J_s,dep qdd_dep = -(J_s,act qdd_act + Jdot_s qd)."""
         constraint = self.constraint_jacobian(q)
-        dep, act = scheme.dep_index, scheme.act_index
+        dep, act = scheme.dependent, scheme.actuated
         self._dependency(constraint, scheme)  # raises at a singularity
         drift = self.drift(q, qd)
         qdd = np.zeros(self.model.nv)
@@ -242,4 +242,4 @@ class ClosedChain:
         """J_act (eq. 14-15), 6x4: object twist from the actuated joint rates."""
         w = self.dependency_matrix(q, scheme)
         j_obj = self.object_jacobian(q)
-        return j_obj[:, scheme.act_index] + j_obj[:, scheme.dep_index] @ w
+        return j_obj[:, scheme.actuated] + j_obj[:, scheme.dependent] @ w

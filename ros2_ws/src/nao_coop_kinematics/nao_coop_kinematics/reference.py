@@ -59,7 +59,7 @@ def plan_path(chain: ClosedChain, scheme: Scheme, q_start: np.ndarray, q_act_goa
     """
     if duration <= 0 or dt <= 0:
         raise PlanningError(f"duration and dt must be positive (got {duration}, {dt})")
-    act = scheme.act_index
+    act = scheme.actuated
     steps = max(2, int(round(duration / dt)) + 1)
     t = np.linspace(0.0, duration, steps)
     r, rd, rdd = quintic(t, duration)

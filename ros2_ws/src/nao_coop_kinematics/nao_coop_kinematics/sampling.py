@@ -28,7 +28,7 @@ def continue_closure(chain: ClosedChain, scheme: Scheme, q_closed: np.ndarray, q
     ``q_closed`` to ``q_act_target`` in ``steps`` solves, each warm-started by the last:
     the end stays on the closure branch of ``q_closed`` (a single Newton solve over a large
     move may land on another). Returns the last solve, or the first that failed."""
-    actuated = scheme.act_index
+    actuated = scheme.actuated
     start = q_closed[actuated]
     q = q_closed
     result = None
@@ -52,7 +52,7 @@ def nearby_closed_configuration(chain: ClosedChain, scheme: Scheme, q_closed: np
     With ``lower``/``upper``, the result must stay within them. None after ``attempts``
     failures (every failure is a solve that did not converge or left the ranges).
     """
-    actuated = scheme.act_index
+    actuated = scheme.actuated
     for _ in range(attempts):
         q_act = q_closed[actuated] + rng.uniform(-spread, spread, size=len(actuated))
         if lower is not None and upper is not None:

@@ -13,9 +13,10 @@ import re
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
-N_JOINTS = 10
-N_ACTUATED = 4
-ARM = 5
+from .robot_config import ARM_JOINTS, N_JOINTS
+
+N_ACTUATED = 4  # a minimal scheme: the closed chain has 4 degrees of freedom
+ARM = ARM_JOINTS
 
 _MASK = re.compile(r"^[01]{5}-[01]{5}$")
 
@@ -26,27 +27,25 @@ class SchemeError(ValueError):
 
 @dataclass(frozen=True, order=True)
 class Scheme:
-    actuated: tuple[int, ...]  # sorted 0-based joint indices
+    """A scheme: its identity is the sorted tuple ``joints`` of its actuated joints (0-based)."""
+
+    joints: tuple[int, ...]
 
     def __post_init__(self) -> None:
-        if (len(self.actuated) != N_ACTUATED or len(set(self.actuated)) != N_ACTUATED
-                or any(not 0 <= j < N_JOINTS for j in self.actuated)
-                or tuple(sorted(self.actuated)) != self.actuated):
-            raise SchemeError(f"a scheme actuates 4 distinct joints of 0-9 in order, got {self.actuated}")
+        if (len(self.joints) != N_ACTUATED or len(set(self.joints)) != N_ACTUATED
+                or any(not 0 <= j < N_JOINTS for j in self.joints)
+                or tuple(sorted(self.joints)) != self.joints):
+            raise SchemeError(f"a scheme actuates 4 distinct joints of 0-9 in order, got {self.joints}")
 
     @functools.cached_property
-    def dependent(self) -> tuple[int, ...]:
-        """The 6 non-actuated joints (the paper's passive and cut joints together)."""
-        return tuple(j for j in range(N_JOINTS) if j not in self.actuated)
+    def actuated(self) -> list[int]:
+        """The actuated joints (0-based), as a list: it indexes arrays (a tuple would index dimensions)."""
+        return list(self.joints)
 
     @functools.cached_property
-    def act_index(self) -> list[int]:
-        """The actuated joints as a list, to index arrays (a tuple would index dimensions)."""
-        return list(self.actuated)
-
-    @functools.cached_property
-    def dep_index(self) -> list[int]:
-        return list(self.dependent)
+    def dependent(self) -> list[int]:
+        """The 6 non-actuated joints (0-based; the paper's passive and cut joints together)."""
+        return [j for j in range(N_JOINTS) if j not in self.joints]
 
     @property
     def mask(self) -> str:

@@ -22,14 +22,18 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
-from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, STREAM, Health, Parameters, ThrottledLog,
-                                            declare_grasp, spin, stamp_seconds, to_stamp)
+from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.parameters import Parameters, declare_grasp
+from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, STREAM
+from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
+from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
-from .clidm import PassiveFriction
-from .direct import ClosedChainDynamics
-from .suite import grasped_suite_model, load_suite
+from ..clidm import PassiveFriction
+from ..direct import ClosedChainDynamics
+from ..suite import grasped_suite_model, load_suite
 
 
 class SimDriver(Node):
@@ -99,7 +103,7 @@ class SimDriver(Node):
 
     def _simulator(self) -> ClosedChainDynamics:
         passive = np.ones(10, bool)
-        passive[self.scheme.act_index] = False
+        passive[self.scheme.actuated] = False
         return ClosedChainDynamics(self.model, PassiveFriction(viscous=self.params.get("passive_viscous_friction")),
                                    passive=passive)
 
@@ -141,7 +145,7 @@ class SimDriver(Node):
                                                                 f"dropped; applying sequence {self.applied.sequence}")
             return None
         tau = np.zeros(10)
-        act = self.scheme.act_index
+        act = self.scheme.actuated
         tau[act] = self.config.rate_from_nao(effort)[act]  # passive joints carry no motor torque
         return np.clip(tau, -self.config.peak_torque, self.config.peak_torque)
 
@@ -259,7 +263,7 @@ class SimDriver(Node):
 
 
 def main(args=None) -> int:
-    return spin(SimDriver, args)
+    return run_node(SimDriver, args)
 
 
 if __name__ == "__main__":

@@ -13,26 +13,26 @@ import numpy as np
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.task import Future
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.census import admissibility
-from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.model import build_model
-from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, REFERENCE, STREAM, Health, Parameters, ThrottledLog,
-                                            declare_grasp, declare_stamp_gate, measured_joint_states, spin,
-                                            stamp_seconds)
+from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
+from nao_coop_kinematics.ros.parameters import Parameters, declare_grasp, declare_stamp_gate
+from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
+from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
-from .clidm import ClosedLoopDynamics
-from .suite import grasped_suite_model, load_suite
-from .switching import BEST_EFFORT, STRICT, best_scheme, check_switch, inadmissible_message
+from ..clidm import ClosedLoopDynamics
+from ..suite import grasped_suite_model, load_suite
+from ..switching import BEST_EFFORT, STRICT, best_scheme, check_switch, inadmissible_message
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
-SERVICE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)
 
 
 class SchemeManager(Node):
@@ -111,24 +111,18 @@ class SchemeManager(Node):
         if measured is None:
             return
         t, q, _ = measured
-        if self.gate.admit(t, self.get_clock().now().nanoseconds * 1e-9, self.log) is None:
+        if self.gate.admit(t, self.get_clock().now().nanoseconds * 1e-9, self.log.warn) is None:
             return
         self.now, self.q_measured = t, q
         self.reference = [(t, s) for t, s in self.reference if t >= self.now - 1e-9]
 
     def on_reference(self, msg: ClosedChainState) -> None:
-        try:
-            names = list(msg.name)
-            sample = tuple(order_by_name(names, list(v), self.config.joint_names, "reference")
-                           for v in (msg.position, msg.velocity, msg.acceleration))
-        except JointStateError as error:
-            self.log.warn(f"reference/{error.kind}", f"reference dropped: {error}")
+        parsed = reference_state(self.config, msg, self.log)
+        if parsed is None:
             return
-        q, qd, qdd = sample
-        t = stamp_seconds(msg.stamp)
+        t, sample = parsed
         self.reference = [(tt, s) for tt, s in self.reference if tt < t]
-        self.reference.append((t, (self.config.from_nao(q), self.config.rate_from_nao(qd),
-                                   self.config.rate_from_nao(qdd))))
+        self.reference.append((t, sample))
 
     # ---------------------------------------------------------------- services
     def on_list_schemes(self, request: ListSchemes.Request, response: ListSchemes.Response) -> ListSchemes.Response:
@@ -259,7 +253,7 @@ class SchemeManager(Node):
 
 
 def main(args=None) -> int:
-    return spin(SchemeManager, args)
+    return run_node(SchemeManager, args)
 
 
 if __name__ == "__main__":

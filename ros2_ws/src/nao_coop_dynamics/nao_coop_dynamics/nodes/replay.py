@@ -16,9 +16,9 @@ from mcap.reader import make_reader
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from nao_coop_kinematics.ros_common import Parameters
+from nao_coop_kinematics.ros.parameters import Parameters
 
-from .bag_reader import BagFormatError, iter_raw, mcap_file, message_class
+from ..bags.reader import BagFormatError, iter_raw, mcap_file, message_class
 
 
 def _latched_topics(path) -> set[str]:

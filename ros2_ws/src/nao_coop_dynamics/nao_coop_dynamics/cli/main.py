@@ -15,13 +15,13 @@ import time
 
 import numpy as np
 
-from nao_coop_kinematics import cli as kinematics_cli
-from nao_coop_kinematics.cli import UsageError, _load, _scheme
+from nao_coop_kinematics.cli import main as kinematics_cli
+from nao_coop_kinematics.cli.support import UsageError, load, number, parse_scheme, run
 from nao_coop_kinematics.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.inertia import pinocchio_to_table5
 from nao_coop_kinematics.schemes import SchemeTable
 
-from .study_config import load_study_config
+from ..study_config import load_study_config
 
 
 def _study_config(args):
@@ -34,17 +34,13 @@ def _study_config(args):
 
 
 def _cmd_study(args) -> int:
-    from . import study_io
-    from .study import (StudySettings, band_counts, band_labels, mirror_comparison, ranking, recommend,
+    from .. import study_io
+    from ..study import (StudySettings, band_counts, band_labels, mirror_comparison, ranking, recommend,
                         run_study, settings_record, torque_violations)
 
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     table = SchemeTable(load_table2())
     study = _study_config(args)
-    if args.trajectories < 1:
-        raise UsageError("--trajectories must be at least 1")
-    if args.workers is not None and args.workers < 1:
-        raise UsageError("--workers must be at least 1")
     out = pathlib.Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -53,7 +49,7 @@ def _cmd_study(args) -> int:
         probe.unlink()
     except OSError as error:
         raise UsageError(f"cannot write to {out}: {error.strerror or error}") from None
-    from .study import default_workers
+    from ..study import default_workers
 
     settings = StudySettings(trajectories=args.trajectories, seed=args.seed, schemes=args.schemes,
                              samples=study.samples, t_final=study.t_final,
@@ -99,8 +95,8 @@ def _cmd_study(args) -> int:
 def trajectory_record(config, table, study, scheme, seed: int) -> dict:
     """One trajectory with all that is needed to recompute it independently."""
     from nao_coop_kinematics.model import build_model
-    from .study import admissible_schemes
-    from .trajectory import PathEvaluator, random_case
+    from ..study import admissible_schemes
+    from ..trajectory import PathEvaluator, random_case
 
     model = build_model(config)
     admissible = admissible_schemes(model, config)
@@ -138,9 +134,9 @@ def trajectory_record(config, table, study, scheme, seed: int) -> dict:
 
 
 def _cmd_trajectory(args) -> int:
-    config, _, table = _load(args)
+    config, _, table = load(args)
     study = _study_config(args)
-    scheme = _scheme(args.scheme, table, config)
+    scheme = parse_scheme(args.scheme, table, config)
     record = trajectory_record(config, table, study, scheme, args.seed)
     if args.format == "json":
         print(json.dumps(record))
@@ -177,10 +173,10 @@ def _suite_parameters(path: str | None) -> dict:
 
 
 def _cmd_bag(args) -> int:
-    from .bag_reader import BagFormatError, read_messages, verify
+    from ..bags.reader import BagFormatError, read_messages, verify
 
     if args.action == "repair":
-        from .bag_repair import repair
+        from ..bags.repair import repair
 
         try:
             result = repair(args.bag)
@@ -198,9 +194,9 @@ def _cmd_bag(args) -> int:
         print(f"{args.bag}: {contents.messages} messages on {len(contents.counts)} topics; metadata.yaml agrees; "
               f"every message decodes (rclpy) and rosbags reads it")
         return 0
-    from .bag_analysis import recompute_torques
-    from .clidm import ClosedLoopDynamics
-    from .suite import grasped_suite_model, load_suite
+    from ..bags.analysis import recompute_torques
+    from ..clidm import ClosedLoopDynamics
+    from ..suite import grasped_suite_model, load_suite
 
     params = _suite_parameters(args.params_file)
     config, table = load_suite()
@@ -218,26 +214,34 @@ def _cmd_bag(args) -> int:
     return 0
 
 
+# documented caps of the numeric options (a larger run is a typo, or a job for a cluster)
+MAX_TRAJECTORIES, MAX_SAMPLES, MAX_T_FINAL = 100_000, 100_000, 3600.0
+SEED = number(0, 2**32 - 1, integer=True, what="seed")
+SAMPLES = number(3, MAX_SAMPLES, integer=True, what="samples")
+T_FINAL = number(1e-3, MAX_T_FINAL, what="t_final [s]")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = kinematics_cli.build_parser()
+    parser, commands = kinematics_cli.new_parser()
     parser.add_argument("--study-config", help="study YAML (default: config/study.yaml)")
-    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    kinematics_cli.add_commands(commands)
 
     study = commands.add_parser("study", help="power loss and torque limits of every scheme (Fig. 14-15)")
-    study.add_argument("--trajectories", type=int, default=300)
-    study.add_argument("--seed", type=int, default=0)
+    study.add_argument("--trajectories", type=number(1, MAX_TRAJECTORIES, integer=True, what="trajectories"),
+                       default=300, help=f"random trajectories (default 300, at most {MAX_TRAJECTORIES})")
+    study.add_argument("--seed", type=SEED, default=0)
     study.add_argument("--schemes", choices=["admissible", "paper64", "all"], default="admissible")
-    study.add_argument("--samples", type=int, help="samples per trajectory (default: config/study.yaml)")
-    study.add_argument("--t-final", type=float, help="duration of a trajectory, s (default: config/study.yaml)")
-    study.add_argument("--workers", type=int, help="processes (default: all cores)")
+    study.add_argument("--samples", type=SAMPLES, help=f"samples per trajectory (default: config/study.yaml; 3 to {MAX_SAMPLES})")
+    study.add_argument("--t-final", type=T_FINAL, help=f"duration of a trajectory, s (default: config/study.yaml; at most {MAX_T_FINAL:g})")
+    study.add_argument("--workers", type=number(1, 256, integer=True, what="workers"), help="processes (default: all cores)")
     study.add_argument("--out", required=True, help="directory for the results")
     study.set_defaults(run=_cmd_study)
 
     trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")
     trajectory.add_argument("--scheme", required=True)
-    trajectory.add_argument("--seed", type=int, required=True)
-    trajectory.add_argument("--t-final", type=float)
-    trajectory.add_argument("--samples", type=int)
+    trajectory.add_argument("--seed", type=SEED, required=True)
+    trajectory.add_argument("--t-final", type=T_FINAL, help=f"duration, s (at most {MAX_T_FINAL:g})")
+    trajectory.add_argument("--samples", type=SAMPLES, help=f"samples (3 to {MAX_SAMPLES})")
     trajectory.add_argument("--format", choices=["json", "csv"], default="json")
     trajectory.set_defaults(run=_cmd_trajectory)
 
@@ -250,13 +254,13 @@ def build_parser() -> argparse.ArgumentParser:
     bag.add_argument("action", choices=["verify", "info", "recompute", "repair"])
     bag.add_argument("bag", help="the rosbag2 directory")
     bag.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
-    bag.add_argument("--tolerance", type=float, default=1e-9, help="recompute: largest accepted difference [N m]")
+    bag.add_argument("--tolerance", type=number(0.0, 1e6, what="tolerance [N m]"), default=1e-9, help="recompute: largest accepted difference [N m]")
     bag.set_defaults(run=_cmd_bag)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    return kinematics_cli.run(build_parser(), argv)
+    return run(build_parser(), argv)
 
 
 if __name__ == "__main__":

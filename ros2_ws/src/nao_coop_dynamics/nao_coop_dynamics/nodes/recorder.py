@@ -16,10 +16,11 @@ import time
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from nao_coop_kinematics.ros_common import Parameters, spin
+from nao_coop_kinematics.ros.parameters import Parameters
+from nao_coop_kinematics.ros.runner import run_node
 
-from .bag_format import qos_records
-from .bag_writer import BagError, BagWriter
+from ..bags.format import qos_records
+from ..bags.writer import BagError, BagWriter
 
 # The suite's topics and their types: subscribed to at start, before any publisher exists,
 # so that nothing published after the recorder is up is missed. Other topics are found by
@@ -132,7 +133,7 @@ class Recorder(Node):
 
 
 def main(args=None) -> int:
-    return spin(Recorder, args)
+    return run_node(Recorder, args)
 
 
 if __name__ == "__main__":

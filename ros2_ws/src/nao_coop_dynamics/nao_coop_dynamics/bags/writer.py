@@ -5,7 +5,7 @@ import pathlib
 
 from mcap.writer import CompressionType, Writer
 
-from .bag_format import dump_metadata, dump_qos, message_definition, metadata
+from .format import dump_metadata, dump_qos, message_definition, metadata
 
 
 class BagError(OSError):

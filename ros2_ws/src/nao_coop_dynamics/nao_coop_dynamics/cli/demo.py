@@ -114,8 +114,8 @@ def _wait(node, predicate, timeout):
 def analyze_bag(bag: pathlib.Path, root: pathlib.Path) -> dict:
     from dataclasses import asdict
 
-    from .bag_analysis import summarize
-    from .bag_reader import read_messages, verify
+    from ..bags.analysis import summarize
+    from ..bags.reader import read_messages, verify
 
     contents = verify(bag)
     messages = list(read_messages(bag))
@@ -132,7 +132,7 @@ def plot_run(messages, path: pathlib.Path) -> None:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from .bag_analysis import seconds, topic_key
+    from ..bags.analysis import seconds, topic_key
 
     joints = [m for t, _, m in messages if topic_key(t) == "joint_states"]
     applied = [m for t, _, m in messages if topic_key(t) == "sim_driver/applied_scheme"]

@@ -3,7 +3,7 @@
 On every ``joint_states`` message: tau_act = CLIDM at the measured state with the commanded
 actuated acceleration (control.computed_torque), the reference for that stamp taken from
 the buffered ``reference`` stream (control.reference_sample); clamped at the peak torque.
-joint_states are used only when whole, recent and in order (ros_common.StampGate). The command carries the
+joint_states are used only when whole, recent and in order (nao_coop_kinematics.stamp_gate). The command carries the
 joint_states stamp and the scheme sequence. Nothing on this path waits for another node.
 A new scheme from ``actuation_scheme`` is adopted at the next cycle.
 """
@@ -16,16 +16,20 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from nao_coop_kinematics.joint_states import JointStateError, order_by_name
-from nao_coop_kinematics.ros_common import (LATCHED, LATCHED_IN, REFERENCE, STREAM, Health, Parameters, SchemeFollower,
-                                            ThrottledLog, Watchdog, declare_grasp, declare_stamp_gate,
-                                            measured_joint_states, spin, stamp_seconds)
+from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
+from nao_coop_kinematics.ros.parameters import (Parameters, declare_grasp, declare_scheme_follower,
+                                                declare_stamp_gate)
+from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
+from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.throttled_log import ThrottledLog
+from nao_coop_kinematics.schemes import SchemeError
+from nao_coop_kinematics.watchdog import Watchdog
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
-from .clidm import ClosedLoopDynamics
-from .control import computed_torque, reference_sample
-from .suite import grasped_suite_model, load_suite
-
+from ..clidm import ClosedLoopDynamics
+from ..control import computed_torque, reference_sample
+from ..suite import grasped_suite_model, load_suite
 
 class Controller(Node):
     def __init__(self):
@@ -46,7 +50,7 @@ class Controller(Node):
         self.config, self.table = load_suite()
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
-        self.follower = SchemeFollower(p, self.table, self.config.joint_names, self.log)
+        self.follower = declare_scheme_follower(p, self.table, self.config.joint_names)
         model, _ = grasped_suite_model(self.config, grasp, mass, sides)
         self.dynamics = ClosedLoopDynamics(model)
         self.ref_times: list[float] = []
@@ -57,7 +61,7 @@ class Controller(Node):
         self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
-        self.create_subscription(ActuationScheme, "actuation_scheme", self.follower.on_message, LATCHED_IN)
+        self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         # the watchdog runs on the steady clock: when the driver (the source of simulated
         # time) dies, simulated time stops too
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -77,17 +81,17 @@ class Controller(Node):
             stamp=self.get_clock().now().to_msg(), scheme_sequence=self.follower.sequence, eta=self.eta,
             stale_input=True, message=f"no joint_states for {self.watchdog.missed_cycles(now)} cycles"))
 
-    def on_reference(self, msg: ClosedChainState) -> None:
+    def on_scheme(self, msg: ActuationScheme) -> None:
         try:
-            names = list(msg.name)
-            q = order_by_name(names, list(msg.position), self.config.joint_names, "reference position")
-            qd = order_by_name(names, list(msg.velocity), self.config.joint_names, "reference velocity")
-            qdd = order_by_name(names, list(msg.acceleration), self.config.joint_names, "reference acceleration")
-        except JointStateError as error:
-            self.log.warn(f"reference/{error.kind}", f"reference dropped: {error}")
+            self.follower.offer(msg.mask, msg.sequence)
+        except SchemeError as error:
+            self.log.warn("actuation_scheme/bad_scheme", f"actuation_scheme ignored: {error}")
+
+    def on_reference(self, msg: ClosedChainState) -> None:
+        parsed = reference_state(self.config, msg, self.log)
+        if parsed is None:
             return
-        t = stamp_seconds(msg.stamp)
-        sample = (self.config.from_nao(q), self.config.rate_from_nao(qd), self.config.rate_from_nao(qdd))
+        t, sample = parsed
         if self.ref_times and t <= self.ref_times[-1]:
             # a re-planned reference replaces what it overlaps
             cut = bisect.bisect_left(self.ref_times, t)
@@ -108,7 +112,7 @@ class Controller(Node):
             return
         t, q, qd = measured
         now, steady = self.get_clock().now().nanoseconds * 1e-9, self.steady.now().nanoseconds * 1e-9
-        verdict = self.gate.admit(t, now, self.log)
+        verdict = self.gate.admit(t, now, self.log.warn)
         if verdict is None:
             return
         if verdict == "restart":
@@ -148,7 +152,7 @@ class Controller(Node):
 
 
 def main(args=None) -> int:
-    return spin(Controller, args)
+    return run_node(Controller, args)
 
 
 if __name__ == "__main__":

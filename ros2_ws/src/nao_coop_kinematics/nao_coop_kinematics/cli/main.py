@@ -2,8 +2,7 @@
 configuration, the reproduced Table 3, a picture.
 
 Angles on the command line are MDH angles (theta_j of Table 1, rad) unless
-``--angles nao`` is given. Exit codes: 0 success, 2 bad input (one line on stderr
-naming the problem).
+``--angles nao`` is given. Exit codes and the error path: :mod:`.support`.
 """
 from __future__ import annotations
 
@@ -12,64 +11,18 @@ import csv
 import io
 import json
 import math
+import pathlib
 import sys
 
-import numpy as np
-
-from .census import census, sample_closed_configurations
-from .closure import ClosedChain
-from .config_io import load_robot_config, load_table2
-from .model import build_model, with_grasp
-from .robot_config import ConfigError
-from .schemes import SchemeError, SchemeTable, all_schemes
-from .singularities import analyze
-from .summary import format_summary, model_summary
-
-CLOSED_TOL = 1e-9
-
-
-class UsageError(Exception):
-    """Bad input from the user: reported in one line, exit code 2."""
-
-
-class _ArgumentParser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, exit code 2
-        raise UsageError(message)
-
-
-def _load(args):
-    config = load_robot_config(args.config, inertia_source=args.inertia_source)
-    return config, build_model(config), SchemeTable(load_table2())
-
-
-def _angles(values: list[str] | None, what: str, config, convention: str) -> np.ndarray | None:
-    if values is None:
-        return None
-    if len(values) != 10:
-        raise UsageError(f"{what} needs 10 joint values, got {len(values)}")
-    try:
-        q = np.array([float(v) for v in values])
-    except ValueError:
-        raise UsageError(f"{what} values must be numbers, got {' '.join(values)}") from None
-    if not np.all(np.isfinite(q)):
-        raise UsageError(f"{what} values must be finite")
-    return config.from_nao(q) if convention == "nao" else q
-
-
-def _scheme(text: str, table: SchemeTable, config):
-    try:
-        return table.parse(text, config.joint_names)
-    except SchemeError as error:
-        raise UsageError(str(error)) from None
-
-
-def _closed_chain(model, q, grasp):
-    chain = ClosedChain(with_grasp(model, q if grasp is None else grasp, None))
-    residual = chain.residual(q)
-    if residual > CLOSED_TOL:
-        raise UsageError(f"q does not close the loop for the given grasp (residual {residual:.3e})")
-    return chain
-
+from ..census import census, sample_closed_configurations
+from ..closure import ClosedChain
+from ..config_io import load_robot_config
+from ..model import build_model, with_grasp
+from ..schemes import SchemeTable, all_schemes
+from ..singularities import analyze
+from ..summary import format_summary, model_summary
+from .support import (ArgumentParser, UsageError, add_common_options, closed_chain, load, number, parse_angles,
+                      parse_scheme, run, warn_ranges)
 
 # ------------------------------------------------------------------ commands
 def _cmd_summary(args) -> int:
@@ -106,9 +59,7 @@ def census_totals(records: list[dict], samples: int) -> dict:
 
 
 def _cmd_schemes(args) -> int:
-    config, model, table = _load(args)
-    if args.samples < 1:
-        raise UsageError("--samples must be at least 1")
+    config, model, table = load(args)
     records = scheme_records(config, model, table, args.samples, args.seed, args.distinct)
     if args.format == "json":
         print(json.dumps(records, indent=1))
@@ -144,11 +95,12 @@ def status_record(status) -> dict:
 
 
 def _cmd_analyze(args) -> int:
-    config, model, table = _load(args)
-    q = _angles(args.q, "--q", config, args.angles)
-    grasp = _angles(args.grasp, "--grasp", config, args.angles)
-    scheme = _scheme(args.scheme, table, config)
-    chain = _closed_chain(model, q, grasp)
+    config, model, table = load(args)
+    q = parse_angles(args.q, "--q", config, args.angles)
+    grasp = parse_angles(args.grasp, "--grasp", config, args.angles)
+    scheme = parse_scheme(args.scheme, table, config)
+    warn_ranges(config, q, "--q")
+    chain = closed_chain(model, q, grasp)
     record = {"mask": scheme.mask, "paper_number": table.number(scheme), "closure_residual": chain.residual(q),
               **status_record(analyze(chain, q, scheme))}
     cond = record["condition_dep"]
@@ -162,7 +114,7 @@ def _cmd_analyze(args) -> int:
 
 
 def table3_records(config, model, table) -> list[dict]:
-    from .table3 import ROWS, row_configuration
+    from ..table3 import ROWS, row_configuration
 
     records = []
     for row in ROWS:
@@ -183,7 +135,7 @@ def table3_records(config, model, table) -> list[dict]:
 
 
 def _cmd_singularities(args) -> int:
-    config, model, table = _load(args)
+    config, model, table = load(args)
     records = table3_records(config, model, table)
     if args.format == "json":
         print(json.dumps(records, indent=1))
@@ -200,28 +152,46 @@ def _cmd_singularities(args) -> int:
 
 
 def _cmd_draw(args) -> int:
-    config, model, _ = _load(args)
-    q = _angles(args.q, "--q", config, args.angles)
-    grasp = _angles(args.grasp, "--grasp", config, args.angles)
-    chain = _closed_chain(model, q, grasp)
-    from .draw import figure
+    config, model, _ = load(args)
+    q = parse_angles(args.q, "--q", config, args.angles)
+    grasp = parse_angles(args.grasp, "--grasp", config, args.angles)
+    warn_ranges(config, q, "--q")
+    out = picture_path(args.out)
+    chain = closed_chain(model, q, grasp)
+    from ..draw import figure
 
     fig = figure(chain, q, args.title)
     try:
-        fig.savefig(args.out, dpi=110)
+        fig.savefig(out, dpi=110)
     except OSError as error:
-        raise UsageError(f"cannot write {args.out}: {error.strerror or error}") from None
-    print(f"wrote {args.out}")
+        raise UsageError(f"cannot write {out}: {error.strerror or error}") from None
+    print(f"wrote {out}")
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = _ArgumentParser(prog="nao-coop", description=__doc__.splitlines()[0])
-    parser.add_argument("--config", help="robot YAML (default: config/nao_t14.yaml)")
-    parser.add_argument("--inertia-source", choices=["nao_urdf", "paper_literal"],
-                        help="override the config's inertia_source")
-    commands = parser.add_subparsers(dest="command", required=True, parser_class=_ArgumentParser)
+PICTURE_FORMATS = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
+
+def picture_path(text: str) -> pathlib.Path:
+    """The file a picture goes to: an existing directory or an unknown extension is bad input."""
+    path = pathlib.Path(text)
+    if path.is_dir():
+        raise UsageError(f"--out {text} is a directory: give a file name such as {path / 'arms.png'}")
+    if path.suffix.lower() not in PICTURE_FORMATS:
+        raise UsageError(f"--out {text}: unsupported picture format {path.suffix or '(none)'!r}; "
+                         f"use one of {', '.join(PICTURE_FORMATS)}")
+    return path
+
+
+def new_parser() -> tuple[argparse.ArgumentParser, argparse.Action]:
+    """The ``nao-coop`` parser with the common options, and its (empty) set of commands."""
+    parser = ArgumentParser(prog="nao-coop", description=__doc__.splitlines()[0])
+    add_common_options(parser)
+    return parser, parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser)
+
+
+def add_commands(commands) -> None:
+    """The kinematics commands: summary, schemes, analyze, draw, singularities."""
     summary = commands.add_parser("summary", help="print the model: joints, limits, masses")
     summary.add_argument("--format", choices=["table", "json"], default="table")
     summary.set_defaults(run=_cmd_summary)
@@ -229,8 +199,9 @@ def build_parser() -> argparse.ArgumentParser:
     schemes = commands.add_parser("schemes", help="the census of the 210 (or 110 distinct) schemes")
     schemes.add_argument("--distinct", action="store_true", help="the 110 of Table 2, in its order")
     schemes.add_argument("--format", choices=["table", "json", "csv"], default="table")
-    schemes.add_argument("--samples", type=int, default=100, help="random closed configurations (default 100)")
-    schemes.add_argument("--seed", type=int, default=0)
+    schemes.add_argument("--samples", type=number(1, 100_000, integer=True, what="samples"), default=100,
+                         help="random closed configurations (default 100, at most 100000)")
+    schemes.add_argument("--seed", type=number(0, 2**32 - 1, integer=True, what="seed"), default=0)
     schemes.set_defaults(run=_cmd_schemes)
 
     for name, run, help_text in (("analyze", _cmd_analyze, "status of a scheme at a configuration"),
@@ -252,17 +223,13 @@ def build_parser() -> argparse.ArgumentParser:
     singularities = commands.add_parser("singularities", help="the reproduced Table 3")
     singularities.add_argument("--format", choices=["table", "json"], default="table")
     singularities.set_defaults(run=_cmd_singularities)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The kinematics commands alone (``python -m nao_coop_kinematics.cli.main``)."""
+    parser, commands = new_parser()
+    add_commands(commands)
     return parser
-
-
-def run(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
-    """Parse and run a command; bad input is one line on stderr and exit code 2."""
-    try:
-        args = parser.parse_args(argv)
-        return args.run(args)
-    except (ConfigError, UsageError, SchemeError) as error:
-        print(f"nao-coop: {error}", file=sys.stderr)
-        return 2
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -11,8 +11,8 @@ from nao_coop_kinematics.joint_states import measured_state, order_by_name
 from nao_coop_kinematics.robot_config import RobotConfig
 from nao_coop_kinematics.schemes import SchemeTable
 
-from .clidm import ClosedLoopDynamics
-from .control import computed_torque, reference_sample
+from ..clidm import ClosedLoopDynamics
+from ..control import computed_torque, reference_sample
 
 
 def seconds(stamp) -> float:

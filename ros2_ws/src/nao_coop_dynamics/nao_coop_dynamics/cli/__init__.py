@@ -1,0 +1,1 @@
+"""The ``nao-coop`` command line: the kinematics commands plus study, trajectory, demo, bag."""

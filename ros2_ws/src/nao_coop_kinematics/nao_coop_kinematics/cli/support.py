@@ -1,0 +1,171 @@
+"""What every ``nao-coop`` command shares: one error path, checked option types, the model
+and the scheme from the command line. Public: the dynamics commands use it too.
+
+Exit codes: 0 success; 1 a failure of the environment (a file that cannot be written, a
+missing dependency, an internal error); 2 bad input (one line on stderr naming the
+argument or file and what was wrong); 141 a closed pipe (``nao-coop ... | head``), quiet.
+``--debug`` shows the traceback instead.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+from typing import Callable, Sequence
+
+import numpy as np
+
+from ..closure import ClosedChain
+from ..config_io import load_robot_config, load_table2
+from ..model import build_model, with_grasp
+from ..robot_config import N_JOINTS, ConfigError, RobotConfig
+from ..schemes import Scheme, SchemeError, SchemeTable
+
+CLOSED_TOL = 1e-9
+EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_BROKEN_PIPE = 2, 1, 141
+
+
+class UsageError(Exception):
+    """Bad input from the user: reported in one line, exit code 2."""
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse with its errors as :class:`UsageError` (one line, exit 2, no usage dump)."""
+
+    def error(self, message: str):
+        raise UsageError(message)
+
+
+def number(low: float = -math.inf, high: float = math.inf, integer: bool = False, what: str = "a number"
+           ) -> Callable[[str], float]:
+    """An argparse ``type``: a finite number within [low, high] (the documented cap).
+
+    Args:
+        low, high: the accepted range, inclusive.
+        integer: whole numbers only.
+        what: how the error names the value.
+
+    Returns:
+        The converter, raising argparse.ArgumentTypeError with the reason.
+    """
+    def convert(text: str) -> float:
+        try:
+            value = int(text) if integer else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {'a whole number' if integer else 'a number'}") \
+                from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{text!r} is not finite")
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{value:g} is outside [{_show(low)}, {_show(high)}] ({what})")
+        return value
+
+    convert.__name__ = "integer" if integer else "number"  # argparse names the type in its message
+    return convert
+
+
+def _show(bound: float) -> str:
+    return str(int(bound)) if math.isfinite(bound) and bound == int(bound) else f"{bound:g}"
+
+
+def load(args) -> tuple[RobotConfig, object, SchemeTable]:
+    """(config, model, Table 2) from the common options ``--config`` and ``--inertia-source``."""
+    config = load_robot_config(args.config, inertia_source=args.inertia_source)
+    return config, build_model(config), SchemeTable(load_table2())
+
+
+def parse_angles(values: Sequence[str] | None, what: str, config: RobotConfig, convention: str
+                 ) -> np.ndarray | None:
+    """Ten joint values from the command line, in MDH angles (``convention`` "mdh" or "nao")."""
+    if values is None:
+        return None
+    if len(values) != N_JOINTS:
+        raise UsageError(f"{what} needs {N_JOINTS} joint values, got {len(values)}")
+    try:
+        q = np.array([float(v) for v in values])
+    except ValueError:
+        raise UsageError(f"{what} values must be numbers, got {' '.join(values)}") from None
+    if not np.all(np.isfinite(q)):
+        raise UsageError(f"{what} values must be finite")
+    if np.any(np.abs(q) > 100.0):
+        raise UsageError(f"{what} values must be angles in rad (|q| <= 100), got {np.abs(q).max():g}")
+    return config.from_nao(q) if convention == "nao" else q
+
+
+def range_warnings(config: RobotConfig, q: np.ndarray, what: str) -> list[str]:
+    """One line per joint of ``q`` (MDH) outside NAO's range, naming the joint, value and range (NAO angles)."""
+    q_nao = config.to_nao(q)
+    low, high = config.to_nao(config.lower_mdh), config.to_nao(config.upper_mdh)
+    low, high = np.minimum(low, high), np.maximum(low, high)
+    return [f"warning: {what}: {config.joint_names[j]} = {q_nao[j]:.3f} rad is outside NAO's range "
+            f"[{low[j]:.3f}, {high[j]:.3f}]" for j in range(N_JOINTS) if not low[j] - 1e-9 <= q_nao[j] <= high[j] + 1e-9]
+
+
+def warn_ranges(config: RobotConfig, q: np.ndarray | None, what: str) -> None:
+    """Print :func:`range_warnings` on stderr."""
+    if q is not None:
+        for line in range_warnings(config, q, what):
+            print(f"nao-coop: {line}", file=sys.stderr)
+
+
+def parse_scheme(text: str, table: SchemeTable, config: RobotConfig) -> Scheme:
+    """A scheme from a mask, a Table 2 number or joint names."""
+    try:
+        return table.parse(text, config.joint_names)
+    except SchemeError as error:
+        raise UsageError(str(error)) from None
+
+
+def closed_chain(model, q: np.ndarray, grasp: np.ndarray | None) -> ClosedChain:
+    """The closed chain of the grasp (default: ``q`` itself), checked to be closed at ``q``."""
+    chain = ClosedChain(with_grasp(model, q if grasp is None else grasp, None))
+    residual = chain.residual(q)
+    if residual > CLOSED_TOL:
+        raise UsageError(f"q does not close the loop for the given grasp (residual {residual:.3e})")
+    return chain
+
+
+def add_common_options(parser: argparse.ArgumentParser) -> None:
+    """The options every ``nao-coop`` command takes."""
+    parser.add_argument("--config", help="robot YAML (default: config/nao_t14.yaml)")
+    parser.add_argument("--inertia-source", choices=["nao_urdf", "paper_literal"],
+                        help="override the config's inertia_source")
+    parser.add_argument("--debug", action="store_true", help="show the traceback of a failure")
+
+
+def run(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
+    """Parse and run a command with the one error path of the module docstring."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    debug = "--debug" in argv
+    try:
+        args = parser.parse_args(argv)
+        code = args.run(args)
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return code
+    except BrokenPipeError:
+        # the reader left (``| head``): the Unix way is to stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+    except KeyboardInterrupt:
+        return 130
+    except (ConfigError, UsageError, SchemeError) as error:
+        if debug:
+            raise
+        print(f"nao-coop: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except SystemExit as exit_:  # argparse's --help, or a command's own exit
+        return exit_.code if isinstance(exit_.code, int) else 0
+    except OSError as error:
+        if debug:
+            raise
+        where = f" {error.filename}" if error.filename else ""
+        print(f"nao-coop: cannot access{where}: {error.strerror or error}", file=sys.stderr)
+        return EXIT_FAILURE
+    except Exception as error:  # a failure of ours: one line, the traceback on --debug
+        if debug:
+            raise
+        print(f"nao-coop: internal error: {type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}"
+              f" (run with --debug for the traceback)", file=sys.stderr)
+        return EXIT_FAILURE

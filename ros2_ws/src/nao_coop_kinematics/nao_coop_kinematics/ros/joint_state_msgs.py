@@ -1,0 +1,35 @@
+"""Messages carrying joint states (JointState, ClosedChainState) to the core's arrays."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..joint_states import JointStateError, measured_state, order_by_name
+from ..robot_config import RobotConfig
+from .stamps import stamp_seconds
+from .throttled_log import ThrottledLog
+
+
+def measured_joint_states(config: RobotConfig, msg, log: ThrottledLog, topic: str = "joint_states"
+                          ) -> tuple[float, np.ndarray, np.ndarray] | None:
+    """(stamp seconds, q, qd) in MDH angles from a JointState, or None, logged (throttled per
+    kind of problem, ``topic/kind``) when it cannot be used."""
+    try:
+        q, qd = measured_state(config, list(msg.name), list(msg.position), list(msg.velocity))
+    except JointStateError as error:
+        log.warn(f"{topic}/{error.kind}", f"{topic} dropped: {error}")
+        return None
+    return stamp_seconds(msg.header.stamp), q, qd
+
+
+def reference_state(config: RobotConfig, msg, log: ThrottledLog
+                    ) -> tuple[float, tuple[np.ndarray, np.ndarray, np.ndarray]] | None:
+    """(stamp seconds, (q, qd, qdd) in MDH angles) from a ClosedChainState, or None, logged."""
+    try:
+        names = list(msg.name)
+        q, qd, qdd = (order_by_name(names, list(values), config.joint_names, f"reference {what}")
+                      for what, values in (("position", msg.position), ("velocity", msg.velocity),
+                                           ("acceleration", msg.acceleration)))
+    except JointStateError as error:
+        log.warn(f"reference/{error.kind}", f"reference dropped: {error}")
+        return None
+    return stamp_seconds(msg.stamp), (config.from_nao(q), config.rate_from_nao(qd), config.rate_from_nao(qdd))

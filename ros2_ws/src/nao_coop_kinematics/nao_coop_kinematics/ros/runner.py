@@ -1,0 +1,74 @@
+"""Running one node: init, spin until SIGINT or SIGTERM, shut down cleanly."""
+from __future__ import annotations
+
+import signal
+import time
+from typing import Callable
+
+import rclpy
+from rclpy.impl.implementation_singleton import rclpy_implementation
+from rclpy.node import Node
+
+
+def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, executor=None) -> int:
+    """Init, build the node, spin until SIGINT or SIGTERM, shut down cleanly.
+
+    Args:
+        node_factory: builds the node; a ValueError from it is a bad parameter.
+        args: command-line arguments (``--ros-args ...``); default ``sys.argv``.
+        executor: the executor to spin on; default rclpy's global one.
+
+    Returns:
+        The exit code: 0, or 2 for a bad parameter or ROS argument (one line, no traceback).
+    """
+    try:
+        rclpy.init(args=args)  # rclpy handles SIGINT and SIGTERM: both shut the context down
+    except rclpy_implementation.RCLError as error:  # e.g. --params-file of a missing file
+        # rcl's message ends with its source locations (", at /project/src/...")
+        print(f"error: bad ROS arguments: {str(error).split(', at /')[0]}", flush=True)
+        return 2
+    try:
+        node = node_factory()
+    except ValueError as error:
+        print(f"error: {error}", flush=True)
+        rclpy.try_shutdown()
+        return 2
+    except KeyboardInterrupt:
+        # SIGINT while the node is being built (it is in the graph before its constructor
+        # ends: the kinematics node's census takes a moment): a clean exit
+        rclpy.try_shutdown()
+        return 0
+    except Exception:
+        if rclpy.ok():
+            raise
+        return 0  # the context was shut down by a signal during start-up
+    try:
+        if not rclpy.ok():
+            pass  # a signal arrived while the node was starting: stop at once, cleanly
+        elif executor is not None:
+            executor.add_node(node)
+            executor.spin()
+        else:
+            rclpy.spin(node)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
+    except Exception:  # a callback caught by the shutdown (its context is gone): not an error
+        # rclpy's signal handler may still be shutting the context down: give it a moment
+        time.sleep(0.2)
+        if rclpy.ok():
+            raise
+    finally:
+        # a second signal during the clean-up must not interrupt it (a bag being finished)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        closer = getattr(node, "close", None)
+        if closer is not None:
+            closer()
+        health = getattr(node, "health", None)
+        if health is not None:
+            print(f"{node.get_name()}: {health.report()}", flush=True)
+        try:
+            node.destroy_node()
+        finally:
+            rclpy.try_shutdown()
+    return 0
