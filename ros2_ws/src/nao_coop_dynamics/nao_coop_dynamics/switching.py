@@ -1,22 +1,36 @@
 """The checks of a scheme switch (the scheme manager's), pure.
 
-A switch needs: the scheme admissible (always); the measured configuration far enough
-from a singularity of the new scheme (unit-free sigma of J_s,dep at least ``margin``); the
-predicted torques of the new scheme over the remaining reference within the peak torque.
-STRICT refuses when any check fails; BEST_EFFORT turns the last two into warnings.
+A switch needs: the scheme admissible (always); the scheme regular (a finite torque exists)
+at the measured configuration and everywhere on the reference it would have to follow
+(always: BEST_EFFORT never switches into a singularity); the measured configuration far
+enough from a singularity of the new scheme (unit-free sigma of J_s,dep at least
+``margin``); the predicted torques of the new scheme over the remaining reference within the
+peak torque. STRICT refuses when any check fails; BEST_EFFORT turns the last two into
+warnings.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import Sequence
 
 import numpy as np
 
 from nao_coop_kinematics.closure import dependent_sigma
-from nao_coop_kinematics.schemes import Scheme
+from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable
 
 from .clidm import ClosedLoopDynamics
 
-BEST_EFFORT, STRICT = 1, 2
+
+class Strictness(IntEnum):
+    """How a switch is checked; the values are SetScheme.srv's constants."""
+
+    DEFAULT = 0  # the node's default_strictness
+    BEST_EFFORT = 1
+    STRICT = 2
+
+
+BEST_EFFORT, STRICT = Strictness.BEST_EFFORT, Strictness.STRICT
 
 
 @dataclass
@@ -54,11 +68,14 @@ def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[S
     worst = 0.0
     # the pose it is switched at, held, and the remaining reference (which may be empty)
     at_rest = (q_measured, np.zeros_like(q_measured), np.zeros_like(q_measured))
-    for q, qd, qdd in [at_rest, *reference]:
+    for k, (q, qd, qdd) in enumerate([at_rest, *reference]):
         result = dynamics.inverse(q, qd, qdd, scheme)
         if result.status == "singular":
-            worst = np.inf
-            break
+            where = "at the measured configuration" if k == 0 else f"at sample {k} of the reference ahead"
+            check.fatal.append(f"{scheme} is singular {where} (sigma {result.min_sigma:.1e}): no finite torque "
+                               f"exists there")
+            check.torque_ratio = np.inf
+            return check
         worst = max(worst, float(np.max(np.abs(result.tau) / peak)))
     check.torque_ratio = worst
     if worst > 1.0:
@@ -66,6 +83,80 @@ def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[S
                               f"under {scheme} "
                               f"(over by {100 * (worst - 1):.0f} %)")
     return check
+
+
+@dataclass(frozen=True)
+class SwitchPlan:
+    """What a set_scheme request leads to: an answer at once (``answer``: ok, message), or a
+    switch to ``scheme`` within ``timeout`` seconds, whose checks passed (``check``)."""
+
+    answer: tuple[bool, str] | None
+    scheme: Scheme | None = None
+    strictness: Strictness = Strictness.STRICT
+    timeout: float = 0.0
+    check: SwitchCheck | None = None
+
+    def success_message(self, waited: float, paper_number: int) -> str:
+        """The answer once the driver applied the scheme after ``waited`` seconds."""
+        warnings = self.check.message(self.strictness) if self.check else ""
+        return f"switched to {self.scheme} (no. {paper_number}) in {waited * 1e3:.1f} ms" + \
+            (f"; {warnings}" if warnings else "")
+
+
+@dataclass(frozen=True)
+class SwitchContext:
+    """What the scheme manager knows when a request comes."""
+
+    table: SchemeTable
+    joint_names: Sequence[str]
+    active: Scheme
+    admissible: set[Scheme]
+    busy: bool
+    q_measured: np.ndarray | None
+    reference: list[tuple[np.ndarray, np.ndarray, np.ndarray]]  # (q, qd, qdd) ahead, MDH
+    margin: float
+    peak: np.ndarray
+    default_strictness: int
+    default_timeout: float
+
+
+def plan_switch(text: str, strictness: int, timeout: float, context: SwitchContext,
+                dynamics: ClosedLoopDynamics) -> SwitchPlan:
+    """Screen a set_scheme request, cheapest and measurement-free checks first.
+
+    Args:
+        text: the requested scheme (mask, Table 2 number or joint names).
+        strictness: the request's (0: the default).
+        timeout: the request's, s (0: the default; negative is refused).
+        context: what the manager knows.
+        dynamics: the CLIDM of the suite's grasped model.
+
+    Returns:
+        The plan: an answer now, or the scheme to switch to.
+    """
+    strictness = strictness or context.default_strictness
+    if strictness not in (Strictness.BEST_EFFORT, Strictness.STRICT):
+        return SwitchPlan((False, f"refused: strictness {strictness} is not 0, 1 (BEST_EFFORT) or 2 (STRICT)"))
+    if not timeout >= 0:
+        return SwitchPlan((False, f"refused: negative timeout {timeout:g} s"))
+    try:
+        scheme = context.table.parse(text, context.joint_names)
+    except SchemeError as error:
+        return SwitchPlan((False, f"refused: {error}"))
+    if scheme == context.active:
+        return SwitchPlan((True, f"{scheme} is already active"))
+    if scheme not in context.admissible:  # known without any measurement: say so first
+        return SwitchPlan((False, f"refused: {inadmissible_message(scheme)}"))
+    if context.busy:
+        return SwitchPlan((False, "refused: another switch is in progress"))
+    if context.q_measured is None:
+        return SwitchPlan((False, "refused: no joint_states received yet"))
+    check = check_switch(dynamics, scheme, context.admissible, context.q_measured, context.reference,
+                         context.margin, context.peak)
+    strictness = Strictness(strictness)
+    if check.refused(strictness):
+        return SwitchPlan((False, check.message(strictness)), scheme, strictness, check=check)
+    return SwitchPlan(None, scheme, strictness, timeout or context.default_timeout, check)
 
 
 def predicted_eta(dynamics: ClosedLoopDynamics, scheme: Scheme,

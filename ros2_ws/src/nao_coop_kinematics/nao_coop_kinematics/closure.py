@@ -17,6 +17,7 @@ log6(11T10) (metres and radians).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 import pinocchio as pin
@@ -42,24 +43,31 @@ def dependent_sigma(constraint: np.ndarray, dependent: list[int] | tuple[int, ..
     return float(singular_values(dep)[-1])
 
 
+class ClosureStatus(StrEnum):
+    """The outcome of a position solve."""
+
+    OK = "ok"
+    SINGULAR = "singular"  # J_s,dep degenerate at the solution
+    UNREACHABLE = "unreachable"  # the residual would not go below the tolerance
+
+
 class ClosureError(RuntimeError):
     """A closure problem that has no regular solution (singular J_s,dep)."""
 
 
 @dataclass(frozen=True)
 class ClosureResult:
-    """Outcome of a position solve. ``status``: "ok", "singular" (J_s,dep degenerate at
-    the end) or "unreachable" (the residual would not go below the tolerance)."""
+    """Outcome of a position solve (see :class:`ClosureStatus`)."""
 
     q: np.ndarray
     residual: float
     iterations: int
-    status: str
+    status: ClosureStatus
     min_sigma: float
 
     @property
     def ok(self) -> bool:
-        return self.status == "ok"
+        return self.status == ClosureStatus.OK
 
 
 class ClosedChain:
@@ -92,6 +100,29 @@ class ClosedChain:
 
     def residual(self, q: np.ndarray) -> float:
         return float(np.linalg.norm(self.closure_error(q)))
+
+    def project(self, q: np.ndarray, free: np.ndarray | None = None, tol: float = 1e-13,
+                max_iterations: int = 20) -> np.ndarray:
+        """The closed configuration nearest ``q``, moving only the ``free`` joints (default all):
+        least-norm Gauss-Newton steps. The workspace holds the result afterwards.
+
+        Args:
+            q: a configuration near the closure (MDH).
+            free: (10,) bool, the joints that may move.
+            tol: the closure residual to reach.
+            max_iterations: of Gauss-Newton.
+
+        Returns:
+            The projected configuration.
+        """
+        q = np.array(q, dtype=float, copy=True)
+        free = np.ones(len(q), bool) if free is None else np.asarray(free, bool)
+        for _ in range(max_iterations):
+            if np.linalg.norm(self.closure_error(q)) < tol:
+                break
+            q[free] -= np.linalg.lstsq(self.constraint_jacobian_at_current()[:, free], self._world_error(),
+                                       rcond=None)[0]
+        return q
 
     def _error_jacobian(self) -> np.ndarray:
         """d log6(11T10) / dq (6x10), exact: Jlog6 times the relative body twist."""
@@ -156,11 +187,11 @@ class ClosedChain:
         # the workspace holds q here (the last accepted iterate)
         sigma = dependent_sigma(self.constraint_jacobian_at_current(), dependent)
         if norm > tol:
-            status = "unreachable"
+            status = ClosureStatus.UNREACHABLE
         elif sigma < SINGULAR_SIGMA:
-            status = "singular"
+            status = ClosureStatus.SINGULAR
         else:
-            status = "ok"
+            status = ClosureStatus.OK
         return ClosureResult(q=q, residual=norm, iterations=iterations, status=status, min_sigma=sigma)
 
     def joint_axes(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray], np.ndarray]:

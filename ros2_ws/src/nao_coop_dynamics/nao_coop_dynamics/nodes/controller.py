@@ -16,6 +16,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
 from nao_coop_kinematics.ros.parameters import (Parameters, declare_grasp, declare_scheme_follower,
@@ -24,6 +25,7 @@ from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import SchemeError
+from nao_coop_kinematics.stamp_gate import StampVerdict
 from nao_coop_kinematics.watchdog import Watchdog
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
@@ -67,6 +69,7 @@ class Controller(Node):
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.watchdog = Watchdog(1.0 / self.rate, self.stale_cycles)
         self.reported_stale = False
+        self.saturation, self.singular = EdgeDetector(), EdgeDetector()
         self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
 
     def watch(self) -> None:
@@ -74,8 +77,8 @@ class Controller(Node):
         if self.last_time is None or not self.watchdog.stale(now):
             return  # not controlling yet, or the input is fresh
         if not self.reported_stale:
-            self.get_logger().warning(f"no joint_states for {self.watchdog.missed_cycles(now)} cycles: "
-                                      f"no torque commanded until they come back")
+            self.log.warn("stale_input", f"no joint_states for {self.watchdog.missed_cycles(now)} cycles: "
+                                         f"no torque commanded until they come back")
             self.reported_stale = True
         self.status_pub.publish(ControllerStatus(
             stamp=self.get_clock().now().to_msg(), scheme_sequence=self.follower.sequence, eta=self.eta,
@@ -115,7 +118,7 @@ class Controller(Node):
         verdict = self.gate.admit(t, now, self.log.warn)
         if verdict is None:
             return
-        if verdict == "restart":
+        if verdict == StampVerdict.RESTART:
             # time going back with the clock is a restarted driver (simulated time from 0):
             # start afresh; the reference is re-streamed for the new time line
             self.get_logger().info(f"time went back to {t:.3f} s with the clock: the driver restarted")
@@ -124,9 +127,10 @@ class Controller(Node):
             self.ref_samples.clear()
         self.watchdog.feed(steady)
         if self.reported_stale:
-            self.get_logger().info("joint_states are back: control resumes")
+            self.log.info("recovered", "joint_states are back: control resumes")
             self.reported_stale = False
-        self.follower.adopt()  # a new scheme is adopted at this cycle
+        if self.follower.adopt():  # a new scheme is adopted at this cycle
+            self.log.info("switch", f"scheme {self.follower.scheme} adopted (sequence {self.follower.sequence})")
         reference = self.reference_at(t)
         status = ControllerStatus(stamp=self.get_clock().now().to_msg(), scheme_sequence=self.follower.sequence)
         if reference is None:
@@ -138,6 +142,7 @@ class Controller(Node):
                               self.config.peak_torque)
         if out.status == "singular":
             status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"
+        self.report(out.status == "singular", out.saturated, status.message)
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time = t
@@ -149,6 +154,21 @@ class Controller(Node):
         status.saturated = bool(out.saturated.any())
         status.saturated_joints = [n for n, s in zip(self.config.joint_names, out.saturated) if s]
         self.status_pub.publish(status)
+
+
+    def report(self, singular: bool, saturated: np.ndarray, message: str) -> None:
+        """One log line (counted) at each onset and clear of a singular pose or a saturation."""
+        edge = self.singular.update(singular)
+        if edge == Edge.ONSET:
+            self.log.warn("singular", message)
+        elif edge == Edge.CLEAR:
+            self.log.info("singular_clear", f"regular again under {self.follower.scheme}: torque commanded")
+        edge = self.saturation.update(bool(saturated.any()))
+        if edge == Edge.ONSET:
+            joints = [n for n, s in zip(self.config.joint_names, saturated) if s]
+            self.log.warn("saturation", f"peak torque reached on {', '.join(joints)}: the command is clamped")
+        elif edge == Edge.CLEAR:
+            self.log.info("saturation_clear", "no motor at its peak torque any more")
 
 
 def main(args=None) -> int:

@@ -1,6 +1,7 @@
 """``ros2 run nao_coop_dynamics scheme_manager``: switches actuation schemes.
 
-``scheme_manager/set_scheme`` (SetScheme) validates a request (switching.check_switch),
+``scheme_manager/set_scheme`` (SetScheme) validates a request (switching.plan_switch, over the
+buffered reference and the kinematics node's whole plan on ``kinematics/plan``),
 optionally waits for the reference to be at rest, publishes ``actuation_scheme`` with the
 next sequence and answers ``ok: true`` only once ``sim_driver/applied_scheme`` reports it
 applied, within the timeout; otherwise it publishes the previous scheme again (a new
@@ -15,11 +16,12 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
 from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
 
 from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
+from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan_samples, reference_state
 from nao_coop_kinematics.ros.parameters import Parameters, declare_grasp, declare_stamp_gate
 from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
@@ -30,7 +32,7 @@ from nao_coop_msgs.srv import ListSchemes, SetScheme
 
 from ..clidm import ClosedLoopDynamics
 from ..suite import grasped_suite_model, load_suite
-from ..switching import BEST_EFFORT, STRICT, best_scheme, check_switch, inadmissible_message
+from ..switching import STRICT, SwitchContext, best_scheme, plan_switch
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
 
@@ -77,6 +79,7 @@ class SchemeManager(Node):
         self.q_measured: np.ndarray | None = None
         self.reference: list[tuple[float, tuple]] = []
         self.now = 0.0
+        self.plan: list[tuple[float, tuple]] = []  # the kinematics node's whole plan ahead
         self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.scheme_pub.publish(self.active)
         # a switch awaits the driver inside the service callback: everything it waits on
@@ -86,6 +89,8 @@ class SchemeManager(Node):
                                  callback_group=self.inputs)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM, callback_group=self.inputs)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE,
+                                 callback_group=self.inputs)
+        self.create_subscription(JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN,
                                  callback_group=self.inputs)
         # every request queued: a burst is answered, not lost (the default keeps the last 10)
         self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, qos_profile=SERVICE)
@@ -115,6 +120,11 @@ class SchemeManager(Node):
             return
         self.now, self.q_measured = t, q
         self.reference = [(t, s) for t, s in self.reference if t >= self.now - 1e-9]
+
+    def on_plan(self, msg: JointTrajectory) -> None:
+        plan = plan_samples(self.config, msg, self.log)
+        if plan is not None:
+            self.plan = plan
 
     def on_reference(self, msg: ClosedChainState) -> None:
         parsed = reference_state(self.config, msg, self.log)
@@ -157,69 +167,57 @@ class SchemeManager(Node):
             await self._sleep(0.005)
         return True
 
+    def switch_context(self) -> SwitchContext:
+        """What a request is screened against; the reference ahead is the buffered stream and
+        then the kinematics node's whole plan (a singularity further on refuses a switch too)."""
+        ahead = [sample for _, sample in self.reference]
+        last = self.reference[-1][0] if self.reference else self.now
+        ahead += [sample for t, sample in self.plan if t > last + 1e-9]
+        return SwitchContext(self.table, self.config.joint_names, self.table.parse(self.active.mask), self.admissible,
+                             self.busy, self.q_measured, ahead, self.params.get("singularity_margin"),
+                             self.config.peak_torque, self.params.get("default_strictness"),
+                             self.params.get("default_timeout"))
+
     async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
         response.active = self.active
-        strictness = request.strictness or self.params.get("default_strictness")
-        if strictness not in (BEST_EFFORT, STRICT):
-            response.message = f"refused: strictness {request.strictness} is not 0, 1 (BEST_EFFORT) or 2 (STRICT)"
-            return response
         timeout = request.timeout.sec + request.timeout.nanosec * 1e-9
-        if request.timeout.sec < 0 or timeout < 0:
-            response.message = f"refused: negative timeout {timeout:g} s"
-            return response
-        timeout = timeout or self.params.get("default_timeout")
-        try:
-            scheme = self.table.parse(request.scheme, self.config.joint_names)
-        except SchemeError as error:
-            response.message = f"refused: {error}"
-            return response
-        if scheme.mask == self.active.mask:
-            response.ok, response.message = True, f"{scheme} is already active"
-            return response
-        if scheme not in self.admissible:  # known without any measurement: say so first
-            response.message = f"refused: {inadmissible_message(scheme)}"
-            return response
-        if self.busy:
-            response.message = "refused: another switch is in progress"
-            return response
-        if self.q_measured is None:
-            response.message = "refused: no joint_states received yet"
-            return response
-        check = check_switch(self.dynamics, scheme, self.admissible, self.q_measured,
-                             [s for _, s in self.reference], self.params.get("singularity_margin"),
-                             self.config.peak_torque)
-        if check.refused(strictness):
-            response.message = check.message(strictness)
+        plan = plan_switch(request.scheme, request.strictness, timeout, self.switch_context(), self.dynamics)
+        if plan.answer is not None:
+            response.ok, response.message = plan.answer
+            self.log.info("switch/refused" if not response.ok else "switch/noop",
+                          f"set_scheme {request.scheme!r}: {response.message}")
             return response
         self.busy = True
         try:
             start = STEADY.now().nanoseconds * 1e-9
             if not request.activate_asap:
                 while not self._reference_at_rest():
-                    if STEADY.now().nanoseconds * 1e-9 - start > timeout:
-                        response.message = f"refused: the reference did not come to rest within {timeout:g} s"
+                    if STEADY.now().nanoseconds * 1e-9 - start > plan.timeout:
+                        response.message = f"refused: the reference did not come to rest within {plan.timeout:g} s"
+                        self.log.info("switch/refused", f"set_scheme {request.scheme!r}: {response.message}")
                         return response
                     await self._sleep(0.005)
             previous = self.active
             sequence = max(previous.sequence, self.applied_sequence) + 1
             future = Future()
             self.applied_futures[sequence] = future
-            candidate = self._message(scheme, sequence)
+            candidate = self._message(plan.scheme, sequence)
             self.scheme_pub.publish(candidate)
-            remaining = max(0.0, timeout - (STEADY.now().nanoseconds * 1e-9 - start))
+            remaining = max(0.0, plan.timeout - (STEADY.now().nanoseconds * 1e-9 - start))
             if await self._wait(future, remaining):
                 self.active = candidate
                 response.ok = True
-                waited = STEADY.now().nanoseconds * 1e-9 - start
-                response.message = (f"switched to {scheme} (no. {candidate.paper_number}) in {waited * 1e3:.1f} ms"
-                                    + (f"; {check.message(strictness)}" if check.message(strictness) else ""))
+                response.message = plan.success_message(STEADY.now().nanoseconds * 1e-9 - start,
+                                                        candidate.paper_number)
+                self.get_logger().info(f"{previous.mask} -> {response.message}")
             else:
                 self.applied_futures.pop(sequence, None)
                 revert = self._message(self.table.parse(previous.mask), sequence + 1)
                 self.scheme_pub.publish(revert)
                 self.active = revert
-                response.message = (f"refused: the driver did not apply {scheme} within {timeout:g} s; "
+                response.message = (f"refused: the driver did not apply {plan.scheme} within {plan.timeout:g} s; "
                                     f"{previous.mask} stays (sequence {revert.sequence})")
+                self.log.warn("switch/timeout", response.message)
             response.active = self.active
             return response
         finally:

@@ -21,6 +21,8 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from nao_coop_kinematics.edges import Edge, EdgeDetector
+from nao_coop_kinematics.joint_limits import apply_stops
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.parameters import Parameters, declare_grasp
@@ -59,6 +61,7 @@ class SimDriver(Node):
                   1e-5, 0.1)
         p.declare("runaway_speed", 20.0, "a joint faster than this is a failed step: the state is held [rad/s]",
                   0.1, 1000.0)
+        p.declare("joint_stops", True, "NAO's joint ranges are stops: a joint is held at the end of its range")
         self.start_subscribers = p.declare("start_subscribers", 0,
                                            "wait for this many joint_states subscribers before the first step "
                                            "(all participants, a recorder among them, connected)", 0, 100,
@@ -86,6 +89,7 @@ class SimDriver(Node):
         self.waiting_since = time.monotonic()
         self.silent = False
         self.offered_to_all = False
+        self.stops = EdgeDetector()
 
         self.joint_pub = self.health.publisher(JointState, "joint_states", STREAM)
         self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
@@ -188,7 +192,6 @@ class SimDriver(Node):
                 substeps = int(np.ceil(dt / self.params.get("free_substep") - 1e-9))
                 for _ in range(substeps):
                     q, qd, residual = self.sim.step(q, qd, self.damped(qd), dt / substeps)
-                tau = self.damped(qd)
         except np.linalg.LinAlgError:
             q, qd, residual = self.q, self.qd, np.inf
         finite = np.all(np.isfinite(q)) and np.all(np.isfinite(qd))
@@ -200,13 +203,28 @@ class SimDriver(Node):
                                          f"rad/s): state held at rest")
             qd = np.zeros(10)
             q = self.q
-        elif residual > 1e-9:
-            self.log.warn("closure", f"closure residual {residual:.2e} after the projection")
+        else:
+            if residual > 1e-9:
+                self.log.warn("closure", f"closure residual {residual:.2e} after the projection")
+            q, qd = self.stop_at_limits(q, qd)
         self.q, self.qd = q, qd
-        self.last_effort = tau
+        self.last_effort = self.damped(qd) if tau is None else tau
         self.step_count += 1
         self.publish_state()
         self.waiting_since = time.monotonic()
+
+    def stop_at_limits(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """NAO's joint ranges as stops (``joint_stops``), logged at each onset and release."""
+        if not self.params.get("joint_stops"):
+            return q, qd
+        result = apply_stops(self.sim.chain, q, qd, self.config.lower_mdh, self.config.upper_mdh)
+        edge = self.stops.update(bool(result.stopped.any()))
+        if edge == Edge.ONSET:
+            names = [n for n, s in zip(self.config.joint_names, result.stopped) if s]
+            self.log.warn("joint_stop", f"{', '.join(names)} at the end of NAO's range: held at the stop")
+        elif edge == Edge.CLEAR:
+            self.log.info("joint_stop_clear", "every joint within its range again")
+        return result.q, result.qd
 
     def damped(self, qd: np.ndarray) -> np.ndarray:
         """No command: zero motor torque, joint damping so that the arms come to rest."""

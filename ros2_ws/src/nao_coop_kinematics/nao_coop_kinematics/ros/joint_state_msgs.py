@@ -33,3 +33,23 @@ def reference_state(config: RobotConfig, msg, log: ThrottledLog
         log.warn(f"reference/{error.kind}", f"reference dropped: {error}")
         return None
     return stamp_seconds(msg.stamp), (config.from_nao(q), config.rate_from_nao(qd), config.rate_from_nao(qdd))
+
+
+def plan_samples(config: RobotConfig, msg, log: ThrottledLog
+                 ) -> list[tuple[float, tuple[np.ndarray, np.ndarray, np.ndarray]]] | None:
+    """[(time s, (q, qd, qdd) MDH)] of a JointTrajectory plan (times: header stamp + time from
+    start), or None, logged, when a point cannot be used."""
+    start = stamp_seconds(msg.header.stamp)
+    names = list(msg.joint_names)
+    samples = []
+    try:
+        for point in msg.points:
+            q, qd, qdd = (order_by_name(names, list(values), config.joint_names, f"plan {what}")
+                          for what, values in (("positions", point.positions), ("velocities", point.velocities),
+                                               ("accelerations", point.accelerations)))
+            samples.append((start + stamp_seconds(point.time_from_start),
+                            (config.from_nao(q), config.rate_from_nao(qd), config.rate_from_nao(qdd))))
+    except JointStateError as error:
+        log.warn(f"kinematics/plan/{error.kind}", f"plan dropped: {error}")
+        return None
+    return samples

@@ -9,6 +9,13 @@
   ``passive_joint_states`` and ``kinematics/status`` (disagreement with the measured passive
   joints; a closure failure or a near-singular pose is flagged with the nearest singularity
   type and never published as valid).
+- Publishes the whole plan ahead on ``kinematics/plan`` (JointTrajectory, latched) whenever
+  it changes: the scheme manager checks a switch over all of it.
+- ``kinematics/hold`` (std_srvs/Trigger): the reference holds at the measured pose.
+- Recovery: when the actuated joints stay further than ``recover_threshold`` from the
+  reference for ``recover_cycles`` cycles (a switch that saturated, a controller outage), or
+  a new scheme is adopted that far, the reference is re-planned from the measured state back
+  to where it was going (held at the measured pose when that cannot be planned).
 """
 from __future__ import annotations
 
@@ -17,27 +24,31 @@ import time
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
 from nao_coop_msgs.srv import SetScheme
 
 from ..census import admissibility
-from ..closure import ClosedChain, dependent_sigma
+from ..closure import ClosedChain, ClosureStatus, dependent_sigma
 from ..config_io import load_robot_config, load_table2
 from ..goal import GoalError, parse_goal
 from ..model import build_model, with_grasp
+from ..recovery import TrackingMonitor, recovery_path
 from ..reference import PlanningError, plan_path
 from ..scheme_crossing import CrossingSearch, crossing_candidates
 from ..schemes import SchemeError, SchemeTable
 from ..singularities import analyze
+from ..stamp_gate import StampVerdict
 from ..timeline import Timeline
+from .chain_msgs import plan_msg, reference_msg
 from .health import Health
 from .joint_state_msgs import measured_joint_states
 from .parameters import Parameters, declare_grasp, declare_scheme_follower, declare_stamp_gate
-from .qos import LATCHED_IN, REFERENCE, STREAM
+from .qos import LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
 from .runner import run_node
-from .stamps import stamp_seconds, to_stamp
+from .stamps import stamp_seconds
 from .throttled_log import ThrottledLog
 
 
@@ -65,6 +76,11 @@ class Kinematics(Node):
                   "planned under another admissible cooperative scheme, switched to before the goal starts")
         p.declare("auto_search_time", 0.08, "automatic mode: longest search for that scheme [s] (it plans in the "
                   "callback: the lookahead must cover it)", 0.0, 10.0)
+        p.declare("recover_threshold", 0.1, "tracking is lost beyond this actuated-joint error [rad]", 1e-3, 10.0)
+        self.monitor = TrackingMonitor(p.get("recover_threshold"),
+                                       p.declare("recover_cycles", 20, "cycles of lost tracking before a re-plan",
+                                                 1, 100000, read_only=True))
+        p.declare("recover_speed", 0.5, "largest joint speed of a re-planned move [rad/s]", 0.01, 10.0)
         grasp, _, _ = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config = load_robot_config()
@@ -85,6 +101,9 @@ class Kinematics(Node):
         self.reference_pub = self.health.publisher(ClosedChainState, "reference", REFERENCE)
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
+        self.plan_pub = self.health.publisher(JointTrajectory, "kinematics/plan", LATCHED)
+        self.q_measured: np.ndarray | None = None
+        self.create_service(Trigger, "kinematics/hold", self.on_hold, qos_profile=SERVICE)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         self.create_subscription(JointTrajectory, "kinematics/joint_trajectory", self.on_trajectory, STREAM)
@@ -107,6 +126,7 @@ class Kinematics(Node):
             self.timeline.append(start, path)
             start += path.duration
             q = path.q[-1]
+        self.publish_plan()
 
     def start_time(self) -> float:
         now = self.now_time()
@@ -143,6 +163,7 @@ class Kinematics(Node):
             return
         start = self.start_time()
         self.timeline.append(start, path)
+        self.publish_plan()
         self.get_logger().info(f"joint_trajectory accepted: {goal.duration:.2f} s from t = {start:.2f} s")
 
     def search(self, search: CrossingSearch) -> None:
@@ -175,8 +196,48 @@ class Kinematics(Node):
             return
         start = self.start_time()
         self.timeline.append(start, path)
+        self.publish_plan()
         self.get_logger().info(f"joint_trajectory accepted under {scheme}: {path.duration:.2f} s from "
                                f"t = {start:.2f} s ({response.message})")
+
+    def publish_plan(self) -> None:
+        self.plan_pub.publish(plan_msg(self.config, *self.timeline.remaining(self.now_time(), 0.02)))
+
+    def on_hold(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        if self.q_measured is None or self.t0 is None:
+            response.message = "no joint_states yet: nothing to hold"
+            return response
+        self.hold(self.q_measured, "hold requested")
+        response.success, response.message = True, f"holding at the measured pose under {self.follower.scheme}"
+        return response
+
+    def restart_reference(self, timeline: Timeline) -> float:
+        """Replace the reference from the next sample on (the samples already streamed ahead are
+        streamed again: the controller drops what a re-planned reference overlaps); returns
+        the time of that sample."""
+        self.next_k = max(0, self.next_k - self.lookahead) + 1
+        self.timeline = timeline
+        return self.t0 + self.next_k * self.dt
+
+    def hold(self, q: np.ndarray, why: str) -> None:
+        """The reference holds at rest at ``q`` from the next sample on."""
+        self.restart_reference(Timeline(q))
+        self.publish_plan()
+        self.log.info("recovery/hold", f"{why}: the reference holds at the measured pose")
+
+    def recover(self, why: str) -> None:
+        """Re-plan from the measured state back to where the reference was going."""
+        path = recovery_path(self.chain, self.follower.scheme, self.q_measured, self.timeline.end_configuration(),
+                             self.dt, self.config.lower_mdh, self.config.upper_mdh,
+                             self.params.get("singularity_margin"), self.params.get("recover_speed"))
+        if path is None:
+            self.hold(self.q_measured, f"{why}; no way back can be planned under {self.follower.scheme}")
+            return
+        start = self.restart_reference(Timeline(self.q_measured))
+        self.timeline.append(start, path)
+        self.publish_plan()
+        self.log.info("recovery/replanned", f"{why}: re-planned from the measured state, back in "
+                      f"{path.duration:.2f} s from t = {start:.2f} s")
 
     def now_time(self) -> float:
         if self.t0 is None:
@@ -192,17 +253,28 @@ class Kinematics(Node):
         verdict = self.gate.admit(t, self.get_clock().now().nanoseconds * 1e-9, self.log.warn)
         if verdict is None:
             return
-        if verdict == "restart":
+        if verdict == StampVerdict.RESTART:
             # time went back with the clock: a restarted driver (simulated time from 0)
             self.get_logger().info(f"time went back to {t:.3f} s: the reference starts again")
             self.t0, self.next_k = None, 0
             self.timeline = Timeline(self.q_grasp)
-        self.follower.adopt()  # a new scheme is adopted at this cycle
+        switched = self.follower.adopt()  # a new scheme is adopted at this cycle
         if self.t0 is None:
             self.t0 = t
             self.plan_demo(t)
         self.stream_reference(t)
         self.solve_passive(msg, q, qd)
+        self.watch_tracking(t, q, switched)
+
+    def watch_tracking(self, t: float, q: np.ndarray, switched: bool) -> None:
+        """Re-plan when tracking is lost, or when a scheme is adopted far from the reference."""
+        act = self.follower.scheme.actuated
+        self.q_measured = q
+        error = float(np.abs(self.timeline.sample(t)[0][act] - q[act]).max())
+        self.monitor.threshold = self.params.get("recover_threshold")
+        lost = self.monitor.update(error)
+        if lost or (switched and error > self.monitor.threshold):
+            self.recover(f"{'tracking lost' if lost else 'scheme adopted'} ({error:.3f} rad from the reference)")
 
     def stream_reference(self, t: float) -> None:
         scheme = self.follower.scheme
@@ -211,13 +283,9 @@ class Kinematics(Node):
         while self.next_k <= horizon:
             stamp = self.t0 + self.next_k * self.dt
             q, qd, qdd = self.timeline.sample(stamp)
-            msg = ClosedChainState(stamp=to_stamp(stamp), name=self.config.joint_names,
-                                   position=self.config.to_nao(q).tolist(),
-                                   velocity=self.config.rate_to_nao(qd).tolist(),
-                                   acceleration=self.config.rate_to_nao(qdd).tolist(), actuated=actuated,
-                                   scheme_sequence=self.follower.sequence, closure_residual=self.chain.residual(q))
-            msg.min_singular_value = float(dependent_sigma(self.chain.constraint_jacobian(q), scheme.dependent))
-            self.reference_pub.publish(msg)
+            sigma = dependent_sigma(self.chain.constraint_jacobian(q), scheme.dependent)
+            self.reference_pub.publish(reference_msg(self.config, stamp, q, qd, qdd, actuated, self.follower.sequence,
+                                                     self.chain.residual(q), sigma))
             self.next_k += 1
         self.timeline.prune(t)
 
@@ -229,7 +297,7 @@ class Kinematics(Node):
                                   nearest_singularity="none")
         margin = self.params.get("singularity_margin")
         if not solved.ok or solved.min_sigma < margin:
-            kind = analyze(self.chain, solved.q if solved.status != "unreachable" else q, scheme).kind
+            kind = analyze(self.chain, solved.q if solved.status != ClosureStatus.UNREACHABLE else q, scheme).kind
             status.nearest_singularity = kind if kind != "regular" else "actuation"
             status.message = (f"closure {solved.status}" if not solved.ok else
                               f"near a singularity (sigma {solved.min_sigma:.2e} < {margin:.2e})")

@@ -21,19 +21,24 @@ class ThrottledLog:
 
     def warn(self, kind: str, message: str) -> None:
         """Count a problem of ``kind`` and log it at WARN unless one was logged this period."""
-        self._log(kind, message, self.node.get_logger().warning)
+        line = self._admit(kind, message)
+        if line is not None:
+            self.node.get_logger().warning(line)
 
     def info(self, kind: str, message: str) -> None:
         """Count an event of ``kind`` and log it at INFO, throttled like :meth:`warn`."""
-        self._log(kind, message, self.node.get_logger().info)
+        line = self._admit(kind, message)
+        if line is not None:
+            # a line of its own: rclpy refuses two severities from one call site
+            self.node.get_logger().info(line)
 
-    def _log(self, kind: str, message: str, write) -> None:
+    def _admit(self, kind: str, message: str) -> str | None:
+        """Count; the line to log, or None when this kind was logged less than a period ago."""
         self.counts[kind] = self.counts.get(kind, 0) + 1
         now = time.monotonic()
-        if now - self.last.get(kind, -1e9) >= self.period:
-            extra = self.suppressed.pop(kind, 0)
-            suffix = f" ({extra} more since the last report)" if extra else ""
-            write(f"[{kind}] {message}{suffix}")
-            self.last[kind] = now
-        else:
+        if now - self.last.get(kind, -1e9) < self.period:
             self.suppressed[kind] = self.suppressed.get(kind, 0) + 1
+            return None
+        extra = self.suppressed.pop(kind, 0)
+        self.last[kind] = now
+        return f"[{kind}] {message}" + (f" ({extra} more since the last report)" if extra else "")
