@@ -44,15 +44,33 @@ mdh:
 #   peak torque    = stall torque x reduction     (joint 1: 15.1 mNm x 150.27 = 2.269 Nm)
 #   nominal torque = nominal torque x reduction   (joint 1: 3.4 mNm x 150.27 = 0.511 Nm)
 #   speed limit    = no-load speed / reduction    (joint 5: 11900 rpm / 50.64 = 24.61 rad/s)
+#   armature       = rotor inertia x reduction^2 (joint 1: 1e-7 kg m^2 x 150.27^2 = 2.26e-3 kg m^2)
+# Table 4 gives no rotor inertia: rotor_inertia is NOT from the paper but an assumption,
+# 1 g cm^2 = 1e-7 kg m^2, typical of the coreless 17 mm motors of this size and no-load
+# speed (docs/model.md, "Joint friction and rotor inertia").
 motors:
-  units: {no_load_speed: rpm, stall_torque: mNm, nominal_torque: mNm}
+  units: {no_load_speed: rpm, stall_torque: mNm, nominal_torque: mNm, rotor_inertia: kg m^2}
   left_arm_mirrors_right: true
   joints:
-    - {j: 1, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 150.27}
-    - {j: 2, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 173.21}
-    - {j: 3, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 150.27}
-    - {j: 4, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 173.21}
-    - {j: 5, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 50.64}
+    - {j: 1, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 150.27, rotor_inertia: 1.0e-7}
+    - {j: 2, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 173.21, rotor_inertia: 1.0e-7}
+    - {j: 3, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 150.27, rotor_inertia: 1.0e-7}
+    - {j: 4, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 173.21, rotor_inertia: 1.0e-7}
+    - {j: 5, no_load_speed: 11900, stall_torque: 15.1, nominal_torque: 3.4, reduction: 50.64,  rotor_inertia: 1.0e-7}
+
+# Joint-side losses of the gear trains (not in the paper; assumptions justified in
+# docs/model.md): viscous damping [N m s/rad] and dry friction ("friction loss", the torque
+# that must be exceeded before the joint moves) [Nm], per joint of the right arm; the left
+# arm mirrors it. They act on every joint of the physics-engine plant, actuated or passive.
+joint_losses:
+  units: {damping: N m s/rad, friction_loss: Nm}
+  left_arm_mirrors_right: true
+  joints:
+    - {j: 1, damping: 0.01, friction_loss: 0.02}
+    - {j: 2, damping: 0.01, friction_loss: 0.02}
+    - {j: 3, damping: 0.01, friction_loss: 0.02}
+    - {j: 4, damping: 0.01, friction_loss: 0.02}
+    - {j: 5, damping: 0.005, friction_loss: 0.007}
 
 # NAO's own description of the arms: ros-naoqi/nao_robot,
 # nao_description/urdf/naoV33_generated_urdf/nao_arms.xacro (NAO V3.3).

@@ -46,6 +46,12 @@ class Motor:
     stall_torque: float  # Nm, motor side
     nominal_torque: float  # Nm, motor side
     reduction: float
+    rotor_inertia: float = 0.0  # kg m^2, motor side (not in Table 4: an assumption, see the config)
+
+    @property
+    def armature_joint(self) -> float:
+        """Rotor inertia reflected through the gear: rotor inertia x reduction^2 [kg m^2]."""
+        return self.rotor_inertia * self.reduction**2
 
     @property
     def peak_torque_joint(self) -> float:
@@ -61,6 +67,15 @@ class Motor:
     def speed_limit_joint(self) -> float:
         """Joint-side speed limit: no-load speed / reduction [rad/s]."""
         return self.no_load_speed / self.reduction
+
+
+@dataclass(frozen=True)
+class JointLosses:
+    """Joint-side losses of a gear train: viscous damping [N m s/rad], dry friction [Nm]."""
+
+    j: int
+    damping: float
+    friction_loss: float
 
 
 @dataclass(frozen=True)
@@ -117,6 +132,20 @@ class RobotConfig:
     table5: tuple[Table5Column, ...]  # 5
     inertia_source: str
     nao_description_source: str
+    joint_losses: tuple[JointLosses, ...] = ()  # 10, joint j at index j-1
+
+    @property
+    def armature(self) -> np.ndarray:
+        """Reflected rotor inertia per joint [kg m^2]."""
+        return np.array([m.armature_joint for m in self.motors])
+
+    @property
+    def damping(self) -> np.ndarray:
+        return np.array([loss.damping for loss in self.joint_losses])
+
+    @property
+    def friction_loss(self) -> np.ndarray:
+        return np.array([loss.friction_loss for loss in self.joint_losses])
 
     @property
     def joint_names(self) -> list[str]:
@@ -309,21 +338,44 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
     mirrored = reader.get(motor_block, "left_arm_mirrors_right", "motors")
     if mirrored is not True:
         raise reader.fail("motors.left_arm_mirrors_right", "only true is supported (Table 4 gives one arm)")
+    rotor = reader.unit_factor(motor_block, "motors", "rotor_inertia", "inertia")
     motors = []
     for i, row in enumerate(reader.rows(reader.get(motor_block, "joints", "motors"), ARM_JOINTS, "motors.joints")):
         where = f"motors.joints[{i}]"
         j = reader.joint_index(row, "j", i + 1, where)
         values = {key: reader.number(reader.get(row, key, where), f"{where}.{key}")
-                  for key in ("no_load_speed", "stall_torque", "nominal_torque", "reduction")}
+                  for key in ("no_load_speed", "stall_torque", "nominal_torque", "reduction", "rotor_inertia")}
         for key, value in values.items():
-            if value <= 0.0:
+            if value < 0.0 or (value == 0.0 and key != "rotor_inertia"):
                 raise reader.fail(f"{where}.{key}", f"must be positive, got {value}")
         motors.append(Motor(j=j, no_load_speed=values["no_load_speed"] * speed,
                             stall_torque=values["stall_torque"] * stall,
                             nominal_torque=values["nominal_torque"] * nominal,
-                            reduction=values["reduction"]))
+                            reduction=values["reduction"], rotor_inertia=values["rotor_inertia"] * rotor))
     motors += [Motor(j=m.j + ARM_JOINTS, no_load_speed=m.no_load_speed, stall_torque=m.stall_torque,
-                     nominal_torque=m.nominal_torque, reduction=m.reduction) for m in list(motors)]
+                     nominal_torque=m.nominal_torque, reduction=m.reduction, rotor_inertia=m.rotor_inertia)
+               for m in list(motors)]
+
+    # joint losses (not in the paper)
+    loss_block = reader.get(data, "joint_losses", "")
+    damping_unit = reader.unit_factor(loss_block, "joint_losses", "damping", "rotational_damping")
+    friction_unit = reader.unit_factor(loss_block, "joint_losses", "friction_loss", "torque")
+    if reader.get(loss_block, "left_arm_mirrors_right", "joint_losses") is not True:
+        raise reader.fail("joint_losses.left_arm_mirrors_right", "only true is supported (one arm is given)")
+    losses = []
+    for i, row in enumerate(reader.rows(reader.get(loss_block, "joints", "joint_losses"), ARM_JOINTS,
+                                        "joint_losses.joints")):
+        where = f"joint_losses.joints[{i}]"
+        j = reader.joint_index(row, "j", i + 1, where)
+        values = {key: reader.number(reader.get(row, key, where), f"{where}.{key}")
+                  for key in ("damping", "friction_loss")}
+        for key, value in values.items():
+            if value < 0.0:
+                raise reader.fail(f"{where}.{key}", f"must be zero or positive, got {value}")
+        losses.append(JointLosses(j=j, damping=values["damping"] * damping_unit,
+                                  friction_loss=values["friction_loss"] * friction_unit))
+    losses += [JointLosses(j=loss.j + ARM_JOINTS, damping=loss.damping, friction_loss=loss.friction_loss)
+               for loss in list(losses)]
 
     # NAO's description
     nao = reader.get(data, "nao_description", "")
@@ -396,4 +448,5 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
 
     return RobotConfig(source=source, gravity=gravity, mdh=tuple(mdh), motors=tuple(motors),
                        nao_joints=tuple(joints), nao_links=tuple(links), table5=tuple(table5),
-                       inertia_source=str(chosen), nao_description_source=nao_source)
+                       inertia_source=str(chosen), nao_description_source=nao_source,
+                       joint_losses=tuple(losses))

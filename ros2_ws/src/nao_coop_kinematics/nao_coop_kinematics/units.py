@@ -24,6 +24,7 @@ _TO_SI: dict[str, float] = {
     "g mm^2": 1e-3 * 1e-6,
     "kg m": 1.0,
     "g mm": 1e-3 * 1e-3,
+    "N m s/rad": 1.0,
 }
 
 # The physical quantity each unit measures, so that "length: kg" is refused.
@@ -36,6 +37,7 @@ _DIMENSION: dict[str, str] = {
     "Nm": "torque", "mNm": "torque",
     "kg m^2": "inertia", "g mm^2": "inertia",
     "kg m": "first_moment", "g mm": "first_moment",
+    "N m s/rad": "rotational_damping",
 }
 
 
