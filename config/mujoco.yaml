@@ -14,12 +14,12 @@ solver: {type: Newton, iterations: 50, tolerance: 1.0e-10}
 # power]: impedance close to 1 = stiff.
 weld:
   solref: [0.002, 1.0]
-  solimp: [0.99, 0.999, 0.001, 0.5, 2.0]
+  solimp: [0.999, 0.9999, 0.001, 0.5, 2.0]
 
 # Joint range limits (NAO's ranges of nao_t14.yaml), a soft unilateral constraint.
 limit:
   solref: [0.002, 1.0]
-  solimp: [0.99, 0.999, 0.001, 0.5, 2.0]
+  solimp: [0.999, 0.9999, 0.001, 0.5, 2.0]
 
 # Closure residual (norm of log6 between the two hands' grasp frames, m and rad) above
 # which the driver warns, and above which a step counts as failed (the state is held).

@@ -1,0 +1,216 @@
+"""The simulated arms behind one interface, whichever engine integrates them. Pure (no ROS).
+
+A plant holds the state of the 10 joints in MDH angles (q, qd), knows which joints have a
+live motor (the applied scheme) and steps under the commanded torques. Two engines:
+
+- ``exact``: the project's own KKT dynamics (:class:`~nao_coop_dynamics.direct.ClosedChainDynamics`,
+  RK4 + projection onto the closure), the model the controller is derived from; closure
+  residual ~1e-12;
+- ``mujoco``: an independent engine (:mod:`nao_coop_dynamics.mujoco_plant`), soft welds at
+  the grasp, joint limits, friction and rotor inertia; closure residual 1e-5 to 1e-3.
+
+The driver selects one with :func:`make_plant` and checks each step with :func:`step_verdict`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from nao_coop_kinematics.model import GraspedObject, build_model, with_grasp
+from nao_coop_kinematics.robot_config import N_JOINTS, RobotConfig
+
+from .clidm import PassiveFriction
+from .controller_model import with_armature
+from .direct import ClosedChainDynamics
+
+ENGINES = ("exact", "mujoco")
+# closure residual (m, rad) of the exact engine: a warning above, a failed step above
+EXACT_CLOSURE_WARN, EXACT_CLOSURE_FAIL = 1e-9, 1e-6
+
+
+@dataclass(frozen=True)
+class PlantStep:
+    """The state after a step, the torque the motors really applied (MDH signs, zero on
+    joints without a live motor unless damping was asked for) and the hands' closure residual."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    tau: np.ndarray
+    residual: float
+
+
+@dataclass(frozen=True)
+class Push:
+    """An external wrench on the object, [force (N); moment (N m)] in world axes at its centre
+    of mass, from ``time`` for ``duration`` seconds of plant time."""
+
+    time: float
+    duration: float
+    wrench: np.ndarray  # (6,)
+
+    def active(self, t: float) -> bool:
+        return self.time <= t < self.time + self.duration
+
+
+@dataclass(frozen=True)
+class PlantMismatch:
+    """Plant-only parameters the controller is not told about.
+
+    Args:
+        object_mass: the object's true mass [kg] (None: the nominal one); its inertia scales with it.
+        com_offset: the true centre of mass minus the nominal one, in frame 5 [m].
+        link_mass_scale: a factor on every link's mass and inertia.
+        push: an external wrench on the object, or None.
+    """
+
+    object_mass: float | None = None
+    com_offset: np.ndarray | None = None
+    link_mass_scale: float = 1.0
+    push: Push | None = None
+
+    def __post_init__(self) -> None:
+        if self.object_mass is not None and not self.object_mass > 0:
+            raise ValueError(f"object_mass must be positive, got {self.object_mass}")
+        if not self.link_mass_scale > 0:
+            raise ValueError(f"link_mass_scale must be positive, got {self.link_mass_scale}")
+        if self.push is not None and (not self.push.duration > 0 or np.shape(self.push.wrench) != (6,)):
+            raise ValueError("push: duration must be positive and wrench 6 values [force; moment]")
+
+    def true_object(self, nominal: GraspedObject | None) -> GraspedObject | None:
+        """The object as the plant has it."""
+        if nominal is None:
+            return None
+        mass = nominal.mass if self.object_mass is None else float(self.object_mass)
+        offset = np.zeros(3) if self.com_offset is None else np.asarray(self.com_offset, float)
+        return GraspedObject(mass=mass, com=np.asarray(nominal.com, float) + offset,
+                             inertia_com=np.asarray(nominal.inertia_com, float) * (mass / nominal.mass))
+
+
+class Plant(Protocol):
+    """What the simulated driver needs from an engine."""
+
+    engine: str
+    closure_warn: float  # residual above which a step is worth a warning
+    closure_fail: float  # residual above which a step failed (the driver holds the state)
+    q: np.ndarray  # (10,) MDH angles
+    qd: np.ndarray  # (10,)
+    t: float  # plant time, s
+
+    def set_state(self, q: np.ndarray, qd: np.ndarray) -> None:
+        """Put the arms (and the object with them) at a closed state."""
+
+    def set_scheme(self, actuated: Sequence[int]) -> None:
+        """Make the motors of these 0-based joints live; the others apply no torque."""
+
+    def step(self, tau: np.ndarray, dt: float) -> PlantStep:
+        """Advance dt under the motor torques ``tau`` (MDH signs), clamped at the peak torque,
+        zero on joints without a live motor."""
+
+    def step_free(self, dt: float, damping: float, max_substep: float) -> PlantStep:
+        """Advance dt with no command: the motor torque of every joint is -damping * qd,
+        updated at substeps of at most ``max_substep``."""
+
+
+def step_verdict(plant: Plant, step: PlantStep, runaway_speed: float) -> str:
+    """"failed" (not finite, the closure lost, or a joint faster than ``runaway_speed``),
+    "closure_warning" (the residual above the engine's warning level) or "ok"."""
+    finite = bool(np.all(np.isfinite(step.q)) and np.all(np.isfinite(step.qd)))
+    if not finite or not step.residual <= plant.closure_fail or np.abs(step.qd).max() > runaway_speed:
+        return "failed"
+    return "closure_warning" if step.residual > plant.closure_warn else "ok"
+
+
+class ExactPlant:
+    """Today's plant: the KKT dynamics of the grasped Pinocchio model, RK4 + projection."""
+
+    engine = "exact"
+    closure_warn = EXACT_CLOSURE_WARN
+    closure_fail = EXACT_CLOSURE_FAIL
+
+    def __init__(self, model: pin.Model, q: np.ndarray, peak: np.ndarray, actuated: Sequence[int],
+                 passive_friction: PassiveFriction | None = None):
+        """Args:
+            model: the grasped model (object on link 5, frame mdh_11), as the plant has it.
+            q: the initial closed configuration (the grasp), MDH.
+            peak: the motors' peak torques (10,).
+            actuated: the 0-based joints with a live motor.
+            passive_friction: friction of the joints without a live motor.
+        """
+        self.model = model
+        self.peak = np.asarray(peak, float)
+        self.friction = passive_friction or PassiveFriction()
+        self.q, self.qd, self.t = np.array(q, float), np.zeros(N_JOINTS), 0.0
+        self.set_scheme(actuated)
+
+    def set_state(self, q: np.ndarray, qd: np.ndarray) -> None:
+        self.q, self.qd = np.array(q, float), np.array(qd, float)
+
+    def set_scheme(self, actuated: Sequence[int]) -> None:
+        self.live = np.zeros(N_JOINTS, bool)
+        self.live[list(actuated)] = True
+        self.sim = ClosedChainDynamics(self.model, self.friction, passive=~self.live)
+
+    def _advance(self, q, qd, tau, dt):
+        try:
+            return self.sim.step(q, qd, tau, dt)
+        except np.linalg.LinAlgError:  # a singular KKT system: the chain at a constraint singularity
+            return q, qd, np.inf
+
+    def step(self, tau: np.ndarray, dt: float) -> PlantStep:
+        applied = np.where(self.live, np.clip(np.asarray(tau, float), -self.peak, self.peak), 0.0)
+        q, qd, residual = self._advance(self.q, self.qd, applied, dt)
+        self.q, self.qd, self.t = q, qd, self.t + dt
+        return PlantStep(q=q, qd=qd, tau=applied, residual=float(residual))
+
+    def step_free(self, dt: float, damping: float, max_substep: float) -> PlantStep:
+        q, qd, residual = self.q, self.qd, 0.0
+        substeps = int(np.ceil(dt / max_substep - 1e-9))
+        for _ in range(substeps):
+            q, qd, residual = self._advance(q, qd, -damping * qd, dt / substeps)
+        self.q, self.qd, self.t = q, qd, self.t + dt
+        return PlantStep(q=q, qd=qd, tau=-damping * qd, residual=float(residual))
+
+
+def exact_plant(config: RobotConfig, q_grasp: np.ndarray, grasped: GraspedObject | None, actuated: Sequence[int],
+                mismatch: PlantMismatch | None = None, armature: bool = True,
+                passive_friction: PassiveFriction | None = None) -> ExactPlant:
+    """The exact engine on the plant's own object and links (``mismatch``; a push is not
+    supported by this engine), with the configured rotor inertia unless ``armature`` is False."""
+    mismatch = mismatch or PlantMismatch()
+    if mismatch.push is not None:
+        raise ValueError("the exact engine takes no push: use engine mujoco")
+    base = build_model(config)
+    if mismatch.link_mass_scale != 1.0:
+        for j in range(1, base.njoints):
+            base.inertias[j] = pin.Inertia(base.inertias[j].mass * mismatch.link_mass_scale, base.inertias[j].lever,
+                                           base.inertias[j].inertia * mismatch.link_mass_scale)
+    model = with_grasp(base, q_grasp, mismatch.true_object(grasped))
+    if armature:
+        model = with_armature(model, config.armature)
+    return ExactPlant(model, q_grasp, config.peak_torque, actuated, passive_friction)
+
+
+def make_plant(engine: str, config: RobotConfig, q_grasp: np.ndarray, grasped: GraspedObject | None,
+               actuated: Sequence[int], mismatch: PlantMismatch | None = None, **options) -> Plant:
+    """The plant of ``engine`` ("exact" or "mujoco"): the driver's one-line choice.
+
+    Args:
+        engine: "exact" or "mujoco".
+        config: the robot.
+        q_grasp: the grasp configuration (MDH), also the initial state.
+        grasped: the object the controller is told about (None: no object).
+        actuated: the 0-based joints with a live motor at start.
+        mismatch: plant-only changes (object, links, push).
+        options: engine-specific keywords (exact: armature, passive_friction; mujoco: settings (required,
+            from ``mujoco_io.load_mujoco_settings()``), losses).
+    """
+    if engine == "exact":
+        return exact_plant(config, q_grasp, grasped, actuated, mismatch, **options)
+    if engine == "mujoco":
+        from .mujoco_plant import mujoco_plant  # imports mujoco only when asked for
+
+        return mujoco_plant(config, q_grasp, grasped, actuated, mismatch, **options)
+    raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
