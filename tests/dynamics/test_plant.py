@@ -69,8 +69,8 @@ def test_unknown_engine_and_bad_mismatch_are_one_line_errors(config, model):
 @settings(max_examples=10, deadline=None)
 @given(seed=seeds)
 def test_mujoco_set_state_puts_the_object_on_the_hands(config, model, mj_settings, seed):
-    """After set_state at a closed state the welds are satisfied and the object moves with the hand."""
-    q, grasped, rng = grasp(config, model, seed)
+    """After set_state at a closed state the welds are satisfied exactly."""
+    q, grasped, _ = grasp(config, model, seed)
     plant = make_plant("mujoco", config, q, grasped, ACTUATED, settings=mj_settings)
     qd = np.zeros(10)
     plant.set_state(q, qd)
@@ -94,7 +94,7 @@ def test_mujoco_object_velocity_follows_the_hand(config, model, mj_settings):
 
 
 def test_mujoco_passive_joints_get_no_motor_torque_and_substeps_are_at_most_1_ms(config, model, mj_settings):
-    q, grasped, rng = grasp(config, model, 2)
+    q, grasped, _ = grasp(config, model, 2)
     plant = make_plant("mujoco", config, q, grasped, ACTUATED, settings=mj_settings)
     step = plant.step(np.full(10, 10.0), 0.01)  # far above every peak
     live = np.zeros(10, bool)
