@@ -157,3 +157,23 @@ def test_with_armature_adds_the_rotor_inertia_to_the_mass_matrix(config, model):
     assert np.all(model.armature == 0.0)  # the original is unchanged
     with pytest.raises(ValueError, match="armature must be 10 values"):
         with_armature(model, -config.armature)
+
+
+@pytest.mark.parametrize("engine", ["exact", "mujoco"])
+def test_advance_holds_the_state_at_rest_after_a_failed_step(config, model, mj_settings, engine):
+    from nao_coop_dynamics.plant import advance
+
+    q, grasped, _ = grasp(config, model, 12)
+    options = {"settings": mj_settings} if engine == "mujoco" else {}
+    plant = make_plant(engine, config, q, grasped, ACTUATED, **options)
+    step, verdict = advance(plant, np.full(10, 0.5), 0.01, 0.05, 0.001, runaway_speed=20.0)
+    assert verdict in ("ok", "closure_warning") and np.abs(step.qd).max() > 0.0
+    moved = plant.q
+    step, verdict = advance(plant, np.full(10, 0.5), 0.01, 0.05, 0.001, runaway_speed=1e-9)  # any motion fails
+    assert verdict == "failed"
+    assert np.array_equal(step.q, moved) and np.array_equal(plant.q, moved)
+    assert np.all(step.qd == 0.0) and np.all(plant.qd == 0.0)
+    step, verdict = advance(plant, None, 0.01, 0.05, 0.001, runaway_speed=20.0)  # no command: damping only
+    assert verdict in ("ok", "closure_warning")
+    assert float(step.tau @ step.qd) < 0.0  # a damping torque (MuJoCo: at the last substep's velocity)
+    assert np.abs(step.tau).max() <= 0.05 * np.abs(step.qd).max() * 1.5

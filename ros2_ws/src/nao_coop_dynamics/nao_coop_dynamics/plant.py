@@ -214,3 +214,22 @@ def make_plant(engine: str, config: RobotConfig, q_grasp: np.ndarray, grasped: G
 
         return mujoco_plant(config, q_grasp, grasped, actuated, mismatch, **options)
     raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+
+
+def advance(plant: Plant, tau: np.ndarray | None, dt: float, damping: float, free_substep: float,
+            runaway_speed: float) -> tuple[PlantStep, str]:
+    """One driver step: under ``tau``, or with no command (``tau`` None) under joint damping
+    alone in substeps of at most ``free_substep``. A failed step (see :func:`step_verdict`)
+    leaves the arms where they were, at rest.
+
+    Returns:
+        (the step as it stands, its verdict "ok", "closure_warning" or "failed").
+    """
+    q_before = plant.q
+    step = plant.step(tau, dt) if tau is not None else plant.step_free(dt, damping, free_substep)
+    verdict = step_verdict(plant, step, runaway_speed)
+    if verdict == "failed":
+        rest = np.zeros(N_JOINTS)
+        plant.set_state(q_before, rest)
+        step = PlantStep(q=np.array(q_before, float), qd=rest, tau=step.tau, residual=step.residual)
+    return step, verdict
