@@ -177,3 +177,13 @@ def test_advance_holds_the_state_at_rest_after_a_failed_step(config, model, mj_s
     assert verdict in ("ok", "closure_warning")
     assert float(step.tau @ step.qd) < 0.0  # a damping torque (MuJoCo: at the last substep's velocity)
     assert np.abs(step.tau).max() <= 0.05 * np.abs(step.qd).max() * 1.5
+
+
+def test_a_diverged_mujoco_step_is_a_failed_step(config, model, mj_settings, tmp_path, monkeypatch):
+    """MuJoCo resets a diverged simulation to its reference pose: the plant reports the step failed."""
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes its warning to MUJOCO_LOG.TXT in the working directory
+    q, grasped, _ = grasp(config, model, 13)
+    plant = make_plant("mujoco", config, q, grasped, ACTUATED, settings=mj_settings)
+    plant.data.qvel[:10] = 1e12  # beyond anything the integrator survives
+    step = plant.step(np.zeros(10), 0.01)
+    assert step.residual == np.inf and step_verdict(plant, step, 20.0) == "failed"

@@ -115,6 +115,7 @@ class MujocoPlant:
     def _run(self, dt: float, max_substep: float, control) -> PlantStep:
         substeps = self._substeps(dt, max_substep)
         self.model.opt.timestep = dt / substeps
+        unstable = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
         for _ in range(substeps):
             self.data.ctrl[:] = control()
             self._apply_push()
@@ -122,7 +123,10 @@ class MujocoPlant:
         self.t += dt
         self.data.time = self.t  # no drift of the sum of substeps
         applied = self.data.actuator_force[:N_JOINTS].copy()
-        return PlantStep(q=self.q, qd=self.qd, tau=applied, residual=self.residual())
+        # MuJoCo resets a diverged simulation to its reference pose and warns: a failed step
+        diverged = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number != unstable
+        residual = np.inf if diverged else self.residual()
+        return PlantStep(q=self.q, qd=self.qd, tau=applied, residual=residual)
 
     def step(self, tau: np.ndarray, dt: float) -> PlantStep:
         command = np.where(self.live, np.clip(np.asarray(tau, float), -self.peak, self.peak), 0.0)
