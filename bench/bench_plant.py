@@ -59,7 +59,7 @@ def main() -> None:
         scheme = table.parse(number)
         mismatch = PlantMismatch(object_mass=nominal.mass * (1.0 + mass_error))
         options = {"settings": settings} if engine == "mujoco" else {}
-        plant = make_plant(engine, config, q_grasp, nominal, scheme.act_index, mismatch, **options)
+        plant = make_plant(engine, config, q_grasp, nominal, scheme.actuated, mismatch, **options)
         result = run_lockstep(plant, controller, timeline, [(0.0, scheme)], kp, kd, config.peak_torque, DURATION, DT)
         rms, top = result.tracking()
         ratio = float((np.abs(result.tau_applied) / config.peak_torque).max())
@@ -82,7 +82,7 @@ def main() -> None:
     sweep_s = time.perf_counter() - start
 
     # cost of one 10 ms step, against bare mj_step calls on the same model
-    plant = make_plant("mujoco", config, q_grasp, nominal, demo_scheme.act_index, settings=settings)
+    plant = make_plant("mujoco", config, q_grasp, nominal, demo_scheme.actuated, settings=settings)
     q_ref, qd_ref, qdd_ref = timeline.sample(0.0)
     tau = computed_torque(dynamics, demo_scheme, plant.q, plant.qd, q_ref, qd_ref, qdd_ref, 400.0, 40.0,
                           config.peak_torque).tau

@@ -8,9 +8,11 @@
     object_mass: 0.2            # kg
     object_sides: [0.1, 0.05, 0.05]   # m, a box between the hands
     initial_scheme: "4"         # Table 2 no. 4, 11100-00100
+    model_armature: true        # the controller's model includes the rotor inertia (the plant always has it)
 
 /**/sim_driver:
   ros__parameters:
+    engine: exact               # exact (KKT, exact closure) or mujoco (independent engine; make demo uses it)
     rate: 100.0                 # Hz, NAO's own control rate
     passive_viscous_friction: 0.0
     stale_damping: 0.05         # N m s / rad when no command arrives

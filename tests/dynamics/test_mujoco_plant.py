@@ -53,7 +53,7 @@ class Setup:
 
     def plant(self, engine="mujoco", mismatch=None):
         options = {"settings": self.settings} if engine == "mujoco" else {}
-        return make_plant(engine, self.config, self.q_grasp, self.object, self.initial.act_index, mismatch, **options)
+        return make_plant(engine, self.config, self.q_grasp, self.object, self.initial.actuated, mismatch, **options)
 
     def run(self, plant, duration=6.5, schemes=None, timeline=None):
         return run_lockstep(plant, self.dynamics, timeline or self.timeline, schemes or [(0.0, self.initial)],
@@ -131,12 +131,12 @@ def test_a_switch_mid_motion_never_mixes_two_schemes(setup):
     switch = int(round(2.5 / DT))
     for k, scheme in enumerate(run.controller_scheme):
         live = np.zeros(10, bool)
-        live[scheme.act_index] = True
+        live[scheme.actuated] = True
         assert np.array_equal(run.plant_live[k], live), k
         assert np.all(run.tau_applied[k][~live] == 0.0), k
         assert np.all(run.tau_command[k][~live] == 0.0), k
         assert scheme == (first if k < switch else second), k
-    assert np.any(run.tau_applied[switch][second.act_index] != 0.0)
+    assert np.any(run.tau_applied[switch][second.actuated] != 0.0)
     rms, top = run.tracking()
     assert rms < 0.045 and top < 0.06, (rms, top)
     assert set(run.verdict) <= {"ok", "closure_warning"}

@@ -30,7 +30,7 @@ def demo_timeline(config: RobotConfig, chain: ClosedChain, scheme: Scheme, q_gra
                   start: float = 0.0) -> Timeline:
     """The kinematics node's demo: ``moves`` quintic moves of ``duration`` of the actuated joints,
     out by ``offsets_nao`` (NAO's angles) from the grasp and back, planned under ``scheme``."""
-    act = scheme.act_index
+    act = scheme.actuated
     offsets = np.asarray(offsets_nao, float) * config.nao_sign[act]  # NAO -> MDH
     timeline = Timeline(q_grasp)
     q, base = np.asarray(q_grasp, float), np.asarray(q_grasp, float)[act].copy()
@@ -96,7 +96,7 @@ def run_lockstep(plant: Plant, dynamics: ClosedLoopDynamics, timeline: Timeline,
         t = k * dt
         scheme = [s for start, s in order if start <= t + 1e-9][-1]
         if scheme != current:
-            plant.set_scheme(scheme.act_index)  # the same cycle as the controller's first command under it
+            plant.set_scheme(scheme.actuated)  # the same cycle as the controller's first command under it
             current = scheme
         q, qd = plant.q, plant.qd
         q_ref, qd_ref, qdd_ref = timeline.sample(t)

@@ -5,10 +5,12 @@ import numpy as np
 import pinocchio as pin
 
 from nao_coop_kinematics.config_io import load_robot_config, load_table2
-from nao_coop_kinematics.model import build_model, with_grasp
+from nao_coop_kinematics.model import GraspedObject, build_model, with_grasp
 from nao_coop_kinematics.robot_config import RobotConfig
 from nao_coop_kinematics.schemes import SchemeTable
 
+from .clidm import ClosedLoopDynamics
+from .controller_model import controller_dynamics
 from .objects import box_object
 
 
@@ -19,6 +21,22 @@ def grasped_suite_model(config: RobotConfig, grasp_nao: list[float], mass: float
     q_grasp = config.from_nao(np.asarray(grasp_nao, float))
     grasped = box_object(base, q_grasp, mass, np.asarray(sides, float)) if mass > 0 else None
     return with_grasp(base, q_grasp, grasped), q_grasp
+
+
+def suite_object(config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float]
+                 ) -> tuple[GraspedObject | None, np.ndarray]:
+    """The object the suite's parameters describe (None without mass) and the grasp in MDH angles."""
+    q_grasp = config.from_nao(np.asarray(grasp_nao, float))
+    grasped = box_object(build_model(config), q_grasp, mass, np.asarray(sides, float)) if mass > 0 else None
+    return grasped, q_grasp
+
+
+def suite_dynamics(config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float],
+                   armature_modelled: bool) -> ClosedLoopDynamics:
+    """The controller's CLIDM: the grasped model, with the motors' rotor inertia unless it is
+    left unmodelled (the plant always has it)."""
+    model, _ = grasped_suite_model(config, grasp_nao, mass, sides)
+    return controller_dynamics(config, model, armature_modelled)
 
 
 def load_suite() -> tuple[RobotConfig, SchemeTable]:

@@ -195,14 +195,13 @@ def _cmd_bag(args) -> int:
               f"every message decodes (rclpy) and rosbags reads it")
         return 0
     from ..bags.analysis import recompute_torques
-    from ..clidm import ClosedLoopDynamics
-    from ..suite import grasped_suite_model, load_suite
+    from ..suite import load_suite, suite_dynamics
 
     params = _suite_parameters(args.params_file)
     config, table = load_suite()
-    model, _ = grasped_suite_model(config, params.get("grasp_nao"), params.get("object_mass", 0.2),
-                                   params.get("object_sides", [0.1, 0.05, 0.05]))
-    result = recompute_torques(list(read_messages(args.bag)), config, table, ClosedLoopDynamics(model),
+    dynamics = suite_dynamics(config, params.get("grasp_nao"), params.get("object_mass", 0.2),
+                              params.get("object_sides", [0.1, 0.05, 0.05]), bool(params.get("model_armature", True)))
+    result = recompute_torques(list(read_messages(args.bag)), config, table, dynamics,
                                float(params.get("kp", 400.0)), float(params.get("kd", 40.0)),
                                str(params.get("initial_scheme", "4")), float(params.get("reference_tolerance", 0.006)))
     print(f"{args.bag}: {result.compared} commands recomputed from the recorded joint_states and reference "

@@ -19,8 +19,8 @@ from sensor_msgs.msg import JointState
 from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
-from nao_coop_kinematics.ros.parameters import (Parameters, declare_grasp, declare_scheme_follower,
-                                                declare_stamp_gate)
+from nao_coop_kinematics.ros.parameters import (Parameters, declare_grasp, declare_model_armature,
+                                                declare_scheme_follower, declare_stamp_gate)
 from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
@@ -29,9 +29,8 @@ from nao_coop_kinematics.stamp_gate import StampVerdict
 from nao_coop_kinematics.watchdog import Watchdog
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
-from ..clidm import ClosedLoopDynamics
 from ..control import computed_torque, reference_sample
-from ..suite import grasped_suite_model, load_suite
+from ..suite import load_suite, suite_dynamics
 
 class Controller(Node):
     def __init__(self):
@@ -53,8 +52,7 @@ class Controller(Node):
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
         self.follower = declare_scheme_follower(p, self.table, self.config.joint_names)
-        model, _ = grasped_suite_model(self.config, grasp, mass, sides)
-        self.dynamics = ClosedLoopDynamics(model)
+        self.dynamics = suite_dynamics(self.config, grasp, mass, sides, declare_model_armature(p))
         self.ref_times: list[float] = []
         self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.eta = 0.0

@@ -22,7 +22,7 @@ from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan_samples, reference_state
-from nao_coop_kinematics.ros.parameters import Parameters, declare_grasp, declare_stamp_gate
+from nao_coop_kinematics.ros.parameters import Parameters, declare_grasp, declare_model_armature, declare_stamp_gate
 from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
@@ -30,8 +30,7 @@ from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
-from ..clidm import ClosedLoopDynamics
-from ..suite import grasped_suite_model, load_suite
+from ..suite import load_suite, suite_dynamics
 from ..switching import STRICT, SwitchContext, best_scheme, plan_switch
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
@@ -63,8 +62,7 @@ class SchemeManager(Node):
             scheme = self.table.parse(initial, self.config.joint_names)
         except SchemeError as error:
             raise ValueError(f"initial_scheme: {error}") from None
-        model, _ = grasped_suite_model(self.config, grasp, mass, sides)
-        self.dynamics = ClosedLoopDynamics(model)
+        self.dynamics = suite_dynamics(self.config, grasp, mass, sides, declare_model_armature(p))
         self.verdicts = admissibility(build_model(self.config), self.config.lower_mdh, self.config.upper_mdh,
                                       p.get("census_samples"))
         self.admissible = {s for s, v in self.verdicts.items() if v.admissible}

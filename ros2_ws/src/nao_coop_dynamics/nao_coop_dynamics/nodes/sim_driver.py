@@ -33,9 +33,13 @@ from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
+from nao_coop_kinematics.closure import ClosedChain
+
 from ..clidm import PassiveFriction
-from ..direct import ClosedChainDynamics
-from ..suite import grasped_suite_model, load_suite
+from ..plant import ENGINES, PlantMismatch, Push, make_plant
+from ..plant import advance as advance_plant
+from ..mujoco_io import load_mujoco_settings
+from ..suite import grasped_suite_model, load_suite, suite_object
 
 
 class SimDriver(Node):
@@ -47,8 +51,8 @@ class SimDriver(Node):
                               read_only=True)
         self.mode = p.declare("mode", "realtime", "realtime or lockstep", choices=("realtime", "lockstep"),
                               read_only=True)
-        p.declare("passive_viscous_friction", 0.0, "viscous friction of passive joints [N m s/rad]",
-                                  0.0, 10.0)
+        p.declare("passive_viscous_friction", 0.0, "exact engine: viscous friction of passive joints [N m s/rad]",
+                  0.0, 10.0, read_only=True)
         p.declare("stale_damping", 0.05, "joint damping when no command arrives [N m s/rad]",
                                  0.0, 10.0)
         p.declare("command_timeout", 0.05, "realtime: a command older than this is stale [s]",
@@ -68,6 +72,10 @@ class SimDriver(Node):
                                            read_only=True)
         self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)",
                                         read_only=True)
+        self.engine = p.declare("engine", "exact", "the plant: exact (the project's KKT dynamics, exact closure) "
+                                "or mujoco (an independent engine: soft welds, joint limits, friction)",
+                                choices=ENGINES, read_only=True)
+        mismatch = self.declare_mismatch(p)
         grasp, mass, sides = declare_grasp(p)
         self.config, self.table = load_suite()
         try:
@@ -76,11 +84,15 @@ class SimDriver(Node):
             raise ValueError(f"initial_scheme: {error}") from None
         self.model, self.q = grasped_suite_model(self.config, grasp, mass, sides)
         self.qd = np.zeros(10)
+        self.chain = ClosedChain(self.model)  # for the joint stops of the exact engine
+        grasped, q_grasp = suite_object(self.config, grasp, mass, sides)
+        options = ({"passive_friction": PassiveFriction(viscous=p.get("passive_viscous_friction"))}
+                   if self.engine == "exact" else {"settings": load_mujoco_settings()})
+        self.plant = make_plant(self.engine, self.config, q_grasp, grasped, scheme.actuated, mismatch, **options)
         self.applied = ActuationScheme(mask=scheme.mask, paper_number=self.table.number(scheme), sequence=0,
                                        actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated])
         self.scheme = scheme
         self.pending: ActuationScheme | None = None
-        self.sim = self._simulator()
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
         self.step_count = 0
@@ -103,13 +115,25 @@ class SimDriver(Node):
         else:
             self.publish_state()
             self.create_timer(0.05, self.lockstep_watch)  # re-offer the state, detect a silent controller
-        self.get_logger().info(f"sim_driver: {self.mode} at {self.rate:g} Hz, scheme {scheme.mask}")
+        self.get_logger().info(f"sim_driver: {self.engine} engine, {self.mode} at {self.rate:g} Hz, scheme {scheme.mask}")
 
-    def _simulator(self) -> ClosedChainDynamics:
-        passive = np.ones(10, bool)
-        passive[self.scheme.actuated] = False
-        return ClosedChainDynamics(self.model, PassiveFriction(viscous=self.params.get("passive_viscous_friction")),
-                                   passive=passive)
+    @staticmethod
+    def declare_mismatch(p: Parameters) -> PlantMismatch:
+        """Plant-only parameters: what the arms really are, not what the controller is told."""
+        mass = p.declare("plant_object_mass", 0.0, "the object's true mass [kg]; 0: as object_mass", 0.0, 10.0,
+                         read_only=True)
+        offset = p.declare("plant_com_offset", [0.0, 0.0, 0.0], "the object's true centre of mass minus the "
+                           "nominal one, in frame 5 [m]", -0.5, 0.5, length=3, read_only=True)
+        scale = p.declare("plant_link_mass_scale", 1.0, "a factor on every link's mass and inertia", 0.1, 10.0,
+                          read_only=True)
+        push_time = p.declare("push_time", -1.0, "mujoco: an external wrench on the object from this plant time "
+                              "[s]; negative: none", -1.0, 1e6, read_only=True)
+        duration = p.declare("push_duration", 0.1, "mujoco: its duration [s]", 1e-3, 100.0, read_only=True)
+        wrench = p.declare("push_wrench", [0.0] * 6, "mujoco: the wrench [force N; moment N m], world axes",
+                           -100.0, 100.0, length=6, read_only=True)
+        push = Push(push_time, duration, np.asarray(wrench, float)) if push_time >= 0 else None
+        return PlantMismatch(object_mass=mass or None, com_offset=np.asarray(offset, float),
+                             link_mass_scale=scale, push=push)
 
     # ---------------------------------------------------------------- inputs
     def on_scheme(self, msg: ActuationScheme) -> None:
@@ -140,7 +164,7 @@ class SimDriver(Node):
         if self.pending is not None and msg.scheme_sequence == self.pending.sequence:
             self.applied, self.pending = self.pending, None
             self.scheme = self.table.parse(self.applied.mask)
-            self.sim = self._simulator()
+            self.plant.set_scheme(self.scheme.actuated)
             self.applied.stamp = self.now_stamp()
             self.applied_pub.publish(self.applied)
             self.get_logger().info(f"applied scheme {self.applied.mask} (sequence {self.applied.sequence})")
@@ -183,32 +207,21 @@ class SimDriver(Node):
     def advance(self, tau: np.ndarray | None) -> None:
         """One step under the commanded torque, or, when ``tau`` is None, under joint damping
         alone (in substeps of at most ``free_substep``: the damping follows the velocity)."""
-        dt = 1.0 / self.rate
-        try:
-            if tau is not None:
-                q, qd, residual = self.sim.step(self.q, self.qd, tau, dt)
-            else:
-                q, qd, residual = self.q, self.qd, 0.0
-                substeps = int(np.ceil(dt / self.params.get("free_substep") - 1e-9))
-                for _ in range(substeps):
-                    q, qd, residual = self.sim.step(q, qd, self.damped(qd), dt / substeps)
-        except np.linalg.LinAlgError:
-            q, qd, residual = self.q, self.qd, np.inf
-        finite = np.all(np.isfinite(q)) and np.all(np.isfinite(qd))
-        if not finite or residual > 1e-6 or np.abs(qd).max() > self.params.get("runaway_speed"):
-            # a singular KKT system (the chain at a constraint singularity) or a blow-up:
-            # keep the last state, stop the arms, and say so
-            speed = np.abs(qd).max() if finite else np.inf
-            self.log.warn("integration", f"step failed (closure residual {residual:.2e}, top speed {speed:.3g} "
-                                         f"rad/s): state held at rest")
-            qd = np.zeros(10)
-            q = self.q
+        step, verdict = advance_plant(self.plant, tau, 1.0 / self.rate, self.params.get("stale_damping"),
+                                self.params.get("free_substep"), self.params.get("runaway_speed"))
+        q, qd = step.q, step.qd
+        if verdict == "failed":
+            # a singular KKT system (the chain at a constraint singularity) or a blow-up: the
+            # plant kept the last state, at rest
+            self.log.warn("integration", f"step failed (closure residual {step.residual:.2e}): state held at rest")
         else:
-            if residual > 1e-9:
-                self.log.warn("closure", f"closure residual {residual:.2e} after the projection")
-            q, qd = self.stop_at_limits(q, qd)
+            if verdict == "closure_warning":
+                self.log.warn("closure", f"closure residual {step.residual:.2e} after the step ({self.engine})")
+            if self.engine == "exact":  # MuJoCo has the joint ranges as limits of its own
+                q, qd = self.stop_at_limits(q, qd)
+                self.plant.set_state(q, qd)
         self.q, self.qd = q, qd
-        self.last_effort = self.damped(qd) if tau is None else tau
+        self.last_effort = self.damped(qd) if tau is None else step.tau
         self.step_count += 1
         self.publish_state()
         self.waiting_since = time.monotonic()
@@ -217,7 +230,7 @@ class SimDriver(Node):
         """NAO's joint ranges as stops (``joint_stops``), logged at each onset and release."""
         if not self.params.get("joint_stops"):
             return q, qd
-        result = apply_stops(self.sim.chain, q, qd, self.config.lower_mdh, self.config.upper_mdh)
+        result = apply_stops(self.chain, q, qd, self.config.lower_mdh, self.config.upper_mdh)
         edge = self.stops.update(bool(result.stopped.any()))
         if edge == Edge.ONSET:
             names = [n for n, s in zip(self.config.joint_names, result.stopped) if s]

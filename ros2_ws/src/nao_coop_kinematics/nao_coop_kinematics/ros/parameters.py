@@ -108,6 +108,12 @@ def declare_grasp(parameters: Parameters) -> tuple[list[float], float, list[floa
     return grasp, mass, sides
 
 
+def declare_model_armature(parameters: Parameters) -> bool:
+    """Whether the controller's model includes the motors' rotor inertia (the plant always has it)."""
+    return parameters.declare("model_armature", True, "the controller's model includes the motors' rotor inertia "
+                              "(armature, config/nao_t14.yaml); false: armature unmodelled", read_only=True)
+
+
 def declare_stamp_gate(parameters: Parameters) -> StampGate:
     """The joint_states stamp gate, from ``max_input_age``."""
     age = parameters.declare("max_input_age", 0.25, "joint_states further than this from the node's clock "
