@@ -239,18 +239,6 @@ def test_sigterm_is_a_clean_shutdown(suite):
     assert suite.stop("controller", signal.SIGTERM) == 0
 
 
-def test_watchdog_counts_cycles():
-    from nao_coop_kinematics.watchdog import Watchdog
-
-    dog = Watchdog(period=0.01, cycles=3)
-    assert not dog.stale(5.0)  # nothing received yet: not stale, simply not started
-    dog.feed(1.0)
-    assert not dog.stale(1.029) and dog.stale(1.0301)
-    assert dog.missed_cycles(1.055) == 5
-    dog.feed(1.06)
-    assert not dog.stale(1.07)
-
-
 def test_controller_notices_a_killed_driver_and_resumes(suite):
     import signal
 
@@ -269,17 +257,3 @@ def test_controller_notices_a_killed_driver_and_resumes(suite):
     suite.start("nao_coop_dynamics", "sim_driver", "mode:=lockstep", label="sim_driver_2")
     suite.wait_for(lambda: len(joints) > before + 20, 60, "steps after the restart")
     suite.wait_for(lambda: "control resumes" in suite.log("controller"), 30, "the controller resuming")
-
-
-def test_stamp_gate_takes_recent_states_in_order():
-    from nao_coop_kinematics.stamp_gate import StampGate
-
-    gate = StampGate(max_age=0.25)
-    assert gate.check(10.0, 10.0) == "ok"
-    gate.accept(10.0)
-    assert gate.check(10.0, 10.01) == "ok"  # the same state offered again
-    assert gate.check(9.9, 10.01) == "out_of_order"
-    assert gate.check(9.0, 10.0) == "stale" and gate.check(11.0, 10.0) == "from_the_future"
-    assert gate.last == 10.0  # nothing refused moved it
-    # simulated time starting again from 0 (a restarted lock-step driver): the clock went back too
-    assert gate.check(0.0, 0.0) == "restart"

@@ -1,0 +1,19 @@
+"""The controller's law and its reference (control.py)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+
+def test_reference_sample_exact_on_the_grid_interpolated_between():
+
+    from nao_coop_dynamics.control import reference_sample
+
+    times = [0.0, 0.01, 0.02]
+    samples = [tuple(np.full(10, v) * s for s in (1.0, 2.0, 3.0)) for v in (0.0, 1.0, 2.0)]
+    assert reference_sample(times, samples, 0.01, 0.006) is samples[1]  # lock-step: the sample itself
+    between = reference_sample(times, samples, 0.0125, 0.006)
+    assert np.allclose(between[0], 1.25) and np.allclose(between[2], 3.75)  # a real-time phase
+    assert np.allclose(reference_sample(times, samples, 0.025, 0.006)[0], 2.0)  # past the last, within tolerance
+    assert reference_sample(times, samples, 0.03, 0.006) is None  # the stream stopped
+    assert reference_sample(times, samples, -0.001, 0.006) is None

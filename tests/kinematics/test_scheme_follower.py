@@ -1,0 +1,30 @@
+"""The scheme a node works under (scheme_follower.py)."""
+from __future__ import annotations
+
+import pytest
+
+from nao_coop_kinematics.config_io import load_table2
+from nao_coop_kinematics.scheme_follower import SchemeFollower
+from nao_coop_kinematics.schemes import SchemeError, SchemeTable
+
+TABLE = SchemeTable(load_table2())
+
+
+def test_a_new_scheme_waits_for_the_next_cycle():
+    follower = SchemeFollower(TABLE, TABLE.parse("4"))
+    follower.offer("10100-10001", 1)
+    assert follower.scheme == TABLE.parse("4") and follower.sequence == 0  # not yet
+    assert follower.adopt() is True
+    assert follower.scheme.mask == "10100-10001" and follower.sequence == 1
+    assert follower.adopt() is False  # nothing pending
+
+
+def test_the_same_sequence_again_is_no_change_and_a_bad_mask_raises():
+    follower = SchemeFollower(TABLE, TABLE.parse("4"))
+    follower.offer("10100-10001", 0)  # the sequence in force: ignored
+    assert follower.pending is None
+    with pytest.raises(SchemeError):
+        follower.offer("1111", 3)
+    assert follower.pending is None
+    follower.offer(TABLE.parse("4").mask, 2)  # a new sequence, the same scheme: adopted, unchanged
+    assert follower.adopt() is False and follower.sequence == 2
