@@ -1,0 +1,76 @@
+"""The checks of a scheme switch (switching.py)."""
+from __future__ import annotations
+
+import pathlib
+import re
+
+import numpy as np
+import pytest
+
+from nao_coop_dynamics.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.suite import grasped_suite_model, load_suite
+from nao_coop_dynamics.switching import Strictness, SwitchContext, check_switch, plan_switch
+from nao_coop_kinematics.census import admissibility
+from nao_coop_kinematics.model import build_model
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml
+CONFIG, TABLE = load_suite()
+MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
+DYNAMICS = ClosedLoopDynamics(MODEL)
+ADMISSIBLE = {s for s, v in admissibility(build_model(CONFIG), CONFIG.lower_mdh, CONFIG.upper_mdh).items()
+              if v.admissible}
+REST = (Q_GRASP, np.zeros(10), np.zeros(10))
+
+
+def context(**changes) -> SwitchContext:
+    fields = dict(table=TABLE, joint_names=CONFIG.joint_names, active=TABLE.parse("4"), admissible=ADMISSIBLE,
+                  busy=False, q_measured=Q_GRASP, reference=[REST], margin=1e-2, peak=CONFIG.peak_torque,
+                  default_strictness=2, default_timeout=2.0)
+    fields.update(changes)
+    return SwitchContext(**fields)
+
+
+def test_strictness_values_are_the_service_constants():
+    text = (REPO / "ros2_ws" / "src" / "nao_coop_msgs" / "srv" / "SetScheme.srv").read_text()
+    constants = dict(re.findall(r"^int32 (\w+) = (\d+)", text, re.M))
+    assert constants == {"STRICTNESS_DEFAULT": str(Strictness.DEFAULT.value),
+                         "BEST_EFFORT": str(Strictness.BEST_EFFORT.value), "STRICT": str(Strictness.STRICT.value)}
+
+
+@pytest.mark.parametrize("text, strictness, timeout, changes, answer", [
+    ("41", 7, 0.0, {}, (False, "strictness 7")),
+    ("41", 0, -1.0, {}, (False, "negative timeout")),
+    ("1010-1", 0, 0.0, {}, (False, "not 5+5 bits")),
+    ("4", 0, 0.0, {}, (True, "already active")),
+    ("83", 0, 0.0, {}, (False, "inadmissible")),
+    ("41", 0, 0.0, {"busy": True}, (False, "in progress")),
+    ("41", 0, 0.0, {"q_measured": None}, (False, "no joint_states")),
+])
+def test_requests_answered_at_once(text, strictness, timeout, changes, answer):
+    plan = plan_switch(text, strictness, timeout, context(**changes), DYNAMICS)
+    assert plan.answer is not None and plan.answer[0] == answer[0] and answer[1] in plan.answer[1]
+
+
+def test_a_good_request_proceeds_with_the_defaults():
+    plan = plan_switch("41", 0, 0.0, context(), DYNAMICS)
+    assert plan.answer is None and plan.scheme == TABLE.parse("41")
+    assert plan.strictness == Strictness.STRICT and plan.timeout == 2.0
+    assert "switched to" in plan.success_message(0.01, 41)
+
+
+def test_best_effort_never_switches_into_a_singularity():
+    """No. 14 is singular at the suite's grasp: refused whatever the strictness."""
+    singular = TABLE.parse("14")
+    check = check_switch(DYNAMICS, singular, ADMISSIBLE | {singular}, Q_GRASP, [REST], 1e-2, CONFIG.peak_torque)
+    assert check.fatal and "singular" in check.fatal[0]
+    assert check.refused(Strictness.BEST_EFFORT) and check.refused(Strictness.STRICT)
+
+
+def test_best_effort_waives_the_torque_check_strict_does_not():
+    scheme = TABLE.parse("41")
+    low_peak = CONFIG.peak_torque * 1e-3  # no torque is within this
+    check = check_switch(DYNAMICS, scheme, ADMISSIBLE, Q_GRASP, [REST], 1e-2, low_peak)
+    assert not check.fatal and check.failures and check.torque_ratio > 1
+    assert check.refused(Strictness.STRICT) and not check.refused(Strictness.BEST_EFFORT)
+    assert "warning:" in check.message(Strictness.BEST_EFFORT)
