@@ -19,7 +19,7 @@ from sensor_msgs.msg import JointState
 from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
-from nao_coop_kinematics.ros.parameters import (Parameters, declare_grasp, declare_model_armature,
+from nao_coop_kinematics.ros.parameters import (Parameters, declare_executor, declare_grasp, declare_model_armature,
                                                 declare_scheme_follower, declare_stamp_gate)
 from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
@@ -46,6 +46,7 @@ class Controller(Node):
         p.declare("reference_tolerance", 0.006,
                   "largest gap between a joint_states stamp and the last reference sample, when no later one "
                   "has come [s]", 0.0, 1.0)
+        declare_executor(p)
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()

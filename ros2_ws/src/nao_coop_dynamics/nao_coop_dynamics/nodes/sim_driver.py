@@ -25,7 +25,7 @@ from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.joint_limits import apply_stops
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.parameters import Parameters, declare_grasp
+from nao_coop_kinematics.ros.parameters import Parameters, declare_executor, declare_grasp
 from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
@@ -76,6 +76,7 @@ class SimDriver(Node):
                                 "or mujoco (an independent engine: soft welds, joint limits, friction)",
                                 choices=ENGINES, read_only=True)
         mismatch = self.declare_mismatch(p)
+        declare_executor(p)
         grasp, mass, sides = declare_grasp(p)
         self.config, self.table = load_suite()
         try:

@@ -45,7 +45,7 @@ from ..timeline import Timeline
 from .chain_msgs import plan_msg, reference_msg
 from .health import Health
 from .joint_state_msgs import measured_joint_states
-from .parameters import Parameters, declare_grasp, declare_scheme_follower, declare_stamp_gate
+from .parameters import Parameters, declare_executor, declare_grasp, declare_scheme_follower, declare_stamp_gate
 from .qos import LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
 from .runner import run_node
 from .stamps import stamp_seconds
@@ -81,6 +81,7 @@ class Kinematics(Node):
                                        p.declare("recover_cycles", 20, "cycles of lost tracking before a re-plan",
                                                  1, 100000, read_only=True))
         p.declare("recover_speed", 0.5, "largest joint speed of a re-planned move [rad/s]", 0.01, 10.0)
+        declare_executor(p)
         grasp, _, _ = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config = load_robot_config()

@@ -108,6 +108,14 @@ def declare_grasp(parameters: Parameters) -> tuple[list[float], float, list[floa
     return grasp, mass, sides
 
 
+def declare_executor(parameters: Parameters, default: str = "events") -> str:
+    """The executor the node runs on (ros/executors.py): ``events`` or ``single_threaded``."""
+    from .executors import EXECUTORS
+
+    return parameters.declare("executor", default, "the rclpy executor: events (less CPU per message) or "
+                              "single_threaded (the classic one, to compare)", choices=EXECUTORS, read_only=True)
+
+
 def declare_model_armature(parameters: Parameters) -> bool:
     """Whether the controller's model includes the motors' rotor inertia (the plant always has it)."""
     return parameters.declare("model_armature", True, "the controller's model includes the motors' rotor inertia "

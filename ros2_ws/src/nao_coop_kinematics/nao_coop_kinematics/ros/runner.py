@@ -9,14 +9,17 @@ import rclpy
 from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 
+from .executors import make_executor, spin_executor
 
-def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, executor=None) -> int:
+
+def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
     """Init, build the node, spin until SIGINT or SIGTERM, shut down cleanly.
 
     Args:
-        node_factory: builds the node; a ValueError from it is a bad parameter.
+        node_factory: builds the node; a ValueError from it is a bad parameter. The node's
+            ``executor`` parameter, when it declares one, chooses the executor (default: the
+            classic single-threaded one).
         args: command-line arguments (``--ros-args ...``); default ``sys.argv``.
-        executor: the executor to spin on; default rclpy's global one.
 
     Returns:
         The exit code: 0, or 2 for a bad parameter or ROS argument (one line, no traceback).
@@ -45,11 +48,11 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None, ex
     try:
         if not rclpy.ok():
             pass  # a signal arrived while the node was starting: stop at once, cleanly
-        elif executor is not None:
-            executor.add_node(node)
-            executor.spin()
         else:
-            rclpy.spin(node)
+            kind = node.get_parameter("executor").value if node.has_parameter("executor") else "single_threaded"
+            executor = make_executor(kind)
+            executor.add_node(node)
+            spin_executor(executor)
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
     except Exception:  # a callback caught by the shutdown (its context is gone): not an error

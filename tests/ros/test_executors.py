@@ -1,0 +1,36 @@
+"""The executors of ros/executors.py: the EventsExecutor runs callbacks (the wheel's untimed
+wait would starve them) and both kinds stop on shutdown."""
+from __future__ import annotations
+
+import threading
+import time
+
+import pytest
+import rclpy
+from rclpy.node import Node
+
+from nao_coop_kinematics.ros.executors import EXECUTORS, make_executor, spin_executor
+
+
+@pytest.mark.parametrize("kind", EXECUTORS)
+def test_a_100_hz_timer_ticks_and_the_executor_stops_on_shutdown(kind):
+    rclpy.init()
+    try:
+        node = Node("executor_probe")
+        ticks = []
+        node.create_timer(0.01, lambda: ticks.append(time.monotonic()))
+        executor = make_executor(kind)
+        executor.add_node(node)
+        thread = threading.Thread(target=lambda: spin_executor(executor, idle_timeout=0.2), daemon=True)
+        thread.start()
+        time.sleep(1.0)
+        assert len(ticks) >= 50, f"{kind}: {len(ticks)} ticks in 1 s"
+    finally:
+        rclpy.try_shutdown()
+    thread.join(timeout=5.0)
+    assert not thread.is_alive(), f"{kind}: still spinning after the shutdown"
+
+
+def test_an_unknown_executor_is_a_value_error():
+    with pytest.raises(ValueError, match="events, single_threaded"):
+        make_executor("multi")
