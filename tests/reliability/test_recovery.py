@@ -147,3 +147,13 @@ def test_a_controller_outage_recovers_within_2_s_of_the_restart(suite):
     suite.wait_for(lambda: len(tracking_after(status[count:], t_back + 3.0)) > 10, 60, "3 s of the new controller")
     settled = [s for s in tracking_after(status[count:], t_back + 2.0) if seconds(s.stamp) <= t_back + 3.0]
     assert settled and max(s.tracking_error for s in settled) < 0.02, max(s.tracking_error for s in settled)
+
+
+def test_the_driver_holds_the_arms_until_control_is_established(suite):
+    """Real time: no integration before the controller commands (no sag, no jump at start)."""
+    joints = suite.record(JointState, "joint_states", 5000)
+    suite.start("nao_coop_dynamics", "sim_driver", "start_subscribers:=1")
+    suite.wait_for(lambda: len(joints) > 100, 60, "1 s of joint states without a controller")
+    positions = np.array([m.position for m in joints])
+    assert np.abs(positions - positions[0]).max() == 0.0  # held exactly: nothing integrated
+    assert np.abs(np.array([m.velocity for m in joints])).max() == 0.0

@@ -65,6 +65,8 @@ class SimDriver(Node):
                   1e-5, 0.1)
         p.declare("runaway_speed", 20.0, "a joint faster than this is a failed step: the state is held [rad/s]",
                   0.1, 1000.0)
+        p.declare("start_commands", 5, "realtime: steps under a fresh command before a missing command means "
+                  "zero torque (before that the arms are held)", 1, 1000)
         p.declare("joint_stops", True, "NAO's joint ranges are stops: a joint is held at the end of its range")
         self.start_subscribers = p.declare("start_subscribers", 0,
                                            "wait for this many joint_states subscribers before the first step "
@@ -103,6 +105,7 @@ class SimDriver(Node):
         self.silent = False
         self.offered_to_all = False
         self.stops = EdgeDetector()
+        self.controlled_steps = 0
 
         self.joint_pub = self.health.publisher(JointState, "joint_states", STREAM)
         self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
@@ -247,20 +250,23 @@ class SimDriver(Node):
     def realtime_step(self) -> None:
         if self.step_count == 0 and not self._participants_ready():
             return
-        if self.command is None:
-            # before the first command the arms are held where they are (motors stiff, as NAO
-            # holds its pose before a controller takes over): offer the state, do not integrate
+        fresh = self.command is not None and \
+            time.monotonic() - self.command[0] <= self.params.get("command_timeout")
+        if not fresh and self.controlled_steps < self.params.get("start_commands"):
+            # until control is established the arms are held where they are (motors stiff, as
+            # NAO holds its pose before a controller takes over): offer the state, do not
+            # integrate (a controller still waiting for its reference would let them sag)
             self.publish_state()
             return
-        fresh = time.monotonic() - self.command[0] <= self.params.get("command_timeout")
         if fresh:
             if self.silent:
-                self.get_logger().info("commands are back: control resumes")
+                self.log.info("recovered", "commands are back: control resumes")
                 self.silent = False
+            self.controlled_steps += 1
             self.advance(self.command[1])
         else:
             if not self.silent:
-                self.get_logger().warning("no command from the controller: zero torque with joint damping")
+                self.log.warn("stale_input", "no command from the controller: zero torque with joint damping")
                 self.silent = True
             self.advance(None)
 
