@@ -1,6 +1,7 @@
 # nao-coop environment: source me (". setup.bash") from bash after "make setup".
 # Activates the venv and the colcon overlay, with the variables that the ROS 2
-# wheels need (shared/notes/ros2-from-pypi.md, fix 2).
+# wheels need (docs/ros2-from-pypi.md, fix 2), and keeps DDS on this machine
+# unless you open it (docs/reliability.md, "Who may command the arms").
 _nao_coop_root="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 if [ ! -f "$_nao_coop_root/.venv/bin/activate" ]; then
     echo "nao-coop: no .venv in $_nao_coop_root; run 'make setup' first" >&2
@@ -18,6 +19,25 @@ if [ -f "$_nao_coop_root/ros2_ws/install/setup.bash" ]; then
     . "$_nao_coop_root/ros2_ws/install/setup.bash"
 fi
 export NAO_COOP_ROOT="$_nao_coop_root"
+# DDS reachable from this machine only (Fast DDS 2.14 reads FASTRTPS_DEFAULT_PROFILES_FILE).
+# A profile of your own wins, also under Fast DDS 3's name; NAO_COOP_DDS_PROFILE=none: no profile.
+_nao_coop_profile="$_nao_coop_root/config/fastdds_localhost.xml"
+if [ -z "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ] || [ "$FASTRTPS_DEFAULT_PROFILES_FILE" = "$_nao_coop_profile" ]; then
+    if [ -n "${FASTDDS_DEFAULT_PROFILES_FILE:-}" ]; then
+        export FASTRTPS_DEFAULT_PROFILES_FILE="$FASTDDS_DEFAULT_PROFILES_FILE"
+    elif [ "${NAO_COOP_DDS_PROFILE:-}" = none ]; then
+        unset FASTRTPS_DEFAULT_PROFILES_FILE  # (set but empty, Fast DDS would log an error)
+    else
+        export FASTRTPS_DEFAULT_PROFILES_FILE="$_nao_coop_profile"
+    fi
+fi
+# Under our profile the profile decides: LOCALHOST would make rmw_fastrtps add a UDPv4 transport
+# of its own, bound to every interface. Under another, discovery stays on this host unless set.
+if [ "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" = "$_nao_coop_profile" ]; then
+    export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-SYSTEM_DEFAULT}"
+else
+    export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+fi
 export NAO_COOP_CONFIG="${NAO_COOP_CONFIG:-$_nao_coop_root/config}"
 case ":$PATH:" in *":$_nao_coop_root/bin:"*) ;; *) export PATH="$_nao_coop_root/bin:$PATH";; esac
-unset _nao_coop_root
+unset _nao_coop_root _nao_coop_profile

@@ -1,6 +1,6 @@
 """Launch-free integration harness: the suite's executables as subprocesses.
 
-Each test gets its own ROS_DOMAIN_ID (loopback only), waits on the ROS graph rather than
+Each test gets its own ROS_DOMAIN_ID (on this machine only), waits on the ROS graph rather than
 sleeping, and stops the processes with SIGINT, keeping their logs for the assertions.
 """
 from __future__ import annotations
@@ -35,8 +35,10 @@ class Suite:
 
     def __init__(self, tmp_path: pathlib.Path):
         _domain[0] = _domain[0] % 101 + 1  # 1-101: higher domains use ephemeral ports on Linux
-        self.env = dict(os.environ, ROS_DOMAIN_ID=str(_domain[0]), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-                        PYTHONUNBUFFERED="1")
+        # the discovery range and Fast DDS profile of setup.bash (loopback only) are inherited:
+        # forcing LOCALHOST here would make rmw_fastrtps add a UDPv4 transport on every interface
+        self.env = dict(os.environ, ROS_DOMAIN_ID=str(_domain[0]), PYTHONUNBUFFERED="1")
+        self.env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         self.tmp = tmp_path
         self.processes: dict[str, tuple[subprocess.Popen, pathlib.Path]] = {}
         self.recorded_topics: list[str] = []
