@@ -31,9 +31,9 @@ if [ -z "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ] || [ "$FASTRTPS_DEFAULT_PROFILES
         export FASTRTPS_DEFAULT_PROFILES_FILE="$_nao_coop_profile"
     fi
 fi
-# Under our profile the profile decides: LOCALHOST would make rmw_fastrtps add a UDPv4 transport
-# of its own, bound to every interface. Under another, discovery stays on this host unless set.
-if [ "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" = "$_nao_coop_profile" ]; then
+# Under a profile the profile decides: LOCALHOST would make rmw_fastrtps add a UDPv4 transport of
+# its own, bound to every interface. Without one, discovery stays on this host unless set.
+if [ -n "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ]; then
     export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-SYSTEM_DEFAULT}"
 else
     export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"

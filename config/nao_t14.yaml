@@ -96,7 +96,7 @@ nao_description:
 # Table 5 (Appendix B) exactly as printed, for comparison with the paper's figures.
 # The paper labels it: inertia about the origin of MDH frame j (XX..ZZ, g mm^2), first
 # moments M*S_j (MX..MZ, g mm), mass (g), "identical for each arm"; link 5 is the
-# "extended link 5". shared/notes/paper-data.md shows that it really is NAO's URDF data
+# "extended link 5". docs/paper-data.md shows that it really is NAO's URDF data
 # (MX..MZ are centres of mass in mm, in NAO's link axes; link 5 is both wrists summed).
 # Read literally: links 1-4 and 6-9 take columns 1-4 in their MDH frames, link 5 takes
 # column 5 and link 10 is massless (its mass is already in column 5).

@@ -2,7 +2,7 @@
 """Make the ROS 2 Jazzy PyPI wheels usable for a local rosidl build.
 
 Run with the venv's interpreter after ``pip install -r requirements.txt``.
-It applies the fix of ``shared/notes/ros2-from-pypi.md`` that touches files
+It applies the fix of ``docs/ros2-from-pypi.md`` that touches files
 (fix 3): the exported CMake targets of the message wheels name the wheel
 builder's interpreter (``/opt/python/cpXY-cpXY/...``), so
 ``rosidl_generate_interfaces`` cannot find Python.h nor numpy's headers.

@@ -3,7 +3,7 @@
 #  1. system tools (python3 with venv, cmake, a C++ compiler): installed with apt-get
 #     when missing and possible, else a message naming what is missing;
 #  2. .venv with the exact wheels of requirements.txt (reinstalled only when it changes);
-#  3. the fixes of shared/notes/ros2-from-pypi.md (tools/fix_ros_wheels.py);
+#  3. the fixes of docs/ros2-from-pypi.md (tools/fix_ros_wheels.py);
 #  4. colcon build of the three packages in ros2_ws.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
