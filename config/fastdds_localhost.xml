@@ -33,7 +33,9 @@
     <participant profile_name="nao_coop_localhost" is_default_profile="true">
       <rtps>
         <builtin>
-          <!-- an explicit unicast locator: Fast DDS then creates no multicast discovery listener -->
+          <!-- an explicit unicast locator: Fast DDS then creates no multicast discovery listener.
+               The data locators are left to Fast DDS: one per transport (shared memory first,
+               then 127.0.0.1); an explicit UDP list there would take shared memory out. -->
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </metatrafficUnicastLocatorList>
@@ -42,9 +44,6 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </defaultUnicastLocatorList>
         <userTransports>
           <transport_id>nao_coop_shm</transport_id>
           <transport_id>nao_coop_udp_loopback</transport_id>

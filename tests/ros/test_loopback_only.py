@@ -161,9 +161,10 @@ def test_every_socket_binds_to_loopback_by_default(tmp_path, processes):
         assert sockets, f"{label}: no IP socket found (the measurement would be empty)"
         beyond = [s for s in sockets if not s[1].is_loopback]
         assert not beyond, f"{label}: sockets bound beyond loopback: {beyond}"
-        # shared memory is kept: local by nature, and the fast path between the nodes
-        shm = [target for target in open_files(process.pid) if target.startswith("/dev/shm/fastrtps")]
-        assert shm, f"{label}: no Fast DDS shared memory open"
+        # shared memory is kept as a transport (a port of its own, not only the pool): local
+        # by nature, and the fast path between the nodes
+        shm_ports = [target for target in open_files(process.pid) if target.startswith("/dev/shm/fastrtps_port")]
+        assert shm_ports, f"{label}: no Fast DDS shared-memory port open: {open_files(process.pid)}"
     ports = {port for label, (process, _) in run.processes.items() for _, _, port in inet_sockets(process.pid)}
     assert discovery_port in ports, f"no participant on the domain's discovery port {discovery_port}: {sorted(ports)}"
     codes = run.stop_all()
