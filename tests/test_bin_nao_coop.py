@@ -24,7 +24,7 @@ def clean_env(**extra: str) -> dict[str, str]:
 
 
 def run(wrapper: pathlib.Path, *args: str, env: dict[str, str]) -> subprocess.CompletedProcess:
-    return subprocess.run([str(wrapper), *args], env=env, capture_output=True, text=True, timeout=60)
+    return subprocess.run([str(wrapper), *args], env=env, capture_output=True, text=True, timeout=60, check=False)
 
 
 def assert_one_line(result: subprocess.CompletedProcess, *fragments: str) -> None:
@@ -87,6 +87,6 @@ def test_sourced_before_the_first_build_and_then_built(tree):
 @pytest.mark.skipif(not (REPO / CLI).is_file(), reason="workspace not built (make build)")
 def test_after_source_setup_bash_it_runs():
     result = subprocess.run(["bash", "-c", "source setup.bash && nao-coop --help"], cwd=REPO, env=clean_env(),
-                            capture_output=True, text=True, timeout=120)
+                            capture_output=True, text=True, timeout=120, check=False)
     assert result.returncode == 0, result.stderr
     assert "usage" in result.stdout.lower()

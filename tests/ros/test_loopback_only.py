@@ -94,8 +94,9 @@ class SetupBashProcesses:
     def start(self, label: str, *command: str) -> subprocess.Popen:
         log = self.tmp / f"{label}.log"
         script = 'source setup.bash >/dev/null && exec "$@"'
-        process = subprocess.Popen(["bash", "-c", script, "bash", *command], cwd=REPO, env=self.env,
-                                   stdout=open(log, "w"), stderr=subprocess.STDOUT, start_new_session=True)
+        with open(log, "w") as out:  # the child keeps its own copy of the descriptor
+            process = subprocess.Popen(["bash", "-c", script, "bash", *command], cwd=REPO, env=self.env,
+                                       stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
         self.processes[label] = (process, log)
         return process
 
