@@ -35,6 +35,11 @@ fi
 # its own, bound to every interface. Without one, discovery stays on this host unless set.
 if [ -n "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ]; then
     export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-SYSTEM_DEFAULT}"
+    if [ "$FASTRTPS_DEFAULT_PROFILES_FILE" = "$_nao_coop_profile" ] && { [ "$ROS_AUTOMATIC_DISCOVERY_RANGE" = LOCALHOST ] \
+            || [ "${ROS_LOCALHOST_ONLY:-}" = 1 ]; }; then
+        echo "nao-coop: LOCALHOST discovery (set in your environment) adds a transport on every interface;" \
+             "unset it to keep DDS on loopback only (docs/reliability.md)" >&2
+    fi
 else
     export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 fi
