@@ -16,8 +16,10 @@ PACKAGE = {"kinematics": "nao_coop_kinematics"}
 class Processes:
     def __init__(self, work: pathlib.Path):
         self.work = work
-        self.env = dict(os.environ, PYTHONUNBUFFERED="1", ROS_DOMAIN_ID=str(random.randint(1, 101)),
-                        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")  # above 101: ephemeral ports
+        self.env = dict(os.environ, PYTHONUNBUFFERED="1", ROS_DOMAIN_ID=str(random.randint(1, 101)))  # above 101:
+        # ephemeral ports. The discovery range as setup.bash chose it: LOCALHOST would add
+        # rmw's own all-interface transports to the loopback-only profile
+        self.env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         os.environ.update({k: self.env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
         self.running: dict[str, subprocess.Popen] = {}
 
