@@ -10,6 +10,7 @@ A new scheme from ``actuation_scheme`` is adopted at the next cycle.
 from __future__ import annotations
 
 import bisect
+import time
 
 import numpy as np
 from rclpy.clock import Clock, ClockType
@@ -72,7 +73,7 @@ class Controller(Node):
         self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
 
     def watch(self) -> None:
-        now = self.steady.now().nanoseconds * 1e-9
+        now = time.monotonic()  # the steady clock, as the watchdog is fed
         if self.last_time is None or not self.watchdog.stale(now):
             return  # not controlling yet, or the input is fresh
         if not self.reported_stale:
@@ -113,7 +114,8 @@ class Controller(Node):
         if measured is None:
             return
         t, q, qd = measured
-        now, steady = self.get_clock().now().nanoseconds * 1e-9, self.steady.now().nanoseconds * 1e-9
+        clock_now = self.get_clock().now()  # the one clock read of the cycle
+        now, steady = clock_now.nanoseconds * 1e-9, time.monotonic()
         verdict = self.gate.admit(t, now, self.log.warn)
         if verdict is None:
             return
@@ -131,7 +133,8 @@ class Controller(Node):
         if self.follower.adopt():  # a new scheme is adopted at this cycle
             self.log.info("switch", f"scheme {self.follower.scheme} adopted (sequence {self.follower.sequence})")
         reference = self.reference_at(t)
-        status = ControllerStatus(stamp=self.get_clock().now().to_msg(), scheme_sequence=self.follower.sequence)
+        stamp = clock_now.to_msg()
+        status = ControllerStatus(stamp=stamp, scheme_sequence=self.follower.sequence)
         if reference is None:
             status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
             self.status_pub.publish(status)
@@ -145,7 +148,7 @@ class Controller(Node):
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time = t
-        command = EffortCommand(stamp=self.get_clock().now().to_msg(), joint_states_stamp=msg.header.stamp,
+        command = EffortCommand(stamp=stamp, joint_states_stamp=msg.header.stamp,
                                 scheme_sequence=self.follower.sequence, name=self.config.joint_names,
                                 effort=self.config.rate_to_nao(out.tau).tolist())
         self.command_pub.publish(command)

@@ -1,6 +1,7 @@
 """Running one node: init, spin until SIGINT or SIGTERM, shut down cleanly."""
 from __future__ import annotations
 
+import gc
 import signal
 import time
 from typing import Callable
@@ -49,6 +50,9 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         if not rclpy.ok():
             pass  # a signal arrived while the node was starting: stop at once, cleanly
         else:
+            # what start-up allocated is never collected again: no collection pause in a cycle
+            gc.collect()
+            gc.freeze()
             kind = node.get_parameter("executor").value if node.has_parameter("executor") else "single_threaded"
             executor = make_executor(kind)
             executor.add_node(node)
