@@ -1,0 +1,70 @@
+"""Reading the suite's shared node parameters (``config/suite.yaml``, section ``/**``).
+
+The grasp and the object are node parameters, not robot data: the URDF, the scene and the
+bag tools read them from the params file a run used. The only I/O here is reading that file.
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .config_io import config_dir, read_yaml
+from .object_box import ObjectBox, grasped_box
+from .robot_config import N_JOINTS, ConfigError, RobotConfig
+
+SUITE_FILE = "suite.yaml"
+
+
+@dataclass(frozen=True)
+class SuiteObject:
+    """The grasp and the object of a run: NAO angles [rad], mass [kg], sides [m], scheme at start."""
+
+    grasp_nao: np.ndarray
+    mass: float
+    sides: np.ndarray
+    initial_scheme: str
+
+    def box(self, config: RobotConfig, model: pin.Model) -> ObjectBox:
+        """The object as a box on the right hand (:func:`object_box.grasped_box`)."""
+        return grasped_box(model, config.from_nao(self.grasp_nao), self.sides, self.mass)
+
+
+def parse_suite_object(data: object, source: str) -> SuiteObject:
+    """The shared parameters of a params-file mapping; missing ones take the nodes' defaults
+    (those of ``ros_common.declare_grasp``), a wrong one is a :class:`ConfigError` naming it."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: expected a ROS 2 params file (a mapping)")
+    shared = data.get("/**") or {}
+    params = shared.get("ros__parameters", {}) if isinstance(shared, dict) else {}
+    if not isinstance(params, dict):
+        raise ConfigError(f"{source}: /**.ros__parameters: expected a mapping")
+
+    def numbers(key: str, default: list[float], length: int) -> np.ndarray:
+        value = params.get(key, default)
+        try:
+            out = np.array(value, dtype=float)
+        except (TypeError, ValueError):
+            raise ConfigError(f"{source}: /**.ros__parameters.{key}: expected {length} numbers, got {value!r}") from None
+        if out.shape != (length,) or not np.all(np.isfinite(out)):
+            raise ConfigError(f"{source}: /**.ros__parameters.{key}: expected {length} finite numbers, got {value!r}")
+        return out
+
+    grasp = numbers("grasp_nao", [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0], N_JOINTS)
+    sides = numbers("object_sides", [0.1, 0.05, 0.05], 3)
+    mass = params.get("object_mass", 0.2)
+    if isinstance(mass, bool) or not isinstance(mass, (int, float)) or not np.isfinite(mass):
+        raise ConfigError(f"{source}: /**.ros__parameters.object_mass: expected a number, got {mass!r}")
+    if mass < 0 or np.any(sides < 0):
+        raise ConfigError(f"{source}: /**.ros__parameters: object_mass and object_sides must be non-negative")
+    return SuiteObject(grasp_nao=grasp, mass=float(mass), sides=sides,
+                       initial_scheme=str(params.get("initial_scheme", "4")))
+
+
+def load_suite_object(path: str | os.PathLike | None = None) -> SuiteObject:
+    """The shared parameters of a params file (default: ``config/suite.yaml``)."""
+    file = pathlib.Path(path) if path is not None else config_dir() / SUITE_FILE
+    return parse_suite_object(read_yaml(file), str(file))
