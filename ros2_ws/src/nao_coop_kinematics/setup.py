@@ -27,5 +27,6 @@ setup(
     license="Apache-2.0",
     # the nao-coop console script is installed by nao_coop_dynamics (it adds the dynamics
     # commands); `python -m nao_coop_kinematics.cli` runs the kinematics commands alone
-    entry_points={"console_scripts": ["kinematics = nao_coop_kinematics.entry:kinematics"]},
+    entry_points={"console_scripts": ["kinematics = nao_coop_kinematics.entry:kinematics",
+                                    "scene = nao_coop_kinematics.entry:scene"]},
 )

@@ -9,3 +9,11 @@ def kinematics() -> int:
     except KeyboardInterrupt:
         return 0
     return main()
+
+
+def scene() -> int:
+    try:
+        from .ros.scene_node import main
+    except KeyboardInterrupt:
+        return 0
+    return main()

@@ -1,0 +1,79 @@
+"""``ros2 run nao_coop_kinematics scene``: the suite as markers, for Foxglove and RViz.
+
+Publishes ``nao_coop/scene`` (visualization_msgs/MarkerArray, NAO's torso frame ``torso``)
+at ``rate`` (steady time, 30 Hz by default) whenever an input changed, from the latest
+``joint_states``, ``actuation_scheme``, ``controller/status`` and ``kinematics/status``
+(:mod:`nao_coop_kinematics.scene`); the markers carry the stamp of the joint_states they
+show. Off the control path: nothing waits for it. Also publishes ``robot_description``
+(std_msgs/String, the URDF with the run's object, transient local) unless
+``publish_robot_description`` is false (where robot_state_publisher publishes it).
+"""
+from __future__ import annotations
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
+
+from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, KinematicsStatus
+
+from ..config_io import load_robot_config
+from ..model import build_model
+from ..object_box import grasped_box
+from ..ros_common import LATCHED, LATCHED_IN, STREAM, Health, Parameters, ThrottledLog, declare_grasp, spin
+from ..scene import Scene
+from ..urdf import robot_urdf
+from .scene_markers import DESCRIPTION_TOPIC, SCENE_TOPIC, SceneTracker, marker_array
+
+
+class SceneNode(Node):
+    def __init__(self):
+        super().__init__("scene")
+        p = self.params = Parameters(self)
+        rate = p.declare("rate", 30.0, "marker publishing rate, steady time [Hz]", 0.1, 200.0, read_only=True)
+        describe = p.declare("publish_robot_description", True,
+                             "publish the URDF on robot_description (false where robot_state_publisher does)",
+                             read_only=True)
+        margin = p.declare("singularity_margin", 1e-2,
+                           "sigma_min of J_s,dep below which the margin is shown as singular", 0.0, 1.0,
+                           read_only=True)
+        grasp, mass, sides = declare_grasp(p)
+        config = load_robot_config()
+        model = build_model(config)
+        try:
+            box = grasped_box(model, config.from_nao(grasp), sides, mass)
+        except ValueError as error:
+            raise ValueError(f"object_sides: {error}") from None
+        self.tracker = SceneTracker(Scene(config, model, box), config, margin)
+        self.log = ThrottledLog(self)
+        self.health = Health(self, self.log)
+        self.scene_pub = self.health.publisher(MarkerArray, SCENE_TOPIC, STREAM)
+        if describe:
+            self.description_pub = self.health.publisher(String, DESCRIPTION_TOPIC, LATCHED)
+            self.description_pub.publish(String(data=robot_urdf(config, box)))
+        for topic, msg_type, qos in (("joint_states", JointState, STREAM),
+                                     ("actuation_scheme", ActuationScheme, LATCHED_IN),
+                                     ("controller/status", ControllerStatus, STREAM),
+                                     ("kinematics/status", KinematicsStatus, STREAM)):
+            self.create_subscription(msg_type, topic, lambda msg, t=topic: self.on_input(t, msg), qos)
+        self.create_timer(1.0 / rate, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def on_input(self, topic: str, msg) -> None:
+        problem = self.tracker.update(topic, msg)
+        if problem is not None:
+            self.log.warn(f"{topic}/invalid", f"{problem} (message ignored)")
+
+    def publish(self) -> None:
+        if not self.tracker.changed:
+            return
+        stamp = self.tracker.stamp if self.tracker.stamp is not None else self.get_clock().now().to_msg()
+        self.scene_pub.publish(marker_array(self.tracker.markers(), stamp))
+
+
+def main(args=None) -> int:
+    return spin(SceneNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
