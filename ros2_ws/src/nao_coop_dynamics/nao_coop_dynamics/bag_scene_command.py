@@ -1,0 +1,47 @@
+"""The ``scene`` action of ``nao-coop bag``: ``nao-coop bag scene BAG --out NEW [--params-file FILE]``.
+
+Wiring for the ``bag`` command (see :func:`add_arguments` and :func:`run`); the work is
+:func:`nao_coop_dynamics.bag_scene.add_scene`.
+"""
+from __future__ import annotations
+
+import argparse
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options ``bag scene`` needs beyond the bag (``--params-file`` is the bag command's)."""
+    parser.add_argument("--out", help="scene: the new bag's directory")
+    parser.add_argument("--rate", type=float, default=30.0, help="scene: markers per second of log time")
+
+
+def run(args: argparse.Namespace) -> int:
+    from nao_coop_kinematics.cli import UsageError
+    from nao_coop_kinematics.suite_io import load_suite_object
+
+    from .bag_reader import BagFormatError, verify
+    from .bag_scene import add_scene
+    from .bag_writer import BagError
+
+    if not getattr(args, "out", None):
+        raise UsageError("bag scene needs --out NEW (the bag with the scene added)")
+    rate = getattr(args, "rate", 30.0)
+    if not 0 < rate <= 1000:
+        raise UsageError(f"--rate must be in (0, 1000] Hz, got {rate:g}")
+    suite = load_suite_object(args.params_file)
+    try:
+        added = add_scene(args.bag, args.out, suite, rate=rate)
+        contents = verify(added.out)
+    except (BagFormatError, BagError) as error:
+        raise UsageError(str(error)) from None
+    print(f"{added.out}: {added.copied} messages copied from {args.bag}, {added.scenes} scenes on "
+          f"{added.scene_topic} and the URDF on {added.description_topic}; {contents.messages} messages read back")
+    return 0
+
+
+def register(subparsers) -> None:
+    """A stand-alone ``bag-scene`` command, until ``bag`` has the ``scene`` action."""
+    parser = subparsers.add_parser("bag-scene", help="copy a bag with the scene and robot_description added")
+    parser.add_argument("bag", help="the rosbag2 directory (read only)")
+    parser.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
+    add_arguments(parser)
+    parser.set_defaults(run=run)

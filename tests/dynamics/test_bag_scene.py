@@ -1,0 +1,57 @@
+"""``nao-coop bag scene``: the committed sample gains the scene and the description, and
+reads back with the project's reader; the copied messages are untouched."""
+from __future__ import annotations
+
+import pathlib
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from nao_coop_dynamics.bag_reader import BagFormatError, iter_raw, mcap_file, read_messages, verify
+from nao_coop_dynamics.bag_scene import add_scene
+from nao_coop_kinematics.mdh import forward_kinematics
+from nao_coop_kinematics.scene import JOINTS
+from nao_coop_kinematics.suite_io import load_suite_object
+
+SAMPLE = pathlib.Path(__file__).resolve().parents[2] / "bags" / "sample_lockstep"
+
+
+@pytest.fixture(scope="module")
+def scene_bag(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bags") / "with_scene"
+    return add_scene(SAMPLE, out, load_suite_object())
+
+
+def test_scene_and_description_read_back(scene_bag, config):
+    contents = verify(scene_bag.out)
+    original = verify(SAMPLE)
+    assert contents.counts[scene_bag.scene_topic] == scene_bag.scenes > 10
+    assert contents.counts[scene_bag.description_topic] == 1
+    assert {t: n for t, n in contents.counts.items() if t in original.counts} == original.counts
+    # every copied message is byte for byte the original, at the same log time
+    copied = sorted((t, ts, d) for t, _, ts, d in iter_raw(mcap_file(scene_bag.out)) if t in original.counts)
+    assert copied == sorted((t, ts, d) for t, _, ts, d in iter_raw(mcap_file(SAMPLE)))
+    (description,) = [m for t, _, m in read_messages(scene_bag.out, {scene_bag.description_topic})]
+    assert pin.buildModelFromXML(description.data).existFrame("object")
+
+
+def test_scene_shows_the_recorded_joint_states(scene_bag, config):
+    """The joints of each scene sit where the model puts them at the joint_states it is stamped with."""
+    messages = list(read_messages(scene_bag.out, {"/joint_states", scene_bag.scene_topic}))
+    states = {(m.header.stamp.sec, m.header.stamp.nanosec): m for t, _, m in messages if t == "/joint_states"}
+    scenes = [m for t, _, m in messages if t == scene_bag.scene_topic]
+    for scene in scenes[:: max(1, len(scenes) // 8)]:
+        stamp = scene.markers[0].header.stamp
+        state = states[(stamp.sec, stamp.nanosec)]
+        q = config.from_nao(np.array(state.position))  # the recorder keeps NAO's name order
+        assert list(state.name) == config.joint_names
+        frames = forward_kinematics(config.mdh, q)
+        joints = sorted((k for k in scene.markers if k.ns == JOINTS), key=lambda k: k.id)
+        got = np.array([[k.pose.position.x, k.pose.position.y, k.pose.position.z] for k in joints])
+        assert np.allclose(got, [f[:3, 3] for f in frames], atol=1e-9)
+
+
+def test_a_bag_with_a_scene_is_refused(scene_bag, tmp_path):
+    with pytest.raises(BagFormatError, match="already has"):
+        add_scene(scene_bag.out, tmp_path / "again", load_suite_object())
