@@ -66,6 +66,11 @@ def depth(points: np.ndarray, view: View) -> float:
     return float(sign * np.mean(np.atleast_2d(points)[:, axis]))
 
 
+def _turn(o, a, b) -> float:
+    """z of (a - o) x (b - o): positive for a counter-clockwise turn."""
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
 def convex_hull(points: np.ndarray) -> np.ndarray:
     """Monotone chain hull of 2-D points, counter-clockwise."""
     pts = sorted(map(tuple, np.round(points, 12)))
@@ -75,7 +80,7 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     def half(sequence):
         out: list = []
         for p in sequence:
-            while len(out) >= 2 and np.cross(np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])) <= 0:
+            while len(out) >= 2 and _turn(out[-2], out[-1], p) <= 0:
                 out.pop()
             out.append(p)
         return out[:-1]

@@ -1,0 +1,81 @@
+"""``nao-coop render BAG --out arms.gif|arms.mp4``: an animation of a recorded run.
+
+GIF through Pillow; MP4 through the ffmpeg that the ``imageio-ffmpeg`` wheel ships.
+"""
+from __future__ import annotations
+
+import argparse
+import pathlib
+
+
+def save(anim, out: pathlib.Path, fps: float) -> None:
+    """Write the animation; the writer from the suffix (.gif or .mp4)."""
+    from nao_coop_kinematics.cli import UsageError
+
+    suffix = out.suffix.lower()
+    if suffix == ".gif":
+        from matplotlib.animation import PillowWriter
+
+        writer = PillowWriter(fps=fps)
+    elif suffix == ".mp4":
+        import matplotlib
+        from matplotlib.animation import FFMpegWriter
+
+        try:
+            import imageio_ffmpeg
+        except ImportError:
+            raise UsageError("an MP4 needs the imageio-ffmpeg package (pip install imageio-ffmpeg); "
+                             "or write a .gif") from None
+        matplotlib.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
+        writer = FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
+    else:
+        raise UsageError(f"--out {out}: the suffix must be .gif or .mp4")
+    try:
+        anim.save(str(out), writer=writer, dpi=90)
+    except OSError as error:
+        raise UsageError(f"cannot write {out}: {error.strerror or error}") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    from nao_coop_kinematics.cli import UsageError
+    from nao_coop_kinematics.config_io import load_robot_config
+    from nao_coop_kinematics.model import build_model
+    from nao_coop_kinematics.scene import Scene
+    from nao_coop_kinematics.suite_io import load_suite_object
+
+    from .bag_reader import BagFormatError, read_messages
+    from .render import animation
+    from .run_series import run_series
+
+    out = pathlib.Path(args.out)
+    if out.suffix.lower() not in (".gif", ".mp4"):
+        raise UsageError(f"--out {out}: the suffix must be .gif or .mp4")
+    if not 0 < args.fps <= 60:
+        raise UsageError(f"--fps must be in (0, 60], got {args.fps:g}")
+    if not args.speed > 0:
+        raise UsageError(f"--speed must be positive, got {args.speed:g}")
+    config = load_robot_config(getattr(args, "config", None))
+    model = build_model(config)
+    suite = load_suite_object(args.params_file)
+    try:
+        series = run_series(list(read_messages(args.bag)), config.joint_names)
+    except (BagFormatError, ValueError) as error:
+        raise UsageError(f"{args.bag}: {error}") from None
+    scene = Scene(config, model, suite.box(config, model))
+    title = f"{pathlib.Path(args.bag).name}: NAO's arms and the object, from the front and from above"
+    fig, anim, frames = animation(series, config, scene, fps=args.fps, speed=args.speed, title=title)
+    save(anim, out, args.fps)
+    print(f"wrote {out}: {frames} frames, {series.t[-1]:.2f} s of run at {args.speed:g}x, "
+          f"{len(series.segments)} scheme segments")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add ``render`` to the ``nao-coop`` subparsers."""
+    parser = subparsers.add_parser("render", help="animate a recorded bag: two views, the scheme and its switches")
+    parser.add_argument("bag", help="the rosbag2 directory")
+    parser.add_argument("--out", required=True, help="the animation to write: .gif or .mp4")
+    parser.add_argument("--fps", type=float, default=15.0, help="frames per second (default 15)")
+    parser.add_argument("--speed", type=float, default=1.0, help="run seconds per video second (default 1)")
+    parser.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
+    parser.set_defaults(run=run)
