@@ -55,3 +55,26 @@ def test_scene_shows_the_recorded_joint_states(scene_bag, config):
 def test_a_bag_with_a_scene_is_refused(scene_bag, tmp_path):
     with pytest.raises(BagFormatError, match="already has"):
         add_scene(scene_bag.out, tmp_path / "again", load_suite_object())
+
+
+def test_the_foxglove_layout_shows_what_the_bag_holds(scene_bag):
+    """Every topic and field the layout plots is in a bag with the scene, with that field."""
+    import json
+    import re
+
+    from nao_coop_dynamics.bag_reader import message_class
+
+    layout = json.loads((SAMPLE.parents[1] / "config" / "foxglove_layout.json").read_text())
+    contents = verify(scene_bag.out)
+    used = set(layout["configById"]["3D!arms"]["topics"])
+    paths = [p["value"] for config in layout["configById"].values() for p in config.get("paths", [])]
+    assert used <= set(contents.types) and scene_bag.scene_topic in used
+    assert paths
+    for value in paths:
+        topic, field_path = value.split(".", 1)
+        assert topic in contents.types, value
+        field = re.sub(r"\[\d+\]$", "", field_path)
+        assert field in message_class(contents.types[topic]).get_fields_and_field_types(), value
+    for config in layout["configById"].values():
+        if "topicPath" in config:
+            assert config["topicPath"] in contents.types
