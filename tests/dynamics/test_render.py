@@ -39,7 +39,7 @@ def test_a_short_gif_is_written(series, config, model, tmp_path):
     from nao_coop_dynamics import render_command
 
     box = load_suite_object().box(config, model)
-    fig, anim, frames = animation(series, config, Scene(config, model, box), fps=5.0, speed=2.0)
+    _, anim, frames = animation(series, config, Scene(config, model, box), fps=5.0, speed=2.0)
     out = tmp_path / "arms.gif"
     render_command.save(anim, out, 5.0)
     with Image.open(out) as image:

@@ -42,3 +42,18 @@ def test_convex_hull_keeps_the_corners_only():
     assert sorted(map(tuple, hull)) == sorted(map(tuple, square))
     area = 0.5 * sum(a[0] * b[1] - b[0] * a[1] for a, b in zip(hull, np.roll(hull, -1, axis=0)))
     assert area > 0.99  # counter-clockwise
+
+
+def test_constraint_force_lines_run_through_b_along_ab(config, model):
+    """Eq. 24-25: the force of arm i acts along A_iB_i through B_i (A, B from the closure's points)."""
+    from nao_coop_kinematics.draw import force_lines
+    from nao_coop_kinematics.scene import Scene, SceneInputs
+
+    q = config.from_nao(GRASP_NAO) + 0.1
+    chain = ClosedChain(with_grasp(model, config.from_nao(GRASP_NAO), None))
+    _, _, named, _ = chain.joint_axes(q)
+    lines = force_lines(Scene(config, model, None).markers(SceneInputs(q=q)))
+    for line, (a, b) in zip(lines, (("A1", "B1"), ("A2", "B2"))):
+        middle, direction = line.mean(axis=0), line[1] - line[0]
+        assert np.allclose(middle, named[b], atol=1e-12)
+        assert np.allclose(np.cross(direction, named[b] - named[a]), 0.0, atol=1e-12)

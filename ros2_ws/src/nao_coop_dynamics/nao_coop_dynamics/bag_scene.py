@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 from nao_coop_kinematics.config_io import load_robot_config
 from nao_coop_kinematics.model import build_model
-from nao_coop_kinematics.ros.scene_markers import DESCRIPTION_TOPIC, INPUT_TOPICS, SCENE_TOPIC, SceneTracker, marker_array
+from nao_coop_kinematics.ros.scene_markers import (DESCRIPTION_TOPIC, INPUT_TOPICS, SCENE_TOPIC, SceneTracker,
+                                                   marker_array)
 from nao_coop_kinematics.scene import Scene
 from nao_coop_kinematics.suite_io import SuiteObject
 from nao_coop_kinematics.urdf import robot_urdf
@@ -107,7 +108,7 @@ def add_scene(source: str | pathlib.Path, out: str | pathlib.Path, suite: SuiteO
         records = sorted(iter_raw(path), key=lambda r: r[2])
         if not records:
             raise BagFormatError(f"{source}: no messages")
-        period = int(round(1e9 / rate))
+        period = round(1e9 / rate)
         next_tick = records[0][2]
         writer.write(description_topic, records[0][2], serialize_message(String(data=robot_urdf(config, box))))
         classes: dict[str, object] = {}

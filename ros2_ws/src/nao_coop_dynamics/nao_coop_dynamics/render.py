@@ -96,8 +96,8 @@ def animation(series: RunSeries, config: RobotConfig, scene: Scene, fps: float =
     timeline.tick_params(labelsize=7)
     cursor = timeline.axvline(0.0, color="k", lw=2)
     status.axis("off")
-    texts = [status.text(0.0, 1.0 - 0.34 * k, "", fontsize=8.5, va="top", transform=status.transAxes, family="monospace")
-             for k in range(3)]
+    texts = [status.text(0.0, 1.0 - 0.34 * k, "", fontsize=8.5, va="top", transform=status.transAxes,
+                         family="monospace") for k in range(3)]
     notice = status.text(1.0, 1.0 - 0.34 * 2, "", fontsize=9, va="top", ha="right", color="#c00000", weight="bold",
                          transform=status.transAxes)
     fig.legend(handles=legend_handles(scene.box is not None and scene.box.mass > 0), loc="upper center", ncol=7,

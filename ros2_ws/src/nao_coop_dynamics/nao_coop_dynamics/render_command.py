@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.bag}: {error}") from None
     scene = Scene(config, model, suite.box(config, model))
     title = f"{pathlib.Path(args.bag).name}: NAO's arms and the object, from the front and from above"
-    fig, anim, frames = animation(series, config, scene, fps=args.fps, speed=args.speed, title=title)
+    _, anim, frames = animation(series, config, scene, fps=args.fps, speed=args.speed, title=title)
     save(anim, out, args.fps)
     print(f"wrote {out}: {frames} frames, {series.t[-1]:.2f} s of run at {args.speed:g}x, "
           f"{len(series.segments)} scheme segments")

@@ -49,7 +49,9 @@ class RunSeries:
     segments: list[SchemeSegment] = field(default_factory=list)
 
     def segment_at(self, time: float) -> SchemeSegment | None:
-        return next((s for s in reversed(self.segments) if s.start <= time), self.segments[0] if self.segments else None)
+        """The segment in force at ``time`` (the first one before it starts)."""
+        earliest = self.segments[0] if self.segments else None
+        return next((s for s in reversed(self.segments) if s.start <= time), earliest)
 
     def actuated_ever(self) -> list[int]:
         """Joint indices actuated in any segment, in joint order."""

@@ -23,8 +23,8 @@ from matplotlib.ticker import FuncFormatter, MaxNLocator  # noqa: E402
 from .closure import ClosedChain  # noqa: E402
 from .object_box import ObjectBox  # noqa: E402
 from .robot_config import RobotConfig  # noqa: E402
-from .scene import (ACTUATED, AXES, GRASP_NS, JOINTS, LEFT_ARM, LINKS, OBJECT, OBJECT_NS, PASSIVE, RIGHT_ARM,  # noqa: E402
-                    SATURATED, TORSO, TORSO_NS, Marker, Scene, SceneInputs)
+from .scene import (ACTUATED, AXES, GRASP_NS, JOINTS, LEFT_ARM, LINKS, OBJECT, OBJECT_NS, PASSIVE,  # noqa: E402
+                    RIGHT_ARM, TORSO, TORSO_NS, Marker, Scene, SceneInputs)
 from .schemes import Scheme  # noqa: E402
 
 
@@ -99,9 +99,32 @@ def box_corners(marker: Marker) -> np.ndarray:
     return marker.position + (signs * marker.scale) @ rotation.T
 
 
-def draw_view(ax, markers: list[Marker], view: View, labels: bool = True) -> None:
-    """Draw the scene's markers in one view (text markers are left to the caller)."""
+FORCE = (0.1, 0.6, 0.2, 1.0)
+FORCE_HALF_LENGTH = 0.12  # [m], drawing only
+
+
+def force_lines(markers: list[Marker]) -> list[np.ndarray]:
+    """The lines of the two constraint forces (eq. 24-25): through B_i along A_iB_i, as 2x3 end points.
+
+    A_i is the U-joint centre (shoulder, the strip's second point), B_i the S-joint centre
+    (elbow, its third)."""
+    lines = []
+    for marker in markers:
+        if marker.namespace == LINKS:
+            a, b = marker.points[1], marker.points[2]
+            direction = (b - a) / np.linalg.norm(b - a)
+            lines.append(np.array([b - FORCE_HALF_LENGTH * direction, b + FORCE_HALF_LENGTH * direction]))
+    return lines
+
+
+def draw_view(ax, markers: list[Marker], view: View, labels: bool = True, forces: bool = False) -> None:
+    """Draw the scene's markers in one view (text markers are left to the caller); ``forces``
+    adds the constraint forces' lines."""
     items = []  # (depth, draw function)
+    if forces:
+        for line in force_lines(markers):
+            xy = project(line, view)
+            items.append((depth(line, view), lambda xy=xy: ax.plot(xy[:, 0], xy[:, 1], "--", color=FORCE, lw=1.3)))
     for marker in markers:
         if marker.namespace in (TORSO_NS, OBJECT_NS) and marker.kind == "CUBE":
             corners = box_corners(marker)
@@ -125,7 +148,7 @@ def draw_view(ax, markers: list[Marker], view: View, labels: bool = True) -> Non
             follower = next((m for m in markers if m.namespace == JOINTS and m.id == marker.id + 1
                              and np.allclose(m.position, marker.position, atol=1e-9)), None)
             xy = project(marker.position, view)[0]
-            style = dict(ms=10, mfc=marker.colour, mec="0.15", mew=1.0)
+            style = {"ms": 10, "mfc": marker.colour, "mec": "0.15", "mew": 1.0}
             if follower is not None:
                 style.update(fillstyle="left", markerfacecoloralt=follower.colour)
             items.append((depth(marker.position, view) + 1e-3, lambda xy=xy, style=style: ax.plot(*xy, "o", **style)))
@@ -155,7 +178,7 @@ def draw_view(ax, markers: list[Marker], view: View, labels: bool = True) -> Non
 
 def _labels(ax, markers: list[Marker], view: View) -> None:
     """Names of the hands, shoulders and torso, and MDH joint numbers (front view)."""
-    style = dict(textcoords="offset points", fontsize=7.5, color="0.1", zorder=5)
+    style = {"textcoords": "offset points", "fontsize": 7.5, "color": "0.1", "zorder": 5}
     for marker in markers:
         if marker.namespace == LINKS:
             side = "right" if marker.id == 0 else "left"
@@ -174,8 +197,9 @@ def _labels(ax, markers: list[Marker], view: View) -> None:
                 ax.annotate(f"{side}\nshoulder", xy[1], xytext=(-outward * 4, -8), va="top",
                             ha="left" if outward < 0 else "right", **style)
                 first = 5 * marker.id
-                for point, text in ((xy[1], f"{first + 1},{first + 2}"), (xy[2], f"{first + 3},{first + 4}"),
-                                    (xy[3], f"{first + 5}")):
+                arm = marker.id + 1
+                for point, text in ((xy[1], f"{first + 1},{first + 2} A{arm}"),
+                                    (xy[2], f"{first + 3},{first + 4} B{arm}"), (xy[3], f"{first + 5}")):
                     ax.annotate(text, point, xytext=(8 * outward, 6), ha="center", fontsize=6.5, color="0.35",
                                 textcoords="offset points", zorder=5)
         elif marker.namespace == TORSO_NS and view.name == "side":
@@ -205,7 +229,7 @@ def set_limits(ax, view: View, lower: np.ndarray, upper: np.ndarray, half: float
     ax.set_ylim(centre[1] - half - pad, centre[1] + half + pad)
 
 
-def legend_handles(box: bool = True) -> list:
+def legend_handles(box: bool = True, forces: bool = False) -> list:
     handles = [Line2D([], [], color=RIGHT_ARM, lw=4, label="right arm"),
                Line2D([], [], color=LEFT_ARM, lw=4, label="left arm"),
                Line2D([], [], ls="", marker="o", ms=9, mfc=ACTUATED, mec="0.15", label="actuated joint"),
@@ -214,6 +238,8 @@ def legend_handles(box: bool = True) -> list:
     if box:
         handles.append(Patch(facecolor=OBJECT, edgecolor=(0.6, 0.45, 0.0), label="object (its box)"))
     handles.append(Line2D([], [], color=AXES[0], lw=1.8, label="grasp frames: x, y, z in red, green, blue"))
+    if forces:
+        handles.append(Line2D([], [], color=FORCE, ls="--", lw=1.3, label="constraint force lines: through B along AB"))
     return handles
 
 
@@ -237,11 +263,11 @@ def figure(chain: ClosedChain, q: np.ndarray, title: str = "", config: RobotConf
         raise ValueError("draw.figure needs config= (the RobotConfig): the torso and hands come from it")
     scene = Scene(config, chain.model, box)
     markers = scene.markers(SceneInputs(q=np.asarray(q, float), scheme=scheme, paper_number=paper_number))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 5.2))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 5.6))
     lower, upper = scene_extent(markers)
     half = 0.5 * float((upper - lower).max())
     for ax, view in zip(axes, VIEWS.values()):
-        draw_view(ax, markers, view)
+        draw_view(ax, markers, view, forces=True)
         set_limits(ax, view, lower, upper, half)
     if scheme is not None:
         names = ", ".join(config.joint_names[j] for j in scheme.actuated)
@@ -251,9 +277,10 @@ def figure(chain: ClosedChain, q: np.ndarray, title: str = "", config: RobotConf
         caption = "no scheme given: every joint drawn as passive"
     fig.suptitle(title or "NAO's two arms holding the object, in NAO's torso frame", fontsize=12)
     fig.text(0.5, 0.90, caption, ha="center", fontsize=9, color="0.25")
-    fig.legend(handles=legend_handles(box is not None and box.mass > 0), loc="lower center", ncol=7, fontsize=8,
-               frameon=False, bbox_to_anchor=(0.5, 0.045))
+    fig.legend(handles=legend_handles(box is not None and box.mass > 0, forces=True), loc="lower center", ncol=4,
+               fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.04))
     fig.text(0.5, 0.015, "small numbers: MDH joints of Table 1 (1-5 right arm, 6-10 left arm); a split circle is two "
-             "joints sharing a centre (shoulder 1,2, elbow 3,4), the lower number on the left half", ha="center", fontsize=7.5, color="0.35")
-    fig.subplots_adjust(left=0.05, right=0.99, top=0.84, bottom=0.2, wspace=0.28)
+             "joints sharing a centre (U joint A: 1,2; S joint B: 3,4), the lower number on the left half",
+             ha="center", fontsize=7.5, color="0.35")
+    fig.subplots_adjust(left=0.05, right=0.99, top=0.84, bottom=0.24, wspace=0.28)
     return fig

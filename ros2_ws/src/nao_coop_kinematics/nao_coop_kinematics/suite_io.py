@@ -48,7 +48,8 @@ def parse_suite_object(data: object, source: str) -> SuiteObject:
         try:
             out = np.array(value, dtype=float)
         except (TypeError, ValueError):
-            raise ConfigError(f"{source}: /**.ros__parameters.{key}: expected {length} numbers, got {value!r}") from None
+            raise ConfigError(f"{source}: /**.ros__parameters.{key}: expected {length} numbers, "
+                              f"got {value!r}") from None
         if out.shape != (length,) or not np.all(np.isfinite(out)):
             raise ConfigError(f"{source}: /**.ros__parameters.{key}: expected {length} finite numbers, got {value!r}")
         return out
