@@ -102,3 +102,16 @@ def test_ids_are_unique_per_namespace(config, scene):
     markers = scene.markers(SceneInputs(q=config.from_nao(GRASP_NAO), scheme=SCHEMES[3]))
     keys = [(m.namespace, m.id) for m in markers]
     assert len(keys) == len(set(keys))
+
+
+def test_the_model_alone_gives_the_same_scene(config, model, scene):
+    """Without the config (``nao-coop draw`` has only the chain), the torso, hands and names
+    come from the model: the same markers."""
+    if config.inertia_source != "nao_urdf":
+        pytest.skip("the hands' length comes from NAO's wrist inertia")
+    bare = Scene(None, model, scene.box)
+    inputs = SceneInputs(q=config.from_nao(GRASP_NAO) + 0.1, scheme=SCHEMES[5], paper_number=5)
+    for a, b in zip(scene.markers(inputs), bare.markers(inputs), strict=True):
+        assert (a.namespace, a.id, a.kind, a.text, a.colour) == (b.namespace, b.id, b.kind, b.text, b.colour)
+        for x, y in ((a.position, b.position), (a.orientation, b.orientation), (a.scale, b.scale), (a.points, b.points)):
+            assert np.allclose(x, y, atol=1e-12)

@@ -251,7 +251,7 @@ def figure(chain: ClosedChain, q: np.ndarray, title: str = "", config: RobotConf
         chain: the closed chain (its model gives the frames).
         q: 10 MDH angles [rad].
         title: the figure's title (default: says what is drawn).
-        config: the robot (torso, hands, joint names); required.
+        config: the robot (torso, hands, joint names); None: taken from the chain's model.
         box: the grasped object, drawn as its box; None: no object.
         scheme: colours the actuated joints; None: every joint passive.
         paper_number: Table 2 number of ``scheme``, for the caption.
@@ -259,8 +259,6 @@ def figure(chain: ClosedChain, q: np.ndarray, title: str = "", config: RobotConf
     Returns:
         The matplotlib figure.
     """
-    if config is None:
-        raise ValueError("draw.figure needs config= (the RobotConfig): the torso and hands come from it")
     scene = Scene(config, chain.model, box)
     markers = scene.markers(SceneInputs(q=np.asarray(q, float), scheme=scheme, paper_number=paper_number))
     fig, axes = plt.subplots(1, 3, figsize=(13, 5.6))
@@ -270,7 +268,7 @@ def figure(chain: ClosedChain, q: np.ndarray, title: str = "", config: RobotConf
         draw_view(ax, markers, view, forces=True)
         set_limits(ax, view, lower, upper, half)
     if scheme is not None:
-        names = ", ".join(config.joint_names[j] for j in scheme.actuated)
+        names = ", ".join(scene.joint_names[j] for j in scheme.actuated)
         number = f" (Table 2 no. {paper_number})" if paper_number is not None else ""
         caption = f"scheme {scheme.mask}{number}: actuated {names}"
     else:

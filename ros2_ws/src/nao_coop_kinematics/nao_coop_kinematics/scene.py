@@ -18,7 +18,7 @@ import pinocchio as pin
 from .object_box import ObjectBox
 from .robot_config import ARM_JOINTS, N_JOINTS, RobotConfig
 from .schemes import Scheme
-from .urdf import BASE_LINK, JOINT_LENGTH, JOINT_RADIUS, LINK_RADIUS, torso_box
+from .urdf import BASE_LINK, JOINT_LENGTH, JOINT_RADIUS, LINK_RADIUS, torso_box, torso_box_between
 
 FRAME_ID = BASE_LINK  # NAO's torso frame, MDH frame 0
 Rgba = tuple[float, float, float, float]
@@ -109,20 +109,39 @@ class Scene:
     """Builds the markers of the two arms at a state.
 
     Args:
-        config: the robot.
+        config: the robot; None: what the scene needs is taken from ``model`` alone.
         model: the two-arm model (``model.build_model``; a grasped copy works too).
         box: the grasped object, or None.
     """
 
-    def __init__(self, config: RobotConfig, model: pin.Model, box: ObjectBox | None):
-        self.config, self.model, self.box = config, model, box
+    def __init__(self, config: RobotConfig | None, model: pin.Model, box: ObjectBox | None):
+        self.model, self.box = model, box
         self.data = model.createData()
-        self.torso_centre, self.torso_sides = torso_box(config)
         self.mdh_frames = [model.getFrameId(f"mdh_{j}") for j in range(1, N_JOINTS + 1)]
-        wrists = (config.nao_links[ARM_JOINTS - 1], config.nao_links[N_JOINTS - 1])
-        self.wrist_frames = [model.getFrameId(f"nao_{link.name}") for link in wrists]
-        # the hands drawn as in the URDF: along the wrist link's x to twice its centre of mass
-        self.hand_tips = [np.array([2.0 * link.com[0], 0.0, 0.0]) for link in wrists]
+        if config is not None:
+            self.joint_names = list(config.joint_names)
+            self.torso_centre, self.torso_sides = torso_box(config)
+            wrists = (config.nao_links[ARM_JOINTS - 1], config.nao_links[N_JOINTS - 1])
+            self.wrist_frames = [model.getFrameId(f"nao_{link.name}") for link in wrists]
+            # the hands drawn as in the URDF: along the wrist link's x to twice its centre of mass
+            self.hand_tips = [np.array([2.0 * link.com[0], 0.0, 0.0]) for link in wrists]
+        else:
+            self._from_model()
+
+    def _from_model(self) -> None:
+        """The same from the model alone (its joint names, the shoulder joints' placements,
+        NAO's wrist frames and the inertia on them): for callers without the config."""
+        model = self.model
+        self.joint_names = [str(name) for name in model.names[1:N_JOINTS + 1]]
+        self.torso_centre, self.torso_sides = torso_box_between(model.jointPlacements[1].translation,
+                                                                model.jointPlacements[ARM_JOINTS + 1].translation)
+        self.wrist_frames, self.hand_tips = [], []
+        for joint in (ARM_JOINTS, N_JOINTS):
+            frame = next(f for f in range(model.nframes) if model.frames[f].parentJoint == joint
+                         and model.frames[f].name.startswith("nao_"))
+            self.wrist_frames.append(frame)
+            com = model.frames[frame].placement.actInv(np.asarray(model.inertias[joint].lever))
+            self.hand_tips.append(np.array([2.0 * max(float(com[0]), 0.0), 0.0, 0.0]))
 
     def frames(self, q: np.ndarray) -> list[pin.SE3]:
         """MDH frames 1-10 in the torso frame at ``q``."""
@@ -151,7 +170,7 @@ class Scene:
                               np.array([2 * LINK_RADIUS, 0.0, 0.0]), colour, points=points))
         saturated = set(inputs.saturated_joints)
         for j, frame in enumerate(frames):
-            colour = joint_colour(j, inputs.scheme, self.config.joint_names[j] in saturated)
+            colour = joint_colour(j, inputs.scheme, self.joint_names[j] in saturated)
             out.append(Marker("CYLINDER", j, JOINTS, frame.translation.copy(), _quaternion(frame.rotation),
                               np.array([2 * JOINT_RADIUS, 2 * JOINT_RADIUS, JOINT_LENGTH]), colour))
         if self.box is not None and self.box.mass > 0:
@@ -173,7 +192,7 @@ class Scene:
         if scheme is None:
             scheme_text = "scheme: none received yet"
         else:
-            names = ", ".join(self.config.joint_names[j] for j in scheme.actuated)
+            names = ", ".join(self.joint_names[j] for j in scheme.actuated)
             number = f" (Table 2 no. {inputs.paper_number})" if inputs.paper_number is not None else ""
             scheme_text = f"scheme {scheme.mask}{number}\nactuated: {names}"
         eta_text = "eta so far: no controller status yet" if inputs.eta is None else \

@@ -95,12 +95,21 @@ def box_inertia(mass: float, sides: np.ndarray) -> np.ndarray:
 
 
 def torso_box(config: RobotConfig) -> tuple[np.ndarray, np.ndarray]:
-    """The torso drawn as a box below the shoulders: (centre (3,), sides (3,)) in the torso frame.
+    """The torso drawn as a box below the shoulders: (centre (3,), sides (3,)) in the torso frame,
+    from the shoulder pitch joints' origins (:func:`torso_box_between`)."""
+    return torso_box_between(config.nao_joints[0].origin, config.nao_joints[ARM_JOINTS].origin)
 
-    Sized from the shoulder joints' origins: as wide as they are apart (less a link radius
-    each side, so the shoulders stand out), as high as the shoulders, half as deep as wide.
+
+def torso_box_between(right: np.ndarray, left: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A box below two shoulder points: as wide as they are apart (less a joint radius each
+    side, so the shoulders stand out), as high as the shoulders, half as deep as wide.
+
+    Args:
+        right, left: the shoulders in the torso frame [m].
+
+    Returns:
+        (centre (3,), sides (3,)) in the torso frame.
     """
-    right, left = config.nao_joints[0].origin, config.nao_joints[ARM_JOINTS].origin
     width = float(abs(left[1] - right[1])) - 2 * JOINT_RADIUS
     height = float(max(right[2], left[2]))
     sides = np.array([0.5 * width, width, 1.5 * height])
