@@ -51,3 +51,40 @@ def test_scene_node_publishes_description_and_markers(suite, config):
         expected = ACTUATED if marker.id in scheme.actuated else PASSIVE
         assert np.allclose([marker.color.r, marker.color.g, marker.color.b], expected[:3], atol=1e-6)
     assert all(k.header.frame_id == "torso" for k in latest.markers)
+
+
+def test_a_recorded_bag_holds_the_scene_and_the_description(suite, config, tmp_path):
+    """The scene node on a replayed run, the recorder recording its two topics: the bag reads
+    back with the project's reader, the scenes show the replayed joint_states."""
+    from nao_coop_dynamics.bag_reader import read_messages, verify
+
+    from .harness import REPO
+
+    bag = tmp_path / "with_scene"
+    suite.start("nao_coop_dynamics", "recorder", f"output:={bag}",
+                "topics:=['nao_coop/scene', 'robot_description', 'joint_states']", params_file=False)
+    suite.start("nao_coop_kinematics", "scene")
+    suite.wait_for_nodes("recorder", "scene", timeout=60)
+    scenes = suite.record(MarkerArray, "nao_coop/scene")
+    suite.wait_for(lambda: suite.probe.count_subscribers("joint_states") >= 2, 30, "the subscribers of joint_states")
+    replay = suite.start("nao_coop_dynamics", "replay", "rate:=1.0", "topics:=['/joint_states', '/actuation_scheme']",
+                         "wait_for_subscribers:=2", params_file=False, extra=(str(REPO / "bags" / "sample_lockstep"),))
+    assert replay.wait(timeout=120) == 0, suite.log("replay")
+    suite.wait_for(lambda: len(scenes) > 5, 30, "scenes")
+    assert suite.stop("scene") == 0
+    assert suite.stop("recorder") == 0
+    contents = verify(bag)
+    assert contents.counts["/robot_description"] == 1 and contents.counts["/nao_coop/scene"] > 5
+    states, checked = {}, 0
+    for topic, _, msg in read_messages(bag, {"/joint_states", "/nao_coop/scene"}):
+        if topic == "/joint_states":
+            states[(msg.header.stamp.sec, msg.header.stamp.nanosec)] = msg
+        elif (msg.markers[0].header.stamp.sec, msg.markers[0].header.stamp.nanosec) in states:
+            stamp = msg.markers[0].header.stamp
+            state = states[(stamp.sec, stamp.nanosec)]
+            frames = forward_kinematics(config.mdh, config.from_nao(np.array(state.position)))
+            joints = sorted((k for k in msg.markers if k.ns == JOINTS), key=lambda k: k.id)
+            got = np.array([[k.pose.position.x, k.pose.position.y, k.pose.position.z] for k in joints])
+            assert np.allclose(got, [f[:3, 3] for f in frames], atol=1e-9)
+            checked += 1
+    assert checked > 5
