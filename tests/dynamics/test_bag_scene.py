@@ -78,3 +78,25 @@ def test_the_foxglove_layout_shows_what_the_bag_holds(scene_bag):
     for config in layout["configById"].values():
         if "topicPath" in config:
             assert config["topicPath"] in contents.types
+
+
+def test_bag_scene_command_bad_input(tmp_path, capsys):
+    import argparse
+
+    from nao_coop_dynamics import bag_scene_command
+    from nao_coop_kinematics.cli import UsageError
+
+    def args(**values):
+        defaults = {"bag": str(SAMPLE), "out": str(tmp_path / "new"), "params_file": None, "rate": 30.0}
+        return argparse.Namespace(**{**defaults, **values})
+
+    with pytest.raises(UsageError, match="--out"):
+        bag_scene_command.run(args(out=None))
+    with pytest.raises(UsageError, match="no such directory"):
+        bag_scene_command.run(args(bag=str(tmp_path / "absent")))
+    with pytest.raises(UsageError, match="--rate"):
+        bag_scene_command.run(args(rate=0.0))
+    (tmp_path / "full").mkdir()
+    (tmp_path / "full" / "x").write_text("")
+    with pytest.raises(UsageError, match="not empty"):
+        bag_scene_command.run(args(out=str(tmp_path / "full")))
