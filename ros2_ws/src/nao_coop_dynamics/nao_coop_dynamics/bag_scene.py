@@ -83,8 +83,8 @@ def add_scene(source: str | pathlib.Path, out: str | pathlib.Path, suite: SuiteO
     from nao_coop_kinematics.ros_common import LATCHED, STREAM
 
     source = pathlib.Path(source)
+    path = mcap_file(source)  # first: it says when the directory is not there
     info = read_metadata(source)
-    path = mcap_file(source)
     topics = [t["topic_metadata"] for t in info["topics_with_message_count"]]
     names = [t["name"] for t in topics]
     namespace = _namespace(names)
