@@ -1,10 +1,10 @@
 """``make demo`` / ``nao-coop demo``: the node suite on the demo trajectory, launch-free.
 
-Starts the recorder, the scheme manager, the kinematics node, the controller and the
-simulated driver as subprocesses (real time, 100 Hz), lets the demo trajectory run,
+Starts the recorder, the scheme manager, the kinematics node, the scene node, the controller
+and the simulated driver as subprocesses (real time, 100 Hz), lets the demo trajectory run,
 switches the scheme mid-run through the service (Table 2 no. 4 -> 41), stops everything
 with SIGINT, then reads the bag back: tracking error, closure residual, eta per scheme
-segment, switch timing, loop rate and latency, and a PNG of joint positions and torques.
+segment, switch timing, loop rate and latency, and the demo plot (:mod:`..demo_plot`).
 """
 from __future__ import annotations
 
@@ -67,10 +67,11 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
         start("nao_coop_dynamics", "scheme_manager", *sim_time)
         start("nao_coop_dynamics", "controller", *sim_time)
         start("nao_coop_kinematics", "kinematics", *sim_time)
+        start("nao_coop_kinematics", "scene")  # the markers for Foxglove, recorded with the run
         client = probe.create_client(SetScheme, "scheme_manager/set_scheme")
         if not client.wait_for_service(timeout_sec=60):
             raise RuntimeError("the scheme manager did not come up")
-        _wait(probe, lambda: {"controller", "kinematics", "recorder"} <= set(probe.get_node_names()), 60)
+        _wait(probe, lambda: {"controller", "kinematics", "recorder", "scene"} <= set(probe.get_node_names()), 60)
         # the driver's first step waits for every joint_states subscriber (the recorder too)
         driver = ["-p", "start_subscribers:=5"] + (["-p", "mode:=lockstep"] if lockstep else [])
         start("nao_coop_dynamics", "sim_driver", *driver)
@@ -126,38 +127,19 @@ def analyze_bag(bag: pathlib.Path, root: pathlib.Path) -> dict:
 
 
 def plot_run(messages, path: pathlib.Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
+    """The demo plot (:func:`nao_coop_dynamics.demo_plot.figure`) of a run's messages; none without joint_states."""
     import matplotlib.pyplot as plt
-    import numpy as np
 
-    from ..bags.analysis import seconds, topic_key
+    from nao_coop_kinematics.config_io import load_robot_config
 
-    joints = [m for t, _, m in messages if topic_key(t) == "joint_states"]
-    applied = [m for t, _, m in messages if topic_key(t) == "sim_driver/applied_scheme"]
-    if not joints:
+    from ..bags.series import run_series
+    from ..demo_plot import figure
+
+    try:
+        series = run_series(messages, load_robot_config().joint_names)
+    except ValueError:  # no joint_states: nothing ran, nothing to plot
         return
-    t = np.array([seconds(m.header.stamp) for m in joints])
-    t0 = t[0]
-    position = np.array([m.position for m in joints])
-    effort = np.array([m.effort for m in joints])
-    names = list(joints[0].name)
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
-    for j, name in enumerate(names):
-        top.plot(t - t0, position[:, j], label=name, lw=1)
-        bottom.plot(t - t0, effort[:, j], label=name, lw=1)
-    for m in applied:
-        if m.sequence > 0:
-            for axis in (top, bottom):
-                axis.axvline(seconds(m.stamp) - t0, color="k", ls="--", lw=1)
-            top.text(seconds(m.stamp) - t0, top.get_ylim()[1], f" switch to {m.mask}", va="top", fontsize=8)
-    top.set_ylabel("joint angle (NAO) [rad]")
-    bottom.set_ylabel("applied torque [N m]")
-    bottom.set_xlabel("time [s]")
-    top.legend(fontsize=6, ncol=5)
-    top.set_title("nao-coop demo: closed-chain tracking with a live scheme switch")
-    fig.tight_layout()
+    fig = figure(series)
     fig.savefig(path, dpi=100)
     plt.close(fig)
 

@@ -1,5 +1,5 @@
 """The ``nao-coop`` command line: the model, the scheme census, analysis at a
-configuration, the reproduced Table 3, a picture.
+configuration, the reproduced Table 3, a picture, the URDF.
 
 Angles on the command line are MDH angles (theta_j of Table 1, rad) unless
 ``--angles nao`` is given. Exit codes and the error path: :mod:`.support`.
@@ -11,7 +11,6 @@ import csv
 import io
 import json
 import math
-import pathlib
 import sys
 
 from ..census import census, sample_closed_configurations
@@ -21,8 +20,10 @@ from ..model import build_model, with_grasp
 from ..schemes import SchemeTable, all_schemes
 from ..singularities import analyze
 from ..summary import format_summary, model_summary
-from .support import (ArgumentParser, UsageError, add_common_options, closed_chain, load, number, parse_angles,
-                      parse_scheme, run, warn_ranges)
+from . import draw as draw_command
+from . import urdf as urdf_command
+from .support import (ArgumentParser, add_common_options, closed_chain, load, number, parse_angles, parse_scheme, run,
+                      warn_ranges)
 
 # ------------------------------------------------------------------ commands
 def _cmd_summary(args) -> int:
@@ -151,38 +152,6 @@ def _cmd_singularities(args) -> int:
     return 0
 
 
-def _cmd_draw(args) -> int:
-    config, model, _ = load(args)
-    q = parse_angles(args.q, "--q", config, args.angles)
-    grasp = parse_angles(args.grasp, "--grasp", config, args.angles)
-    warn_ranges(config, q, "--q")
-    out = picture_path(args.out)
-    chain = closed_chain(model, q, grasp)
-    from ..draw import figure
-
-    fig = figure(chain, q, args.title)
-    try:
-        fig.savefig(out, dpi=110)
-    except OSError as error:
-        raise UsageError(f"cannot write {out}: {error.strerror or error}") from None
-    print(f"wrote {out}")
-    return 0
-
-
-PICTURE_FORMATS = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
-
-
-def picture_path(text: str) -> pathlib.Path:
-    """The file a picture goes to: an existing directory or an unknown extension is bad input."""
-    path = pathlib.Path(text)
-    if path.is_dir():
-        raise UsageError(f"--out {text} is a directory: give a file name such as {path / 'arms.png'}")
-    if path.suffix.lower() not in PICTURE_FORMATS:
-        raise UsageError(f"--out {text}: unsupported picture format {path.suffix or '(none)'!r}; "
-                         f"use one of {', '.join(PICTURE_FORMATS)}")
-    return path
-
-
 def new_parser() -> tuple[argparse.ArgumentParser, argparse.Action]:
     """The ``nao-coop`` parser with the common options, and its (empty) set of commands."""
     parser = ArgumentParser(prog="nao-coop", description=__doc__.splitlines()[0])
@@ -191,7 +160,7 @@ def new_parser() -> tuple[argparse.ArgumentParser, argparse.Action]:
 
 
 def add_commands(commands) -> None:
-    """The kinematics commands: summary, schemes, analyze, draw, singularities."""
+    """The kinematics commands: summary, schemes, analyze, draw, urdf, singularities."""
     summary = commands.add_parser("summary", help="print the model: joints, limits, masses")
     summary.add_argument("--format", choices=["table", "json"], default="table")
     summary.set_defaults(run=_cmd_summary)
@@ -204,21 +173,18 @@ def add_commands(commands) -> None:
     schemes.add_argument("--seed", type=number(0, 2**32 - 1, integer=True, what="seed"), default=0)
     schemes.set_defaults(run=_cmd_schemes)
 
-    for name, run, help_text in (("analyze", _cmd_analyze, "status of a scheme at a configuration"),
-                                 ("draw", _cmd_draw, "a 3-D PNG of the arms at a configuration")):
-        sub = commands.add_parser(name, help=help_text)
-        if name == "analyze":
-            sub.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")
-            sub.add_argument("--format", choices=["table", "json"], default="table")
-        else:
-            sub.add_argument("--out", required=True, help="PNG file to write")
-            sub.add_argument("--title", default="")
-        sub.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
-        sub.add_argument("--grasp", nargs="+", metavar="G",
-                         help="the grasp configuration defining the object (default: q itself)")
-        sub.add_argument("--angles", choices=["mdh", "nao"], default="mdh",
-                         help="MDH angles of Table 1 (default) or NAO's joint angles")
-        sub.set_defaults(run=run)
+    analyze_ = commands.add_parser("analyze", help="status of a scheme at a configuration")
+    analyze_.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")
+    analyze_.add_argument("--format", choices=["table", "json"], default="table")
+    analyze_.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
+    analyze_.add_argument("--grasp", nargs="+", metavar="G",
+                          help="the grasp configuration defining the object (default: q itself)")
+    analyze_.add_argument("--angles", choices=["mdh", "nao"], default="mdh",
+                          help="MDH angles of Table 1 (default) or NAO's joint angles")
+    analyze_.set_defaults(run=_cmd_analyze)
+
+    draw_command.register(commands)
+    urdf_command.register(commands)
 
     singularities = commands.add_parser("singularities", help="the reproduced Table 3")
     singularities.add_argument("--format", choices=["table", "json"], default="table")
