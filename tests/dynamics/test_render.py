@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from nao_coop_dynamics.bags.reader import read_messages
-from nao_coop_dynamics.render import animation, frame_times, inputs_at
 from nao_coop_dynamics.bags.series import run_series
+from nao_coop_dynamics.render import animation, frame_times, inputs_at
 from nao_coop_kinematics.scene import Scene
 from nao_coop_kinematics.suite_io import load_suite_object
 

@@ -113,5 +113,6 @@ def test_the_model_alone_gives_the_same_scene(config, model, scene):
     inputs = SceneInputs(q=config.from_nao(GRASP_NAO) + 0.1, scheme=SCHEMES[5], paper_number=5)
     for a, b in zip(scene.markers(inputs), bare.markers(inputs), strict=True):
         assert (a.namespace, a.id, a.kind, a.text, a.colour) == (b.namespace, b.id, b.kind, b.text, b.colour)
-        for x, y in ((a.position, b.position), (a.orientation, b.orientation), (a.scale, b.scale), (a.points, b.points)):
+        for x, y in ((a.position, b.position), (a.orientation, b.orientation), (a.scale, b.scale),
+                     (a.points, b.points)):
             assert np.allclose(x, y, atol=1e-12)
