@@ -21,6 +21,9 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>python3-imageio-ffmpeg</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -1,4 +1,4 @@
-"""``nao-coop``: the kinematics commands plus the dynamics ones (study, trajectory).
+"""``nao-coop``: the kinematics commands plus the dynamics ones (study, trajectory, demo, bag, render).
 
 The entry point lives here because the dynamics package depends on the kinematics one,
 not the other way round.
@@ -20,8 +20,11 @@ from nao_coop_kinematics.cli.support import UsageError, load, number, parse_sche
 from nao_coop_kinematics.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.inertia import pinocchio_to_table5
 from nao_coop_kinematics.schemes import SchemeTable
+from nao_coop_kinematics.suite_io import read_suite_parameters
 
 from ..study_config import load_study_config
+from . import bag_scene as bag_scene_command
+from . import render as render_command
 
 
 def _study_config(args):
@@ -156,25 +159,11 @@ def _cmd_demo(args) -> int:
     return demo_main(lockstep=args.lockstep, out=args.out)
 
 
-def _suite_parameters(path: str | None) -> dict:
-    """Node parameters from a suite params file: the shared /** ones and the controller's."""
-    import yaml
-
-    from nao_coop_kinematics.config_io import config_dir
-
-    file = pathlib.Path(path) if path else config_dir() / "suite.yaml"
-    try:
-        data = yaml.safe_load(file.read_text())
-    except (OSError, yaml.YAMLError) as error:
-        raise UsageError(f"cannot read {file}: {error}") from None
-    shared = (data.get("/**") or {}).get("ros__parameters", {})
-    controller = (data.get("/**/controller") or data.get("controller") or {}).get("ros__parameters", {})
-    return {**shared, **controller}
-
-
 def _cmd_bag(args) -> int:
     from ..bags.reader import BagFormatError, read_messages, verify
 
+    if args.action == "scene":
+        return bag_scene_command.run(args)
     if args.action == "repair":
         from ..bags.repair import repair
 
@@ -197,7 +186,7 @@ def _cmd_bag(args) -> int:
     from ..bags.analysis import recompute_torques
     from ..suite import load_suite, suite_dynamics
 
-    params = _suite_parameters(args.params_file)
+    params = read_suite_parameters(args.params_file, "controller")
     config, table = load_suite()
     dynamics = suite_dynamics(config, params.get("grasp_nao"), params.get("object_mass", 0.2),
                               params.get("object_sides", [0.1, 0.05, 0.05]), bool(params.get("model_armature", True)))
@@ -249,12 +238,15 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--out", help="bag directory (default: bags/demo_<time>)")
     demo.set_defaults(run=_cmd_demo)
 
-    bag = commands.add_parser("bag", help="check a recorded bag, or recompute its torques")
-    bag.add_argument("action", choices=["verify", "info", "recompute", "repair"])
+    bag = commands.add_parser("bag", help="check a recorded bag, recompute its torques, or add the scene to it")
+    bag.add_argument("action", choices=["verify", "info", "recompute", "repair", "scene"])
     bag.add_argument("bag", help="the rosbag2 directory")
     bag.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
     bag.add_argument("--tolerance", type=number(0.0, 1e6, what="tolerance [N m]"), default=1e-9, help="recompute: largest accepted difference [N m]")
+    bag_scene_command.add_arguments(bag)
     bag.set_defaults(run=_cmd_bag)
+
+    render_command.register(commands)
     return parser
 
 

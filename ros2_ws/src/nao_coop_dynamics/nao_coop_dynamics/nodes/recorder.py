@@ -31,9 +31,10 @@ SUITE_TYPES = {
     "controller/status": "nao_coop_msgs/msg/ControllerStatus", "actuation_scheme": "nao_coop_msgs/msg/ActuationScheme",
     "sim_driver/applied_scheme": "nao_coop_msgs/msg/ActuationScheme",
     "kinematics/status": "nao_coop_msgs/msg/KinematicsStatus", "/clock": "rosgraph_msgs/msg/Clock",
+    "nao_coop/scene": "visualization_msgs/msg/MarkerArray", "robot_description": "std_msgs/msg/String",
 }
 # offered transient-local: subscribed so too, so that a late match still gets the history
-LATCHED_TOPICS = {"actuation_scheme", "sim_driver/applied_scheme", "reference"}
+LATCHED_TOPICS = {"actuation_scheme", "sim_driver/applied_scheme", "reference", "robot_description"}
 SUITE_TOPICS = list(SUITE_TYPES)
 
 

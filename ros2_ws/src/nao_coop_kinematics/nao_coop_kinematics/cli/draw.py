@@ -1,0 +1,66 @@
+"""``nao-coop draw --q Q... --out FILE.png``: the arms at a configuration in three views.
+
+The options of the configuration (``--q``, ``--grasp``, ``--angles``), plus the run's object
+(``--params-file``: grasp, box sides and mass; the box is drawn where that grasp puts it on
+the right hand) and ``--scheme`` to colour the actuated joints.
+"""
+from __future__ import annotations
+
+import argparse
+import pathlib
+
+from .support import UsageError, closed_chain, load, parse_angles, parse_scheme, warn_ranges
+
+PICTURE_FORMATS = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+
+
+def picture_path(text: str) -> pathlib.Path:
+    """The file a picture goes to: an existing directory or an unknown extension is bad input."""
+    path = pathlib.Path(text)
+    if path.is_dir():
+        raise UsageError(f"--out {text} is a directory: give a file name such as {path / 'arms.png'}")
+    if path.suffix.lower() not in PICTURE_FORMATS:
+        raise UsageError(f"--out {text}: unsupported picture format {path.suffix or '(none)'!r}; "
+                         f"use one of {', '.join(PICTURE_FORMATS)}")
+    return path
+
+
+def run(args: argparse.Namespace) -> int:
+    """Draw the configuration of ``args`` into ``args.out``."""
+    from ..draw import figure
+    from ..object_box import grasped_box
+    from ..suite_io import load_suite_object
+
+    config, model, table = load(args)
+    q = parse_angles(args.q, "--q", config, args.angles)
+    grasp = parse_angles(args.grasp, "--grasp", config, args.angles)
+    warn_ranges(config, q, "--q")
+    out = picture_path(args.out)
+    chain = closed_chain(model, q, grasp)
+    suite = load_suite_object(args.params_file)
+    # the box sits on the right hand where the grasp (given, or q itself) puts it
+    box = grasped_box(model, q if grasp is None else grasp, suite.sides, suite.mass) if suite.mass > 0 else None
+    scheme = parse_scheme(args.scheme, table, config) if args.scheme else None
+    fig = figure(chain, q, args.title, config=config, box=box, scheme=scheme,
+                 paper_number=table.number(scheme) if scheme is not None else None)
+    try:
+        fig.savefig(out, dpi=110)
+    except OSError as error:
+        raise UsageError(f"cannot write {out}: {error.strerror or error}") from None
+    print(f"wrote {out}")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add ``draw`` to the ``nao-coop`` subparsers."""
+    sub = subparsers.add_parser("draw", help="a picture of the arms at a configuration: front, side and top views")
+    sub.add_argument("--out", required=True, help=f"picture file to write ({', '.join(PICTURE_FORMATS)})")
+    sub.add_argument("--title", default="")
+    sub.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
+    sub.add_argument("--grasp", nargs="+", metavar="G",
+                     help="the grasp configuration defining the object (default: q itself)")
+    sub.add_argument("--angles", choices=["mdh", "nao"], default="mdh",
+                     help="MDH angles of Table 1 (default) or NAO's joint angles")
+    sub.add_argument("--scheme", help="colour the actuated joints of this scheme (mask, Table 2 number or names)")
+    sub.add_argument("--params-file", help="suite parameters: the object's sides and mass (default: config/suite.yaml)")
+    sub.set_defaults(run=run)

@@ -1,0 +1,90 @@
+"""The scene node on the graph: robot_description for late joiners, markers from the inputs."""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
+
+from nao_coop_kinematics.mdh import forward_kinematics
+from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, STREAM
+from nao_coop_kinematics.scene import ACTUATED, JOINTS, PASSIVE
+from nao_coop_kinematics.schemes import parse_mask
+from nao_coop_msgs.msg import ActuationScheme
+
+GRASP_NAO = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]
+
+
+def test_scene_node_publishes_description_and_markers(suite, config):
+    suite.start("nao_coop_kinematics", "scene")
+    suite.wait_for_nodes("scene", timeout=60)
+    # a late joiner (after the node published it) still gets the description: transient local
+    descriptions: list = []
+    suite.probe.create_subscription(String, "robot_description", descriptions.append, LATCHED_IN)
+    scenes = suite.record(MarkerArray, "nao_coop/scene")
+    suite.wait_for(lambda: descriptions, 30, "robot_description")
+    urdf_model = pin.buildModelFromXML(descriptions[0].data)
+    assert urdf_model.existFrame("object") and sorted(urdf_model.names[1:]) == sorted(config.joint_names)
+
+    scheme_pub = suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED)
+    joints_pub = suite.probe.create_publisher(JointState, "joint_states", STREAM)
+    mask = "10100-10001"
+    scheme_pub.publish(ActuationScheme(mask=mask, paper_number=7, sequence=1))
+    q_nao = np.array(GRASP_NAO) + 0.05
+    state = JointState(name=config.joint_names, position=q_nao.tolist(), velocity=[0.0] * 10)
+    state.header.stamp.sec = 42
+
+    def showing_the_state():
+        joints_pub.publish(state)
+        return any(m.markers[0].header.stamp.sec == 42 and any(k.ns == JOINTS for k in m.markers)
+                   and any(mask in k.text for k in m.markers) for m in scenes)
+
+    suite.wait_for(showing_the_state, 30, "markers of the published state")
+    latest = [m for m in scenes if any(mask in k.text for k in m.markers) and m.markers[0].header.stamp.sec == 42][-1]
+    frames = forward_kinematics(config.mdh, config.from_nao(q_nao))
+    joints = sorted((k for k in latest.markers if k.ns == JOINTS), key=lambda k: k.id)
+    scheme = parse_mask(mask)
+    for marker, frame in zip(joints, frames):
+        position = np.array([marker.pose.position.x, marker.pose.position.y, marker.pose.position.z])
+        assert np.allclose(position, frame[:3, 3], atol=1e-9)
+        expected = ACTUATED if marker.id in scheme.actuated else PASSIVE
+        assert np.allclose([marker.color.r, marker.color.g, marker.color.b], expected[:3], atol=1e-6)
+    assert all(k.header.frame_id == "torso" for k in latest.markers)
+
+
+def test_a_recorded_bag_holds_the_scene_and_the_description(suite, config, tmp_path):
+    """The scene node on a replayed run, the recorder recording its two topics: the bag reads
+    back with the project's reader, the scenes show the replayed joint_states."""
+    from nao_coop_dynamics.bags.reader import read_messages, verify
+
+    from .harness import REPO
+
+    bag = tmp_path / "with_scene"
+    suite.start("nao_coop_dynamics", "recorder", f"output:={bag}",
+                "topics:=['nao_coop/scene', 'robot_description', 'joint_states']", params_file=False)
+    suite.start("nao_coop_kinematics", "scene")
+    suite.wait_for_nodes("recorder", "scene", timeout=60)
+    scenes = suite.record(MarkerArray, "nao_coop/scene")
+    suite.wait_for(lambda: suite.probe.count_subscribers("joint_states") >= 2, 30, "the subscribers of joint_states")
+    replay = suite.start("nao_coop_dynamics", "replay", "rate:=1.0", "topics:=['/joint_states', '/actuation_scheme']",
+                         "wait_for_subscribers:=2", params_file=False, extra=(str(REPO / "bags" / "sample_lockstep"),))
+    assert replay.wait(timeout=120) == 0, suite.log("replay")
+    suite.wait_for(lambda: len(scenes) > 5, 30, "scenes")
+    assert suite.stop("scene") == 0
+    assert suite.stop("recorder") == 0
+    contents = verify(bag)
+    assert contents.counts["/robot_description"] == 1 and contents.counts["/nao_coop/scene"] > 5
+    states, checked = {}, 0
+    for topic, _, msg in read_messages(bag, {"/joint_states", "/nao_coop/scene"}):
+        if topic == "/joint_states":
+            states[(msg.header.stamp.sec, msg.header.stamp.nanosec)] = msg
+        elif (msg.markers[0].header.stamp.sec, msg.markers[0].header.stamp.nanosec) in states:
+            stamp = msg.markers[0].header.stamp
+            state = states[(stamp.sec, stamp.nanosec)]
+            frames = forward_kinematics(config.mdh, config.from_nao(np.array(state.position)))
+            joints = sorted((k for k in msg.markers if k.ns == JOINTS), key=lambda k: k.id)
+            got = np.array([[k.pose.position.x, k.pose.position.y, k.pose.position.z] for k in joints])
+            assert np.allclose(got, [f[:3, 3] for f in frames], atol=1e-9)
+            checked += 1
+    assert checked > 5
