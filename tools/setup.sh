@@ -28,6 +28,20 @@ if [ ${#need_apt[@]} -gt 0 ]; then
     fi
 fi
 
+# A headless browser for the report page's test (tests/dynamics/test_report_browser.py):
+# Debian's chromium, driven by Playwright through the DevTools protocol. Optional: without
+# it that one test is skipped, with its reason.
+if ! command -v chromium >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        echo "setup: installing chromium (headless browser for the report page test) with apt-get"
+        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium \
+            || echo "setup: chromium could not be installed; the report page's browser test will be skipped" >&2
+    else
+        echo "setup: no chromium: the report page's browser test will be skipped;" \
+             "install it with: sudo apt-get install chromium" >&2
+    fi
+fi
+
 # The headers of the interpreter are needed by rosidl's Python typesupport.
 if ! "$PYTHON" -c "import sysconfig, os, sys; sys.exit(not os.path.isfile(os.path.join(sysconfig.get_paths()['include'], 'Python.h')))"; then
     echo "setup: Python.h of $("$PYTHON" --version) not found; install its development headers (python3-dev)" >&2

@@ -1,0 +1,104 @@
+"""The study report page (pure builder) and its command: self-contained, one column per
+scheme, bar heights proportional to the counts, the numbers in each column's tooltip."""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import html.parser
+import pathlib
+import re
+
+import pytest
+
+from nao_coop_dynamics import cli as dynamics_cli
+from nao_coop_dynamics import report_command
+from nao_coop_dynamics.report import build_report, figure14_svg, scheme_label
+from nao_coop_dynamics.report_io import load_paper_findings, load_results
+from nao_coop_dynamics.study import band_labels
+from nao_coop_kinematics.cli import run
+
+RESULTS = pathlib.Path(__file__).resolve().parents[2] / "docs" / "study" / "results"
+LABELS = band_labels((0.5, 2.0, 10.0, 100.0))
+
+
+@pytest.fixture(scope="module")
+def results():
+    return load_results(RESULTS, load_paper_findings())
+
+
+class _Collector(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.tags, self.stack, self.columns = [], [], []
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        self.tags.append((tag, attrs))
+        if tag == "g" and attrs.get("class") == "col":
+            self.columns.append({"rects": [], "title": ""})
+        elif tag == "rect" and attrs.get("class") == "bar" and self.columns:
+            self.columns[-1]["rects"].append(attrs)
+        self.stack.append(tag)
+
+    def handle_endtag(self, tag):
+        self.stack.pop()
+
+    def handle_data(self, data):
+        if self.stack and self.stack[-1] == "title" and self.columns and "svg" in self.stack:
+            self.columns[-1]["title"] += data
+
+
+def test_page_is_self_contained(results):
+    page = build_report(results)
+    collector = _Collector()
+    collector.feed(page)
+    for tag, attrs in collector.tags:
+        assert "src" not in attrs and tag not in ("link", "iframe", "img"), (tag, attrs)
+        assert not str(attrs.get("href", "")).startswith(("http", "//")), (tag, attrs)
+    # the only URL is the SVG namespace, which browsers never fetch
+    assert set(re.findall(r"https?://[^\s\"'<>]+", page)) == {"http://www.w3.org/2000/svg"}
+    assert page.startswith("<!DOCTYPE html>") and page.rstrip().endswith("</html>")
+
+
+def test_fig14_bars_are_proportional_to_the_counts(results):
+    collector = _Collector()
+    collector.feed(figure14_svg(results.bands, LABELS, 20))
+    assert len(collector.columns) == len(results.bands)
+    heights = []
+    for column, row in zip(collector.columns, results.bands):
+        total = sum(row[label] for label in LABELS) + row["failed"]
+        heights.append(sum(float(r["height"]) for r in column["rects"]) / total)
+        for rect in column["rects"]:
+            band = rect["data-band"]
+            assert float(rect["height"]) == pytest.approx(row[band] * heights[0], abs=0.11)
+        assert f"no. {scheme_label(row)}" in column["title"]
+        assert all(f"eta {label}: {row[label]}" in column["title"] for label in LABELS)
+    assert max(heights) - min(heights) < 0.06  # the same scale in every column
+
+
+def test_text_is_escaped(results):
+    page = build_report(dataclasses.replace(results, source="<script>alert(1)</script>"))
+    assert "<script>alert(1)" not in page and "&lt;script&gt;alert(1)" in page
+
+
+def _parser():
+    parser = dynamics_cli.build_parser()
+    report_command.register(next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)))
+    return parser
+
+
+def test_command_writes_the_page(tmp_path, capsys):
+    out = tmp_path / "report.html"
+    assert run(_parser(), ["report", str(RESULTS), "--out", str(out)]) == 0
+    assert out.read_text().count('<g class="col"') > 0
+    assert "wrote" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("target", ["missing_dir", "empty_dir", "bad_out"])
+def test_command_bad_input_is_one_line(tmp_path, capsys, target):
+    (tmp_path / "empty_dir").mkdir()
+    results = {"missing_dir": tmp_path / "nope", "empty_dir": tmp_path / "empty_dir", "bad_out": RESULTS}[target]
+    out = tmp_path / ("no/such/dir/r.html" if target == "bad_out" else "r.html")
+    assert run(_parser(), ["report", str(results), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("nao-coop: ")
