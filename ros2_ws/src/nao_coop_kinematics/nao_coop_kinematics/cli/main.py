@@ -104,13 +104,18 @@ def _cmd_analyze(args) -> int:
     chain = closed_chain(model, q, grasp)
     record = {"mask": scheme.mask, "paper_number": table.number(scheme), "closure_residual": chain.residual(q),
               **status_record(analyze(chain, q, scheme))}
-    cond = record["condition_dep"]
+    from .margins import singularity_margins
+    from .ranges import config_warnings
+    from .verdict import format_analysis
+
+    for what, angles in (("--q", q), ("--grasp", grasp)):
+        for line in config_warnings(config, angles, what=what) if angles is not None else []:
+            print(line, file=sys.stderr)
+    margins = singularity_margins(chain, q, scheme)
     if args.format == "json":
         print(json.dumps(record, indent=1, default=lambda x: None if isinstance(x, float) and math.isinf(x) else x))
     else:
-        record["condition_dep"] = f"{cond:.4g}"
-        for key, value in record.items():
-            print(f"{key:24s} {value}")
+        print(format_analysis({**record, "actuated": scheme.joint_numbers}, margins))
     return 0
 
 
