@@ -1,0 +1,100 @@
+"""The argparse wiring of ``nao-coop run``, ``set-scheme`` and ``watch``."""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+
+def _run(args: argparse.Namespace) -> int:
+    from nao_coop_kinematics.cli import UsageError
+
+    from .launcher import LaunchError, exec_node
+
+    try:
+        exec_node(args.package, args.executable, list(args.args))
+    except LaunchError as error:
+        raise UsageError(str(error)) from None
+    return 0  # not reached: exec replaced the process
+
+
+def _set_scheme(args: argparse.Namespace) -> int:
+    from nao_coop_kinematics.cli import UsageError
+    from nao_coop_kinematics.config_io import load_robot_config, load_table2
+    from nao_coop_kinematics.schemes import SchemeError, SchemeTable
+
+    from .set_scheme import STRICTNESS, call
+
+    for name in ("timeout", "switch_timeout"):
+        value = getattr(args, name)
+        if not (math.isfinite(value) and value >= (0 if name == "switch_timeout" else 1e-3)):
+            raise UsageError(f"--{name.replace('_', '-')} must be a {'non-negative' if name != 'timeout' else 'positive'}"
+                             f" number of seconds, got {value}")
+    config = load_robot_config(getattr(args, "config", None), inertia_source=getattr(args, "inertia_source", None))
+    try:  # the same parse as the manager's: a typo is bad input here, not a refusal there
+        SchemeTable(load_table2()).parse(args.scheme, config.joint_names)
+    except SchemeError as error:
+        raise UsageError(str(error)) from None
+    code, line, answered = call(args.scheme, STRICTNESS[args.strictness], not args.at_rest, args.timeout,
+                                args.switch_timeout, args.service)
+    print(line if answered else f"nao-coop: {line}", file=sys.stdout if answered else sys.stderr)
+    return code
+
+
+def _watch(args: argparse.Namespace) -> int:
+    from nao_coop_kinematics.cli import UsageError
+
+    from .watch import watch
+
+    if args.duration is not None and not args.duration > 0:
+        raise UsageError("--duration must be positive")
+    if not args.refresh > 0:
+        raise UsageError("--refresh must be positive")
+    code = watch(args.duration, args.refresh, args.plain or not sys.stdout.isatty())
+    if code:
+        print("nao-coop: nothing received from the suite (is it running, on this ROS_DOMAIN_ID?)", file=sys.stderr)
+    return code
+
+
+def register(subparsers) -> None:
+    """Add the ``run``, ``set-scheme`` and ``watch`` commands."""
+    run = subparsers.add_parser("run", help="start a node as 'ros2 run PKG EXECUTABLE' does")
+    run.add_argument("package", metavar="PKG")
+    run.add_argument("executable", metavar="EXECUTABLE")
+    run.add_argument("args", nargs=argparse.REMAINDER, help="passed on, e.g. --ros-args -p name:=value")
+    run.set_defaults(run=_run)
+
+    set_scheme = subparsers.add_parser("set-scheme", help="switch the running suite's actuation scheme")
+    set_scheme.add_argument("scheme", help="a mask (10100-10001), a Table 2 number or joint names")
+    set_scheme.add_argument("--strictness", choices=["default", "best-effort", "strict"], default="default")
+    set_scheme.add_argument("--at-rest", action="store_true", help="wait until the reference is at rest")
+    set_scheme.add_argument("--timeout", type=float, default=5.0, help="wait for the service this long [s]")
+    set_scheme.add_argument("--switch-timeout", type=float, default=0.0,
+                            help="how long the manager waits for the driver [s] (0: its default)")
+    set_scheme.add_argument("--service", default="scheme_manager/set_scheme")
+    set_scheme.set_defaults(run=_set_scheme)
+
+    watch = subparsers.add_parser("watch", help="the live suite in the terminal, refreshed in place")
+    watch.add_argument("--duration", type=float, help="stop after this many seconds (default: Ctrl-C)")
+    watch.add_argument("--refresh", type=float, default=0.25, help="seconds between redraws")
+    watch.add_argument("--plain", action="store_true", help="print screens one after the other (no ANSI)")
+    watch.set_defaults(run=_watch)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """These commands alone: ``python -m nao_coop_dynamics.tools.commands set-scheme 41``."""
+    from nao_coop_kinematics.cli import UsageError, run as run_parser
+
+    class OneLineParser(argparse.ArgumentParser):
+        def error(self, message: str):  # one line, exit code 2 (cli.run reports it)
+            raise UsageError(message)
+
+    parser = OneLineParser(prog="nao-coop", description=__doc__)
+    parser.add_argument("--config", help="robot YAML (default: config/nao_t14.yaml)")
+    parser.add_argument("--inertia-source", choices=["nao_urdf", "paper_literal"])
+    register(parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser))
+    return run_parser(parser, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
