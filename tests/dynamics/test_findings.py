@@ -27,7 +27,7 @@ def _row(rows, number):
 
 def test_every_finding_has_a_known_verdict():
     r = _results()
-    found = f.findings(r.bands, r.violations, r.summary["mirror_pairs"], LABELS, 20, PAPER)
+    found = f.findings(r.bands, r.violations, r.summary["mirror_pairs"], LABELS, 300, PAPER)
     assert len(found) == 8
     assert all(x.verdict in f.VERDICTS and x.claim and x.paper and x.ours for x in found)
 
@@ -38,17 +38,17 @@ def test_pair_60_61_verdict_flips_when_the_two_schemes_swap():
     good, bad = _row(bands, 60), _row(bands, 61)
     good.update({LABELS[0]: 10, LABELS[-1]: 0})
     bad.update({LABELS[0]: 0, LABELS[-1]: 10})
-    assert f.pair_60_61(bands, LABELS, 20, PAPER).verdict == "reproduced"
+    assert f.pair_60_61(bands, LABELS, 300, PAPER).verdict == "reproduced"
     for label in LABELS:
         good[label], bad[label] = bad[label], good[label]
-    assert f.pair_60_61(bands, LABELS, 20, PAPER).verdict == "opposite"
+    assert f.pair_60_61(bands, LABELS, 300, PAPER).verdict == "opposite"
 
 
 def test_missing_scheme_is_not_run():
     r = _results()
     bands = [b for b in r.bands if b["paper_number"] != 60]
-    assert f.pair_60_61(bands, LABELS, 20, PAPER).verdict == "not run"
-    assert f.scheme_1_bands([b for b in r.bands if b["paper_number"] != 1], LABELS, 20, PAPER).verdict == "not run"
+    assert f.pair_60_61(bands, LABELS, 300, PAPER).verdict == "not run"
+    assert f.scheme_1_bands([b for b in r.bands if b["paper_number"] != 1], LABELS, 300, PAPER).verdict == "not run"
 
 
 def test_avoid_joints_follows_the_peak_counts():

@@ -94,7 +94,23 @@ def test_report_renders_in_chromium(browser, page_file):
 
     assert page.locator("#findings tbody tr").count() == 8
     assert page.locator("#ranking tbody tr").count() == len(results.summary["ranking"])
-    columns.nth(3).locator("rect.hit").hover()  # a tooltip in the picture
+    # a click on a column of the ranking sorts by it, a second click reverses
+    header = page.locator("#ranking thead th", has_text="median eta")
+    column = page.eval_on_selector("#ranking thead", "h => [...h.rows[0].cells].findIndex(c => "
+                                   "c.textContent.startsWith('median eta'))")
+    values = f"els => els.map(r => parseFloat(r.cells[{column}].textContent))"
+    header.click()
+    ascending = [v for v in page.eval_on_selector_all("#ranking tbody tr", values) if v == v]
+    assert ascending == sorted(ascending) and len(ascending) > 1
+    header.click()
+    descending = [v for v in page.eval_on_selector_all("#ranking tbody tr", values) if v == v]
+    assert descending == sorted(descending, reverse=True)
+    page.locator("#ranking thead th", has_text="rank").first.click()  # back to the ranking's order
+    # a tooltip in the picture: at the top of the page, where the full-page capture (which
+    # resizes the viewport to the page) leaves the mouse over the same column
+    page.evaluate("window.scrollTo(0, 0)")
+    page.locator("#fig14 g.col").nth(5).locator("rect.hit").hover()
+    assert page.locator("#tip").is_visible()
     SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(SCREENSHOT), full_page=True)
     assert SCREENSHOT.stat().st_size > 10_000

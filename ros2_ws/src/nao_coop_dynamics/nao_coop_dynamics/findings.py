@@ -16,6 +16,8 @@ import numpy as np
 from nao_coop_kinematics.schemes import parse_mask
 
 VERDICTS = ("reproduced", "partly", "differs", "opposite", "not run")
+# a share of trajectories is "reproduced" within this ratio of the paper's, "partly" within the second
+CLOSE_RATIO = (1.25, 2.0)
 
 
 @dataclass(frozen=True)
@@ -71,7 +73,7 @@ def scheme_1_bands(bands: list[dict], labels: list[str], trajectories: int, pape
 
 
 def scheme_1_peak(violations: list[dict], paper: dict) -> Finding:
-    """Scheme 1's share of trajectories above the peak torque, within a factor 2."""
+    """Scheme 1's share of trajectories above the peak torque against the paper's (CLOSE_RATIO)."""
     spec = paper["scheme_1"]
     claim = f"scheme {spec['number']}: trajectories that need more than the peak torque"
     share_paper = spec["above_peak"] / paper["trajectories"]
@@ -81,7 +83,9 @@ def scheme_1_peak(violations: list[dict], paper: dict) -> Finding:
         return _not_run(claim, paper_text, f"no. {spec['number']}")
     share = int(row["peak"]) / int(row["evaluated"])
     ratio = share / share_paper
-    verdict = "reproduced" if 0.5 <= ratio <= 2.0 else "differs"
+    close, near = CLOSE_RATIO
+    verdict = ("reproduced" if 1 / close <= ratio <= close else "partly" if 1 / near <= ratio <= near
+               else "differs")
     return Finding(claim, paper_text, f"{int(row['peak'])} of {int(row['evaluated'])} evaluated ({share:.0%})", verdict)
 
 
@@ -89,7 +93,7 @@ def base_joints(bands: list[dict], labels: list[str], paper: dict) -> Finding:
     """Schemes with both base joints against the others: median eta and trajectories below 2."""
     joints = paper["base_joints"]
     claim = f"the best schemes actuate joints {' and '.join(map(str, joints))}"
-    paper_text = "; ".join(f"e.g. no. {n}" for n in paper["base_examples"])
+    paper_text = "e.g. " + " and ".join(f"no. {n}" for n in paper["base_examples"])
     good = [r for r in bands if _actuates(r, joints)]
     rest = [r for r in bands if not _actuates(r, joints)]
     if not good or not rest:
@@ -176,7 +180,8 @@ def recommended(bands: list[dict], violations: list[dict], paper: dict) -> Findi
     spec = paper["recommended"]
     number = spec["number"]
     claim = f"no. {number} is a good choice: good power loss, few peak-torque violations"
-    paper_text = f"recommended (Section 9); 'good' read as within the best {spec['good_share']:.0%} by median eta"
+    paper_text = (f"recommended (Section 9); read as: within the best {spec['good_share']:.0%} by median eta, "
+                  "and at most the median scheme's share of peak-torque violations")
     band, violation = _row(bands, number), _row(violations, number)
     if band is None or violation is None or int(violation["evaluated"]) == 0:
         return _not_run(claim, paper_text, f"no. {number}")

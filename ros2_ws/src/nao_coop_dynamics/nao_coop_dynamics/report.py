@@ -279,13 +279,16 @@ svg .col:hover .hit{fill:rgba(9,105,218,.10)}
 table{border-collapse:collapse;width:100%;font-size:13.5px}
 th,td{border-bottom:1px solid var(--line);padding:5px 8px;text-align:left;vertical-align:top}
 thead th{background:var(--bg);position:sticky;top:0}
+#ranking thead th{cursor:pointer}
+#ranking thead th[data-order=ascending]::after{content:" \\25B2"}
+#ranking thead th[data-order=descending]::after{content:" \\25BC"}
 #findings td:first-child{font-weight:600;width:24%}
 .verdict{color:#fff;border-radius:10px;padding:1px 9px;font-size:12px;white-space:nowrap}
 .scroll{max-height:440px;overflow:auto;border:1px solid var(--line);border-radius:6px}
 tr.chosen td{background:#ddf4ff;font-weight:600}
 #settings th{width:28%;font-weight:600;color:var(--muted)}
 code{font:12.5px ui-monospace,"DejaVu Sans Mono",monospace}
-#tip{position:fixed;pointer-events:none;background:#24292f;color:#fff;font-size:12.5px;padding:7px 9px;
+#tip{position:absolute;pointer-events:none;background:#24292f;color:#fff;font-size:12.5px;padding:7px 9px;
  border-radius:6px;white-space:pre-line;display:none;box-shadow:0 3px 10px rgba(0,0,0,.25);z-index:9}
 footer{color:var(--muted);font-size:12px;margin-top:30px}
 """
@@ -301,12 +304,32 @@ _SCRIPT = """
     col.addEventListener("mousemove", function (event) {
       tip.textContent = col.getAttribute("data-tip");
       tip.style.display = "block";
-      var x = event.clientX + 14, y = event.clientY + 14;
-      if (x + tip.offsetWidth > window.innerWidth - 8) { x = event.clientX - tip.offsetWidth - 14; }
-      if (y + tip.offsetHeight > window.innerHeight - 8) { y = event.clientY - tip.offsetHeight - 14; }
+      // page coordinates (not fixed ones), kept inside the visible part of the page
+      var x = event.pageX + 14, y = event.pageY + 14;
+      if (x + tip.offsetWidth > window.scrollX + window.innerWidth - 8) { x = event.pageX - tip.offsetWidth - 14; }
+      if (y + tip.offsetHeight > window.scrollY + window.innerHeight - 8) { y = event.pageY - tip.offsetHeight - 14; }
       tip.style.left = x + "px"; tip.style.top = y + "px";
     });
     col.addEventListener("mouseleave", function () { tip.style.display = "none"; });
+  });
+  // the ranking sorts by any column on a click (numbers as numbers; a second click reverses)
+  var table = document.getElementById("ranking");
+  table.querySelectorAll("thead th").forEach(function (th, index) {
+    th.addEventListener("click", function () {
+      var body = table.tBodies[0], rows = Array.prototype.slice.call(body.rows);
+      var ascending = th.getAttribute("data-order") !== "ascending";
+      table.querySelectorAll("thead th").forEach(function (h) { h.removeAttribute("data-order"); });
+      th.setAttribute("data-order", ascending ? "ascending" : "descending");
+      var key = function (row) {
+        var text = row.cells[index].textContent, value = parseFloat(text);
+        return isNaN(value) ? (text === "inf" ? Infinity : text) : value;
+      };
+      rows.sort(function (a, b) {
+        var x = key(a), y = key(b), order = x < y ? -1 : x > y ? 1 : 0;
+        return ascending ? order : -order;
+      });
+      rows.forEach(function (row) { body.appendChild(row); });
+    });
   });
 })();
 """
@@ -369,8 +392,8 @@ def build_report(results: StudyResults) -> str:
         f"{_e(results.paper['trajectories'])} trajectories) and the same quantity from these results.</p>",
         _findings_table(found),
         "<h2>Ranking</h2>",
-        '<p class="note">By peak-torque violations, then median eta. Highlighted: our recommended scheme and the '
-        "paper's (no. " + _e(paper_choice) + ").</p>",
+        '<p class="note">By peak-torque violations, then median eta (click a column to sort by it). Highlighted: our '
+        "recommended scheme and the paper's (no. " + _e(paper_choice) + ").</p>",
         _ranking_table(ranking, best, paper_choice),
         "<h2>Settings</h2>", _settings_table(summary, results.source),
         "<footer>Written by <code>nao-coop report</code> from the files of <code>nao-coop study --out</code>; "
