@@ -30,3 +30,13 @@ def test_config_ranges_are_nao_angles(config):
     q_nao[3] -= 0.1
     lines = config_warnings(config, config.from_nao(q_nao))
     assert len(lines) == 1 and config.joint_names[3] in lines[0] and f"{q_nao[3]:.4f}" in lines[0]
+
+
+def test_draw_warns_by_joint(config, tmp_path, capsys):
+    from nao_coop_kinematics.cli import main
+
+    q_nao = np.array([0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0])
+    q_nao[4] = config.nao_joints[4].upper + 0.3
+    assert main(["draw", "--angles", "nao", "--q", *map(str, q_nao), "--out", str(tmp_path / "a.png")]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"--q: {config.joint_names[4]} (joint 5)" in err[0]
