@@ -25,10 +25,10 @@ def _case(model, config, seed: int, mask: str, move: float = 0.15):
     grasp = random_grasp(config.lower_mdh, config.upper_mdh, rng)
     chain = ClosedChain(with_grasp(model, grasp, None))
     scheme = parse_mask(mask)
-    target = grasp[scheme.act_index] + rng.uniform(-move, move, 4)
+    target = grasp[scheme.actuated] + rng.uniform(-move, move, 4)
     q = grasp.copy()
     for s in np.linspace(0.0, 1.0, 11)[1:]:
-        result = chain.solve_positions(scheme, (1 - s) * grasp[scheme.act_index] + s * target, q)
+        result = chain.solve_positions(scheme, (1 - s) * grasp[scheme.actuated] + s * target, q)
         if not result.ok:
             return None
         q = result.q
@@ -42,11 +42,11 @@ def test_branches_close_are_distinct_and_hold_the_known_configuration(model, con
     if case is None:
         return  # the continuation met a fold: no known configuration to look for
     chain, scheme, grasp, known = case
-    branches = solve_branches(chain, scheme, known[scheme.act_index], grasp, config.lower_mdh, config.upper_mdh)
+    branches = solve_branches(chain, scheme, known[scheme.actuated], grasp, config.lower_mdh, config.upper_mdh)
     assert branches
     for b in branches:
         assert b.residual < 1e-10 and chain.residual(b.q) < 1e-10
-        np.testing.assert_allclose(b.q[scheme.act_index], known[scheme.act_index], atol=1e-12)
+        np.testing.assert_allclose(b.q[scheme.actuated], known[scheme.actuated], atol=1e-12)
         assert (b.nearest, b.margin) == nearest(singularity_margins(chain, b.q, scheme))
         assert b.in_range == bool(np.all((b.q >= config.lower_mdh - 1e-12) & (b.q <= config.upper_mdh + 1e-12)))
     for i, a in enumerate(branches):
@@ -60,7 +60,7 @@ def test_deterministic_and_at_least_32_starts(model, config):
     case = _case(model, config, 3, "10100-10001")
     assert case is not None
     chain, scheme, grasp, known = case
-    args = (chain, scheme, known[scheme.act_index], grasp, config.lower_mdh, config.upper_mdh)
+    args = (chain, scheme, known[scheme.actuated], grasp, config.lower_mdh, config.upper_mdh)
     first, second = solve_branches(*args), solve_branches(*args)
     assert len(first) == len(second)
     for a, b in zip(first, second):
@@ -70,7 +70,7 @@ def test_deterministic_and_at_least_32_starts(model, config):
     points = starts(config.lower_mdh, config.upper_mdh, scheme, grasp, MIN_STARTS)
     assert len({tuple(p) for p in points}) == MIN_STARTS
     np.testing.assert_array_equal(points[0], grasp)
-    dep = scheme.dep_index
+    dep = scheme.dependent
     assert np.all((points[:, dep] >= config.lower_mdh[dep]) & (points[:, dep] <= config.upper_mdh[dep]))
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nao_coop_kinematics.cli import main, status_record
+from nao_coop_kinematics.cli.main import main, status_record
 from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.config_io import load_table2
 from nao_coop_kinematics.margins import nearest, singularity_margins
@@ -82,7 +82,7 @@ def test_analyze_prints_the_verdict_first_and_warns_by_joint(capsys, config):
     q_nao[6] = config.nao_joints[6].lower - 0.2
     assert main(["analyze", "--scheme", "41", "--angles", "nao", "--q", *map(str, q_nao)]) == 0
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 2 and "RShoulderPitch (joint 1)" in err[0] and "LShoulderRoll (joint 7)" in err[1]
+    assert len(err) == 2 and "--q: RShoulderPitch = " in err[0] and "--q: LShoulderRoll = " in err[1]
     assert all("outside NAO's range" in line for line in err)
 
 

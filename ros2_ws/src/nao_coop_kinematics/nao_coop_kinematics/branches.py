@@ -44,7 +44,7 @@ def starts(lower: np.ndarray, upper: np.ndarray, scheme: Scheme, warm: np.ndarra
     """The deterministic starting points: ``warm`` first, then a Halton sequence over the
     dependent joints' ranges (the actuated entries are replaced by the solver)."""
     points = qmc.Halton(d=len(scheme.dependent), scramble=False).random(count)[1:]  # [0] is the corner
-    dep = scheme.dep_index
+    dep = scheme.dependent
     out = np.tile(np.asarray(warm, dtype=float), (count, 1))
     out[1:, dep] = lower[dep] + points * (upper[dep] - lower[dep])
     return out
@@ -76,7 +76,7 @@ def solve_branches(chain: ClosedChain, scheme: Scheme, q_act: np.ndarray, warm: 
         if result.residual > CLOSED:
             continue
         q = result.q.copy()
-        q[scheme.dep_index] = wrap(q[scheme.dep_index])
+        q[scheme.dependent] = wrap(q[scheme.dependent])
         if any(np.max(np.abs(wrap(q - b.q))) < tol for b in found):
             continue
         kind, margin = nearest(singularity_margins(chain, q, scheme))

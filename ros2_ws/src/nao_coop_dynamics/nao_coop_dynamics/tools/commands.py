@@ -7,7 +7,7 @@ import sys
 
 
 def _run(args: argparse.Namespace) -> int:
-    from nao_coop_kinematics.cli import UsageError
+    from nao_coop_kinematics.cli.support import UsageError
 
     from .launcher import LaunchError, exec_node
 
@@ -19,9 +19,9 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _set_scheme(args: argparse.Namespace) -> int:
-    from nao_coop_kinematics.cli import UsageError
+    from nao_coop_kinematics.cli.support import UsageError, parse_scheme
     from nao_coop_kinematics.config_io import load_robot_config, load_table2
-    from nao_coop_kinematics.schemes import SchemeError, SchemeTable
+    from nao_coop_kinematics.schemes import SchemeTable
 
     from .set_scheme import STRICTNESS, call
 
@@ -30,11 +30,9 @@ def _set_scheme(args: argparse.Namespace) -> int:
         if not (math.isfinite(value) and value >= (0 if name == "switch_timeout" else 1e-3)):
             raise UsageError(f"--{name.replace('_', '-')} must be a {'non-negative' if name != 'timeout' else 'positive'}"
                              f" number of seconds, got {value}")
-    config = load_robot_config(getattr(args, "config", None), inertia_source=getattr(args, "inertia_source", None))
-    try:  # the same parse as the manager's: a typo is bad input here, not a refusal there
-        SchemeTable(load_table2()).parse(args.scheme, config.joint_names)
-    except SchemeError as error:
-        raise UsageError(str(error)) from None
+    config = load_robot_config(args.config, inertia_source=args.inertia_source)
+    # the same parse as the manager's: a typo is bad input here, not a refusal there
+    parse_scheme(args.scheme, SchemeTable(load_table2()), config)
     code, line, answered = call(args.scheme, STRICTNESS[args.strictness], not args.at_rest, args.timeout,
                                 args.switch_timeout, args.service)
     print(line if answered else f"nao-coop: {line}", file=sys.stdout if answered else sys.stderr)
@@ -42,7 +40,7 @@ def _set_scheme(args: argparse.Namespace) -> int:
 
 
 def _watch(args: argparse.Namespace) -> int:
-    from nao_coop_kinematics.cli import UsageError
+    from nao_coop_kinematics.cli.support import UsageError
 
     from .watch import watch
 
@@ -83,17 +81,12 @@ def register(subparsers) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """These commands alone: ``python -m nao_coop_dynamics.tools.commands set-scheme 41``."""
-    from nao_coop_kinematics.cli import UsageError, run as run_parser
+    from nao_coop_kinematics.cli.support import ArgumentParser, add_common_options, run
 
-    class OneLineParser(argparse.ArgumentParser):
-        def error(self, message: str):  # one line, exit code 2 (cli.run reports it)
-            raise UsageError(message)
-
-    parser = OneLineParser(prog="nao-coop", description=__doc__)
-    parser.add_argument("--config", help="robot YAML (default: config/nao_t14.yaml)")
-    parser.add_argument("--inertia-source", choices=["nao_urdf", "paper_literal"])
-    register(parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser))
-    return run_parser(parser, argv)
+    parser = ArgumentParser(prog="nao-coop", description=__doc__)
+    add_common_options(parser)
+    register(parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser))
+    return run(parser, argv)
 
 
 if __name__ == "__main__":

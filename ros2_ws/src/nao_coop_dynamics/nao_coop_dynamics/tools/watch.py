@@ -107,7 +107,7 @@ def watch(duration: float | None, refresh: float, plain: bool, stream=sys.stdout
     from rclpy.node import Node
     from sensor_msgs.msg import JointState
 
-    from nao_coop_kinematics.ros_common import LATCHED_IN, STREAM
+    from nao_coop_kinematics.ros.qos import LATCHED_IN, STREAM
     from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, KinematicsStatus
 
     state = WatchState()

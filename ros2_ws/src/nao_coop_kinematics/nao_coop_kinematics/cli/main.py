@@ -104,13 +104,9 @@ def _cmd_analyze(args) -> int:
     chain = closed_chain(model, q, grasp)
     record = {"mask": scheme.mask, "paper_number": table.number(scheme), "closure_residual": chain.residual(q),
               **status_record(analyze(chain, q, scheme))}
-    from .margins import singularity_margins
-    from .ranges import config_warnings
-    from .verdict import format_analysis
+    from ..margins import singularity_margins
+    from ..verdict import format_analysis
 
-    for what, angles in (("--q", q), ("--grasp", grasp)):
-        for line in config_warnings(config, angles, what=what) if angles is not None else []:
-            print(line, file=sys.stderr)
     margins = singularity_margins(chain, q, scheme)
     if args.format == "json":
         print(json.dumps(record, indent=1, default=lambda x: None if isinstance(x, float) and math.isinf(x) else x))

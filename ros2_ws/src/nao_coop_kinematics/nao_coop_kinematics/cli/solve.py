@@ -1,5 +1,5 @@
 """``nao-coop solve --scheme S --actuated a b c d``: the passive joints by closure, every
-branch found (core: :mod:`branches`)."""
+branch found (core: :mod:`..branches`)."""
 from __future__ import annotations
 
 import argparse
@@ -12,7 +12,7 @@ SUITE_FILE = "suite.yaml"
 
 
 def _numbers(values: list[str], count: int, what: str) -> np.ndarray:
-    from .cli import UsageError
+    from .support import UsageError
 
     if len(values) != count:
         raise UsageError(f"{what} needs {count} joint values, got {len(values)}")
@@ -27,27 +27,20 @@ def _numbers(values: list[str], count: int, what: str) -> np.ndarray:
 
 def default_grasp_nao() -> list[float]:
     """The suite's grasp (``config/suite.yaml``, NAO's angles)."""
-    from .config_io import config_dir, read_yaml
+    from ..config_io import config_dir, read_yaml
 
     data = read_yaml(config_dir() / SUITE_FILE)
     return list(((data or {}).get("/**") or {}).get("ros__parameters", {})["grasp_nao"])
 
 
 def run(args: argparse.Namespace) -> int:
-    from .branches import MIN_STARTS, solve_branches
-    from .cli import UsageError
-    from .closure import ClosedChain
-    from .config_io import load_robot_config, load_table2
-    from .model import build_model, with_grasp
-    from .ranges import config_warnings
-    from .schemes import SchemeError, SchemeTable
+    from ..branches import MIN_STARTS, solve_branches
+    from ..closure import ClosedChain
+    from ..model import with_grasp
+    from .support import UsageError, load, parse_scheme, range_warnings, warn_ranges
 
-    config = load_robot_config(args.config, inertia_source=args.inertia_source)
-    table = SchemeTable(load_table2())
-    try:
-        scheme = table.parse(args.scheme, config.joint_names)
-    except SchemeError as error:
-        raise UsageError(str(error)) from None
+    config, model, table = load(args)
+    scheme = parse_scheme(args.scheme, table, config)
     if args.starts < MIN_STARTS:
         raise UsageError(f"--starts must be at least {MIN_STARTS}")
     nao = args.angles == "nao"
@@ -59,18 +52,20 @@ def run(args: argparse.Namespace) -> int:
         grasp = config.from_nao(grasp) if nao else grasp
     if nao:  # the actuated values replace the grasp's in NAO's angles, then back to MDH
         q_nao = config.to_nao(grasp)
-        q_nao[scheme.act_index] = actuated
+        q_nao[scheme.actuated] = actuated
         q_act = config.from_nao(q_nao)
     else:
         q_act = grasp.copy()
-        q_act[scheme.act_index] = actuated
-    for line in config_warnings(config, q_act, joints=scheme.act_index, what="--actuated"):
-        print(line, file=sys.stderr)
+        q_act[scheme.actuated] = actuated
+    # the actuated joints alone: the others at the middle of their ranges
+    middle = (config.lower_mdh + config.upper_mdh) / 2
+    only_actuated = np.where(np.isin(np.arange(10), scheme.actuated), q_act, middle)
+    for line in range_warnings(config, only_actuated, "--actuated"):
+        print(f"nao-coop: {line}", file=sys.stderr)
     if args.grasp is not None:
-        for line in config_warnings(config, grasp, what="--grasp"):
-            print(line, file=sys.stderr)
-    chain = ClosedChain(with_grasp(build_model(config), grasp, None))
-    branches = solve_branches(chain, scheme, q_act[scheme.act_index], grasp, config.lower_mdh, config.upper_mdh,
+        warn_ranges(config, grasp, "--grasp")
+    chain = ClosedChain(with_grasp(model, grasp, None))
+    branches = solve_branches(chain, scheme, q_act[scheme.actuated], grasp, config.lower_mdh, config.upper_mdh,
                               count=args.starts)
     if args.format == "json":
         print(json.dumps({"scheme": scheme.mask, "paper_number": table.number(scheme), "grasp": grasp.tolist(),

@@ -7,8 +7,8 @@ import argparse
 def run(args: argparse.Namespace) -> int:
     from nao_coop_kinematics.cli import UsageError
 
-    from .report import build_report
-    from .report_io import ResultsError, load_paper_findings, load_results, write_report
+    from ..report import build_report
+    from ..report_io import ResultsError, load_paper_findings, load_results, write_report
 
     try:
         results = load_results(args.results, load_paper_findings(args.paper))

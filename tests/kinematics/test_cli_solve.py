@@ -8,16 +8,18 @@ import json
 import numpy as np
 import pytest
 
-from nao_coop_kinematics import cli, solve_command
+from nao_coop_kinematics.cli import main as cli_main
+from nao_coop_kinematics.cli import solve as solve_command
+from nao_coop_kinematics.cli.support import run
 from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.model import with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 
 def _run(capsys, *argv):
-    parser = cli.build_parser()
+    parser = cli_main.build_parser()
     solve_command.register(next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)))
-    code = cli.run(parser, list(argv))
+    code = run(parser, list(argv))
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -26,7 +28,7 @@ def test_json_branches_hold_the_grasp_itself(capsys, config, model):
     grasp_nao = np.array(solve_command.default_grasp_nao())
     grasp = config.from_nao(grasp_nao)
     scheme = parse_mask("10100-10001")
-    actuated = [str(v) for v in grasp[scheme.act_index]]
+    actuated = [str(v) for v in grasp[scheme.actuated]]
     code, out, err = _run(capsys, "solve", "--scheme", "41", "--actuated", *actuated, "--format", "json")
     assert code == 0 and err == ""
     data = json.loads(out)
@@ -42,11 +44,11 @@ def test_json_branches_hold_the_grasp_itself(capsys, config, model):
 def test_nao_angles_and_range_warnings(capsys, config):
     scheme = parse_mask("10100-10001")
     grasp_nao = np.array(solve_command.default_grasp_nao())
-    actuated = grasp_nao[scheme.act_index].copy()
+    actuated = grasp_nao[scheme.actuated].copy()
     actuated[1] = config.nao_joints[2].upper + 0.1  # joint 3 outside its range
     code, out, err = _run(capsys, "solve", "--scheme", "41", "--angles", "nao", "--actuated", *map(str, actuated))
     lines = err.strip().splitlines()
-    assert lines and "warning: --actuated: RElbowYaw (joint 3)" in lines[0] and len(lines) >= 1
+    assert lines and "warning: --actuated: RElbowYaw = " in lines[0] and len(lines) >= 1
     assert code in (0, 1)  # the closure may have no solution out there
     if code == 0:
         assert "closure branch" in out.splitlines()[0] and " 3 RElbowYaw" in out
