@@ -75,8 +75,8 @@ def test_run_set_scheme_and_watch_against_a_running_manager(suite, config):
     (["run", "nao_coop_dynamics"], "required"),
     (["set-scheme", "1111-00000"], "not 5+5 bits"),
     (["set-scheme", "41", "--strictness", "lenient"], "invalid choice"),
-    (["set-scheme", "41", "--timeout", "-1"], "--timeout must be"),
-    (["watch", "--duration", "0"], "--duration must be positive"),
+    (["set-scheme", "41", "--timeout", "-1"], "outside [0.001, 3600] (seconds)"),
+    (["watch", "--duration", "0"], "outside [0.001, 3600] (seconds)"),
 ])
 def test_bad_input_is_one_line_exit_2(capsys, argv, fragment):
     assert main(argv) == 2

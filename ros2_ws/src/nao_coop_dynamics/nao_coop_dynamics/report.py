@@ -379,8 +379,8 @@ def build_report(results: StudyResults) -> str:
         '<div class="cards">' + "".join(f'<div class="card"><b>{_e(a)}</b><span>{_e(b)}</span></div>'
                                         for a, b in cards) + "</div>",
         "<h2>Fig. 14: power loss</h2>",
-        '<p class="note">For each scheme, how many trajectories have their power loss eta = \u222b \u03c4\u1d40\u03c4 dt '
-        "(N\u00b2 m\u00b2 s) in each band. Hover a column for its numbers.</p>",
+        '<p class="note">For each scheme, how many trajectories have their power loss '
+        "eta = \u222b \u03c4\u1d40\u03c4 dt (N\u00b2 m\u00b2 s) in each band. Hover a column for its numbers.</p>",
         _legend(band_legend), figure14_svg(results.bands, labels, trajectories),
         "<h2>Fig. 15: torque limits</h2>",
         '<p class="note">For each scheme, how many of its evaluated trajectories need more than a motor\'s peak '

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 
 
@@ -19,35 +18,24 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _set_scheme(args: argparse.Namespace) -> int:
-    from nao_coop_kinematics.cli.support import UsageError, parse_scheme
+    from nao_coop_kinematics.cli.support import parse_scheme
     from nao_coop_kinematics.config_io import load_robot_config, load_table2
     from nao_coop_kinematics.schemes import SchemeTable
 
-    from .set_scheme import STRICTNESS, call
+    from .set_scheme import call
 
-    for name in ("timeout", "switch_timeout"):
-        value = getattr(args, name)
-        if not (math.isfinite(value) and value >= (0 if name == "switch_timeout" else 1e-3)):
-            raise UsageError(f"--{name.replace('_', '-')} must be a {'non-negative' if name != 'timeout' else 'positive'}"
-                             f" number of seconds, got {value}")
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     # the same parse as the manager's: a typo is bad input here, not a refusal there
     parse_scheme(args.scheme, SchemeTable(load_table2()), config)
-    code, line, answered = call(args.scheme, STRICTNESS[args.strictness], not args.at_rest, args.timeout,
+    code, line, answered = call(args.scheme, args.strictness, not args.at_rest, args.timeout,
                                 args.switch_timeout, args.service)
     print(line if answered else f"nao-coop: {line}", file=sys.stdout if answered else sys.stderr)
     return code
 
 
 def _watch(args: argparse.Namespace) -> int:
-    from nao_coop_kinematics.cli.support import UsageError
-
     from .watch import watch
 
-    if args.duration is not None and not args.duration > 0:
-        raise UsageError("--duration must be positive")
-    if not args.refresh > 0:
-        raise UsageError("--refresh must be positive")
     code = watch(args.duration, args.refresh, args.plain or not sys.stdout.isatty())
     if code:
         print("nao-coop: nothing received from the suite (is it running, on this ROS_DOMAIN_ID?)", file=sys.stderr)
@@ -56,6 +44,11 @@ def _watch(args: argparse.Namespace) -> int:
 
 def register(subparsers) -> None:
     """Add the ``run``, ``set-scheme`` and ``watch`` commands."""
+    from nao_coop_kinematics.cli.support import number
+
+    from .set_scheme import STRICTNESS
+
+    seconds = number(1e-3, 3600.0, what="seconds")
     run = subparsers.add_parser("run", help="start a node as 'ros2 run PKG EXECUTABLE' does")
     run.add_argument("package", metavar="PKG")
     run.add_argument("executable", metavar="EXECUTABLE")
@@ -64,17 +57,18 @@ def register(subparsers) -> None:
 
     set_scheme = subparsers.add_parser("set-scheme", help="switch the running suite's actuation scheme")
     set_scheme.add_argument("scheme", help="a mask (10100-10001), a Table 2 number or joint names")
-    set_scheme.add_argument("--strictness", choices=["default", "best-effort", "strict"], default="default")
+    set_scheme.add_argument("--strictness", choices=list(STRICTNESS), default="default",
+                            help="strict: any failed check refuses; best-effort: the checks only warn")
     set_scheme.add_argument("--at-rest", action="store_true", help="wait until the reference is at rest")
-    set_scheme.add_argument("--timeout", type=float, default=5.0, help="wait for the service this long [s]")
-    set_scheme.add_argument("--switch-timeout", type=float, default=0.0,
+    set_scheme.add_argument("--timeout", type=seconds, default=5.0, help="wait for the service this long [s]")
+    set_scheme.add_argument("--switch-timeout", type=number(0.0, 3600.0, what="seconds"), default=0.0,
                             help="how long the manager waits for the driver [s] (0: its default)")
     set_scheme.add_argument("--service", default="scheme_manager/set_scheme")
     set_scheme.set_defaults(run=_set_scheme)
 
     watch = subparsers.add_parser("watch", help="the live suite in the terminal, refreshed in place")
-    watch.add_argument("--duration", type=float, help="stop after this many seconds (default: Ctrl-C)")
-    watch.add_argument("--refresh", type=float, default=0.25, help="seconds between redraws")
+    watch.add_argument("--duration", type=seconds, help="stop after this many seconds (default: Ctrl-C)")
+    watch.add_argument("--refresh", type=seconds, default=0.25, help="seconds between redraws")
     watch.add_argument("--plain", action="store_true", help="print screens one after the other (no ANSI)")
     watch.set_defaults(run=_watch)
 

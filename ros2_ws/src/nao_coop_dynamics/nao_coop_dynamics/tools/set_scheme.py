@@ -4,7 +4,7 @@ from __future__ import annotations
 import os
 import time
 
-STRICTNESS = {"default": 0, "best-effort": 1, "strict": 2}  # SetScheme.srv's constants
+STRICTNESS = {"default": "STRICTNESS_DEFAULT", "best-effort": "BEST_EFFORT", "strict": "STRICT"}  # SetScheme.srv
 SERVICE = "scheme_manager/set_scheme"
 
 
@@ -16,13 +16,13 @@ def describe(response) -> str:
     return f"{head}: active scheme {scheme}" + (f"; {response.message}" if response.message else "")
 
 
-def call(scheme: str, strictness: int, asap: bool, timeout: float, switch_timeout: float,
+def call(scheme: str, strictness: str, asap: bool, timeout: float, switch_timeout: float,
          service: str = SERVICE) -> tuple[int, str, bool]:
     """Call the service once.
 
     Args:
         scheme: a mask, a Table 2 number or joint names (checked by the scheme manager).
-        strictness: SetScheme's strictness.
+        strictness: a key of STRICTNESS.
         asap: switch at the next cycle rather than at rest.
         timeout: how long to wait for the service to appear [s].
         switch_timeout: how long the manager may wait for the driver (0: its default) [s].
@@ -44,7 +44,8 @@ def call(scheme: str, strictness: int, asap: bool, timeout: float, switch_timeou
         client = node.create_client(SetScheme, service)
         if not client.wait_for_service(timeout_sec=timeout):
             return 1, f"no service {service} within {timeout:g} s (is the scheme_manager running?)", False
-        request = SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=asap)
+        request = SetScheme.Request(scheme=scheme, strictness=getattr(SetScheme.Request, STRICTNESS[strictness]),
+                                    activate_asap=asap)
         request.timeout.sec = int(switch_timeout)
         request.timeout.nanosec = int(round((switch_timeout - int(switch_timeout)) * 1e9))
         future = client.call_async(request)
