@@ -69,6 +69,25 @@ def test_run_set_scheme_and_watch_against_a_running_manager(suite, config):
     assert suite.stop("scheme_manager") == 0  # the node exec'd by run stops cleanly on SIGINT
 
 
+def test_watch_shows_the_running_loop(suite):
+    from nao_coop_msgs.msg import ControllerStatus
+
+    status = suite.record(ControllerStatus, "controller/status", 50)
+    suite.record(JointState, "joint_states", 50)
+    suite.lockstep("kinematics", "controller", "scheme_manager")
+    suite.wait_for(lambda: status, 120, "the controller's first status")
+    result = _tool(suite, "watch", "--duration", "5", "--plain", "--refresh", "1")
+    assert result.returncode == 0, result.stderr
+    last = result.stdout.strip().split("\n\n")[-1]
+    lines = {line[:20].strip(): line[20:] for line in last.splitlines() if len(line) > 20}
+    rate = float(lines["loop rate"].split()[0])
+    assert rate > 1.0, last  # lock-step runs as fast as the nodes answer
+    assert "rad" in lines["tracking error"] and "N^2 m^2 s" in lines["eta"]
+    assert lines["saturation"].strip() in ("none",) or "SATURATED" in lines["saturation"]
+    assert float(lines["singularity margin"].split()[0]) > 0, last
+    assert "no. 4 11100-00100" in lines["active scheme"]
+
+
 @pytest.mark.parametrize("argv, fragment", [
     (["run", "nao_coop_dynamics", "no_such_node"], "it has: controller"),
     (["run", "no_such_package", "x"], "not found in AMENT_PREFIX_PATH"),
