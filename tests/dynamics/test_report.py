@@ -102,3 +102,10 @@ def test_command_bad_input_is_one_line(tmp_path, capsys, target):
     assert run(_parser(), ["report", str(results), "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("nao-coop: ")
+
+
+def test_committed_page_is_up_to_date(results):
+    """docs/study/report.html is what the builder makes of docs/study/results (regenerate it with
+    ``nao-coop report docs/study/results --out docs/study/report.html``)."""
+    committed = (RESULTS.parent / "report.html").read_text(encoding="utf-8")
+    assert committed == build_report(dataclasses.replace(results, source="docs/study/results"))
