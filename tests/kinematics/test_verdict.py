@@ -15,7 +15,7 @@ from nao_coop_kinematics.singularities import analyze
 from nao_coop_kinematics.table3 import ROWS, row_configuration
 from nao_coop_kinematics.verdict import NEAR, figures, format_analysis, verdict
 
-Q = "0.1 0.5 0.2 0.8 0 0.1 2.5 -0.2 -0.8 0".split()
+Q = ["0.1", "0.5", "0.2", "0.8", "0", "0.1", "2.5", "-0.2", "-0.8", "0"]
 AT = 1e-6
 
 

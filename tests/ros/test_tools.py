@@ -27,8 +27,9 @@ def _tool(suite, *argv, timeout=90):
 
 def test_run_set_scheme_and_watch_against_a_running_manager(suite, config):
     log = suite.tmp / "scheme_manager.log"
-    process = subprocess.Popen([*TOOLS, "run", "nao_coop_dynamics", "scheme_manager", "--ros-args", "--params-file",
-                                str(PARAMS)], env=suite.env, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+    with open(log, "w") as stream:  # the child keeps its own copy of the descriptor
+        argv = [*TOOLS, "run", "nao_coop_dynamics", "scheme_manager", "--ros-args", "--params-file", str(PARAMS)]
+        process = subprocess.Popen(argv, env=suite.env, stdout=stream, stderr=subprocess.STDOUT)
     suite.processes["scheme_manager"] = (process, log)  # the harness stops it and checks its exit code
     suite.node_names["scheme_manager"] = "scheme_manager"
     suite.wait_for_nodes("scheme_manager", timeout=60)

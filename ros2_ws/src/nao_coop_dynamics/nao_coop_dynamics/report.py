@@ -220,10 +220,11 @@ def _ranking_table(ranking: list[dict], recommended: dict, paper_choice: int) ->
         if int(entry["paper_number"]) == paper_choice:
             marks.append("the paper's")
         cls = ' class="chosen"' if marks else ""
+        note = " and ".join(marks) + " recommendation" if marks else ""
         rows.append(f"<tr{cls}><td>{rank}</td><td>{_e(scheme_label(entry))}</td><td><code>{_e(entry['run_mask'])}"
                     f"</code></td><td>{_e(' '.join(map(str, _joints(entry))))}</td>"
                     f"<td>{int(entry['peak_violations'])}</td><td>{_e(_number(_float(entry['median_eta'])))}</td>"
-                    f"<td>{criteria} of 4</td><td>{_e(' and '.join(marks) + (' recommendation' if marks else ''))}</td></tr>")
+                    f"<td>{criteria} of 4</td><td>{_e(note)}</td></tr>")
     return ('<div class="scroll"><table id="ranking"><thead><tr><th>rank</th><th>no.</th><th>mask (as run)</th>'
             "<th>actuated joints</th><th>peak-torque violations</th><th>median eta [N\u00b2 m\u00b2 s]</th>"
             "<th>Section 9 criteria met</th><th></th></tr></thead><tbody>" + "".join(rows) + "</tbody></table></div>")
