@@ -46,7 +46,11 @@ def test_verdict_names_the_kind_and_the_nearest_singularity(config, model, index
     record, margins = _analysed(config, model, ROWS[index])
     text = verdict(record, margins)
     kind, margin = nearest(margins)
-    assert f"nearest singularity: {kind} at margin {margin:.2g}" in text
+    if record["kind"] == "regular":
+        assert f"nearest singularity: {kind} at margin {margin:.2g}" in text
+    else:  # every kind at zero margin is named, the nearest among them
+        named = text.split("zero margin: ")[1].split(", ")
+        assert kind in named and all(margins[k] < 1e-6 for k in named)
     first = text.split(":")[0]
     expected = {"regular": "near a singularity" if margin < NEAR else "regular", "serial": "serial singularity of the",
                 "actuation": "actuation singularity", "constraint": "constraint singularity"}[record["kind"]]

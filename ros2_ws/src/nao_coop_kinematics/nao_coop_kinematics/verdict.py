@@ -9,6 +9,8 @@ from .margins import nearest
 
 # Below this margin the verdict says "near" (the kinematics node's default singularity_margin).
 NEAR = 1e-2
+# A margin below this is zero: the configuration is at that singularity.
+AT = 1e-6
 
 _KINDS = {
     "actuation": "actuation singularity: the actuated joints no longer fix the others",
@@ -32,7 +34,8 @@ def verdict(record: dict, margins: dict[str, float], near: float = NEAR) -> str:
 
     Returns:
         The verdict, e.g. ``"regular: the 4 actuated joints (1 2 3 4) control the object's
-        4 degrees of freedom; nearest singularity: serial right arm at margin 0.031"``.
+        4 degrees of freedom; nearest singularity: serial right arm at margin 0.031"``; at a
+        singularity, the kinds whose margin is zero instead of the nearest.
     """
     kind, margin = nearest(margins)
     joints = _joints(record["actuated"])
@@ -47,6 +50,9 @@ def verdict(record: dict, margins: dict[str, float], near: float = NEAR) -> str:
         text += ("; with the motors locked the object can still move (loss of stiffness)" if record["Jp_NGp"] == "!=0"
                  else "; the passive joints can move without moving the object (inner motion)"
                  if record["Jp_NGp"] == "=0" else "")
+    if record["kind"] != "regular":
+        at = [k for k, m in margins.items() if m < AT] or [kind]
+        return f"{text}; zero margin: {', '.join(at)}"
     return f"{text}; nearest singularity: {kind} at margin {margin:.2g} (0 at the singularity, about 1 far from it)"
 
 
