@@ -109,3 +109,21 @@ def test_committed_page_is_up_to_date(results):
     ``nao-coop report docs/study/results --out docs/study/report.html``)."""
     committed = (RESULTS.parent / "report.html").read_text(encoding="utf-8")
     assert committed == build_report(dataclasses.replace(results, source="docs/study/results"))
+
+
+def test_more_runs_sit_beside_the_first(results):
+    other_summary = {**results.summary, "inertia_source": "paper_literal",
+                     "settings": {**results.summary["settings"], "t_final": 2.0}}
+    bands = [dict(b) for b in results.bands]
+    good = next(b for b in bands if b["paper_number"] == 60 and b["mask"] == b["run_mask"])
+    bad = next(b for b in bands if b["paper_number"] == 61 and b["mask"] == b["run_mask"])
+    for label in LABELS:  # the paper's 60 / 61 the other way round in the second run
+        good[label], bad[label] = bad[label], good[label]
+    other = dataclasses.replace(results, summary=other_summary, bands=bands)
+    page = build_report(results, (other,))
+    table = page[page.index('<table id="findings">'):page.index("</table>", page.index('<table id="findings">'))]
+    assert table.count("nao_urdf, t_final 1 s") == 8 and table.count("paper_literal, t_final 2 s") == 8
+    row = next(r for r in table.split("<tr>") if "no. 60 is good" in r)
+    assert row.count('class="verdict"') == 2 and ">opposite<" in row and ">reproduced<" in row
+    # the figures and the ranking are the first run's
+    assert page.count('<g class="col"') == 2 * len(results.bands)

@@ -201,13 +201,37 @@ def _legend(items: list[tuple[str, str]]) -> str:
 
 
 # ------------------------------------------------------------------ tables
-def _findings_table(found: list[Finding]) -> str:
-    rows = "".join(
-        f"<tr><td>{_e(f.claim)}</td><td>{_e(f.paper)}</td><td>{_e(f.ours)}</td>"
-        f'<td><span class="verdict" style="background:{VERDICT_COLOURS[f.verdict]}">{_e(f.verdict)}</span></td></tr>'
-        for f in found)
+def _badge(verdict: str) -> str:
+    return f'<span class="verdict" style="background:{VERDICT_COLOURS[verdict]}">{_e(verdict)}</span>'
+
+
+def _findings_table(runs: list[tuple[str, list[Finding]]]) -> str:
+    """One row per finding; with several runs, each run's figure and verdict under its label."""
+    rows = []
+    for k, first in enumerate(runs[0][1]):
+        if len(runs) == 1:
+            ours, verdicts = _e(first.ours), _badge(first.verdict)
+        else:
+            ours = "".join(f'<div class="run"><b>{_e(label)}:</b> {_e(found[k].ours)}</div>' for label, found in runs)
+            verdicts = "".join(f'<div class="run">{_badge(found[k].verdict)}</div>' for _, found in runs)
+        rows.append(f"<tr><td>{_e(first.claim)}</td><td>{_e(first.paper)}</td><td>{ours}</td><td>{verdicts}</td></tr>")
     return ('<table id="findings"><thead><tr><th>the paper says</th><th>its numbers</th><th>ours</th>'
-            f"<th>verdict</th></tr></thead><tbody>{rows}</tbody></table>")
+            f"<th>verdict</th></tr></thead><tbody>{''.join(rows)}</tbody></table>")
+
+
+def run_label(summary: dict) -> str:
+    """A study run in a few words: inertia source, t_final, trajectories."""
+    settings = summary.get("settings", {})
+    return (f"{summary.get('inertia_source', '?')}, t_final {_number(_float(settings.get('t_final')))} s, "
+            f"{settings.get('trajectories', '?')} trajectories")
+
+
+def run_findings(results: StudyResults) -> list[Finding]:
+    """The paper's findings checked against one run."""
+    settings = results.summary.get("settings", {})
+    labels = band_labels(tuple(settings.get("bands", (0.5, 2.0, 10.0, 100.0))))
+    return findings(results.bands, results.violations, results.summary.get("mirror_pairs") or [], labels,
+                    int(settings.get("trajectories", 0)), results.paper)
 
 
 def _ranking_table(ranking: list[dict], recommended: dict, paper_choice: int) -> str:
@@ -284,6 +308,7 @@ thead th{background:var(--bg);position:sticky;top:0}
 #ranking thead th[data-order=ascending]::after{content:" \\25B2"}
 #ranking thead th[data-order=descending]::after{content:" \\25BC"}
 #findings td:first-child{font-weight:600;width:24%}
+.run + .run{margin-top:4px}
 .verdict{color:#fff;border-radius:10px;padding:1px 9px;font-size:12px;white-space:nowrap}
 .scroll{max-height:440px;overflow:auto;border:1px solid var(--line);border-radius:6px}
 tr.chosen td{background:#ddf4ff;font-weight:600}
@@ -336,11 +361,13 @@ _SCRIPT = """
 """
 
 
-def build_report(results: StudyResults) -> str:
+def build_report(results: StudyResults, others: tuple[StudyResults, ...] = ()) -> str:
     """The report page.
 
     Args:
-        results: a study's results and the paper's findings.
+        results: a study's results and the paper's findings (the figures, ranking and settings).
+        others: more runs (another t_final, inertia source, ...), checked against the paper's
+            findings beside the first.
 
     Returns:
         A complete HTML document with no external resource.
@@ -350,8 +377,8 @@ def build_report(results: StudyResults) -> str:
     edges = tuple(settings.get("bands", (0.5, 2.0, 10.0, 100.0)))
     labels = band_labels(edges)
     trajectories = int(settings.get("trajectories", 0))
-    found = findings(results.bands, results.violations, summary.get("mirror_pairs") or [], labels, trajectories,
-                     results.paper)
+    found = run_findings(results)
+    runs = [(run_label(summary), found)] + [(run_label(o.summary), run_findings(o)) for o in others]
     ranking = summary.get("ranking") or []
     best = summary.get("recommended") or {}
     paper_choice = int(results.paper["recommended"]["number"])
@@ -390,8 +417,9 @@ def build_report(results: StudyResults) -> str:
         figure15_svg(results.violations),
         "<h2>The paper's findings against ours</h2>",
         f'<p class="note">Each claim of Sections 8.2 and 9, with the paper\'s numbers (of '
-        f"{_e(results.paper['trajectories'])} trajectories) and the same quantity from these results.</p>",
-        _findings_table(found),
+        f"{_e(results.paper['trajectories'])} trajectories) and the same quantity from "
+        + ("these results." if not others else f"each of the {len(runs)} runs (the figures: the first).") + "</p>",
+        _findings_table(runs),
         "<h2>Ranking</h2>",
         '<p class="note">By peak-torque violations, then median eta (click a column to sort by it). Highlighted: our '
         "recommended scheme and the paper's (no. " + _e(paper_choice) + ").</p>",

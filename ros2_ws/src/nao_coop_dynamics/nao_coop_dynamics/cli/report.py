@@ -1,4 +1,4 @@
-"""``nao-coop report RESULTS_DIR --out report.html``: the study report page."""
+"""``nao-coop report RESULTS_DIR [MORE_DIR ...] --out report.html``: the study report page."""
 from __future__ import annotations
 
 import argparse
@@ -11,8 +11,10 @@ def run(args: argparse.Namespace) -> int:
     from ..report_io import ResultsError, load_paper_findings, load_results, write_report
 
     try:
-        results = load_results(args.results, load_paper_findings(args.paper))
-        page = build_report(results)
+        paper = load_paper_findings(args.paper)
+        results = load_results(args.results, paper)
+        others = tuple(load_results(directory, paper) for directory in args.more)
+        page = build_report(results, others)
         write_report(args.out, page)
     except ResultsError as error:
         raise UsageError(str(error)) from None
@@ -24,6 +26,8 @@ def register(subparsers) -> None:
     """Add the ``report`` command."""
     report = subparsers.add_parser("report", help="one self-contained HTML page of a study's results")
     report.add_argument("results", metavar="RESULTS_DIR", help="the --out directory of nao-coop study")
+    report.add_argument("more", metavar="MORE_DIR", nargs="*",
+                        help="more runs (other t_final, inertia source): their findings beside the first's")
     report.add_argument("--out", required=True, help="HTML file to write")
     report.add_argument("--paper", help="the paper's findings (default: config/paper_study.yaml)")
     report.set_defaults(run=run)
