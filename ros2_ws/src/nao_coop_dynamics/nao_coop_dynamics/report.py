@@ -210,13 +210,14 @@ def _findings_table(runs: list[tuple[str, list[Finding]]]) -> str:
     rows = []
     for k, first in enumerate(runs[0][1]):
         if len(runs) == 1:
-            ours, verdicts = _e(first.ours), _badge(first.verdict)
-        else:
-            ours = "".join(f'<div class="run"><b>{_e(label)}:</b> {_e(found[k].ours)}</div>' for label, found in runs)
-            verdicts = "".join(f'<div class="run">{_badge(found[k].verdict)}</div>' for _, found in runs)
-        rows.append(f"<tr><td>{_e(first.claim)}</td><td>{_e(first.paper)}</td><td>{ours}</td><td>{verdicts}</td></tr>")
-    return ('<table id="findings"><thead><tr><th>the paper says</th><th>its numbers</th><th>ours</th>'
-            f"<th>verdict</th></tr></thead><tbody>{''.join(rows)}</tbody></table>")
+            cells = f"<td>{_e(first.ours)}</td><td>{_badge(first.verdict)}</td>"
+        else:  # each run's verdict beside its own figure
+            cells = "<td>" + "".join(f'<div class="run">{_badge(found[k].verdict)} <b>{_e(label)}:</b> '
+                                     f"{_e(found[k].ours)}</div>" for label, found in runs) + "</td>"
+        rows.append(f"<tr><td>{_e(first.claim)}</td><td>{_e(first.paper)}</td>{cells}</tr>")
+    head = "<th>ours</th><th>verdict</th>" if len(runs) == 1 else "<th>ours, run by run, with the verdict</th>"
+    return (f'<table id="findings"><thead><tr><th>the paper says</th><th>its numbers</th>{head}</tr></thead>'
+            f"<tbody>{''.join(rows)}</tbody></table>")
 
 
 def run_label(summary: dict) -> str:
