@@ -105,10 +105,12 @@ def test_command_bad_input_is_one_line(tmp_path, capsys, target):
 
 
 def test_committed_page_is_up_to_date(results):
-    """docs/study/report.html is what the builder makes of docs/study/results (regenerate it with
-    ``nao-coop report docs/study/results --out docs/study/report.html``)."""
+    """docs/study/report.html is what the builder makes of the two committed runs (regenerate it
+    with ``nao-coop report docs/study/results docs/study/results_paper_literal --out docs/study/report.html``)."""
     committed = (RESULTS.parent / "report.html").read_text(encoding="utf-8")
-    assert committed == build_report(dataclasses.replace(results, source="docs/study/results"))
+    other = load_results(RESULTS.parent / "results_paper_literal", results.paper)
+    assert committed == build_report(dataclasses.replace(results, source="docs/study/results"),
+                                     (dataclasses.replace(other, source="docs/study/results_paper_literal"),))
 
 
 def test_more_runs_sit_beside_the_first(results):

@@ -17,7 +17,7 @@ from nao_coop_dynamics.report import build_report, scheme_label
 from nao_coop_dynamics.report_io import load_paper_findings, load_results
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-RESULTS = ROOT / "docs" / "study" / "results"  # a committed study run (the one docs/study.md describes)
+RESULTS = ROOT / "docs" / "study" / "results"  # committed study runs (the ones docs/study.md describes)
 SCREENSHOT = ROOT / "docs" / "img" / "report.png"
 
 
@@ -43,9 +43,11 @@ def browser():
 
 @pytest.fixture(scope="module")
 def page_file(tmp_path_factory):
-    results = load_results(RESULTS, load_paper_findings())
+    paper = load_paper_findings()
+    results = load_results(RESULTS, paper)
+    other = load_results(RESULTS.parent / "results_paper_literal", paper)  # a second run beside the findings
     path = tmp_path_factory.mktemp("report") / "report.html"
-    path.write_text(build_report(results), encoding="utf-8")
+    path.write_text(build_report(results, (other,)), encoding="utf-8")
     return path, results
 
 
