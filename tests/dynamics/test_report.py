@@ -83,7 +83,9 @@ def test_text_is_escaped(results):
 
 def _parser():
     parser = dynamics_cli.build_parser()
-    report_command.register(next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)))
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    if "report" not in commands.choices:  # until nao-coop's parser registers it
+        report_command.register(commands)
     return parser
 
 

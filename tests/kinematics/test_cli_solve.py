@@ -18,7 +18,9 @@ from nao_coop_kinematics.schemes import parse_mask
 
 def _run(capsys, *argv):
     parser = cli_main.build_parser()
-    solve_command.register(next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)))
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    if "solve" not in commands.choices:  # until nao-coop's parser registers it
+        solve_command.register(commands)
     code = run(parser, list(argv))
     out, err = capsys.readouterr()
     return code, out, err
