@@ -23,8 +23,10 @@ from nao_coop_kinematics.schemes import SchemeTable
 from nao_coop_kinematics.suite_io import read_suite_parameters
 
 from ..study_config import load_study_config
+from ..tools import commands as tool_commands
 from . import bag_scene as bag_scene_command
 from . import render as render_command
+from . import report as report_command
 
 
 def _study_config(args):
@@ -247,6 +249,8 @@ def build_parser() -> argparse.ArgumentParser:
     bag.set_defaults(run=_cmd_bag)
 
     render_command.register(commands)
+    report_command.register(commands)
+    tool_commands.register(commands)
     return parser
 
 

@@ -21,6 +21,7 @@ from ..schemes import SchemeTable, all_schemes
 from ..singularities import analyze
 from ..summary import format_summary, model_summary
 from . import draw as draw_command
+from . import solve as solve_command
 from . import urdf as urdf_command
 from .support import (ArgumentParser, add_common_options, closed_chain, load, number, parse_angles, parse_scheme, run,
                       warn_ranges)
@@ -186,6 +187,7 @@ def add_commands(commands) -> None:
 
     draw_command.register(commands)
     urdf_command.register(commands)
+    solve_command.register(commands)
 
     singularities = commands.add_parser("singularities", help="the reproduced Table 3")
     singularities.add_argument("--format", choices=["table", "json"], default="table")
