@@ -1,8 +1,8 @@
 """``make demo`` / ``nao-coop demo``: the node suite on the demo trajectory, launch-free.
 
 Starts the recorder, the scheme manager, the kinematics node, the controller and the
-simulated driver as subprocesses (real time, 100 Hz), lets the demo trajectory run,
-switches the scheme mid-run through the service (Table 2 no. 4 -> 41), stops everything
+simulated driver as subprocesses (100 Hz, real time or lock-step), watches them, lets the demo trajectory run,
+switches the scheme mid-run through the service (Table 2 no. 4 -> 41) at 2.5 s of simulated time, stops everything
 with SIGINT, then reads the bag back: tracking error, closure residual, eta per scheme
 segment, switch timing, loop rate and latency, and a PNG of joint positions and torques.
 """
@@ -18,6 +18,8 @@ import subprocess
 import sys
 import time
 
+from nao_coop_kinematics.cli.support import UsageError
+
 REPO_MARKERS = ("config", "ros2_ws")
 
 
@@ -25,10 +27,68 @@ def _executable(install: pathlib.Path, package: str, name: str) -> str:
     return str(install / package / "lib" / package / name)
 
 
-def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: float = 7.5,
-             switch_to: str = "41", out: pathlib.Path | None = None, lockstep: bool = False) -> dict:
+class NodeExited(RuntimeError):
+    """A node of the demo exited (or the run stalled): the message carries its last log lines."""
+
+
+def log_tail(path: pathlib.Path, lines: int = 15) -> str:
+    """The last ``lines`` lines of a node's log, indented, for a failure report."""
+    try:
+        text = path.read_text(errors="replace").rstrip().splitlines()[-lines:]
+    except OSError:
+        return "    (no log)"
+    return "\n".join(f"    {line}" for line in text) or "    (empty log)"
+
+
+def check_out(out: pathlib.Path) -> None:
+    """Refuse at once a bag directory the recorder would refuse after start-up: one that
+    exists and is not empty (or is a file), or one that cannot be created."""
+    if out.exists():
+        if not out.is_dir():
+            raise UsageError(f"--out {out}: exists and is not a directory")
+        if any(out.iterdir()):
+            raise UsageError(f"--out {out}: exists and is not empty (the recorder writes a new bag: give a new "
+                             f"directory)")
+    parent = out.parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        probe = parent / f".{out.name}.write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as error:
+        raise UsageError(f"--out {out}: cannot write to {parent}: {error.strerror or error}") from None
+
+
+def demo_trajectory_end(params: list[pathlib.Path]) -> float:
+    """When the kinematics node's demo trajectory ends [s after its start]: demo_moves x
+    demo_duration from the params files (the last one wins), the node's defaults otherwise."""
+    import yaml
+
+    values = {"demo_moves": 4, "demo_duration": 1.5}
+    for path in params:
+        try:
+            data = yaml.safe_load(path.read_text()) or {}
+        except (OSError, yaml.YAMLError):
+            continue
+        for key in ("/**", "/**/kinematics", "kinematics", "/kinematics"):
+            section = data.get(key) if isinstance(data, dict) else None
+            given = section.get("ros__parameters", {}) if isinstance(section, dict) else {}
+            values.update({k: v for k, v in given.items() if k in values and isinstance(v, (int, float))})
+    return float(values["demo_moves"] * values["demo_duration"])
+
+
+def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: float | None = None,
+             switch_to: str = "41", out: pathlib.Path | None = None, lockstep: bool = False,
+             stall_timeout: float = 60.0) -> dict:
     """Run the suite; ``lockstep`` runs it on simulated time (deterministic steps), as the
-    committed sample bag was recorded."""
+    committed sample bag was recorded.
+
+    Both times are simulated time, read from the joint_states stamps (the driver's clock: the
+    wall clock in real time, ``/clock`` in lock-step), counted from the first state: the switch
+    at ``seconds_before_switch``, the stop at ``total`` (default: the end of the demo trajectory
+    plus 1.5 s at rest). A node that exits stops the run at once (:class:`NodeExited` with its
+    last log lines), as does a simulated clock that stands still for ``stall_timeout`` s.
+    """
     import rclpy
     from rclpy.node import Node
     from sensor_msgs.msg import JointState
@@ -37,8 +97,12 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
 
     install = root / "ros2_ws" / "install"
     params = root / "config" / "suite.yaml"
+    extra_params = os.environ.get("NAO_COOP_EXTRA_PARAMS")  # a second params file, read last (benchmarks)
+    if total is None:
+        total = demo_trajectory_end([params] + ([pathlib.Path(extra_params)] if extra_params else [])) + 1.5
     stamp = datetime.datetime.now().strftime("%Y%m%d_%H%M%S")
     bag = out or root / "bags" / f"demo_{stamp}"
+    check_out(bag)
     logs = bag.parent / f"{bag.name}_logs"
     logs.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
@@ -47,8 +111,6 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
     processes: list[tuple[str, subprocess.Popen]] = []
 
-    extra_params = os.environ.get("NAO_COOP_EXTRA_PARAMS")  # a second params file, read last (benchmarks)
-
     def start(package, name, *args):
         command = [_executable(install, package, name), "--ros-args", "--params-file", str(params), *args]
         if extra_params:
@@ -56,11 +118,39 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
         log = open(logs / f"{name}.log", "w")
         processes.append((name, subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT)))
 
+    def check_nodes() -> None:
+        for name, process in processes:
+            if process.poll() is not None:
+                raise NodeExited(f"the {name} node exited (code {process.returncode}); the last lines of "
+                                 f"{logs / (name + '.log')}:\n{log_tail(logs / (name + '.log'))}")
+
+    clock = {"first": None, "last": None, "wall": time.monotonic()}  # simulated time seen on joint_states
+
+    def on_joint_states(msg) -> None:
+        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        if clock["first"] is None:
+            clock["first"] = t
+        if clock["last"] is None or t > clock["last"]:
+            clock["last"], clock["wall"] = t, time.monotonic()
+
+    def simulated() -> float:
+        return 0.0 if clock["first"] is None else clock["last"] - clock["first"]
+
+    def wait(predicate, timeout, what):
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            check_nodes()
+            if time.monotonic() > deadline:
+                raise NodeExited(f"timed out after {timeout:g} s waiting for {what}")
+            if clock["first"] is not None and time.monotonic() - clock["wall"] > stall_timeout:
+                raise NodeExited(f"simulated time stood still at {simulated():.2f} s for {stall_timeout:g} s; "
+                                 f"the last lines of the driver's log:\n{log_tail(logs / 'sim_driver.log')}")
+            rclpy.spin_once(probe, timeout_sec=0.01)
+
     rclpy.init()
     probe = Node("demo_probe")
-    joints: list = []
-    probe.create_subscription(JointState, "joint_states", joints.append, 100)
-    summary: dict = {"bag": str(bag)}
+    probe.create_subscription(JointState, "joint_states", on_joint_states, 100)
+    summary: dict = {"bag": str(bag), "lockstep": lockstep}
     try:
         sim_time = ["-p", "use_sim_time:=true"] if lockstep else []
         start("nao_coop_dynamics", "recorder", "-p", f"output:={bag}")
@@ -68,24 +158,25 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
         start("nao_coop_dynamics", "controller", *sim_time)
         start("nao_coop_kinematics", "kinematics", *sim_time)
         client = probe.create_client(SetScheme, "scheme_manager/set_scheme")
-        if not client.wait_for_service(timeout_sec=60):
-            raise RuntimeError("the scheme manager did not come up")
-        _wait(probe, lambda: {"controller", "kinematics", "recorder"} <= set(probe.get_node_names()), 60)
+        wait(lambda: client.wait_for_service(timeout_sec=0.05), 60, "the scheme manager's service")
+        wait(lambda: {"controller", "kinematics", "recorder"} <= set(probe.get_node_names()), 60,
+             "the controller, kinematics and recorder nodes")
         # the driver's first step waits for every joint_states subscriber (the recorder too)
         driver = ["-p", "start_subscribers:=5"] + (["-p", "mode:=lockstep"] if lockstep else [])
         start("nao_coop_dynamics", "sim_driver", *driver)
-        _wait(probe, lambda: len(joints) > 0, 60)
-        t_start = time.monotonic()
-        _wait(probe, lambda: time.monotonic() - t_start > seconds_before_switch, 60)
+        wait(lambda: clock["first"] is not None, 60, "the first joint_states")
+        wait(lambda: simulated() >= seconds_before_switch, 600, f"{seconds_before_switch:g} s of simulated time")
         request = SetScheme.Request(scheme=switch_to, activate_asap=True)
         request.timeout.sec = 5
-        sent = time.monotonic()
+        sent, sent_at = time.monotonic(), simulated()
         future = client.call_async(request)
-        _wait(probe, future.done, 30)
+        wait(future.done, 30, "the answer of set_scheme")
         response = future.result()
         summary["switch"] = {"ok": response.ok, "message": response.message,
-                             "round_trip_ms": (time.monotonic() - sent) * 1e3, "to": response.active.mask}
-        _wait(probe, lambda: time.monotonic() - t_start > total, 120)
+                             "round_trip_ms": (time.monotonic() - sent) * 1e3, "to": response.active.mask,
+                             "requested_at_s": sent_at}
+        wait(lambda: simulated() >= total, 600, f"{total:g} s of simulated time")
+        summary["simulated_s"] = simulated()
     finally:
         for name, process in reversed(processes):  # the recorder last
             if process.poll() is None:
@@ -99,16 +190,6 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
     summary["exit_codes"] = {name: process.returncode for name, process in processes}
     summary.update(analyze_bag(bag, root))
     return summary
-
-
-def _wait(node, predicate, timeout):
-    import rclpy
-
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise RuntimeError(f"timed out after {timeout} s")
-        rclpy.spin_once(node, timeout_sec=0.01)
 
 
 def analyze_bag(bag: pathlib.Path, root: pathlib.Path) -> dict:
@@ -164,10 +245,13 @@ def plot_run(messages, path: pathlib.Path) -> None:
 
 def format_summary(summary: dict) -> str:
     run = summary["run"]
-    lines = [f"demo: bag {summary['bag']}"]
+    lines = [f"demo: bag {summary['bag']}"
+             + (f" ({'lock-step, ' if summary.get('lockstep') else ''}{summary['simulated_s']:.2f} s of simulated time)"
+                if "simulated_s" in summary else "")]
     if "switch" in summary:
         s = summary["switch"]
-        lines.append(f"  switch to {s['to']}: {'ok' if s['ok'] else 'REFUSED'} in {s['round_trip_ms']:.0f} ms "
+        at = f" at {s['requested_at_s']:.2f} s" if "requested_at_s" in s else ""
+        lines.append(f"  switch to {s['to']}{at}: {'ok' if s['ok'] else 'REFUSED'} in {s['round_trip_ms']:.0f} ms "
                      f"(service round trip) - {s['message']}")
     for item in run["switches"]:
         lines.append(f"  driver applied {item['mask']} {item['announced_to_applied_ms']:.1f} ms after it was announced")
@@ -185,13 +269,18 @@ def format_summary(summary: dict) -> str:
 
 
 def main(lockstep: bool = False, out: str | None = None) -> int:
+    """``nao-coop demo``: bad input (no repository, a bag directory that cannot be used) is a
+    :class:`UsageError` before anything starts; a node that exits stops the run (exit 1)."""
     root = pathlib.Path(os.environ.get("NAO_COOP_ROOT", pathlib.Path.cwd()))
     if not all((root / marker).exists() for marker in REPO_MARKERS):
-        print(f"demo: run from the repository (or set NAO_COOP_ROOT); {root} has no config/ and ros2_ws/",
-              file=sys.stderr)
-        return 2
-    summary = run_demo(root, out=pathlib.Path(out) if out else None, lockstep=lockstep, total=2.5 if lockstep else 7.5,
-                       seconds_before_switch=1.0 if lockstep else 2.5)
+        raise UsageError(f"demo: run from the repository (or set NAO_COOP_ROOT); {root} has no config/ and ros2_ws/")
+    if out is not None:
+        check_out(pathlib.Path(out))
+    try:
+        summary = run_demo(root, out=pathlib.Path(out) if out else None, lockstep=lockstep)
+    except NodeExited as error:
+        print(f"nao-coop: demo stopped: {error}", file=sys.stderr)
+        return 1
     print(format_summary(summary))
     path = pathlib.Path(summary["bag"]).parent / f"{pathlib.Path(summary['bag']).name}_summary.json"
     path.write_text(json.dumps(summary, indent=1, default=str))

@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 from nao_coop_kinematics.cli import main as kinematics_cli
-from nao_coop_kinematics.cli.support import UsageError, load, number, parse_scheme, run
+from nao_coop_kinematics.cli.support import UsageError, load, number, parse_scheme, run, text_file
 from nao_coop_kinematics.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.inertia import pinocchio_to_table5
 from nao_coop_kinematics.schemes import SchemeTable
@@ -157,19 +157,23 @@ def _cmd_demo(args) -> int:
 
 
 def _suite_parameters(path: str | None) -> dict:
-    """Node parameters from a suite params file: the shared /** ones and the controller's."""
-    import yaml
-
+    """The controller's parameters from a suite params file (default config/suite.yaml), checked."""
     from nao_coop_kinematics.config_io import config_dir
 
-    file = pathlib.Path(path) if path else config_dir() / "suite.yaml"
-    try:
-        data = yaml.safe_load(file.read_text())
-    except (OSError, yaml.YAMLError) as error:
-        raise UsageError(f"cannot read {file}: {error}") from None
-    shared = (data.get("/**") or {}).get("ros__parameters", {})
-    controller = (data.get("/**/controller") or data.get("controller") or {}).get("ros__parameters", {})
-    return {**shared, **controller}
+    from .suite_params import read_suite_parameters
+
+    return read_suite_parameters(pathlib.Path(path) if path else config_dir() / "suite.yaml")
+
+
+def bag_directory(text: str) -> str:
+    """An argparse ``type``: an existing directory (a rosbag2 bag is one)."""
+    path = pathlib.Path(text)
+    if not path.exists():
+        raise argparse.ArgumentTypeError(f"{text}: no such bag directory")
+    if not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text}: not a bag (a rosbag2 bag is a directory with metadata.yaml "
+                                         f"and an .mcap file)")
+    return text
 
 
 def _cmd_bag(args) -> int:
@@ -194,17 +198,27 @@ def _cmd_bag(args) -> int:
         print(f"{args.bag}: {contents.messages} messages on {len(contents.counts)} topics; metadata.yaml agrees; "
               f"every message decodes (rclpy) and rosbags reads it")
         return 0
+    from nao_coop_kinematics.schemes import SchemeError
+
     from ..bags.analysis import recompute_torques
     from ..clidm import ClosedLoopDynamics
     from ..suite import grasped_suite_model, load_suite
 
     params = _suite_parameters(args.params_file)
     config, table = load_suite()
-    model, _ = grasped_suite_model(config, params.get("grasp_nao"), params.get("object_mass", 0.2),
-                                   params.get("object_sides", [0.1, 0.05, 0.05]))
-    result = recompute_torques(list(read_messages(args.bag)), config, table, ClosedLoopDynamics(model),
-                               float(params.get("kp", 400.0)), float(params.get("kd", 40.0)),
-                               str(params.get("initial_scheme", "4")), float(params.get("reference_tolerance", 0.006)))
+    try:
+        table.parse(params["initial_scheme"], config.joint_names)
+    except SchemeError as error:
+        raise UsageError(f"{args.params_file or 'config/suite.yaml'}: initial_scheme: {error}") from None
+    model, _ = grasped_suite_model(config, params["grasp_nao"], params["object_mass"], params["object_sides"])
+    try:
+        messages = list(read_messages(args.bag))
+        result = recompute_torques(messages, config, table, ClosedLoopDynamics(model), params["kp"], params["kd"],
+                                   params["initial_scheme"], params["reference_tolerance"])
+    except (BagFormatError, SchemeError) as error:
+        raise UsageError(f"{args.bag}: {error}" if str(args.bag) not in str(error) else str(error)) from None
+    except (KeyError, ValueError, TypeError, AttributeError) as error:  # a bag of other topics or fields
+        raise UsageError(f"{args.bag}: not a recording of the suite ({type(error).__name__}: {error})") from None
     print(f"{args.bag}: {result.compared} commands recomputed from the recorded joint_states and reference "
           f"({result.skipped} without their inputs in the bag); largest difference {result.max_abs_difference:.3e} N m")
     if result.compared == 0 or result.max_abs_difference > args.tolerance:
@@ -215,7 +229,8 @@ def _cmd_bag(args) -> int:
 
 
 # documented caps of the numeric options (a larger run is a typo, or a job for a cluster)
-MAX_TRAJECTORIES, MAX_SAMPLES, MAX_T_FINAL = 100_000, 100_000, 3600.0
+# (one trajectory of 10000 samples: about 20 s and 8 MB of JSON on a busy 2-core machine)
+MAX_TRAJECTORIES, MAX_SAMPLES, MAX_T_FINAL = 100_000, 10_000, 3600.0
 SEED = number(0, 2**32 - 1, integer=True, what="seed")
 SAMPLES = number(3, MAX_SAMPLES, integer=True, what="samples")
 T_FINAL = number(1e-3, MAX_T_FINAL, what="t_final [s]")
@@ -223,7 +238,7 @@ T_FINAL = number(1e-3, MAX_T_FINAL, what="t_final [s]")
 
 def build_parser() -> argparse.ArgumentParser:
     parser, commands = kinematics_cli.new_parser()
-    parser.add_argument("--study-config", help="study YAML (default: config/study.yaml)")
+    parser.add_argument("--study-config", type=text_file("study YAML"), help="study YAML (default: config/study.yaml)")
     kinematics_cli.add_commands(commands)
 
     study = commands.add_parser("study", help="power loss and torque limits of every scheme (Fig. 14-15)")
@@ -252,8 +267,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     bag = commands.add_parser("bag", help="check a recorded bag, or recompute its torques")
     bag.add_argument("action", choices=["verify", "info", "recompute", "repair"])
-    bag.add_argument("bag", help="the rosbag2 directory")
-    bag.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
+    bag.add_argument("bag", type=bag_directory, help="the rosbag2 directory")
+    bag.add_argument("--params-file", type=text_file("ROS 2 parameters YAML"), help="suite parameters the run used (default: config/suite.yaml)")
     bag.add_argument("--tolerance", type=number(0.0, 1e6, what="tolerance [N m]"), default=1e-9, help="recompute: largest accepted difference [N m]")
     bag.set_defaults(run=_cmd_bag)
     return parser

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import pathlib
 import sys
 from typing import Callable, Sequence
 
@@ -63,6 +64,38 @@ def number(low: float = -math.inf, high: float = math.inf, integer: bool = False
 
     convert.__name__ = "integer" if integer else "number"  # argparse names the type in its message
     return convert
+
+
+def text_file(what: str) -> Callable[[str], str]:
+    """An argparse ``type``: a readable UTF-8 text file (a config or parameters YAML).
+
+    Args:
+        what: how the error names the file ("robot YAML").
+
+    Returns:
+        The converter, returning the path unchanged or raising argparse.ArgumentTypeError.
+    """
+    def convert(text: str) -> str:
+        path = pathlib.Path(text)
+        if not path.exists():
+            raise argparse.ArgumentTypeError(f"{text}: no such file ({what})")
+        if not path.is_file():
+            raise argparse.ArgumentTypeError(f"{text}: not a file ({what})")
+        try:
+            path.read_bytes().decode("utf-8")
+        except OSError as error:
+            raise argparse.ArgumentTypeError(f"{text}: cannot read: {error.strerror or error}") from None
+        except UnicodeDecodeError:
+            raise argparse.ArgumentTypeError(f"{text}: not a text file ({what})") from None
+        return text
+
+    convert.__name__ = "file"
+    return convert
+
+
+def one_line(text: object) -> str:
+    """A message on one line (YAML and LAPACK errors span several)."""
+    return " ".join(str(text).split())
 
 
 def _show(bound: float) -> str:
@@ -128,10 +161,20 @@ def closed_chain(model, q: np.ndarray, grasp: np.ndarray | None) -> ClosedChain:
 
 def add_common_options(parser: argparse.ArgumentParser) -> None:
     """The options every ``nao-coop`` command takes."""
-    parser.add_argument("--config", help="robot YAML (default: config/nao_t14.yaml)")
+    parser.add_argument("--config", type=text_file("robot YAML"), help="robot YAML (default: config/nao_t14.yaml)")
     parser.add_argument("--inertia-source", choices=["nao_urdf", "paper_literal"],
                         help="override the config's inertia_source")
     parser.add_argument("--debug", action="store_true", help="show the traceback of a failure")
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe: send what is left in stdout's buffer to /dev/null, so that the
+    interpreter's last flush does not report the pipe again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (AttributeError, OSError, ValueError):  # stdout is not a file (tests, an embedding)
+        pass
 
 
 def run(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
@@ -145,15 +188,14 @@ def run(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
         return code
     except BrokenPipeError:
         # the reader left (``| head``): the Unix way is to stop quietly
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
+        _quiet_stdout()
         return EXIT_BROKEN_PIPE
     except KeyboardInterrupt:
         return 130
     except (ConfigError, UsageError, SchemeError) as error:
         if debug:
             raise
-        print(f"nao-coop: {error}", file=sys.stderr)
+        _report(one_line(error))
         return EXIT_BAD_INPUT
     except SystemExit as exit_:  # argparse's --help, or a command's own exit
         return exit_.code if isinstance(exit_.code, int) else 0
@@ -161,11 +203,19 @@ def run(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
         if debug:
             raise
         where = f" {error.filename}" if error.filename else ""
-        print(f"nao-coop: cannot access{where}: {error.strerror or error}", file=sys.stderr)
+        _report(f"cannot access{where}: {one_line(error.strerror or error)}")
         return EXIT_FAILURE
     except Exception as error:  # a failure of ours: one line, the traceback on --debug
         if debug:
             raise
-        print(f"nao-coop: internal error: {type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}"
-              f" (run with --debug for the traceback)", file=sys.stderr)
+        text = str(error).splitlines()[0] if str(error) else ""
+        _report(f"internal error: {type(error).__name__}: {text} (run with --debug for the traceback)")
         return EXIT_FAILURE
+
+
+def _report(line: str) -> None:
+    try:
+        print(f"nao-coop: {line}", file=sys.stderr)
+        sys.stderr.flush()
+    except (BrokenPipeError, OSError, ValueError):  # stderr closed too: nothing left to tell
+        pass
