@@ -177,21 +177,30 @@ def bag_directory(text: str) -> str:
 
 
 def _cmd_bag(args) -> int:
-    from ..bags.reader import BagFormatError, read_messages, verify
+    import struct
+
+    from ..bags.reader import BagFormatError
+
+    # recompute: the parameters file is checked first (it is cheap, the bag is not)
+    params = _suite_parameters(args.params_file) if args.action == "recompute" else {}
+    try:
+        return _bag_action(args, params)
+    except BagFormatError as error:
+        raise UsageError(str(error) if str(args.bag) in str(error) else f"{args.bag}: {error}") from None
+    except struct.error as error:  # the MCAP reader on a file cut inside a record header
+        raise UsageError(f"{args.bag}: unreadable or truncated MCAP ({error})") from None
+
+
+def _bag_action(args, params: dict) -> int:
+    from ..bags.reader import read_messages, verify
 
     if args.action == "repair":
         from ..bags.repair import repair
 
-        try:
-            result = repair(args.bag)
-        except BagFormatError as error:
-            raise UsageError(str(error)) from None
+        result = repair(args.bag)
         print(f"{args.bag}: rebuilt with {result['messages']} messages on {result['topics']} topics"
               + (" (the file was cut: its last, incomplete record dropped)" if result["file_was_cut"] else ""))
-    try:
-        contents = verify(args.bag)
-    except BagFormatError as error:
-        raise UsageError(str(error)) from None
+    contents = verify(args.bag)
     if args.action in ("verify", "info", "repair"):
         for topic in sorted(contents.counts):
             print(f"{topic:32s} {contents.types[topic]:40s} {contents.counts[topic]:7d}")
@@ -204,7 +213,6 @@ def _cmd_bag(args) -> int:
     from ..clidm import ClosedLoopDynamics
     from ..suite import grasped_suite_model, load_suite
 
-    params = _suite_parameters(args.params_file)
     config, table = load_suite()
     try:
         table.parse(params["initial_scheme"], config.joint_names)
@@ -215,9 +223,11 @@ def _cmd_bag(args) -> int:
         messages = list(read_messages(args.bag))
         result = recompute_torques(messages, config, table, ClosedLoopDynamics(model), params["kp"], params["kd"],
                                    params["initial_scheme"], params["reference_tolerance"])
-    except (BagFormatError, SchemeError) as error:
-        raise UsageError(f"{args.bag}: {error}" if str(args.bag) not in str(error) else str(error)) from None
+    except SchemeError as error:
+        raise UsageError(f"{args.bag}: {error}") from None
     except (KeyError, ValueError, TypeError, AttributeError) as error:  # a bag of other topics or fields
+        if type(error).__name__ == "BagFormatError":
+            raise
         raise UsageError(f"{args.bag}: not a recording of the suite ({type(error).__name__}: {error})") from None
     print(f"{args.bag}: {result.compared} commands recomputed from the recorded joint_states and reference "
           f"({result.skipped} without their inputs in the bag); largest difference {result.max_abs_difference:.3e} N m")
