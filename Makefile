@@ -3,11 +3,12 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 PYTEST_ARGS ?=
 
-.PHONY: help setup build test demo bench soak freeze clean
+.PHONY: help setup build test fuzz demo bench soak freeze clean
 
 help:
 	@echo "make setup   install everything (.venv, ROS 2 wheels, colcon build)"
 	@echo "make test    run the whole test suite"
+	@echo "make fuzz    the CLI generator with many more cases (NAO_COOP_FUZZ_EXAMPLES, default 20000)"
 	@echo "make demo    the main job"
 	@echo "make bench   run the benchmarks (print and write JSON to bench/results/)"
 	@echo "make soak    the 10-minute soak of the whole suite (bench/bench_soak.py)"
@@ -23,6 +24,12 @@ build:
 
 test: build
 	@source setup.bash && python -m pytest tests $(PYTEST_ARGS)
+
+# The generator over the command line (tests/reliability/test_cli_generator.py), with more cases
+# than the 2000 of make test; it prints how many it ran.
+fuzz: build
+	@source setup.bash && NAO_COOP_FUZZ_EXAMPLES=$${NAO_COOP_FUZZ_EXAMPLES:-20000} \
+	    python -m pytest -s -q -p no:cacheprovider tests/reliability/test_cli_generator.py -k generated $(PYTEST_ARGS)
 
 demo:
 	@source setup.bash && tools/demo.sh

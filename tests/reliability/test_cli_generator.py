@@ -403,7 +403,7 @@ def test_a_closed_pipe_is_quiet(command):
 @pytest.mark.parametrize("command, code, fragment", [
     ("nao-coop summary > /dev/full", 1, "No space left on device"),
     ("nao-coop summary >&-", 1, "nao-coop: "),
-    ("NAO_COOP_CONFIG=/nonexistent nao-coop summary", 2, "NAO_COOP_CONFIG"),
+    ("NAO_COOP_CONFIG=/nonexistent nao-coop summary", 2, "/nonexistent/nao_t14.yaml"),
     ("nao-coop study --trajectories 1 --out /proc/nao_coop_study", 2, "cannot write to /proc/nao_coop_study"),
 ])
 def test_environment_failures_are_one_line(command, code, fragment):

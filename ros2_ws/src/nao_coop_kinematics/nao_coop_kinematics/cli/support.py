@@ -12,6 +12,7 @@ import argparse
 import math
 import os
 import pathlib
+import re
 import sys
 from typing import Callable, Sequence
 
@@ -31,8 +32,18 @@ class UsageError(Exception):
     """Bad input from the user: reported in one line, exit code 2."""
 
 
+# what argparse takes for a negative number, not an option: it knows only -1 and -.5, so that
+# ``--q -1e-3 ...`` or ``--seed -inf`` would be "unrecognized arguments" instead of a value
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+
+
 class ArgumentParser(argparse.ArgumentParser):
-    """argparse with its errors as :class:`UsageError` (one line, exit 2, no usage dump)."""
+    """argparse with its errors as :class:`UsageError` (one line, exit 2, no usage dump), and
+    negative numbers in any notation taken as values."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER  # argparse's own hook for this (3.11-3.13)
 
     def error(self, message: str):
         raise UsageError(message)

@@ -1,0 +1,38 @@
+"""``nao-coop demo`` (make demo): timed by simulated time, and stopped at once by a node that exits."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+
+from conftest import REPO
+
+
+def demo(tmp_path, *args, extra_params: str | None = None) -> subprocess.CompletedProcess:
+    env = dict(os.environ, NAO_COOP_ROOT=str(REPO))
+    if extra_params is not None:
+        params = tmp_path / "extra.yaml"
+        params.write_text(extra_params)
+        env["NAO_COOP_EXTRA_PARAMS"] = str(params)
+    return subprocess.run(["nao-coop", "demo", "--out", str(tmp_path / "bag"), *args], capture_output=True,
+                          text=True, env=env, cwd=REPO, timeout=600)
+
+
+def test_lockstep_demo_switches_and_stops_on_simulated_time(tmp_path):
+    result = demo(tmp_path, "--lockstep")
+    assert result.returncode == 0, result.stdout + result.stderr
+    summary = json.loads((tmp_path / "bag_summary.json").read_text())
+    # the switch is requested once 2.5 s of simulated time have passed, at the first state after
+    assert summary["switch"]["ok"] and 2.5 <= summary["switch"]["requested_at_s"] < 2.5 + 0.05
+    # the run covers the whole demo trajectory (4 moves of 1.5 s, config/suite.yaml) and 1.5 s at rest
+    assert summary["simulated_s"] >= 7.5 and summary["run"]["duration_s"] >= 7.0
+    assert all(code == 0 for code in summary["exit_codes"].values()), summary["exit_codes"]
+    assert "switch to 10100-10001 at 2.5" in result.stdout and "lock-step" in result.stdout
+
+
+def test_a_node_that_exits_stops_the_demo_with_its_log(tmp_path):
+    # the controller refuses a gain out of its declared range and exits at start-up
+    result = demo(tmp_path, extra_params="/**/controller:\n  ros__parameters:\n    kp: -5.0\n")
+    assert result.returncode == 1
+    assert "demo stopped: the controller node exited (code 2)" in result.stderr, result.stderr
+    assert "kp" in result.stderr and "timed out" not in result.stderr and "Traceback" not in result.stderr
