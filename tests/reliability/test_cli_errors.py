@@ -82,7 +82,8 @@ def test_recompute_checks_its_parameters_file(files, name, fragment):
 
 
 def test_recompute_with_the_suite_parameters_agrees_with_the_recording():
-    code, out, err = run_cli(["bag", "recompute", str(SAMPLE_BAG), "--params-file", str(REPO / "config" / "suite.yaml")])
+    suite = REPO / "config" / "suite.yaml"
+    code, out, err = run_cli(["bag", "recompute", str(SAMPLE_BAG), "--params-file", str(suite)])
     assert code == 0 and "largest difference 0.000e+00" in out, err
 
 
@@ -174,3 +175,11 @@ def test_demo_outside_the_repository_says_where_to_run(monkeypatch, tmp_path):
 def test_a_closed_pipe_in_process_is_quiet():
     code, _, err = run_cli(["singularities", "--format", "json"], closed_pipe=True)
     assert code == 141 and err == ""
+
+
+def test_angles_outside_nao_ranges_are_analysed_with_a_warning():
+    q = ["0"] * 10  # MDH zero: RShoulderRoll at -pi/2, below NAO's -1.326
+    code, out, err = run_cli(["analyze", "--scheme", "41", "--q", *q])
+    warnings = [line for line in err.splitlines() if line.startswith("nao-coop: warning: --q: ")]
+    assert code == 0 and "RShoulderRoll = -1.571 rad is outside NAO's range" in err and len(warnings) >= 1
+    assert failure_lines(err) == []

@@ -41,6 +41,8 @@ def _cmd_study(args) -> int:
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     table = SchemeTable(load_table2())
     study = _study_config(args)
+    if not args.out.strip():
+        raise UsageError("--out: an empty path (give the directory for the results)")
     out = pathlib.Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -256,9 +258,12 @@ def build_parser() -> argparse.ArgumentParser:
                        default=300, help=f"random trajectories (default 300, at most {MAX_TRAJECTORIES})")
     study.add_argument("--seed", type=SEED, default=0)
     study.add_argument("--schemes", choices=["admissible", "paper64", "all"], default="admissible")
-    study.add_argument("--samples", type=SAMPLES, help=f"samples per trajectory (default: config/study.yaml; 3 to {MAX_SAMPLES})")
-    study.add_argument("--t-final", type=T_FINAL, help=f"duration of a trajectory, s (default: config/study.yaml; at most {MAX_T_FINAL:g})")
-    study.add_argument("--workers", type=number(1, 256, integer=True, what="workers"), help="processes (default: all cores)")
+    study.add_argument("--samples", type=SAMPLES,
+                       help=f"samples per trajectory (default: config/study.yaml; 3 to {MAX_SAMPLES})")
+    study.add_argument("--t-final", type=T_FINAL,
+                       help=f"duration of a trajectory, s (default: config/study.yaml; at most {MAX_T_FINAL:g})")
+    study.add_argument("--workers", type=number(1, 256, integer=True, what="workers"),
+                       help="processes (default: all cores, at most 256)")
     study.add_argument("--out", required=True, help="directory for the results")
     study.set_defaults(run=_cmd_study)
 
@@ -278,8 +283,10 @@ def build_parser() -> argparse.ArgumentParser:
     bag = commands.add_parser("bag", help="check a recorded bag, or recompute its torques")
     bag.add_argument("action", choices=["verify", "info", "recompute", "repair"])
     bag.add_argument("bag", type=bag_directory, help="the rosbag2 directory")
-    bag.add_argument("--params-file", type=text_file("ROS 2 parameters YAML"), help="suite parameters the run used (default: config/suite.yaml)")
-    bag.add_argument("--tolerance", type=number(0.0, 1e6, what="tolerance [N m]"), default=1e-9, help="recompute: largest accepted difference [N m]")
+    bag.add_argument("--params-file", type=text_file("ROS 2 parameters YAML"),
+                     help="suite parameters the run used (default: config/suite.yaml)")
+    bag.add_argument("--tolerance", type=number(0.0, 1e6, what="tolerance [N m]"), default=1e-9,
+                     help="recompute: largest accepted difference [N m] (0 to 1e6)")
     bag.set_defaults(run=_cmd_bag)
     return parser
 

@@ -74,7 +74,8 @@ def _cmd_schemes(args) -> int:
         return 0
     print(f"{'no.':>4}  mask         actuated       adm  coop  min_sigma  reason")
     for r in records:
-        print(f"{r['paper_number']:4d}  {r['mask']}  {str(r['actuated']):13s}  {'yes' if r['admissible'] else 'no ':3s}  "
+        print(f"{r['paper_number']:4d}  {r['mask']}  {str(r['actuated']):13s}  "
+              f"{'yes' if r['admissible'] else 'no ':3s}  "
               f"{'yes' if r['cooperative'] else 'no ':4s}  {r['min_sigma']:9.3g}  {r['reason'] or ''}")
     totals = census_totals(records, args.samples)
     print(f"\n{totals['schemes']} schemes{' (one per mirror pair, Table 2)' if args.distinct else ''}: "
@@ -204,21 +205,21 @@ def add_commands(commands) -> None:
     schemes.add_argument("--seed", type=number(0, 2**32 - 1, integer=True, what="seed"), default=0)
     schemes.set_defaults(run=_cmd_schemes)
 
-    for name, run, help_text in (("analyze", _cmd_analyze, "status of a scheme at a configuration"),
-                                 ("draw", _cmd_draw, "a 3-D PNG of the arms at a configuration")):
+    for name, command, help_text in (("analyze", _cmd_analyze, "status of a scheme at a configuration"),
+                                     ("draw", _cmd_draw, "a 3-D picture of the arms at a configuration")):
         sub = commands.add_parser(name, help=help_text)
         if name == "analyze":
             sub.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")
             sub.add_argument("--format", choices=["table", "json"], default="table")
         else:
-            sub.add_argument("--out", required=True, help="PNG file to write")
+            sub.add_argument("--out", required=True, help=f"picture to write ({', '.join(PICTURE_FORMATS)})")
             sub.add_argument("--title", default="")
         sub.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
         sub.add_argument("--grasp", nargs="+", metavar="G",
                          help="the grasp configuration defining the object (default: q itself)")
         sub.add_argument("--angles", choices=["mdh", "nao"], default="mdh",
                          help="MDH angles of Table 1 (default) or NAO's joint angles")
-        sub.set_defaults(run=run)
+        sub.set_defaults(run=command)
 
     singularities = commands.add_parser("singularities", help="the reproduced Table 3")
     singularities.add_argument("--format", choices=["table", "json"], default="table")

@@ -143,7 +143,8 @@ def range_warnings(config: RobotConfig, q: np.ndarray, what: str) -> list[str]:
     low, high = config.to_nao(config.lower_mdh), config.to_nao(config.upper_mdh)
     low, high = np.minimum(low, high), np.maximum(low, high)
     return [f"warning: {what}: {config.joint_names[j]} = {q_nao[j]:.3f} rad is outside NAO's range "
-            f"[{low[j]:.3f}, {high[j]:.3f}]" for j in range(N_JOINTS) if not low[j] - 1e-9 <= q_nao[j] <= high[j] + 1e-9]
+            f"[{low[j]:.3f}, {high[j]:.3f}]" for j in range(N_JOINTS)
+            if not low[j] - 1e-9 <= q_nao[j] <= high[j] + 1e-9]
 
 
 def warn_ranges(config: RobotConfig, q: np.ndarray | None, what: str) -> None:
