@@ -16,11 +16,10 @@ import time
 import numpy as np
 
 from nao_coop_kinematics.cli import main as kinematics_cli
-from nao_coop_kinematics.cli.support import UsageError, load, number, parse_scheme, run
+from nao_coop_kinematics.cli.support import UsageError, load, number, parse_scheme, run, text_file
 from nao_coop_kinematics.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.inertia import pinocchio_to_table5
 from nao_coop_kinematics.schemes import SchemeTable
-from nao_coop_kinematics.suite_io import read_suite_parameters
 
 from ..study_config import load_study_config
 from ..tools import commands as tool_commands
@@ -46,6 +45,8 @@ def _cmd_study(args) -> int:
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     table = SchemeTable(load_table2())
     study = _study_config(args)
+    if not args.out.strip():
+        raise UsageError("--out: an empty path (give the directory for the results)")
     out = pathlib.Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -161,40 +162,81 @@ def _cmd_demo(args) -> int:
     return demo_main(lockstep=args.lockstep, out=args.out)
 
 
+def _suite_parameters(path: str | None) -> dict:
+    """The controller's parameters from a suite params file (default config/suite.yaml), checked."""
+    from nao_coop_kinematics.config_io import config_dir
+
+    from .suite_params import read_suite_parameters
+
+    return read_suite_parameters(pathlib.Path(path) if path else config_dir() / "suite.yaml")
+
+
+def bag_directory(text: str) -> str:
+    """An argparse ``type``: an existing directory (a rosbag2 bag is one)."""
+    path = pathlib.Path(text)
+    if not path.exists():
+        raise argparse.ArgumentTypeError(f"{text}: no such bag directory")
+    if not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text}: not a bag (a rosbag2 bag is a directory with metadata.yaml "
+                                         f"and an .mcap file)")
+    return text
+
+
 def _cmd_bag(args) -> int:
-    from ..bags.reader import BagFormatError, read_messages, verify
+    import struct
+
+    from ..bags.reader import BagFormatError
+
+    # recompute: the parameters file is checked first (it is cheap, the bag is not)
+    params = _suite_parameters(args.params_file) if args.action == "recompute" else {}
+    try:
+        return _bag_action(args, params)
+    except BagFormatError as error:
+        raise UsageError(str(error) if str(args.bag) in str(error) else f"{args.bag}: {error}") from None
+    except struct.error as error:  # the MCAP reader on a file cut inside a record header
+        raise UsageError(f"{args.bag}: unreadable or truncated MCAP ({error})") from None
+
+
+def _bag_action(args, params: dict) -> int:
+    from ..bags.reader import read_messages, verify
 
     if args.action == "scene":
         return bag_scene_command.run(args)
     if args.action == "repair":
         from ..bags.repair import repair
 
-        try:
-            result = repair(args.bag)
-        except BagFormatError as error:
-            raise UsageError(str(error)) from None
+        result = repair(args.bag)
         print(f"{args.bag}: rebuilt with {result['messages']} messages on {result['topics']} topics"
               + (" (the file was cut: its last, incomplete record dropped)" if result["file_was_cut"] else ""))
-    try:
-        contents = verify(args.bag)
-    except BagFormatError as error:
-        raise UsageError(str(error)) from None
+    contents = verify(args.bag)
     if args.action in ("verify", "info", "repair"):
         for topic in sorted(contents.counts):
             print(f"{topic:32s} {contents.types[topic]:40s} {contents.counts[topic]:7d}")
         print(f"{args.bag}: {contents.messages} messages on {len(contents.counts)} topics; metadata.yaml agrees; "
               f"every message decodes (rclpy) and rosbags reads it")
         return 0
+    from nao_coop_kinematics.schemes import SchemeError
+
     from ..bags.analysis import recompute_torques
     from ..suite import load_suite, suite_dynamics
 
-    params = read_suite_parameters(args.params_file, "controller")
     config, table = load_suite()
-    dynamics = suite_dynamics(config, params.get("grasp_nao"), params.get("object_mass", 0.2),
-                              params.get("object_sides", [0.1, 0.05, 0.05]), bool(params.get("model_armature", True)))
-    result = recompute_torques(list(read_messages(args.bag)), config, table, dynamics,
-                               float(params.get("kp", 400.0)), float(params.get("kd", 40.0)),
-                               str(params.get("initial_scheme", "4")), float(params.get("reference_tolerance", 0.006)))
+    try:
+        table.parse(params["initial_scheme"], config.joint_names)
+    except SchemeError as error:
+        raise UsageError(f"{args.params_file or 'config/suite.yaml'}: initial_scheme: {error}") from None
+    dynamics = suite_dynamics(config, params["grasp_nao"], params["object_mass"], params["object_sides"],
+                              params["model_armature"])
+    try:
+        messages = list(read_messages(args.bag))
+        result = recompute_torques(messages, config, table, dynamics, params["kp"], params["kd"],
+                                   params["initial_scheme"], params["reference_tolerance"])
+    except SchemeError as error:
+        raise UsageError(f"{args.bag}: {error}") from None
+    except (KeyError, ValueError, TypeError, AttributeError) as error:  # a bag of other topics or fields
+        if type(error).__name__ == "BagFormatError":
+            raise
+        raise UsageError(f"{args.bag}: not a recording of the suite ({type(error).__name__}: {error})") from None
     print(f"{args.bag}: {result.compared} commands recomputed from the recorded joint_states and reference "
           f"({result.skipped} without their inputs in the bag); largest difference {result.max_abs_difference:.3e} N m")
     if result.compared == 0 or result.max_abs_difference > args.tolerance:
@@ -205,7 +247,8 @@ def _cmd_bag(args) -> int:
 
 
 # documented caps of the numeric options (a larger run is a typo, or a job for a cluster)
-MAX_TRAJECTORIES, MAX_SAMPLES, MAX_T_FINAL = 100_000, 100_000, 3600.0
+# (one trajectory of 10000 samples: about 20 s and 8 MB of JSON on a busy 2-core machine)
+MAX_TRAJECTORIES, MAX_SAMPLES, MAX_T_FINAL = 100_000, 10_000, 3600.0
 SEED = number(0, 2**32 - 1, integer=True, what="seed")
 SAMPLES = number(3, MAX_SAMPLES, integer=True, what="samples")
 T_FINAL = number(1e-3, MAX_T_FINAL, what="t_final [s]")
@@ -213,7 +256,7 @@ T_FINAL = number(1e-3, MAX_T_FINAL, what="t_final [s]")
 
 def build_parser() -> argparse.ArgumentParser:
     parser, commands = kinematics_cli.new_parser()
-    parser.add_argument("--study-config", help="study YAML (default: config/study.yaml)")
+    parser.add_argument("--study-config", type=text_file("study YAML"), help="study YAML (default: config/study.yaml)")
     kinematics_cli.add_commands(commands)
 
     study = commands.add_parser("study", help="power loss and torque limits of every scheme (Fig. 14-15)")
@@ -221,9 +264,12 @@ def build_parser() -> argparse.ArgumentParser:
                        default=300, help=f"random trajectories (default 300, at most {MAX_TRAJECTORIES})")
     study.add_argument("--seed", type=SEED, default=0)
     study.add_argument("--schemes", choices=["admissible", "paper64", "all"], default="admissible")
-    study.add_argument("--samples", type=SAMPLES, help=f"samples per trajectory (default: config/study.yaml; 3 to {MAX_SAMPLES})")
-    study.add_argument("--t-final", type=T_FINAL, help=f"duration of a trajectory, s (default: config/study.yaml; at most {MAX_T_FINAL:g})")
-    study.add_argument("--workers", type=number(1, 256, integer=True, what="workers"), help="processes (default: all cores)")
+    study.add_argument("--samples", type=SAMPLES,
+                       help=f"samples per trajectory (default: config/study.yaml; 3 to {MAX_SAMPLES})")
+    study.add_argument("--t-final", type=T_FINAL,
+                       help=f"duration of a trajectory, s (default: config/study.yaml; at most {MAX_T_FINAL:g})")
+    study.add_argument("--workers", type=number(1, 256, integer=True, what="workers"),
+                       help="processes (default: all cores, at most 256)")
     study.add_argument("--out", required=True, help="directory for the results")
     study.set_defaults(run=_cmd_study)
 
@@ -242,9 +288,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     bag = commands.add_parser("bag", help="check a recorded bag, recompute its torques, or add the scene to it")
     bag.add_argument("action", choices=["verify", "info", "recompute", "repair", "scene"])
-    bag.add_argument("bag", help="the rosbag2 directory")
-    bag.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
-    bag.add_argument("--tolerance", type=number(0.0, 1e6, what="tolerance [N m]"), default=1e-9, help="recompute: largest accepted difference [N m]")
+    bag.add_argument("bag", type=bag_directory, help="the rosbag2 directory")
+    bag.add_argument("--params-file", type=text_file("ROS 2 parameters YAML"),
+                     help="suite parameters the run used (default: config/suite.yaml)")
+    bag.add_argument("--tolerance", type=number(0.0, 1e6, what="tolerance [N m]"), default=1e-9,
+                     help="recompute: largest accepted difference [N m] (0 to 1e6)")
     bag_scene_command.add_arguments(bag)
     bag.set_defaults(run=_cmd_bag)
 

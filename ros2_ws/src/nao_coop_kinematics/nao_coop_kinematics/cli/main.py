@@ -76,7 +76,8 @@ def _cmd_schemes(args) -> int:
         return 0
     print(f"{'no.':>4}  mask         actuated       adm  coop  min_sigma  reason")
     for r in records:
-        print(f"{r['paper_number']:4d}  {r['mask']}  {str(r['actuated']):13s}  {'yes' if r['admissible'] else 'no ':3s}  "
+        print(f"{r['paper_number']:4d}  {r['mask']}  {str(r['actuated']):13s}  "
+              f"{'yes' if r['admissible'] else 'no ':3s}  "
               f"{'yes' if r['cooperative'] else 'no ':4s}  {r['min_sigma']:9.3g}  {r['reason'] or ''}")
     totals = census_totals(records, args.samples)
     print(f"\n{totals['schemes']} schemes{' (one per mirror pair, Table 2)' if args.distinct else ''}: "
