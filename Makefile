@@ -32,7 +32,7 @@ fuzz: build
 	    python -m pytest -s -q -p no:cacheprovider tests/reliability/test_cli_generator.py -k generated $(PYTEST_ARGS)
 
 demo:
-	@source setup.bash && tools/demo.sh
+	@source setup.bash && tools/demo.sh --compare-engines
 
 bench:
 	@source setup.bash && for b in bench/bench_*.py; do [ "$$b" = bench/bench_soak.py ] || python "$$b" || exit 1; done

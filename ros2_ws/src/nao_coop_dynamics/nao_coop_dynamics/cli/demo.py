@@ -79,7 +79,7 @@ def demo_trajectory_end(params: list[pathlib.Path]) -> float:
 
 def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: float | None = None,
              switch_to: str = "41", out: pathlib.Path | None = None, lockstep: bool = False,
-             stall_timeout: float = 60.0) -> dict:
+             stall_timeout: float = 60.0, engine: str = "exact", scene: bool = True) -> dict:
     """Run the suite; ``lockstep`` runs it on simulated time (deterministic steps), as the
     committed sample bag was recorded.
 
@@ -150,20 +150,21 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
     rclpy.init()
     probe = Node("demo_probe")
     probe.create_subscription(JointState, "joint_states", on_joint_states, 100)
-    summary: dict = {"bag": str(bag), "lockstep": lockstep}
+    summary: dict = {"bag": str(bag), "lockstep": lockstep, "engine": engine}
     try:
         sim_time = ["-p", "use_sim_time:=true"] if lockstep else []
         start("nao_coop_dynamics", "recorder", "-p", f"output:={bag}")
         start("nao_coop_dynamics", "scheme_manager", *sim_time)
         start("nao_coop_dynamics", "controller", *sim_time)
         start("nao_coop_kinematics", "kinematics", *sim_time)
-        start("nao_coop_kinematics", "scene")  # the markers for Foxglove, recorded with the run
+        if scene:
+            start("nao_coop_kinematics", "scene")  # the markers for Foxglove, recorded with the run
         client = probe.create_client(SetScheme, "scheme_manager/set_scheme")
         wait(lambda: client.wait_for_service(timeout_sec=0.05), 60, "the scheme manager's service")
-        wait(lambda: {"controller", "kinematics", "recorder", "scene"} <= set(probe.get_node_names()), 60,
-             "the controller, kinematics, recorder and scene nodes")
+        nodes = {"controller", "kinematics", "recorder"} | ({"scene"} if scene else set())
+        wait(lambda: nodes <= set(probe.get_node_names()), 60, f"the nodes {', '.join(sorted(nodes))}")
         # the driver's first step waits for every joint_states subscriber (the recorder too)
-        driver = ["-p", "start_subscribers:=5"] + (["-p", "mode:=lockstep"] if lockstep else [])
+        driver = ["-p", "start_subscribers:=5", "-p", f"engine:={engine}"] + (["-p", "mode:=lockstep"] if lockstep else [])
         start("nao_coop_dynamics", "sim_driver", *driver)
         wait(lambda: clock["first"] is not None, 60, "the first joint_states")
         wait(lambda: simulated() >= seconds_before_switch, 600, f"{seconds_before_switch:g} s of simulated time")
@@ -228,8 +229,8 @@ def plot_run(messages, path: pathlib.Path) -> None:
 def format_summary(summary: dict) -> str:
     run = summary["run"]
     lines = [f"demo: bag {summary['bag']}"
-             + (f" ({'lock-step, ' if summary.get('lockstep') else ''}{summary['simulated_s']:.2f} s of simulated time)"
-                if "simulated_s" in summary else "")]
+             + (f" ({summary.get('engine', 'exact')} engine, {'lock-step, ' if summary.get('lockstep') else ''}"
+                f"{summary['simulated_s']:.2f} s of simulated time)" if "simulated_s" in summary else "")]
     if "switch" in summary:
         s = summary["switch"]
         at = f" at {s['requested_at_s']:.2f} s" if "requested_at_s" in s else ""
@@ -250,21 +251,37 @@ def format_summary(summary: dict) -> str:
     return "\n".join(lines)
 
 
-def main(lockstep: bool = False, out: str | None = None) -> int:
+def main(lockstep: bool = False, out: str | None = None, engine: str = "mujoco", scene: bool = True,
+         compare: bool = False) -> int:
     """``nao-coop demo``: bad input (no repository, a bag directory that cannot be used) is a
-    :class:`UsageError` before anything starts; a node that exits stops the run (exit 1)."""
+    :class:`UsageError` before anything starts; a node that exits stops the run (exit 1).
+    ``compare`` runs the other engine too, in lock-step, and prints both engines' tracking."""
     root = pathlib.Path(os.environ.get("NAO_COOP_ROOT", pathlib.Path.cwd()))
     if not all((root / marker).exists() for marker in REPO_MARKERS):
         raise UsageError(f"demo: run from the repository (or set NAO_COOP_ROOT); {root} has no config/ and ros2_ws/")
     if out is not None:
         check_out(pathlib.Path(out))
-    try:
-        summary = run_demo(root, out=pathlib.Path(out) if out else None, lockstep=lockstep)
-    except NodeExited as error:
-        print(f"nao-coop: demo stopped: {error}", file=sys.stderr)
-        return 1
-    print(format_summary(summary))
-    path = pathlib.Path(summary["bag"]).parent / f"{pathlib.Path(summary['bag']).name}_summary.json"
-    path.write_text(json.dumps(summary, indent=1, default=str))
-    print(f"  summary: {path}")
-    return 0 if summary.get("switch", {}).get("ok") else 1
+    runs = [(engine, lockstep, pathlib.Path(out) if out else None)]
+    if compare:
+        other = "exact" if engine == "mujoco" else "mujoco"
+        runs.append((other, True, pathlib.Path(f"{out}_{other}") if out else None))
+    summaries = []
+    for run_engine, run_lockstep, run_out in runs:
+        try:
+            summary = run_demo(root, out=run_out, lockstep=run_lockstep, engine=run_engine, scene=scene)
+        except NodeExited as error:
+            print(f"nao-coop: demo stopped: {error}", file=sys.stderr)
+            return 1
+        print(format_summary(summary))
+        path = pathlib.Path(summary["bag"]).parent / f"{pathlib.Path(summary['bag']).name}_summary.json"
+        path.write_text(json.dumps(summary, indent=1, default=str))
+        print(f"  summary: {path}")
+        summaries.append(summary)
+    if compare:
+        print("tracking by engine:")
+        for summary in summaries:
+            run = summary["run"]
+            print(f"  {summary['engine']:6s} ({'lock-step' if summary['lockstep'] else 'real time'}): max "
+                  f"{run['tracking_error_max'] * 1e3:.1f} mrad, rms {run['tracking_error_rms'] * 1e3:.1f} mrad; "
+                  f"closure residual max {run['closure_residual_max']:.1e}")
+    return 0 if all(s.get("switch", {}).get("ok") for s in summaries) else 1

@@ -159,7 +159,8 @@ def _cmd_trajectory(args) -> int:
 def _cmd_demo(args) -> int:
     from .demo import main as demo_main
 
-    return demo_main(lockstep=args.lockstep, out=args.out)
+    return demo_main(lockstep=args.lockstep, out=args.out, engine=args.engine, scene=not args.no_scene,
+                     compare=args.compare_engines)
 
 
 def _suite_parameters(path: str | None) -> dict:
@@ -284,6 +285,11 @@ def build_parser() -> argparse.ArgumentParser:
     demo = commands.add_parser("demo", help="the node suite on the demo trajectory, with a scheme switch")
     demo.add_argument("--lockstep", action="store_true", help="on simulated time, deterministic steps")
     demo.add_argument("--out", help="bag directory (default: bags/demo_<time>)")
+    demo.add_argument("--engine", choices=["mujoco", "exact"], default="mujoco",
+                      help="the simulated arms: MuJoCo (default, an independent engine) or the project's exact KKT")
+    demo.add_argument("--no-scene", action="store_true", help="without the scene node (markers) in the bag")
+    demo.add_argument("--compare-engines", action="store_true",
+                      help="then the other engine in lock-step, and both engines' tracking")
     demo.set_defaults(run=_cmd_demo)
 
     bag = commands.add_parser("bag", help="check a recorded bag, recompute its torques, or add the scene to it")
