@@ -39,7 +39,8 @@ class RunSummary:
     latency_p99_ms: float = float("nan")
     tracking_error_max: float = float("nan")
     tracking_error_rms: float = float("nan")
-    closure_residual_max: float = float("nan")
+    closure_residual_max: float = float("nan")  # the solved closure (reference, passive joints)
+    passive_disagreement_max: float = float("nan")  # measured passive joints vs the rigid closure, rad
     eta_by_scheme: dict[str, float] = field(default_factory=dict)
     switches: list[dict] = field(default_factory=list)
     saturated_cycles: int = 0
@@ -86,6 +87,10 @@ def summarize(messages: list[tuple[str, int, object]], rate_hz: float) -> RunSum
     residuals += [m.closure_residual for _, m in by_topic.get("reference", [])]
     if residuals:
         summary.closure_residual_max = float(max(residuals))
+    # the plant's own closure: none to rounding on the exact engine, MuJoCo's soft welds give way a little
+    disagreement = [m.passive_disagreement for _, m in by_topic.get("kinematics/status", []) if m.valid]
+    if disagreement:
+        summary.passive_disagreement_max = float(max(disagreement))
     announced = {m.sequence: (t, m.mask) for t, m in by_topic.get("actuation_scheme", [])}
     for t, m in by_topic.get("sim_driver/applied_scheme", []):
         if m.sequence in announced and m.sequence > 0:

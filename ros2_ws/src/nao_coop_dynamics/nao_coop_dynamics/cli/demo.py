@@ -243,7 +243,8 @@ def format_summary(summary: dict) -> str:
         f"{run['commands']} commands, {100 * run['on_time_share']:.2f} % before the next step; latency p50 "
         f"{run['latency_p50_ms']:.2f} ms, p99 {run['latency_p99_ms']:.2f} ms",
         f"  tracking error: max {run['tracking_error_max']:.2e} rad, rms {run['tracking_error_rms']:.2e} rad; "
-        f"closure residual max {run['closure_residual_max']:.1e}",
+        f"closure residual max {run['closure_residual_max']:.1e}; measured passive joints off the rigid closure "
+        f"by at most {run.get('passive_disagreement_max', float('nan')):.1e} rad",
         "  eta per scheme segment: " + ", ".join(f"{k} {v:.3f} N^2 m^2 s" for k, v in run["eta_by_scheme"].items()),
         f"  recorded: {sum(summary['recorded'].values())} messages on {len(summary['recorded'])} topics; "
         f"plot {summary['plot']}",
@@ -283,5 +284,6 @@ def main(lockstep: bool = False, out: str | None = None, engine: str = "mujoco",
             run = summary["run"]
             print(f"  {summary['engine']:6s} ({'lock-step' if summary['lockstep'] else 'real time'}): max "
                   f"{run['tracking_error_max'] * 1e3:.1f} mrad, rms {run['tracking_error_rms'] * 1e3:.1f} mrad; "
-                  f"closure residual max {run['closure_residual_max']:.1e}")
+                  f"passive joints off the rigid closure by at most "
+                  f"{run.get('passive_disagreement_max', float('nan')):.1e} rad")
     return 0 if all(s.get("switch", {}).get("ok") for s in summaries) else 1
