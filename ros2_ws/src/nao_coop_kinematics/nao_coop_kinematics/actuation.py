@@ -1,0 +1,182 @@
+"""Actuation with k >= 4 motors: the actuated set, the admissible motions and their rank.
+
+A 4-motor scheme is :class:`schemes.Scheme` (unchanged). An :class:`ActuatedSet` is any set
+of 4 to 10 actuated joints, with the same mask notation ("11100-10100"), the same mirror
+(joint i <-> i + 5) and the 4-joint schemes it contains.
+
+The closed chain moves with 4 degrees of freedom: its admissible joint rates are the null
+space of the 6x10 constraint Jacobian J_s, spanned by the columns of N (10x4, J_s N = 0).
+With the rows of the actuated joints N_A (k x 4), a motion is fixed by the actuated rates
+(and every motion can be driven) exactly when rank(N_A) = 4. With N orthonormal, the
+singular values of N_A are the cosines of the principal angles between the admissible
+motions and the actuated joints' coordinate space: unit-free, in [0, 1], independent of
+the basis chosen. For k = 4, N_A is regular exactly when J_s,dep is.
+"""
+from __future__ import annotations
+
+import functools
+import itertools
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from .schemes import ARM, N_ACTUATED, N_JOINTS, Scheme, SchemeError
+
+MIN_ACTUATED = N_ACTUATED
+DOF = 4  # degrees of freedom of the closed chain (Section 3)
+
+_MASK = re.compile(r"^[01]{5}-[01]{5}$")
+
+
+@dataclass(frozen=True, order=True)
+class ActuatedSet:
+    """k actuated joints, 4 <= k <= 10 (sorted 0-based indices)."""
+
+    actuated: tuple[int, ...]
+
+    def __post_init__(self) -> None:
+        if (not MIN_ACTUATED <= len(self.actuated) <= N_JOINTS or len(set(self.actuated)) != len(self.actuated)
+                or any(not 0 <= j < N_JOINTS for j in self.actuated)
+                or tuple(sorted(self.actuated)) != self.actuated):
+            raise SchemeError(f"an actuated set has 4 to 10 distinct joints of 0-9 in order, got {self.actuated}")
+
+    @property
+    def k(self) -> int:
+        return len(self.actuated)
+
+    @functools.cached_property
+    def passive(self) -> tuple[int, ...]:
+        return tuple(j for j in range(N_JOINTS) if j not in self.actuated)
+
+    @functools.cached_property
+    def act_index(self) -> list[int]:
+        return list(self.actuated)
+
+    @functools.cached_property
+    def passive_index(self) -> list[int]:
+        return list(self.passive)
+
+    @property
+    def mask(self) -> str:
+        bits = "".join("1" if j in self.actuated else "0" for j in range(N_JOINTS))
+        return f"{bits[:ARM]}-{bits[ARM:]}"
+
+    @property
+    def joint_numbers(self) -> list[int]:
+        return [j + 1 for j in self.actuated]
+
+    def mirror(self) -> "ActuatedSet":
+        return ActuatedSet(tuple(sorted((j + ARM) % N_JOINTS for j in self.actuated)))
+
+    @property
+    def self_symmetric(self) -> bool:
+        return self.mirror() == self
+
+    @property
+    def cooperative(self) -> bool:
+        return any(j < ARM for j in self.actuated) and any(j >= ARM for j in self.actuated)
+
+    def minimal_schemes(self) -> list[Scheme]:
+        """The 4-joint schemes made of these joints (C(k, 4) of them)."""
+        return [Scheme(c) for c in itertools.combinations(self.actuated, N_ACTUATED)]
+
+    def as_scheme(self) -> Scheme:
+        """The 4-joint :class:`Scheme` (SchemeError when k != 4)."""
+        return Scheme(self.actuated)
+
+    @classmethod
+    def of(cls, scheme: "Scheme | ActuatedSet") -> "ActuatedSet":
+        return scheme if isinstance(scheme, ActuatedSet) else cls(tuple(scheme.actuated))
+
+    def __str__(self) -> str:
+        return self.mask
+
+
+def all_actuated_sets(k: int) -> list[ActuatedSet]:
+    """The C(10, k) sets of k actuated joints, in lexicographic order of their indices."""
+    if not MIN_ACTUATED <= k <= N_JOINTS:
+        raise SchemeError(f"the number of actuated joints must be 4 to 10, got {k}")
+    return [ActuatedSet(c) for c in itertools.combinations(range(N_JOINTS), k)]
+
+
+def parse_actuated(text: str, joint_names: list[str] | tuple[str, ...] | None = None) -> ActuatedSet:
+    """A mask with 4 to 10 ones ("11100-10100") or comma-separated joint names."""
+    text = text.strip()
+    if not text:
+        raise SchemeError("empty actuated set")
+    if _MASK.match(text):
+        bits = text.replace("-", "")
+        actuated = tuple(j for j, bit in enumerate(bits) if bit == "1")
+        if not MIN_ACTUATED <= len(actuated) <= N_JOINTS:
+            raise SchemeError(f"mask {text!r} actuates {len(actuated)} joints, not 4 to 10")
+        return ActuatedSet(actuated)
+    if joint_names is None or ("," not in text and text not in joint_names):
+        raise SchemeError(f"{text!r} is not 5+5 bits separated by a dash (like 11100-10100) nor joint names")
+    names = [name.strip() for name in text.split(",")]
+    unknown = [name for name in names if name not in joint_names]
+    if unknown:
+        raise SchemeError(f"unknown joint names {unknown} (known: {', '.join(joint_names)})")
+    if len(set(names)) != len(names):
+        raise SchemeError(f"duplicated joint names in {text!r}")
+    if not MIN_ACTUATED <= len(names) <= N_JOINTS:
+        raise SchemeError(f"{len(names)} joint names given, an actuated set has 4 to 10")
+    return ActuatedSet(tuple(sorted(list(joint_names).index(name) for name in names)))
+
+
+def mirror_classes(sets: list[ActuatedSet]) -> dict[ActuatedSet, int]:
+    """1-based class number of each set: a set and its mirror share one, numbered in the
+    order of the first member met in ``sets``."""
+    number: dict[ActuatedSet, int] = {}
+    for member in sets:
+        if member not in number:
+            number[member] = number[member.mirror()] = len(set(number.values())) + 1
+    return number
+
+
+def motion_basis(constraint: np.ndarray) -> np.ndarray:
+    """N: an orthonormal basis (10x4) of the admissible joint rates, J_s N = 0.
+
+    Args:
+        constraint: J_s, 6x10, of full row rank (the chain's generic case).
+
+    Returns:
+        The last 4 right singular vectors of J_s (the null space does not depend on how
+        its rows are scaled, so no length scale is needed).
+    """
+    _, _, vt = np.linalg.svd(constraint, full_matrices=True)
+    return vt[constraint.shape[0]:].T.copy()
+
+
+def actuated_sigma(basis: np.ndarray, actuated: list[int] | tuple[int, ...]) -> float:
+    """Smallest singular value of N_A (the 4th), 0 when fewer than 4 rows are actuated.
+
+    Args:
+        basis: N, 10x4, orthonormal (see :func:`motion_basis`).
+        actuated: the actuated joint indices.
+
+    Returns:
+        A unit-free margin in [0, 1]: 0 where an admissible motion leaves every actuated
+        joint still (the motors neither fix nor drive it).
+    """
+    rows = basis[list(actuated)]
+    if rows.shape[0] < DOF:
+        return 0.0
+    return float(np.linalg.svd(rows, compute_uv=False)[DOF - 1])
+
+
+def free_motion(basis: np.ndarray, actuated: list[int] | tuple[int, ...], tol: float = 1e-6) -> np.ndarray:
+    """The admissible joint rates that leave the actuated joints still (10 x m, m >= 0).
+
+    Args:
+        basis: N, 10x4, orthonormal.
+        actuated: the actuated joint indices.
+        tol: singular values of N_A below this count as zero.
+
+    Returns:
+        N times the null space of N_A, orthonormal columns (m = 4 - rank(N_A)).
+    """
+    rows = basis[list(actuated)]
+    _, sigma, vt = np.linalg.svd(rows, full_matrices=True)
+    rank = int(np.sum(sigma > tol))
+    return basis @ vt[rank:].T
