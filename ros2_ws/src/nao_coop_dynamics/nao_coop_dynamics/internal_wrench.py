@@ -70,17 +70,21 @@ def cut_multipliers(constraint: np.ndarray, residual: np.ndarray) -> np.ndarray:
     return np.linalg.solve(constraint @ constraint.T, constraint @ residual)
 
 
-def object_wrench(model: pin.Model, data: pin.Data, grasped: GraspedObject | None) -> np.ndarray:
+def object_wrench(model: pin.Model, data: pin.Data, grasped: GraspedObject | None, q: np.ndarray,
+                  qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
     """The wrench the hands apply together on the object, object frame, about its origin.
 
     Args:
-        model, data: the grasped model after ``pin.forwardKinematics(model, data, q, qd, qdd)``
-            and ``pin.updateFramePlacements``.
+        model, data: the grasped model and a workspace (its kinematics is updated to the state,
+            frame placements included).
         grasped: the object (inertia in frame 5); None: a massless object (zero).
+        q, qd, qdd: the state of all 10 joints.
 
     Returns:
         I (a - g) + v x* I v of the object, as the RNEA writes a body's net wrench.
     """
+    pin.forwardKinematics(model, data, q, qd, qdd)
+    pin.updateFramePlacements(model, data)
     if grasped is None:
         return np.zeros(6)
     inertia = grasped.as_pinocchio()

@@ -121,8 +121,7 @@ class RedundantDynamics:
         generalized = self.generalized(qd, gamma, actuated)
         force = basis.T @ generalized
         n_act = basis[act]
-        pin.updateFramePlacements(self.model, self.data)  # rnea ran forwardKinematics(q, qd, qdd)
-        net = object_wrench(self.model, self.data, self.grasped)
+        net = object_wrench(self.model, self.data, self.grasped, q, qd, qdd)
         left_map = cut_to_left_wrench(constraint, object_rotation6(self.model, self.data))
         offset, wrench_map = internal_wrench_map(left_map, generalized, net, act)
         bounds = (None, None) if settings.peak is None else (-np.asarray(settings.peak, float)[act],

@@ -13,8 +13,11 @@ a (k - 4)-dimensional affine set; its directions load the object without moving 
 
 Without active bounds the answer is closed form (weighted least norm plus a least-squares
 step in the internal directions, all batched over samples). Where that answer exceeds a
-bound, the same two stages are solved as small QPs in the k - 4 internal coordinates by
-ProxQP (``proxsuite``, the dense backend). A sample that no torque within the bounds can
+bound, the same two stages are solved as small QPs in the k torques (the equality
+N_A^T tau = b, the bounds as a box) by ProxQP (``proxsuite``, the dense backend; the
+second stage also holds the internal wrench the first reached). The box form matters: the
+same problem written in the k - 4 internal coordinates with general inequalities made
+ProxQP 0.8 report non-optimal points as solved. A sample that no torque within the bounds can
 serve is ``infeasible``: its torques are the unbounded answer, reported as such.
 
 Change of variables: u = sqrt(w) tau, B = N_A / sqrt(w); B^T u = b. With B = U S V^T
@@ -39,6 +42,7 @@ INFEASIBLE = "infeasible"  # no torques within the bounds; the unbounded answer 
 
 QP_EPS = 1e-10
 QP_MAX_ITER = 300
+QP_EPS_INFEASIBLE = 1e-9
 BOUND_TOL = 1e-7  # relative slack when checking a torque against its bound
 WRENCH_SCALE = np.array([1.0, 1.0, 1.0, 1.0 / LENGTH_SCALE, 1.0 / LENGTH_SCALE, 1.0 / LENGTH_SCALE])
 
@@ -80,10 +84,17 @@ def _within(tau: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray
     return np.all((tau >= lower - slack) & (tau <= upper + slack), axis=-1)
 
 
-def _solve_qp(hessian, gradient, eq_matrix, eq_rhs, ineq, low, high):
-    result = proxqp.dense.solve(hessian, gradient, eq_matrix, eq_rhs, ineq, low, high, eps_abs=QP_EPS,
-                                max_iter=QP_MAX_ITER)
-    return result.info.status == proxqp.QPSolverOutput.PROXQP_SOLVED, result.x
+def _solve_qp(hessian, gradient, eq_matrix, eq_rhs, lower, upper):
+    """ProxQP's dense solver with box constraints; (solved, x). Its infeasibility test is
+    tightened: with the default 1e-4 it declares narrow but feasible boxes infeasible."""
+    qp = proxqp.dense.QP(hessian.shape[0], eq_matrix.shape[0], 0, True)
+    qp.settings.eps_abs = QP_EPS
+    qp.settings.eps_primal_inf = QP_EPS_INFEASIBLE
+    qp.settings.eps_dual_inf = QP_EPS_INFEASIBLE
+    qp.settings.max_iter = QP_MAX_ITER
+    qp.init(hessian, gradient, eq_matrix, eq_rhs, None, None, None, lower, upper)
+    qp.solve()
+    return qp.results.info.status == proxqp.QPSolverOutput.PROXQP_SOLVED, qp.results.x.copy()
 
 
 def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None = None,
@@ -149,23 +160,24 @@ def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None 
             if m == 0:
                 status[index] = INFEASIBLE
                 continue
-            ineq = scale[:, None] * basis[index]  # tau = tau_p + ineq z
-            low, high = lower - tau_p[index], upper - tau_p[index]
+            # in tau: least tau^T diag(w) tau, N_A^T tau = b, lower <= tau <= upper
+            eq_matrix, eq_rhs = n_act[index].T, force[index]
+            ok = True
             if target is not None:
-                f_i, r_i = f_mat[index], reached_p[index] - WRENCH_SCALE * np.asarray(target, float)[
-                    index if np.ndim(target) > 1 else ()]
-                ok, z1 = _solve_qp(f_i.T @ f_i, -f_i.T @ r_i, None, None, ineq, low, high)
+                t_i = np.asarray(target, float)[index if np.ndim(target) > 1 else ()]
+                e_i = WRENCH_SCALE[:, None] * internal.map[index]
+                miss = WRENCH_SCALE * (internal.offset[index] - t_i)  # scaled miss = miss - e_i tau
+                ok, tau_1 = _solve_qp(e_i.T @ e_i, -e_i.T @ miss, eq_matrix, eq_rhs, lower, upper)
                 if ok:
-                    # keep the reached wrench; least power among those: rows of range(F^T)
-                    _, s_f, vt_f = np.linalg.svd(f_i, full_matrices=False)
-                    rows = vt_f[s_f > 1e-10 * max(1.0, s_f.max(initial=0.0))]
-                    ok, z_i = _solve_qp(np.eye(m), np.zeros(m), rows if rows.size else None,
-                                        rows @ z1 if rows.size else None, ineq, low, high)
-            else:
-                ok, z_i = _solve_qp(np.eye(m), np.zeros(m), None, None, ineq, low, high)
-            candidate = tau_p[index] + ineq @ z_i if ok else None
+                    # keep the internal wrench reached (its part the internal directions move)
+                    _, s_f, vt_f = np.linalg.svd(f_mat[index], full_matrices=False)
+                    rows = vt_f[s_f > 1e-10 * max(1.0, s_f.max(initial=0.0))] @ basis[index].T / scale
+                    if rows.size:
+                        eq_matrix, eq_rhs = np.vstack([eq_matrix, rows]), np.concatenate([eq_rhs, rows @ tau_1])
+            if ok:
+                ok, candidate = _solve_qp(np.diag(w), np.zeros(k), eq_matrix, eq_rhs, lower, upper)
             if ok and _within(candidate, lower, upper):
-                tau[index], z[index], status[index] = candidate, z_i, BOUNDED
+                tau[index], status[index] = candidate, BOUNDED
             else:
                 status[index] = INFEASIBLE
     if internal is not None:

@@ -1,0 +1,117 @@
+"""Actuated sets of 4-10 joints, the admissible-motion basis, and the per-K census."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from nao_coop_kinematics.actuation import (ActuatedSet, actuated_sigma, all_actuated_sets, free_motion,
+                                           mirror_classes, motion_basis, parse_actuated)
+from nao_coop_kinematics.actuation_census import actuated_census, actuated_records, actuated_totals
+from nao_coop_kinematics.census import census, sample_closed_configurations
+from nao_coop_kinematics.closure import ClosedChain, dependent_sigma
+from nao_coop_kinematics.model import with_grasp
+from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
+
+SAMPLES = 30
+
+
+@pytest.fixture(scope="module")
+def samples(config, model):
+    return sample_closed_configurations(model, config.lower_mdh, config.upper_mdh, SAMPLES, 0)
+
+
+@pytest.fixture(scope="module")
+def minimal_verdicts(samples):
+    return {v.scheme: v for v in census(samples, all_schemes())}
+
+
+def test_the_k4_census_agrees_with_the_scheme_census_on_all_210(samples, minimal_verdicts):
+    verdicts = actuated_census(samples, 4)
+    assert len(verdicts) == 210
+    for verdict in verdicts:
+        old = minimal_verdicts[verdict.actuated.as_scheme()]
+        assert verdict.admissible == old.admissible, verdict.actuated
+        if not old.admissible:  # the same free motion named, and the joints it moves
+            assert verdict.reason.startswith(old.reason), (verdict.reason, old.reason)
+
+
+@pytest.mark.parametrize("k", range(5, 11))
+def test_a_k_set_is_admissible_exactly_when_it_contains_an_admissible_scheme(samples, minimal_verdicts, k):
+    admissible = {s for s, v in minimal_verdicts.items() if v.admissible}
+    verdicts = actuated_census(samples, k)
+    assert len(verdicts) == math.comb(10, k)
+    records = actuated_records(verdicts, admissible)
+    for verdict, record in zip(verdicts, records):
+        assert verdict.admissible == (record["minimal_admissible"] > 0), verdict.actuated
+        assert (verdict.reason is None) == verdict.admissible
+    totals = actuated_totals(records)
+    assert totals["admissible"] + totals["inadmissible"] == math.comb(10, k)
+    # a set and its mirror share the verdict (the two arms are mirror images)
+    by_mask = {r["mask"]: r for r in records}
+    assert all(by_mask[r["mirror_mask"]]["admissible"] == r["admissible"] for r in records)
+
+
+def test_mirror_classes_pair_each_set_with_its_mirror():
+    for k in range(4, 11):
+        sets = all_actuated_sets(k)
+        classes = mirror_classes(sets)
+        assert all(classes[s] == classes[s.mirror()] for s in sets)
+        symmetric = sum(s.self_symmetric for s in sets)
+        assert len(set(classes.values())) == (len(sets) + symmetric) // 2
+    assert len(set(mirror_classes(all_actuated_sets(4)).values())) == 110  # Table 2's rows
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_the_basis_spans_the_admissible_motions(config, model, seed):
+    rng = np.random.default_rng(seed)
+    q = random_grasp(config.lower_mdh, config.upper_mdh, rng)
+    chain = ClosedChain(with_grasp(model, q, None))
+    constraint = chain.constraint_jacobian(q)
+    basis = motion_basis(constraint)
+    assert basis.shape == (10, 4)
+    np.testing.assert_allclose(constraint @ basis, 0.0, atol=1e-12)
+    np.testing.assert_allclose(basis.T @ basis, np.eye(4), atol=1e-12)
+    # the margin does not depend on the basis; for k = 4 it vanishes with J_s,dep's
+    mixed = basis @ np.linalg.qr(rng.normal(size=(4, 4)))[0]
+    scheme = Scheme(tuple(sorted(rng.choice(10, 4, replace=False).tolist())))
+    assert actuated_sigma(mixed, scheme.actuated) == pytest.approx(actuated_sigma(basis, scheme.actuated), abs=1e-12)
+    assert (actuated_sigma(basis, scheme.actuated) < 1e-9) == (dependent_sigma(constraint, scheme.dependent) < 1e-9)
+    # a free motion leaves the actuated joints still and is admissible
+    free = free_motion(basis, (1, 2, 3, 4, 6))  # neither 1 nor 6: the rotation about A1A2
+    assert free.shape[1] == 1
+    np.testing.assert_allclose(free[[1, 2, 3, 4, 6], 0], 0.0, atol=1e-9)
+    np.testing.assert_allclose(constraint @ free, 0.0, atol=1e-12)
+
+
+def test_parse_and_properties(config):
+    s = parse_actuated("11100-10100")
+    assert s.k == 5 and s.actuated == (0, 1, 2, 5, 7) and s.mask == "11100-10100"
+    assert s.mirror().mask == "10100-11100" and s.cooperative and not s.self_symmetric
+    assert len(s.minimal_schemes()) == 5 and all(set(m.actuated) <= set(s.actuated) for m in s.minimal_schemes())
+    names = [j.name for j in config.nao_joints]
+    assert parse_actuated(",".join(names[j] for j in (7, 0, 1, 2, 5)), names) == s
+    assert ActuatedSet.of(Scheme((0, 1, 2, 3))).as_scheme() == Scheme((0, 1, 2, 3))
+    assert parse_actuated("11111-11111").k == 10
+
+
+@pytest.mark.parametrize("text, fragment", [("11100-00000", "actuates 3 joints"), ("1110-001000", r"5\+5 bits"),
+                                            ("", "empty"), ("a,b", r"5\+5 bits")])
+def test_bad_sets(text, fragment):
+    with pytest.raises(SchemeError, match=fragment):
+        parse_actuated(text)
+
+
+def test_bad_names_and_sizes(config):
+    names = [j.name for j in config.nao_joints]
+    with pytest.raises(SchemeError, match="unknown joint names"):
+        parse_actuated("nope," + names[0], names)
+    with pytest.raises(SchemeError, match="4 to 10"):
+        all_actuated_sets(3)
+    with pytest.raises(SchemeError, match="4 to 10 distinct"):
+        ActuatedSet((0, 0, 1, 2, 3))
