@@ -1,6 +1,7 @@
 """Actuated sets of 4-10 joints, the admissible-motion basis, and the per-K census."""
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -115,3 +116,19 @@ def test_bad_names_and_sizes(config):
         all_actuated_sets(3)
     with pytest.raises(SchemeError, match="4 to 10 distinct"):
         ActuatedSet((0, 0, 1, 2, 3))
+
+
+def test_schemes_command_per_k(capsys):
+    from nao_coop_kinematics.cli import main
+
+    assert main(["schemes", "--actuated", "6", "--samples", "10", "--format", "json"]) == 0
+    records = json.loads(capsys.readouterr().out)
+    assert len(records) == math.comb(10, 6) and all(r["k"] == 6 for r in records)
+    assert {r["mirror_class"] for r in records} == set(range(1, len({r["mirror_class"] for r in records}) + 1))
+    assert main(["schemes", "--actuated", "5", "--samples", "10"]) == 0
+    assert "252 sets of 5 motors in 126 mirror classes" in capsys.readouterr().out
+    for argv, fragment in [(["--actuated", "3"], "--actuated must be 4 to 10"),
+                           (["--actuated", "5", "--distinct"], "--distinct")]:
+        assert main(["schemes", *argv]) == 2
+        err = capsys.readouterr().err
+        assert fragment in err and len(err.strip().splitlines()) == 1

@@ -109,6 +109,16 @@ def _cmd_schemes(args) -> int:
     config, model, table = _load(args)
     if args.samples < 1:
         raise UsageError("--samples must be at least 1")
+    if not 4 <= args.actuated <= 10:
+        raise UsageError(f"--actuated must be 4 to 10, got {args.actuated}")
+    if args.actuated != 4:
+        from .actuation_cli import actuated_scheme_records, format_actuated
+
+        if args.distinct:
+            raise UsageError("--distinct is Table 2's numbering, for --actuated 4 only")
+        records = actuated_scheme_records(config, model, args.actuated, args.samples, args.seed)
+        print(format_actuated(records, args.format, args.actuated, args.samples, args.seed), end="")
+        return 0
     records = scheme_records(config, model, table, args.samples, args.seed, args.distinct)
     if args.format == "json":
         print(json.dumps(records, indent=1))
@@ -231,6 +241,8 @@ def build_parser() -> argparse.ArgumentParser:
     schemes.add_argument("--format", choices=["table", "json", "csv"], default="table")
     schemes.add_argument("--samples", type=int, default=100, help="random closed configurations (default 100)")
     schemes.add_argument("--seed", type=int, default=0)
+    schemes.add_argument("--actuated", type=int, default=4, metavar="K",
+                         help="number of motors, 4 (Table 2's schemes) to 10 (default 4)")
     schemes.set_defaults(run=_cmd_schemes)
 
     for name, run, help_text in (("analyze", _cmd_analyze, "status of a scheme at a configuration"),
