@@ -53,6 +53,10 @@ def _cmd_study(args) -> int:
         probe.unlink()
     except OSError as error:
         raise UsageError(f"cannot write to {out}: {error.strerror or error}") from None
+    if args.actuated != 4:
+        from .redundant_study_cli import run_redundant_command
+
+        return run_redundant_command(args, config, study, UsageError)
     from .study import default_workers
 
     settings = StudySettings(trajectories=args.trajectories, seed=args.seed, schemes=args.schemes,
@@ -231,6 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--t-final", type=float, help="duration of a trajectory, s (default: config/study.yaml)")
     study.add_argument("--workers", type=int, help="processes (default: all cores)")
     study.add_argument("--out", required=True, help="directory for the results")
+    study.add_argument("--actuated", type=int, default=4, metavar="K",
+                       help="motors: 4 (the paper's study) or 5-10 (each set against the 4-motor schemes it contains)")
+    study.add_argument("--squeeze", type=float, help="with --actuated: squeeze target, N (default 2; 0: none)")
     study.set_defaults(run=_cmd_study)
 
     trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")

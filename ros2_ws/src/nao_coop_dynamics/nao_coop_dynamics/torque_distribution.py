@@ -39,6 +39,7 @@ from nao_coop_kinematics.screws import LENGTH_SCALE
 FREE = "ok"  # the closed form; within the bounds (or no bounds)
 BOUNDED = "bounded"  # a bound is active: solved by ProxQP
 INFEASIBLE = "infeasible"  # no torques within the bounds; the unbounded answer is reported
+SKIPPED = "skipped"  # outside the bounds, not solved: an earlier sample was infeasible (stop_at_infeasible)
 
 QP_EPS = 1e-10
 QP_MAX_ITER = 300
@@ -62,13 +63,14 @@ class InternalModel:
 class Distribution:
     """Batched result (leading dimensions as the inputs').
 
-    tau: (..., k) actuated torques; status: (...,) strings (FREE, BOUNDED, INFEASIBLE);
+    tau: (..., k) actuated torques; tau_free: the same without bounds; status: (...,) strings (FREE, BOUNDED, INFEASIBLE);
     sigma: (...,) smallest singular value of N_A / sqrt(w) (0: the motors cannot serve the
     motion); internal: (..., 6) the internal wrench reached (NaN without an InternalModel);
     missing: (..., 6) target minus reached (NaN without a target).
     """
 
     tau: np.ndarray
+    tau_free: np.ndarray
     status: np.ndarray
     sigma: np.ndarray
     internal: np.ndarray
@@ -99,7 +101,8 @@ def _solve_qp(hessian, gradient, eq_matrix, eq_rhs, lower, upper):
 
 def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None = None,
                lower: np.ndarray | None = None, upper: np.ndarray | None = None,
-               internal: InternalModel | None = None, target: np.ndarray | None = None) -> Distribution:
+               internal: InternalModel | None = None, target: np.ndarray | None = None,
+               stop_at_infeasible: bool = False) -> Distribution:
     """Actuated torques with N_A^T tau = force, batched over leading dimensions.
 
     Args:
@@ -110,6 +113,9 @@ def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None 
         internal: the internal wrench as a function of tau (needed for a target, and to
             report the internal wrench reached).
         target: (6,) or (..., 6), the internal wrench wanted, object frame, [force; moment].
+        stop_at_infeasible: after the first infeasible sample (in C order), leave the other
+            samples outside the bounds unsolved (SKIPPED): for a study that only needs to
+            know whether a whole path can be served.
 
     Returns:
         The distribution; raises ValueError on inconsistent shapes or bounds.
@@ -148,6 +154,7 @@ def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None 
             if m:
                 z = np.einsum("...ij,...j->...i", np.linalg.pinv(f_mat), residual)
     tau = tau_p + scale * np.einsum("...ij,...j->...i", basis, z)
+    tau_free = tau.copy()
     status = np.full(shape, FREE, dtype=object)
     if lower is not None:
         lower = np.broadcast_to(np.asarray(lower, float), (k,))
@@ -155,10 +162,15 @@ def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None 
         if np.any(lower > upper):
             raise ValueError("a lower torque bound exceeds its upper bound")
         outside = ~_within(tau, lower, upper)
+        stopped = False
         for index in zip(*np.nonzero(outside)) if shape else ([()] if outside else []):
             index = tuple(index)
+            if stopped:
+                status[index] = SKIPPED
+                continue
             if m == 0:
                 status[index] = INFEASIBLE
+                stopped = stop_at_infeasible
                 continue
             # in tau: least tau^T diag(w) tau, N_A^T tau = b, lower <= tau <= upper
             eq_matrix, eq_rhs = n_act[index].T, force[index]
@@ -180,9 +192,10 @@ def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None 
                 tau[index], status[index] = candidate, BOUNDED
             else:
                 status[index] = INFEASIBLE
+                stopped = stop_at_infeasible
     if internal is not None:
         reached = internal.offset - np.einsum("...ij,...j->...i", internal.map, tau)
     else:
         reached = np.full(shape + (6,), np.nan)
     missing = (np.asarray(target, float) - reached) if target is not None else np.full(shape + (6,), np.nan)
-    return Distribution(tau=tau, status=status, sigma=sigma_min, internal=reached, missing=missing)
+    return Distribution(tau=tau, tau_free=tau_free, status=status, sigma=sigma_min, internal=reached, missing=missing)

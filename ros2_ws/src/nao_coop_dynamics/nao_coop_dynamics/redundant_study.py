@@ -1,0 +1,293 @@
+"""The study with k = 5 or 6 motors: what the extra motors buy on the same motion.
+
+Each trajectory is the minimal study's (same seed, same object and end configurations:
+:func:`trajectory.random_case`). Every admissible 4-joint scheme S runs its own joint path
+once (:class:`trajectory.PathEvaluator`, closure and minimal CLIDM); every admissible
+k-joint set R containing S then distributes torques over that same motion. The basis of the
+admissible motions on S's path is N = [I; W] in S's coordinates, so N^T Gamma is S's own
+torque vector and only the distribution differs (:mod:`torque_distribution`): least power,
+within the motors' peak torques, and optionally a squeeze of the object.
+
+Pure computation: the command (:mod:`redundant_study_cli`) writes the files.
+"""
+from __future__ import annotations
+
+import math
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from nao_coop_kinematics.actuation import ActuatedSet, all_actuated_sets
+from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.robot_config import RobotConfig
+from nao_coop_kinematics.schemes import Scheme, parse_mask
+
+from .internal_wrench import (cut_to_left_wrench, internal_wrench_map, object_rotation6, object_wrench,
+                              squeeze_wrench)
+from .power import power_loss
+from .study import admissible_schemes
+from .study_config import StudyConfig
+from .torque_distribution import INFEASIBLE, WRENCH_SCALE, InternalModel, distribute
+from .trajectory import PathEvaluator, random_case
+
+DEFAULT_SQUEEZE = 2.0  # N, each hand towards the other
+
+
+@dataclass(frozen=True)
+class RedundantStudySettings:
+    trajectories: int
+    seed: int
+    actuated: int  # k, 5 to 10
+    samples: int
+    t_final: float
+    workers: int
+    squeeze: float  # N; 0: no squeeze run
+
+
+def containing_sets(minimal: list[Scheme], k: int) -> dict[Scheme, list[ActuatedSet]]:
+    """For each admissible 4-joint scheme, the k-joint sets that contain it (all admissible)."""
+    sets = all_actuated_sets(k)
+    return {s: [r for r in sets if set(s.actuated) <= set(r.actuated)] for s in minimal}
+
+
+@dataclass(frozen=True)
+class PathArrays:
+    """What a minimal path gives every set containing its scheme (per sample)."""
+
+    t: np.ndarray  # (n,)
+    qd: np.ndarray  # (n, 10)
+    tau: np.ndarray  # (n, 10) the minimal scheme's torques
+    basis: np.ndarray  # (n, 10, 4): N = [I; W] in the minimal scheme's coordinates
+    internal_offset: np.ndarray | None  # (n, 6) for the squeeze: w_int = offset - map tau
+    internal_full_map: np.ndarray | None  # (n, 6, 10)
+
+
+def path_arrays(model: pin.Model, grasped, scheme: Scheme, t, q, qd, qdd, tau, with_internal: bool) -> PathArrays:
+    """Basis (and the internal-wrench model, friction left out) at every sample of a regular
+    minimal path (q, qd, qdd, tau: (n, 10) each, as :meth:`PathEvaluator.evaluate` keeps them)."""
+    chain = ClosedChain(model)
+    data = model.createData()
+    act, dep = scheme.act_index, scheme.dep_index
+    n = len(t)
+    basis = np.zeros((n, 10, 4))
+    basis[:, act, :] = np.eye(4)
+    offsets = np.zeros((n, 6)) if with_internal else None
+    maps = np.zeros((n, 6, 10)) if with_internal else None
+    for i in range(n):
+        constraint = chain.constraint_jacobian(q[i])
+        basis[i, dep, :] = -np.linalg.solve(constraint[:, dep], constraint[:, act])
+        if with_internal:
+            gamma = pin.rnea(model, data, q[i], qd[i], qdd[i])
+            net = object_wrench(model, data, grasped, q[i], qd[i], qdd[i])
+            left_map = cut_to_left_wrench(constraint, object_rotation6(model, data))
+            offsets[i], maps[i] = internal_wrench_map(left_map, gamma, net, list(range(10)))
+    return PathArrays(t=t, qd=qd, tau=tau, basis=basis, internal_offset=offsets, internal_full_map=maps)
+
+
+def distribute_on_path(arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet, peak: np.ndarray, friction,
+                       target: np.ndarray | None) -> dict:
+    """The k-motor distribution on a minimal scheme's path: eta (NaN when some sample cannot
+    be served within the peak torques: the path is then over the peak) and eta of the
+    least-norm torques without bounds.
+
+    With friction on the passive joints, the joints R actuates and S does not stop being
+    passive: b_R = tau_S + sum over them of N_j^T tau_f,j (:mod:`redundant`)."""
+    act = actuated.act_index
+    force = arrays.tau[:, scheme.act_index].copy()
+    gained = [j for j in act if j not in scheme.actuated]
+    if friction.active:
+        force += np.einsum("nij,nj->ni", arrays.basis[:, gained, :].transpose(0, 2, 1),
+                           friction.torque(arrays.qd[:, gained]))
+    n_act = arrays.basis[:, act, :]
+    internal = None
+    if target is not None:
+        offset = arrays.internal_offset
+        if friction.active:  # Gamma - tau_f on R's passive joints
+            passive = actuated.passive_index
+            offset = offset - np.einsum("nij,nj->ni", arrays.internal_full_map[:, :, passive],
+                                        friction.torque(arrays.qd[:, passive]))
+        internal = InternalModel(offset=offset, map=arrays.internal_full_map[:, :, act])
+    bounded = distribute(n_act, force, lower=-peak[act], upper=peak[act], internal=internal, target=target,
+                         stop_at_infeasible=True)
+    tau_free, tau_bounded = np.zeros((len(arrays.t), 10)), np.zeros((len(arrays.t), 10))
+    tau_free[:, act], tau_bounded[:, act] = bounded.tau_free, bounded.tau
+    feasible = not np.any(bounded.status == INFEASIBLE)
+    out = {"eta_free": power_loss(arrays.t, tau_free), "eta": power_loss(arrays.t, tau_bounded) if feasible else math.nan,
+           "peak_exceeded": not feasible,
+           "free_peak_exceeded": bool(np.any(np.abs(bounded.tau_free) > peak[act]))}
+    if target is not None:
+        scaled_missing = np.linalg.norm(WRENCH_SCALE * bounded.missing, axis=1)
+        out.update({"missing_max": float(scaled_missing.max()), "missing_median": float(np.median(scaled_missing))})
+    return out
+
+
+# the pair fields of a minimal path's own row (every row has the same fields)
+_EMPTY_PAIR = {"eta_free": math.nan, "eta": math.nan, "peak_exceeded": False, "free_peak_exceeded": False}
+_EMPTY_SQUEEZE = {"eta_squeeze": math.nan, "squeeze_peak_exceeded": False, "squeeze_missing_max": math.nan,
+                  "squeeze_missing_median": math.nan}
+
+# ------------------------------------------------------------------ the workers
+_WORKER: dict = {}
+
+
+def init_worker(config: RobotConfig, study: StudyConfig, admissible_masks: list[str], k: int,
+                squeeze: float) -> None:
+    """Per process: the model, the evaluator and the scheme/set pairs."""
+    model = build_model(config)
+    admissible = [parse_mask(m) for m in admissible_masks]
+    _WORKER.update(config=config, study=study, model=model, admissible=admissible, squeeze=squeeze,
+                   containing=containing_sets(admissible, k),
+                   evaluator=PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque,
+                                           config.nominal_torque, config.speed_limit, friction=study.friction,
+                                           near_singular_sigma=study.near_singular_sigma,
+                                           branch_jump=study.branch_jump))
+
+
+def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
+    """Rows (trajectory, minimal scheme, k-set) for trajectory ``index``, plus one row per
+    minimal scheme with an empty ``mask`` (the minimal path itself)."""
+    index, seed, samples, t_final = args
+    w = _WORKER
+    config, study = w["config"], w["study"]
+    rng = np.random.default_rng([seed, index])  # the minimal study's draw for this trajectory
+    case = random_case(w["model"], config.lower_mdh, config.upper_mdh, w["admissible"], study.mass_range,
+                       study.side_range, study.end_spread, rng, index=index)
+    evaluator: PathEvaluator = w["evaluator"]
+    grasped_model = evaluator.grasped_model(case)
+    target = squeeze_wrench(grasped_model, w["squeeze"]) if w["squeeze"] else None
+    rows = []
+    for scheme in w["admissible"]:
+        path = evaluator.evaluate(case, scheme, t_final, samples, model=grasped_model, keep_samples=True)
+        status = path.status
+        if status == "ok" and not np.all(np.isfinite(path.tau)):
+            status = "singular_sample"  # W does not exist at a sample: no basis there
+        regular = status == "ok"
+        base = {"trajectory": index, "minimal_mask": scheme.mask, "status": status, "eta_minimal": path.eta,
+                "minimal_peak_exceeded": path.peak_exceeded, "object_mass": case.grasped.mass}
+        rows.append({**base, "mask": "", "added": "", **_EMPTY_PAIR, **(_EMPTY_SQUEEZE if target is not None else {})})
+        if not regular:
+            continue
+        arrays = path_arrays(grasped_model, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau,
+                             target is not None)
+        for actuated in w["containing"][scheme]:
+            row = {**base, "mask": actuated.mask,
+                   "added": " ".join(str(j + 1) for j in actuated.actuated if j not in scheme.actuated)}
+            row.update(distribute_on_path(arrays, scheme, actuated, config.peak_torque, study.friction, None))
+            if target is not None:
+                squeezed = distribute_on_path(arrays, scheme, actuated, config.peak_torque, study.friction, target)
+                row.update({"eta_squeeze": squeezed["eta"], "squeeze_peak_exceeded": squeezed["peak_exceeded"],
+                            "squeeze_missing_max": squeezed["missing_max"],
+                            "squeeze_missing_median": squeezed["missing_median"]})
+            rows.append(row)
+    return rows
+
+
+def run_redundant_study(config: RobotConfig, study: StudyConfig, settings: RedundantStudySettings,
+                        progress: bool = False) -> tuple[list[Scheme], list[dict]]:
+    """All rows, ordered by trajectory; the admissible minimal schemes."""
+    model = build_model(config)
+    admissible = admissible_schemes(model, config)
+    init_args = (config, study, [s.mask for s in admissible], settings.actuated, settings.squeeze)
+    jobs = [(i, settings.seed, settings.samples, settings.t_final) for i in range(settings.trajectories)]
+    results: list[list[dict]] = []
+    if settings.workers <= 1:
+        init_worker(*init_args)
+        for done, job in enumerate(jobs, start=1):
+            results.append(run_trajectory(job))
+            if progress:
+                sys.stderr.write(f"\r{done}/{len(jobs)} trajectories")
+    else:
+        with ProcessPoolExecutor(max_workers=settings.workers, initializer=init_worker, initargs=init_args) as pool:
+            for done, rows in enumerate(pool.map(run_trajectory, jobs, chunksize=1), start=1):
+                results.append(rows)
+                if progress:
+                    sys.stderr.write(f"\r{done}/{len(jobs)} trajectories")
+    if progress:
+        sys.stderr.write("\n")
+    return admissible, [row for rows in results for row in rows]
+
+
+# ------------------------------------------------------------------ aggregation
+def _quartiles(values) -> dict:
+    values = np.asarray([v for v in values if np.isfinite(v)], float)
+    if not values.size:
+        return {"n": 0, "median": math.nan, "q25": math.nan, "q75": math.nan}
+    q25, median, q75 = np.percentile(values, [25, 50, 75])
+    return {"n": int(values.size), "median": float(median), "q25": float(q25), "q75": float(q75)}
+
+
+def summarize(rows: list[dict]) -> dict:
+    """The study's answers, from its rows.
+
+    - ``best_vs_best``: per trajectory, the lowest eta of any k-set (on any minimal path,
+      within the bounds where feasible) over the lowest eta of any minimal scheme;
+    - ``pair_ratio``: eta of the k-set over eta of the minimal scheme, same path;
+    - ``violations``: minimal paths over the peak torque, and how many of them every / the
+      best containing k-set serves within the peak;
+    - ``by_added``: per added joint (joints, for k = 6), the pair ratio and the fixes;
+    - ``squeeze``: the relative eta increase of a squeeze, and its missing part.
+    """
+    minimal = [r for r in rows if r["mask"] == ""]
+    pairs = [r for r in rows if r["mask"] != ""]
+    best_min: dict[int, float] = {}
+    for r in minimal:
+        if r["status"] == "ok" and np.isfinite(r["eta_minimal"]):
+            best_min[r["trajectory"]] = min(best_min.get(r["trajectory"], math.inf), r["eta_minimal"])
+    best_red: dict[int, float] = {}
+    for r in pairs:
+        if not r["peak_exceeded"]:
+            best_red[r["trajectory"]] = min(best_red.get(r["trajectory"], math.inf), r["eta"])
+    common = sorted(set(best_min) & set(best_red))
+    over = {(r["trajectory"], r["minimal_mask"]) for r in minimal if r["status"] == "ok"
+            and r["minimal_peak_exceeded"]}
+    over_regular = {key for key in over if any((r["trajectory"], r["minimal_mask"]) == key for r in pairs)}
+    fixed_by_some = {(r["trajectory"], r["minimal_mask"]) for r in pairs
+                     if (r["trajectory"], r["minimal_mask"]) in over and not r["peak_exceeded"]}
+    over_pairs = [r for r in pairs if r["minimal_peak_exceeded"]]
+    by_added = {}
+    for added in sorted({r["added"] for r in pairs}, key=lambda a: [int(x) for x in a.split()]):
+        mine = [r for r in pairs if r["added"] == added]
+        mine_over = [r for r in mine if r["minimal_peak_exceeded"]]
+        by_added[added] = {"pairs": len(mine),
+                           "pair_ratio": _quartiles([r["eta"] / r["eta_minimal"] for r in mine
+                                                     if not r["peak_exceeded"]]),
+                           "minimal_over_peak": len(mine_over),
+                           "fixed": sum(not r["peak_exceeded"] for r in mine_over)}
+    summary = {
+        "trajectories": len({r["trajectory"] for r in rows}),
+        "minimal_paths": len(minimal), "minimal_paths_regular": sum(r["status"] == "ok" for r in minimal),
+        "pairs": len(pairs),
+        "best_vs_best": _quartiles([best_red[t] / best_min[t] for t in common]),
+        "best_minimal_eta": _quartiles([best_min[t] for t in common]),
+        "best_redundant_eta": _quartiles([best_red[t] for t in common]),
+        "pair_ratio": _quartiles([r["eta"] / r["eta_minimal"] for r in pairs if not r["peak_exceeded"]]),
+        "pair_ratio_free": _quartiles([r["eta_free"] / r["eta_minimal"] for r in pairs]),
+        "violations": {"minimal_paths_over_peak": len(over), "of_which_regular": len(over_regular),
+                       "served_by_some_containing_set": len(fixed_by_some),
+                       "pairs_over_peak": len(over_pairs),
+                       "pairs_fixed": sum(not r["peak_exceeded"] for r in over_pairs),
+                       "pairs_over_peak_least_norm": sum(r["free_peak_exceeded"] for r in over_pairs),
+                       "pairs_newly_over_peak": sum(r["peak_exceeded"] and not r["minimal_peak_exceeded"]
+                                                    for r in pairs)},
+        "by_added": by_added,
+    }
+    squeezed = [r for r in pairs if "eta_squeeze" in r and not r["peak_exceeded"] and not r["squeeze_peak_exceeded"]]
+    if any("eta_squeeze" in r for r in pairs):
+        summary["squeeze"] = {
+            "pairs": len(squeezed),
+            "relative_eta_increase": _quartiles([r["eta_squeeze"] / r["eta"] - 1.0 for r in squeezed]),
+            "absolute_eta_increase": _quartiles([r["eta_squeeze"] - r["eta"] for r in squeezed]),
+            "missing_median_N": _quartiles([r["squeeze_missing_median"] for r in squeezed]),
+            "pairs_over_peak_with_squeeze": sum(r.get("squeeze_peak_exceeded", False) for r in pairs),
+        }
+    return summary
+
+
+def settings_record(settings: RedundantStudySettings, study: StudyConfig) -> dict:
+    record = asdict(settings)
+    record.update({"study_config": study.source, "passive_friction": asdict(study.friction)})
+    return record
