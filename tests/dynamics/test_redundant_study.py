@@ -1,0 +1,92 @@
+"""The redundant study: the shortcut on a minimal path equals the generalized CLIDM; the summary; the command."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from nao_coop_kinematics.actuation import ActuatedSet
+from nao_coop_kinematics.schemes import parse_mask
+from nao_coop_dynamics.internal_wrench import squeeze_wrench
+from nao_coop_dynamics.power import power_loss
+from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
+from nao_coop_dynamics.redundant_study import containing_sets, distribute_on_path, path_arrays, summarize
+from nao_coop_dynamics.study_config import load_study_config
+from nao_coop_dynamics.trajectory import PathEvaluator, random_case
+
+
+@pytest.fixture(scope="module")
+def minimal_path(config, model):
+    study = load_study_config()
+    scheme = parse_mask("10100-10001")
+    evaluator = PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque, config.nominal_torque,
+                              config.speed_limit)
+    for index in range(20):
+        case = random_case(model, config.lower_mdh, config.upper_mdh, [scheme], study.mass_range, study.side_range,
+                           study.end_spread, np.random.default_rng([0, index]), index=index)
+        grasped = evaluator.grasped_model(case)
+        path = evaluator.evaluate(case, scheme, 1.0, 25, model=grasped, keep_samples=True)
+        if path.status == "ok" and np.all(np.isfinite(path.tau)):
+            return case, grasped, scheme, path
+    pytest.fail("no regular path in 20 cases")
+
+
+@pytest.mark.parametrize("extra", [(1,), (6,), (3, 8)])
+def test_distribution_on_the_minimal_path_is_the_generalized_clidm(config, minimal_path, extra):
+    case, grasped, scheme, path = minimal_path
+    actuated = ActuatedSet(tuple(sorted(set(scheme.actuated) | set(extra))))
+    target = squeeze_wrench(grasped, 2.0)
+    arrays = path_arrays(grasped, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
+    peak = config.peak_torque * 100  # bounds that never bind: the comparison is of the distributions
+    row = distribute_on_path(arrays, scheme, actuated, peak, load_study_config().friction, None)
+    squeezed = distribute_on_path(arrays, scheme, actuated, peak, load_study_config().friction, target)
+    dynamics = RedundantDynamics(grasped, case.grasped)
+    tau, tau_squeezed = np.zeros((len(path.t), 10)), np.zeros((len(path.t), 10))
+    for i in range(len(path.t)):
+        tau[i] = dynamics.inverse(path.q[i], path.qd[i], path.qdd[i], actuated).tau
+        tau_squeezed[i] = dynamics.inverse(path.q[i], path.qd[i], path.qdd[i], actuated,
+                                           DistributionSettings(internal_target=target)).tau
+    assert row["eta"] == pytest.approx(power_loss(path.t, tau), rel=1e-9)
+    assert row["eta_free"] == pytest.approx(row["eta"], rel=1e-12)
+    assert squeezed["eta"] == pytest.approx(power_loss(path.t, tau_squeezed), rel=1e-7)
+    # least power: never above the minimal scheme's, and a squeeze costs power
+    assert row["eta"] <= path.eta * (1 + 1e-12)
+    assert squeezed["eta"] >= row["eta"] * (1 - 1e-12)
+    assert squeezed["missing_max"] >= 0.0
+
+
+def test_containing_sets(config):
+    minimal = [parse_mask("10100-10001"), parse_mask("11100-00100")]
+    for k in (5, 6):
+        sets = containing_sets(minimal, k)
+        for scheme, supersets in sets.items():
+            assert len(supersets) == {5: 6, 6: 15}[k]
+            assert all(set(scheme.actuated) <= set(r.actuated) and r.k == k for r in supersets)
+
+
+def _row(trajectory, minimal, mask, eta_minimal, eta, over_min, over, added="1"):
+    return {"trajectory": trajectory, "minimal_mask": minimal, "status": "ok", "eta_minimal": eta_minimal,
+            "minimal_peak_exceeded": over_min, "object_mass": 0.1, "mask": mask, "added": added if mask else "",
+            "eta_free": eta, "eta": eta if not over else np.nan, "peak_exceeded": over, "free_peak_exceeded": over}
+
+
+def test_summary_counts_and_ratios():
+    rows = [_row(0, "a", "", 2.0, np.nan, True, False), _row(0, "a", "A", 2.0, 1.0, True, False),
+            _row(0, "b", "", 4.0, np.nan, False, False), _row(0, "b", "B", 4.0, 3.0, False, False, "2"),
+            _row(1, "a", "", 1.0, np.nan, True, False), _row(1, "a", "A", 1.0, 0.9, True, True)]
+    summary = summarize(rows)
+    assert summary["best_vs_best"]["n"] == 1 and summary["best_vs_best"]["median"] == pytest.approx(0.5)
+    assert summary["violations"]["minimal_paths_over_peak"] == 2
+    assert summary["violations"]["pairs_fixed"] == 1 and summary["violations"]["pairs_over_peak"] == 2
+    assert summary["by_added"]["1"]["fixed"] == 1 and summary["by_added"]["2"]["minimal_over_peak"] == 0
+    assert summary["pair_ratio"]["n"] == 2
+
+
+@pytest.mark.parametrize("argv, fragment", [(["--actuated", "11"], "--actuated must be 4 to 10"),
+                                            (["--actuated", "5", "--squeeze", "-1"], "--squeeze"),
+                                            (["--actuated", "5", "--schemes", "all"], "--schemes")])
+def test_bad_input(tmp_path, capsys, argv, fragment):
+    from nao_coop_dynamics.cli import main
+
+    assert main(["study", "--out", str(tmp_path), "--trajectories", "1", *argv]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and len(err.strip().splitlines()) == 1
