@@ -110,7 +110,7 @@ def test_more_motors_never_cost_more_power(config, model, seed, mask, extra):
     drawn = closed_state(config, model, seed, mask)
     if drawn is None:
         return
-    *_, redundant, scheme, q, qd, qdd, minimal_result, rng = drawn
+    *_, redundant, scheme, q, qd, qdd, minimal_result, _ = drawn
     actuated = superset(scheme, extra)
     result = redundant.inverse(q, qd, qdd, actuated)
     assert result.tau @ result.tau <= minimal_result.tau @ minimal_result.tau * (1 + 1e-12)

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from nao_coop_kinematics.linalg import solve
 from nao_coop_kinematics.model import GRASP_FRAME, RIGHT_HAND_JOINT, GraspedObject
 
 
@@ -52,22 +53,25 @@ def object_rotation6(model: pin.Model, data: pin.Data) -> np.ndarray:
     return out
 
 
-def cut_to_left_wrench(constraint: np.ndarray, rotation6: np.ndarray) -> np.ndarray:
+def multiplier_map(constraint: np.ndarray) -> np.ndarray:
+    """(J_s J_s^T)^-1 J_s (6x10): lambda (world axes, [force; moment] on frame 10) from the
+    generalized-force residual Gamma - S_A^T tau_A. J_s (6x10) of full row rank."""
+    return solve(constraint @ constraint.T, constraint)
+
+
+def cut_to_left_wrench(constraint: np.ndarray, rotation6: np.ndarray, multipliers: np.ndarray | None = None
+                       ) -> np.ndarray:
     """P (6x10): the left hand's wrench on the object from the generalized-force residual.
 
     Args:
         constraint: J_s (6x10, world axes), full row rank.
         rotation6: :func:`object_rotation6`.
+        multipliers: :func:`multiplier_map` if already computed.
 
     Returns:
         P with w_L = P (Gamma - S_A^T tau_A), i.e. -R6 (J_s J_s^T)^-1 J_s.
     """
-    return -rotation6 @ np.linalg.solve(constraint @ constraint.T, constraint)
-
-
-def cut_multipliers(constraint: np.ndarray, residual: np.ndarray) -> np.ndarray:
-    """lambda (6, world axes, [force; moment] on frame 10) from Gamma - S_A^T tau_A (10)."""
-    return np.linalg.solve(constraint @ constraint.T, constraint @ residual)
+    return -rotation6 @ (multiplier_map(constraint) if multipliers is None else multipliers)
 
 
 def object_wrench(model: pin.Model, data: pin.Data, grasped: GraspedObject | None, q: np.ndarray,

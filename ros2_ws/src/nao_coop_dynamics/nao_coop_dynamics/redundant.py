@@ -24,11 +24,12 @@ import pinocchio as pin
 
 from nao_coop_kinematics.actuation import ActuatedSet, motion_basis
 from nao_coop_kinematics.closure import SINGULAR_SIGMA, ClosedChain
+from nao_coop_kinematics.linalg import singular_values
 from nao_coop_kinematics.model import GraspedObject
 from nao_coop_kinematics.schemes import Scheme
 
 from .clidm import NEAR_SINGULAR_SIGMA, PassiveFriction
-from .internal_wrench import (HandWrenches, cut_multipliers, cut_to_left_wrench, decompose, internal_wrench_map,
+from .internal_wrench import (HandWrenches, cut_to_left_wrench, decompose, internal_wrench_map, multiplier_map,
                               object_rotation6, object_wrench)
 from .torque_distribution import INFEASIBLE, Distribution, InternalModel, distribute
 
@@ -122,11 +123,12 @@ class RedundantDynamics:
         force = basis.T @ generalized
         n_act = basis[act]
         net = object_wrench(self.model, self.data, self.grasped, q, qd, qdd)
-        left_map = cut_to_left_wrench(constraint, object_rotation6(self.model, self.data))
+        to_multipliers = multiplier_map(constraint)
+        left_map = cut_to_left_wrench(constraint, object_rotation6(self.model, self.data), to_multipliers)
         offset, wrench_map = internal_wrench_map(left_map, generalized, net, act)
         bounds = (None, None) if settings.peak is None else (-np.asarray(settings.peak, float)[act],
                                                                np.asarray(settings.peak, float)[act])
-        sigma = float(np.linalg.svd(n_act, compute_uv=False)[3])
+        sigma = float(singular_values(n_act)[3])
         if sigma < SINGULAR_SIGMA:
             nan6 = np.full(6, np.nan)
             return RedundantResult(tau=np.full(10, np.nan), status="singular", distribution="singular",
@@ -142,7 +144,7 @@ class RedundantDynamics:
         status = "near_singular" if sigma < self.near_singular_sigma else "ok"
         return RedundantResult(tau=tau, status=status, distribution=str(solution.status[()]), min_sigma=sigma,
                                gamma_tree=gamma, basis=basis, generalized_force=force,
-                               multipliers=cut_multipliers(constraint, residual), wrenches=decompose(left, net),
+                               multipliers=to_multipliers @ residual, wrenches=decompose(left, net),
                                target_missing=None if settings.internal_target is None else solution.missing)
 
     def inverse_from_actuated(self, q: np.ndarray, qd_act: np.ndarray, qdd_act: np.ndarray, scheme: Scheme,

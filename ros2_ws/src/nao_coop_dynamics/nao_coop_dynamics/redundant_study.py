@@ -116,7 +116,8 @@ def distribute_on_path(arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet
     tau_free, tau_bounded = np.zeros((len(arrays.t), 10)), np.zeros((len(arrays.t), 10))
     tau_free[:, act], tau_bounded[:, act] = bounded.tau_free, bounded.tau
     feasible = not np.any(bounded.status == INFEASIBLE)
-    out = {"eta_free": power_loss(arrays.t, tau_free), "eta": power_loss(arrays.t, tau_bounded) if feasible else math.nan,
+    out = {"eta_free": power_loss(arrays.t, tau_free),
+           "eta": power_loss(arrays.t, tau_bounded) if feasible else math.nan,
            "peak_exceeded": not feasible,
            "free_peak_exceeded": bool(np.any(np.abs(bounded.tau_free) > peak[act]))}
     if target is not None:

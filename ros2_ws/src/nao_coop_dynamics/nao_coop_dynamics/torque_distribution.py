@@ -63,7 +63,8 @@ class InternalModel:
 class Distribution:
     """Batched result (leading dimensions as the inputs').
 
-    tau: (..., k) actuated torques; tau_free: the same without bounds; status: (...,) strings (FREE, BOUNDED, INFEASIBLE);
+    tau: (..., k) actuated torques; tau_free: the same without bounds; status: (...,) strings
+    (FREE, BOUNDED, INFEASIBLE, SKIPPED);
     sigma: (...,) smallest singular value of N_A / sqrt(w) (0: the motors cannot serve the
     motion); internal: (..., 6) the internal wrench reached (NaN without an InternalModel);
     missing: (..., 6) target minus reached (NaN without a target).

@@ -1,0 +1,104 @@
+"""Redundant actuation: the generalized CLIDM with bounds per sample against today's CLIDM
+(goal <= 10x), and the ``--actuated 5`` study against the minimal study on the same
+trajectories (goal within 3x). Both measured in the same run, interleaved where cheap.
+
+    python bench/bench_redundant.py [--trajectories N] [--workers W] [--squeeze S]
+
+The minimal reference runs the same 139 admissible 4-joint schemes the redundant study
+walks (``--schemes all``), and also the paper's 71 (``--schemes admissible``).
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+from common import timed, write
+from nao_coop_dynamics.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.objects import random_object
+from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
+from nao_coop_dynamics.redundant_study import RedundantStudySettings, run_redundant_study
+from nao_coop_dynamics.study import StudySettings, run_study
+from nao_coop_dynamics.study_config import load_study_config
+from nao_coop_kinematics.actuation import ActuatedSet
+from nao_coop_kinematics.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.model import build_model, with_grasp
+from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.schemes import SchemeTable, parse_mask
+
+
+def per_sample(config) -> dict:
+    rng = np.random.default_rng(0)
+    base = build_model(config)
+    q = random_grasp(config.lower_mdh, config.upper_mdh, rng)
+    grasped = random_object(base, q, (0.05, 0.5), (0.03, 0.15), rng)
+    model = with_grasp(base, q, grasped)
+    minimal = ClosedLoopDynamics(model)
+    scheme = parse_mask("10100-10001")
+    qd, qdd, _ = minimal.inverse_from_actuated(q, rng.normal(size=4), rng.normal(size=4), scheme)
+    redundant = RedundantDynamics(model, grasped)
+    five = ActuatedSet((0, 1, 2, 5, 9))
+    bounded = DistributionSettings(peak=config.peak_torque)
+    # bounds that bind but can be met (another solution fits them): the QP runs every call
+    result = redundant.inverse(q, qd, qdd, five)
+    tau = result.tau[five.act_index]
+    null = np.linalg.svd(result.basis[five.act_index].T)[2][4:].T
+    tight = np.array(config.peak_torque, dtype=float)
+    tight[five.act_index] = np.abs(tau + null @ np.array([0.3 * np.abs(tau).max()])) * 1.01
+    binding = DistributionSettings(peak=tight)
+    statuses = {"bounded": redundant.inverse(q, qd, qdd, five, bounded).distribution,
+                "binding": redundant.inverse(q, qd, qdd, five, binding).distribution}
+    times = {"minimal": [], "bounded": [], "binding": []}
+    for _ in range(20):  # interleaved: the same machine load for all
+        times["minimal"] += timed(lambda: minimal.inverse(q, qd, qdd, scheme), 100)
+        times["bounded"] += timed(lambda: redundant.inverse(q, qd, qdd, five, bounded), 100)
+        times["binding"] += timed(lambda: redundant.inverse(q, qd, qdd, five, binding), 20)
+    us = {name: statistics.median(values) * 1e6 for name, values in times.items()}
+    return {"minimal_us": us["minimal"], "redundant_bounded_us": us["bounded"], "redundant_binding_us": us["binding"],
+            "ratio_bounded": us["bounded"] / us["minimal"], "ratio_binding": us["binding"] / us["minimal"],
+            "statuses": statuses, "goal_ratio": 10.0}
+
+
+def studies(config, trajectories: int, workers: int, squeeze: float) -> dict:
+    study = load_study_config()
+    table = SchemeTable(load_table2())
+    walls = {}
+    for which in ("all", "admissible"):
+        settings = StudySettings(trajectories=trajectories, seed=0, schemes=which, samples=study.samples,
+                                 t_final=study.t_final, workers=workers)
+        start = time.perf_counter()
+        run_study(config, study, table, settings)
+        walls[f"minimal_{which}_s"] = time.perf_counter() - start
+    settings = RedundantStudySettings(trajectories=trajectories, seed=0, actuated=5, samples=study.samples,
+                                      t_final=study.t_final, workers=workers, squeeze=squeeze)
+    start = time.perf_counter()
+    run_redundant_study(config, study, settings)
+    walls["redundant_k5_s"] = time.perf_counter() - start
+    return {**walls, "trajectories": trajectories, "workers": workers, "squeeze": squeeze,
+            "ratio_to_minimal_all": walls["redundant_k5_s"] / walls["minimal_all_s"],
+            "ratio_to_minimal_admissible": walls["redundant_k5_s"] / walls["minimal_admissible_s"], "goal_ratio": 3.0}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--trajectories", type=int, default=300)
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--squeeze", type=float, default=2.0)
+    args = parser.parse_args()
+    config = load_robot_config()
+    sample = per_sample(config)
+    print(f"per sample: minimal CLIDM {sample['minimal_us']:.1f} us; 5 motors with bounds "
+          f"{sample['redundant_bounded_us']:.1f} us (ratio {sample['ratio_bounded']:.1f}, goal <= 10), with binding "
+          f"bounds (QP) {sample['redundant_binding_us']:.1f} us (ratio {sample['ratio_binding']:.1f})")
+    study = studies(config, args.trajectories, args.workers, args.squeeze)
+    print(f"study, {args.trajectories} trajectories, {args.workers} worker(s): minimal 139 schemes "
+          f"{study['minimal_all_s']:.1f} s, minimal 71 {study['minimal_admissible_s']:.1f} s, --actuated 5 "
+          f"(squeeze {args.squeeze:g} N) {study['redundant_k5_s']:.1f} s: ratio {study['ratio_to_minimal_all']:.2f} "
+          f"to the same 139 paths, {study['ratio_to_minimal_admissible']:.2f} to the 71 (goal <= 3)")
+    print(f"wrote {write('redundant', {'per_sample': sample, 'study': study})}")
+
+
+if __name__ == "__main__":
+    main()
