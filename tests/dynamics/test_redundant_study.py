@@ -79,6 +79,7 @@ def test_summary_counts_and_ratios():
     assert summary["violations"]["pairs_fixed"] == 1 and summary["violations"]["pairs_over_peak"] == 2
     assert summary["by_added"]["1"]["fixed"] == 1 and summary["by_added"]["2"]["minimal_over_peak"] == 0
     assert summary["pair_ratio"]["n"] == 2
+    assert summary["helps_most"]["eta"] == "1" and summary["helps_most"]["peak"] == "1"
 
 
 @pytest.mark.parametrize("argv, fragment", [(["--actuated", "11"], "--actuated must be 4 to 10"),

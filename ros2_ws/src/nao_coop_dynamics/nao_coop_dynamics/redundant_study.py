@@ -221,6 +221,16 @@ def _quartiles(values) -> dict:
     return {"n": int(values.size), "median": float(median), "q25": float(q25), "q75": float(q75)}
 
 
+def _helps_most(by_added: dict) -> dict:
+    """The added joint(s) with the lowest median pair ratio, and with the largest share of
+    the minimal paths over the peak that the k-set serves within it."""
+    finite = {a: v for a, v in by_added.items() if np.isfinite(v["pair_ratio"]["median"])}
+    served = {a: v["fixed"] / v["minimal_over_peak"] for a, v in by_added.items() if v["minimal_over_peak"]}
+    return {"eta": min(finite, key=lambda a: finite[a]["pair_ratio"]["median"]) if finite else None,
+            "peak": max(served, key=served.get) if served else None,
+            "peak_share_served": served}
+
+
 def summarize(rows: list[dict]) -> dict:
     """The study's answers, from its rows.
 
@@ -275,6 +285,7 @@ def summarize(rows: list[dict]) -> dict:
                        "pairs_newly_over_peak": sum(r["peak_exceeded"] and not r["minimal_peak_exceeded"]
                                                     for r in pairs)},
         "by_added": by_added,
+        "helps_most": _helps_most(by_added),
     }
     squeezed = [r for r in pairs if "eta_squeeze" in r and not r["peak_exceeded"] and not r["squeeze_peak_exceeded"]]
     if any("eta_squeeze" in r for r in pairs):
