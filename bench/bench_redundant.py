@@ -64,26 +64,35 @@ def per_sample(config) -> dict:
 def studies(config, trajectories: int, workers: int, squeeze: float) -> dict:
     study = load_study_config()
     table = SchemeTable(load_table2())
-    walls = {}
+    walls, cpus = {}, {}
+
+    def measure(name, function):
+        start, cpu = time.perf_counter(), time.process_time()
+        function()
+        walls[name], cpus[name] = time.perf_counter() - start, time.process_time() - cpu
+
     for which in ("all", "admissible"):
         settings = StudySettings(trajectories=trajectories, seed=0, schemes=which, samples=study.samples,
                                  t_final=study.t_final, workers=workers)
-        start = time.perf_counter()
-        run_study(config, study, table, settings)
-        walls[f"minimal_{which}_s"] = time.perf_counter() - start
-    settings = RedundantStudySettings(trajectories=trajectories, seed=0, actuated=5, samples=study.samples,
-                                      t_final=study.t_final, workers=workers, squeeze=squeeze)
-    start = time.perf_counter()
-    run_redundant_study(config, study, settings)
-    walls["redundant_k5_s"] = time.perf_counter() - start
-    return {**walls, "trajectories": trajectories, "workers": workers, "squeeze": squeeze,
-            "ratio_to_minimal_all": walls["redundant_k5_s"] / walls["minimal_all_s"],
-            "ratio_to_minimal_admissible": walls["redundant_k5_s"] / walls["minimal_admissible_s"], "goal_ratio": 3.0}
+        measure(f"minimal_{which}", lambda: run_study(config, study, table, settings))
+    for name, value in (("redundant_k5", squeeze), ("redundant_k5_no_squeeze", 0.0)):
+        redundant = RedundantStudySettings(trajectories=trajectories, seed=0, actuated=5, samples=study.samples,
+                                           t_final=study.t_final, workers=workers, squeeze=value)
+        measure(name, lambda: run_redundant_study(config, study, redundant))
+    # with one worker the process's CPU time is the work, whatever the machine's load
+    use = cpus if workers == 1 else walls
+    return {"wall_s": walls, "cpu_s": cpus if workers == 1 else None, "trajectories": trajectories,
+            "workers": workers, "squeeze": squeeze, "ratios_from": "cpu" if workers == 1 else "wall",
+            "ratio_to_minimal_all": use["redundant_k5"] / use["minimal_all"],
+            "ratio_to_minimal_admissible": use["redundant_k5"] / use["minimal_admissible"],
+            "ratio_no_squeeze_to_minimal_all": use["redundant_k5_no_squeeze"] / use["minimal_all"],
+            "goal_ratio": 3.0}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--trajectories", type=int, default=300)
+    parser.add_argument("--skip-study", action="store_true", help="the per-sample figures only")
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--squeeze", type=float, default=2.0)
     args = parser.parse_args()
@@ -92,11 +101,17 @@ def main() -> None:
     print(f"per sample: minimal CLIDM {sample['minimal_us']:.1f} us; 5 motors with bounds "
           f"{sample['redundant_bounded_us']:.1f} us (ratio {sample['ratio_bounded']:.1f}, goal <= 10), with binding "
           f"bounds (QP) {sample['redundant_binding_us']:.1f} us (ratio {sample['ratio_binding']:.1f})")
+    if args.skip_study:
+        print(f"wrote {write('redundant', {'per_sample': sample})}")
+        return
     study = studies(config, args.trajectories, args.workers, args.squeeze)
-    print(f"study, {args.trajectories} trajectories, {args.workers} worker(s): minimal 139 schemes "
-          f"{study['minimal_all_s']:.1f} s, minimal 71 {study['minimal_admissible_s']:.1f} s, --actuated 5 "
-          f"(squeeze {args.squeeze:g} N) {study['redundant_k5_s']:.1f} s: ratio {study['ratio_to_minimal_all']:.2f} "
-          f"to the same 139 paths, {study['ratio_to_minimal_admissible']:.2f} to the 71 (goal <= 3)")
+    used = study["cpu_s"] or study["wall_s"]
+    print(f"study, {args.trajectories} trajectories, {args.workers} worker(s), {study['ratios_from']} seconds: "
+          f"minimal 139 schemes {used['minimal_all']:.1f}, minimal 71 {used['minimal_admissible']:.1f}, "
+          f"--actuated 5 with squeeze {args.squeeze:g} N {used['redundant_k5']:.1f}, without "
+          f"{used['redundant_k5_no_squeeze']:.1f}: ratio {study['ratio_to_minimal_all']:.2f} to the same 139 paths "
+          f"({study['ratio_no_squeeze_to_minimal_all']:.2f} without squeeze), "
+          f"{study['ratio_to_minimal_admissible']:.2f} to the 71 (goal <= 3)")
     print(f"wrote {write('redundant', {'per_sample': sample, 'study': study})}")
 
 

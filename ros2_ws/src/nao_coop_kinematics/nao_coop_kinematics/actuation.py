@@ -20,6 +20,7 @@ import re
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import lapack
 
 from .schemes import ARM, N_ACTUATED, N_JOINTS, Scheme, SchemeError
 
@@ -142,9 +143,12 @@ def motion_basis(constraint: np.ndarray) -> np.ndarray:
 
     Returns:
         The last 4 right singular vectors of J_s (the null space does not depend on how
-        its rows are scaled, so no length scale is needed).
+        its rows are scaled, so no length scale is needed). LAPACK's dgesdd directly: it
+        runs every control cycle, and numpy's wrapper costs more than the 6x10 SVD.
     """
-    _, _, vt = np.linalg.svd(constraint, full_matrices=True)
+    _, _, vt, info = lapack.dgesdd(constraint, compute_uv=1, full_matrices=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgesdd did not converge (info {info})")
     return vt[constraint.shape[0]:].T.copy()
 
 
