@@ -11,15 +11,14 @@ import numpy as np  # noqa: E402
 
 
 def figure_redundant(rows: list[dict], summary: dict, path: pathlib.Path, title: str) -> None:
-    """Left: eta of the k-motor set over eta of the minimal scheme on the same path, per added
-    joint(s) (box plot, log scale). Right: minimal paths over the peak torque, and those the
-    k-motor set serves within it, per added joint(s)."""
+    """Top: eta of the k-motor set over eta of the minimal scheme on the same path, per added
+    joint(s) (box plot: quartiles, whiskers at 5 and 95 %, log scale). Bottom: minimal paths
+    over the peak torque, and those the k-motor set serves within it, per added joint(s)."""
     pairs = [r for r in rows if r["mask"] != ""]
     added = list(summary["by_added"])
     ratios = [[r["eta"] / r["eta_minimal"] for r in pairs if r["added"] == a and np.isfinite(r["eta"])
                and r["eta_minimal"] > 0] for a in added]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(max(10, 0.45 * len(added) + 6), 4.5),
-                                      gridspec_kw={"width_ratios": [3, 2]})
+    fig, (left, right) = plt.subplots(2, 1, figsize=(max(8, 0.28 * len(added) + 3), 8))
     left.boxplot([r if r else [np.nan] for r in ratios], whis=(5, 95), showfliers=False)
     left.set_yscale("log")
     left.axhline(1.0, color="0.5", lw=0.8)
@@ -39,3 +38,20 @@ def figure_redundant(rows: list[dict], summary: dict, path: pathlib.Path, title:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def read_rows(path: pathlib.Path) -> list[dict]:
+    """The rows of a rows.csv back, typed (to redraw the figure or re-summarize)."""
+    import csv
+
+    def typed(key: str, value: str):
+        if key in ("trajectory",):
+            return int(value)
+        if value in ("True", "False"):
+            return value == "True"
+        if key in ("minimal_mask", "status", "mask", "added"):
+            return value
+        return float(value) if value != "" else float("nan")
+
+    with open(path, newline="") as stream:
+        return [{k: typed(k, v) for k, v in row.items()} for row in csv.DictReader(stream)]
