@@ -54,6 +54,38 @@ def test_distribution_on_the_minimal_path_is_the_generalized_clidm(config, minim
     assert squeezed["missing_max"] >= 0.0
 
 
+def test_passive_friction_on_the_path(config, model):
+    """With friction, the joints a set adds stop being passive: the shortcut corrects the force
+    and the internal-wrench offset, and still equals the generalized CLIDM with friction."""
+    from nao_coop_dynamics.clidm import PassiveFriction
+
+    friction = PassiveFriction(viscous=0.05, coulomb=0.02)
+    study = load_study_config()
+    scheme = parse_mask("10100-10001")
+    evaluator = PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque, config.nominal_torque,
+                              config.speed_limit, friction=friction)
+    for index in range(20):
+        case = random_case(model, config.lower_mdh, config.upper_mdh, [scheme], study.mass_range, study.side_range,
+                           study.end_spread, np.random.default_rng([1, index]), index=index)
+        grasped = evaluator.grasped_model(case)
+        path = evaluator.evaluate(case, scheme, 1.0, 15, model=grasped, keep_samples=True)
+        if path.status == "ok" and np.all(np.isfinite(path.tau)):
+            break
+    actuated = ActuatedSet((0, 1, 2, 5, 9))
+    target = squeeze_wrench(grasped, 1.0)
+    arrays = path_arrays(grasped, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
+    peak = config.peak_torque * 100
+    row = distribute_on_path(arrays, scheme, actuated, peak, friction, None)
+    squeezed = distribute_on_path(arrays, scheme, actuated, peak, friction, target)
+    dynamics = RedundantDynamics(grasped, case.grasped, friction=friction)
+    tau = np.array([dynamics.inverse(path.q[i], path.qd[i], path.qdd[i], actuated).tau for i in range(len(path.t))])
+    tau_squeezed = np.array([dynamics.inverse(path.q[i], path.qd[i], path.qdd[i], actuated,
+                                              DistributionSettings(internal_target=target)).tau
+                             for i in range(len(path.t))])
+    assert row["eta"] == pytest.approx(power_loss(path.t, tau), rel=1e-9)
+    assert squeezed["eta"] == pytest.approx(power_loss(path.t, tau_squeezed), rel=1e-7)
+
+
 def test_containing_sets(config):
     minimal = [parse_mask("10100-10001"), parse_mask("11100-00100")]
     for k in (5, 6):
