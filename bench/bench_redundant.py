@@ -43,10 +43,10 @@ def per_sample(config) -> dict:
     bounded = DistributionSettings(peak=config.peak_torque)
     # bounds that bind but can be met (another solution fits them): the QP runs every call
     result = redundant.inverse(q, qd, qdd, five)
-    tau = result.tau[five.act_index]
-    null = np.linalg.svd(result.basis[five.act_index].T)[2][4:].T
+    tau = result.tau[five.actuated]
+    null = np.linalg.svd(result.basis[five.actuated].T)[2][4:].T
     tight = np.array(config.peak_torque, dtype=float)
-    tight[five.act_index] = np.abs(tau + null @ np.array([0.3 * np.abs(tau).max()])) * 1.01
+    tight[five.actuated] = np.abs(tau + null @ np.array([0.3 * np.abs(tau).max()])) * 1.01
     binding = DistributionSettings(peak=tight)
     statuses = {"bounded": redundant.inverse(q, qd, qdd, five, bounded).distribution,
                 "binding": redundant.inverse(q, qd, qdd, five, binding).distribution}

@@ -77,7 +77,7 @@ def test_cut_wrench_equals_the_kkt_direct_dynamics(config, model, seed, mask, ex
     target = squeeze_wrench(grasped_model, squeeze) if actuated.k > 4 else None
     result = redundant.inverse(q, qd, qdd, actuated, DistributionSettings(internal_target=target))
     passive = np.ones(10, dtype=bool)
-    passive[actuated.act_index] = False
+    passive[actuated.actuated] = False
     direct = ClosedChainDynamics(grasped_model, friction=FRICTION if friction else None, passive=passive)
     solution = direct.accelerations(q, qd, result.tau)
     scale = max(1.0, np.abs(qdd).max())
@@ -95,11 +95,11 @@ def test_power_balance_and_the_generalized_force(config, model, seed, mask, extr
     actuated = superset(scheme, extra)
     result = redundant.inverse(q, qd, qdd, actuated)
     # N_A^T tau_A = N^T (Gamma - tau_f), exactly
-    np.testing.assert_allclose(result.basis[actuated.act_index].T @ result.tau[actuated.act_index],
+    np.testing.assert_allclose(result.basis[actuated.actuated].T @ result.tau[actuated.actuated],
                                result.generalized_force, rtol=1e-10, atol=1e-11)
     # the motors' power is the tree's power less the passive friction's (the cut does no work)
     tree_power = result.gamma_tree @ qd
-    friction_power = (FRICTION.torque(qd[actuated.passive_index]) @ qd[actuated.passive_index]) if friction else 0.0
+    friction_power = (FRICTION.torque(qd[actuated.passive]) @ qd[actuated.passive]) if friction else 0.0
     assert result.tau @ qd == pytest.approx(tree_power - friction_power, rel=1e-9, abs=1e-11)
 
 
@@ -116,13 +116,13 @@ def test_more_motors_never_cost_more_power(config, model, seed, mask, extra):
     assert result.tau @ result.tau <= minimal_result.tau @ minimal_result.tau * (1 + 1e-12)
     # and weights move the load away from the heavily weighted joints
     weights = np.ones(actuated.k)
-    heavy = int(np.argmax(np.abs(result.tau[actuated.act_index])))
+    heavy = int(np.argmax(np.abs(result.tau[actuated.actuated])))
     weights[heavy] = 100.0
     weighted = redundant.inverse(q, qd, qdd, actuated, DistributionSettings(weights=weights))
-    joint = actuated.act_index[heavy]
+    joint = actuated.actuated[heavy]
     if actuated.k > 4:
         assert abs(weighted.tau[joint]) <= abs(result.tau[joint]) + 1e-12
-    np.testing.assert_allclose(weighted.basis[actuated.act_index].T @ weighted.tau[actuated.act_index],
+    np.testing.assert_allclose(weighted.basis[actuated.actuated].T @ weighted.tau[actuated.actuated],
                                weighted.generalized_force, rtol=1e-10, atol=1e-11)
 
 
@@ -136,10 +136,10 @@ def test_a_reachable_internal_target_is_reached_and_the_squeeze_reports_its_miss
         actuated = superset(scheme, [1, 6])  # 6 motors: a 2-D internal space
         free = redundant.inverse(q, qd, qdd, actuated)
         # a target inside the controllable internal space: the internal wrench of other torques
-        n_act = free.basis[actuated.act_index]
+        n_act = free.basis[actuated.actuated]
         null = np.linalg.svd(n_act.T)[2][4:].T
         other = free.tau.copy()
-        other[actuated.act_index] += null @ rng.normal(scale=0.05, size=2)
+        other[actuated.actuated] += null @ rng.normal(scale=0.05, size=2)
         # the internal wrench is affine in tau: measure it at ``other`` through the multipliers
         target = free.wrenches.internal + (_internal_at(redundant, q, qd, qdd, actuated, other)
                                            - _internal_at(redundant, q, qd, qdd, actuated, free.tau))
@@ -179,20 +179,20 @@ def test_bounds_move_the_torques_within_the_peak_and_keep_the_motion(config, mod
         *_, redundant, scheme, q, qd, qdd, _, rng = drawn
         actuated = superset(scheme, [1, 6])
         free = redundant.inverse(q, qd, qdd, actuated)
-        tau = free.tau[actuated.act_index]
+        tau = free.tau[actuated.actuated]
         # bounds the least-norm torques break but a nearby solution meets
-        null = np.linalg.svd(free.basis[actuated.act_index].T)[2][4:].T
+        null = np.linalg.svd(free.basis[actuated.actuated].T)[2][4:].T
         other = tau + null @ rng.normal(scale=0.3 * np.abs(tau).max(), size=2)
         peak = np.full(10, 1e3)
-        peak[actuated.act_index] = np.abs(other) * 1.001
-        if np.all(np.abs(tau) <= peak[actuated.act_index]):
+        peak[actuated.actuated] = np.abs(other) * 1.001
+        if np.all(np.abs(tau) <= peak[actuated.actuated]):
             continue
         bounded = redundant.inverse(q, qd, qdd, actuated, DistributionSettings(peak=peak))
         assert bounded.distribution == "bounded"
         assert np.all(np.abs(bounded.tau) <= peak * (1 + 1e-6))
         assert bounded.tau @ bounded.tau <= other @ other * (1 + 1e-6)
         assert bounded.tau @ bounded.tau >= free.tau @ free.tau * (1 - 1e-9)
-        np.testing.assert_allclose(bounded.basis[actuated.act_index].T @ bounded.tau[actuated.act_index],
+        np.testing.assert_allclose(bounded.basis[actuated.actuated].T @ bounded.tau[actuated.actuated],
                                    bounded.generalized_force, rtol=1e-10, atol=1e-11)
         # bounds no torque meets: reported infeasible, the unbounded torques returned
         hopeless = redundant.inverse(q, qd, qdd, actuated, DistributionSettings(peak=np.full(10, 1e-6)))

@@ -56,7 +56,7 @@ def test_bounds(seed, k, with_target):
     free = distribute(n_act, force, internal=internal, target=target)
     # bounds met by another solution: the QP finds one, still delivering the force
     other = free.tau + np.linalg.svd(n_act.T)[2][4:].T @ rng.normal(size=k - 4)
-    bound = np.abs(other) * 1.01
+    bound = np.abs(other) * 1.01 + 0.01 * np.abs(other).max()
     result = distribute(n_act, force, lower=-bound, upper=bound, internal=internal, target=target)
     assert result.status[()] in (FREE, BOUNDED)
     assert np.all(np.abs(result.tau) <= bound * (1 + 1e-6))

@@ -92,7 +92,7 @@ def test_the_basis_spans_the_admissible_motions(config, model, seed):
 
 def test_parse_and_properties(config):
     s = parse_actuated("11100-10100")
-    assert s.k == 5 and s.actuated == (0, 1, 2, 5, 7) and s.mask == "11100-10100"
+    assert s.k == 5 and s.joints == (0, 1, 2, 5, 7) and s.mask == "11100-10100"
     assert s.mirror().mask == "10100-11100" and s.cooperative and not s.self_symmetric
     assert len(s.minimal_schemes()) == 5 and all(set(m.actuated) <= set(s.actuated) for m in s.minimal_schemes())
     names = [j.name for j in config.nao_joints]

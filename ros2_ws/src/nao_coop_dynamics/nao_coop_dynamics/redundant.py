@@ -97,7 +97,7 @@ class RedundantDynamics:
         """Gamma - tau_f: the tree's torques with the passive joints' friction taken out."""
         out = np.array(gamma, dtype=float, copy=True)
         if self.friction.active:
-            passive = actuated.passive_index
+            passive = actuated.passive
             out[passive] -= self.friction.torque(np.asarray(qd)[passive])
         return out
 
@@ -115,7 +115,7 @@ class RedundantDynamics:
         """
         settings = settings or DistributionSettings()
         actuated = ActuatedSet.of(scheme)
-        act = actuated.act_index
+        act = actuated.actuated
         constraint = self.chain.constraint_jacobian(q)
         basis = motion_basis(constraint)
         gamma = pin.rnea(self.model, self.data, q, qd, qdd).copy()

@@ -71,7 +71,7 @@ def path_arrays(model: pin.Model, grasped, scheme: Scheme, t, q, qd, qdd, tau, w
     minimal path (q, qd, qdd, tau: (n, 10) each, as :meth:`PathEvaluator.evaluate` keeps them)."""
     chain = ClosedChain(model)
     data = model.createData()
-    act, dep = scheme.act_index, scheme.dep_index
+    act, dep = list(scheme.actuated), list(scheme.dependent)
     n = len(t)
     basis = np.zeros((n, 10, 4))
     basis[:, act, :] = np.eye(4)
@@ -96,8 +96,8 @@ def distribute_on_path(arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet
 
     With friction on the passive joints, the joints R actuates and S does not stop being
     passive: b_R = tau_S + sum over them of N_j^T tau_f,j (:mod:`redundant`)."""
-    act = actuated.act_index
-    force = arrays.tau[:, scheme.act_index].copy()
+    act = actuated.actuated
+    force = arrays.tau[:, list(scheme.actuated)].copy()
     gained = [j for j in act if j not in scheme.actuated]
     if friction.active:
         force += np.einsum("nij,nj->ni", arrays.basis[:, gained, :].transpose(0, 2, 1),
@@ -107,7 +107,7 @@ def distribute_on_path(arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet
     if target is not None:
         offset = arrays.internal_offset
         if friction.active:  # Gamma - tau_f on R's passive joints
-            passive = actuated.passive_index
+            passive = actuated.passive
             offset = offset - np.einsum("nij,nj->ni", arrays.internal_full_map[:, :, passive],
                                         friction.torque(arrays.qd[:, passive]))
         internal = InternalModel(offset=offset, map=arrays.internal_full_map[:, :, act])

@@ -43,7 +43,7 @@ SKIPPED = "skipped"  # outside the bounds, not solved: an earlier sample was inf
 
 QP_EPS = 1e-10
 QP_MAX_ITER = 300
-QP_EPS_INFEASIBLE = 1e-9
+QP_EPS_INFEASIBLE = 1e-14
 BOUND_TOL = 1e-7  # relative slack when checking a torque against its bound
 WRENCH_SCALE = np.array([1.0, 1.0, 1.0, 1.0 / LENGTH_SCALE, 1.0 / LENGTH_SCALE, 1.0 / LENGTH_SCALE])
 
@@ -88,16 +88,23 @@ def _within(tau: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray
 
 
 def _solve_qp(hessian, gradient, eq_matrix, eq_rhs, lower, upper):
-    """ProxQP's dense solver with box constraints; (solved, x). Its infeasibility test is
-    tightened: with the default 1e-4 it declares narrow but feasible boxes infeasible."""
-    qp = proxqp.dense.QP(hessian.shape[0], eq_matrix.shape[0], 0, True)
-    qp.settings.eps_abs = QP_EPS
-    qp.settings.eps_primal_inf = QP_EPS_INFEASIBLE
-    qp.settings.eps_dual_inf = QP_EPS_INFEASIBLE
-    qp.settings.max_iter = QP_MAX_ITER
-    qp.init(hessian, gradient, eq_matrix, eq_rhs, None, None, None, lower, upper)
-    qp.solve()
-    return qp.results.info.status == proxqp.QPSolverOutput.PROXQP_SOLVED, qp.results.x.copy()
+    """ProxQP's dense solver with box constraints; (solved, x).
+
+    ProxQP 0.8's primal-infeasibility test calls some feasible problems infeasible (narrow
+    boxes, badly scaled problems: found by the tests, even at a tolerance of 1e-14). So a
+    problem it calls infeasible is solved again with the test off: only when that run does
+    not converge in ``QP_MAX_ITER`` iterations either is the sample infeasible."""
+    for infeasibility_tolerance in (QP_EPS_INFEASIBLE, 0.0):
+        qp = proxqp.dense.QP(hessian.shape[0], eq_matrix.shape[0], 0, True)
+        qp.settings.eps_abs = QP_EPS
+        qp.settings.eps_primal_inf = infeasibility_tolerance
+        qp.settings.eps_dual_inf = infeasibility_tolerance
+        qp.settings.max_iter = QP_MAX_ITER
+        qp.init(hessian, gradient, eq_matrix, eq_rhs, None, None, None, lower, upper)
+        qp.solve()
+        if qp.results.info.status == proxqp.QPSolverOutput.PROXQP_SOLVED:
+            return True, qp.results.x.copy()
+    return False, qp.results.x.copy()
 
 
 def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None = None,

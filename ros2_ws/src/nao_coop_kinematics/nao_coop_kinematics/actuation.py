@@ -32,43 +32,42 @@ _MASK = re.compile(r"^[01]{5}-[01]{5}$")
 
 @dataclass(frozen=True, order=True)
 class ActuatedSet:
-    """k actuated joints, 4 <= k <= 10 (sorted 0-based indices)."""
+    """k actuated joints, 4 <= k <= 10: its identity is the sorted tuple ``joints`` (0-based),
+    as :class:`schemes.Scheme`'s."""
 
-    actuated: tuple[int, ...]
+    joints: tuple[int, ...]
 
     def __post_init__(self) -> None:
-        if (not MIN_ACTUATED <= len(self.actuated) <= N_JOINTS or len(set(self.actuated)) != len(self.actuated)
-                or any(not 0 <= j < N_JOINTS for j in self.actuated)
-                or tuple(sorted(self.actuated)) != self.actuated):
-            raise SchemeError(f"an actuated set has 4 to 10 distinct joints of 0-9 in order, got {self.actuated}")
+        if (not MIN_ACTUATED <= len(self.joints) <= N_JOINTS or len(set(self.joints)) != len(self.joints)
+                or any(not 0 <= j < N_JOINTS for j in self.joints)
+                or tuple(sorted(self.joints)) != self.joints):
+            raise SchemeError(f"an actuated set has 4 to 10 distinct joints of 0-9 in order, got {self.joints}")
 
     @property
     def k(self) -> int:
-        return len(self.actuated)
+        return len(self.joints)
 
     @functools.cached_property
-    def passive(self) -> tuple[int, ...]:
-        return tuple(j for j in range(N_JOINTS) if j not in self.actuated)
+    def actuated(self) -> list[int]:
+        """The actuated joints as a list (it indexes arrays; a tuple would index dimensions)."""
+        return list(self.joints)
 
     @functools.cached_property
-    def act_index(self) -> list[int]:
-        return list(self.actuated)
-
-    @functools.cached_property
-    def passive_index(self) -> list[int]:
-        return list(self.passive)
+    def passive(self) -> list[int]:
+        """The 10 - k passive joints."""
+        return [j for j in range(N_JOINTS) if j not in self.joints]
 
     @property
     def mask(self) -> str:
-        bits = "".join("1" if j in self.actuated else "0" for j in range(N_JOINTS))
+        bits = "".join("1" if j in self.joints else "0" for j in range(N_JOINTS))
         return f"{bits[:ARM]}-{bits[ARM:]}"
 
     @property
     def joint_numbers(self) -> list[int]:
-        return [j + 1 for j in self.actuated]
+        return [j + 1 for j in self.joints]
 
     def mirror(self) -> "ActuatedSet":
-        return ActuatedSet(tuple(sorted((j + ARM) % N_JOINTS for j in self.actuated)))
+        return ActuatedSet(tuple(sorted((j + ARM) % N_JOINTS for j in self.joints)))
 
     @property
     def self_symmetric(self) -> bool:
@@ -76,15 +75,15 @@ class ActuatedSet:
 
     @property
     def cooperative(self) -> bool:
-        return any(j < ARM for j in self.actuated) and any(j >= ARM for j in self.actuated)
+        return any(j < ARM for j in self.joints) and any(j >= ARM for j in self.joints)
 
     def minimal_schemes(self) -> list[Scheme]:
         """The 4-joint schemes made of these joints (C(k, 4) of them)."""
-        return [Scheme(c) for c in itertools.combinations(self.actuated, N_ACTUATED)]
+        return [Scheme(c) for c in itertools.combinations(self.joints, N_ACTUATED)]
 
     def as_scheme(self) -> Scheme:
         """The 4-joint :class:`Scheme` (SchemeError when k != 4)."""
-        return Scheme(self.actuated)
+        return Scheme(self.joints)
 
     @classmethod
     def of(cls, scheme: "Scheme | ActuatedSet") -> "ActuatedSet":
