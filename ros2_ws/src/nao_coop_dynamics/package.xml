@@ -24,6 +24,7 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>python3-imageio-ffmpeg</exec_depend>
+  <exec_depend>proxsuite</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

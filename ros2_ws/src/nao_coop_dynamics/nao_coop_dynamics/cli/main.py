@@ -55,6 +55,10 @@ def _cmd_study(args) -> int:
         probe.unlink()
     except OSError as error:
         raise UsageError(f"cannot write to {out}: {error.strerror or error}") from None
+    if args.actuated != 4:
+        from .redundant_study import run_redundant_command
+
+        return run_redundant_command(args, config, study, UsageError)
     from ..study import default_workers
 
     settings = StudySettings(trajectories=args.trajectories, seed=args.seed, schemes=args.schemes,
@@ -272,6 +276,10 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--workers", type=number(1, 256, integer=True, what="workers"),
                        help="processes (default: all cores, at most 256)")
     study.add_argument("--out", required=True, help="directory for the results")
+    study.add_argument("--actuated", type=number(4, 10, integer=True, what="motors"), default=4, metavar="K",
+                       help="motors: 4 (the paper's study) or 5-10 (each set against the 4-motor schemes it contains)")
+    study.add_argument("--squeeze", type=number(0.0, 100.0, what="squeeze [N]"),
+                       help="with --actuated: squeeze target, N (default 2; 0: none; at most 100)")
     study.set_defaults(run=_cmd_study)
 
     trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")

@@ -62,6 +62,14 @@ def census_totals(records: list[dict], samples: int) -> dict:
 
 def _cmd_schemes(args) -> int:
     config, model, table = load(args)
+    if args.actuated != 4:
+        from .actuation import actuated_scheme_records, format_actuated
+
+        if args.distinct:
+            raise UsageError("--distinct is Table 2's numbering, for --actuated 4 only")
+        records = actuated_scheme_records(config, model, args.actuated, args.samples, args.seed)
+        print(format_actuated(records, args.format, args.actuated, args.samples, args.seed), end="")
+        return 0
     records = scheme_records(config, model, table, args.samples, args.seed, args.distinct)
     if args.format == "json":
         print(json.dumps(records, indent=1))
@@ -174,6 +182,8 @@ def add_commands(commands) -> None:
     schemes.add_argument("--samples", type=number(1, 100_000, integer=True, what="samples"), default=100,
                          help="random closed configurations (default 100, at most 100000)")
     schemes.add_argument("--seed", type=number(0, 2**32 - 1, integer=True, what="seed"), default=0)
+    schemes.add_argument("--actuated", type=number(4, 10, integer=True, what="motors"), default=4, metavar="K",
+                         help="number of motors, 4 (Table 2's schemes) to 10 (default 4)")
     schemes.set_defaults(run=_cmd_schemes)
 
     analyze_ = commands.add_parser("analyze", help="status of a scheme at a configuration")
