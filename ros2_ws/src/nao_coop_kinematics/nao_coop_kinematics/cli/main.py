@@ -23,8 +23,8 @@ from ..summary import format_summary, model_summary
 from . import draw as draw_command
 from . import solve as solve_command
 from . import urdf as urdf_command
-from .support import (ArgumentParser, add_common_options, closed_chain, load, number, parse_angles, parse_scheme, run,
-                      warn_ranges)
+from .support import (ArgumentParser, UsageError, add_common_options, closed_chain, load, number, parse_angles,
+                      parse_scheme, run, warn_ranges)
 
 # ------------------------------------------------------------------ commands
 def _cmd_summary(args) -> int:
