@@ -1,13 +1,18 @@
 """The study with 300 trajectories x 71 schemes x 200 samples on this machine: wall time
-(goal <= 60 s) and peak memory (goal <= 1 GiB), all cores.
+(goal <= 30 s on 2 workers, stretch 15 s) and peak memory (goal <= 1 GiB), on the embedded
+Dask LocalCluster. Peak memory: the largest sum of the resident sets of this process and
+its children (the Dask workers), sampled every 0.2 s.
 
-    python bench/bench_study.py [--trajectories N]
+    python bench/bench_study.py [--trajectories N] [--workers N] [--name study]
 """
 from __future__ import annotations
 
 import argparse
-import resource
+import os
+import threading
 import time
+
+import psutil
 
 from common import write
 from nao_coop_dynamics.study import StudySettings, default_workers, run_study
@@ -16,29 +21,52 @@ from nao_coop_kinematics.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.schemes import SchemeTable
 
 
+class PeakMemory(threading.Thread):
+    """Samples the resident set of this process and all its descendants."""
+
+    def __init__(self, period: float = 0.2):
+        super().__init__(daemon=True)
+        self.period, self.peak, self.done = period, 0, threading.Event()
+
+    def run(self) -> None:
+        me = psutil.Process()
+        while not self.done.is_set():
+            total = 0
+            for process in [me] + me.children(recursive=True):
+                try:
+                    total += process.memory_info().rss
+                except psutil.Error:
+                    pass
+            self.peak = max(self.peak, total)
+            self.done.wait(self.period)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--trajectories", type=int, default=300)
+    parser.add_argument("--workers", type=int, default=min(2, default_workers()))
+    parser.add_argument("--name", default="study")
     args = parser.parse_args()
     config, study, table = load_robot_config(), load_study_config(), SchemeTable(load_table2())
     settings = StudySettings(trajectories=args.trajectories, seed=0, schemes="admissible", samples=200,
-                             t_final=study.t_final, workers=default_workers())
+                             t_final=study.t_final, workers=args.workers)
+    memory = PeakMemory()
+    memory.start()
     start = time.perf_counter()
     schemes, rows = run_study(config, study, table, settings)
     wall = time.perf_counter() - start
-    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    memory.done.set()
+    memory.join()
     paths = len(rows)
     result = {"trajectories": args.trajectories, "schemes": len(schemes), "samples": 200,
-              "workers": settings.workers, "wall_s": wall, "goal_wall_s": 60.0,
-              "peak_rss_parent_mib": own, "peak_rss_largest_worker_mib": children,
-              "peak_memory_estimate_mib": own + settings.workers * children, "goal_memory_mib": 1024,
+              "workers": settings.workers, "wall_s": wall, "goal_wall_s": 30.0, "load_average": os.getloadavg(),
+              "peak_memory_mib": memory.peak / 2**20, "goal_memory_mib": 1024,
               "us_per_sample_per_core": wall * settings.workers / (paths * 200) * 1e6}
     print(f"study: {args.trajectories} x {len(schemes)} x 200 in {wall:.1f} s with {settings.workers} workers "
-          f"(goal <= 60 s), {result['us_per_sample_per_core']:.1f} us per sample per core; peak memory about "
-          f"{result['peak_memory_estimate_mib']:.0f} MiB (parent {own:.0f} + {settings.workers} x {children:.0f}; "
-          f"goal <= 1024)")
-    print(f"wrote {write('study', result)}")
+          f"(goal <= 30 s for 300), {result['us_per_sample_per_core']:.1f} us per sample per core; peak memory "
+          f"{result['peak_memory_mib']:.0f} MiB (this process and its workers; goal <= 1024); load average "
+          f"{result['load_average'][0]:.1f}")
+    print(f"wrote {write(args.name, result)}")
 
 
 if __name__ == "__main__":

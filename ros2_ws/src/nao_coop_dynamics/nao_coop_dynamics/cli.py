@@ -45,6 +45,8 @@ def _cmd_study(args) -> int:
         raise UsageError("--trajectories must be at least 1")
     if args.workers is not None and args.workers < 1:
         raise UsageError("--workers must be at least 1")
+    if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://")):
+        raise UsageError(f"--scheduler: expected tcp://HOST:PORT or tls://HOST:PORT, got {args.scheduler!r}")
     out = pathlib.Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -57,9 +59,12 @@ def _cmd_study(args) -> int:
 
     settings = StudySettings(trajectories=args.trajectories, seed=args.seed, schemes=args.schemes,
                              samples=study.samples, t_final=study.t_final,
-                             workers=args.workers or default_workers())
+                             workers=args.workers or default_workers(), scheduler=args.scheduler)
     start = time.perf_counter()
-    schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty())
+    try:
+        schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty())
+    except OSError as error:  # a scheduler that cannot be reached
+        raise UsageError(f"--scheduler {args.scheduler}: {error}") from None
     wall = time.perf_counter() - start
     bands = band_counts(rows, schemes, study.bands)
     violations = torque_violations(rows, schemes)
@@ -229,7 +234,9 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--schemes", choices=["admissible", "paper64", "all"], default="admissible")
     study.add_argument("--samples", type=int, help="samples per trajectory (default: config/study.yaml)")
     study.add_argument("--t-final", type=float, help="duration of a trajectory, s (default: config/study.yaml)")
-    study.add_argument("--workers", type=int, help="processes (default: all cores)")
+    study.add_argument("--workers", type=int, help="worker processes of the embedded Dask cluster, on 127.0.0.1 "
+                       "(default: all cores; 1: in this process)")
+    study.add_argument("--scheduler", help="run on an existing Dask cluster instead: tcp://HOST:PORT or tls://...")
     study.add_argument("--out", required=True, help="directory for the results")
     study.set_defaults(run=_cmd_study)
 

@@ -43,6 +43,32 @@ class PassiveFriction:
         return -(self.viscous * qd + self.coulomb * np.sign(qd))
 
 
+def closed_loop_torques(gamma: np.ndarray, w: np.ndarray, scheme: Scheme, qd: np.ndarray,
+                        friction: PassiveFriction) -> np.ndarray:
+    """Eq. 47 from the tree's torques: tau_act = Gamma_act + W^T (Gamma_dep + f(qd_dep)).
+
+    The one CLIDM step shared by :meth:`ClosedLoopDynamics.inverse` and the study's
+    fused per-sample evaluation (trajectory.PathEvaluator).
+
+    Args:
+        gamma: the tree's inverse dynamics Gamma (10).
+        w: W = d q_dep / d q_act (6x4).
+        scheme: the actuation scheme.
+        qd: all 10 joint rates (friction acts on the dependent ones).
+        friction: friction of the passive joints.
+
+    Returns:
+        tau (10), zero on the passive joints.
+    """
+    act, dep = scheme.act_index, scheme.dep_index
+    gamma_dep = gamma[dep]
+    if friction.active:
+        gamma_dep = gamma_dep - friction.torque(qd[dep])
+    tau = np.zeros(10)
+    tau[act] = gamma[act] + w.T @ gamma_dep
+    return tau
+
+
 @dataclass(frozen=True)
 class ClidmResult:
     """tau: 10 values, zero on the passive joints (NaN everywhere when singular).
@@ -79,11 +105,7 @@ class ClosedLoopDynamics:
         if sigma < SINGULAR_SIGMA:
             return ClidmResult(tau=np.full(10, np.nan), status="singular", min_sigma=sigma, gamma_tree=gamma)
         w = -solve(constraint[:, dep], constraint[:, act])
-        gamma_dep = gamma[dep]
-        if self.friction.active:
-            gamma_dep = gamma_dep - self.friction.torque(qd[dep])
-        tau = np.zeros(10)
-        tau[act] = gamma[act] + w.T @ gamma_dep
+        tau = closed_loop_torques(gamma, w, scheme, qd, self.friction)
         status = "near_singular" if sigma < self.near_singular_sigma else "ok"
         return ClidmResult(tau=tau, status=status, min_sigma=sigma, gamma_tree=gamma)
 

@@ -2,18 +2,27 @@
 
 Each trajectory is a new random object and path (seeded by (seed, index), so the result
 does not depend on how trajectories are shared among worker processes); every selected
-scheme runs on it. Pure computation: files are written by :mod:`study_io`.
+scheme runs on it, each path in one call of the compiled kernel. Pure computation: files
+are written by :mod:`study_io`.
+
+Where it runs: in this process (one worker), on an embedded Dask ``LocalCluster`` of N
+worker processes whose scheduler listens on 127.0.0.1 only (the default), or on an
+existing Dask cluster given by its scheduler address (the user's explicit choice: a Dask
+worker runs whatever its scheduler sends; see docs/study.md for TLS). Rows come back
+ordered by trajectory whatever ran them.
 """
 from __future__ import annotations
 
+import logging
 import math
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
+import uuid
 from dataclasses import asdict, dataclass
 
 import numpy as np
 from scipy import stats
+from tqdm import tqdm
 
 from nao_coop_kinematics.census import census, sample_closed_configurations
 from nao_coop_kinematics.model import build_model
@@ -75,6 +84,7 @@ class StudySettings:
     samples: int
     t_final: float
     workers: int
+    scheduler: str | None = None  # address of an existing Dask scheduler; None: workers here
 
 
 # ------------------------------------------------------------------ the workers
@@ -104,10 +114,10 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     case = random_case(w["model"], config.lower_mdh, config.upper_mdh, w["admissible"], study.mass_range,
                        study.side_range, study.end_spread, rng, index=index)
     evaluator: PathEvaluator = w["evaluator"]
-    grasped = evaluator.grasped_model(case)
+    kernel = evaluator.kernel(case)  # one compiled chain for all the schemes of this case
     rows = []
     for listed, scheme in zip(w["schemes"], w["run"]):
-        result = evaluator.evaluate(case, scheme, t_final, samples, model=grasped)
+        result = evaluator.evaluate(case, scheme, t_final, samples, kernel=kernel)
         rows.append({
             "trajectory": index, "paper_number": listed.paper_number, "mask": listed.mask,
             "run_mask": listed.run_mask, "status": result.status,
@@ -120,37 +130,70 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     return rows
 
 
+def _run_on_worker(job: tuple[int, int, int, float], context: tuple) -> list[dict]:
+    """A Dask task: set this worker process up once per study (``context``), then one trajectory."""
+    token, init_args = context
+    if _WORKER.get("token") != token:
+        _WORKER.clear()
+        _init_worker(*init_args)
+        _WORKER["token"] = token
+    return run_trajectory(job)
+
+
 def run_study(config: RobotConfig, study: StudyConfig, table: SchemeTable, settings: StudySettings,
               progress: bool = False) -> tuple[list[StudyScheme], list[dict]]:
-    """Rows of (trajectory, scheme) results, ordered by trajectory then scheme."""
+    """Rows of (trajectory, scheme) results, ordered by trajectory then scheme.
+
+    Args:
+        config, study, table: the robot, the study's distributions, Table 2.
+        settings: what to run; ``workers`` <= 1 with no ``scheduler`` runs in this process,
+            ``workers`` > 1 on an embedded LocalCluster (127.0.0.1), ``scheduler`` on that cluster.
+        progress: show a progress bar on stderr.
+
+    Returns:
+        (the schemes of the study, the rows).
+    """
     model = build_model(config)
     admissible = admissible_schemes(model, config)
     schemes = select_schemes(settings.schemes, table, admissible)
     init_args = (config, study, [s.mask for s in admissible], schemes)
     jobs = [(i, settings.seed, settings.samples, settings.t_final) for i in range(settings.trajectories)]
-    results: list[list[dict]] = []
-    if settings.workers <= 1:
-        _init_worker(*init_args)
-        for done, job in enumerate(jobs, start=1):
-            results.append(run_trajectory(job))
-            if progress:
-                _progress(done, len(jobs))
-    else:
-        with ProcessPoolExecutor(max_workers=settings.workers, initializer=_init_worker, initargs=init_args) as pool:
-            for done, rows in enumerate(pool.map(run_trajectory, jobs, chunksize=1), start=1):
-                results.append(rows)
-                if progress:
-                    _progress(done, len(jobs))
-    if progress:
-        sys.stderr.write("\n")
+    bar = tqdm(total=len(jobs), unit="trajectory", disable=not progress, file=sys.stderr, dynamic_ncols=True)
+    with bar:
+        if settings.scheduler is None and settings.workers <= 1:
+            _init_worker(*init_args)
+            results = []
+            for job in jobs:
+                results.append(run_trajectory(job))
+                bar.update()
+        else:
+            results = _run_on_dask(settings, init_args, jobs, bar)
     return schemes, [row for rows in results for row in rows]
 
 
-def _progress(done: int, total: int) -> None:
-    width = 40
-    filled = int(width * done / total)
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} trajectories")
-    sys.stderr.flush()
+def _run_on_dask(settings: StudySettings, init_args: tuple, jobs: list[tuple], bar: tqdm) -> list[list[dict]]:
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    if settings.scheduler is not None:
+        client, cluster = Client(settings.scheduler), None
+    else:
+        # localhost only: a Dask worker runs whatever code its scheduler sends
+        cluster = LocalCluster(n_workers=settings.workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+        client = Client(cluster)
+    try:
+        context = client.scatter((uuid.uuid4().hex, init_args), broadcast=True)
+        futures = client.map(_run_on_worker, jobs, context=context, pure=False)
+        position = {future.key: i for i, future in enumerate(futures)}
+        results: list[list[dict] | None] = [None] * len(jobs)
+        for future in as_completed(futures):
+            results[position[future.key]] = future.result()
+            bar.update()
+        return results  # type: ignore[return-value]
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def default_workers() -> int:

@@ -28,7 +28,8 @@ from nao_coop_kinematics.sampling import nearby_closed_configuration, random_gra
 from nao_coop_kinematics.linalg import solve
 from nao_coop_kinematics.schemes import Scheme
 
-from .clidm import PassiveFriction
+from .clidm import PassiveFriction, closed_loop_torques
+from .kernel import Kernel
 from .objects import random_object
 from .power import check_limits, power_loss
 
@@ -81,9 +82,11 @@ class PathResult:
 class PathEvaluator:
     """Evaluates cases under schemes: closure at every sample, then the CLIDM.
 
-    The per-sample work is fused (one closure solve warm-started by a second-order
-    predictor, two linear solves on J_s,dep, one RNEA) because the study runs it millions
-    of times; :class:`ClosedLoopDynamics` is the reference it is tested against.
+    :meth:`evaluate` runs the compiled kernel (``Kernel.evaluate_path``, one call per
+    path). :meth:`evaluate_reference` is the same computation in Python, the readable
+    reference the kernel is tested against: per sample, one closure solve warm-started by a
+    second-order predictor, two linear solves on J_s,dep, one RNEA and the CLIDM step
+    shared with :class:`ClosedLoopDynamics` (clidm.closed_loop_torques).
     """
 
     def __init__(self, model: pin.Model, lower: np.ndarray, upper: np.ndarray, peak: np.ndarray,
@@ -99,8 +102,56 @@ class PathEvaluator:
     def grasped_model(self, case: Case) -> pin.Model:
         return with_grasp(self.base_model, case.q_start, case.grasped)
 
+    def kernel(self, case: Case) -> Kernel:
+        """The compiled chain of the case's grasped model (build it once for all schemes)."""
+        return Kernel(self.grasped_model(case))
+
     def evaluate(self, case: Case, scheme: Scheme, t_final: float, samples: int,
-                 model: pin.Model | None = None, keep_samples: bool = False) -> PathResult:
+                 model: pin.Model | None = None, keep_samples: bool = False,
+                 kernel: Kernel | None = None) -> PathResult:
+        """The path of ``case`` under ``scheme``, by the compiled kernel.
+
+        Args:
+            case: the object and its two end configurations.
+            scheme: the scheme whose actuated joints follow the quintic.
+            t_final, samples: duration (s) and number of samples.
+            model: the grasped model (used only when ``kernel`` is None; built when both are).
+            keep_samples: keep t, q, qd, qdd, tau in the result.
+            kernel: ``self.kernel(case)``: build it once per case for all its schemes.
+
+        Returns:
+            A PathResult.
+        """
+        if kernel is None:
+            kernel = Kernel(model) if model is not None else self.kernel(case)
+        out = kernel.evaluate_path(case.q_start, case.q_end, scheme, t_final, samples, self.lower, self.upper,
+                                   self.peak, self.nominal, self.speed, friction=self.friction,
+                                   near_singular_sigma=self.near_singular_sigma, branch_jump=self.branch_jump,
+                                   keep_samples=keep_samples)
+        result = PathResult(scheme=scheme, status=out.status)
+        if out.near_singular:
+            result.flags.add("near_singular")
+        if out.out_of_range:
+            result.flags.add("out_of_range")
+        t = np.linspace(0.0, t_final, samples)
+        if out.status == "closure_failure":
+            result.reason = f"no closure at t = {t[out.failed_sample]:.3f} s"
+            return result
+        if out.status == "branch_jump":
+            result.reason = ("the path ends on another closure branch than q_end" if out.end_on_other_branch else
+                             f"jump of {out.jump:.2f} rad at t = {t[out.failed_sample]:.3f} s")
+            return result
+        result.min_sigma, result.eta = out.min_sigma, out.eta
+        result.peak_exceeded, result.nominal_exceeded = out.peak_exceeded, out.nominal_exceeded
+        result.speed_exceeded, result.max_torque_ratio = out.speed_exceeded, out.max_torque_ratio
+        if keep_samples and out.samples is not None:
+            result.t = t
+            result.q, result.qd, result.qdd, result.tau = (out.samples[k] for k in ("q", "qd", "qdd", "tau"))
+        return result
+
+    def evaluate_reference(self, case: Case, scheme: Scheme, t_final: float, samples: int,
+                           model: pin.Model | None = None, keep_samples: bool = False) -> PathResult:
+        """:meth:`evaluate` in Python: the reference (``model``: the grasped model, built when None)."""
         model = model if model is not None else self.grasped_model(case)
         chain = ClosedChain(model)
         data = model.createData()
@@ -145,10 +196,7 @@ class PathEvaluator:
             qdd[act] = qdd_act[k]
             qdd[dep] = w @ qdd_act[k] - solve(j_dep, drift)
             gamma = pin.rnea(model, data, q, qd, qdd)
-            gamma_dep = gamma[dep]
-            if self.friction.active:
-                gamma_dep = gamma_dep - self.friction.torque(qd[dep])
-            tau[k, act] = gamma[act] + w.T @ gamma_dep
+            tau[k] = closed_loop_torques(gamma, w, scheme, qd, self.friction)
             q_all[k], qd_all[k], qdd_all[k] = q, qd, qdd
         if np.abs(q - case.q_end).max() > 1e-6:
             result.status, result.reason = "branch_jump", "the path ends on another closure branch than q_end"

@@ -1,0 +1,151 @@
+"""The compiled kernel's hot paths, per call from Python, against floors measured in the
+same run on the same model (issue 11's goal table). Medians of interleaved batches, so
+that a kernel figure and its floor see the same machine load; the ratios are the figures
+to quote on a shared machine.
+
+- closure per sample, warm start (a second-order predictor, as in the study), against
+  computeJointJacobians + updateFramePlacements (goal <= 4x);
+- CLIDM per sample against rnea + computeJointJacobians (goal <= 3x);
+- direct dynamics, one evaluation, against aba + computeJointJacobians (goal <= 4x), and
+  Pinocchio's constraintDynamics with a 6-D RigidConstraintModel for comparison;
+- the controller's numerics per cycle, arrays in, torques out (goal <= 15 us);
+- the same per sample inside one path (Kernel.evaluate_path / samples): the study's cost.
+
+    python bench/bench_kernel.py
+"""
+from __future__ import annotations
+
+import os
+import statistics
+
+import numpy as np
+import pinocchio as pin
+
+from common import timed, write
+from nao_coop_dynamics.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.control import computed_torque
+from nao_coop_dynamics.direct import ClosedChainDynamics
+from nao_coop_dynamics.kernel import Kernel
+from nao_coop_dynamics.objects import random_object
+from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.config_io import load_robot_config
+from nao_coop_kinematics.model import GRASP_FRAME, LEFT_HAND_JOINT, RIGHT_HAND_JOINT, build_model, with_grasp
+from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.schemes import parse_mask
+
+ROUNDS, CALLS = 25, 200
+
+
+def interleaved(functions: dict[str, callable]) -> dict[str, float]:
+    """Median microseconds per call of each function, batches interleaved."""
+    times = {name: [] for name in functions}
+    for _ in range(ROUNDS):
+        for name, function in functions.items():
+            times[name] += [t / CALLS for t in timed(lambda: [function() for _ in range(CALLS)], 1)]
+    return {name: statistics.median(values) * 1e6 for name, values in times.items()}
+
+
+def constraint_dynamics(model: pin.Model, q, qd, tau):
+    """Pinocchio's own closed-loop direct dynamics: a 6-D rigid constraint frame 10 = frame 11."""
+    frame_11 = model.frames[model.getFrameId(GRASP_FRAME)]
+    constraint = pin.RigidConstraintModel(pin.ContactType.CONTACT_6D, model, LEFT_HAND_JOINT, pin.SE3.Identity(),
+                                          RIGHT_HAND_JOINT, frame_11.placement, pin.ReferenceFrame.LOCAL)
+    data = model.createData()
+    constraint_data = constraint.createData()
+    pin.initConstraintDynamics(model, data, [constraint])
+    settings = pin.ProximalSettings(1e-12, 1e-12, 0.0, 1)  # no proximal iterations: the exact KKT
+
+    def run():
+        return pin.constraintDynamics(model, data, q, qd, tau, [constraint], [constraint_data], settings)
+
+    return run
+
+
+def main() -> None:
+    config = load_robot_config()
+    rng = np.random.default_rng(0)
+    base = build_model(config)
+    q = random_grasp(config.lower_mdh, config.upper_mdh, rng)
+    model = with_grasp(base, q, random_object(base, q, (0.05, 0.5), (0.03, 0.15), rng))
+    scheme = parse_mask("10100-10001")
+    data = model.createData()
+    kernel, chain = Kernel(model), ClosedChain(model)
+    dynamics, direct = ClosedLoopDynamics(model), ClosedChainDynamics(model)
+    qd, qdd, _ = dynamics.inverse_from_actuated(q, rng.normal(size=4), rng.normal(size=4), scheme)
+    # a warm start as along a path: the next sample by the predictor, dt = 5 ms
+    dt = 0.005
+    q_next_act = q[scheme.act_index] + qd[scheme.act_index] * dt
+    warm = q + qd * dt
+    tau = np.zeros(10)
+    tau[scheme.act_index] = rng.normal(size=4)
+    q_ref, qd_ref, qdd_ref = q + 0.01, qd, qdd
+    peak = config.peak_torque
+
+    def closure_floor():
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+
+    def clidm_floor():
+        pin.rnea(model, data, q, qd, qdd)
+        pin.computeJointJacobians(model, data, q)
+
+    def direct_floor():
+        pin.aba(model, data, q, qd, tau)
+        pin.computeJointJacobians(model, data, q)
+
+    functions = {
+        "closure_floor": closure_floor,
+        "closure_kernel": lambda: kernel.solve_positions(scheme, q_next_act, warm),
+        "closure_python": lambda: chain.solve_positions(scheme, q_next_act, warm),
+        "clidm_floor": clidm_floor,
+        "clidm_kernel": lambda: kernel.inverse(q, qd, qdd, scheme),
+        "clidm_python": lambda: dynamics.inverse(q, qd, qdd, scheme),
+        "direct_floor": direct_floor,
+        "direct_kernel_kkt": lambda: kernel.accelerations(q, qd, tau),
+        "direct_python_kkt": lambda: direct.accelerations(q, qd, tau),
+        "control_kernel": lambda: kernel.control_cycle(q, qd, q_ref, qd_ref, qdd_ref, scheme, 100.0, 20.0, peak),
+        "control_python": lambda: computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, 100.0, 20.0,
+                                                  peak),
+    }
+    exact_constraint_dynamics = None
+    try:
+        run = constraint_dynamics(model, q, qd, tau)
+        exact_constraint_dynamics = float(np.abs(run() - direct.accelerations(q, qd, tau).qdd).max())
+        functions["direct_pinocchio_constraint_dynamics"] = run
+    except (AttributeError, TypeError, RuntimeError, ValueError) as error:
+        print(f"constraintDynamics not measured: {error}")
+    us = interleaved(functions)
+    # the study's per-sample cost: one path of 200 samples in one call
+    q_end = kernel.solve_positions(scheme, q[scheme.act_index] + 0.3, q).q
+    path_args = (q, q_end, scheme, 2.0, 200, config.lower_mdh, config.upper_mdh, peak, config.nominal_torque,
+                 config.speed_limit)
+    path_us = statistics.median(timed(lambda: kernel.evaluate_path(*path_args), 40)) * 1e6 / 200
+
+    result = {
+        "load_average": os.getloadavg(), "cpus": os.cpu_count(), "us": us, "path_us_per_sample": path_us,
+        "closure_ratio_to_floor": us["closure_kernel"] / us["closure_floor"], "closure_goal_ratio": 4.0,
+        "clidm_ratio_to_floor": us["clidm_kernel"] / us["clidm_floor"], "clidm_goal_ratio": 3.0,
+        "direct_ratio_to_floor": us["direct_kernel_kkt"] / us["direct_floor"], "direct_goal_ratio": 4.0,
+        "control_us": us["control_kernel"], "control_goal_us": 15.0,
+        "constraint_dynamics_max_difference_to_kkt": exact_constraint_dynamics,
+    }
+    print(f"load average {result['load_average'][0]:.1f} on {os.cpu_count()} cores (ratios are the figures)")
+    print(f"closure per sample: kernel {us['closure_kernel']:.1f} us, Python {us['closure_python']:.1f} us, floor "
+          f"{us['closure_floor']:.2f} us; ratio {result['closure_ratio_to_floor']:.1f} (goal <= 4)")
+    print(f"CLIDM per sample: kernel {us['clidm_kernel']:.1f} us, Python {us['clidm_python']:.1f} us, floor "
+          f"{us['clidm_floor']:.2f} us; ratio {result['clidm_ratio_to_floor']:.1f} (goal <= 3)")
+    line = (f"direct dynamics: kernel KKT {us['direct_kernel_kkt']:.1f} us, Python KKT {us['direct_python_kkt']:.1f}"
+            f" us, floor (aba + computeJointJacobians) {us['direct_floor']:.2f} us; ratio "
+            f"{result['direct_ratio_to_floor']:.1f} (goal <= 4)")
+    if "direct_pinocchio_constraint_dynamics" in us:
+        line += (f"; pin.constraintDynamics {us['direct_pinocchio_constraint_dynamics']:.1f} us "
+                 f"(max |qdd - KKT| {exact_constraint_dynamics:.1e})")
+    print(line)
+    print(f"controller numerics per cycle: kernel {us['control_kernel']:.1f} us, Python {us['control_python']:.1f} us"
+          f" (goal <= 15 us)")
+    print(f"study path: {path_us:.1f} us per sample (closure + rates + CLIDM + eta, 200 samples in one call)")
+    print(f"wrote {write('kernel', result)}")
+
+
+if __name__ == "__main__":
+    main()

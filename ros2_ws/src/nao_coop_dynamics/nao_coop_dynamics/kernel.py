@@ -1,0 +1,258 @@
+"""The compiled kernel of the closed chain: the hot paths, one Python call per path or cycle.
+
+:class:`Kernel` wraps ``nao_coop_dynamics.native`` (C++, ``src/chain.cpp``, built by
+setup.py against Pinocchio's C++ API). Its model is the caller's ``pin.Model`` itself,
+carried across by ``saveToString`` / ``loadFromString``, so both sides hold the same
+robot (tests/dynamics/test_kernel.py checks it). The Python modules it mirrors are the
+readable reference it is tested against, not a second path for users:
+
+- :meth:`Kernel.solve_positions`: ``ClosedChain.solve_positions``;
+- :meth:`Kernel.rates`: ``ClosedChain.velocities`` and ``accelerations``;
+- :meth:`Kernel.inverse`: ``ClosedLoopDynamics.inverse`` (CLIDM, eq. 44-47);
+- :meth:`Kernel.evaluate_path`: ``PathEvaluator.evaluate_reference`` (closure, CLIDM, eta of eq. 48);
+- :meth:`Kernel.control_cycle`: ``control.computed_torque``, the controller's cycle;
+- :meth:`Kernel.closure_state`: the kinematics node's cycle (closure, then rates);
+- :meth:`Kernel.accelerations` and :meth:`Kernel.step`: ``ClosedChainDynamics`` (KKT, RK4 + projection).
+
+Singularity measure: sigma, the smallest singular value of J_s,dep (linear rows divided by
+LENGTH_SCALE), comes from the eigenvalues of its 6x6 Gram matrix (relative error about
+eps kappa^2, below 1e-10) and from a full SVD where that could matter (kappa > 1e3 or
+sigma < 2e-3, which covers both thresholds, 1e-7 and 1e-3).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from nao_coop_kinematics.closure import SINGULAR_SIGMA, ClosureError, ClosureResult
+from nao_coop_kinematics.model import GRASP_FRAME
+from nao_coop_kinematics.schemes import Scheme
+from nao_coop_kinematics.screws import LENGTH_SCALE
+
+from . import native
+from .clidm import NEAR_SINGULAR_SIGMA, ClidmResult, PassiveFriction
+
+CLOSURE_STATUS = ("ok", "singular", "unreachable")
+DYNAMICS_STATUS = ("ok", "near_singular", "singular")
+PATH_STATUS = ("ok", "closure_failure", "branch_jump")
+
+
+@dataclass(frozen=True)
+class ControlCycle:
+    """One control cycle: tau (10, zero on passive joints, clamped at the peak torque),
+    which joints saturated, |q_ref - q| over the actuated joints (rad), status ("ok",
+    "near_singular", "singular": then tau is zero) and sigma of J_s,dep."""
+
+    tau: np.ndarray
+    saturated: np.ndarray
+    tracking_error: float
+    status: str
+    sigma: float
+
+
+@dataclass(frozen=True)
+class ClosureState:
+    """The kinematics node's cycle: all 10 positions and rates (rates NaN unless status is "ok")."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    residual: float
+    iterations: int
+    status: str
+    sigma: float
+
+
+@dataclass(frozen=True)
+class PathOutcome:
+    """The study's evaluation of one path (see trajectory.PathResult for the meaning)."""
+
+    status: str
+    failed_sample: int  # sample index of a closure failure or jump, -1 otherwise
+    jump: float  # size of the jump (rad)
+    end_on_other_branch: bool
+    near_singular: bool
+    out_of_range: bool
+    min_sigma: float
+    eta: float
+    peak_exceeded: bool
+    nominal_exceeded: bool
+    speed_exceeded: bool
+    max_torque_ratio: float
+    samples: dict[str, np.ndarray] | None  # q, qd, qdd, tau (samples, 10) when asked for
+
+
+def _vector(values, size: int, name: str) -> np.ndarray:
+    array = np.ascontiguousarray(values, dtype=float).reshape(-1)
+    if array.shape != (size,):
+        raise ValueError(f"{name}: expected {size} values, got shape {np.shape(values)}")
+    return array
+
+
+class Kernel:
+    """The compiled closed chain of one grasped model (frames ``mdh_10`` and ``mdh_11``).
+
+    Args:
+        model: a grasped model (``nao_coop_kinematics.model.with_grasp``).
+    """
+
+    def __init__(self, model: pin.Model):
+        if not model.existFrame(GRASP_FRAME):
+            raise ValueError(f"the model has no frame {GRASP_FRAME}: build it with model.with_grasp")
+        self.model = model
+        self._chain = native.Chain(model.saveToString(), "mdh_10", GRASP_FRAME, LENGTH_SCALE, SINGULAR_SIGMA)
+
+    @property
+    def native(self) -> native.Chain:
+        """The compiled chain (for tests and benchmarks)."""
+        return self._chain
+
+    # ------------------------------------------------------------------ closure and rates
+    def solve_positions(self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray, tol: float = 1e-12,
+                        max_iterations: int = 50) -> ClosureResult:
+        """Eq. 2 for the dependent joints by damped Newton from ``q_warm``.
+
+        Args:
+            scheme: the actuation scheme.
+            q_act: the 4 actuated positions.
+            q_warm: the start (10 values); its actuated entries are replaced by ``q_act``.
+            tol: residual tolerance (norm of log6, m and rad).
+            max_iterations: Newton / Levenberg-Marquardt steps at most.
+
+        Returns:
+            The solution, with its residual, iterations, status and sigma.
+        """
+        q, residual, iterations, status, sigma = self._chain.solve_positions(
+            scheme.act_index, _vector(q_act, 4, "q_act"), _vector(q_warm, 10, "q_warm"), tol, max_iterations)
+        return ClosureResult(q=q, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status],
+                             min_sigma=sigma)
+
+    def rates(self, q: np.ndarray, scheme: Scheme, qd_act: np.ndarray, qdd_act: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray, float]:
+        """All 10 joint rates and accelerations by closure (eq. 9-11) at a closed q.
+
+        Returns:
+            (qd, qdd, sigma). Raises ClosureError where J_s,dep is singular.
+        """
+        ok, qd, qdd, sigma = self._chain.rates(_vector(q, 10, "q"), scheme.act_index, _vector(qd_act, 4, "qd_act"),
+                                               _vector(qdd_act, 4, "qdd_act"))
+        if not ok:
+            raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma:.2e})")
+        return qd, qdd, sigma
+
+    def sigma(self, q: np.ndarray, scheme: Scheme) -> float:
+        """sigma of J_s,dep at q (the hot-path measure; see the module docstring)."""
+        return self._chain.dependent_sigma(self._chain.constraint_jacobian(_vector(q, 10, "q")), scheme.act_index)
+
+    def closure_state(self, scheme: Scheme, q_act: np.ndarray, qd_act: np.ndarray, q_warm: np.ndarray,
+                      tol: float = 1e-12, max_iterations: int = 50) -> ClosureState:
+        """The kinematics node's cycle in one call: dependent positions by closure, then all rates.
+
+        Args:
+            scheme: the actuation scheme.
+            q_act, qd_act: measured actuated positions and rates (4 each).
+            q_warm: the last solution (10), the Newton start.
+
+        Returns:
+            A ClosureState (qd NaN unless the status is "ok").
+        """
+        q, qd, residual, iterations, status, sigma = self._chain.closure_state(
+            scheme.act_index, _vector(q_act, 4, "q_act"), _vector(qd_act, 4, "qd_act"),
+            _vector(q_warm, 10, "q_warm"), tol, max_iterations)
+        return ClosureState(q=q, qd=qd, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status],
+                            sigma=sigma)
+
+    # ------------------------------------------------------------------ CLIDM and control
+    def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, scheme: Scheme,
+                friction: PassiveFriction | None = None,
+                near_singular_sigma: float = NEAR_SINGULAR_SIGMA) -> ClidmResult:
+        """CLIDM (eq. 44-47) at a closed state of all 10 joints, as ClosedLoopDynamics.inverse."""
+        friction = friction or PassiveFriction()
+        tau, status, sigma, gamma = self._chain.clidm(_vector(q, 10, "q"), _vector(qd, 10, "qd"),
+                                                      _vector(qdd, 10, "qdd"), scheme.act_index, friction.viscous,
+                                                      friction.coulomb, near_singular_sigma)
+        return ClidmResult(tau=tau, status=DYNAMICS_STATUS[status], min_sigma=sigma, gamma_tree=gamma)
+
+    def control_cycle(self, q: np.ndarray, qd: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray,
+                      qdd_ref: np.ndarray, scheme: Scheme, kp: float, kd: float, peak: np.ndarray,
+                      near_singular_sigma: float = NEAR_SINGULAR_SIGMA) -> ControlCycle:
+        """The controller's numerics of one cycle (control.computed_torque) in one call.
+
+        Args:
+            q, qd: measured positions and rates (10 each; the dependent rates are replaced by
+                those the closure implies).
+            q_ref, qd_ref, qdd_ref: the reference (10 each).
+            scheme: the actuation scheme.
+            kp, kd: gains of qdd_cmd = qdd_ref + kd (qd_ref - qd) + kp (q_ref - q).
+            peak: torque limits (10).
+
+        Returns:
+            A ControlCycle.
+        """
+        tau, saturated, tracking, status, sigma = self._chain.control_cycle(
+            _vector(q, 10, "q"), _vector(qd, 10, "qd"), _vector(q_ref, 10, "q_ref"), _vector(qd_ref, 10, "qd_ref"),
+            _vector(qdd_ref, 10, "qdd_ref"), scheme.act_index, float(kp), float(kd), _vector(peak, 10, "peak"),
+            near_singular_sigma)
+        return ControlCycle(tau=tau, saturated=np.asarray(saturated, bool), tracking_error=tracking,
+                            status=DYNAMICS_STATUS[status], sigma=sigma)
+
+    # ------------------------------------------------------------------ the study
+    def evaluate_path(self, q_start: np.ndarray, q_end: np.ndarray, scheme: Scheme, t_final: float, samples: int,
+                      lower: np.ndarray, upper: np.ndarray, peak: np.ndarray, nominal: np.ndarray,
+                      speed: np.ndarray, friction: PassiveFriction | None = None,
+                      near_singular_sigma: float = 1e-3, branch_jump: float = 0.2,
+                      keep_samples: bool = False) -> PathOutcome:
+        """One path of the study: closure at every sample, rates, CLIDM, eta and the limits.
+
+        Args:
+            q_start, q_end: the two closed end configurations (10 each).
+            scheme: the scheme whose actuated joints follow the quintic between them.
+            t_final, samples: duration (s) and number of samples (>= 3).
+            lower, upper, peak, nominal, speed: joint ranges and motor limits (10 each).
+
+        Returns:
+            A PathOutcome.
+        """
+        friction = friction or PassiveFriction()
+        d = self._chain.evaluate_path(
+            _vector(q_start, 10, "q_start"), _vector(q_end, 10, "q_end"), scheme.act_index, float(t_final),
+            int(samples), friction.viscous, friction.coulomb, near_singular_sigma, branch_jump,
+            _vector(lower, 10, "lower"), _vector(upper, 10, "upper"), _vector(peak, 10, "peak"),
+            _vector(nominal, 10, "nominal"), _vector(speed, 10, "speed"), keep_samples)
+        kept = {k: d[k] for k in ("q", "qd", "qdd", "tau")} if keep_samples and "q" in d else None
+        return PathOutcome(status=PATH_STATUS[d["status"]], failed_sample=d["failed_sample"], jump=d["jump"],
+                           end_on_other_branch=d["end_on_other_branch"], near_singular=d["near_singular"],
+                           out_of_range=d["out_of_range"], min_sigma=d["min_sigma"], eta=d["eta"],
+                           peak_exceeded=d["peak_exceeded"], nominal_exceeded=d["nominal_exceeded"],
+                           speed_exceeded=d["speed_exceeded"], max_torque_ratio=d["max_torque_ratio"], samples=kept)
+
+    # ------------------------------------------------------------------ direct dynamics
+    def accelerations(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, passive: np.ndarray | None = None,
+                      friction: PassiveFriction | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """KKT direct dynamics (direct.ClosedChainDynamics.accelerations).
+
+        Returns:
+            (qdd, lambda): the 10 accelerations and the constraint wrench on frame 10 (world axes).
+        """
+        friction = friction or PassiveFriction()
+        passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
+        return self._chain.kkt(_vector(q, 10, "q"), _vector(qd, 10, "qd"), _vector(tau, 10, "tau"),
+                               passive.tolist(), friction.viscous, friction.coulomb)
+
+    def project(self, q: np.ndarray, qd: np.ndarray, tol: float = 1e-13, max_iterations: int = 10
+                ) -> tuple[np.ndarray, np.ndarray, float]:
+        """Closest closed state (direct.ClosedChainDynamics.project)."""
+        return self._chain.project(_vector(q, 10, "q"), _vector(qd, 10, "qd"), tol, max_iterations)
+
+    def step(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, dt: float, passive: np.ndarray | None = None,
+             friction: PassiveFriction | None = None, steps: int = 1) -> tuple[np.ndarray, np.ndarray, float]:
+        """``steps`` RK4 steps of length dt under constant tau, each projected (the sim driver's cycle).
+
+        Returns:
+            (q, qd, closure residual after the last projection).
+        """
+        friction = friction or PassiveFriction()
+        passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
+        return self._chain.step(_vector(q, 10, "q"), _vector(qd, 10, "qd"), _vector(tau, 10, "tau"), float(dt),
+                                passive.tolist(), friction.viscous, friction.coulomb, int(steps))

@@ -1,0 +1,233 @@
+"""The compiled kernel against the Python reference: same model, closure, rates, CLIDM,
+the study's paths, the control cycle and the direct dynamics, on random states and every
+scheme (joint 10 actuated or not), near singularities too, to 1e-10 relative."""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from nao_coop_kinematics.closure import ClosedChain, ClosureError, dependent_sigma
+from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
+from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.schemes import all_schemes, parse_mask
+from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
+from nao_coop_dynamics.control import computed_torque
+from nao_coop_dynamics.direct import ClosedChainDynamics
+from nao_coop_dynamics.kernel import Kernel
+from nao_coop_dynamics.objects import random_object
+from nao_coop_dynamics.study import admissible_schemes
+from nao_coop_dynamics.study_config import load_study_config
+from nao_coop_dynamics.trajectory import PathEvaluator, random_case
+
+RTOL = 1e-10
+SCHEMES = all_schemes()
+seeds = st.integers(min_value=0, max_value=2**32 - 1)
+schemes = st.sampled_from(SCHEMES)
+
+
+def close(a, b, rtol=RTOL, scale=None):
+    """|a - b| <= rtol * (the size of b, or ``scale``), elementwise, NaN and inf equal."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    assert a.shape == b.shape
+    same = (a == b) | (np.isnan(a) & np.isnan(b))
+    finite = np.isfinite(b)
+    size = np.abs(b[finite]).max(initial=0.0) if scale is None else scale
+    ok = same | (finite & (np.abs(a - b) <= rtol * max(size, 1e-300)))
+    assert ok.all(), f"kernel {a[~ok]} reference {b[~ok]}"
+
+
+def grasped(config, model, seed):
+    rng = np.random.default_rng(seed)
+    q = random_grasp(config.lower_mdh, config.upper_mdh, rng)
+    return with_grasp(model, q, random_object(model, q, (0.05, 0.5), (0.03, 0.15), rng)), q, rng
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=seeds)
+def test_both_sides_hold_the_same_model(config, model, seed):
+    g, q, rng = grasped(config, model, seed)
+    kernel = Kernel(g)
+    assert kernel.native.nv == g.nv and kernel.native.nframes == g.nframes
+    for joint in range(1, g.njoints):
+        mass, lever, rotational = kernel.native.inertia(joint)
+        assert mass == g.inertias[joint].mass
+        np.testing.assert_array_equal(lever, g.inertias[joint].lever)
+        np.testing.assert_array_equal(rotational, g.inertias[joint].inertia)
+    qd, qdd = rng.normal(size=10), rng.normal(size=10)
+    close(kernel.native.rnea(q, qd, qdd), pin.rnea(g, g.createData(), q, qd, qdd), rtol=1e-13)
+    data = g.createData()
+    pin.forwardKinematics(g, data, q)
+    for frame in ("mdh_10", GRASP_FRAME, "mdh_3"):
+        reference = pin.updateFramePlacement(g, data, g.getFrameId(frame)).homogeneous
+        close(kernel.native.frame_placement(q, frame), reference, rtol=1e-14)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=seeds, scheme=schemes, spread=st.floats(0.0, 0.3))
+def test_closure_solve(config, model, seed, scheme, spread):
+    g, q, rng = grasped(config, model, seed)
+    chain, kernel = ClosedChain(g), Kernel(g)
+    q_act = q[scheme.act_index] + rng.uniform(-spread, spread, 4)
+    reference = chain.solve_positions(scheme, q_act, q)
+    compiled = kernel.solve_positions(scheme, q_act, q)
+    assert compiled.status == reference.status
+    if reference.status != "unreachable":
+        close(compiled.q, reference.q, scale=1.0)
+        close(compiled.min_sigma, reference.min_sigma)
+        assert abs(compiled.iterations - reference.iterations) <= 1
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=seeds, scheme=schemes, viscous=st.sampled_from([0.0, 0.3]), coulomb=st.sampled_from([0.0, 0.05]))
+def test_rates_and_clidm(config, model, seed, scheme, viscous, coulomb):
+    g, q, rng = grasped(config, model, seed)
+    friction = PassiveFriction(viscous=viscous, coulomb=coulomb)
+    dynamics, kernel = ClosedLoopDynamics(g, friction=friction), Kernel(g)
+    qd_act, qdd_act = rng.normal(size=4), rng.normal(size=4)
+    close(kernel.sigma(q, scheme), dependent_sigma(dynamics.chain.constraint_jacobian(q), scheme.dependent))
+    try:
+        qd = dynamics.chain.velocities(q, scheme, qd_act)
+        qdd = dynamics.chain.accelerations(q, qd, scheme, qdd_act)
+    except ClosureError:
+        with pytest.raises(ClosureError):
+            kernel.rates(q, scheme, qd_act, qdd_act)
+        return
+    k_qd, k_qdd, _ = kernel.rates(q, scheme, qd_act, qdd_act)
+    close(k_qd, qd)
+    close(k_qdd, qdd)
+    reference = dynamics.inverse(q, qd, qdd, scheme)
+    compiled = kernel.inverse(q, qd, qdd, scheme, friction=friction)
+    assert compiled.status == reference.status
+    close(compiled.tau, reference.tau)
+    close(compiled.gamma_tree, reference.gamma_tree)
+    close(compiled.min_sigma, reference.min_sigma)
+
+
+def near_singular_states(config, model, count=12, draws=40):
+    """(model, q, scheme) with the smallest sigma among random grasps x the 210 schemes."""
+    found = []
+    for seed in range(draws):
+        g, q, _ = grasped(config, model, 1000 + seed)
+        constraint = ClosedChain(g).constraint_jacobian(q)
+        for scheme in SCHEMES:
+            found.append((dependent_sigma(constraint, scheme.dependent), seed, scheme))
+    found.sort(key=lambda item: item[0])
+    return [(grasped(config, model, 1000 + seed)[:2], scheme, sigma) for sigma, seed, scheme in found[:count]]
+
+
+def test_clidm_near_singularities(config, model):
+    states = near_singular_states(config, model)
+    assert states[0][2] < 1e-2  # the search found states close to a singularity
+    rng = np.random.default_rng(0)
+    for (g, q), scheme, sigma in states:
+        dynamics, kernel = ClosedLoopDynamics(g), Kernel(g)
+        close(kernel.sigma(q, scheme), sigma)
+        qd, qdd = rng.normal(size=10), rng.normal(size=10)
+        reference = dynamics.inverse(q, qd, qdd, scheme)
+        compiled = kernel.inverse(q, qd, qdd, scheme)
+        assert compiled.status == reference.status
+        # rounding grows as 1/sigma on both sides
+        close(compiled.tau, reference.tau, rtol=RTOL * max(1.0, 1e-3 / sigma))
+
+
+@pytest.fixture(scope="module")
+def evaluator(config):
+    study = load_study_config()
+    return PathEvaluator(None, config.lower_mdh, config.upper_mdh, config.peak_torque, config.nominal_torque,
+                         config.speed_limit, friction=PassiveFriction(viscous=0.1, coulomb=0.01),
+                         near_singular_sigma=study.near_singular_sigma, branch_jump=study.branch_jump)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_study_paths_every_admissible_scheme(config, model, evaluator, seed):
+    evaluator.base_model = model
+    study = load_study_config()
+    admissible = admissible_schemes(model, config)
+    case = random_case(model, config.lower_mdh, config.upper_mdh, admissible, study.mass_range, study.side_range,
+                       study.end_spread, np.random.default_rng([7, seed]), index=seed)
+    kernel = evaluator.kernel(case)
+    grasped_model = evaluator.grasped_model(case)
+    statuses = set()
+    for scheme in admissible:
+        reference = evaluator.evaluate_reference(case, scheme, 1.0, 40, model=grasped_model, keep_samples=True)
+        compiled = evaluator.evaluate(case, scheme, 1.0, 40, kernel=kernel, keep_samples=True)
+        statuses.add(reference.status)
+        assert (compiled.status, compiled.flags, compiled.reason) == (reference.status, reference.flags,
+                                                                       reference.reason)
+        for name in ("eta", "min_sigma", "max_torque_ratio"):
+            close(getattr(compiled, name), getattr(reference, name))
+        for name in ("peak_exceeded", "nominal_exceeded", "speed_exceeded"):
+            assert getattr(compiled, name) == getattr(reference, name)
+        if reference.status == "ok":
+            for name in ("q", "qd", "qdd", "tau"):
+                close(getattr(compiled, name), getattr(reference, name))
+    assert "ok" in statuses
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=seeds, scheme=schemes)
+def test_control_cycle(config, model, seed, scheme):
+    g, q, rng = grasped(config, model, seed)
+    dynamics, kernel = ClosedLoopDynamics(g), Kernel(g)
+    qd = rng.normal(size=10)
+    q_ref, qd_ref, qdd_ref = q + rng.normal(scale=0.05, size=10), rng.normal(size=10), rng.normal(size=10)
+    peak = config.peak_torque
+    reference = computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, 100.0, 20.0, peak)
+    compiled = kernel.control_cycle(q, qd, q_ref, qd_ref, qdd_ref, scheme, 100.0, 20.0, peak)
+    assert compiled.status == reference.status
+    close(compiled.tau, reference.tau, scale=float(np.abs(peak).max()))
+    np.testing.assert_array_equal(compiled.saturated, reference.saturated)
+    close(compiled.tracking_error, reference.tracking_error)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=seeds, scheme=schemes)
+def test_closure_state_of_the_kinematics_node(config, model, seed, scheme):
+    g, q, rng = grasped(config, model, seed)
+    chain, kernel = ClosedChain(g), Kernel(g)
+    q_act, qd_act = q[scheme.act_index] + rng.uniform(-0.05, 0.05, 4), rng.normal(size=4)
+    warm = q + rng.normal(scale=1e-3, size=10)
+    reference = chain.solve_positions(scheme, q_act, warm)
+    compiled = kernel.closure_state(scheme, q_act, qd_act, warm)
+    assert compiled.status == reference.status
+    if reference.status == "ok":
+        close(compiled.q, reference.q, scale=1.0)
+        close(compiled.qd, chain.velocities(reference.q, scheme, qd_act))
+    else:
+        assert np.isnan(compiled.qd).all()
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=seeds, scheme=schemes)
+def test_direct_dynamics_and_integrator(config, model, seed, scheme):
+    g, q, rng = grasped(config, model, seed)
+    passive = np.ones(10, bool)
+    passive[scheme.act_index] = False
+    friction = PassiveFriction(viscous=0.2, coulomb=0.02)
+    direct, kernel = ClosedChainDynamics(g, friction=friction, passive=passive), Kernel(g)
+    constraint = direct.chain.constraint_jacobian(q)
+    qd = rng.normal(size=10)
+    qd -= constraint.T @ np.linalg.solve(constraint @ constraint.T, constraint @ qd)  # onto null(J_s)
+    tau = np.zeros(10)
+    tau[scheme.act_index] = rng.normal(size=4)
+    reference = direct.accelerations(q, qd, tau)
+    qdd, force = kernel.accelerations(q, qd, tau, passive, friction)
+    close(qdd, reference.qdd)
+    close(force, reference.constraint_force)
+    q_ref, qd_ref, residual_ref = direct.step(q, qd, tau, 0.002)
+    q_k, qd_k, residual = kernel.step(q, qd, tau, 0.002, passive, friction)
+    close(q_k, q_ref, scale=1.0)
+    close(qd_k, qd_ref)
+    assert residual < 1e-12 and residual_ref < 1e-12
+
+
+def test_bad_input_is_one_clear_error(config, model):
+    g, q, _ = grasped(config, model, 3)
+    kernel = Kernel(g)
+    with pytest.raises(ValueError, match="q_act: expected 4 values"):
+        kernel.solve_positions(parse_mask("10100-10001"), np.zeros(3), q)
+    with pytest.raises(ValueError, match="mdh_11"):
+        Kernel(model)
