@@ -23,6 +23,7 @@ from nao_coop_dynamics.study_config import load_study_config
 from nao_coop_dynamics.trajectory import PathEvaluator, random_case
 
 RTOL = 1e-10
+PATH_RTOL = 1e-9
 SCHEMES = all_schemes()
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 schemes = st.sampled_from(SCHEMES)
@@ -37,6 +38,11 @@ def close(a, b, rtol=RTOL, scale=None):
     size = np.abs(b[finite]).max(initial=0.0) if scale is None else scale
     ok = same | (finite & (np.abs(a - b) <= rtol * max(size, 1e-300)))
     assert ok.all(), f"kernel {a[~ok]} reference {b[~ok]}"
+
+
+def close_sigma(a, b):
+    """sigma to 1e-10 relative; at an exact singularity both are rounding noise (~1e-16)."""
+    close(a, b, scale=max(abs(b), 1e-5))
 
 
 def grasped(config, model, seed):
@@ -76,7 +82,7 @@ def test_closure_solve(config, model, seed, scheme, spread):
     assert compiled.status == reference.status
     if reference.status != "unreachable":
         close(compiled.q, reference.q, scale=1.0)
-        close(compiled.min_sigma, reference.min_sigma)
+        close_sigma(compiled.min_sigma, reference.min_sigma)
         assert abs(compiled.iterations - reference.iterations) <= 1
 
 
@@ -87,7 +93,7 @@ def test_rates_and_clidm(config, model, seed, scheme, viscous, coulomb):
     friction = PassiveFriction(viscous=viscous, coulomb=coulomb)
     dynamics, kernel = ClosedLoopDynamics(g, friction=friction), Kernel(g)
     qd_act, qdd_act = rng.normal(size=4), rng.normal(size=4)
-    close(kernel.sigma(q, scheme), dependent_sigma(dynamics.chain.constraint_jacobian(q), scheme.dependent))
+    close_sigma(kernel.sigma(q, scheme), dependent_sigma(dynamics.chain.constraint_jacobian(q), scheme.dependent))
     try:
         qd = dynamics.chain.velocities(q, scheme, qd_act)
         qdd = dynamics.chain.accelerations(q, qd, scheme, qdd_act)
@@ -103,7 +109,7 @@ def test_rates_and_clidm(config, model, seed, scheme, viscous, coulomb):
     assert compiled.status == reference.status
     close(compiled.tau, reference.tau)
     close(compiled.gamma_tree, reference.gamma_tree)
-    close(compiled.min_sigma, reference.min_sigma)
+    close_sigma(compiled.min_sigma, reference.min_sigma)
 
 
 def near_singular_states(config, model, count=12, draws=40):
@@ -124,7 +130,7 @@ def test_clidm_near_singularities(config, model):
     rng = np.random.default_rng(0)
     for (g, q), scheme, sigma in states:
         dynamics, kernel = ClosedLoopDynamics(g), Kernel(g)
-        close(kernel.sigma(q, scheme), sigma)
+        close_sigma(kernel.sigma(q, scheme), sigma)
         qd, qdd = rng.normal(size=10), rng.normal(size=10)
         reference = dynamics.inverse(q, qd, qdd, scheme)
         compiled = kernel.inverse(q, qd, qdd, scheme)
@@ -157,13 +163,18 @@ def test_study_paths_every_admissible_scheme(config, model, evaluator, seed):
         statuses.add(reference.status)
         assert (compiled.status, compiled.flags, compiled.reason) == (reference.status, reference.flags,
                                                                        reference.reason)
-        for name in ("eta", "min_sigma", "max_torque_ratio"):
-            close(getattr(compiled, name), getattr(reference, name))
+        # along a path both sides stop their Newton solves anywhere below the residual
+        # tolerance (1e-12), so the states agree to about 1e-12 / sigma: issue 11's 1e-9
+        # relative at sigma >= 1e-3, growing as 1/sigma below
+        rtol = PATH_RTOL * max(1.0, 1e-3 / reference.min_sigma) if reference.min_sigma > 0 else PATH_RTOL
+        close(compiled.min_sigma, reference.min_sigma, rtol=rtol)
+        for name in ("eta", "max_torque_ratio"):
+            close(getattr(compiled, name), getattr(reference, name), rtol=rtol)
         for name in ("peak_exceeded", "nominal_exceeded", "speed_exceeded"):
             assert getattr(compiled, name) == getattr(reference, name)
         if reference.status == "ok":
             for name in ("q", "qd", "qdd", "tau"):
-                close(getattr(compiled, name), getattr(reference, name))
+                close(getattr(compiled, name), getattr(reference, name), rtol=rtol)
     assert "ok" in statuses
 
 
