@@ -56,6 +56,7 @@ def compare(baseline: dict[tuple, dict], new: dict[tuple, dict], rtol: float, si
             error = abs(eta_b - eta_a) / max(abs(eta_a), 1e-300)
             same_eta = error <= rtol
         entry = {"trajectory": int(key[0]), "mask": key[1], "run_mask": key[2], "status": (a["status"], b["status"]),
+                 "differing": [f for f in FLAGS if a[f] != b[f]],
                  "min_sigma": number(a["min_sigma"]), "eta": (eta_a, eta_b), "relative_error": error}
         if not same_flags:
             flipped.append(entry)
@@ -99,7 +100,8 @@ def main(argv: list[str] | None = None) -> int:
     for entry in result["regular_beyond_rtol"] + result["near_singular_differing"] + result["status_or_flags_differing"]:
         print(f"  trajectory {entry['trajectory']} {entry['run_mask']}: status {entry['status'][0]} -> "
               f"{entry['status'][1]}, sigma {entry['min_sigma']:.2e}, eta {entry['eta'][0]:.9g} -> "
-              f"{entry['eta'][1]:.9g} (relative {entry['relative_error']:.1e})")
+              f"{entry['eta'][1]:.9g} (relative {entry['relative_error']:.1e})"
+              + (f"; differs: {', '.join(entry['differing'])}" if entry["differing"] else ""))
     if args.json:
         args.json.write_text(json.dumps(result, indent=1, default=str))
     print("same answers: " + ("yes" if ok else "NO"))

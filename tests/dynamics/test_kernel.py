@@ -239,6 +239,6 @@ def test_bad_input_is_one_clear_error(config, model):
     g, q, _ = grasped(config, model, 3)
     kernel = Kernel(g)
     with pytest.raises(ValueError, match="q_act: expected 4 values"):
-        kernel.solve_positions(parse_mask("10100-10001"), np.zeros(3), q)
+        kernel.solve_positions(parse_mask("10100-10001"), np.zeros(3), q)  # sizes: checked in C++
     with pytest.raises(ValueError, match="mdh_11"):
         Kernel(model)

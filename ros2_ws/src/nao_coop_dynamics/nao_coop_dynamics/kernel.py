@@ -83,13 +83,6 @@ class PathOutcome:
     samples: dict[str, np.ndarray] | None  # q, qd, qdd, tau (samples, 10) when asked for
 
 
-def _vector(values, size: int, name: str) -> np.ndarray:
-    array = np.ascontiguousarray(values, dtype=float).reshape(-1)
-    if array.shape != (size,):
-        raise ValueError(f"{name}: expected {size} values, got shape {np.shape(values)}")
-    return array
-
-
 class Kernel:
     """The compiled closed chain of one grasped model (frames ``mdh_10`` and ``mdh_11``).
 
@@ -124,7 +117,7 @@ class Kernel:
             The solution, with its residual, iterations, status and sigma.
         """
         q, residual, iterations, status, sigma = self._chain.solve_positions(
-            scheme.act_index, _vector(q_act, 4, "q_act"), _vector(q_warm, 10, "q_warm"), tol, max_iterations)
+            scheme.act_index, q_act, q_warm, tol, max_iterations)
         return ClosureResult(q=q, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status],
                              min_sigma=sigma)
 
@@ -135,15 +128,15 @@ class Kernel:
         Returns:
             (qd, qdd, sigma). Raises ClosureError where J_s,dep is singular.
         """
-        ok, qd, qdd, sigma = self._chain.rates(_vector(q, 10, "q"), scheme.act_index, _vector(qd_act, 4, "qd_act"),
-                                               _vector(qdd_act, 4, "qdd_act"))
+        ok, qd, qdd, sigma = self._chain.rates(q, scheme.act_index, qd_act,
+                                               qdd_act)
         if not ok:
             raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma:.2e})")
         return qd, qdd, sigma
 
     def sigma(self, q: np.ndarray, scheme: Scheme) -> float:
         """sigma of J_s,dep at q (the hot-path measure; see the module docstring)."""
-        return self._chain.dependent_sigma(self._chain.constraint_jacobian(_vector(q, 10, "q")), scheme.act_index)
+        return self._chain.dependent_sigma(self._chain.constraint_jacobian(q), scheme.act_index)
 
     def closure_state(self, scheme: Scheme, q_act: np.ndarray, qd_act: np.ndarray, q_warm: np.ndarray,
                       tol: float = 1e-12, max_iterations: int = 50) -> ClosureState:
@@ -158,8 +151,8 @@ class Kernel:
             A ClosureState (qd NaN unless the status is "ok").
         """
         q, qd, residual, iterations, status, sigma = self._chain.closure_state(
-            scheme.act_index, _vector(q_act, 4, "q_act"), _vector(qd_act, 4, "qd_act"),
-            _vector(q_warm, 10, "q_warm"), tol, max_iterations)
+            scheme.act_index, q_act, qd_act,
+            q_warm, tol, max_iterations)
         return ClosureState(q=q, qd=qd, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status],
                             sigma=sigma)
 
@@ -169,8 +162,8 @@ class Kernel:
                 near_singular_sigma: float = NEAR_SINGULAR_SIGMA) -> ClidmResult:
         """CLIDM (eq. 44-47) at a closed state of all 10 joints, as ClosedLoopDynamics.inverse."""
         friction = friction or PassiveFriction()
-        tau, status, sigma, gamma = self._chain.clidm(_vector(q, 10, "q"), _vector(qd, 10, "qd"),
-                                                      _vector(qdd, 10, "qdd"), scheme.act_index, friction.viscous,
+        tau, status, sigma, gamma = self._chain.clidm(q, qd,
+                                                      qdd, scheme.act_index, friction.viscous,
                                                       friction.coulomb, near_singular_sigma)
         return ClidmResult(tau=tau, status=DYNAMICS_STATUS[status], min_sigma=sigma, gamma_tree=gamma)
 
@@ -191,10 +184,10 @@ class Kernel:
             A ControlCycle.
         """
         tau, saturated, tracking, status, sigma = self._chain.control_cycle(
-            _vector(q, 10, "q"), _vector(qd, 10, "qd"), _vector(q_ref, 10, "q_ref"), _vector(qd_ref, 10, "qd_ref"),
-            _vector(qdd_ref, 10, "qdd_ref"), scheme.act_index, float(kp), float(kd), _vector(peak, 10, "peak"),
+            q, qd, q_ref, qd_ref,
+            qdd_ref, scheme.act_index, float(kp), float(kd), peak,
             near_singular_sigma)
-        return ControlCycle(tau=tau, saturated=np.asarray(saturated, bool), tracking_error=tracking,
+        return ControlCycle(tau=tau, saturated=saturated, tracking_error=tracking,
                             status=DYNAMICS_STATUS[status], sigma=sigma)
 
     # ------------------------------------------------------------------ the study
@@ -216,10 +209,10 @@ class Kernel:
         """
         friction = friction or PassiveFriction()
         d = self._chain.evaluate_path(
-            _vector(q_start, 10, "q_start"), _vector(q_end, 10, "q_end"), scheme.act_index, float(t_final),
+            q_start, q_end, scheme.act_index, float(t_final),
             int(samples), friction.viscous, friction.coulomb, near_singular_sigma, branch_jump,
-            _vector(lower, 10, "lower"), _vector(upper, 10, "upper"), _vector(peak, 10, "peak"),
-            _vector(nominal, 10, "nominal"), _vector(speed, 10, "speed"), keep_samples)
+            lower, upper, peak,
+            nominal, speed, keep_samples)
         kept = {k: d[k] for k in ("q", "qd", "qdd", "tau")} if keep_samples and "q" in d else None
         return PathOutcome(status=PATH_STATUS[d["status"]], failed_sample=d["failed_sample"], jump=d["jump"],
                            end_on_other_branch=d["end_on_other_branch"], near_singular=d["near_singular"],
@@ -237,13 +230,13 @@ class Kernel:
         """
         friction = friction or PassiveFriction()
         passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
-        return self._chain.kkt(_vector(q, 10, "q"), _vector(qd, 10, "qd"), _vector(tau, 10, "tau"),
+        return self._chain.kkt(q, qd, tau,
                                passive.tolist(), friction.viscous, friction.coulomb)
 
     def project(self, q: np.ndarray, qd: np.ndarray, tol: float = 1e-13, max_iterations: int = 10
                 ) -> tuple[np.ndarray, np.ndarray, float]:
         """Closest closed state (direct.ClosedChainDynamics.project)."""
-        return self._chain.project(_vector(q, 10, "q"), _vector(qd, 10, "qd"), tol, max_iterations)
+        return self._chain.project(q, qd, tol, max_iterations)
 
     def step(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, dt: float, passive: np.ndarray | None = None,
              friction: PassiveFriction | None = None, steps: int = 1) -> tuple[np.ndarray, np.ndarray, float]:
@@ -254,5 +247,5 @@ class Kernel:
         """
         friction = friction or PassiveFriction()
         passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
-        return self._chain.step(_vector(q, 10, "q"), _vector(qd, 10, "qd"), _vector(tau, 10, "tau"), float(dt),
+        return self._chain.step(q, qd, tau, float(dt),
                                 passive.tolist(), friction.viscous, friction.coulomb, int(steps))
