@@ -41,7 +41,7 @@ def interleaved(functions: dict[str, callable]) -> dict[str, float]:
     times = {name: [] for name in functions}
     for _ in range(ROUNDS):
         for name, function in functions.items():
-            times[name] += [t / CALLS for t in timed(lambda: [function() for _ in range(CALLS)], 1)]
+            times[name] += [t / CALLS for t in timed(lambda f=function: [f() for _ in range(CALLS)], 1)]
     return {name: statistics.median(values) * 1e6 for name, values in times.items()}
 
 
@@ -51,12 +51,15 @@ def constraint_dynamics(model: pin.Model, q, qd, tau):
     constraint = pin.RigidConstraintModel(pin.ContactType.CONTACT_6D, model, LEFT_HAND_JOINT, pin.SE3.Identity(),
                                           RIGHT_HAND_JOINT, frame_11.placement, pin.ReferenceFrame.LOCAL)
     data = model.createData()
-    constraint_data = constraint.createData()
-    pin.initConstraintDynamics(model, data, [constraint])
-    settings = pin.ProximalSettings(1e-12, 1e-12, 0.0, 1)  # no proximal iterations: the exact KKT
+    models = pin.StdVec_RigidConstraintModel()
+    models.append(constraint)
+    datas = pin.StdVec_RigidConstraintData()
+    datas.append(constraint.createData())
+    pin.initConstraintDynamics(model, data, models, datas)
+    settings = pin.ProximalSettings(1e-12, 1e-12, 1)  # one proximal iteration, mu 1e-12: the KKT
 
     def run():
-        return pin.constraintDynamics(model, data, q, qd, tau, [constraint], [constraint_data], settings)
+        return pin.constraintDynamics(model, data, q, qd, tau, models, datas, settings)
 
     return run
 

@@ -97,7 +97,8 @@ def main(argv: list[str] | None = None) -> int:
           f"{len(result['near_singular_differing'])}; rows with another status or flags: "
           f"{len(result['status_or_flags_differing'])}; together {100 * result['share_listed']:.3f} % "
           f"(limit {100 * args.max_share:.3f} %)")
-    for entry in result["regular_beyond_rtol"] + result["near_singular_differing"] + result["status_or_flags_differing"]:
+    listed = result["regular_beyond_rtol"] + result["near_singular_differing"] + result["status_or_flags_differing"]
+    for entry in listed:
         print(f"  trajectory {entry['trajectory']} {entry['run_mask']}: status {entry['status'][0]} -> "
               f"{entry['status'][1]}, sigma {entry['min_sigma']:.2e}, eta {entry['eta'][0]:.9g} -> "
               f"{entry['eta'][1]:.9g} (relative {entry['relative_error']:.1e})"

@@ -64,6 +64,8 @@ def _cmd_study(args) -> int:
     try:
         schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty())
     except OSError as error:  # a scheduler that cannot be reached
+        if args.scheduler is None:
+            raise
         raise UsageError(f"--scheduler {args.scheduler}: {error}") from None
     wall = time.perf_counter() - start
     bands = band_counts(rows, schemes, study.bands)
