@@ -48,11 +48,14 @@ class Case:
 def random_case(model: pin.Model, lower: np.ndarray, upper: np.ndarray, admissible: list[Scheme],
                 mass_range: tuple[float, float], side_range: tuple[float, float], end_spread: float,
                 rng: np.random.Generator, index: int = 0, attempts: int = 50) -> Case:
-    """Draw a case; retries until the second configuration is regular and within range."""
+    """Draw a case; retries until the second configuration is regular and within range.
+
+    The continuation to the second configuration runs on the compiled kernel (the same
+    solves as ClosedChain.solve_positions, to rounding)."""
     for _ in range(attempts):
         q_start = random_grasp(lower, upper, rng)
         grasped = random_object(model, q_start, mass_range, side_range, rng)
-        chain = ClosedChain(with_grasp(model, q_start, None))
+        chain = Kernel(with_grasp(model, q_start, None))  # the compiled solve_positions of ClosedChain
         end_scheme = admissible[rng.integers(len(admissible))]
         end = nearby_closed_configuration(chain, end_scheme, q_start, rng, end_spread, lower, upper, attempts=5)
         if end is not None:
