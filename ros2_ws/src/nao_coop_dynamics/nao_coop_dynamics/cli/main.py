@@ -47,6 +47,8 @@ def _cmd_study(args) -> int:
     study = _study_config(args)
     if not args.out.strip():
         raise UsageError("--out: an empty path (give the directory for the results)")
+    if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://")):
+        raise UsageError(f"--scheduler: expected tcp://HOST:PORT or tls://HOST:PORT, got {args.scheduler!r}")
     out = pathlib.Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -63,9 +65,14 @@ def _cmd_study(args) -> int:
 
     settings = StudySettings(trajectories=args.trajectories, seed=args.seed, schemes=args.schemes,
                              samples=study.samples, t_final=study.t_final,
-                             workers=args.workers or default_workers())
+                             workers=args.workers or default_workers(), scheduler=args.scheduler)
     start = time.perf_counter()
-    schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty())
+    try:
+        schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty())
+    except OSError as error:  # a scheduler that cannot be reached
+        if args.scheduler is None:
+            raise
+        raise UsageError(f"--scheduler {args.scheduler}: {error}") from None
     wall = time.perf_counter() - start
     bands = band_counts(rows, schemes, study.bands)
     violations = torque_violations(rows, schemes)
@@ -274,7 +281,9 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--t-final", type=T_FINAL,
                        help=f"duration of a trajectory, s (default: config/study.yaml; at most {MAX_T_FINAL:g})")
     study.add_argument("--workers", type=number(1, 256, integer=True, what="workers"),
-                       help="processes (default: all cores, at most 256)")
+                       help="worker processes of the embedded Dask cluster, on 127.0.0.1 (default: all cores; "
+                       "1: in this process; at most 256)")
+    study.add_argument("--scheduler", help="run on an existing Dask cluster instead: tcp://HOST:PORT or tls://...")
     study.add_argument("--out", required=True, help="directory for the results")
     study.add_argument("--actuated", type=number(4, 10, integer=True, what="motors"), default=4, metavar="K",
                        help="motors: 4 (the paper's study) or 5-10 (each set against the 4-motor schemes it contains)")
