@@ -77,10 +77,10 @@ def main() -> None:
     qd, qdd, _ = dynamics.inverse_from_actuated(q, rng.normal(size=4), rng.normal(size=4), scheme)
     # a warm start as along a path: the next sample by the predictor, dt = 5 ms
     dt = 0.005
-    q_next_act = q[scheme.act_index] + qd[scheme.act_index] * dt
+    q_next_act = q[scheme.actuated] + qd[scheme.actuated] * dt
     warm = q + qd * dt
     tau = np.zeros(10)
-    tau[scheme.act_index] = rng.normal(size=4)
+    tau[scheme.actuated] = rng.normal(size=4)
     q_ref, qd_ref, qdd_ref = q + 0.01, qd, qdd
     peak = config.peak_torque
 
@@ -119,7 +119,7 @@ def main() -> None:
         print(f"constraintDynamics not measured: {error}")
     us = interleaved(functions)
     # the study's per-sample cost: one path of 200 samples in one call
-    q_end = kernel.solve_positions(scheme, q[scheme.act_index] + 0.3, q).q
+    q_end = kernel.solve_positions(scheme, q[scheme.actuated] + 0.3, q).q
     path_args = (q, q_end, scheme, 2.0, 200, config.lower_mdh, config.upper_mdh, peak, config.nominal_torque,
                  config.speed_limit)
     path_us = statistics.median(timed(lambda: kernel.evaluate_path(*path_args), 40)) * 1e6 / 200

@@ -76,7 +76,7 @@ def test_both_sides_hold_the_same_model(config, model, seed):
 def test_closure_solve(config, model, seed, scheme, spread):
     g, q, rng = grasped(config, model, seed)
     chain, kernel = ClosedChain(g), Kernel(g)
-    q_act = q[scheme.act_index] + rng.uniform(-spread, spread, 4)
+    q_act = q[scheme.actuated] + rng.uniform(-spread, spread, 4)
     reference = chain.solve_positions(scheme, q_act, q)
     compiled = kernel.solve_positions(scheme, q_act, q)
     assert compiled.status == reference.status
@@ -199,7 +199,7 @@ def test_control_cycle(config, model, seed, scheme):
 def test_closure_state_of_the_kinematics_node(config, model, seed, scheme):
     g, q, rng = grasped(config, model, seed)
     chain, kernel = ClosedChain(g), Kernel(g)
-    q_act, qd_act = q[scheme.act_index] + rng.uniform(-0.05, 0.05, 4), rng.normal(size=4)
+    q_act, qd_act = q[scheme.actuated] + rng.uniform(-0.05, 0.05, 4), rng.normal(size=4)
     warm = q + rng.normal(scale=1e-3, size=10)
     reference = chain.solve_positions(scheme, q_act, warm)
     compiled = kernel.closure_state(scheme, q_act, qd_act, warm)
@@ -216,14 +216,14 @@ def test_closure_state_of_the_kinematics_node(config, model, seed, scheme):
 def test_direct_dynamics_and_integrator(config, model, seed, scheme):
     g, q, rng = grasped(config, model, seed)
     passive = np.ones(10, bool)
-    passive[scheme.act_index] = False
+    passive[scheme.actuated] = False
     friction = PassiveFriction(viscous=0.2, coulomb=0.02)
     direct, kernel = ClosedChainDynamics(g, friction=friction, passive=passive), Kernel(g)
     constraint = direct.chain.constraint_jacobian(q)
     qd = rng.normal(size=10)
     qd -= constraint.T @ np.linalg.solve(constraint @ constraint.T, constraint @ qd)  # onto null(J_s)
     tau = np.zeros(10)
-    tau[scheme.act_index] = rng.normal(size=4)
+    tau[scheme.actuated] = rng.normal(size=4)
     reference = direct.accelerations(q, qd, tau)
     qdd, force = kernel.accelerations(q, qd, tau, passive, friction)
     close(qdd, reference.qdd)

@@ -25,6 +25,8 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>python3-imageio-ffmpeg</exec_depend>
   <exec_depend>proxsuite</exec_depend>
+  <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -60,7 +60,7 @@ def closed_loop_torques(gamma: np.ndarray, w: np.ndarray, scheme: Scheme, qd: np
     Returns:
         tau (10), zero on the passive joints.
     """
-    act, dep = scheme.act_index, scheme.dep_index
+    act, dep = scheme.actuated, scheme.dependent
     gamma_dep = gamma[dep]
     if friction.active:
         gamma_dep = gamma_dep - friction.torque(qd[dep])

@@ -117,7 +117,7 @@ class Kernel:
             The solution, with its residual, iterations, status and sigma.
         """
         q, residual, iterations, status, sigma = self._chain.solve_positions(
-            scheme.act_index, q_act, q_warm, tol, max_iterations)
+            scheme.actuated, q_act, q_warm, tol, max_iterations)
         return ClosureResult(q=q, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status],
                              min_sigma=sigma)
 
@@ -128,7 +128,7 @@ class Kernel:
         Returns:
             (qd, qdd, sigma). Raises ClosureError where J_s,dep is singular.
         """
-        ok, qd, qdd, sigma = self._chain.rates(q, scheme.act_index, qd_act,
+        ok, qd, qdd, sigma = self._chain.rates(q, scheme.actuated, qd_act,
                                                qdd_act)
         if not ok:
             raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma:.2e})")
@@ -136,7 +136,7 @@ class Kernel:
 
     def sigma(self, q: np.ndarray, scheme: Scheme) -> float:
         """sigma of J_s,dep at q (the hot-path measure; see the module docstring)."""
-        return self._chain.dependent_sigma(self._chain.constraint_jacobian(q), scheme.act_index)
+        return self._chain.dependent_sigma(self._chain.constraint_jacobian(q), scheme.actuated)
 
     def closure_state(self, scheme: Scheme, q_act: np.ndarray, qd_act: np.ndarray, q_warm: np.ndarray,
                       tol: float = 1e-12, max_iterations: int = 50) -> ClosureState:
@@ -151,7 +151,7 @@ class Kernel:
             A ClosureState (qd NaN unless the status is "ok").
         """
         q, qd, residual, iterations, status, sigma = self._chain.closure_state(
-            scheme.act_index, q_act, qd_act,
+            scheme.actuated, q_act, qd_act,
             q_warm, tol, max_iterations)
         return ClosureState(q=q, qd=qd, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status],
                             sigma=sigma)
@@ -163,7 +163,7 @@ class Kernel:
         """CLIDM (eq. 44-47) at a closed state of all 10 joints, as ClosedLoopDynamics.inverse."""
         friction = friction or PassiveFriction()
         tau, status, sigma, gamma = self._chain.clidm(q, qd,
-                                                      qdd, scheme.act_index, friction.viscous,
+                                                      qdd, scheme.actuated, friction.viscous,
                                                       friction.coulomb, near_singular_sigma)
         return ClidmResult(tau=tau, status=DYNAMICS_STATUS[status], min_sigma=sigma, gamma_tree=gamma)
 
@@ -185,7 +185,7 @@ class Kernel:
         """
         tau, saturated, tracking, status, sigma = self._chain.control_cycle(
             q, qd, q_ref, qd_ref,
-            qdd_ref, scheme.act_index, float(kp), float(kd), peak,
+            qdd_ref, scheme.actuated, float(kp), float(kd), peak,
             near_singular_sigma)
         return ControlCycle(tau=tau, saturated=saturated, tracking_error=tracking,
                             status=DYNAMICS_STATUS[status], sigma=sigma)
@@ -209,7 +209,7 @@ class Kernel:
         """
         friction = friction or PassiveFriction()
         d = self._chain.evaluate_path(
-            q_start, q_end, scheme.act_index, float(t_final),
+            q_start, q_end, scheme.actuated, float(t_final),
             int(samples), friction.viscous, friction.coulomb, near_singular_sigma, branch_jump,
             lower, upper, peak,
             nominal, speed, keep_samples)

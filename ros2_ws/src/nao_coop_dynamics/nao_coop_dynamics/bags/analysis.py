@@ -1,6 +1,6 @@
 """What a recorded run says: tracking, closure, power loss per scheme, switch timing, loop
 rate, latency; and the controller's torques recomputed from the recorded inputs. Pure:
-takes decoded messages (see bag_reader.read_messages)."""
+takes decoded messages (see bags.reader.read_messages)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
