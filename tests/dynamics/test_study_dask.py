@@ -8,7 +8,7 @@ import pytest
 
 from nao_coop_kinematics.config_io import load_table2
 from nao_coop_kinematics.schemes import SchemeTable
-from nao_coop_dynamics.cli import main
+from nao_coop_dynamics.cli.main import main
 from nao_coop_dynamics.study import StudySettings, run_study
 from nao_coop_dynamics.study_config import load_study_config
 
