@@ -1,7 +1,7 @@
 """``ros2 run nao_coop_dynamics controller``: computed-torque control of the closed chain.
 
 On every ``joint_states`` message: tau_act = CLIDM at the measured state with the commanded
-actuated acceleration (control.computed_torque), the reference for that stamp taken from
+actuated acceleration (kernel.Kernel.control_cycle: control.computed_torque compiled), the reference for that stamp taken from
 the buffered ``reference`` stream (control.reference_sample); clamped at the peak torque.
 joint_states are used only when whole, recent and in order (nao_coop_kinematics.stamp_gate). The command carries the
 joint_states stamp and the scheme sequence. Nothing on this path waits for another node.
@@ -30,7 +30,8 @@ from nao_coop_kinematics.stamp_gate import StampVerdict
 from nao_coop_kinematics.watchdog import Watchdog
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 
-from ..control import computed_torque, reference_sample
+from ..control import reference_sample
+from ..kernel import Kernel
 from ..suite import load_suite, suite_dynamics
 
 class Controller(Node):
@@ -55,6 +56,9 @@ class Controller(Node):
         self.health = Health(self, self.log)
         self.follower = declare_scheme_follower(p, self.table, self.config.joint_names)
         self.dynamics = suite_dynamics(self.config, grasp, mass, sides, declare_model_armature(p))
+        # the cycle's numerics (closure rates, CLIDM, the law) in one compiled call; control.computed_torque
+        # is the readable reference it is tested against (tests/dynamics/test_kernel.py)
+        self.kernel = Kernel(self.dynamics.model)
         self.ref_times: list[float] = []
         self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.eta = 0.0
@@ -140,8 +144,7 @@ class Controller(Node):
             self.status_pub.publish(status)
             return
         gains = self.params.get("kp"), self.params.get("kd")  # live: a change applies at this cycle
-        out = computed_torque(self.dynamics, self.follower.scheme, q, qd, *reference, *gains,
-                              self.config.peak_torque)
+        out = self.kernel.control_cycle(q, qd, *reference, self.follower.scheme, *gains, self.config.peak_torque)
         if out.status == "singular":
             status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"
         self.report(out.status == "singular", out.saturated, status.message)
