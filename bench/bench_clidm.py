@@ -1,13 +1,14 @@
 """CLIDM per sample: median microseconds, and the ratio to a floor measured in the same run
 on the same model (one Pinocchio rnea + computeJointJacobians). Goal: <= 4x."""
+
 from __future__ import annotations
 
 import statistics
 
 import numpy as np
 import pinocchio as pin
-
 from common import timed, write
+
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.objects import random_object
 from nao_coop_kinematics.config_io import load_robot_config
@@ -37,8 +38,10 @@ def main() -> None:
         base_times += timed(floor, 200)
     median_us, floor_us = statistics.median(clidm) * 1e6, statistics.median(base_times) * 1e6
     result = {"median_us": median_us, "floor_us": floor_us, "ratio_to_floor": median_us / floor_us, "goal_ratio": 4.0}
-    print(f"CLIDM: {median_us:.1f} us per sample (median); floor (rnea + computeJointJacobians) {floor_us:.2f} us; "
-          f"ratio {result['ratio_to_floor']:.1f} (goal <= 4)")
+    print(
+        f"CLIDM: {median_us:.1f} us per sample (median); floor (rnea + computeJointJacobians) {floor_us:.2f} us; "
+        f"ratio {result['ratio_to_floor']:.1f} (goal <= 4)"
+    )
     print(f"wrote {write('clidm', result)}")
 
 

@@ -4,6 +4,7 @@ Prints the median microseconds and Newton iterations per sample, and the ratio t
 floor measured in the same run on the same model: one Pinocchio forwardKinematics +
 computeJointJacobians call (the least a Newton iteration must do). Goal: <= 4x.
 """
+
 from __future__ import annotations
 
 import statistics
@@ -11,8 +12,8 @@ import time
 
 import numpy as np
 import pinocchio as pin
-
 from common import timed, write
+
 from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.config_io import load_robot_config
 from nao_coop_kinematics.model import build_model, with_grasp
@@ -48,20 +49,31 @@ def main() -> None:
             previous, current = current, result.q
 
     data = model.createData()
+
     def floor():
         pin.computeJointJacobians(model, data, q0)  # does the forward kinematics too
         pin.framesForwardKinematics(model, data, q0)
+
     floor_times = []
     for _ in range(20):
         floor_times += [t for t in timed(floor, 100)]
     median_us = statistics.median(per_sample) * 1e6
     floor_us = statistics.median(floor_times) * 1e6
-    result = {"samples": SAMPLES, "repeats": 5, "median_us_per_sample": median_us,
-              "median_iterations": statistics.median(iterations), "mean_iterations": statistics.mean(iterations),
-              "floor_us": floor_us, "ratio_to_floor": median_us / floor_us, "goal_ratio": 4.0}
-    print(f"closure: {median_us:.1f} us/sample (median), {result['mean_iterations']:.2f} Newton iterations/sample; "
-          f"floor (computeJointJacobians + framesForwardKinematics) {floor_us:.2f} us; "
-          f"ratio {result['ratio_to_floor']:.1f} (goal <= 4)")
+    result = {
+        "samples": SAMPLES,
+        "repeats": 5,
+        "median_us_per_sample": median_us,
+        "median_iterations": statistics.median(iterations),
+        "mean_iterations": statistics.mean(iterations),
+        "floor_us": floor_us,
+        "ratio_to_floor": median_us / floor_us,
+        "goal_ratio": 4.0,
+    }
+    print(
+        f"closure: {median_us:.1f} us/sample (median), {result['mean_iterations']:.2f} Newton iterations/sample; "
+        f"floor (computeJointJacobians + framesForwardKinematics) {floor_us:.2f} us; "
+        f"ratio {result['ratio_to_floor']:.1f} (goal <= 4)"
+    )
     print(f"wrote {write('closure', result)}")
 
 

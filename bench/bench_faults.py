@@ -5,6 +5,7 @@ the recorder (what the repaired bag lost). The tests assert the behaviour; this 
 
     python bench/bench_faults.py [--repeat 3]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -54,8 +55,9 @@ def one_run(work: pathlib.Path) -> dict:
     probe = Node("faults_probe")
     status: list[tuple[float, ControllerStatus]] = []
     joints: list[tuple[float, JointState]] = []
-    probe.create_subscription(ControllerStatus, "controller/status", lambda m: status.append((time.monotonic(), m)),
-                              100)
+    probe.create_subscription(
+        ControllerStatus, "controller/status", lambda m: status.append((time.monotonic(), m)), 100
+    )
     probe.create_subscription(JointState, "joint_states", lambda m: joints.append((time.monotonic(), m)), 100)
     out: dict = {}
     try:
@@ -69,16 +71,23 @@ def one_run(work: pathlib.Path) -> dict:
         suite.stop("sim_driver", signal.SIGKILL)
         killed = time.monotonic()
         last_state = joints[-1][0]
-        wait(probe, lambda: any(m.stale_input and "no joint_states" in m.message for t, m in status if t > killed),
-             10, "a stale-input status")
+        wait(
+            probe,
+            lambda: any(m.stale_input and "no joint_states" in m.message for t, m in status if t > killed),
+            10,
+            "a stale-input status",
+        )
         first = next((t, m) for t, m in status if t > killed and m.stale_input and "no joint_states" in m.message)
-        out["driver_killed"] = {"stale_after_last_state_ms": 1e3 * (first[0] - last_state),
-                                "reported_missed_cycles": int(re.search(r"for (\d+) cycles", first[1].message)[1])}
+        out["driver_killed"] = {
+            "stale_after_last_state_ms": 1e3 * (first[0] - last_state),
+            "reported_missed_cycles": int(re.search(r"for (\d+) cycles", first[1].message)[1]),
+        }
         restarted = time.monotonic()
         suite.start("sim_driver", "start_subscribers:=4", label="sim_driver_2")
         wait(probe, lambda: any(not m.stale_input for t, m in status if t > restarted), 60, "control again")
-        out["driver_killed"]["control_again_after_restart_s"] = next(
-            t for t, m in status if t > restarted and not m.stale_input) - restarted
+        out["driver_killed"]["control_again_after_restart_s"] = (
+            next(t for t, m in status if t > restarted and not m.stale_input) - restarted
+        )
 
         # the controller killed: until the driver applies damping; the arms afterwards
         time.sleep(1.0)
@@ -93,7 +102,8 @@ def one_run(work: pathlib.Path) -> dict:
             "damping_after_kill_ms": None if noticed is None else 1e3 * (noticed - killed_wall),
             "max_speed_rad_s": float(np.abs(velocity).max()),
             "max_speed_last_second_rad_s": float(np.abs(velocity[-100:]).max()),
-            "largest_sag_rad": float(np.abs(position - position[0]).max())}
+            "largest_sag_rad": float(np.abs(position - position[0]).max()),
+        }
 
         # the recorder killed: what the repaired bag holds
         killed_ns = time.time_ns()
@@ -125,12 +135,14 @@ def main() -> None:
         d, c, b = r["driver_killed"], r["controller_killed"], r["recorder_killed"]
         # None: the driver was already damping (a late command just before the kill)
         damping = "already damping" if c["damping_after_kill_ms"] is None else f"{c['damping_after_kill_ms']:.0f} ms"
-        print(f"run {k}: driver killed -> stale input {d['stale_after_last_state_ms']:.0f} ms after the last state "
-              f"({d['reported_missed_cycles']} cycles reported), control {d['control_again_after_restart_s']:.2f} s "
-              f"after the restart; controller killed -> damping after {damping}, top "
-              f"speed {c['max_speed_rad_s']:.2f} rad/s ({c['max_speed_last_second_rad_s']:.2f} in the last second), "
-              f"sag {c['largest_sag_rad']:.2f} rad; recorder killed -> {b['lost_before_kill_s']:.2f} s lost, "
-              f"{b['messages_kept']} messages kept")
+        print(
+            f"run {k}: driver killed -> stale input {d['stale_after_last_state_ms']:.0f} ms after the last state "
+            f"({d['reported_missed_cycles']} cycles reported), control {d['control_again_after_restart_s']:.2f} s "
+            f"after the restart; controller killed -> damping after {damping}, top "
+            f"speed {c['max_speed_rad_s']:.2f} rad/s ({c['max_speed_last_second_rad_s']:.2f} in the last second), "
+            f"sag {c['largest_sag_rad']:.2f} rad; recorder killed -> {b['lost_before_kill_s']:.2f} s lost, "
+            f"{b['messages_kept']} messages kept"
+        )
     print(f"wrote {write('faults', {'runs': runs, 'goal_stale_cycles': 3, 'goal_recorder_loss_s': 1.0})}")
 
 

@@ -13,6 +13,7 @@ to quote on a shared machine.
 
     python bench/bench_kernel.py
 """
+
 from __future__ import annotations
 
 import os
@@ -20,8 +21,8 @@ import statistics
 
 import numpy as np
 import pinocchio as pin
-
 from common import timed, write
+
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.control import computed_torque
 from nao_coop_dynamics.direct import ClosedChainDynamics
@@ -48,8 +49,15 @@ def interleaved(functions: dict[str, callable]) -> dict[str, float]:
 def constraint_dynamics(model: pin.Model, q, qd, tau):
     """Pinocchio's own closed-loop direct dynamics: a 6-D rigid constraint frame 10 = frame 11."""
     frame_11 = model.frames[model.getFrameId(GRASP_FRAME)]
-    constraint = pin.RigidConstraintModel(pin.ContactType.CONTACT_6D, model, LEFT_HAND_JOINT, pin.SE3.Identity(),
-                                          RIGHT_HAND_JOINT, frame_11.placement, pin.ReferenceFrame.LOCAL)
+    constraint = pin.RigidConstraintModel(
+        pin.ContactType.CONTACT_6D,
+        model,
+        LEFT_HAND_JOINT,
+        pin.SE3.Identity(),
+        RIGHT_HAND_JOINT,
+        frame_11.placement,
+        pin.ReferenceFrame.LOCAL,
+    )
     data = model.createData()
     models = pin.StdVec_RigidConstraintModel()
     models.append(constraint)
@@ -107,8 +115,7 @@ def main() -> None:
         "direct_kernel_kkt": lambda: kernel.accelerations(q, qd, tau),
         "direct_python_kkt": lambda: direct.accelerations(q, qd, tau),
         "control_kernel": lambda: kernel.control_cycle(q, qd, q_ref, qd_ref, qdd_ref, scheme, 100.0, 20.0, peak),
-        "control_python": lambda: computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, 100.0, 20.0,
-                                                  peak),
+        "control_python": lambda: computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, 100.0, 20.0, peak),
     }
     exact_constraint_dynamics = None
     try:
@@ -120,32 +127,59 @@ def main() -> None:
     us = interleaved(functions)
     # the study's per-sample cost: one path of 200 samples in one call
     q_end = kernel.solve_positions(scheme, q[scheme.actuated] + 0.3, q).q
-    path_args = (q, q_end, scheme, 2.0, 200, config.lower_mdh, config.upper_mdh, peak, config.nominal_torque,
-                 config.speed_limit)
+    path_args = (
+        q,
+        q_end,
+        scheme,
+        2.0,
+        200,
+        config.lower_mdh,
+        config.upper_mdh,
+        peak,
+        config.nominal_torque,
+        config.speed_limit,
+    )
     path_us = statistics.median(timed(lambda: kernel.evaluate_path(*path_args), 40)) * 1e6 / 200
 
     result = {
-        "load_average": os.getloadavg(), "cpus": os.cpu_count(), "us": us, "path_us_per_sample": path_us,
-        "closure_ratio_to_floor": us["closure_kernel"] / us["closure_floor"], "closure_goal_ratio": 4.0,
-        "clidm_ratio_to_floor": us["clidm_kernel"] / us["clidm_floor"], "clidm_goal_ratio": 3.0,
-        "direct_ratio_to_floor": us["direct_kernel_kkt"] / us["direct_floor"], "direct_goal_ratio": 4.0,
-        "control_us": us["control_kernel"], "control_goal_us": 15.0,
+        "load_average": os.getloadavg(),
+        "cpus": os.cpu_count(),
+        "us": us,
+        "path_us_per_sample": path_us,
+        "closure_ratio_to_floor": us["closure_kernel"] / us["closure_floor"],
+        "closure_goal_ratio": 4.0,
+        "clidm_ratio_to_floor": us["clidm_kernel"] / us["clidm_floor"],
+        "clidm_goal_ratio": 3.0,
+        "direct_ratio_to_floor": us["direct_kernel_kkt"] / us["direct_floor"],
+        "direct_goal_ratio": 4.0,
+        "control_us": us["control_kernel"],
+        "control_goal_us": 15.0,
         "constraint_dynamics_max_difference_to_kkt": exact_constraint_dynamics,
     }
     print(f"load average {result['load_average'][0]:.1f} on {os.cpu_count()} cores (ratios are the figures)")
-    print(f"closure per sample: kernel {us['closure_kernel']:.1f} us, Python {us['closure_python']:.1f} us, floor "
-          f"{us['closure_floor']:.2f} us; ratio {result['closure_ratio_to_floor']:.1f} (goal <= 4)")
-    print(f"CLIDM per sample: kernel {us['clidm_kernel']:.1f} us, Python {us['clidm_python']:.1f} us, floor "
-          f"{us['clidm_floor']:.2f} us; ratio {result['clidm_ratio_to_floor']:.1f} (goal <= 3)")
-    line = (f"direct dynamics: kernel KKT {us['direct_kernel_kkt']:.1f} us, Python KKT {us['direct_python_kkt']:.1f}"
-            f" us, floor (aba + computeJointJacobians) {us['direct_floor']:.2f} us; ratio "
-            f"{result['direct_ratio_to_floor']:.1f} (goal <= 4)")
+    print(
+        f"closure per sample: kernel {us['closure_kernel']:.1f} us, Python {us['closure_python']:.1f} us, floor "
+        f"{us['closure_floor']:.2f} us; ratio {result['closure_ratio_to_floor']:.1f} (goal <= 4)"
+    )
+    print(
+        f"CLIDM per sample: kernel {us['clidm_kernel']:.1f} us, Python {us['clidm_python']:.1f} us, floor "
+        f"{us['clidm_floor']:.2f} us; ratio {result['clidm_ratio_to_floor']:.1f} (goal <= 3)"
+    )
+    line = (
+        f"direct dynamics: kernel KKT {us['direct_kernel_kkt']:.1f} us, Python KKT {us['direct_python_kkt']:.1f}"
+        f" us, floor (aba + computeJointJacobians) {us['direct_floor']:.2f} us; ratio "
+        f"{result['direct_ratio_to_floor']:.1f} (goal <= 4)"
+    )
     if "direct_pinocchio_constraint_dynamics" in us:
-        line += (f"; pin.constraintDynamics {us['direct_pinocchio_constraint_dynamics']:.1f} us "
-                 f"(max |qdd - KKT| {exact_constraint_dynamics:.1e})")
+        line += (
+            f"; pin.constraintDynamics {us['direct_pinocchio_constraint_dynamics']:.1f} us "
+            f"(max |qdd - KKT| {exact_constraint_dynamics:.1e})"
+        )
     print(line)
-    print(f"controller numerics per cycle: kernel {us['control_kernel']:.1f} us, Python {us['control_python']:.1f} us"
-          f" (goal <= 15 us)")
+    print(
+        f"controller numerics per cycle: kernel {us['control_kernel']:.1f} us, Python {us['control_python']:.1f} us"
+        f" (goal <= 15 us)"
+    )
     print(f"study path: {path_us:.1f} us per sample (closure + rates + CLIDM + eta, 200 samples in one call)")
     print(f"wrote {write('kernel', result)}")
 

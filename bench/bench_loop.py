@@ -6,6 +6,7 @@ carries (goal p99 <= 2 ms).
 
     python bench/bench_loop.py [--seconds 6] [--rates 100 200 500 1000]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -26,8 +27,10 @@ def run_at(rate: float, seconds: float, root: pathlib.Path) -> dict:
 
     work = pathlib.Path(tempfile.mkdtemp(prefix="nao_coop_loop_"))
     params = work / "rate.yaml"
-    params.write_text(f"/**/sim_driver:\n  ros__parameters:\n    rate: {rate}\n"
-                      f"/**/kinematics:\n  ros__parameters:\n    rate: {rate}\n")
+    params.write_text(
+        f"/**/sim_driver:\n  ros__parameters:\n    rate: {rate}\n"
+        f"/**/kinematics:\n  ros__parameters:\n    rate: {rate}\n"
+    )
     os.environ["NAO_COOP_EXTRA_PARAMS"] = str(params)
     try:
         run_demo(root, seconds_before_switch=seconds / 2, total=seconds, out=work / "bag")
@@ -35,8 +38,14 @@ def run_at(rate: float, seconds: float, root: pathlib.Path) -> dict:
     finally:
         os.environ.pop("NAO_COOP_EXTRA_PARAMS", None)
         shutil.rmtree(work, ignore_errors=True)
-    return {"rate_hz": rate, **{k: v for k, v in asdict(run).items() if k in (
-        "loop_rate_hz", "commands", "on_time_share", "latency_p50_ms", "latency_p99_ms", "joint_states")}}
+    return {
+        "rate_hz": rate,
+        **{
+            k: v
+            for k, v in asdict(run).items()
+            if k in ("loop_rate_hz", "commands", "on_time_share", "latency_p50_ms", "latency_p99_ms", "joint_states")
+        },
+    }
 
 
 def main() -> None:
@@ -47,14 +56,21 @@ def main() -> None:
     root = pathlib.Path(__file__).resolve().parents[1]
     runs = [run_at(rate, args.seconds, root) for rate in args.rates]
     for r in runs:
-        print(f"{r['rate_hz']:6.0f} Hz requested: {r['loop_rate_hz']:7.1f} Hz achieved, {r['commands']} commands, "
-              f"{100 * r['on_time_share']:6.2f} % on time, latency p50 {r['latency_p50_ms']:.2f} ms, "
-              f"p99 {r['latency_p99_ms']:.2f} ms")
+        print(
+            f"{r['rate_hz']:6.0f} Hz requested: {r['loop_rate_hz']:7.1f} Hz achieved, {r['commands']} commands, "
+            f"{100 * r['on_time_share']:6.2f} % on time, latency p50 {r['latency_p50_ms']:.2f} ms, "
+            f"p99 {r['latency_p99_ms']:.2f} ms"
+        )
     sustained = [r["rate_hz"] for r in runs if r["on_time_share"] >= 0.99 and r["loop_rate_hz"] >= 0.98 * r["rate_hz"]]
     at_100 = next((r for r in runs if r["rate_hz"] == 100.0), None)
-    result = {"runs": runs, "highest_rate_99_on_time_hz": max(sustained) if sustained else None,
-              "goal_on_time_at_100hz": 0.999, "goal_highest_rate_hz": 500, "goal_p99_ms": 2.0,
-              "on_time_at_100hz": at_100["on_time_share"] if at_100 else None}
+    result = {
+        "runs": runs,
+        "highest_rate_99_on_time_hz": max(sustained) if sustained else None,
+        "goal_on_time_at_100hz": 0.999,
+        "goal_highest_rate_hz": 500,
+        "goal_p99_ms": 2.0,
+        "on_time_at_100hz": at_100["on_time_share"] if at_100 else None,
+    }
     print(f"highest rate with >= 99 % on time: {result['highest_rate_99_on_time_hz']} Hz (goal >= 500)")
     print(f"wrote {write('loop', result)}")
 

@@ -7,6 +7,7 @@ trajectories (goal within 3x). Both measured in the same run, interleaved where 
 The minimal reference runs the same 139 admissible 4-joint schemes the redundant study
 walks (``--schemes all``), and also the paper's 71 (``--schemes admissible``).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -14,8 +15,8 @@ import statistics
 import time
 
 import numpy as np
-
 from common import timed, write
+
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.objects import random_object
 from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
@@ -48,17 +49,25 @@ def per_sample(config) -> dict:
     tight = np.array(config.peak_torque, dtype=float)
     tight[five.actuated] = np.abs(tau + null @ np.array([0.3 * np.abs(tau).max()])) * 1.01
     binding = DistributionSettings(peak=tight)
-    statuses = {"bounded": redundant.inverse(q, qd, qdd, five, bounded).distribution,
-                "binding": redundant.inverse(q, qd, qdd, five, binding).distribution}
+    statuses = {
+        "bounded": redundant.inverse(q, qd, qdd, five, bounded).distribution,
+        "binding": redundant.inverse(q, qd, qdd, five, binding).distribution,
+    }
     times = {"minimal": [], "bounded": [], "binding": []}
     for _ in range(20):  # interleaved: the same machine load for all
         times["minimal"] += timed(lambda: minimal.inverse(q, qd, qdd, scheme), 100)
         times["bounded"] += timed(lambda: redundant.inverse(q, qd, qdd, five, bounded), 100)
         times["binding"] += timed(lambda: redundant.inverse(q, qd, qdd, five, binding), 20)
     us = {name: statistics.median(values) * 1e6 for name, values in times.items()}
-    return {"minimal_us": us["minimal"], "redundant_bounded_us": us["bounded"], "redundant_binding_us": us["binding"],
-            "ratio_bounded": us["bounded"] / us["minimal"], "ratio_binding": us["binding"] / us["minimal"],
-            "statuses": statuses, "goal_ratio": 10.0}
+    return {
+        "minimal_us": us["minimal"],
+        "redundant_bounded_us": us["bounded"],
+        "redundant_binding_us": us["binding"],
+        "ratio_bounded": us["bounded"] / us["minimal"],
+        "ratio_binding": us["binding"] / us["minimal"],
+        "statuses": statuses,
+        "goal_ratio": 10.0,
+    }
 
 
 def studies(config, trajectories: int, workers: int, squeeze: float) -> dict:
@@ -72,21 +81,40 @@ def studies(config, trajectories: int, workers: int, squeeze: float) -> dict:
         walls[name], cpus[name] = time.perf_counter() - start, time.process_time() - cpu
 
     for which in ("all", "admissible"):
-        settings = StudySettings(trajectories=trajectories, seed=0, schemes=which, samples=study.samples,
-                                 t_final=study.t_final, workers=workers)
+        settings = StudySettings(
+            trajectories=trajectories,
+            seed=0,
+            schemes=which,
+            samples=study.samples,
+            t_final=study.t_final,
+            workers=workers,
+        )
         measure(f"minimal_{which}", lambda: run_study(config, study, table, settings))
     for name, value in (("redundant_k5", squeeze), ("redundant_k5_no_squeeze", 0.0)):
-        redundant = RedundantStudySettings(trajectories=trajectories, seed=0, actuated=5, samples=study.samples,
-                                           t_final=study.t_final, workers=workers, squeeze=value)
+        redundant = RedundantStudySettings(
+            trajectories=trajectories,
+            seed=0,
+            actuated=5,
+            samples=study.samples,
+            t_final=study.t_final,
+            workers=workers,
+            squeeze=value,
+        )
         measure(name, lambda: run_redundant_study(config, study, redundant))
     # with one worker the process's CPU time is the work, whatever the machine's load
     use = cpus if workers == 1 else walls
-    return {"wall_s": walls, "cpu_s": cpus if workers == 1 else None, "trajectories": trajectories,
-            "workers": workers, "squeeze": squeeze, "ratios_from": "cpu" if workers == 1 else "wall",
-            "ratio_to_minimal_all": use["redundant_k5"] / use["minimal_all"],
-            "ratio_to_minimal_admissible": use["redundant_k5"] / use["minimal_admissible"],
-            "ratio_no_squeeze_to_minimal_all": use["redundant_k5_no_squeeze"] / use["minimal_all"],
-            "goal_ratio": 3.0}
+    return {
+        "wall_s": walls,
+        "cpu_s": cpus if workers == 1 else None,
+        "trajectories": trajectories,
+        "workers": workers,
+        "squeeze": squeeze,
+        "ratios_from": "cpu" if workers == 1 else "wall",
+        "ratio_to_minimal_all": use["redundant_k5"] / use["minimal_all"],
+        "ratio_to_minimal_admissible": use["redundant_k5"] / use["minimal_admissible"],
+        "ratio_no_squeeze_to_minimal_all": use["redundant_k5_no_squeeze"] / use["minimal_all"],
+        "goal_ratio": 3.0,
+    }
 
 
 def main() -> None:
@@ -98,20 +126,24 @@ def main() -> None:
     args = parser.parse_args()
     config = load_robot_config()
     sample = per_sample(config)
-    print(f"per sample: minimal CLIDM {sample['minimal_us']:.1f} us; 5 motors with bounds "
-          f"{sample['redundant_bounded_us']:.1f} us (ratio {sample['ratio_bounded']:.1f}, goal <= 10), with binding "
-          f"bounds (QP) {sample['redundant_binding_us']:.1f} us (ratio {sample['ratio_binding']:.1f})")
+    print(
+        f"per sample: minimal CLIDM {sample['minimal_us']:.1f} us; 5 motors with bounds "
+        f"{sample['redundant_bounded_us']:.1f} us (ratio {sample['ratio_bounded']:.1f}, goal <= 10), with binding "
+        f"bounds (QP) {sample['redundant_binding_us']:.1f} us (ratio {sample['ratio_binding']:.1f})"
+    )
     if args.skip_study:
         print(f"wrote {write('redundant', {'per_sample': sample})}")
         return
     study = studies(config, args.trajectories, args.workers, args.squeeze)
     used = study["cpu_s"] or study["wall_s"]
-    print(f"study, {args.trajectories} trajectories, {args.workers} worker(s), {study['ratios_from']} seconds: "
-          f"minimal 139 schemes {used['minimal_all']:.1f}, minimal 71 {used['minimal_admissible']:.1f}, "
-          f"--actuated 5 with squeeze {args.squeeze:g} N {used['redundant_k5']:.1f}, without "
-          f"{used['redundant_k5_no_squeeze']:.1f}: ratio {study['ratio_to_minimal_all']:.2f} to the same 139 paths "
-          f"({study['ratio_no_squeeze_to_minimal_all']:.2f} without squeeze), "
-          f"{study['ratio_to_minimal_admissible']:.2f} to the 71 (goal <= 3)")
+    print(
+        f"study, {args.trajectories} trajectories, {args.workers} worker(s), {study['ratios_from']} seconds: "
+        f"minimal 139 schemes {used['minimal_all']:.1f}, minimal 71 {used['minimal_admissible']:.1f}, "
+        f"--actuated 5 with squeeze {args.squeeze:g} N {used['redundant_k5']:.1f}, without "
+        f"{used['redundant_k5_no_squeeze']:.1f}: ratio {study['ratio_to_minimal_all']:.2f} to the same 139 paths "
+        f"({study['ratio_no_squeeze_to_minimal_all']:.2f} without squeeze), "
+        f"{study['ratio_to_minimal_admissible']:.2f} to the 71 (goal <= 3)"
+    )
     print(f"wrote {write('redundant', {'per_sample': sample, 'study': study})}")
 
 

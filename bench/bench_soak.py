@@ -8,6 +8,7 @@ against what the nodes published (each prints its counts at shutdown; goal: noth
 
     python bench/bench_soak.py [--minutes 10]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -49,14 +50,21 @@ def main() -> None:
     bag = work / "soak"
     suite = Processes(work)
     processes = suite.running
-    overrides = {"recorder": [f"output:={bag}"], "kinematics": ["demo_moves:=0"],
-                 "sim_driver": ["start_subscribers:=5"]}
+    overrides = {
+        "recorder": [f"output:={bag}"],
+        "kinematics": ["demo_moves:=0"],
+        "sim_driver": ["start_subscribers:=5"],
+    }
     rclpy.init()
     probe = Node("soak_probe")
     scheme: list[ActuationScheme] = []
     joints: list[JointState] = []
-    probe.create_subscription(ActuationScheme, "actuation_scheme", scheme.append,
-                              rclpy.qos.QoSProfile(depth=10, durability=rclpy.qos.DurabilityPolicy.TRANSIENT_LOCAL))
+    probe.create_subscription(
+        ActuationScheme,
+        "actuation_scheme",
+        scheme.append,
+        rclpy.qos.QoSProfile(depth=10, durability=rclpy.qos.DurabilityPolicy.TRANSIENT_LOCAL),
+    )
     probe.create_subscription(JointState, "joint_states", lambda m: joints.__setitem__(slice(None), [m]), 10)
     goals = probe.create_publisher(JointTrajectory, "kinematics/joint_trajectory", 10)
     client = probe.create_client(SetScheme, "scheme_manager/set_scheme")
@@ -69,8 +77,12 @@ def main() -> None:
                 # the driver's first step waits for its own subscribers only: let the other
                 # matches (the recorder with every publisher) settle first
                 deadline = time.monotonic() + 60
-                while time.monotonic() < deadline and not {"recorder", "scheme_manager", "controller",
-                                                            "kinematics"} <= set(probe.get_node_names()):
+                while time.monotonic() < deadline and not {
+                    "recorder",
+                    "scheme_manager",
+                    "controller",
+                    "kinematics",
+                } <= set(probe.get_node_names()):
                     rclpy.spin_once(probe, timeout_sec=0.1)
                 time.sleep(3.0)
         deadline = time.monotonic() + 60
@@ -90,8 +102,16 @@ def main() -> None:
                 actuated = set(scheme[-1].actuated_joint_names)
                 offset = 0.15 if move % 2 == 0 else 0.0
                 positions = [g + (offset if n in actuated else 0.0) for n, g in zip(names, grasp)]
-                goals.publish(JointTrajectory(joint_names=names, points=[JointTrajectoryPoint(
-                    positions=positions, time_from_start=Duration(sec=1, nanosec=400_000_000))]))
+                goals.publish(
+                    JointTrajectory(
+                        joint_names=names,
+                        points=[
+                            JointTrajectoryPoint(
+                                positions=positions, time_from_start=Duration(sec=1, nanosec=400_000_000)
+                            )
+                        ],
+                    )
+                )
                 move += 1
                 next_goal += 1.5
             if now >= next_switch and pending is None:
@@ -135,17 +155,35 @@ def main() -> None:
     growth = {}
     for name, series in memory.items():
         after_minute = next((kib for t, kib in series if t >= 60.0), series[0][1])
-        growth[name] = {"rss_after_1_min_kib": after_minute, "rss_end_kib": series[-1][1],
-                        "growth": series[-1][1] / after_minute - 1.0}
-    result = {"minutes": args.minutes, "memory": growth, "memory_series_kib": memory,
-              "max_closure_residual_passive": worst_status, "max_closure_residual_reference": worst_reference,
-              "invalid_passive_solutions": invalid, "published": published, "recorded": recorded, "lost": lost,
-              "switches": switches, "goals": move, "goal_memory_growth": 0.10, "goal_residual": 1e-9}
+        growth[name] = {
+            "rss_after_1_min_kib": after_minute,
+            "rss_end_kib": series[-1][1],
+            "growth": series[-1][1] / after_minute - 1.0,
+        }
+    result = {
+        "minutes": args.minutes,
+        "memory": growth,
+        "memory_series_kib": memory,
+        "max_closure_residual_passive": worst_status,
+        "max_closure_residual_reference": worst_reference,
+        "invalid_passive_solutions": invalid,
+        "published": published,
+        "recorded": recorded,
+        "lost": lost,
+        "switches": switches,
+        "goals": move,
+        "goal_memory_growth": 0.10,
+        "goal_residual": 1e-9,
+    }
     for name, g in growth.items():
-        print(f"{name:15s} RSS {g['rss_after_1_min_kib'] / 1024:7.1f} MiB after 1 min -> "
-              f"{g['rss_end_kib'] / 1024:7.1f} MiB at the end ({100 * g['growth']:+.1f} %)")
-    print(f"closure residual: passive joints max {worst_status:.2e} ({invalid} invalid), reference max "
-          f"{worst_reference:.2e}")
+        print(
+            f"{name:15s} RSS {g['rss_after_1_min_kib'] / 1024:7.1f} MiB after 1 min -> "
+            f"{g['rss_end_kib'] / 1024:7.1f} MiB at the end ({100 * g['growth']:+.1f} %)"
+        )
+    print(
+        f"closure residual: passive joints max {worst_status:.2e} ({invalid} invalid), reference max "
+        f"{worst_reference:.2e}"
+    )
     for topic in sorted(recorded):
         print(f"{topic:28s} published {published[topic]:7d} recorded {recorded[topic]:7d} lost {lost[topic]}")
     print(f"{move} goals, switches {switches}")

@@ -5,6 +5,7 @@ its children (the Dask workers), sampled every 0.2 s.
 
     python bench/bench_study.py [--trajectories N] [--workers N] [--name study]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -13,8 +14,8 @@ import threading
 import time
 
 import psutil
-
 from common import write
+
 from nao_coop_dynamics.study import StudySettings, default_workers, run_study
 from nao_coop_dynamics.study_config import load_study_config
 from nao_coop_kinematics.config_io import load_robot_config, load_table2
@@ -48,8 +49,14 @@ def main() -> None:
     parser.add_argument("--name", default="study")
     args = parser.parse_args()
     config, study, table = load_robot_config(), load_study_config(), SchemeTable(load_table2())
-    settings = StudySettings(trajectories=args.trajectories, seed=0, schemes="admissible", samples=200,
-                             t_final=study.t_final, workers=args.workers)
+    settings = StudySettings(
+        trajectories=args.trajectories,
+        seed=0,
+        schemes="admissible",
+        samples=200,
+        t_final=study.t_final,
+        workers=args.workers,
+    )
     memory = PeakMemory()
     memory.start()
     start = time.perf_counter()
@@ -58,14 +65,24 @@ def main() -> None:
     memory.done.set()
     memory.join()
     paths = len(rows)
-    result = {"trajectories": args.trajectories, "schemes": len(schemes), "samples": 200,
-              "workers": settings.workers, "wall_s": wall, "goal_wall_s": 30.0, "load_average": os.getloadavg(),
-              "peak_memory_mib": memory.peak / 2**20, "goal_memory_mib": 1024,
-              "us_per_sample_per_core": wall * settings.workers / (paths * 200) * 1e6}
-    print(f"study: {args.trajectories} x {len(schemes)} x 200 in {wall:.1f} s with {settings.workers} workers "
-          f"(goal <= 30 s for 300), {result['us_per_sample_per_core']:.1f} us per sample per core; peak memory "
-          f"{result['peak_memory_mib']:.0f} MiB (this process and its workers; goal <= 1024); load average "
-          f"{result['load_average'][0]:.1f}")
+    result = {
+        "trajectories": args.trajectories,
+        "schemes": len(schemes),
+        "samples": 200,
+        "workers": settings.workers,
+        "wall_s": wall,
+        "goal_wall_s": 30.0,
+        "load_average": os.getloadavg(),
+        "peak_memory_mib": memory.peak / 2**20,
+        "goal_memory_mib": 1024,
+        "us_per_sample_per_core": wall * settings.workers / (paths * 200) * 1e6,
+    }
+    print(
+        f"study: {args.trajectories} x {len(schemes)} x 200 in {wall:.1f} s with {settings.workers} workers "
+        f"(goal <= 30 s for 300), {result['us_per_sample_per_core']:.1f} us per sample per core; peak memory "
+        f"{result['peak_memory_mib']:.0f} MiB (this process and its workers; goal <= 1024); load average "
+        f"{result['load_average'][0]:.1f}"
+    )
     print(f"wrote {write(args.name, result)}")
 
 

@@ -1,4 +1,5 @@
 """Helpers for the benchmarks: timing and writing results (bench/results/<name>.json)."""
+
 from __future__ import annotations
 
 import json

@@ -1,5 +1,6 @@
 """The suite's executables as subprocesses for the benchmarks (launch-free), on a private
 ROS domain; logs in a work directory."""
+
 from __future__ import annotations
 
 import os
@@ -25,13 +26,18 @@ class Processes:
 
     def start(self, name: str, *parameters: str, label: str | None = None) -> subprocess.Popen:
         package = PACKAGE.get(name, "nao_coop_dynamics")
-        command = [str(INSTALL / package / "lib" / package / name), "--ros-args", "--params-file",
-                   str(ROOT / "config" / "suite.yaml")]
+        command = [
+            str(INSTALL / package / "lib" / package / name),
+            "--ros-args",
+            "--params-file",
+            str(ROOT / "config" / "suite.yaml"),
+        ]
         for item in parameters:
             command += ["-p", item]
         label = label or name
-        process = subprocess.Popen(command, env=self.env, stdout=open(self.log_path(label), "w"),
-                                   stderr=subprocess.STDOUT)
+        process = subprocess.Popen(
+            command, env=self.env, stdout=open(self.log_path(label), "w"), stderr=subprocess.STDOUT
+        )
         self.running[label] = process
         return process
 

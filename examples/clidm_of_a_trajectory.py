@@ -1,4 +1,5 @@
 """The closed-loop inverse dynamics (eq. 44-47) along one move, and its power loss (eq. 48)."""
+
 import numpy as np
 
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
@@ -14,9 +15,20 @@ dynamics = ClosedLoopDynamics(model)
 for number in ("4", "41"):
     scheme = table.parse(number)
     # a quintic move of the actuated joints over 1.5 s; the others follow by closure
-    path = plan_path(dynamics.chain, scheme, q_grasp, q_grasp[scheme.actuated] + 0.1, 1.5, 0.01,
-                     config.lower_mdh, config.upper_mdh, min_sigma=1e-2)
+    path = plan_path(
+        dynamics.chain,
+        scheme,
+        q_grasp,
+        q_grasp[scheme.actuated] + 0.1,
+        1.5,
+        0.01,
+        config.lower_mdh,
+        config.upper_mdh,
+        min_sigma=1e-2,
+    )
     tau = np.array([dynamics.inverse(q, qd, qdd, scheme).tau for q, qd, qdd in zip(path.q, path.qd, path.qdd)])
     ratio = np.abs(tau).max(axis=0) / config.peak_torque
-    print(f"no. {number:>2} {scheme}: eta {power_loss(path.t, tau):.4f} N^2 m^2 s, "
-          f"largest torque {ratio.max():.0%} of a peak")
+    print(
+        f"no. {number:>2} {scheme}: eta {power_loss(path.t, tau):.4f} N^2 m^2 s, "
+        f"largest torque {ratio.max():.0%} of a peak"
+    )

@@ -1,4 +1,5 @@
 """Closure: given the 4 actuated joints of a scheme, solve the 6 others (eq. 2, 7-15)."""
+
 import numpy as np
 
 from nao_coop_kinematics.closure import ClosedChain

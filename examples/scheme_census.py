@@ -1,4 +1,5 @@
 """The census: which of the 210 actuation schemes can control the object (Section 4)."""
+
 from collections import Counter
 
 from nao_coop_kinematics.census import admissibility
@@ -10,7 +11,9 @@ config = load_robot_config()
 verdicts = admissibility(build_model(config), config.lower_mdh, config.upper_mdh, 30)
 
 admissible = [s for s, v in verdicts.items() if v.admissible]
-print(f"{len(verdicts)} schemes, {len(admissible)} admissible, "
-      f"{sum(s.cooperative for s in admissible)} of them with a motor on each arm")
+print(
+    f"{len(verdicts)} schemes, {len(admissible)} admissible, "
+    f"{sum(s.cooperative for s in admissible)} of them with a motor on each arm"
+)
 for reason, count in Counter(v.reason for v in verdicts.values() if not v.admissible).most_common():
     print(f"  inadmissible, {reason}: {count}")

@@ -2,6 +2,7 @@
 
 Run the suite first (make demo, or the nodes of README.md), then: python examples/switch_scheme_client.py 41
 """
+
 import sys
 
 import rclpy
@@ -16,9 +17,11 @@ if not client.wait_for_service(timeout_sec=10.0):
     print("no scheme manager on this ROS domain")
     sys.exit(1)
 
-request = SetScheme.Request(scheme=sys.argv[1] if len(sys.argv) > 1 else "41",
-                            strictness=SetScheme.Request.STRICT,  # refuse a pose near a singularity
-                            activate_asap=True)  # switch at the next control cycle
+request = SetScheme.Request(
+    scheme=sys.argv[1] if len(sys.argv) > 1 else "41",
+    strictness=SetScheme.Request.STRICT,  # refuse a pose near a singularity
+    activate_asap=True,
+)  # switch at the next control cycle
 future = client.call_async(request)
 rclpy.spin_until_future_complete(node, future, timeout_sec=30.0)
 response = future.result()

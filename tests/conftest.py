@@ -1,4 +1,5 @@
 """Shared fixtures. ``make test`` runs pytest inside ``source setup.bash``."""
+
 from __future__ import annotations
 
 import os

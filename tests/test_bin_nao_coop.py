@@ -3,6 +3,7 @@
 Subprocesses with a clean environment (what a fresh shell has), on the real checkout and on
 copies of the wrapper in a scratch tree (not set up, not built, sourced before the build).
 """
+
 from __future__ import annotations
 
 import os
@@ -86,7 +87,14 @@ def test_sourced_before_the_first_build_and_then_built(tree):
 
 @pytest.mark.skipif(not (REPO / CLI).is_file(), reason="workspace not built (make build)")
 def test_after_source_setup_bash_it_runs():
-    result = subprocess.run(["bash", "-c", "source setup.bash && nao-coop --help"], cwd=REPO, env=clean_env(),
-                            capture_output=True, text=True, timeout=120, check=False)
+    result = subprocess.run(
+        ["bash", "-c", "source setup.bash && nao-coop --help"],
+        cwd=REPO,
+        env=clean_env(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
     assert result.returncode == 0, result.stderr
     assert "usage" in result.stdout.lower()

@@ -1,4 +1,5 @@
 """The scripts of examples/ run as a user runs them, and say what they promise."""
+
 from __future__ import annotations
 
 import pathlib
@@ -12,15 +13,19 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 
 
 def run_example(name: str, *args: str, env=None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(REPO / "examples" / name), *args], capture_output=True, text=True,
-                          timeout=300, env=env)
+    return subprocess.run(
+        [sys.executable, str(REPO / "examples" / name), *args], capture_output=True, text=True, timeout=300, env=env
+    )
 
 
-@pytest.mark.parametrize("name, expected", [
-    ("closure_at_a_configuration.py", "status ok"),
-    ("scheme_census.py", "210 schemes, "),
-    ("clidm_of_a_trajectory.py", "no. 41 10100-10001: eta"),
-])
+@pytest.mark.parametrize(
+    "name, expected",
+    [
+        ("closure_at_a_configuration.py", "status ok"),
+        ("scheme_census.py", "210 schemes, "),
+        ("clidm_of_a_trajectory.py", "no. 41 10100-10001: eta"),
+    ],
+)
 def test_core_examples(name, expected):
     result = run_example(name)
     assert result.returncode == 0, result.stderr

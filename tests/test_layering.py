@@ -7,6 +7,7 @@
 - the dynamics core imports only the kinematics core;
 - no module imports a private name (``_x``) from another module.
 """
+
 from __future__ import annotations
 
 import ast
@@ -15,8 +16,10 @@ import pathlib
 import pytest
 
 SRC = pathlib.Path(__file__).resolve().parents[1] / "ros2_ws" / "src"
-PACKAGES = {"nao_coop_kinematics": SRC / "nao_coop_kinematics" / "nao_coop_kinematics",
-            "nao_coop_dynamics": SRC / "nao_coop_dynamics" / "nao_coop_dynamics"}
+PACKAGES = {
+    "nao_coop_kinematics": SRC / "nao_coop_kinematics" / "nao_coop_kinematics",
+    "nao_coop_dynamics": SRC / "nao_coop_dynamics" / "nao_coop_dynamics",
+}
 ROS_SIDES = {"nao_coop_kinematics.ros", "nao_coop_dynamics.nodes", "nao_coop_dynamics.bags", "nao_coop_dynamics.tools"}
 APPS = {"nao_coop_kinematics.cli", "nao_coop_dynamics.cli"}
 
@@ -62,8 +65,12 @@ MODULES = modules()
 
 def test_the_layout_is_found():
     names = {name for name, _ in MODULES}
-    assert {"nao_coop_kinematics.closure", "nao_coop_kinematics.ros.kinematics_node",
-            "nao_coop_dynamics.nodes.controller", "nao_coop_dynamics.bags.reader"} <= names
+    assert {
+        "nao_coop_kinematics.closure",
+        "nao_coop_kinematics.ros.kinematics_node",
+        "nao_coop_dynamics.nodes.controller",
+        "nao_coop_dynamics.bags.reader",
+    } <= names
 
 
 @pytest.mark.parametrize("name, path", [(n, p) for n, p in MODULES if is_core(n)], ids=lambda x: str(x))
@@ -75,8 +82,9 @@ def test_core_modules_import_no_ros(name, path):
             assert not module.startswith("nao_coop_kinematics") or is_core(module), (name, module)
 
 
-@pytest.mark.parametrize("name, path", [(n, p) for n, p in MODULES if n.startswith("nao_coop_kinematics")],
-                         ids=lambda x: str(x))
+@pytest.mark.parametrize(
+    "name, path", [(n, p) for n, p in MODULES if n.startswith("nao_coop_kinematics")], ids=lambda x: str(x)
+)
 def test_kinematics_imports_nothing_of_dynamics(name, path):
     assert not any(module.startswith("nao_coop_dynamics") for module, _ in imports(name, path))
 
@@ -86,8 +94,9 @@ def test_no_private_name_is_imported(name, path):
     for module, names in imports(name, path):
         if module == "__future__":
             continue
-        private = [n for n in names if n.startswith("_")] + [p for p in module.split(".") if p.startswith("_")
-                                                             and p != "__init__"]
+        private = [n for n in names if n.startswith("_")] + [
+            p for p in module.split(".") if p.startswith("_") and p != "__init__"
+        ]
         assert not private, (name, module, private)
 
 

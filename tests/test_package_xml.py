@@ -1,6 +1,7 @@
 """Every package.xml declares what its Python code imports: the message packages, rclpy and
 the Python libraries (under their rosdep keys), so that rosdep installs them on a full ROS
 machine."""
+
 from __future__ import annotations
 
 import ast
@@ -12,13 +13,30 @@ import pytest
 
 SRC = pathlib.Path(__file__).resolve().parents[1] / "ros2_ws" / "src"
 # top-level import -> rosdep key
-ROSDEP = {"numpy": "python3-numpy", "yaml": "python3-yaml", "pinocchio": "pinocchio", "scipy": "python3-scipy",
-          "matplotlib": "python3-matplotlib", "mcap": "python3-mcap", "mcap_ros2": "python3-mcap-ros2-support",
-          "mujoco": "python3-mujoco", "PIL": "python3-pil", "dask": "python3-dask", "distributed": "python3-distributed",
-          "tqdm": "python3-tqdm", "rich": "python3-rich", "proxsuite": "proxsuite", "imageio": "python3-imageio",
-          "imageio_ffmpeg": "python3-imageio-ffmpeg", "rosbags": "python3-rosbags", "hypothesis": None,
-          "pytest": None, "playwright": "python3-playwright", "selenium": "python3-selenium",
-          "ament_index_python": "ament_index_python"}
+ROSDEP = {
+    "numpy": "python3-numpy",
+    "yaml": "python3-yaml",
+    "pinocchio": "pinocchio",
+    "scipy": "python3-scipy",
+    "matplotlib": "python3-matplotlib",
+    "mcap": "python3-mcap",
+    "mcap_ros2": "python3-mcap-ros2-support",
+    "mujoco": "python3-mujoco",
+    "PIL": "python3-pil",
+    "dask": "python3-dask",
+    "distributed": "python3-distributed",
+    "tqdm": "python3-tqdm",
+    "rich": "python3-rich",
+    "proxsuite": "proxsuite",
+    "imageio": "python3-imageio",
+    "imageio_ffmpeg": "python3-imageio-ffmpeg",
+    "rosbags": "python3-rosbags",
+    "hypothesis": None,
+    "pytest": None,
+    "playwright": "python3-playwright",
+    "selenium": "python3-selenium",
+    "ament_index_python": "ament_index_python",
+}
 ROS = {"rclpy", "builtin_interfaces", "rcl_interfaces", "rosgraph_msgs", "std_srvs"}
 
 
@@ -26,8 +44,13 @@ def third_party_imports(package: str) -> set[str]:
     found = set()
     for path in (SRC / package / package).rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
-            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
-                [node.module] if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module else []
+            names = (
+                [a.name for a in node.names]
+                if isinstance(node, ast.Import)
+                else [node.module]
+                if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module
+                else []
+            )
             found |= {n.split(".")[0] for n in names}
     return {n for n in found if n not in sys.stdlib_module_names and n != package and n != "__future__"}
 

@@ -11,6 +11,7 @@ and eta, by the criteria of issue 11.
 Usage: tools/compare_study.py BASELINE_DIR_OR_CSV NEW_DIR_OR_CSV [--rtol 1e-9] [--sigma 1e-3]
 Exit status 0 when the criteria hold, 1 when not, 2 on bad input.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -55,9 +56,16 @@ def compare(baseline: dict[tuple, dict], new: dict[tuple, dict], rtol: float, si
         else:
             error = abs(eta_b - eta_a) / max(abs(eta_a), 1e-300)
             same_eta = error <= rtol
-        entry = {"trajectory": int(key[0]), "mask": key[1], "run_mask": key[2], "status": (a["status"], b["status"]),
-                 "differing": [f for f in FLAGS if a[f] != b[f]],
-                 "min_sigma": number(a["min_sigma"]), "eta": (eta_a, eta_b), "relative_error": error}
+        entry = {
+            "trajectory": int(key[0]),
+            "mask": key[1],
+            "run_mask": key[2],
+            "status": (a["status"], b["status"]),
+            "differing": [f for f in FLAGS if a[f] != b[f]],
+            "min_sigma": number(a["min_sigma"]),
+            "eta": (eta_a, eta_b),
+            "relative_error": error,
+        }
         if not same_flags:
             flipped.append(entry)
         elif low:
@@ -69,9 +77,15 @@ def compare(baseline: dict[tuple, dict], new: dict[tuple, dict], rtol: float, si
             worst = max(worst, error)
     rows = len(baseline)
     share = (len(near_singular) + len(flipped)) / max(1, rows)
-    return {"rows": rows, "missing_or_extra": [list(k) for k in missing], "regular_beyond_rtol": regular_bad,
-            "near_singular_differing": near_singular, "status_or_flags_differing": flipped,
-            "largest_regular_relative_error": worst, "share_listed": share}
+    return {
+        "rows": rows,
+        "missing_or_extra": [list(k) for k in missing],
+        "regular_beyond_rtol": regular_bad,
+        "near_singular_differing": near_singular,
+        "status_or_flags_differing": flipped,
+        "largest_regular_relative_error": worst,
+        "share_listed": share,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -88,21 +102,28 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as error:
         print(error, file=sys.stderr)
         return 2
-    ok = (not result["missing_or_extra"] and not result["regular_beyond_rtol"]
-          and result["share_listed"] < args.max_share)
-    print(f"rows: {result['rows']}; missing or extra: {len(result['missing_or_extra'])}; "
-          f"regular rows beyond {args.rtol:g}: {len(result['regular_beyond_rtol'])}; "
-          f"largest regular relative error of eta: {result['largest_regular_relative_error']:.2e}")
-    print(f"near-singular rows (sigma < {args.sigma:g}) differing beyond {args.rtol:g}: "
-          f"{len(result['near_singular_differing'])}; rows with another status or flags: "
-          f"{len(result['status_or_flags_differing'])}; together {100 * result['share_listed']:.3f} % "
-          f"(limit {100 * args.max_share:.3f} %)")
+    ok = (
+        not result["missing_or_extra"] and not result["regular_beyond_rtol"] and result["share_listed"] < args.max_share
+    )
+    print(
+        f"rows: {result['rows']}; missing or extra: {len(result['missing_or_extra'])}; "
+        f"regular rows beyond {args.rtol:g}: {len(result['regular_beyond_rtol'])}; "
+        f"largest regular relative error of eta: {result['largest_regular_relative_error']:.2e}"
+    )
+    print(
+        f"near-singular rows (sigma < {args.sigma:g}) differing beyond {args.rtol:g}: "
+        f"{len(result['near_singular_differing'])}; rows with another status or flags: "
+        f"{len(result['status_or_flags_differing'])}; together {100 * result['share_listed']:.3f} % "
+        f"(limit {100 * args.max_share:.3f} %)"
+    )
     listed = result["regular_beyond_rtol"] + result["near_singular_differing"] + result["status_or_flags_differing"]
     for entry in listed:
-        print(f"  trajectory {entry['trajectory']} {entry['run_mask']}: status {entry['status'][0]} -> "
-              f"{entry['status'][1]}, sigma {entry['min_sigma']:.2e}, eta {entry['eta'][0]:.9g} -> "
-              f"{entry['eta'][1]:.9g} (relative {entry['relative_error']:.1e})"
-              + (f"; differs: {', '.join(entry['differing'])}" if entry["differing"] else ""))
+        print(
+            f"  trajectory {entry['trajectory']} {entry['run_mask']}: status {entry['status'][0]} -> "
+            f"{entry['status'][1]}, sigma {entry['min_sigma']:.2e}, eta {entry['eta'][0]:.9g} -> "
+            f"{entry['eta'][1]:.9g} (relative {entry['relative_error']:.1e})"
+            + (f"; differs: {', '.join(entry['differing'])}" if entry["differing"] else "")
+        )
     if args.json:
         args.json.write_text(json.dumps(result, indent=1, default=str))
     print("same answers: " + ("yes" if ok else "NO"))

@@ -15,6 +15,7 @@ in ``setup.bash`` and a well-formed maintainer e-mail in each package.xml.
 Idempotent: a second run finds nothing to rewrite and touches no file
 (so colcon sees no changed timestamps).
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -48,19 +49,22 @@ def main() -> int:
         return 2
     py_include = sysconfig.get_paths()["include"]
     numpy_include = numpy.get_include()
-    for needed, what in ((py_include + "/Python.h", "Python headers"),
-                         (numpy_include + "/numpy/arrayobject.h", "numpy headers")):
+    for needed, what in (
+        (py_include + "/Python.h", "Python headers"),
+        (numpy_include + "/numpy/arrayobject.h", "numpy headers"),
+    ):
         if not pathlib.Path(needed).is_file():
             print(f"fix_ros_wheels: {what} not found at {needed}", file=sys.stderr)
             return 2
     exports = sorted((prefix / "share").glob("*/cmake/*Export.cmake"))
     if not exports:
-        print(f"fix_ros_wheels: no CMake exports under {prefix}/share: are the ROS wheels installed?",
-              file=sys.stderr)
+        print(f"fix_ros_wheels: no CMake exports under {prefix}/share: are the ROS wheels installed?", file=sys.stderr)
         return 2
     changed = [p for p in exports if fix_file(p, py_include, numpy_include)]
-    print(f"fix_ros_wheels: {len(changed)} of {len(exports)} CMake exports rewritten "
-          f"(Python include {py_include}, numpy include {numpy_include})")
+    print(
+        f"fix_ros_wheels: {len(changed)} of {len(exports)} CMake exports rewritten "
+        f"(Python include {py_include}, numpy include {numpy_include})"
+    )
     return 0
 
 

@@ -6,14 +6,17 @@ Not `pip freeze`: the ROS 2 wheels carry metadata of their own inner Python pack
 freeze lists names that `pip install` cannot find. Only what pip itself installed
 (its INSTALLER file says "pip") is listed; pip is left out.
 """
+
 from __future__ import annotations
 
 import importlib.metadata
 import pathlib
 import sys
 
-HEADER = ("# Every wheel of .venv, pinned: what pip installed there (tools/freeze_requirements.py;\n"
-          "# regenerate with 'make freeze' after changing the venv).\n")
+HEADER = (
+    "# Every wheel of .venv, pinned: what pip installed there (tools/freeze_requirements.py;\n"
+    "# regenerate with 'make freeze' after changing the venv).\n"
+)
 
 
 def main() -> int:

@@ -10,6 +10,7 @@ being a pure convention (ties keep the first candidate, offset 0). Candidates: s
 +-1, offset in {0, +-pi/2, pi}. Prints the values for config/nao_t14.yaml
 (nao_description.joints[].nao_sign, nao_offset).
 """
+
 from __future__ import annotations
 
 import itertools
@@ -53,8 +54,10 @@ def main() -> None:
             if best is None or spread < best[0] - 1e-9:
                 best = (spread, s, o)
         spread, sign[j], offset[j] = best
-        print(f"j={j + 1:2d} {config.nao_joints[j].name:15s} nao_sign={int(sign[j]):+d} "
-              f"nao_offset={offset[j]:+.6f}  (spread {spread:.1e})")
+        print(
+            f"j={j + 1:2d} {config.nao_joints[j].name:15s} nao_sign={int(sign[j]):+d} "
+            f"nao_offset={offset[j]:+.6f}  (spread {spread:.1e})"
+        )
     worst = max(spread_of_link(config, samples, sign, offset, j) for j in range(10))
     print(f"largest spread of X_j over all links with these values: {worst:.1e}")
 

@@ -1,18 +1,26 @@
 """Shared test strategies and helpers of the dynamics tests: random grasps, objects, closed states."""
+
 from __future__ import annotations
 
 import numpy as np
 from hypothesis import strategies as st
 
+from nao_coop_dynamics.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.objects import random_object
 from nao_coop_kinematics.model import with_grasp
 from nao_coop_kinematics.sampling import random_grasp
 from nao_coop_kinematics.schemes import parse_mask
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.objects import random_object
 
-
-ADMISSIBLE = ["10100-10001", "11100-00100", "11000-10100", "10011-01000", "00001-11100", "10001-10001",
-              "11110-00000", "01000-10011"]
+ADMISSIBLE = [
+    "10100-10001",
+    "11100-00100",
+    "11000-10100",
+    "10011-01000",
+    "00001-11100",
+    "10001-10001",
+    "11110-00000",
+    "01000-10011",
+]
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 
 

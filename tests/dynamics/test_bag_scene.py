@@ -1,5 +1,6 @@
 """``nao-coop bag scene``: the committed sample gains the scene and the description, and
 reads back with the project's reader; the copied messages are untouched."""
+
 from __future__ import annotations
 
 import pathlib

@@ -1,4 +1,5 @@
 """CLIDM (eq. 44-47) against the KKT solution, friction, the singular status, statics."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -6,11 +7,11 @@ import pinocchio as pin
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
+from nao_coop_dynamics.direct import ClosedChainDynamics
 from nao_coop_kinematics.model import GraspedObject, with_grasp
 from nao_coop_kinematics.sampling import random_grasp
 from nao_coop_kinematics.schemes import parse_mask
-from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
-from nao_coop_dynamics.direct import ClosedChainDynamics
 
 from .strategies import ADMISSIBLE, grasped_model, random_regular_state, seeds
 

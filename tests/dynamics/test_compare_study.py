@@ -1,4 +1,5 @@
 """tools/compare_study.py: the issue's criteria on two power_loss.csv tables."""
+
 from __future__ import annotations
 
 import csv
@@ -12,8 +13,19 @@ spec = importlib.util.spec_from_file_location("compare_study", TOOL)
 compare_study = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(compare_study)
 
-FIELDS = ["trajectory", "mask", "run_mask", "status", "near_singular", "out_of_range", "eta", "min_sigma",
-          "peak_exceeded", "nominal_exceeded", "speed_exceeded"]
+FIELDS = [
+    "trajectory",
+    "mask",
+    "run_mask",
+    "status",
+    "near_singular",
+    "out_of_range",
+    "eta",
+    "min_sigma",
+    "peak_exceeded",
+    "nominal_exceeded",
+    "speed_exceeded",
+]
 
 
 def table(path: pathlib.Path, rows: list[dict]) -> pathlib.Path:
@@ -25,9 +37,19 @@ def table(path: pathlib.Path, rows: list[dict]) -> pathlib.Path:
 
 
 def row(trajectory, eta, sigma, status="ok", out_of_range="False"):
-    return {"trajectory": trajectory, "mask": "10100-10001", "run_mask": "10100-10001", "status": status,
-            "near_singular": str(sigma < 1e-3), "out_of_range": out_of_range, "eta": eta, "min_sigma": sigma,
-            "peak_exceeded": "False", "nominal_exceeded": "False", "speed_exceeded": "False"}
+    return {
+        "trajectory": trajectory,
+        "mask": "10100-10001",
+        "run_mask": "10100-10001",
+        "status": status,
+        "near_singular": str(sigma < 1e-3),
+        "out_of_range": out_of_range,
+        "eta": eta,
+        "min_sigma": sigma,
+        "peak_exceeded": "False",
+        "nominal_exceeded": "False",
+        "speed_exceeded": "False",
+    }
 
 
 @pytest.mark.parametrize("relative, expected", [(5e-10, 0), (5e-9, 1)])

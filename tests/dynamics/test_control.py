@@ -1,8 +1,8 @@
 """The controller's law and its reference (control.py)."""
+
 from __future__ import annotations
 
 import numpy as np
-
 
 
 def test_reference_sample_exact_on_the_grid_interpolated_between():

@@ -1,4 +1,5 @@
 """Direct dynamics (KKT) and its integration: round trip of the CLIDM, power balance, closure drift."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -7,9 +8,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from nao_coop_dynamics.direct import ClosedChainDynamics
 from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.schemes import parse_mask
-from nao_coop_dynamics.direct import ClosedChainDynamics
 
 from .strategies import ADMISSIBLE, grasped_model, random_regular_state, seeds
 

@@ -1,4 +1,5 @@
 """The paper's findings checked against study results: each verdict follows its data."""
+
 from __future__ import annotations
 
 import copy
@@ -65,8 +66,11 @@ def test_avoid_joints_follows_the_peak_counts():
 
 def test_mirrors_need_the_all_run_and_count_differing_pairs():
     assert f.mirrors([], PAPER).verdict == "not run"
-    pairs = [{"differs": False, "median_ratio": 1.0}, {"differs": False, "median_ratio": 0.9},
-             {"differs": True, "median_ratio": 3.0}]
+    pairs = [
+        {"differs": False, "median_ratio": 1.0},
+        {"differs": False, "median_ratio": 0.9},
+        {"differs": True, "median_ratio": 3.0},
+    ]
     assert f.mirrors(pairs[:2], PAPER).verdict == "reproduced"
     found = f.mirrors(pairs, PAPER)
     assert found.verdict == "partly" and "1 of 3" in found.ours
@@ -75,8 +79,13 @@ def test_mirrors_need_the_all_run_and_count_differing_pairs():
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.integers(0, 50), min_size=5, max_size=5))
 def test_scheme_1_verdict_is_the_comparison_of_the_most_frequent_band(counts):
-    row = {"paper_number": 1, "mask": "11110-00000", "run_mask": "11110-00000", "failed": 0,
-           **dict(zip(LABELS, counts))}
+    row = {
+        "paper_number": 1,
+        "mask": "11110-00000",
+        "run_mask": "11110-00000",
+        "failed": 0,
+        **dict(zip(LABELS, counts)),
+    }
     verdict = f.scheme_1_bands([row], LABELS, sum(counts), PAPER).verdict
     distance = abs(int(np.argmax(counts)) - int(np.argmax(PAPER["scheme_1"]["bands"])))
     assert verdict == {0: "reproduced", 1: "partly"}.get(distance, "differs")

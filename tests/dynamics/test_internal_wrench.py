@@ -1,4 +1,5 @@
 """The object's Newton-Euler wrench, the hands' decomposition and the squeeze direction."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -6,10 +7,10 @@ import pinocchio as pin
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
-from nao_coop_kinematics.sampling import random_grasp
 from nao_coop_dynamics.internal_wrench import decompose, object_wrench, squeeze_wrench
 from nao_coop_dynamics.objects import random_object
+from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
+from nao_coop_kinematics.sampling import random_grasp
 
 
 @settings(max_examples=25, deadline=None)

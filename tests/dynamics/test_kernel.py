@@ -1,6 +1,7 @@
 """The compiled kernel against the Python reference: same model, closure, rates, CLIDM,
 the study's paths, the control cycle and the direct dynamics, on random states and every
 scheme (joint 10 actuated or not), near singularities too, to 1e-10 relative."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -9,10 +10,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.closure import ClosedChain, ClosureError, dependent_sigma
-from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
-from nao_coop_kinematics.sampling import random_grasp
-from nao_coop_kinematics.schemes import all_schemes, parse_mask
 from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
 from nao_coop_dynamics.control import computed_torque
 from nao_coop_dynamics.direct import ClosedChainDynamics
@@ -21,6 +18,10 @@ from nao_coop_dynamics.objects import random_object
 from nao_coop_dynamics.study import admissible_schemes
 from nao_coop_dynamics.study_config import load_study_config
 from nao_coop_dynamics.trajectory import PathEvaluator, random_case
+from nao_coop_kinematics.closure import ClosedChain, ClosureError, dependent_sigma
+from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
+from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.schemes import all_schemes, parse_mask
 
 RTOL = 1e-10
 PATH_RTOL = 1e-9
@@ -142,9 +143,17 @@ def test_clidm_near_singularities(config, model):
 @pytest.fixture(scope="module")
 def evaluator(config):
     study = load_study_config()
-    return PathEvaluator(None, config.lower_mdh, config.upper_mdh, config.peak_torque, config.nominal_torque,
-                         config.speed_limit, friction=PassiveFriction(viscous=0.1, coulomb=0.01),
-                         near_singular_sigma=study.near_singular_sigma, branch_jump=study.branch_jump)
+    return PathEvaluator(
+        None,
+        config.lower_mdh,
+        config.upper_mdh,
+        config.peak_torque,
+        config.nominal_torque,
+        config.speed_limit,
+        friction=PassiveFriction(viscous=0.1, coulomb=0.01),
+        near_singular_sigma=study.near_singular_sigma,
+        branch_jump=study.branch_jump,
+    )
 
 
 @pytest.mark.parametrize("seed", range(3))
@@ -152,8 +161,17 @@ def test_study_paths_every_admissible_scheme(config, model, evaluator, seed):
     evaluator.base_model = model
     study = load_study_config()
     admissible = admissible_schemes(model, config)
-    case = random_case(model, config.lower_mdh, config.upper_mdh, admissible, study.mass_range, study.side_range,
-                       study.end_spread, np.random.default_rng([7, seed]), index=seed)
+    case = random_case(
+        model,
+        config.lower_mdh,
+        config.upper_mdh,
+        admissible,
+        study.mass_range,
+        study.side_range,
+        study.end_spread,
+        np.random.default_rng([7, seed]),
+        index=seed,
+    )
     kernel = evaluator.kernel(case)
     grasped_model = evaluator.grasped_model(case)
     statuses = set()
@@ -161,8 +179,11 @@ def test_study_paths_every_admissible_scheme(config, model, evaluator, seed):
         reference = evaluator.evaluate_reference(case, scheme, 1.0, 40, model=grasped_model, keep_samples=True)
         compiled = evaluator.evaluate(case, scheme, 1.0, 40, kernel=kernel, keep_samples=True)
         statuses.add(reference.status)
-        assert (compiled.status, compiled.flags, compiled.reason) == (reference.status, reference.flags,
-                                                                       reference.reason)
+        assert (compiled.status, compiled.flags, compiled.reason) == (
+            reference.status,
+            reference.flags,
+            reference.reason,
+        )
         # along a path both sides stop their Newton solves anywhere below the residual
         # tolerance (1e-12), so the states agree to about 1e-12 / sigma: issue 11's 1e-9
         # relative at sigma >= 1e-3, growing as 1/sigma below

@@ -1,4 +1,5 @@
 """config/mujoco.yaml: the shipped file loads; bad values are refused with one line naming file and key."""
+
 from __future__ import annotations
 
 import pathlib
@@ -6,8 +7,8 @@ import pathlib
 import pytest
 import yaml
 
-from nao_coop_kinematics.robot_config import ConfigError
 from nao_coop_dynamics.mujoco_io import load_mujoco_settings
+from nao_coop_kinematics.robot_config import ConfigError
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
@@ -35,12 +36,15 @@ def test_the_shipped_settings_load():
     assert settings.closure_warn < settings.closure_fail
 
 
-@pytest.mark.parametrize("key, value, fragments", [
-    ("timestep", 0.002, ("timestep", "at most 1 ms")),
-    ("timestep", -1.0, ("timestep", "positive")),
-    ("integrator", "leapfrog", ("integrator", "unknown integrator")),
-    ("schema_version", 2, ("schema_version", "unsupported")),
-])
+@pytest.mark.parametrize(
+    "key, value, fragments",
+    [
+        ("timestep", 0.002, ("timestep", "at most 1 ms")),
+        ("timestep", -1.0, ("timestep", "positive")),
+        ("integrator", "leapfrog", ("integrator", "unknown integrator")),
+        ("schema_version", 2, ("schema_version", "unsupported")),
+    ],
+)
 def test_bad_top_level_values(tmp_path, raw, key, value, fragments):
     raw[key] = value
     expect_error(tmp_path, raw, *fragments)

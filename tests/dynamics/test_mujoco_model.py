@@ -1,6 +1,7 @@
 """The MuJoCo model against the project's own: inverse dynamics (mj_inverse vs Pinocchio's
 RNEA of the tree with the object on link 5) and forward kinematics, at random states; the
 model's limits, actuators and losses are those of the config; the welds close the chain."""
+
 from __future__ import annotations
 
 import mujoco
@@ -10,12 +11,18 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from nao_coop_dynamics.mujoco_io import load_mujoco_settings
+from nao_coop_dynamics.mujoco_model import (
+    OBJECT_BODY,
+    PlantBuild,
+    body_pose,
+    build_mujoco_model,
+    hands_residual,
+    link_body,
+)
+from nao_coop_dynamics.objects import random_object
 from nao_coop_kinematics.model import grasp_placement, with_grasp
 from nao_coop_kinematics.sampling import random_grasp
-from nao_coop_dynamics.mujoco_io import load_mujoco_settings
-from nao_coop_dynamics.mujoco_model import (OBJECT_BODY, PlantBuild, body_pose, build_mujoco_model, hands_residual,
-                                            link_body)
-from nao_coop_dynamics.objects import random_object
 
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 

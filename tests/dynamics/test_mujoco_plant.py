@@ -6,6 +6,7 @@ Bounds are from measurement (docs/model.md, "The controller against MuJoCo"), wi
 nominal demo rms 0.028 rad, max 0.038 rad (all 10 joints), closure residual 1.7e-4; the same
 run on the exact engine: rms 1.1e-3, max 3.0e-3.
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -14,16 +15,16 @@ import numpy as np
 import pytest
 import yaml
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.model import build_model
-from nao_coop_kinematics.schemes import SchemeTable
 from nao_coop_dynamics.closed_loop import demo_timeline, run_lockstep
 from nao_coop_dynamics.controller_model import controller_dynamics
 from nao_coop_dynamics.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.objects import box_object
 from nao_coop_dynamics.plant import PlantMismatch, Push, make_plant
 from nao_coop_dynamics.suite import grasped_suite_model
+from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.config_io import load_table2
+from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.schemes import SchemeTable
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 DT = 0.01  # the driver's 100 Hz
@@ -39,16 +40,26 @@ class Setup:
         self.config = config
         self.table = SchemeTable(load_table2())
         self.settings = load_mujoco_settings()
-        self.model, self.q_grasp = grasped_suite_model(config, common["grasp_nao"], common["object_mass"],
-                                                       common["object_sides"])
-        self.object = box_object(build_model(config), self.q_grasp, common["object_mass"],
-                                 np.asarray(common["object_sides"], float))
+        self.model, self.q_grasp = grasped_suite_model(
+            config, common["grasp_nao"], common["object_mass"], common["object_sides"]
+        )
+        self.object = box_object(
+            build_model(config), self.q_grasp, common["object_mass"], np.asarray(common["object_sides"], float)
+        )
         self.mass = common["object_mass"]
         self.initial = self.table.parse(common["initial_scheme"])
         self.kp, self.kd = controller["kp"], controller["kd"]
-        self.timeline = demo_timeline(config, ClosedChain(self.model), self.initial, self.q_grasp,
-                                      kinematics["demo_offsets"], kinematics["demo_duration"],
-                                      kinematics["demo_moves"], DT, kinematics["singularity_margin"])
+        self.timeline = demo_timeline(
+            config,
+            ClosedChain(self.model),
+            self.initial,
+            self.q_grasp,
+            kinematics["demo_offsets"],
+            kinematics["demo_duration"],
+            kinematics["demo_moves"],
+            DT,
+            kinematics["singularity_margin"],
+        )
         self.dynamics = controller_dynamics(config, self.model)
 
     def plant(self, engine="mujoco", mismatch=None):
@@ -56,8 +67,17 @@ class Setup:
         return make_plant(engine, self.config, self.q_grasp, self.object, self.initial.actuated, mismatch, **options)
 
     def run(self, plant, duration=6.5, schemes=None, timeline=None):
-        return run_lockstep(plant, self.dynamics, timeline or self.timeline, schemes or [(0.0, self.initial)],
-                            self.kp, self.kd, self.config.peak_torque, duration, DT)
+        return run_lockstep(
+            plant,
+            self.dynamics,
+            timeline or self.timeline,
+            schemes or [(0.0, self.initial)],
+            self.kp,
+            self.kd,
+            self.config.peak_torque,
+            duration,
+            DT,
+        )
 
 
 @pytest.fixture(scope="module")
@@ -170,6 +190,15 @@ def test_a_joint_driven_into_its_limit_stops_there_and_saturation_is_reported(se
 def test_armature_unmodelled_tracks_worse(setup, nominal):
     """The controller without the rotor inertia (a third of the mass it moves) lags."""
     dynamics = controller_dynamics(setup.config, setup.model, armature_modelled=False)
-    run = run_lockstep(setup.plant(), dynamics, setup.timeline, [(0.0, setup.initial)], setup.kp, setup.kd,
-                       setup.config.peak_torque, 6.5, DT)
+    run = run_lockstep(
+        setup.plant(),
+        dynamics,
+        setup.timeline,
+        [(0.0, setup.initial)],
+        setup.kp,
+        setup.kd,
+        setup.config.peak_torque,
+        6.5,
+        DT,
+    )
     assert run.tracking()[0] > 1.5 * nominal.tracking()[0]  # measured 0.078 against 0.028 rad

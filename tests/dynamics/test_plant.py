@@ -1,5 +1,6 @@
 """The plant interface: the exact wrapper is the driver's integration; the MuJoCo plant's
 state, schemes, substeps, free steps and mismatch parameters; the controller's armature."""
+
 from __future__ import annotations
 
 import mujoco
@@ -9,8 +10,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
 from nao_coop_dynamics.clidm import PassiveFriction
 from nao_coop_dynamics.controller_model import controller_dynamics, with_armature
 from nao_coop_dynamics.direct import ClosedChainDynamics
@@ -18,6 +17,8 @@ from nao_coop_dynamics.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.mujoco_model import OBJECT_BODY, body_pose
 from nao_coop_dynamics.objects import random_object
 from nao_coop_dynamics.plant import PlantMismatch, Push, make_plant, step_verdict
+from nao_coop_kinematics.model import with_grasp
+from nao_coop_kinematics.sampling import random_grasp
 
 ACTUATED = [0, 1, 2, 7]  # Table 2 no. 4, 11100-00100
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
@@ -36,8 +37,9 @@ def grasp(config, model, seed):
 
 def test_exact_plant_steps_as_the_driver_integrates(config, model):
     q, grasped, rng = grasp(config, model, 11)
-    plant = make_plant("exact", config, q, grasped, ACTUATED, armature=False,
-                       passive_friction=PassiveFriction(viscous=0.02))
+    plant = make_plant(
+        "exact", config, q, grasped, ACTUATED, armature=False, passive_friction=PassiveFriction(viscous=0.02)
+    )
     passive = np.ones(10, bool)
     passive[ACTUATED] = False
     reference = ClosedChainDynamics(with_grasp(model, q, grasped), PassiveFriction(viscous=0.02), passive=passive)
@@ -139,8 +141,9 @@ def test_mismatch_changes_the_plant_only(config, model, mj_settings):
 def test_a_push_acts_only_while_it_lasts(config, model, mj_settings):
     q, grasped, _ = grasp(config, model, 9)
     wrench = np.array([0.0, 0.0, 3.0, 0.0, 0.0, 0.0])
-    plant = make_plant("mujoco", config, q, grasped, ACTUATED, PlantMismatch(push=Push(0.02, 0.03, wrench)),
-                       settings=mj_settings)
+    plant = make_plant(
+        "mujoco", config, q, grasped, ACTUATED, PlantMismatch(push=Push(0.02, 0.03, wrench)), settings=mj_settings
+    )
     body = plant.model.body(OBJECT_BODY).id
     seen = []
     for _ in range(8):

@@ -1,4 +1,5 @@
 """Power loss (eq. 48) and the motor limits (power.py)."""
+
 from __future__ import annotations
 
 import numpy as np

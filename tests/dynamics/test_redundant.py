@@ -1,4 +1,5 @@
 """The generalized CLIDM: k = 4 is today's CLIDM, the KKT multipliers, power balance, k > 4."""
+
 from __future__ import annotations
 
 import itertools
@@ -9,19 +10,27 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.actuation import ActuatedSet
-from nao_coop_kinematics.closure import dependent_sigma
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
-from nao_coop_kinematics.schemes import parse_mask
 from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
 from nao_coop_dynamics.direct import ClosedChainDynamics
 from nao_coop_dynamics.internal_wrench import squeeze_wrench
 from nao_coop_dynamics.objects import random_object
 from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
+from nao_coop_kinematics.actuation import ActuatedSet
+from nao_coop_kinematics.closure import dependent_sigma
+from nao_coop_kinematics.model import with_grasp
+from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.schemes import parse_mask
 
-ADMISSIBLE = ["10100-10001", "11100-00100", "11000-10100", "10011-01000", "00001-11100", "10001-10001",
-              "11110-00000", "01000-10011"]
+ADMISSIBLE = [
+    "10100-10001",
+    "11100-00100",
+    "11000-10100",
+    "10011-01000",
+    "00001-11100",
+    "10001-10001",
+    "11110-00000",
+    "01000-10011",
+]
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 extra_joints = st.lists(st.integers(0, 9), min_size=1, max_size=6, unique=True)
 FRICTION = PassiveFriction(viscous=0.05, coulomb=0.02)
@@ -64,8 +73,13 @@ def test_k4_reduces_to_todays_clidm(config, model, seed, mask, friction):
 
 
 @settings(max_examples=30, deadline=None)
-@given(seed=seeds, mask=st.sampled_from(ADMISSIBLE), extra=extra_joints, friction=st.booleans(),
-       squeeze=st.floats(0.0, 3.0))
+@given(
+    seed=seeds,
+    mask=st.sampled_from(ADMISSIBLE),
+    extra=extra_joints,
+    friction=st.booleans(),
+    squeeze=st.floats(0.0, 3.0),
+)
 def test_cut_wrench_equals_the_kkt_direct_dynamics(config, model, seed, mask, extra, friction, squeeze):
     """The KKT system driven by the distributed torques gives back the accelerations and the
     same multipliers: the torques produce the motion, and lambda is the cut's wrench."""
@@ -95,8 +109,12 @@ def test_power_balance_and_the_generalized_force(config, model, seed, mask, extr
     actuated = superset(scheme, extra)
     result = redundant.inverse(q, qd, qdd, actuated)
     # N_A^T tau_A = N^T (Gamma - tau_f), exactly
-    np.testing.assert_allclose(result.basis[actuated.actuated].T @ result.tau[actuated.actuated],
-                               result.generalized_force, rtol=1e-10, atol=1e-11)
+    np.testing.assert_allclose(
+        result.basis[actuated.actuated].T @ result.tau[actuated.actuated],
+        result.generalized_force,
+        rtol=1e-10,
+        atol=1e-11,
+    )
     # the motors' power is the tree's power less the passive friction's (the cut does no work)
     tree_power = result.gamma_tree @ qd
     friction_power = (FRICTION.torque(qd[actuated.passive]) @ qd[actuated.passive]) if friction else 0.0
@@ -122,8 +140,12 @@ def test_more_motors_never_cost_more_power(config, model, seed, mask, extra):
     joint = actuated.actuated[heavy]
     if actuated.k > 4:
         assert abs(weighted.tau[joint]) <= abs(result.tau[joint]) + 1e-12
-    np.testing.assert_allclose(weighted.basis[actuated.actuated].T @ weighted.tau[actuated.actuated],
-                               weighted.generalized_force, rtol=1e-10, atol=1e-11)
+    np.testing.assert_allclose(
+        weighted.basis[actuated.actuated].T @ weighted.tau[actuated.actuated],
+        weighted.generalized_force,
+        rtol=1e-10,
+        atol=1e-11,
+    )
 
 
 def test_a_reachable_internal_target_is_reached_and_the_squeeze_reports_its_missing_part(config, model):
@@ -141,10 +163,13 @@ def test_a_reachable_internal_target_is_reached_and_the_squeeze_reports_its_miss
         other = free.tau.copy()
         other[actuated.actuated] += null @ rng.normal(scale=0.05, size=2)
         # the internal wrench is affine in tau: measure it at ``other`` through the multipliers
-        target = free.wrenches.internal + (_internal_at(redundant, q, qd, qdd, actuated, other)
-                                           - _internal_at(redundant, q, qd, qdd, actuated, free.tau))
-        reached = redundant.inverse(q, qd, qdd, actuated,
-                                    DistributionSettings(internal_target=target, peak=config.peak_torque * 10))
+        target = free.wrenches.internal + (
+            _internal_at(redundant, q, qd, qdd, actuated, other)
+            - _internal_at(redundant, q, qd, qdd, actuated, free.tau)
+        )
+        reached = redundant.inverse(
+            q, qd, qdd, actuated, DistributionSettings(internal_target=target, peak=config.peak_torque * 10)
+        )
         np.testing.assert_allclose(reached.wrenches.internal, target, atol=1e-8)
         np.testing.assert_allclose(reached.target_missing, 0.0, atol=1e-8)
         assert reached.distribution == "ok"
@@ -192,8 +217,12 @@ def test_bounds_move_the_torques_within_the_peak_and_keep_the_motion(config, mod
         assert np.all(np.abs(bounded.tau) <= peak * (1 + 1e-6))
         assert bounded.tau @ bounded.tau <= other @ other * (1 + 1e-6)
         assert bounded.tau @ bounded.tau >= free.tau @ free.tau * (1 - 1e-9)
-        np.testing.assert_allclose(bounded.basis[actuated.actuated].T @ bounded.tau[actuated.actuated],
-                                   bounded.generalized_force, rtol=1e-10, atol=1e-11)
+        np.testing.assert_allclose(
+            bounded.basis[actuated.actuated].T @ bounded.tau[actuated.actuated],
+            bounded.generalized_force,
+            rtol=1e-10,
+            atol=1e-11,
+        )
         # bounds no torque meets: reported infeasible, the unbounded torques returned
         hopeless = redundant.inverse(q, qd, qdd, actuated, DistributionSettings(peak=np.full(10, 1e-6)))
         assert hopeless.distribution == "infeasible"

@@ -1,28 +1,39 @@
 """The redundant study: the shortcut on a minimal path equals the generalized CLIDM; the summary; the command."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from nao_coop_kinematics.actuation import ActuatedSet
-from nao_coop_kinematics.schemes import parse_mask
 from nao_coop_dynamics.internal_wrench import squeeze_wrench
 from nao_coop_dynamics.power import power_loss
 from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
 from nao_coop_dynamics.redundant_study import containing_sets, distribute_on_path, path_arrays, summarize
 from nao_coop_dynamics.study_config import load_study_config
 from nao_coop_dynamics.trajectory import PathEvaluator, random_case
+from nao_coop_kinematics.actuation import ActuatedSet
+from nao_coop_kinematics.schemes import parse_mask
 
 
 @pytest.fixture(scope="module")
 def minimal_path(config, model):
     study = load_study_config()
     scheme = parse_mask("10100-10001")
-    evaluator = PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque, config.nominal_torque,
-                              config.speed_limit)
+    evaluator = PathEvaluator(
+        model, config.lower_mdh, config.upper_mdh, config.peak_torque, config.nominal_torque, config.speed_limit
+    )
     for index in range(20):
-        case = random_case(model, config.lower_mdh, config.upper_mdh, [scheme], study.mass_range, study.side_range,
-                           study.end_spread, np.random.default_rng([0, index]), index=index)
+        case = random_case(
+            model,
+            config.lower_mdh,
+            config.upper_mdh,
+            [scheme],
+            study.mass_range,
+            study.side_range,
+            study.end_spread,
+            np.random.default_rng([0, index]),
+            index=index,
+        )
         grasped = evaluator.grasped_model(case)
         path = evaluator.evaluate(case, scheme, 1.0, 25, model=grasped, keep_samples=True)
         if path.status == "ok" and np.all(np.isfinite(path.tau)):
@@ -43,8 +54,9 @@ def test_distribution_on_the_minimal_path_is_the_generalized_clidm(config, minim
     tau, tau_squeezed = np.zeros((len(path.t), 10)), np.zeros((len(path.t), 10))
     for i in range(len(path.t)):
         tau[i] = dynamics.inverse(path.q[i], path.qd[i], path.qdd[i], actuated).tau
-        tau_squeezed[i] = dynamics.inverse(path.q[i], path.qd[i], path.qdd[i], actuated,
-                                           DistributionSettings(internal_target=target)).tau
+        tau_squeezed[i] = dynamics.inverse(
+            path.q[i], path.qd[i], path.qdd[i], actuated, DistributionSettings(internal_target=target)
+        ).tau
     assert row["eta"] == pytest.approx(power_loss(path.t, tau), rel=1e-9)
     assert row["eta_free"] == pytest.approx(row["eta"], rel=1e-12)
     assert squeezed["eta"] == pytest.approx(power_loss(path.t, tau_squeezed), rel=1e-7)
@@ -62,11 +74,27 @@ def test_passive_friction_on_the_path(config, model):
     friction = PassiveFriction(viscous=0.05, coulomb=0.02)
     study = load_study_config()
     scheme = parse_mask("10100-10001")
-    evaluator = PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque, config.nominal_torque,
-                              config.speed_limit, friction=friction)
+    evaluator = PathEvaluator(
+        model,
+        config.lower_mdh,
+        config.upper_mdh,
+        config.peak_torque,
+        config.nominal_torque,
+        config.speed_limit,
+        friction=friction,
+    )
     for index in range(20):
-        case = random_case(model, config.lower_mdh, config.upper_mdh, [scheme], study.mass_range, study.side_range,
-                           study.end_spread, np.random.default_rng([1, index]), index=index)
+        case = random_case(
+            model,
+            config.lower_mdh,
+            config.upper_mdh,
+            [scheme],
+            study.mass_range,
+            study.side_range,
+            study.end_spread,
+            np.random.default_rng([1, index]),
+            index=index,
+        )
         grasped = evaluator.grasped_model(case)
         path = evaluator.evaluate(case, scheme, 1.0, 15, model=grasped, keep_samples=True)
         if path.status == "ok" and np.all(np.isfinite(path.tau)):
@@ -79,9 +107,14 @@ def test_passive_friction_on_the_path(config, model):
     squeezed = distribute_on_path(arrays, scheme, actuated, peak, friction, target)
     dynamics = RedundantDynamics(grasped, case.grasped, friction=friction)
     tau = np.array([dynamics.inverse(path.q[i], path.qd[i], path.qdd[i], actuated).tau for i in range(len(path.t))])
-    tau_squeezed = np.array([dynamics.inverse(path.q[i], path.qd[i], path.qdd[i], actuated,
-                                              DistributionSettings(internal_target=target)).tau
-                             for i in range(len(path.t))])
+    tau_squeezed = np.array(
+        [
+            dynamics.inverse(
+                path.q[i], path.qd[i], path.qdd[i], actuated, DistributionSettings(internal_target=target)
+            ).tau
+            for i in range(len(path.t))
+        ]
+    )
     assert row["eta"] == pytest.approx(power_loss(path.t, tau), rel=1e-9)
     assert squeezed["eta"] == pytest.approx(power_loss(path.t, tau_squeezed), rel=1e-7)
 
@@ -96,15 +129,31 @@ def test_containing_sets(config):
 
 
 def _row(trajectory, minimal, mask, eta_minimal, eta, over_min, over, added="1"):
-    return {"trajectory": trajectory, "minimal_mask": minimal, "status": "ok", "eta_minimal": eta_minimal,
-            "minimal_peak_exceeded": over_min, "object_mass": 0.1, "mask": mask, "added": added if mask else "",
-            "eta_free": eta, "eta": eta if not over else np.nan, "peak_exceeded": over, "free_peak_exceeded": over}
+    return {
+        "trajectory": trajectory,
+        "minimal_mask": minimal,
+        "status": "ok",
+        "eta_minimal": eta_minimal,
+        "minimal_peak_exceeded": over_min,
+        "object_mass": 0.1,
+        "mask": mask,
+        "added": added if mask else "",
+        "eta_free": eta,
+        "eta": eta if not over else np.nan,
+        "peak_exceeded": over,
+        "free_peak_exceeded": over,
+    }
 
 
 def test_summary_counts_and_ratios():
-    rows = [_row(0, "a", "", 2.0, np.nan, True, False), _row(0, "a", "A", 2.0, 1.0, True, False),
-            _row(0, "b", "", 4.0, np.nan, False, False), _row(0, "b", "B", 4.0, 3.0, False, False, "2"),
-            _row(1, "a", "", 1.0, np.nan, True, False), _row(1, "a", "A", 1.0, 0.9, True, True)]
+    rows = [
+        _row(0, "a", "", 2.0, np.nan, True, False),
+        _row(0, "a", "A", 2.0, 1.0, True, False),
+        _row(0, "b", "", 4.0, np.nan, False, False),
+        _row(0, "b", "B", 4.0, 3.0, False, False, "2"),
+        _row(1, "a", "", 1.0, np.nan, True, False),
+        _row(1, "a", "A", 1.0, 0.9, True, True),
+    ]
     summary = summarize(rows)
     assert summary["best_vs_best"]["n"] == 1 and summary["best_vs_best"]["median"] == pytest.approx(0.5)
     assert summary["violations"]["minimal_paths_over_peak"] == 2
@@ -114,9 +163,14 @@ def test_summary_counts_and_ratios():
     assert summary["helps_most"]["eta"] == "1" and summary["helps_most"]["peak"] == "1"
 
 
-@pytest.mark.parametrize("argv, fragment", [(["--actuated", "11"], "--actuated: 11 is outside [4, 10]"),
-                                            (["--actuated", "5", "--squeeze", "-1"], "--squeeze"),
-                                            (["--actuated", "5", "--schemes", "all"], "--schemes")])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["--actuated", "11"], "--actuated: 11 is outside [4, 10]"),
+        (["--actuated", "5", "--squeeze", "-1"], "--squeeze"),
+        (["--actuated", "5", "--schemes", "all"], "--schemes"),
+    ],
+)
 def test_bad_input(tmp_path, capsys, argv, fragment):
     from nao_coop_dynamics.cli.main import main
 

@@ -1,4 +1,5 @@
 """The animation of a bag: the scene's inputs at each frame, and a short GIF written and read back."""
+
 from __future__ import annotations
 
 import argparse

@@ -1,5 +1,6 @@
 """The study report page (pure builder) and its command: self-contained, one column per
 scheme, bar heights proportional to the counts, the numbers in each column's tooltip."""
+
 from __future__ import annotations
 
 import argparse
@@ -111,13 +112,18 @@ def test_committed_page_is_up_to_date(results):
     with ``nao-coop report docs/study/results docs/study/results_paper_literal --out docs/study/report.html``)."""
     committed = (RESULTS.parent / "report.html").read_text(encoding="utf-8")
     other = load_results(RESULTS.parent / "results_paper_literal", results.paper)
-    assert committed == build_report(dataclasses.replace(results, source="docs/study/results"),
-                                     (dataclasses.replace(other, source="docs/study/results_paper_literal"),))
+    assert committed == build_report(
+        dataclasses.replace(results, source="docs/study/results"),
+        (dataclasses.replace(other, source="docs/study/results_paper_literal"),),
+    )
 
 
 def test_more_runs_sit_beside_the_first(results):
-    other_summary = {**results.summary, "inertia_source": "paper_literal",
-                     "settings": {**results.summary["settings"], "t_final": 2.0}}
+    other_summary = {
+        **results.summary,
+        "inertia_source": "paper_literal",
+        "settings": {**results.summary["settings"], "t_final": 2.0},
+    }
     bands = [dict(b) for b in results.bands]
     good = next(b for b in bands if b["paper_number"] == 60 and b["mask"] == b["run_mask"])
     bad = next(b for b in bands if b["paper_number"] == 61 and b["mask"] == b["run_mask"])
@@ -125,7 +131,7 @@ def test_more_runs_sit_beside_the_first(results):
         good[label], bad[label] = bad[label], good[label]
     other = dataclasses.replace(results, summary=other_summary, bands=bands)
     page = build_report(results, (other,))
-    table = page[page.index('<table id="findings">'):page.index("</table>", page.index('<table id="findings">'))]
+    table = page[page.index('<table id="findings">') : page.index("</table>", page.index('<table id="findings">'))]
     assert table.count("nao_urdf, t_final 1 s") == 8 and table.count("paper_literal, t_final 2 s") == 8
     row = next(r for r in table.split("<tr>") if "no. 60 is good" in r)
     assert row.count('class="verdict"') == 2 and ">opposite<" in row and ">reproduced<" in row

@@ -5,6 +5,7 @@ page is saved to docs/img/report.png (shown in docs/study.md).
 
 Skipped, with the reason, where there is no chromium or no Playwright.
 """
+
 from __future__ import annotations
 
 import os
@@ -98,8 +99,9 @@ def test_report_renders_in_chromium(browser, page_file):
     assert page.locator("#ranking tbody tr").count() == len(results.summary["ranking"])
     # a click on a column of the ranking sorts by it, a second click reverses
     header = page.locator("#ranking thead th", has_text="median eta")
-    column = page.eval_on_selector("#ranking thead", "h => [...h.rows[0].cells].findIndex(c => "
-                                   "c.textContent.startsWith('median eta'))")
+    column = page.eval_on_selector(
+        "#ranking thead", "h => [...h.rows[0].cells].findIndex(c => c.textContent.startsWith('median eta'))"
+    )
     values = f"els => els.map(r => parseFloat(r.cells[{column}].textContent))"
     header.click()
     ascending = [v for v in page.eval_on_selector_all("#ranking tbody tr", values) if v == v]

@@ -1,4 +1,5 @@
 """A run's series from the committed sample bag, and the demo plot drawn from it."""
+
 from __future__ import annotations
 
 import pathlib

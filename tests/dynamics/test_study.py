@@ -1,4 +1,5 @@
 """The study: scheme sets, determinism across workers, bands, exports, bad input."""
+
 from __future__ import annotations
 
 import json
@@ -6,13 +7,21 @@ import json
 import numpy as np
 import pytest
 
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.schemes import SchemeTable, parse_mask
 from nao_coop_dynamics.cli.main import main
-from nao_coop_dynamics.study import (PAPER_UNTESTED, StudySettings, admissible_schemes, band_counts,
-                                     mirror_comparison, run_study, select_schemes, torque_violations)
+from nao_coop_dynamics.study import (
+    PAPER_UNTESTED,
+    StudySettings,
+    admissible_schemes,
+    band_counts,
+    mirror_comparison,
+    run_study,
+    select_schemes,
+    torque_violations,
+)
 from nao_coop_dynamics.study_config import load_study_config
+from nao_coop_kinematics.config_io import load_table2
 from nao_coop_kinematics.reference import quintic
+from nao_coop_kinematics.schemes import SchemeTable, parse_mask
 
 
 @pytest.fixture(scope="module")
@@ -56,8 +65,12 @@ def test_same_result_whatever_the_number_of_workers(config, table):
 
 def test_bands_add_up_to_the_trajectories(config, table):
     study = load_study_config().with_overrides(samples=30)
-    schemes, rows = run_study(config, study, table, StudySettings(trajectories=4, seed=1, schemes="paper64",
-                                                                  samples=30, t_final=1.0, workers=1))
+    schemes, rows = run_study(
+        config,
+        study,
+        table,
+        StudySettings(trajectories=4, seed=1, schemes="paper64", samples=30, t_final=1.0, workers=1),
+    )
     bands = band_counts(rows, schemes, study.bands)
     for record in bands:
         assert sum(record[k] for k in ("<0.5", "0.5-2", "2-10", "10-100", ">100", "failed")) == 4
@@ -68,8 +81,9 @@ def test_bands_add_up_to_the_trajectories(config, table):
 
 def test_mirror_comparison_pairs(config, table):
     study = load_study_config().with_overrides(samples=20)
-    schemes, rows = run_study(config, study, table, StudySettings(trajectories=3, seed=2, schemes="all",
-                                                                  samples=20, t_final=1.0, workers=2))
+    schemes, rows = run_study(
+        config, study, table, StudySettings(trajectories=3, seed=2, schemes="all", samples=20, t_final=1.0, workers=2)
+    )
     pairs = mirror_comparison(rows, schemes)
     assert len(pairs) == (139 - 3) // 2  # nos. 43, 56, 72 are self-symmetric and admissible
     assert all(0.0 <= p["ks_pvalue"] <= 1.0 for p in pairs if np.isfinite(p["ks_pvalue"]))
@@ -112,7 +126,8 @@ def test_trajectory_export_recomputes_independently(capsys):
     obj = record["bodies"][10]
     i = np.array(obj["inertia_origin"])
     model.inertias[5] += pin.Inertia.FromDynamicParameters(
-        np.array([obj["mass"], *obj["first_moment"], i[0, 0], i[0, 1], i[1, 1], i[0, 2], i[1, 2], i[2, 2]]))
+        np.array([obj["mass"], *obj["first_moment"], i[0, 0], i[0, 1], i[1, 1], i[0, 2], i[1, 2], i[2, 2]])
+    )
     data = model.createData()
     t_5_11 = pin.SE3(np.array(record["T_5_11"]))
     act = [j - 1 for j in record["scheme"]["actuated"]]
@@ -136,15 +151,18 @@ def test_trajectory_export_recomputes_independently(capsys):
         np.testing.assert_allclose(np.array(sample["tau"])[act], tau, rtol=1e-7, atol=1e-9)
 
 
-@pytest.mark.parametrize("argv, fragment", [
-    (["study", "--trajectories", "0", "--out", "/tmp/x"], "--trajectories: 0 is outside [1,"),
-    (["study", "--trajectories", "1", "--samples", "2", "--out", "/tmp/x"], "--samples: 2 is outside [3,"),
-    (["study", "--trajectories", "1", "--t-final", "-1", "--out", "/tmp/x"], "--t-final: -1 is outside"),
-    (["study", "--trajectories", "1", "--out", "/proc/nao-coop"], "cannot write"),
-    (["study", "--schemes", "some", "--out", "/tmp/x"], "invalid choice"),
-    (["trajectory", "--scheme", "83", "--seed", "1"], "inadmissible"),
-    (["trajectory", "--scheme", "0101-1", "--seed", "1"], "not 5+5 bits"),
-])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["study", "--trajectories", "0", "--out", "/tmp/x"], "--trajectories: 0 is outside [1,"),
+        (["study", "--trajectories", "1", "--samples", "2", "--out", "/tmp/x"], "--samples: 2 is outside [3,"),
+        (["study", "--trajectories", "1", "--t-final", "-1", "--out", "/tmp/x"], "--t-final: -1 is outside"),
+        (["study", "--trajectories", "1", "--out", "/proc/nao-coop"], "cannot write"),
+        (["study", "--schemes", "some", "--out", "/tmp/x"], "invalid choice"),
+        (["trajectory", "--scheme", "83", "--seed", "1"], "inadmissible"),
+        (["trajectory", "--scheme", "0101-1", "--seed", "1"], "not 5+5 bits"),
+    ],
+)
 def test_bad_input(capsys, argv, fragment):
     code = main(argv)
     _, err = capsys.readouterr()

@@ -1,4 +1,5 @@
 """The study on a Dask cluster gives the rows of the in-process run, whatever ran them."""
+
 from __future__ import annotations
 
 import logging
@@ -6,11 +7,11 @@ import logging
 import numpy as np
 import pytest
 
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.schemes import SchemeTable
 from nao_coop_dynamics.cli.main import main
 from nao_coop_dynamics.study import StudySettings, run_study
 from nao_coop_dynamics.study_config import load_study_config
+from nao_coop_kinematics.config_io import load_table2
+from nao_coop_kinematics.schemes import SchemeTable
 
 distributed = pytest.importorskip("distributed")
 
@@ -31,10 +32,17 @@ def test_an_existing_cluster_of_two_workers_gives_the_in_process_rows(config):
     study = load_study_config().with_overrides(samples=25)
     common = dict(trajectories=4, seed=11, schemes="admissible", samples=25, t_final=1.0)
     _, here = run_study(config, study, table, StudySettings(workers=1, **common))
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None, silence_logs=logging.ERROR) as cluster:
-        _, there = run_study(config, study, table,
-                             StudySettings(workers=1, scheduler=cluster.scheduler_address, **common))
+    with distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    ) as cluster:
+        _, there = run_study(
+            config, study, table, StudySettings(workers=1, scheduler=cluster.scheduler_address, **common)
+        )
         with distributed.Client(cluster) as client:
             ran_on = {w["id"] for w in client.scheduler_info()["workers"].values()}
     assert len(ran_on) == 2

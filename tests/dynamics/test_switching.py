@@ -1,4 +1,5 @@
 """The checks of a scheme switch (switching.py)."""
+
 from __future__ import annotations
 
 import pathlib
@@ -18,15 +19,26 @@ GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.
 CONFIG, TABLE = load_suite()
 MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
 DYNAMICS = ClosedLoopDynamics(MODEL)
-ADMISSIBLE = {s for s, v in admissibility(build_model(CONFIG), CONFIG.lower_mdh, CONFIG.upper_mdh).items()
-              if v.admissible}
+ADMISSIBLE = {
+    s for s, v in admissibility(build_model(CONFIG), CONFIG.lower_mdh, CONFIG.upper_mdh).items() if v.admissible
+}
 REST = (Q_GRASP, np.zeros(10), np.zeros(10))
 
 
 def context(**changes) -> SwitchContext:
-    fields = dict(table=TABLE, joint_names=CONFIG.joint_names, active=TABLE.parse("4"), admissible=ADMISSIBLE,
-                  busy=False, q_measured=Q_GRASP, reference=[REST], margin=1e-2, peak=CONFIG.peak_torque,
-                  default_strictness=2, default_timeout=2.0)
+    fields = dict(
+        table=TABLE,
+        joint_names=CONFIG.joint_names,
+        active=TABLE.parse("4"),
+        admissible=ADMISSIBLE,
+        busy=False,
+        q_measured=Q_GRASP,
+        reference=[REST],
+        margin=1e-2,
+        peak=CONFIG.peak_torque,
+        default_strictness=2,
+        default_timeout=2.0,
+    )
     fields.update(changes)
     return SwitchContext(**fields)
 
@@ -34,19 +46,25 @@ def context(**changes) -> SwitchContext:
 def test_strictness_values_are_the_service_constants():
     text = (REPO / "ros2_ws" / "src" / "nao_coop_msgs" / "srv" / "SetScheme.srv").read_text()
     constants = dict(re.findall(r"^int32 (\w+) = (\d+)", text, re.M))
-    assert constants == {"STRICTNESS_DEFAULT": str(Strictness.DEFAULT.value),
-                         "BEST_EFFORT": str(Strictness.BEST_EFFORT.value), "STRICT": str(Strictness.STRICT.value)}
+    assert constants == {
+        "STRICTNESS_DEFAULT": str(Strictness.DEFAULT.value),
+        "BEST_EFFORT": str(Strictness.BEST_EFFORT.value),
+        "STRICT": str(Strictness.STRICT.value),
+    }
 
 
-@pytest.mark.parametrize("text, strictness, timeout, changes, answer", [
-    ("41", 7, 0.0, {}, (False, "strictness 7")),
-    ("41", 0, -1.0, {}, (False, "negative timeout")),
-    ("1010-1", 0, 0.0, {}, (False, "not 5+5 bits")),
-    ("4", 0, 0.0, {}, (True, "already active")),
-    ("83", 0, 0.0, {}, (False, "inadmissible")),
-    ("41", 0, 0.0, {"busy": True}, (False, "in progress")),
-    ("41", 0, 0.0, {"q_measured": None}, (False, "no joint_states")),
-])
+@pytest.mark.parametrize(
+    "text, strictness, timeout, changes, answer",
+    [
+        ("41", 7, 0.0, {}, (False, "strictness 7")),
+        ("41", 0, -1.0, {}, (False, "negative timeout")),
+        ("1010-1", 0, 0.0, {}, (False, "not 5+5 bits")),
+        ("4", 0, 0.0, {}, (True, "already active")),
+        ("83", 0, 0.0, {}, (False, "inadmissible")),
+        ("41", 0, 0.0, {"busy": True}, (False, "in progress")),
+        ("41", 0, 0.0, {"q_measured": None}, (False, "no joint_states")),
+    ],
+)
 def test_requests_answered_at_once(text, strictness, timeout, changes, answer):
     plan = plan_switch(text, strictness, timeout, context(**changes), DYNAMICS)
     assert plan.answer is not None and plan.answer[0] == answer[0] and answer[1] in plan.answer[1]

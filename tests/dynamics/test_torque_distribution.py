@@ -1,4 +1,5 @@
 """Torque distribution on random problems: exact delivery, least norm, targets, bounds, batching."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -6,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.torque_distribution import BOUNDED, FREE, INFEASIBLE, InternalModel, WRENCH_SCALE, distribute
+from nao_coop_dynamics.torque_distribution import BOUNDED, FREE, INFEASIBLE, WRENCH_SCALE, InternalModel, distribute
 
 
 def problem(seed, k, batch=()):
@@ -75,16 +76,27 @@ def test_batched_equals_one_by_one():
     assert {FREE, BOUNDED, INFEASIBLE} >= set(batched.status.ravel())
     for i in range(5):
         for j in range(3):
-            one = distribute(n_act[i, j], force[i, j], lower=-bound, upper=bound,
-                             internal=InternalModel(internal.offset[i, j], internal.map[i, j]), target=target)
+            one = distribute(
+                n_act[i, j],
+                force[i, j],
+                lower=-bound,
+                upper=bound,
+                internal=InternalModel(internal.offset[i, j], internal.map[i, j]),
+                target=target,
+            )
             np.testing.assert_allclose(batched.tau[i, j], one.tau, atol=1e-9)
             assert batched.status[i, j] == one.status[()]
 
 
-@pytest.mark.parametrize("kwargs, fragment", [
-    ({"weights": -np.ones(5)}, "weights"), ({"lower": -np.ones(5)}, "both torque bounds"),
-    ({"target": np.zeros(6)}, "needs the internal"), ({"lower": np.ones(5), "upper": -np.ones(5)}, "exceeds"),
-])
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [
+        ({"weights": -np.ones(5)}, "weights"),
+        ({"lower": -np.ones(5)}, "both torque bounds"),
+        ({"target": np.zeros(6)}, "needs the internal"),
+        ({"lower": np.ones(5), "upper": -np.ones(5)}, "exceeds"),
+    ],
+)
 def test_bad_input(kwargs, fragment):
     _, n_act, force, _ = problem(0, 5)
     with pytest.raises(ValueError, match=fragment):

@@ -1,4 +1,5 @@
 """Hypothesis strategies shared by the kinematics tests."""
+
 from __future__ import annotations
 
 import numpy as np

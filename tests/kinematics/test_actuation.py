@@ -1,4 +1,5 @@
 """Actuated sets of 4-10 joints, the admissible-motion basis, and the per-K census."""
+
 from __future__ import annotations
 
 import json
@@ -9,8 +10,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.actuation import (ActuatedSet, actuated_sigma, all_actuated_sets, free_motion,
-                                           mirror_classes, motion_basis, parse_actuated)
+from nao_coop_kinematics.actuation import (
+    ActuatedSet,
+    actuated_sigma,
+    all_actuated_sets,
+    free_motion,
+    mirror_classes,
+    motion_basis,
+    parse_actuated,
+)
 from nao_coop_kinematics.actuation_census import actuated_census, actuated_records, actuated_totals
 from nao_coop_kinematics.census import census, sample_closed_configurations
 from nao_coop_kinematics.closure import ClosedChain, dependent_sigma
@@ -101,8 +109,10 @@ def test_parse_and_properties(config):
     assert parse_actuated("11111-11111").k == 10
 
 
-@pytest.mark.parametrize("text, fragment", [("11100-00000", "actuates 3 joints"), ("1110-001000", r"5\+5 bits"),
-                                            ("", "empty"), ("a,b", r"5\+5 bits")])
+@pytest.mark.parametrize(
+    "text, fragment",
+    [("11100-00000", "actuates 3 joints"), ("1110-001000", r"5\+5 bits"), ("", "empty"), ("a,b", r"5\+5 bits")],
+)
 def test_bad_sets(text, fragment):
     with pytest.raises(SchemeError, match=fragment):
         parse_actuated(text)
@@ -127,8 +137,10 @@ def test_schemes_command_per_k(capsys):
     assert {r["mirror_class"] for r in records} == set(range(1, len({r["mirror_class"] for r in records}) + 1))
     assert main(["schemes", "--actuated", "5", "--samples", "10"]) == 0
     assert "252 sets of 5 motors in 126 mirror classes" in capsys.readouterr().out
-    for argv, fragment in [(["--actuated", "3"], "--actuated: 3 is outside [4, 10]"),
-                           (["--actuated", "5", "--distinct"], "--distinct")]:
+    for argv, fragment in [
+        (["--actuated", "3"], "--actuated: 3 is outside [4, 10]"),
+        (["--actuated", "5", "--distinct"], "--distinct"),
+    ]:
         assert main(["schemes", *argv]) == 2
         err = capsys.readouterr().err
         assert fragment in err and len(err.strip().splitlines()) == 1

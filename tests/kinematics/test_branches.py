@@ -1,6 +1,7 @@
 """Every closure branch for given actuated joints (nao_coop_kinematics.branches): each one
 closes, they are distinct, and a known closed configuration is found again from its
 actuated joints."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -50,7 +51,7 @@ def test_branches_close_are_distinct_and_hold_the_known_configuration(model, con
         assert (b.nearest, b.margin) == nearest(singularity_margins(chain, b.q, scheme))
         assert b.in_range == bool(np.all((b.q >= config.lower_mdh - 1e-12) & (b.q <= config.upper_mdh + 1e-12)))
     for i, a in enumerate(branches):
-        for b in branches[i + 1:]:
+        for b in branches[i + 1 :]:
             assert np.max(np.abs(wrap(a.q - b.q))) >= SAME_BRANCH
     assert min(np.max(np.abs(wrap(b.q - known))) for b in branches) < 1e-6
     assert [b.margin for b in branches] == sorted((b.margin for b in branches), reverse=True)

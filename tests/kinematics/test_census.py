@@ -1,4 +1,5 @@
 """The census of the 210 schemes (Section 4): counts, reasons, mirror symmetry."""
+
 from __future__ import annotations
 
 import numpy as np

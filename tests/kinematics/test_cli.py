@@ -1,4 +1,5 @@
 """The nao-coop CLI: outputs and bad input (exit code 2, one line naming the problem)."""
+
 from __future__ import annotations
 
 import json
@@ -9,7 +10,7 @@ import pytest
 
 from nao_coop_kinematics.cli.main import main
 
-Q = "0.1 0.5 0.2 0.8 0 0.1 2.5 -0.2 -0.8 0".split()
+Q = ["0.1", "0.5", "0.2", "0.8", "0", "0.1", "2.5", "-0.2", "-0.8", "0"]
 
 
 def run(capsys, *argv):
@@ -24,8 +25,17 @@ def test_schemes_json_fields_and_totals(capsys):
     records = json.loads(out)
     assert len(records) == 210
     first = records[0]
-    assert set(first) >= {"mask", "actuated", "paper_number", "mirror_mask", "self_symmetric", "admissible",
-                          "reason", "cooperative", "min_sigma"}
+    assert set(first) >= {
+        "mask",
+        "actuated",
+        "paper_number",
+        "mirror_mask",
+        "self_symmetric",
+        "admissible",
+        "reason",
+        "cooperative",
+        "min_sigma",
+    }
     assert sum(r["admissible"] for r in records) == 139
     by_mask = {r["mask"]: r for r in records}
     assert by_mask["10100-10001"]["paper_number"] == 41 and by_mask["10100-10001"]["actuated"] == [1, 3, 6, 10]
@@ -56,17 +66,20 @@ def test_singularities_json(capsys):
     assert sum(r["agrees_with_paper"] for r in rows) == 10
 
 
-@pytest.mark.parametrize("argv, fragment", [
-    (["analyze", "--scheme", "1111-00000", "--q", *Q], "not 5+5 bits"),
-    (["analyze", "--scheme", "11111-00000", "--q", *Q], "actuates 5 joints"),
-    (["analyze", "--scheme", "111", "--q", *Q], "not in Table 2"),
-    (["analyze", "--scheme", "41", "--q", "1", "2"], "10 joint values"),
-    (["analyze", "--scheme", "41", "--q", *Q[:9], "x"], "must be numbers"),
-    (["analyze", "--scheme", "41", "--q", *Q, "--grasp", *(["0"] * 10)], "does not close the loop"),
-    (["analyze", "--scheme", "RShoulderPitch,Nope,LElbowYaw,LWristYaw", "--q", *Q], "unknown joint names"),
-    (["analyze", "--q", *Q], "required"),
-    (["schemes", "--samples", "0"], "outside [1, 100000]"),
-])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["analyze", "--scheme", "1111-00000", "--q", *Q], "not 5+5 bits"),
+        (["analyze", "--scheme", "11111-00000", "--q", *Q], "actuates 5 joints"),
+        (["analyze", "--scheme", "111", "--q", *Q], "not in Table 2"),
+        (["analyze", "--scheme", "41", "--q", "1", "2"], "10 joint values"),
+        (["analyze", "--scheme", "41", "--q", *Q[:9], "x"], "must be numbers"),
+        (["analyze", "--scheme", "41", "--q", *Q, "--grasp", *(["0"] * 10)], "does not close the loop"),
+        (["analyze", "--scheme", "RShoulderPitch,Nope,LElbowYaw,LWristYaw", "--q", *Q], "unknown joint names"),
+        (["analyze", "--q", *Q], "required"),
+        (["schemes", "--samples", "0"], "outside [1, 100000]"),
+    ],
+)
 def test_bad_input_is_exit_code_2_with_one_line(capsys, argv, fragment):
     code, out, err = run(capsys, *argv)
     assert code == 2

@@ -1,5 +1,6 @@
 """``nao-coop solve``: JSON shape, the known configuration among the branches, range
 warnings by joint, bad input in one line (exit 2)."""
+
 from __future__ import annotations
 
 import argparse
@@ -56,14 +57,17 @@ def test_nao_angles_and_range_warnings(capsys, config):
         assert "closure branch" in out.splitlines()[0] and " 3 RElbowYaw" in out
 
 
-@pytest.mark.parametrize("argv, fragment", [
-    (["--scheme", "41", "--actuated", "0", "0", "0"], "4 joint values"),
-    (["--scheme", "41", "--actuated", "0", "0", "0", "x"], "must be numbers"),
-    (["--scheme", "41", "--actuated", "0", "0", "0", "nan"], "must be finite"),
-    (["--scheme", "41", "--actuated", "0", "0", "0", "0", "--starts", "8"], "at least 32"),
-    (["--scheme", "99999", "--actuated", "0", "0", "0", "0"], "Table 2"),
-    (["--scheme", "41", "--actuated", "0", "0", "0", "0", "--grasp", "1", "2"], "10 joint values"),
-])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["--scheme", "41", "--actuated", "0", "0", "0"], "4 joint values"),
+        (["--scheme", "41", "--actuated", "0", "0", "0", "x"], "must be numbers"),
+        (["--scheme", "41", "--actuated", "0", "0", "0", "nan"], "must be finite"),
+        (["--scheme", "41", "--actuated", "0", "0", "0", "0", "--starts", "8"], "at least 32"),
+        (["--scheme", "99999", "--actuated", "0", "0", "0", "0"], "Table 2"),
+        (["--scheme", "41", "--actuated", "0", "0", "0", "0", "--grasp", "1", "2"], "10 joint values"),
+    ],
+)
 def test_bad_input_is_one_line_exit_2(capsys, argv, fragment):
     code, out, err = _run(capsys, "solve", *argv)
     assert code == 2 and out == "" and fragment in err and len(err.strip().splitlines()) == 1

@@ -1,4 +1,5 @@
 """Loop closure: solved positions close the loop; rates and Jacobians match finite differences."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -55,8 +56,9 @@ def test_rates_satisfy_the_velocity_and_acceleration_constraints(config, model, 
     constraint = chain.constraint_jacobian(q)
     # round-off: relative to the size of the rates (large near a singularity)
     np.testing.assert_allclose(constraint @ qd, 0.0, atol=1e-14 * (1 + np.abs(qd).max()))
-    np.testing.assert_allclose(constraint @ qdd + chain.drift(q, qd), 0.0,
-                               atol=1e-14 * (1 + np.abs(qdd).max() + np.abs(qd).max() ** 2))
+    np.testing.assert_allclose(
+        constraint @ qdd + chain.drift(q, qd), 0.0, atol=1e-14 * (1 + np.abs(qdd).max() + np.abs(qd).max() ** 2)
+    )
     np.testing.assert_array_equal(qd[list(scheme.actuated)], qd_act)
 
 
@@ -74,8 +76,9 @@ def test_drift_equals_pinocchio_jacobian_time_variation(config, model):
     pin.computeJointJacobiansTimeVariation(grasped, data, q, qd)
     pin.updateFramePlacements(grasped, data)
     lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-    jdot = (pin.getFrameJacobianTimeVariation(grasped, data, chain.frame_10, lwa)
-            - pin.getFrameJacobianTimeVariation(grasped, data, chain.frame_11, lwa))
+    jdot = pin.getFrameJacobianTimeVariation(grasped, data, chain.frame_10, lwa) - pin.getFrameJacobianTimeVariation(
+        grasped, data, chain.frame_11, lwa
+    )
     np.testing.assert_allclose(chain.drift(q, qd), jdot @ qd, atol=1e-12)
 
 

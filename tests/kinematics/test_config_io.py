@@ -1,4 +1,5 @@
 """The loader refuses a bad config with an error naming the key and the file."""
+
 from __future__ import annotations
 
 import pathlib

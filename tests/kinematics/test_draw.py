@@ -1,4 +1,5 @@
 """The three-view picture: one scale in every view, the legend off the views, the hull of the boxes."""
+
 from __future__ import annotations
 
 import numpy as np

@@ -1,4 +1,5 @@
 """Onsets and clears of a condition (edges.py)."""
+
 from __future__ import annotations
 
 from hypothesis import given

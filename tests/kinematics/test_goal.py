@@ -1,4 +1,5 @@
 """Joint-space goals checked whole (goal.py)."""
+
 from __future__ import annotations
 
 import math
@@ -25,22 +26,26 @@ def test_a_good_goal():
     assert goal.given == frozenset(SCHEME.actuated) and goal.q_nao[SCHEME.actuated].tolist() == [0.2] * 4
 
 
-@pytest.mark.parametrize("names, positions, duration, fragment", [
-    (NAMES, [0.0] * 9, 1.0, "9 positions for 10"),
-    (NAMES[:3], [0.0] * 3, 1.0, "are missing"),
-    ([*NAMES[:9], "Nope"], [0.0] * 10, 1.0, "unknown joint names"),
-    ([*NAMES[:9], NAMES[0]], [0.0] * 10, 1.0, "duplicated"),
-    (NAMES, [0.0] * 10, 0.0, "must be positive"),
-    (NAMES, [0.0] * 10, 31.0, "exceeds max_goal_duration"),
-    (NAMES, [math.nan] + [0.0] * 9, 1.0, "not finite"),
-])
+@pytest.mark.parametrize(
+    "names, positions, duration, fragment",
+    [
+        (NAMES, [0.0] * 9, 1.0, "9 positions for 10"),
+        (NAMES[:3], [0.0] * 3, 1.0, "are missing"),
+        ([*NAMES[:9], "Nope"], [0.0] * 10, 1.0, "unknown joint names"),
+        ([*NAMES[:9], NAMES[0]], [0.0] * 10, 1.0, "duplicated"),
+        (NAMES, [0.0] * 10, 0.0, "must be positive"),
+        (NAMES, [0.0] * 10, 31.0, "exceeds max_goal_duration"),
+        (NAMES, [math.nan] + [0.0] * 9, 1.0, "not finite"),
+    ],
+)
 def test_bad_goals_name_the_problem(names, positions, duration, fragment):
     with pytest.raises(GoalError, match=fragment):
         parse_goal(names, positions, duration, NAMES, SCHEME, 30.0)
 
 
-@given(st.lists(st.sampled_from([*NAMES, "x"]), max_size=12), st.lists(st.floats(), max_size=12),
-       st.floats(allow_nan=True))
+@given(
+    st.lists(st.sampled_from([*NAMES, "x"]), max_size=12), st.lists(st.floats(), max_size=12), st.floats(allow_nan=True)
+)
 def test_anything_is_a_goal_or_a_goal_error(names, positions, duration):
     try:
         goal = parse_goal(names, positions, duration, NAMES, SCHEME, 30.0)

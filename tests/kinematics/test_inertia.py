@@ -1,4 +1,5 @@
 """Inertia conversions: round trips through units and frames, and world-frame agreement."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -6,8 +7,7 @@ import pinocchio as pin
 from hypothesis import given, settings
 
 from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.inertia import (mdh_to_nao_link, nao_link_to_mdh, pinocchio_to_table5,
-                                         table5_to_pinocchio)
+from nao_coop_kinematics.inertia import mdh_to_nao_link, nao_link_to_mdh, pinocchio_to_table5, table5_to_pinocchio
 from nao_coop_kinematics.model import build_model, nao_link_transforms
 from nao_coop_kinematics.nao_description import nao_forward_kinematics
 from nao_coop_kinematics.units import from_si
@@ -30,8 +30,9 @@ def test_table5_round_trips_from_paper_units_to_pinocchio_and_back(config, robot
     for column, row in zip(config.table5, printed):
         back = pinocchio_to_table5(table5_to_pinocchio(column), column.link)
         assert np.isclose(from_si(back.mass, "g", "mass"), row["mass"], rtol=1e-12)
-        np.testing.assert_allclose([from_si(v, "g mm", "first_moment") for v in back.first_moment],
-                                   row["first_moment"], rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(
+            [from_si(v, "g mm", "first_moment") for v in back.first_moment], row["first_moment"], rtol=1e-9, atol=1e-9
+        )
         xx, xy, xz, yy, yz, zz = row["inertia"]
         got = back.inertia_origin / 1e-9  # kg m^2 -> g mm^2
         np.testing.assert_allclose(got, [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], rtol=1e-9, atol=1e-6)

@@ -1,4 +1,5 @@
 """NAO's joint ranges as stops on the closed chain (joint_limits.py)."""
+
 from __future__ import annotations
 
 import numpy as np

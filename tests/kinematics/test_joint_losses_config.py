@@ -1,5 +1,6 @@
 """Rotor inertia (armature) and joint losses in nao_t14.yaml: derived values, and bad values refused
 with one line naming the file and the key."""
+
 from __future__ import annotations
 
 import pathlib

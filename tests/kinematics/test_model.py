@@ -1,4 +1,5 @@
 """The Pinocchio model against independent references: eq. 1, NAO's description, Section 2."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -24,8 +25,7 @@ def test_pinocchio_frames_equal_product_of_eq1(config, model, q):
     data = frames_of(model, q)
     expected = forward_kinematics(config.mdh, q)
     for j in range(1, 11):
-        np.testing.assert_allclose(data.oMf[model.getFrameId(f"mdh_{j}")].homogeneous,
-                                   expected[j - 1], atol=1e-12)
+        np.testing.assert_allclose(data.oMf[model.getFrameId(f"mdh_{j}")].homogeneous, expected[j - 1], atol=1e-12)
 
 
 @settings(max_examples=60, deadline=None)
@@ -35,8 +35,7 @@ def test_mdh_model_matches_nao_description_through_offsets_and_signs(config, mod
     data = frames_of(model, q)
     nao = nao_forward_kinematics(config.nao_joints, config.to_nao(q))
     for j, link in enumerate(config.nao_links):
-        np.testing.assert_allclose(data.oMf[model.getFrameId(f"nao_{link.name}")].homogeneous,
-                                   nao[j], atol=1e-12)
+        np.testing.assert_allclose(data.oMf[model.getFrameId(f"nao_{link.name}")].homogeneous, nao[j], atol=1e-12)
 
 
 @settings(max_examples=60, deadline=None)
@@ -101,7 +100,9 @@ def test_grasp_frame_11_coincides_with_frame_10_at_the_grasp(config, model, q_gr
     frame_11 = data.oMf[grasped_model.getFrameId(GRASP_FRAME)]
     np.testing.assert_allclose(frame_11.homogeneous, frame_10.homogeneous, atol=1e-12)
     # 5T11 is a constant of the object: computed at q it is something else in general
-    assert grasp_placement(model, q_grasp).isApprox(grasped_model.frames[grasped_model.getFrameId(GRASP_FRAME)].placement)
+    assert grasp_placement(model, q_grasp).isApprox(
+        grasped_model.frames[grasped_model.getFrameId(GRASP_FRAME)].placement
+    )
     assert np.isclose(grasped_model.inertias[5].mass, model.inertias[5].mass + 0.2)
     assert np.isclose(model.inertias[5].mass, config.nao_links[4].mass)  # the original is untouched
 

@@ -1,4 +1,5 @@
 """Lost tracking and the way back (recovery.py)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -45,5 +46,7 @@ def test_no_way_back_under_a_singular_scheme_is_none(config, model):
     singular = table.parse("14")  # singular at the grasp
     q_grasp = config.from_nao(GRASP_NAO)
     chain = ClosedChain(with_grasp(model, q_grasp, None))
-    assert recovery_path(chain, singular, q_grasp, q_grasp, 0.01, config.lower_mdh, config.upper_mdh, 1e-2,
-                         speed=0.5) is None
+    assert (
+        recovery_path(chain, singular, q_grasp, q_grasp, 0.01, config.lower_mdh, config.upper_mdh, 1e-2, speed=0.5)
+        is None
+    )

@@ -1,4 +1,5 @@
 """The scene's markers against the model: joint positions and axes, colours by scheme, the box."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -9,8 +10,22 @@ from hypothesis import strategies as st
 
 from nao_coop_kinematics.mdh import forward_kinematics
 from nao_coop_kinematics.object_box import grasped_box
-from nao_coop_kinematics.scene import (ACTUATED, DANGER, GOOD, JOINTS, LINKS, OBJECT_NS, PASSIVE, SATURATED, STATUS,
-                                       WARNING, WARNING_FACTOR, Scene, SceneInputs, margin_colour)
+from nao_coop_kinematics.scene import (
+    ACTUATED,
+    DANGER,
+    GOOD,
+    JOINTS,
+    LINKS,
+    OBJECT_NS,
+    PASSIVE,
+    SATURATED,
+    STATUS,
+    WARNING,
+    WARNING_FACTOR,
+    Scene,
+    SceneInputs,
+    margin_colour,
+)
 from nao_coop_kinematics.schemes import all_schemes
 
 GRASP_NAO = np.array([0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0])
@@ -54,11 +69,13 @@ def test_colours_follow_the_scheme(config, scene, scheme):
     assert all(m.colour == PASSIVE for m in joints if m.id not in scheme.actuated)
     # a saturated joint is flagged, whatever its role
     name = config.joint_names[scheme.actuated[0]]
-    joints = by_namespace(scene.markers(SceneInputs(q=q, scheme=scheme, saturated_joints=(name,), tracking_error=0.1)),
-                          JOINTS)
+    joints = by_namespace(
+        scene.markers(SceneInputs(q=q, scheme=scheme, saturated_joints=(name,), tracking_error=0.1)), JOINTS
+    )
     assert [m.id for m in joints if m.colour == SATURATED] == [scheme.actuated[0]]
-    status = by_namespace(scene.markers(SceneInputs(q=q, scheme=scheme, saturated_joints=(name,), tracking_error=0.1)),
-                          STATUS)
+    status = by_namespace(
+        scene.markers(SceneInputs(q=q, scheme=scheme, saturated_joints=(name,), tracking_error=0.1)), STATUS
+    )
     assert status[3].colour == DANGER and name in status[3].text
 
 
@@ -86,8 +103,20 @@ def test_margin_turns_to_a_warning_near_a_singularity():
 
 def test_texts_say_what_they_show(config, scene):
     scheme = SCHEMES[0]
-    status = by_namespace(scene.markers(SceneInputs(q=config.from_nao(GRASP_NAO), scheme=scheme, paper_number=4,
-                                                    eta=1.25, sigma=0.02, margin=0.01, tracking_error=1e-3)), STATUS)
+    status = by_namespace(
+        scene.markers(
+            SceneInputs(
+                q=config.from_nao(GRASP_NAO),
+                scheme=scheme,
+                paper_number=4,
+                eta=1.25,
+                sigma=0.02,
+                margin=0.01,
+                tracking_error=1e-3,
+            )
+        ),
+        STATUS,
+    )
     assert scheme.mask in status[0].text and "no. 4" in status[0].text
     assert config.joint_names[scheme.actuated[0]] in status[0].text
     assert "1.25" in status[1].text and status[2].colour == WARNING and status[3].colour == GOOD
@@ -113,6 +142,10 @@ def test_the_model_alone_gives_the_same_scene(config, model, scene):
     inputs = SceneInputs(q=config.from_nao(GRASP_NAO) + 0.1, scheme=SCHEMES[5], paper_number=5)
     for a, b in zip(scene.markers(inputs), bare.markers(inputs), strict=True):
         assert (a.namespace, a.id, a.kind, a.text, a.colour) == (b.namespace, b.id, b.kind, b.text, b.colour)
-        for x, y in ((a.position, b.position), (a.orientation, b.orientation), (a.scale, b.scale),
-                     (a.points, b.points)):
+        for x, y in (
+            (a.position, b.position),
+            (a.orientation, b.orientation),
+            (a.scale, b.scale),
+            (a.points, b.points),
+        ):
             assert np.allclose(x, y, atol=1e-12)

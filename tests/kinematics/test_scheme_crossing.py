@@ -1,4 +1,5 @@
 """The search for a scheme that can cross a goal (scheme_crossing.py)."""
+
 from __future__ import annotations
 
 import numpy as np

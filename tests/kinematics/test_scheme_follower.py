@@ -1,4 +1,5 @@
 """The scheme a node works under (scheme_follower.py)."""
+
 from __future__ import annotations
 
 import pytest

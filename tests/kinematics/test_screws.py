@@ -1,4 +1,5 @@
 """Screw theory against the paper's hand-derived formulas (eq. 24-27), mobility, motion types."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -9,9 +10,7 @@ from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.mobility import dof_from_constraint_jacobian, nao_closed_chain_cgk
 from nao_coop_kinematics.model import with_grasp
 from nao_coop_kinematics.sampling import random_grasp
-from nao_coop_kinematics.screws import (DELTA, constraint_force_geometry, motion_type, rank, screw_system,
-                                        zero_pitch)
-
+from nao_coop_kinematics.screws import DELTA, constraint_force_geometry, motion_type, rank, screw_system, zero_pitch
 
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 

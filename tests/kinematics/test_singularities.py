@@ -1,4 +1,5 @@
 """Singularity conditions of Section 6 against the geometry, and Table 3 reproduced."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -90,7 +91,7 @@ def test_detector_at_a_regular_configuration(config, model):
     status = analyze(ClosedChain(with_grasp(model, q, None)), q, parse_mask("10100-10001"))
     assert status.kind == "regular" and status.dof == 4 and status.Jp_NGp == "{}"
     assert status.rank_J_act == 4 and status.rank_G_p == 5 and status.motion_type == "1T3R"
-    assert 0 < status.min_sigma_dep and np.isfinite(status.condition_dep)
+    assert status.min_sigma_dep > 0 and np.isfinite(status.condition_dep)
 
 
 def test_singular_scheme_reports_a_least_squares_J_act(config, model):

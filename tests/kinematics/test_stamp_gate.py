@@ -1,4 +1,5 @@
 """Which joint_states a node uses (stamp_gate.py)."""
+
 from __future__ import annotations
 
 

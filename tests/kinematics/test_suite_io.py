@@ -1,4 +1,5 @@
 """The suite's shared parameters (grasp, object) read from a params file, and ``nao-coop urdf``."""
+
 from __future__ import annotations
 
 import argparse
@@ -21,11 +22,16 @@ def test_the_committed_suite_file(config):
     assert np.allclose(suite.sides, params["object_sides"]) and suite.initial_scheme == params["initial_scheme"]
 
 
-@pytest.mark.parametrize(("params", "key"), [
-    ({"grasp_nao": [0.1] * 9}, "grasp_nao"), ({"object_sides": "big"}, "object_sides"),
-    ({"object_mass": "heavy"}, "object_mass"), ({"object_mass": -1.0}, "non-negative"),
-    ({"object_sides": [0.1, float("nan"), 0.1]}, "object_sides"),
-])
+@pytest.mark.parametrize(
+    ("params", "key"),
+    [
+        ({"grasp_nao": [0.1] * 9}, "grasp_nao"),
+        ({"object_sides": "big"}, "object_sides"),
+        ({"object_mass": "heavy"}, "object_mass"),
+        ({"object_mass": -1.0}, "non-negative"),
+        ({"object_sides": [0.1, float("nan"), 0.1]}, "object_sides"),
+    ],
+)
 def test_bad_parameters_are_named(params, key):
     with pytest.raises(ConfigError, match=key):
         parse_suite_object({"/**": {"ros__parameters": params}}, "x.yaml")
@@ -38,8 +44,9 @@ def test_urdf_command_writes_the_run_object(tmp_path, config, capsys):
     from nao_coop_kinematics.cli.support import UsageError
 
     params = tmp_path / "p.yaml"
-    params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"object_mass": 0.5,
-                                                                   "object_sides": [0.2, 0.1, 0.1]}}}))
+    params.write_text(
+        yaml.safe_dump({"/**": {"ros__parameters": {"object_mass": 0.5, "object_sides": [0.2, 0.1, 0.1]}}})
+    )
     out = tmp_path / "nao.urdf"
     assert urdf_command.run(argparse.Namespace(params_file=str(params), out=str(out))) == 0
     model = pin.buildModelFromXML(out.read_text())
@@ -56,9 +63,15 @@ def test_a_node_section_overrides_the_shared_one(tmp_path):
     from nao_coop_kinematics.suite_io import read_suite_parameters
 
     params = tmp_path / "p.yaml"
-    params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"kp": 1.0, "object_mass": 0.3}},
-                                      "/**/controller": {"ros__parameters": {"kp": 7.0}},
-                                      "kinematics": {"ros__parameters": {"kp": 9.0}}}))
+    params.write_text(
+        yaml.safe_dump(
+            {
+                "/**": {"ros__parameters": {"kp": 1.0, "object_mass": 0.3}},
+                "/**/controller": {"ros__parameters": {"kp": 7.0}},
+                "kinematics": {"ros__parameters": {"kp": 9.0}},
+            }
+        )
+    )
     assert read_suite_parameters(params) == {"kp": 1.0, "object_mass": 0.3}
     assert read_suite_parameters(params, "controller") == {"kp": 7.0, "object_mass": 0.3}
     assert read_suite_parameters(params, "kinematics")["kp"] == 9.0

@@ -1,4 +1,5 @@
 """Reference paths on one time axis (timeline.py)."""
+
 from __future__ import annotations
 
 import numpy as np

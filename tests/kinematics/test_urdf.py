@@ -1,4 +1,5 @@
 """The generated URDF against the model: forward kinematics, ranges, masses, the box."""
+
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET

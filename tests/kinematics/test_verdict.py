@@ -1,5 +1,6 @@
 """The plain-language analysis (verdict, margins) and the analyze command's text, on the
 configurations of Table 3, whose singularities are known."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -23,8 +24,13 @@ def _analysed(config, model, row):
     q = row_configuration(row, config)
     scheme = SchemeTable(load_table2()).printed[row.paper_number]
     chain = ClosedChain(with_grasp(model, q, None))
-    record = {"mask": scheme.mask, "paper_number": row.paper_number, "closure_residual": chain.residual(q),
-              "actuated": scheme.joint_numbers, **status_record(analyze(chain, q, scheme))}
+    record = {
+        "mask": scheme.mask,
+        "paper_number": row.paper_number,
+        "closure_residual": chain.residual(q),
+        "actuated": scheme.joint_numbers,
+        **status_record(analyze(chain, q, scheme)),
+    }
     return record, singularity_margins(chain, q, scheme)
 
 
@@ -52,8 +58,12 @@ def test_verdict_names_the_kind_and_the_nearest_singularity(config, model, index
         named = text.split("zero margin: ")[1].split(", ")
         assert kind in named and all(margins[k] < 1e-6 for k in named)
     first = text.split(":")[0]
-    expected = {"regular": "near a singularity" if margin < NEAR else "regular", "serial": "serial singularity of the",
-                "actuation": "actuation singularity", "constraint": "constraint singularity"}[record["kind"]]
+    expected = {
+        "regular": "near a singularity" if margin < NEAR else "regular",
+        "serial": "serial singularity of the",
+        "actuation": "actuation singularity",
+        "constraint": "constraint singularity",
+    }[record["kind"]]
     assert first.startswith(expected.split(":")[0])
     if record["Jp_NGp"] == "!=0":
         assert "loss of stiffness" in text

@@ -1,4 +1,5 @@
 """Input freshness counted in cycles (watchdog.py)."""
+
 from __future__ import annotations
 
 

@@ -1,5 +1,6 @@
 """Small files for the CLI tests: configs, parameters files and bags, good and bad, in a
 temporary directory. Every bag is cut from the committed ``bags/sample_lockstep``."""
+
 from __future__ import annotations
 
 import contextlib
@@ -10,7 +11,7 @@ import sys
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SAMPLE_BAG = REPO / "bags" / "sample_lockstep"
-Q = "0.1 0.5 0.2 0.8 0 0.1 2.5 -0.2 -0.8 0".split()
+Q = ["0.1", "0.5", "0.2", "0.8", "0", "0.1", "2.5", "-0.2", "-0.8", "0"]
 
 
 class ClosedPipe(io.StringIO):
@@ -91,8 +92,12 @@ def make_fixtures(root: pathlib.Path) -> dict[str, pathlib.Path]:
     write("params_text.yaml", "just a sentence\n")
     write("params_list.yaml", "- 1\n- 2\n")
     write("params_no_ros_parameters.yaml", "/**:\n  kp: 3\n")
-    write("params_negative_kp.yaml", suite + "\n/**/controller:\n  ros__parameters:\n    kp: -1.0\n"
-          if "/**/controller" not in suite else suite.replace("kp: 400.0", "kp: -1.0"))
+    write(
+        "params_negative_kp.yaml",
+        suite + "\n/**/controller:\n  ros__parameters:\n    kp: -1.0\n"
+        if "/**/controller" not in suite
+        else suite.replace("kp: 400.0", "kp: -1.0"),
+    )
     write("params_string_kd.yaml", suite.replace("kd: 40.0", "kd: fast"))
     write("params_nan_mass.yaml", suite.replace("object_mass: 0.2", "object_mass: .nan"))
     write("params_short_grasp.yaml", suite.replace("grasp_nao: [0.2, -0.25,", "grasp_nao: ["))
@@ -106,8 +111,11 @@ def make_fixtures(root: pathlib.Path) -> dict[str, pathlib.Path]:
 
 def probe_changes(files: dict[str, pathlib.Path]) -> list[str]:
     """The fixtures that a test changed (a bag repaired in place would hide a bug)."""
-    return [name for name in ("bag_cut", "bag_cut_with_metadata")
-            if (files[name] / "metadata.yaml").exists() != name.endswith("with_metadata")]
+    return [
+        name
+        for name in ("bag_cut", "bag_cut_with_metadata")
+        if (files[name] / "metadata.yaml").exists() != name.endswith("with_metadata")
+    ]
 
 
 if __name__ == "__main__":  # pragma: no cover - look at the fixtures by hand

@@ -3,6 +3,7 @@ joint state by name, a scheme request, a config mapping. Each must be accepted o
 with its own error type and a reason; nothing else may escape. Three properties, 3,400
 examples each (about 10,000 inputs; some damaged-config draws miss the tree and are skipped).
 The same through the running nodes' interfaces: test_bad_inputs_nodes.py."""
+
 from __future__ import annotations
 
 import pathlib
@@ -17,8 +18,18 @@ from nao_coop_kinematics.joint_states import JointStateError, measured_state
 from nao_coop_kinematics.robot_config import ConfigError, parse_robot_config
 from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 
-NAMES = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw",
-         "LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"]
+NAMES = [
+    "RShoulderPitch",
+    "RShoulderRoll",
+    "RElbowYaw",
+    "RElbowRoll",
+    "RWristYaw",
+    "LShoulderPitch",
+    "LShoulderRoll",
+    "LElbowYaw",
+    "LElbowRoll",
+    "LWristYaw",
+]
 TABLE = SchemeTable(load_table2())
 SETTINGS = settings(max_examples=3400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -59,11 +70,38 @@ def test_scheme_requests_are_parsed_or_refused_with_a_reason(text):
 
 
 CONFIG = yaml.safe_load((pathlib.Path(__file__).resolve().parents[2] / "config" / "nao_t14.yaml").read_text())
-paths = st.lists(st.sampled_from(["mdh", "joints", 0, 3, "r", "motors", "units", "stall_torque", "nao_description",
-                                  "links", "mass", "inertia", "paper_table5", "columns", "gravity", "named_values"]),
-                 min_size=1, max_size=4)
-replacements = st.one_of(st.none(), st.text(max_size=5), st.floats(allow_nan=True), st.integers(-3, 3),
-                         st.lists(st.floats(-1, 1), max_size=4), st.booleans())
+paths = st.lists(
+    st.sampled_from(
+        [
+            "mdh",
+            "joints",
+            0,
+            3,
+            "r",
+            "motors",
+            "units",
+            "stall_torque",
+            "nao_description",
+            "links",
+            "mass",
+            "inertia",
+            "paper_table5",
+            "columns",
+            "gravity",
+            "named_values",
+        ]
+    ),
+    min_size=1,
+    max_size=4,
+)
+replacements = st.one_of(
+    st.none(),
+    st.text(max_size=5),
+    st.floats(allow_nan=True),
+    st.integers(-3, 3),
+    st.lists(st.floats(-1, 1), max_size=4),
+    st.booleans(),
+)
 
 
 @SETTINGS

@@ -8,6 +8,7 @@ refused with one; no node may crash, and the loop must still control afterwards.
 About 12,000 inputs in all: 7,000 messages, 1,500 requests, 1,500 parameter changes, 2,000
 flooded requests.
 """
+
 from __future__ import annotations
 
 import math
@@ -23,6 +24,7 @@ from hypothesis import strategies as st
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from ros.harness import Suite
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -31,18 +33,29 @@ from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 from nao_coop_msgs.srv import SetScheme
 
-from ros.harness import Suite
-
-NAMES = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw",
-         "LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"]
+NAMES = [
+    "RShoulderPitch",
+    "RShoulderRoll",
+    "RElbowYaw",
+    "RElbowRoll",
+    "RWristYaw",
+    "LShoulderPitch",
+    "LShoulderRoll",
+    "LElbowYaw",
+    "LElbowRoll",
+    "LWristYaw",
+]
 TABLE = SchemeTable(load_table2())
 LATCHED = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
 GENERATOR = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck))
 # which running node drops what is sent on each topic
-LISTENERS = {"joint_states": ("kinematics", "controller", "scheme_manager"),
-             "reference": ("controller", "scheme_manager"),
-             "controller/commands": ("sim_driver",), "actuation_scheme": ("kinematics", "controller", "sim_driver"),
-             "kinematics/joint_trajectory": ("kinematics",)}
+LISTENERS = {
+    "joint_states": ("kinematics", "controller", "scheme_manager"),
+    "reference": ("controller", "scheme_manager"),
+    "controller/commands": ("sim_driver",),
+    "actuation_scheme": ("kinematics", "controller", "sim_driver"),
+    "kinematics/joint_trajectory": ("kinematics",),
+}
 NODES = ("kinematics", "controller", "scheme_manager", "sim_driver")
 
 
@@ -56,10 +69,14 @@ def start_realtime(suite: Suite):
     def on_diagnostics(msg: DiagnosticArray) -> None:
         for item in msg.status:
             diagnostics[item.name.rsplit("/", 1)[-1]] = {kv.key: kv.value for kv in item.values}
+
     suite.probe.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 50)
     for name in ("kinematics", "controller", "scheme_manager"):
-        suite.start("nao_coop_kinematics" if name == "kinematics" else "nao_coop_dynamics", name,
-                    "demo_moves:=0" if name == "kinematics" else "use_sim_time:=false")
+        suite.start(
+            "nao_coop_kinematics" if name == "kinematics" else "nao_coop_dynamics",
+            name,
+            "demo_moves:=0" if name == "kinematics" else "use_sim_time:=false",
+        )
     suite.start("nao_coop_dynamics", "sim_driver", "start_subscribers:=4")  # the three nodes and the probe
     suite.wait_for(lambda: sum(not s.stale_input for s in status) > 50, 90, "the loop under control")
     return status, joints, diagnostics
@@ -107,7 +124,7 @@ def damaged_names(draw):
 def fit(values, names, keep_length: bool):
     """``values`` for ``names`` (cut or padded), or as they were: wrong_length is checked first."""
     values = list(values)
-    return values if keep_length else (values + [0.0] * len(names))[:len(names)]
+    return values if keep_length else (values + [0.0] * len(names))[: len(names)]
 
 
 @st.composite
@@ -198,7 +215,7 @@ def bad_trajectory(draw, position):
         actuated = {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "LElbowYaw"}  # scheme 4's
         if len(set(names)) == len(names) and actuated <= set(names):
             names.append(names[0])
-        positions = positions[:len(names)] + [0.0] * (len(names) - len(positions))
+        positions = positions[: len(names)] + [0.0] * (len(names) - len(positions))
     elif defect == "positions":
         positions = draw(bad_values(names))
     elif defect == "time":
@@ -207,24 +224,39 @@ def bad_trajectory(draw, position):
         seconds = draw(st.floats(31, 2e9))
     elif defect == "far":
         positions[0] += 3.0
-    points = [] if defect == "empty" else [JointTrajectoryPoint(
-        positions=positions, time_from_start=Duration(sec=int(math.floor(seconds)),
-                                                      nanosec=int((seconds % 1) * 1e9) % 1_000_000_000))]
+    points = (
+        []
+        if defect == "empty"
+        else [
+            JointTrajectoryPoint(
+                positions=positions,
+                time_from_start=Duration(
+                    sec=int(math.floor(seconds)), nanosec=int((seconds % 1) * 1e9) % 1_000_000_000
+                ),
+            )
+        ]
+    )
     return JointTrajectory(joint_names=names, points=points)
 
 
 # ---------------------------------------------------------------------------- tests
 def test_random_bad_messages_are_dropped_and_counted(suite):
     status, joints, diagnostics = start_realtime(suite)
-    publishers = {"joint_states": suite.probe.create_publisher(JointState, "joint_states", 100),
-                  "reference": suite.probe.create_publisher(ClosedChainState, "reference", LATCHED),
-                  "controller/commands": suite.probe.create_publisher(EffortCommand, "controller/commands", 100),
-                  "actuation_scheme": suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED),
-                  "kinematics/joint_trajectory": suite.probe.create_publisher(JointTrajectory,
-                                                                              "kinematics/joint_trajectory", 100)}
+    publishers = {
+        "joint_states": suite.probe.create_publisher(JointState, "joint_states", 100),
+        "reference": suite.probe.create_publisher(ClosedChainState, "reference", LATCHED),
+        "controller/commands": suite.probe.create_publisher(EffortCommand, "controller/commands", 100),
+        "actuation_scheme": suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED),
+        "kinematics/joint_trajectory": suite.probe.create_publisher(
+            JointTrajectory, "kinematics/joint_trajectory", 100
+        ),
+    }
     for topic, publisher in publishers.items():
-        suite.wait_for(lambda p=publisher, t=topic: p.get_subscription_count() >= len(LISTENERS[t]), 30,
-                       f"the subscribers of {topic}")
+        suite.wait_for(
+            lambda p=publisher, t=topic: p.get_subscription_count() >= len(LISTENERS[t]),
+            30,
+            f"the subscribers of {topic}",
+        )
     suite.wait_for(lambda: set(NODES) <= set(diagnostics), 30, "diagnostics of every node")
     before = {(node, topic): dropped(diagnostics, node, topic) for topic in LISTENERS for node in LISTENERS[topic]}
     sent: Counter = Counter()
@@ -234,9 +266,12 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
         st.tuples(st.just("joint_states"), bad_joint_state(lambda: now_seconds(suite), position())),
         st.tuples(st.just("reference"), bad_reference(position())),
         st.tuples(st.just("controller/commands"), bad_command(last_stamp)),
-        st.tuples(st.just("actuation_scheme"), st.builds(ActuationScheme, mask=bad_mask,
-                                                         sequence=st.integers(1000, 2**31 - 1))),
-        st.tuples(st.just("kinematics/joint_trajectory"), bad_trajectory(position())))
+        st.tuples(
+            st.just("actuation_scheme"),
+            st.builds(ActuationScheme, mask=bad_mask, sequence=st.integers(1000, 2**31 - 1)),
+        ),
+        st.tuples(st.just("kinematics/joint_trajectory"), bad_trajectory(position())),
+    )
 
     @settings(max_examples=7000, **GENERATOR)
     @given(item=messages)
@@ -250,8 +285,12 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
     assert sum(sent.values()) == 7000 and set(sent) == set(LISTENERS)
 
     def counted() -> dict:
-        return {(node, topic): dropped(diagnostics, node, topic) - before[node, topic]
-                for topic in LISTENERS for node in LISTENERS[topic]}
+        return {
+            (node, topic): dropped(diagnostics, node, topic) - before[node, topic]
+            for topic in LISTENERS
+            for node in LISTENERS[topic]
+        }
+
     expected = {(node, topic): sent[topic] for topic in LISTENERS for node in LISTENERS[topic]}
 
     def all_counted() -> bool:
@@ -259,12 +298,21 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
         # (old_command): every bad one counted, and perhaps a few more
         got = counted()
         return all(got[key] == n if key[1] != "controller/commands" else got[key] >= n for key, n in expected.items())
+
     try:
         suite.wait_for(all_counted, 60, "every bad message counted")
     except AssertionError:
         raise AssertionError(f"sent {dict(sent)}; counted {counted()}") from None
-    assert kinds(diagnostics, "controller") >= {"stale", "from_the_future", "out_of_order", "not_finite",
-                                                "wrong_length", "unknown_names", "missing_names", "duplicated_names"}
+    assert kinds(diagnostics, "controller") >= {
+        "stale",
+        "from_the_future",
+        "out_of_order",
+        "not_finite",
+        "wrong_length",
+        "unknown_names",
+        "missing_names",
+        "duplicated_names",
+    }
     assert kinds(diagnostics, "kinematics") >= {"invalid", "unplannable", "bad_scheme"}
     assert kinds(diagnostics, "sim_driver") >= {"wrong_sequence", "old_command", "not_finite", "bad_scheme"}
     for node in NODES:  # throttled: a line per kind at most every 2 s, naming its reason
@@ -289,12 +337,17 @@ def test_random_set_scheme_requests_are_answered_with_a_reason(suite):
     answers: Counter = Counter()
     requests = st.builds(
         SetScheme.Request,
-        scheme=st.one_of(st.text(max_size=16), st.integers(-3, 120).map(str), st.sampled_from(["4", "41", "83", "23"]),
-                         st.from_regex(r"[01]{5}-[01]{5}", fullmatch=True),
-                         st.lists(st.sampled_from(NAMES + ["Bogus"]), max_size=5).map(",".join)),
-        strictness=st.one_of(st.integers(-2**31, 2**31 - 1), st.integers(-1, 3)),
+        scheme=st.one_of(
+            st.text(max_size=16),
+            st.integers(-3, 120).map(str),
+            st.sampled_from(["4", "41", "83", "23"]),
+            st.from_regex(r"[01]{5}-[01]{5}", fullmatch=True),
+            st.lists(st.sampled_from(NAMES + ["Bogus"]), max_size=5).map(",".join),
+        ),
+        strictness=st.one_of(st.integers(-(2**31), 2**31 - 1), st.integers(-1, 3)),
         activate_asap=st.booleans(),
-        timeout=st.builds(Duration, sec=st.integers(-5, 0), nanosec=st.integers(0, 300_000_000)))
+        timeout=st.builds(Duration, sec=st.integers(-5, 0), nanosec=st.integers(0, 300_000_000)),
+    )
 
     @settings(max_examples=1500, **GENERATOR)
     @given(request=requests)
@@ -312,39 +365,65 @@ def test_random_set_scheme_requests_are_answered_with_a_reason(suite):
 
 
 PARAMETER_NAMES = {
-    "controller": ["kp", "kd", "rate", "stale_cycles", "reference_tolerance", "initial_scheme", "max_input_age",
-                   "grasp_nao", "use_sim_time"],
+    "controller": [
+        "kp",
+        "kd",
+        "rate",
+        "stale_cycles",
+        "reference_tolerance",
+        "initial_scheme",
+        "max_input_age",
+        "grasp_nao",
+        "use_sim_time",
+    ],
     "kinematics": ["singularity_margin", "lookahead", "demo_offsets", "max_goal_duration", "rate"],
-    "scheme_manager": ["default_strictness", "default_timeout", "singularity_margin", "auto", "auto_threshold",
-                       "census_samples"],
+    "scheme_manager": [
+        "default_strictness",
+        "default_timeout",
+        "singularity_margin",
+        "auto",
+        "auto_threshold",
+        "census_samples",
+    ],
     "sim_driver": ["stale_damping", "command_timeout", "passive_viscous_friction", "mode", "rate"],
 }
 
 values = st.one_of(
-    st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=v),
-              st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-2, 2))),
-    st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_INTEGER, integer_value=v),
-              st.integers(-2**63, 2**63 - 1)),
+    st.builds(
+        lambda v: ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=v),
+        st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-2, 2)),
+    ),
+    st.builds(
+        lambda v: ParameterValue(type=ParameterType.PARAMETER_INTEGER, integer_value=v),
+        st.integers(-(2**63), 2**63 - 1),
+    ),
     st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=v), st.text(max_size=8)),
     st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_BOOL, bool_value=v), st.booleans()),
-    st.builds(lambda v: ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=v),
-              st.lists(st.floats(allow_nan=True), max_size=12)),
-    st.just(ParameterValue(type=ParameterType.PARAMETER_NOT_SET)))
+    st.builds(
+        lambda v: ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=v),
+        st.lists(st.floats(allow_nan=True), max_size=12),
+    ),
+    st.just(ParameterValue(type=ParameterType.PARAMETER_NOT_SET)),
+)
 
 
 def test_random_parameter_changes_are_validated(suite):
     status, _, _ = start_realtime(suite)
     clients = {node: suite.probe.create_client(SetParameters, f"{node}/set_parameters") for node in PARAMETER_NAMES}
     outcomes: Counter = Counter()
-    changes = st.sampled_from(sorted(PARAMETER_NAMES)).flatmap(lambda node: st.tuples(
-        st.just(node), st.one_of(st.sampled_from(PARAMETER_NAMES[node]), st.text(min_size=1, max_size=8)), values))
+    changes = st.sampled_from(sorted(PARAMETER_NAMES)).flatmap(
+        lambda node: st.tuples(
+            st.just(node), st.one_of(st.sampled_from(PARAMETER_NAMES[node]), st.text(min_size=1, max_size=8)), values
+        )
+    )
 
     @settings(max_examples=1500, **GENERATOR)
     @given(change=changes)
     def set_parameter(change):
         node, name, value = change
-        result = suite.call(clients[node], SetParameters.Request(parameters=[Parameter(name=name, value=value)]),
-                            timeout=10).results[0]
+        result = suite.call(
+            clients[node], SetParameters.Request(parameters=[Parameter(name=name, value=value)]), timeout=10
+        ).results[0]
         outcomes[result.successful] += 1
         if not result.successful:
             assert result.reason, (node, name, value)
@@ -377,14 +456,19 @@ def test_a_flood_of_set_scheme_requests_is_answered(suite):
         futures.append(future)
         time.sleep(max(0.0, start + (k + 1) * 1e-3 - time.monotonic()))
     rate = 2000 / (time.monotonic() - start)
-    suite.wait_for(lambda: all(f.done() for f in futures), 120,
-                   lambda: f"every flooded request answered ({sum(f.done() for f in futures)} of 2000)")
+    suite.wait_for(
+        lambda: all(f.done() for f in futures),
+        120,
+        lambda: f"every flooded request answered ({sum(f.done() for f in futures)} of 2000)",
+    )
     responses = [f.result() for f in futures]
     assert rate > 500, rate
     # each answered within the timeout a client of this rate would give (10 s for 2000 queued)
     assert len(latencies) == 2000 and max(latencies) < 10.0, max(latencies)
-    print(f"flood: {rate:.0f} requests/s, latency median {sorted(latencies)[1000] * 1e3:.1f} ms, "
-          f"max {max(latencies) * 1e3:.1f} ms")
+    print(
+        f"flood: {rate:.0f} requests/s, latency median {sorted(latencies)[1000] * 1e3:.1f} ms, "
+        f"max {max(latencies) * 1e3:.1f} ms"
+    )
     assert all(r.message for r in responses)
     assert sum(r.ok for r in responses) > 0 and sum(not r.ok for r in responses) > 0
     # still in charge: a last request is answered at once

@@ -1,5 +1,6 @@
 """The CLI failures of issue 13, one test each: one line on stderr naming the argument or the
 file and what was wrong, exit 2 for bad input, never a traceback."""
+
 from __future__ import annotations
 
 import shutil
@@ -9,7 +10,7 @@ import pytest
 from nao_coop_dynamics.cli.suite_params import CONTROLLER_PARAMETERS, parse_suite_parameters, read_suite_parameters
 from nao_coop_kinematics.cli.support import UsageError
 
-from .cli_fixtures import Q, REPO, SAMPLE_BAG, failure_lines, make_fixtures, run_cli
+from .cli_fixtures import REPO, SAMPLE_BAG, Q, failure_lines, make_fixtures, run_cli
 
 
 @pytest.fixture(scope="module")
@@ -26,26 +27,32 @@ def bad_input(argv, *fragments):
     return lines[0]
 
 
-@pytest.mark.parametrize("argv", [
-    ["schemes", "--seed", "-1"],
-    ["study", "--seed", "-3", "--out", "x"],
-    ["trajectory", "--scheme", "41", "--seed", "-1"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["schemes", "--seed", "-1"],
+        ["study", "--seed", "-3", "--out", "x"],
+        ["trajectory", "--scheme", "41", "--seed", "-1"],
+    ],
+)
 def test_a_negative_seed_is_bad_input(argv):
     bad_input(argv, "--seed", "outside [0, 4294967295]")
 
 
-@pytest.mark.parametrize("argv, fragment", [
-    (["analyze", "--scheme", "41", "--q", *Q[:9], "1e300"], "--q"),
-    (["analyze", "--scheme", "41", "--q", *Q, "--grasp", *Q[:9], "nan"], "--grasp"),
-    (["analyze", "--scheme", "41", "--q", *Q[:9], "inf"], "--q"),
-    (["draw", "--q", *Q[:9], "-1e200", "--out", "x.png"], "--q"),
-    (["trajectory", "--scheme", "41", "--seed", "1", "--t-final", "inf"], "--t-final"),
-    (["trajectory", "--scheme", "41", "--seed", "1", "--t-final", "1e300"], "--t-final"),
-    (["study", "--trajectories", "nan", "--out", "x"], "--trajectories"),
-    (["study", "--workers", "1e9", "--out", "x"], "--workers"),
-    (["schemes", "--samples", "1e9"], "--samples"),
-])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["analyze", "--scheme", "41", "--q", *Q[:9], "1e300"], "--q"),
+        (["analyze", "--scheme", "41", "--q", *Q, "--grasp", *Q[:9], "nan"], "--grasp"),
+        (["analyze", "--scheme", "41", "--q", *Q[:9], "inf"], "--q"),
+        (["draw", "--q", *Q[:9], "-1e200", "--out", "x.png"], "--q"),
+        (["trajectory", "--scheme", "41", "--seed", "1", "--t-final", "inf"], "--t-final"),
+        (["trajectory", "--scheme", "41", "--seed", "1", "--t-final", "1e300"], "--t-final"),
+        (["study", "--trajectories", "nan", "--out", "x"], "--trajectories"),
+        (["study", "--workers", "1e9", "--out", "x"], "--workers"),
+        (["schemes", "--samples", "1e9"], "--samples"),
+    ],
+)
 def test_non_finite_and_absurd_numbers_stop_at_the_parser(argv, fragment):
     bad_input(argv, fragment)
 
@@ -61,21 +68,24 @@ def test_draw_refuses_an_unknown_picture_format_and_a_directory(tmp_path):
     assert list(tmp_path.iterdir()) == [] and not tmp_path.with_suffix(".png").exists()
 
 
-@pytest.mark.parametrize("name, fragment", [
-    ("params_robot", "not a ROS 2 parameters file"),
-    ("params_text", "not a ROS 2 parameters file"),
-    ("params_list", "not a ROS 2 parameters file"),
-    ("params_no_ros_parameters", "ros__parameters"),
-    ("params_negative_kp", "kp: -1 is outside [0, 100000]"),
-    ("params_string_kd", "kd: expected a number, got 'fast'"),
-    ("params_nan_mass", "object_mass"),
-    ("params_short_grasp", "grasp_nao: expected 10 values, got 8"),
-    ("params_grasp_strings", "grasp_nao: expected a number"),
-    ("params_int_scheme", "initial_scheme: expected a string"),
-    ("params_unknown_scheme", "initial_scheme"),
-    ("params_huge_sides", "object_sides: 1e+300 is outside [0, 1]"),
-    ("config_binary", "not a text file"),
-])
+@pytest.mark.parametrize(
+    "name, fragment",
+    [
+        ("params_robot", "not a ROS 2 parameters file"),
+        ("params_text", "not a ROS 2 parameters file"),
+        ("params_list", "not a ROS 2 parameters file"),
+        ("params_no_ros_parameters", "ros__parameters"),
+        ("params_negative_kp", "kp: -1 is outside [0, 100000]"),
+        ("params_string_kd", "kd: expected a number, got 'fast'"),
+        ("params_nan_mass", "object_mass"),
+        ("params_short_grasp", "grasp_nao: expected 10 values, got 8"),
+        ("params_grasp_strings", "grasp_nao: expected a number"),
+        ("params_int_scheme", "initial_scheme: expected a string"),
+        ("params_unknown_scheme", "initial_scheme"),
+        ("params_huge_sides", "object_sides: 1e+300 is outside [0, 1]"),
+        ("config_binary", "not a text file"),
+    ],
+)
 def test_recompute_checks_its_parameters_file(files, name, fragment):
     line = bad_input(["bag", "recompute", SAMPLE_BAG, "--params-file", files[name]], fragment)
     assert str(files[name]) in line
@@ -103,11 +113,20 @@ def test_a_tolerance_that_is_not_a_number_fails(value):
     bad_input(["bag", "recompute", SAMPLE_BAG, "--tolerance", value], "--tolerance")
 
 
-@pytest.mark.parametrize("name, fragment", [
-    ("config_truncated", ""), ("config_not_yaml", "not valid YAML"), ("config_list", ""), ("config_empty", ""),
-    ("config_wrong_types", ""), ("config_nan_gravity", ""), ("config_scalar_for_mapping", ""),
-    ("config_binary", "not a text file"), ("a_file", ""),
-])
+@pytest.mark.parametrize(
+    "name, fragment",
+    [
+        ("config_truncated", ""),
+        ("config_not_yaml", "not valid YAML"),
+        ("config_list", ""),
+        ("config_empty", ""),
+        ("config_wrong_types", ""),
+        ("config_nan_gravity", ""),
+        ("config_scalar_for_mapping", ""),
+        ("config_binary", "not a text file"),
+        ("a_file", ""),
+    ],
+)
 @pytest.mark.parametrize("command", [["summary"], ["analyze", "--scheme", "41", "--q", *Q], ["singularities"]])
 def test_a_bad_robot_config_is_named(files, name, fragment, command):
     line = bad_input(["--config", files[name], *command], fragment)
@@ -125,8 +144,20 @@ def test_a_bad_study_config_is_named(files, name):
     assert str(files[name]) in line
 
 
-@pytest.mark.parametrize("kind", ["bag_cut", "bag_cut_with_metadata", "bag_head_only", "bag_garbage",
-                                  "bag_bad_metadata", "bag_empty", "bag_two_mcaps", "a_file", "missing"])
+@pytest.mark.parametrize(
+    "kind",
+    [
+        "bag_cut",
+        "bag_cut_with_metadata",
+        "bag_head_only",
+        "bag_garbage",
+        "bag_bad_metadata",
+        "bag_empty",
+        "bag_two_mcaps",
+        "a_file",
+        "missing",
+    ],
+)
 @pytest.mark.parametrize("action", ["verify", "info", "recompute"])
 def test_a_truncated_or_garbage_bag_is_bad_input(files, tmp_path, kind, action):
     bag = tmp_path / "missing" if kind == "missing" else files[kind]
@@ -134,8 +165,17 @@ def test_a_truncated_or_garbage_bag_is_bad_input(files, tmp_path, kind, action):
     assert str(bag) in line
 
 
-@pytest.mark.parametrize("kind, code", [("bag_cut", 0), ("bag_cut_with_metadata", 0), ("bag_bad_metadata", 0),
-                                        ("bag_head_only", 2), ("bag_garbage", 2), ("bag_empty", 2)])
+@pytest.mark.parametrize(
+    "kind, code",
+    [
+        ("bag_cut", 0),
+        ("bag_cut_with_metadata", 0),
+        ("bag_bad_metadata", 0),
+        ("bag_head_only", 2),
+        ("bag_garbage", 2),
+        ("bag_empty", 2),
+    ],
+)
 def test_repair_rebuilds_a_cut_bag_and_refuses_garbage(files, tmp_path, kind, code):
     bag = shutil.copytree(files[kind], tmp_path / kind)
     result, out, err = run_cli(["bag", "repair", str(bag)])

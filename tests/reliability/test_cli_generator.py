@@ -11,6 +11,7 @@ knows what it must give: 2 when it holds a bad value the command reads, 0 when a
 Valid cases are kept cheap: tiny --samples, no study or trajectory that would start its work,
 no demo that would start the node suite (a guard makes sure).
 """
+
 from __future__ import annotations
 
 import os
@@ -23,7 +24,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from .cli_fixtures import Q, REPO, failure_lines, make_fixtures, run_cli
+from .cli_fixtures import REPO, Q, failure_lines, make_fixtures, run_cli
 
 EXAMPLES = int(os.environ.get("NAO_COOP_FUZZ_EXAMPLES", "2000"))
 COUNTED = {"cases": 0, "codes": {}}
@@ -69,26 +70,55 @@ def global_options(draw, files, reads_config: bool, reads_study: bool) -> tuple[
     """--config, --inertia-source, --study-config: bad on parse (missing, a directory, binary) always
     counts; bad content counts only for a command that reads the file."""
     argv, bad = [], False
-    pick = (lambda options: draw(st.sampled_from([o for o in options if o is None or o[0] == "good"]))) \
-        if VALID["now"] else (lambda options: draw(st.sampled_from(options)))
-    config = pick((
-        [None, None, None, ("good", str(REPO / "config" / "nao_t14.yaml")), ("parse", "/nonexistent/robot.yaml"),
-         ("parse", str(files["bag_empty"])), ("parse", str(files["config_binary"]))]
-        + [("content", str(files[k])) for k in ("config_truncated", "config_not_yaml", "config_list", "config_empty",
-                                                "config_wrong_types", "config_nan_gravity",
-                                                "config_scalar_for_mapping", "a_file")]))
+    pick = (
+        (lambda options: draw(st.sampled_from([o for o in options if o is None or o[0] == "good"])))
+        if VALID["now"]
+        else (lambda options: draw(st.sampled_from(options)))
+    )
+    config = pick(
+        [
+            None,
+            None,
+            None,
+            ("good", str(REPO / "config" / "nao_t14.yaml")),
+            ("parse", "/nonexistent/robot.yaml"),
+            ("parse", str(files["bag_empty"])),
+            ("parse", str(files["config_binary"])),
+        ]
+        + [
+            ("content", str(files[k]))
+            for k in (
+                "config_truncated",
+                "config_not_yaml",
+                "config_list",
+                "config_empty",
+                "config_wrong_types",
+                "config_nan_gravity",
+                "config_scalar_for_mapping",
+                "a_file",
+            )
+        ]
+    )
     if config:
         argv += ["--config", config[1]]
         bad |= config[0] == "parse" or (config[0] == "content" and reads_config)
-    inertia = pick(([None, None, ("good", "nao_urdf"), ("good", "paper_literal"), ("parse", "bogus"),
-                                    ("parse", "")]))
+    inertia = pick([None, None, ("good", "nao_urdf"), ("good", "paper_literal"), ("parse", "bogus"), ("parse", "")])
     if inertia:
         argv += ["--inertia-source", inertia[1]]
         bad |= inertia[0] == "parse"
-    study = pick(([None, None, None, ("good", str(REPO / "config" / "study.yaml")),
-                                  ("parse", "/nonexistent/study.yaml"), ("parse", str(files["config_binary"])),
-                                  ("content", str(files["study_wrong_types"])),
-                                  ("content", str(files["config_truncated"])), ("content", str(files["a_file"]))]))
+    study = pick(
+        [
+            None,
+            None,
+            None,
+            ("good", str(REPO / "config" / "study.yaml")),
+            ("parse", "/nonexistent/study.yaml"),
+            ("parse", str(files["config_binary"])),
+            ("content", str(files["study_wrong_types"])),
+            ("content", str(files["config_truncated"])),
+            ("content", str(files["a_file"])),
+        ]
+    )
     if study:
         argv += ["--study-config", study[1]]
         bad |= study[0] == "parse" or (study[0] == "content" and reads_study)
@@ -96,17 +126,43 @@ def global_options(draw, files, reads_config: bool, reads_study: bool) -> tuple[
 
 
 ANGLES_GOOD = [Q, ["0"] * 10, ["3", "-3", "2", "1", "0", "0.5", "2", "-1", "-2", "1"], ["-99.5"] + ["0"] * 9]
-ANGLES_BAD = [Q[:9], Q + ["0"], ["1"], Q[:9] + ["x"], Q[:9] + ["nan"], Q[:9] + ["inf"], Q[:9] + ["1e300"],
-              Q[:9] + ["101"], Q[:9] + [""]]
+ANGLES_BAD = [
+    Q[:9],
+    Q + ["0"],
+    ["1"],
+    Q[:9] + ["x"],
+    Q[:9] + ["nan"],
+    Q[:9] + ["inf"],
+    Q[:9] + ["1e300"],
+    Q[:9] + ["101"],
+    Q[:9] + [""],
+]
 SCHEMES_GOOD = ["41", "4", "10100-10001", "RShoulderPitch,RElbowYaw,LShoulderRoll,LWristYaw", "1"]
-SCHEMES_BAD = ["1111-00000", "11111-00000", "999", "0", "-4", "", "nope", "RShoulderPitch,Nope,LElbowYaw,LWristYaw",
-               "41.5", "nan"]
+SCHEMES_BAD = [
+    "1111-00000",
+    "11111-00000",
+    "999",
+    "0",
+    "-4",
+    "",
+    "nope",
+    "RShoulderPitch,Nope,LElbowYaw,LWristYaw",
+    "41.5",
+    "nan",
+]
 
 
 def pictures(files, tmp: pathlib.Path) -> tuple[list, list]:
     good = [str(tmp / "arms.png"), str(tmp / "arms.svg")]
-    bad = [str(tmp / "arms.bmp"), str(tmp / "arms"), str(tmp), str(files["a_file"] / "x.png"),
-           str(tmp / "missing" / "x.png"), "/proc/nao_coop.png", ""]
+    bad = [
+        str(tmp / "arms.bmp"),
+        str(tmp / "arms"),
+        str(tmp),
+        str(files["a_file"] / "x.png"),
+        str(tmp / "missing" / "x.png"),
+        "/proc/nao_coop.png",
+        "",
+    ]
     return good, bad
 
 
@@ -127,8 +183,10 @@ def schemes_case(draw, files, tmp):
         case.argv.append("--distinct")
     case.add("--format", draw(slot(["table", "json", "csv"], ["yaml", ""])))
     # never omitted: the default (100 samples) is too slow for thousands of cases
-    case.add("--samples", draw(slot(["1", "2"], NOT_NUMBERS + ["0", "-1", "100001", "1e9", "2.5", "99999999999"],
-                                    omit=False)))
+    case.add(
+        "--samples",
+        draw(slot(["1", "2"], NOT_NUMBERS + ["0", "-1", "100001", "1e9", "2.5", "99999999999"], omit=False)),
+    )
     case.add("--seed", draw(slot(["0", "7", "4294967295"], NOT_NUMBERS + ["-1", "4294967296", "1.5", "-99999"])))
     return case, {"config": True}
 
@@ -196,8 +254,9 @@ def study_case(draw, files, tmp):
         good, bad = NUMBER_OPTIONS[name]
         case.add(name, draw(slot(good, bad)))
     case.add("--schemes", draw(slot(["admissible", "paper64", "all"], ["some", ""])))
-    out = draw(slot([str(tmp / "study")], [str(files["a_file"]), str(files["a_file"] / "sub"), "/proc/nao_coop/x"],
-                    omit=False))
+    out = draw(
+        slot([str(tmp / "study")], [str(files["a_file"]), str(files["a_file"] / "sub"), "/proc/nao_coop/x"], omit=False)
+    )
     case.add("--out", out)
     return case, {"config": True, "study": True, "must_fail": "--out"}
 
@@ -228,19 +287,45 @@ def demo_case(draw, files, tmp):
     if draw(st.booleans()):
         case.argv.append("--lockstep")
     used = files["bag_small"]  # exists and is not empty
-    case.add("--out", draw(slot([], [str(used), str(files["a_file"]), str(files["a_file"] / "bag"),
-                                     "/proc/nao_coop/bag", ""], omit=False)))
+    case.add(
+        "--out",
+        draw(
+            slot(
+                [],
+                [str(used), str(files["a_file"]), str(files["a_file"] / "bag"), "/proc/nao_coop/bag", ""],
+                omit=False,
+            )
+        ),
+    )
     case.add("--frequency", draw(slot([], ["10"])))
     return case, {}
 
 
 BAG_EXPECTED = {  # bag fixture: (exit code of verify/info/recompute, of repair)
-    "bag_small": (0, 0), "bag_cut": (2, 0), "bag_cut_with_metadata": (2, 0), "bag_head_only": (2, 2),
-    "bag_garbage": (2, 2), "bag_bad_metadata": (2, 0), "bag_empty": (2, 2), "bag_two_mcaps": (2, 2),
+    "bag_small": (0, 0),
+    "bag_cut": (2, 0),
+    "bag_cut_with_metadata": (2, 0),
+    "bag_head_only": (2, 2),
+    "bag_garbage": (2, 2),
+    "bag_bad_metadata": (2, 0),
+    "bag_empty": (2, 2),
+    "bag_two_mcaps": (2, 2),
 }
-PARAMS_BAD = ["params_robot", "params_text", "params_list", "params_no_ros_parameters", "params_negative_kp",
-              "params_string_kd", "params_nan_mass", "params_short_grasp", "params_grasp_strings",
-              "params_int_scheme", "params_unknown_scheme", "params_huge_sides", "config_binary"]
+PARAMS_BAD = [
+    "params_robot",
+    "params_text",
+    "params_list",
+    "params_no_ros_parameters",
+    "params_negative_kp",
+    "params_string_kd",
+    "params_nan_mass",
+    "params_short_grasp",
+    "params_grasp_strings",
+    "params_int_scheme",
+    "params_unknown_scheme",
+    "params_huge_sides",
+    "config_binary",
+]
 
 
 @st.composite
@@ -250,8 +335,12 @@ def bag_case(draw, files, tmp):
     action = draw(st.sampled_from(["verify", "info", "recompute", "repair"] + ([] if valid else ["fix", ""])))
     case.argv += ["bag", action]
     case.bad |= action in ("fix", "")
-    kind = draw(st.sampled_from([k for k, codes in BAG_EXPECTED.items() if not valid or codes[action == "repair"] == 0]
-                                + ([] if valid else ["missing", "a_file", "none"])))
+    kind = draw(
+        st.sampled_from(
+            [k for k, codes in BAG_EXPECTED.items() if not valid or codes[action == "repair"] == 0]
+            + ([] if valid else ["missing", "a_file", "none"])
+        )
+    )
     if kind == "none":
         case.bad = True
     elif kind in ("missing", "a_file"):
@@ -264,9 +353,17 @@ def bag_case(draw, files, tmp):
         case.argv.append(str(bag))
         expected = BAG_EXPECTED[kind][action == "repair"]
         case.bad |= expected == 2
-    params = draw(st.sampled_from([None, None, ("good", str(REPO / "config" / "suite.yaml"))] + ([] if valid else [
-        ("parse", "/nonexistent.yaml"), ("parse", str(files["bag_empty"]))]
-        + [("content", str(files[k])) for k in PARAMS_BAD])))
+    params = draw(
+        st.sampled_from(
+            [None, None, ("good", str(REPO / "config" / "suite.yaml"))]
+            + (
+                []
+                if valid
+                else [("parse", "/nonexistent.yaml"), ("parse", str(files["bag_empty"]))]
+                + [("content", str(files[k])) for k in PARAMS_BAD]
+            )
+        )
+    )
     if params:
         case.argv += ["--params-file", params[1]]
         case.bad |= params[0] == "parse" or (params[0] == "content" and action == "recompute")
@@ -281,17 +378,48 @@ def junk_case(draw, files, tmp):
     if VALID["now"]:
         case.argv += draw(st.sampled_from([["--help"], ["-h"], ["schemes", "--help"], ["bag", "-h"], ["study", "-h"]]))
         return case, {"help": True}
-    words = draw(st.lists(st.sampled_from(["", "x", "--", "-", "--nope", "-q", "help", "schemes2", "--format",
-                                           "json", "\x00", "-h", "--help", "analyse", "bag"]), max_size=4))
+    words = draw(
+        st.lists(
+            st.sampled_from(
+                [
+                    "",
+                    "x",
+                    "--",
+                    "-",
+                    "--nope",
+                    "-q",
+                    "help",
+                    "schemes2",
+                    "--format",
+                    "json",
+                    "\x00",
+                    "-h",
+                    "--help",
+                    "analyse",
+                    "bag",
+                ]
+            ),
+            max_size=4,
+        )
+    )
     case.argv += words
     helps = any(w in ("-h", "--help") for w in words)
     case.bad = not helps
     return case, {"help": helps}
 
 
-COMMANDS = {"summary": summary_case, "schemes": schemes_case, "analyze": None, "draw": None,
-            "singularities": singularities_case, "study": study_case, "trajectory": trajectory_case,
-            "demo": demo_case, "bag": bag_case, "junk": junk_case}
+COMMANDS = {
+    "summary": summary_case,
+    "schemes": schemes_case,
+    "analyze": None,
+    "draw": None,
+    "singularities": singularities_case,
+    "study": study_case,
+    "trajectory": trajectory_case,
+    "demo": demo_case,
+    "bag": bag_case,
+    "junk": junk_case,
+}
 
 
 @st.composite
@@ -308,8 +436,10 @@ def cases(draw, files, tmp):
         case.argv[:0] = argv
         case.bad |= bad
     if reads.get("must_fail") and not case.bad:  # study, trajectory: a good case would start the work
-        case.argv += [reads["must_fail"], SCHEMES_BAD[0] if reads["must_fail"] == "--scheme"
-                      else str(files["a_file"] / "sub")]
+        case.argv += [
+            reads["must_fail"],
+            SCHEMES_BAD[0] if reads["must_fail"] == "--scheme" else str(files["a_file"] / "sub"),
+        ]
         case.bad = True
     closed_pipe = draw(st.sampled_from([False, False, False, True]))
     return name, case, reads.get("help", False), closed_pipe
@@ -361,8 +491,13 @@ def check(name: str, case: Case, helps: bool, closed_pipe: bool) -> int:
 
 
 def test_generated_command_lines(files, work):
-    @settings(max_examples=EXAMPLES, deadline=None, derandomize=False, database=None,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])
+    @settings(
+        max_examples=EXAMPLES,
+        deadline=None,
+        derandomize=False,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
+    )
     @given(data=st.data())
     def property_(data):
         tmp = pathlib.Path(tempfile.mkdtemp(dir=work))
@@ -384,28 +519,40 @@ def test_generated_command_lines(files, work):
 
 # ---------------------------------------------------------------- pipes and the environment, in processes
 def shell(command: str, **env) -> subprocess.CompletedProcess:
-    return subprocess.run(["bash", "-o", "pipefail", "-c", command], capture_output=True, text=True, cwd=REPO,
-                          env={**os.environ, **env}, timeout=300)
+    return subprocess.run(
+        ["bash", "-o", "pipefail", "-c", command],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        env={**os.environ, **env},
+        timeout=300,
+    )
 
 
-@pytest.mark.parametrize("command", [
-    "nao-coop schemes --format json --samples 3 | head -1",
-    "nao-coop schemes --distinct --samples 3 | head -c 10",
-    "nao-coop trajectory --scheme 41 --seed 3 --samples 50 --format json | head -c 1500",
-    "nao-coop summary --format json | head -2",
-])
+@pytest.mark.parametrize(
+    "command",
+    [
+        "nao-coop schemes --format json --samples 3 | head -1",
+        "nao-coop schemes --distinct --samples 3 | head -c 10",
+        "nao-coop trajectory --scheme 41 --seed 3 --samples 50 --format json | head -c 1500",
+        "nao-coop summary --format json | head -2",
+    ],
+)
 def test_a_closed_pipe_is_quiet(command):
     result = shell(command)
     assert result.returncode in (0, 141), result
     assert result.stderr == "", result.stderr
 
 
-@pytest.mark.parametrize("command, code, fragment", [
-    ("nao-coop summary > /dev/full", 1, "No space left on device"),
-    ("nao-coop summary >&-", 1, "nao-coop: "),
-    ("NAO_COOP_CONFIG=/nonexistent nao-coop summary", 2, "/nonexistent/nao_t14.yaml"),
-    ("nao-coop study --trajectories 1 --out /proc/nao_coop_study", 2, "cannot write to /proc/nao_coop_study"),
-])
+@pytest.mark.parametrize(
+    "command, code, fragment",
+    [
+        ("nao-coop summary > /dev/full", 1, "No space left on device"),
+        ("nao-coop summary >&-", 1, "nao-coop: "),
+        ("NAO_COOP_CONFIG=/nonexistent nao-coop summary", 2, "/nonexistent/nao_t14.yaml"),
+        ("nao-coop study --trajectories 1 --out /proc/nao_coop_study", 2, "cannot write to /proc/nao_coop_study"),
+    ],
+)
 def test_environment_failures_are_one_line(command, code, fragment):
     result = shell(command)
     assert result.returncode == code, result

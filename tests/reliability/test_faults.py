@@ -1,6 +1,7 @@
 """Faults injected into the running suite (issue 6): a controller killed with SIGKILL, a
 recorder whose disk fills up. (The killed driver is in tests/ros/test_suite.py, the killed
 recorder and SIGINT in tests/ros/test_bags.py.)"""
+
 from __future__ import annotations
 
 import resource
@@ -29,8 +30,11 @@ def test_a_killed_controller_leaves_the_arms_damped_at_rest(suite):
     suite.wait_for(lambda: sum(not s.stale_input for s in status) > 100, 90, "the loop under control")
     suite.stop("controller", signal.SIGKILL)
     killed = stamp(joints[-1])
-    suite.wait_for(lambda: "no command from the controller: zero torque with joint damping" in suite.log("sim_driver"),
-                   30, "the driver saying so")
+    suite.wait_for(
+        lambda: "no command from the controller: zero torque with joint damping" in suite.log("sim_driver"),
+        30,
+        "the driver saying so",
+    )
     suite.wait_for(lambda: stamp(joints[-1]) > killed + 4.0, 60, "4 s without a controller")
     after = [m for m in joints if stamp(m) > killed]
     velocity = np.array([m.velocity for m in after])
@@ -43,10 +47,12 @@ def test_a_killed_controller_leaves_the_arms_damped_at_rest(suite):
     assert np.abs(effort + damping * velocity[10:]).max() < 1e-9
     # it runs down, not away: the last second moves no faster than the first after the kill
     rate = 1.0 / np.median(np.diff([stamp(m) for m in after]))
-    first, last = np.abs(velocity[: int(rate)]).max(), np.abs(velocity[-int(rate):]).max()
+    first, last = np.abs(velocity[: int(rate)]).max(), np.abs(velocity[-int(rate) :]).max()
     assert last <= first + 0.5, (first, last)
-    print(f"killed controller: sag {np.abs(position - position[0]).max():.3f} rad, "
-          f"max speed {np.abs(velocity).max():.3f} rad/s (first s {first:.3f}, last s {last:.3f})")
+    print(
+        f"killed controller: sag {np.abs(position - position[0]).max():.3f} rad, "
+        f"max speed {np.abs(velocity).max():.3f} rad/s (first s {first:.3f}, last s {last:.3f})"
+    )
 
 
 def test_a_full_disk_stops_the_recording_with_a_clear_error_and_the_loop_goes_on(suite, tmp_path):
@@ -60,8 +66,9 @@ def test_a_full_disk_stops_the_recording_with_a_clear_error_and_the_loop_goes_on
 
     bag = tmp_path / "full"
     joints = suite.record(JointState, "joint_states", 5000)
-    suite.start("nao_coop_dynamics", "recorder", f"output:={bag}", "flush_period:=0.1", params_file=False,
-                preexec=small_disk)
+    suite.start(
+        "nao_coop_dynamics", "recorder", f"output:={bag}", "flush_period:=0.1", params_file=False, preexec=small_disk
+    )
     suite.wait_for_nodes("recorder")
     suite.start("nao_coop_kinematics", "kinematics")
     suite.start("nao_coop_dynamics", "controller")

@@ -1,5 +1,6 @@
 """Off the happy path: the loop recovers by itself from wherever the arms were left, and a
 BEST_EFFORT switch never goes into a singularity (issue 13)."""
+
 from __future__ import annotations
 
 import signal
@@ -32,8 +33,17 @@ def demo_path():
     dynamics = ClosedLoopDynamics(MODEL)
     initial = TABLE.parse("4")
     offsets = np.array([0.2, 0.1, 0.1, 0.1]) * CONFIG.nao_sign[initial.actuated]
-    path = plan_path(dynamics.chain, initial, Q_GRASP, Q_GRASP[initial.actuated] + offsets, 1.5, 0.01,
-                     CONFIG.lower_mdh, CONFIG.upper_mdh, 1e-2)
+    path = plan_path(
+        dynamics.chain,
+        initial,
+        Q_GRASP,
+        Q_GRASP[initial.actuated] + offsets,
+        1.5,
+        0.01,
+        CONFIG.lower_mdh,
+        CONFIG.upper_mdh,
+        1e-2,
+    )
     return dynamics, path
 
 
@@ -57,8 +67,9 @@ def saturating_scheme():
 def start_lockstep(suite):
     status = suite.record(ControllerStatus, "controller/status", 20000)
     suite.record(JointState, "joint_states", 10)  # the lock-step driver waits for every listener, this probe too
-    applied = suite.record(ActuationScheme, "sim_driver/applied_scheme",
-                           QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    applied = suite.record(
+        ActuationScheme, "sim_driver/applied_scheme", QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    )
     suite.lockstep("kinematics", "controller", "scheme_manager", node_args=LONG_DEMO)
     suite.wait_for(lambda: sum(not s.stale_input for s in status) > 30, 90, "the loop under control")
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")

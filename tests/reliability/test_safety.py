@@ -1,6 +1,7 @@
 """Physical safety (issue 6): a goal through a singularity of the active scheme is refused,
 or, in automatic mode, crossed under a scheme regular along it; torques never exceed the
 peak torque; a closure failure holds the last safe state."""
+
 from __future__ import annotations
 
 import time
@@ -20,7 +21,6 @@ from nao_coop_dynamics.suite import grasped_suite_model, load_suite
 from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.reference import PlanningError, plan_path
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, KinematicsStatus
-
 
 GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml
 CONFIG, TABLE = load_suite()
@@ -46,22 +46,32 @@ def singular_goal_nao() -> list[float]:
 
 
 def run_goal(suite, auto: bool):
-    applied = suite.record(ActuationScheme, "sim_driver/applied_scheme",
-                           QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL))  # the initial one too
+    applied = suite.record(
+        ActuationScheme, "sim_driver/applied_scheme", QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    )  # the initial one too
     reference = suite.record(ClosedChainState, "reference", 2000)
     joints = suite.record(JointState, "joint_states", 200)
     # lock-step: deterministic (in real time a late command on this shared machine may leave
     # the free chain damped for a moment, from which a scheme near its torque limits may not
     # recover: that is the driver's and the scheme's business, not what is tested here)
     common = ("initial_scheme:=10101-00010",)
-    suite.lockstep("kinematics", "controller", "scheme_manager",
-                   node_args=(*common, "demo_moves:=0", f"auto_scheme:={str(auto).lower()}"), driver_args=common)
+    suite.lockstep(
+        "kinematics",
+        "controller",
+        "scheme_manager",
+        node_args=(*common, "demo_moves:=0", f"auto_scheme:={str(auto).lower()}"),
+        driver_args=common,
+    )
     suite.wait_for(lambda: len({m.header.stamp.nanosec for m in joints}) > 50, 90, "the loop running")
     publisher = suite.probe.create_publisher(JointTrajectory, "kinematics/joint_trajectory", 10)
     suite.wait_for(lambda: publisher.get_subscription_count() > 0, 30, "the kinematics node's subscription")
     goal = singular_goal_nao()
-    publisher.publish(JointTrajectory(joint_names=CONFIG.joint_names, points=[
-        JointTrajectoryPoint(positions=goal, time_from_start=Duration(sec=1))]))
+    publisher.publish(
+        JointTrajectory(
+            joint_names=CONFIG.joint_names,
+            points=[JointTrajectoryPoint(positions=goal, time_from_start=Duration(sec=1))],
+        )
+    )
     return applied, reference, joints, goal
 
 
@@ -85,26 +95,45 @@ def test_automatic_mode_crosses_it_under_a_regular_scheme(suite):
     scheme = TABLE.parse(new[-1].mask)
     # the goal is reached; every reference sample of the move keeps the margin of the new scheme
     status = suite.record(ControllerStatus, "controller/status", 2000)
-    suite.wait_for(lambda: np.abs(np.array(joints[-1].position) - goal).max() < 0.02, 60, lambda: (
-        f"the goal reached: off by {np.round(np.array(joints[-1].position) - goal, 3).tolist()}; tracking error max "
-        f"{max((m.tracking_error for m in status), default=0):.3g}, saturated "
-        f"{sorted({j for m in status for j in m.saturated_joints})}, stale {sum(m.stale_input for m in status)}"))
+    suite.wait_for(
+        lambda: np.abs(np.array(joints[-1].position) - goal).max() < 0.02,
+        60,
+        lambda: (
+            f"the goal reached: off by {np.round(np.array(joints[-1].position) - goal, 3).tolist()}; "
+            f"tracking error max "
+            f"{max((m.tracking_error for m in status), default=0):.3g}, saturated "
+            f"{sorted({j for m in status for j in m.saturated_joints})}, stale {sum(m.stale_input for m in status)}"
+        ),
+    )
     moving = [r for r in reference if r.scheme_sequence == new[-1].sequence and max(map(abs, r.velocity)) > 1e-6]
     assert moving and min(r.min_singular_value for r in moving) >= 1e-2, scheme
     assert "refused" not in log
 
 
 @settings(max_examples=300, deadline=None)
-@given(error=st.lists(st.floats(-0.5, 0.5), min_size=10, max_size=10),
-       rate=st.lists(st.floats(-20, 20), min_size=10, max_size=10), gain=st.floats(0, 1e5))
+@given(
+    error=st.lists(st.floats(-0.5, 0.5), min_size=10, max_size=10),
+    rate=st.lists(st.floats(-20, 20), min_size=10, max_size=10),
+    gain=st.floats(0, 1e5),
+)
 def test_the_commanded_torque_never_exceeds_the_peak_torque(error, rate, gain):
     """Whatever the tracking error, rates and gains, the command is within the peak torque
     (or zero when singular), and saturation is reported where it clamps."""
     dynamics = ClosedLoopDynamics(MODEL)
     scheme = TABLE.parse("4")
     q_ref = Q_GRASP
-    out = computed_torque(dynamics, scheme, Q_GRASP, np.zeros(10), q_ref + np.array(error), np.array(rate),
-                          np.zeros(10), gain, gain / 10, CONFIG.peak_torque)
+    out = computed_torque(
+        dynamics,
+        scheme,
+        Q_GRASP,
+        np.zeros(10),
+        q_ref + np.array(error),
+        np.array(rate),
+        np.zeros(10),
+        gain,
+        gain / 10,
+        CONFIG.peak_torque,
+    )
     assert np.all(np.abs(out.tau) <= CONFIG.peak_torque + 1e-12)
     assert np.all(out.tau[scheme.dependent] == 0.0)
     if out.saturated.any():

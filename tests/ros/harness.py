@@ -3,16 +3,16 @@
 Each test gets its own ROS_DOMAIN_ID (on this machine only), waits on the ROS graph rather than
 sleeping, and stops the processes with SIGINT, keeping their logs for the assertions.
 """
+
 from __future__ import annotations
 
 import os
 import pathlib
 import signal
 import subprocess
-import time
-from typing import Callable
-
 import threading
+import time
+from collections.abc import Callable
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -62,8 +62,16 @@ class Suite:
         except Exception:  # shutdown while spinning
             pass
 
-    def start(self, package: str, name: str, *ros_args: str, params_file: bool = True, label: str | None = None,
-              extra: tuple[str, ...] = (), preexec: Callable[[], None] | None = None) -> subprocess.Popen:
+    def start(
+        self,
+        package: str,
+        name: str,
+        *ros_args: str,
+        params_file: bool = True,
+        label: str | None = None,
+        extra: tuple[str, ...] = (),
+        preexec: Callable[[], None] | None = None,
+    ) -> subprocess.Popen:
         label = label or name
         log = self.tmp / f"{label}.log"
         args = [str(executable(package, name)), *extra, "--ros-args"]
@@ -83,8 +91,9 @@ class Suite:
             override_file.write_text("\n".join(lines) + "\n")
             args += ["--params-file", str(override_file)]
         args += others
-        process = subprocess.Popen(args, env=self.env, stdout=open(log, "w"), stderr=subprocess.STDOUT,
-                                   preexec_fn=preexec)
+        process = subprocess.Popen(
+            args, env=self.env, stdout=open(log, "w"), stderr=subprocess.STDOUT, preexec_fn=preexec
+        )
         self.processes[label] = (process, log)
         self.node_names[label] = name  # each executable's node is named after it
         return process
@@ -126,8 +135,10 @@ class Suite:
                 if process.poll() is not None and process.returncode not in (0, None):
                     raise AssertionError(f"{label} exited with {process.returncode}:\n{self.log(label)[-3000:]}")
         what = what() if callable(what) else what
-        raise AssertionError(f"timed out waiting for {what or predicate}\n" +
-                             "\n".join(f"--- {k}\n{self.log(k)[-1500:]}" for k in self.processes))
+        raise AssertionError(
+            f"timed out waiting for {what or predicate}\n"
+            + "\n".join(f"--- {k}\n{self.log(k)[-1500:]}" for k in self.processes)
+        )
 
     def wait_for_nodes(self, *names: str, timeout: float = 30.0) -> None:
         self.wait_for(lambda: set(names) <= set(self.probe.get_node_names()), timeout, f"nodes {names}")
@@ -148,7 +159,7 @@ class Suite:
             except subprocess.TimeoutExpired:
                 process.kill()
                 process.wait()
-                raise AssertionError(f"{label} did not stop on {sig!r}:\n{self.log(label)[-2000:]}")
+                raise AssertionError(f"{label} did not stop on {sig!r}:\n{self.log(label)[-2000:]}") from None
         return process.returncode
 
     def close(self) -> dict[str, int]:

@@ -2,6 +2,7 @@
 
 Run as a script by the test; it exits on SIGTERM/SIGINT.
 """
+
 from __future__ import annotations
 
 import sys
@@ -13,8 +14,18 @@ from rclpy.node import Node
 from nao_coop_msgs.msg import ClosedChainState
 from nao_coop_msgs.srv import SetScheme
 
-NAMES = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw",
-         "LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"]
+NAMES = [
+    "RShoulderPitch",
+    "RShoulderRoll",
+    "RElbowYaw",
+    "RElbowRoll",
+    "RWristYaw",
+    "LShoulderPitch",
+    "LShoulderRoll",
+    "LElbowYaw",
+    "LElbowRoll",
+    "LWristYaw",
+]
 
 
 class InterfacePeer(Node):

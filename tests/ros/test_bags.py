@@ -1,5 +1,6 @@
 """Bags: the committed sample verifies and recomputes; bad bags get clear errors; the
 recorder writes complete bags on SIGINT; replay plays a bag's messages."""
+
 from __future__ import annotations
 
 import pathlib
@@ -7,11 +8,11 @@ import shutil
 
 import pytest
 from mcap.writer import Writer
+from sensor_msgs.msg import JointState
 
 from nao_coop_dynamics.bags.reader import BagFormatError, verify
 from nao_coop_dynamics.cli.main import main
 from nao_coop_msgs.msg import EffortCommand
-from sensor_msgs.msg import JointState
 
 from .harness import REPO, Suite
 
@@ -22,8 +23,14 @@ def test_the_committed_bag_verifies(capsys):
     contents = verify(SAMPLE)
     assert contents.counts["/joint_states"] > 100
     assert contents.types["/controller/commands"] == "nao_coop_msgs/msg/EffortCommand"
-    assert set(contents.counts) >= {"/joint_states", "/reference", "/controller/commands", "/actuation_scheme",
-                                    "/sim_driver/applied_scheme", "/clock"}
+    assert set(contents.counts) >= {
+        "/joint_states",
+        "/reference",
+        "/controller/commands",
+        "/actuation_scheme",
+        "/sim_driver/applied_scheme",
+        "/clock",
+    }
     assert main(["bag", "verify", str(SAMPLE)]) == 0
 
 
@@ -89,8 +96,7 @@ def test_recorder_writes_a_complete_bag_on_sigint(tmp_path):
         joints = []
         suite.probe.create_subscription(JointState, "joint_states", joints.append, 100)
         suite.wait_for_nodes("recorder")
-        suite.lockstep("kinematics", "controller", "scheme_manager",
-                       driver_args=("start_subscribers:=5",))
+        suite.lockstep("kinematics", "controller", "scheme_manager", driver_args=("start_subscribers:=5",))
         steps_seen = lambda: {(m.header.stamp.sec, m.header.stamp.nanosec) for m in joints}  # noqa: E731
         suite.wait_for(lambda: len(steps_seen()) > 150, 120, "150 steps")
         for label in ("sim_driver", "kinematics", "controller", "scheme_manager"):
@@ -134,8 +140,15 @@ def test_replay_plays_the_bag(tmp_path):
         commands = []
         suite.probe.create_subscription(EffortCommand, "controller/commands", commands.append, 1000)
         expected = verify(SAMPLE).counts["/controller/commands"]
-        process = suite.start("nao_coop_dynamics", "replay", "rate:=5.0", "topics:=['/controller/commands']", "wait_for_subscribers:=1",
-                              params_file=False, extra=(str(SAMPLE),))
+        process = suite.start(
+            "nao_coop_dynamics",
+            "replay",
+            "rate:=5.0",
+            "topics:=['/controller/commands']",
+            "wait_for_subscribers:=1",
+            params_file=False,
+            extra=(str(SAMPLE),),
+        )
         assert process.wait(timeout=120) == 0, suite.log("replay")
         suite.wait_for(lambda: len(commands) >= expected, 10, f"{expected} replayed commands")
         assert len(commands) == expected
@@ -152,8 +165,15 @@ def test_a_killed_recorder_loses_at_most_a_second_and_bag_repair_rebuilds_it(tmp
     try:
         suite.start("nao_coop_dynamics", "recorder", f"output:={bag}", params_file=False)
         suite.wait_for_nodes("recorder")
-        suite.start("nao_coop_dynamics", "replay", "rate:=1.0", "wait_for_subscribers:=1", "loop:=true",
-                    params_file=False, extra=(str(SAMPLE),))
+        suite.start(
+            "nao_coop_dynamics",
+            "replay",
+            "rate:=1.0",
+            "wait_for_subscribers:=1",
+            "loop:=true",
+            params_file=False,
+            extra=(str(SAMPLE),),
+        )
         mcap = bag / "killed_0.mcap"
         suite.wait_for(lambda: mcap.exists() and mcap.stat().st_size > 50_000, 60, "a recording under way")
         time.sleep(1.5)

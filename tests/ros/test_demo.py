@@ -1,4 +1,5 @@
 """``nao-coop demo`` (make demo): timed by simulated time, and stopped at once by a node that exits."""
+
 from __future__ import annotations
 
 import json
@@ -14,8 +15,14 @@ def demo(tmp_path, *args, extra_params: str | None = None) -> subprocess.Complet
         params = tmp_path / "extra.yaml"
         params.write_text(extra_params)
         env["NAO_COOP_EXTRA_PARAMS"] = str(params)
-    return subprocess.run(["nao-coop", "demo", "--out", str(tmp_path / "bag"), *args], capture_output=True,
-                          text=True, env=env, cwd=REPO, timeout=600)
+    return subprocess.run(
+        ["nao-coop", "demo", "--out", str(tmp_path / "bag"), *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=REPO,
+        timeout=600,
+    )
 
 
 def test_lockstep_demo_switches_and_stops_on_simulated_time(tmp_path):

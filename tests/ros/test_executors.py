@@ -1,5 +1,6 @@
 """The executors of ros/executors.py: the EventsExecutor runs callbacks (the wheel's untimed
 wait would starve them) and both kinds stop on shutdown."""
+
 from __future__ import annotations
 
 import threading

@@ -3,6 +3,7 @@
 Proves the rosidl build and the environment: a peer process publishes a
 ClosedChainState and serves SetScheme; this process receives and calls.
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -70,8 +71,7 @@ def test_message_and_service_cross_processes(peer, node):
 
 def test_interface_definitions():
     assert SetScheme.Request.BEST_EFFORT == 1 and SetScheme.Request.STRICT == 2
-    scheme = ActuationScheme(mask="11000-10100", actuated_joint_names=["RShoulderPitch"], paper_number=22,
-                             sequence=3)
+    scheme = ActuationScheme(mask="11000-10100", actuated_joint_names=["RShoulderPitch"], paper_number=22, sequence=3)
     assert scheme.sequence == 3
     listing = ListSchemes.Response(schemes=[SchemeInfo(mask="11110-00000", paper_number=1, admissible=True)])
     assert listing.schemes[0].paper_number == 1

@@ -7,6 +7,7 @@ start them, and every socket they own (the inodes of /proc/<pid>/fd, looked up i
 have discovered each other. The opening recipe of the docs must bind beyond loopback, which
 shows that the measurement sees such sockets.
 """
+
 from __future__ import annotations
 
 import ipaddress
@@ -40,7 +41,7 @@ while True:
 def _address(hex_address: str) -> ipaddress.IPv4Address | ipaddress.IPv6Address:
     """An address of /proc/net/{udp,tcp}[6]: 32-bit words in host (little-endian) order."""
     raw = bytes.fromhex(hex_address)
-    return ipaddress.ip_address(b"".join(raw[i:i + 4][::-1] for i in range(0, len(raw), 4)))
+    return ipaddress.ip_address(b"".join(raw[i : i + 4][::-1] for i in range(0, len(raw), 4)))
 
 
 def open_files(pid: int) -> list[str]:
@@ -64,7 +65,7 @@ def inet_sockets(pid: int) -> list[tuple[str, ipaddress.IPv4Address | ipaddress.
         One entry per socket of the process found in the IP tables of its network namespace
         (its other sockets are unix or netlink ones, local by nature).
     """
-    inodes = {target[len("socket:["):-1] for target in open_files(pid) if target.startswith("socket:[")}
+    inodes = {target[len("socket:[") : -1] for target in open_files(pid) if target.startswith("socket:[")}
     found = []
     for table in INET_TABLES:
         lines = pathlib.Path(f"/proc/{pid}/net/{table}").read_text().splitlines()[1:]
@@ -95,8 +96,14 @@ class SetupBashProcesses:
         log = self.tmp / f"{label}.log"
         script = 'source setup.bash >/dev/null && exec "$@"'
         with open(log, "w") as out:  # the child keeps its own copy of the descriptor
-            process = subprocess.Popen(["bash", "-c", script, "bash", *command], cwd=REPO, env=self.env,
-                                       stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+            process = subprocess.Popen(
+                ["bash", "-c", script, "bash", *command],
+                cwd=REPO,
+                env=self.env,
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+            )
         self.processes[label] = (process, log)
         return process
 
@@ -179,8 +186,9 @@ def test_the_documented_opening_binds_beyond_loopback(tmp_path, processes):
     """NAO_COOP_DDS_PROFILE=none with ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET: Fast DDS's defaults,
     every interface (the same measurement that finds nothing beyond loopback by default)."""
     domain = _domain() % 101 + 1
-    run = SetupBashProcesses(tmp_path, _clean_env(domain, NAO_COOP_DDS_PROFILE="none",
-                                                  ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET"))
+    run = SetupBashProcesses(
+        tmp_path, _clean_env(domain, NAO_COOP_DDS_PROFILE="none", ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET")
+    )
     processes.append(run)
     driver = run.node("nao_coop_dynamics", "sim_driver")
     run.wait_for_log("sim_driver", "sim_driver: ")

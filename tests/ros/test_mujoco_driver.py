@@ -1,6 +1,7 @@
 """The simulated driver on MuJoCo (engine: mujoco), through the running suite in lock-step:
 the same topics and switch protocol as the exact engine, tracking within the bounds the
 in-process runs measured (tests/dynamics/test_mujoco_plant.py: 28 mrad rms, 38 mrad max)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,8 +19,9 @@ def seconds(stamp) -> float:
 def test_the_suite_tracks_and_switches_on_mujoco(suite):
     status = suite.record(ControllerStatus, "controller/status", 20000)
     joints = suite.record(JointState, "joint_states", 20000)
-    applied = suite.record(ActuationScheme, "sim_driver/applied_scheme",
-                           QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    applied = suite.record(
+        ActuationScheme, "sim_driver/applied_scheme", QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    )
     suite.lockstep("kinematics", "controller", "scheme_manager", driver_args=("engine:=mujoco",))
     suite.wait_for(lambda: sum(not s.stale_input for s in status) > 100, 120, "1 s under control")
     assert "mujoco engine" in suite.log("sim_driver")

@@ -1,4 +1,5 @@
 """The scene node on the graph: robot_description for late joiners, markers from the inputs."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -37,8 +38,12 @@ def test_scene_node_publishes_description_and_markers(suite, config):
 
     def showing_the_state():
         joints_pub.publish(state)
-        return any(m.markers[0].header.stamp.sec == 42 and any(k.ns == JOINTS for k in m.markers)
-                   and any(mask in k.text for k in m.markers) for m in scenes)
+        return any(
+            m.markers[0].header.stamp.sec == 42
+            and any(k.ns == JOINTS for k in m.markers)
+            and any(mask in k.text for k in m.markers)
+            for m in scenes
+        )
 
     suite.wait_for(showing_the_state, 30, "markers of the published state")
     latest = [m for m in scenes if any(mask in k.text for k in m.markers) and m.markers[0].header.stamp.sec == 42][-1]
@@ -61,14 +66,26 @@ def test_a_recorded_bag_holds_the_scene_and_the_description(suite, config, tmp_p
     from .harness import REPO
 
     bag = tmp_path / "with_scene"
-    suite.start("nao_coop_dynamics", "recorder", f"output:={bag}",
-                "topics:=['nao_coop/scene', 'robot_description', 'joint_states']", params_file=False)
+    suite.start(
+        "nao_coop_dynamics",
+        "recorder",
+        f"output:={bag}",
+        "topics:=['nao_coop/scene', 'robot_description', 'joint_states']",
+        params_file=False,
+    )
     suite.start("nao_coop_kinematics", "scene")
     suite.wait_for_nodes("recorder", "scene", timeout=60)
     scenes = suite.record(MarkerArray, "nao_coop/scene")
     suite.wait_for(lambda: suite.probe.count_subscribers("joint_states") >= 2, 30, "the subscribers of joint_states")
-    replay = suite.start("nao_coop_dynamics", "replay", "rate:=1.0", "topics:=['/joint_states', '/actuation_scheme']",
-                         "wait_for_subscribers:=2", params_file=False, extra=(str(REPO / "bags" / "sample_lockstep"),))
+    replay = suite.start(
+        "nao_coop_dynamics",
+        "replay",
+        "rate:=1.0",
+        "topics:=['/joint_states', '/actuation_scheme']",
+        "wait_for_subscribers:=2",
+        params_file=False,
+        extra=(str(REPO / "bags" / "sample_lockstep"),),
+    )
     assert replay.wait(timeout=120) == 0, suite.log("replay")
     suite.wait_for(lambda: len(scenes) > 5, 30, "scenes")
     assert suite.stop("scene") == 0

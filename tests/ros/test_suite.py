@@ -1,5 +1,6 @@
 """The node suite in lock-step on simulated time: the loop closes, the switch protocol holds,
 services answer good and bad requests, parameters are validated, shutdown is clean."""
+
 from __future__ import annotations
 
 import time
@@ -13,7 +14,6 @@ from sensor_msgs.msg import JointState
 
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, KinematicsStatus
 from nao_coop_msgs.srv import ListSchemes, SetScheme
-
 
 NODES = ("kinematics", "controller", "scheme_manager")
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -90,14 +90,17 @@ def test_switch_protocol(suite):
     assert again.ok and "already active" in again.message
 
 
-@pytest.mark.parametrize("scheme, strictness, fragment", [
-    ("1111-00000", 0, "not 5+5 bits"),
-    ("111", 0, "not in Table 2"),
-    ("83", 0, "inadmissible"),
-    ("01100-01100", 0, "inadmissible"),
-    ("41", 7, "strictness 7"),
-    ("RShoulderPitch,Bogus,LElbowYaw,LWristYaw", 0, "unknown joint names"),
-])
+@pytest.mark.parametrize(
+    "scheme, strictness, fragment",
+    [
+        ("1111-00000", 0, "not 5+5 bits"),
+        ("111", 0, "not in Table 2"),
+        ("83", 0, "inadmissible"),
+        ("01100-01100", 0, "inadmissible"),
+        ("41", 7, "strictness 7"),
+        ("RShoulderPitch,Bogus,LElbowYaw,LWristYaw", 0, "unknown joint names"),
+    ],
+)
 def test_bad_set_scheme_requests_are_refused_with_the_reason(suite, scheme, strictness, fragment):
     suite.lockstep(*NODES)
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
@@ -167,10 +170,17 @@ def test_a_namespace_moves_the_whole_suite(suite):
 
 def test_automatic_mode_switches_to_a_scheme_that_loses_less_power(suite):
     applied = record(suite, ActuationScheme, "sim_driver/applied_scheme", LATCHED)
-    joints = record(suite, JointState, "joint_states", 100)
+    record(suite, JointState, "joint_states", 100)  # a listener the lock-step driver waits for
     suite.lockstep("kinematics", "controller")
-    suite.start("nao_coop_dynamics", "scheme_manager", "use_sim_time:=true", "auto:=true", "auto_dwell:=0.5",
-                "auto_period:=0.2", label="manager")
+    suite.start(
+        "nao_coop_dynamics",
+        "scheme_manager",
+        "use_sim_time:=true",
+        "auto:=true",
+        "auto_dwell:=0.5",
+        "auto_period:=0.2",
+        label="manager",
+    )
     suite.wait_for(lambda: any(a.sequence >= 1 for a in applied), 120, "an automatic switch")
     suite.wait_for(lambda: "auto:" in suite.log("manager"), 30, "the manager's report of it")
     log = suite.log("manager")
@@ -191,18 +201,27 @@ def test_joint_trajectory_goals_are_accepted_or_refused_with_a_reason(suite):
     names = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "LElbowYaw"]  # scheme 4's actuated joints
     start = list(joints[-1].position)
     index = [list(joints[-1].name).index(n) for n in names]
-    bad = JointTrajectory(joint_names=names[:3],
-                          points=[JointTrajectoryPoint(positions=[start[i] for i in index[:3]],
-                                                       time_from_start=Duration(sec=1))])
+    bad = JointTrajectory(
+        joint_names=names[:3],
+        points=[JointTrajectoryPoint(positions=[start[i] for i in index[:3]], time_from_start=Duration(sec=1))],
+    )
     publisher.publish(bad)
     suite.wait_for(lambda: "refused" in suite.log("kinematics"), 30, "a refusal")
     assert "LElbowYaw" in suite.log("kinematics") and "missing" in suite.log("kinematics")
-    far = JointTrajectory(joint_names=names, points=[JointTrajectoryPoint(
-        positions=[start[index[0]] + 3.0] + [start[i] for i in index[1:]], time_from_start=Duration(sec=1))])
+    far = JointTrajectory(
+        joint_names=names,
+        points=[
+            JointTrajectoryPoint(
+                positions=[start[index[0]] + 3.0] + [start[i] for i in index[1:]], time_from_start=Duration(sec=1)
+            )
+        ],
+    )
     publisher.publish(far)
     suite.wait_for(lambda: suite.log("kinematics").count("refused") >= 2, 30, "a second refusal")
-    good = JointTrajectory(joint_names=names, points=[JointTrajectoryPoint(
-        positions=[start[i] + 0.05 for i in index], time_from_start=Duration(sec=1))])
+    good = JointTrajectory(
+        joint_names=names,
+        points=[JointTrajectoryPoint(positions=[start[i] + 0.05 for i in index], time_from_start=Duration(sec=1))],
+    )
     publisher.publish(good)
     suite.wait_for(lambda: "accepted" in suite.log("kinematics"), 30, "an acceptance")
 
@@ -249,8 +268,11 @@ def test_controller_notices_a_killed_driver_and_resumes(suite):
     suite.wait_for(lambda: len(steps()) > 50, 60, "50 steps")  # distinct: a waiting driver re-offers its state
     suite.stop("sim_driver", signal.SIGKILL)
     count = len(status)
-    suite.wait_for(lambda: any(s.stale_input and "no joint_states" in s.message for s in status[count:]), 30,
-                   "a stale-input status")
+    suite.wait_for(
+        lambda: any(s.stale_input and "no joint_states" in s.message for s in status[count:]),
+        30,
+        "a stale-input status",
+    )
     assert "no joint_states for" in suite.log("controller")
     # the driver comes back: control resumes
     before = len(joints)

@@ -1,6 +1,7 @@
 """Operating the suite without ros2cli: ``nao-coop run`` starts a node as ``ros2 run`` does,
 ``set-scheme`` calls the scheme manager and prints its answer, ``watch`` shows the suite;
 and their bad input (exit 2, one line) and the silent-suite paths (exit 1)."""
+
 from __future__ import annotations
 
 import os
@@ -89,15 +90,18 @@ def test_watch_shows_the_running_loop(suite):
     assert "no. 4 11100-00100" in lines["active scheme"]
 
 
-@pytest.mark.parametrize("argv, fragment", [
-    (["run", "nao_coop_dynamics", "no_such_node"], "it has: controller"),
-    (["run", "no_such_package", "x"], "not found in AMENT_PREFIX_PATH"),
-    (["run", "nao_coop_dynamics"], "required"),
-    (["set-scheme", "1111-00000"], "not 5+5 bits"),
-    (["set-scheme", "41", "--strictness", "lenient"], "invalid choice"),
-    (["set-scheme", "41", "--timeout", "-1"], "outside [0.001, 3600] (seconds)"),
-    (["watch", "--duration", "0"], "outside [0.001, 3600] (seconds)"),
-])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["run", "nao_coop_dynamics", "no_such_node"], "it has: controller"),
+        (["run", "no_such_package", "x"], "not found in AMENT_PREFIX_PATH"),
+        (["run", "nao_coop_dynamics"], "required"),
+        (["set-scheme", "1111-00000"], "not 5+5 bits"),
+        (["set-scheme", "41", "--strictness", "lenient"], "invalid choice"),
+        (["set-scheme", "41", "--timeout", "-1"], "outside [0.001, 3600] (seconds)"),
+        (["watch", "--duration", "0"], "outside [0.001, 3600] (seconds)"),
+    ],
+)
 def test_bad_input_is_one_line_exit_2(capsys, argv, fragment):
     assert main(argv) == 2
     out, err = capsys.readouterr()
@@ -108,11 +112,11 @@ def test_no_service_and_silent_suite_exit_1(tmp_path):
     # a domain of its own, where no suite of this run is (conftest's is taken by the others)
     domain = random.Random().choice([d for d in range(1, 102) if str(d) != os.environ.get("ROS_DOMAIN_ID")])
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    result = subprocess.run([*TOOLS, "set-scheme", "41", "--timeout", "0.5"], env=env, capture_output=True, text=True,
-                            timeout=60)
+    result = subprocess.run(
+        [*TOOLS, "set-scheme", "41", "--timeout", "0.5"], env=env, capture_output=True, text=True, timeout=60
+    )
     assert result.returncode == 1 and "no service scheme_manager/set_scheme within 0.5 s" in result.stderr
-    result = subprocess.run([*TOOLS, "watch", "--duration", "0.5"], env=env, capture_output=True, text=True,
-                            timeout=60)
+    result = subprocess.run([*TOOLS, "watch", "--duration", "0.5"], env=env, capture_output=True, text=True, timeout=60)
     assert result.returncode == 1 and "nothing received" in result.stderr
 
 
@@ -140,14 +144,22 @@ def test_watch_screen_from_messages():
 
     state = WatchState()
     assert not state.received and "no actuation_scheme yet" in "\n".join(render(state, 0.0))
-    state.note("actuation_scheme", ActuationScheme(mask="10100-10001", paper_number=41, sequence=2,
-                                                   actuated_joint_names=["RShoulderPitch"]), 0.0)
+    state.note(
+        "actuation_scheme",
+        ActuationScheme(mask="10100-10001", paper_number=41, sequence=2, actuated_joint_names=["RShoulderPitch"]),
+        0.0,
+    )
     for k in range(101):  # 100 Hz for one second
-        state.note("controller/status", ControllerStatus(eta=1.5, tracking_error=2e-3, saturated=k == 100,
-                                                         saturated_joints=["LWristYaw"] if k == 100 else []),
-                   k * 0.01)
-    state.note("kinematics/status", KinematicsStatus(min_singular_value=5e-3, nearest_singularity="serial",
-                                                     valid=True), 1.0)
+        state.note(
+            "controller/status",
+            ControllerStatus(
+                eta=1.5, tracking_error=2e-3, saturated=k == 100, saturated_joints=["LWristYaw"] if k == 100 else []
+            ),
+            k * 0.01,
+        )
+    state.note(
+        "kinematics/status", KinematicsStatus(min_singular_value=5e-3, nearest_singularity="serial", valid=True), 1.0
+    )
     screen = "\n".join(render(state, 1.0))
     assert "no. 41 10100-10001" in screen and "switch 2" in screen
     assert "100.0 Hz" in screen and "2.000e-03 rad" in screen and "1.5 N^2 m^2 s" in screen

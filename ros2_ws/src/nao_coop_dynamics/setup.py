@@ -7,6 +7,7 @@ site-packages on sys.path (the ``pin`` and ``cmeel-eigen`` wheels), then every p
 of $CMAKE_PREFIX_PATH and $AMENT_PREFIX_PATH (a ROS install), then /usr/local and /usr.
 setuptools rebuilds the extension only when a source or header is newer than it.
 """
+
 import os
 import pathlib
 import sys
@@ -36,9 +37,11 @@ def _find(marker: str, what: str) -> pathlib.Path:
     for prefix in _prefixes():
         if (prefix / marker).exists():
             return prefix
-    raise SystemExit(f"setup.py: {what} not found (looked for {marker} under "
-                     f"{', '.join(map(str, _prefixes()))}); install the pin and cmeel-eigen wheels "
-                     "(requirements.txt) or set NAO_COOP_PINOCCHIO_PREFIX")
+    raise SystemExit(
+        f"setup.py: {what} not found (looked for {marker} under "
+        f"{', '.join(map(str, _prefixes()))}); install the pin and cmeel-eigen wheels "
+        "(requirements.txt) or set NAO_COOP_PINOCCHIO_PREFIX"
+    )
 
 
 def _library_dir(prefix: pathlib.Path, name: str) -> pathlib.Path:
@@ -54,21 +57,31 @@ def _kernel_extension() -> Extension:
     pinocchio = _find("include/pinocchio/multibody.hpp", "Pinocchio's C++ headers")
     eigen = _find("include/eigen3/Eigen/Core", "Eigen")
     boost = _find("include/boost/serialization/serialization.hpp", "Boost.Serialization")
-    library_dirs = sorted({str(_library_dir(pinocchio, "pinocchio_default")),
-                           str(_library_dir(boost, "boost_serialization"))})
+    library_dirs = sorted(
+        {str(_library_dir(pinocchio, "pinocchio_default")), str(_library_dir(boost, "boost_serialization"))}
+    )
     sources = sorted(str(p) for p in (here / "src").glob("*.cpp"))
     return Extension(
         f"{package_name}.native",
         sources=sources,
         depends=sorted(str(p) for p in (here / "src").glob("*.hpp")),
-        include_dirs=[pybind11.get_include(), str(pinocchio / "include"), str(eigen / "include" / "eigen3"),
-                      str(boost / "include")],
+        include_dirs=[
+            pybind11.get_include(),
+            str(pinocchio / "include"),
+            str(eigen / "include" / "eigen3"),
+            str(boost / "include"),
+        ],
         library_dirs=library_dirs,
         runtime_library_dirs=library_dirs,
         libraries=["pinocchio_default", "boost_serialization"],
-        define_macros=[("PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", None), ("BOOST_MPL_LIMIT_LIST_SIZE", "30"),
-                       ("BOOST_MPL_LIMIT_VECTOR_SIZE", "30"), ("BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", None),
-                       ("BOOST_FUSION_INVOKE_MAX_ARITY", "12"), ("NDEBUG", None)],
+        define_macros=[
+            ("PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", None),
+            ("BOOST_MPL_LIMIT_LIST_SIZE", "30"),
+            ("BOOST_MPL_LIMIT_VECTOR_SIZE", "30"),
+            ("BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", None),
+            ("BOOST_FUSION_INVOKE_MAX_ARITY", "12"),
+            ("NDEBUG", None),
+        ],
         # portable code (no -march=native): the build may run on another machine than the study
         extra_compile_args=["-std=c++17", "-O2", "-g0", "-fvisibility=hidden", "-Wno-deprecated-declarations"],
         language="c++",
@@ -90,12 +103,14 @@ setup(
     maintainer_email="maintainers@nao-coop.example.org",
     description="Closed-loop dynamics of NAO's two cooperating arms.",
     license="Apache-2.0",
-    entry_points={"console_scripts": [
-        "nao-coop = nao_coop_dynamics.cli.main:main",
-        "controller = nao_coop_dynamics.nodes.controller:main",
-        "scheme_manager = nao_coop_dynamics.nodes.scheme_manager:main",
-        "sim_driver = nao_coop_dynamics.nodes.sim_driver:main",
-        "recorder = nao_coop_dynamics.nodes.recorder:main",
-        "replay = nao_coop_dynamics.nodes.replay:main",
-    ]},
+    entry_points={
+        "console_scripts": [
+            "nao-coop = nao_coop_dynamics.cli.main:main",
+            "controller = nao_coop_dynamics.nodes.controller:main",
+            "scheme_manager = nao_coop_dynamics.nodes.scheme_manager:main",
+            "sim_driver = nao_coop_dynamics.nodes.sim_driver:main",
+            "recorder = nao_coop_dynamics.nodes.recorder:main",
+            "replay = nao_coop_dynamics.nodes.replay:main",
+        ]
+    },
 )

@@ -1,6 +1,7 @@
 """ament_python package: console scripts go to lib/nao_coop_kinematics (setup.cfg), so
 that ``ros2 run nao_coop_kinematics <name>`` finds them; the config files are installed
 to share/nao_coop_kinematics/config, where the loader looks for them."""
+
 import glob
 import os
 
@@ -27,6 +28,10 @@ setup(
     license="Apache-2.0",
     # the nao-coop console script is installed by nao_coop_dynamics (it adds the dynamics
     # commands); `python -m nao_coop_kinematics.cli.main` runs the kinematics commands alone
-    entry_points={"console_scripts": ["kinematics = nao_coop_kinematics.ros.kinematics_node:main",
-                                      "scene = nao_coop_kinematics.ros.scene_node:main"]},
+    entry_points={
+        "console_scripts": [
+            "kinematics = nao_coop_kinematics.ros.kinematics_node:main",
+            "scene = nao_coop_kinematics.ros.scene_node:main",
+        ]
+    },
 )

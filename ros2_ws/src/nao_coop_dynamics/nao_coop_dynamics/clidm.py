@@ -14,6 +14,7 @@ along -z0. W comes from a linear solve (never a pseudo-inverse). Optional viscou
 Coulomb friction on the passive joints: their torque -f(qd_dep) enters as
 tau_act = Gamma_act + W^T (Gamma_dep + f(qd_dep)).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -43,8 +44,9 @@ class PassiveFriction:
         return -(self.viscous * qd + self.coulomb * np.sign(qd))
 
 
-def closed_loop_torques(gamma: np.ndarray, w: np.ndarray, scheme: Scheme, qd: np.ndarray,
-                        friction: PassiveFriction) -> np.ndarray:
+def closed_loop_torques(
+    gamma: np.ndarray, w: np.ndarray, scheme: Scheme, qd: np.ndarray, friction: PassiveFriction
+) -> np.ndarray:
     """Eq. 47 from the tree's torques: tau_act = Gamma_act + W^T (Gamma_dep + f(qd_dep)).
 
     The one CLIDM step shared by :meth:`ClosedLoopDynamics.inverse` and the study's
@@ -84,8 +86,12 @@ class ClidmResult:
 class ClosedLoopDynamics:
     """CLIDM of a grasped model (object inertia on link 5, frame ``mdh_11``)."""
 
-    def __init__(self, model: pin.Model, friction: PassiveFriction | None = None,
-                 near_singular_sigma: float = NEAR_SINGULAR_SIGMA):
+    def __init__(
+        self,
+        model: pin.Model,
+        friction: PassiveFriction | None = None,
+        near_singular_sigma: float = NEAR_SINGULAR_SIGMA,
+    ):
         self.model = model
         self.data = model.createData()
         self.chain = ClosedChain(model)
@@ -109,8 +115,9 @@ class ClosedLoopDynamics:
         status = "near_singular" if sigma < self.near_singular_sigma else "ok"
         return ClidmResult(tau=tau, status=status, min_sigma=sigma, gamma_tree=gamma)
 
-    def inverse_from_actuated(self, q: np.ndarray, qd_act: np.ndarray, qdd_act: np.ndarray,
-                              scheme: Scheme) -> tuple[np.ndarray, np.ndarray, ClidmResult]:
+    def inverse_from_actuated(
+        self, q: np.ndarray, qd_act: np.ndarray, qdd_act: np.ndarray, scheme: Scheme
+    ) -> tuple[np.ndarray, np.ndarray, ClidmResult]:
         """Complete the dependent rates by closure (eq. 9-11), then the CLIDM.
         Returns (qd, qdd, result); raises ClosureError at a singularity."""
         qd = self.chain.velocities(q, scheme, qd_act)

@@ -7,10 +7,11 @@ in both at the same cycle: the first command computed under the new scheme is th
 the plant applies with the new scheme's motors live (the switch protocol of the driver).
 The demo's reference is planned as the kinematics node plans it (:func:`demo_timeline`).
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -25,9 +26,18 @@ from .control import computed_torque
 from .plant import Plant, step_verdict
 
 
-def demo_timeline(config: RobotConfig, chain: ClosedChain, scheme: Scheme, q_grasp: np.ndarray,
-                  offsets_nao: Sequence[float], duration: float, moves: int, dt: float, margin: float,
-                  start: float = 0.0) -> Timeline:
+def demo_timeline(
+    config: RobotConfig,
+    chain: ClosedChain,
+    scheme: Scheme,
+    q_grasp: np.ndarray,
+    offsets_nao: Sequence[float],
+    duration: float,
+    moves: int,
+    dt: float,
+    margin: float,
+    start: float = 0.0,
+) -> Timeline:
     """The kinematics node's demo: ``moves`` quintic moves of ``duration`` of the actuated joints,
     out by ``offsets_nao`` (NAO's angles) from the grasp and back, planned under ``scheme``."""
     act = scheme.actuated
@@ -72,8 +82,17 @@ class LoopRun:
         return float(np.sum(self.tau_applied**2) * dt)
 
 
-def run_lockstep(plant: Plant, dynamics: ClosedLoopDynamics, timeline: Timeline, schemes: Sequence[tuple[float,
-                 Scheme]], kp: float, kd: float, peak: np.ndarray, duration: float, dt: float) -> LoopRun:
+def run_lockstep(
+    plant: Plant,
+    dynamics: ClosedLoopDynamics,
+    timeline: Timeline,
+    schemes: Sequence[tuple[float, Scheme]],
+    kp: float,
+    kd: float,
+    peak: np.ndarray,
+    duration: float,
+    dt: float,
+) -> LoopRun:
     """Run the controller against ``plant`` for ``duration`` in cycles of ``dt``.
 
     Args:
@@ -88,9 +107,22 @@ def run_lockstep(plant: Plant, dynamics: ClosedLoopDynamics, timeline: Timeline,
     """
     order = sorted(schemes, key=lambda item: item[0])
     n = int(round(duration / dt))
-    rows: dict[str, list] = {key: [] for key in ("t", "q", "q_ref", "tau_command", "tau_applied", "residual",
-                                                 "saturated", "status", "controller_scheme", "plant_live",
-                                                 "verdict")}
+    rows: dict[str, list] = {
+        key: []
+        for key in (
+            "t",
+            "q",
+            "q_ref",
+            "tau_command",
+            "tau_applied",
+            "residual",
+            "saturated",
+            "status",
+            "controller_scheme",
+            "plant_live",
+            "verdict",
+        )
+    }
     current = None
     for k in range(n):
         t = k * dt
@@ -102,14 +134,26 @@ def run_lockstep(plant: Plant, dynamics: ClosedLoopDynamics, timeline: Timeline,
         q_ref, qd_ref, qdd_ref = timeline.sample(t)
         out = computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, kp, kd, peak)
         step = plant.step(out.tau, dt)
-        for key, value in (("t", t), ("q", q), ("q_ref", q_ref), ("tau_command", out.tau),
-                           ("tau_applied", step.tau), ("residual", step.residual), ("saturated", out.saturated),
-                           ("status", out.status), ("controller_scheme", scheme), ("plant_live", plant.live.copy()),
-                           ("verdict", step_verdict(plant, step, runaway_speed=20.0))):
+        for key, value in (
+            ("t", t),
+            ("q", q),
+            ("q_ref", q_ref),
+            ("tau_command", out.tau),
+            ("tau_applied", step.tau),
+            ("residual", step.residual),
+            ("saturated", out.saturated),
+            ("status", out.status),
+            ("controller_scheme", scheme),
+            ("plant_live", plant.live.copy()),
+            ("verdict", step_verdict(plant, step, runaway_speed=20.0)),
+        ):
             rows[key].append(value)
         if rows["verdict"][-1] == "failed":
             break
-    arrays = {key: np.array(rows[key]) for key in ("t", "q", "q_ref", "tau_command", "tau_applied", "residual",
-                                                   "saturated", "plant_live")}
-    return LoopRun(**arrays, status=rows["status"], controller_scheme=rows["controller_scheme"],
-                   verdict=rows["verdict"])
+    arrays = {
+        key: np.array(rows[key])
+        for key in ("t", "q", "q_ref", "tau_command", "tau_applied", "residual", "saturated", "plant_live")
+    }
+    return LoopRun(
+        **arrays, status=rows["status"], controller_scheme=rows["controller_scheme"], verdict=rows["verdict"]
+    )

@@ -4,11 +4,12 @@ tau_act = CLIDM at the measured state with the commanded actuated acceleration
 qdd_cmd = qdd_ref + Kd (qd_ref - qd) + Kp (q_ref - q) on the actuated joints, the dependent
 accelerations following by closure at the measured state; clamped at the peak torque.
 """
+
 from __future__ import annotations
 
 import bisect
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -26,9 +27,18 @@ class ControlOutput:
     status: str  # "ok", "near_singular", "singular"
 
 
-def computed_torque(dynamics: ClosedLoopDynamics, scheme: Scheme, q: np.ndarray, qd: np.ndarray,
-                    q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray, kp: float, kd: float,
-                    peak: np.ndarray) -> ControlOutput:
+def computed_torque(
+    dynamics: ClosedLoopDynamics,
+    scheme: Scheme,
+    q: np.ndarray,
+    qd: np.ndarray,
+    q_ref: np.ndarray,
+    qd_ref: np.ndarray,
+    qdd_ref: np.ndarray,
+    kp: float,
+    kd: float,
+    peak: np.ndarray,
+) -> ControlOutput:
     act = scheme.actuated
     error = q_ref[act] - q[act]
     qdd_cmd = qdd_ref[act] + kd * (qd_ref[act] - qd[act]) + kp * error
@@ -38,15 +48,12 @@ def computed_torque(dynamics: ClosedLoopDynamics, scheme: Scheme, q: np.ndarray,
         qd_closed = dynamics.chain.velocities(q, scheme, qd[act])
         qdd = dynamics.chain.accelerations(q, qd_closed, scheme, qdd_cmd)
     except ClosureError:
-        return ControlOutput(tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking,
-                             status="singular")
+        return ControlOutput(tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking, status="singular")
     result = dynamics.inverse(q, qd_closed, qdd, scheme)
     if result.status == "singular":
-        return ControlOutput(tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking,
-                             status="singular")
+        return ControlOutput(tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking, status="singular")
     tau = np.clip(result.tau, -peak, peak)
-    return ControlOutput(tau=tau, saturated=np.abs(result.tau) > peak, tracking_error=tracking,
-                         status=result.status)
+    return ControlOutput(tau=tau, saturated=np.abs(result.tau) > peak, tracking_error=tracking, status=result.status)
 
 
 def reference_sample(times: Sequence[float], samples: Sequence[tuple], t: float, tolerance: float):

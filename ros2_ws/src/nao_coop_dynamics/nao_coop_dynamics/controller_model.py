@@ -4,6 +4,7 @@ The motors' rotors, seen through the gears, add ``armature`` (rotor inertia x re
 to the diagonal of the joint-space mass matrix. Pinocchio's RNEA and CRBA take it from
 ``model.armature``, so the CLIDM and the KKT dynamics include it once it is set there.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -32,8 +33,12 @@ def with_armature(model: pin.Model, armature: np.ndarray) -> pin.Model:
     return copy
 
 
-def controller_dynamics(config: RobotConfig, grasped_model: pin.Model, armature_modelled: bool = True,
-                        friction: PassiveFriction | None = None) -> ClosedLoopDynamics:
+def controller_dynamics(
+    config: RobotConfig,
+    grasped_model: pin.Model,
+    armature_modelled: bool = True,
+    friction: PassiveFriction | None = None,
+) -> ClosedLoopDynamics:
     """The CLIDM the controller computes its torques with.
 
     Args:

@@ -3,6 +3,7 @@ reference against measured; the tracking error; eta; the scheme segments shaded 
 every panel; the legend to the right, outside the data. Returns the figure; saving it is the
 caller's.
 """
+
 from __future__ import annotations
 
 import matplotlib
@@ -38,19 +39,37 @@ def figure(series: RunSeries, title: str = ""):
     """
     joints = series.actuated_ever() or list(range(len(series.names)))
     rows = len(joints) + 2
-    fig, axes = plt.subplots(rows, 1, figsize=(11, 1.25 * len(joints) + 4.2), sharex=True,
-                             gridspec_kw={"height_ratios": [1.0] * len(joints) + [1.3, 1.3]})
+    fig, axes = plt.subplots(
+        rows,
+        1,
+        figsize=(11, 1.25 * len(joints) + 4.2),
+        sharex=True,
+        gridspec_kw={"height_ratios": [1.0] * len(joints) + [1.3, 1.3]},
+    )
     for ax, j in zip(axes, joints):
         _shade(ax, series)
         roles = [s.label.split(":")[0] for s in series.segments if s.mask.replace("-", "")[j] == "1"]
         # the reference as a wide light band, the measured angle a thin line inside it: both
         # stay visible when they agree to a milliradian
         if len(series.ref_t):
-            ax.plot(series.ref_t, series.ref_q[:, j], "-", color=REFERENCE, lw=4.5, alpha=0.55, zorder=3,
-                    solid_capstyle="butt")
+            ax.plot(
+                series.ref_t,
+                series.ref_q[:, j],
+                "-",
+                color=REFERENCE,
+                lw=4.5,
+                alpha=0.55,
+                zorder=3,
+                solid_capstyle="butt",
+            )
         ax.plot(series.t, series.q[:, j], "-", color=MEASURED, lw=1.1, zorder=4)
-        ax.set_ylabel(f"{series.names[j]} [rad]\njoint {j + 1}, actuated\nin {', '.join(roles) or 'no segment'}",
-                      fontsize=7.5, rotation=0, ha="right", va="center")
+        ax.set_ylabel(
+            f"{series.names[j]} [rad]\njoint {j + 1}, actuated\nin {', '.join(roles) or 'no segment'}",
+            fontsize=7.5,
+            rotation=0,
+            ha="right",
+            va="center",
+        )
         ax.tick_params(labelsize=7)
         ax.margins(y=0.25)
     error_ax, eta_ax = axes[-2], axes[-1]
@@ -65,10 +84,10 @@ def figure(series: RunSeries, title: str = ""):
         eta_ax.plot(series.status_t, series.eta, "-", color="#5b2a86", lw=1.4, zorder=3)
     error_ax.set_ylabel("tracking error\n[rad]", fontsize=8, rotation=0, ha="right", va="center")
     eta_ax.set_ylabel("eta so far\n[N² m² s]", fontsize=8, rotation=0, ha="right", va="center")
-    error_ax.set_title("tracking error: norm of q_ref - q over the actuated joints (log scale)", fontsize=8,
-                       loc="left", pad=3)
-    eta_ax.set_title("eta: power loss integrated since the controller started (eq. 48)", fontsize=8, loc="left",
-                     pad=3)
+    error_ax.set_title(
+        "tracking error: norm of q_ref - q over the actuated joints (log scale)", fontsize=8, loc="left", pad=3
+    )
+    eta_ax.set_title("eta: power loss integrated since the controller started (eq. 48)", fontsize=8, loc="left", pad=3)
     for ax in (error_ax, eta_ax):
         ax.tick_params(labelsize=7)
     eta_ax.set_xlabel("time [s]  (joint_states stamps; simulated time in a lock-step run)", fontsize=8)
@@ -80,19 +99,32 @@ def figure(series: RunSeries, title: str = ""):
         if segment.end - segment.start < 0.15 * span:
             continue  # too narrow to name in place: the legend names it
         middle = 0.5 * (segment.start + segment.end)
-        top.annotate(f"scheme {segment.label}", (middle, 1.0), xycoords=("data", "axes fraction"),
-                     xytext=(0, 4), textcoords="offset points", ha="center", va="bottom", fontsize=8)
-    handles = [Line2D([], [], color=MEASURED, lw=1.1, label="measured"),
-               Line2D([], [], color=REFERENCE, lw=4.5, alpha=0.55, label="reference"),
-               Line2D([], [], color="0.3", ls="--", lw=0.9, label="scheme switch (driver applied)")]
+        top.annotate(
+            f"scheme {segment.label}",
+            (middle, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, 4),
+            textcoords="offset points",
+            ha="center",
+            va="bottom",
+            fontsize=8,
+        )
+    handles = [
+        Line2D([], [], color=MEASURED, lw=1.1, label="measured"),
+        Line2D([], [], color=REFERENCE, lw=4.5, alpha=0.55, label="reference"),
+        Line2D([], [], color="0.3", ls="--", lw=0.9, label="scheme switch (driver applied)"),
+    ]
     if len(series.saturated) and series.saturated.any():
         handles.append(Line2D([], [], ls="", marker="v", color="#c00000", label="torque saturated"))
-    handles += [Patch(color=SEGMENT_COLOURS[k % len(SEGMENT_COLOURS)], label=f"scheme {s.label}")
-                for k, s in enumerate(series.segments)]
+    handles += [
+        Patch(color=SEGMENT_COLOURS[k % len(SEGMENT_COLOURS)], label=f"scheme {s.label}")
+        for k, s in enumerate(series.segments)
+    ]
     fig.suptitle(title or "nao-coop demo: closed-chain tracking with a live scheme switch", fontsize=11, y=0.995)
     top_inches = 0.95  # title and legend above the panels, outside the data
     height = fig.get_figheight()
-    fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.55, 1 - 0.3 / height), ncol=3, fontsize=8,
-               frameon=False)
+    fig.legend(
+        handles=handles, loc="upper center", bbox_to_anchor=(0.55, 1 - 0.3 / height), ncol=3, fontsize=8, frameon=False
+    )
     fig.subplots_adjust(left=0.17, right=0.98, top=1 - top_inches / height, bottom=0.5 / height, hspace=0.22)
     return fig

@@ -12,6 +12,7 @@ the actuated joints (zero, or friction, on the passive ones). The integrator is 
 (q, qd) followed by a projection back onto the closure manifold: positions by Gauss-Newton
 (least-norm steps, J_s J_s^T solves) and rates onto the null space of J_s.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -33,8 +34,7 @@ class KktSolution:
 class ClosedChainDynamics:
     """Forward dynamics of the grasped model under given joint torques."""
 
-    def __init__(self, model: pin.Model, friction: PassiveFriction | None = None,
-                 passive: np.ndarray | None = None):
+    def __init__(self, model: pin.Model, friction: PassiveFriction | None = None, passive: np.ndarray | None = None):
         self.model = model
         self.data = model.createData()
         self.chain = ClosedChain(model)
@@ -60,8 +60,9 @@ class ClosedChainDynamics:
         return KktSolution(qdd=solution[:n], constraint_force=-solution[n:])
 
     # ------------------------------------------------------------------ integration
-    def project(self, q: np.ndarray, qd: np.ndarray, tol: float = 1e-13, max_iterations: int = 10
-                ) -> tuple[np.ndarray, np.ndarray, float]:
+    def project(
+        self, q: np.ndarray, qd: np.ndarray, tol: float = 1e-13, max_iterations: int = 10
+    ) -> tuple[np.ndarray, np.ndarray, float]:
         """Closest closed state: positions by least-norm Gauss-Newton, rates onto null(J_s)."""
         q = np.array(q, dtype=float, copy=True)
         for _ in range(max_iterations):
@@ -77,10 +78,10 @@ class ClosedChainDynamics:
         qd = qd - constraint.T @ np.linalg.solve(constraint @ constraint.T, constraint @ qd)
         return q, qd, residual
 
-    def step(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, dt: float
-             ) -> tuple[np.ndarray, np.ndarray, float]:
+    def step(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, float]:
         """One RK4 step of length dt under constant tau, then the projection.
         Returns (q, qd, closure residual after the projection)."""
+
         def derivative(q_k, qd_k):
             return qd_k, self.accelerations(q_k, qd_k, tau).qdd
 

@@ -6,6 +6,7 @@ quantity computed from a study's results (the rows of ``bands.csv`` and
 ``reproduced``, ``partly``, ``differs``, ``opposite`` or ``not run``. Pure: dicts in,
 :class:`Finding` out.
 """
+
 from __future__ import annotations
 
 import math
@@ -67,9 +68,12 @@ def scheme_1_bands(bands: list[dict], labels: list[str], trajectories: int, pape
     ours = [int(row[label]) for label in labels]
     mode_paper, mode_ours = int(np.argmax(spec["bands"])), int(np.argmax(ours))
     verdict = "reproduced" if mode_ours == mode_paper else "partly" if abs(mode_ours - mode_paper) == 1 else "differs"
-    return Finding(claim, paper_text + f" (most often {labels[mode_paper]})",
-                   f"{'/'.join(map(str, ours))} of {trajectories}, {int(row['failed'])} failed "
-                   f"(most often {labels[mode_ours]})", verdict)
+    return Finding(
+        claim,
+        paper_text + f" (most often {labels[mode_paper]})",
+        f"{'/'.join(map(str, ours))} of {trajectories}, {int(row['failed'])} failed (most often {labels[mode_ours]})",
+        verdict,
+    )
 
 
 def scheme_1_peak(violations: list[dict], paper: dict) -> Finding:
@@ -84,8 +88,7 @@ def scheme_1_peak(violations: list[dict], paper: dict) -> Finding:
     share = int(row["peak"]) / int(row["evaluated"])
     ratio = share / share_paper
     close, near = CLOSE_RATIO
-    verdict = ("reproduced" if 1 / close <= ratio <= close else "partly" if 1 / near <= ratio <= near
-               else "differs")
+    verdict = "reproduced" if 1 / close <= ratio <= close else "partly" if 1 / near <= ratio <= near else "differs"
     return Finding(claim, paper_text, f"{int(row['peak'])} of {int(row['evaluated'])} evaluated ({share:.0%})", verdict)
 
 
@@ -101,16 +104,22 @@ def base_joints(bands: list[dict], labels: list[str], paper: dict) -> Finding:
     low = labels[:2]  # the two lowest bands: eta below the second edge
 
     def summary(rows):
-        return (_finite_median([float(r["median_eta"]) for r in rows]),
-                float(np.mean([sum(int(r[label]) for label in low) for r in rows])))
+        return (
+            _finite_median([float(r["median_eta"]) for r in rows]),
+            float(np.mean([sum(int(r[label]) for label in low) for r in rows])),
+        )
 
     (eta_good, low_good), (eta_rest, low_rest) = summary(good), summary(rest)
     wins = (eta_good < eta_rest) + (low_good > low_rest)
     verdict = "reproduced" if wins == 2 else "partly" if wins == 1 else "opposite"
-    return Finding(claim, paper_text,
-                   f"{len(good)} schemes with both: median of their median eta {eta_good:.3g}, on average "
-                   f"{low_good:.1f} trajectories in {' or '.join(low)}; the other {len(rest)}: "
-                   f"{eta_rest:.3g} and {low_rest:.1f}", verdict)
+    return Finding(
+        claim,
+        paper_text,
+        f"{len(good)} schemes with both: median of their median eta {eta_good:.3g}, on average "
+        f"{low_good:.1f} trajectories in {' or '.join(low)}; the other {len(rest)}: "
+        f"{eta_rest:.3g} and {low_rest:.1f}",
+        verdict,
+    )
 
 
 def pair_60_61(bands: list[dict], labels: list[str], trajectories: int, paper: dict) -> Finding:
@@ -119,8 +128,10 @@ def pair_60_61(bands: list[dict], labels: list[str], trajectories: int, paper: d
     spec = paper["pair_60_61"]
     good_n, bad_n = spec["good"], spec["bad"]
     claim = f"no. {good_n} is good and no. {bad_n} bad: one actuator changed"
-    paper_text = (f"{labels[-1]}: {spec['above_100'][0]} vs {spec['above_100'][1]}; {labels[0]}: "
-                  f"{spec['below_first_band'][0]} vs {spec['below_first_band'][1]} (of {paper['trajectories']})")
+    paper_text = (
+        f"{labels[-1]}: {spec['above_100'][0]} vs {spec['above_100'][1]}; {labels[0]}: "
+        f"{spec['below_first_band'][0]} vs {spec['below_first_band'][1]} (of {paper['trajectories']})"
+    )
     good, bad = _row(bands, good_n), _row(bands, bad_n)
     if good is None or bad is None:
         return _not_run(claim, paper_text, f"no. {good_n} or {bad_n}")
@@ -129,9 +140,13 @@ def pair_60_61(bands: list[dict], labels: list[str], trajectories: int, paper: d
     agree = (high[0] < high[1]) + (low[0] > low[1])
     against = (high[0] > high[1]) + (low[0] < low[1])
     verdict = "reproduced" if agree == 2 else "opposite" if against == 2 else "partly"
-    return Finding(claim, paper_text,
-                   f"{labels[-1]}: {high[0]} vs {high[1]}; {labels[0]}: {low[0]} vs {low[1]} (of {trajectories}); "
-                   f"failed {int(good['failed'])} vs {int(bad['failed'])}", verdict)
+    return Finding(
+        claim,
+        paper_text,
+        f"{labels[-1]}: {high[0]} vs {high[1]}; {labels[0]}: {low[0]} vs {low[1]} (of {trajectories}); "
+        f"failed {int(good['failed'])} vs {int(bad['failed'])}",
+        verdict,
+    )
 
 
 def pair_11_12(bands: list[dict], labels: list[str], paper: dict) -> Finding:
@@ -147,9 +162,13 @@ def pair_11_12(bands: list[dict], labels: list[str], paper: dict) -> Finding:
     ratio = max(eta_a, eta_b) / min(eta_a, eta_b) if min(eta_a, eta_b) > 0 else math.inf
     better = a_n if eta_a < eta_b else b_n
     verdict = "reproduced" if ratio >= spec["large_ratio"] else "differs"
-    return Finding(claim, paper_text,
-                   f"median eta {eta_a:.3g} vs {eta_b:.3g} (ratio {ratio:.2g}, no. {better} better); "
-                   f"bands {_counts(a, labels)} vs {_counts(b, labels)}", verdict)
+    return Finding(
+        claim,
+        paper_text,
+        f"median eta {eta_a:.3g} vs {eta_b:.3g} (ratio {ratio:.2g}, no. {better} better); "
+        f"bands {_counts(a, labels)} vs {_counts(b, labels)}",
+        verdict,
+    )
 
 
 def avoid_joints(violations: list[dict], paper: dict) -> Finding:
@@ -170,9 +189,13 @@ def avoid_joints(violations: list[dict], paper: dict) -> Finding:
         return _not_run(claim, paper_text, "both groups")
     s_with, s_without = share(with_), share(without)
     verdict = "reproduced" if s_with > s_without else "opposite"
-    return Finding(claim, paper_text,
-                   f"over the peak in {s_with:.0%} of the evaluated trajectories with them ({len(with_)} schemes), "
-                   f"{s_without:.0%} without ({len(without)} schemes)", verdict)
+    return Finding(
+        claim,
+        paper_text,
+        f"over the peak in {s_with:.0%} of the evaluated trajectories with them ({len(with_)} schemes), "
+        f"{s_without:.0%} without ({len(without)} schemes)",
+        verdict,
+    )
 
 
 def recommended(bands: list[dict], violations: list[dict], paper: dict) -> Finding:
@@ -180,8 +203,10 @@ def recommended(bands: list[dict], violations: list[dict], paper: dict) -> Findi
     spec = paper["recommended"]
     number = spec["number"]
     claim = f"no. {number} is a good choice: good power loss, few peak-torque violations"
-    paper_text = (f"recommended (Section 9); read as: within the best {spec['good_share']:.0%} by median eta, "
-                  "and at most the median scheme's share of peak-torque violations")
+    paper_text = (
+        f"recommended (Section 9); read as: within the best {spec['good_share']:.0%} by median eta, "
+        "and at most the median scheme's share of peak-torque violations"
+    )
     band, violation = _row(bands, number), _row(violations, number)
     if band is None or violation is None or int(violation["evaluated"]) == 0:
         return _not_run(claim, paper_text, f"no. {number}")
@@ -194,9 +219,12 @@ def recommended(bands: list[dict], violations: list[dict], paper: dict) -> Findi
     good_eta = rank <= max(1, round(spec["good_share"] * len(bands)))
     low_peak = share <= typical
     verdict = "reproduced" if good_eta and low_peak else "partly" if good_eta or low_peak else "differs"
-    return Finding(claim, paper_text,
-                   f"median eta {eta:.3g}, {rank} of {len(bands)}; over the peak in {share:.0%} "
-                   f"(median scheme: {typical:.0%})", verdict)
+    return Finding(
+        claim,
+        paper_text,
+        f"median eta {eta:.3g}, {rank} of {len(bands)}; over the peak in {share:.0%} (median scheme: {typical:.0%})",
+        verdict,
+    )
 
 
 def mirrors(mirror_pairs: list[dict], paper: dict) -> Finding:
@@ -207,13 +235,23 @@ def mirrors(mirror_pairs: list[dict], paper: dict) -> Finding:
         return Finding(claim, paper_text, "needs a study run with --schemes all", "not run")
     differ = [p for p in mirror_pairs if p.get("differs")]
     ratios = [float(p["median_ratio"]) for p in mirror_pairs if p.get("median_ratio") is not None]
-    spread = (f"; median per-trajectory eta ratio {min(ratios):.2g}-{max(ratios):.2g}" if ratios else "")
-    return Finding(claim, paper_text, f"{len(differ)} of {len(mirror_pairs)} pairs differ at 1 % (KS test){spread}",
-                   "reproduced" if not differ else "partly" if len(differ) < len(mirror_pairs) / 2 else "differs")
+    spread = f"; median per-trajectory eta ratio {min(ratios):.2g}-{max(ratios):.2g}" if ratios else ""
+    return Finding(
+        claim,
+        paper_text,
+        f"{len(differ)} of {len(mirror_pairs)} pairs differ at 1 % (KS test){spread}",
+        "reproduced" if not differ else "partly" if len(differ) < len(mirror_pairs) / 2 else "differs",
+    )
 
 
-def findings(bands: list[dict], violations: list[dict], mirror_pairs: list[dict], labels: list[str],
-             trajectories: int, paper: dict) -> list[Finding]:
+def findings(
+    bands: list[dict],
+    violations: list[dict],
+    mirror_pairs: list[dict],
+    labels: list[str],
+    trajectories: int,
+    paper: dict,
+) -> list[Finding]:
     """Every finding of the paper beside ours.
 
     Args:
@@ -227,7 +265,13 @@ def findings(bands: list[dict], violations: list[dict], mirror_pairs: list[dict]
     Returns:
         The findings, in the paper's order.
     """
-    return [scheme_1_bands(bands, labels, trajectories, paper), scheme_1_peak(violations, paper),
-            pair_60_61(bands, labels, trajectories, paper), pair_11_12(bands, labels, paper),
-            base_joints(bands, labels, paper), avoid_joints(violations, paper),
-            recommended(bands, violations, paper), mirrors(mirror_pairs, paper)]
+    return [
+        scheme_1_bands(bands, labels, trajectories, paper),
+        scheme_1_peak(violations, paper),
+        pair_60_61(bands, labels, trajectories, paper),
+        pair_11_12(bands, labels, paper),
+        base_joints(bands, labels, paper),
+        avoid_joints(violations, paper),
+        recommended(bands, violations, paper),
+        mirrors(mirror_pairs, paper),
+    ]

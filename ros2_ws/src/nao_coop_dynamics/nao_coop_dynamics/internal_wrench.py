@@ -24,6 +24,7 @@ A squeeze of s newtons (hands pushing towards each other along the line between 
 points) is w_int = [-s u; 0], u the unit vector from the right grasp point (frame 5's
 origin) to the left one.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -59,8 +60,9 @@ def multiplier_map(constraint: np.ndarray) -> np.ndarray:
     return solve(constraint @ constraint.T, constraint)
 
 
-def cut_to_left_wrench(constraint: np.ndarray, rotation6: np.ndarray, multipliers: np.ndarray | None = None
-                       ) -> np.ndarray:
+def cut_to_left_wrench(
+    constraint: np.ndarray, rotation6: np.ndarray, multipliers: np.ndarray | None = None
+) -> np.ndarray:
     """P (6x10): the left hand's wrench on the object from the generalized-force residual.
 
     Args:
@@ -74,8 +76,9 @@ def cut_to_left_wrench(constraint: np.ndarray, rotation6: np.ndarray, multiplier
     return -rotation6 @ (multiplier_map(constraint) if multipliers is None else multipliers)
 
 
-def object_wrench(model: pin.Model, data: pin.Data, grasped: GraspedObject | None, q: np.ndarray,
-                  qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+def object_wrench(
+    model: pin.Model, data: pin.Data, grasped: GraspedObject | None, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
+) -> np.ndarray:
     """The wrench the hands apply together on the object, object frame, about its origin.
 
     Args:
@@ -121,8 +124,9 @@ def squeeze_wrench(model: pin.Model, squeeze: float) -> np.ndarray:
     return np.concatenate([-squeeze * between / np.linalg.norm(between), np.zeros(3)])
 
 
-def internal_wrench_map(left_map: np.ndarray, generalized: np.ndarray, net: np.ndarray,
-                        actuated: list[int]) -> tuple[np.ndarray, np.ndarray]:
+def internal_wrench_map(
+    left_map: np.ndarray, generalized: np.ndarray, net: np.ndarray, actuated: list[int]
+) -> tuple[np.ndarray, np.ndarray]:
     """The internal wrench as w_int = offset - map tau_A (the model :mod:`torque_distribution` uses).
 
     Args:

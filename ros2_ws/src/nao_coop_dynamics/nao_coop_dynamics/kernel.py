@@ -19,6 +19,7 @@ LENGTH_SCALE), comes from the eigenvalues of its 6x6 Gram matrix (relative error
 eps kappa^2, below 1e-10) and from a full SVD where that could matter (kappa > 1e3 or
 sigma < 2e-3, which covers both thresholds, 1e-7 and 1e-3).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -102,8 +103,9 @@ class Kernel:
         return self._chain
 
     # ------------------------------------------------------------------ closure and rates
-    def solve_positions(self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray, tol: float = 1e-12,
-                        max_iterations: int = 50) -> ClosureResult:
+    def solve_positions(
+        self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray, tol: float = 1e-12, max_iterations: int = 50
+    ) -> ClosureResult:
         """Eq. 2 for the dependent joints by damped Newton from ``q_warm``.
 
         Args:
@@ -117,19 +119,21 @@ class Kernel:
             The solution, with its residual, iterations, status and sigma.
         """
         q, residual, iterations, status, sigma = self._chain.solve_positions(
-            scheme.actuated, q_act, q_warm, tol, max_iterations)
-        return ClosureResult(q=q, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status],
-                             min_sigma=sigma)
+            scheme.actuated, q_act, q_warm, tol, max_iterations
+        )
+        return ClosureResult(
+            q=q, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status], min_sigma=sigma
+        )
 
-    def rates(self, q: np.ndarray, scheme: Scheme, qd_act: np.ndarray, qdd_act: np.ndarray
-              ) -> tuple[np.ndarray, np.ndarray, float]:
+    def rates(
+        self, q: np.ndarray, scheme: Scheme, qd_act: np.ndarray, qdd_act: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, float]:
         """All 10 joint rates and accelerations by closure (eq. 9-11) at a closed q.
 
         Returns:
             (qd, qdd, sigma). Raises ClosureError where J_s,dep is singular.
         """
-        ok, qd, qdd, sigma = self._chain.rates(q, scheme.actuated, qd_act,
-                                               qdd_act)
+        ok, qd, qdd, sigma = self._chain.rates(q, scheme.actuated, qd_act, qdd_act)
         if not ok:
             raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma:.2e})")
         return qd, qdd, sigma
@@ -138,8 +142,15 @@ class Kernel:
         """sigma of J_s,dep at q (the hot-path measure; see the module docstring)."""
         return self._chain.dependent_sigma(self._chain.constraint_jacobian(q), scheme.actuated)
 
-    def closure_state(self, scheme: Scheme, q_act: np.ndarray, qd_act: np.ndarray, q_warm: np.ndarray,
-                      tol: float = 1e-12, max_iterations: int = 50) -> ClosureState:
+    def closure_state(
+        self,
+        scheme: Scheme,
+        q_act: np.ndarray,
+        qd_act: np.ndarray,
+        q_warm: np.ndarray,
+        tol: float = 1e-12,
+        max_iterations: int = 50,
+    ) -> ClosureState:
         """The kinematics node's cycle in one call: dependent positions by closure, then all rates.
 
         Args:
@@ -151,25 +162,42 @@ class Kernel:
             A ClosureState (qd NaN unless the status is "ok").
         """
         q, qd, residual, iterations, status, sigma = self._chain.closure_state(
-            scheme.actuated, q_act, qd_act,
-            q_warm, tol, max_iterations)
-        return ClosureState(q=q, qd=qd, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status],
-                            sigma=sigma)
+            scheme.actuated, q_act, qd_act, q_warm, tol, max_iterations
+        )
+        return ClosureState(
+            q=q, qd=qd, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status], sigma=sigma
+        )
 
     # ------------------------------------------------------------------ CLIDM and control
-    def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, scheme: Scheme,
-                friction: PassiveFriction | None = None,
-                near_singular_sigma: float = NEAR_SINGULAR_SIGMA) -> ClidmResult:
+    def inverse(
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        qdd: np.ndarray,
+        scheme: Scheme,
+        friction: PassiveFriction | None = None,
+        near_singular_sigma: float = NEAR_SINGULAR_SIGMA,
+    ) -> ClidmResult:
         """CLIDM (eq. 44-47) at a closed state of all 10 joints, as ClosedLoopDynamics.inverse."""
         friction = friction or PassiveFriction()
-        tau, status, sigma, gamma = self._chain.clidm(q, qd,
-                                                      qdd, scheme.actuated, friction.viscous,
-                                                      friction.coulomb, near_singular_sigma)
+        tau, status, sigma, gamma = self._chain.clidm(
+            q, qd, qdd, scheme.actuated, friction.viscous, friction.coulomb, near_singular_sigma
+        )
         return ClidmResult(tau=tau, status=DYNAMICS_STATUS[status], min_sigma=sigma, gamma_tree=gamma)
 
-    def control_cycle(self, q: np.ndarray, qd: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray,
-                      qdd_ref: np.ndarray, scheme: Scheme, kp: float, kd: float, peak: np.ndarray,
-                      near_singular_sigma: float = NEAR_SINGULAR_SIGMA) -> ControlCycle:
+    def control_cycle(
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        q_ref: np.ndarray,
+        qd_ref: np.ndarray,
+        qdd_ref: np.ndarray,
+        scheme: Scheme,
+        kp: float,
+        kd: float,
+        peak: np.ndarray,
+        near_singular_sigma: float = NEAR_SINGULAR_SIGMA,
+    ) -> ControlCycle:
         """The controller's numerics of one cycle (control.computed_torque) in one call.
 
         Args:
@@ -184,18 +212,30 @@ class Kernel:
             A ControlCycle.
         """
         tau, saturated, tracking, status, sigma = self._chain.control_cycle(
-            q, qd, q_ref, qd_ref,
-            qdd_ref, scheme.actuated, float(kp), float(kd), peak,
-            near_singular_sigma)
-        return ControlCycle(tau=tau, saturated=saturated, tracking_error=tracking,
-                            status=DYNAMICS_STATUS[status], sigma=sigma)
+            q, qd, q_ref, qd_ref, qdd_ref, scheme.actuated, float(kp), float(kd), peak, near_singular_sigma
+        )
+        return ControlCycle(
+            tau=tau, saturated=saturated, tracking_error=tracking, status=DYNAMICS_STATUS[status], sigma=sigma
+        )
 
     # ------------------------------------------------------------------ the study
-    def evaluate_path(self, q_start: np.ndarray, q_end: np.ndarray, scheme: Scheme, t_final: float, samples: int,
-                      lower: np.ndarray, upper: np.ndarray, peak: np.ndarray, nominal: np.ndarray,
-                      speed: np.ndarray, friction: PassiveFriction | None = None,
-                      near_singular_sigma: float = 1e-3, branch_jump: float = 0.2,
-                      keep_samples: bool = False) -> PathOutcome:
+    def evaluate_path(
+        self,
+        q_start: np.ndarray,
+        q_end: np.ndarray,
+        scheme: Scheme,
+        t_final: float,
+        samples: int,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        peak: np.ndarray,
+        nominal: np.ndarray,
+        speed: np.ndarray,
+        friction: PassiveFriction | None = None,
+        near_singular_sigma: float = 1e-3,
+        branch_jump: float = 0.2,
+        keep_samples: bool = False,
+    ) -> PathOutcome:
         """One path of the study: closure at every sample, rates, CLIDM, eta and the limits.
 
         Args:
@@ -209,20 +249,48 @@ class Kernel:
         """
         friction = friction or PassiveFriction()
         d = self._chain.evaluate_path(
-            q_start, q_end, scheme.actuated, float(t_final),
-            int(samples), friction.viscous, friction.coulomb, near_singular_sigma, branch_jump,
-            lower, upper, peak,
-            nominal, speed, keep_samples)
+            q_start,
+            q_end,
+            scheme.actuated,
+            float(t_final),
+            int(samples),
+            friction.viscous,
+            friction.coulomb,
+            near_singular_sigma,
+            branch_jump,
+            lower,
+            upper,
+            peak,
+            nominal,
+            speed,
+            keep_samples,
+        )
         kept = {k: d[k] for k in ("q", "qd", "qdd", "tau")} if keep_samples and "q" in d else None
-        return PathOutcome(status=PATH_STATUS[d["status"]], failed_sample=d["failed_sample"], jump=d["jump"],
-                           end_on_other_branch=d["end_on_other_branch"], near_singular=d["near_singular"],
-                           out_of_range=d["out_of_range"], min_sigma=d["min_sigma"], eta=d["eta"],
-                           peak_exceeded=d["peak_exceeded"], nominal_exceeded=d["nominal_exceeded"],
-                           speed_exceeded=d["speed_exceeded"], max_torque_ratio=d["max_torque_ratio"], samples=kept)
+        return PathOutcome(
+            status=PATH_STATUS[d["status"]],
+            failed_sample=d["failed_sample"],
+            jump=d["jump"],
+            end_on_other_branch=d["end_on_other_branch"],
+            near_singular=d["near_singular"],
+            out_of_range=d["out_of_range"],
+            min_sigma=d["min_sigma"],
+            eta=d["eta"],
+            peak_exceeded=d["peak_exceeded"],
+            nominal_exceeded=d["nominal_exceeded"],
+            speed_exceeded=d["speed_exceeded"],
+            max_torque_ratio=d["max_torque_ratio"],
+            samples=kept,
+        )
 
     # ------------------------------------------------------------------ direct dynamics
-    def accelerations(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, passive: np.ndarray | None = None,
-                      friction: PassiveFriction | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def accelerations(
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        tau: np.ndarray,
+        passive: np.ndarray | None = None,
+        friction: PassiveFriction | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """KKT direct dynamics (direct.ClosedChainDynamics.accelerations).
 
         Returns:
@@ -230,16 +298,24 @@ class Kernel:
         """
         friction = friction or PassiveFriction()
         passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
-        return self._chain.kkt(q, qd, tau,
-                               passive.tolist(), friction.viscous, friction.coulomb)
+        return self._chain.kkt(q, qd, tau, passive.tolist(), friction.viscous, friction.coulomb)
 
-    def project(self, q: np.ndarray, qd: np.ndarray, tol: float = 1e-13, max_iterations: int = 10
-                ) -> tuple[np.ndarray, np.ndarray, float]:
+    def project(
+        self, q: np.ndarray, qd: np.ndarray, tol: float = 1e-13, max_iterations: int = 10
+    ) -> tuple[np.ndarray, np.ndarray, float]:
         """Closest closed state (direct.ClosedChainDynamics.project)."""
         return self._chain.project(q, qd, tol, max_iterations)
 
-    def step(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, dt: float, passive: np.ndarray | None = None,
-             friction: PassiveFriction | None = None, steps: int = 1) -> tuple[np.ndarray, np.ndarray, float]:
+    def step(
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        tau: np.ndarray,
+        dt: float,
+        passive: np.ndarray | None = None,
+        friction: PassiveFriction | None = None,
+        steps: int = 1,
+    ) -> tuple[np.ndarray, np.ndarray, float]:
         """``steps`` RK4 steps of length dt under constant tau, each projected (the sim driver's cycle).
 
         Returns:
@@ -247,5 +323,4 @@ class Kernel:
         """
         friction = friction or PassiveFriction()
         passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
-        return self._chain.step(q, qd, tau, float(dt),
-                                passive.tolist(), friction.viscous, friction.coulomb, int(steps))
+        return self._chain.step(q, qd, tau, float(dt), passive.tolist(), friction.viscous, friction.coulomb, int(steps))

@@ -4,11 +4,13 @@
 :class:`MujocoSettings` or raises ``ConfigError`` naming the file and the key, as the
 robot config does. The robot itself is not here: it comes from ``nao_t14.yaml``.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from nao_coop_kinematics.robot_config import ConfigError
 
@@ -57,8 +59,9 @@ def _solref(source: str, value: Any, where: str, timestep: float) -> tuple[float
     ratio = _positive(source, value[1], f"{where}[1]")
     if time_constant < 2 * timestep:
         # MuJoCo clamps a shorter one silently: say so instead
-        raise _fail(source, f"{where}[0]", f"time constant {time_constant:g} s is below 2 timesteps "
-                                           f"({2 * timestep:g} s)")
+        raise _fail(
+            source, f"{where}[0]", f"time constant {time_constant:g} s is below 2 timesteps ({2 * timestep:g} s)"
+        )
     return time_constant, ratio
 
 
@@ -110,10 +113,15 @@ def parse_mujoco_settings(data: Any, source: str) -> MujocoSettings:
     if not warn < fail:
         raise _fail(source, "closure.fail", f"must exceed closure.warn ({fail:g} <= {warn:g})")
     return MujocoSettings(
-        timestep=timestep, integrator=str(integrator), solver=str(solver), iterations=iterations,
+        timestep=timestep,
+        integrator=str(integrator),
+        solver=str(solver),
+        iterations=iterations,
         tolerance=tolerance,
         weld_solref=_solref(source, _get(source, weld, "solref", "weld"), "weld.solref", timestep),
         weld_solimp=_solimp(source, _get(source, weld, "solimp", "weld"), "weld.solimp"),
         limit_solref=_solref(source, _get(source, limit, "solref", "limit"), "limit.solref", timestep),
         limit_solimp=_solimp(source, _get(source, limit, "solimp", "limit"), "limit.solimp"),
-        closure_warn=warn, closure_fail=fail)
+        closure_warn=warn,
+        closure_fail=fail,
+    )

@@ -1,4 +1,5 @@
 """Reading ``config/mujoco.yaml`` (the one file I/O of the MuJoCo plant)."""
+
 from __future__ import annotations
 
 import os

@@ -13,6 +13,7 @@ closure, so the hands' closure residual is small but never zero. ``rigid_object=
 builds the project's tree instead (object fixed on link 5, no welds), for the comparison
 with Pinocchio's RNEA.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -28,11 +29,13 @@ from .mujoco_config import MujocoSettings
 
 OBJECT_BODY = "object"
 WELD_NAMES = ("grasp_right", "grasp_left")
-_INTEGRATOR = {"Euler": mujoco.mjtIntegrator.mjINT_EULER, "RK4": mujoco.mjtIntegrator.mjINT_RK4,
-               "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
-               "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
-_SOLVER = {"PGS": mujoco.mjtSolver.mjSOL_PGS, "CG": mujoco.mjtSolver.mjSOL_CG,
-           "Newton": mujoco.mjtSolver.mjSOL_NEWTON}
+_INTEGRATOR = {
+    "Euler": mujoco.mjtIntegrator.mjINT_EULER,
+    "RK4": mujoco.mjtIntegrator.mjINT_RK4,
+    "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+}
+_SOLVER = {"PGS": mujoco.mjtSolver.mjSOL_PGS, "CG": mujoco.mjtSolver.mjSOL_CG, "Newton": mujoco.mjtSolver.mjSOL_NEWTON}
 
 
 def link_body(j: int) -> str:
@@ -116,13 +119,16 @@ def build_spec(config: RobotConfig, settings: MujocoSettings, build: PlantBuild)
     for row in config.mdh:
         j = row.j
         placement = tree.jointPlacements[j]
-        body = bodies[row.antecedent].add_body(name=link_body(j), pos=placement.translation.copy(),
-                                               quat=_quat(placement.rotation))
+        body = bodies[row.antecedent].add_body(
+            name=link_body(j), pos=placement.translation.copy(), quat=_quat(placement.rotation)
+        )
         inertia = tree.inertias[j]
-        _set_inertial(body, inertia.mass * build.link_mass_scale, inertia.lever,
-                      inertia.inertia * build.link_mass_scale)
-        joint = body.add_joint(name=config.joint_names[j - 1], type=mujoco.mjtJoint.mjJNT_HINGE,
-                               axis=[0.0, 0.0, 1.0], pos=[0.0, 0.0, 0.0])
+        _set_inertial(
+            body, inertia.mass * build.link_mass_scale, inertia.lever, inertia.inertia * build.link_mass_scale
+        )
+        joint = body.add_joint(
+            name=config.joint_names[j - 1], type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, 1.0], pos=[0.0, 0.0, 0.0]
+        )
         joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
         joint.range = [config.lower_mdh[j - 1], config.upper_mdh[j - 1]]
         joint.solref_limit = list(settings.limit_solref)
@@ -131,8 +137,9 @@ def build_spec(config: RobotConfig, settings: MujocoSettings, build: PlantBuild)
         joint.damping = [float(damping[j - 1]), 0.0, 0.0]  # linear term; no higher-order terms
         joint.frictionloss = float(friction[j - 1])
         peak = config.peak_torque[j - 1]
-        actuator = spec.add_actuator(name=f"motor_{j}", target=config.joint_names[j - 1],
-                                     trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        actuator = spec.add_actuator(
+            name=f"motor_{j}", target=config.joint_names[j - 1], trntype=mujoco.mjtTrn.mjTRN_JOINT
+        )
         actuator.set_to_motor()
         actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         actuator.ctrlrange = [-peak, peak]
@@ -153,11 +160,17 @@ def build_spec(config: RobotConfig, settings: MujocoSettings, build: PlantBuild)
             _set_inertial(free, grasped.mass, np.zeros(3), grasped.inertia_com)
             for name, hand, hand_pose in zip(WELD_NAMES, (RIGHT_HAND_JOINT, LEFT_HAND_JOINT), (right, left)):
                 relative = hand_pose.actInv(pose)  # the object seen from the hand, held fixed
-                weld = spec.add_equality(name=name, type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
-                                         name1=link_body(hand), name2=OBJECT_BODY)
+                weld = spec.add_equality(
+                    name=name,
+                    type=mujoco.mjtEq.mjEQ_WELD,
+                    objtype=mujoco.mjtObj.mjOBJ_BODY,
+                    name1=link_body(hand),
+                    name2=OBJECT_BODY,
+                )
                 # data: anchor (in body2, the object: its com), relpose of body2 in body1, torque scale
-                weld.data = np.concatenate([np.zeros(3), relative.translation, _quat(relative.rotation), [1.0],
-                                            np.zeros(weld.data.size - 11)])
+                weld.data = np.concatenate(
+                    [np.zeros(3), relative.translation, _quat(relative.rotation), [1.0], np.zeros(weld.data.size - 11)]
+                )
                 weld.solref = list(settings.weld_solref)
                 weld.solimp = list(settings.weld_solimp)
     return spec

@@ -6,9 +6,10 @@ the welds. A step of dt is cut into equal substeps of at most the configured tim
 (1 ms), the motor torque held over them (zero-order hold, as on the robot). Joints
 without a live motor get no motor torque: only their damping, friction loss and limits act.
 """
+
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import mujoco
 import numpy as np
@@ -27,17 +28,24 @@ class MujocoPlant:
 
     engine = "mujoco"
 
-    def __init__(self, config: RobotConfig, settings: MujocoSettings, q_grasp: np.ndarray,
-                 grasped: GraspedObject | None, actuated: Sequence[int], mismatch: PlantMismatch | None = None,
-                 losses: bool = True):
+    def __init__(
+        self,
+        config: RobotConfig,
+        settings: MujocoSettings,
+        q_grasp: np.ndarray,
+        grasped: GraspedObject | None,
+        actuated: Sequence[int],
+        mismatch: PlantMismatch | None = None,
+        losses: bool = True,
+    ):
         """Args:
-            config: the robot.
-            settings: MuJoCo's numerics (mujoco.yaml).
-            q_grasp: the grasp configuration (MDH), also the initial state.
-            grasped: the object the controller is told about (the plant applies ``mismatch`` to it).
-            actuated: the 0-based joints with a live motor at start.
-            mismatch: plant-only changes.
-            losses: armature, damping and friction loss from the config (False: none).
+        config: the robot.
+        settings: MuJoCo's numerics (mujoco.yaml).
+        q_grasp: the grasp configuration (MDH), also the initial state.
+        grasped: the object the controller is told about (the plant applies ``mismatch`` to it).
+        actuated: the 0-based joints with a live motor at start.
+        mismatch: plant-only changes.
+        losses: armature, damping and friction loss from the config (False: none).
         """
         self.settings = settings
         self.mismatch = mismatch or PlantMismatch()
@@ -45,8 +53,11 @@ class MujocoPlant:
         self.peak = config.peak_torque
         q_grasp = np.asarray(q_grasp, float)
         self.object = self.mismatch.true_object(grasped)
-        self.model = build_mujoco_model(config, settings, PlantBuild(
-            q_grasp, self.object, link_mass_scale=self.mismatch.link_mass_scale, losses=losses))
+        self.model = build_mujoco_model(
+            config,
+            settings,
+            PlantBuild(q_grasp, self.object, link_mass_scale=self.mismatch.link_mass_scale, losses=losses),
+        )
         self.data = mujoco.MjData(self.model)
         self.grasp_5t10 = grasp_placement(build_model(config), q_grasp)
         self.hand_body = self.model.body(link_body(RIGHT_HAND_JOINT)).id
@@ -74,10 +85,10 @@ class MujocoPlant:
             mujoco.mj_comPos(model, data)
             hand = pin.SE3(data.xmat[self.hand_body].reshape(3, 3).copy(), data.xpos[self.hand_body].copy())
             pose = hand * pin.SE3(np.eye(3), np.asarray(self.object.com, float))
-            data.qpos[N_JOINTS:N_JOINTS + 3] = pose.translation
+            data.qpos[N_JOINTS : N_JOINTS + 3] = pose.translation
             quat = np.zeros(4)
             mujoco.mju_mat2Quat(quat, pose.rotation.reshape(9))
-            data.qpos[N_JOINTS + 3:N_JOINTS + 7] = quat
+            data.qpos[N_JOINTS + 3 : N_JOINTS + 7] = quat
             # the object's velocity: that of the point of the hand at its centre of mass
             jacp, jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
             mujoco.mj_jac(model, data, jacp, jacr, pose.translation, self.hand_body)
@@ -85,8 +96,8 @@ class MujocoPlant:
             qvel = data.qvel.copy()
             linear, angular = jacp @ qvel, jacr @ qvel
             # free joint: linear velocity in world axes, angular velocity in the body's own axes
-            data.qvel[N_JOINTS:N_JOINTS + 3] = linear
-            data.qvel[N_JOINTS + 3:N_JOINTS + 6] = pose.rotation.T @ angular
+            data.qvel[N_JOINTS : N_JOINTS + 3] = linear
+            data.qvel[N_JOINTS + 3 : N_JOINTS + 6] = pose.rotation.T @ angular
         mujoco.mj_forward(model, data)
 
     def set_scheme(self, actuated: Sequence[int]) -> None:
@@ -136,8 +147,15 @@ class MujocoPlant:
         return self._run(dt, max_substep, lambda: -damping * self.data.qvel[:N_JOINTS])
 
 
-def mujoco_plant(config: RobotConfig, q_grasp: np.ndarray, grasped: GraspedObject | None, actuated: Sequence[int],
-                 mismatch: PlantMismatch | None = None, *, settings: MujocoSettings, losses: bool = True
-                 ) -> MujocoPlant:
+def mujoco_plant(
+    config: RobotConfig,
+    q_grasp: np.ndarray,
+    grasped: GraspedObject | None,
+    actuated: Sequence[int],
+    mismatch: PlantMismatch | None = None,
+    *,
+    settings: MujocoSettings,
+    losses: bool = True,
+) -> MujocoPlant:
     """:class:`MujocoPlant`; ``settings`` from :func:`nao_coop_dynamics.mujoco_io.load_mujoco_settings`."""
     return MujocoPlant(config, settings, q_grasp, grasped, actuated, mismatch, losses)

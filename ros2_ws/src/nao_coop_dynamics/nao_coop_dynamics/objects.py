@@ -1,5 +1,6 @@
 """Random grasped objects (Appendix C): a solid box with random mass, sides, orientation,
 its centre of mass on the segment between the hands, grasped at a random configuration."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -22,8 +23,13 @@ def box_inertia(mass: float, sides: np.ndarray) -> np.ndarray:
     return mass / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
 
 
-def random_object(model: pin.Model, q_grasp: np.ndarray, mass_range: tuple[float, float],
-                  side_range: tuple[float, float], rng: np.random.Generator) -> GraspedObject:
+def random_object(
+    model: pin.Model,
+    q_grasp: np.ndarray,
+    mass_range: tuple[float, float],
+    side_range: tuple[float, float],
+    rng: np.random.Generator,
+) -> GraspedObject:
     """The object in frame 5 at the grasp: its centre of mass uniform on the segment from
     the right hand (frame 5 origin) to the left hand (frame 10 origin)."""
     data = model.createData()
@@ -35,8 +41,9 @@ def random_object(model: pin.Model, q_grasp: np.ndarray, mass_range: tuple[float
     fraction = rng.uniform()
     com_world = right.translation + fraction * (left.translation - right.translation)
     rotation_5 = right.rotation.T @ orientation  # box axes seen from frame 5
-    return GraspedObject(mass=float(mass), com=right.actInv(com_world),
-                         inertia_com=rotation_5 @ box_inertia(mass, sides) @ rotation_5.T)
+    return GraspedObject(
+        mass=float(mass), com=right.actInv(com_world), inertia_com=rotation_5 @ box_inertia(mass, sides) @ rotation_5.T
+    )
 
 
 def box_object(model: pin.Model, q_grasp: np.ndarray, mass: float, sides: np.ndarray) -> GraspedObject:

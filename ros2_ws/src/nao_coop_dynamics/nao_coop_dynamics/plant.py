@@ -11,10 +11,12 @@ live motor (the applied scheme) and steps under the commanded torques. Two engin
 
 The driver selects one with :func:`make_plant` and checks each step with :func:`step_verdict`.
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol, Sequence
+from typing import Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -85,8 +87,11 @@ class PlantMismatch:
             return None
         mass = nominal.mass if self.object_mass is None else float(self.object_mass)
         offset = np.zeros(3) if self.com_offset is None else np.asarray(self.com_offset, float)
-        return GraspedObject(mass=mass, com=np.asarray(nominal.com, float) + offset,
-                             inertia_com=np.asarray(nominal.inertia_com, float) * (mass / nominal.mass))
+        return GraspedObject(
+            mass=mass,
+            com=np.asarray(nominal.com, float) + offset,
+            inertia_com=np.asarray(nominal.inertia_com, float) * (mass / nominal.mass),
+        )
 
 
 class Plant(Protocol):
@@ -115,7 +120,7 @@ class Plant(Protocol):
 
 
 def step_verdict(plant: Plant, step: PlantStep, runaway_speed: float) -> str:
-    """"failed" (not finite, the closure lost, or a joint faster than ``runaway_speed``),
+    """ "failed" (not finite, the closure lost, or a joint faster than ``runaway_speed``),
     "closure_warning" (the residual above the engine's warning level) or "ok"."""
     finite = bool(np.all(np.isfinite(step.q)) and np.all(np.isfinite(step.qd)))
     if not finite or not step.residual <= plant.closure_fail or np.abs(step.qd).max() > runaway_speed:
@@ -130,14 +135,20 @@ class ExactPlant:
     closure_warn = EXACT_CLOSURE_WARN
     closure_fail = EXACT_CLOSURE_FAIL
 
-    def __init__(self, model: pin.Model, q: np.ndarray, peak: np.ndarray, actuated: Sequence[int],
-                 passive_friction: PassiveFriction | None = None):
+    def __init__(
+        self,
+        model: pin.Model,
+        q: np.ndarray,
+        peak: np.ndarray,
+        actuated: Sequence[int],
+        passive_friction: PassiveFriction | None = None,
+    ):
         """Args:
-            model: the grasped model (object on link 5, frame mdh_11), as the plant has it.
-            q: the initial closed configuration (the grasp), MDH.
-            peak: the motors' peak torques (10,).
-            actuated: the 0-based joints with a live motor.
-            passive_friction: friction of the joints without a live motor.
+        model: the grasped model (object on link 5, frame mdh_11), as the plant has it.
+        q: the initial closed configuration (the grasp), MDH.
+        peak: the motors' peak torques (10,).
+        actuated: the 0-based joints with a live motor.
+        passive_friction: friction of the joints without a live motor.
         """
         self.model = model
         self.peak = np.asarray(peak, float)
@@ -174,9 +185,15 @@ class ExactPlant:
         return PlantStep(q=q, qd=qd, tau=-damping * qd, residual=float(residual))
 
 
-def exact_plant(config: RobotConfig, q_grasp: np.ndarray, grasped: GraspedObject | None, actuated: Sequence[int],
-                mismatch: PlantMismatch | None = None, armature: bool = True,
-                passive_friction: PassiveFriction | None = None) -> ExactPlant:
+def exact_plant(
+    config: RobotConfig,
+    q_grasp: np.ndarray,
+    grasped: GraspedObject | None,
+    actuated: Sequence[int],
+    mismatch: PlantMismatch | None = None,
+    armature: bool = True,
+    passive_friction: PassiveFriction | None = None,
+) -> ExactPlant:
     """The exact engine on the plant's own object and links (``mismatch``; a push is not
     supported by this engine), with the configured rotor inertia unless ``armature`` is False."""
     mismatch = mismatch or PlantMismatch()
@@ -185,16 +202,26 @@ def exact_plant(config: RobotConfig, q_grasp: np.ndarray, grasped: GraspedObject
     base = build_model(config)
     if mismatch.link_mass_scale != 1.0:
         for j in range(1, base.njoints):
-            base.inertias[j] = pin.Inertia(base.inertias[j].mass * mismatch.link_mass_scale, base.inertias[j].lever,
-                                           base.inertias[j].inertia * mismatch.link_mass_scale)
+            base.inertias[j] = pin.Inertia(
+                base.inertias[j].mass * mismatch.link_mass_scale,
+                base.inertias[j].lever,
+                base.inertias[j].inertia * mismatch.link_mass_scale,
+            )
     model = with_grasp(base, q_grasp, mismatch.true_object(grasped))
     if armature:
         model = with_armature(model, config.armature)
     return ExactPlant(model, q_grasp, config.peak_torque, actuated, passive_friction)
 
 
-def make_plant(engine: str, config: RobotConfig, q_grasp: np.ndarray, grasped: GraspedObject | None,
-               actuated: Sequence[int], mismatch: PlantMismatch | None = None, **options) -> Plant:
+def make_plant(
+    engine: str,
+    config: RobotConfig,
+    q_grasp: np.ndarray,
+    grasped: GraspedObject | None,
+    actuated: Sequence[int],
+    mismatch: PlantMismatch | None = None,
+    **options,
+) -> Plant:
     """The plant of ``engine`` ("exact" or "mujoco"): the driver's one-line choice.
 
     Args:
@@ -216,8 +243,9 @@ def make_plant(engine: str, config: RobotConfig, q_grasp: np.ndarray, grasped: G
     raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
 
 
-def advance(plant: Plant, tau: np.ndarray | None, dt: float, damping: float, free_substep: float,
-            runaway_speed: float) -> tuple[PlantStep, str]:
+def advance(
+    plant: Plant, tau: np.ndarray | None, dt: float, damping: float, free_substep: float, runaway_speed: float
+) -> tuple[PlantStep, str]:
     """One driver step: under ``tau``, or with no command (``tau`` None) under joint damping
     alone in substeps of at most ``free_substep``. A failed step (see :func:`step_verdict`)
     leaves the arms where they were, at rest.

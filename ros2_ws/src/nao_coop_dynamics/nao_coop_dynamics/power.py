@@ -1,4 +1,5 @@
 """Power loss (eq. 48) and the motor limits of Table 4 on the joint side."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -40,13 +41,19 @@ def _first(mask: np.ndarray) -> np.ndarray:
     return np.where(mask.any(axis=0), mask.argmax(axis=0), -1)
 
 
-def check_limits(tau: np.ndarray, qd: np.ndarray, peak: np.ndarray, nominal: np.ndarray,
-                 speed: np.ndarray) -> LimitReport:
+def check_limits(
+    tau: np.ndarray, qd: np.ndarray, peak: np.ndarray, nominal: np.ndarray, speed: np.ndarray
+) -> LimitReport:
     """tau, qd: (samples, 10); limits: (10,). Only actuated joints carry torque; a passive
     joint's motor is off, yet its speed limit still applies (the gearbox turns)."""
     over_peak = np.abs(tau) > peak
     over_nominal = np.abs(tau) > nominal
     over_speed = np.abs(qd) > speed
-    return LimitReport(peak_exceeded=over_peak.any(axis=0), nominal_exceeded=over_nominal.any(axis=0),
-                       speed_exceeded=over_speed.any(axis=0), first_peak=_first(over_peak),
-                       first_nominal=_first(over_nominal), first_speed=_first(over_speed))
+    return LimitReport(
+        peak_exceeded=over_peak.any(axis=0),
+        nominal_exceeded=over_nominal.any(axis=0),
+        speed_exceeded=over_speed.any(axis=0),
+        first_peak=_first(over_peak),
+        first_nominal=_first(over_nominal),
+        first_speed=_first(over_speed),
+    )

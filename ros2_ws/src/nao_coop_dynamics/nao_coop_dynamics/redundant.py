@@ -15,6 +15,7 @@ One call per control cycle: :meth:`RedundantDynamics.inverse` takes the closed s
 actuated set and returns the k torques, the singularity margin (smallest singular value of
 N_A, unit-free), the distribution's status and the hands' wrenches.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -29,8 +30,15 @@ from nao_coop_kinematics.model import GraspedObject
 from nao_coop_kinematics.schemes import Scheme
 
 from .clidm import NEAR_SINGULAR_SIGMA, PassiveFriction
-from .internal_wrench import (HandWrenches, cut_to_left_wrench, decompose, internal_wrench_map, multiplier_map,
-                              object_rotation6, object_wrench)
+from .internal_wrench import (
+    HandWrenches,
+    cut_to_left_wrench,
+    decompose,
+    internal_wrench_map,
+    multiplier_map,
+    object_rotation6,
+    object_wrench,
+)
 from .torque_distribution import INFEASIBLE, Distribution, InternalModel, distribute
 
 
@@ -84,8 +92,13 @@ class RedundantDynamics:
         near_singular_sigma: below this margin the status is "near_singular".
     """
 
-    def __init__(self, model: pin.Model, grasped: GraspedObject | None = None,
-                 friction: PassiveFriction | None = None, near_singular_sigma: float = NEAR_SINGULAR_SIGMA):
+    def __init__(
+        self,
+        model: pin.Model,
+        grasped: GraspedObject | None = None,
+        friction: PassiveFriction | None = None,
+        near_singular_sigma: float = NEAR_SINGULAR_SIGMA,
+    ):
         self.model = model
         self.data = model.createData()
         self.chain = ClosedChain(model)
@@ -101,8 +114,14 @@ class RedundantDynamics:
             out[passive] -= self.friction.torque(np.asarray(qd)[passive])
         return out
 
-    def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, scheme: Scheme | ActuatedSet,
-                settings: DistributionSettings | None = None) -> RedundantResult:
+    def inverse(
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        qdd: np.ndarray,
+        scheme: Scheme | ActuatedSet,
+        settings: DistributionSettings | None = None,
+    ) -> RedundantResult:
         """Torques of the k actuated joints at a closed state (q, qd, qdd of all 10 joints).
 
         Args:
@@ -126,30 +145,61 @@ class RedundantDynamics:
         to_multipliers = multiplier_map(constraint)
         left_map = cut_to_left_wrench(constraint, object_rotation6(self.model, self.data), to_multipliers)
         offset, wrench_map = internal_wrench_map(left_map, generalized, net, act)
-        bounds = (None, None) if settings.peak is None else (-np.asarray(settings.peak, float)[act],
-                                                               np.asarray(settings.peak, float)[act])
+        bounds = (
+            (None, None)
+            if settings.peak is None
+            else (-np.asarray(settings.peak, float)[act], np.asarray(settings.peak, float)[act])
+        )
         sigma = float(singular_values(n_act)[3])
         if sigma < SINGULAR_SIGMA:
             nan6 = np.full(6, np.nan)
-            return RedundantResult(tau=np.full(10, np.nan), status="singular", distribution="singular",
-                                   min_sigma=sigma, gamma_tree=gamma, basis=basis, generalized_force=force,
-                                   multipliers=nan6, wrenches=HandWrenches(nan6, nan6, nan6, net), target_missing=None)
-        solution: Distribution = distribute(n_act, force, settings.weights, *bounds,
-                                            internal=InternalModel(offset, wrench_map),
-                                            target=settings.internal_target)
+            return RedundantResult(
+                tau=np.full(10, np.nan),
+                status="singular",
+                distribution="singular",
+                min_sigma=sigma,
+                gamma_tree=gamma,
+                basis=basis,
+                generalized_force=force,
+                multipliers=nan6,
+                wrenches=HandWrenches(nan6, nan6, nan6, net),
+                target_missing=None,
+            )
+        solution: Distribution = distribute(
+            n_act,
+            force,
+            settings.weights,
+            *bounds,
+            internal=InternalModel(offset, wrench_map),
+            target=settings.internal_target,
+        )
         tau = np.zeros(10)
         tau[act] = solution.tau
         residual = generalized - tau
         left = left_map @ residual
         status = "near_singular" if sigma < self.near_singular_sigma else "ok"
-        return RedundantResult(tau=tau, status=status, distribution=str(solution.status[()]), min_sigma=sigma,
-                               gamma_tree=gamma, basis=basis, generalized_force=force,
-                               multipliers=to_multipliers @ residual, wrenches=decompose(left, net),
-                               target_missing=None if settings.internal_target is None else solution.missing)
+        return RedundantResult(
+            tau=tau,
+            status=status,
+            distribution=str(solution.status[()]),
+            min_sigma=sigma,
+            gamma_tree=gamma,
+            basis=basis,
+            generalized_force=force,
+            multipliers=to_multipliers @ residual,
+            wrenches=decompose(left, net),
+            target_missing=None if settings.internal_target is None else solution.missing,
+        )
 
-    def inverse_from_actuated(self, q: np.ndarray, qd_act: np.ndarray, qdd_act: np.ndarray, scheme: Scheme,
-                              actuated: ActuatedSet, settings: DistributionSettings | None = None
-                              ) -> tuple[np.ndarray, np.ndarray, RedundantResult]:
+    def inverse_from_actuated(
+        self,
+        q: np.ndarray,
+        qd_act: np.ndarray,
+        qdd_act: np.ndarray,
+        scheme: Scheme,
+        actuated: ActuatedSet,
+        settings: DistributionSettings | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, RedundantResult]:
         """Complete the rates from a 4-joint scheme's (eq. 9-11), then :meth:`inverse` for ``actuated``.
 
         For a controller: its 4-DoF feedback law commands the motion through any admissible

@@ -10,6 +10,7 @@ within the motors' peak torques, and optionally a squeeze of the object.
 
 Pure computation: the command (:mod:`nao_coop_dynamics.cli.redundant_study`) writes the files.
 """
+
 from __future__ import annotations
 
 import math
@@ -26,8 +27,7 @@ from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.robot_config import RobotConfig
 from nao_coop_kinematics.schemes import Scheme, parse_mask
 
-from .internal_wrench import (cut_to_left_wrench, internal_wrench_map, object_rotation6, object_wrench,
-                              squeeze_wrench)
+from .internal_wrench import cut_to_left_wrench, internal_wrench_map, object_rotation6, object_wrench, squeeze_wrench
 from .power import power_loss
 from .study import admissible_schemes
 from .study_config import StudyConfig
@@ -88,8 +88,9 @@ def path_arrays(model: pin.Model, grasped, scheme: Scheme, t, q, qd, qdd, tau, w
     return PathArrays(t=t, qd=qd, tau=tau, basis=basis, internal_offset=offsets, internal_full_map=maps)
 
 
-def distribute_on_path(arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet, peak: np.ndarray, friction,
-                       target: np.ndarray | None) -> dict:
+def distribute_on_path(
+    arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet, peak: np.ndarray, friction, target: np.ndarray | None
+) -> dict:
     """The k-motor distribution on a minimal scheme's path: eta (NaN when some sample cannot
     be served within the peak torques: the path is then over the peak) and eta of the
     least-norm torques without bounds.
@@ -100,26 +101,31 @@ def distribute_on_path(arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet
     force = arrays.tau[:, list(scheme.actuated)].copy()
     gained = [j for j in act if j not in scheme.actuated]
     if friction.active:
-        force += np.einsum("nij,nj->ni", arrays.basis[:, gained, :].transpose(0, 2, 1),
-                           friction.torque(arrays.qd[:, gained]))
+        force += np.einsum(
+            "nij,nj->ni", arrays.basis[:, gained, :].transpose(0, 2, 1), friction.torque(arrays.qd[:, gained])
+        )
     n_act = arrays.basis[:, act, :]
     internal = None
     if target is not None:
         offset = arrays.internal_offset
         if friction.active:  # Gamma - tau_f on R's passive joints
             passive = actuated.passive
-            offset = offset - np.einsum("nij,nj->ni", arrays.internal_full_map[:, :, passive],
-                                        friction.torque(arrays.qd[:, passive]))
+            offset = offset - np.einsum(
+                "nij,nj->ni", arrays.internal_full_map[:, :, passive], friction.torque(arrays.qd[:, passive])
+            )
         internal = InternalModel(offset=offset, map=arrays.internal_full_map[:, :, act])
-    bounded = distribute(n_act, force, lower=-peak[act], upper=peak[act], internal=internal, target=target,
-                         stop_at_infeasible=True)
+    bounded = distribute(
+        n_act, force, lower=-peak[act], upper=peak[act], internal=internal, target=target, stop_at_infeasible=True
+    )
     tau_free, tau_bounded = np.zeros((len(arrays.t), 10)), np.zeros((len(arrays.t), 10))
     tau_free[:, act], tau_bounded[:, act] = bounded.tau_free, bounded.tau
     feasible = not np.any(bounded.status == INFEASIBLE)
-    out = {"eta_free": power_loss(arrays.t, tau_free),
-           "eta": power_loss(arrays.t, tau_bounded) if feasible else math.nan,
-           "peak_exceeded": not feasible,
-           "free_peak_exceeded": bool(np.any(np.abs(bounded.tau_free) > peak[act]))}
+    out = {
+        "eta_free": power_loss(arrays.t, tau_free),
+        "eta": power_loss(arrays.t, tau_bounded) if feasible else math.nan,
+        "peak_exceeded": not feasible,
+        "free_peak_exceeded": bool(np.any(np.abs(bounded.tau_free) > peak[act])),
+    }
     if target is not None:
         scaled_missing = np.linalg.norm(WRENCH_SCALE * bounded.missing, axis=1)
         out.update({"missing_max": float(scaled_missing.max()), "missing_median": float(np.median(scaled_missing))})
@@ -128,24 +134,40 @@ def distribute_on_path(arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet
 
 # the pair fields of a minimal path's own row (every row has the same fields)
 _EMPTY_PAIR = {"eta_free": math.nan, "eta": math.nan, "peak_exceeded": False, "free_peak_exceeded": False}
-_EMPTY_SQUEEZE = {"eta_squeeze": math.nan, "squeeze_peak_exceeded": False, "squeeze_missing_max": math.nan,
-                  "squeeze_missing_median": math.nan}
+_EMPTY_SQUEEZE = {
+    "eta_squeeze": math.nan,
+    "squeeze_peak_exceeded": False,
+    "squeeze_missing_max": math.nan,
+    "squeeze_missing_median": math.nan,
+}
 
 # ------------------------------------------------------------------ the workers
 _WORKER: dict = {}
 
 
-def init_worker(config: RobotConfig, study: StudyConfig, admissible_masks: list[str], k: int,
-                squeeze: float) -> None:
+def init_worker(config: RobotConfig, study: StudyConfig, admissible_masks: list[str], k: int, squeeze: float) -> None:
     """Per process: the model, the evaluator and the scheme/set pairs."""
     model = build_model(config)
     admissible = [parse_mask(m) for m in admissible_masks]
-    _WORKER.update(config=config, study=study, model=model, admissible=admissible, squeeze=squeeze,
-                   containing=containing_sets(admissible, k),
-                   evaluator=PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque,
-                                           config.nominal_torque, config.speed_limit, friction=study.friction,
-                                           near_singular_sigma=study.near_singular_sigma,
-                                           branch_jump=study.branch_jump))
+    _WORKER.update(
+        config=config,
+        study=study,
+        model=model,
+        admissible=admissible,
+        squeeze=squeeze,
+        containing=containing_sets(admissible, k),
+        evaluator=PathEvaluator(
+            model,
+            config.lower_mdh,
+            config.upper_mdh,
+            config.peak_torque,
+            config.nominal_torque,
+            config.speed_limit,
+            friction=study.friction,
+            near_singular_sigma=study.near_singular_sigma,
+            branch_jump=study.branch_jump,
+        ),
+    )
 
 
 def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
@@ -155,8 +177,17 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     w = _WORKER
     config, study = w["config"], w["study"]
     rng = np.random.default_rng([seed, index])  # the minimal study's draw for this trajectory
-    case = random_case(w["model"], config.lower_mdh, config.upper_mdh, w["admissible"], study.mass_range,
-                       study.side_range, study.end_spread, rng, index=index)
+    case = random_case(
+        w["model"],
+        config.lower_mdh,
+        config.upper_mdh,
+        w["admissible"],
+        study.mass_range,
+        study.side_range,
+        study.end_spread,
+        rng,
+        index=index,
+    )
     evaluator: PathEvaluator = w["evaluator"]
     grasped_model = evaluator.grasped_model(case)
     target = squeeze_wrench(grasped_model, w["squeeze"]) if w["squeeze"] else None
@@ -167,28 +198,44 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
         if status == "ok" and not np.all(np.isfinite(path.tau)):
             status = "singular_sample"  # W does not exist at a sample: no basis there
         regular = status == "ok"
-        base = {"trajectory": index, "minimal_mask": scheme.mask, "status": status, "eta_minimal": path.eta,
-                "minimal_peak_exceeded": path.peak_exceeded, "object_mass": case.grasped.mass}
+        base = {
+            "trajectory": index,
+            "minimal_mask": scheme.mask,
+            "status": status,
+            "eta_minimal": path.eta,
+            "minimal_peak_exceeded": path.peak_exceeded,
+            "object_mass": case.grasped.mass,
+        }
         rows.append({**base, "mask": "", "added": "", **_EMPTY_PAIR, **(_EMPTY_SQUEEZE if target is not None else {})})
         if not regular:
             continue
-        arrays = path_arrays(grasped_model, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau,
-                             target is not None)
+        arrays = path_arrays(
+            grasped_model, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, target is not None
+        )
         for actuated in w["containing"][scheme]:
-            row = {**base, "mask": actuated.mask,
-                   "added": " ".join(str(j + 1) for j in actuated.actuated if j not in scheme.actuated)}
+            row = {
+                **base,
+                "mask": actuated.mask,
+                "added": " ".join(str(j + 1) for j in actuated.actuated if j not in scheme.actuated),
+            }
             row.update(distribute_on_path(arrays, scheme, actuated, config.peak_torque, study.friction, None))
             if target is not None:
                 squeezed = distribute_on_path(arrays, scheme, actuated, config.peak_torque, study.friction, target)
-                row.update({"eta_squeeze": squeezed["eta"], "squeeze_peak_exceeded": squeezed["peak_exceeded"],
-                            "squeeze_missing_max": squeezed["missing_max"],
-                            "squeeze_missing_median": squeezed["missing_median"]})
+                row.update(
+                    {
+                        "eta_squeeze": squeezed["eta"],
+                        "squeeze_peak_exceeded": squeezed["peak_exceeded"],
+                        "squeeze_missing_max": squeezed["missing_max"],
+                        "squeeze_missing_median": squeezed["missing_median"],
+                    }
+                )
             rows.append(row)
     return rows
 
 
-def run_redundant_study(config: RobotConfig, study: StudyConfig, settings: RedundantStudySettings,
-                        progress: bool = False) -> tuple[list[Scheme], list[dict]]:
+def run_redundant_study(
+    config: RobotConfig, study: StudyConfig, settings: RedundantStudySettings, progress: bool = False
+) -> tuple[list[Scheme], list[dict]]:
     """All rows, ordered by trajectory; the admissible minimal schemes."""
     model = build_model(config)
     admissible = admissible_schemes(model, config)
@@ -226,9 +273,11 @@ def _helps_most(by_added: dict) -> dict:
     the minimal paths over the peak that the k-set serves within it."""
     finite = {a: v for a, v in by_added.items() if np.isfinite(v["pair_ratio"]["median"])}
     served = {a: v["fixed"] / v["minimal_over_peak"] for a, v in by_added.items() if v["minimal_over_peak"]}
-    return {"eta": min(finite, key=lambda a: finite[a]["pair_ratio"]["median"]) if finite else None,
-            "peak": max(served, key=served.get) if served else None,
-            "peak_share_served": served}
+    return {
+        "eta": min(finite, key=lambda a: finite[a]["pair_ratio"]["median"]) if finite else None,
+        "peak": max(served, key=served.get) if served else None,
+        "peak_share_served": served,
+    }
 
 
 def summarize(rows: list[dict]) -> dict:
@@ -253,37 +302,43 @@ def summarize(rows: list[dict]) -> dict:
         if not r["peak_exceeded"]:
             best_red[r["trajectory"]] = min(best_red.get(r["trajectory"], math.inf), r["eta"])
     common = sorted(set(best_min) & set(best_red))
-    over = {(r["trajectory"], r["minimal_mask"]) for r in minimal if r["status"] == "ok"
-            and r["minimal_peak_exceeded"]}
+    over = {(r["trajectory"], r["minimal_mask"]) for r in minimal if r["status"] == "ok" and r["minimal_peak_exceeded"]}
     over_regular = {key for key in over if any((r["trajectory"], r["minimal_mask"]) == key for r in pairs)}
-    fixed_by_some = {(r["trajectory"], r["minimal_mask"]) for r in pairs
-                     if (r["trajectory"], r["minimal_mask"]) in over and not r["peak_exceeded"]}
+    fixed_by_some = {
+        (r["trajectory"], r["minimal_mask"])
+        for r in pairs
+        if (r["trajectory"], r["minimal_mask"]) in over and not r["peak_exceeded"]
+    }
     over_pairs = [r for r in pairs if r["minimal_peak_exceeded"]]
     by_added = {}
     for added in sorted({r["added"] for r in pairs}, key=lambda a: [int(x) for x in a.split()]):
         mine = [r for r in pairs if r["added"] == added]
         mine_over = [r for r in mine if r["minimal_peak_exceeded"]]
-        by_added[added] = {"pairs": len(mine),
-                           "pair_ratio": _quartiles([r["eta"] / r["eta_minimal"] for r in mine
-                                                     if not r["peak_exceeded"]]),
-                           "minimal_over_peak": len(mine_over),
-                           "fixed": sum(not r["peak_exceeded"] for r in mine_over)}
+        by_added[added] = {
+            "pairs": len(mine),
+            "pair_ratio": _quartiles([r["eta"] / r["eta_minimal"] for r in mine if not r["peak_exceeded"]]),
+            "minimal_over_peak": len(mine_over),
+            "fixed": sum(not r["peak_exceeded"] for r in mine_over),
+        }
     summary = {
         "trajectories": len({r["trajectory"] for r in rows}),
-        "minimal_paths": len(minimal), "minimal_paths_regular": sum(r["status"] == "ok" for r in minimal),
+        "minimal_paths": len(minimal),
+        "minimal_paths_regular": sum(r["status"] == "ok" for r in minimal),
         "pairs": len(pairs),
         "best_vs_best": _quartiles([best_red[t] / best_min[t] for t in common]),
         "best_minimal_eta": _quartiles([best_min[t] for t in common]),
         "best_redundant_eta": _quartiles([best_red[t] for t in common]),
         "pair_ratio": _quartiles([r["eta"] / r["eta_minimal"] for r in pairs if not r["peak_exceeded"]]),
         "pair_ratio_free": _quartiles([r["eta_free"] / r["eta_minimal"] for r in pairs]),
-        "violations": {"minimal_paths_over_peak": len(over), "of_which_regular": len(over_regular),
-                       "served_by_some_containing_set": len(fixed_by_some),
-                       "pairs_over_peak": len(over_pairs),
-                       "pairs_fixed": sum(not r["peak_exceeded"] for r in over_pairs),
-                       "pairs_over_peak_least_norm": sum(r["free_peak_exceeded"] for r in over_pairs),
-                       "pairs_newly_over_peak": sum(r["peak_exceeded"] and not r["minimal_peak_exceeded"]
-                                                    for r in pairs)},
+        "violations": {
+            "minimal_paths_over_peak": len(over),
+            "of_which_regular": len(over_regular),
+            "served_by_some_containing_set": len(fixed_by_some),
+            "pairs_over_peak": len(over_pairs),
+            "pairs_fixed": sum(not r["peak_exceeded"] for r in over_pairs),
+            "pairs_over_peak_least_norm": sum(r["free_peak_exceeded"] for r in over_pairs),
+            "pairs_newly_over_peak": sum(r["peak_exceeded"] and not r["minimal_peak_exceeded"] for r in pairs),
+        },
         "by_added": by_added,
         "helps_most": _helps_most(by_added),
     }

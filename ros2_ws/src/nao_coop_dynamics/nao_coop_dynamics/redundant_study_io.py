@@ -1,4 +1,5 @@
 """Writing the redundant study's figure (files: the CSV and JSON writers of :mod:`study_io`)."""
+
 from __future__ import annotations
 
 import pathlib
@@ -16,8 +17,14 @@ def figure_redundant(rows: list[dict], summary: dict, path: pathlib.Path, title:
     over the peak torque, and those the k-motor set serves within it, per added joint(s)."""
     pairs = [r for r in rows if r["mask"] != ""]
     added = list(summary["by_added"])
-    ratios = [[r["eta"] / r["eta_minimal"] for r in pairs if r["added"] == a and np.isfinite(r["eta"])
-               and r["eta_minimal"] > 0] for a in added]
+    ratios = [
+        [
+            r["eta"] / r["eta_minimal"]
+            for r in pairs
+            if r["added"] == a and np.isfinite(r["eta"]) and r["eta_minimal"] > 0
+        ]
+        for a in added
+    ]
     fig, (left, right) = plt.subplots(2, 1, figsize=(max(8, 0.28 * len(added) + 3), 8))
     left.boxplot([r if r else [np.nan] for r in ratios], whis=(5, 95), showfliers=False)
     left.set_yscale("log")

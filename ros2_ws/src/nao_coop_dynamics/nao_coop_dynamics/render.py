@@ -3,6 +3,7 @@ scheme, eta, the margin and the tracking error, and a timeline of the scheme seg
 the switch moments. Pure: builds the matplotlib animation from a run's series
 (:mod:`run_series`); saving it (GIF, MP4) is the caller's.
 """
+
 from __future__ import annotations
 
 import matplotlib
@@ -46,13 +47,22 @@ def inputs_at(series: RunSeries, config: RobotConfig, t: float, margin: float) -
         scheme=None if segment is None else parse_mask(segment.mask),
         paper_number=None if segment is None or segment.paper_number <= 0 else segment.paper_number,
         eta=_last_at(series.status_t, series.eta, t),
-        sigma=_last_at(series.sigma_t, series.sigma, t), margin=margin,
+        sigma=_last_at(series.sigma_t, series.sigma, t),
+        margin=margin,
         tracking_error=_last_at(series.status_t, series.tracking_error, t),
-        saturated_joints=_last_at(series.status_t, series.saturated_joints, t) or ())
+        saturated_joints=_last_at(series.status_t, series.saturated_joints, t) or (),
+    )
 
 
-def animation(series: RunSeries, config: RobotConfig, scene: Scene, fps: float = 15.0, speed: float = 1.0,
-              margin: float = 1e-2, title: str = ""):
+def animation(
+    series: RunSeries,
+    config: RobotConfig,
+    scene: Scene,
+    fps: float = 15.0,
+    speed: float = 1.0,
+    margin: float = 1e-2,
+    title: str = "",
+):
     """The animation of a run.
 
     Args:
@@ -69,8 +79,9 @@ def animation(series: RunSeries, config: RobotConfig, scene: Scene, fps: float =
     """
     times = frame_times(series, fps, speed)
     fig = plt.figure(figsize=(10, 6.4))
-    grid = fig.add_gridspec(3, 2, height_ratios=[5.2, 0.9, 0.55], hspace=0.45, wspace=0.22,
-                            left=0.08, right=0.98, top=0.86, bottom=0.07)
+    grid = fig.add_gridspec(
+        3, 2, height_ratios=[5.2, 0.9, 0.55], hspace=0.45, wspace=0.22, left=0.08, right=0.98, top=0.86, bottom=0.07
+    )
     views = [fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])]
     status = fig.add_subplot(grid[1, :])
     timeline = fig.add_subplot(grid[2, :])
@@ -84,9 +95,15 @@ def animation(series: RunSeries, config: RobotConfig, scene: Scene, fps: float =
         timeline.axvspan(segment.start, segment.end, color=SEGMENT_COLOURS[k % len(SEGMENT_COLOURS)])
         narrow = segment.end - segment.start < 0.15 * max(float(times[-1]), 1e-9)
         # a narrow segment is named above the bar, from its start
-        timeline.text(segment.start if narrow else 0.5 * (segment.start + segment.end), 1.12 if narrow else 0.5,
-                      f"scheme {segment.label}", ha="left" if narrow else "center",
-                      va="bottom" if narrow else "center", fontsize=7.5, transform=timeline.get_xaxis_transform())
+        timeline.text(
+            segment.start if narrow else 0.5 * (segment.start + segment.end),
+            1.12 if narrow else 0.5,
+            f"scheme {segment.label}",
+            ha="left" if narrow else "center",
+            va="bottom" if narrow else "center",
+            fontsize=7.5,
+            transform=timeline.get_xaxis_transform(),
+        )
         if k > 0:
             timeline.axvline(segment.start, color="#c00000", lw=1.5)
     end = float(times[-1]) if times[-1] > 0 else 1.0
@@ -96,12 +113,31 @@ def animation(series: RunSeries, config: RobotConfig, scene: Scene, fps: float =
     timeline.tick_params(labelsize=7)
     cursor = timeline.axvline(0.0, color="k", lw=2)
     status.axis("off")
-    texts = [status.text(0.0, 1.0 - 0.34 * k, "", fontsize=8.5, va="top", transform=status.transAxes,
-                         family="monospace") for k in range(3)]
-    notice = status.text(1.0, 1.0 - 0.34 * 2, "", fontsize=9, va="top", ha="right", color="#c00000", weight="bold",
-                         transform=status.transAxes)
-    fig.legend(handles=legend_handles(scene.box is not None and scene.box.mass > 0), loc="upper center", ncol=7,
-               fontsize=7, frameon=False, bbox_to_anchor=(0.5, 0.965), handlelength=1.5, columnspacing=1.0)
+    texts = [
+        status.text(0.0, 1.0 - 0.34 * k, "", fontsize=8.5, va="top", transform=status.transAxes, family="monospace")
+        for k in range(3)
+    ]
+    notice = status.text(
+        1.0,
+        1.0 - 0.34 * 2,
+        "",
+        fontsize=9,
+        va="top",
+        ha="right",
+        color="#c00000",
+        weight="bold",
+        transform=status.transAxes,
+    )
+    fig.legend(
+        handles=legend_handles(scene.box is not None and scene.box.mass > 0),
+        loc="upper center",
+        ncol=7,
+        fontsize=7,
+        frameon=False,
+        bbox_to_anchor=(0.5, 0.965),
+        handlelength=1.5,
+        columnspacing=1.0,
+    )
     fig.suptitle(title, fontsize=10, y=0.995)
     switches = [(s.start, series.segments[k - 1].mask, s.mask) for k, s in enumerate(series.segments) if k > 0]
 
@@ -118,8 +154,11 @@ def animation(series: RunSeries, config: RobotConfig, scene: Scene, fps: float =
         number = f" (Table 2 no. {inputs.paper_number})" if inputs.paper_number else ""
         texts[0].set_text(f"t = {t:5.2f} s   scheme {scheme.mask if scheme else '-'}{number}: {names}")
         eta = "-" if inputs.eta is None else f"{inputs.eta:.3f} N^2 m^2 s"
-        error = "-" if inputs.tracking_error is None or not np.isfinite(inputs.tracking_error) else \
-            f"{inputs.tracking_error:.1e} rad"
+        error = (
+            "-"
+            if inputs.tracking_error is None or not np.isfinite(inputs.tracking_error)
+            else f"{inputs.tracking_error:.1e} rad"
+        )
         saturated = f"   SATURATED: {', '.join(inputs.saturated_joints)}" if inputs.saturated_joints else ""
         texts[1].set_text(f"eta so far {eta}   tracking error {error}{saturated}")
         texts[1].set_color("#c00000" if saturated else "0.1")

@@ -5,6 +5,7 @@ Fig. 14 and 15 are inline SVG: every scheme's column carries its numbers in a ``
 tooltip on hover. No external resource: the page opens with no network. Pure: results
 dicts in, an HTML string out (files: :mod:`report_io`).
 """
+
 from __future__ import annotations
 
 import html
@@ -20,8 +21,13 @@ from .study import band_labels, kinematic_reasons
 BAND_COLOURS = ("#1a9850", "#91cf60", "#fee08b", "#fc8d59", "#d73027")
 FAILED_COLOUR = "#b0b0b0"
 PEAK_COLOUR, NOMINAL_COLOUR = "#d73027", "#fc8d59"
-VERDICT_COLOURS = {"reproduced": "#1a7f37", "partly": "#9a6700", "differs": "#cf222e", "opposite": "#8250df",
-                   "not run": "#6e7781"}
+VERDICT_COLOURS = {
+    "reproduced": "#1a7f37",
+    "partly": "#9a6700",
+    "differs": "#cf222e",
+    "opposite": "#8250df",
+    "not run": "#6e7781",
+}
 
 
 @dataclass(frozen=True)
@@ -107,26 +113,33 @@ def _axes(frame: _Frame, labels: list[str], y_title: str, x_title: str) -> list[
     parts.append(f'<line class="axis" x1="{frame.left}" x2="{frame.width - 12}" y1="{base:.1f}" y2="{base:.1f}"/>')
     for i, label in enumerate(labels):
         x = frame.x(i) + frame.step / 2
-        parts.append(f'<text class="xtick" x="{x:.1f}" y="{base + 6:.1f}" '
-                     f'transform="rotate(-90 {x:.1f} {base + 6:.1f})" text-anchor="end">{_e(label)}</text>')
+        parts.append(
+            f'<text class="xtick" x="{x:.1f}" y="{base + 6:.1f}" '
+            f'transform="rotate(-90 {x:.1f} {base + 6:.1f})" text-anchor="end">{_e(label)}</text>'
+        )
     mid = frame.top + frame.height / 2
-    parts.append(f'<text class="title" x="12" y="{mid:.1f}" transform="rotate(-90 12 {mid:.1f})" '
-                 f'text-anchor="middle">{_e(y_title)}</text>')
-    parts.append(f'<text class="title" x="{frame.left + frame.columns * frame.step / 2:.1f}" '
-                 f'y="{frame.total_height - 4:.1f}" text-anchor="middle">{_e(x_title)}</text>')
+    parts.append(
+        f'<text class="title" x="12" y="{mid:.1f}" transform="rotate(-90 12 {mid:.1f})" '
+        f'text-anchor="middle">{_e(y_title)}</text>'
+    )
+    parts.append(
+        f'<text class="title" x="{frame.left + frame.columns * frame.step / 2:.1f}" '
+        f'y="{frame.total_height - 4:.1f}" text-anchor="middle">{_e(x_title)}</text>'
+    )
     return parts
 
 
 def _svg(frame: _Frame, figure_id: str, label: str, body: list[str]) -> str:
-    return (f'<svg id="{figure_id}" class="figure" viewBox="0 0 {frame.width:.0f} {frame.total_height:.0f}" '
-            f'role="img" aria-label="{_e(label)}" xmlns="http://www.w3.org/2000/svg">' + "".join(body) + "</svg>")
+    return (
+        f'<svg id="{figure_id}" class="figure" viewBox="0 0 {frame.width:.0f} {frame.total_height:.0f}" '
+        f'role="img" aria-label="{_e(label)}" xmlns="http://www.w3.org/2000/svg">' + "".join(body) + "</svg>"
+    )
 
 
 def _column(frame: _Frame, i: int, tip: str, bars: list[str], number) -> str:
     """A scheme's bars and a transparent full-height target that carries the tooltip."""
-    hit = (f'<rect class="hit" x="{frame.x(i):.1f}" y="{frame.top}" width="{frame.step:.1f}" '
-           f'height="{frame.height}"/>')
-    return (f'<g class="col" data-scheme="{_e(number)}"><title>{_e(tip)}</title>' + "".join(bars) + hit + "</g>")
+    hit = f'<rect class="hit" x="{frame.x(i):.1f}" y="{frame.top}" width="{frame.step:.1f}" height="{frame.height}"/>'
+    return f'<g class="col" data-scheme="{_e(number)}"><title>{_e(tip)}</title>' + "".join(bars) + hit + "</g>"
 
 
 def figure14_svg(bands: list[dict], labels: list[str], trajectories: int) -> str:
@@ -140,10 +153,13 @@ def figure14_svg(bands: list[dict], labels: list[str], trajectories: int) -> str
     Returns:
         An ``<svg>`` element.
     """
-    frame = _Frame(len(bands), max([trajectories] + [sum(int(b[k]) for k in labels) + int(b["failed"])
-                                                      for b in bands]))
-    body = _axes(frame, [scheme_label(b) for b in bands], "trajectories",
-                 "actuation scheme (Table 2 number; m: run as its mirror)")
+    frame = _Frame(len(bands), max([trajectories] + [sum(int(b[k]) for k in labels) + int(b["failed"]) for b in bands]))
+    body = _axes(
+        frame,
+        [scheme_label(b) for b in bands],
+        "trajectories",
+        "actuation scheme (Table 2 number; m: run as its mirror)",
+    )
     width = frame.step * 0.8
     for i, row in enumerate(bands):
         bars, bottom = [], 0
@@ -151,13 +167,17 @@ def figure14_svg(bands: list[dict], labels: list[str], trajectories: int) -> str
             count = int(row[label])
             if count:
                 y_top, y_bottom = frame.y(bottom + count), frame.y(bottom)
-                bars.append(f'<rect class="bar" data-band="{_e(label)}" x="{frame.x(i) + frame.step * 0.1:.1f}" '
-                            f'y="{y_top:.1f}" width="{width:.1f}" height="{y_bottom - y_top:.1f}" fill="{colour}"/>')
+                bars.append(
+                    f'<rect class="bar" data-band="{_e(label)}" x="{frame.x(i) + frame.step * 0.1:.1f}" '
+                    f'y="{y_top:.1f}" width="{width:.1f}" height="{y_bottom - y_top:.1f}" fill="{colour}"/>'
+                )
             bottom += count
         lines = [f"no. {scheme_label(row)}  {row['run_mask']}  (joints {' '.join(map(str, _joints(row)))})"]
         lines += [f"eta {label}: {int(row[label])}" for label in labels]
-        lines += [f"failed (closure / branch jump): {int(row['failed'])}",
-                  f"median eta: {_number(float(row['median_eta']))} N\u00b2 m\u00b2 s"]
+        lines += [
+            f"failed (closure / branch jump): {int(row['failed'])}",
+            f"median eta: {_number(float(row['median_eta']))} N\u00b2 m\u00b2 s",
+        ]
         body.append(_column(frame, i, "\n".join(lines), bars, row["paper_number"]))
     return _svg(frame, "fig14", "Fig. 14: power loss bands per scheme", body)
 
@@ -172,8 +192,12 @@ def figure15_svg(violations: list[dict]) -> str:
         An ``<svg>`` element.
     """
     frame = _Frame(len(violations), max([1] + [int(v["evaluated"]) for v in violations]))
-    body = _axes(frame, [scheme_label(v) for v in violations], "trajectories",
-                 "actuation scheme (Table 2 number; m: run as its mirror)")
+    body = _axes(
+        frame,
+        [scheme_label(v) for v in violations],
+        "trajectories",
+        "actuation scheme (Table 2 number; m: run as its mirror)",
+    )
     half = frame.step * 0.4
     for i, row in enumerate(violations):
         bars = []
@@ -181,12 +205,18 @@ def figure15_svg(violations: list[dict]) -> str:
             count = int(row[key])
             if count:
                 y = frame.y(count)
-                bars.append(f'<rect class="bar" data-kind="{key}" x="{frame.x(i) + frame.step * offset:.1f}" '
-                            f'y="{y:.1f}" width="{half:.1f}" height="{frame.y(0) - y:.1f}" fill="{colour}"/>')
-        tip = "\n".join([f"no. {scheme_label(row)}  {row['run_mask']}  (joints {' '.join(map(str, _joints(row)))})",
-                         f"above peak torque: {int(row['peak'])} of {int(row['evaluated'])} evaluated",
-                         f"above nominal torque: {int(row['nominal'])}",
-                         f"above speed limit: {int(row['speed'])}"])
+                bars.append(
+                    f'<rect class="bar" data-kind="{key}" x="{frame.x(i) + frame.step * offset:.1f}" '
+                    f'y="{y:.1f}" width="{half:.1f}" height="{frame.y(0) - y:.1f}" fill="{colour}"/>'
+                )
+        tip = "\n".join(
+            [
+                f"no. {scheme_label(row)}  {row['run_mask']}  (joints {' '.join(map(str, _joints(row)))})",
+                f"above peak torque: {int(row['peak'])} of {int(row['evaluated'])} evaluated",
+                f"above nominal torque: {int(row['nominal'])}",
+                f"above speed limit: {int(row['speed'])}",
+            ]
+        )
         body.append(_column(frame, i, tip, bars, row["paper_number"]))
     return _svg(frame, "fig15", "Fig. 15: torque-limit violations per scheme", body)
 
@@ -196,8 +226,11 @@ def _joints(row: dict) -> list[int]:
 
 
 def _legend(items: list[tuple[str, str]]) -> str:
-    return '<div class="legend">' + "".join(
-        f'<span><i style="background:{colour}"></i>{_e(text)}</span>' for text, colour in items) + "</div>"
+    return (
+        '<div class="legend">'
+        + "".join(f'<span><i style="background:{colour}"></i>{_e(text)}</span>' for text, colour in items)
+        + "</div>"
+    )
 
 
 # ------------------------------------------------------------------ tables
@@ -212,27 +245,43 @@ def _findings_table(runs: list[tuple[str, list[Finding]]]) -> str:
         if len(runs) == 1:
             cells = f"<td>{_e(first.ours)}</td><td>{_badge(first.verdict)}</td>"
         else:  # each run's verdict beside its own figure
-            cells = "<td>" + "".join(f'<div class="run">{_badge(found[k].verdict)} <b>{_e(label)}:</b> '
-                                     f"{_e(found[k].ours)}</div>" for label, found in runs) + "</td>"
+            cells = (
+                "<td>"
+                + "".join(
+                    f'<div class="run">{_badge(found[k].verdict)} <b>{_e(label)}:</b> {_e(found[k].ours)}</div>'
+                    for label, found in runs
+                )
+                + "</td>"
+            )
         rows.append(f"<tr><td>{_e(first.claim)}</td><td>{_e(first.paper)}</td>{cells}</tr>")
     head = "<th>ours</th><th>verdict</th>" if len(runs) == 1 else "<th>ours, run by run, with the verdict</th>"
-    return (f'<table id="findings"><thead><tr><th>the paper says</th><th>its numbers</th>{head}</tr></thead>'
-            f"<tbody>{''.join(rows)}</tbody></table>")
+    return (
+        f'<table id="findings"><thead><tr><th>the paper says</th><th>its numbers</th>{head}</tr></thead>'
+        f"<tbody>{''.join(rows)}</tbody></table>"
+    )
 
 
 def run_label(summary: dict) -> str:
     """A study run in a few words: inertia source, t_final, trajectories."""
     settings = summary.get("settings", {})
-    return (f"{summary.get('inertia_source', '?')}, t_final {_number(_float(settings.get('t_final')))} s, "
-            f"{settings.get('trajectories', '?')} trajectories")
+    return (
+        f"{summary.get('inertia_source', '?')}, t_final {_number(_float(settings.get('t_final')))} s, "
+        f"{settings.get('trajectories', '?')} trajectories"
+    )
 
 
 def run_findings(results: StudyResults) -> list[Finding]:
     """The paper's findings checked against one run."""
     settings = results.summary.get("settings", {})
     labels = band_labels(tuple(settings.get("bands", (0.5, 2.0, 10.0, 100.0))))
-    return findings(results.bands, results.violations, results.summary.get("mirror_pairs") or [], labels,
-                    int(settings.get("trajectories", 0)), results.paper)
+    return findings(
+        results.bands,
+        results.violations,
+        results.summary.get("mirror_pairs") or [],
+        labels,
+        int(settings.get("trajectories", 0)),
+        results.paper,
+    )
 
 
 def _ranking_table(ranking: list[dict], recommended: dict, paper_choice: int) -> str:
@@ -246,13 +295,17 @@ def _ranking_table(ranking: list[dict], recommended: dict, paper_choice: int) ->
             marks.append("the paper's")
         cls = ' class="chosen"' if marks else ""
         note = " and ".join(marks) + " recommendation" if marks else ""
-        rows.append(f"<tr{cls}><td>{rank}</td><td>{_e(scheme_label(entry))}</td><td><code>{_e(entry['run_mask'])}"
-                    f"</code></td><td>{_e(' '.join(map(str, _joints(entry))))}</td>"
-                    f"<td>{int(entry['peak_violations'])}</td><td>{_e(_number(_float(entry['median_eta'])))}</td>"
-                    f"<td>{criteria} of 4</td><td>{_e(note)}</td></tr>")
-    return ('<div class="scroll"><table id="ranking"><thead><tr><th>rank</th><th>no.</th><th>mask (as run)</th>'
-            "<th>actuated joints</th><th>peak-torque violations</th><th>median eta [N\u00b2 m\u00b2 s]</th>"
-            "<th>Section 9 criteria met</th><th></th></tr></thead><tbody>" + "".join(rows) + "</tbody></table></div>")
+        rows.append(
+            f"<tr{cls}><td>{rank}</td><td>{_e(scheme_label(entry))}</td><td><code>{_e(entry['run_mask'])}"
+            f"</code></td><td>{_e(' '.join(map(str, _joints(entry))))}</td>"
+            f"<td>{int(entry['peak_violations'])}</td><td>{_e(_number(_float(entry['median_eta'])))}</td>"
+            f"<td>{criteria} of 4</td><td>{_e(note)}</td></tr>"
+        )
+    return (
+        '<div class="scroll"><table id="ranking"><thead><tr><th>rank</th><th>no.</th><th>mask (as run)</th>'
+        "<th>actuated joints</th><th>peak-torque violations</th><th>median eta [N\u00b2 m\u00b2 s]</th>"
+        "<th>Section 9 criteria met</th><th></th></tr></thead><tbody>" + "".join(rows) + "</tbody></table></div>"
+    )
 
 
 def _float(value) -> float:
@@ -265,13 +318,21 @@ def _float(value) -> float:
 
 def _settings_table(summary: dict, source: str) -> str:
     settings = dict(summary.get("settings", {}))
-    extra = {"results": source, "inertia source": summary.get("inertia_source"),
-             "robot config": summary.get("robot_config"), "schemes run": summary.get("schemes"),
-             "(trajectory, scheme) paths": summary.get("rows"), "failed paths": summary.get("failed"),
-             "wall time [s]": _number(_float(summary.get("wall_time_s")), 4)}
+    extra = {
+        "results": source,
+        "inertia source": summary.get("inertia_source"),
+        "robot config": summary.get("robot_config"),
+        "schemes run": summary.get("schemes"),
+        "(trajectory, scheme) paths": summary.get("rows"),
+        "failed paths": summary.get("failed"),
+        "wall time [s]": _number(_float(summary.get("wall_time_s")), 4),
+    }
     extra.update({f"version of {k}": v for k, v in summary.get("versions", {}).items()})
-    rows = "".join(f"<tr><th>{_e(k)}</th><td>{_e(json.dumps(v) if isinstance(v, (dict, list)) else v)}</td></tr>"
-                   for k, v in {**settings, **extra}.items() if v is not None and v != "")
+    rows = "".join(
+        f"<tr><th>{_e(k)}</th><td>{_e(json.dumps(v) if isinstance(v, (dict, list)) else v)}</td></tr>"
+        for k, v in {**settings, **extra}.items()
+        if v is not None and v != ""
+    )
     return f'<table id="settings">{rows}</table>'
 
 
@@ -383,34 +444,46 @@ def build_report(results: StudyResults, others: tuple[StudyResults, ...] = ()) -
     ranking = summary.get("ranking") or []
     best = summary.get("recommended") or {}
     paper_choice = int(results.paper["recommended"]["number"])
-    title = (f"{trajectories} trajectories per scheme, t_final {_number(_float(settings.get('t_final')))} s, "
-             f"inertia {summary.get('inertia_source', '?')}, seed {settings.get('seed', '?')}, "
-             f"schemes: {settings.get('schemes', '?')}")
+    title = (
+        f"{trajectories} trajectories per scheme, t_final {_number(_float(settings.get('t_final')))} s, "
+        f"inertia {summary.get('inertia_source', '?')}, seed {settings.get('seed', '?')}, "
+        f"schemes: {settings.get('schemes', '?')}"
+    )
     tally = {v: sum(f.verdict == v for f in found) for v in ("reproduced", "partly", "differs", "opposite")}
     cards = [
-        (f"no. {best.get('paper_number', '-')} {best.get('run_mask', '')}",
-         "our recommended scheme (best-ranked that meets all kinematic criteria of Section 9)"),
-        (f"no. {ranking[0]['paper_number']} {ranking[0]['run_mask']}" if ranking else "-",
-         "top of the ranking (fewest peak-torque violations, then lowest median eta)"),
-        (f"{summary.get('failed', 0)} of {summary.get('rows', 0)}",
-         "(trajectory, scheme) paths that failed to close or jumped branch (grey in Fig. 14)"),
+        (
+            f"no. {best.get('paper_number', '-')} {best.get('run_mask', '')}",
+            "our recommended scheme (best-ranked that meets all kinematic criteria of Section 9)",
+        ),
+        (
+            f"no. {ranking[0]['paper_number']} {ranking[0]['run_mask']}" if ranking else "-",
+            "top of the ranking (fewest peak-torque violations, then lowest median eta)",
+        ),
+        (
+            f"{summary.get('failed', 0)} of {summary.get('rows', 0)}",
+            "(trajectory, scheme) paths that failed to close or jumped branch (grey in Fig. 14)",
+        ),
         (", ".join(f"{n} {v}" for v, n in tally.items() if n) or "-", "the paper's findings against ours"),
     ]
     band_legend = [(f"eta {label}", colour) for label, colour in zip(labels, BAND_COLOURS)]
     band_legend.append(("closure failure / branch jump", FAILED_COLOUR))
     parts = [
-        "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
-        "<title>nao-coop: actuation-scheme study</title>", f"<style>{_CSS}</style></head><body>",
+        "<title>nao-coop: actuation-scheme study</title>",
+        f"<style>{_CSS}</style></head><body>",
         "<header><h1>Actuation schemes of two cooperating NAO arms: the study</h1>",
         f"<p>Power loss and torque limits of every scheme (Fig. 14-15 of Long, Khalil and Caro), {_e(title)}</p>"
         "</header><main>",
-        '<div class="cards">' + "".join(f'<div class="card"><b>{_e(a)}</b><span>{_e(b)}</span></div>'
-                                        for a, b in cards) + "</div>",
+        '<div class="cards">'
+        + "".join(f'<div class="card"><b>{_e(a)}</b><span>{_e(b)}</span></div>' for a, b in cards)
+        + "</div>",
         "<h2>Fig. 14: power loss</h2>",
         '<p class="note">For each scheme, how many trajectories have their power loss '
         "eta = \u222b \u03c4\u1d40\u03c4 dt (N\u00b2 m\u00b2 s) in each band. Hover a column for its numbers.</p>",
-        _legend(band_legend), figure14_svg(results.bands, labels, trajectories),
+        _legend(band_legend),
+        figure14_svg(results.bands, labels, trajectories),
         "<h2>Fig. 15: torque limits</h2>",
         '<p class="note">For each scheme, how many of its evaluated trajectories need more than a motor\'s peak '
         "or nominal torque at some instant. Hover a column for its numbers.</p>",
@@ -419,15 +492,19 @@ def build_report(results: StudyResults, others: tuple[StudyResults, ...] = ()) -
         "<h2>The paper's findings against ours</h2>",
         f'<p class="note">Each claim of Sections 8.2 and 9, with the paper\'s numbers (of '
         f"{_e(results.paper['trajectories'])} trajectories) and the same quantity from "
-        + ("these results." if not others else f"each of the {len(runs)} runs (the figures: the first).") + "</p>",
+        + ("these results." if not others else f"each of the {len(runs)} runs (the figures: the first).")
+        + "</p>",
         _findings_table(runs),
         "<h2>Ranking</h2>",
         '<p class="note">By peak-torque violations, then median eta (click a column to sort by it). Highlighted: our '
         "recommended scheme and the paper's (no. " + _e(paper_choice) + ").</p>",
         _ranking_table(ranking, best, paper_choice),
-        "<h2>Settings</h2>", _settings_table(summary, results.source),
+        "<h2>Settings</h2>",
+        _settings_table(summary, results.source),
         "<footer>Written by <code>nao-coop report</code> from the files of <code>nao-coop study --out</code>; "
         "self-contained: no network needed.</footer>",
-        '</main><div id="tip" role="tooltip"></div>', f"<script>{_SCRIPT}</script>", "</body></html>",
+        '</main><div id="tip" role="tooltip"></div>',
+        f"<script>{_SCRIPT}</script>",
+        "</body></html>",
     ]
     return "\n".join(parts)

@@ -1,4 +1,5 @@
 """Reading a study's results directory and the paper's findings, writing the report page."""
+
 from __future__ import annotations
 
 import csv
@@ -73,8 +74,10 @@ def load_results(directory: str | os.PathLike, paper: dict) -> StudyResults:
     except (OSError, json.JSONDecodeError) as error:
         raise ResultsError(f"{root / 'summary.json'}: cannot read: {error}") from None
     bands, violations = read_csv(root / "bands.csv"), read_csv(root / "torque_violations.csv")
-    for name, rows, keys in (("bands.csv", bands, ("paper_number", "mask", "run_mask", "failed", "median_eta")),
-                             ("torque_violations.csv", violations, ("paper_number", "run_mask", "evaluated", "peak"))):
+    for name, rows, keys in (
+        ("bands.csv", bands, ("paper_number", "mask", "run_mask", "failed", "median_eta")),
+        ("torque_violations.csv", violations, ("paper_number", "run_mask", "evaluated", "peak")),
+    ):
         if not rows or any(key not in rows[0] for key in keys):
             raise ResultsError(f"{root / name}: expected the columns {', '.join(keys)}")
     if not isinstance(summary, dict) or "settings" not in summary:

@@ -2,6 +2,7 @@
 tracking error, eta, saturation, singularity margin and the scheme segments. Plain arrays;
 :func:`nao_coop_dynamics.bags.series.run_series` fills them from a bag's decoded messages.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field

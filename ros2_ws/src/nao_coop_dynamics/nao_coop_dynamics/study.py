@@ -11,6 +11,7 @@ existing Dask cluster given by its scheduler address (the user's explicit choice
 worker runs whatever its scheduler sends; see docs/study.md for TLS). Rows come back
 ordered by trajectory whatever ran them.
 """
+
 from __future__ import annotations
 
 import logging
@@ -60,7 +61,9 @@ def select_schemes(which: str, table: SchemeTable, admissible: list[Scheme]) -> 
         raise ValueError(f"unknown scheme set {which!r} (known: {', '.join(SCHEME_SETS)})")
     allowed = set(admissible)
     if which == "all":
-        return [StudyScheme(table.number(s), s.mask, s.mask) for s in sorted(allowed, key=lambda s: (table.number(s), s))]
+        return [
+            StudyScheme(table.number(s), s.mask, s.mask) for s in sorted(allowed, key=lambda s: (table.number(s), s))
+        ]
     chosen = []
     for scheme in table.distinct():
         number = table.number(scheme)
@@ -91,18 +94,31 @@ class StudySettings:
 _WORKER: dict = {}
 
 
-def _init_worker(config: RobotConfig, study: StudyConfig, admissible_masks: list[str],
-                 schemes: list[StudyScheme]) -> None:
+def _init_worker(
+    config: RobotConfig, study: StudyConfig, admissible_masks: list[str], schemes: list[StudyScheme]
+) -> None:
     from nao_coop_kinematics.schemes import parse_mask
 
     model = build_model(config)
     _WORKER.update(
-        config=config, study=study, model=model,
-        admissible=[parse_mask(m) for m in admissible_masks], schemes=schemes,
+        config=config,
+        study=study,
+        model=model,
+        admissible=[parse_mask(m) for m in admissible_masks],
+        schemes=schemes,
         run=[parse_mask(s.run_mask) for s in schemes],
-        evaluator=PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque,
-                                config.nominal_torque, config.speed_limit, friction=study.friction,
-                                near_singular_sigma=study.near_singular_sigma, branch_jump=study.branch_jump))
+        evaluator=PathEvaluator(
+            model,
+            config.lower_mdh,
+            config.upper_mdh,
+            config.peak_torque,
+            config.nominal_torque,
+            config.speed_limit,
+            friction=study.friction,
+            near_singular_sigma=study.near_singular_sigma,
+            branch_jump=study.branch_jump,
+        ),
+    )
 
 
 def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
@@ -111,22 +127,41 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     w = _WORKER
     config, study = w["config"], w["study"]
     rng = np.random.default_rng([seed, index])
-    case = random_case(w["model"], config.lower_mdh, config.upper_mdh, w["admissible"], study.mass_range,
-                       study.side_range, study.end_spread, rng, index=index)
+    case = random_case(
+        w["model"],
+        config.lower_mdh,
+        config.upper_mdh,
+        w["admissible"],
+        study.mass_range,
+        study.side_range,
+        study.end_spread,
+        rng,
+        index=index,
+    )
     evaluator: PathEvaluator = w["evaluator"]
     kernel = evaluator.kernel(case)  # one compiled chain for all the schemes of this case
     rows = []
     for listed, scheme in zip(w["schemes"], w["run"]):
         result = evaluator.evaluate(case, scheme, t_final, samples, kernel=kernel)
-        rows.append({
-            "trajectory": index, "paper_number": listed.paper_number, "mask": listed.mask,
-            "run_mask": listed.run_mask, "status": result.status,
-            "near_singular": "near_singular" in result.flags, "out_of_range": "out_of_range" in result.flags,
-            "eta": result.eta, "min_sigma": result.min_sigma, "peak_exceeded": result.peak_exceeded,
-            "nominal_exceeded": result.nominal_exceeded, "speed_exceeded": result.speed_exceeded,
-            "max_torque_ratio": result.max_torque_ratio, "object_mass": case.grasped.mass,
-            "reason": result.reason,
-        })
+        rows.append(
+            {
+                "trajectory": index,
+                "paper_number": listed.paper_number,
+                "mask": listed.mask,
+                "run_mask": listed.run_mask,
+                "status": result.status,
+                "near_singular": "near_singular" in result.flags,
+                "out_of_range": "out_of_range" in result.flags,
+                "eta": result.eta,
+                "min_sigma": result.min_sigma,
+                "peak_exceeded": result.peak_exceeded,
+                "nominal_exceeded": result.nominal_exceeded,
+                "speed_exceeded": result.speed_exceeded,
+                "max_torque_ratio": result.max_torque_ratio,
+                "object_mass": case.grasped.mass,
+                "reason": result.reason,
+            }
+        )
     return rows
 
 
@@ -140,8 +175,9 @@ def _run_on_worker(job: tuple[int, int, int, float], context: tuple) -> list[dic
     return run_trajectory(job)
 
 
-def run_study(config: RobotConfig, study: StudyConfig, table: SchemeTable, settings: StudySettings,
-              progress: bool = False) -> tuple[list[StudyScheme], list[dict]]:
+def run_study(
+    config: RobotConfig, study: StudyConfig, table: SchemeTable, settings: StudySettings, progress: bool = False
+) -> tuple[list[StudyScheme], list[dict]]:
     """Rows of (trajectory, scheme) results, ordered by trajectory then scheme.
 
     Args:
@@ -178,8 +214,14 @@ def _run_on_dask(settings: StudySettings, init_args: tuple, jobs: list[tuple], b
         client, cluster = Client(settings.scheduler), None
     else:
         # localhost only: a Dask worker runs whatever code its scheduler sends
-        cluster = LocalCluster(n_workers=settings.workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+        cluster = LocalCluster(
+            n_workers=settings.workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
         client = Client(cluster)
     try:
         context = client.scatter((uuid.uuid4().hex, init_args), broadcast=True)
@@ -212,14 +254,16 @@ def band_counts(rows: list[dict], schemes: list[StudyScheme], edges: tuple[float
         counts = np.bincount(np.searchsorted(edges, finite_or_inf, side="right"), minlength=len(edges) + 1)
         record = {"paper_number": scheme.paper_number, "mask": scheme.mask, "run_mask": scheme.run_mask}
         record.update({label: int(c) for label, c in zip(labels, counts)})
-        record.update({
-            "failed": int(np.isnan(etas).sum()),
-            "closure_failure": sum(r["status"] == "closure_failure" for r in mine),
-            "branch_jump": sum(r["status"] == "branch_jump" for r in mine),
-            "near_singular": sum(r["near_singular"] for r in mine),
-            "out_of_range": sum(r["out_of_range"] for r in mine),
-            "median_eta": float(np.median(finite_or_inf)) if finite_or_inf.size else math.nan,
-        })
+        record.update(
+            {
+                "failed": int(np.isnan(etas).sum()),
+                "closure_failure": sum(r["status"] == "closure_failure" for r in mine),
+                "branch_jump": sum(r["status"] == "branch_jump" for r in mine),
+                "near_singular": sum(r["near_singular"] for r in mine),
+                "out_of_range": sum(r["out_of_range"] for r in mine),
+                "median_eta": float(np.median(finite_or_inf)) if finite_or_inf.size else math.nan,
+            }
+        )
         out.append(record)
     return out
 
@@ -227,6 +271,7 @@ def band_counts(rows: list[dict], schemes: list[StudyScheme], edges: tuple[float
 def band_labels(edges: tuple[float, ...]) -> list[str]:
     def fmt(x):
         return f"{x:g}"
+
     return [f"<{fmt(edges[0])}"] + [f"{fmt(a)}-{fmt(b)}" for a, b in zip(edges, edges[1:])] + [f">{fmt(edges[-1])}"]
 
 
@@ -234,12 +279,20 @@ def torque_violations(rows: list[dict], schemes: list[StudyScheme]) -> list[dict
     """Per scheme: trajectories whose torque exceeds the peak or the nominal torque (Fig. 15)."""
     out = []
     for scheme in schemes:
-        mine = [r for r in rows if r["mask"] == scheme.mask and r["run_mask"] == scheme.run_mask
-                and r["status"] == "ok"]
-        out.append({"paper_number": scheme.paper_number, "mask": scheme.mask, "run_mask": scheme.run_mask,
-                    "evaluated": len(mine), "peak": sum(r["peak_exceeded"] for r in mine),
-                    "nominal": sum(r["nominal_exceeded"] for r in mine),
-                    "speed": sum(r["speed_exceeded"] for r in mine)})
+        mine = [
+            r for r in rows if r["mask"] == scheme.mask and r["run_mask"] == scheme.run_mask and r["status"] == "ok"
+        ]
+        out.append(
+            {
+                "paper_number": scheme.paper_number,
+                "mask": scheme.mask,
+                "run_mask": scheme.run_mask,
+                "evaluated": len(mine),
+                "peak": sum(r["peak_exceeded"] for r in mine),
+                "nominal": sum(r["nominal_exceeded"] for r in mine),
+                "speed": sum(r["speed_exceeded"] for r in mine),
+            }
+        )
     return out
 
 
@@ -266,8 +319,16 @@ def mirror_comparison(rows: list[dict], schemes: list[StudyScheme], alpha: float
         b_values = np.array([b[t] for t in b if np.isfinite(b[t])])
         ratio = float(np.median([a[t] / b[t] for t in common])) if common else math.nan
         p = float(stats.ks_2samp(a_values, b_values).pvalue) if a_values.size and b_values.size else math.nan
-        pairs.append({"mask": mask, "mirror_mask": mirror, "paper_number": by_mask[mask].paper_number,
-                      "trajectories_both_finite": len(common), "median_ratio": ratio, "ks_pvalue": p})
+        pairs.append(
+            {
+                "mask": mask,
+                "mirror_mask": mirror,
+                "paper_number": by_mask[mask].paper_number,
+                "trajectories_both_finite": len(common),
+                "median_ratio": ratio,
+                "ks_pvalue": p,
+            }
+        )
     threshold = alpha / max(1, len(pairs))
     for pair in pairs:
         pair["differs"] = bool(np.isfinite(pair["ks_pvalue"]) and pair["ks_pvalue"] < threshold)
@@ -292,10 +353,20 @@ def kinematic_reasons(scheme: Scheme) -> list[str]:
 def ranking(bands: list[dict], violations: list[dict]) -> list[dict]:
     """Schemes ordered by peak-torque violations, then median eta."""
     peak = {(v["mask"], v["run_mask"]): v["peak"] for v in violations}
-    ranked = sorted(bands, key=lambda b: (peak[(b["mask"], b["run_mask"])],
-                                          b["median_eta"] if np.isfinite(b["median_eta"]) else math.inf))
-    return [{"paper_number": b["paper_number"], "mask": b["mask"], "run_mask": b["run_mask"],
-             "peak_violations": peak[(b["mask"], b["run_mask"])], "median_eta": b["median_eta"]} for b in ranked]
+    ranked = sorted(
+        bands,
+        key=lambda b: (peak[(b["mask"], b["run_mask"])], b["median_eta"] if np.isfinite(b["median_eta"]) else math.inf),
+    )
+    return [
+        {
+            "paper_number": b["paper_number"],
+            "mask": b["mask"],
+            "run_mask": b["run_mask"],
+            "peak_violations": peak[(b["mask"], b["run_mask"])],
+            "median_eta": b["median_eta"],
+        }
+        for b in ranked
+    ]
 
 
 def recommend(ranked: list[dict]) -> dict:
@@ -306,16 +377,29 @@ def recommend(ranked: list[dict]) -> dict:
         scheme = parse_mask(entry["run_mask"])
         reasons = kinematic_reasons(scheme)
         if len(reasons) == 4:
-            return {**entry, "kinematic_reasons": reasons,
-                    "dynamic_reasons": [f"{entry['peak_violations']} trajectories over the peak torque",
-                                        f"median power loss {entry['median_eta']:.3g} N^2 m^2 s"]}
+            return {
+                **entry,
+                "kinematic_reasons": reasons,
+                "dynamic_reasons": [
+                    f"{entry['peak_violations']} trajectories over the peak torque",
+                    f"median power loss {entry['median_eta']:.3g} N^2 m^2 s",
+                ],
+            }
     return {}
 
 
 def settings_record(settings: StudySettings, study: StudyConfig) -> dict:
     record = asdict(settings)
-    record.update({"study_config": study.source, "mass_range": study.mass_range, "box_sides": study.side_range,
-                   "end_spread": study.end_spread, "branch_jump": study.branch_jump,
-                   "near_singular_sigma": study.near_singular_sigma, "bands": study.bands,
-                   "passive_friction": asdict(study.friction)})
+    record.update(
+        {
+            "study_config": study.source,
+            "mass_range": study.mass_range,
+            "box_sides": study.side_range,
+            "end_spread": study.end_spread,
+            "branch_jump": study.branch_jump,
+            "near_singular_sigma": study.near_singular_sigma,
+            "bands": study.bands,
+            "passive_friction": asdict(study.friction),
+        }
+    )
     return record

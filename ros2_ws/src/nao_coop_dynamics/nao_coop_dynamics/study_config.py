@@ -3,12 +3,14 @@
 :func:`parse_study_config` is pure; :func:`load_study_config` reads the file through
 ``nao_coop_kinematics.config_io``.
 """
+
 from __future__ import annotations
 
 import os
 import pathlib
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from typing import Any, Mapping
+from typing import Any
 
 from nao_coop_kinematics.config_io import config_dir, read_yaml
 from nao_coop_kinematics.robot_config import ConfigError
@@ -31,7 +33,7 @@ class StudyConfig:
     bands: tuple[float, ...]
     friction: PassiveFriction
 
-    def with_overrides(self, **overrides: Any) -> "StudyConfig":
+    def with_overrides(self, **overrides: Any) -> StudyConfig:
         return replace(self, **{k: v for k, v in overrides.items() if v is not None})
 
 
@@ -77,9 +79,13 @@ def parse_study_config(data: Any, source: str) -> StudyConfig:
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 3:
         raise _fail(source, "trajectory.samples", f"expected an integer >= 3, got {samples!r}")
     bands = _get(data, "bands", "", source)
-    if (not isinstance(bands, list) or not bands
-            or any(isinstance(b, bool) or not isinstance(b, (int, float)) for b in bands)
-            or sorted(bands) != bands or len(set(bands)) != len(bands)):
+    if (
+        not isinstance(bands, list)
+        or not bands
+        or any(isinstance(b, bool) or not isinstance(b, (int, float)) for b in bands)
+        or sorted(bands) != bands
+        or len(set(bands)) != len(bands)
+    ):
         raise _fail(source, "bands", f"expected increasing numbers, got {bands!r}")
     friction = _get(data, "passive_friction", "", source)
     return StudyConfig(
@@ -89,15 +95,18 @@ def parse_study_config(data: Any, source: str) -> StudyConfig:
         t_final=_positive(_get(trajectory, "t_final", "trajectory", source), "trajectory.t_final", source),
         samples=samples,
         end_spread=_positive(_get(trajectory, "end_spread", "trajectory", source), "trajectory.end_spread", source),
-        branch_jump=_positive(_get(trajectory, "branch_jump", "trajectory", source), "trajectory.branch_jump",
-                              source),
+        branch_jump=_positive(_get(trajectory, "branch_jump", "trajectory", source), "trajectory.branch_jump", source),
         near_singular_sigma=_positive(_get(data, "near_singular_sigma", "", source), "near_singular_sigma", source),
         bands=tuple(float(b) for b in bands),
         friction=PassiveFriction(
-            viscous=_non_negative(_get(friction, "viscous", "passive_friction", source),
-                                  "passive_friction.viscous", source),
-            coulomb=_non_negative(_get(friction, "coulomb", "passive_friction", source),
-                                  "passive_friction.coulomb", source)))
+            viscous=_non_negative(
+                _get(friction, "viscous", "passive_friction", source), "passive_friction.viscous", source
+            ),
+            coulomb=_non_negative(
+                _get(friction, "coulomb", "passive_friction", source), "passive_friction.coulomb", source
+            ),
+        ),
+    )
 
 
 def load_study_config(path: str | os.PathLike | None = None) -> StudyConfig:

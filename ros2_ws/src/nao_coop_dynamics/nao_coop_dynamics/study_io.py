@@ -1,4 +1,5 @@
 """Writing the study's results: CSV tables, the two figures, summary.json."""
+
 from __future__ import annotations
 
 import csv

@@ -1,4 +1,5 @@
 """The suite's shared set-up: the robot config and the grasped model from node parameters."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -14,8 +15,9 @@ from .controller_model import controller_dynamics
 from .objects import box_object
 
 
-def grasped_suite_model(config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float]
-                        ) -> tuple[pin.Model, np.ndarray]:
+def grasped_suite_model(
+    config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float]
+) -> tuple[pin.Model, np.ndarray]:
     """The grasped model (object on link 5) and the grasp configuration in MDH angles."""
     base = build_model(config)
     q_grasp = config.from_nao(np.asarray(grasp_nao, float))
@@ -23,16 +25,18 @@ def grasped_suite_model(config: RobotConfig, grasp_nao: list[float], mass: float
     return with_grasp(base, q_grasp, grasped), q_grasp
 
 
-def suite_object(config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float]
-                 ) -> tuple[GraspedObject | None, np.ndarray]:
+def suite_object(
+    config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float]
+) -> tuple[GraspedObject | None, np.ndarray]:
     """The object the suite's parameters describe (None without mass) and the grasp in MDH angles."""
     q_grasp = config.from_nao(np.asarray(grasp_nao, float))
     grasped = box_object(build_model(config), q_grasp, mass, np.asarray(sides, float)) if mass > 0 else None
     return grasped, q_grasp
 
 
-def suite_dynamics(config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float],
-                   armature_modelled: bool) -> ClosedLoopDynamics:
+def suite_dynamics(
+    config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float], armature_modelled: bool
+) -> ClosedLoopDynamics:
     """The controller's CLIDM: the grasped model, with the motors' rotor inertia unless it is
     left unmodelled (the plant always has it)."""
     model, _ = grasped_suite_model(config, grasp_nao, mass, sides)

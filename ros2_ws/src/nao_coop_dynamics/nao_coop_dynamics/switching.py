@@ -8,11 +8,12 @@ enough from a singularity of the new scheme (unit-free sigma of J_s,dep at least
 peak torque. STRICT refuses when any check fails; BEST_EFFORT turns the last two into
 warnings.
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import IntEnum
-from typing import Sequence
 
 import numpy as np
 
@@ -54,17 +55,25 @@ def inadmissible_message(scheme: Scheme) -> str:
     return f"{scheme} is inadmissible: the object would not be controllable"
 
 
-def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[Scheme], q_measured: np.ndarray,
-                 reference: list[tuple[np.ndarray, np.ndarray, np.ndarray]], margin: float, peak: np.ndarray
-                 ) -> SwitchCheck:
+def check_switch(
+    dynamics: ClosedLoopDynamics,
+    scheme: Scheme,
+    admissible: set[Scheme],
+    q_measured: np.ndarray,
+    reference: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
+    margin: float,
+    peak: np.ndarray,
+) -> SwitchCheck:
     check = SwitchCheck()
     if scheme not in admissible:
         check.fatal.append(inadmissible_message(scheme))
         return check
     check.sigma = dependent_sigma(dynamics.chain.constraint_jacobian(q_measured), scheme.dependent)
     if check.sigma < margin:
-        check.failures.append(f"the measured configuration is {check.sigma:.3g} from a singularity of {scheme} "
-                              f"(margin {margin:.3g}, short by {margin - check.sigma:.3g})")
+        check.failures.append(
+            f"the measured configuration is {check.sigma:.3g} from a singularity of {scheme} "
+            f"(margin {margin:.3g}, short by {margin - check.sigma:.3g})"
+        )
     worst = 0.0
     # the pose it is switched at, held, and the remaining reference (which may be empty)
     at_rest = (q_measured, np.zeros_like(q_measured), np.zeros_like(q_measured))
@@ -72,16 +81,19 @@ def check_switch(dynamics: ClosedLoopDynamics, scheme: Scheme, admissible: set[S
         result = dynamics.inverse(q, qd, qdd, scheme)
         if result.status == "singular":
             where = "at the measured configuration" if k == 0 else f"at sample {k} of the reference ahead"
-            check.fatal.append(f"{scheme} is singular {where} (sigma {result.min_sigma:.1e}): no finite torque "
-                               f"exists there")
+            check.fatal.append(
+                f"{scheme} is singular {where} (sigma {result.min_sigma:.1e}): no finite torque exists there"
+            )
             check.torque_ratio = np.inf
             return check
         worst = max(worst, float(np.max(np.abs(result.tau) / peak)))
     check.torque_ratio = worst
     if worst > 1.0:
-        check.failures.append(f"holding the pose and the remaining reference need {worst:.2f} x the peak torque "
-                              f"under {scheme} "
-                              f"(over by {100 * (worst - 1):.0f} %)")
+        check.failures.append(
+            f"holding the pose and the remaining reference need {worst:.2f} x the peak torque "
+            f"under {scheme} "
+            f"(over by {100 * (worst - 1):.0f} %)"
+        )
     return check
 
 
@@ -99,8 +111,9 @@ class SwitchPlan:
     def success_message(self, waited: float, paper_number: int) -> str:
         """The answer once the driver applied the scheme after ``waited`` seconds."""
         warnings = self.check.message(self.strictness) if self.check else ""
-        return f"switched to {self.scheme} (no. {paper_number}) in {waited * 1e3:.1f} ms" + \
-            (f"; {warnings}" if warnings else "")
+        return f"switched to {self.scheme} (no. {paper_number}) in {waited * 1e3:.1f} ms" + (
+            f"; {warnings}" if warnings else ""
+        )
 
 
 @dataclass(frozen=True)
@@ -120,8 +133,9 @@ class SwitchContext:
     default_timeout: float
 
 
-def plan_switch(text: str, strictness: int, timeout: float, context: SwitchContext,
-                dynamics: ClosedLoopDynamics) -> SwitchPlan:
+def plan_switch(
+    text: str, strictness: int, timeout: float, context: SwitchContext, dynamics: ClosedLoopDynamics
+) -> SwitchPlan:
     """Screen a set_scheme request, cheapest and measurement-free checks first.
 
     Args:
@@ -151,16 +165,20 @@ def plan_switch(text: str, strictness: int, timeout: float, context: SwitchConte
         return SwitchPlan((False, "refused: another switch is in progress"))
     if context.q_measured is None:
         return SwitchPlan((False, "refused: no joint_states received yet"))
-    check = check_switch(dynamics, scheme, context.admissible, context.q_measured, context.reference,
-                         context.margin, context.peak)
+    check = check_switch(
+        dynamics, scheme, context.admissible, context.q_measured, context.reference, context.margin, context.peak
+    )
     strictness = Strictness(strictness)
     if check.refused(strictness):
         return SwitchPlan((False, check.message(strictness)), scheme, strictness, check=check)
     return SwitchPlan(None, scheme, strictness, timeout or context.default_timeout, check)
 
 
-def predicted_eta(dynamics: ClosedLoopDynamics, scheme: Scheme,
-                  reference: list[tuple[float, tuple[np.ndarray, np.ndarray, np.ndarray]]]) -> tuple[float, float]:
+def predicted_eta(
+    dynamics: ClosedLoopDynamics,
+    scheme: Scheme,
+    reference: list[tuple[float, tuple[np.ndarray, np.ndarray, np.ndarray]]],
+) -> tuple[float, float]:
     """(eta, smallest sigma) of ``scheme`` over a reference [(t, (q, qd, qdd))]: eq. 48 by the
     trapezoidal rule; inf when the scheme is singular somewhere on it."""
     if len(reference) < 2:
@@ -176,9 +194,15 @@ def predicted_eta(dynamics: ClosedLoopDynamics, scheme: Scheme,
     return float(np.trapezoid(squares, times)), float(sigma)
 
 
-def best_scheme(dynamics: ClosedLoopDynamics, current: Scheme, candidates: list[Scheme],
-                reference: list[tuple[float, tuple]], margin: float, peak: np.ndarray, threshold: float
-                ) -> tuple[Scheme | None, dict]:
+def best_scheme(
+    dynamics: ClosedLoopDynamics,
+    current: Scheme,
+    candidates: list[Scheme],
+    reference: list[tuple[float, tuple]],
+    margin: float,
+    peak: np.ndarray,
+    threshold: float,
+) -> tuple[Scheme | None, dict]:
     """The automatic mode's choice: the candidate with the lowest predicted eta over the
     reference, if it saves more than ``threshold`` (a fraction) against the current scheme,
     never comes nearer a singularity than ``margin`` and stays within the peak torque."""

@@ -25,6 +25,7 @@ Change of variables: u = sqrt(w) tau, B = N_A / sqrt(w); B^T u = b. With B = U S
 Z = U[:, 4:]; u = u_p + Z z with ||u||^2 = ||u_p||^2 + ||z||^2, so the least power among
 the target's minimizers is the least-norm z, and every z reproduces b exactly.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -107,10 +108,16 @@ def _solve_qp(hessian, gradient, eq_matrix, eq_rhs, lower, upper):
     return False, qp.results.x.copy()
 
 
-def distribute(n_act: np.ndarray, force: np.ndarray, weights: np.ndarray | None = None,
-               lower: np.ndarray | None = None, upper: np.ndarray | None = None,
-               internal: InternalModel | None = None, target: np.ndarray | None = None,
-               stop_at_infeasible: bool = False) -> Distribution:
+def distribute(
+    n_act: np.ndarray,
+    force: np.ndarray,
+    weights: np.ndarray | None = None,
+    lower: np.ndarray | None = None,
+    upper: np.ndarray | None = None,
+    internal: InternalModel | None = None,
+    target: np.ndarray | None = None,
+    stop_at_infeasible: bool = False,
+) -> Distribution:
     """Actuated torques with N_A^T tau = force, batched over leading dimensions.
 
     Args:

@@ -14,6 +14,7 @@ are infinite). Its status is "closure_failure" when a sample cannot be solved, o
 "branch_jump" when it jumps to another closure branch (a sample-to-sample jump above
 ``branch_jump``, or an end that is not q_end): those have no power loss (NaN).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -22,10 +23,10 @@ import numpy as np
 import pinocchio as pin
 
 from nao_coop_kinematics.closure import SINGULAR_SIGMA, ClosedChain
+from nao_coop_kinematics.linalg import solve
 from nao_coop_kinematics.model import GraspedObject, with_grasp
 from nao_coop_kinematics.reference import quintic
 from nao_coop_kinematics.sampling import nearby_closed_configuration, random_grasp, within
-from nao_coop_kinematics.linalg import solve
 from nao_coop_kinematics.schemes import Scheme
 
 from .clidm import PassiveFriction, closed_loop_torques
@@ -45,9 +46,18 @@ class Case:
     end_scheme: Scheme  # the scheme used to sample q_end (any admissible one would do)
 
 
-def random_case(model: pin.Model, lower: np.ndarray, upper: np.ndarray, admissible: list[Scheme],
-                mass_range: tuple[float, float], side_range: tuple[float, float], end_spread: float,
-                rng: np.random.Generator, index: int = 0, attempts: int = 50) -> Case:
+def random_case(
+    model: pin.Model,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    admissible: list[Scheme],
+    mass_range: tuple[float, float],
+    side_range: tuple[float, float],
+    end_spread: float,
+    rng: np.random.Generator,
+    index: int = 0,
+    attempts: int = 50,
+) -> Case:
     """Draw a case; retries until the second configuration is regular and within range.
 
     The continuation to the second configuration runs on the compiled kernel (the same
@@ -92,9 +102,18 @@ class PathEvaluator:
     shared with :class:`ClosedLoopDynamics` (clidm.closed_loop_torques).
     """
 
-    def __init__(self, model: pin.Model, lower: np.ndarray, upper: np.ndarray, peak: np.ndarray,
-                 nominal: np.ndarray, speed: np.ndarray, friction: PassiveFriction | None = None,
-                 near_singular_sigma: float = 1e-3, branch_jump: float = 0.2):
+    def __init__(
+        self,
+        model: pin.Model,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        peak: np.ndarray,
+        nominal: np.ndarray,
+        speed: np.ndarray,
+        friction: PassiveFriction | None = None,
+        near_singular_sigma: float = 1e-3,
+        branch_jump: float = 0.2,
+    ):
         self.base_model = model
         self.lower, self.upper = lower, upper
         self.peak, self.nominal, self.speed = peak, nominal, speed
@@ -109,9 +128,16 @@ class PathEvaluator:
         """The compiled chain of the case's grasped model (build it once for all schemes)."""
         return Kernel(self.grasped_model(case))
 
-    def evaluate(self, case: Case, scheme: Scheme, t_final: float, samples: int,
-                 model: pin.Model | None = None, keep_samples: bool = False,
-                 kernel: Kernel | None = None) -> PathResult:
+    def evaluate(
+        self,
+        case: Case,
+        scheme: Scheme,
+        t_final: float,
+        samples: int,
+        model: pin.Model | None = None,
+        keep_samples: bool = False,
+        kernel: Kernel | None = None,
+    ) -> PathResult:
         """The path of ``case`` under ``scheme``, by the compiled kernel.
 
         Args:
@@ -127,10 +153,22 @@ class PathEvaluator:
         """
         if kernel is None:
             kernel = Kernel(model) if model is not None else self.kernel(case)
-        out = kernel.evaluate_path(case.q_start, case.q_end, scheme, t_final, samples, self.lower, self.upper,
-                                   self.peak, self.nominal, self.speed, friction=self.friction,
-                                   near_singular_sigma=self.near_singular_sigma, branch_jump=self.branch_jump,
-                                   keep_samples=keep_samples)
+        out = kernel.evaluate_path(
+            case.q_start,
+            case.q_end,
+            scheme,
+            t_final,
+            samples,
+            self.lower,
+            self.upper,
+            self.peak,
+            self.nominal,
+            self.speed,
+            friction=self.friction,
+            near_singular_sigma=self.near_singular_sigma,
+            branch_jump=self.branch_jump,
+            keep_samples=keep_samples,
+        )
         result = PathResult(scheme=scheme, status=out.status)
         if out.near_singular:
             result.flags.add("near_singular")
@@ -141,8 +179,11 @@ class PathEvaluator:
             result.reason = f"no closure at t = {t[out.failed_sample]:.3f} s"
             return result
         if out.status == "branch_jump":
-            result.reason = ("the path ends on another closure branch than q_end" if out.end_on_other_branch else
-                             f"jump of {out.jump:.2f} rad at t = {t[out.failed_sample]:.3f} s")
+            result.reason = (
+                "the path ends on another closure branch than q_end"
+                if out.end_on_other_branch
+                else f"jump of {out.jump:.2f} rad at t = {t[out.failed_sample]:.3f} s"
+            )
             return result
         result.min_sigma, result.eta = out.min_sigma, out.eta
         result.peak_exceeded, result.nominal_exceeded = out.peak_exceeded, out.nominal_exceeded
@@ -152,8 +193,15 @@ class PathEvaluator:
             result.q, result.qd, result.qdd, result.tau = (out.samples[k] for k in ("q", "qd", "qdd", "tau"))
         return result
 
-    def evaluate_reference(self, case: Case, scheme: Scheme, t_final: float, samples: int,
-                           model: pin.Model | None = None, keep_samples: bool = False) -> PathResult:
+    def evaluate_reference(
+        self,
+        case: Case,
+        scheme: Scheme,
+        t_final: float,
+        samples: int,
+        model: pin.Model | None = None,
+        keep_samples: bool = False,
+    ) -> PathResult:
         """:meth:`evaluate` in Python: the reference (``model``: the grasped model, built when None)."""
         model = model if model is not None else self.grasped_model(case)
         chain = ClosedChain(model)
@@ -162,8 +210,7 @@ class PathEvaluator:
         t = np.linspace(0.0, t_final, samples)
         r, rd, rdd = quintic(t, t_final)
         delta = case.q_end[act] - case.q_start[act]
-        q_act, qd_act, qdd_act = (case.q_start[act] + r[:, None] * delta, rd[:, None] * delta,
-                                  rdd[:, None] * delta)
+        q_act, qd_act, qdd_act = (case.q_start[act] + r[:, None] * delta, rd[:, None] * delta, rdd[:, None] * delta)
         q_all, qd_all, qdd_all = (np.zeros((samples, 10)) for _ in range(3))
         tau = np.zeros((samples, 10))
         result = PathResult(scheme=scheme, status="ok")
@@ -177,7 +224,10 @@ class PathEvaluator:
                 result.status, result.reason = "closure_failure", f"no closure at t = {t[k]:.3f} s"
                 return result
             if k and np.abs(solved.q - q).max() > self.branch_jump:
-                result.status, result.reason = "branch_jump", f"jump of {np.abs(solved.q - q).max():.2f} rad at t = {t[k]:.3f} s"
+                result.status, result.reason = (
+                    "branch_jump",
+                    f"jump of {np.abs(solved.q - q).max():.2f} rad at t = {t[k]:.3f} s",
+                )
                 return result
             q = solved.q
             min_sigma = min(min_sigma, solved.min_sigma)

@@ -12,6 +12,7 @@ singular values of N_A are the cosines of the principal angles between the admis
 motions and the actuated joints' coordinate space: unit-free, in [0, 1], independent of
 the basis chosen. For k = 4, N_A is regular exactly when J_s,dep is.
 """
+
 from __future__ import annotations
 
 import functools
@@ -38,9 +39,12 @@ class ActuatedSet:
     joints: tuple[int, ...]
 
     def __post_init__(self) -> None:
-        if (not MIN_ACTUATED <= len(self.joints) <= N_JOINTS or len(set(self.joints)) != len(self.joints)
-                or any(not 0 <= j < N_JOINTS for j in self.joints)
-                or tuple(sorted(self.joints)) != self.joints):
+        if (
+            not MIN_ACTUATED <= len(self.joints) <= N_JOINTS
+            or len(set(self.joints)) != len(self.joints)
+            or any(not 0 <= j < N_JOINTS for j in self.joints)
+            or tuple(sorted(self.joints)) != self.joints
+        ):
             raise SchemeError(f"an actuated set has 4 to 10 distinct joints of 0-9 in order, got {self.joints}")
 
     @property
@@ -66,7 +70,7 @@ class ActuatedSet:
     def joint_numbers(self) -> list[int]:
         return [j + 1 for j in self.joints]
 
-    def mirror(self) -> "ActuatedSet":
+    def mirror(self) -> ActuatedSet:
         return ActuatedSet(tuple(sorted((j + ARM) % N_JOINTS for j in self.joints)))
 
     @property
@@ -86,7 +90,7 @@ class ActuatedSet:
         return Scheme(self.joints)
 
     @classmethod
-    def of(cls, scheme: "Scheme | ActuatedSet") -> "ActuatedSet":
+    def of(cls, scheme: Scheme | ActuatedSet) -> ActuatedSet:
         return scheme if isinstance(scheme, ActuatedSet) else cls(tuple(scheme.actuated))
 
     def __str__(self) -> str:
@@ -148,7 +152,7 @@ def motion_basis(constraint: np.ndarray) -> np.ndarray:
     _, _, vt, info = lapack.dgesdd(constraint, compute_uv=1, full_matrices=1)
     if info != 0:
         raise np.linalg.LinAlgError(f"dgesdd did not converge (info {info})")
-    return vt[constraint.shape[0]:].T.copy()
+    return vt[constraint.shape[0] :].T.copy()
 
 
 def actuated_sigma(basis: np.ndarray, actuated: list[int] | tuple[int, ...]) -> float:

@@ -11,6 +11,7 @@ Since rank(N_A) = 4 needs 4 independent rows, a K-set is admissible exactly when
 contains an admissible 4-joint scheme; ``minimal_admissible`` counts them (a cross-check the
 tests make).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -56,13 +57,17 @@ def describe_free(chain: ClosedChain, q: np.ndarray, free: np.ndarray, tol: floa
     _, _, named, origin = chain.joint_axes(q)
     points = {name: p - origin for name, p in named.items()}
     twists = np.column_stack([_object_twist_paper(chain, q, free[:, c]) for c in range(free.shape[1])])
-    moving = sorted({j + 1 for c in range(free.shape[1]) for j in np.flatnonzero(
-        np.abs(free[:, c]) > tol * np.abs(free[:, c]).max())})
+    moving = sorted(
+        {
+            j + 1
+            for c in range(free.shape[1])
+            for j in np.flatnonzero(np.abs(free[:, c]) > tol * np.abs(free[:, c]).max())
+        }
+    )
     return f"{describe_free_motion(twists, points)} (joints {', '.join(map(str, moving))} move)"
 
 
-def actuated_census(chains_and_configurations: list[tuple[ClosedChain, np.ndarray]], k: int
-                    ) -> list[ActuatedVerdict]:
+def actuated_census(chains_and_configurations: list[tuple[ClosedChain, np.ndarray]], k: int) -> list[ActuatedVerdict]:
     """Verdicts for the C(10, k) sets of k actuated joints, in lexicographic order.
 
     Args:
@@ -77,7 +82,7 @@ def actuated_census(chains_and_configurations: list[tuple[ClosedChain, np.ndarra
     best = {s: 0.0 for s in sets}
     reasons: dict[ActuatedSet, str] = {}
     bases = [(chain, q, motion_basis(chain.constraint_jacobian(q))) for chain, q in chains_and_configurations]
-    for chain, q, basis in bases:
+    for _chain, _q, basis in bases:
         for s in sets:
             best[s] = max(best[s], actuated_sigma(basis, s.actuated))
     for s in sets:
@@ -85,8 +90,16 @@ def actuated_census(chains_and_configurations: list[tuple[ClosedChain, np.ndarra
             continue
         chain, q, basis = bases[0]
         reasons[s] = describe_free(chain, q, free_motion(basis, s.actuated))
-    return [ActuatedVerdict(actuated=s, admissible=best[s] > ADMISSIBLE_SIGMA, reason=reasons.get(s),
-                            max_min_sigma=best[s], samples=len(chains_and_configurations)) for s in sets]
+    return [
+        ActuatedVerdict(
+            actuated=s,
+            admissible=best[s] > ADMISSIBLE_SIGMA,
+            reason=reasons.get(s),
+            max_min_sigma=best[s],
+            samples=len(chains_and_configurations),
+        )
+        for s in sets
+    ]
 
 
 def actuated_records(verdicts: list[ActuatedVerdict], minimal_admissible: set) -> list[dict]:
@@ -104,20 +117,35 @@ def actuated_records(verdicts: list[ActuatedVerdict], minimal_admissible: set) -
     records = []
     for verdict in verdicts:
         s = verdict.actuated
-        records.append({
-            "mask": s.mask, "actuated": s.joint_numbers, "k": s.k, "mirror_class": classes[s],
-            "mirror_mask": s.mirror().mask, "self_symmetric": s.self_symmetric, "admissible": verdict.admissible,
-            "reason": verdict.reason, "cooperative": s.cooperative, "min_sigma": verdict.max_min_sigma,
-            "minimal_admissible": sum(m in minimal_admissible for m in s.minimal_schemes()),
-        })
+        records.append(
+            {
+                "mask": s.mask,
+                "actuated": s.joint_numbers,
+                "k": s.k,
+                "mirror_class": classes[s],
+                "mirror_mask": s.mirror().mask,
+                "self_symmetric": s.self_symmetric,
+                "admissible": verdict.admissible,
+                "reason": verdict.reason,
+                "cooperative": s.cooperative,
+                "min_sigma": verdict.max_min_sigma,
+                "minimal_admissible": sum(m in minimal_admissible for m in s.minimal_schemes()),
+            }
+        )
     return records
 
 
 def actuated_totals(records: list[dict]) -> dict:
     """Counts over the records: sets, mirror classes, admissible (sets and classes), reasons."""
     admissible = [r for r in records if r["admissible"]]
-    return {"sets": len(records), "mirror_classes": len({r["mirror_class"] for r in records}),
-            "admissible": len(admissible), "admissible_classes": len({r["mirror_class"] for r in admissible}),
-            "inadmissible": len(records) - len(admissible),
-            "reasons": {reason: sum(r["reason"] == reason for r in records)
-                        for reason in sorted({r["reason"] for r in records if r["reason"]})}}
+    return {
+        "sets": len(records),
+        "mirror_classes": len({r["mirror_class"] for r in records}),
+        "admissible": len(admissible),
+        "admissible_classes": len({r["mirror_class"] for r in admissible}),
+        "inadmissible": len(records) - len(admissible),
+        "reasons": {
+            reason: sum(r["reason"] == reason for r in records)
+            for reason in sorted({r["reason"] for r in records if r["reason"]})
+        },
+    }

@@ -7,6 +7,7 @@ of a Halton sequence over NAO's ranges of the dependent joints (not scrambled: t
 starts on every run), the first one being the given warm start; every converged solve is
 kept once.
 """
+
 from __future__ import annotations
 
 import math
@@ -50,8 +51,16 @@ def starts(lower: np.ndarray, upper: np.ndarray, scheme: Scheme, warm: np.ndarra
     return out
 
 
-def solve_branches(chain: ClosedChain, scheme: Scheme, q_act: np.ndarray, warm: np.ndarray, lower: np.ndarray,
-                   upper: np.ndarray, count: int = MIN_STARTS, tol: float = SAME_BRANCH) -> list[Branch]:
+def solve_branches(
+    chain: ClosedChain,
+    scheme: Scheme,
+    q_act: np.ndarray,
+    warm: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    count: int = MIN_STARTS,
+    tol: float = SAME_BRANCH,
+) -> list[Branch]:
     """The closure branches found for the actuated values ``q_act``.
 
     Args:
@@ -80,6 +89,13 @@ def solve_branches(chain: ClosedChain, scheme: Scheme, q_act: np.ndarray, warm: 
         if any(np.max(np.abs(wrap(q - b.q))) < tol for b in found):
             continue
         kind, margin = nearest(singularity_margins(chain, q, scheme))
-        found.append(Branch(q=q, residual=chain.residual(q), margin=margin, nearest=kind,
-                            in_range=bool(np.all((q >= lower - 1e-12) & (q <= upper + 1e-12)))))
+        found.append(
+            Branch(
+                q=q,
+                residual=chain.residual(q),
+                margin=margin,
+                nearest=kind,
+                in_range=bool(np.all((q >= lower - 1e-12) & (q <= upper + 1e-12))),
+            )
+        )
     return sorted(found, key=lambda b: -b.margin if math.isfinite(b.margin) else math.inf)

@@ -6,20 +6,19 @@ largest smallest-singular-value seen, of the global wrench system and of J_s,dep
 how far from degenerate the best sample was. For an inadmissible scheme, the free twist
 reciprocal to all wrenches is found and its axis named geometrically.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-
 import pinocchio as pin
 
 from .closure import ClosedChain, dependent_sigma
 from .model import with_grasp
 from .sampling import random_grasp
-from .screws import (describe_free_motion, reciprocal, screw_system,
-                     smallest_singular_value)
 from .schemes import Scheme
+from .screws import describe_free_motion, reciprocal, screw_system, smallest_singular_value
 
 # A scheme is admissible when some sample has both figures above this threshold.
 ADMISSIBLE_SIGMA = 1e-6
@@ -35,8 +34,9 @@ class SchemeVerdict:
     samples: int
 
 
-def census(chains_and_configurations: list[tuple[ClosedChain, np.ndarray]], schemes: list[Scheme]
-           ) -> list[SchemeVerdict]:
+def census(
+    chains_and_configurations: list[tuple[ClosedChain, np.ndarray]], schemes: list[Scheme]
+) -> list[SchemeVerdict]:
     """Verdicts for ``schemes`` from the given closed configurations (one object each)."""
     best_wrench = {s: 0.0 for s in schemes}
     best_dep = {s: 0.0 for s in schemes}
@@ -58,16 +58,22 @@ def census(chains_and_configurations: list[tuple[ClosedChain, np.ndarray]], sche
     verdicts = []
     for scheme in schemes:
         admissible = best_wrench[scheme] > ADMISSIBLE_SIGMA and best_dep[scheme] > ADMISSIBLE_SIGMA
-        verdicts.append(SchemeVerdict(scheme=scheme, admissible=admissible,
-                                      reason=None if admissible else reasons.get(scheme, "degenerate"),
-                                      max_min_sigma_wrench=best_wrench[scheme],
-                                      max_min_sigma_dep=best_dep[scheme],
-                                      samples=len(chains_and_configurations)))
+        verdicts.append(
+            SchemeVerdict(
+                scheme=scheme,
+                admissible=admissible,
+                reason=None if admissible else reasons.get(scheme, "degenerate"),
+                max_min_sigma_wrench=best_wrench[scheme],
+                max_min_sigma_dep=best_dep[scheme],
+                samples=len(chains_and_configurations),
+            )
+        )
     return verdicts
 
 
-def sample_closed_configurations(model: pin.Model, lower: np.ndarray, upper: np.ndarray, count: int,
-                                 seed: int) -> list[tuple[ClosedChain, np.ndarray]]:
+def sample_closed_configurations(
+    model: pin.Model, lower: np.ndarray, upper: np.ndarray, count: int, seed: int
+) -> list[tuple[ClosedChain, np.ndarray]]:
     """``count`` random objects: grasp configurations uniform within the ranges, each
     closed by construction, with the chain of its own object."""
     rng = np.random.default_rng(seed)
@@ -78,11 +84,13 @@ def sample_closed_configurations(model: pin.Model, lower: np.ndarray, upper: np.
     return samples
 
 
-def admissibility(model: pin.Model, lower: np.ndarray, upper: np.ndarray, samples: int = 30, seed: int = 0
-                  ) -> dict[Scheme, SchemeVerdict]:
+def admissibility(
+    model: pin.Model, lower: np.ndarray, upper: np.ndarray, samples: int = 30, seed: int = 0
+) -> dict[Scheme, SchemeVerdict]:
     """The verdict of every four-joint scheme over ``samples`` random closed configurations
     (the scheme manager's and the kinematics node's: same samples, same verdicts)."""
     from .schemes import all_schemes
 
-    return {v.scheme: v for v in census(sample_closed_configurations(model, lower, upper, samples, seed),
-                                        all_schemes())}
+    return {
+        v.scheme: v for v in census(sample_closed_configurations(model, lower, upper, samples, seed), all_schemes())
+    }

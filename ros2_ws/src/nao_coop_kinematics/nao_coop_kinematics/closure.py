@@ -14,6 +14,7 @@ one of the 210 schemes, joint 10 actuated or not, is one formulation:
 Twists are in Pinocchio's order, [linear; angular]. The residual is the norm of
 log6(11T10) (metres and radians).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -101,8 +102,9 @@ class ClosedChain:
     def residual(self, q: np.ndarray) -> float:
         return float(np.linalg.norm(self.closure_error(q)))
 
-    def project(self, q: np.ndarray, free: np.ndarray | None = None, tol: float = 1e-13,
-                max_iterations: int = 20) -> np.ndarray:
+    def project(
+        self, q: np.ndarray, free: np.ndarray | None = None, tol: float = 1e-13, max_iterations: int = 20
+    ) -> np.ndarray:
         """The closed configuration nearest ``q``, moving only the ``free`` joints (default all):
         least-norm Gauss-Newton steps. The workspace holds the result afterwards.
 
@@ -120,8 +122,9 @@ class ClosedChain:
         for _ in range(max_iterations):
             if np.linalg.norm(self.closure_error(q)) < tol:
                 break
-            q[free] -= np.linalg.lstsq(self.constraint_jacobian_at_current()[:, free], self._world_error(),
-                                       rcond=None)[0]
+            q[free] -= np.linalg.lstsq(self.constraint_jacobian_at_current()[:, free], self._world_error(), rcond=None)[
+                0
+            ]
         return q
 
     def _error_jacobian(self) -> np.ndarray:
@@ -140,8 +143,9 @@ class ClosedChain:
         rotation = self.data.oMf[self.frame_11].rotation
         return np.concatenate([rotation @ error[:3], rotation @ error[3:]])
 
-    def solve_positions(self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray,
-                        tol: float = 1e-12, max_iterations: int = 50) -> ClosureResult:
+    def solve_positions(
+        self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray, tol: float = 1e-12, max_iterations: int = 50
+    ) -> ClosureResult:
         """Solve eq. 2 for the dependent joints by damped Newton from a warm start.
 
         ``q_warm`` (10 values) is the starting point; its actuated entries are replaced
@@ -168,8 +172,7 @@ class ClosedChain:
                     trial[dependent] -= solve(jacobian, self._world_error())
                 else:
                     jacobian = self._error_jacobian()[:, dependent]
-                    trial[dependent] += solve(jacobian.T @ jacobian + damping * np.eye(6),
-                                                        -jacobian.T @ error)
+                    trial[dependent] += solve(jacobian.T @ jacobian + damping * np.eye(6), -jacobian.T @ error)
             except np.linalg.LinAlgError:
                 damping = max(damping * 100.0, 1e-9)
                 continue

@@ -4,6 +4,7 @@ The only module of the core that touches files. Where the config lives:
 ``$NAO_COOP_CONFIG`` if set, else the ``config/`` installed with the package
 (``share/nao_coop_kinematics/config``), else the repository's ``config/``.
 """
+
 from __future__ import annotations
 
 import csv
@@ -46,8 +47,7 @@ def read_yaml(path: pathlib.Path) -> object:
         raise ConfigError(f"{path}: not valid YAML: {error}") from None
 
 
-def load_robot_config(path: str | os.PathLike | None = None,
-                      inertia_source: str | None = None) -> RobotConfig:
+def load_robot_config(path: str | os.PathLike | None = None, inertia_source: str | None = None) -> RobotConfig:
     """Load and validate the robot description (default: ``config/nao_t14.yaml``)."""
     file = pathlib.Path(path) if path is not None else config_dir() / ROBOT_FILE
     return parse_robot_config(read_yaml(file), source=str(file), inertia_source=inertia_source)
@@ -68,7 +68,6 @@ def load_table2(path: str | os.PathLike | None = None) -> list[tuple[int, str, b
             mask = row["mask"].strip()
             symmetric = {"yes": True, "no": False}[row["self_symmetric"].strip()]
         except (KeyError, ValueError, AttributeError, TypeError) as error:
-            raise ConfigError(f"{file}: line {line}: expected paper_number,mask,self_symmetric "
-                              f"({error!r})") from None
+            raise ConfigError(f"{file}: line {line}: expected paper_number,mask,self_symmetric ({error!r})") from None
         table.append((number, mask, symmetric))
     return table

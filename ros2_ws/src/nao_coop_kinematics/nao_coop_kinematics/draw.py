@@ -7,6 +7,7 @@ the scheme, the object as its box and the grasp frames; a legend below the views
 each colour is. :func:`draw_view` draws one view into given axes (the render of a bag uses
 it frame by frame). Writing the file is the caller's.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -23,8 +24,23 @@ from matplotlib.ticker import FuncFormatter, MaxNLocator  # noqa: E402
 from .closure import ClosedChain  # noqa: E402
 from .object_box import ObjectBox  # noqa: E402
 from .robot_config import RobotConfig  # noqa: E402
-from .scene import (ACTUATED, AXES, GRASP_NS, JOINTS, LEFT_ARM, LINKS, OBJECT, OBJECT_NS, PASSIVE,  # noqa: E402
-                    RIGHT_ARM, TORSO, TORSO_NS, Marker, Scene, SceneInputs)
+from .scene import (  # noqa: E402
+    ACTUATED,
+    AXES,
+    GRASP_NS,
+    JOINTS,
+    LEFT_ARM,
+    LINKS,
+    OBJECT,
+    OBJECT_NS,
+    PASSIVE,
+    RIGHT_ARM,
+    TORSO,
+    TORSO_NS,
+    Marker,
+    Scene,
+    SceneInputs,
+)
 from .schemes import Scheme  # noqa: E402
 
 
@@ -45,12 +61,15 @@ class View:
 
 
 VIEWS = {
-    "front": View("front", "from the front", (1, 1), (2, 1), (0, 1),
-                  "y [m]  (robot's left to the right)", "z [m]  (up)"),
-    "side": View("side", "from the robot's right", (0, 1), (2, 1), (1, -1),
-                 "x [m]  (forward to the right)", "z [m]  (up)"),
-    "top": View("top", "from above", (1, 1), (0, -1), (2, 1),
-                "y [m]  (robot's left to the right)", "x [m]  (forward is down)"),
+    "front": View(
+        "front", "from the front", (1, 1), (2, 1), (0, 1), "y [m]  (robot's left to the right)", "z [m]  (up)"
+    ),
+    "side": View(
+        "side", "from the robot's right", (0, 1), (2, 1), (1, -1), "x [m]  (forward to the right)", "z [m]  (up)"
+    ),
+    "top": View(
+        "top", "from above", (1, 1), (0, -1), (2, 1), "y [m]  (robot's left to the right)", "x [m]  (forward is down)"
+    ),
 }
 
 
@@ -92,9 +111,13 @@ def box_corners(marker: Marker) -> np.ndarray:
     """The 8 corners of a CUBE marker in the torso frame."""
     x, y, z, w = marker.orientation
     # rotation from the quaternion (x, y, z, w)
-    rotation = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    rotation = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     signs = np.array([[i, j, k] for i in (-0.5, 0.5) for j in (-0.5, 0.5) for k in (-0.5, 0.5)])
     return marker.position + (signs * marker.scale) @ rotation.T
 
@@ -131,22 +154,50 @@ def draw_view(ax, markers: list[Marker], view: View, labels: bool = True, forces
             hull = convex_hull(project(corners, view))
             face = marker.colour if marker.namespace == OBJECT_NS else TORSO
             edge = "0.35" if marker.namespace == TORSO_NS else (0.6, 0.45, 0.0, 1.0)
-            items.append((depth(corners, view), lambda hull=hull, face=face, edge=edge, z=0:
-                          ax.add_patch(Polygon(hull, closed=True, facecolor=face, edgecolor=edge, lw=1.2))))
+            items.append(
+                (
+                    depth(corners, view),
+                    lambda hull=hull, face=face, edge=edge, z=0: ax.add_patch(
+                        Polygon(hull, closed=True, facecolor=face, edgecolor=edge, lw=1.2)
+                    ),
+                )
+            )
         elif marker.namespace == LINKS:
             xy = project(marker.points, view)
             for a, b, pa in zip(xy[:-1], xy[1:], marker.points[:-1]):
                 segment_depth = depth(np.vstack([pa]), view)
-                items.append((segment_depth, lambda a=a, b=b, c=marker.colour:
-                              ax.plot([a[0], b[0]], [a[1], b[1]], "-", color=c, lw=4, solid_capstyle="round")))
+                items.append(
+                    (
+                        segment_depth,
+                        lambda a=a, b=b, c=marker.colour: ax.plot(
+                            [a[0], b[0]], [a[1], b[1]], "-", color=c, lw=4, solid_capstyle="round"
+                        ),
+                    )
+                )
         elif marker.namespace == JOINTS:
             # joints sharing a centre (1-2, 3-4, 6-7, 8-9): one circle, split, the lower number left
-            partner = next((m for m in markers if m.namespace == JOINTS and m.id == marker.id - 1
-                            and np.allclose(m.position, marker.position, atol=1e-9)), None)
+            partner = next(
+                (
+                    m
+                    for m in markers
+                    if m.namespace == JOINTS
+                    and m.id == marker.id - 1
+                    and np.allclose(m.position, marker.position, atol=1e-9)
+                ),
+                None,
+            )
             if partner is not None:
                 continue
-            follower = next((m for m in markers if m.namespace == JOINTS and m.id == marker.id + 1
-                             and np.allclose(m.position, marker.position, atol=1e-9)), None)
+            follower = next(
+                (
+                    m
+                    for m in markers
+                    if m.namespace == JOINTS
+                    and m.id == marker.id + 1
+                    and np.allclose(m.position, marker.position, atol=1e-9)
+                ),
+                None,
+            )
             xy = project(marker.position, view)[0]
             style = {"ms": 10, "mfc": marker.colour, "mec": "0.15", "mew": 1.0}
             if follower is not None:
@@ -155,8 +206,14 @@ def draw_view(ax, markers: list[Marker], view: View, labels: bool = True, forces
         elif marker.namespace == GRASP_NS and marker.kind == "LINE_LIST":
             xy = project(marker.points, view)
             for k in range(0, len(xy), 2):
-                items.append((depth(marker.points[k:k + 2], view) + 2e-3, lambda a=xy[k], b=xy[k + 1], c=AXES[k // 2]:
-                              ax.plot([a[0], b[0]], [a[1], b[1]], "-", color=c, lw=1.8)))
+                items.append(
+                    (
+                        depth(marker.points[k : k + 2], view) + 2e-3,
+                        lambda a=xy[k], b=xy[k + 1], c=AXES[k // 2]: ax.plot(
+                            [a[0], b[0]], [a[1], b[1]], "-", color=c, lw=1.8
+                        ),
+                    )
+                )
     for z, (_, draw) in enumerate(sorted(items, key=lambda item: item[0])):
         artists = draw()
         for artist in artists if isinstance(artists, list) else [artists]:
@@ -191,20 +248,50 @@ def _labels(ax, markers: list[Marker], view: View) -> None:
             if view.name == "top":
                 ax.annotate(f"{side} hand", xy[4], xytext=(0, -6), va="top", ha="center", **style)
             else:
-                ax.annotate(f"{side} hand", xy[4], xytext=(10 * outward, 0), va="center",
-                            ha="right" if outward < 0 else "left", **style)
+                ax.annotate(
+                    f"{side} hand",
+                    xy[4],
+                    xytext=(10 * outward, 0),
+                    va="center",
+                    ha="right" if outward < 0 else "left",
+                    **style,
+                )
             if view.name == "front":
-                ax.annotate(f"{side}\nshoulder", xy[1], xytext=(-outward * 4, -8), va="top",
-                            ha="left" if outward < 0 else "right", **style)
+                ax.annotate(
+                    f"{side}\nshoulder",
+                    xy[1],
+                    xytext=(-outward * 4, -8),
+                    va="top",
+                    ha="left" if outward < 0 else "right",
+                    **style,
+                )
                 first = 5 * marker.id
                 arm = marker.id + 1
-                for point, text in ((xy[1], f"{first + 1},{first + 2} A{arm}"),
-                                    (xy[2], f"{first + 3},{first + 4} B{arm}"), (xy[3], f"{first + 5}")):
-                    ax.annotate(text, point, xytext=(8 * outward, 6), ha="center", fontsize=6.5, color="0.35",
-                                textcoords="offset points", zorder=5)
+                for point, text in (
+                    (xy[1], f"{first + 1},{first + 2} A{arm}"),
+                    (xy[2], f"{first + 3},{first + 4} B{arm}"),
+                    (xy[3], f"{first + 5}"),
+                ):
+                    ax.annotate(
+                        text,
+                        point,
+                        xytext=(8 * outward, 6),
+                        ha="center",
+                        fontsize=6.5,
+                        color="0.35",
+                        textcoords="offset points",
+                        zorder=5,
+                    )
         elif marker.namespace == TORSO_NS and view.name == "side":
-            ax.text(*project(marker.position, view)[0], "torso", ha="center", va="center", fontsize=8,
-                    color="0.3", zorder=1.5)
+            ax.text(
+                *project(marker.position, view)[0],
+                "torso",
+                ha="center",
+                va="center",
+                fontsize=8,
+                color="0.3",
+                zorder=1.5,
+            )
 
 
 def scene_extent(markers: list[Marker]) -> tuple[np.ndarray, np.ndarray]:
@@ -230,11 +317,13 @@ def set_limits(ax, view: View, lower: np.ndarray, upper: np.ndarray, half: float
 
 
 def legend_handles(box: bool = True, forces: bool = False) -> list:
-    handles = [Line2D([], [], color=RIGHT_ARM, lw=4, label="right arm"),
-               Line2D([], [], color=LEFT_ARM, lw=4, label="left arm"),
-               Line2D([], [], ls="", marker="o", ms=9, mfc=ACTUATED, mec="0.15", label="actuated joint"),
-               Line2D([], [], ls="", marker="o", ms=9, mfc=PASSIVE, mec="0.15", label="passive joint"),
-               Patch(facecolor=TORSO, edgecolor="0.35", label="torso")]
+    handles = [
+        Line2D([], [], color=RIGHT_ARM, lw=4, label="right arm"),
+        Line2D([], [], color=LEFT_ARM, lw=4, label="left arm"),
+        Line2D([], [], ls="", marker="o", ms=9, mfc=ACTUATED, mec="0.15", label="actuated joint"),
+        Line2D([], [], ls="", marker="o", ms=9, mfc=PASSIVE, mec="0.15", label="passive joint"),
+        Patch(facecolor=TORSO, edgecolor="0.35", label="torso"),
+    ]
     if box:
         handles.append(Patch(facecolor=OBJECT, edgecolor=(0.6, 0.45, 0.0), label="object (its box)"))
     handles.append(Line2D([], [], color=AXES[0], lw=1.8, label="grasp frames: x, y, z in red, green, blue"))
@@ -243,8 +332,15 @@ def legend_handles(box: bool = True, forces: bool = False) -> list:
     return handles
 
 
-def figure(chain: ClosedChain, q: np.ndarray, title: str = "", config: RobotConfig | None = None,
-           box: ObjectBox | None = None, scheme: Scheme | None = None, paper_number: int | None = None):
+def figure(
+    chain: ClosedChain,
+    q: np.ndarray,
+    title: str = "",
+    config: RobotConfig | None = None,
+    box: ObjectBox | None = None,
+    scheme: Scheme | None = None,
+    paper_number: int | None = None,
+):
     """The arms at ``q`` from the front, the side and above.
 
     Args:
@@ -275,10 +371,22 @@ def figure(chain: ClosedChain, q: np.ndarray, title: str = "", config: RobotConf
         caption = "no scheme given: every joint drawn as passive"
     fig.suptitle(title or "NAO's two arms holding the object, in NAO's torso frame", fontsize=12)
     fig.text(0.5, 0.90, caption, ha="center", fontsize=9, color="0.25")
-    fig.legend(handles=legend_handles(box is not None and box.mass > 0, forces=True), loc="lower center", ncol=4,
-               fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.04))
-    fig.text(0.5, 0.015, "small numbers: MDH joints of Table 1 (1-5 right arm, 6-10 left arm); a split circle is two "
-             "joints sharing a centre (U joint A: 1,2; S joint B: 3,4), the lower number on the left half",
-             ha="center", fontsize=7.5, color="0.35")
+    fig.legend(
+        handles=legend_handles(box is not None and box.mass > 0, forces=True),
+        loc="lower center",
+        ncol=4,
+        fontsize=8,
+        frameon=False,
+        bbox_to_anchor=(0.5, 0.04),
+    )
+    fig.text(
+        0.5,
+        0.015,
+        "small numbers: MDH joints of Table 1 (1-5 right arm, 6-10 left arm); a split circle is two "
+        "joints sharing a centre (U joint A: 1,2; S joint B: 3,4), the lower number on the left half",
+        ha="center",
+        fontsize=7.5,
+        color="0.35",
+    )
     fig.subplots_adjust(left=0.05, right=0.99, top=0.84, bottom=0.24, wspace=0.28)
     return fig

@@ -1,5 +1,6 @@
 """Onsets and clears of a condition (a saturation, a singular pose): what deserves one log
 line, where the condition itself holds for many cycles. Pure."""
+
 from __future__ import annotations
 
 from enum import StrEnum

@@ -1,8 +1,9 @@
 """Joint-space goals (a JointTrajectory's last point): checked whole before any planning. Pure."""
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -21,8 +22,14 @@ class Goal:
     duration: float  # s
 
 
-def parse_goal(names: Sequence[str], positions: Sequence[float], duration: float, joint_names: Sequence[str],
-               scheme: Scheme, max_duration: float) -> Goal:
+def parse_goal(
+    names: Sequence[str],
+    positions: Sequence[float],
+    duration: float,
+    joint_names: Sequence[str],
+    scheme: Scheme,
+    max_duration: float,
+) -> Goal:
     """The goal of a trajectory's last point, checked against the active scheme.
 
     Args:

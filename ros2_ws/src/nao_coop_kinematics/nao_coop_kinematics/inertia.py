@@ -7,6 +7,7 @@
   inertia about the frame origin, in MDH frame j), identical for both arms, the
   "extended link 5" column on link 5 and nothing on link 10.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -37,8 +38,7 @@ def khalil_parameters(column: Table5Column) -> np.ndarray:
     ``Inertia.FromDynamicParameters`` takes; only the order differs.
     """
     i = column.inertia_origin
-    return np.array([column.mass, *column.first_moment,
-                     i[0, 0], i[0, 1], i[1, 1], i[0, 2], i[1, 2], i[2, 2]])
+    return np.array([column.mass, *column.first_moment, i[0, 0], i[0, 1], i[1, 1], i[0, 2], i[1, 2], i[2, 2]])
 
 
 def table5_to_pinocchio(column: Table5Column) -> pin.Inertia:
@@ -61,7 +61,7 @@ def link_inertias(config: RobotConfig, x_links: list[np.ndarray]) -> list[pin.In
         return [nao_link_to_mdh(link, x_j) for link, x_j in zip(config.nao_links, x_links)]
     if config.inertia_source == "paper_literal":
         right = [table5_to_pinocchio(column) for column in config.table5]
-        left = [table5_to_pinocchio(column) for column in config.table5[:ARM_JOINTS - 1]]
+        left = [table5_to_pinocchio(column) for column in config.table5[: ARM_JOINTS - 1]]
         inertias = right + left + [pin.Inertia.Zero()]
         assert len(inertias) == N_JOINTS
         return inertias

@@ -1,6 +1,7 @@
 """NAO's joint ranges as stops on the closed chain: a joint that an integration step took
 past its range is put back on it and held there, and the rest of the chain is projected
 back onto the closure with the stopped joints fixed (an inelastic stop). Pure."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -18,8 +19,15 @@ class StopResult:
     residual: float  # closure residual after the projection
 
 
-def apply_stops(chain: ClosedChain, q: np.ndarray, qd: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                tol: float = 1e-12, max_iterations: int = 20) -> StopResult:
+def apply_stops(
+    chain: ClosedChain,
+    q: np.ndarray,
+    qd: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    tol: float = 1e-12,
+    max_iterations: int = 20,
+) -> StopResult:
     """Put the joints past their range on it, stop their outward motion, re-close the chain.
 
     Args:

@@ -3,10 +3,11 @@
 Messages are matched by name, never by position alone. Pure: takes the message's fields as
 sequences, returns arrays or raises :class:`JointStateError` naming what was wrong.
 """
+
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -21,8 +22,9 @@ class JointStateError(ValueError):
         self.kind = kind
 
 
-def order_by_name(names: Sequence[str], values: Sequence[float], known: Sequence[str], what: str,
-                  allow_empty: bool = False) -> np.ndarray | None:
+def order_by_name(
+    names: Sequence[str], values: Sequence[float], known: Sequence[str], what: str, allow_empty: bool = False
+) -> np.ndarray | None:
     """``values`` reordered to ``known`` by ``names``; None when empty and allowed."""
     if len(values) == 0 and allow_empty:
         return None
@@ -45,8 +47,9 @@ def order_by_name(names: Sequence[str], values: Sequence[float], known: Sequence
     return out
 
 
-def measured_state(config: RobotConfig, names: Sequence[str], position: Sequence[float],
-                   velocity: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+def measured_state(
+    config: RobotConfig, names: Sequence[str], position: Sequence[float], velocity: Sequence[float]
+) -> tuple[np.ndarray, np.ndarray]:
     """(q, qd) in MDH angles from a JointState's fields (NAO's names and convention)."""
     known = config.joint_names
     q_nao = order_by_name(names, position, known, "position")

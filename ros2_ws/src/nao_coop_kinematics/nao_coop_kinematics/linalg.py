@@ -4,6 +4,7 @@
 checks and error-state handling (5 and 7 us against 1.2 and 3.9 us here): the closure and
 the CLIDM call them millions of times in the study.
 """
+
 from __future__ import annotations
 
 import numpy as np

@@ -3,6 +3,7 @@
 Every margin is a smallest singular value of a unit-free matrix (linear parts divided by
 ``screws.LENGTH_SCALE``, screws normalised): 0 at the singularity, of order 1 far from it.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -39,8 +40,12 @@ def singularity_margins(chain: ClosedChain, q: np.ndarray, scheme: Scheme) -> di
     q = np.asarray(q, dtype=float)
     axes, points, named, origin = chain.joint_axes(q)
     system = screw_system(axes, points, origin, named)
-    margins = {"actuation": min(dependent_sigma(chain.constraint_jacobian(q), scheme.dependent),
-                                _sigma(system.global_wrenches(scheme.actuated)))}
+    margins = {
+        "actuation": min(
+            dependent_sigma(chain.constraint_jacobian(q), scheme.dependent),
+            _sigma(system.global_wrenches(scheme.actuated)),
+        )
+    }
     for k, arm in enumerate(ARMS):
         margins[f"serial {arm} arm"] = _sigma(system.arm_twists(k))
     # one wrench per arm, two at an arm singularity: dependent columns are the degeneracy

@@ -3,6 +3,7 @@
 Independent of Pinocchio on purpose: the tests compare the Pinocchio model against
 this product of 4x4 matrices.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -34,8 +35,7 @@ def trans_z(length: float) -> np.ndarray:
 
 def mdh_transform(row: MdhJoint, theta: float) -> np.ndarray:
     """a(j)T_j of eq. 1: rot_z(gamma) trans_z(b) rot_x(alpha) trans_x(d) rot_z(theta) trans_z(r)."""
-    return (rot_z(row.gamma) @ trans_z(row.b) @ rot_x(row.alpha) @ trans_x(row.d)
-            @ rot_z(theta) @ trans_z(row.r))
+    return rot_z(row.gamma) @ trans_z(row.b) @ rot_x(row.alpha) @ trans_x(row.d) @ rot_z(theta) @ trans_z(row.r)
 
 
 def mdh_placement(row: MdhJoint) -> np.ndarray:

@@ -1,4 +1,5 @@
 """Mobility of the closed chain (Section 3): by rank and by counting."""
+
 from __future__ import annotations
 
 import numpy as np

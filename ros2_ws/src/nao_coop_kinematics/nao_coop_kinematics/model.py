@@ -8,6 +8,7 @@ constant part of eq. 1 and it turns about its own z. Every MDH frame j has a fra
 The grasp (eq. 2): at a grasp configuration, frame 11 is fixed on link 5 where frame 10
 is, and the object's inertia rides on link 5 (:func:`with_grasp`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -41,8 +42,9 @@ class GraspedObject:
 def nao_link_transforms(config: RobotConfig) -> list[np.ndarray]:
     """The constant X_j from MDH frame j to NAO's link frame j (evaluated at q = 0)."""
     q_mdh = np.zeros(N_JOINTS)
-    return mdh_to_nao_links(forward_kinematics(config.mdh, q_mdh),
-                            nao_forward_kinematics(config.nao_joints, config.to_nao(q_mdh)))
+    return mdh_to_nao_links(
+        forward_kinematics(config.mdh, q_mdh), nao_forward_kinematics(config.nao_joints, config.to_nao(q_mdh))
+    )
 
 
 def build_model(config: RobotConfig) -> pin.Model:
@@ -56,20 +58,23 @@ def build_model(config: RobotConfig) -> pin.Model:
     for row, nao_joint, x_j, inertia in zip(config.mdh, config.nao_joints, x_links, inertias):
         parent = joint_id_of[row.antecedent]
         placement = pin.SE3(mdh_placement(row))
-        joint_id = model.addJoint(parent, pin.JointModelRZ(), placement, nao_joint.name,
-                                  max_effort=np.array([config.motors[row.j - 1].peak_torque_joint]),
-                                  max_velocity=np.array([config.motors[row.j - 1].speed_limit_joint]),
-                                  min_config=np.array([config.lower_mdh[row.j - 1]]),
-                                  max_config=np.array([config.upper_mdh[row.j - 1]]))
+        joint_id = model.addJoint(
+            parent,
+            pin.JointModelRZ(),
+            placement,
+            nao_joint.name,
+            max_effort=np.array([config.motors[row.j - 1].peak_torque_joint]),
+            max_velocity=np.array([config.motors[row.j - 1].speed_limit_joint]),
+            min_config=np.array([config.lower_mdh[row.j - 1]]),
+            max_config=np.array([config.upper_mdh[row.j - 1]]),
+        )
         assert joint_id == row.j, "joints must be added in MDH order"
         joint_id_of[row.j] = joint_id
         model.appendBodyToJoint(joint_id, inertia, pin.SE3.Identity())
         parent_frame = model.addJointFrame(joint_id)
-        model.addFrame(pin.Frame(f"mdh_{row.j}", joint_id, parent_frame, pin.SE3.Identity(),
-                                 pin.FrameType.OP_FRAME))
+        model.addFrame(pin.Frame(f"mdh_{row.j}", joint_id, parent_frame, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
         link_name = config.nao_links[row.j - 1].name
-        model.addFrame(pin.Frame(f"nao_{link_name}", joint_id, parent_frame, pin.SE3(x_j),
-                                 pin.FrameType.BODY))
+        model.addFrame(pin.Frame(f"nao_{link_name}", joint_id, parent_frame, pin.SE3(x_j), pin.FrameType.BODY))
     return model
 
 
@@ -86,9 +91,7 @@ def with_grasp(model: pin.Model, q_grasp: np.ndarray, grasped: GraspedObject | N
     grasped_model = pin.Model(model)
     placement = grasp_placement(model, q_grasp)
     parent_frame = grasped_model.getFrameId("mdh_5")
-    grasped_model.addFrame(pin.Frame(GRASP_FRAME, RIGHT_HAND_JOINT, parent_frame, placement,
-                                     pin.FrameType.OP_FRAME))
+    grasped_model.addFrame(pin.Frame(GRASP_FRAME, RIGHT_HAND_JOINT, parent_frame, placement, pin.FrameType.OP_FRAME))
     if grasped is not None:
-        grasped_model.inertias[RIGHT_HAND_JOINT] = (grasped_model.inertias[RIGHT_HAND_JOINT]
-                                                    + grasped.as_pinocchio())
+        grasped_model.inertias[RIGHT_HAND_JOINT] = grasped_model.inertias[RIGHT_HAND_JOINT] + grasped.as_pinocchio()
     return grasped_model

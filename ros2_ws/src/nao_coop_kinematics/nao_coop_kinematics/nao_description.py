@@ -3,6 +3,7 @@
 Used to relate the MDH frames to NAO's link frames (for the inertias and the angle
 convention) and, in the tests, as the independent reference.
 """
+
 from __future__ import annotations
 
 import numpy as np

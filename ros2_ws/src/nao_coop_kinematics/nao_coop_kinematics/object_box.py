@@ -5,6 +5,7 @@ is a solid box whose centre is midway between the hands at the grasp configurati
 axes are those of MDH frame 5, the convention of ``nao_coop_dynamics.objects.box_object``
 (its inertia). This module gives the pose the pictures and the URDF need. Pure.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -1,5 +1,6 @@
 """Getting back to tracking from wherever the arms were left (a switch that saturated, a
 controller outage, a hold): detection of lost tracking and the re-planned reference. Pure."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -30,8 +31,17 @@ class TrackingMonitor:
         return False
 
 
-def recovery_path(chain: ClosedChain, scheme: Scheme, q_measured: np.ndarray, q_goal: np.ndarray, dt: float,
-                  lower: np.ndarray, upper: np.ndarray, margin: float, speed: float) -> ReferencePath | None:
+def recovery_path(
+    chain: ClosedChain,
+    scheme: Scheme,
+    q_measured: np.ndarray,
+    q_goal: np.ndarray,
+    dt: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    margin: float,
+    speed: float,
+) -> ReferencePath | None:
     """A move from the measured configuration back to where the reference was going.
 
     Args:

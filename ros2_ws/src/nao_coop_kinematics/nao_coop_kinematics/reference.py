@@ -5,6 +5,7 @@ A path is planned under one scheme and stored as the full configuration q(t) (al
 joints, with rates and accelerations), so that after a scheme switch the same physical
 motion is tracked by the new scheme's actuated joints.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -48,9 +49,18 @@ class ReferencePath:
         return self.q[k], self.qd[k], self.qdd[k]
 
 
-def plan_path(chain: ClosedChain, scheme: Scheme, q_start: np.ndarray, q_act_goal: np.ndarray, duration: float,
-              dt: float, lower: np.ndarray, upper: np.ndarray, min_sigma: float, branch_jump: float = 0.2
-              ) -> ReferencePath:
+def plan_path(
+    chain: ClosedChain,
+    scheme: Scheme,
+    q_start: np.ndarray,
+    q_act_goal: np.ndarray,
+    duration: float,
+    dt: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    min_sigma: float,
+    branch_jump: float = 0.2,
+) -> ReferencePath:
     """Plan the quintic move of the actuated joints from ``q_start`` to ``q_act_goal``.
 
     Raises PlanningError when the path cannot be followed: a closure failure, a jump to
@@ -78,8 +88,10 @@ def plan_path(chain: ClosedChain, scheme: Scheme, q_start: np.ndarray, q_act_goa
             outside = [j + 1 for j in range(10) if not lower[j] - 1e-9 <= q[j] <= upper[j] + 1e-9]
             raise PlanningError(f"leaves the joint ranges at t = {t[k]:.3f} s (joints {outside})")
         if solved.min_sigma < min_sigma:
-            raise PlanningError(f"comes within {solved.min_sigma:.2e} of a singularity of {scheme} at "
-                                f"t = {t[k]:.3f} s (margin {min_sigma:.2e})")
+            raise PlanningError(
+                f"comes within {solved.min_sigma:.2e} of a singularity of {scheme} at "
+                f"t = {t[k]:.3f} s (margin {min_sigma:.2e})"
+            )
         worst = min(worst, solved.min_sigma)
         try:
             qd = chain.velocities(q, scheme, rd[k] * delta)

@@ -4,12 +4,14 @@
 :class:`RobotConfig` in SI units, or raises :class:`ConfigError` naming the file and
 the key. It does no I/O (see :mod:`nao_coop_kinematics.config_io`).
 """
+
 from __future__ import annotations
 
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -324,11 +326,21 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
         antecedent = reader.integer(reader.get(row, "antecedent", where), f"{where}.antecedent")
         if not 0 <= antecedent < j:
             raise reader.fail(f"{where}.antecedent", f"must be a joint before {j} or 0, got {antecedent}")
-        values = {key: reader.number(reader.get(row, key, where), f"{where}.{key}")
-                  for key in ("gamma", "b", "alpha", "d", "r")}
-        mdh.append(MdhJoint(j=j, antecedent=antecedent,
-                            gamma=values["gamma"] * angle, alpha=values["alpha"] * angle,
-                            b=values["b"] * length, d=values["d"] * length, r=values["r"] * length))
+        values = {
+            key: reader.number(reader.get(row, key, where), f"{where}.{key}")
+            for key in ("gamma", "b", "alpha", "d", "r")
+        }
+        mdh.append(
+            MdhJoint(
+                j=j,
+                antecedent=antecedent,
+                gamma=values["gamma"] * angle,
+                alpha=values["alpha"] * angle,
+                b=values["b"] * length,
+                d=values["d"] * length,
+                r=values["r"] * length,
+            )
+        )
 
     # Table 4
     motor_block = reader.get(data, "motors", "")
@@ -343,18 +355,34 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
     for i, row in enumerate(reader.rows(reader.get(motor_block, "joints", "motors"), ARM_JOINTS, "motors.joints")):
         where = f"motors.joints[{i}]"
         j = reader.joint_index(row, "j", i + 1, where)
-        values = {key: reader.number(reader.get(row, key, where), f"{where}.{key}")
-                  for key in ("no_load_speed", "stall_torque", "nominal_torque", "reduction", "rotor_inertia")}
+        values = {
+            key: reader.number(reader.get(row, key, where), f"{where}.{key}")
+            for key in ("no_load_speed", "stall_torque", "nominal_torque", "reduction", "rotor_inertia")
+        }
         for key, value in values.items():
             if value < 0.0 or (value == 0.0 and key != "rotor_inertia"):
                 raise reader.fail(f"{where}.{key}", f"must be positive, got {value}")
-        motors.append(Motor(j=j, no_load_speed=values["no_load_speed"] * speed,
-                            stall_torque=values["stall_torque"] * stall,
-                            nominal_torque=values["nominal_torque"] * nominal,
-                            reduction=values["reduction"], rotor_inertia=values["rotor_inertia"] * rotor))
-    motors += [Motor(j=m.j + ARM_JOINTS, no_load_speed=m.no_load_speed, stall_torque=m.stall_torque,
-                     nominal_torque=m.nominal_torque, reduction=m.reduction, rotor_inertia=m.rotor_inertia)
-               for m in list(motors)]
+        motors.append(
+            Motor(
+                j=j,
+                no_load_speed=values["no_load_speed"] * speed,
+                stall_torque=values["stall_torque"] * stall,
+                nominal_torque=values["nominal_torque"] * nominal,
+                reduction=values["reduction"],
+                rotor_inertia=values["rotor_inertia"] * rotor,
+            )
+        )
+    motors += [
+        Motor(
+            j=m.j + ARM_JOINTS,
+            no_load_speed=m.no_load_speed,
+            stall_torque=m.stall_torque,
+            nominal_torque=m.nominal_torque,
+            reduction=m.reduction,
+            rotor_inertia=m.rotor_inertia,
+        )
+        for m in list(motors)
+    ]
 
     # joint losses (not in the paper)
     loss_block = reader.get(data, "joint_losses", "")
@@ -363,19 +391,26 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
     if reader.get(loss_block, "left_arm_mirrors_right", "joint_losses") is not True:
         raise reader.fail("joint_losses.left_arm_mirrors_right", "only true is supported (one arm is given)")
     losses = []
-    for i, row in enumerate(reader.rows(reader.get(loss_block, "joints", "joint_losses"), ARM_JOINTS,
-                                        "joint_losses.joints")):
+    for i, row in enumerate(
+        reader.rows(reader.get(loss_block, "joints", "joint_losses"), ARM_JOINTS, "joint_losses.joints")
+    ):
         where = f"joint_losses.joints[{i}]"
         j = reader.joint_index(row, "j", i + 1, where)
-        values = {key: reader.number(reader.get(row, key, where), f"{where}.{key}")
-                  for key in ("damping", "friction_loss")}
+        values = {
+            key: reader.number(reader.get(row, key, where), f"{where}.{key}") for key in ("damping", "friction_loss")
+        }
         for key, value in values.items():
             if value < 0.0:
                 raise reader.fail(f"{where}.{key}", f"must be zero or positive, got {value}")
-        losses.append(JointLosses(j=j, damping=values["damping"] * damping_unit,
-                                  friction_loss=values["friction_loss"] * friction_unit))
-    losses += [JointLosses(j=loss.j + ARM_JOINTS, damping=loss.damping, friction_loss=loss.friction_loss)
-               for loss in list(losses)]
+        losses.append(
+            JointLosses(
+                j=j, damping=values["damping"] * damping_unit, friction_loss=values["friction_loss"] * friction_unit
+            )
+        )
+    losses += [
+        JointLosses(j=loss.j + ARM_JOINTS, damping=loss.damping, friction_loss=loss.friction_loss)
+        for loss in list(losses)
+    ]
 
     # NAO's description
     nao = reader.get(data, "nao_description", "")
@@ -386,8 +421,9 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
     nao_inertia = reader.unit_factor(nao, "nao_description", "inertia", "inertia")
     joints = []
     names_seen: set[str] = set()
-    for i, row in enumerate(reader.rows(reader.get(nao, "joints", "nao_description"), N_JOINTS,
-                                        "nao_description.joints")):
+    for i, row in enumerate(
+        reader.rows(reader.get(nao, "joints", "nao_description"), N_JOINTS, "nao_description.joints")
+    ):
         where = f"nao_description.joints[{i}]"
         j = reader.joint_index(row, "j", i + 1, where)
         name = reader.get(row, "name", where)
@@ -407,14 +443,24 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
         sign = reader.integer(reader.get(row, "nao_sign", where), f"{where}.nao_sign")
         if sign not in (-1, 1):
             raise reader.fail(f"{where}.nao_sign", f"must be 1 or -1, got {sign}")
-        joints.append(NaoJoint(
-            j=j, name=name, axis=axis, lower=lower, upper=upper, velocity=velocity * nao_angle, nao_sign=sign,
-            origin=reader.vector(reader.get(row, "origin", where), 3, f"{where}.origin") * nao_length,
-            nao_offset=reader.number(reader.get(row, "nao_offset", where), f"{where}.nao_offset") * nao_angle))
+        joints.append(
+            NaoJoint(
+                j=j,
+                name=name,
+                axis=axis,
+                lower=lower,
+                upper=upper,
+                velocity=velocity * nao_angle,
+                nao_sign=sign,
+                origin=reader.vector(reader.get(row, "origin", where), 3, f"{where}.origin") * nao_length,
+                nao_offset=reader.number(reader.get(row, "nao_offset", where), f"{where}.nao_offset") * nao_angle,
+            )
+        )
 
     links = []
-    for i, row in enumerate(reader.rows(reader.get(nao, "links", "nao_description"), N_JOINTS,
-                                        "nao_description.links")):
+    for i, row in enumerate(
+        reader.rows(reader.get(nao, "links", "nao_description"), N_JOINTS, "nao_description.links")
+    ):
         where = f"nao_description.links[{i}]"
         j = reader.joint_index(row, "j", i + 1, where)
         mass = reader.number(reader.get(row, "mass", where), f"{where}.mass") * nao_mass
@@ -422,9 +468,15 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
             raise reader.fail(f"{where}.mass", f"must be positive, got {mass}")
         inertia = _symmetric(reader.vector(reader.get(row, "inertia", where), 6, f"{where}.inertia")) * nao_inertia
         _check_positive_definite(reader, inertia, f"{where}.inertia")
-        links.append(LinkInertial(
-            j=j, name=str(reader.get(row, "name", where)), mass=mass, inertia_com=inertia,
-            com=reader.vector(reader.get(row, "com", where), 3, f"{where}.com") * nao_length))
+        links.append(
+            LinkInertial(
+                j=j,
+                name=str(reader.get(row, "name", where)),
+                mass=mass,
+                inertia_com=inertia,
+                com=reader.vector(reader.get(row, "com", where), 3, f"{where}.com") * nao_length,
+            )
+        )
 
     # Table 5, literal
     table5_block = reader.get(data, "paper_table5", "")
@@ -432,8 +484,9 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
     t5_moment = reader.unit_factor(table5_block, "paper_table5", "first_moment", "first_moment")
     t5_inertia = reader.unit_factor(table5_block, "paper_table5", "inertia", "inertia")
     table5 = []
-    for i, row in enumerate(reader.rows(reader.get(table5_block, "columns", "paper_table5"), ARM_JOINTS,
-                                        "paper_table5.columns")):
+    for i, row in enumerate(
+        reader.rows(reader.get(table5_block, "columns", "paper_table5"), ARM_JOINTS, "paper_table5.columns")
+    ):
         where = f"paper_table5.columns[{i}]"
         link = reader.joint_index(row, "link", i + 1, where)
         mass = reader.number(reader.get(row, "mass", where), f"{where}.mass") * t5_mass
@@ -441,12 +494,25 @@ def parse_robot_config(data: Any, source: str, inertia_source: str | None = None
             raise reader.fail(f"{where}.mass", f"must be positive, got {mass}")
         inertia = _symmetric(reader.vector(reader.get(row, "inertia", where), 6, f"{where}.inertia")) * t5_inertia
         _check_positive_definite(reader, inertia, f"{where}.inertia")
-        table5.append(Table5Column(
-            link=link, mass=mass, inertia_origin=inertia,
-            first_moment=reader.vector(reader.get(row, "first_moment", where), 3,
-                                       f"{where}.first_moment") * t5_moment))
+        table5.append(
+            Table5Column(
+                link=link,
+                mass=mass,
+                inertia_origin=inertia,
+                first_moment=reader.vector(reader.get(row, "first_moment", where), 3, f"{where}.first_moment")
+                * t5_moment,
+            )
+        )
 
-    return RobotConfig(source=source, gravity=gravity, mdh=tuple(mdh), motors=tuple(motors),
-                       nao_joints=tuple(joints), nao_links=tuple(links), table5=tuple(table5),
-                       inertia_source=str(chosen), nao_description_source=nao_source,
-                       joint_losses=tuple(losses))
+    return RobotConfig(
+        source=source,
+        gravity=gravity,
+        mdh=tuple(mdh),
+        motors=tuple(motors),
+        nao_joints=tuple(joints),
+        nao_links=tuple(links),
+        table5=tuple(table5),
+        inertia_source=str(chosen),
+        nao_description_source=nao_source,
+        joint_losses=tuple(losses),
+    )

@@ -5,6 +5,7 @@ hands at a random grasp configuration within NAO's joint ranges: that configurat
 closed by construction (it defines frame 11). Further configurations of the same object
 come from closure: move the actuated joints of a scheme, solve for the others.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -22,8 +23,9 @@ def within(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> bool:
     return bool(np.all(q >= lower) and np.all(q <= upper))
 
 
-def continue_closure(chain: ClosedChain, scheme: Scheme, q_closed: np.ndarray, q_act_target: np.ndarray,
-                     steps: int = 20) -> ClosureResult:
+def continue_closure(
+    chain: ClosedChain, scheme: Scheme, q_closed: np.ndarray, q_act_target: np.ndarray, steps: int = 20
+) -> ClosureResult:
     """Move the actuated joints of ``scheme`` in a straight line from their values in
     ``q_closed`` to ``q_act_target`` in ``steps`` solves, each warm-started by the last:
     the end stays on the closure branch of ``q_closed`` (a single Newton solve over a large
@@ -41,10 +43,17 @@ def continue_closure(chain: ClosedChain, scheme: Scheme, q_closed: np.ndarray, q
     return result
 
 
-def nearby_closed_configuration(chain: ClosedChain, scheme: Scheme, q_closed: np.ndarray,
-                                rng: np.random.Generator, spread: float,
-                                lower: np.ndarray | None = None, upper: np.ndarray | None = None,
-                                attempts: int = 20, steps: int = 20) -> ClosureResult | None:
+def nearby_closed_configuration(
+    chain: ClosedChain,
+    scheme: Scheme,
+    q_closed: np.ndarray,
+    rng: np.random.Generator,
+    spread: float,
+    lower: np.ndarray | None = None,
+    upper: np.ndarray | None = None,
+    attempts: int = 20,
+    steps: int = 20,
+) -> ClosureResult | None:
     """Another closed configuration of the same object, on the same closure branch: the
     actuated joints of ``scheme`` moved by up to ``spread`` rad (uniform), the dependent ones
     followed by continuation from ``q_closed``.

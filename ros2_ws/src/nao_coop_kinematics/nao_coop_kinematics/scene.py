@@ -8,6 +8,7 @@ singularity margin (in a warning colour near a singularity) and the tracking err
 saturation cue. Plain dataclasses; the ROS side turns them into
 ``visualization_msgs/MarkerArray`` (``ros/scene_markers.py``). Pure.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -132,13 +133,17 @@ class Scene:
         """The same from the model alone (its joint names, the shoulder joints' placements,
         NAO's wrist frames and the inertia on them): for callers without the config."""
         model = self.model
-        self.joint_names = [str(name) for name in model.names[1:N_JOINTS + 1]]
-        self.torso_centre, self.torso_sides = torso_box_between(model.jointPlacements[1].translation,
-                                                                model.jointPlacements[ARM_JOINTS + 1].translation)
+        self.joint_names = [str(name) for name in model.names[1 : N_JOINTS + 1]]
+        self.torso_centre, self.torso_sides = torso_box_between(
+            model.jointPlacements[1].translation, model.jointPlacements[ARM_JOINTS + 1].translation
+        )
         self.wrist_frames, self.hand_tips = [], []
         for joint in (ARM_JOINTS, N_JOINTS):
-            frame = next(f for f in range(model.nframes) if model.frames[f].parentJoint == joint
-                         and model.frames[f].name.startswith("nao_"))
+            frame = next(
+                f
+                for f in range(model.nframes)
+                if model.frames[f].parentJoint == joint and model.frames[f].name.startswith("nao_")
+            )
             self.wrist_frames.append(frame)
             com = model.frames[frame].placement.actInv(np.asarray(model.inertias[joint].lever))
             self.hand_tips.append(np.array([2.0 * max(float(com[0]), 0.0), 0.0, 0.0]))
@@ -164,27 +169,77 @@ class Scene:
             first = arm * ARM_JOINTS
             wrist = self.data.oMf[self.wrist_frames[arm]]
             # neck, shoulder (frames 1-2), elbow (3-4), wrist (5), hand tip
-            points = np.array([[0.0, 0.0, shoulder_height], frames[first].translation, frames[first + 2].translation,
-                               frames[first + 4].translation, wrist.act(self.hand_tips[arm])])
-            out.append(Marker("LINE_STRIP", arm, LINKS, np.zeros(3), IDENTITY.copy(),
-                              np.array([2 * LINK_RADIUS, 0.0, 0.0]), colour, points=points))
+            points = np.array(
+                [
+                    [0.0, 0.0, shoulder_height],
+                    frames[first].translation,
+                    frames[first + 2].translation,
+                    frames[first + 4].translation,
+                    wrist.act(self.hand_tips[arm]),
+                ]
+            )
+            out.append(
+                Marker(
+                    "LINE_STRIP",
+                    arm,
+                    LINKS,
+                    np.zeros(3),
+                    IDENTITY.copy(),
+                    np.array([2 * LINK_RADIUS, 0.0, 0.0]),
+                    colour,
+                    points=points,
+                )
+            )
         saturated = set(inputs.saturated_joints)
         for j, frame in enumerate(frames):
             colour = joint_colour(j, inputs.scheme, self.joint_names[j] in saturated)
-            out.append(Marker("CYLINDER", j, JOINTS, frame.translation.copy(), _quaternion(frame.rotation),
-                              np.array([2 * JOINT_RADIUS, 2 * JOINT_RADIUS, JOINT_LENGTH]), colour))
+            out.append(
+                Marker(
+                    "CYLINDER",
+                    j,
+                    JOINTS,
+                    frame.translation.copy(),
+                    _quaternion(frame.rotation),
+                    np.array([2 * JOINT_RADIUS, 2 * JOINT_RADIUS, JOINT_LENGTH]),
+                    colour,
+                )
+            )
         if self.box is not None and self.box.mass > 0:
             pose = frames[ARM_JOINTS - 1].homogeneous @ self.box.in_frame_5
-            out.append(Marker("CUBE", 0, OBJECT_NS, pose[:3, 3].copy(), _quaternion(pose[:3, :3]),
-                              self.box.sides.copy(), OBJECT))
+            out.append(
+                Marker(
+                    "CUBE", 0, OBJECT_NS, pose[:3, 3].copy(), _quaternion(pose[:3, :3]), self.box.sides.copy(), OBJECT
+                )
+            )
         for index, (joint, label) in enumerate(GRASP_FRAMES):
             frame = frames[joint - 1]
             origin = frame.translation
             points = np.vstack([(origin, origin + AXIS_LENGTH * frame.rotation[:, k]) for k in range(3)])
-            out.append(Marker("LINE_LIST", index, GRASP_NS, np.zeros(3), IDENTITY.copy(), np.array([0.004, 0, 0]),
-                              AXES[0], points=points, colours=tuple(c for c in AXES for _ in range(2))))
-            out.append(Marker("TEXT_VIEW_FACING", 10 + index, GRASP_NS, origin + np.array([0, 0, 0.03]),
-                              IDENTITY.copy(), np.array([0, 0, 0.8 * TEXT_HEIGHT]), TEXT, text=label))
+            out.append(
+                Marker(
+                    "LINE_LIST",
+                    index,
+                    GRASP_NS,
+                    np.zeros(3),
+                    IDENTITY.copy(),
+                    np.array([0.004, 0, 0]),
+                    AXES[0],
+                    points=points,
+                    colours=tuple(c for c in AXES for _ in range(2)),
+                )
+            )
+            out.append(
+                Marker(
+                    "TEXT_VIEW_FACING",
+                    10 + index,
+                    GRASP_NS,
+                    origin + np.array([0, 0, 0.03]),
+                    IDENTITY.copy(),
+                    np.array([0, 0, 0.8 * TEXT_HEIGHT]),
+                    TEXT,
+                    text=label,
+                )
+            )
         return out
 
     def _texts(self, inputs: SceneInputs) -> list[Marker]:
@@ -195,28 +250,47 @@ class Scene:
             names = ", ".join(self.joint_names[j] for j in scheme.actuated)
             number = f" (Table 2 no. {inputs.paper_number})" if inputs.paper_number is not None else ""
             scheme_text = f"scheme {scheme.mask}{number}\nactuated: {names}"
-        eta_text = "eta so far: no controller status yet" if inputs.eta is None else \
-            f"eta so far: {inputs.eta:.4g} N^2 m^2 s"
+        eta_text = (
+            "eta so far: no controller status yet" if inputs.eta is None else f"eta so far: {inputs.eta:.4g} N^2 m^2 s"
+        )
         if inputs.sigma is None:
             margin_text = "singularity margin: no kinematics status yet"
         else:
-            near = f", near a {inputs.nearest_singularity} singularity" \
-                if inputs.nearest_singularity not in ("", "none") else ""
+            near = (
+                f", near a {inputs.nearest_singularity} singularity"
+                if inputs.nearest_singularity not in ("", "none")
+                else ""
+            )
             margin_text = f"singularity margin: sigma_min {inputs.sigma:.3g} (limit {inputs.margin:g}{near})"
         if inputs.tracking_error is None:
             tracking_text, tracking_colour = "tracking error: no controller status yet", TEXT
         elif inputs.saturated_joints:
-            tracking_text = (f"tracking error {inputs.tracking_error:.2e} rad; SATURATED: "
-                             f"{', '.join(inputs.saturated_joints)}")
+            tracking_text = (
+                f"tracking error {inputs.tracking_error:.2e} rad; SATURATED: {', '.join(inputs.saturated_joints)}"
+            )
             tracking_colour = DANGER
         else:
             tracking_text, tracking_colour = f"tracking error {inputs.tracking_error:.2e} rad; no saturation", GOOD
         top = self.torso_centre[2] + 0.5 * self.torso_sides[2] + 0.2
-        lines = ((scheme_text, TEXT), (eta_text, TEXT), (margin_text, margin_colour(inputs.sigma, inputs.margin)),
-                 (tracking_text, tracking_colour))
+        lines = (
+            (scheme_text, TEXT),
+            (eta_text, TEXT),
+            (margin_text, margin_colour(inputs.sigma, inputs.margin)),
+            (tracking_text, tracking_colour),
+        )
         out, z = [], top
         for index, (text, colour) in enumerate(lines):
-            out.append(Marker("TEXT_VIEW_FACING", index, STATUS, np.array([0.0, 0.0, z]), IDENTITY.copy(),
-                              np.array([0.0, 0.0, TEXT_HEIGHT]), colour, text=text))
+            out.append(
+                Marker(
+                    "TEXT_VIEW_FACING",
+                    index,
+                    STATUS,
+                    np.array([0.0, 0.0, z]),
+                    IDENTITY.copy(),
+                    np.array([0.0, 0.0, TEXT_HEIGHT]),
+                    colour,
+                    text=text,
+                )
+            )
             z -= TEXT_HEIGHT * (1.6 * (text.count("\n") + 1) + 0.4)
         return out

@@ -1,10 +1,11 @@
 """Crossing a goal that the active scheme cannot follow: the search for another admissible
 cooperative scheme that can, planned with the same checks. Pure (the planner, the clock
 and the switch request are passed in)."""
+
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Callable, Iterable
 
 import numpy as np
 
@@ -24,8 +25,10 @@ def crossing_candidates(cooperative: Iterable[Scheme], active: Scheme, given: It
         The candidates, most actuated joints shared with ``active`` first, then by mask.
     """
     given = set(given)
-    return sorted((s for s in cooperative if s != active and set(s.actuated) <= given),
-                  key=lambda s: (-len(set(s.actuated) & set(active.actuated)), s.mask))
+    return sorted(
+        (s for s in cooperative if s != active and set(s.actuated) <= given),
+        key=lambda s: (-len(set(s.actuated) & set(active.actuated)), s.mask),
+    )
 
 
 @dataclass
@@ -45,8 +48,9 @@ class CrossingSearch:
     deadline: float  # on the clock passed to next_plan
     refusals: list[str] = field(default_factory=list)
 
-    def next_plan(self, plan: Callable[[Scheme], ReferencePath], now: Callable[[], float]
-                  ) -> tuple[Scheme, ReferencePath] | None:
+    def next_plan(
+        self, plan: Callable[[Scheme], ReferencePath], now: Callable[[], float]
+    ) -> tuple[Scheme, ReferencePath] | None:
         """The next candidate that plans, or None when none is left or the time is up (each
         refusal gives half a second more)."""
         while self.candidates and now() <= self.deadline + 0.5 * len(self.refusals):

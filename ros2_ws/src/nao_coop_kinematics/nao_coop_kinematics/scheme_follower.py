@@ -1,4 +1,5 @@
 """The actuation scheme a node works under, adopted at the node's next cycle. Pure."""
+
 from __future__ import annotations
 
 from .schemes import Scheme, SchemeTable

@@ -5,13 +5,14 @@ actuated). Internally a scheme is the sorted tuple of its 0-based actuated joint
 The left/right mirror maps joint i to i+5 (and back); Table 2 numbers each mirror pair
 once. Pure: Table 2 is passed in as rows (see ``config_io.load_table2``).
 """
+
 from __future__ import annotations
 
 import functools
 import itertools
 import re
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Sequence
 
 from .robot_config import ARM_JOINTS, N_JOINTS
 
@@ -32,9 +33,12 @@ class Scheme:
     joints: tuple[int, ...]
 
     def __post_init__(self) -> None:
-        if (len(self.joints) != N_ACTUATED or len(set(self.joints)) != N_ACTUATED
-                or any(not 0 <= j < N_JOINTS for j in self.joints)
-                or tuple(sorted(self.joints)) != self.joints):
+        if (
+            len(self.joints) != N_ACTUATED
+            or len(set(self.joints)) != N_ACTUATED
+            or any(not 0 <= j < N_JOINTS for j in self.joints)
+            or tuple(sorted(self.joints)) != self.joints
+        ):
             raise SchemeError(f"a scheme actuates 4 distinct joints of 0-9 in order, got {self.joints}")
 
     @functools.cached_property
@@ -57,7 +61,7 @@ class Scheme:
         """1-based joint numbers, as the paper writes q_a = [q_i q_j q_k q_l]."""
         return [j + 1 for j in self.actuated]
 
-    def mirror(self) -> "Scheme":
+    def mirror(self) -> Scheme:
         return Scheme(tuple(sorted((j + ARM) % N_JOINTS for j in self.actuated)))
 
     @property
@@ -105,8 +109,9 @@ class SchemeTable:
                 self.number_of[member] = number
             self.printed[number] = scheme
         if len(self.number_of) != 210 or len(self.printed) != 110:
-            raise SchemeError(f"Table 2 must cover the 210 schemes in 110 rows, got {len(self.number_of)} "
-                              f"in {len(self.printed)}")
+            raise SchemeError(
+                f"Table 2 must cover the 210 schemes in 110 rows, got {len(self.number_of)} in {len(self.printed)}"
+            )
 
     def number(self, scheme: Scheme) -> int:
         return self.number_of[scheme]

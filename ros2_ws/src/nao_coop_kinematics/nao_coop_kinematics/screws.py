@@ -12,6 +12,7 @@ divided by a characteristic length (``LENGTH_SCALE``, the forearm length order) 
 ranks and singular values are taken, so that the figures do not depend on the unit of
 length. Pure: takes joint axes and points as arrays.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -92,7 +93,7 @@ class ScrewSystem:
     points: dict[str, np.ndarray]  # A1, B1, A2, B2 relative to the object origin
 
     def arm_twists(self, arm: int) -> np.ndarray:
-        return self.twists[:, arm * ARM:(arm + 1) * ARM]
+        return self.twists[:, arm * ARM : (arm + 1) * ARM]
 
     def constraint_wrenches(self, arm: int) -> np.ndarray:
         """W_c of one arm (eq. 22-25): the wrenches reciprocal to all its twists.
@@ -133,8 +134,9 @@ class ScrewSystem:
         return reciprocal(self.all_constraint_wrenches())
 
 
-def screw_system(axes: np.ndarray, points: np.ndarray, origin: np.ndarray,
-                 named_points: dict[str, np.ndarray]) -> ScrewSystem:
+def screw_system(
+    axes: np.ndarray, points: np.ndarray, origin: np.ndarray, named_points: dict[str, np.ndarray]
+) -> ScrewSystem:
     """Build the twists from the 10 joint axes (rows, unit) and a point on each (rows),
     all in frame 0, with F_obj at ``origin``."""
     twists = np.column_stack([zero_pitch(axis, point - origin) for axis, point in zip(axes, points)])
@@ -142,7 +144,7 @@ def screw_system(axes: np.ndarray, points: np.ndarray, origin: np.ndarray,
 
 
 def motion_type(object_twists: np.ndarray, tol: float = 1e-7) -> str:
-    """"kTmR": k independent pure translations in the object's twist space, m rotations.
+    """ "kTmR": k independent pure translations in the object's twist space, m rotations.
 
     2T2R when the two constraint forces are parallel, 1T3R when they intersect or are
     skew (Section 5), 1T2R or 0T3R at the constraint singularity (eq. 41-43).
@@ -197,15 +199,17 @@ def describe_free_motion(twists: np.ndarray, points: dict[str, np.ndarray], tol:
     axis = twist_axis(twists[:, 0])
     if np.isinf(axis.pitch):
         return f"free translation along {np.round(axis.direction, 3).tolist()}"
-    on_axis = [name for name, p in points.items()
-               if np.linalg.norm(np.cross(p - axis.point, axis.direction)) < tol]
+    on_axis = [name for name, p in points.items() if np.linalg.norm(np.cross(p - axis.point, axis.direction)) < tol]
     kind = "rotation" if abs(axis.pitch) < tol else f"screw motion (pitch {axis.pitch:.3g} m)"
     if len(on_axis) >= 2:
         descriptions.append(f"free {kind} about {''.join(on_axis)}")
     elif on_axis:
-        descriptions.append(f"free {kind} about an axis through {on_axis[0]} along "
-                            f"{np.round(axis.direction, 3).tolist()}")
+        descriptions.append(
+            f"free {kind} about an axis through {on_axis[0]} along {np.round(axis.direction, 3).tolist()}"
+        )
     else:
-        descriptions.append(f"free {kind} about the axis through {np.round(axis.point, 4).tolist()} "
-                            f"along {np.round(axis.direction, 3).tolist()}")
+        descriptions.append(
+            f"free {kind} about the axis through {np.round(axis.point, 4).tolist()} "
+            f"along {np.round(axis.direction, 3).tolist()}"
+        )
     return "; ".join(descriptions)

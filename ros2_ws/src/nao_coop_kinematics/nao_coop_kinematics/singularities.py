@@ -13,6 +13,7 @@ The detector, for any scheme and any configuration:
 - which arms are at a serial singularity (their twist system below rank 5), whether the
   constraint wrench system degenerates, the motion type.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -20,9 +21,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .closure import ClosedChain
-from .screws import (LENGTH_SCALE, motion_type, rank as screw_rank, screw_system,
-                     smallest_singular_value)
 from .schemes import Scheme
+from .screws import LENGTH_SCALE, motion_type, screw_system, smallest_singular_value
+from .screws import rank as screw_rank
 
 RANK_TOL = 1e-8  # relative, on scaled matrices
 
@@ -99,11 +100,21 @@ def analyze(chain: ClosedChain, q: np.ndarray, scheme: Scheme) -> SingularitySta
     else:
         kind = "regular"
     return SingularityStatus(
-        scheme=scheme.mask, min_sigma_dep=float(sigma[-1]), condition_dep=float(sigma[0] / max(sigma[-1], 1e-300)),
-        rank_J_s=numeric_rank(scaled), rank_J_s_dep=rank_dep, rank_G_p=rank_dep - 1, rank_J_act=rank_act,
-        J_act_by_least_squares=least_squares, Jp_NGp=jp_ngp, serial_singular_arms=serial,
-        constraint_singular=constraint_singular, rank_global_wrenches=global_rank,
-        motion_type=motion_type(system.object_twists()), kind=kind)
+        scheme=scheme.mask,
+        min_sigma_dep=float(sigma[-1]),
+        condition_dep=float(sigma[0] / max(sigma[-1], 1e-300)),
+        rank_J_s=numeric_rank(scaled),
+        rank_J_s_dep=rank_dep,
+        rank_G_p=rank_dep - 1,
+        rank_J_act=rank_act,
+        J_act_by_least_squares=least_squares,
+        Jp_NGp=jp_ngp,
+        serial_singular_arms=serial,
+        constraint_singular=constraint_singular,
+        rank_global_wrenches=global_rank,
+        motion_type=motion_type(system.object_twists()),
+        kind=kind,
+    )
 
 
 def wrench_margin(chain: ClosedChain, q: np.ndarray, scheme: Scheme) -> float:

@@ -1,8 +1,9 @@
 """Which joint_states a node uses: recent and in order. Pure: the times are passed in."""
+
 from __future__ import annotations
 
+from collections.abc import Callable
 from enum import StrEnum
-from typing import Callable
 
 
 class StampVerdict(StrEnum):
@@ -58,5 +59,7 @@ class StampGate:
         """A sentence on why a stamp was dropped."""
         if kind == StampVerdict.OUT_OF_ORDER:
             return f"joint_states stamp {t:.3f} s is before the last one, {self.last:.3f} s"
-        return (f"joint_states stamp {t:.3f} s is {abs(now - t):.3f} s from the node's clock {now:.3f} s "
-                f"(max_input_age {self.max_age:g} s)")
+        return (
+            f"joint_states stamp {t:.3f} s is {abs(now - t):.3f} s from the node's clock {now:.3f} s "
+            f"(max_input_age {self.max_age:g} s)"
+        )

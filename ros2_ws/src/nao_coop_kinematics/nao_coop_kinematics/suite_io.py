@@ -5,6 +5,7 @@ bag tools read them from the params file a run used (:func:`load_suite_object`),
 ``nao-coop bag recompute`` the controller's gains (:func:`read_suite_parameters`). The only
 I/O here is reading that file.
 """
+
 from __future__ import annotations
 
 import os
@@ -90,13 +91,15 @@ def suite_object(params: dict, source: str) -> SuiteObject:
     Returns:
         The run's object; a wrong parameter is a :class:`ConfigError` naming it.
     """
+
     def numbers(key: str, default: list[float], length: int) -> np.ndarray:
         value = params.get(key, default)
         try:
             out = np.array(value, dtype=float)
         except (TypeError, ValueError):
-            raise ConfigError(f"{source}: /**.ros__parameters.{key}: expected {length} numbers, "
-                              f"got {value!r}") from None
+            raise ConfigError(
+                f"{source}: /**.ros__parameters.{key}: expected {length} numbers, got {value!r}"
+            ) from None
         if out.shape != (length,) or not np.all(np.isfinite(out)):
             raise ConfigError(f"{source}: /**.ros__parameters.{key}: expected {length} finite numbers, got {value!r}")
         return out
@@ -108,8 +111,9 @@ def suite_object(params: dict, source: str) -> SuiteObject:
         raise ConfigError(f"{source}: /**.ros__parameters.object_mass: expected a number, got {mass!r}")
     if mass < 0 or np.any(sides < 0):
         raise ConfigError(f"{source}: /**.ros__parameters: object_mass and object_sides must be non-negative")
-    return SuiteObject(grasp_nao=grasp, mass=float(mass), sides=sides,
-                       initial_scheme=str(params.get("initial_scheme", "4")))
+    return SuiteObject(
+        grasp_nao=grasp, mass=float(mass), sides=sides, initial_scheme=str(params.get("initial_scheme", "4"))
+    )
 
 
 def load_suite_object(path: str | os.PathLike | None = None) -> SuiteObject:

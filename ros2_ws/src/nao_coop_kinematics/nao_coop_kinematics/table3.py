@@ -11,10 +11,11 @@ or that minus pi), not at the printed atan(-r_3/d_3) (1.4289 rad); likewise for 
 with d_8. The two constraint rows differ in the paper only by the sign inside the
 printed atan; they are realised on the two geometric branches of theta_2.
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -56,18 +57,20 @@ def _base_joints_equal(q, config):
 
 def base_equal_elbow_yaw(sign: float):
     """theta1 = theta6 and theta3 = sign pi/2 (Actuation Singularity 2; the row uses +)."""
+
     def impose(q, config):
         del config
         q[5] = q[0]
         q[2] = sign * np.pi / 2
-    return impose
 
+    return impose
 
 
 def _both_s_on_base_axis(branch_right):
     def impose(q, config):
         q[1] = s_joint_on_base_axis_angle(config.mdh[2].d, config.mdh[2].r) + branch_right
         q[6] = s_joint_on_base_axis_angle(config.mdh[7].d, config.mdh[7].r)
+
     return impose
 
 
@@ -78,19 +81,57 @@ ROWS: tuple[Table3Row, ...] = (
     Table3Row("Inadmissible Scheme 2", "generic configuration", 83, "01100-01100", 4, 4, "!=0", _nothing),
     Table3Row("Serial Singularity 1", "theta4 = 0", 12, "11010-10000", 4, 4, "=0", _elbow_straight),
     Table3Row("Serial Singularity 1", "theta4 = 0", 13, "11011-00000", 3, 5, "{}", _elbow_straight),
-    Table3Row("Serial Singularity 2", "theta7 = atan(r3/d3) [geometry: atan2(-d8, r8)]", 11, "11010-01000",
-              4, 4, "=0", _left_s_on_axis_6),
-    Table3Row("Serial Singularity 2", "theta7 = atan(r3/d3) [geometry: atan2(-d8, r8)]", 12, "11010-10000",
-              3, 5, "{}", _left_s_on_axis_6),
+    Table3Row(
+        "Serial Singularity 2",
+        "theta7 = atan(r3/d3) [geometry: atan2(-d8, r8)]",
+        11,
+        "11010-01000",
+        4,
+        4,
+        "=0",
+        _left_s_on_axis_6,
+    ),
+    Table3Row(
+        "Serial Singularity 2",
+        "theta7 = atan(r3/d3) [geometry: atan2(-d8, r8)]",
+        12,
+        "11010-10000",
+        3,
+        5,
+        "{}",
+        _left_s_on_axis_6,
+    ),
     Table3Row("Actuation Singularity 1", "theta1 = theta6", 5, "11100-01000", 4, 4, "!=0", _base_joints_equal),
-    Table3Row("Actuation Singularity 2", "theta1 = theta6, theta3 = +pi/2", 7, "11101-00000", 4, 5, "!=0",
-              base_equal_elbow_yaw(+1)),
-    Table3Row("Constraint Singularity", "theta2 = atan(r3/d3), theta7 = atan(r3/d3) "
-              "[geometry: theta2 = atan2(-d3, r3) - pi, theta7 = atan2(-d8, r8)]", 5, "11100-01000", 3, 4, "=0",
-              _both_s_on_base_axis(-np.pi)),
-    Table3Row("Constraint Singularity", "theta2 = atan(-r3/d3), theta7 = atan(r3/d3) "
-              "[geometry: theta2 = atan2(-d3, r3), theta7 = atan2(-d8, r8)]", 4, "11100-00100", 3, 4, "!=0",
-              _both_s_on_base_axis(0.0)),
+    Table3Row(
+        "Actuation Singularity 2",
+        "theta1 = theta6, theta3 = +pi/2",
+        7,
+        "11101-00000",
+        4,
+        5,
+        "!=0",
+        base_equal_elbow_yaw(+1),
+    ),
+    Table3Row(
+        "Constraint Singularity",
+        "theta2 = atan(r3/d3), theta7 = atan(r3/d3) [geometry: theta2 = atan2(-d3, r3) - pi, theta7 = atan2(-d8, r8)]",
+        5,
+        "11100-01000",
+        3,
+        4,
+        "=0",
+        _both_s_on_base_axis(-np.pi),
+    ),
+    Table3Row(
+        "Constraint Singularity",
+        "theta2 = atan(-r3/d3), theta7 = atan(r3/d3) [geometry: theta2 = atan2(-d3, r3), theta7 = atan2(-d8, r8)]",
+        4,
+        "11100-00100",
+        3,
+        4,
+        "!=0",
+        _both_s_on_base_axis(0.0),
+    ),
 )
 
 

@@ -1,4 +1,5 @@
 """A sequence of planned reference paths on one time axis, holding at rest at the end. Pure."""
+
 from __future__ import annotations
 
 import numpy as np

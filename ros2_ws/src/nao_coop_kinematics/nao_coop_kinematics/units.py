@@ -3,6 +3,7 @@
 The config states the unit of each block explicitly (``units:``); only the units
 listed here are understood, so that a typo is an error rather than a silent factor.
 """
+
 from __future__ import annotations
 
 import math
@@ -29,14 +30,21 @@ _TO_SI: dict[str, float] = {
 
 # The physical quantity each unit measures, so that "length: kg" is refused.
 _DIMENSION: dict[str, str] = {
-    "m": "length", "mm": "length",
-    "kg": "mass", "g": "mass",
-    "rad": "angle", "deg": "angle",
+    "m": "length",
+    "mm": "length",
+    "kg": "mass",
+    "g": "mass",
+    "rad": "angle",
+    "deg": "angle",
     "s": "time",
-    "rad/s": "angular_speed", "rpm": "angular_speed",
-    "Nm": "torque", "mNm": "torque",
-    "kg m^2": "inertia", "g mm^2": "inertia",
-    "kg m": "first_moment", "g mm": "first_moment",
+    "rad/s": "angular_speed",
+    "rpm": "angular_speed",
+    "Nm": "torque",
+    "mNm": "torque",
+    "kg m^2": "inertia",
+    "g mm^2": "inertia",
+    "kg m": "first_moment",
+    "g mm": "first_moment",
     "N m s/rad": "rotational_damping",
 }
 

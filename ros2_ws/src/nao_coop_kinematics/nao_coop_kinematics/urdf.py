@@ -11,6 +11,7 @@ left hand is the model's business (``model.with_grasp``), not the URDF's.
 
 Pure: :func:`robot_urdf` returns the XML text.
 """
+
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
@@ -30,8 +31,13 @@ ROBOT_NAME = "nao_t14_arms"
 LINK_RADIUS = 0.012
 JOINT_RADIUS = 0.018
 JOINT_LENGTH = 0.03
-COLOURS = {"right_arm": (0.85, 0.33, 0.25, 1.0), "left_arm": (0.25, 0.45, 0.85, 1.0),
-           "joint": (0.3, 0.3, 0.3, 1.0), "torso": (0.75, 0.75, 0.75, 1.0), "object": (0.95, 0.75, 0.2, 0.9)}
+COLOURS = {
+    "right_arm": (0.85, 0.33, 0.25, 1.0),
+    "left_arm": (0.25, 0.45, 0.85, 1.0),
+    "joint": (0.3, 0.3, 0.3, 1.0),
+    "torso": (0.75, 0.75, 0.75, 1.0),
+    "object": (0.95, 0.75, 0.2, 0.9),
+}
 
 
 def _numbers(values) -> str:
@@ -83,9 +89,16 @@ def _inertial(link: ET.Element, mass: float, com: np.ndarray, rotation: np.ndarr
     pose[:3, :3], pose[:3, 3] = rotation, com
     _origin(inertial, pose)
     ET.SubElement(inertial, "mass", value=f"{mass:.9g}")
-    ET.SubElement(inertial, "inertia", ixx=f"{inertia[0, 0]:.9g}", ixy=f"{inertia[0, 1]:.9g}",
-                  ixz=f"{inertia[0, 2]:.9g}", iyy=f"{inertia[1, 1]:.9g}", iyz=f"{inertia[1, 2]:.9g}",
-                  izz=f"{inertia[2, 2]:.9g}")
+    ET.SubElement(
+        inertial,
+        "inertia",
+        ixx=f"{inertia[0, 0]:.9g}",
+        ixy=f"{inertia[0, 1]:.9g}",
+        ixz=f"{inertia[0, 2]:.9g}",
+        iyy=f"{inertia[1, 1]:.9g}",
+        iyz=f"{inertia[1, 2]:.9g}",
+        izz=f"{inertia[2, 2]:.9g}",
+    )
 
 
 def box_inertia(mass: float, sides: np.ndarray) -> np.ndarray:
@@ -149,8 +162,14 @@ def robot_urdf(config: RobotConfig, box: ObjectBox | None = None) -> str:
         _origin(element, placement)
         ET.SubElement(element, "axis", xyz=_numbers(joint.axis))
         motor = config.motors[index]
-        ET.SubElement(element, "limit", lower=f"{joint.lower:.9g}", upper=f"{joint.upper:.9g}",
-                      effort=f"{motor.peak_torque_joint:.9g}", velocity=f"{motor.speed_limit_joint:.9g}")
+        ET.SubElement(
+            element,
+            "limit",
+            lower=f"{joint.lower:.9g}",
+            upper=f"{joint.upper:.9g}",
+            effort=f"{motor.peak_torque_joint:.9g}",
+            velocity=f"{motor.speed_limit_joint:.9g}",
+        )
         link = ET.SubElement(robot, "link", name=links[index].name)
         _inertial(link, links[index].mass, links[index].com, np.eye(3), links[index].inertia_com)
         axis_pose = np.eye(4)

@@ -1,4 +1,5 @@
 """Input freshness counted in control cycles. Pure: the times are passed in."""
+
 from __future__ import annotations
 
 

@@ -1,6 +1,7 @@
 """What a recorded run says: tracking, closure, power loss per scheme, switch timing, loop
 rate, latency; and the controller's torques recomputed from the recorded inputs. Pure:
 takes decoded messages (see bags.reader.read_messages)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -19,8 +20,17 @@ def seconds(stamp) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-KNOWN = ("joint_states", "passive_joint_states", "reference", "controller/commands", "controller/status",
-         "actuation_scheme", "sim_driver/applied_scheme", "kinematics/status", "clock")
+KNOWN = (
+    "joint_states",
+    "passive_joint_states",
+    "reference",
+    "controller/commands",
+    "controller/status",
+    "actuation_scheme",
+    "sim_driver/applied_scheme",
+    "kinematics/status",
+    "clock",
+)
 
 
 def topic_key(topic: str) -> str | None:
@@ -94,8 +104,13 @@ def summarize(messages: list[tuple[str, int, object]], rate_hz: float) -> RunSum
     announced = {m.sequence: (t, m.mask) for t, m in by_topic.get("actuation_scheme", [])}
     for t, m in by_topic.get("sim_driver/applied_scheme", []):
         if m.sequence in announced and m.sequence > 0:
-            summary.switches.append({"sequence": m.sequence, "mask": m.mask,
-                                     "announced_to_applied_ms": (t - announced[m.sequence][0]) * 1e-6})
+            summary.switches.append(
+                {
+                    "sequence": m.sequence,
+                    "mask": m.mask,
+                    "announced_to_applied_ms": (t - announced[m.sequence][0]) * 1e-6,
+                }
+            )
     return summary
 
 
@@ -106,9 +121,16 @@ class Recomputation:
     skipped: int
 
 
-def recompute_torques(messages: list[tuple[str, int, object]], config: RobotConfig, table: SchemeTable,
-                      dynamics: ClosedLoopDynamics, kp: float, kd: float, initial_scheme: str,
-                      tolerance: float) -> Recomputation:
+def recompute_torques(
+    messages: list[tuple[str, int, object]],
+    config: RobotConfig,
+    table: SchemeTable,
+    dynamics: ClosedLoopDynamics,
+    kp: float,
+    kd: float,
+    initial_scheme: str,
+    tolerance: float,
+) -> Recomputation:
     """Replay the controller's law on the recorded joint_states and reference; compare with
     the recorded commands (the reference as the controller takes it: control.reference_sample)."""
     names = config.joint_names
@@ -126,8 +148,10 @@ def recompute_torques(messages: list[tuple[str, int, object]], config: RobotConf
         elif key == "joint_states":
             states[round(seconds(msg.header.stamp), 6)] = msg
         elif key == "reference":
-            q, qd, qdd = (order_by_name(list(msg.name), list(v), names, "reference")
-                          for v in (msg.position, msg.velocity, msg.acceleration))
+            q, qd, qdd = (
+                order_by_name(list(msg.name), list(v), names, "reference")
+                for v in (msg.position, msg.velocity, msg.acceleration)
+            )
             references[seconds(msg.stamp)] = (config.from_nao(q), config.rate_from_nao(qd), config.rate_from_nao(qdd))
         elif key == "controller/commands":
             commands.append(msg)

@@ -7,6 +7,7 @@ as ``=====...\\nMSG: pkg/Type\\n<definition>``), ``cdr`` messages, channel metad
 ``offered_qos_profiles`` (YAML) and ``topic_type_hash``, and a ``metadata.yaml`` beside it
 (``rosbag2_bagfile_information``, version 9).
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -15,8 +16,23 @@ import re
 import yaml
 
 SEPARATOR = "=" * 80
-PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32", "uint32",
-              "int64", "uint64", "string", "wstring"}
+PRIMITIVES = {
+    "bool",
+    "byte",
+    "char",
+    "float32",
+    "float64",
+    "int8",
+    "uint8",
+    "int16",
+    "uint16",
+    "int32",
+    "uint32",
+    "int64",
+    "uint64",
+    "string",
+    "wstring",
+}
 INFINITE = {"sec": 9223372036, "nsec": 854775807}  # rmw's infinite duration, as rosbag2 writes it
 _HISTORY = {0: "system_default", 1: "keep_last", 2: "keep_all", 3: "unknown"}
 _RELIABILITY = {0: "system_default", 1: "reliable", 2: "best_effort", 3: "unknown", 4: "best_available"}
@@ -91,36 +107,68 @@ def qos_records(profiles) -> list[dict]:
     """rclpy QoSProfile objects as rosbag2 v9 offered_qos_profiles entries."""
     out = []
     for q in profiles:
-        out.append({
-            "history": _HISTORY.get(int(q.history), "unknown"), "depth": int(q.depth),
-            "reliability": _RELIABILITY.get(int(q.reliability), "unknown"),
-            "durability": _DURABILITY.get(int(q.durability), "unknown"),
-            "deadline": _duration(q.deadline), "lifespan": _duration(q.lifespan),
-            "liveliness": _LIVELINESS.get(int(q.liveliness), "unknown"),
-            "liveliness_lease_duration": _duration(q.liveliness_lease_duration),
-            "avoid_ros_namespace_conventions": bool(q.avoid_ros_namespace_conventions),
-        })
+        out.append(
+            {
+                "history": _HISTORY.get(int(q.history), "unknown"),
+                "depth": int(q.depth),
+                "reliability": _RELIABILITY.get(int(q.reliability), "unknown"),
+                "durability": _DURABILITY.get(int(q.durability), "unknown"),
+                "deadline": _duration(q.deadline),
+                "lifespan": _duration(q.lifespan),
+                "liveliness": _LIVELINESS.get(int(q.liveliness), "unknown"),
+                "liveliness_lease_duration": _duration(q.liveliness_lease_duration),
+                "avoid_ros_namespace_conventions": bool(q.avoid_ros_namespace_conventions),
+            }
+        )
     return out
 
 
-def metadata(relative_path: str, topics: list[dict], counts: dict[str, int], start_ns: int, end_ns: int,
-             custom: dict[str, str] | None = None) -> dict:
+def metadata(
+    relative_path: str,
+    topics: list[dict],
+    counts: dict[str, int],
+    start_ns: int,
+    end_ns: int,
+    custom: dict[str, str] | None = None,
+) -> dict:
     """``metadata.yaml`` content (version 9). ``topics``: name, type, qos (list), hash."""
     duration = max(0, end_ns - start_ns)
     total = sum(counts.values())
-    return {"rosbag2_bagfile_information": {
-        "version": 9, "storage_identifier": "mcap", "relative_file_paths": [relative_path],
-        "duration": {"nanoseconds": duration}, "starting_time": {"nanoseconds_since_epoch": start_ns},
-        "message_count": total,
-        "topics_with_message_count": [
-            {"topic_metadata": {"name": t["name"], "type": t["type"], "serialization_format": "cdr",
-                                "offered_qos_profiles": t["qos"], "type_description_hash": t["hash"]},
-             "message_count": counts.get(t["name"], 0)} for t in topics],
-        "compression_format": "", "compression_mode": "",
-        "files": [{"path": relative_path, "starting_time": {"nanoseconds_since_epoch": start_ns},
-                   "duration": {"nanoseconds": duration}, "message_count": total}],
-        "custom_data": custom or None, "ros_distro": "jazzy",
-    }}
+    return {
+        "rosbag2_bagfile_information": {
+            "version": 9,
+            "storage_identifier": "mcap",
+            "relative_file_paths": [relative_path],
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": start_ns},
+            "message_count": total,
+            "topics_with_message_count": [
+                {
+                    "topic_metadata": {
+                        "name": t["name"],
+                        "type": t["type"],
+                        "serialization_format": "cdr",
+                        "offered_qos_profiles": t["qos"],
+                        "type_description_hash": t["hash"],
+                    },
+                    "message_count": counts.get(t["name"], 0),
+                }
+                for t in topics
+            ],
+            "compression_format": "",
+            "compression_mode": "",
+            "files": [
+                {
+                    "path": relative_path,
+                    "starting_time": {"nanoseconds_since_epoch": start_ns},
+                    "duration": {"nanoseconds": duration},
+                    "message_count": total,
+                }
+            ],
+            "custom_data": custom or None,
+            "ros_distro": "jazzy",
+        }
+    }
 
 
 def dump_metadata(data: dict) -> str:

@@ -3,6 +3,7 @@
 Every problem is a :class:`BagFormatError` naming the file and what is wrong: not a bag,
 a truncated file, a foreign schema or encoding, counts that disagree with the metadata.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -67,8 +68,10 @@ def iter_raw(path: pathlib.Path):
                 raise BagFormatError(f"{path}: MCAP profile {header.profile!r}, not ros2")
             for schema, channel, message in reader.iter_messages(log_time_order=False):
                 if schema is None or schema.encoding != "ros2msg":
-                    raise BagFormatError(f"{path}: topic {channel.topic} has a foreign schema "
-                                         f"({schema.encoding if schema else 'none'}), not ros2msg")
+                    raise BagFormatError(
+                        f"{path}: topic {channel.topic} has a foreign schema "
+                        f"({schema.encoding if schema else 'none'}), not ros2msg"
+                    )
                 if channel.message_encoding != "cdr":
                     raise BagFormatError(f"{path}: topic {channel.topic} is {channel.message_encoding}, not cdr")
                 yield channel.topic, schema.name, message.log_time, message.data
@@ -87,8 +90,9 @@ def verify(directory: str | pathlib.Path, decode: bool = True) -> BagContents:
     path = mcap_file(directory)
     info = read_metadata(directory)
     contents = BagContents(directory=directory, mcap=path)
-    contents.metadata_counts = {t["topic_metadata"]["name"]: int(t["message_count"])
-                                for t in info["topics_with_message_count"]}
+    contents.metadata_counts = {
+        t["topic_metadata"]["name"]: int(t["message_count"]) for t in info["topics_with_message_count"]
+    }
     classes: dict[str, object] = {}
     for topic, type_name, _, data in iter_raw(path):
         contents.types[topic] = type_name
@@ -102,8 +106,10 @@ def verify(directory: str | pathlib.Path, decode: bool = True) -> BagContents:
                 raise BagFormatError(f"{path}: a {type_name} message on {topic} does not decode ({error})") from None
     for topic, count in contents.metadata_counts.items():
         if contents.counts.get(topic, 0) != count:
-            raise BagFormatError(f"{directory}/metadata.yaml: {topic} has {count} messages, the MCAP file "
-                                 f"{contents.counts.get(topic, 0)}")
+            raise BagFormatError(
+                f"{directory}/metadata.yaml: {topic} has {count} messages, the MCAP file "
+                f"{contents.counts.get(topic, 0)}"
+            )
     _open_with_rosbags(directory)
     return contents
 

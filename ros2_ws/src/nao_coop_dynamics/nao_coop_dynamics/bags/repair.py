@@ -1,6 +1,7 @@
 """Rebuilding a bag whose recorder was killed: the MCAP file lacks its summary and footer
 (and metadata.yaml is missing). Every complete record up to the cut is kept; the file is
 rewritten with a summary, and metadata.yaml is generated from the channels' metadata."""
+
 from __future__ import annotations
 
 import os
@@ -47,14 +48,21 @@ def repair(directory: str | pathlib.Path) -> dict:
         writer = Writer(stream, compression=CompressionType.NONE)
         writer.start(profile="ros2", library="nao-coop bag repair")
         schema_ids = {sid: writer.register_schema(s.name, s.encoding, s.data) for sid, s in schemas.items()}
-        channel_ids = {cid: writer.register_channel(c.topic, c.message_encoding, schema_ids.get(c.schema_id, 0),
-                                                    dict(c.metadata)) for cid, c in channels.items()}
+        channel_ids = {
+            cid: writer.register_channel(c.topic, c.message_encoding, schema_ids.get(c.schema_id, 0), dict(c.metadata))
+            for cid, c in channels.items()
+        }
         counts: dict[str, int] = {}
         for message in messages:
             if message.channel_id not in channel_ids:
                 continue
-            writer.add_message(channel_ids[message.channel_id], log_time=message.log_time, data=message.data,
-                               publish_time=message.publish_time, sequence=message.sequence)
+            writer.add_message(
+                channel_ids[message.channel_id],
+                log_time=message.log_time,
+                data=message.data,
+                publish_time=message.publish_time,
+                sequence=message.sequence,
+            )
             topic = channels[message.channel_id].topic
             counts[topic] = counts.get(topic, 0) + 1
         times = [m.log_time for m in messages] or [0]
@@ -64,8 +72,14 @@ def repair(directory: str | pathlib.Path) -> dict:
                 qos = yaml.safe_load(channel.metadata.get("offered_qos_profiles", "")) or []
             except yaml.YAMLError:
                 qos = []
-            topics.append({"name": channel.topic, "type": schemas[channel.schema_id].name if channel.schema_id in
-                           schemas else "", "qos": qos, "hash": channel.metadata.get("topic_type_hash", "")})
+            topics.append(
+                {
+                    "name": channel.topic,
+                    "type": schemas[channel.schema_id].name if channel.schema_id in schemas else "",
+                    "qos": qos,
+                    "hash": channel.metadata.get("topic_type_hash", ""),
+                }
+            )
         info = metadata(path.name, topics, counts, min(times), max(times), {"repaired_by": "nao-coop bag repair"})
         text = dump_metadata(info)
         writer.add_metadata("rosbag2", {"serialized_metadata": text})

@@ -8,6 +8,7 @@ stamped with the joint_states it shows. ``robot_description`` (std_msgs/String, 
 with the run's object) is written once, at the start. Topics go in the namespace of the
 recorded joint_states. BAG is only read.
 """
+
 from __future__ import annotations
 
 import json
@@ -16,8 +17,13 @@ from dataclasses import dataclass
 
 from nao_coop_kinematics.config_io import load_robot_config
 from nao_coop_kinematics.model import build_model
-from nao_coop_kinematics.ros.scene_markers import (DESCRIPTION_TOPIC, INPUT_TOPICS, SCENE_TOPIC, SceneTracker,
-                                                   marker_array)
+from nao_coop_kinematics.ros.scene_markers import (
+    DESCRIPTION_TOPIC,
+    INPUT_TOPICS,
+    SCENE_TOPIC,
+    SceneTracker,
+    marker_array,
+)
 from nao_coop_kinematics.scene import Scene
 from nao_coop_kinematics.suite_io import SuiteObject
 from nao_coop_kinematics.urdf import robot_urdf
@@ -60,8 +66,14 @@ def _namespace(topics: list[str]) -> str:
     return joint_states[0][: -len("joint_states")]  # "/" or "/ns/"
 
 
-def add_scene(source: str | pathlib.Path, out: str | pathlib.Path, suite: SuiteObject, rate: float = 30.0,
-              margin: float = 1e-2, config_file: str | None = None) -> SceneAdded:
+def add_scene(
+    source: str | pathlib.Path,
+    out: str | pathlib.Path,
+    suite: SuiteObject,
+    rate: float = 30.0,
+    margin: float = 1e-2,
+    config_file: str | None = None,
+) -> SceneAdded:
     """Copy ``source`` to ``out`` with the scene and the robot description added.
 
     Args:
@@ -100,10 +112,15 @@ def add_scene(source: str | pathlib.Path, out: str | pathlib.Path, suite: SuiteO
     writer = BagWriter(out)
     try:
         for topic in topics:
-            writer.add_topic(topic["name"], topic["type"], topic.get("offered_qos_profiles") or [],
-                             topic.get("type_description_hash", ""))
-        writer.add_topic(description_topic, DESCRIPTION_TYPE, qos_records([QoSProfile(**_qos(LATCHED))]),
-                         type_hash(DESCRIPTION_TYPE))
+            writer.add_topic(
+                topic["name"],
+                topic["type"],
+                topic.get("offered_qos_profiles") or [],
+                topic.get("type_description_hash", ""),
+            )
+        writer.add_topic(
+            description_topic, DESCRIPTION_TYPE, qos_records([QoSProfile(**_qos(LATCHED))]), type_hash(DESCRIPTION_TYPE)
+        )
         writer.add_topic(scene_topic, SCENE_TYPE, qos_records([QoSProfile(**_qos(STREAM))]), type_hash(SCENE_TYPE))
         records = sorted(iter_raw(path), key=lambda r: r[2])
         if not records:
@@ -118,8 +135,9 @@ def add_scene(source: str | pathlib.Path, out: str | pathlib.Path, suite: SuiteO
             nonlocal next_tick, scenes
             while next_tick <= log_ns:
                 if tracker.changed and tracker.stamp is not None:
-                    writer.write(scene_topic, next_tick, serialize_message(marker_array(tracker.markers(),
-                                                                                        tracker.stamp)))
+                    writer.write(
+                        scene_topic, next_tick, serialize_message(marker_array(tracker.markers(), tracker.stamp))
+                    )
                     scenes += 1
                 next_tick += period
 
@@ -136,10 +154,15 @@ def add_scene(source: str | pathlib.Path, out: str | pathlib.Path, suite: SuiteO
         custom = dict(info.get("custom_data") or {})
         custom["nao_coop_scene"] = f"scene and robot_description added from {source.name} by nao-coop bag scene"
         writer.close(custom)
-    return SceneAdded(out=writer.directory, copied=copied, scenes=scenes, scene_topic=scene_topic,
-                      description_topic=description_topic)
+    return SceneAdded(
+        out=writer.directory, copied=copied, scenes=scenes, scene_topic=scene_topic, description_topic=description_topic
+    )
 
 
 def _qos(profile) -> dict:
-    return {"history": profile.history, "depth": profile.depth, "reliability": profile.reliability,
-            "durability": profile.durability}
+    return {
+        "history": profile.history,
+        "depth": profile.depth,
+        "reliability": profile.reliability,
+        "durability": profile.durability,
+    }

@@ -2,6 +2,7 @@
 decoded messages (:func:`.reader.read_messages`); times are the messages' stamps (simulated
 time in a lock-step run), from the first joint_states.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -36,8 +37,14 @@ def run_series(messages: list[tuple[str, int, object]], names: list[str]) -> Run
     stamps = sorted(unique)
     t0 = stamps[0]
     q = np.array([order_by_name(list(unique[s].name), list(unique[s].position), names, "position") for s in stamps])
-    tau = np.array([order_by_name(list(unique[s].name), list(unique[s].effort), names, "effort", allow_empty=True)
-                    if len(unique[s].effort) else np.full(len(names), np.nan) for s in stamps])
+    tau = np.array(
+        [
+            order_by_name(list(unique[s].name), list(unique[s].effort), names, "effort", allow_empty=True)
+            if len(unique[s].effort)
+            else np.full(len(names), np.nan)
+            for s in stamps
+        ]
+    )
     series = RunSeries(names=list(names), t=np.array(stamps) - t0, q=q, tau=tau)
     references: dict[float, np.ndarray] = {}
     for m in by_key.get("reference", []):
@@ -62,6 +69,9 @@ def run_series(messages: list[tuple[str, int, object]], names: list[str]) -> Run
     for k, m in enumerate(applied):
         start = max(0.0, seconds(m.stamp) - t0)
         stop = max(0.0, seconds(applied[k + 1].stamp) - t0) if k + 1 < len(applied) else end
-        series.segments.append(SchemeSegment(start=start, end=stop, mask=m.mask, paper_number=int(m.paper_number),
-                                             sequence=int(m.sequence)))
+        series.segments.append(
+            SchemeSegment(
+                start=start, end=stop, mask=m.mask, paper_number=int(m.paper_number), sequence=int(m.sequence)
+            )
+        )
     return series

@@ -1,4 +1,5 @@
 """Writing a rosbag2 directory: one MCAP file and metadata.yaml (see bag_format)."""
+
 from __future__ import annotations
 
 import pathlib
@@ -40,10 +41,14 @@ class BagWriter:
             return self.channels[name]
         if type_name not in self.schemas:
             self.schemas[type_name] = self.writer.register_schema(
-                name=type_name, encoding="ros2msg", data=message_definition(type_name).encode())
+                name=type_name, encoding="ros2msg", data=message_definition(type_name).encode()
+            )
         channel = self.writer.register_channel(
-            topic=name, message_encoding="cdr", schema_id=self.schemas[type_name],
-            metadata={"offered_qos_profiles": dump_qos(qos), "topic_type_hash": type_hash})
+            topic=name,
+            message_encoding="cdr",
+            schema_id=self.schemas[type_name],
+            metadata={"offered_qos_profiles": dump_qos(qos), "topic_type_hash": type_hash},
+        )
         self.channels[name] = channel
         self.counts[name] = 0
         self.topics.append({"name": name, "type": type_name, "qos": qos, "hash": type_hash})
@@ -51,8 +56,9 @@ class BagWriter:
 
     def write(self, topic: str, log_ns: int, data: bytes) -> None:
         try:
-            self.writer.add_message(self.channels[topic], log_time=log_ns, data=data, publish_time=log_ns,
-                                    sequence=self.counts[topic])
+            self.writer.add_message(
+                self.channels[topic], log_time=log_ns, data=data, publish_time=log_ns, sequence=self.counts[topic]
+            )
         except OSError as error:
             raise BagError(f"cannot write to {self.directory}: {error.strerror or error}") from None
         self.counts[topic] += 1

@@ -3,6 +3,7 @@
 Wiring for the ``bag`` command (:func:`add_arguments` and :func:`run`); the work is
 :func:`nao_coop_dynamics.bags.scene.add_scene`.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,6 +35,8 @@ def run(args: argparse.Namespace) -> int:
         contents = verify(added.out)
     except (BagFormatError, BagError) as error:
         raise UsageError(str(error)) from None
-    print(f"{added.out}: {added.copied} messages copied from {args.bag}, {added.scenes} scenes on "
-          f"{added.scene_topic} and the URDF on {added.description_topic}; {contents.messages} messages read back")
+    print(
+        f"{added.out}: {added.copied} messages copied from {args.bag}, {added.scenes} scenes on "
+        f"{added.scene_topic} and the URDF on {added.description_topic}; {contents.messages} messages read back"
+    )
     return 0

@@ -6,6 +6,7 @@ switches the scheme mid-run through the service (Table 2 no. 4 -> 41) at 2.5 s o
 with SIGINT, then reads the bag back: tracking error, closure residual, eta per scheme
 segment, switch timing, loop rate and latency, and the demo plot (:mod:`..demo_plot`).
 """
+
 from __future__ import annotations
 
 import datetime
@@ -47,8 +48,9 @@ def check_out(out: pathlib.Path) -> None:
         if not out.is_dir():
             raise UsageError(f"--out {out}: exists and is not a directory")
         if any(out.iterdir()):
-            raise UsageError(f"--out {out}: exists and is not empty (the recorder writes a new bag: give a new "
-                             f"directory)")
+            raise UsageError(
+                f"--out {out}: exists and is not empty (the recorder writes a new bag: give a new directory)"
+            )
     parent = out.parent
     try:
         parent.mkdir(parents=True, exist_ok=True)
@@ -77,9 +79,17 @@ def demo_trajectory_end(params: list[pathlib.Path]) -> float:
     return float(values["demo_moves"] * values["demo_duration"])
 
 
-def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: float | None = None,
-             switch_to: str = "41", out: pathlib.Path | None = None, lockstep: bool = False,
-             stall_timeout: float = 60.0, engine: str = "exact", scene: bool = True) -> dict:
+def run_demo(
+    root: pathlib.Path,
+    seconds_before_switch: float = 2.5,
+    total: float | None = None,
+    switch_to: str = "41",
+    out: pathlib.Path | None = None,
+    lockstep: bool = False,
+    stall_timeout: float = 60.0,
+    engine: str = "exact",
+    scene: bool = True,
+) -> dict:
     """Run the suite; ``lockstep`` runs it on simulated time (deterministic steps), as the
     committed sample bag was recorded.
 
@@ -121,8 +131,10 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
     def check_nodes() -> None:
         for name, process in processes:
             if process.poll() is not None:
-                raise NodeExited(f"the {name} node exited (code {process.returncode}); the last lines of "
-                                 f"{logs / (name + '.log')}:\n{log_tail(logs / (name + '.log'))}")
+                raise NodeExited(
+                    f"the {name} node exited (code {process.returncode}); the last lines of "
+                    f"{logs / (name + '.log')}:\n{log_tail(logs / (name + '.log'))}"
+                )
 
     clock = {"first": None, "last": None, "wall": time.monotonic()}  # simulated time seen on joint_states
 
@@ -143,8 +155,10 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
             if time.monotonic() > deadline:
                 raise NodeExited(f"timed out after {timeout:g} s waiting for {what}")
             if clock["first"] is not None and time.monotonic() - clock["wall"] > stall_timeout:
-                raise NodeExited(f"simulated time stood still at {simulated():.2f} s for {stall_timeout:g} s; "
-                                 f"the last lines of the driver's log:\n{log_tail(logs / 'sim_driver.log')}")
+                raise NodeExited(
+                    f"simulated time stood still at {simulated():.2f} s for {stall_timeout:g} s; "
+                    f"the last lines of the driver's log:\n{log_tail(logs / 'sim_driver.log')}"
+                )
             rclpy.spin_once(probe, timeout_sec=0.01)
 
     rclpy.init()
@@ -164,7 +178,9 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
         nodes = {"controller", "kinematics", "recorder"} | ({"scene"} if scene else set())
         wait(lambda: nodes <= set(probe.get_node_names()), 60, f"the nodes {', '.join(sorted(nodes))}")
         # the driver's first step waits for every joint_states subscriber (the recorder too)
-        driver = ["-p", "start_subscribers:=5", "-p", f"engine:={engine}"] + (["-p", "mode:=lockstep"] if lockstep else [])
+        driver = ["-p", "start_subscribers:=5", "-p", f"engine:={engine}"] + (
+            ["-p", "mode:=lockstep"] if lockstep else []
+        )
         start("nao_coop_dynamics", "sim_driver", *driver)
         wait(lambda: clock["first"] is not None, 60, "the first joint_states")
         wait(lambda: simulated() >= seconds_before_switch, 600, f"{seconds_before_switch:g} s of simulated time")
@@ -174,13 +190,17 @@ def run_demo(root: pathlib.Path, seconds_before_switch: float = 2.5, total: floa
         future = client.call_async(request)
         wait(future.done, 30, "the answer of set_scheme")
         response = future.result()
-        summary["switch"] = {"ok": response.ok, "message": response.message,
-                             "round_trip_ms": (time.monotonic() - sent) * 1e3, "to": response.active.mask,
-                             "requested_at_s": sent_at}
+        summary["switch"] = {
+            "ok": response.ok,
+            "message": response.message,
+            "round_trip_ms": (time.monotonic() - sent) * 1e3,
+            "to": response.active.mask,
+            "requested_at_s": sent_at,
+        }
         wait(lambda: simulated() >= total, 600, f"{total:g} s of simulated time")
         summary["simulated_s"] = simulated()
     finally:
-        for name, process in reversed(processes):  # the recorder last
+        for _, process in reversed(processes):  # the recorder last
             if process.poll() is None:
                 process.send_signal(signal.SIGINT)
                 try:
@@ -228,14 +248,22 @@ def plot_run(messages, path: pathlib.Path) -> None:
 
 def format_summary(summary: dict) -> str:
     run = summary["run"]
-    lines = [f"demo: bag {summary['bag']}"
-             + (f" ({summary.get('engine', 'exact')} engine, {'lock-step, ' if summary.get('lockstep') else ''}"
-                f"{summary['simulated_s']:.2f} s of simulated time)" if "simulated_s" in summary else "")]
+    lines = [
+        f"demo: bag {summary['bag']}"
+        + (
+            f" ({summary.get('engine', 'exact')} engine, {'lock-step, ' if summary.get('lockstep') else ''}"
+            f"{summary['simulated_s']:.2f} s of simulated time)"
+            if "simulated_s" in summary
+            else ""
+        )
+    ]
     if "switch" in summary:
         s = summary["switch"]
         at = f" at {s['requested_at_s']:.2f} s" if "requested_at_s" in s else ""
-        lines.append(f"  switch to {s['to']}{at}: {'ok' if s['ok'] else 'REFUSED'} in {s['round_trip_ms']:.0f} ms "
-                     f"(service round trip) - {s['message']}")
+        lines.append(
+            f"  switch to {s['to']}{at}: {'ok' if s['ok'] else 'REFUSED'} in {s['round_trip_ms']:.0f} ms "
+            f"(service round trip) - {s['message']}"
+        )
     for item in run["switches"]:
         lines.append(f"  driver applied {item['mask']} {item['announced_to_applied_ms']:.1f} ms after it was announced")
     lines += [
@@ -252,8 +280,9 @@ def format_summary(summary: dict) -> str:
     return "\n".join(lines)
 
 
-def main(lockstep: bool = False, out: str | None = None, engine: str = "mujoco", scene: bool = True,
-         compare: bool = False) -> int:
+def main(
+    lockstep: bool = False, out: str | None = None, engine: str = "mujoco", scene: bool = True, compare: bool = False
+) -> int:
     """``nao-coop demo``: bad input (no repository, a bag directory that cannot be used) is a
     :class:`UsageError` before anything starts; a node that exits stops the run (exit 1).
     ``compare`` runs the other engine too, in lock-step, and prints both engines' tracking."""
@@ -282,8 +311,10 @@ def main(lockstep: bool = False, out: str | None = None, engine: str = "mujoco",
         print("tracking by engine:")
         for summary in summaries:
             run = summary["run"]
-            print(f"  {summary['engine']:6s} ({'lock-step' if summary['lockstep'] else 'real time'}): max "
-                  f"{run['tracking_error_max'] * 1e3:.1f} mrad, rms {run['tracking_error_rms'] * 1e3:.1f} mrad; "
-                  f"passive joints off the rigid closure by at most "
-                  f"{run.get('passive_disagreement_max', float('nan')):.1e} rad")
+            print(
+                f"  {summary['engine']:6s} ({'lock-step' if summary['lockstep'] else 'real time'}): max "
+                f"{run['tracking_error_max'] * 1e3:.1f} mrad, rms {run['tracking_error_rms'] * 1e3:.1f} mrad; "
+                f"passive joints off the rigid closure by at most "
+                f"{run.get('passive_disagreement_max', float('nan')):.1e} rad"
+            )
     return 0 if all(s.get("switch", {}).get("ok") for s in summaries) else 1

@@ -3,6 +3,7 @@
 The entry point lives here because the dynamics package depends on the kinematics one,
 not the other way round.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -39,8 +40,17 @@ def _study_config(args):
 
 def _cmd_study(args) -> int:
     from .. import study_io
-    from ..study import (StudySettings, band_counts, band_labels, mirror_comparison, ranking, recommend,
-                        run_study, settings_record, torque_violations)
+    from ..study import (
+        StudySettings,
+        band_counts,
+        band_labels,
+        mirror_comparison,
+        ranking,
+        recommend,
+        run_study,
+        settings_record,
+        torque_violations,
+    )
 
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     table = SchemeTable(load_table2())
@@ -63,9 +73,15 @@ def _cmd_study(args) -> int:
         return run_redundant_command(args, config, study, UsageError)
     from ..study import default_workers
 
-    settings = StudySettings(trajectories=args.trajectories, seed=args.seed, schemes=args.schemes,
-                             samples=study.samples, t_final=study.t_final,
-                             workers=args.workers or default_workers(), scheduler=args.scheduler)
+    settings = StudySettings(
+        trajectories=args.trajectories,
+        seed=args.seed,
+        schemes=args.schemes,
+        samples=study.samples,
+        t_final=study.t_final,
+        workers=args.workers or default_workers(),
+        scheduler=args.scheduler,
+    )
     start = time.perf_counter()
     try:
         schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty())
@@ -80,8 +96,7 @@ def _cmd_study(args) -> int:
     study_io.write_csv(out / "power_loss.csv", rows)
     study_io.write_csv(out / "bands.csv", bands)
     study_io.write_csv(out / "torque_violations.csv", violations)
-    title = (f"{settings.trajectories} trajectories, t_final {settings.t_final:g} s, "
-             f"inertia {config.inertia_source}")
+    title = f"{settings.trajectories} trajectories, t_final {settings.t_final:g} s, inertia {config.inertia_source}"
     study_io.figure14(bands, band_labels(study.bands), out / "fig14.png", "Power loss: " + title)
     study_io.figure15(violations, out / "fig15.png", "Torque limits: " + title)
     import mcap
@@ -89,22 +104,35 @@ def _cmd_study(args) -> int:
     import scipy
 
     summary = {
-        "settings": settings_record(settings, study), "inertia_source": config.inertia_source,
+        "settings": settings_record(settings, study),
+        "inertia_source": config.inertia_source,
         "robot_config": config.source,
-        "versions": {"numpy": np.__version__, "pinocchio": pinocchio.__version__, "scipy": scipy.__version__,
-                     "mcap": getattr(mcap, "__version__", "unknown"), "python": sys.version.split()[0]},
-        "wall_time_s": wall, "schemes": len(schemes), "rows": len(rows),
+        "versions": {
+            "numpy": np.__version__,
+            "pinocchio": pinocchio.__version__,
+            "scipy": scipy.__version__,
+            "mcap": getattr(mcap, "__version__", "unknown"),
+            "python": sys.version.split()[0],
+        },
+        "wall_time_s": wall,
+        "schemes": len(schemes),
+        "rows": len(rows),
         "failed": sum(r["status"] != "ok" for r in rows),
-        "ranking": ranked, "recommended": recommend(ranked),
+        "ranking": ranked,
+        "recommended": recommend(ranked),
         "mirror_pairs": mirror_comparison(rows, schemes) if args.schemes == "all" else [],
     }
     study_io.write_json(out / "summary.json", summary)
     best = summary["recommended"]
-    print(f"study: {settings.trajectories} trajectories x {len(schemes)} schemes x {settings.samples} samples "
-          f"in {wall:.1f} s ({settings.workers} workers); {summary['failed']} closure failures or branch jumps")
+    print(
+        f"study: {settings.trajectories} trajectories x {len(schemes)} schemes x {settings.samples} samples "
+        f"in {wall:.1f} s ({settings.workers} workers); {summary['failed']} closure failures or branch jumps"
+    )
     if best:
-        print(f"recommended: no. {best['paper_number']} {best['run_mask']} "
-              f"({best['peak_violations']} peak-torque violations, median eta {best['median_eta']:.3g})")
+        print(
+            f"recommended: no. {best['paper_number']} {best['run_mask']} "
+            f"({best['peak_violations']} peak-torque violations, median eta {best['median_eta']:.3g})"
+        )
     print(f"wrote {out}/power_loss.csv, bands.csv, torque_violations.csv, fig14.png, fig15.png, summary.json")
     return 0
 
@@ -112,6 +140,7 @@ def _cmd_study(args) -> int:
 def trajectory_record(config, table, study, scheme, seed: int) -> dict:
     """One trajectory with all that is needed to recompute it independently."""
     from nao_coop_kinematics.model import build_model
+
     from ..study import admissible_schemes
     from ..trajectory import PathEvaluator, random_case
 
@@ -120,11 +149,20 @@ def trajectory_record(config, table, study, scheme, seed: int) -> dict:
     if scheme not in admissible:
         raise UsageError(f"scheme {scheme} is inadmissible: it cannot move the object")
     rng = np.random.default_rng([seed, 0])
-    case = random_case(model, config.lower_mdh, config.upper_mdh, admissible, study.mass_range,
-                       study.side_range, study.end_spread, rng)
-    evaluator = PathEvaluator(model, config.lower_mdh, config.upper_mdh, config.peak_torque,
-                              config.nominal_torque, config.speed_limit, friction=study.friction,
-                              near_singular_sigma=study.near_singular_sigma, branch_jump=study.branch_jump)
+    case = random_case(
+        model, config.lower_mdh, config.upper_mdh, admissible, study.mass_range, study.side_range, study.end_spread, rng
+    )
+    evaluator = PathEvaluator(
+        model,
+        config.lower_mdh,
+        config.upper_mdh,
+        config.peak_torque,
+        config.nominal_torque,
+        config.speed_limit,
+        friction=study.friction,
+        near_singular_sigma=study.near_singular_sigma,
+        branch_jump=study.branch_jump,
+    )
     grasped = evaluator.grasped_model(case)
     result = evaluator.evaluate(case, scheme, study.t_final, study.samples, model=grasped, keep_samples=True)
     if result.status != "ok":
@@ -134,19 +172,40 @@ def trajectory_record(config, table, study, scheme, seed: int) -> dict:
         # the links as the model has them, without the object (it is listed on its own)
         inertia = model.inertias[j]
         column = pinocchio_to_table5(inertia, j)
-        bodies.append({"name": f"link{j}", "frame": f"mdh_{j}", "mass": column.mass,
-                       "first_moment": column.first_moment.tolist(), "inertia_origin": column.inertia_origin.tolist()})
+        bodies.append(
+            {
+                "name": f"link{j}",
+                "frame": f"mdh_{j}",
+                "mass": column.mass,
+                "first_moment": column.first_moment.tolist(),
+                "inertia_origin": column.inertia_origin.tolist(),
+            }
+        )
     obj = pinocchio_to_table5(case.grasped.as_pinocchio(), 5)
-    bodies.append({"name": "object", "frame": "mdh_5", "mass": obj.mass, "first_moment": obj.first_moment.tolist(),
-                   "inertia_origin": obj.inertia_origin.tolist()})
+    bodies.append(
+        {
+            "name": "object",
+            "frame": "mdh_5",
+            "mass": obj.mass,
+            "first_moment": obj.first_moment.tolist(),
+            "inertia_origin": obj.inertia_origin.tolist(),
+        }
+    )
     placement = grasped.frames[grasped.getFrameId("mdh_11")].placement
     return {
         "scheme": {"mask": scheme.mask, "actuated": scheme.joint_numbers, "paper_number": table.number(scheme)},
-        "seed": seed, "t_final": study.t_final, "inertia_source": config.inertia_source,
-        "gravity": config.gravity.tolist(), "bodies": bodies, "T_5_11": placement.homogeneous.tolist(),
-        "eta": result.eta, "flags": sorted(result.flags),
-        "samples": [{"t": float(t), "q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "tau": tau.tolist()}
-                    for t, q, qd, qdd, tau in zip(result.t, result.q, result.qd, result.qdd, result.tau)],
+        "seed": seed,
+        "t_final": study.t_final,
+        "inertia_source": config.inertia_source,
+        "gravity": config.gravity.tolist(),
+        "bodies": bodies,
+        "T_5_11": placement.homogeneous.tolist(),
+        "eta": result.eta,
+        "flags": sorted(result.flags),
+        "samples": [
+            {"t": float(t), "q": q.tolist(), "qd": qd.tolist(), "qdd": qdd.tolist(), "tau": tau.tolist()}
+            for t, q, qd, qdd, tau in zip(result.t, result.q, result.qd, result.qdd, result.tau)
+        ],
     }
 
 
@@ -170,8 +229,9 @@ def _cmd_trajectory(args) -> int:
 def _cmd_demo(args) -> int:
     from .demo import main as demo_main
 
-    return demo_main(lockstep=args.lockstep, out=args.out, engine=args.engine, scene=not args.no_scene,
-                     compare=args.compare_engines)
+    return demo_main(
+        lockstep=args.lockstep, out=args.out, engine=args.engine, scene=not args.no_scene, compare=args.compare_engines
+    )
 
 
 def _suite_parameters(path: str | None) -> dict:
@@ -189,8 +249,9 @@ def bag_directory(text: str) -> str:
     if not path.exists():
         raise argparse.ArgumentTypeError(f"{text}: no such bag directory")
     if not path.is_dir():
-        raise argparse.ArgumentTypeError(f"{text}: not a bag (a rosbag2 bag is a directory with metadata.yaml "
-                                         f"and an .mcap file)")
+        raise argparse.ArgumentTypeError(
+            f"{text}: not a bag (a rosbag2 bag is a directory with metadata.yaml and an .mcap file)"
+        )
     return text
 
 
@@ -218,14 +279,18 @@ def _bag_action(args, params: dict) -> int:
         from ..bags.repair import repair
 
         result = repair(args.bag)
-        print(f"{args.bag}: rebuilt with {result['messages']} messages on {result['topics']} topics"
-              + (" (the file was cut: its last, incomplete record dropped)" if result["file_was_cut"] else ""))
+        print(
+            f"{args.bag}: rebuilt with {result['messages']} messages on {result['topics']} topics"
+            + (" (the file was cut: its last, incomplete record dropped)" if result["file_was_cut"] else "")
+        )
     contents = verify(args.bag)
     if args.action in ("verify", "info", "repair"):
         for topic in sorted(contents.counts):
             print(f"{topic:32s} {contents.types[topic]:40s} {contents.counts[topic]:7d}")
-        print(f"{args.bag}: {contents.messages} messages on {len(contents.counts)} topics; metadata.yaml agrees; "
-              f"every message decodes (rclpy) and rosbags reads it")
+        print(
+            f"{args.bag}: {contents.messages} messages on {len(contents.counts)} topics; metadata.yaml agrees; "
+            f"every message decodes (rclpy) and rosbags reads it"
+        )
         return 0
     from nao_coop_kinematics.schemes import SchemeError
 
@@ -237,23 +302,38 @@ def _bag_action(args, params: dict) -> int:
         table.parse(params["initial_scheme"], config.joint_names)
     except SchemeError as error:
         raise UsageError(f"{args.params_file or 'config/suite.yaml'}: initial_scheme: {error}") from None
-    dynamics = suite_dynamics(config, params["grasp_nao"], params["object_mass"], params["object_sides"],
-                              params["model_armature"])
+    dynamics = suite_dynamics(
+        config, params["grasp_nao"], params["object_mass"], params["object_sides"], params["model_armature"]
+    )
     try:
         messages = list(read_messages(args.bag))
-        result = recompute_torques(messages, config, table, dynamics, params["kp"], params["kd"],
-                                   params["initial_scheme"], params["reference_tolerance"])
+        result = recompute_torques(
+            messages,
+            config,
+            table,
+            dynamics,
+            params["kp"],
+            params["kd"],
+            params["initial_scheme"],
+            params["reference_tolerance"],
+        )
     except SchemeError as error:
         raise UsageError(f"{args.bag}: {error}") from None
     except (KeyError, ValueError, TypeError, AttributeError) as error:  # a bag of other topics or fields
         if type(error).__name__ == "BagFormatError":
             raise
         raise UsageError(f"{args.bag}: not a recording of the suite ({type(error).__name__}: {error})") from None
-    print(f"{args.bag}: {result.compared} commands recomputed from the recorded joint_states and reference "
-          f"({result.skipped} without their inputs in the bag); largest difference {result.max_abs_difference:.3e} N m")
+    print(
+        f"{args.bag}: {result.compared} commands recomputed from the recorded joint_states and reference "
+        f"({result.skipped} without their inputs in the bag); largest difference {result.max_abs_difference:.3e} N m"
+    )
     if result.compared == 0 or result.max_abs_difference > args.tolerance:
-        print(f"nao-coop: recomputed torques differ from the recorded ones by more than {args.tolerance:g} N m"
-              if result.compared else "nao-coop: no command could be recomputed", file=sys.stderr)
+        print(
+            f"nao-coop: recomputed torques differ from the recorded ones by more than {args.tolerance:g} N m"
+            if result.compared
+            else "nao-coop: no command could be recomputed",
+            file=sys.stderr,
+        )
         return 1
     return 0
 
@@ -272,23 +352,42 @@ def build_parser() -> argparse.ArgumentParser:
     kinematics_cli.add_commands(commands)
 
     study = commands.add_parser("study", help="power loss and torque limits of every scheme (Fig. 14-15)")
-    study.add_argument("--trajectories", type=number(1, MAX_TRAJECTORIES, integer=True, what="trajectories"),
-                       default=300, help=f"random trajectories (default 300, at most {MAX_TRAJECTORIES})")
+    study.add_argument(
+        "--trajectories",
+        type=number(1, MAX_TRAJECTORIES, integer=True, what="trajectories"),
+        default=300,
+        help=f"random trajectories (default 300, at most {MAX_TRAJECTORIES})",
+    )
     study.add_argument("--seed", type=SEED, default=0)
     study.add_argument("--schemes", choices=["admissible", "paper64", "all"], default="admissible")
-    study.add_argument("--samples", type=SAMPLES,
-                       help=f"samples per trajectory (default: config/study.yaml; 3 to {MAX_SAMPLES})")
-    study.add_argument("--t-final", type=T_FINAL,
-                       help=f"duration of a trajectory, s (default: config/study.yaml; at most {MAX_T_FINAL:g})")
-    study.add_argument("--workers", type=number(1, 256, integer=True, what="workers"),
-                       help="worker processes of the embedded Dask cluster, on 127.0.0.1 (default: all cores; "
-                       "1: in this process; at most 256)")
+    study.add_argument(
+        "--samples", type=SAMPLES, help=f"samples per trajectory (default: config/study.yaml; 3 to {MAX_SAMPLES})"
+    )
+    study.add_argument(
+        "--t-final",
+        type=T_FINAL,
+        help=f"duration of a trajectory, s (default: config/study.yaml; at most {MAX_T_FINAL:g})",
+    )
+    study.add_argument(
+        "--workers",
+        type=number(1, 256, integer=True, what="workers"),
+        help="worker processes of the embedded Dask cluster, on 127.0.0.1 (default: all cores; "
+        "1: in this process; at most 256)",
+    )
     study.add_argument("--scheduler", help="run on an existing Dask cluster instead: tcp://HOST:PORT or tls://...")
     study.add_argument("--out", required=True, help="directory for the results")
-    study.add_argument("--actuated", type=number(4, 10, integer=True, what="motors"), default=4, metavar="K",
-                       help="motors: 4 (the paper's study) or 5-10 (each set against the 4-motor schemes it contains)")
-    study.add_argument("--squeeze", type=number(0.0, 100.0, what="squeeze [N]"),
-                       help="with --actuated: squeeze target, N (default 2; 0: none; at most 100)")
+    study.add_argument(
+        "--actuated",
+        type=number(4, 10, integer=True, what="motors"),
+        default=4,
+        metavar="K",
+        help="motors: 4 (the paper's study) or 5-10 (each set against the 4-motor schemes it contains)",
+    )
+    study.add_argument(
+        "--squeeze",
+        type=number(0.0, 100.0, what="squeeze [N]"),
+        help="with --actuated: squeeze target, N (default 2; 0: none; at most 100)",
+    )
     study.set_defaults(run=_cmd_study)
 
     trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")
@@ -302,20 +401,32 @@ def build_parser() -> argparse.ArgumentParser:
     demo = commands.add_parser("demo", help="the node suite on the demo trajectory, with a scheme switch")
     demo.add_argument("--lockstep", action="store_true", help="on simulated time, deterministic steps")
     demo.add_argument("--out", help="bag directory (default: bags/demo_<time>)")
-    demo.add_argument("--engine", choices=["mujoco", "exact"], default="mujoco",
-                      help="the simulated arms: MuJoCo (default, an independent engine) or the project's exact KKT")
+    demo.add_argument(
+        "--engine",
+        choices=["mujoco", "exact"],
+        default="mujoco",
+        help="the simulated arms: MuJoCo (default, an independent engine) or the project's exact KKT",
+    )
     demo.add_argument("--no-scene", action="store_true", help="without the scene node (markers) in the bag")
-    demo.add_argument("--compare-engines", action="store_true",
-                      help="then the other engine in lock-step, and both engines' tracking")
+    demo.add_argument(
+        "--compare-engines", action="store_true", help="then the other engine in lock-step, and both engines' tracking"
+    )
     demo.set_defaults(run=_cmd_demo)
 
     bag = commands.add_parser("bag", help="check a recorded bag, recompute its torques, or add the scene to it")
     bag.add_argument("action", choices=["verify", "info", "recompute", "repair", "scene"])
     bag.add_argument("bag", type=bag_directory, help="the rosbag2 directory")
-    bag.add_argument("--params-file", type=text_file("ROS 2 parameters YAML"),
-                     help="suite parameters the run used (default: config/suite.yaml)")
-    bag.add_argument("--tolerance", type=number(0.0, 1e6, what="tolerance [N m]"), default=1e-9,
-                     help="recompute: largest accepted difference [N m] (0 to 1e6)")
+    bag.add_argument(
+        "--params-file",
+        type=text_file("ROS 2 parameters YAML"),
+        help="suite parameters the run used (default: config/suite.yaml)",
+    )
+    bag.add_argument(
+        "--tolerance",
+        type=number(0.0, 1e6, what="tolerance [N m]"),
+        default=1e-9,
+        help="recompute: largest accepted difference [N m] (0 to 1e6)",
+    )
     bag_scene_command.add_arguments(bag)
     bag.set_defaults(run=_cmd_bag)
 

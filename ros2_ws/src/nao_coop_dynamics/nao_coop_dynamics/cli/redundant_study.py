@@ -3,6 +3,7 @@
 Called from the ``study`` command of :mod:`cli` when ``--actuated`` is not 4 (it adds the
 ``--actuated`` and ``--squeeze`` options); the computation is :mod:`redundant_study`.
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -26,27 +27,47 @@ def run_redundant_command(args, config, study, usage_error) -> int:
     if args.schemes != "admissible":
         raise usage_error("--schemes is for the 4-motor study; --actuated runs every admissible set")
     out = pathlib.Path(args.out)
-    settings = RedundantStudySettings(trajectories=args.trajectories, seed=args.seed, actuated=args.actuated,
-                                      samples=study.samples, t_final=study.t_final,
-                                      workers=args.workers or default_workers(),
-                                      squeeze=2.0 if args.squeeze is None else args.squeeze)
+    settings = RedundantStudySettings(
+        trajectories=args.trajectories,
+        seed=args.seed,
+        actuated=args.actuated,
+        samples=study.samples,
+        t_final=study.t_final,
+        workers=args.workers or default_workers(),
+        squeeze=2.0 if args.squeeze is None else args.squeeze,
+    )
     start = time.perf_counter()
     admissible, rows = run_redundant_study(config, study, settings, progress=sys.stderr.isatty())
     wall = time.perf_counter() - start
     summary = summarize(rows)
-    summary.update({"settings": settings_record(settings, study), "inertia_source": config.inertia_source,
-                    "wall_time_s": wall, "minimal_schemes": len(admissible)})
+    summary.update(
+        {
+            "settings": settings_record(settings, study),
+            "inertia_source": config.inertia_source,
+            "wall_time_s": wall,
+            "minimal_schemes": len(admissible),
+        }
+    )
     study_io.write_csv(out / "rows.csv", rows)
     study_io.write_json(out / "summary.json", summary)
     figure = out / f"fig_redundant_k{args.actuated}.png"
-    figure_redundant(rows, summary, figure, f"{args.actuated} motors against the 4-motor schemes they contain: "
-                     f"{settings.trajectories} trajectories, t_final {settings.t_final:g} s")
+    figure_redundant(
+        rows,
+        summary,
+        figure,
+        f"{args.actuated} motors against the 4-motor schemes they contain: "
+        f"{settings.trajectories} trajectories, t_final {settings.t_final:g} s",
+    )
     best = summary["best_vs_best"]
     violations = summary["violations"]
-    print(f"study --actuated {args.actuated}: {settings.trajectories} trajectories, {len(admissible)} 4-motor "
-          f"schemes, {summary['pairs']} (path, set) pairs in {wall:.1f} s ({settings.workers} workers)")
-    print(f"best set / best 4-motor scheme, eta per trajectory: median {best['median']:.3g} "
-          f"(quartiles {best['q25']:.3g}-{best['q75']:.3g}); peak-torque violations: "
-          f"{violations['pairs_fixed']} of {violations['pairs_over_peak']} pairs served within the peak")
+    print(
+        f"study --actuated {args.actuated}: {settings.trajectories} trajectories, {len(admissible)} 4-motor "
+        f"schemes, {summary['pairs']} (path, set) pairs in {wall:.1f} s ({settings.workers} workers)"
+    )
+    print(
+        f"best set / best 4-motor scheme, eta per trajectory: median {best['median']:.3g} "
+        f"(quartiles {best['q25']:.3g}-{best['q75']:.3g}); peak-torque violations: "
+        f"{violations['pairs_fixed']} of {violations['pairs_over_peak']} pairs served within the peak"
+    )
     print(f"wrote {out}/rows.csv, summary.json, {figure.name}")
     return 0

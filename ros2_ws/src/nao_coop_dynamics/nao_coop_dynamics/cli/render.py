@@ -2,6 +2,7 @@
 
 GIF through Pillow; MP4 through the ffmpeg that the ``imageio-ffmpeg`` wheel ships.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -24,8 +25,9 @@ def save(anim, out: pathlib.Path, fps: float) -> None:
         try:
             import imageio_ffmpeg
         except ImportError:
-            raise UsageError("an MP4 needs the imageio-ffmpeg package (pip install imageio-ffmpeg); "
-                             "or write a .gif") from None
+            raise UsageError(
+                "an MP4 needs the imageio-ffmpeg package (pip install imageio-ffmpeg); or write a .gif"
+            ) from None
         matplotlib.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
         writer = FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
     else:
@@ -65,8 +67,10 @@ def run(args: argparse.Namespace) -> int:
     title = f"{pathlib.Path(args.bag).name}: NAO's arms and the object, from the front and from above"
     _, anim, frames = animation(series, config, scene, fps=args.fps, speed=args.speed, title=title)
     save(anim, out, args.fps)
-    print(f"wrote {out}: {frames} frames, {series.t[-1]:.2f} s of run at {args.speed:g}x, "
-          f"{len(series.segments)} scheme segments")
+    print(
+        f"wrote {out}: {frames} frames, {series.t[-1]:.2f} s of run at {args.speed:g}x, "
+        f"{len(series.segments)} scheme segments"
+    )
     return 0
 
 

@@ -1,4 +1,5 @@
 """``nao-coop report RESULTS_DIR [MORE_DIR ...] --out report.html``: the study report page."""
+
 from __future__ import annotations
 
 import argparse
@@ -26,8 +27,12 @@ def register(subparsers) -> None:
     """Add the ``report`` command."""
     report = subparsers.add_parser("report", help="one self-contained HTML page of a study's results")
     report.add_argument("results", metavar="RESULTS_DIR", help="the --out directory of nao-coop study")
-    report.add_argument("more", metavar="MORE_DIR", nargs="*",
-                        help="more runs (other t_final, inertia source): their findings beside the first's")
+    report.add_argument(
+        "more",
+        metavar="MORE_DIR",
+        nargs="*",
+        help="more runs (other t_final, inertia source): their findings beside the first's",
+    )
     report.add_argument("--out", required=True, help="HTML file to write")
     report.add_argument("--paper", help="the paper's findings (default: config/paper_study.yaml)")
     report.set_defaults(run=run)

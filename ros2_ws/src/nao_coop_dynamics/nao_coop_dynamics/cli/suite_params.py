@@ -3,12 +3,14 @@ file (``config/suite.yaml`` by default), checked as the nodes declare them: type
 finite, range. A file that is not a parameters file, or a bad value, is a :class:`UsageError`
 naming the file and the parameter.
 """
+
 from __future__ import annotations
 
 import math
 import pathlib
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from nao_coop_kinematics.cli.support import UsageError, one_line
 
@@ -16,6 +18,7 @@ from nao_coop_kinematics.cli.support import UsageError, one_line
 @dataclass(frozen=True)
 class Spec:
     """One parameter as the node declares it: its default (which fixes its type) and range."""
+
     default: Any
     low: float | None = None
     high: float | None = None
@@ -65,7 +68,7 @@ def check_parameter(name: str, value: Any, source: str) -> Any:
         return value
     if isinstance(spec.default, str):
         if not isinstance(value, str):
-            raise UsageError(f"{source}: {name}: expected a string (quote it: \"{value}\"), got {value!r}")
+            raise UsageError(f'{source}: {name}: expected a string (quote it: "{value}"), got {value!r}')
         return value
     if isinstance(spec.default, list):
         if not isinstance(value, list):

@@ -1,12 +1,14 @@
 """``ros2 run nao_coop_dynamics controller``: computed-torque control of the closed chain.
 
 On every ``joint_states`` message: tau_act = CLIDM at the measured state with the commanded
-actuated acceleration (kernel.Kernel.control_cycle: control.computed_torque compiled), the reference for that stamp taken from
-the buffered ``reference`` stream (control.reference_sample); clamped at the peak torque.
-joint_states are used only when whole, recent and in order (nao_coop_kinematics.stamp_gate). The command carries the
+actuated acceleration (kernel.Kernel.control_cycle, control.computed_torque compiled), the
+reference for that stamp taken from the buffered ``reference`` stream
+(control.reference_sample); clamped at the peak torque. joint_states are used only when
+whole, recent and in order (nao_coop_kinematics.stamp_gate). The command carries the
 joint_states stamp and the scheme sequence. Nothing on this path waits for another node.
 A new scheme from ``actuation_scheme`` is adopted at the next cycle.
 """
+
 from __future__ import annotations
 
 import bisect
@@ -20,8 +22,14 @@ from sensor_msgs.msg import JointState
 from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
-from nao_coop_kinematics.ros.parameters import (Parameters, declare_executor, declare_grasp, declare_model_armature,
-                                                declare_scheme_follower, declare_stamp_gate)
+from nao_coop_kinematics.ros.parameters import (
+    Parameters,
+    declare_executor,
+    declare_grasp,
+    declare_model_armature,
+    declare_scheme_follower,
+    declare_stamp_gate,
+)
 from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
@@ -34,6 +42,7 @@ from ..control import reference_sample
 from ..kernel import Kernel
 from ..suite import load_suite, suite_dynamics
 
+
 class Controller(Node):
     def __init__(self):
         super().__init__("controller")
@@ -41,13 +50,19 @@ class Controller(Node):
         # gains and tolerance apply at the next cycle; the rest is fixed at start (read-only)
         p.declare("kp", 400.0, "position gain [1/s^2]", 0.0, 1e5)
         p.declare("kd", 40.0, "velocity gain [1/s]", 0.0, 1e4)
-        self.rate = p.declare("rate", 100.0, "control rate, for the joint_states watchdog [Hz]", 1.0, 5000.0,
-                              read_only=True)
-        self.stale_cycles = p.declare("stale_cycles", 3, "joint_states missing for this many cycles: stale input",
-                                      1, 1000, read_only=True)
-        p.declare("reference_tolerance", 0.006,
-                  "largest gap between a joint_states stamp and the last reference sample, when no later one "
-                  "has come [s]", 0.0, 1.0)
+        self.rate = p.declare(
+            "rate", 100.0, "control rate, for the joint_states watchdog [Hz]", 1.0, 5000.0, read_only=True
+        )
+        self.stale_cycles = p.declare(
+            "stale_cycles", 3, "joint_states missing for this many cycles: stale input", 1, 1000, read_only=True
+        )
+        p.declare(
+            "reference_tolerance",
+            0.006,
+            "largest gap between a joint_states stamp and the last reference sample, when no later one has come [s]",
+            0.0,
+            1.0,
+        )
         declare_executor(p)
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
@@ -81,12 +96,21 @@ class Controller(Node):
         if self.last_time is None or not self.watchdog.stale(now):
             return  # not controlling yet, or the input is fresh
         if not self.reported_stale:
-            self.log.warn("stale_input", f"no joint_states for {self.watchdog.missed_cycles(now)} cycles: "
-                                         f"no torque commanded until they come back")
+            self.log.warn(
+                "stale_input",
+                f"no joint_states for {self.watchdog.missed_cycles(now)} cycles: "
+                f"no torque commanded until they come back",
+            )
             self.reported_stale = True
-        self.status_pub.publish(ControllerStatus(
-            stamp=self.get_clock().now().to_msg(), scheme_sequence=self.follower.sequence, eta=self.eta,
-            stale_input=True, message=f"no joint_states for {self.watchdog.missed_cycles(now)} cycles"))
+        self.status_pub.publish(
+            ControllerStatus(
+                stamp=self.get_clock().now().to_msg(),
+                scheme_sequence=self.follower.sequence,
+                eta=self.eta,
+                stale_input=True,
+                message=f"no joint_states for {self.watchdog.missed_cycles(now)} cycles",
+            )
+        )
 
     def on_scheme(self, msg: ActuationScheme) -> None:
         try:
@@ -151,15 +175,18 @@ class Controller(Node):
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time = t
-        command = EffortCommand(stamp=stamp, joint_states_stamp=msg.header.stamp,
-                                scheme_sequence=self.follower.sequence, name=self.config.joint_names,
-                                effort=self.config.rate_to_nao(out.tau).tolist())
+        command = EffortCommand(
+            stamp=stamp,
+            joint_states_stamp=msg.header.stamp,
+            scheme_sequence=self.follower.sequence,
+            name=self.config.joint_names,
+            effort=self.config.rate_to_nao(out.tau).tolist(),
+        )
         self.command_pub.publish(command)
         status.eta, status.tracking_error = self.eta, out.tracking_error
         status.saturated = bool(out.saturated.any())
         status.saturated_joints = [n for n, s in zip(self.config.joint_names, out.saturated) if s]
         self.status_pub.publish(status)
-
 
     def report(self, singular: bool, saturated: np.ndarray, message: str) -> None:
         """One log line (counted) at each onset and clear of a singular pose or a saturation."""

@@ -6,11 +6,11 @@ QoS profiles and type hashes in the channel metadata). Messages are kept as raw 
 (no decoding on the hot path); chunks are flushed every ``flush_period`` so that a killed
 recorder loses at most that much. A topic is subscribed to once a publisher shows its type.
 """
+
 from __future__ import annotations
 
 import datetime
 import importlib
-import pathlib
 import time
 
 from rclpy.node import Node
@@ -26,12 +26,17 @@ from ..bags.writer import BagError, BagWriter
 # so that nothing published after the recorder is up is missed. Other topics are found by
 # discovery.
 SUITE_TYPES = {
-    "joint_states": "sensor_msgs/msg/JointState", "reference": "nao_coop_msgs/msg/ClosedChainState",
-    "passive_joint_states": "sensor_msgs/msg/JointState", "controller/commands": "nao_coop_msgs/msg/EffortCommand",
-    "controller/status": "nao_coop_msgs/msg/ControllerStatus", "actuation_scheme": "nao_coop_msgs/msg/ActuationScheme",
+    "joint_states": "sensor_msgs/msg/JointState",
+    "reference": "nao_coop_msgs/msg/ClosedChainState",
+    "passive_joint_states": "sensor_msgs/msg/JointState",
+    "controller/commands": "nao_coop_msgs/msg/EffortCommand",
+    "controller/status": "nao_coop_msgs/msg/ControllerStatus",
+    "actuation_scheme": "nao_coop_msgs/msg/ActuationScheme",
     "sim_driver/applied_scheme": "nao_coop_msgs/msg/ActuationScheme",
-    "kinematics/status": "nao_coop_msgs/msg/KinematicsStatus", "/clock": "rosgraph_msgs/msg/Clock",
-    "nao_coop/scene": "visualization_msgs/msg/MarkerArray", "robot_description": "std_msgs/msg/String",
+    "kinematics/status": "nao_coop_msgs/msg/KinematicsStatus",
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "nao_coop/scene": "visualization_msgs/msg/MarkerArray",
+    "robot_description": "std_msgs/msg/String",
 }
 # offered transient-local: subscribed so too, so that a late match still gets the history
 LATCHED_TOPICS = {"actuation_scheme", "sim_driver/applied_scheme", "reference", "robot_description"}
@@ -49,8 +54,9 @@ class Recorder(Node):
         p = self.params = Parameters(self)
         output = p.declare("output", "", "bag directory (default: bags/<name>_<time>)", read_only=True)
         name = p.declare("name", "run", "bag name prefix when output is not given", read_only=True)
-        self.wanted = p.declare("topics", SUITE_TOPICS, "topics to record (relative names follow the namespace)",
-                                read_only=True)
+        self.wanted = p.declare(
+            "topics", SUITE_TOPICS, "topics to record (relative names follow the namespace)", read_only=True
+        )
         self.flush_period = p.declare("flush_period", 0.5, "chunk flush period [s]", 0.01, 10.0, read_only=True)
         if not output:
             output = f"bags/{name}_{datetime.datetime.now().strftime('%Y%m%d_%H%M%S')}"
@@ -88,11 +94,15 @@ class Recorder(Node):
             self.get_logger().error(f"cannot record {full}: type {type_name} is not installed")
             self.subscriptions_by_topic[full] = None
             return
-        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+        qos = QoSProfile(
+            depth=1000,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
+        )
         self.types[full] = type_name
         self.subscriptions_by_topic[full] = self.create_subscription(
-            cls, full, lambda data, t=full: self.on_message(t, data), qos, raw=True)
+            cls, full, lambda data, t=full: self.on_message(t, data), qos, raw=True
+        )
 
     def register(self, topic: str) -> None:
         """The channel, on the first message: the publishers' QoS and type hash from the graph."""
@@ -129,8 +139,11 @@ class Recorder(Node):
             path = self.bag.close()
             print(f"recorder: wrote {path} ({sum(self.bag.counts.values())} messages)", flush=True)
         except (OSError, ValueError) as error:
-            print(f"recorder: could not finish the bag: {error}; what was written is kept: "
-                  f"`nao-coop bag repair {self.bag.directory}` rebuilds its summary and metadata.yaml", flush=True)
+            print(
+                f"recorder: could not finish the bag: {error}; what was written is kept: "
+                f"`nao-coop bag repair {self.bag.directory}` rebuilds its summary and metadata.yaml",
+                flush=True,
+            )
 
 
 def main(args=None) -> int:

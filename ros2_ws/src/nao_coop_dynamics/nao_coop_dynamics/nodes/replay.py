@@ -4,6 +4,7 @@ Parameters: ``rate`` (time factor, 2.0 plays twice as fast), ``topics`` (only th
 all), ``loop`` (start again at the end). Messages go out as the recorded bytes, with the
 QoS durability each topic was recorded with. The node exits at the end unless looping.
 """
+
 from __future__ import annotations
 
 import pathlib
@@ -25,7 +26,7 @@ def _latched_topics(path) -> set[str]:
     latched = set()
     with open(path, "rb") as stream:
         summary = make_reader(stream).get_summary()
-    for channel in (summary.channels.values() if summary else []):
+    for channel in summary.channels.values() if summary else []:
         try:
             profiles = yaml.safe_load(channel.metadata.get("offered_qos_profiles", "")) or []
         except yaml.YAMLError:
@@ -39,13 +40,17 @@ class Replay(Node):
     def __init__(self, bag: str):
         super().__init__("replay")
         p = Parameters(self)
-        self.rate = p.declare("rate", 1.0, "time factor (2.0: twice as fast)", 0.001, 1000.0,
-                              read_only=True)
+        self.rate = p.declare("rate", 1.0, "time factor (2.0: twice as fast)", 0.001, 1000.0, read_only=True)
         self.topics = set(p.declare("topics", [""], "topics to play (empty: all)", read_only=True)) - {""}
         self.loop = p.declare("loop", False, "start again at the end", read_only=True)
-        self.wait_for = p.declare("wait_for_subscribers", 0,
-                                  "wait (up to 30 s) until every topic has this many subscribers", 0, 100,
-                                  read_only=True)
+        self.wait_for = p.declare(
+            "wait_for_subscribers",
+            0,
+            "wait (up to 30 s) until every topic has this many subscribers",
+            0,
+            100,
+            read_only=True,
+        )
         try:
             path = mcap_file(pathlib.Path(bag))
             self.records = [r for r in iter_raw(path) if not self.topics or r[0] in self.topics]
@@ -59,13 +64,20 @@ class Replay(Node):
                 durability = DurabilityPolicy.TRANSIENT_LOCAL if topic in latched else DurabilityPolicy.VOLATILE
                 qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=durability)
                 self.publishers_by_topic[topic] = self.create_publisher(message_class(type_name), topic, qos)
-        self.get_logger().info(f"replaying {len(self.records)} messages on {len(self.publishers_by_topic)} topics "
-                               f"at x{self.rate:g}")
+        self.get_logger().info(
+            f"replaying {len(self.records)} messages on {len(self.publishers_by_topic)} topics at x{self.rate:g}"
+        )
 
     def play(self) -> int:
         deadline = time.monotonic() + 30.0
-        while self.wait_for and time.monotonic() < deadline and rclpy.ok() and any(
-                publisher.get_subscription_count() < self.wait_for for publisher in self.publishers_by_topic.values()):
+        while (
+            self.wait_for
+            and time.monotonic() < deadline
+            and rclpy.ok()
+            and any(
+                publisher.get_subscription_count() < self.wait_for for publisher in self.publishers_by_topic.values()
+            )
+        ):
             time.sleep(0.05)
         time.sleep(0.2 if self.wait_for else 0.0)  # matched is not yet reliable delivery: a short grace
         while rclpy.ok():
@@ -87,8 +99,11 @@ class Replay(Node):
 
 def main(args=None) -> int:
     argv = sys.argv[1:] if args is None else args
-    positional = [a for a in argv[: argv.index("--ros-args")] if not a.startswith("-")] if "--ros-args" in argv \
+    positional = (
+        [a for a in argv[: argv.index("--ros-args")] if not a.startswith("-")]
+        if "--ros-args" in argv
         else [a for a in argv if not a.startswith("-")]
+    )
     if len(positional) != 1:
         print("usage: replay BAG [--ros-args -p rate:=1.0 -p topics:=[...] -p loop:=false]", file=sys.stderr)
         return 2

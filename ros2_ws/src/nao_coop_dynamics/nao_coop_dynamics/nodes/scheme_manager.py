@@ -8,6 +8,7 @@ applied, within the timeout; otherwise it publishes the previous scheme again (a
 sequence) and answers ``ok: false`` with the reason. ``scheme_manager/list_schemes``
 (ListSchemes) lists the schemes with their admissibility.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -40,21 +41,20 @@ class SchemeManager(Node):
     def __init__(self):
         super().__init__("scheme_manager")
         p = self.params = Parameters(self)
-        initial = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)",
-                            read_only=True)
+        initial = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)", read_only=True)
         p.declare("default_strictness", STRICT, "strictness when a request gives 0", 1, 2)
-        p.declare("default_timeout", 2.0, "wait for the driver when a request gives 0 [s]",
-                                         0.01, 600.0)
+        p.declare("default_timeout", 2.0, "wait for the driver when a request gives 0 [s]", 0.01, 600.0)
         p.declare("singularity_margin", 1e-2, "unit-free sigma of J_s,dep a switch must keep", 0.0, 1.0)
         p.declare("rest_velocity", 1e-6, "the reference is at rest below this joint rate [rad/s]", 0.0, 10.0)
-        p.declare("census_samples", 30, "random configurations of the admissibility census", 1, 10000,
-                  read_only=True)
+        p.declare("census_samples", 30, "random configurations of the admissibility census", 1, 10000, read_only=True)
         p.declare("auto", False, "automatic mode: switch to the scheme predicted to lose the least power")
-        p.declare("auto_threshold", 0.1, "automatic mode: the smallest saving of eta worth a switch (fraction)",
-                  0.0, 1.0)
+        p.declare(
+            "auto_threshold", 0.1, "automatic mode: the smallest saving of eta worth a switch (fraction)", 0.0, 1.0
+        )
         p.declare("auto_dwell", 2.0, "automatic mode: least time between two switches [s]", 0.0, 3600.0)
-        p.declare("auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0,
-                  read_only=True)
+        p.declare(
+            "auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0, read_only=True
+        )
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
@@ -63,8 +63,9 @@ class SchemeManager(Node):
         except SchemeError as error:
             raise ValueError(f"initial_scheme: {error}") from None
         self.dynamics = suite_dynamics(self.config, grasp, mass, sides, declare_model_armature(p))
-        self.verdicts = admissibility(build_model(self.config), self.config.lower_mdh, self.config.upper_mdh,
-                                      p.get("census_samples"))
+        self.verdicts = admissibility(
+            build_model(self.config), self.config.lower_mdh, self.config.upper_mdh, p.get("census_samples")
+        )
         self.admissible = {s for s, v in self.verdicts.items() if v.admissible}
         if scheme not in self.admissible:
             raise ValueError(f"initial_scheme: {scheme} is inadmissible")
@@ -83,13 +84,16 @@ class SchemeManager(Node):
         # a switch awaits the driver inside the service callback: everything it waits on
         # must run meanwhile, so it is kept out of the service's mutually exclusive group
         self.inputs = ReentrantCallbackGroup()
-        self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN,
-                                 callback_group=self.inputs)
+        self.create_subscription(
+            ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN, callback_group=self.inputs
+        )
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM, callback_group=self.inputs)
-        self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE,
-                                 callback_group=self.inputs)
-        self.create_subscription(JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN,
-                                 callback_group=self.inputs)
+        self.create_subscription(
+            ClosedChainState, "reference", self.on_reference, REFERENCE, callback_group=self.inputs
+        )
+        self.create_subscription(
+            JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN, callback_group=self.inputs
+        )
         # every request queued: a burst is answered, not lost (the default keeps the last 10)
         self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, qos_profile=SERVICE)
         self.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes, qos_profile=SERVICE)
@@ -98,9 +102,13 @@ class SchemeManager(Node):
         self.create_timer(p.get("auto_period"), self.auto_step, clock=STEADY)
 
     def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
-        return ActuationScheme(stamp=self.get_clock().now().to_msg(), mask=scheme.mask,
-                               actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated],
-                               paper_number=self.table.number(scheme), sequence=sequence)
+        return ActuationScheme(
+            stamp=self.get_clock().now().to_msg(),
+            mask=scheme.mask,
+            actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated],
+            paper_number=self.table.number(scheme),
+            sequence=sequence,
+        )
 
     # ---------------------------------------------------------------- inputs
     def on_applied(self, msg: ActuationScheme) -> None:
@@ -139,10 +147,17 @@ class SchemeManager(Node):
             verdict = self.verdicts[scheme]
             if request.admissible_only and not verdict.admissible:
                 continue
-            response.schemes.append(SchemeInfo(
-                mask=scheme.mask, paper_number=self.table.number(scheme), mirror_mask=scheme.mirror().mask,
-                self_symmetric=scheme.self_symmetric, admissible=verdict.admissible, reason=verdict.reason or "",
-                cooperative=scheme.cooperative))
+            response.schemes.append(
+                SchemeInfo(
+                    mask=scheme.mask,
+                    paper_number=self.table.number(scheme),
+                    mirror_mask=scheme.mirror().mask,
+                    self_symmetric=scheme.self_symmetric,
+                    admissible=verdict.admissible,
+                    reason=verdict.reason or "",
+                    cooperative=scheme.cooperative,
+                )
+            )
         return response
 
     async def _sleep(self, seconds: float) -> None:
@@ -153,6 +168,7 @@ class SchemeManager(Node):
             timer.cancel()
             if not future.done():
                 future.set_result(True)
+
         timer = self.create_timer(seconds, fire, callback_group=self.inputs, clock=STEADY)
         await future
         self.destroy_timer(timer)
@@ -171,10 +187,19 @@ class SchemeManager(Node):
         ahead = [sample for _, sample in self.reference]
         last = self.reference[-1][0] if self.reference else self.now
         ahead += [sample for t, sample in self.plan if t > last + 1e-9]
-        return SwitchContext(self.table, self.config.joint_names, self.table.parse(self.active.mask), self.admissible,
-                             self.busy, self.q_measured, ahead, self.params.get("singularity_margin"),
-                             self.config.peak_torque, self.params.get("default_strictness"),
-                             self.params.get("default_timeout"))
+        return SwitchContext(
+            self.table,
+            self.config.joint_names,
+            self.table.parse(self.active.mask),
+            self.admissible,
+            self.busy,
+            self.q_measured,
+            ahead,
+            self.params.get("singularity_margin"),
+            self.config.peak_torque,
+            self.params.get("default_strictness"),
+            self.params.get("default_timeout"),
+        )
 
     async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
         response.active = self.active
@@ -182,8 +207,10 @@ class SchemeManager(Node):
         plan = plan_switch(request.scheme, request.strictness, timeout, self.switch_context(), self.dynamics)
         if plan.answer is not None:
             response.ok, response.message = plan.answer
-            self.log.info("switch/refused" if not response.ok else "switch/noop",
-                          f"set_scheme {request.scheme!r}: {response.message}")
+            self.log.info(
+                "switch/refused" if not response.ok else "switch/noop",
+                f"set_scheme {request.scheme!r}: {response.message}",
+            )
             return response
         self.busy = True
         try:
@@ -205,16 +232,17 @@ class SchemeManager(Node):
             if await self._wait(future, remaining):
                 self.active = candidate
                 response.ok = True
-                response.message = plan.success_message(STEADY.now().nanoseconds * 1e-9 - start,
-                                                        candidate.paper_number)
+                response.message = plan.success_message(STEADY.now().nanoseconds * 1e-9 - start, candidate.paper_number)
                 self.get_logger().info(f"{previous.mask} -> {response.message}")
             else:
                 self.applied_futures.pop(sequence, None)
                 revert = self._message(self.table.parse(previous.mask), sequence + 1)
                 self.scheme_pub.publish(revert)
                 self.active = revert
-                response.message = (f"refused: the driver did not apply {plan.scheme} within {plan.timeout:g} s; "
-                                    f"{previous.mask} stays (sequence {revert.sequence})")
+                response.message = (
+                    f"refused: the driver did not apply {plan.scheme} within {plan.timeout:g} s; "
+                    f"{previous.mask} stays (sequence {revert.sequence})"
+                )
                 self.log.warn("switch/timeout", response.message)
             response.active = self.active
             return response
@@ -232,16 +260,24 @@ class SchemeManager(Node):
         if len(self.reference) < 2 or self.q_measured is None:
             return
         current = self.table.parse(self.active.mask)
-        choice, info = best_scheme(self.dynamics, current, self.candidates, list(self.reference),
-                                   self.params.get("singularity_margin"), self.config.peak_torque,
-                                   self.params.get("auto_threshold"))
+        choice, info = best_scheme(
+            self.dynamics,
+            current,
+            self.candidates,
+            list(self.reference),
+            self.params.get("singularity_margin"),
+            self.config.peak_torque,
+            self.params.get("auto_threshold"),
+        )
         if choice is None:
             return
         request = SetScheme.Request(scheme=choice.mask, strictness=STRICT, activate_asap=True)
         response = await self.on_set_scheme(request, SetScheme.Response())
         self.last_switch = STEADY.now().nanoseconds * 1e-9
-        self.get_logger().info(f"auto: {current} -> {choice} (predicted eta {info['current_eta']:.3g} -> "
-                               f"{info['best_eta']:.3g}, saving {100 * info['saving']:.0f} %): {response.message}")
+        self.get_logger().info(
+            f"auto: {current} -> {choice} (predicted eta {info['current_eta']:.3g} -> "
+            f"{info['best_eta']:.3g}, saving {100 * info['saving']:.0f} %): {response.message}"
+        )
 
     def _reference_at_rest(self) -> bool:
         limit = self.params.get("rest_velocity")

@@ -12,6 +12,7 @@ most ``free_substep`` (the free chain has a fast mode a 10 ms RK4 step cannot fo
 Modes: ``realtime`` (a wall-clock timer) or ``lockstep`` (each step waits for the command
 computed from the previous joint_states; simulated time on ``/clock``), for deterministic tests.
 """
+
 from __future__ import annotations
 
 import time
@@ -21,6 +22,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.joint_limits import apply_stops
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
@@ -33,12 +35,10 @@ from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
-from nao_coop_kinematics.closure import ClosedChain
-
 from ..clidm import PassiveFriction
+from ..mujoco_io import load_mujoco_settings
 from ..plant import ENGINES, PlantMismatch, Push, make_plant
 from ..plant import advance as advance_plant
-from ..mujoco_io import load_mujoco_settings
 from ..suite import grasped_suite_model, load_suite, suite_object
 
 
@@ -47,36 +47,67 @@ class SimDriver(Node):
         super().__init__("sim_driver")
         self.params = Parameters(self)
         p = self.params
-        self.rate = p.declare("rate", 100.0, "simulation and joint_states rate [Hz]", 1.0, 5000.0,
-                              read_only=True)
-        self.mode = p.declare("mode", "realtime", "realtime or lockstep", choices=("realtime", "lockstep"),
-                              read_only=True)
-        p.declare("passive_viscous_friction", 0.0, "exact engine: viscous friction of passive joints [N m s/rad]",
-                  0.0, 10.0, read_only=True)
-        p.declare("stale_damping", 0.05, "joint damping when no command arrives [N m s/rad]",
-                                 0.0, 10.0)
-        p.declare("command_timeout", 0.05, "realtime: a command older than this is stale [s]",
-                                         0.001, 10.0)
-        p.declare("lockstep_timeout", 1.0,
-                                          "lockstep: wall time to wait for a command before stepping without one [s]",
-                                          0.01, 60.0)
-        p.declare("free_substep", 0.001, "longest integration step while no command arrives [s]: with every "
-                  "joint free the chain has a fast mode (the light wrist links) that RK4 at 10 ms cannot follow",
-                  1e-5, 0.1)
-        p.declare("runaway_speed", 20.0, "a joint faster than this is a failed step: the state is held [rad/s]",
-                  0.1, 1000.0)
-        p.declare("start_commands", 5, "realtime: steps under a fresh command before a missing command means "
-                  "zero torque (before that the arms are held)", 1, 1000)
+        self.rate = p.declare("rate", 100.0, "simulation and joint_states rate [Hz]", 1.0, 5000.0, read_only=True)
+        self.mode = p.declare(
+            "mode", "realtime", "realtime or lockstep", choices=("realtime", "lockstep"), read_only=True
+        )
+        p.declare(
+            "passive_viscous_friction",
+            0.0,
+            "exact engine: viscous friction of passive joints [N m s/rad]",
+            0.0,
+            10.0,
+            read_only=True,
+        )
+        p.declare("stale_damping", 0.05, "joint damping when no command arrives [N m s/rad]", 0.0, 10.0)
+        p.declare("command_timeout", 0.05, "realtime: a command older than this is stale [s]", 0.001, 10.0)
+        p.declare(
+            "lockstep_timeout",
+            1.0,
+            "lockstep: wall time to wait for a command before stepping without one [s]",
+            0.01,
+            60.0,
+        )
+        p.declare(
+            "free_substep",
+            0.001,
+            "longest integration step while no command arrives [s]: with every "
+            "joint free the chain has a fast mode (the light wrist links) that RK4 at 10 ms cannot follow",
+            1e-5,
+            0.1,
+        )
+        p.declare(
+            "runaway_speed", 20.0, "a joint faster than this is a failed step: the state is held [rad/s]", 0.1, 1000.0
+        )
+        p.declare(
+            "start_commands",
+            5,
+            "realtime: steps under a fresh command before a missing command means "
+            "zero torque (before that the arms are held)",
+            1,
+            1000,
+        )
         p.declare("joint_stops", True, "NAO's joint ranges are stops: a joint is held at the end of its range")
-        self.start_subscribers = p.declare("start_subscribers", 0,
-                                           "wait for this many joint_states subscribers before the first step "
-                                           "(all participants, a recorder among them, connected)", 0, 100,
-                                           read_only=True)
-        self.initial_scheme = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)",
-                                        read_only=True)
-        self.engine = p.declare("engine", "exact", "the plant: exact (the project's KKT dynamics, exact closure) "
-                                "or mujoco (an independent engine: soft welds, joint limits, friction)",
-                                choices=ENGINES, read_only=True)
+        self.start_subscribers = p.declare(
+            "start_subscribers",
+            0,
+            "wait for this many joint_states subscribers before the first step "
+            "(all participants, a recorder among them, connected)",
+            0,
+            100,
+            read_only=True,
+        )
+        self.initial_scheme = p.declare(
+            "initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)", read_only=True
+        )
+        self.engine = p.declare(
+            "engine",
+            "exact",
+            "the plant: exact (the project's KKT dynamics, exact closure) "
+            "or mujoco (an independent engine: soft welds, joint limits, friction)",
+            choices=ENGINES,
+            read_only=True,
+        )
         mismatch = self.declare_mismatch(p)
         declare_executor(p)
         grasp, mass, sides = declare_grasp(p)
@@ -89,11 +120,18 @@ class SimDriver(Node):
         self.qd = np.zeros(10)
         self.chain = ClosedChain(self.model)  # for the joint stops of the exact engine
         grasped, q_grasp = suite_object(self.config, grasp, mass, sides)
-        options = ({"passive_friction": PassiveFriction(viscous=p.get("passive_viscous_friction"))}
-                   if self.engine == "exact" else {"settings": load_mujoco_settings()})
+        options = (
+            {"passive_friction": PassiveFriction(viscous=p.get("passive_viscous_friction"))}
+            if self.engine == "exact"
+            else {"settings": load_mujoco_settings()}
+        )
         self.plant = make_plant(self.engine, self.config, q_grasp, grasped, scheme.actuated, mismatch, **options)
-        self.applied = ActuationScheme(mask=scheme.mask, paper_number=self.table.number(scheme), sequence=0,
-                                       actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated])
+        self.applied = ActuationScheme(
+            mask=scheme.mask,
+            paper_number=self.table.number(scheme),
+            sequence=0,
+            actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated],
+        )
         self.scheme = scheme
         self.pending: ActuationScheme | None = None
         self.log = ThrottledLog(self)
@@ -119,25 +157,50 @@ class SimDriver(Node):
         else:
             self.publish_state()
             self.create_timer(0.05, self.lockstep_watch)  # re-offer the state, detect a silent controller
-        self.get_logger().info(f"sim_driver: {self.engine} engine, {self.mode} at {self.rate:g} Hz, scheme {scheme.mask}")
+        self.get_logger().info(
+            f"sim_driver: {self.engine} engine, {self.mode} at {self.rate:g} Hz, scheme {scheme.mask}"
+        )
 
     @staticmethod
     def declare_mismatch(p: Parameters) -> PlantMismatch:
         """Plant-only parameters: what the arms really are, not what the controller is told."""
-        mass = p.declare("plant_object_mass", 0.0, "the object's true mass [kg]; 0: as object_mass", 0.0, 10.0,
-                         read_only=True)
-        offset = p.declare("plant_com_offset", [0.0, 0.0, 0.0], "the object's true centre of mass minus the "
-                           "nominal one, in frame 5 [m]", -0.5, 0.5, length=3, read_only=True)
-        scale = p.declare("plant_link_mass_scale", 1.0, "a factor on every link's mass and inertia", 0.1, 10.0,
-                          read_only=True)
-        push_time = p.declare("push_time", -1.0, "mujoco: an external wrench on the object from this plant time "
-                              "[s]; negative: none", -1.0, 1e6, read_only=True)
+        mass = p.declare(
+            "plant_object_mass", 0.0, "the object's true mass [kg]; 0: as object_mass", 0.0, 10.0, read_only=True
+        )
+        offset = p.declare(
+            "plant_com_offset",
+            [0.0, 0.0, 0.0],
+            "the object's true centre of mass minus the nominal one, in frame 5 [m]",
+            -0.5,
+            0.5,
+            length=3,
+            read_only=True,
+        )
+        scale = p.declare(
+            "plant_link_mass_scale", 1.0, "a factor on every link's mass and inertia", 0.1, 10.0, read_only=True
+        )
+        push_time = p.declare(
+            "push_time",
+            -1.0,
+            "mujoco: an external wrench on the object from this plant time [s]; negative: none",
+            -1.0,
+            1e6,
+            read_only=True,
+        )
         duration = p.declare("push_duration", 0.1, "mujoco: its duration [s]", 1e-3, 100.0, read_only=True)
-        wrench = p.declare("push_wrench", [0.0] * 6, "mujoco: the wrench [force N; moment N m], world axes",
-                           -100.0, 100.0, length=6, read_only=True)
+        wrench = p.declare(
+            "push_wrench",
+            [0.0] * 6,
+            "mujoco: the wrench [force N; moment N m], world axes",
+            -100.0,
+            100.0,
+            length=6,
+            read_only=True,
+        )
         push = Push(push_time, duration, np.asarray(wrench, float)) if push_time >= 0 else None
-        return PlantMismatch(object_mass=mass or None, com_offset=np.asarray(offset, float),
-                             link_mass_scale=scale, push=push)
+        return PlantMismatch(
+            object_mass=mass or None, com_offset=np.asarray(offset, float), link_mass_scale=scale, push=push
+        )
 
     # ---------------------------------------------------------------- inputs
     def on_scheme(self, msg: ActuationScheme) -> None:
@@ -162,8 +225,10 @@ class SimDriver(Node):
         now = stamp_seconds(self.now_stamp())
         window = 0.5 / self.rate if self.mode == "lockstep" else self.params.get("command_timeout")
         if abs(answered - now) > window:
-            self.log.warn("controller/commands/old_command", f"command for the joint_states of {answered:.3f} s "
-                                                             f"dropped at {now:.3f} s (window {window:g} s)")
+            self.log.warn(
+                "controller/commands/old_command",
+                f"command for the joint_states of {answered:.3f} s dropped at {now:.3f} s (window {window:g} s)",
+            )
             return None
         if self.pending is not None and msg.scheme_sequence == self.pending.sequence:
             self.applied, self.pending = self.pending, None
@@ -173,8 +238,10 @@ class SimDriver(Node):
             self.applied_pub.publish(self.applied)
             self.get_logger().info(f"applied scheme {self.applied.mask} (sequence {self.applied.sequence})")
         if msg.scheme_sequence != self.applied.sequence:
-            self.log.warn("controller/commands/wrong_sequence", f"command for scheme sequence {msg.scheme_sequence} "
-                                                                f"dropped; applying sequence {self.applied.sequence}")
+            self.log.warn(
+                "controller/commands/wrong_sequence",
+                f"command for scheme sequence {msg.scheme_sequence} dropped; applying sequence {self.applied.sequence}",
+            )
             return None
         tau = np.zeros(10)
         act = self.scheme.actuated
@@ -211,8 +278,14 @@ class SimDriver(Node):
     def advance(self, tau: np.ndarray | None) -> None:
         """One step under the commanded torque, or, when ``tau`` is None, under joint damping
         alone (in substeps of at most ``free_substep``: the damping follows the velocity)."""
-        step, verdict = advance_plant(self.plant, tau, 1.0 / self.rate, self.params.get("stale_damping"),
-                                self.params.get("free_substep"), self.params.get("runaway_speed"))
+        step, verdict = advance_plant(
+            self.plant,
+            tau,
+            1.0 / self.rate,
+            self.params.get("stale_damping"),
+            self.params.get("free_substep"),
+            self.params.get("runaway_speed"),
+        )
         q, qd = step.q, step.qd
         if verdict == "failed":
             # a singular KKT system (the chain at a constraint singularity) or a blow-up: the
@@ -250,8 +323,7 @@ class SimDriver(Node):
     def realtime_step(self) -> None:
         if self.step_count == 0 and not self._participants_ready():
             return
-        fresh = self.command is not None and \
-            time.monotonic() - self.command[0] <= self.params.get("command_timeout")
+        fresh = self.command is not None and time.monotonic() - self.command[0] <= self.params.get("command_timeout")
         if not fresh and self.controlled_steps < self.params.get("start_commands"):
             # until control is established the arms are held where they are (motors stiff, as
             # NAO holds its pose before a controller takes over): offer the state, do not

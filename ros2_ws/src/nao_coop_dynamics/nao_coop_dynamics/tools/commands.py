@@ -1,4 +1,5 @@
 """The argparse wiring of ``nao-coop run``, ``set-scheme`` and ``watch``."""
+
 from __future__ import annotations
 
 import argparse
@@ -27,8 +28,9 @@ def _set_scheme(args: argparse.Namespace) -> int:
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     # the same parse as the manager's: a typo is bad input here, not a refusal there
     parse_scheme(args.scheme, SchemeTable(load_table2()), config)
-    code, line, answered = call(args.scheme, args.strictness, not args.at_rest, args.timeout,
-                                args.switch_timeout, args.service)
+    code, line, answered = call(
+        args.scheme, args.strictness, not args.at_rest, args.timeout, args.switch_timeout, args.service
+    )
     print(line if answered else f"nao-coop: {line}", file=sys.stdout if answered else sys.stderr)
     return code
 
@@ -57,12 +59,20 @@ def register(subparsers) -> None:
 
     set_scheme = subparsers.add_parser("set-scheme", help="switch the running suite's actuation scheme")
     set_scheme.add_argument("scheme", help="a mask (10100-10001), a Table 2 number or joint names")
-    set_scheme.add_argument("--strictness", choices=list(STRICTNESS), default="default",
-                            help="strict: any failed check refuses; best-effort: the checks only warn")
+    set_scheme.add_argument(
+        "--strictness",
+        choices=list(STRICTNESS),
+        default="default",
+        help="strict: any failed check refuses; best-effort: the checks only warn",
+    )
     set_scheme.add_argument("--at-rest", action="store_true", help="wait until the reference is at rest")
     set_scheme.add_argument("--timeout", type=seconds, default=5.0, help="wait for the service this long [s]")
-    set_scheme.add_argument("--switch-timeout", type=number(0.0, 3600.0, what="seconds"), default=0.0,
-                            help="how long the manager waits for the driver [s] (0: its default)")
+    set_scheme.add_argument(
+        "--switch-timeout",
+        type=number(0.0, 3600.0, what="seconds"),
+        default=0.0,
+        help="how long the manager waits for the driver [s] (0: its default)",
+    )
     set_scheme.add_argument("--service", default="scheme_manager/set_scheme")
     set_scheme.set_defaults(run=_set_scheme)
 

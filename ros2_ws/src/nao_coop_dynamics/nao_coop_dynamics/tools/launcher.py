@@ -5,6 +5,7 @@ registers PKG (``share/ament_index/resource_index/packages/<PKG>``), the prefixe
 those of ``AMENT_PREFIX_PATH`` in order; the process is replaced by it (``exec``), so that
 signals and the exit code are the node's own.
 """
+
 from __future__ import annotations
 
 import os
@@ -26,8 +27,10 @@ def package_prefix(package: str, prefix_path: str) -> pathlib.Path:
     for prefix in prefixes:
         if (prefix / MARKER / package).is_file():
             return prefix
-    raise LaunchError(f"package {package!r} not found in AMENT_PREFIX_PATH ({len(prefixes)} prefixes; "
-                      f"built? run make build and source setup.bash)")
+    raise LaunchError(
+        f"package {package!r} not found in AMENT_PREFIX_PATH ({len(prefixes)} prefixes; "
+        f"built? run make build and source setup.bash)"
+    )
 
 
 def executables(package: str, prefix: pathlib.Path) -> list[str]:
@@ -52,8 +55,7 @@ def find_executable(package: str, name: str, prefix_path: str) -> pathlib.Path:
     prefix = package_prefix(package, prefix_path)
     available = executables(package, prefix)
     if name not in available:
-        raise LaunchError(f"no executable {name!r} in package {package!r} "
-                          f"(it has: {', '.join(available) or 'none'})")
+        raise LaunchError(f"no executable {name!r} in package {package!r} (it has: {', '.join(available) or 'none'})")
     return prefix / "lib" / package / name
 
 

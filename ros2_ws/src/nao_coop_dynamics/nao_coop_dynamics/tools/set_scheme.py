@@ -1,4 +1,5 @@
 """``nao-coop set-scheme S``: call ``scheme_manager/set_scheme`` and print the answer."""
+
 from __future__ import annotations
 
 import os
@@ -16,8 +17,9 @@ def describe(response) -> str:
     return f"{head}: active scheme {scheme}" + (f"; {response.message}" if response.message else "")
 
 
-def call(scheme: str, strictness: str, asap: bool, timeout: float, switch_timeout: float,
-         service: str = SERVICE) -> tuple[int, str, bool]:
+def call(
+    scheme: str, strictness: str, asap: bool, timeout: float, switch_timeout: float, service: str = SERVICE
+) -> tuple[int, str, bool]:
     """Call the service once.
 
     Args:
@@ -44,8 +46,9 @@ def call(scheme: str, strictness: str, asap: bool, timeout: float, switch_timeou
         client = node.create_client(SetScheme, service)
         if not client.wait_for_service(timeout_sec=timeout):
             return 1, f"no service {service} within {timeout:g} s (is the scheme_manager running?)", False
-        request = SetScheme.Request(scheme=scheme, strictness=getattr(SetScheme.Request, STRICTNESS[strictness]),
-                                    activate_asap=asap)
+        request = SetScheme.Request(
+            scheme=scheme, strictness=getattr(SetScheme.Request, STRICTNESS[strictness]), activate_asap=asap
+        )
         request.timeout.sec = int(switch_timeout)
         request.timeout.nanosec = int(round((switch_timeout - int(switch_timeout)) * 1e9))
         future = client.call_async(request)

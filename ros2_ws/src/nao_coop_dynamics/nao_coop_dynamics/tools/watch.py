@@ -4,6 +4,7 @@
 ``kinematics/status`` and ``joint_states`` with their arrival times; :func:`render` turns it
 into lines (pure, tested alone); :func:`watch` subscribes and redraws.
 """
+
 from __future__ import annotations
 
 import collections
@@ -22,12 +23,21 @@ class WatchState:
     controller: object | None = None
     kinematics: object | None = None
     joints: object | None = None
-    arrivals: dict[str, collections.deque] = field(default_factory=lambda: collections.defaultdict(
-        lambda: collections.deque(maxlen=4000)))
+    arrivals: dict[str, collections.deque] = field(
+        default_factory=lambda: collections.defaultdict(lambda: collections.deque(maxlen=4000))
+    )
 
     def note(self, topic: str, message, now: float) -> None:
-        setattr(self, {"actuation_scheme": "scheme", "controller/status": "controller",
-                       "kinematics/status": "kinematics", "joint_states": "joints"}[topic], message)
+        setattr(
+            self,
+            {
+                "actuation_scheme": "scheme",
+                "controller/status": "controller",
+                "kinematics/status": "kinematics",
+                "joint_states": "joints",
+            }[topic],
+            message,
+        )
         self.arrivals[topic].append(now)
 
     def rate(self, topic: str, now: float) -> float:
@@ -58,16 +68,21 @@ def render(state: WatchState, now: float, margin_warning: float = 1e-2) -> list[
     """
     lines = ["nao-coop watch (Ctrl-C to quit)", ""]
     s = state.scheme
-    lines.append(f"active scheme       no. {s.paper_number} {s.mask} ({', '.join(s.actuated_joint_names)}), "
-                 f"switch {s.sequence}" if s is not None else "active scheme       (no actuation_scheme yet)")
+    lines.append(
+        f"active scheme       no. {s.paper_number} {s.mask} ({', '.join(s.actuated_joint_names)}), switch {s.sequence}"
+        if s is not None
+        else "active scheme       (no actuation_scheme yet)"
+    )
     c = state.controller
     if c is not None:
         saturation = ("SATURATED: " + ", ".join(c.saturated_joints)) if c.saturated else "none"
-        lines += [f"loop rate           {state.rate('controller/status', now):7.1f} Hz (controller/status, "
-                  f"{_age(state, 'controller/status', now)})",
-                  f"tracking error      {c.tracking_error:10.3e} rad (norm over the actuated joints)",
-                  f"eta                 {c.eta:10.4g} N^2 m^2 s (power loss so far)",
-                  f"saturation          {saturation}"]
+        lines += [
+            f"loop rate           {state.rate('controller/status', now):7.1f} Hz (controller/status, "
+            f"{_age(state, 'controller/status', now)})",
+            f"tracking error      {c.tracking_error:10.3e} rad (norm over the actuated joints)",
+            f"eta                 {c.eta:10.4g} N^2 m^2 s (power loss so far)",
+            f"saturation          {saturation}",
+        ]
         if c.stale_input or c.message:
             lines.append(f"controller          {'STALE INPUT; ' if c.stale_input else ''}{c.message}")
     else:
@@ -75,16 +90,21 @@ def render(state: WatchState, now: float, margin_warning: float = 1e-2) -> list[
     k = state.kinematics
     if k is not None:
         flag = "WARNING: near a singularity" if k.min_singular_value < margin_warning else "ok"
-        lines += [f"singularity margin  {k.min_singular_value:10.3g} ({flag}; nearest: {k.nearest_singularity})",
-                  f"closure residual    {k.closure_residual:10.2e} (valid: {'yes' if k.valid else 'no'})"]
+        lines += [
+            f"singularity margin  {k.min_singular_value:10.3g} ({flag}; nearest: {k.nearest_singularity})",
+            f"closure residual    {k.closure_residual:10.2e} (valid: {'yes' if k.valid else 'no'})",
+        ]
     else:
         lines.append("singularity margin  (no kinematics/status yet)")
     j = state.joints
     if j is not None:
-        lines.append(f"joint_states        {state.rate('joint_states', now):7.1f} Hz, "
-                     f"{_age(state, 'joint_states', now)}")
-        lines += [f"  {name:16s} {position:8.4f} rad  {effort:8.4f} N m"
-                  for name, position, effort in zip(j.name, j.position, list(j.effort) + [0.0] * len(j.name))]
+        lines.append(
+            f"joint_states        {state.rate('joint_states', now):7.1f} Hz, {_age(state, 'joint_states', now)}"
+        )
+        lines += [
+            f"  {name:16s} {position:8.4f} rad  {effort:8.4f} N m"
+            for name, position, effort in zip(j.name, j.position, list(j.effort) + [0.0] * len(j.name))
+        ]
     else:
         lines.append("joint_states        (none yet)")
     return lines
@@ -114,9 +134,12 @@ def watch(duration: float | None, refresh: float, plain: bool, stream=sys.stdout
     context = rclpy.Context()
     rclpy.init(context=context)
     node = Node(f"nao_coop_watch_{__import__('os').getpid()}", context=context)
-    for msg_type, topic, qos in ((ActuationScheme, "actuation_scheme", LATCHED_IN),
-                                 (ControllerStatus, "controller/status", STREAM),
-                                 (KinematicsStatus, "kinematics/status", STREAM), (JointState, "joint_states", STREAM)):
+    for msg_type, topic, qos in (
+        (ActuationScheme, "actuation_scheme", LATCHED_IN),
+        (ControllerStatus, "controller/status", STREAM),
+        (KinematicsStatus, "kinematics/status", STREAM),
+        (JointState, "joint_states", STREAM),
+    ):
         node.create_subscription(msg_type, topic, lambda m, t=topic: state.note(t, m, time.monotonic()), qos)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)

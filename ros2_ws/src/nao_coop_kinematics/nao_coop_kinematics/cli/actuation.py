@@ -3,6 +3,7 @@
 Called from the ``schemes`` command of :mod:`cli` (it adds ``--actuated``); the census
 itself is :mod:`actuation_census`.
 """
+
 from __future__ import annotations
 
 import csv
@@ -34,13 +35,17 @@ def format_actuated(records: list[dict], fmt: str, k: int, samples: int, seed: i
         return out.getvalue()
     lines = [f"{'class':>5}  mask         actuated{'':{max(0, 3 * k - 7)}}  adm  coop  min_sigma  minimal  reason"]
     for r in records:
-        lines.append(f"{r['mirror_class']:5d}  {r['mask']}  {str(r['actuated']):{max(8, 3 * k + 1)}s}  "
-                     f"{'yes' if r['admissible'] else 'no ':3s}  {'yes' if r['cooperative'] else 'no ':4s}  "
-                     f"{r['min_sigma']:9.3g}  {r['minimal_admissible']:7d}  {r['reason'] or ''}")
+        lines.append(
+            f"{r['mirror_class']:5d}  {r['mask']}  {str(r['actuated']):{max(8, 3 * k + 1)}s}  "
+            f"{'yes' if r['admissible'] else 'no ':3s}  {'yes' if r['cooperative'] else 'no ':4s}  "
+            f"{r['min_sigma']:9.3g}  {r['minimal_admissible']:7d}  {r['reason'] or ''}"
+        )
     t = actuated_totals(records)
     reasons = ", ".join(f"{n} {reason}" for reason, n in t["reasons"].items())
-    lines.append(f"\n{t['sets']} sets of {k} motors in {t['mirror_classes']} mirror classes: {t['admissible']} "
-                 f"admissible ({t['admissible_classes']} classes), {t['inadmissible']} inadmissible"
-                 f"{' (' + reasons + ')' if reasons else ''}; checked over {samples} random closed "
-                 f"configurations (seed {seed}); 'minimal': admissible 4-motor schemes contained")
+    lines.append(
+        f"\n{t['sets']} sets of {k} motors in {t['mirror_classes']} mirror classes: {t['admissible']} "
+        f"admissible ({t['admissible_classes']} classes), {t['inadmissible']} inadmissible"
+        f"{' (' + reasons + ')' if reasons else ''}; checked over {samples} random closed "
+        f"configurations (seed {seed}); 'minimal': admissible 4-motor schemes contained"
+    )
     return "\n".join(lines) + "\n"

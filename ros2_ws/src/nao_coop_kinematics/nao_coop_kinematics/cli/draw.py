@@ -4,6 +4,7 @@ The options of the configuration (``--q``, ``--grasp``, ``--angles``), plus the 
 (``--params-file``: grasp, box sides and mass; the box is drawn where that grasp puts it on
 the right hand) and ``--scheme`` to colour the actuated joints.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -20,8 +21,10 @@ def picture_path(text: str) -> pathlib.Path:
     if path.is_dir():
         raise UsageError(f"--out {text} is a directory: give a file name such as {path / 'arms.png'}")
     if path.suffix.lower() not in PICTURE_FORMATS:
-        raise UsageError(f"--out {text}: unsupported picture format {path.suffix or '(none)'!r}; "
-                         f"use one of {', '.join(PICTURE_FORMATS)}")
+        raise UsageError(
+            f"--out {text}: unsupported picture format {path.suffix or '(none)'!r}; "
+            f"use one of {', '.join(PICTURE_FORMATS)}"
+        )
     return path
 
 
@@ -41,8 +44,15 @@ def run(args: argparse.Namespace) -> int:
     # the box sits on the right hand where the grasp (given, or q itself) puts it
     box = grasped_box(model, q if grasp is None else grasp, suite.sides, suite.mass) if suite.mass > 0 else None
     scheme = parse_scheme(args.scheme, table, config) if args.scheme else None
-    fig = figure(chain, q, args.title, config=config, box=box, scheme=scheme,
-                 paper_number=table.number(scheme) if scheme is not None else None)
+    fig = figure(
+        chain,
+        q,
+        args.title,
+        config=config,
+        box=box,
+        scheme=scheme,
+        paper_number=table.number(scheme) if scheme is not None else None,
+    )
     try:
         fig.savefig(out, dpi=110)
     except OSError as error:
@@ -57,10 +67,12 @@ def register(subparsers) -> None:
     sub.add_argument("--out", required=True, help=f"picture file to write ({', '.join(PICTURE_FORMATS)})")
     sub.add_argument("--title", default="")
     sub.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
-    sub.add_argument("--grasp", nargs="+", metavar="G",
-                     help="the grasp configuration defining the object (default: q itself)")
-    sub.add_argument("--angles", choices=["mdh", "nao"], default="mdh",
-                     help="MDH angles of Table 1 (default) or NAO's joint angles")
+    sub.add_argument(
+        "--grasp", nargs="+", metavar="G", help="the grasp configuration defining the object (default: q itself)"
+    )
+    sub.add_argument(
+        "--angles", choices=["mdh", "nao"], default="mdh", help="MDH angles of Table 1 (default) or NAO's joint angles"
+    )
     sub.add_argument("--scheme", help="colour the actuated joints of this scheme (mask, Table 2 number or names)")
     sub.add_argument("--params-file", help="suite parameters: the object's sides and mass (default: config/suite.yaml)")
     sub.set_defaults(run=run)

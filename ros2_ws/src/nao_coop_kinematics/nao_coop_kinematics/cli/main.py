@@ -4,6 +4,7 @@ configuration, the reproduced Table 3, a picture, the URDF.
 Angles on the command line are MDH angles (theta_j of Table 1, rad) unless
 ``--angles nao`` is given. Exit codes and the error path: :mod:`.support`.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,8 +24,19 @@ from ..summary import format_summary, model_summary
 from . import draw as draw_command
 from . import solve as solve_command
 from . import urdf as urdf_command
-from .support import (ArgumentParser, UsageError, add_common_options, closed_chain, load, number, parse_angles,
-                      parse_scheme, run, warn_ranges)
+from .support import (
+    ArgumentParser,
+    UsageError,
+    add_common_options,
+    closed_chain,
+    load,
+    number,
+    parse_angles,
+    parse_scheme,
+    run,
+    warn_ranges,
+)
+
 
 # ------------------------------------------------------------------ commands
 def _cmd_summary(args) -> int:
@@ -41,23 +53,36 @@ def scheme_records(config, model, table: SchemeTable, samples: int, seed: int, d
     records = []
     for scheme in schemes:
         verdict = verdicts[scheme]
-        records.append({
-            "mask": scheme.mask, "actuated": scheme.joint_numbers, "paper_number": table.number(scheme),
-            "mirror_mask": scheme.mirror().mask, "self_symmetric": scheme.self_symmetric,
-            "admissible": verdict.admissible, "reason": verdict.reason, "cooperative": scheme.cooperative,
-            "min_sigma": verdict.max_min_sigma_dep, "min_sigma_wrench": verdict.max_min_sigma_wrench,
-        })
+        records.append(
+            {
+                "mask": scheme.mask,
+                "actuated": scheme.joint_numbers,
+                "paper_number": table.number(scheme),
+                "mirror_mask": scheme.mirror().mask,
+                "self_symmetric": scheme.self_symmetric,
+                "admissible": verdict.admissible,
+                "reason": verdict.reason,
+                "cooperative": scheme.cooperative,
+                "min_sigma": verdict.max_min_sigma_dep,
+                "min_sigma_wrench": verdict.max_min_sigma_wrench,
+            }
+        )
     return records
 
 
 def census_totals(records: list[dict], samples: int) -> dict:
     admissible = [r for r in records if r["admissible"]]
-    return {"schemes": len(records), "admissible": len(admissible),
-            "inadmissible": len(records) - len(admissible),
-            "cooperative_admissible": sum(r["cooperative"] for r in admissible),
-            "samples": samples,
-            "reasons": {reason: sum(r["reason"] == reason for r in records)
-                        for reason in sorted({r["reason"] for r in records if r["reason"]})}}
+    return {
+        "schemes": len(records),
+        "admissible": len(admissible),
+        "inadmissible": len(records) - len(admissible),
+        "cooperative_admissible": sum(r["cooperative"] for r in admissible),
+        "samples": samples,
+        "reasons": {
+            reason: sum(r["reason"] == reason for r in records)
+            for reason in sorted({r["reason"] for r in records if r["reason"]})
+        },
+    }
 
 
 def _cmd_schemes(args) -> int:
@@ -84,25 +109,39 @@ def _cmd_schemes(args) -> int:
         return 0
     print(f"{'no.':>4}  mask         actuated       adm  coop  min_sigma  reason")
     for r in records:
-        print(f"{r['paper_number']:4d}  {r['mask']}  {str(r['actuated']):13s}  "
-              f"{'yes' if r['admissible'] else 'no ':3s}  "
-              f"{'yes' if r['cooperative'] else 'no ':4s}  {r['min_sigma']:9.3g}  {r['reason'] or ''}")
+        print(
+            f"{r['paper_number']:4d}  {r['mask']}  {str(r['actuated']):13s}  "
+            f"{'yes' if r['admissible'] else 'no ':3s}  "
+            f"{'yes' if r['cooperative'] else 'no ':4s}  {r['min_sigma']:9.3g}  {r['reason'] or ''}"
+        )
     totals = census_totals(records, args.samples)
-    print(f"\n{totals['schemes']} schemes{' (one per mirror pair, Table 2)' if args.distinct else ''}: "
-          f"{totals['admissible']} admissible, {totals['inadmissible']} inadmissible "
-          f"({', '.join(f'{n} {k}' for k, n in totals['reasons'].items())}); "
-          f"{totals['cooperative_admissible']} admissible and cooperative; "
-          f"checked over {args.samples} random closed configurations (seed {args.seed})")
+    print(
+        f"\n{totals['schemes']} schemes{' (one per mirror pair, Table 2)' if args.distinct else ''}: "
+        f"{totals['admissible']} admissible, {totals['inadmissible']} inadmissible "
+        f"({', '.join(f'{n} {k}' for k, n in totals['reasons'].items())}); "
+        f"{totals['cooperative_admissible']} admissible and cooperative; "
+        f"checked over {args.samples} random closed configurations (seed {args.seed})"
+    )
     return 0
 
 
 def status_record(status) -> dict:
-    return {"scheme": status.scheme, "kind": status.kind, "dof": status.dof, "motion_type": status.motion_type,
-            "rank_J_s": status.rank_J_s, "rank_global_wrenches": status.rank_global_wrenches,
-            "min_sigma_dep": status.min_sigma_dep, "condition_dep": status.condition_dep,
-            "rank_J_act": status.rank_J_act, "J_act_by_least_squares": status.J_act_by_least_squares,
-            "rank_G_p": status.rank_G_p, "Jp_NGp": status.Jp_NGp,
-            "serial_singular_arms": status.serial_singular_arms, "constraint_singular": status.constraint_singular}
+    return {
+        "scheme": status.scheme,
+        "kind": status.kind,
+        "dof": status.dof,
+        "motion_type": status.motion_type,
+        "rank_J_s": status.rank_J_s,
+        "rank_global_wrenches": status.rank_global_wrenches,
+        "min_sigma_dep": status.min_sigma_dep,
+        "condition_dep": status.condition_dep,
+        "rank_J_act": status.rank_J_act,
+        "J_act_by_least_squares": status.J_act_by_least_squares,
+        "rank_G_p": status.rank_G_p,
+        "Jp_NGp": status.Jp_NGp,
+        "serial_singular_arms": status.serial_singular_arms,
+        "constraint_singular": status.constraint_singular,
+    }
 
 
 def _cmd_analyze(args) -> int:
@@ -112,8 +151,12 @@ def _cmd_analyze(args) -> int:
     scheme = parse_scheme(args.scheme, table, config)
     warn_ranges(config, q, "--q")
     chain = closed_chain(model, q, grasp)
-    record = {"mask": scheme.mask, "paper_number": table.number(scheme), "closure_residual": chain.residual(q),
-              **status_record(analyze(chain, q, scheme))}
+    record = {
+        "mask": scheme.mask,
+        "paper_number": table.number(scheme),
+        "closure_residual": chain.residual(q),
+        **status_record(analyze(chain, q, scheme)),
+    }
     from ..margins import singularity_margins
     from ..verdict import format_analysis
 
@@ -134,15 +177,28 @@ def table3_records(config, model, table) -> list[dict]:
         scheme = table.printed[row.paper_number]
         chain = ClosedChain(with_grasp(model, q, None))
         status = analyze(chain, q, scheme)
-        records.append({
-            "name": row.name, "condition": row.condition, "paper_number": row.paper_number, "mask": scheme.mask,
-            "q": q.tolist(), "rank_J_act": status.rank_J_act, "rank_G_p": status.rank_G_p,
-            "Jp_NGp": status.Jp_NGp, "J_act_by_least_squares": status.J_act_by_least_squares,
-            "kind": status.kind, "motion_type": status.motion_type,
-            "paper": {"rank_J_act": row.paper_rank_J_act, "rank_G_p": row.paper_rank_G_p, "Jp_NGp": row.paper_Jp_NGp},
-            "agrees_with_paper": (status.rank_J_act, status.rank_G_p, status.Jp_NGp)
-            == (row.paper_rank_J_act, row.paper_rank_G_p, row.paper_Jp_NGp),
-        })
+        records.append(
+            {
+                "name": row.name,
+                "condition": row.condition,
+                "paper_number": row.paper_number,
+                "mask": scheme.mask,
+                "q": q.tolist(),
+                "rank_J_act": status.rank_J_act,
+                "rank_G_p": status.rank_G_p,
+                "Jp_NGp": status.Jp_NGp,
+                "J_act_by_least_squares": status.J_act_by_least_squares,
+                "kind": status.kind,
+                "motion_type": status.motion_type,
+                "paper": {
+                    "rank_J_act": row.paper_rank_J_act,
+                    "rank_G_p": row.paper_rank_G_p,
+                    "Jp_NGp": row.paper_Jp_NGp,
+                },
+                "agrees_with_paper": (status.rank_J_act, status.rank_G_p, status.Jp_NGp)
+                == (row.paper_rank_J_act, row.paper_rank_G_p, row.paper_Jp_NGp),
+            }
+        )
     return records
 
 
@@ -156,8 +212,10 @@ def _cmd_singularities(args) -> int:
     for r in records:
         p = r["paper"]
         mark = "" if r["agrees_with_paper"] else "  <- differs"
-        print(f"{r['name']:24s} {r['paper_number']:3d}  {r['mask']}  {r['rank_J_act']:^11d} {r['rank_G_p']:^9d} "
-              f"{r['Jp_NGp']:^7s}  {p['rank_J_act']} {p['rank_G_p']} {p['Jp_NGp']:4s}  {r['kind']}{mark}")
+        print(
+            f"{r['name']:24s} {r['paper_number']:3d}  {r['mask']}  {r['rank_J_act']:^11d} {r['rank_G_p']:^9d} "
+            f"{r['Jp_NGp']:^7s}  {p['rank_J_act']} {p['rank_G_p']} {p['Jp_NGp']:4s}  {r['kind']}{mark}"
+        )
     agree = sum(r["agrees_with_paper"] for r in records)
     print(f"\n{agree} of {len(records)} rows agree with the paper's Table 3 (conditions: see docs/kinematics.md)")
     return 0
@@ -179,21 +237,32 @@ def add_commands(commands) -> None:
     schemes = commands.add_parser("schemes", help="the census of the 210 (or 110 distinct) schemes")
     schemes.add_argument("--distinct", action="store_true", help="the 110 of Table 2, in its order")
     schemes.add_argument("--format", choices=["table", "json", "csv"], default="table")
-    schemes.add_argument("--samples", type=number(1, 100_000, integer=True, what="samples"), default=100,
-                         help="random closed configurations (default 100, at most 100000)")
+    schemes.add_argument(
+        "--samples",
+        type=number(1, 100_000, integer=True, what="samples"),
+        default=100,
+        help="random closed configurations (default 100, at most 100000)",
+    )
     schemes.add_argument("--seed", type=number(0, 2**32 - 1, integer=True, what="seed"), default=0)
-    schemes.add_argument("--actuated", type=number(4, 10, integer=True, what="motors"), default=4, metavar="K",
-                         help="number of motors, 4 (Table 2's schemes) to 10 (default 4)")
+    schemes.add_argument(
+        "--actuated",
+        type=number(4, 10, integer=True, what="motors"),
+        default=4,
+        metavar="K",
+        help="number of motors, 4 (Table 2's schemes) to 10 (default 4)",
+    )
     schemes.set_defaults(run=_cmd_schemes)
 
     analyze_ = commands.add_parser("analyze", help="status of a scheme at a configuration")
     analyze_.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")
     analyze_.add_argument("--format", choices=["table", "json"], default="table")
     analyze_.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
-    analyze_.add_argument("--grasp", nargs="+", metavar="G",
-                          help="the grasp configuration defining the object (default: q itself)")
-    analyze_.add_argument("--angles", choices=["mdh", "nao"], default="mdh",
-                          help="MDH angles of Table 1 (default) or NAO's joint angles")
+    analyze_.add_argument(
+        "--grasp", nargs="+", metavar="G", help="the grasp configuration defining the object (default: q itself)"
+    )
+    analyze_.add_argument(
+        "--angles", choices=["mdh", "nao"], default="mdh", help="MDH angles of Table 1 (default) or NAO's joint angles"
+    )
     analyze_.set_defaults(run=_cmd_analyze)
 
     draw_command.register(commands)

@@ -1,5 +1,6 @@
 """``nao-coop solve --scheme S --actuated a b c d``: the passive joints by closure, every
 branch found (core: :mod:`..branches`)."""
+
 from __future__ import annotations
 
 import argparse
@@ -65,46 +66,83 @@ def run(args: argparse.Namespace) -> int:
     if args.grasp is not None:
         warn_ranges(config, grasp, "--grasp")
     chain = ClosedChain(with_grasp(model, grasp, None))
-    branches = solve_branches(chain, scheme, q_act[scheme.actuated], grasp, config.lower_mdh, config.upper_mdh,
-                              count=args.starts)
+    branches = solve_branches(
+        chain, scheme, q_act[scheme.actuated], grasp, config.lower_mdh, config.upper_mdh, count=args.starts
+    )
     if args.format == "json":
-        print(json.dumps({"scheme": scheme.mask, "paper_number": table.number(scheme), "grasp": grasp.tolist(),
-                          "branches": [{"q": b.q.tolist(), "residual": b.residual, "margin": b.margin,
-                                        "nearest_singularity": b.nearest, "in_range": b.in_range}
-                                       for b in branches]}, indent=1))
+        print(
+            json.dumps(
+                {
+                    "scheme": scheme.mask,
+                    "paper_number": table.number(scheme),
+                    "grasp": grasp.tolist(),
+                    "branches": [
+                        {
+                            "q": b.q.tolist(),
+                            "residual": b.residual,
+                            "margin": b.margin,
+                            "nearest_singularity": b.nearest,
+                            "in_range": b.in_range,
+                        }
+                        for b in branches
+                    ],
+                },
+                indent=1,
+            )
+        )
     else:
-        print(f"scheme no. {table.number(scheme)} ({scheme.mask}): joints {' '.join(map(str, scheme.joint_numbers))} "
-              f"given; {len(branches)} closure branch{'es' if len(branches) != 1 else ''} from {args.starts} starts "
-              f"(angles: {'NAO' if nao else 'MDH'}, rad; margin: 0 at a singularity; * actuated)")
+        print(
+            f"scheme no. {table.number(scheme)} ({scheme.mask}): joints {' '.join(map(str, scheme.joint_numbers))} "
+            f"given; {len(branches)} closure branch{'es' if len(branches) != 1 else ''} from {args.starts} starts "
+            f"(angles: {'NAO' if nao else 'MDH'}, rad; margin: 0 at a singularity; * actuated)"
+        )
         q_all = [config.to_nao(b.q) if nao else b.q for b in branches]
         width = max([14] + [len(b.nearest) for b in branches]) + 2
         print(f"{'branch':20s}" + "".join(f"{k:>{width}d}" for k in range(1, len(branches) + 1)))
         for j, name in enumerate(config.joint_names):
             mark = "*" if j in scheme.actuated else " "
             print(f"{j + 1:2d} {name:16s}{mark}" + "".join(f"{q[j]:{width}.6f}" for q in q_all))
-        for label, cells in (("residual [m, rad]", [f"{b.residual:.2e}" for b in branches]),
-                             ("margin", [f"{b.margin:.3g}" for b in branches]),
-                             ("nearest", [b.nearest for b in branches]),
-                             ("in NAO's ranges", ["yes" if b.in_range else "no" for b in branches])):
+        for label, cells in (
+            ("residual [m, rad]", [f"{b.residual:.2e}" for b in branches]),
+            ("margin", [f"{b.margin:.3g}" for b in branches]),
+            ("nearest", [b.nearest for b in branches]),
+            ("in NAO's ranges", ["yes" if b.in_range else "no" for b in branches]),
+        ):
             print(f"{label:20s}" + "".join(f"{c:>{width}s}" for c in cells))
     if not branches:
-        print("nao-coop: no closure branch found for these actuated joints (unreachable for this object?)",
-              file=sys.stderr)
+        print(
+            "nao-coop: no closure branch found for these actuated joints (unreachable for this object?)",
+            file=sys.stderr,
+        )
         return 1
     return 0
 
 
 def register(subparsers) -> None:
     """Add the ``solve`` command."""
-    solve = subparsers.add_parser("solve", help="the passive joints by closure, for given actuated joints: "
-                                                "every branch")
+    solve = subparsers.add_parser(
+        "solve", help="the passive joints by closure, for given actuated joints: every branch"
+    )
     solve.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")
-    solve.add_argument("--actuated", nargs="+", required=True, metavar="Q",
-                       help="the 4 actuated joints' angles, in increasing joint order")
-    solve.add_argument("--grasp", nargs="+", metavar="G",
-                       help="the grasp configuration defining the object (default: config/suite.yaml's grasp)")
-    solve.add_argument("--angles", choices=["mdh", "nao"], default="mdh",
-                       help="MDH angles of Table 1 (default) or NAO's joint angles, for input and table output")
+    solve.add_argument(
+        "--actuated",
+        nargs="+",
+        required=True,
+        metavar="Q",
+        help="the 4 actuated joints' angles, in increasing joint order",
+    )
+    solve.add_argument(
+        "--grasp",
+        nargs="+",
+        metavar="G",
+        help="the grasp configuration defining the object (default: config/suite.yaml's grasp)",
+    )
+    solve.add_argument(
+        "--angles",
+        choices=["mdh", "nao"],
+        default="mdh",
+        help="MDH angles of Table 1 (default) or NAO's joint angles, for input and table output",
+    )
     solve.add_argument("--starts", type=int, default=32, help="deterministic starts (default 32, at least 32)")
     solve.add_argument("--format", choices=["table", "json"], default="table")
     solve.set_defaults(run=run)

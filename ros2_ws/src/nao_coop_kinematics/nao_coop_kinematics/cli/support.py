@@ -6,6 +6,7 @@ missing dependency, an internal error); 2 bad input (one line on stderr naming t
 argument or file and what was wrong); 141 a closed pipe (``nao-coop ... | head``), quiet.
 ``--debug`` shows the traceback instead.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -14,7 +15,7 @@ import os
 import pathlib
 import re
 import sys
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -49,8 +50,9 @@ class ArgumentParser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def number(low: float = -math.inf, high: float = math.inf, integer: bool = False, what: str = "a number"
-           ) -> Callable[[str], float]:
+def number(
+    low: float = -math.inf, high: float = math.inf, integer: bool = False, what: str = "a number"
+) -> Callable[[str], float]:
     """An argparse ``type``: a finite number within [low, high] (the documented cap).
 
     Args:
@@ -61,12 +63,12 @@ def number(low: float = -math.inf, high: float = math.inf, integer: bool = False
     Returns:
         The converter, raising argparse.ArgumentTypeError with the reason.
     """
+
     def convert(text: str) -> float:
         try:
             value = int(text) if integer else float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not {'a whole number' if integer else 'a number'}") \
-                from None
+            raise argparse.ArgumentTypeError(f"{text!r} is not {'a whole number' if integer else 'a number'}") from None
         if not math.isfinite(value):
             raise argparse.ArgumentTypeError(f"{text!r} is not finite")
         if not low <= value <= high:
@@ -86,6 +88,7 @@ def text_file(what: str) -> Callable[[str], str]:
     Returns:
         The converter, returning the path unchanged or raising argparse.ArgumentTypeError.
     """
+
     def convert(text: str) -> str:
         path = pathlib.Path(text)
         if not path.exists():
@@ -119,8 +122,7 @@ def load(args) -> tuple[RobotConfig, object, SchemeTable]:
     return config, build_model(config), SchemeTable(load_table2())
 
 
-def parse_angles(values: Sequence[str] | None, what: str, config: RobotConfig, convention: str
-                 ) -> np.ndarray | None:
+def parse_angles(values: Sequence[str] | None, what: str, config: RobotConfig, convention: str) -> np.ndarray | None:
     """Ten joint values from the command line, in MDH angles (``convention`` "mdh" or "nao")."""
     if values is None:
         return None
@@ -142,9 +144,12 @@ def range_warnings(config: RobotConfig, q: np.ndarray, what: str) -> list[str]:
     q_nao = config.to_nao(q)
     low, high = config.to_nao(config.lower_mdh), config.to_nao(config.upper_mdh)
     low, high = np.minimum(low, high), np.maximum(low, high)
-    return [f"warning: {what}: {config.joint_names[j]} = {q_nao[j]:.3f} rad is outside NAO's range "
-            f"[{low[j]:.3f}, {high[j]:.3f}]" for j in range(N_JOINTS)
-            if not low[j] - 1e-9 <= q_nao[j] <= high[j] + 1e-9]
+    return [
+        f"warning: {what}: {config.joint_names[j]} = {q_nao[j]:.3f} rad is outside NAO's range "
+        f"[{low[j]:.3f}, {high[j]:.3f}]"
+        for j in range(N_JOINTS)
+        if not low[j] - 1e-9 <= q_nao[j] <= high[j] + 1e-9
+    ]
 
 
 def warn_ranges(config: RobotConfig, q: np.ndarray | None, what: str) -> None:
@@ -174,8 +179,9 @@ def closed_chain(model, q: np.ndarray, grasp: np.ndarray | None) -> ClosedChain:
 def add_common_options(parser: argparse.ArgumentParser) -> None:
     """The options every ``nao-coop`` command takes."""
     parser.add_argument("--config", type=text_file("robot YAML"), help="robot YAML (default: config/nao_t14.yaml)")
-    parser.add_argument("--inertia-source", choices=["nao_urdf", "paper_literal"],
-                        help="override the config's inertia_source")
+    parser.add_argument(
+        "--inertia-source", choices=["nao_urdf", "paper_literal"], help="override the config's inertia_source"
+    )
     parser.add_argument("--debug", action="store_true", help="show the traceback of a failure")
 
 

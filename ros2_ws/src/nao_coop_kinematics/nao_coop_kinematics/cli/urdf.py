@@ -4,6 +4,7 @@ The arms from ``config/nao_t14.yaml`` (or ``--config``) and the object of the pa
 (the run's grasp, box sides and mass; default ``config/suite.yaml``). Written to ``--out``
 or printed.
 """
+
 from __future__ import annotations
 
 import argparse

@@ -7,6 +7,7 @@ infinite steady-clock deadline into a time in the past and busy-loops, starving 
 callback. :func:`spin_executor` always spins it with a finite timeout (an event still wakes
 it at once; the timeout only bounds an idle wait).
 """
+
 from __future__ import annotations
 
 import rclpy

@@ -1,4 +1,5 @@
 """What a node dropped and published, on /diagnostics and at shutdown."""
+
 from __future__ import annotations
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -51,9 +52,11 @@ class Health:
         dropped = sum(n for kind, n in self.log.counts.items() if "/" in kind)
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if dropped else DiagnosticStatus.OK,
-            name=self.node.get_fully_qualified_name(), hardware_id="nao_t14",
+            name=self.node.get_fully_qualified_name(),
+            hardware_id="nao_t14",
             message=f"{dropped} inputs dropped" if dropped else "ok",
-            values=[KeyValue(key=k, value=str(v)) for k, v in self.values().items()])
+            values=[KeyValue(key=k, value=str(v)) for k, v in self.values().items()],
+        )
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.node.get_clock().now().to_msg()
         self.diagnostics_pub.publish(array)

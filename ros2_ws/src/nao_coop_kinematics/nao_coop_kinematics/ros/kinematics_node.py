@@ -17,6 +17,7 @@
   a new scheme is adopted that far, the reference is re-planned from the measured state back
   to where it was going (held at the measured pose when that cannot be planned).
 """
+
 from __future__ import annotations
 
 import time
@@ -52,34 +53,59 @@ from .stamps import stamp_seconds
 from .throttled_log import ThrottledLog
 
 
-
 class Kinematics(Node):
     def __init__(self):
         super().__init__("kinematics")
         p = self.params = Parameters(self)
-        self.rate = p.declare("rate", 100.0, "control rate: one reference sample per step [Hz]", 1.0, 5000.0,
-                              read_only=True)
-        self.lookahead = p.declare("lookahead", 10, "reference samples published ahead of the measured time", 1, 1000,
-                                   read_only=True)
-        p.declare("singularity_margin", 1e-2,
-                  "smallest singular value of J_s,dep (unit-free) below which a pose is near-singular", 0.0, 1.0)
-        self.demo_offsets = p.declare("demo_offsets", [0.2, 0.1, 0.1, 0.1],
-                                      "demo: moves of the initial scheme's actuated joints, NAO angles [rad]",
-                                      -1.0, 1.0, length=4, read_only=True)
-        self.demo_duration = p.declare("demo_duration", 1.5, "demo: duration of each move [s]", 0.05, 60.0,
-                                       read_only=True)
-        self.demo_moves = p.declare("demo_moves", 4, "demo: number of moves (out and back alternately); 0: none",
-                                    0, 1000, read_only=True)
+        self.rate = p.declare(
+            "rate", 100.0, "control rate: one reference sample per step [Hz]", 1.0, 5000.0, read_only=True
+        )
+        self.lookahead = p.declare(
+            "lookahead", 10, "reference samples published ahead of the measured time", 1, 1000, read_only=True
+        )
+        p.declare(
+            "singularity_margin",
+            1e-2,
+            "smallest singular value of J_s,dep (unit-free) below which a pose is near-singular",
+            0.0,
+            1.0,
+        )
+        self.demo_offsets = p.declare(
+            "demo_offsets",
+            [0.2, 0.1, 0.1, 0.1],
+            "demo: moves of the initial scheme's actuated joints, NAO angles [rad]",
+            -1.0,
+            1.0,
+            length=4,
+            read_only=True,
+        )
+        self.demo_duration = p.declare(
+            "demo_duration", 1.5, "demo: duration of each move [s]", 0.05, 60.0, read_only=True
+        )
+        self.demo_moves = p.declare(
+            "demo_moves", 4, "demo: number of moves (out and back alternately); 0: none", 0, 1000, read_only=True
+        )
         # a goal is planned whole on arrival: its length bounds the planning time and memory
         p.declare("max_goal_duration", 30.0, "longest joint_trajectory goal accepted [s]", 0.01, 3600.0)
-        p.declare("auto_scheme", False, "a goal the active scheme cannot follow (a singularity on the way) is "
-                  "planned under another admissible cooperative scheme, switched to before the goal starts")
-        p.declare("auto_search_time", 0.08, "automatic mode: longest search for that scheme [s] (it plans in the "
-                  "callback: the lookahead must cover it)", 0.0, 10.0)
+        p.declare(
+            "auto_scheme",
+            False,
+            "a goal the active scheme cannot follow (a singularity on the way) is "
+            "planned under another admissible cooperative scheme, switched to before the goal starts",
+        )
+        p.declare(
+            "auto_search_time",
+            0.08,
+            "automatic mode: longest search for that scheme [s] (it plans in the "
+            "callback: the lookahead must cover it)",
+            0.0,
+            10.0,
+        )
         p.declare("recover_threshold", 0.1, "tracking is lost beyond this actuated-joint error [rad]", 1e-3, 10.0)
-        self.monitor = TrackingMonitor(p.get("recover_threshold"),
-                                       p.declare("recover_cycles", 20, "cycles of lost tracking before a re-plan",
-                                                 1, 100000, read_only=True))
+        self.monitor = TrackingMonitor(
+            p.get("recover_threshold"),
+            p.declare("recover_cycles", 20, "cycles of lost tracking before a re-plan", 1, 100000, read_only=True),
+        )
         p.declare("recover_speed", 0.5, "largest joint speed of a re-planned move [rad/s]", 0.01, 10.0)
         declare_executor(p)
         grasp, _, _ = declare_grasp(p)
@@ -111,8 +137,17 @@ class Kinematics(Node):
 
     # ---------------------------------------------------------------- planning
     def plan(self, q_start, q_act_goal, duration, scheme=None):
-        return plan_path(self.chain, scheme or self.follower.scheme, q_start, q_act_goal, duration, self.dt,
-                         self.config.lower_mdh, self.config.upper_mdh, self.params.get("singularity_margin"))
+        return plan_path(
+            self.chain,
+            scheme or self.follower.scheme,
+            q_start,
+            q_act_goal,
+            duration,
+            self.dt,
+            self.config.lower_mdh,
+            self.config.upper_mdh,
+            self.params.get("singularity_margin"),
+        )
 
     def plan_demo(self, start: float) -> None:
         act = self.follower.scheme.actuated
@@ -145,8 +180,14 @@ class Kinematics(Node):
             return
         point = msg.points[-1]
         try:
-            goal = parse_goal(msg.joint_names, point.positions, stamp_seconds(point.time_from_start),
-                              self.config.joint_names, self.follower.scheme, self.params.get("max_goal_duration"))
+            goal = parse_goal(
+                msg.joint_names,
+                point.positions,
+                stamp_seconds(point.time_from_start),
+                self.config.joint_names,
+                self.follower.scheme,
+                self.params.get("max_goal_duration"),
+            )
         except GoalError as error:
             self.log.warn("kinematics/joint_trajectory/invalid", f"joint_trajectory refused: {error}")
             return
@@ -156,9 +197,17 @@ class Kinematics(Node):
         except PlanningError as error:
             if self.params.get("auto_scheme"):
                 candidates = crossing_candidates(self.cooperative, self.follower.scheme, goal.given)
-                self.search(CrossingSearch(candidates, q_goal, goal.duration, str(error),
-                                           self.timeline.end_configuration(), len(self.timeline.segments),
-                                           time.monotonic() + self.params.get("auto_search_time")))
+                self.search(
+                    CrossingSearch(
+                        candidates,
+                        q_goal,
+                        goal.duration,
+                        str(error),
+                        self.timeline.end_configuration(),
+                        len(self.timeline.segments),
+                        time.monotonic() + self.params.get("auto_search_time"),
+                    )
+                )
             else:
                 self.log.warn("kinematics/joint_trajectory/unplannable", f"joint_trajectory refused: {error}")
             return
@@ -170,8 +219,9 @@ class Kinematics(Node):
     def search(self, search: CrossingSearch) -> None:
         """Automatic mode: the next scheme that plans the goal is requested from the scheme
         manager (STRICT: it checks the pose and the torques); the goal starts once applied."""
-        found = search.next_plan(lambda s: self.plan(search.q_from, search.goal[s.actuated], search.duration, s),
-                                 time.monotonic)
+        found = search.next_plan(
+            lambda s: self.plan(search.q_from, search.goal[s.actuated], search.duration, s), time.monotonic
+        )
         if found is not None and not self.set_scheme.service_is_ready():
             search.refusals.append("no scheme manager")
             found = None
@@ -181,8 +231,10 @@ class Kinematics(Node):
         scheme, path = found
         request = SetScheme.Request(scheme=scheme.mask, strictness=SetScheme.Request.STRICT, activate_asap=True)
         self.set_scheme.call_async(request).add_done_callback(lambda f: self.crossed(f, scheme, path, search))
-        self.get_logger().info(f"joint_trajectory: not followable under {self.follower.scheme} ({search.reason}); "
-                               f"planned under {scheme}, switching")
+        self.get_logger().info(
+            f"joint_trajectory: not followable under {self.follower.scheme} ({search.reason}); "
+            f"planned under {scheme}, switching"
+        )
 
     def crossed(self, future, scheme, path, search: CrossingSearch) -> None:
         response = future.result()
@@ -190,16 +242,21 @@ class Kinematics(Node):
             search.refuse(scheme, response.message)
             self.search(search)
             return
-        if len(self.timeline.segments) != search.version or \
-                not np.array_equal(self.timeline.end_configuration(), search.q_from):
-            self.log.warn("kinematics/joint_trajectory/superseded",
-                          "joint_trajectory dropped: another goal came first while the scheme was switched")
+        if len(self.timeline.segments) != search.version or not np.array_equal(
+            self.timeline.end_configuration(), search.q_from
+        ):
+            self.log.warn(
+                "kinematics/joint_trajectory/superseded",
+                "joint_trajectory dropped: another goal came first while the scheme was switched",
+            )
             return
         start = self.start_time()
         self.timeline.append(start, path)
         self.publish_plan()
-        self.get_logger().info(f"joint_trajectory accepted under {scheme}: {path.duration:.2f} s from "
-                               f"t = {start:.2f} s ({response.message})")
+        self.get_logger().info(
+            f"joint_trajectory accepted under {scheme}: {path.duration:.2f} s from "
+            f"t = {start:.2f} s ({response.message})"
+        )
 
     def publish_plan(self) -> None:
         self.plan_pub.publish(plan_msg(self.config, *self.timeline.remaining(self.now_time(), 0.02)))
@@ -228,17 +285,27 @@ class Kinematics(Node):
 
     def recover(self, why: str) -> None:
         """Re-plan from the measured state back to where the reference was going."""
-        path = recovery_path(self.chain, self.follower.scheme, self.q_measured, self.timeline.end_configuration(),
-                             self.dt, self.config.lower_mdh, self.config.upper_mdh,
-                             self.params.get("singularity_margin"), self.params.get("recover_speed"))
+        path = recovery_path(
+            self.chain,
+            self.follower.scheme,
+            self.q_measured,
+            self.timeline.end_configuration(),
+            self.dt,
+            self.config.lower_mdh,
+            self.config.upper_mdh,
+            self.params.get("singularity_margin"),
+            self.params.get("recover_speed"),
+        )
         if path is None:
             self.hold(self.q_measured, f"{why}; no way back can be planned under {self.follower.scheme}")
             return
         start = self.restart_reference(Timeline(self.q_measured))
         self.timeline.append(start, path)
         self.publish_plan()
-        self.log.info("recovery/replanned", f"{why}: re-planned from the measured state, back in "
-                      f"{path.duration:.2f} s from t = {start:.2f} s")
+        self.log.info(
+            "recovery/replanned",
+            f"{why}: re-planned from the measured state, back in {path.duration:.2f} s from t = {start:.2f} s",
+        )
 
     def now_time(self) -> float:
         if self.t0 is None:
@@ -285,23 +352,33 @@ class Kinematics(Node):
             stamp = self.t0 + self.next_k * self.dt
             q, qd, qdd = self.timeline.sample(stamp)
             sigma = dependent_sigma(self.chain.constraint_jacobian(q), scheme.dependent)
-            self.reference_pub.publish(reference_msg(self.config, stamp, q, qd, qdd, actuated, self.follower.sequence,
-                                                     self.chain.residual(q), sigma))
+            self.reference_pub.publish(
+                reference_msg(
+                    self.config, stamp, q, qd, qdd, actuated, self.follower.sequence, self.chain.residual(q), sigma
+                )
+            )
             self.next_k += 1
         self.timeline.prune(t)
 
     def solve_passive(self, msg: JointState, q: np.ndarray, qd: np.ndarray) -> None:
         scheme = self.follower.scheme
         solved = self.chain.solve_positions(scheme, q[scheme.actuated], self.q_solved)
-        status = KinematicsStatus(stamp=msg.header.stamp, scheme_sequence=self.follower.sequence,
-                                  closure_residual=solved.residual, min_singular_value=solved.min_sigma,
-                                  nearest_singularity="none")
+        status = KinematicsStatus(
+            stamp=msg.header.stamp,
+            scheme_sequence=self.follower.sequence,
+            closure_residual=solved.residual,
+            min_singular_value=solved.min_sigma,
+            nearest_singularity="none",
+        )
         margin = self.params.get("singularity_margin")
         if not solved.ok or solved.min_sigma < margin:
             kind = analyze(self.chain, solved.q if solved.status != ClosureStatus.UNREACHABLE else q, scheme).kind
             status.nearest_singularity = kind if kind != "regular" else "actuation"
-            status.message = (f"closure {solved.status}" if not solved.ok else
-                              f"near a singularity (sigma {solved.min_sigma:.2e} < {margin:.2e})")
+            status.message = (
+                f"closure {solved.status}"
+                if not solved.ok
+                else f"near a singularity (sigma {solved.min_sigma:.2e} < {margin:.2e})"
+            )
             self.log.warn("singular", f"passive joints not valid: {status.message}")
             self.status_pub.publish(status)
             return  # never published as valid

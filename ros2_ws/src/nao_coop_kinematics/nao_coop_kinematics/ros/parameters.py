@@ -1,8 +1,10 @@
 """Node parameters with descriptors and ranges, every change validated, and the
 parameters several nodes share (the grasp, the stamp gate, the initial scheme)."""
+
 from __future__ import annotations
 
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 import rclpy
@@ -26,9 +28,17 @@ class Parameters:
         self.checks: dict[str, Callable[[Any], str | None]] = {}
         node.add_on_set_parameters_callback(self._on_set)
 
-    def declare(self, name: str, default: Any, description: str, low: float | None = None,
-                high: float | None = None, length: int | None = None, choices: Sequence[str] | None = None,
-                read_only: bool = False) -> Any:
+    def declare(
+        self,
+        name: str,
+        default: Any,
+        description: str,
+        low: float | None = None,
+        high: float | None = None,
+        length: int | None = None,
+        choices: Sequence[str] | None = None,
+        read_only: bool = False,
+    ) -> Any:
         """Declare a parameter and return its value; ValueError (exit 2) for a bad one.
 
         Args:
@@ -44,13 +54,13 @@ class Parameters:
             The value (a list for array parameters).
         """
         descriptor = ParameterDescriptor(description=description, read_only=read_only)
-        if low is not None and high is not None and isinstance(default, (int, float)) \
-                and not isinstance(default, bool):
+        if low is not None and high is not None and isinstance(default, (int, float)) and not isinstance(default, bool):
             if isinstance(default, int):
                 descriptor.integer_range = [IntegerRange(from_value=int(low), to_value=int(high), step=0)]
             else:
-                descriptor.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high),
-                                                                      step=0.0)]
+                descriptor.floating_point_range = [
+                    FloatingPointRange(from_value=float(low), to_value=float(high), step=0.0)
+                ]
         if choices is not None:
             descriptor.additional_constraints = f"one of: {', '.join(choices)}"
 
@@ -99,12 +109,19 @@ class Parameters:
 
 def declare_grasp(parameters: Parameters) -> tuple[list[float], float, list[float]]:
     """The shared grasp parameters (config/suite.yaml, section /**): (grasp_nao, object_mass, object_sides)."""
-    grasp = parameters.declare("grasp_nao", [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0],
-                               "grasp configuration, NAO's joint angles [rad]: defines the object frame 11",
-                               -3.2, 3.2, length=10, read_only=True)
+    grasp = parameters.declare(
+        "grasp_nao",
+        [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0],
+        "grasp configuration, NAO's joint angles [rad]: defines the object frame 11",
+        -3.2,
+        3.2,
+        length=10,
+        read_only=True,
+    )
     mass = parameters.declare("object_mass", 0.2, "mass of the grasped box [kg]", 0.0, 5.0, read_only=True)
-    sides = parameters.declare("object_sides", [0.1, 0.05, 0.05], "sides of the grasped box [m]", 0.0, 1.0,
-                               length=3, read_only=True)
+    sides = parameters.declare(
+        "object_sides", [0.1, 0.05, 0.05], "sides of the grasped box [m]", 0.0, 1.0, length=3, read_only=True
+    )
     return grasp, mass, sides
 
 
@@ -112,28 +129,44 @@ def declare_executor(parameters: Parameters, default: str = "events") -> str:
     """The executor the node runs on (ros/executors.py): ``events`` or ``single_threaded``."""
     from .executors import EXECUTORS
 
-    return parameters.declare("executor", default, "the rclpy executor: events (less CPU per message) or "
-                              "single_threaded (the classic one, to compare)", choices=EXECUTORS, read_only=True)
+    return parameters.declare(
+        "executor",
+        default,
+        "the rclpy executor: events (less CPU per message) or single_threaded (the classic one, to compare)",
+        choices=EXECUTORS,
+        read_only=True,
+    )
 
 
 def declare_model_armature(parameters: Parameters) -> bool:
     """Whether the controller's model includes the motors' rotor inertia (the plant always has it)."""
-    return parameters.declare("model_armature", True, "the controller's model includes the motors' rotor inertia "
-                              "(armature, config/nao_t14.yaml); false: armature unmodelled", read_only=True)
+    return parameters.declare(
+        "model_armature",
+        True,
+        "the controller's model includes the motors' rotor inertia "
+        "(armature, config/nao_t14.yaml); false: armature unmodelled",
+        read_only=True,
+    )
 
 
 def declare_stamp_gate(parameters: Parameters) -> StampGate:
     """The joint_states stamp gate, from ``max_input_age``."""
-    age = parameters.declare("max_input_age", 0.25, "joint_states further than this from the node's clock "
-                             "(either way) are dropped as stale [s]", 1e-3, 3600.0, read_only=True)
+    age = parameters.declare(
+        "max_input_age",
+        0.25,
+        "joint_states further than this from the node's clock (either way) are dropped as stale [s]",
+        1e-3,
+        3600.0,
+        read_only=True,
+    )
     return StampGate(age)
 
 
-def declare_scheme_follower(parameters: Parameters, table: SchemeTable, joint_names: Sequence[str]
-                            ) -> SchemeFollower:
+def declare_scheme_follower(parameters: Parameters, table: SchemeTable, joint_names: Sequence[str]) -> SchemeFollower:
     """The scheme follower, starting from ``initial_scheme`` (a mask or a Table 2 number)."""
-    text = parameters.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)",
-                              read_only=True)
+    text = parameters.declare(
+        "initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)", read_only=True
+    )
     try:
         return SchemeFollower(table, table.parse(text, joint_names))
     except SchemeError as error:

@@ -1,10 +1,11 @@
 """Running one node: init, spin until SIGINT or SIGTERM, shut down cleanly."""
+
 from __future__ import annotations
 
 import gc
 import signal
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import rclpy
 from rclpy.impl.implementation_singleton import rclpy_implementation

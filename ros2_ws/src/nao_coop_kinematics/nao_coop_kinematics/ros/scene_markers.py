@@ -1,6 +1,7 @@
 """The scene (:mod:`nao_coop_kinematics.scene`) on ROS: markers to a MarkerArray, and the
 suite's messages to the scene's inputs. Shared by the scene node and ``nao-coop bag scene``
 (which replays a bag through :class:`SceneTracker`)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -14,9 +15,14 @@ from ..robot_config import RobotConfig
 from ..scene import FRAME_ID, Marker, Scene, SceneInputs
 from ..schemes import SchemeError, parse_mask
 
-KINDS = {"CUBE": MarkerMsg.CUBE, "CYLINDER": MarkerMsg.CYLINDER, "SPHERE": MarkerMsg.SPHERE,
-         "LINE_STRIP": MarkerMsg.LINE_STRIP, "LINE_LIST": MarkerMsg.LINE_LIST,
-         "TEXT_VIEW_FACING": MarkerMsg.TEXT_VIEW_FACING}
+KINDS = {
+    "CUBE": MarkerMsg.CUBE,
+    "CYLINDER": MarkerMsg.CYLINDER,
+    "SPHERE": MarkerMsg.SPHERE,
+    "LINE_STRIP": MarkerMsg.LINE_STRIP,
+    "LINE_LIST": MarkerMsg.LINE_LIST,
+    "TEXT_VIEW_FACING": MarkerMsg.TEXT_VIEW_FACING,
+}
 # the suite's topics the scene follows (relative names)
 INPUT_TOPICS = ("joint_states", "actuation_scheme", "controller/status", "kinematics/status")
 SCENE_TOPIC = "nao_coop/scene"
@@ -35,8 +41,9 @@ def marker_message(marker: Marker, stamp) -> MarkerMsg:
     msg.header.stamp = stamp
     msg.ns, msg.id, msg.type, msg.action = marker.namespace, int(marker.id), KINDS[marker.kind], MarkerMsg.ADD
     msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in marker.position)
-    (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
-     msg.pose.orientation.w) = (float(v) for v in marker.orientation)
+    (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z, msg.pose.orientation.w) = (
+        float(v) for v in marker.orientation
+    )
     msg.scale.x, msg.scale.y, msg.scale.z = (float(v) for v in marker.scale)
     msg.color = _colour(marker.colour)
     msg.points = [Point(x=float(p[0]), y=float(p[1]), z=float(p[2])) for p in marker.points]
@@ -62,9 +69,12 @@ class SceneTracker:
         self.changed = False
 
     def update(self, topic: str, msg) -> str | None:
-        handler = {"joint_states": self.on_joint_states, "actuation_scheme": self.on_scheme,
-                   "controller/status": self.on_controller_status,
-                   "kinematics/status": self.on_kinematics_status}.get(topic)
+        handler = {
+            "joint_states": self.on_joint_states,
+            "actuation_scheme": self.on_scheme,
+            "controller/status": self.on_controller_status,
+            "kinematics/status": self.on_kinematics_status,
+        }.get(topic)
         if handler is None:
             return f"{topic}: not an input of the scene"
         problem = handler(msg)

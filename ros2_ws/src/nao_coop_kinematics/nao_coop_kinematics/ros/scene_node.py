@@ -8,6 +8,7 @@ show. Off the control path: nothing waits for it. Also publishes ``robot_descrip
 (std_msgs/String, the URDF with the run's object, transient local) unless
 ``publish_robot_description`` is false (where robot_state_publisher publishes it).
 """
+
 from __future__ import annotations
 
 from rclpy.clock import Clock, ClockType
@@ -36,12 +37,20 @@ class SceneNode(Node):
         super().__init__("scene")
         p = self.params = Parameters(self)
         rate = p.declare("rate", 30.0, "marker publishing rate, steady time [Hz]", 0.1, 200.0, read_only=True)
-        describe = p.declare("publish_robot_description", True,
-                             "publish the URDF on robot_description (false where robot_state_publisher does)",
-                             read_only=True)
-        margin = p.declare("singularity_margin", 1e-2,
-                           "sigma_min of J_s,dep below which the margin is shown as singular", 0.0, 1.0,
-                           read_only=True)
+        describe = p.declare(
+            "publish_robot_description",
+            True,
+            "publish the URDF on robot_description (false where robot_state_publisher does)",
+            read_only=True,
+        )
+        margin = p.declare(
+            "singularity_margin",
+            1e-2,
+            "sigma_min of J_s,dep below which the margin is shown as singular",
+            0.0,
+            1.0,
+            read_only=True,
+        )
         grasp, mass, sides = declare_grasp(p)
         config = load_robot_config()
         model = build_model(config)
@@ -56,10 +65,12 @@ class SceneNode(Node):
         if describe:
             self.description_pub = self.health.publisher(String, DESCRIPTION_TOPIC, LATCHED)
             self.description_pub.publish(String(data=robot_urdf(config, box)))
-        for topic, msg_type, qos in (("joint_states", JointState, STREAM),
-                                     ("actuation_scheme", ActuationScheme, LATCHED_IN),
-                                     ("controller/status", ControllerStatus, STREAM),
-                                     ("kinematics/status", KinematicsStatus, STREAM)):
+        for topic, msg_type, qos in (
+            ("joint_states", JointState, STREAM),
+            ("actuation_scheme", ActuationScheme, LATCHED_IN),
+            ("controller/status", ControllerStatus, STREAM),
+            ("kinematics/status", KinematicsStatus, STREAM),
+        ):
             self.create_subscription(msg_type, topic, lambda msg, t=topic: self.on_input(t, msg), qos)
         self.create_timer(1.0 / rate, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
 

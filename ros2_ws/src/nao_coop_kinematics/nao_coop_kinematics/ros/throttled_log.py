@@ -1,4 +1,5 @@
 """One warning per kind of problem per period, counted: what /diagnostics reports."""
+
 from __future__ import annotations
 
 import time
