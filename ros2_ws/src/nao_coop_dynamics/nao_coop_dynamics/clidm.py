@@ -18,6 +18,7 @@ tau_act = Gamma_act + W^T (Gamma_dep + f(qd_dep)).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 import pinocchio as pin
@@ -27,6 +28,14 @@ from nao_coop_kinematics.linalg import solve
 from nao_coop_kinematics.schemes import Scheme
 
 NEAR_SINGULAR_SIGMA = 1e-3
+
+
+class DynamicsStatus(StrEnum):
+    """The outcome of an inverse-dynamics evaluation."""
+
+    OK = "ok"
+    NEAR_SINGULAR = "near_singular"  # computed, but the torques grow without bound towards a singularity
+    SINGULAR = "singular"  # W does not exist: no finite torque
 
 
 @dataclass(frozen=True)
@@ -109,10 +118,12 @@ class ClosedLoopDynamics:
         sigma = dependent_sigma(constraint, dep)
         gamma = self.tree_torques(q, qd, qdd)
         if sigma < SINGULAR_SIGMA:
-            return ClidmResult(tau=np.full(10, np.nan), status="singular", min_sigma=sigma, gamma_tree=gamma)
+            return ClidmResult(
+                tau=np.full(10, np.nan), status=DynamicsStatus.SINGULAR, min_sigma=sigma, gamma_tree=gamma
+            )
         w = -solve(constraint[:, dep], constraint[:, act])
         tau = closed_loop_torques(gamma, w, scheme, qd, self.friction)
-        status = "near_singular" if sigma < self.near_singular_sigma else "ok"
+        status = DynamicsStatus.NEAR_SINGULAR if sigma < self.near_singular_sigma else DynamicsStatus.OK
         return ClidmResult(tau=tau, status=status, min_sigma=sigma, gamma_tree=gamma)
 
     def inverse_from_actuated(

@@ -16,7 +16,7 @@ import numpy as np
 from nao_coop_kinematics.closure import ClosureError
 from nao_coop_kinematics.schemes import Scheme
 
-from .clidm import ClosedLoopDynamics
+from .clidm import ClosedLoopDynamics, DynamicsStatus
 
 
 @dataclass(frozen=True)
@@ -24,7 +24,7 @@ class ControlOutput:
     tau: np.ndarray  # (10,) MDH sign convention, zero on passive joints
     saturated: np.ndarray  # (10,) bool
     tracking_error: float  # |q_ref - q| over the actuated joints, rad
-    status: str  # "ok", "near_singular", "singular"
+    status: DynamicsStatus
 
 
 def computed_torque(
@@ -48,10 +48,14 @@ def computed_torque(
         qd_closed = dynamics.chain.velocities(q, scheme, qd[act])
         qdd = dynamics.chain.accelerations(q, qd_closed, scheme, qdd_cmd)
     except ClosureError:
-        return ControlOutput(tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking, status="singular")
+        return ControlOutput(
+            tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking, status=DynamicsStatus.SINGULAR
+        )
     result = dynamics.inverse(q, qd_closed, qdd, scheme)
     if result.status == "singular":
-        return ControlOutput(tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking, status="singular")
+        return ControlOutput(
+            tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking, status=DynamicsStatus.SINGULAR
+        )
     tau = np.clip(result.tau, -peak, peak)
     return ControlOutput(tau=tau, saturated=np.abs(result.tau) > peak, tracking_error=tracking, status=result.status)
 

@@ -27,17 +27,17 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from nao_coop_kinematics.closure import SINGULAR_SIGMA, ClosureError, ClosureResult
+from nao_coop_kinematics.closure import SINGULAR_SIGMA, ClosureError, ClosureResult, ClosureStatus
 from nao_coop_kinematics.model import GRASP_FRAME
 from nao_coop_kinematics.schemes import Scheme
 from nao_coop_kinematics.screws import LENGTH_SCALE
 
 from . import native
-from .clidm import NEAR_SINGULAR_SIGMA, ClidmResult, PassiveFriction
+from .clidm import NEAR_SINGULAR_SIGMA, ClidmResult, DynamicsStatus, PassiveFriction
+from .path_status import PATH_STATUS
 
-CLOSURE_STATUS = ("ok", "singular", "unreachable")
-DYNAMICS_STATUS = ("ok", "near_singular", "singular")
-PATH_STATUS = ("ok", "closure_failure", "branch_jump")
+CLOSURE_STATUS = tuple(ClosureStatus)  # the C++ codes index these
+DYNAMICS_STATUS = tuple(DynamicsStatus)
 
 
 @dataclass(frozen=True)

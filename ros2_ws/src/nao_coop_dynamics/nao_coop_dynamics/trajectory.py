@@ -32,6 +32,7 @@ from nao_coop_kinematics.schemes import Scheme
 from .clidm import PassiveFriction, closed_loop_torques
 from .kernel import Kernel
 from .objects import random_object
+from .path_status import PathStatus
 from .power import check_limits, power_loss
 
 
@@ -76,7 +77,7 @@ def random_case(
 @dataclass
 class PathResult:
     scheme: Scheme
-    status: str  # "ok", "closure_failure", "branch_jump"
+    status: PathStatus
     flags: set[str] = field(default_factory=set)
     t: np.ndarray | None = None
     q: np.ndarray | None = None
@@ -213,7 +214,7 @@ class PathEvaluator:
         q_act, qd_act, qdd_act = (case.q_start[act] + r[:, None] * delta, rd[:, None] * delta, rdd[:, None] * delta)
         q_all, qd_all, qdd_all = (np.zeros((samples, 10)) for _ in range(3))
         tau = np.zeros((samples, 10))
-        result = PathResult(scheme=scheme, status="ok")
+        result = PathResult(scheme=scheme, status=PathStatus.OK)
         min_sigma = np.inf
         q, qd, qdd = case.q_start.copy(), np.zeros(10), np.zeros(10)
         dt = t[1] - t[0]
@@ -221,11 +222,11 @@ class PathEvaluator:
             warm = q + qd * dt + 0.5 * qdd * dt * dt if k else q
             solved = chain.solve_positions(scheme, q_act[k], warm)
             if solved.status == "unreachable":
-                result.status, result.reason = "closure_failure", f"no closure at t = {t[k]:.3f} s"
+                result.status, result.reason = PathStatus.CLOSURE_FAILURE, f"no closure at t = {t[k]:.3f} s"
                 return result
             if k and np.abs(solved.q - q).max() > self.branch_jump:
                 result.status, result.reason = (
-                    "branch_jump",
+                    PathStatus.BRANCH_JUMP,
                     f"jump of {np.abs(solved.q - q).max():.2f} rad at t = {t[k]:.3f} s",
                 )
                 return result
@@ -252,7 +253,7 @@ class PathEvaluator:
             tau[k] = closed_loop_torques(gamma, w, scheme, qd, self.friction)
             q_all[k], qd_all[k], qdd_all[k] = q, qd, qdd
         if np.abs(q - case.q_end).max() > 1e-6:
-            result.status, result.reason = "branch_jump", "the path ends on another closure branch than q_end"
+            result.status, result.reason = PathStatus.BRANCH_JUMP, "the path ends on another closure branch than q_end"
             return result
         if min_sigma < self.near_singular_sigma:
             result.flags.add("near_singular")
