@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pinocchio as pin
 from sensor_msgs.msg import JointState
@@ -18,7 +20,7 @@ GRASP_NAO = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]
 
 
 def test_scene_node_publishes_description_and_markers(suite, config):
-    suite.start("nao_coop_kinematics", "scene")
+    suite.start("nao_coop_kinematics", "scene", "publish_robot_description:=true")
     suite.wait_for_nodes("scene", timeout=60)
     # a late joiner (after the node published it) still gets the description: transient local
     descriptions: list = []
@@ -73,7 +75,7 @@ def test_a_recorded_bag_holds_the_scene_and_the_description(suite, config, tmp_p
         "topics:=['nao_coop/scene', 'robot_description', 'joint_states']",
         params_file=False,
     )
-    suite.start("nao_coop_kinematics", "scene")
+    suite.start("nao_coop_kinematics", "scene", "publish_robot_description:=true")
     suite.wait_for_nodes("recorder", "scene", timeout=60)
     scenes = suite.record(MarkerArray, "nao_coop/scene")
     suite.wait_for(lambda: suite.probe.count_subscribers("joint_states") >= 2, 30, "the subscribers of joint_states")
@@ -105,3 +107,19 @@ def test_a_recorded_bag_holds_the_scene_and_the_description(suite, config, tmp_p
             assert np.allclose(got, [f[:3, 3] for f in frames], atol=1e-9)
             checked += 1
     assert checked > 5
+
+
+def test_the_kinematics_node_publishes_the_description_and_a_parameter_turns_it_off(suite, config):
+    suite.start("nao_coop_kinematics", "kinematics")
+    suite.wait_for_nodes("kinematics", timeout=60)
+    descriptions: list = []
+    suite.probe.create_subscription(String, "robot_description", descriptions.append, LATCHED_IN)
+    suite.wait_for(lambda: descriptions, 30, "robot_description from the kinematics node")
+    model = pin.buildModelFromXML(descriptions[0].data)
+    assert model.existFrame("object") and sorted(model.names[1:]) == sorted(config.joint_names)
+    suite.stop("kinematics")
+    suite.start("nao_coop_kinematics", "kinematics", "publish_robot_description:=false", label="quiet")
+    # its plan's publisher is created just before the description's would be: then wait a moment more
+    suite.wait_for(lambda: suite.probe.count_publishers("kinematics/plan") > 0, 60, "the kinematics node's publishers")
+    time.sleep(1.0)
+    assert suite.probe.count_publishers("robot_description") == 0

@@ -12,6 +12,9 @@
 - Publishes the whole plan ahead on ``kinematics/plan`` (JointTrajectory, latched) whenever
   it changes: the scheme manager checks a switch over all of it.
 - ``kinematics/hold`` (std_srvs/Trigger): the reference holds at the measured pose.
+- ``robot_description`` (std_msgs/String, transient local): the URDF of the arms with the
+  suite's object, unless ``publish_robot_description`` is false (where robot_state_publisher
+  publishes it).
 - Recovery: when the actuated joints stay further than ``recover_threshold`` from the
   reference for ``recover_cycles`` cycles (a switch that saturated, a controller outage), or
   a new scheme is adopted that far, the reference is re-planned from the measured state back
@@ -48,6 +51,7 @@ from .health import Health
 from .joint_state_msgs import measured_joint_states
 from .parameters import Parameters, declare_executor, declare_grasp, declare_scheme_follower, declare_stamp_gate
 from .qos import LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
+from .robot_description import publish_robot_description
 from .runner import run_node
 from .stamps import stamp_seconds
 from .throttled_log import ThrottledLog
@@ -108,7 +112,7 @@ class Kinematics(Node):
         )
         p.declare("recover_speed", 0.5, "largest joint speed of a re-planned move [rad/s]", 0.01, 10.0)
         declare_executor(p)
-        grasp, _, _ = declare_grasp(p)
+        grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config = load_robot_config()
         self.follower = declare_scheme_follower(p, SchemeTable(load_table2()), self.config.joint_names)
@@ -129,6 +133,7 @@ class Kinematics(Node):
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
         self.plan_pub = self.health.publisher(JointTrajectory, "kinematics/plan", LATCHED)
+        self.description_pub = publish_robot_description(p, self.health, self.config, grasp, mass, sides, default=True)
         self.q_measured: np.ndarray | None = None
         self.create_service(Trigger, "kinematics/hold", self.on_hold, qos_profile=SERVICE)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)

@@ -4,9 +4,10 @@ Publishes ``nao_coop/scene`` (visualization_msgs/MarkerArray, NAO's torso frame 
 at ``rate`` (steady time, 30 Hz by default) whenever an input changed, from the latest
 ``joint_states``, ``actuation_scheme``, ``controller/status`` and ``kinematics/status``
 (:mod:`nao_coop_kinematics.scene`); the markers carry the stamp of the joint_states they
-show. Off the control path: nothing waits for it. Also publishes ``robot_description``
-(std_msgs/String, the URDF with the run's object, transient local) unless
-``publish_robot_description`` is false (where robot_state_publisher publishes it).
+show. Off the control path: nothing waits for it. With ``publish_robot_description: true``
+(false by default: in the suite the kinematics node publishes it) it also publishes
+``robot_description`` (std_msgs/String, the URDF with the run's object, transient local),
+for a scene node run on its own beside a replayed bag.
 """
 
 from __future__ import annotations
@@ -14,7 +15,6 @@ from __future__ import annotations
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, KinematicsStatus
@@ -23,12 +23,12 @@ from ..config_io import load_robot_config
 from ..model import build_model
 from ..object_box import grasped_box
 from ..scene import Scene
-from ..urdf import robot_urdf
 from .health import Health
 from .parameters import Parameters, declare_grasp
-from .qos import LATCHED, LATCHED_IN, STREAM
+from .qos import LATCHED_IN, STREAM
+from .robot_description import publish_robot_description
 from .runner import run_node
-from .scene_markers import DESCRIPTION_TOPIC, SCENE_TOPIC, SceneTracker, marker_array
+from .scene_markers import SCENE_TOPIC, SceneTracker, marker_array
 from .throttled_log import ThrottledLog
 
 
@@ -37,12 +37,6 @@ class SceneNode(Node):
         super().__init__("scene")
         p = self.params = Parameters(self)
         rate = p.declare("rate", 30.0, "marker publishing rate, steady time [Hz]", 0.1, 200.0, read_only=True)
-        describe = p.declare(
-            "publish_robot_description",
-            True,
-            "publish the URDF on robot_description (false where robot_state_publisher does)",
-            read_only=True,
-        )
         margin = p.declare(
             "singularity_margin",
             1e-2,
@@ -62,9 +56,8 @@ class SceneNode(Node):
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
         self.scene_pub = self.health.publisher(MarkerArray, SCENE_TOPIC, STREAM)
-        if describe:
-            self.description_pub = self.health.publisher(String, DESCRIPTION_TOPIC, LATCHED)
-            self.description_pub.publish(String(data=robot_urdf(config, box)))
+        # the kinematics node publishes it in the suite; on its own (a replayed bag) this one can
+        self.description_pub = publish_robot_description(p, self.health, config, grasp, mass, sides, default=False)
         for topic, msg_type, qos in (
             ("joint_states", JointState, STREAM),
             ("actuation_scheme", ActuationScheme, LATCHED_IN),

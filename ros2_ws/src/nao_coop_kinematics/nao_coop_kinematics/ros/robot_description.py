@@ -1,0 +1,45 @@
+"""``robot_description``: the URDF of the arms with the running suite's object, latched, the
+ROS convention that robot_state_publisher and RViz read."""
+
+from __future__ import annotations
+
+from std_msgs.msg import String
+
+from ..model import build_model
+from ..object_box import grasped_box
+from ..robot_config import RobotConfig
+from ..urdf import robot_urdf
+from .health import Health
+from .parameters import Parameters
+from .qos import LATCHED
+from .scene_markers import DESCRIPTION_TOPIC
+
+
+def publish_robot_description(
+    parameters: Parameters,
+    health: Health,
+    config: RobotConfig,
+    grasp_nao: list[float],
+    mass: float,
+    sides: list[float],
+    default: bool,
+):
+    """Declare ``publish_robot_description`` and, when true, publish the URDF once, latched.
+
+    Returns:
+        The publisher, or None when turned off (where robot_state_publisher publishes it).
+    """
+    if not parameters.declare(
+        "publish_robot_description",
+        default,
+        "publish the URDF on robot_description (false where robot_state_publisher does)",
+        read_only=True,
+    ):
+        return None
+    try:
+        box = grasped_box(build_model(config), config.from_nao(grasp_nao), sides, mass)
+    except ValueError as error:
+        raise ValueError(f"object_sides: {error}") from None
+    publisher = health.publisher(String, DESCRIPTION_TOPIC, LATCHED)
+    publisher.publish(String(data=robot_urdf(config, box)))
+    return publisher
