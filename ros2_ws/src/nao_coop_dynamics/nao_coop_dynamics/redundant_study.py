@@ -156,17 +156,7 @@ def init_worker(config: RobotConfig, study: StudyConfig, admissible_masks: list[
         admissible=admissible,
         squeeze=squeeze,
         containing=containing_sets(admissible, k),
-        evaluator=PathEvaluator(
-            model,
-            config.lower_mdh,
-            config.upper_mdh,
-            config.peak_torque,
-            config.nominal_torque,
-            config.speed_limit,
-            friction=study.friction,
-            near_singular_sigma=study.near_singular_sigma,
-            branch_jump=study.branch_jump,
-        ),
+        evaluator=PathEvaluator.for_study(model, config, study),
     )
 
 

@@ -107,17 +107,7 @@ def _init_worker(
         admissible=[parse_mask(m) for m in admissible_masks],
         schemes=schemes,
         run=[parse_mask(s.run_mask) for s in schemes],
-        evaluator=PathEvaluator(
-            model,
-            config.lower_mdh,
-            config.upper_mdh,
-            config.peak_torque,
-            config.nominal_torque,
-            config.speed_limit,
-            friction=study.friction,
-            near_singular_sigma=study.near_singular_sigma,
-            branch_jump=study.branch_jump,
-        ),
+        evaluator=PathEvaluator.for_study(model, config, study),
     )
 
 

@@ -103,6 +103,22 @@ class PathEvaluator:
     shared with :class:`ClosedLoopDynamics` (clidm.closed_loop_torques).
     """
 
+    @classmethod
+    def for_study(cls, model: pin.Model, config, study) -> PathEvaluator:
+        """The evaluator of the study's settings: the robot's ranges and motor limits, the study's
+        friction and thresholds (a RobotConfig and a StudyConfig)."""
+        return cls(
+            model,
+            config.lower_mdh,
+            config.upper_mdh,
+            config.peak_torque,
+            config.nominal_torque,
+            config.speed_limit,
+            friction=study.friction,
+            near_singular_sigma=study.near_singular_sigma,
+            branch_jump=study.branch_jump,
+        )
+
     def __init__(
         self,
         model: pin.Model,

@@ -152,17 +152,7 @@ def trajectory_record(config, table, study, scheme, seed: int) -> dict:
     case = random_case(
         model, config.lower_mdh, config.upper_mdh, admissible, study.mass_range, study.side_range, study.end_spread, rng
     )
-    evaluator = PathEvaluator(
-        model,
-        config.lower_mdh,
-        config.upper_mdh,
-        config.peak_torque,
-        config.nominal_torque,
-        config.speed_limit,
-        friction=study.friction,
-        near_singular_sigma=study.near_singular_sigma,
-        branch_jump=study.branch_jump,
-    )
+    evaluator = PathEvaluator.for_study(model, config, study)
     grasped = evaluator.grasped_model(case)
     result = evaluator.evaluate(case, scheme, study.t_final, study.samples, model=grasped, keep_samples=True)
     if result.status != "ok":

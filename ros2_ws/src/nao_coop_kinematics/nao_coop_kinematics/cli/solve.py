@@ -12,20 +12,6 @@ import numpy as np
 SUITE_FILE = "suite.yaml"
 
 
-def _numbers(values: list[str], count: int, what: str) -> np.ndarray:
-    from .support import UsageError
-
-    if len(values) != count:
-        raise UsageError(f"{what} needs {count} joint values, got {len(values)}")
-    try:
-        q = np.array([float(v) for v in values])
-    except ValueError:
-        raise UsageError(f"{what} values must be numbers, got {' '.join(values)}") from None
-    if not np.all(np.isfinite(q)):
-        raise UsageError(f"{what} values must be finite")
-    return q
-
-
 def default_grasp_nao() -> list[float]:
     """The suite's grasp (``config/suite.yaml``, NAO's angles)."""
     from ..config_io import config_dir, read_yaml
@@ -38,18 +24,18 @@ def run(args: argparse.Namespace) -> int:
     from ..branches import MIN_STARTS, solve_branches
     from ..closure import ClosedChain
     from ..model import with_grasp
-    from .support import UsageError, load, parse_scheme, range_warnings, warn_ranges
+    from .support import UsageError, joint_values, load, parse_scheme, range_warnings, warn_ranges
 
     config, model, table = load(args)
     scheme = parse_scheme(args.scheme, table, config)
     if args.starts < MIN_STARTS:
         raise UsageError(f"--starts must be at least {MIN_STARTS}")
     nao = args.angles == "nao"
-    actuated = _numbers(args.actuated, 4, "--actuated")
+    actuated = joint_values(args.actuated, 4, "--actuated")
     if args.grasp is None:
         grasp = config.from_nao(np.array(default_grasp_nao(), dtype=float))
     else:
-        grasp = _numbers(args.grasp, 10, "--grasp")
+        grasp = joint_values(args.grasp, 10, "--grasp")
         grasp = config.from_nao(grasp) if nao else grasp
     if nao:  # the actuated values replace the grasp's in NAO's angles, then back to MDH
         q_nao = config.to_nao(grasp)

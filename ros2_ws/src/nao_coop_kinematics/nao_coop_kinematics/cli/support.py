@@ -122,18 +122,24 @@ def load(args) -> tuple[RobotConfig, object, SchemeTable]:
     return config, build_model(config), SchemeTable(load_table2())
 
 
-def parse_angles(values: Sequence[str] | None, what: str, config: RobotConfig, convention: str) -> np.ndarray | None:
-    """Ten joint values from the command line, in MDH angles (``convention`` "mdh" or "nao")."""
-    if values is None:
-        return None
-    if len(values) != N_JOINTS:
-        raise UsageError(f"{what} needs {N_JOINTS} joint values, got {len(values)}")
+def joint_values(values: Sequence[str], count: int, what: str) -> np.ndarray:
+    """``count`` finite numbers from the command line, or UsageError naming ``what``."""
+    if len(values) != count:
+        raise UsageError(f"{what} needs {count} joint values, got {len(values)}")
     try:
         q = np.array([float(v) for v in values])
     except ValueError:
         raise UsageError(f"{what} values must be numbers, got {' '.join(values)}") from None
     if not np.all(np.isfinite(q)):
         raise UsageError(f"{what} values must be finite")
+    return q
+
+
+def parse_angles(values: Sequence[str] | None, what: str, config: RobotConfig, convention: str) -> np.ndarray | None:
+    """Ten joint values from the command line, in MDH angles (``convention`` "mdh" or "nao")."""
+    if values is None:
+        return None
+    q = joint_values(values, N_JOINTS, what)
     if np.any(np.abs(q) > 100.0):
         raise UsageError(f"{what} values must be angles in rad (|q| <= 100), got {np.abs(q).max():g}")
     return config.from_nao(q) if convention == "nao" else q
