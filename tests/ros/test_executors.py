@@ -8,9 +8,17 @@ import time
 
 import pytest
 import rclpy
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from nao_coop_kinematics.ros.executors import EXECUTORS, make_executor, spin_executor
+
+
+def spin_until_shutdown(executor) -> None:
+    try:
+        spin_executor(executor, idle_timeout=0.2)
+    except ExternalShutdownException:  # how a spin ends on rclpy's shutdown, as in run_node
+        pass
 
 
 @pytest.mark.parametrize("kind", EXECUTORS)
@@ -22,7 +30,7 @@ def test_a_100_hz_timer_ticks_and_the_executor_stops_on_shutdown(kind):
         node.create_timer(0.01, lambda: ticks.append(time.monotonic()))
         executor = make_executor(kind)
         executor.add_node(node)
-        thread = threading.Thread(target=lambda: spin_executor(executor, idle_timeout=0.2), daemon=True)
+        thread = threading.Thread(target=spin_until_shutdown, args=(executor,), daemon=True)
         thread.start()
         time.sleep(1.0)
         assert len(ticks) >= 50, f"{kind}: {len(ticks)} ticks in 1 s"
