@@ -41,7 +41,11 @@ def test_solved_positions_close_the_loop(config, model, scheme, seed):
     assert result.status == "ok"
     assert result.residual < 1e-10
     assert chain.residual(result.q) < 1e-10  # re-evaluated independently of the solver's bookkeeping
-    np.testing.assert_allclose(result.q[list(scheme.actuated)], result.q[list(scheme.actuated)])
+    # solved again from the grasp for the same actuated values: they are kept exactly, the loop closes
+    target = result.q[scheme.actuated]
+    again = chain.solve_positions(scheme, target, q_grasp)
+    np.testing.assert_array_equal(again.q[scheme.actuated], target)
+    assert again.status != "ok" or chain.residual(again.q) < 1e-10
 
 
 @settings(max_examples=60, deadline=None)
