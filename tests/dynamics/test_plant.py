@@ -47,7 +47,10 @@ def test_exact_plant_steps_as_the_driver_integrates(config, model):
     step = plant.step(tau, 0.01)
     applied = np.where(passive, 0.0, tau)
     q_ref, qd_ref, residual = reference.step(q, np.zeros(10), applied, 0.01)
-    assert np.array_equal(step.q, q_ref) and np.array_equal(step.qd, qd_ref) and step.residual == residual
+    # the plant integrates with the compiled kernel; the Python KKT is its reference (1e-10)
+    np.testing.assert_allclose(step.q, q_ref, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(step.qd, qd_ref, rtol=1e-10, atol=1e-10)
+    assert step.residual < 1e-12 and residual < 1e-12
     assert np.array_equal(step.tau, applied) and plant.t == pytest.approx(0.01)
     free = plant.step_free(0.01, 0.05, 0.001)
     q_free, qd_free = q_ref, qd_ref

@@ -26,7 +26,7 @@ from nao_coop_kinematics.robot_config import N_JOINTS, RobotConfig
 
 from .clidm import PassiveFriction
 from .controller_model import with_armature
-from .direct import ClosedChainDynamics
+from .kernel import Kernel
 
 ENGINES = ("exact", "mujoco")
 # closure residual (m, rad) of the exact engine: a warning above, a failed step above
@@ -151,6 +151,7 @@ class ExactPlant:
         passive_friction: friction of the joints without a live motor.
         """
         self.model = model
+        self.kernel = Kernel(model)
         self.peak = np.asarray(peak, float)
         self.friction = passive_friction or PassiveFriction()
         self.q, self.qd, self.t = np.array(q, float), np.zeros(N_JOINTS), 0.0
@@ -162,11 +163,12 @@ class ExactPlant:
     def set_scheme(self, actuated: Sequence[int]) -> None:
         self.live = np.zeros(N_JOINTS, bool)
         self.live[list(actuated)] = True
-        self.sim = ClosedChainDynamics(self.model, self.friction, passive=~self.live)
+        self.passive = ~self.live
 
     def _advance(self, q, qd, tau, dt):
         try:
-            return self.sim.step(q, qd, tau, dt)
+            # RK4 + projection compiled (direct.ClosedChainDynamics.step is the reference it is tested against)
+            return self.kernel.step(q, qd, tau, dt, self.passive, self.friction)
         except np.linalg.LinAlgError:  # a singular KKT system: the chain at a constraint singularity
             return q, qd, np.inf
 
