@@ -178,7 +178,9 @@ def run_demo(
         nodes = {"controller", "kinematics", "recorder"} | ({"scene"} if scene else set())
         wait(lambda: nodes <= set(probe.get_node_names()), 60, f"the nodes {', '.join(sorted(nodes))}")
         # the driver's first step waits for every joint_states subscriber (the recorder too)
-        driver = ["-p", "start_subscribers:=5", "-p", f"engine:={engine}"] + (
+        # joint_states listeners: recorder, manager, controller, kinematics, this probe, the scene node
+        listeners = 6 if scene else 5
+        driver = ["-p", f"start_subscribers:={listeners}", "-p", f"engine:={engine}"] + (
             ["-p", "mode:=lockstep"] if lockstep else []
         )
         start("nao_coop_dynamics", "sim_driver", *driver)
