@@ -29,10 +29,10 @@ from nao_coop_kinematics.schemes import Scheme, parse_mask
 
 from .internal_wrench import cut_to_left_wrench, internal_wrench_map, object_rotation6, object_wrench, squeeze_wrench
 from .power import power_loss
-from .study import admissible_schemes
+from .study import admissible_schemes, trajectory_case
 from .study_config import StudyConfig
 from .torque_distribution import INFEASIBLE, WRENCH_SCALE, InternalModel, distribute
-from .trajectory import PathEvaluator, random_case
+from .trajectory import PathEvaluator
 
 DEFAULT_SQUEEZE = 2.0  # N, each hand towards the other
 
@@ -166,18 +166,7 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     index, seed, samples, t_final = args
     w = _WORKER
     config, study = w["config"], w["study"]
-    rng = np.random.default_rng([seed, index])  # the minimal study's draw for this trajectory
-    case = random_case(
-        w["model"],
-        config.lower_mdh,
-        config.upper_mdh,
-        w["admissible"],
-        study.mass_range,
-        study.side_range,
-        study.end_spread,
-        rng,
-        index=index,
-    )
+    case = trajectory_case(w["model"], config, study, w["admissible"], seed, index)  # the minimal study's draw
     evaluator: PathEvaluator = w["evaluator"]
     grasped_model = evaluator.grasped_model(case)
     target = squeeze_wrench(grasped_model, w["squeeze"]) if w["squeeze"] else None

@@ -111,23 +111,30 @@ def _init_worker(
     )
 
 
-def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
-    """All the study's schemes on trajectory ``index`` (its own seed: (seed, index))."""
-    index, seed, samples, t_final = args
-    w = _WORKER
-    config, study = w["config"], w["study"]
+def trajectory_case(model, config, study, admissible, seed: int, index: int):
+    """The random case (object, end configurations) of trajectory ``index``: its own seed
+    (seed, index), so that every study that draws it (the minimal one, the redundant one)
+    gets the same motion."""
     rng = np.random.default_rng([seed, index])
-    case = random_case(
-        w["model"],
+    return random_case(
+        model,
         config.lower_mdh,
         config.upper_mdh,
-        w["admissible"],
+        admissible,
         study.mass_range,
         study.side_range,
         study.end_spread,
         rng,
         index=index,
     )
+
+
+def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
+    """All the study's schemes on trajectory ``index`` (its own seed: (seed, index))."""
+    index, seed, samples, t_final = args
+    w = _WORKER
+    config, study = w["config"], w["study"]
+    case = trajectory_case(w["model"], config, study, w["admissible"], seed, index)
     evaluator: PathEvaluator = w["evaluator"]
     kernel = evaluator.kernel(case)  # one compiled chain for all the schemes of this case
     rows = []

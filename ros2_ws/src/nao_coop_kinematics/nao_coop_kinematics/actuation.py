@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lapack
 
-from .schemes import ARM, N_ACTUATED, N_JOINTS, Scheme, SchemeError
+from .schemes import N_ACTUATED, N_JOINTS, JointSet, Scheme, SchemeError
 
 MIN_ACTUATED = N_ACTUATED
 DOF = 4  # degrees of freedom of the closed chain (Section 3)
@@ -32,7 +32,7 @@ _MASK = re.compile(r"^[01]{5}-[01]{5}$")
 
 
 @dataclass(frozen=True, order=True)
-class ActuatedSet:
+class ActuatedSet(JointSet):
     """k actuated joints, 4 <= k <= 10: its identity is the sorted tuple ``joints`` (0-based),
     as :class:`schemes.Scheme`'s."""
 
@@ -52,34 +52,9 @@ class ActuatedSet:
         return len(self.joints)
 
     @functools.cached_property
-    def actuated(self) -> list[int]:
-        """The actuated joints as a list (it indexes arrays; a tuple would index dimensions)."""
-        return list(self.joints)
-
-    @functools.cached_property
     def passive(self) -> list[int]:
         """The 10 - k passive joints."""
         return [j for j in range(N_JOINTS) if j not in self.joints]
-
-    @property
-    def mask(self) -> str:
-        bits = "".join("1" if j in self.joints else "0" for j in range(N_JOINTS))
-        return f"{bits[:ARM]}-{bits[ARM:]}"
-
-    @property
-    def joint_numbers(self) -> list[int]:
-        return [j + 1 for j in self.joints]
-
-    def mirror(self) -> ActuatedSet:
-        return ActuatedSet(tuple(sorted((j + ARM) % N_JOINTS for j in self.joints)))
-
-    @property
-    def self_symmetric(self) -> bool:
-        return self.mirror() == self
-
-    @property
-    def cooperative(self) -> bool:
-        return any(j < ARM for j in self.joints) and any(j >= ARM for j in self.joints)
 
     def minimal_schemes(self) -> list[Scheme]:
         """The 4-joint schemes made of these joints (C(k, 4) of them)."""
@@ -92,9 +67,6 @@ class ActuatedSet:
     @classmethod
     def of(cls, scheme: Scheme | ActuatedSet) -> ActuatedSet:
         return scheme if isinstance(scheme, ActuatedSet) else cls(tuple(scheme.actuated))
-
-    def __str__(self) -> str:
-        return self.mask
 
 
 def all_actuated_sets(k: int) -> list[ActuatedSet]:

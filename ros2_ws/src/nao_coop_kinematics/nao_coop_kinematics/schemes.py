@@ -26,9 +26,47 @@ class SchemeError(ValueError):
     """A scheme that cannot be parsed: the message says what was wrong."""
 
 
+class JointSet:
+    """What any set of actuated joints is, whatever its size: identified by the sorted tuple
+    ``joints`` of its 0-based joints (a field of the frozen dataclasses that use this)."""
+
+    joints: tuple[int, ...]
+
+    @functools.cached_property
+    def actuated(self) -> list[int]:
+        """The actuated joints (0-based), as a list: it indexes arrays (a tuple would index dimensions)."""
+        return list(self.joints)
+
+    @property
+    def mask(self) -> str:
+        bits = "".join("1" if j in self.joints else "0" for j in range(N_JOINTS))
+        return f"{bits[:ARM]}-{bits[ARM:]}"
+
+    @property
+    def joint_numbers(self) -> list[int]:
+        """1-based joint numbers, as the paper writes q_a = [q_i q_j q_k q_l]."""
+        return [j + 1 for j in self.joints]
+
+    def mirror(self):
+        """The same set with the arms exchanged (joint i <-> i + 5)."""
+        return type(self)(tuple(sorted((j + ARM) % N_JOINTS for j in self.joints)))
+
+    @property
+    def self_symmetric(self) -> bool:
+        return self.mirror() == self
+
+    @property
+    def cooperative(self) -> bool:
+        """Both arms carry at least one actuator."""
+        return any(j < ARM for j in self.joints) and any(j >= ARM for j in self.joints)
+
+    def __str__(self) -> str:
+        return self.mask
+
+
 @dataclass(frozen=True, order=True)
-class Scheme:
-    """A scheme: its identity is the sorted tuple ``joints`` of its actuated joints (0-based)."""
+class Scheme(JointSet):
+    """A scheme: its identity is the sorted tuple ``joints`` of its 4 actuated joints (0-based)."""
 
     joints: tuple[int, ...]
 
@@ -42,39 +80,9 @@ class Scheme:
             raise SchemeError(f"a scheme actuates 4 distinct joints of 0-9 in order, got {self.joints}")
 
     @functools.cached_property
-    def actuated(self) -> list[int]:
-        """The actuated joints (0-based), as a list: it indexes arrays (a tuple would index dimensions)."""
-        return list(self.joints)
-
-    @functools.cached_property
     def dependent(self) -> list[int]:
         """The 6 non-actuated joints (0-based; the paper's passive and cut joints together)."""
         return [j for j in range(N_JOINTS) if j not in self.joints]
-
-    @property
-    def mask(self) -> str:
-        bits = "".join("1" if j in self.actuated else "0" for j in range(N_JOINTS))
-        return f"{bits[:ARM]}-{bits[ARM:]}"
-
-    @property
-    def joint_numbers(self) -> list[int]:
-        """1-based joint numbers, as the paper writes q_a = [q_i q_j q_k q_l]."""
-        return [j + 1 for j in self.actuated]
-
-    def mirror(self) -> Scheme:
-        return Scheme(tuple(sorted((j + ARM) % N_JOINTS for j in self.actuated)))
-
-    @property
-    def self_symmetric(self) -> bool:
-        return self.mirror() == self
-
-    @property
-    def cooperative(self) -> bool:
-        """Both arms carry at least one actuator."""
-        return any(j < ARM for j in self.actuated) and any(j >= ARM for j in self.actuated)
-
-    def __str__(self) -> str:
-        return self.mask
 
 
 def all_schemes() -> list[Scheme]:
