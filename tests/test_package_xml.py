@@ -37,6 +37,8 @@ ROSDEP = {
     "selenium": "python3-selenium",
     "ament_index_python": "ament_index_python",
 }
+# imported only by the build (native_build.py, run by setup.py): declared as <build_depend>
+BUILD = {"setuptools": "python3-setuptools", "pybind11": "pybind11-dev"}
 ROS = {"rclpy", "builtin_interfaces", "rcl_interfaces", "rosgraph_msgs", "std_srvs"}
 
 
@@ -55,15 +57,19 @@ def third_party_imports(package: str) -> set[str]:
     return {n for n in found if n not in sys.stdlib_module_names and n != package and n != "__future__"}
 
 
-def declared(package: str) -> set[str]:
+def declared(package: str, tags: tuple[str, ...] = ("depend", "exec_depend")) -> set[str]:
     root = ElementTree.parse(SRC / package / "package.xml").getroot()
-    return {e.text.strip() for e in root if e.tag in ("depend", "exec_depend") and e.text}
+    return {e.text.strip() for e in root if e.tag in tags and e.text}
 
 
 @pytest.mark.parametrize("package", ["nao_coop_kinematics", "nao_coop_dynamics"])
 def test_every_import_is_a_declared_dependency(package):
     missing = []
     for name in sorted(third_party_imports(package)):
+        if name in BUILD:
+            if BUILD[name] not in declared(package, ("depend", "build_depend")):
+                missing.append(f"{name} -> <build_depend>{BUILD[name]}</build_depend>")
+            continue
         if name.startswith("nao_coop_") or name.endswith("_msgs") or name in ROS:
             key = name
         elif name in ROSDEP:
@@ -76,3 +82,12 @@ def test_every_import_is_a_declared_dependency(package):
         if key not in declared(package):
             missing.append(f"{name} -> <exec_depend>{key}</exec_depend>")
     assert not missing, f"{package}/package.xml lacks: {missing}"
+
+
+@pytest.mark.parametrize("package", ["nao_coop_kinematics", "nao_coop_dynamics"])
+def test_the_compiled_kernel_declares_its_build_dependencies(package):
+    """setup.py compiles a pybind11 module against Pinocchio and Eigen: rosdep must know."""
+    needed = {"pybind11-dev", "pinocchio", "eigen", "python3-setuptools"}
+    if package == "nao_coop_dynamics":
+        needed.add("nao_coop_kinematics")  # its setup.py imports native_build and compiles the closure
+    assert needed <= declared(package, ("depend", "build_depend")), needed - declared(package, ("build_depend",))

@@ -1,6 +1,7 @@
-"""The compiled kernel against the Python reference: same model, closure, rates, CLIDM,
+"""The compiled kernel against the Python reference: same model, rates, CLIDM,
 the study's paths, the control cycle and the direct dynamics, on random states and every
-scheme (joint 10 actuated or not), near singularities too, to 1e-10 relative."""
+scheme (joint 10 actuated or not), near singularities too, to 1e-10 relative. The closure it
+inherits is tested in tests/kinematics/test_closure_kernel.py."""
 
 from __future__ import annotations
 
@@ -9,6 +10,9 @@ import pinocchio as pin
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
+# tests/ is on sys.path (pytest's rootdir-relative import): the shared tolerances
+from kinematics.tolerances import RTOL, close, close_sigma
 
 from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
 from nao_coop_dynamics.control import computed_torque
@@ -23,27 +27,10 @@ from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
 from nao_coop_kinematics.sampling import random_grasp
 from nao_coop_kinematics.schemes import all_schemes, parse_mask
 
-RTOL = 1e-10
 PATH_RTOL = 1e-9
 SCHEMES = all_schemes()
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 schemes = st.sampled_from(SCHEMES)
-
-
-def close(a, b, rtol=RTOL, scale=None):
-    """|a - b| <= rtol * (the size of b, or ``scale``), elementwise, NaN and inf equal."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    assert a.shape == b.shape
-    same = (a == b) | (np.isnan(a) & np.isnan(b))
-    finite = np.isfinite(b)
-    size = np.abs(b[finite]).max(initial=0.0) if scale is None else scale
-    ok = same | (finite & (np.abs(a - b) <= rtol * max(size, 1e-300)))
-    assert ok.all(), f"kernel {a[~ok]} reference {b[~ok]}"
-
-
-def close_sigma(a, b):
-    """sigma to 1e-10 relative; at an exact singularity both are rounding noise (~1e-16)."""
-    close(a, b, scale=max(abs(b), 1e-5))
 
 
 def grasped(config, model, seed):
@@ -70,21 +57,6 @@ def test_both_sides_hold_the_same_model(config, model, seed):
     for frame in ("mdh_10", GRASP_FRAME, "mdh_3"):
         reference = pin.updateFramePlacement(g, data, g.getFrameId(frame)).homogeneous
         close(kernel.native.frame_placement(q, frame), reference, rtol=1e-14)
-
-
-@settings(max_examples=60, deadline=None)
-@given(seed=seeds, scheme=schemes, spread=st.floats(0.0, 0.3))
-def test_closure_solve(config, model, seed, scheme, spread):
-    g, q, rng = grasped(config, model, seed)
-    chain, kernel = ClosedChain(g), Kernel(g)
-    q_act = q[scheme.actuated] + rng.uniform(-spread, spread, 4)
-    reference = chain.solve_positions(scheme, q_act, q)
-    compiled = kernel.solve_positions(scheme, q_act, q)
-    assert compiled.status == reference.status
-    if reference.status != "unreachable":
-        close(compiled.q, reference.q, scale=1.0)
-        close_sigma(compiled.min_sigma, reference.min_sigma)
-        assert abs(compiled.iterations - reference.iterations) <= 1
 
 
 @settings(max_examples=60, deadline=None)
@@ -213,23 +185,6 @@ def test_control_cycle(config, model, seed, scheme):
     close(compiled.tau, reference.tau, scale=float(np.abs(peak).max()))
     np.testing.assert_array_equal(compiled.saturated, reference.saturated)
     close(compiled.tracking_error, reference.tracking_error)
-
-
-@settings(max_examples=30, deadline=None)
-@given(seed=seeds, scheme=schemes)
-def test_closure_state_of_the_kinematics_node(config, model, seed, scheme):
-    g, q, rng = grasped(config, model, seed)
-    chain, kernel = ClosedChain(g), Kernel(g)
-    q_act, qd_act = q[scheme.actuated] + rng.uniform(-0.05, 0.05, 4), rng.normal(size=4)
-    warm = q + rng.normal(scale=1e-3, size=10)
-    reference = chain.solve_positions(scheme, q_act, warm)
-    compiled = kernel.closure_state(scheme, q_act, qd_act, warm)
-    assert compiled.status == reference.status
-    if reference.status == "ok":
-        close(compiled.q, reference.q, scale=1.0)
-        close(compiled.qd, chain.velocities(reference.q, scheme, qd_act))
-    else:
-        assert np.isnan(compiled.qd).all()
 
 
 @settings(max_examples=30, deadline=None)

@@ -6,18 +6,16 @@ carried across by ``saveToString`` / ``loadFromString``, so both sides hold the 
 robot (tests/dynamics/test_kernel.py checks it). The Python modules it mirrors are the
 readable reference it is tested against, not a second path for users:
 
-- :meth:`Kernel.solve_positions`: ``ClosedChain.solve_positions``;
-- :meth:`Kernel.rates`: ``ClosedChain.velocities`` and ``accelerations``;
+- the closure (``solve_positions``, ``rates``, ``closure_state``, ``solve_path``): as
+  :class:`~nao_coop_kinematics.closure_kernel.ClosureKernel`, whose C++ it extends;
 - :meth:`Kernel.inverse`: ``ClosedLoopDynamics.inverse`` (CLIDM, eq. 44-47);
 - :meth:`Kernel.evaluate_path`: ``PathEvaluator.evaluate_reference`` (closure, CLIDM, eta of eq. 48);
 - :meth:`Kernel.control_cycle`: ``control.computed_torque``, the controller's cycle;
-- :meth:`Kernel.closure_state`: the kinematics node's cycle (closure, then rates);
+- :meth:`Kernel.inverse_path`: the same at every sample of a path, in one call;
 - :meth:`Kernel.accelerations` and :meth:`Kernel.step`: ``ClosedChainDynamics`` (KKT, RK4 + projection).
 
-Singularity measure: sigma, the smallest singular value of J_s,dep (linear rows divided by
-LENGTH_SCALE), comes from the eigenvalues of its 6x6 Gram matrix (relative error about
-eps kappa^2, below 1e-10) and from a full SVD where that could matter (kappa > 1e3 or
-sigma < 2e-3, which covers both thresholds, 1e-7 and 1e-3).
+Singularity measure: as ClosureKernel (sigma of J_s,dep from its Gram matrix, an SVD near the
+thresholds).
 """
 
 from __future__ import annotations
@@ -27,7 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from nao_coop_kinematics.closure import SINGULAR_SIGMA, ClosureError, ClosureResult, ClosureStatus
+from nao_coop_kinematics.closure import SINGULAR_SIGMA
+from nao_coop_kinematics.closure_kernel import FRAME_10, ClosureKernel
 from nao_coop_kinematics.model import GRASP_FRAME
 from nao_coop_kinematics.schemes import Scheme
 from nao_coop_kinematics.screws import LENGTH_SCALE
@@ -36,7 +35,6 @@ from . import native
 from .clidm import NEAR_SINGULAR_SIGMA, ClidmResult, DynamicsStatus, PassiveFriction
 from .path_status import PATH_STATUS
 
-CLOSURE_STATUS = tuple(ClosureStatus)  # the C++ codes index these
 DYNAMICS_STATUS = tuple(DynamicsStatus)
 
 
@@ -49,18 +47,6 @@ class ControlCycle:
     tau: np.ndarray
     saturated: np.ndarray
     tracking_error: float
-    status: str
-    sigma: float
-
-
-@dataclass(frozen=True)
-class ClosureState:
-    """The kinematics node's cycle: all 10 positions and rates (rates NaN unless status is "ok")."""
-
-    q: np.ndarray
-    qd: np.ndarray
-    residual: float
-    iterations: int
     status: str
     sigma: float
 
@@ -84,8 +70,9 @@ class PathOutcome:
     samples: dict[str, np.ndarray] | None  # q, qd, qdd, tau (samples, 10) when asked for
 
 
-class Kernel:
-    """The compiled closed chain of one grasped model (frames ``mdh_10`` and ``mdh_11``).
+class Kernel(ClosureKernel):
+    """The compiled closed chain of one grasped model (frames ``mdh_10`` and ``mdh_11``): the
+    closure of :class:`~nao_coop_kinematics.closure_kernel.ClosureKernel`, and the dynamics.
 
     Args:
         model: a grasped model (``nao_coop_kinematics.model.with_grasp``).
@@ -94,79 +81,7 @@ class Kernel:
     def __init__(self, model: pin.Model):
         if not model.existFrame(GRASP_FRAME):
             raise ValueError(f"the model has no frame {GRASP_FRAME}: build it with model.with_grasp")
-        self.model = model
-        self._chain = native.Chain(model.saveToString(), "mdh_10", GRASP_FRAME, LENGTH_SCALE, SINGULAR_SIGMA)
-
-    @property
-    def native(self) -> native.Chain:
-        """The compiled chain (for tests and benchmarks)."""
-        return self._chain
-
-    # ------------------------------------------------------------------ closure and rates
-    def solve_positions(
-        self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray, tol: float = 1e-12, max_iterations: int = 50
-    ) -> ClosureResult:
-        """Eq. 2 for the dependent joints by damped Newton from ``q_warm``.
-
-        Args:
-            scheme: the actuation scheme.
-            q_act: the 4 actuated positions.
-            q_warm: the start (10 values); its actuated entries are replaced by ``q_act``.
-            tol: residual tolerance (norm of log6, m and rad).
-            max_iterations: Newton / Levenberg-Marquardt steps at most.
-
-        Returns:
-            The solution, with its residual, iterations, status and sigma.
-        """
-        q, residual, iterations, status, sigma = self._chain.solve_positions(
-            scheme.actuated, q_act, q_warm, tol, max_iterations
-        )
-        return ClosureResult(
-            q=q, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status], min_sigma=sigma
-        )
-
-    def rates(
-        self, q: np.ndarray, scheme: Scheme, qd_act: np.ndarray, qdd_act: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, float]:
-        """All 10 joint rates and accelerations by closure (eq. 9-11) at a closed q.
-
-        Returns:
-            (qd, qdd, sigma). Raises ClosureError where J_s,dep is singular.
-        """
-        ok, qd, qdd, sigma = self._chain.rates(q, scheme.actuated, qd_act, qdd_act)
-        if not ok:
-            raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma:.2e})")
-        return qd, qdd, sigma
-
-    def sigma(self, q: np.ndarray, scheme: Scheme) -> float:
-        """sigma of J_s,dep at q (the hot-path measure; see the module docstring)."""
-        return self._chain.dependent_sigma(self._chain.constraint_jacobian(q), scheme.actuated)
-
-    def closure_state(
-        self,
-        scheme: Scheme,
-        q_act: np.ndarray,
-        qd_act: np.ndarray,
-        q_warm: np.ndarray,
-        tol: float = 1e-12,
-        max_iterations: int = 50,
-    ) -> ClosureState:
-        """The kinematics node's cycle in one call: dependent positions by closure, then all rates.
-
-        Args:
-            scheme: the actuation scheme.
-            q_act, qd_act: measured actuated positions and rates (4 each).
-            q_warm: the last solution (10), the Newton start.
-
-        Returns:
-            A ClosureState (qd NaN unless the status is "ok").
-        """
-        q, qd, residual, iterations, status, sigma = self._chain.closure_state(
-            scheme.actuated, q_act, qd_act, q_warm, tol, max_iterations
-        )
-        return ClosureState(
-            q=q, qd=qd, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status], sigma=sigma
-        )
+        super().__init__(model, native.Chain(model.saveToString(), FRAME_10, GRASP_FRAME, LENGTH_SCALE, SINGULAR_SIGMA))
 
     # ------------------------------------------------------------------ CLIDM and control
     def inverse(
@@ -184,6 +99,30 @@ class Kernel:
             q, qd, qdd, scheme.actuated, friction.viscous, friction.coulomb, near_singular_sigma
         )
         return ClidmResult(tau=tau, status=DYNAMICS_STATUS[status], min_sigma=sigma, gamma_tree=gamma)
+
+    def inverse_path(
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        qdd: np.ndarray,
+        scheme: Scheme,
+        friction: PassiveFriction | None = None,
+        near_singular_sigma: float = NEAR_SINGULAR_SIGMA,
+    ) -> tuple[np.ndarray, tuple[DynamicsStatus, ...], np.ndarray]:
+        """The CLIDM at every sample of a path in one call.
+
+        Args:
+            q, qd, qdd: (samples, 10) closed states.
+            scheme: the actuation scheme.
+
+        Returns:
+            (tau (samples, 10), the status of each sample, sigma of each sample).
+        """
+        friction = friction or PassiveFriction()
+        tau, status, sigma = self._chain.clidm_path(
+            q, qd, qdd, scheme.actuated, friction.viscous, friction.coulomb, near_singular_sigma
+        )
+        return tau, tuple(DYNAMICS_STATUS[s] for s in status), sigma
 
     def control_cycle(
         self,

@@ -1,7 +1,7 @@
 // See chain.hpp. Every function names the Python reference it follows.
 #include "chain.hpp"
 
-#include <pinocchio/multibody.hpp>
+#include "closure_impl.hpp"
 
 #include <cmath>
 #include <limits>
@@ -12,10 +12,8 @@
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
-#include <pinocchio/serialization.hpp>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
+#include <Eigen/LU>
 
 namespace nao_coop {
 
@@ -24,41 +22,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The Gram matrix's eigenvalues give sigma_min to a relative error of about eps * kappa^2,
-// at a quarter of the cost of a Jacobi SVD; the SVD takes over where that error could
-// matter: a condition number above 1e3 (error above ~1e-10) or sigma near the thresholds.
-constexpr double kGramMaxCondition = 1e3;
-constexpr double kGramMinSigma = 2e-3;
-
-double smallest_singular_value(const Matrix6 & matrix) {
-  const Matrix6 gram = matrix.transpose() * matrix;
-  Eigen::SelfAdjointEigenSolver<Matrix6> eigen(gram, Eigen::EigenvaluesOnly);
-  const double smallest = eigen.eigenvalues()(0), largest = eigen.eigenvalues()(5);
-  if (smallest > 0.0 && smallest >= kGramMinSigma * kGramMinSigma &&
-      smallest * kGramMaxCondition * kGramMaxCondition >= largest) {
-    return std::sqrt(smallest);
-  }
-  Eigen::JacobiSVD<Matrix6> svd(matrix);
-  return svd.singularValues()(5);
-}
-
-// LU with partial pivoting, as LAPACK's dgesv (linalg.solve): false on an exact zero pivot.
-bool lu_factor(const Matrix6 & matrix, Eigen::PartialPivLU<Matrix6> & lu) {
-  lu.compute(matrix);
-  return (lu.matrixLU().diagonal().array() != 0.0).all();
-}
-
-void split(const Matrix6x10 & constraint, const Scheme & scheme, Matrix6 & dep, Matrix6x4 & act) {
-  for (int i = 0; i < kDependent; ++i) dep.col(i) = constraint.col(scheme.dep[i]);
-  for (int i = 0; i < kActuated; ++i) act.col(i) = constraint.col(scheme.act[i]);
-}
-
 }  // namespace
 
-class ChainImpl final : public Chain {
+class ChainImpl final : public Chain, public ClosureImpl {
  public:
   ChainImpl(const std::string & model_text, const std::string & frame_10, const std::string & frame_11,
-            double length_scale, double singular_sigma);
+            double length_scale, double singular_sigma)
+      : ClosureImpl(model_text, frame_10, frame_11, length_scale, singular_sigma) {}
   int nv() const override { return model_.nv; }
   int nframes() const override { return static_cast<int>(model_.nframes); }
   void inertia(int joint, double & mass, Eigen::Vector3d & lever, Eigen::Matrix3d & rotational) const override {
@@ -67,222 +37,25 @@ class ChainImpl final : public Chain {
     lever = inertia.lever();
     rotational = inertia.inertia().matrix();
   }
-  Vector6 closure_error(const Vector10 & q) override;
-  Matrix6x10 constraint_jacobian(const Vector10 & q) override;
-  Vector6 drift(const Vector10 & q, const Vector10 & qd) override;
-  double dependent_sigma(const Matrix6x10 & constraint, const Scheme & scheme) const override;
-  ClosureSolution solve_positions(const Scheme & scheme, const Vector4 & q_act, const Vector10 & q_warm,
-                                  double tol, int max_iterations) override;
-  bool rates(const Vector10 & q, const Scheme & scheme, const Vector4 & qd_act, const Vector4 & qdd_act,
-             Vector10 & qd, Vector10 & qdd, double & sigma) override;
-  int clidm(const Vector10 & q, const Vector10 & qd, const Vector10 & qdd, const Scheme & scheme,
-            double viscous, double coulomb, double near_singular_sigma, Vector10 & tau, Vector10 & gamma,
-            double & sigma) override;
+  int clidm(const Vector10 & q, const Vector10 & qd, const Vector10 & qdd, const Scheme & scheme, double viscous,
+            double coulomb, double near_singular_sigma, Vector10 & tau, Vector10 & gamma, double & sigma) override;
   PathOutcome evaluate_path(const Vector10 & q_start, const Vector10 & q_end, const Scheme & scheme,
                             const PathSettings & settings) override;
   ControlOutcome control_cycle(const Vector10 & q, const Vector10 & qd, const Vector10 & q_ref,
-                               const Vector10 & qd_ref, const Vector10 & qdd_ref, const Scheme & scheme,
-                               double kp, double kd, const Vector10 & peak, double near_singular_sigma) override;
+                               const Vector10 & qd_ref, const Vector10 & qdd_ref, const Scheme & scheme, double kp,
+                               double kd, const Vector10 & peak, double near_singular_sigma) override;
   KktOutcome kkt(const Vector10 & q, const Vector10 & qd, const Vector10 & tau,
                  const std::array<bool, kJoints> & passive, double viscous, double coulomb) override;
   void project(Vector10 & q, Vector10 & qd, double & residual, double tol, int max_iterations) override;
-  double step(Vector10 & q, Vector10 & qd, const Vector10 & tau, double dt,
-              const std::array<bool, kJoints> & passive, double viscous, double coulomb) override;
+  double step(Vector10 & q, Vector10 & qd, const Vector10 & tau, double dt, const std::array<bool, kJoints> & passive,
+              double viscous, double coulomb) override;
   Vector10 rnea(const Vector10 & q, const Vector10 & qd, const Vector10 & qdd) override;
   Eigen::Matrix4d frame_placement(const Vector10 & q, const std::string & frame) override;
-
- private:
-  void update(const Vector10 & q);     // joint Jacobians, placements of frames 10 and 11
-  Vector6 error() const;               // log6(11T10)
-  Vector6 world_error() const;         // the error in world axes
-  Matrix6x10 constraint_at_current();  // J_s at the last update
-  Eigen::Matrix<double, 6, kJoints> error_jacobian();
-
-  pinocchio::Model model_;
-  pinocchio::Data data_;
-  pinocchio::FrameIndex frame_10_, frame_11_;
-  double length_scale_, singular_sigma_;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> j10_, j11_;
 };
 
 std::unique_ptr<Chain> make_chain(const std::string & model_text, const std::string & frame_10,
                                   const std::string & frame_11, double length_scale, double singular_sigma) {
   return std::make_unique<ChainImpl>(model_text, frame_10, frame_11, length_scale, singular_sigma);
-}
-
-Scheme make_scheme(const std::vector<int> & actuated) {
-  if (actuated.size() != kActuated) throw std::invalid_argument("a scheme actuates 4 joints");
-  Scheme scheme;
-  int a = 0, d = 0;
-  for (int j = 0; j < kJoints; ++j) {
-    bool is_actuated = false;
-    for (int k : actuated) is_actuated = is_actuated || k == j;
-    if (is_actuated) {
-      scheme.act[a++] = j;
-    } else if (d < kDependent) {
-      scheme.dep[d++] = j;
-    }
-  }
-  if (a != kActuated || d != kDependent) throw std::invalid_argument("a scheme actuates 4 distinct joints of 0-9");
-  return scheme;
-}
-
-ChainImpl::ChainImpl(const std::string & model_text, const std::string & frame_10, const std::string & frame_11,
-             double length_scale, double singular_sigma)
-    : length_scale_(length_scale), singular_sigma_(singular_sigma) {
-  model_.loadFromString(model_text);
-  if (model_.nv != kJoints || model_.nq != kJoints) throw std::invalid_argument("the model must have 10 joints");
-  if (!model_.existFrame(frame_10) || !model_.existFrame(frame_11))
-    throw std::invalid_argument("the model has no frame " + frame_10 + " or " + frame_11);
-  frame_10_ = model_.getFrameId(frame_10);
-  frame_11_ = model_.getFrameId(frame_11);
-  data_ = pinocchio::Data(model_);
-  j10_.setZero(6, kJoints);
-  j11_.setZero(6, kJoints);
-}
-
-// ------------------------------------------------------------------ positions (ClosedChain)
-void ChainImpl::update(const Vector10 & q) {
-  pinocchio::computeJointJacobians(model_, data_, q);
-  pinocchio::updateFramePlacement(model_, data_, frame_10_);
-  pinocchio::updateFramePlacement(model_, data_, frame_11_);
-}
-
-Vector6 ChainImpl::error() const {
-  return pinocchio::log6(data_.oMf[frame_11_].actInv(data_.oMf[frame_10_])).toVector();
-}
-
-Vector6 ChainImpl::world_error() const {
-  const Vector6 e = error();
-  const Eigen::Matrix3d & rotation = data_.oMf[frame_11_].rotation();
-  Vector6 out;
-  out.head<3>() = rotation * e.head<3>();
-  out.tail<3>() = rotation * e.tail<3>();
-  return out;
-}
-
-Matrix6x10 ChainImpl::constraint_at_current() {
-  j10_.setZero();
-  j11_.setZero();
-  pinocchio::getFrameJacobian(model_, data_, frame_10_, pinocchio::LOCAL_WORLD_ALIGNED, j10_);
-  pinocchio::getFrameJacobian(model_, data_, frame_11_, pinocchio::LOCAL_WORLD_ALIGNED, j11_);
-  return j10_ - j11_;
-}
-
-Eigen::Matrix<double, 6, kJoints> ChainImpl::error_jacobian() {
-  j10_.setZero();
-  j11_.setZero();
-  pinocchio::getFrameJacobian(model_, data_, frame_10_, pinocchio::LOCAL, j10_);
-  pinocchio::getFrameJacobian(model_, data_, frame_11_, pinocchio::LOCAL, j11_);
-  const pinocchio::SE3 & m10 = data_.oMf[frame_10_];
-  const pinocchio::SE3 & m11 = data_.oMf[frame_11_];
-  const Matrix6x10 body_twist = j10_ - m10.actInv(m11).toActionMatrix() * j11_;
-  Matrix6 jlog;
-  pinocchio::Jlog6(m11.actInv(m10), jlog);
-  return jlog * body_twist;
-}
-
-Vector6 ChainImpl::closure_error(const Vector10 & q) {
-  update(q);
-  return error();
-}
-
-Matrix6x10 ChainImpl::constraint_jacobian(const Vector10 & q) {
-  update(q);
-  return constraint_at_current();
-}
-
-Vector6 ChainImpl::drift(const Vector10 & q, const Vector10 & qd) {
-  pinocchio::forwardKinematics(model_, data_, q, qd, Vector10::Zero());
-  return (pinocchio::getFrameClassicalAcceleration(model_, data_, frame_10_, pinocchio::LOCAL_WORLD_ALIGNED).toVector()
-          - pinocchio::getFrameClassicalAcceleration(model_, data_, frame_11_, pinocchio::LOCAL_WORLD_ALIGNED)
-                .toVector());
-}
-
-double ChainImpl::dependent_sigma(const Matrix6x10 & constraint, const Scheme & scheme) const {
-  Matrix6 dep;
-  for (int i = 0; i < kDependent; ++i) dep.col(i) = constraint.col(scheme.dep[i]);
-  dep.topRows<3>() /= length_scale_;
-  return smallest_singular_value(dep);
-}
-
-ClosureSolution ChainImpl::solve_positions(const Scheme & scheme, const Vector4 & q_act, const Vector10 & q_warm,
-                                       double tol, int max_iterations) {
-  Vector10 q = q_warm;
-  for (int i = 0; i < kActuated; ++i) q(scheme.act[i]) = q_act(i);
-  update(q);
-  Vector6 err = error();
-  double norm = std::sqrt(err.dot(err));
-  double damping = 0.0;  // 0: plain Newton; > 0: Levenberg-Marquardt
-  int iterations = 0;
-  Eigen::PartialPivLU<Matrix6> lu;
-  while (norm > tol && iterations < max_iterations) {
-    ++iterations;
-    Vector10 trial = q;
-    Vector6 step;
-    bool regular;
-    if (damping == 0.0) {
-      const Matrix6x10 constraint = constraint_at_current();
-      Matrix6 jacobian;
-      for (int i = 0; i < kDependent; ++i) jacobian.col(i) = constraint.col(scheme.dep[i]);
-      regular = lu_factor(jacobian, lu);
-      if (regular) step = -lu.solve(world_error());
-    } else {
-      const Eigen::Matrix<double, 6, kJoints> full = error_jacobian();
-      Matrix6 jacobian;
-      for (int i = 0; i < kDependent; ++i) jacobian.col(i) = full.col(scheme.dep[i]);
-      regular = lu_factor(jacobian.transpose() * jacobian + damping * Matrix6::Identity(), lu);
-      if (regular) step = lu.solve(-jacobian.transpose() * err);
-    }
-    if (!regular) {
-      damping = std::max(damping * 100.0, 1e-9);
-      continue;
-    }
-    for (int i = 0; i < kDependent; ++i) trial(scheme.dep[i]) += step(i);
-    update(trial);
-    const Vector6 trial_err = error();
-    const double trial_norm = std::sqrt(trial_err.dot(trial_err));
-    if (trial_norm < norm) {
-      q = trial;
-      err = trial_err;
-      norm = trial_norm;
-      damping = damping > 1e-12 ? damping * 0.1 : 0.0;
-    } else {
-      damping = std::max(damping * 100.0, 1e-9);
-      update(q);
-      if (damping > 1e6) break;
-    }
-  }
-  // the workspace holds q here (the last accepted iterate)
-  const double sigma = dependent_sigma(constraint_at_current(), scheme);
-  int status = kClosureOk;
-  if (norm > tol) {
-    status = kClosureUnreachable;
-  } else if (sigma < singular_sigma_) {
-    status = kClosureSingular;
-  }
-  return {q, norm, iterations, status, sigma};
-}
-
-// ------------------------------------------------------------------ rates (velocities, accelerations)
-bool ChainImpl::rates(const Vector10 & q, const Scheme & scheme, const Vector4 & qd_act, const Vector4 & qdd_act,
-                  Vector10 & qd, Vector10 & qdd, double & sigma) {
-  const Matrix6x10 constraint = constraint_jacobian(q);
-  sigma = dependent_sigma(constraint, scheme);
-  if (sigma < singular_sigma_) return false;
-  Matrix6 dep;
-  Matrix6x4 act;
-  split(constraint, scheme, dep, act);
-  Eigen::PartialPivLU<Matrix6> lu;
-  if (!lu_factor(dep, lu)) return false;
-  const Matrix6x4 w = -lu.solve(act);
-  const Vector6 qd_dep = w * qd_act;
-  for (int i = 0; i < kActuated; ++i) qd(scheme.act[i]) = qd_act(i);
-  for (int i = 0; i < kDependent; ++i) qd(scheme.dep[i]) = qd_dep(i);
-  const Vector6 qdd_dep = lu.solve(-(act * qdd_act + drift(q, qd)));
-  for (int i = 0; i < kActuated; ++i) qdd(scheme.act[i]) = qdd_act(i);
-  for (int i = 0; i < kDependent; ++i) qdd(scheme.dep[i]) = qdd_dep(i);
-  return true;
 }
 
 // ------------------------------------------------------------------ CLIDM (ClosedLoopDynamics.inverse)
@@ -317,7 +90,7 @@ int ChainImpl::clidm(const Vector10 & q, const Vector10 & qd, const Vector10 & q
   Matrix6x4 act;
   split(constraint, scheme, dep, act);
   Eigen::PartialPivLU<Matrix6> lu;
-  if (sigma < singular_sigma_ || !lu_factor(dep, lu)) {
+  if (sigma < singular_sigma() || !lu_factor(dep, lu)) {
     tau.setConstant(kNaN);
     return kDynamicsSingular;
   }
@@ -371,7 +144,7 @@ PathOutcome ChainImpl::evaluate_path(const Vector10 & q_start, const Vector10 & 
     }
     q = solved.q;
     min_sigma = std::min(min_sigma, solved.sigma);
-    if (solved.sigma < singular_sigma_) {
+    if (solved.sigma < singular_sigma()) {
       // W does not exist here: the torque is unbounded; go on with a plain predictor
       out.near_singular = true;
       for (int i = 0; i < kActuated; ++i) tau_all(k, scheme.act[i]) = kInf;
@@ -466,7 +239,7 @@ ControlOutcome ChainImpl::control_cycle(const Vector10 & q, const Vector10 & qd,
   Matrix6x4 act;
   split(constraint, scheme, dep, act);
   Eigen::PartialPivLU<Matrix6> lu;
-  if (out.sigma < singular_sigma_ || !lu_factor(dep, lu)) {
+  if (out.sigma < singular_sigma() || !lu_factor(dep, lu)) {
     out.status = kDynamicsSingular;
     return out;
   }

@@ -1,55 +1,25 @@
-// The closed two-arm chain in compiled code: closure, rates, CLIDM, direct dynamics, the
-// study's per-path evaluation and the per-cycle functions of the nodes.
+// The closed two-arm chain's dynamics in compiled code: CLIDM, direct dynamics, the study's
+// per-path evaluation and the per-cycle functions of the nodes. It is a Closure
+// (nao_coop_kinematics' src/closure.hpp: closure and rates), extended.
 //
-// It follows the Python reference (nao_coop_kinematics.closure, nao_coop_dynamics.clidm,
-// direct, trajectory, control) step by step, so that both give the same numbers to
-// rounding; tests/dynamics/test_kernel.py holds them together.
+// It follows the Python reference (nao_coop_dynamics.clidm, direct, trajectory, control)
+// step by step, so that both give the same numbers to rounding; tests/dynamics/test_kernel.py
+// holds them together.
 #pragma once
 
 #include <array>
-#include <string>
-#include <vector>
-
 #include <limits>
 #include <memory>
+#include <string>
 
-#include <Eigen/Core>
+#include "closure.hpp"
 
 namespace nao_coop {
 
-constexpr int kJoints = 10;
-constexpr int kActuated = 4;
-constexpr int kDependent = 6;
-
-using Vector10 = Eigen::Matrix<double, kJoints, 1>;
-using Vector6 = Eigen::Matrix<double, 6, 1>;
-using Vector4 = Eigen::Matrix<double, kActuated, 1>;
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-using Matrix6x10 = Eigen::Matrix<double, 6, kJoints>;
-using Matrix6x4 = Eigen::Matrix<double, 6, kActuated>;
-
-// Closure status, as ClosureResult.status.
-enum ClosureStatus { kClosureOk = 0, kClosureSingular = 1, kClosureUnreachable = 2 };
 // CLIDM / control status, as ClidmResult.status.
 enum DynamicsStatus { kDynamicsOk = 0, kDynamicsNearSingular = 1, kDynamicsSingular = 2 };
 // Path status, as PathResult.status.
 enum PathStatus { kPathOk = 0, kPathClosureFailure = 1, kPathBranchJump = 2 };
-
-// An actuation scheme: the 4 actuated and the 6 dependent joints, 0-based, increasing.
-struct Scheme {
-  std::array<int, kActuated> act;
-  std::array<int, kDependent> dep;
-};
-
-Scheme make_scheme(const std::vector<int> & actuated);
-
-struct ClosureSolution {
-  Vector10 q;
-  double residual;
-  int iterations;
-  int status;
-  double sigma;
-};
 
 struct PathSettings {
   double t_final;
@@ -87,55 +57,37 @@ struct KktOutcome {
   Vector6 constraint_force;
 };
 
-// The interface; the implementation (chain.cpp) holds Pinocchio's model and data, so that
-// only chain.cpp compiles Pinocchio's headers.
-class Chain {
+// The interface; chain.cpp holds the implementation, on closure_impl.hpp's.
+class Chain : public virtual Closure {
  public:
-  virtual ~Chain() = default;
   virtual int nv() const = 0;
   virtual int nframes() const = 0;
   virtual void inertia(int joint, double & mass, Eigen::Vector3d & lever, Eigen::Matrix3d & rotational) const = 0;
-  // model_text: pin.Model.saveToString() of a grasped model (it has frames frame_10, frame_11).
-
-
-  // ---- positions and Jacobians (reference: ClosedChain)
-  virtual Vector6 closure_error(const Vector10 & q) = 0;
-  virtual Matrix6x10 constraint_jacobian(const Vector10 & q) = 0;
-  virtual Vector6 drift(const Vector10 & q, const Vector10 & qd) = 0;
-  virtual double dependent_sigma(const Matrix6x10 & constraint, const Scheme & scheme) const = 0;
-  virtual ClosureSolution solve_positions(const Scheme & scheme, const Vector4 & q_act, const Vector10 & q_warm,
-                                  double tol, int max_iterations) = 0;
-
-  // ---- rates (eq. 9-11); false at a singularity of J_s,dep (sigma below singular_sigma)
-  virtual bool rates(const Vector10 & q, const Scheme & scheme, const Vector4 & qd_act, const Vector4 & qdd_act,
-             Vector10 & qd, Vector10 & qdd, double & sigma) = 0;
 
   // ---- CLIDM (eq. 44-47) at a closed state of all 10 joints
   virtual int clidm(const Vector10 & q, const Vector10 & qd, const Vector10 & qdd, const Scheme & scheme,
-            double viscous, double coulomb, double near_singular_sigma, Vector10 & tau, Vector10 & gamma,
-            double & sigma) = 0;
+                    double viscous, double coulomb, double near_singular_sigma, Vector10 & tau, Vector10 & gamma,
+                    double & sigma) = 0;
 
   // ---- the study's per-path evaluation (reference: trajectory.PathEvaluator.evaluate)
   virtual PathOutcome evaluate_path(const Vector10 & q_start, const Vector10 & q_end, const Scheme & scheme,
-                            const PathSettings & settings) = 0;
+                                    const PathSettings & settings) = 0;
 
   // ---- one control cycle (reference: control.computed_torque)
   virtual ControlOutcome control_cycle(const Vector10 & q, const Vector10 & qd, const Vector10 & q_ref,
-                               const Vector10 & qd_ref, const Vector10 & qdd_ref, const Scheme & scheme,
-                               double kp, double kd, const Vector10 & peak, double near_singular_sigma) = 0;
+                                       const Vector10 & qd_ref, const Vector10 & qdd_ref, const Scheme & scheme,
+                                       double kp, double kd, const Vector10 & peak, double near_singular_sigma) = 0;
 
   // ---- direct dynamics (reference: direct.ClosedChainDynamics)
   virtual KktOutcome kkt(const Vector10 & q, const Vector10 & qd, const Vector10 & tau,
-                 const std::array<bool, kJoints> & passive, double viscous, double coulomb) = 0;
+                         const std::array<bool, kJoints> & passive, double viscous, double coulomb) = 0;
   virtual void project(Vector10 & q, Vector10 & qd, double & residual, double tol, int max_iterations) = 0;
   virtual double step(Vector10 & q, Vector10 & qd, const Vector10 & tau, double dt,
-              const std::array<bool, kJoints> & passive, double viscous, double coulomb) = 0;
+                      const std::array<bool, kJoints> & passive, double viscous, double coulomb) = 0;
 
   // For the agreement tests of the two models.
   virtual Vector10 rnea(const Vector10 & q, const Vector10 & qd, const Vector10 & qdd) = 0;
   virtual Eigen::Matrix4d frame_placement(const Vector10 & q, const std::string & frame) = 0;
-
-
 };
 
 // model_text: pin.Model.saveToString() of a grasped model (it has frames frame_10, frame_11).

@@ -1,9 +1,7 @@
 // nao_coop_dynamics.native: the Python binding of chain.hpp. Called through
-// nao_coop_dynamics.kernel (typed wrapper), never directly.
-//
-// Arrays cross as numpy arrays read in place (py::array_t + Eigen::Map) and fresh numpy
-// arrays out: pybind11's Eigen casters cost 1-2 us per argument, more than the numerics
-// of a CLIDM. A wrong size raises ValueError naming the argument.
+// nao_coop_dynamics.kernel (typed wrapper), never directly. The closure's methods are
+// bound by nao_coop_kinematics' closure_bindings.hpp, as in its own native module; arrays
+// cross as in its numpy_io.hpp.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -11,47 +9,15 @@
 #include <string>
 
 #include "chain.hpp"
+#include "closure_bindings.hpp"
+#include "numpy_io.hpp"
 
 namespace py = pybind11;
 using namespace nao_coop;
 
 namespace {
 
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-template <int N>
-Eigen::Matrix<double, N, 1> in(const Array & a, const char * name) {
-  if (a.ndim() != 1 || a.shape(0) != N) {
-    throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(N) + " values");
-  }
-  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
-}
-
-// A column-major Eigen matrix (or vector) as a new C-ordered numpy array.
-template <typename Derived>
-py::array_t<double> out(const Eigen::MatrixBase<Derived> & m) {
-  if (m.cols() == 1) {
-    py::array_t<double> a(m.rows());
-    double * p = a.mutable_data();
-    for (Eigen::Index i = 0; i < m.rows(); ++i) p[i] = m(i, 0);
-    return a;
-  }
-  py::array_t<double> a({m.rows(), m.cols()});
-  double * p = a.mutable_data();
-  for (Eigen::Index i = 0; i < m.rows(); ++i)
-    for (Eigen::Index j = 0; j < m.cols(); ++j) p[i * m.cols() + j] = m(i, j);
-  return a;
-}
-
-Matrix6x10 in_matrix(const Array & a, const char * name) {
-  if (a.ndim() != 2 || a.shape(0) != 6 || a.shape(1) != kJoints) {
-    throw std::invalid_argument(std::string(name) + ": expected a 6x10 matrix");
-  }
-  Matrix6x10 m;
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < kJoints; ++j) m(i, j) = a.data()[i * kJoints + j];
-  return m;
-}
+using namespace numpy_io;
 
 std::array<bool, kJoints> mask(const std::vector<bool> & values) {
   if (values.size() != kJoints) throw std::invalid_argument("passive: 10 booleans expected");
@@ -65,8 +31,9 @@ std::array<bool, kJoints> mask(const std::vector<bool> & values) {
 PYBIND11_MODULE(native, m) {
   m.doc() = "Compiled kernel of the closed two-arm chain (see nao_coop_dynamics.kernel).";
 
-  py::class_<Chain, std::unique_ptr<Chain>>(m, "Chain")
-      .def(py::init(&make_chain), py::arg("model_text"), py::arg("frame_10"), py::arg("frame_11"),
+  py::class_<Chain, std::unique_ptr<Chain>> cls(m, "Chain");
+  bind_closure<Chain>(cls);
+  cls.def(py::init(&make_chain), py::arg("model_text"), py::arg("frame_10"), py::arg("frame_11"),
            py::arg("length_scale"), py::arg("singular_sigma"))
       .def_property_readonly("nv", &Chain::nv)
       .def_property_readonly("nframes", &Chain::nframes)
@@ -78,11 +45,6 @@ PYBIND11_MODULE(native, m) {
              c.inertia(joint, mass, lever, rotational);
              return py::make_tuple(mass, out(lever), out(rotational));
            })
-      .def("closure_error", [](Chain & c, const Array & q) { return out(c.closure_error(in<10>(q, "q"))); })
-      .def("constraint_jacobian",
-           [](Chain & c, const Array & q) { return out(c.constraint_jacobian(in<10>(q, "q"))); })
-      .def("drift",
-           [](Chain & c, const Array & q, const Array & qd) { return out(c.drift(in<10>(q, "q"), in<10>(qd, "qd"))); })
       .def("rnea",
            [](Chain & c, const Array & q, const Array & qd, const Array & qdd) {
              return out(c.rnea(in<10>(q, "q"), in<10>(qd, "qd"), in<10>(qdd, "qdd")));
@@ -90,38 +52,6 @@ PYBIND11_MODULE(native, m) {
       .def("frame_placement",
            [](Chain & c, const Array & q, const std::string & frame) {
              return out(c.frame_placement(in<10>(q, "q"), frame));
-           })
-      .def("dependent_sigma",
-           [](const Chain & c, const Array & constraint, const std::vector<int> & act) {
-             return c.dependent_sigma(in_matrix(constraint, "constraint"), make_scheme(act));
-           })
-      .def("solve_positions",
-           [](Chain & c, const std::vector<int> & act, const Array & q_act, const Array & q_warm, double tol,
-              int max_iterations) {
-             const ClosureSolution s = c.solve_positions(make_scheme(act), in<4>(q_act, "q_act"),
-                                                         in<10>(q_warm, "q_warm"), tol, max_iterations);
-             return py::make_tuple(out(s.q), s.residual, s.iterations, s.status, s.sigma);
-           })
-      .def("closure_state",
-           [](Chain & c, const std::vector<int> & act, const Array & q_act, const Array & qd_act,
-              const Array & q_warm, double tol, int max_iterations) {
-             // the kinematics node's cycle: dependent joints by closure, then all rates
-             const Scheme scheme = make_scheme(act);
-             const Vector4 rates_act = in<4>(qd_act, "qd_act");
-             const ClosureSolution s =
-                 c.solve_positions(scheme, in<4>(q_act, "q_act"), in<10>(q_warm, "q_warm"), tol, max_iterations);
-             Vector10 qd = Vector10::Constant(std::numeric_limits<double>::quiet_NaN()), qdd;
-             double sigma = s.sigma;
-             if (s.status == kClosureOk) c.rates(s.q, scheme, rates_act, Vector4::Zero(), qd, qdd, sigma);
-             return py::make_tuple(out(s.q), out(qd), s.residual, s.iterations, s.status, s.sigma);
-           })
-      .def("rates",
-           [](Chain & c, const Array & q, const std::vector<int> & act, const Array & qd_act, const Array & qdd_act) {
-             Vector10 qd, qdd;
-             double sigma;
-             const bool ok = c.rates(in<10>(q, "q"), make_scheme(act), in<4>(qd_act, "qd_act"),
-                                     in<4>(qdd_act, "qdd_act"), qd, qdd, sigma);
-             return py::make_tuple(ok, out(qd), out(qdd), sigma);
            })
       .def("clidm",
            [](Chain & c, const Array & q, const Array & qd, const Array & qdd, const std::vector<int> & act,
@@ -131,6 +61,30 @@ PYBIND11_MODULE(native, m) {
              const int status = c.clidm(in<10>(q, "q"), in<10>(qd, "qd"), in<10>(qdd, "qdd"), make_scheme(act),
                                         viscous, coulomb, near_singular_sigma, tau, gamma, sigma);
              return py::make_tuple(out(tau), status, sigma, out(gamma));
+           })
+      .def("clidm_path",
+           [](Chain & c, const Array & q_in, const Array & qd_in, const Array & qdd_in, const std::vector<int> & act,
+              double viscous, double coulomb, double near_singular_sigma) {
+             // the CLIDM at every sample of a path in one call: (samples, 10) each
+             const RowMatrix q = in_rows(q_in, kJoints, "q");
+             const RowMatrix qd = in_rows(qd_in, kJoints, "qd"), qdd = in_rows(qdd_in, kJoints, "qdd");
+             if (qd.rows() != q.rows() || qdd.rows() != q.rows()) {
+               throw std::invalid_argument("q, qd, qdd: expected the same number of samples");
+             }
+             const Scheme scheme = make_scheme(act);
+             RowMatrix tau(q.rows(), kJoints);
+             Eigen::VectorXd sigma(q.rows());
+             Eigen::VectorXi status(q.rows());
+             {
+               py::gil_scoped_release release;
+               Vector10 tau_k, gamma;
+               for (Eigen::Index k = 0; k < q.rows(); ++k) {
+                 status(k) = c.clidm(q.row(k).transpose(), qd.row(k).transpose(), qdd.row(k).transpose(), scheme,
+                                     viscous, coulomb, near_singular_sigma, tau_k, gamma, sigma(k));
+                 tau.row(k) = tau_k.transpose();
+               }
+             }
+             return py::make_tuple(out(tau), out_int(status), out(sigma));
            })
       .def("evaluate_path",
            [](Chain & c, const Array & q_start, const Array & q_end, const std::vector<int> & act, double t_final,
