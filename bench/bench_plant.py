@@ -32,7 +32,7 @@ from nao_coop_dynamics.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.objects import box_object
 from nao_coop_dynamics.plant import PlantMismatch, make_plant
 from nao_coop_dynamics.suite import grasped_suite_model, load_suite
-from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.closure_kernel import ClosureKernel
 from nao_coop_kinematics.model import build_model
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
@@ -53,7 +53,7 @@ def main() -> None:
     demo_scheme = table.parse(common["initial_scheme"])
     timeline = demo_timeline(
         config,
-        ClosedChain(model),
+        ClosureKernel(model),
         demo_scheme,
         q_grasp,
         kinematics["demo_offsets"],

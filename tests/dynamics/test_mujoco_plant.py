@@ -21,7 +21,7 @@ from nao_coop_dynamics.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.objects import box_object
 from nao_coop_dynamics.plant import PlantMismatch, Push, make_plant
 from nao_coop_dynamics.suite import grasped_suite_model
-from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.closure_kernel import ClosureKernel
 from nao_coop_kinematics.config_io import load_table2
 from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.schemes import SchemeTable
@@ -51,7 +51,7 @@ class Setup:
         self.kp, self.kd = controller["kp"], controller["kd"]
         self.timeline = demo_timeline(
             config,
-            ClosedChain(self.model),
+            ClosureKernel(self.model),
             self.initial,
             self.q_grasp,
             kinematics["demo_offsets"],

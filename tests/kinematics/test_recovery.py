@@ -7,6 +7,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.closure_kernel import ClosureKernel
 from nao_coop_kinematics.config_io import load_table2
 from nao_coop_kinematics.model import with_grasp
 from nao_coop_kinematics.recovery import TrackingMonitor, recovery_path
@@ -33,7 +34,9 @@ def test_the_way_back_starts_at_the_measured_state_and_ends_at_the_goal(config, 
     chain = ClosedChain(with_grasp(model, q_grasp, None))
     # a measured state off the reference: the actuated joints moved, the chain closed
     q_off = chain.solve_positions(scheme, q_grasp[scheme.actuated] + 0.15, q_grasp).q
-    path = recovery_path(chain, scheme, q_off, q_grasp, 0.01, config.lower_mdh, config.upper_mdh, 1e-2, speed=0.5)
+    path = recovery_path(
+        ClosureKernel(chain.model), scheme, q_off, q_grasp, 0.01, config.lower_mdh, config.upper_mdh, 1e-2, speed=0.5
+    )
     assert path is not None
     assert np.allclose(path.q[0], q_off, atol=1e-9) and np.allclose(path.q[-1], q_grasp, atol=1e-6)
     assert np.abs(path.qd[:, scheme.actuated]).max() <= 0.5 + 1e-6  # the speed bound holds
@@ -47,6 +50,16 @@ def test_no_way_back_under_a_singular_scheme_is_none(config, model):
     q_grasp = config.from_nao(GRASP_NAO)
     chain = ClosedChain(with_grasp(model, q_grasp, None))
     assert (
-        recovery_path(chain, singular, q_grasp, q_grasp, 0.01, config.lower_mdh, config.upper_mdh, 1e-2, speed=0.5)
+        recovery_path(
+            ClosureKernel(chain.model),
+            singular,
+            q_grasp,
+            q_grasp,
+            0.01,
+            config.lower_mdh,
+            config.upper_mdh,
+            1e-2,
+            speed=0.5,
+        )
         is None
     )

@@ -13,6 +13,7 @@ from std_srvs.srv import Trigger
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.suite import grasped_suite_model, load_suite
 from nao_coop_kinematics.census import admissibility
+from nao_coop_kinematics.closure_kernel import ClosureKernel
 from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.reference import plan_path
 from nao_coop_msgs.msg import ActuationScheme, ControllerStatus
@@ -34,7 +35,7 @@ def demo_path():
     initial = TABLE.parse("4")
     offsets = np.array([0.2, 0.1, 0.1, 0.1]) * CONFIG.nao_sign[initial.actuated]
     path = plan_path(
-        dynamics.chain,
+        ClosureKernel(MODEL),
         initial,
         Q_GRASP,
         Q_GRASP[initial.actuated] + offsets,

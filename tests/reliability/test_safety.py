@@ -18,7 +18,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.control import computed_torque
 from nao_coop_dynamics.suite import grasped_suite_model, load_suite
-from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.closure_kernel import ClosureKernel
 from nao_coop_kinematics.reference import PlanningError, plan_path
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, KinematicsStatus
 
@@ -35,13 +35,13 @@ GOAL_NAO = [-0.07915, 0.09674, 0.90414, 0.37293, 0.18131, 0.40324, 0.59659, -1.0
 
 def singular_goal_nao() -> list[float]:
     """The goal, checked: refused under the active scheme for a singularity, fine under no. 4."""
-    chain = ClosedChain(MODEL)
+    kernel = ClosureKernel(MODEL)
     goal = CONFIG.from_nao(np.array(GOAL_NAO))
     args = (0.01, CONFIG.lower_mdh, CONFIG.upper_mdh, 1e-2)
     with pytest.raises(PlanningError, match="singularity of 10101-00010"):
-        plan_path(chain, ACTIVE, Q_GRASP, goal[ACTIVE.actuated], 1.0, *args)
+        plan_path(kernel, ACTIVE, Q_GRASP, goal[ACTIVE.actuated], 1.0, *args)
     regular = TABLE.parse("4")
-    plan_path(chain, regular, Q_GRASP, goal[regular.actuated], 1.0, *args)
+    plan_path(kernel, regular, Q_GRASP, goal[regular.actuated], 1.0, *args)
     return GOAL_NAO
 
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.closure_kernel import ClosureKernel
 from nao_coop_kinematics.reference import plan_path
 from nao_coop_kinematics.robot_config import RobotConfig
 from nao_coop_kinematics.schemes import Scheme
@@ -28,7 +28,7 @@ from .plant import Plant, step_verdict
 
 def demo_timeline(
     config: RobotConfig,
-    chain: ClosedChain,
+    kernel: ClosureKernel,
     scheme: Scheme,
     q_grasp: np.ndarray,
     offsets_nao: Sequence[float],
@@ -46,7 +46,7 @@ def demo_timeline(
     q, base = np.asarray(q_grasp, float), np.asarray(q_grasp, float)[act].copy()
     for move in range(moves):
         goal = base + (offsets if move % 2 == 0 else 0.0)
-        path = plan_path(chain, scheme, q, goal, duration, dt, config.lower_mdh, config.upper_mdh, margin)
+        path = plan_path(kernel, scheme, q, goal, duration, dt, config.lower_mdh, config.upper_mdh, margin)
         timeline.append(start, path)
         start += path.duration
         q = path.q[-1]

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .closure import ClosedChain
+from .closure_kernel import ClosureKernel
 from .reference import PlanningError, ReferencePath, plan_path
 from .schemes import Scheme
 
@@ -32,7 +32,7 @@ class TrackingMonitor:
 
 
 def recovery_path(
-    chain: ClosedChain,
+    kernel: ClosureKernel,
     scheme: Scheme,
     q_measured: np.ndarray,
     q_goal: np.ndarray,
@@ -45,7 +45,7 @@ def recovery_path(
     """A move from the measured configuration back to where the reference was going.
 
     Args:
-        chain: the closed chain.
+        kernel: the compiled closure of the grasped chain.
         scheme: the active scheme (the move is planned under it).
         q_measured: the measured, closed configuration (MDH).
         q_goal: where the reference comes to rest (MDH).
@@ -60,6 +60,6 @@ def recovery_path(
     distance = float(np.abs(q_goal[scheme.actuated] - q_measured[scheme.actuated]).max())
     duration = max(1.0, 1.875 * distance / speed)  # a quintic's peak speed is 1.875 x its mean
     try:
-        return plan_path(chain, scheme, q_measured, q_goal[scheme.actuated], duration, dt, lower, upper, margin)
+        return plan_path(kernel, scheme, q_measured, q_goal[scheme.actuated], duration, dt, lower, upper, margin)
     except PlanningError:
         return None

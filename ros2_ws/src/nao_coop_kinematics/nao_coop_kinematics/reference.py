@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .closure import ClosedChain, ClosureError
+from .closure_kernel import ClosureKernel
 from .schemes import Scheme
 
 
@@ -50,7 +50,7 @@ class ReferencePath:
 
 
 def plan_path(
-    chain: ClosedChain,
+    kernel: ClosureKernel,
     scheme: Scheme,
     q_start: np.ndarray,
     q_act_goal: np.ndarray,
@@ -63,6 +63,10 @@ def plan_path(
 ) -> ReferencePath:
     """Plan the quintic move of the actuated joints from ``q_start`` to ``q_act_goal``.
 
+    The closure and the rates of every sample come from one compiled call
+    (ClosureKernel.solve_path); the checks below read its arrays, sample by sample in time
+    order, so the first reason found is the earliest.
+
     Raises PlanningError when the path cannot be followed: a closure failure, a jump to
     another closure branch, NAO's joint ranges left, or J_s,dep coming nearer a singularity
     than ``min_sigma`` (the unit-free measure of ``closure.dependent_sigma``).
@@ -73,30 +77,27 @@ def plan_path(
     steps = max(2, int(round(duration / dt)) + 1)
     t = np.linspace(0.0, duration, steps)
     r, rd, rdd = quintic(t, duration)
+    q_start = np.asarray(q_start, float)
     delta = np.asarray(q_act_goal, float) - q_start[act]
-    q_all, qd_all, qdd_all = np.zeros((steps, 10)), np.zeros((steps, 10)), np.zeros((steps, 10))
-    q = np.array(q_start, float)
-    worst = np.inf
+    path = kernel.solve_path(
+        scheme, q_start[act] + np.outer(r, delta), q_start, t[1] - t[0], np.outer(rd, delta), np.outer(rdd, delta)
+    )
+    previous = np.vstack([q_start, path.q[:-1]])
+    with np.errstate(invalid="ignore"):  # the rows after a failure are NaN
+        jumped = np.abs(path.q - previous).max(axis=1) > branch_jump
+        outside = (path.q < lower - 1e-9) | (path.q > upper + 1e-9)
+        near = path.sigma < min_sigma
     for k in range(steps):
-        solved = chain.solve_positions(scheme, q_start[act] + r[k] * delta, q)
-        if not solved.ok:
-            raise PlanningError(f"closure {solved.status} at t = {t[k]:.3f} s under {scheme}")
-        if np.abs(solved.q - q).max() > branch_jump:
+        if k == path.solved:
+            raise PlanningError(f"closure {path.status[k]} at t = {t[k]:.3f} s under {scheme}")
+        if jumped[k]:
             raise PlanningError(f"jump to another closure branch at t = {t[k]:.3f} s under {scheme}")
-        q = solved.q
-        if np.any(q < lower - 1e-9) or np.any(q > upper + 1e-9):
-            outside = [j + 1 for j in range(10) if not lower[j] - 1e-9 <= q[j] <= upper[j] + 1e-9]
-            raise PlanningError(f"leaves the joint ranges at t = {t[k]:.3f} s (joints {outside})")
-        if solved.min_sigma < min_sigma:
+        if outside[k].any():
+            joints = [j + 1 for j in np.flatnonzero(outside[k])]
+            raise PlanningError(f"leaves the joint ranges at t = {t[k]:.3f} s (joints {joints})")
+        if near[k]:
             raise PlanningError(
-                f"comes within {solved.min_sigma:.2e} of a singularity of {scheme} at "
+                f"comes within {path.sigma[k]:.2e} of a singularity of {scheme} at "
                 f"t = {t[k]:.3f} s (margin {min_sigma:.2e})"
             )
-        worst = min(worst, solved.min_sigma)
-        try:
-            qd = chain.velocities(q, scheme, rd[k] * delta)
-            qdd = chain.accelerations(q, qd, scheme, rdd[k] * delta)
-        except ClosureError as error:
-            raise PlanningError(str(error)) from None
-        q_all[k], qd_all[k], qdd_all[k] = q, qd, qdd
-    return ReferencePath(t=t, q=q_all, qd=qd_all, qdd=qdd_all, min_sigma=float(worst))
+    return ReferencePath(t=t, q=path.q, qd=path.qd, qdd=path.qdd, min_sigma=float(path.sigma.min()))

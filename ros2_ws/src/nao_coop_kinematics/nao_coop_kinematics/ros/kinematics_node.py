@@ -35,7 +35,8 @@ from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatu
 from nao_coop_msgs.srv import SetScheme
 
 from ..census import admissibility
-from ..closure import ClosedChain, ClosureStatus, dependent_sigma
+from ..closure import ClosedChain, ClosureStatus
+from ..closure_kernel import ClosureKernel
 from ..config_io import load_robot_config, load_table2
 from ..goal import GoalError, parse_goal
 from ..model import build_model, with_grasp
@@ -120,7 +121,10 @@ class Kinematics(Node):
         self.health = Health(self, self.log)
         self.q_grasp = self.config.from_nao(np.asarray(grasp, float))
         base = build_model(self.config)
-        self.chain = ClosedChain(with_grasp(base, self.q_grasp, None))
+        grasped = with_grasp(base, self.q_grasp, None)
+        # the cycle and the planning in compiled code (closure_kernel); the Python chain only
+        # names the nearest singularity, off the regular path
+        self.kernel, self.chain = ClosureKernel(grasped), ClosedChain(grasped)
         verdicts = admissibility(base, self.config.lower_mdh, self.config.upper_mdh)
         self.cooperative = sorted(s for s, v in verdicts.items() if v.admissible and s.cooperative)
         self.set_scheme = self.create_client(SetScheme, "scheme_manager/set_scheme")
@@ -143,7 +147,7 @@ class Kinematics(Node):
     # ---------------------------------------------------------------- planning
     def plan(self, q_start, q_act_goal, duration, scheme=None):
         return plan_path(
-            self.chain,
+            self.kernel,
             scheme or self.follower.scheme,
             q_start,
             q_act_goal,
@@ -291,7 +295,7 @@ class Kinematics(Node):
     def recover(self, why: str) -> None:
         """Re-plan from the measured state back to where the reference was going."""
         path = recovery_path(
-            self.chain,
+            self.kernel,
             self.follower.scheme,
             self.q_measured,
             self.timeline.end_configuration(),
@@ -356,10 +360,10 @@ class Kinematics(Node):
         while self.next_k <= horizon:
             stamp = self.t0 + self.next_k * self.dt
             q, qd, qdd = self.timeline.sample(stamp)
-            sigma = dependent_sigma(self.chain.constraint_jacobian(q), scheme.dependent)
+            sigma = self.kernel.sigma(q, scheme)
             self.reference_pub.publish(
                 reference_msg(
-                    self.config, stamp, q, qd, qdd, actuated, self.follower.sequence, self.chain.residual(q), sigma
+                    self.config, stamp, q, qd, qdd, actuated, self.follower.sequence, self.kernel.residual(q), sigma
                 )
             )
             self.next_k += 1
@@ -367,33 +371,32 @@ class Kinematics(Node):
 
     def solve_passive(self, msg: JointState, q: np.ndarray, qd: np.ndarray) -> None:
         scheme = self.follower.scheme
-        solved = self.chain.solve_positions(scheme, q[scheme.actuated], self.q_solved)
+        solved = self.kernel.closure_state(scheme, q[scheme.actuated], qd[scheme.actuated], self.q_solved)
         status = KinematicsStatus(
             stamp=msg.header.stamp,
             scheme_sequence=self.follower.sequence,
             closure_residual=solved.residual,
-            min_singular_value=solved.min_sigma,
+            min_singular_value=solved.sigma,
             nearest_singularity="none",
         )
         margin = self.params.get("singularity_margin")
-        if not solved.ok or solved.min_sigma < margin:
+        if solved.status != ClosureStatus.OK or solved.sigma < margin:
             kind = analyze(self.chain, solved.q if solved.status != ClosureStatus.UNREACHABLE else q, scheme).kind
             status.nearest_singularity = kind if kind != "regular" else "actuation"
             status.message = (
                 f"closure {solved.status}"
-                if not solved.ok
-                else f"near a singularity (sigma {solved.min_sigma:.2e} < {margin:.2e})"
+                if solved.status != ClosureStatus.OK
+                else f"near a singularity (sigma {solved.sigma:.2e} < {margin:.2e})"
             )
             self.log.warn("singular", f"passive joints not valid: {status.message}")
             self.status_pub.publish(status)
             return  # never published as valid
         self.q_solved = solved.q
-        qd_solved = self.chain.velocities(solved.q, scheme, qd[scheme.actuated])
         out = JointState()
         out.header.stamp = msg.header.stamp
         out.name = [self.config.joint_names[j] for j in scheme.dependent]
         out.position = self.config.to_nao(solved.q)[scheme.dependent].tolist()
-        out.velocity = self.config.rate_to_nao(qd_solved)[scheme.dependent].tolist()
+        out.velocity = self.config.rate_to_nao(solved.qd)[scheme.dependent].tolist()
         self.passive_pub.publish(out)
         status.valid = True
         status.passive_disagreement = float(np.abs(solved.q[scheme.dependent] - q[scheme.dependent]).max())
