@@ -2,7 +2,10 @@
 
 Prints the median microseconds and Newton iterations per sample, and the ratio to a
 floor measured in the same run on the same model: one Pinocchio forwardKinematics +
-computeJointJacobians call (the least a Newton iteration must do). Goal: <= 4x.
+computeJointJacobians call (the least a Newton iteration must do). Goal: <= 4x. The
+compiled closure solves the whole path in one call (ClosureKernel.solve_path, the same
+warm start: linear extrapolation of the last two solutions); the Python reference
+(ClosedChain.solve_positions), one call per sample, is printed beside it.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import pinocchio as pin
 from common import timed, write
 
 from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_kinematics.closure_kernel import ClosureKernel
 from nao_coop_kinematics.config_io import load_robot_config
 from nao_coop_kinematics.model import build_model, with_grasp
 from nao_coop_kinematics.sampling import nearby_closed_configuration, random_grasp
@@ -48,6 +52,13 @@ def main() -> None:
             iterations.append(result.iterations)
             previous, current = current, result.q
 
+    kernel = ClosureKernel(model)
+    dt = 1.0 / (SAMPLES - 1)
+    solved = kernel.solve_path(scheme, path, q0, dt)
+    assert solved.ok
+    kernel_times = []
+    for _ in range(20):
+        kernel_times += [t / SAMPLES for t in timed(lambda: kernel.solve_path(scheme, path, q0, dt), 5)]
     data = model.createData()
 
     def floor():
@@ -58,21 +69,26 @@ def main() -> None:
     for _ in range(20):
         floor_times += [t for t in timed(floor, 100)]
     median_us = statistics.median(per_sample) * 1e6
+    kernel_us = statistics.median(kernel_times) * 1e6
     floor_us = statistics.median(floor_times) * 1e6
     result = {
         "samples": SAMPLES,
         "repeats": 5,
-        "median_us_per_sample": median_us,
+        "kernel_us_per_sample": kernel_us,
+        "kernel_mean_iterations": float(solved.iterations.mean()),
+        "python_us_per_sample": median_us,
         "median_iterations": statistics.median(iterations),
         "mean_iterations": statistics.mean(iterations),
         "floor_us": floor_us,
-        "ratio_to_floor": median_us / floor_us,
+        "ratio_to_floor": kernel_us / floor_us,
+        "python_ratio_to_floor": median_us / floor_us,
         "goal_ratio": 4.0,
     }
     print(
-        f"closure: {median_us:.1f} us/sample (median), {result['mean_iterations']:.2f} Newton iterations/sample; "
-        f"floor (computeJointJacobians + framesForwardKinematics) {floor_us:.2f} us; "
-        f"ratio {result['ratio_to_floor']:.1f} (goal <= 4)"
+        f"closure: compiled {kernel_us:.2f} us/sample ({result['kernel_mean_iterations']:.2f} Newton iterations), "
+        f"Python {median_us:.1f} us/sample ({result['mean_iterations']:.2f}); floor (computeJointJacobians + "
+        f"framesForwardKinematics) {floor_us:.2f} us; ratio {result['ratio_to_floor']:.1f} (Python "
+        f"{result['python_ratio_to_floor']:.0f}) (goal <= 4)"
     )
     print(f"wrote {write('closure', result)}")
 

@@ -204,6 +204,12 @@ def test_direct_dynamics_and_integrator(config, model, seed, scheme):
     qdd, force = kernel.accelerations(q, qd, tau, passive, friction)
     close(qdd, reference.qdd)
     close(force, reference.constraint_force)
+    # Pinocchio's constraintDynamics (what the integrator uses) and the KKT, at several states
+    states = np.vstack([q, q, q]), np.vstack([qd, 0.5 * qd, np.zeros(10)]), np.vstack([tau, -tau, tau])
+    for method in ("constraint_dynamics", "kkt"):
+        by_method = kernel.accelerations_path(*states, passive, friction, method=method)
+        for k in range(3):
+            close(by_method[k], direct.accelerations(states[0][k], states[1][k], states[2][k]).qdd)
     q_ref, qd_ref, residual_ref = direct.step(q, qd, tau, 0.002)
     q_k, qd_k, residual = kernel.step(q, qd, tau, 0.002, passive, friction)
     close(q_k, q_ref, scale=1.0)
@@ -218,3 +224,31 @@ def test_bad_input_is_one_clear_error(config, model):
         kernel.solve_positions(parse_mask("10100-10001"), np.zeros(3), q)  # sizes: checked in C++
     with pytest.raises(ValueError, match="mdh_11"):
         Kernel(model)
+    states = np.zeros((2, 10))
+    with pytest.raises(ValueError, match="method: kkt or constraint_dynamics"):
+        kernel.accelerations_path(states, states, states, method="aba")
+    with pytest.raises(ValueError, match="same number of states"):
+        kernel.accelerations_path(states, states[:1], states)
+    with pytest.raises(ValueError, match="same number of samples"):
+        kernel.inverse_path(states, states[:1], states, parse_mask("10100-10001"))
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=seeds, scheme=schemes)
+def test_the_clidm_of_a_whole_path_in_one_call(config, model, seed, scheme):
+    g, q, rng = grasped(config, model, seed)
+    dynamics, kernel = ClosedLoopDynamics(g), Kernel(g)
+    rows = []
+    for _ in range(4):
+        try:
+            qd, qdd, _ = dynamics.inverse_from_actuated(q, rng.normal(size=4), rng.normal(size=4), scheme)
+        except ClosureError:
+            return  # singular for this scheme at this grasp
+        rows.append((qd, qdd))
+    qs = np.repeat(q[None], 4, 0)
+    tau, status, sigma = kernel.inverse_path(qs, np.array([r[0] for r in rows]), np.array([r[1] for r in rows]), scheme)
+    for k, (qd, qdd) in enumerate(rows):
+        reference = dynamics.inverse(q, qd, qdd, scheme)
+        assert status[k] == reference.status
+        close(tau[k], reference.tau)
+        close_sigma(sigma[k], reference.min_sigma)

@@ -12,7 +12,9 @@ readable reference it is tested against, not a second path for users:
 - :meth:`Kernel.evaluate_path`: ``PathEvaluator.evaluate_reference`` (closure, CLIDM, eta of eq. 48);
 - :meth:`Kernel.control_cycle`: ``control.computed_torque``, the controller's cycle;
 - :meth:`Kernel.inverse_path`: the same at every sample of a path, in one call;
-- :meth:`Kernel.accelerations` and :meth:`Kernel.step`: ``ClosedChainDynamics`` (KKT, RK4 + projection).
+- :meth:`Kernel.accelerations` and :meth:`Kernel.step`: ``ClosedChainDynamics`` (KKT, RK4 +
+  projection); :meth:`Kernel.accelerations_path` evaluates the KKT or Pinocchio's
+  ``constraintDynamics`` (equal at closed states, to rounding) at many states.
 
 Singularity measure: as ClosureKernel (sigma of J_s,dep from its Gram matrix, an SVD near the
 thresholds).
@@ -238,6 +240,31 @@ class Kernel(ClosureKernel):
         friction = friction or PassiveFriction()
         passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
         return self._chain.kkt(q, qd, tau, passive.tolist(), friction.viscous, friction.coulomb)
+
+    def accelerations_path(
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        tau: np.ndarray,
+        passive: np.ndarray | None = None,
+        friction: PassiveFriction | None = None,
+        method: str = "constraint_dynamics",
+    ) -> np.ndarray:
+        """The direct dynamics at many states in one call.
+
+        Args:
+            q, qd, tau: (states, 10) each.
+            passive: which joints the friction acts on (10 booleans).
+            method: "constraint_dynamics" (Pinocchio's constraintDynamics with a 6-D rigid
+                constraint) or "kkt" (crba + nonLinearEffects and the dense KKT solve, as
+                direct.ClosedChainDynamics and :meth:`step`).
+
+        Returns:
+            qdd, (states, 10).
+        """
+        friction = friction or PassiveFriction()
+        passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
+        return self._chain.accelerations_path(q, qd, tau, passive.tolist(), friction.viscous, friction.coulomb, method)
 
     def project(
         self, q: np.ndarray, qd: np.ndarray, tol: float = 1e-13, max_iterations: int = 10

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <pinocchio/algorithm/constrained-dynamics.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
@@ -28,7 +29,14 @@ class ChainImpl final : public Chain, public ClosureImpl {
  public:
   ChainImpl(const std::string & model_text, const std::string & frame_10, const std::string & frame_11,
             double length_scale, double singular_sigma)
-      : ClosureImpl(model_text, frame_10, frame_11, length_scale, singular_sigma) {}
+      : ClosureImpl(model_text, frame_10, frame_11, length_scale, singular_sigma), constrained_data_(model_) {
+    const pinocchio::Frame & f10 = model_.frames[frame_10_];
+    const pinocchio::Frame & f11 = model_.frames[frame_11_];
+    constraint_models_.emplace_back(pinocchio::CONTACT_6D, model_, f10.parentJoint, f10.placement, f11.parentJoint,
+                                    f11.placement, pinocchio::LOCAL);
+    constraint_datas_.emplace_back(constraint_models_.back());
+    pinocchio::initConstraintDynamics(model_, constrained_data_, constraint_models_, constraint_datas_);
+  }
   int nv() const override { return model_.nv; }
   int nframes() const override { return static_cast<int>(model_.nframes); }
   void inertia(int joint, double & mass, Eigen::Vector3d & lever, Eigen::Matrix3d & rotational) const override {
@@ -46,12 +54,38 @@ class ChainImpl final : public Chain, public ClosureImpl {
                                double kd, const Vector10 & peak, double near_singular_sigma) override;
   KktOutcome kkt(const Vector10 & q, const Vector10 & qd, const Vector10 & tau,
                  const std::array<bool, kJoints> & passive, double viscous, double coulomb) override;
+  Vector10 constrained_accelerations(const Vector10 & q, const Vector10 & qd, const Vector10 & tau,
+                                     const std::array<bool, kJoints> & passive, double viscous,
+                                     double coulomb) override;
   void project(Vector10 & q, Vector10 & qd, double & residual, double tol, int max_iterations) override;
   double step(Vector10 & q, Vector10 & qd, const Vector10 & tau, double dt, const std::array<bool, kJoints> & passive,
               double viscous, double coulomb) override;
   Vector10 rnea(const Vector10 & q, const Vector10 & qd, const Vector10 & qdd) override;
   Eigen::Matrix4d frame_placement(const Vector10 & q, const std::string & frame) override;
+
+ private:
+  // constraintDynamics' own workspace (it leaves the closure's untouched)
+  pinocchio::Data constrained_data_;
+  PINOCCHIO_STD_VECTOR_WITH_EIGEN_ALLOCATOR(pinocchio::RigidConstraintModel) constraint_models_;
+  PINOCCHIO_STD_VECTOR_WITH_EIGEN_ALLOCATOR(pinocchio::RigidConstraintData) constraint_datas_;
+  // mu 1e-8 and up to 20 proximal steps: to rounding of the KKT (tests/dynamics/test_kernel.py)
+  pinocchio::ProximalSettings proximal_{1e-13, 1e-8, 20};
 };
+
+// tau minus the friction of the passive joints, -(b v + c sign v)
+static Vector10 with_passive_friction(const Vector10 & tau, const Vector10 & qd,
+                                      const std::array<bool, kJoints> & passive,
+                               double viscous, double coulomb) {
+  Vector10 applied = tau;
+  if (viscous != 0.0 || coulomb != 0.0) {
+    for (int j = 0; j < kJoints; ++j) {
+      if (!passive[j]) continue;
+      const double sign = qd(j) > 0.0 ? 1.0 : (qd(j) < 0.0 ? -1.0 : 0.0);
+      applied(j) -= viscous * qd(j) + coulomb * sign;
+    }
+  }
+  return applied;
+}
 
 std::unique_ptr<Chain> make_chain(const std::string & model_text, const std::string & frame_10,
                                   const std::string & frame_11, double length_scale, double singular_sigma) {
@@ -269,14 +303,7 @@ KktOutcome ChainImpl::kkt(const Vector10 & q, const Vector10 & qd, const Vector1
   pinocchio::crba(model_, data_, q);
   data_.M.triangularView<Eigen::StrictlyLower>() = data_.M.transpose().triangularView<Eigen::StrictlyLower>();
   const Vector10 bias = pinocchio::nonLinearEffects(model_, data_, q, qd);
-  Vector10 applied = tau;
-  if (viscous != 0.0 || coulomb != 0.0) {
-    for (int j = 0; j < kJoints; ++j) {
-      if (!passive[j]) continue;
-      const double sign = qd(j) > 0.0 ? 1.0 : (qd(j) < 0.0 ? -1.0 : 0.0);
-      applied(j) -= viscous * qd(j) + coulomb * sign;
-    }
-  }
+  const Vector10 applied = with_passive_friction(tau, qd, passive, viscous, coulomb);
   const Matrix6x10 constraint = constraint_jacobian(q);
   Eigen::Matrix<double, kJoints + 6, kJoints + 6> system = Eigen::Matrix<double, kJoints + 6, kJoints + 6>::Zero();
   system.topLeftCorner<kJoints, kJoints>() = data_.M;
@@ -287,6 +314,14 @@ KktOutcome ChainImpl::kkt(const Vector10 & q, const Vector10 & qd, const Vector1
   rhs.tail<6>() = -drift(q, qd);
   const Eigen::Matrix<double, kJoints + 6, 1> solution = system.partialPivLu().solve(rhs);
   return {solution.head<kJoints>(), -solution.tail<6>()};
+}
+
+Vector10 ChainImpl::constrained_accelerations(const Vector10 & q, const Vector10 & qd, const Vector10 & tau,
+                                              const std::array<bool, kJoints> & passive, double viscous,
+                                              double coulomb) {
+  return pinocchio::constraintDynamics(model_, constrained_data_, q, qd,
+                                       with_passive_friction(tau, qd, passive, viscous, coulomb), constraint_models_,
+                                       constraint_datas_, proximal_);
 }
 
 void ChainImpl::project(Vector10 & q, Vector10 & qd, double & residual, double tol, int max_iterations) {
@@ -303,6 +338,10 @@ void ChainImpl::project(Vector10 & q, Vector10 & qd, double & residual, double t
 
 double ChainImpl::step(Vector10 & q, Vector10 & qd, const Vector10 & tau, double dt,
                    const std::array<bool, kJoints> & passive, double viscous, double coulomb) {
+  // The KKT, not constraintDynamics: both agree to rounding on the closed manifold and cost the
+  // same here (bench/bench_kernel.py), but RK4's inner stages are off it by O(dt^2), where
+  // Pinocchio's 6-D contact (relative acceleration in frame 10's axes) and the KKT's
+  // J_s qdd + drift = 0 (world axes) differ; the KKT is the reference's (direct.py).
   auto acceleration = [&](const Vector10 & qk, const Vector10 & vk) {
     return kkt(qk, vk, tau, passive, viscous, coulomb).qdd;
   };

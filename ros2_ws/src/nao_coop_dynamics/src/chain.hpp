@@ -81,6 +81,12 @@ class Chain : public virtual Closure {
   // ---- direct dynamics (reference: direct.ClosedChainDynamics)
   virtual KktOutcome kkt(const Vector10 & q, const Vector10 & qd, const Vector10 & tau,
                          const std::array<bool, kJoints> & passive, double viscous, double coulomb) = 0;
+  // The same accelerations by Pinocchio's closed-loop algorithm (constraintDynamics with a 6-D
+  // rigid constraint frame 10 = frame 11, proximal iterations to convergence): the KKT's to
+  // rounding at a closed state; measured against it in bench/bench_kernel.py.
+  virtual Vector10 constrained_accelerations(const Vector10 & q, const Vector10 & qd, const Vector10 & tau,
+                                             const std::array<bool, kJoints> & passive, double viscous,
+                                             double coulomb) = 0;
   virtual void project(Vector10 & q, Vector10 & qd, double & residual, double tol, int max_iterations) = 0;
   virtual double step(Vector10 & q, Vector10 & qd, const Vector10 & tau, double dt,
                       const std::array<bool, kJoints> & passive, double viscous, double coulomb) = 0;

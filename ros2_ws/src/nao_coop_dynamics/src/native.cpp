@@ -152,6 +152,32 @@ PYBIND11_MODULE(native, m) {
                  c.kkt(in<10>(q, "q"), in<10>(qd, "qd"), in<10>(tau, "tau"), mask(passive), viscous, coulomb);
              return py::make_tuple(out(o.qdd), out(o.constraint_force));
            })
+      .def("accelerations_path",
+           [](Chain & c, const Array & q_in, const Array & qd_in, const Array & tau_in, const std::vector<bool> & passive,
+              double viscous, double coulomb, const std::string & method) {
+             // the direct dynamics at many states in one call: "kkt" or "constraint_dynamics"
+             const RowMatrix q = in_rows(q_in, kJoints, "q");
+             const RowMatrix qd = in_rows(qd_in, kJoints, "qd"), tau = in_rows(tau_in, kJoints, "tau");
+             if (qd.rows() != q.rows() || tau.rows() != q.rows()) {
+               throw std::invalid_argument("q, qd, tau: expected the same number of states");
+             }
+             const bool kkt = method == "kkt";
+             if (!kkt && method != "constraint_dynamics") {
+               throw std::invalid_argument("method: kkt or constraint_dynamics, not " + method);
+             }
+             const std::array<bool, kJoints> passive_mask = mask(passive);
+             RowMatrix qdd(q.rows(), kJoints);
+             {
+               py::gil_scoped_release release;
+               for (Eigen::Index k = 0; k < q.rows(); ++k) {
+                 const Vector10 qk = q.row(k).transpose(), vk = qd.row(k).transpose(), tk = tau.row(k).transpose();
+                 qdd.row(k) = (kkt ? c.kkt(qk, vk, tk, passive_mask, viscous, coulomb).qdd
+                                   : c.constrained_accelerations(qk, vk, tk, passive_mask, viscous, coulomb))
+                                  .transpose();
+               }
+             }
+             return out(qdd);
+           })
       .def("project",
            [](Chain & c, const Array & q_in, const Array & qd_in, double tol, int max_iterations) {
              Vector10 q = in<10>(q_in, "q"), qd = in<10>(qd_in, "qd");
