@@ -51,8 +51,9 @@ def interleaved(functions: dict[str, callable]) -> dict[str, float]:
     return {name: statistics.median(values) * 1e6 for name, values in times.items()}
 
 
-def constraint_dynamics(model: pin.Model, q, qd, tau):
-    """Pinocchio's own closed-loop direct dynamics: a 6-D rigid constraint frame 10 = frame 11."""
+def rigid_constraint(model: pin.Model):
+    """(data, models, datas) of a 6-D rigid constraint frame 10 = frame 11 (joint 10's frame
+    held to the grasp frame on joint 5), as the kernel builds it."""
     frame_11 = model.frames[model.getFrameId(GRASP_FRAME)]
     constraint = pin.RigidConstraintModel(
         pin.ContactType.CONTACT_6D,
@@ -63,44 +64,27 @@ def constraint_dynamics(model: pin.Model, q, qd, tau):
         frame_11.placement,
         pin.ReferenceFrame.LOCAL,
     )
-    data = model.createData()
     models = pin.StdVec_RigidConstraintModel()
     models.append(constraint)
     datas = pin.StdVec_RigidConstraintData()
     datas.append(constraint.createData())
+    return model.createData(), models, datas
+
+
+def constraint_dynamics(model: pin.Model, q, qd, tau):
+    """Pinocchio's own closed-loop direct dynamics (constraintDynamics) on that constraint."""
+    data, models, datas = rigid_constraint(model)
     pin.initConstraintDynamics(model, data, models, datas)
     settings = pin.ProximalSettings(1e-13, 1e-8, 20)  # as the kernel: to rounding of the KKT
-
-    def run():
-        return pin.constraintDynamics(model, data, q, qd, tau, models, datas, settings)
-
-    return run
+    return lambda: pin.constraintDynamics(model, data, q, qd, tau, models, datas, settings)
 
 
 def lcaba(model: pin.Model, q, qd, tau, mu: float):
-    """Pinocchio's loop-constrained ABA (lcaba) on the same constraint; mu is its regularization."""
-    frame_11 = model.frames[model.getFrameId(GRASP_FRAME)]
-    constraint = pin.RigidConstraintModel(
-        pin.ContactType.CONTACT_6D,
-        model,
-        LEFT_HAND_JOINT,
-        pin.SE3.Identity(),
-        RIGHT_HAND_JOINT,
-        frame_11.placement,
-        pin.ReferenceFrame.LOCAL,
-    )
-    data = model.createData()
-    models = pin.StdVec_RigidConstraintModel()
-    models.append(constraint)
-    datas = pin.StdVec_RigidConstraintData()
-    datas.append(constraint.createData())
+    """Pinocchio's loop-constrained ABA (lcaba) on that constraint; mu is its regularization."""
+    data, models, datas = rigid_constraint(model)
     pin.computeJointMinimalOrdering(model, data, models)
     settings = pin.ProximalSettings(1e-14, mu, 1)
-
-    def run():
-        return pin.lcaba(model, data, q, qd, tau, models, datas, settings)
-
-    return run
+    return lambda: pin.lcaba(model, data, q, qd, tau, models, datas, settings)
 
 
 def main() -> None:

@@ -61,22 +61,16 @@ def test_both_sides_hold_the_same_model(config, model, seed):
 
 @settings(max_examples=60, deadline=None)
 @given(seed=seeds, scheme=schemes, viscous=st.sampled_from([0.0, 0.3]), coulomb=st.sampled_from([0.0, 0.05]))
-def test_rates_and_clidm(config, model, seed, scheme, viscous, coulomb):
+def test_clidm(config, model, seed, scheme, viscous, coulomb):
     g, q, rng = grasped(config, model, seed)
     friction = PassiveFriction(viscous=viscous, coulomb=coulomb)
     dynamics, kernel = ClosedLoopDynamics(g, friction=friction), Kernel(g)
     qd_act, qdd_act = rng.normal(size=4), rng.normal(size=4)
-    close_sigma(kernel.sigma(q, scheme), dependent_sigma(dynamics.chain.constraint_jacobian(q), scheme.dependent))
-    try:
+    try:  # the rates by closure: the kernel's are tested in tests/kinematics/test_closure_kernel.py
         qd = dynamics.chain.velocities(q, scheme, qd_act)
         qdd = dynamics.chain.accelerations(q, qd, scheme, qdd_act)
     except ClosureError:
-        with pytest.raises(ClosureError):
-            kernel.rates(q, scheme, qd_act, qdd_act)
         return
-    k_qd, k_qdd, _ = kernel.rates(q, scheme, qd_act, qdd_act)
-    close(k_qd, qd)
-    close(k_qdd, qdd)
     reference = dynamics.inverse(q, qd, qdd, scheme)
     compiled = kernel.inverse(q, qd, qdd, scheme, friction=friction)
     assert compiled.status == reference.status
