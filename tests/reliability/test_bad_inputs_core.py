@@ -13,23 +13,12 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.config_io import load_table2
+from nao_coop_kinematics.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.joint_states import JointStateError, measured_state
 from nao_coop_kinematics.robot_config import ConfigError, parse_robot_config
 from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 
-NAMES = [
-    "RShoulderPitch",
-    "RShoulderRoll",
-    "RElbowYaw",
-    "RElbowRoll",
-    "RWristYaw",
-    "LShoulderPitch",
-    "LShoulderRoll",
-    "LElbowYaw",
-    "LElbowRoll",
-    "LWristYaw",
-]
+NAMES = list(load_robot_config().joint_names)  # NAO's names, from config/
 TABLE = SchemeTable(load_table2())
 SETTINGS = settings(max_examples=3400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -28,23 +28,12 @@ from ros.harness import Suite
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from nao_coop_kinematics.config_io import load_table2
+from nao_coop_kinematics.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 from nao_coop_msgs.srv import SetScheme
 
-NAMES = [
-    "RShoulderPitch",
-    "RShoulderRoll",
-    "RElbowYaw",
-    "RElbowRoll",
-    "RWristYaw",
-    "LShoulderPitch",
-    "LShoulderRoll",
-    "LElbowYaw",
-    "LElbowRoll",
-    "LWristYaw",
-]
+NAMES = list(load_robot_config().joint_names)  # NAO's names, from config/
 TABLE = SchemeTable(load_table2())
 LATCHED = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
 GENERATOR = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck))

@@ -11,21 +11,11 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
+from nao_coop_kinematics.config_io import load_robot_config
 from nao_coop_msgs.msg import ClosedChainState
 from nao_coop_msgs.srv import SetScheme
 
-NAMES = [
-    "RShoulderPitch",
-    "RShoulderRoll",
-    "RElbowYaw",
-    "RElbowRoll",
-    "RWristYaw",
-    "LShoulderPitch",
-    "LShoulderRoll",
-    "LElbowYaw",
-    "LElbowRoll",
-    "LWristYaw",
-]
+NAMES = list(load_robot_config().joint_names)  # NAO's names, from config/
 
 
 class InterfacePeer(Node):
