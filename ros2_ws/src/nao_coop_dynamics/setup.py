@@ -9,10 +9,11 @@ import pathlib
 
 from setuptools import find_packages, setup
 
-from nao_coop_kinematics.native_build import kernel_extension
+from nao_coop_kinematics.native_build import compile_in_parallel, kernel_extension
 
 package_name = "nao_coop_dynamics"
 here = pathlib.Path(__file__).resolve().parent
+compile_in_parallel()
 native = kernel_extension(
     f"{package_name}.native", sorted((here / "src").glob("*.cpp")), sorted((here / "src").glob("*.hpp"))
 )

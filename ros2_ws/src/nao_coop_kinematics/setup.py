@@ -14,7 +14,7 @@ import sys
 from setuptools import find_packages, setup
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from nao_coop_kinematics.native_build import kernel_extension  # noqa: E402
+from nao_coop_kinematics.native_build import compile_in_parallel, kernel_extension  # noqa: E402
 
 package_name = "nao_coop_kinematics"
 here = os.path.dirname(os.path.abspath(__file__))
@@ -24,6 +24,7 @@ cpp = pathlib.Path(here) / "src"
 closure_files = sorted(
     str(p.relative_to(here)) for p in cpp.iterdir() if p.suffix in (".hpp", ".cpp") and p.name != "native.cpp"
 )
+compile_in_parallel()
 native = kernel_extension(f"{package_name}.native", [cpp / "native.cpp"], sorted(cpp.glob("*.hpp")))
 
 setup(

@@ -79,6 +79,15 @@ def closure_source_dir() -> pathlib.Path:
     )
 
 
+def compile_in_parallel() -> None:
+    """Compile the sources of an extension in parallel (pybind11's ParallelCompile): the
+    kernels' .cpp files each take about a minute. $NAO_COOP_BUILD_JOBS sets how many at once
+    (default: one per CPU; each needs about 2 GB of memory)."""
+    from pybind11.setup_helpers import ParallelCompile
+
+    ParallelCompile("NAO_COOP_BUILD_JOBS", default=0).install()
+
+
 def kernel_extension(name: str, sources: list[pathlib.Path], headers: list[pathlib.Path]) -> Extension:
     """A pybind11 module compiled with the closure's C++ against Pinocchio.
 
