@@ -18,12 +18,13 @@ from __future__ import annotations
 import functools
 import itertools
 import re
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import lapack
 
-from .schemes import N_ACTUATED, N_JOINTS, JointSet, Scheme, SchemeError
+from .schemes import N_ACTUATED, N_JOINTS, JointSet, Scheme, SchemeError, SchemeTable
 
 MIN_ACTUATED = N_ACTUATED
 DOF = 4  # degrees of freedom of the closed chain (Section 3)
@@ -159,3 +160,66 @@ def free_motion(basis: np.ndarray, actuated: list[int] | tuple[int, ...], tol: f
     _, sigma, vt = np.linalg.svd(rows, full_matrices=True)
     rank = int(np.sum(sigma > tol))
     return basis @ vt[rank:].T
+
+
+def parse_joint_set(table: SchemeTable, text: str, joint_names: Sequence[str] | None = None) -> Scheme | ActuatedSet:
+    """What a set_scheme request or an ``actuation_scheme`` mask names: a 4-joint :class:`Scheme`
+    (a mask with 4 ones, a Table 2 number, 4 joint names) or, with 5 to 10 joints, an
+    :class:`ActuatedSet`.
+
+    Args:
+        table: Table 2 (its numbers name 4-joint schemes only).
+        text: a mask ("11100-10100"), a Table 2 number or comma-separated joint names.
+        joint_names: the 10 joint names, for the names form.
+
+    Returns:
+        A Scheme when 4 joints are named, an ActuatedSet otherwise; SchemeError (one line
+        saying what is wrong) when the text names no set of 4 to 10 joints.
+    """
+    stripped = text.strip()
+    if _MASK.match(stripped) or "," in stripped:
+        actuated = parse_actuated(stripped, joint_names)
+        return actuated.as_scheme() if actuated.k == N_ACTUATED else actuated
+    return table.parse(stripped, joint_names)  # a number, one name, or an error in Table 2's words
+
+
+def motor_count(joint_set: JointSet) -> int:
+    """The number of actuated joints (4 for a Scheme)."""
+    return len(joint_set.joints)
+
+
+def table_number(table: SchemeTable, joint_set: JointSet) -> int:
+    """Table 2's number of a 4-joint scheme; 0 for a redundant set (Table 2 numbers none)."""
+    return table.number(joint_set) if isinstance(joint_set, Scheme) else 0
+
+
+def contained_admissible(joint_set: JointSet, admissible: Iterable[Scheme]) -> list[Scheme]:
+    """The admissible 4-joint schemes made of the set's joints (the set itself for a Scheme).
+
+    A set of k >= 4 joints is admissible (rank(N_A) = 4 at generic configurations) exactly
+    when this is not empty (:mod:`actuation_census`).
+    """
+    admissible = set(admissible)
+    members = [joint_set] if isinstance(joint_set, Scheme) else ActuatedSet.of(joint_set).minimal_schemes()
+    return [m for m in members if m in admissible]
+
+
+def regular_minimal(joint_set: JointSet, admissible: Iterable[Scheme], sigma: Callable[[Scheme], float]) -> Scheme:
+    """A 4-joint scheme to solve the closure with, for any actuated set.
+
+    Args:
+        joint_set: a Scheme (returned as is) or an ActuatedSet.
+        admissible: the admissible 4-joint schemes.
+        sigma: the singularity margin of a 4-joint scheme at the configuration of interest.
+
+    Returns:
+        The contained admissible scheme with the largest ``sigma`` (ties: the first in
+        lexicographic order); SchemeError when the set contains none (it is inadmissible).
+    """
+    if isinstance(joint_set, Scheme):
+        return joint_set
+    members = contained_admissible(joint_set, admissible)
+    if not members:
+        raise SchemeError(f"{joint_set} contains no admissible 4-joint scheme: it is inadmissible")
+    margins = [sigma(m) for m in members]
+    return members[int(np.argmax(margins))]

@@ -11,6 +11,7 @@ import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 
+from ..actuation import parse_joint_set
 from ..scheme_follower import SchemeFollower
 from ..schemes import SchemeError, SchemeTable
 from ..stamp_gate import StampGate
@@ -168,6 +169,6 @@ def declare_scheme_follower(parameters: Parameters, table: SchemeTable, joint_na
         "initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)", read_only=True
     )
     try:
-        return SchemeFollower(table, table.parse(text, joint_names))
+        return SchemeFollower(table, parse_joint_set(table, text, joint_names))
     except SchemeError as error:
         raise ValueError(f"initial_scheme: {error}") from None
