@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.suite import grasped_suite_model, load_suite
-from nao_coop_dynamics.switching import Strictness, SwitchContext, check_switch, plan_switch
+from nao_coop_dynamics.suite import grasped_suite_model, load_suite, suite_redundant_dynamics
+from nao_coop_dynamics.switching import Strictness, SwitchContext, best_scheme, check_switch, plan_switch
+from nao_coop_kinematics.actuation import actuated_sigma, motion_basis, parse_actuated
 from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.model import build_model
 
@@ -19,6 +20,7 @@ GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.
 CONFIG, TABLE = load_suite()
 MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
 DYNAMICS = ClosedLoopDynamics(MODEL)
+REDUNDANT = suite_redundant_dynamics(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05], DYNAMICS)
 ADMISSIBLE = {
     s for s, v in admissibility(build_model(CONFIG), CONFIG.lower_mdh, CONFIG.upper_mdh).items() if v.admissible
 }
@@ -92,3 +94,49 @@ def test_best_effort_waives_the_torque_check_strict_does_not():
     assert not check.fatal and check.failures and check.torque_ratio > 1
     assert check.refused(Strictness.STRICT) and not check.refused(Strictness.BEST_EFFORT)
     assert "warning:" in check.message(Strictness.BEST_EFFORT)
+
+
+@pytest.mark.parametrize(
+    "text, max_motors, redundant, answer",
+    [
+        ("10110-10001", 4, REDUNDANT, "max_motors parameter (4)"),  # 41 plus joint 4: 5 motors
+        ("11111-11111", 9, REDUNDANT, "actuates 10 joints"),
+        ("01110-01100", 5, REDUNDANT, "contains no admissible 4-joint scheme"),
+        ("10110-10001", 5, None, "no redundant dynamics"),
+    ],
+)
+def test_redundant_requests_refused_at_once(text, max_motors, redundant, answer):
+    plan = plan_switch(text, 0, 0.0, context(max_motors=max_motors, redundant=redundant), DYNAMICS)
+    assert plan.answer is not None and not plan.answer[0] and answer in plan.answer[1], plan.answer
+
+
+def test_a_redundant_request_is_checked_on_n_a_and_the_bounded_distribution():
+    names = "RShoulderPitch, RElbowYaw, RElbowRoll, LShoulderPitch, LWristYaw"
+    plan = plan_switch(names, 0, 0.0, context(max_motors=5, redundant=REDUNDANT), DYNAMICS)
+    assert plan.answer is None and plan.scheme == parse_actuated("10110-10001")
+    sigma = actuated_sigma(motion_basis(DYNAMICS.chain.constraint_jacobian(Q_GRASP)), plan.scheme.actuated)
+    assert plan.check.sigma == pytest.approx(sigma, rel=1e-12) and 0.0 < sigma <= 1.0
+    assert 0.0 < plan.check.torque_ratio < 1.0  # holding the pose within the peaks
+    assert "5 motors" in plan.success_message(0.01, 0)
+    # a fifth motor never needs more of the peak than the 4-joint scheme it extends
+    minimal = check_switch(DYNAMICS, TABLE.parse("41"), ADMISSIBLE, Q_GRASP, [REST], 1e-2, CONFIG.peak_torque)
+    assert plan.check.torque_ratio <= minimal.torque_ratio * (1 + 1e-9)
+    # a margin above sigma fails the check; STRICT refuses, BEST_EFFORT warns
+    strict = plan_switch(names, 2, 0.0, context(max_motors=5, redundant=REDUNDANT, margin=0.999), DYNAMICS)
+    assert strict.answer is not None and "smallest singular value of N_A" in strict.answer[1]
+    lenient = plan_switch(names, 1, 0.0, context(max_motors=5, redundant=REDUNDANT, margin=0.999), DYNAMICS)
+    assert lenient.answer is None and "warning" in lenient.check.message(1)
+
+
+def test_a_redundant_active_scheme_switches_back_and_the_automatic_mode_weighs_redundant_sets():
+    active = parse_actuated("10110-10001")
+    plan = plan_switch("41", 0, 0.0, context(active=active, max_motors=5, redundant=REDUNDANT), DYNAMICS)
+    assert plan.answer is None and plan.scheme == TABLE.parse("41")
+    # along a reference at rest, a superset never loses more power: with it as a candidate the
+    # automatic mode finds the set predicted lowest
+    reference = [(0.0, REST), (0.1, REST)]
+    choice, info = best_scheme(
+        DYNAMICS, TABLE.parse("41"), [active], reference, 1e-2, CONFIG.peak_torque, 0.0, REDUNDANT
+    )
+    assert info["best_eta"] <= info["current_eta"] * (1 + 1e-12)
+    assert choice in (active, None) and (choice is None) == (info["best_eta"] >= info["current_eta"])

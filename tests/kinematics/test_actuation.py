@@ -14,17 +14,23 @@ from nao_coop_kinematics.actuation import (
     ActuatedSet,
     actuated_sigma,
     all_actuated_sets,
+    contained_admissible,
     free_motion,
     mirror_classes,
     motion_basis,
+    motor_count,
     parse_actuated,
+    parse_joint_set,
+    regular_minimal,
+    table_number,
 )
 from nao_coop_kinematics.actuation_census import actuated_census, actuated_records, actuated_totals
 from nao_coop_kinematics.census import census, sample_closed_configurations
 from nao_coop_kinematics.closure import ClosedChain, dependent_sigma
+from nao_coop_kinematics.config_io import load_table2
 from nao_coop_kinematics.model import with_grasp
 from nao_coop_kinematics.sampling import random_grasp
-from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
+from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable, all_schemes
 
 SAMPLES = 30
 
@@ -144,3 +150,64 @@ def test_schemes_command_per_k(capsys):
         assert main(["schemes", *argv]) == 2
         err = capsys.readouterr().err
         assert fragment in err and len(err.strip().splitlines()) == 1
+
+
+TABLE = SchemeTable(load_table2())
+joint_sets = st.lists(st.integers(0, 9), min_size=4, max_size=10, unique=True).map(lambda js: tuple(sorted(js)))
+
+
+@settings(max_examples=200, deadline=None)
+@given(joints=joint_sets, spaces=st.sampled_from(["", " ", "  "]), shuffle=st.randoms())
+def test_set_scheme_text_of_4_to_10_joints_round_trips(config, joints, spaces, shuffle):
+    """A mask and the joint names (any order, spaces around) name the same set: a Scheme for 4
+    joints, an ActuatedSet for 5 to 10, whose mask gives it back."""
+    bits = "".join("1" if j in joints else "0" for j in range(10))
+    mask = f"{bits[:5]}-{bits[5:]}"
+    from_mask = parse_joint_set(TABLE, spaces + mask + spaces, config.joint_names)
+    names = [config.joint_names[j] for j in joints]
+    shuffle.shuffle(names)
+    from_names = parse_joint_set(TABLE, (spaces + "," + spaces).join(names), config.joint_names)
+    assert from_mask == from_names and from_mask.joints == joints and from_mask.mask == mask
+    assert motor_count(from_mask) == len(joints)
+    assert isinstance(from_mask, Scheme) == (len(joints) == 4)
+    assert table_number(TABLE, from_mask) == (TABLE.number(from_mask) if len(joints) == 4 else 0)
+    assert parse_joint_set(TABLE, from_mask.mask) == from_mask  # what actuation_scheme carries
+
+
+@settings(max_examples=100, deadline=None)
+@given(joints=st.lists(st.integers(0, 9), min_size=0, max_size=3, unique=True), duplicate=st.integers(0, 3))
+def test_set_scheme_text_of_too_few_or_repeated_joints_is_refused(config, joints, duplicate):
+    bits = "".join("1" if j in joints else "0" for j in range(10))
+    with pytest.raises(SchemeError, match="not 4 to 10|not 4"):
+        parse_joint_set(TABLE, f"{bits[:5]}-{bits[5:]}", config.joint_names)
+    names = [config.joint_names[j] for j in range(4)] + [config.joint_names[duplicate]]
+    with pytest.raises(SchemeError, match="duplicated"):
+        parse_joint_set(TABLE, ",".join(names), config.joint_names)
+
+
+def test_set_scheme_numbers_are_table_2s_and_bad_text_says_why(config):
+    assert parse_joint_set(TABLE, "41") == TABLE.parse("41")
+    for text, fragment in [("111", "not in Table 2"), ("1111-00000", r"not 5\+5 bits"), ("", "empty")]:
+        with pytest.raises(SchemeError, match=fragment):
+            parse_joint_set(TABLE, text, config.joint_names)
+    with pytest.raises(SchemeError, match="unknown joint names"):
+        parse_joint_set(TABLE, "RShoulderPitch,Bogus,LElbowYaw,LWristYaw,LElbowRoll", config.joint_names)
+
+
+def test_a_redundant_sets_stand_in_is_its_most_regular_admissible_scheme(config, model, minimal_verdicts):
+    admissible = {s for s, v in minimal_verdicts.items() if v.admissible}
+    q = config.from_nao(np.array([0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]))
+    constraint = ClosedChain(with_grasp(model, q, None)).constraint_jacobian(q)
+    sigma = lambda m: dependent_sigma(constraint, m.dependent)  # noqa: E731
+    for k in (5, 6, 10):
+        for s in all_actuated_sets(k)[::7]:
+            members = contained_admissible(s, admissible)
+            if not members:
+                with pytest.raises(SchemeError, match="inadmissible"):
+                    regular_minimal(s, admissible, sigma)
+                continue
+            chosen = regular_minimal(s, admissible, sigma)
+            assert chosen in members and set(chosen.joints) <= set(s.joints)
+            assert sigma(chosen) == max(sigma(m) for m in members)
+    scheme = TABLE.parse("41")
+    assert regular_minimal(scheme, admissible, sigma) is scheme

@@ -31,6 +31,7 @@ from nao_coop_kinematics.closure import SINGULAR_SIGMA
 from nao_coop_kinematics.linalg import singular_values
 from nao_coop_kinematics.schemes import Scheme
 
+from .internal_wrench import squeeze_wrench
 from .redundant import DistributionSettings, RedundantDynamics
 from .torque_distribution import BOUND_TOL, BOUNDED, FREE, INFEASIBLE
 
@@ -179,3 +180,28 @@ def redundant_torque(
     return RedundantCycle(
         tau, saturated, tracking, result.status, sigma, qp_status, internal, target, missing, qd_c, qdd
     )
+
+
+TARGET_MODES = ("none", "squeeze", "wrench")
+
+
+def internal_target(model, mode: str, squeeze: float, wrench) -> np.ndarray | None:
+    """The internal-wrench target the controller's parameters name.
+
+    Args:
+        model: the grasped model (the grasp points, for a squeeze).
+        mode: "none" (least power), "squeeze" (``squeeze`` newtons between the grasp points,
+            :func:`internal_wrench.squeeze_wrench`) or "wrench" (``wrench`` as given).
+        squeeze: N, positive pushes the hands towards each other.
+        wrench: 6 values, [force N; moment N m], object frame.
+
+    Returns:
+        The target (6,), or None for "none"; ValueError for another mode.
+    """
+    if mode == "none":
+        return None
+    if mode == "squeeze":
+        return squeeze_wrench(model, squeeze)
+    if mode == "wrench":
+        return np.asarray(wrench, float).reshape(6)
+    raise ValueError(f"internal target mode {mode!r} is not one of {', '.join(TARGET_MODES)}")

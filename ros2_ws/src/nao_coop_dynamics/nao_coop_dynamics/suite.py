@@ -13,6 +13,7 @@ from nao_coop_kinematics.schemes import SchemeTable
 from .clidm import ClosedLoopDynamics
 from .controller_model import controller_dynamics
 from .objects import box_object
+from .redundant import RedundantDynamics
 
 
 def grasped_suite_model(
@@ -45,3 +46,12 @@ def suite_dynamics(
 
 def load_suite() -> tuple[RobotConfig, SchemeTable]:
     return load_robot_config(), SchemeTable(load_table2())
+
+
+def suite_redundant_dynamics(
+    config: RobotConfig, grasp_nao: list[float], mass: float, sides: list[float], minimal: ClosedLoopDynamics
+) -> RedundantDynamics:
+    """The generalized CLIDM (any 4 to 10 motors, the internal wrench) of the same model as
+    ``minimal`` (:func:`suite_dynamics`'s, rotor inertia included or not), with the object held."""
+    grasped, _ = suite_object(config, grasp_nao, mass, sides)
+    return RedundantDynamics(minimal.model, grasped)

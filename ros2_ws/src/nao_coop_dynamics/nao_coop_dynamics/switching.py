@@ -7,6 +7,15 @@ enough from a singularity of the new scheme (unit-free sigma of J_s,dep at least
 ``margin``); the predicted torques of the new scheme over the remaining reference within the
 peak torque. STRICT refuses when any check fails; BEST_EFFORT turns the last two into
 warnings.
+
+Redundant schemes (5 to 10 actuated joints, :class:`actuation.ActuatedSet`) go through the same
+checks: admissible when they contain an admissible 4-joint scheme (rank(N_A) = 4, the
+actuation census); the singularity margin is the smallest singular value of N_A, N an
+orthonormal basis of the admissible motions (unit-free: the cosine of the largest angle between
+an admissible motion and the actuated joints' space); the torques are the least-power
+distribution within the peak torques (:mod:`redundant`), a sample no torques within the
+peaks can serve counting as over the peak. A request with more joints than ``max_motors``
+is refused before anything else is checked.
 """
 
 from __future__ import annotations
@@ -17,10 +26,19 @@ from enum import IntEnum
 
 import numpy as np
 
+from nao_coop_kinematics.actuation import (
+    ActuatedSet,
+    actuated_sigma,
+    contained_admissible,
+    motion_basis,
+    motor_count,
+    parse_joint_set,
+)
 from nao_coop_kinematics.closure import dependent_sigma
 from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable
 
 from .clidm import ClosedLoopDynamics
+from .redundant import DistributionSettings, RedundantDynamics, is_infeasible
 
 
 class Strictness(IntEnum):
@@ -51,23 +69,86 @@ class SwitchCheck:
         return "; ".join(f"warning: {w}" for w in self.failures + self.warnings)
 
 
-def inadmissible_message(scheme: Scheme) -> str:
+def inadmissible_message(scheme: Scheme | ActuatedSet) -> str:
+    if isinstance(scheme, ActuatedSet):
+        return (
+            f"{scheme} is inadmissible: it contains no admissible 4-joint scheme (rank(N_A) < 4), "
+            f"the object would not be controllable"
+        )
     return f"{scheme} is inadmissible: the object would not be controllable"
 
 
-def check_switch(
-    dynamics: ClosedLoopDynamics,
-    scheme: Scheme,
-    admissible: set[Scheme],
+def too_many_motors_message(scheme: Scheme | ActuatedSet, max_motors: int) -> str:
+    return (
+        f"{scheme} actuates {motor_count(scheme)} joints, more than the scheme manager's "
+        f"max_motors parameter ({max_motors}) allows"
+    )
+
+
+def is_admissible(scheme: Scheme | ActuatedSet, admissible: set[Scheme]) -> bool:
+    """A 4-joint scheme of the census' admissible set, or a larger set containing one."""
+    return bool(contained_admissible(scheme, admissible))
+
+
+def check_redundant_switch(
+    dynamics: RedundantDynamics,
+    actuated: ActuatedSet,
     q_measured: np.ndarray,
     reference: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
     margin: float,
     peak: np.ndarray,
 ) -> SwitchCheck:
+    """:func:`check_switch` for 5 to 10 motors: sigma of N_A, the bounded distribution's torques."""
     check = SwitchCheck()
-    if scheme not in admissible:
+    check.sigma = actuated_sigma(motion_basis(dynamics.chain.constraint_jacobian(q_measured)), actuated.actuated)
+    if check.sigma < margin:
+        check.failures.append(
+            f"the measured configuration is {check.sigma:.3g} from a singularity of {actuated} "
+            f"(smallest singular value of N_A; margin {margin:.3g}, short by {margin - check.sigma:.3g})"
+        )
+    worst, infeasible = 0.0, 0
+    at_rest = (q_measured, np.zeros_like(q_measured), np.zeros_like(q_measured))
+    bounded = DistributionSettings(peak=peak)
+    for k, (q, qd, qdd) in enumerate([at_rest, *reference]):
+        result = dynamics.inverse(q, qd, qdd, actuated, bounded)
+        if result.status == "singular":
+            where = "at the measured configuration" if k == 0 else f"at sample {k} of the reference ahead"
+            check.fatal.append(
+                f"{actuated} is singular {where} (sigma of N_A {result.min_sigma:.1e}): no finite torque exists there"
+            )
+            check.torque_ratio = np.inf
+            return check
+        infeasible += is_infeasible(result)
+        worst = max(worst, float(np.max(np.abs(result.tau[actuated.actuated]) / peak[actuated.actuated])))
+    check.torque_ratio = worst
+    if worst > 1.0:
+        check.failures.append(
+            f"holding the pose and the remaining reference need {worst:.2f} x the peak torque under {actuated} "
+            f"(over by {100 * (worst - 1):.0f} %; {infeasible} samples no torques within the peaks can serve)"
+        )
+    return check
+
+
+def check_switch(
+    dynamics: ClosedLoopDynamics,
+    scheme: Scheme | ActuatedSet,
+    admissible: set[Scheme],
+    q_measured: np.ndarray,
+    reference: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
+    margin: float,
+    peak: np.ndarray,
+    redundant: RedundantDynamics | None = None,
+) -> SwitchCheck:
+    """The checks of a switch to ``scheme`` (the module's list); ``redundant`` (the generalized
+    CLIDM of the same model) is needed for a scheme of more than 4 joints."""
+    check = SwitchCheck()
+    if not is_admissible(scheme, admissible):
         check.fatal.append(inadmissible_message(scheme))
         return check
+    if isinstance(scheme, ActuatedSet):
+        if redundant is None:
+            raise ValueError(f"checking a switch to {scheme} ({scheme.k} motors) needs the redundant dynamics")
+        return check_redundant_switch(redundant, scheme, q_measured, reference, margin, peak)
     check.sigma = dependent_sigma(dynamics.chain.constraint_jacobian(q_measured), scheme.dependent)
     if check.sigma < margin:
         check.failures.append(
@@ -103,17 +184,17 @@ class SwitchPlan:
     switch to ``scheme`` within ``timeout`` seconds, whose checks passed (``check``)."""
 
     answer: tuple[bool, str] | None
-    scheme: Scheme | None = None
+    scheme: Scheme | ActuatedSet | None = None
     strictness: Strictness = Strictness.STRICT
     timeout: float = 0.0
     check: SwitchCheck | None = None
 
     def success_message(self, waited: float, paper_number: int) -> str:
-        """The answer once the driver applied the scheme after ``waited`` seconds."""
+        """The answer once the driver applied the scheme after ``waited`` seconds (paper_number 0:
+        a redundant scheme, which Table 2 does not number)."""
         warnings = self.check.message(self.strictness) if self.check else ""
-        return f"switched to {self.scheme} (no. {paper_number}) in {waited * 1e3:.1f} ms" + (
-            f"; {warnings}" if warnings else ""
-        )
+        name = f"no. {paper_number}" if paper_number else f"{motor_count(self.scheme)} motors"
+        return f"switched to {self.scheme} ({name}) in {waited * 1e3:.1f} ms" + (f"; {warnings}" if warnings else "")
 
 
 @dataclass(frozen=True)
@@ -122,7 +203,7 @@ class SwitchContext:
 
     table: SchemeTable
     joint_names: Sequence[str]
-    active: Scheme
+    active: Scheme | ActuatedSet
     admissible: set[Scheme]
     busy: bool
     q_measured: np.ndarray | None
@@ -131,6 +212,8 @@ class SwitchContext:
     peak: np.ndarray
     default_strictness: int
     default_timeout: float
+    max_motors: int = 4  # the most actuated joints a request may name
+    redundant: RedundantDynamics | None = None  # the generalized CLIDM, for more than 4 motors
 
 
 def plan_switch(
@@ -139,7 +222,7 @@ def plan_switch(
     """Screen a set_scheme request, cheapest and measurement-free checks first.
 
     Args:
-        text: the requested scheme (mask, Table 2 number or joint names).
+        text: the requested scheme (mask, Table 2 number or joint names; 4 to 10 joints).
         strictness: the request's (0: the default).
         timeout: the request's, s (0: the default; negative is refused).
         context: what the manager knows.
@@ -154,19 +237,30 @@ def plan_switch(
     if not timeout >= 0:
         return SwitchPlan((False, f"refused: negative timeout {timeout:g} s"))
     try:
-        scheme = context.table.parse(text, context.joint_names)
+        scheme = parse_joint_set(context.table, text, context.joint_names)
     except SchemeError as error:
         return SwitchPlan((False, f"refused: {error}"))
+    if motor_count(scheme) > context.max_motors:
+        return SwitchPlan((False, f"refused: {too_many_motors_message(scheme, context.max_motors)}"))
     if scheme == context.active:
         return SwitchPlan((True, f"{scheme} is already active"))
-    if scheme not in context.admissible:  # known without any measurement: say so first
+    if not is_admissible(scheme, context.admissible):  # known without any measurement: say so first
         return SwitchPlan((False, f"refused: {inadmissible_message(scheme)}"))
     if context.busy:
         return SwitchPlan((False, "refused: another switch is in progress"))
     if context.q_measured is None:
         return SwitchPlan((False, "refused: no joint_states received yet"))
+    if isinstance(scheme, ActuatedSet) and context.redundant is None:
+        return SwitchPlan((False, f"refused: {scheme} has {scheme.k} motors and no redundant dynamics is set up"))
     check = check_switch(
-        dynamics, scheme, context.admissible, context.q_measured, context.reference, context.margin, context.peak
+        dynamics,
+        scheme,
+        context.admissible,
+        context.q_measured,
+        context.reference,
+        context.margin,
+        context.peak,
+        context.redundant,
     )
     strictness = Strictness(strictness)
     if check.refused(strictness):
@@ -174,47 +268,72 @@ def plan_switch(
     return SwitchPlan(None, scheme, strictness, timeout or context.default_timeout, check)
 
 
+def scheme_torques(
+    dynamics: ClosedLoopDynamics,
+    scheme: Scheme | ActuatedSet,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    redundant: RedundantDynamics | None = None,
+    peak: np.ndarray | None = None,
+) -> tuple[np.ndarray, str, float]:
+    """(tau, status, sigma) of a closed state under any scheme: the CLIDM for 4 joints, the
+    least-power distribution (within ``peak`` when given) for more."""
+    if isinstance(scheme, ActuatedSet):
+        if redundant is None:
+            raise ValueError(f"the torques of {scheme} ({scheme.k} motors) need the redundant dynamics")
+        result = redundant.inverse(q, qd, qdd, scheme, DistributionSettings(peak=peak))
+        return result.tau, result.status, result.min_sigma
+    result = dynamics.inverse(q, qd, qdd, scheme)
+    return result.tau, result.status, result.min_sigma
+
+
 def predicted_eta(
     dynamics: ClosedLoopDynamics,
-    scheme: Scheme,
+    scheme: Scheme | ActuatedSet,
     reference: list[tuple[float, tuple[np.ndarray, np.ndarray, np.ndarray]]],
-) -> tuple[float, float]:
-    """(eta, smallest sigma) of ``scheme`` over a reference [(t, (q, qd, qdd))]: eq. 48 by the
-    trapezoidal rule; inf when the scheme is singular somewhere on it."""
+    redundant: RedundantDynamics | None = None,
+    peak: np.ndarray | None = None,
+) -> tuple[float, float, float]:
+    """(eta, smallest sigma, largest |tau| / peak) of ``scheme`` over a reference
+    [(t, (q, qd, qdd))]: eq. 48 by the trapezoidal rule; inf when the scheme is singular
+    somewhere on it (the ratio is NaN without ``peak``)."""
     if len(reference) < 2:
-        return float("nan"), float("nan")
-    squares, times, sigma = [], [], np.inf
+        return float("nan"), float("nan"), float("nan")
+    squares, times, sigma, ratio = [], [], np.inf, 0.0
     for t, (q, qd, qdd) in reference:
-        result = dynamics.inverse(q, qd, qdd, scheme)
-        if result.status == "singular":
-            return float("inf"), 0.0
-        squares.append(float(result.tau @ result.tau))
+        tau, status, min_sigma = scheme_torques(dynamics, scheme, q, qd, qdd, redundant, peak)
+        if status == "singular":
+            return float("inf"), 0.0, float("inf")
+        squares.append(float(tau @ tau))
         times.append(t)
-        sigma = min(sigma, result.min_sigma)
-    return float(np.trapezoid(squares, times)), float(sigma)
+        sigma = min(sigma, min_sigma)
+        ratio = max(ratio, float(np.max(np.abs(tau) / peak))) if peak is not None else float("nan")
+    return float(np.trapezoid(squares, times)), float(sigma), ratio
 
 
 def best_scheme(
     dynamics: ClosedLoopDynamics,
-    current: Scheme,
-    candidates: list[Scheme],
+    current: Scheme | ActuatedSet,
+    candidates: list[Scheme | ActuatedSet],
     reference: list[tuple[float, tuple]],
     margin: float,
     peak: np.ndarray,
     threshold: float,
-) -> tuple[Scheme | None, dict]:
+    redundant: RedundantDynamics | None = None,
+) -> tuple[Scheme | ActuatedSet | None, dict]:
     """The automatic mode's choice: the candidate with the lowest predicted eta over the
     reference, if it saves more than ``threshold`` (a fraction) against the current scheme,
-    never comes nearer a singularity than ``margin`` and stays within the peak torque."""
-    current_eta, _ = predicted_eta(dynamics, current, reference)
+    never comes nearer a singularity than ``margin`` and stays within the peak torque.
+    Candidates of more than 4 joints (``redundant`` needed) are predicted with the least-power
+    distribution within the peak torques; their margin is the smallest singular value of N_A."""
+    current_eta, _, _ = predicted_eta(dynamics, current, reference, redundant, peak)
     best, best_eta = None, current_eta
     for scheme in candidates:
         if scheme == current:
             continue
-        eta, sigma = predicted_eta(dynamics, scheme, reference)
-        if not np.isfinite(eta) or sigma < margin or eta >= best_eta:
-            continue
-        if any(np.max(np.abs(dynamics.inverse(q, qd, qdd, scheme).tau) / peak) > 1.0 for _, (q, qd, qdd) in reference):
+        eta, sigma, ratio = predicted_eta(dynamics, scheme, reference, redundant, peak)
+        if not np.isfinite(eta) or sigma < margin or eta >= best_eta or ratio > 1.0:
             continue
         best, best_eta = scheme, eta
     saving = 1.0 - best_eta / current_eta if best is not None and current_eta > 0 else 0.0

@@ -48,6 +48,11 @@ class SchemeFollower:
     def _stand_in(self, joint_set: Scheme | ActuatedSet) -> Scheme:
         return joint_set if isinstance(joint_set, Scheme) else self.minimal(joint_set)
 
+    def choose_with(self, minimal: Callable[[ActuatedSet], Scheme]) -> None:
+        """Pick redundant sets' stand-ins with ``minimal`` from now on (the one in force too)."""
+        self.minimal = minimal
+        self.scheme = self._stand_in(self.joint_set)
+
     @property
     def redundant(self) -> bool:
         """More than 4 joints are actuated."""

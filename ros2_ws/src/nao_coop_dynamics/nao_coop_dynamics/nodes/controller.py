@@ -6,7 +6,10 @@ reference for that stamp taken from the buffered ``reference`` stream
 (control.reference_sample); clamped at the peak torque. joint_states are used only when
 whole, recent and in order (nao_coop_kinematics.stamp_gate). The command carries the
 joint_states stamp and the scheme sequence. Nothing on this path waits for another node.
-A new scheme from ``actuation_scheme`` is adopted at the next cycle.
+A new scheme from ``actuation_scheme`` is adopted at the next cycle. A redundant scheme (5 to
+10 motors) runs redundant_control.redundant_torque instead (feedback on the 4 DoF, the k
+torques distributed within the peak torques towards the ``internal_target``); its internal
+wrench and the distribution's status are on ``controller/status``.
 """
 
 from __future__ import annotations
@@ -40,7 +43,8 @@ from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatu
 
 from ..control import reference_sample
 from ..kernel import Kernel
-from ..suite import load_suite, suite_dynamics
+from ..redundant_control import QP_NOT_USED, TARGET_MODES, internal_target, redundant_torque
+from ..suite import load_suite, suite_dynamics, suite_redundant_dynamics
 
 
 class Controller(Node):
@@ -63,6 +67,24 @@ class Controller(Node):
             0.0,
             1.0,
         )
+        p.declare(
+            "internal_target",
+            "none",
+            "redundant schemes: none (least power), squeeze or wrench (internal_wrench_target)",
+            choices=TARGET_MODES,
+        )
+        p.declare("squeeze", 0.0, "redundant schemes: the squeeze between the hands [N]", -100.0, 100.0)
+        p.declare(
+            "internal_wrench_target",
+            [0.0] * 6,
+            "redundant schemes: the left hand's internal wrench [N; N m], object frame",
+            -100.0,
+            100.0,
+            length=6,
+        )
+        p.declare(
+            "motor_weights", [1.0] * 10, "redundant schemes: power-loss weight of each joint", 1e-6, 1e6, length=10
+        )
         declare_executor(p)
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
@@ -74,6 +96,7 @@ class Controller(Node):
         # the cycle's numerics (closure rates, CLIDM, the law) in one compiled call; control.computed_torque
         # is the readable reference it is tested against (tests/dynamics/test_kernel.py)
         self.kernel = Kernel(self.dynamics.model)
+        self.redundant = suite_redundant_dynamics(self.config, grasp, mass, sides, self.dynamics)
         self.ref_times: list[float] = []
         self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.eta = 0.0
@@ -159,7 +182,7 @@ class Controller(Node):
             self.log.info("recovered", "joint_states are back: control resumes")
             self.reported_stale = False
         if self.follower.adopt():  # a new scheme is adopted at this cycle
-            self.log.info("switch", f"scheme {self.follower.scheme} adopted (sequence {self.follower.sequence})")
+            self.log.info("switch", f"scheme {self.follower.joint_set} adopted (sequence {self.follower.sequence})")
         reference = self.reference_at(t)
         stamp = clock_now.to_msg()
         status = ControllerStatus(stamp=stamp, scheme_sequence=self.follower.sequence)
@@ -168,9 +191,12 @@ class Controller(Node):
             self.status_pub.publish(status)
             return
         gains = self.params.get("kp"), self.params.get("kd")  # live: a change applies at this cycle
-        out = self.kernel.control_cycle(q, qd, *reference, self.follower.scheme, *gains, self.config.peak_torque)
+        if self.follower.redundant:
+            out = self.redundant_cycle(q, qd, reference, gains)
+        else:
+            out = self.kernel.control_cycle(q, qd, *reference, self.follower.scheme, *gains, self.config.peak_torque)
         if out.status == "singular":
-            status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"
+            status.message = f"singular configuration for {self.follower.joint_set}: no torque commanded"
         self.report(out.status == "singular", out.saturated, status.message)
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
@@ -186,7 +212,19 @@ class Controller(Node):
         status.eta, status.tracking_error = self.eta, out.tracking_error
         status.saturated = bool(out.saturated.any())
         status.saturated_joints = [n for n, s in zip(self.config.joint_names, out.saturated) if s]
+        redundant_status(status, out)
         self.status_pub.publish(status)
+
+    def redundant_cycle(self, q, qd, reference, gains):
+        """The cycle for 5 to 10 motors (redundant_control.redundant_torque), its parameters live."""
+        p = self.params
+        target = internal_target(
+            self.redundant.model, p.get("internal_target"), p.get("squeeze"), p.get("internal_wrench_target")
+        )
+        weights = np.asarray(p.get("motor_weights"), float)
+        return redundant_torque(
+            self.redundant, self.follower.joint_set, q, qd, *reference, *gains, self.config.peak_torque, weights, target
+        )
 
     def report(self, singular: bool, saturated: np.ndarray, message: str) -> None:
         """One log line (counted) at each onset and clear of a singular pose or a saturation."""
@@ -201,6 +239,22 @@ class Controller(Node):
             self.log.warn("saturation", f"peak torque reached on {', '.join(joints)}: the command is clamped")
         elif edge == Edge.CLEAR:
             self.log.info("saturation_clear", "no motor at its peak torque any more")
+
+
+NAN6 = [float("nan")] * 6
+
+
+def redundant_status(status: ControllerStatus, out) -> None:
+    """The internal wrench and the distribution's status of a cycle (NaN and "not_used" for the
+    compiled 4-motor cycle, which has none)."""
+    qp_status = getattr(out, "qp_status", QP_NOT_USED)
+    status.qp_status = qp_status
+    if qp_status == QP_NOT_USED:
+        status.internal_wrench = status.internal_wrench_target = status.internal_wrench_missing = NAN6
+        return
+    status.internal_wrench = out.internal.tolist()
+    status.internal_wrench_target = out.target.tolist()
+    status.internal_wrench_missing = out.missing.tolist()
 
 
 def main(args=None) -> int:

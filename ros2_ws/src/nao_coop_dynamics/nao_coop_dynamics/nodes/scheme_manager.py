@@ -6,7 +6,9 @@ optionally waits for the reference to be at rest, publishes ``actuation_scheme``
 next sequence and answers ``ok: true`` only once ``sim_driver/applied_scheme`` reports it
 applied, within the timeout; otherwise it publishes the previous scheme again (a new
 sequence) and answers ``ok: false`` with the reason. ``scheme_manager/list_schemes``
-(ListSchemes) lists the schemes with their admissibility.
+(ListSchemes) lists the schemes with their admissibility. A request may name 5 to 10
+actuated joints (redundant actuation) up to ``max_motors``; the automatic mode chooses among
+the admissible cooperative sets of at most ``max_motors`` joints.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
+from nao_coop_kinematics.actuation import all_actuated_sets, parse_joint_set, table_number
 from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.ros.health import Health
@@ -31,8 +34,8 @@ from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
-from ..suite import load_suite, suite_dynamics
-from ..switching import STRICT, SwitchContext, best_scheme, plan_switch
+from ..suite import load_suite, suite_dynamics, suite_redundant_dynamics
+from ..switching import STRICT, SwitchContext, best_scheme, is_admissible, plan_switch
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
 
@@ -46,6 +49,7 @@ class SchemeManager(Node):
         p.declare("default_timeout", 2.0, "wait for the driver when a request gives 0 [s]", 0.01, 600.0)
         p.declare("singularity_margin", 1e-2, "unit-free sigma of J_s,dep a switch must keep", 0.0, 1.0)
         p.declare("rest_velocity", 1e-6, "the reference is at rest below this joint rate [rad/s]", 0.0, 10.0)
+        p.declare("max_motors", 4, "most actuated joints a set_scheme request or the automatic mode may choose", 4, 10)
         p.declare("census_samples", 30, "random configurations of the admissibility census", 1, 10000, read_only=True)
         p.declare("auto", False, "automatic mode: switch to the scheme predicted to lose the least power")
         p.declare(
@@ -59,15 +63,16 @@ class SchemeManager(Node):
         self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
         try:
-            scheme = self.table.parse(initial, self.config.joint_names)
+            scheme = parse_joint_set(self.table, initial, self.config.joint_names)
         except SchemeError as error:
             raise ValueError(f"initial_scheme: {error}") from None
         self.dynamics = suite_dynamics(self.config, grasp, mass, sides, declare_model_armature(p))
+        self.redundant = suite_redundant_dynamics(self.config, grasp, mass, sides, self.dynamics)
         self.verdicts = admissibility(
             build_model(self.config), self.config.lower_mdh, self.config.upper_mdh, p.get("census_samples")
         )
         self.admissible = {s for s, v in self.verdicts.items() if v.admissible}
-        if scheme not in self.admissible:
+        if not is_admissible(scheme, self.admissible):
             raise ValueError(f"initial_scheme: {scheme} is inadmissible")
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
@@ -98,7 +103,7 @@ class SchemeManager(Node):
         self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, qos_profile=SERVICE)
         self.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes, qos_profile=SERVICE)
         self.last_switch = -1e9
-        self.candidates = sorted(s for s in self.admissible if s.cooperative)
+        self.candidates: dict[int, list] = {}  # per max_motors
         self.create_timer(p.get("auto_period"), self.auto_step, clock=STEADY)
 
     def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
@@ -106,7 +111,7 @@ class SchemeManager(Node):
             stamp=self.get_clock().now().to_msg(),
             mask=scheme.mask,
             actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated],
-            paper_number=self.table.number(scheme),
+            paper_number=table_number(self.table, scheme),
             sequence=sequence,
         )
 
@@ -190,7 +195,7 @@ class SchemeManager(Node):
         return SwitchContext(
             self.table,
             self.config.joint_names,
-            self.table.parse(self.active.mask),
+            parse_joint_set(self.table, self.active.mask),
             self.admissible,
             self.busy,
             self.q_measured,
@@ -199,6 +204,8 @@ class SchemeManager(Node):
             self.config.peak_torque,
             self.params.get("default_strictness"),
             self.params.get("default_timeout"),
+            self.params.get("max_motors"),
+            self.redundant,
         )
 
     async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
@@ -236,7 +243,7 @@ class SchemeManager(Node):
                 self.get_logger().info(f"{previous.mask} -> {response.message}")
             else:
                 self.applied_futures.pop(sequence, None)
-                revert = self._message(self.table.parse(previous.mask), sequence + 1)
+                revert = self._message(parse_joint_set(self.table, previous.mask), sequence + 1)
                 self.scheme_pub.publish(revert)
                 self.active = revert
                 response.message = (
@@ -259,15 +266,16 @@ class SchemeManager(Node):
             return
         if len(self.reference) < 2 or self.q_measured is None:
             return
-        current = self.table.parse(self.active.mask)
+        current = parse_joint_set(self.table, self.active.mask)
         choice, info = best_scheme(
             self.dynamics,
             current,
-            self.candidates,
+            self.auto_candidates(self.params.get("max_motors")),
             list(self.reference),
             self.params.get("singularity_margin"),
             self.config.peak_torque,
             self.params.get("auto_threshold"),
+            self.redundant,
         )
         if choice is None:
             return
@@ -278,6 +286,15 @@ class SchemeManager(Node):
             f"auto: {current} -> {choice} (predicted eta {info['current_eta']:.3g} -> "
             f"{info['best_eta']:.3g}, saving {100 * info['saving']:.0f} %): {response.message}"
         )
+
+    def auto_candidates(self, max_motors: int) -> list:
+        """The automatic mode's choice: the admissible cooperative sets of 4 to ``max_motors`` joints."""
+        if max_motors not in self.candidates:
+            sets = sorted(s for s in self.admissible if s.cooperative)
+            for k in range(5, max_motors + 1):
+                sets += [s for s in all_actuated_sets(k) if s.cooperative and is_admissible(s, self.admissible)]
+            self.candidates[max_motors] = sets
+        return self.candidates[max_motors]
 
     def _reference_at_rest(self) -> bool:
         limit = self.params.get("rest_velocity")

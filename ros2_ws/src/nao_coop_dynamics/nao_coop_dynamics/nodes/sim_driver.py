@@ -5,7 +5,9 @@ with the commanded torques on the actuated joints and none on the passive ones (
 viscous friction there). Joint modes follow the switch protocol: a new scheme announced on
 ``actuation_scheme`` is applied exactly when the first command carrying its sequence
 arrives, and announced on ``sim_driver/applied_scheme``. Commands for any other sequence
-are never applied. Publishes ``joint_states`` (position, velocity, effort) at ``rate``.
+are never applied. A scheme may actuate 4 to 10 joints (redundant actuation): the command's
+torques are applied on exactly the scheme's actuated joints. Publishes ``joint_states`` (position,
+velocity, effort) at ``rate``.
 Without fresh commands: zero motor torque with joint damping, integrated in substeps of at
 most ``free_substep`` (the free chain has a fast mode a 10 ms RK4 step cannot follow).
 
@@ -22,6 +24,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from nao_coop_kinematics.actuation import parse_joint_set, table_number
 from nao_coop_kinematics.closure import ClosedChain
 from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.joint_limits import apply_stops
@@ -113,7 +116,7 @@ class SimDriver(Node):
         grasp, mass, sides = declare_grasp(p)
         self.config, self.table = load_suite()
         try:
-            scheme = self.table.parse(self.initial_scheme, self.config.joint_names)
+            scheme = parse_joint_set(self.table, self.initial_scheme, self.config.joint_names)
         except SchemeError as error:
             raise ValueError(f"initial_scheme: {error}") from None
         self.model, self.q = grasped_suite_model(self.config, grasp, mass, sides)
@@ -128,7 +131,7 @@ class SimDriver(Node):
         self.plant = make_plant(self.engine, self.config, q_grasp, grasped, scheme.actuated, mismatch, **options)
         self.applied = ActuationScheme(
             mask=scheme.mask,
-            paper_number=self.table.number(scheme),
+            paper_number=table_number(self.table, scheme),
             sequence=0,
             actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated],
         )
@@ -207,7 +210,7 @@ class SimDriver(Node):
         if msg.sequence == self.applied.sequence:
             return
         try:
-            self.table.parse(msg.mask)
+            parse_joint_set(self.table, msg.mask)
         except SchemeError as error:
             self.log.warn("actuation_scheme/bad_scheme", f"actuation_scheme ignored: {error}")
             return
@@ -232,7 +235,7 @@ class SimDriver(Node):
             return None
         if self.pending is not None and msg.scheme_sequence == self.pending.sequence:
             self.applied, self.pending = self.pending, None
-            self.scheme = self.table.parse(self.applied.mask)
+            self.scheme = parse_joint_set(self.table, self.applied.mask)
             self.plant.set_scheme(self.scheme.actuated)
             self.applied.stamp = self.now_stamp()
             self.applied_pub.publish(self.applied)

@@ -19,6 +19,10 @@
   reference for ``recover_cycles`` cycles (a switch that saturated, a controller outage), or
   a new scheme is adopted that far, the reference is re-planned from the measured state back
   to where it was going (held at the measured pose when that cannot be planned).
+- Redundant schemes (5 to 10 motors): the closure is solved, and goals and re-plans are
+  planned, under a 4-joint scheme the set contains (the admissible one farthest from its
+  singularity at the measured pose when the set is adopted); ``reference`` flags all k
+  actuated joints, its sigma and ``kinematics/status`` are that 4-joint scheme's.
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ from trajectory_msgs.msg import JointTrajectory
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
 from nao_coop_msgs.srv import SetScheme
 
+from ..actuation import ActuatedSet, regular_minimal
 from ..census import admissibility
 from ..closure import ClosedChain, ClosureStatus, dependent_sigma
 from ..config_io import load_robot_config, load_table2
@@ -123,6 +128,9 @@ class Kinematics(Node):
         self.chain = ClosedChain(with_grasp(base, self.q_grasp, None))
         verdicts = admissibility(base, self.config.lower_mdh, self.config.upper_mdh)
         self.cooperative = sorted(s for s, v in verdicts.items() if v.admissible and s.cooperative)
+        self.admissible = {s for s, v in verdicts.items() if v.admissible}
+        self.q_measured: np.ndarray | None = None
+        self.follower.choose_with(self.stand_in)
         self.set_scheme = self.create_client(SetScheme, "scheme_manager/set_scheme")
         self.timeline = Timeline(self.q_grasp)
         self.dt = 1.0 / self.rate
@@ -134,11 +142,17 @@ class Kinematics(Node):
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
         self.plan_pub = self.health.publisher(JointTrajectory, "kinematics/plan", LATCHED)
         self.description_pub = publish_robot_description(p, self.health, self.config, grasp, mass, sides, default=True)
-        self.q_measured: np.ndarray | None = None
         self.create_service(Trigger, "kinematics/hold", self.on_hold, qos_profile=SERVICE)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         self.create_subscription(JointTrajectory, "kinematics/joint_trajectory", self.on_trajectory, STREAM)
+
+    def stand_in(self, joint_set: ActuatedSet):
+        """A redundant set's 4-joint scheme: the contained admissible one with the largest sigma
+        of J_s,dep at the measured pose (the grasp before any measurement)."""
+        q = self.q_grasp if self.q_measured is None else self.q_measured
+        constraint = self.chain.constraint_jacobian(q)
+        return regular_minimal(joint_set, self.admissible, lambda m: dependent_sigma(constraint, m.dependent))
 
     # ---------------------------------------------------------------- planning
     def plan(self, q_start, q_act_goal, duration, scheme=None):
@@ -351,7 +365,7 @@ class Kinematics(Node):
 
     def stream_reference(self, t: float) -> None:
         scheme = self.follower.scheme
-        actuated = [j in scheme.actuated for j in range(len(self.config.joint_names))]
+        actuated = [j in self.follower.joint_set.actuated for j in range(len(self.config.joint_names))]
         horizon = int(np.floor((t - self.t0) / self.dt + 1e-9)) + self.lookahead
         while self.next_k <= horizon:
             stamp = self.t0 + self.next_k * self.dt
