@@ -30,7 +30,7 @@ from nao_coop_kinematics.urdf import robot_urdf
 
 from .analysis import topic_key
 from .format import qos_records
-from .reader import BagFormatError, iter_raw, mcap_file, message_class, read_metadata
+from .reader import BagFormatError, Decoder, iter_raw, mcap_file, read_metadata
 from .writer import BagWriter
 
 SCENE_TYPE = "visualization_msgs/msg/MarkerArray"
@@ -89,7 +89,7 @@ def add_scene(
         has a scene, BagError for one that cannot be written.
     """
     from rclpy.qos import QoSProfile
-    from rclpy.serialization import deserialize_message, serialize_message
+    from rclpy.serialization import serialize_message
     from std_msgs.msg import String
 
     from nao_coop_kinematics.ros.qos import LATCHED, STREAM
@@ -109,6 +109,8 @@ def add_scene(
     box = suite.box(config, model)
     tracker = SceneTracker(Scene(config, model, box), config, margin)
 
+    records = sorted(iter_raw(path, with_schema=True), key=lambda r: r[2])
+    definitions = {type_name: definition for _, type_name, _, _, definition in records}  # as recorded
     writer = BagWriter(out)
     try:
         for topic in topics:
@@ -117,18 +119,18 @@ def add_scene(
                 topic["type"],
                 topic.get("offered_qos_profiles") or [],
                 topic.get("type_description_hash", ""),
+                definitions.get(topic["type"]),
             )
         writer.add_topic(
             description_topic, DESCRIPTION_TYPE, qos_records([QoSProfile(**_qos(LATCHED))]), type_hash(DESCRIPTION_TYPE)
         )
         writer.add_topic(scene_topic, SCENE_TYPE, qos_records([QoSProfile(**_qos(STREAM))]), type_hash(SCENE_TYPE))
-        records = sorted(iter_raw(path), key=lambda r: r[2])
         if not records:
             raise BagFormatError(f"{source}: no messages")
         period = round(1e9 / rate)
         next_tick = records[0][2]
         writer.write(description_topic, records[0][2], serialize_message(String(data=robot_urdf(config, box))))
-        classes: dict[str, object] = {}
+        decoder = Decoder()
         copied = scenes = 0
 
         def emit_until(log_ns: int) -> None:
@@ -141,14 +143,13 @@ def add_scene(
                     scenes += 1
                 next_tick += period
 
-        for topic, type_name, log_ns, data in records:
+        for topic, type_name, log_ns, data, definition in records:
             emit_until(log_ns)
             writer.write(topic, log_ns, data)
             copied += 1
             key = topic_key(topic)
             if key in INPUT_TOPICS and topic.startswith(namespace):
-                cls = classes.get(type_name) or classes.setdefault(type_name, message_class(type_name))
-                tracker.update(key, deserialize_message(data, cls))  # a bad message is skipped, as the node does
+                tracker.update(key, decoder(type_name, definition, data))  # a bad message is skipped, as the node does
         emit_until(records[-1][2] + period)
     finally:
         custom = dict(info.get("custom_data") or {})

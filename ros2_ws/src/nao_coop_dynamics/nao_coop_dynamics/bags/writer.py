@@ -36,12 +36,16 @@ class BagWriter:
         self.end_ns = 0
         self.closed = False
 
-    def add_topic(self, name: str, type_name: str, qos: list[dict], type_hash: str) -> int:
+    def add_topic(
+        self, name: str, type_name: str, qos: list[dict], type_hash: str, definition: str | None = None
+    ) -> int:
+        """A topic; ``definition``: the type's as the data was recorded (a copied bag's), else the installed one."""
         if name in self.channels:
             return self.channels[name]
         if type_name not in self.schemas:
+            text = message_definition(type_name) if definition is None else definition
             self.schemas[type_name] = self.writer.register_schema(
-                name=type_name, encoding="ros2msg", data=message_definition(type_name).encode()
+                name=type_name, encoding="ros2msg", data=text.encode()
             )
         channel = self.writer.register_channel(
             topic=name,

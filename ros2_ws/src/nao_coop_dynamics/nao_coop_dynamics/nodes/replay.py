@@ -19,7 +19,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from nao_coop_kinematics.ros.parameters import Parameters
 
-from ..bags.reader import BagFormatError, iter_raw, mcap_file, message_class
+from ..bags.reader import BagFormatError, iter_raw, mcap_file, message_class, upgraded
 
 
 def _latched_topics(path) -> set[str]:
@@ -53,7 +53,8 @@ class Replay(Node):
         )
         try:
             path = mcap_file(pathlib.Path(bag))
-            self.records = [r for r in iter_raw(path) if not self.topics or r[0] in self.topics]
+            raw = (r for r in iter_raw(path, with_schema=True) if not self.topics or r[0] in self.topics)
+            self.records = list(upgraded(raw))  # a bag of older message definitions plays as today's
             latched = _latched_topics(path)
         except BagFormatError as error:
             raise ValueError(str(error)) from None
