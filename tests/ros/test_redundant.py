@@ -1,0 +1,123 @@
+"""Redundant actuation at run time, lock-step: a live switch from no. 41 to a 5-motor scheme and
+back with no mixed cycle, and a squeeze held with all 10 motors while the object moves."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from sensor_msgs.msg import JointState
+
+from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, EffortCommand
+from nao_coop_msgs.srv import SetScheme
+
+NODES = ("kinematics", "controller", "scheme_manager")
+LATCHED = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+FIVE = "10110-10001"  # no. 41 (10100-10001) and RElbowRoll
+
+
+def stamp(msg_stamp) -> int:
+    return msg_stamp.sec * 1_000_000_000 + msg_stamp.nanosec
+
+
+def switch(suite, client, scheme: str):
+    request = SetScheme.Request(scheme=scheme, activate_asap=True)
+    request.timeout.sec = 10
+    for _ in range(100):  # the manager may not have its first joint_states yet
+        response = suite.call(client, request)
+        if "no joint_states received yet" not in response.message:
+            return response
+        time.sleep(0.1)
+    return response
+
+
+def joints_of(mask: str, names) -> set[str]:
+    bits = mask.replace("-", "")
+    return {n for n, b in zip(names, bits) if b == "1"}
+
+
+def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
+    commands = suite.record(EffortCommand, "controller/commands", 2000)
+    joints = suite.record(JointState, "joint_states", 2000)
+    status = suite.record(ControllerStatus, "controller/status", 2000)
+    applied = suite.record(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
+    suite.lockstep(*NODES, node_args=("max_motors:=5",))
+    suite.wait_for(lambda: commands, 60, "the first command")
+    client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
+    masks = {}
+    for sequence, scheme in enumerate(("41", FIVE, "41"), start=1):
+        response = switch(suite, client, scheme)
+        assert response.ok, response.message
+        assert response.active.sequence == sequence
+        masks[sequence] = response.active.mask
+        n_before = len(joints)
+        suite.wait_for(lambda n=n_before: len(joints) > n + 40, 60, "40 more steps")
+    assert masks == {1: "10100-10001", 2: FIVE, 3: "10100-10001"}
+    five = next(a for a in applied if a.sequence == 2)
+    assert five.paper_number == 0 and len(five.actuated_joint_names) == 5
+    masks[0] = "11100-00100"
+    names = list(joints[0].name)
+    sequences = [c.scheme_sequence for c in commands]
+    assert sequences == sorted(sequences) and set(sequences) == {0, 1, 2, 3}
+    # every command loads only its scheme's joints, and the step it drives applies it to those
+    # joints only: the joint_states one step later carry the efforts the driver applied
+    period = min(np.diff(sorted({stamp(m.header.stamp) for m in joints})))
+    applied_effort = {stamp(m.header.stamp): m for m in joints}
+    checked = {0: 0, 1: 0, 2: 0, 3: 0}
+    all_five = 0
+    for command in commands:
+        allowed = joints_of(masks[command.scheme_sequence], names)
+        loaded = {n for n, e in zip(command.name, command.effort) if e != 0.0}
+        assert loaded <= allowed, (command.scheme_sequence, loaded)
+        after = applied_effort.get(stamp(command.joint_states_stamp) + period)
+        if after is None:
+            continue
+        carried = {n for n, e in zip(after.name, after.effort) if e != 0.0}
+        assert carried <= allowed, (command.scheme_sequence, carried)
+        checked[command.scheme_sequence] += 1
+        all_five += command.scheme_sequence == 2 and carried == allowed
+    assert all(count > 10 for count in checked.values()), checked
+    assert all_five > 10  # the fifth motor really carries torque
+    # the redundant cycles ran the distribution; the minimal ones the compiled kernel
+    by_sequence = {}
+    for s in status:
+        if not s.stale_input:
+            by_sequence.setdefault(s.scheme_sequence, set()).add(s.qp_status)
+    assert by_sequence[1] == by_sequence[3] == {"not_used"}
+    assert by_sequence[2] <= {"unbounded", "solved"} and by_sequence[2]
+    live = [s for s in status if not s.stale_input and s.scheme_sequence == 2]
+    assert max(s.tracking_error for s in live) < 5e-2  # tracking survives both switches
+    assert all(np.all(np.isfinite(s.internal_wrench)) for s in live)
+
+
+def test_a_squeeze_is_held_with_ten_motors_while_the_object_moves(suite):
+    """All 10 joints actuated: the internal directions span every internal wrench, so the
+    controller's distribution reaches the squeeze at every cycle the peak torques allow. The
+    tolerance, 1e-6 N and 1e-7 N m, is the distribution's (a least-squares solve), stated in
+    docs/nodes.md."""
+    squeeze = 1.0
+    joints = suite.record(JointState, "joint_states", 3000)
+    status = suite.record(ControllerStatus, "controller/status", 3000)
+    suite.lockstep(*NODES, node_args=("max_motors:=10", "internal_target:=squeeze", f"squeeze:={squeeze}"))
+    suite.wait_for(lambda: joints, 60, "joint_states")
+    client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
+    response = switch(suite, client, "11111-11111")
+    assert response.ok, response.message
+    start = len(joints)
+    suite.wait_for(lambda: len(joints) > start + 150, 120, "150 steps under 10 motors")
+    held = [s for s in status if s.scheme_sequence == 1 and not s.stale_input]
+    assert len(held) > 100
+    assert {s.qp_status for s in held} <= {"unbounded", "solved"}
+    target = np.array(held[0].internal_wrench_target)
+    # a squeeze: equal and opposite forces along the line between the grasp points, no moment
+    assert abs(np.linalg.norm(target[:3]) - squeeze) < 1e-12 and not target[3:].any()
+    reached = [s for s in held if s.qp_status == "unbounded"]
+    assert len(reached) > 0.9 * len(held)
+    missing = np.array([s.internal_wrench_missing for s in reached])
+    assert np.abs(missing[:, :3]).max() < 1e-6 and np.abs(missing[:, 3:]).max() < 1e-7
+    wrench = np.array([s.internal_wrench for s in reached])
+    np.testing.assert_allclose(wrench, np.tile(target, (len(reached), 1)), atol=1e-6)
+    # while the object moves: the joints do, along the demo reference
+    moving = [m for m in joints[start:] if np.abs(m.velocity).max() > 1e-2]
+    assert len(moving) > 50
