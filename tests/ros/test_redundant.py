@@ -121,3 +121,26 @@ def test_a_squeeze_is_held_with_ten_motors_while_the_object_moves(suite):
     # while the object moves: the joints do, along the demo reference
     moving = [m for m in joints[start:] if np.abs(m.velocity).max() > 1e-2]
     assert len(moving) > 50
+
+
+def test_the_mujoco_driver_applies_five_torques(suite):
+    """The same 5-motor switch on the independent engine: the five joints carry torque, the
+    passive ones none, and tracking stays within the 4-motor bounds of test_mujoco_driver.py."""
+    status = suite.record(ControllerStatus, "controller/status", 5000)
+    joints = suite.record(JointState, "joint_states", 5000)
+    suite.lockstep(*NODES, node_args=("max_motors:=5",), driver_args=("engine:=mujoco",))
+    suite.wait_for(lambda: sum(not s.stale_input for s in status) > 50, 120, "0.5 s under control")
+    client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
+    response = switch(suite, client, FIVE)
+    assert response.ok, response.message
+    start = len(joints)
+    suite.wait_for(lambda: len(joints) > start + 150, 120, "150 steps under 5 motors")
+    names = list(joints[0].name)
+    five = joints_of(FIVE, names)
+    after = joints[start + 5 :]
+    carried = [{n for n, e in zip(m.name, m.effort) if e != 0.0} for m in after]
+    assert all(c <= five for c in carried) and sum(c == five for c in carried) > 100
+    live = [s for s in status if not s.stale_input and s.scheme_sequence == 1]
+    assert live and {s.qp_status for s in live} <= {"unbounded", "solved"}
+    errors = np.array([s.tracking_error for s in live])
+    assert np.sqrt(np.mean(errors**2)) < 0.045 and errors.max() < 0.08, (np.sqrt(np.mean(errors**2)), errors.max())
