@@ -2,7 +2,12 @@
 (goal <= 10x), and the ``--actuated 5`` study against the minimal study on the same
 trajectories (goal within 3x). Both measured in the same run, interleaved where cheap.
 
-    python bench/bench_redundant.py [--trajectories N] [--workers W] [--squeeze S]
+    python bench/bench_redundant.py [--trajectories N] [--workers W] [--squeeze S] [--skip-study]
+
+Also the controller's cycle (``controller_cycle``): the compiled 4-motor cycle the node runs
+(Kernel.control_cycle), the same law in Python (redundant_control.redundant_torque, k = 4), and
+redundant_torque for 5 motors (least power, and with a squeeze target) and for 10 (squeeze), at
+the suite's grasp, on the same machine load (interleaved), as ratios to the compiled cycle.
 
 The minimal reference runs the same 139 admissible 4-joint schemes the redundant study
 walks (``--schemes all``), and also the paper's 71 (``--schemes admissible``).
@@ -15,16 +20,21 @@ import statistics
 import time
 
 import numpy as np
+import yaml
 from common import timed, write
 
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.internal_wrench import squeeze_wrench
+from nao_coop_dynamics.kernel import Kernel
 from nao_coop_dynamics.objects import random_object
 from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
+from nao_coop_dynamics.redundant_control import redundant_torque
 from nao_coop_dynamics.redundant_study import RedundantStudySettings, run_redundant_study
 from nao_coop_dynamics.study import StudySettings, run_study
 from nao_coop_dynamics.study_config import load_study_config
-from nao_coop_kinematics.actuation import ActuatedSet
-from nao_coop_kinematics.config_io import load_robot_config, load_table2
+from nao_coop_dynamics.suite import suite_dynamics, suite_redundant_dynamics
+from nao_coop_kinematics.actuation import ActuatedSet, parse_actuated
+from nao_coop_kinematics.config_io import config_dir, load_robot_config, load_table2
 from nao_coop_kinematics.model import build_model, with_grasp
 from nao_coop_kinematics.sampling import random_grasp
 from nao_coop_kinematics.schemes import SchemeTable, parse_mask
@@ -67,6 +77,42 @@ def per_sample(config) -> dict:
         "ratio_binding": us["binding"] / us["minimal"],
         "statuses": statuses,
         "goal_ratio": 10.0,
+    }
+
+
+def controller_cycle(config, squeeze: float) -> dict:
+    """The controller's cycle per number of motors (microseconds, medians of interleaved runs)."""
+    shared = yaml.safe_load((config_dir() / "suite.yaml").read_text())["/**"]["ros__parameters"]
+    grasp, mass, sides = shared["grasp_nao"], shared["object_mass"], shared["object_sides"]
+    minimal = suite_dynamics(config, grasp, mass, sides, True)
+    redundant = suite_redundant_dynamics(config, grasp, mass, sides, minimal)
+    kernel = Kernel(minimal.model)
+    rng = np.random.default_rng(1)
+    q = config.from_nao(np.asarray(grasp, float))
+    scheme = parse_mask("10100-10001")
+    qd = minimal.chain.velocities(q, scheme, 0.1 * rng.normal(size=4))
+    reference = (q + 0.01 * rng.normal(size=10), qd + 0.05 * rng.normal(size=10), rng.normal(size=10))
+    peak = config.peak_torque
+    target = squeeze_wrench(redundant.model, squeeze)
+    five, ten = parse_actuated("10110-10001"), ActuatedSet(tuple(range(10)))
+    cases = {
+        "k4_compiled": lambda: kernel.control_cycle(q, qd, *reference, scheme, 400.0, 40.0, peak),
+        "k4_python": lambda: redundant_torque(redundant, scheme, q, qd, *reference, 400.0, 40.0, peak),
+        "k5_least_power": lambda: redundant_torque(redundant, five, q, qd, *reference, 400.0, 40.0, peak),
+        "k5_squeeze": lambda: redundant_torque(redundant, five, q, qd, *reference, 400.0, 40.0, peak, None, target),
+        "k10_squeeze": lambda: redundant_torque(redundant, ten, q, qd, *reference, 400.0, 40.0, peak, None, target),
+    }
+    statuses = {name: getattr(case(), "qp_status", "not_used") for name, case in cases.items()}
+    times = {name: [] for name in cases}
+    for _ in range(20):  # interleaved: the same machine load for all
+        for name, case in cases.items():
+            times[name] += timed(case, 50)
+    us = {name: statistics.median(values) * 1e6 for name, values in times.items()}
+    return {
+        "us": us,
+        "ratio_to_compiled_k4": {name: us[name] / us["k4_compiled"] for name in cases},
+        "qp_status": statuses,
+        "squeeze": squeeze,
     }
 
 
@@ -131,8 +177,17 @@ def main() -> None:
         f"{sample['redundant_bounded_us']:.1f} us (ratio {sample['ratio_bounded']:.1f}, goal <= 10), with binding "
         f"bounds (QP) {sample['redundant_binding_us']:.1f} us (ratio {sample['ratio_binding']:.1f})"
     )
+    cycle = controller_cycle(config, args.squeeze)
+    print(
+        "controller cycle: "
+        + ", ".join(
+            f"{name} {cycle['us'][name]:.0f} us "
+            f"({cycle['ratio_to_compiled_k4'][name]:.1f}x, {cycle['qp_status'][name]})"
+            for name in cycle["us"]
+        )
+    )
     if args.skip_study:
-        print(f"wrote {write('redundant', {'per_sample': sample})}")
+        print(f"wrote {write('redundant', {'per_sample': sample, 'controller_cycle': cycle})}")
         return
     study = studies(config, args.trajectories, args.workers, args.squeeze)
     used = study["cpu_s"] or study["wall_s"]
@@ -144,7 +199,7 @@ def main() -> None:
         f"({study['ratio_no_squeeze_to_minimal_all']:.2f} without squeeze), "
         f"{study['ratio_to_minimal_admissible']:.2f} to the 71 (goal <= 3)"
     )
-    print(f"wrote {write('redundant', {'per_sample': sample, 'study': study})}")
+    print(f"wrote {write('redundant', {'per_sample': sample, 'controller_cycle': cycle, 'study': study})}")
 
 
 if __name__ == "__main__":

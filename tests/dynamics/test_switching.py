@@ -10,7 +10,15 @@ import pytest
 
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.suite import grasped_suite_model, load_suite, suite_redundant_dynamics
-from nao_coop_dynamics.switching import Strictness, SwitchContext, best_scheme, check_switch, plan_switch
+from nao_coop_dynamics.switching import (
+    Strictness,
+    SwitchContext,
+    best_grown_scheme,
+    best_scheme,
+    check_switch,
+    plan_switch,
+    predicted_eta,
+)
 from nao_coop_kinematics.actuation import actuated_sigma, motion_basis, parse_actuated
 from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.model import build_model
@@ -140,3 +148,25 @@ def test_a_redundant_active_scheme_switches_back_and_the_automatic_mode_weighs_r
     )
     assert info["best_eta"] <= info["current_eta"] * (1 + 1e-12)
     assert choice in (active, None) and (choice is None) == (info["best_eta"] >= info["current_eta"])
+
+
+def test_the_automatic_mode_grows_redundant_sets_from_the_best_minimal_scheme():
+    reference = [(0.01 * i, REST) for i in range(5)]
+    cooperative = sorted(s for s in ADMISSIBLE if s.cooperative)
+    current = TABLE.parse("4")
+    args = (reference, 1e-2, CONFIG.peak_torque, 0.0)
+    minimal, minimal_info = best_scheme(DYNAMICS, current, cooperative, *args)
+    same, same_info = best_grown_scheme(DYNAMICS, REDUNDANT, current, cooperative, ADMISSIBLE, *args, 4)
+    assert same == minimal and same_info["best_eta"] == pytest.approx(minimal_info["best_eta"], rel=1e-12)
+    previous = minimal_info["best_eta"]
+    for max_motors in (5, 6):
+        grown, info = best_grown_scheme(DYNAMICS, REDUNDANT, current, cooperative, ADMISSIBLE, *args, max_motors)
+        # more motors never lose more power: the choice has more joints, contains the best
+        # minimal scheme, and is predicted no worse than it
+        assert len(grown.joints) == max_motors and set(minimal.joints) <= set(grown.joints)
+        assert info["best_eta"] <= previous * (1 + 1e-12)
+        assert info["best_eta"] == pytest.approx(predicted_eta(DYNAMICS, grown, reference, REDUNDANT)[0], rel=1e-12)
+        previous = info["best_eta"]
+    # the current scheme already the best one found: no switch
+    again, info = best_grown_scheme(DYNAMICS, REDUNDANT, grown, cooperative, ADMISSIBLE, *args, 6)
+    assert again is None and info["saving"] == 0.0

@@ -339,3 +339,52 @@ def best_scheme(
     saving = 1.0 - best_eta / current_eta if best is not None and current_eta > 0 else 0.0
     info = {"current_eta": current_eta, "best_eta": best_eta, "saving": saving}
     return (best if best is not None and saving > threshold else None), info
+
+
+def best_grown_scheme(
+    dynamics: ClosedLoopDynamics,
+    redundant: RedundantDynamics,
+    current: Scheme | ActuatedSet,
+    candidates: list[Scheme],
+    admissible: set[Scheme],
+    reference: list[tuple[float, tuple]],
+    margin: float,
+    peak: np.ndarray,
+    threshold: float,
+    max_motors: int,
+) -> tuple[Scheme | ActuatedSet | None, dict]:
+    """The automatic mode's choice with up to ``max_motors`` motors, grown greedily.
+
+    Every 4-joint candidate is predicted (as :func:`best_scheme` does); from the best one, one
+    motor at a time is added, the admissible cooperative extension predicted lowest, up to
+    ``max_motors`` joints (each step tries at most 6 sets instead of the C(10, k) of a full
+    search: about 1.5 s per step for k = 5 over 10 samples, too slow for the automatic mode's
+    period). The choice is the lowest predicted eta met on the way, under the same conditions
+    (margin, peak torque) and when it saves more than ``threshold`` against the current scheme.
+    """
+    current_eta, _, _ = predicted_eta(dynamics, current, reference, redundant, peak)
+    best, best_eta = None, np.inf
+
+    def feasible_eta(scheme) -> float:
+        eta, sigma, ratio = predicted_eta(dynamics, scheme, reference, redundant, peak)
+        return eta if np.isfinite(eta) and sigma >= margin and ratio <= 1.0 else np.inf
+
+    for scheme in candidates:
+        eta = feasible_eta(scheme)
+        if eta < best_eta:
+            best, best_eta = scheme, eta
+    seed = best
+    while seed is not None and motor_count(seed) < max_motors:
+        grown = [ActuatedSet(tuple(sorted({*seed.joints, j}))) for j in range(10) if j not in seed.joints]
+        scored = [(feasible_eta(s), s) for s in grown if s.cooperative and is_admissible(s, admissible)]
+        scored = [(eta, s) for eta, s in scored if np.isfinite(eta)]
+        if not scored:
+            break
+        eta, seed = min(scored)
+        if eta < best_eta:
+            best, best_eta = seed, eta
+    if best == current or best is None:
+        return None, {"current_eta": current_eta, "best_eta": current_eta, "saving": 0.0}
+    saving = 1.0 - best_eta / current_eta if current_eta > 0 else 0.0
+    info = {"current_eta": current_eta, "best_eta": best_eta, "saving": saving}
+    return (best if saving > threshold else None), info

@@ -8,7 +8,7 @@ applied, within the timeout; otherwise it publishes the previous scheme again (a
 sequence) and answers ``ok: false`` with the reason. ``scheme_manager/list_schemes``
 (ListSchemes) lists the schemes with their admissibility. A request may name 5 to 10
 actuated joints (redundant actuation) up to ``max_motors``; the automatic mode chooses among
-the admissible cooperative sets of at most ``max_motors`` joints.
+admissible cooperative sets of up to ``max_motors`` joints, grown from the best 4-joint one.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
-from nao_coop_kinematics.actuation import all_actuated_sets, parse_joint_set, table_number
+from nao_coop_kinematics.actuation import parse_joint_set, table_number
 from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.model import build_model
 from nao_coop_kinematics.ros.health import Health
@@ -35,7 +35,7 @@ from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
 from ..suite import load_suite, suite_dynamics, suite_redundant_dynamics
-from ..switching import STRICT, SwitchContext, best_scheme, is_admissible, plan_switch
+from ..switching import STRICT, SwitchContext, best_grown_scheme, best_scheme, is_admissible, plan_switch
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
 
@@ -103,7 +103,7 @@ class SchemeManager(Node):
         self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, qos_profile=SERVICE)
         self.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes, qos_profile=SERVICE)
         self.last_switch = -1e9
-        self.candidates: dict[int, list] = {}  # per max_motors
+        self.candidates = sorted(s for s in self.admissible if s.cooperative)
         self.create_timer(p.get("auto_period"), self.auto_step, clock=STEADY)
 
     def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
@@ -267,16 +267,7 @@ class SchemeManager(Node):
         if len(self.reference) < 2 or self.q_measured is None:
             return
         current = parse_joint_set(self.table, self.active.mask)
-        choice, info = best_scheme(
-            self.dynamics,
-            current,
-            self.auto_candidates(self.params.get("max_motors")),
-            list(self.reference),
-            self.params.get("singularity_margin"),
-            self.config.peak_torque,
-            self.params.get("auto_threshold"),
-            self.redundant,
-        )
+        choice, info = self.auto_choice(current)
         if choice is None:
             return
         request = SetScheme.Request(scheme=choice.mask, strictness=STRICT, activate_asap=True)
@@ -287,14 +278,16 @@ class SchemeManager(Node):
             f"{info['best_eta']:.3g}, saving {100 * info['saving']:.0f} %): {response.message}"
         )
 
-    def auto_candidates(self, max_motors: int) -> list:
-        """The automatic mode's choice: the admissible cooperative sets of 4 to ``max_motors`` joints."""
-        if max_motors not in self.candidates:
-            sets = sorted(s for s in self.admissible if s.cooperative)
-            for k in range(5, max_motors + 1):
-                sets += [s for s in all_actuated_sets(k) if s.cooperative and is_admissible(s, self.admissible)]
-            self.candidates[max_motors] = sets
-        return self.candidates[max_motors]
+    def auto_choice(self, current):
+        """switching.best_scheme over the 4-joint candidates, or with ``max_motors`` above 4
+        switching.best_grown_scheme (redundant sets grown greedily from the best 4-joint one)."""
+        p = self.params
+        common = (list(self.reference), p.get("singularity_margin"), self.config.peak_torque, p.get("auto_threshold"))
+        if p.get("max_motors") == 4:
+            return best_scheme(self.dynamics, current, self.candidates, *common, self.redundant)
+        return best_grown_scheme(
+            self.dynamics, self.redundant, current, self.candidates, self.admissible, *common, p.get("max_motors")
+        )
 
     def _reference_at_rest(self) -> bool:
         limit = self.params.get("rest_velocity")
