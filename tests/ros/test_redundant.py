@@ -144,3 +144,26 @@ def test_the_mujoco_driver_applies_five_torques(suite):
     assert live and {s.qp_status for s in live} <= {"unbounded", "solved"}
     errors = np.array([s.tracking_error for s in live])
     assert np.sqrt(np.mean(errors**2)) < 0.045 and errors.max() < 0.08, (np.sqrt(np.mean(errors**2)), errors.max())
+
+
+def test_the_automatic_mode_may_choose_a_redundant_scheme(suite):
+    applied = suite.record(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
+    status = suite.record(ControllerStatus, "controller/status", 2000)
+    suite.record(JointState, "joint_states", 100)  # a listener the lock-step driver waits for
+    suite.lockstep("kinematics", "controller")
+    suite.start(
+        "nao_coop_dynamics",
+        "scheme_manager",
+        "use_sim_time:=true",
+        "auto:=true",
+        "auto_dwell:=0.5",
+        "auto_period:=0.2",
+        "max_motors:=5",
+        label="manager",
+    )
+    suite.wait_for(lambda: any(a.sequence >= 1 for a in applied), 120, "an automatic switch")
+    suite.wait_for(lambda: "auto:" in suite.log("manager"), 30, "the manager's report of it")
+    chosen = next(a for a in applied if a.sequence == 1)
+    assert chosen.mask.count("1") == 5 and chosen.paper_number == 0, chosen.mask
+    suite.wait_for(lambda: any(s.scheme_sequence == 1 and s.qp_status for s in status), 60, "a 5-motor cycle")
+    assert {s.qp_status for s in status if s.scheme_sequence == 1 and not s.stale_input} <= {"unbounded", "solved"}

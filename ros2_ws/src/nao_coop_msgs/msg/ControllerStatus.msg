@@ -23,5 +23,6 @@ float64[6] internal_wrench_target
 float64[6] internal_wrench_missing
 # The torque distribution: "not_used" (4 motors), "unbounded" (the closed form is within the
 # peak torques), "solved" (a peak torque is active, the QP solved), "infeasible" (no torques
-# within the peaks: the unbounded ones, clamped), "singular" (rank(N_A) < 4: no torque).
+# within the peaks: the unbounded ones, clamped), "singular" (rank(N_A) < 4: no torque);
+# empty (and the wrench fields zero) when no torque was computed (stale input, no reference).
 string qp_status
