@@ -9,7 +9,7 @@ import numpy as np
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 
-from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, EffortCommand
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, KinematicsStatus
 from nao_coop_msgs.srv import SetScheme
 
 NODES = ("kinematics", "controller", "scheme_manager")
@@ -42,6 +42,8 @@ def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
     joints = suite.record(JointState, "joint_states", 2000)
     status = suite.record(ControllerStatus, "controller/status", 2000)
     applied = suite.record(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
+    kinematic = suite.record(KinematicsStatus, "kinematics/status", 2000)
+    reference = suite.record(ClosedChainState, "reference", 2000)
     suite.lockstep(*NODES, node_args=("max_motors:=5",))
     suite.wait_for(lambda: commands, 60, "the first command")
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
@@ -89,6 +91,12 @@ def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
     live = [s for s in status if not s.stale_input and s.scheme_sequence == 2]
     assert max(s.tracking_error for s in live) < 5e-2  # tracking survives both switches
     assert all(np.all(np.isfinite(s.internal_wrench)) for s in live)
+    # the kinematics node keeps solving the passive joints under a 4-joint scheme of the set,
+    # and flags the five actuated joints on the reference
+    solved = [k for k in kinematic if k.scheme_sequence == 2]
+    assert solved and all(k.valid for k in solved) and max(k.closure_residual for k in solved) < 1e-10
+    flagged = [r for r in reference if r.scheme_sequence == 2]
+    assert flagged and all({n for n, a in zip(r.name, r.actuated) if a} == joints_of(FIVE, names) for r in flagged)
 
 
 def test_a_squeeze_is_held_with_ten_motors_while_the_object_moves(suite):
