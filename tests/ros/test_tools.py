@@ -165,3 +165,25 @@ def test_watch_screen_from_messages():
     assert "100.0 Hz" in screen and "2.000e-03 rad" in screen and "1.5 N^2 m^2 s" in screen
     assert "SATURATED: LWristYaw" in screen and "WARNING: near a singularity" in screen
     assert state.rate("controller/status", 10.0) == 0.0  # nothing in the last window
+
+
+def test_watch_and_set_scheme_show_a_redundant_scheme_and_its_internal_wrench():
+    from nao_coop_dynamics.tools.set_scheme import describe
+    from nao_coop_msgs.msg import ActuationScheme, ControllerStatus
+    from nao_coop_msgs.srv import SetScheme
+
+    five = ActuationScheme(mask="10110-10001", paper_number=0, sequence=3, actuated_joint_names=["RShoulderPitch"])
+    assert describe(SetScheme.Response(ok=True, active=five)).startswith("ok: active scheme 10110-10001 (5 motors)")
+    state = WatchState()
+    state.note("actuation_scheme", five, 0.0)
+    status = ControllerStatus(qp_status="solved")
+    status.internal_wrench = [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    status.internal_wrench_missing = [0.25, 0.0, 0.0, 0.0, -0.5, 0.0]
+    state.note("controller/status", status, 0.0)
+    screen = "\n".join(render(state, 0.0))
+    assert "10110-10001 (5 motors)" in screen and "QP solved; target missed by 0.5" in screen
+    status.internal_wrench_missing = [float("nan")] * 6
+    state.note("controller/status", status, 0.01)
+    assert "no target" in "\n".join(render(state, 0.01))
+    state.note("controller/status", ControllerStatus(qp_status="not_used"), 0.02)  # 4 motors: no line
+    assert "internal wrench" not in "\n".join(render(state, 0.02))

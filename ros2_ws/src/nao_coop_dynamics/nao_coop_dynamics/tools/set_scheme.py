@@ -9,10 +9,15 @@ STRICTNESS = {"default": "STRICTNESS_DEFAULT", "best-effort": "BEST_EFFORT", "st
 SERVICE = "scheme_manager/set_scheme"
 
 
+def scheme_label(paper_number: int, mask: str) -> str:
+    """ "no. 41 10100-10001", or for a redundant scheme (Table 2 numbers none) "10110-10001 (5 motors)"."""
+    return f"no. {paper_number} {mask}" if paper_number else f"{mask} ({mask.count('1')} motors)"
+
+
 def describe(response) -> str:
     """One line from a SetScheme response."""
     active = response.active
-    scheme = f"no. {active.paper_number} {active.mask} (sequence {active.sequence})" if active.mask else "none"
+    scheme = f"{scheme_label(active.paper_number, active.mask)} (sequence {active.sequence})" if active.mask else "none"
     head = "ok" if response.ok else "refused"
     return f"{head}: active scheme {scheme}" + (f"; {response.message}" if response.message else "")
 

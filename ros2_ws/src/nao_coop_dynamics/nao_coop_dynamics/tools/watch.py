@@ -12,6 +12,8 @@ import sys
 import time
 from dataclasses import dataclass, field
 
+from .set_scheme import scheme_label
+
 RATE_WINDOW = 2.0  # s: rates are counted over the last this much
 
 
@@ -69,7 +71,8 @@ def render(state: WatchState, now: float, margin_warning: float = 1e-2) -> list[
     lines = ["nao-coop watch (Ctrl-C to quit)", ""]
     s = state.scheme
     lines.append(
-        f"active scheme       no. {s.paper_number} {s.mask} ({', '.join(s.actuated_joint_names)}), switch {s.sequence}"
+        f"active scheme       {scheme_label(s.paper_number, s.mask)} ({', '.join(s.actuated_joint_names)}), "
+        f"switch {s.sequence}"
         if s is not None
         else "active scheme       (no actuation_scheme yet)"
     )
@@ -83,6 +86,11 @@ def render(state: WatchState, now: float, margin_warning: float = 1e-2) -> list[
             f"eta                 {c.eta:10.4g} N^2 m^2 s (power loss so far)",
             f"saturation          {saturation}",
         ]
+        if c.qp_status and c.qp_status != "not_used":  # a redundant scheme: the distribution
+            wrench = ", ".join(f"{v:.3g}" for v in c.internal_wrench)
+            missed = [abs(v) for v in c.internal_wrench_missing if v == v]  # NaN: no target
+            target = f"target missed by {max(missed):.2g}" if missed else "no target"
+            lines.append(f"internal wrench     [{wrench}] N, N m (QP {c.qp_status}; {target})")
         if c.stale_input or c.message:
             lines.append(f"controller          {'STALE INPUT; ' if c.stale_input else ''}{c.message}")
     else:
