@@ -28,7 +28,7 @@ import numpy as np
 
 from nao_coop_kinematics.actuation import ActuatedSet, motion_basis
 from nao_coop_kinematics.closure import SINGULAR_SIGMA
-from nao_coop_kinematics.linalg import singular_values
+from nao_coop_kinematics.linalg import solve
 from nao_coop_kinematics.schemes import Scheme
 
 from .internal_wrench import squeeze_wrench
@@ -98,15 +98,17 @@ def commanded_motion(
     constraint = dynamics.chain.constraint_jacobian(q)
     basis = motion_basis(constraint)
     n_act = basis[actuated]
-    sigma = float(singular_values(n_act)[3])
+    u, singular, vt = np.linalg.svd(n_act, full_matrices=False)  # one SVD: the margin and N_A^+
+    sigma = float(singular[3])
     if sigma < SINGULAR_SIGMA:
         nan = np.full(10, np.nan)
         return nan, nan, basis, sigma
-    pinv_act = np.linalg.pinv(n_act)
+    pinv_act = (vt.T / singular) @ u.T
     qd_c = basis @ (pinv_act @ qd[actuated])
     qdd_cmd = qdd_ref[actuated] + kd * (qd_ref[actuated] - qd[actuated]) + kp * (q_ref[actuated] - q[actuated])
     drift = dynamics.chain.drift(q, qd_c)
-    qdd_0 = -np.linalg.lstsq(constraint, drift, rcond=None)[0]  # least norm: J_s has full row rank
+    # least norm, J_s^T (J_s J_s^T)^-1: J_s has full row rank away from the arms' own singularities
+    qdd_0 = -constraint.T @ solve(constraint @ constraint.T, drift)
     qdd = qdd_0 + basis @ (pinv_act @ (qdd_cmd - qdd_0[actuated]))
     return qd_c, qdd, basis, sigma
 
