@@ -24,6 +24,8 @@
     kp: 400.0                   # 1/s^2: 20 rad/s natural frequency, well under the 50 Hz Nyquist rate
     kd: 40.0                    # 1/s: critical damping, 2 sqrt(kp)
     reference_tolerance: 0.006  # s
+    internal_target: none       # redundant schemes (5-10 motors): none (least power), squeeze or wrench
+    squeeze: 0.0                # N, with internal_target: squeeze
 
 /**/kinematics:
   ros__parameters:
@@ -40,3 +42,4 @@
     default_timeout: 2.0        # s
     singularity_margin: 0.01
     rest_velocity: 1.0e-6
+    max_motors: 4               # 5-10: set_scheme and the automatic mode may choose redundant schemes
