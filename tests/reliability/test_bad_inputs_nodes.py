@@ -28,6 +28,7 @@ from ros.harness import Suite
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from nao_coop_kinematics.actuation import parse_joint_set
 from nao_coop_kinematics.config_io import load_table2
 from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
@@ -192,8 +193,9 @@ def bad_command(draw, last_stamp):
 
 
 def unparsable(text: str) -> bool:
+    """Not a scheme of 4 to 10 joints (a mask of 5 to 10 ones is a redundant scheme: valid)."""
     try:
-        TABLE.parse(text)
+        parse_joint_set(TABLE, text)
     except SchemeError:
         return True
     return False
