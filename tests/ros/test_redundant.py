@@ -175,3 +175,21 @@ def test_the_automatic_mode_may_choose_a_redundant_scheme(suite):
     assert chosen.mask.count("1") == 5 and chosen.paper_number == 0, chosen.mask
     suite.wait_for(lambda: any(s.scheme_sequence == 1 and s.qp_status for s in status), 60, "a 5-motor cycle")
     assert {s.qp_status for s in status if s.scheme_sequence == 1 and not s.stale_input} <= {"unbounded", "solved"}
+
+
+def test_an_inadmissible_redundant_scheme_from_elsewhere_is_followed_and_flagged(suite):
+    """Only the scheme manager announces schemes, and never an inadmissible one; if another node
+    does, the kinematics node and the controller keep running: no valid passive joints, no torque."""
+    kinematic = suite.record(KinematicsStatus, "kinematics/status", 2000)
+    status = suite.record(ControllerStatus, "controller/status", 2000)
+    suite.lockstep("kinematics", "controller")
+    suite.wait_for(lambda: any(k.valid for k in kinematic), 60, "a valid kinematics status")
+    publisher = suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED)
+    suite.wait_for(lambda: publisher.get_subscription_count() >= 3, 30, "the scheme's subscribers")
+    publisher.publish(ActuationScheme(mask="01110-01100", sequence=7))  # contains no admissible scheme
+    suite.wait_for(lambda: sum(k.scheme_sequence == 7 for k in kinematic) > 10, 60, "statuses under it")
+    suite.wait_for(lambda: sum(s.scheme_sequence == 7 for s in status) > 10, 60, "controller statuses under it")
+    assert not any(k.valid for k in kinematic if k.scheme_sequence == 7)
+    singular = [s for s in status if s.scheme_sequence == 7 and not s.stale_input]
+    assert singular and all(s.qp_status == "singular" and "singular" in s.message for s in singular)
+    assert "inadmissible" in suite.log("kinematics")

@@ -152,7 +152,16 @@ class Kinematics(Node):
         of J_s,dep at the measured pose (the grasp before any measurement)."""
         q = self.q_grasp if self.q_measured is None else self.q_measured
         constraint = self.chain.constraint_jacobian(q)
-        return regular_minimal(joint_set, self.admissible, lambda m: dependent_sigma(constraint, m.dependent))
+        sigma = lambda m: dependent_sigma(constraint, m.dependent)  # noqa: E731
+        try:
+            return regular_minimal(joint_set, self.admissible, sigma)
+        except SchemeError:
+            # an inadmissible set (the scheme manager never announces one): followed under its
+            # most regular 4-joint scheme all the same, whose solves are flagged singular
+            self.log.warn(
+                "actuation_scheme/inadmissible", f"{joint_set} is inadmissible: the passive joints are not valid"
+            )
+            return regular_minimal(joint_set, joint_set.minimal_schemes(), sigma)
 
     # ---------------------------------------------------------------- planning
     def plan(self, q_start, q_act_goal, duration, scheme=None):
