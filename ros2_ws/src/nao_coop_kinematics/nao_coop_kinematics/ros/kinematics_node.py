@@ -155,8 +155,7 @@ class Kinematics(Node):
         """A redundant set's 4-joint scheme: the contained admissible one with the largest sigma
         of J_s,dep at the measured pose (the grasp before any measurement)."""
         q = self.q_grasp if self.q_measured is None else self.q_measured
-        constraint = self.chain.constraint_jacobian(q)
-        sigma = lambda m: dependent_sigma(constraint, m.dependent)  # noqa: E731
+        sigma = lambda m: self.kernel.sigma(q, m)  # noqa: E731
         try:
             return regular_minimal(joint_set, self.admissible, sigma)
         except SchemeError:
