@@ -163,3 +163,27 @@ def test_an_inadmissible_set_is_singular_and_commands_nothing(config, model):
     cycle = redundant_torque(redundant, parse_actuated("01110-01100"), q, qd, *reference, 1.0, 1.0, config.peak_torque)
     assert cycle.status == "singular" and cycle.qp_status == QP_SINGULAR
     assert np.all(cycle.tau == 0.0) and not cycle.saturated.any()
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=seeds, mask=st.sampled_from(ADMISSIBLE), extra=extra_joints, weight=st.floats(0.01, 100.0))
+def test_a_reachable_target_is_reached_with_five_motors_or_more(config, model, seed, mask, extra, weight):
+    """The internal wrench of another distribution of the same motion (other weights) lies in the
+    controllable internal space: as a target, it is reached exactly."""
+    drawn = drawn_state(config, model, seed, mask)
+    if drawn is None:
+        return
+    _, _, _, redundant, scheme, q, qd, reference = drawn
+    actuated = superset(scheme, extra)
+    if actuated.k == 4:
+        return
+    unbounded = np.full(10, np.inf)
+    weights = np.ones(10)
+    weights[actuated.actuated[0]] = weight
+    other = redundant_torque(redundant, actuated, q, qd, *reference, 100.0, 20.0, unbounded, weights)
+    cycle = redundant_torque(redundant, actuated, q, qd, *reference, 100.0, 20.0, unbounded, None, other.internal)
+    scale = max(1.0, np.abs(other.internal).max())
+    np.testing.assert_allclose(cycle.internal, other.internal, atol=1e-8 * scale)
+    np.testing.assert_allclose(cycle.missing, 0.0, atol=1e-8 * scale)
+    # the same motion: the torques differ only along the internal directions
+    np.testing.assert_allclose(cycle.qdd, other.qdd, rtol=0, atol=0)
