@@ -72,8 +72,13 @@ def start_realtime(suite: Suite):
     return status, joints, diagnostics
 
 
-def dropped(diagnostics, node: str, topic: str) -> int:
-    return sum(int(v) for k, v in diagnostics.get(node, {}).items() if k.startswith(f"dropped {topic}/"))
+def dropped(diagnostics, node: str, topic: str, timing: bool | None = None) -> int:
+    """The drops a node counted on a topic; of the TIMING_KINDS only (True), of the others (False)."""
+    return sum(
+        int(v)
+        for k, v in diagnostics.get(node, {}).items()
+        if k.startswith(f"dropped {topic}/") and (timing is None or (k.split("/")[-1] in TIMING_KINDS) == timing)
+    )
 
 
 def kinds(diagnostics, node: str) -> set[str]:
@@ -148,7 +153,12 @@ def bad_joint_state(draw, now, position):
     else:
         t -= draw(st.floats(0.12, 0.2))  # within max_input_age, before the driver's last state
     msg.header.stamp = stamp_of(t)
-    return msg
+    return defect, msg
+
+
+# a real joint_states late on a loaded machine is dropped as stale (or out of order) too: those
+# two kinds are counted at least as often as sent, every other kind exactly
+TIMING_KINDS = ("stale", "out_of_order")
 
 
 @st.composite
@@ -250,6 +260,7 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
         )
     suite.wait_for(lambda: set(NODES) <= set(diagnostics), 30, "diagnostics of every node")
     before = {(node, topic): dropped(diagnostics, node, topic) for topic in LISTENERS for node in LISTENERS[topic]}
+    before_timing = {node: dropped(diagnostics, node, "joint_states", True) for node in LISTENERS["joint_states"]}
     sent: Counter = Counter()
     position = lambda: list(joints[-1].position)  # noqa: E731
     last_stamp = lambda: joints[-1].header.stamp  # noqa: E731
@@ -268,12 +279,15 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
     @given(item=messages)
     def send(item):
         topic, msg = item
+        if topic == "joint_states":
+            defect, msg = msg
+            sent["joint_states/timing" if defect in ("stale", "out_of_order") else "joint_states/other"] += 1
         publishers[topic].publish(msg)
         sent[topic] += 1
         time.sleep(0.0005 if topic != "kinematics/joint_trajectory" else 0.005)  # a 3 rad goal is planned
 
     send()
-    assert sum(sent.values()) == 7000 and set(sent) == set(LISTENERS)
+    assert sum(sent[topic] for topic in LISTENERS) == 7000 and set(LISTENERS) <= set(sent)
 
     def counted() -> dict:
         return {
@@ -286,9 +300,20 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
 
     def all_counted() -> bool:
         # the driver may also drop a real command that came late on this loaded machine
-        # (old_command): every bad one counted, and perhaps a few more
+        # (old_command), and the nodes a real joint_states (stale): every bad one counted, and
+        # perhaps a few more of those kinds, never of another
         got = counted()
-        return all(got[key] == n if key[1] != "controller/commands" else got[key] >= n for key, n in expected.items())
+        for key, n in expected.items():
+            if key[1] == "controller/commands":
+                if got[key] < n:
+                    return False
+            elif key[1] == "joint_states":
+                timing = dropped(diagnostics, key[0], "joint_states", True) - before_timing[key[0]]
+                if got[key] - timing != sent["joint_states/other"] or timing < sent["joint_states/timing"]:
+                    return False
+            elif got[key] != n:
+                return False
+        return True
 
     try:
         suite.wait_for(all_counted, 60, "every bad message counted")
