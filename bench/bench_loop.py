@@ -1,10 +1,22 @@
-"""Real-time loop figures from recorded bags: the suite at a given rate, real time, recorded,
-then read back. At 100 Hz (NAO's control rate): the share of control cycles whose command
-is out before the next step (goal >= 99.9 %); the highest rate sustained with >= 99 % on time
-(goal >= 500 Hz); joint_states -> command latency p50 and p99 from the stamps the command
-carries (goal p99 <= 2 ms).
+"""The control loop's figures (issue 12's goals), from the whole suite run in real time
+(cli.demo.run_demo: recorder, scheme manager, controller, kinematics node, scene node, driver)
+and read back from its bag:
 
-    python bench/bench_loop.py [--seconds 6] [--rates 100 200 500 1000]
+- commands on time (out before the next step) at 100 Hz, unloaded and with one core busy (a
+  CPU-burning subprocess this benchmark starts and kills itself);
+- joint_states -> command latency p50 / p99 at 100 Hz, both cases (the stamps the command carries);
+- tracking error rms at 100 Hz, both cases, and their ratio;
+- the rate sweep (unloaded) and the highest rate with >= 99 % on time;
+- CPU per node per cycle: utime + stime of each node's process (/proc/<pid>/stat) from the first
+  joint_states to the stop, over the joint_states recorded in that window;
+- the controller's cycle in-process: the Controller node built here, fed the 100 Hz run's recorded
+  joint_states (deserialized) with its recorded reference buffered, time per ``on_joint_states`` call
+  (message in to command and status published, to a matched subscriber); and its parts.
+
+The plant engine is named (``--engine``, exact by default). The machine's load average is
+written with each run: on a shared machine the figures are noisy.
+
+    python bench/bench_loop.py [--seconds 6] [--rates 100 200 500 1000] [--engine exact] [--no-loaded]
 """
 
 from __future__ import annotations
@@ -13,12 +25,45 @@ import argparse
 import os
 import pathlib
 import shutil
+import subprocess
+import sys
 import tempfile
+import time
 
+import numpy as np
 from common import write
 
+GOALS = {
+    "on_time_100hz_unloaded": 0.999,
+    "on_time_100hz_loaded": 0.99,
+    "latency_p50_ms": 0.4,
+    "latency_p99_ms": 1.0,
+    "controller_cycle_us": 60.0,
+    "highest_rate_hz": 500,
+    "tracking_ratio_loaded": 1.5,
+}
+RUN_KEYS = ("loop_rate_hz", "commands", "on_time_share", "latency_p50_ms", "latency_p99_ms", "joint_states")
+TICK = os.sysconf("SC_CLK_TCK")
 
-def run_at(rate: float, seconds: float, root: pathlib.Path) -> dict:
+
+def cpu_seconds(pid: int) -> float:
+    """utime + stime of a process (every thread, exited ones too) [s]; nan once it is gone."""
+    try:
+        fields = pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / TICK  # fields 14 and 15 of proc(5)
+
+
+def start_burner() -> subprocess.Popen:
+    """One core kept busy by another process, as a user's other work would."""
+    return subprocess.Popen([sys.executable, "-c", "while True: pass"])
+
+
+def run_at(
+    rate: float, seconds: float, root: pathlib.Path, engine: str, loaded: bool, keep: list | None = None
+) -> dict:
+    """One real-time run of the suite at ``rate``; ``keep`` receives the decoded bag when given."""
     from dataclasses import asdict
 
     from nao_coop_dynamics.bags.analysis import summarize
@@ -28,50 +73,187 @@ def run_at(rate: float, seconds: float, root: pathlib.Path) -> dict:
     work = pathlib.Path(tempfile.mkdtemp(prefix="nao_coop_loop_"))
     params = work / "rate.yaml"
     params.write_text(
-        f"/**/sim_driver:\n  ros__parameters:\n    rate: {rate}\n"
-        f"/**/kinematics:\n  ros__parameters:\n    rate: {rate}\n"
+        "".join(
+            f"/**/{node}:\n  ros__parameters:\n    rate: {rate}\n"
+            for node in ("sim_driver", "kinematics", "controller")
+        )
     )
+    marks: dict[str, tuple[int, dict[str, float]]] = {}
+
+    def watch(phase: str, pids: dict[str, int]) -> None:
+        marks[phase] = (time.time_ns(), {name: cpu_seconds(pid) for name, pid in pids.items()})
+
     os.environ["NAO_COOP_EXTRA_PARAMS"] = str(params)
+    load = os.getloadavg()[0]
+    burner = start_burner() if loaded else None
     try:
-        run_demo(root, seconds_before_switch=seconds / 2, total=seconds, out=work / "bag")
-        run = summarize(list(read_messages(work / "bag")), rate_hz=rate)
+        run_demo(root, seconds_before_switch=seconds / 2, total=seconds, out=work / "bag", engine=engine, watch=watch)
+        messages = list(read_messages(work / "bag"))
     finally:
+        if burner is not None:
+            burner.kill()
+            burner.wait()
         os.environ.pop("NAO_COOP_EXTRA_PARAMS", None)
         shutil.rmtree(work, ignore_errors=True)
+    run = asdict(summarize(messages, rate_hz=rate))
+    (t0, cpu0), (t1, cpu1) = marks["running"], marks["stopping"]
+    cycles = sum(1 for topic, t, _ in messages if topic.endswith("/joint_states") and t0 <= t <= t1)
+    if keep is not None:
+        keep.extend(messages)
     return {
         "rate_hz": rate,
-        **{
-            k: v
-            for k, v in asdict(run).items()
-            if k in ("loop_rate_hz", "commands", "on_time_share", "latency_p50_ms", "latency_p99_ms", "joint_states")
-        },
+        "loaded": loaded,
+        "engine": engine,
+        "load_average_1min_at_start": load,
+        **{k: run[k] for k in RUN_KEYS},
+        "tracking_error_rms_rad": run["tracking_error_rms"],
+        "tracking_error_max_rad": run["tracking_error_max"],
+        "cpu_window_cycles": cycles,
+        "cpu_resolution_us_per_cycle": 1e6 / TICK / max(cycles, 1),
+        "cpu_us_per_cycle": {name: 1e6 * (cpu1[name] - cpu0[name]) / max(cycles, 1) for name in cpu0},
     }
+
+
+def percentiles(samples: list[float]) -> dict:
+    a = np.asarray(samples) * 1e6
+    return {"p50_us": float(np.percentile(a, 50)), "p99_us": float(np.percentile(a, 99)), "mean_us": float(a.mean())}
+
+
+def controller_in_process(messages: list, root: pathlib.Path) -> dict:
+    """The controller's cycle in this process: the recorded joint_states (deserialized, as its
+    subscription hands them over) through ``on_joint_states``, the recorded reference and
+    schemes fed in their recorded order. ``max_input_age`` is widened so that the recorded
+    stamps pass the stamp gate (which still runs); the command and the status go out to a
+    matched subscriber of this process. The parts: the JointState parse alone, the compiled
+    numerics alone, a JointState's deserialization."""
+    import rclpy
+    from rclpy.serialization import deserialize_message, serialize_message
+    from sensor_msgs.msg import JointState
+
+    from nao_coop_dynamics.nodes.controller import Controller
+    from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states
+    from nao_coop_kinematics.ros.qos import STREAM
+    from nao_coop_msgs.msg import ControllerStatus, EffortCommand
+
+    rclpy.init(args=["--ros-args", "--params-file", str(root / "config" / "suite.yaml"), "-p", "max_input_age:=3600.0"])
+    try:
+        node = Controller()
+        listener = rclpy.create_node("bench_listener")
+        got = {"commands": 0, "status": 0}
+        listener.create_subscription(
+            EffortCommand, "controller/commands", lambda m: got.update(commands=got["commands"] + 1), STREAM
+        )
+        listener.create_subscription(
+            ControllerStatus, "controller/status", lambda m: got.update(status=got["status"] + 1), STREAM
+        )
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and (
+            node.command_pub.get_subscription_count() < 1 or node.status_pub.get_subscription_count() < 1
+        ):
+            rclpy.spin_once(listener, timeout_sec=0.05)
+        cycle, reference, states = [], [], []
+        for topic, _, msg in messages:
+            if topic.endswith("/reference"):
+                start = time.perf_counter()
+                node.on_reference(msg)
+                reference.append(time.perf_counter() - start)
+            elif topic.endswith("/actuation_scheme"):
+                node.on_scheme(msg)
+            elif topic.endswith("/joint_states"):
+                start = time.perf_counter()
+                node.on_joint_states(msg)
+                cycle.append(time.perf_counter() - start)
+                states.append(msg)
+        commanded = node.health.report()
+        parse, numerics, deserialize = [], [], []
+        q, qd = measured_joint_states(node.config, states[0], node.log)[1:]
+        ref = node.ref_samples[-1]
+        gains = node.params.get("kp"), node.params.get("kd")
+        data = serialize_message(states[0])
+        for msg in states:
+            start = time.perf_counter()
+            measured_joint_states(node.config, msg, node.log)
+            parse.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            node.kernel.control_cycle(q, qd, *ref, node.follower.scheme, *gains, node.config.peak_torque)
+            numerics.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            deserialize_message(data, JointState)
+            deserialize.append(time.perf_counter() - start)
+        listener.destroy_node()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    return {
+        "cycles": len(cycle),
+        "health": commanded,
+        "cycle": percentiles(cycle),
+        "on_reference": percentiles(reference),
+        "part_joint_state_parse": percentiles(parse),
+        "part_compiled_numerics": percentiles(numerics),
+        "part_joint_state_deserialize": percentiles(deserialize),
+    }
+
+
+def print_run(r: dict) -> None:
+    print(
+        f"{r['rate_hz']:6.0f} Hz {'loaded  ' if r['loaded'] else 'unloaded'} "
+        f"(load {r['load_average_1min_at_start']:.2f}): "
+        f"{r['loop_rate_hz']:7.1f} Hz achieved, {r['commands']} commands, {100 * r['on_time_share']:6.2f} % on time, "
+        f"latency p50 {r['latency_p50_ms']:.2f} ms p99 {r['latency_p99_ms']:.2f} ms, "
+        f"tracking rms {1e3 * r['tracking_error_rms_rad']:.2f} mrad"
+    )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--seconds", type=float, default=6.0)
+    parser.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run")
     parser.add_argument("--rates", type=float, nargs="+", default=[100.0, 200.0, 500.0, 1000.0])
+    parser.add_argument("--engine", default="exact", choices=("exact", "mujoco"))
+    parser.add_argument("--no-loaded", action="store_true", help="skip the run with one core busy")
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parents[1]
-    runs = [run_at(rate, args.seconds, root) for rate in args.rates]
-    for r in runs:
-        print(
-            f"{r['rate_hz']:6.0f} Hz requested: {r['loop_rate_hz']:7.1f} Hz achieved, {r['commands']} commands, "
-            f"{100 * r['on_time_share']:6.2f} % on time, latency p50 {r['latency_p50_ms']:.2f} ms, "
-            f"p99 {r['latency_p99_ms']:.2f} ms"
-        )
+    rates = sorted(set(args.rates) | {100.0})
+    recorded: list = []
+    runs = [run_at(rate, args.seconds, root, args.engine, False, recorded if rate == 100.0 else None) for rate in rates]
+    loaded = None if args.no_loaded else run_at(100.0, args.seconds, root, args.engine, True)
+    unloaded = next(r for r in runs if r["rate_hz"] == 100.0)
+    print(f"plant engine: {args.engine}; {os.cpu_count()} cores")
+    for r in runs + ([loaded] if loaded else []):
+        print_run(r)
     sustained = [r["rate_hz"] for r in runs if r["on_time_share"] >= 0.99 and r["loop_rate_hz"] >= 0.98 * r["rate_hz"]]
-    at_100 = next((r for r in runs if r["rate_hz"] == 100.0), None)
+    ratio = loaded["tracking_error_rms_rad"] / unloaded["tracking_error_rms_rad"] if loaded else None
+    print(f"highest rate with >= 99 % on time: {max(sustained) if sustained else None} Hz (goal >= 500)")
+    if ratio is not None:
+        print(f"tracking rms loaded / unloaded at 100 Hz: {ratio:.2f} (goal <= 1.5)")
+    for r in runs + ([loaded] if loaded else []):
+        cpu = ", ".join(f"{name} {us:.0f}" for name, us in r["cpu_us_per_cycle"].items())
+        print(
+            f"CPU per cycle [us] at {r['rate_hz']:.0f} Hz{' loaded' if r['loaded'] else ''} "
+            f"(resolution {r['cpu_resolution_us_per_cycle']:.0f} us): {cpu}"
+        )
+    inproc = controller_in_process(recorded, root)
+    c = inproc["cycle"]
+    print(
+        f"controller cycle in-process ({inproc['cycles']} recorded joint_states): p50 {c['p50_us']:.1f} us, "
+        f"p99 {c['p99_us']:.1f} us, mean {c['mean_us']:.1f} us (goal <= 60 us); parts p50: JointState parse "
+        f"{inproc['part_joint_state_parse']['p50_us']:.1f} us, compiled numerics "
+        f"{inproc['part_compiled_numerics']['p50_us']:.1f} us; a JointState's deserialization "
+        f"{inproc['part_joint_state_deserialize']['p50_us']:.1f} us; "
+        f"on_reference {inproc['on_reference']['p50_us']:.1f} us"
+    )
     result = {
+        "engine": args.engine,
+        "cores": os.cpu_count(),
         "runs": runs,
+        "loaded_100hz": loaded,
         "highest_rate_99_on_time_hz": max(sustained) if sustained else None,
-        "goal_on_time_at_100hz": 0.999,
-        "goal_highest_rate_hz": 500,
-        "goal_p99_ms": 2.0,
-        "on_time_at_100hz": at_100["on_time_share"] if at_100 else None,
+        "on_time_at_100hz": unloaded["on_time_share"],
+        "on_time_at_100hz_loaded": loaded["on_time_share"] if loaded else None,
+        "tracking_rms_ratio_loaded_to_unloaded": ratio,
+        "controller_in_process": inproc,
+        "goals": GOALS,
     }
-    print(f"highest rate with >= 99 % on time: {result['highest_rate_99_on_time_hz']} Hz (goal >= 500)")
     print(f"wrote {write('loop', result)}")
 
 

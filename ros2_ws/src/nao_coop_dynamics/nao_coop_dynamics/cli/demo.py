@@ -18,6 +18,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 
 from nao_coop_kinematics.cli.support import UsageError
 
@@ -89,6 +90,7 @@ def run_demo(
     stall_timeout: float = 60.0,
     engine: str = "exact",
     scene: bool = True,
+    watch: Callable[[str, dict[str, int]], None] | None = None,
 ) -> dict:
     """Run the suite; ``lockstep`` runs it on simulated time (deterministic steps), as the
     committed sample bag was recorded.
@@ -98,6 +100,9 @@ def run_demo(
     at ``seconds_before_switch``, the stop at ``total`` (default: the end of the demo trajectory
     plus 1.5 s at rest). A node that exits stops the run at once (:class:`NodeExited` with its
     last log lines), as does a simulated clock that stands still for ``stall_timeout`` s.
+    ``watch(phase, pids)``, when given, is called with the nodes' process ids by name at the first
+    joint_states (``"running"``) and before the nodes are stopped (``"stopping"``): the window a
+    benchmark measures the nodes' CPU over (bench/bench_loop.py).
     """
     import rclpy
     from rclpy.node import Node
@@ -185,6 +190,8 @@ def run_demo(
         )
         start("nao_coop_dynamics", "sim_driver", *driver)
         wait(lambda: clock["first"] is not None, 60, "the first joint_states")
+        if watch is not None:
+            watch("running", {name: process.pid for name, process in processes})
         wait(lambda: simulated() >= seconds_before_switch, 600, f"{seconds_before_switch:g} s of simulated time")
         request = SetScheme.Request(scheme=switch_to, activate_asap=True)
         request.timeout.sec = 5
@@ -201,6 +208,8 @@ def run_demo(
         }
         wait(lambda: simulated() >= total, 600, f"{total:g} s of simulated time")
         summary["simulated_s"] = simulated()
+        if watch is not None:
+            watch("stopping", {name: process.pid for name, process in processes})
     finally:
         for _, process in reversed(processes):  # the recorder last
             if process.poll() is None:
