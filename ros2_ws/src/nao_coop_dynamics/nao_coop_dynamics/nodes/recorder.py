@@ -16,7 +16,7 @@ import time
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from nao_coop_kinematics.ros.parameters import Parameters
+from nao_coop_kinematics.ros.parameters import Parameters, declare_executor
 from nao_coop_kinematics.ros.runner import run_node
 
 from ..bags.format import qos_records
@@ -58,6 +58,7 @@ class Recorder(Node):
             "topics", SUITE_TOPICS, "topics to record (relative names follow the namespace)", read_only=True
         )
         self.flush_period = p.declare("flush_period", 0.5, "chunk flush period [s]", 0.01, 10.0, read_only=True)
+        declare_executor(p)  # it takes every message of every cycle: a third of the classic executor's CPU
         if not output:
             output = f"bags/{name}_{datetime.datetime.now().strftime('%Y%m%d_%H%M%S')}"
         try:

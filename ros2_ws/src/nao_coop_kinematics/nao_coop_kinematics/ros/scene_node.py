@@ -24,7 +24,7 @@ from ..model import build_model
 from ..object_box import grasped_box
 from ..scene import Scene
 from .health import Health
-from .parameters import Parameters, declare_grasp
+from .parameters import Parameters, declare_executor, declare_grasp
 from .qos import LATCHED_IN, STREAM
 from .robot_description import publish_robot_description
 from .runner import run_node
@@ -37,6 +37,7 @@ class SceneNode(Node):
         super().__init__("scene")
         p = self.params = Parameters(self)
         rate = p.declare("rate", 30.0, "marker publishing rate, steady time [Hz]", 0.1, 200.0, read_only=True)
+        declare_executor(p)  # three streams in at every cycle: a third of the classic executor's CPU
         margin = p.declare(
             "singularity_margin",
             1e-2,
