@@ -30,6 +30,20 @@ def order_by_name(
         return None
     if len(values) != len(names):
         raise JointStateError("wrong_length", f"{what}: {len(values)} values for {len(names)} names")
+    if list(names) == list(known):
+        # the usual message: the known names in their order (none duplicated, unknown or missing)
+        out = np.array(values, dtype=float)
+    else:
+        out = np.array([float(values[i]) for i in name_order(names, known)])
+    if not np.isfinite(out).all():
+        bad = [name for name, v in zip(known, out) if not math.isfinite(v)]
+        raise JointStateError("not_finite", f"{what} not finite for {bad}")
+    return out
+
+
+def name_order(names: Sequence[str], known: Sequence[str]) -> list[int]:
+    """Where each of ``known`` is in ``names``; raises :class:`JointStateError` for duplicated,
+    unknown or missing names."""
     if len(set(names)) != len(names):
         duplicated = sorted({n for n in names if list(names).count(n) > 1})
         raise JointStateError("duplicated_names", f"duplicated joint names {duplicated}")
@@ -40,11 +54,7 @@ def order_by_name(
     if missing:
         raise JointStateError("missing_names", f"missing joint names {missing}")
     index = {name: i for i, name in enumerate(names)}
-    out = np.array([float(values[index[name]]) for name in known])
-    if not np.all(np.isfinite(out)):
-        bad = [name for name, v in zip(known, out) if not math.isfinite(v)]
-        raise JointStateError("not_finite", f"{what} not finite for {bad}")
-    return out
+    return [index[name] for name in known]
 
 
 def measured_state(

@@ -11,6 +11,7 @@ import math
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -123,6 +124,13 @@ class Table5Column:
     inertia_origin: np.ndarray  # (3, 3), kg m^2
 
 
+def fixed_array(values) -> np.ndarray:
+    """A read-only float array: computed once and shared by every caller (a write raises)."""
+    out = np.array(values, dtype=float)
+    out.flags.writeable = False
+    return out
+
+
 @dataclass(frozen=True)
 class RobotConfig:
     source: str
@@ -153,13 +161,14 @@ class RobotConfig:
     def joint_names(self) -> list[str]:
         return [joint.name for joint in self.nao_joints]
 
-    @property
+    # computed once (read-only): the conversions below run at every control cycle
+    @cached_property
     def nao_sign(self) -> np.ndarray:
-        return np.array([joint.nao_sign for joint in self.nao_joints], dtype=float)
+        return fixed_array([joint.nao_sign for joint in self.nao_joints])
 
-    @property
+    @cached_property
     def nao_offset(self) -> np.ndarray:
-        return np.array([joint.nao_offset for joint in self.nao_joints], dtype=float)
+        return fixed_array([joint.nao_offset for joint in self.nao_joints])
 
     def to_nao(self, q_mdh: np.ndarray) -> np.ndarray:
         """MDH angles (Table 1) -> NAO's joint angles."""
@@ -188,9 +197,9 @@ class RobotConfig:
         b = self.from_nao(np.array([jt.upper for jt in self.nao_joints]))
         return np.maximum(a, b)
 
-    @property
+    @cached_property
     def peak_torque(self) -> np.ndarray:
-        return np.array([m.peak_torque_joint for m in self.motors])
+        return fixed_array([m.peak_torque_joint for m in self.motors])
 
     @property
     def nominal_torque(self) -> np.ndarray:

@@ -78,6 +78,10 @@ class Controller(Node):
         self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.eta = 0.0
         self.last_time: float | None = None
+        # the cycle's messages, built once and refilled (rclpy serializes at publish)
+        self.names = self.config.joint_names
+        self.command = EffortCommand(name=self.names)
+        self.status = ControllerStatus()
         self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
         self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
@@ -158,35 +162,42 @@ class Controller(Node):
         if self.reported_stale:
             self.log.info("recovered", "joint_states are back: control resumes")
             self.reported_stale = False
-        if self.follower.adopt():  # a new scheme is adopted at this cycle
-            self.log.info("switch", f"scheme {self.follower.scheme} adopted (sequence {self.follower.sequence})")
+        adopted = self.follower.adopt()  # a new scheme is adopted at this cycle (logged once the command is out)
         reference = self.reference_at(t)
         stamp = clock_now.to_msg()
-        status = ControllerStatus(stamp=stamp, scheme_sequence=self.follower.sequence)
+        status = self.status
+        status.stamp, status.scheme_sequence, status.message = stamp, self.follower.sequence, ""
+        status.stale_input, status.saturated, status.saturated_joints = False, False, []
+        status.tracking_error = 0.0
         if reference is None:
             status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
             self.status_pub.publish(status)
+            self.log_adopted(adopted)
             return
         gains = self.params.get("kp"), self.params.get("kd")  # live: a change applies at this cycle
         out = self.kernel.control_cycle(q, qd, *reference, self.follower.scheme, *gains, self.config.peak_torque)
-        if out.status == "singular":
-            status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"
-        self.report(out.status == "singular", out.saturated, status.message)
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time = t
-        command = EffortCommand(
-            stamp=stamp,
-            joint_states_stamp=msg.header.stamp,
-            scheme_sequence=self.follower.sequence,
-            name=self.config.joint_names,
-            effort=self.config.rate_to_nao(out.tau).tolist(),
-        )
+        command = self.command
+        command.stamp, command.joint_states_stamp = stamp, msg.header.stamp
+        command.scheme_sequence = self.follower.sequence
+        command.effort = self.config.rate_to_nao(out.tau).tolist()
         self.command_pub.publish(command)
+        if out.status == "singular":
+            status.message = f"singular configuration for {self.follower.scheme}: no torque commanded"
         status.eta, status.tracking_error = self.eta, out.tracking_error
-        status.saturated = bool(out.saturated.any())
-        status.saturated_joints = [n for n, s in zip(self.config.joint_names, out.saturated) if s]
+        if out.saturated.any():
+            status.saturated = True
+            status.saturated_joints = [n for n, s in zip(self.names, out.saturated) if s]
         self.status_pub.publish(status)
+        # the log lines after the cycle's messages: an rclpy log call costs up to milliseconds
+        self.log_adopted(adopted)
+        self.report(out.status == "singular", out.saturated, status.message)
+
+    def log_adopted(self, adopted: bool) -> None:
+        if adopted:
+            self.log.info("switch", f"scheme {self.follower.scheme} adopted (sequence {self.follower.sequence})")
 
     def report(self, singular: bool, saturated: np.ndarray, message: str) -> None:
         """One log line (counted) at each onset and clear of a singular pose or a saturation."""

@@ -145,6 +145,7 @@ class SimDriver(Node):
         self.stops = EdgeDetector()
         self.controlled_steps = 0
 
+        self.state = JointState(name=self.config.joint_names)  # built once, refilled at every step
         self.joint_pub = self.health.publisher(JointState, "joint_states", STREAM)
         self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
         self.clock_pub = self.health.publisher(Clock, "/clock", 10) if self.mode == "lockstep" else None
@@ -217,7 +218,7 @@ class SimDriver(Node):
         """The torque of a command, or None (dropped, logged): checked whole before a
         pending scheme is applied on its sequence, so that a bad command changes nothing."""
         try:
-            effort = order_by_name(list(msg.name), list(msg.effort), self.config.joint_names, "effort")
+            effort = order_by_name(msg.name, msg.effort, self.config.joint_names, "effort")
         except JointStateError as error:
             self.log.warn(f"controller/commands/{error.kind}", f"command dropped: {error}")
             return None
@@ -363,9 +364,8 @@ class SimDriver(Node):
         stamp = self.now_stamp()
         if self.clock_pub is not None and clock:
             self.clock_pub.publish(Clock(clock=stamp))
-        msg = JointState()
+        msg = self.state
         msg.header.stamp = stamp
-        msg.name = self.config.joint_names
         msg.position = self.config.to_nao(self.q).tolist()
         msg.velocity = self.config.rate_to_nao(self.qd).tolist()
         msg.effort = self.config.rate_to_nao(self.last_effort).tolist()

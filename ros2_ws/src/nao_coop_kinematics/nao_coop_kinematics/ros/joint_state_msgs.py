@@ -16,7 +16,7 @@ def measured_joint_states(
     """(stamp seconds, q, qd) in MDH angles from a JointState, or None, logged (throttled per
     kind of problem, ``topic/kind``) when it cannot be used."""
     try:
-        q, qd = measured_state(config, list(msg.name), list(msg.position), list(msg.velocity))
+        q, qd = measured_state(config, msg.name, msg.position, msg.velocity)  # array.array: no copy to a list
     except JointStateError as error:
         log.warn(f"{topic}/{error.kind}", f"{topic} dropped: {error}")
         return None
@@ -28,9 +28,9 @@ def reference_state(
 ) -> tuple[float, tuple[np.ndarray, np.ndarray, np.ndarray]] | None:
     """(stamp seconds, (q, qd, qdd) in MDH angles) from a ClosedChainState, or None, logged."""
     try:
-        names = list(msg.name)
+        names, known = msg.name, config.joint_names
         q, qd, qdd = (
-            order_by_name(names, list(values), config.joint_names, f"reference {what}")
+            order_by_name(names, values, known, f"reference {what}")
             for what, values in (
                 ("position", msg.position),
                 ("velocity", msg.velocity),

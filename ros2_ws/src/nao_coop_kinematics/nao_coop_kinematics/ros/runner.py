@@ -51,10 +51,13 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         if not rclpy.ok():
             pass  # a signal arrived while the node was starting: stop at once, cleanly
         else:
+            kind = node.get_parameter("executor").value if node.has_parameter("executor") else "single_threaded"
+            # rclpy's logger looks its caller up (inspect) at every call: the first lookup walks
+            # every loaded module, tens of ms; paid here, not in the first cycle that logs
+            node.get_logger().info(f"running on the {kind} executor")
             # what start-up allocated is never collected again: no collection pause in a cycle
             gc.collect()
             gc.freeze()
-            kind = node.get_parameter("executor").value if node.has_parameter("executor") else "single_threaded"
             executor = make_executor(kind)
             executor.add_node(node)
             spin_executor(executor)
