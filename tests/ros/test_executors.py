@@ -43,3 +43,32 @@ def test_a_100_hz_timer_ticks_and_the_executor_stops_on_shutdown(kind):
 def test_an_unknown_executor_is_a_value_error():
     with pytest.raises(ValueError, match="events, single_threaded"):
         make_executor("multi")
+
+
+def test_a_blocking_callback_on_a_spin_thread_leaves_the_main_executor_running():
+    from nao_coop_kinematics.ros.executors import SpinThread
+
+    rclpy.init()
+    try:
+        main, side = Node("executor_main"), Node("executor_side")
+        ticks, blocked = [], threading.Event()
+
+        def block():  # as a switch waiting for the driver: the main node's callbacks must go on
+            blocked.set()
+            time.sleep(1.0)
+
+        side.create_timer(0.01, block)
+        main.create_timer(0.01, lambda: ticks.append(blocked.is_set()))
+        spinner = SpinThread(side)
+        executor = make_executor("events")
+        executor.add_node(main)
+        thread = threading.Thread(target=spin_until_shutdown, args=(executor,), daemon=True)
+        thread.start()
+        time.sleep(1.0)
+        assert blocked.is_set() and sum(ticks) >= 50, f"{sum(ticks)} ticks while the side node was blocked"
+        spinner.stop(timeout=3.0)
+        assert not spinner.thread.is_alive()
+    finally:
+        rclpy.try_shutdown()
+    thread.join(timeout=5.0)
+    assert not thread.is_alive()

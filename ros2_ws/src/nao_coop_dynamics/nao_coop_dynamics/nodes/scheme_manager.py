@@ -7,23 +7,37 @@ next sequence and answers ``ok: true`` only once ``sim_driver/applied_scheme`` r
 applied, within the timeout; otherwise it publishes the previous scheme again (a new
 sequence) and answers ``ok: false`` with the reason. ``scheme_manager/list_schemes``
 (ListSchemes) lists the schemes with their admissibility.
+
+The streams (joint_states, reference, the plan, applied_scheme) are taken on the node's
+executor (``executor``, the EventsExecutor by default); the two services and the automatic mode
+run on a second node of this process, ``scheme_manager_service``, spun on a thread of its own:
+a switch waits there for the driver while the streams keep coming in (a blocking callback on
+one single-threaded executor would deadlock, an ``async def`` one fails on the EventsExecutor).
 """
 
 from __future__ import annotations
 
+import threading
+import time
+
 import numpy as np
-from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
 from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan_samples, reference_state
-from nao_coop_kinematics.ros.parameters import Parameters, declare_grasp, declare_model_armature, declare_stamp_gate
+from nao_coop_kinematics.ros.parameters import (
+    Parameters,
+    declare_executor,
+    declare_grasp,
+    declare_model_armature,
+    declare_stamp_gate,
+)
 from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
@@ -55,6 +69,7 @@ class SchemeManager(Node):
         p.declare(
             "auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0, read_only=True
         )
+        declare_executor(p)
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
@@ -73,7 +88,8 @@ class SchemeManager(Node):
         self.health = Health(self, self.log)
         self.active = self._message(scheme, 0)
         self.applied_sequence = 0
-        self.applied_futures: dict[int, Future] = {}
+        self.applied_events: dict[int, threading.Event] = {}  # set from the stream thread
+        self.closing = threading.Event()
         self.busy = False
         self.q_measured: np.ndarray | None = None
         self.reference: list[tuple[float, tuple]] = []
@@ -81,25 +97,30 @@ class SchemeManager(Node):
         self.plan: list[tuple[float, tuple]] = []  # the kinematics node's whole plan ahead
         self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.scheme_pub.publish(self.active)
-        # a switch awaits the driver inside the service callback: everything it waits on
-        # must run meanwhile, so it is kept out of the service's mutually exclusive group
-        self.inputs = ReentrantCallbackGroup()
-        self.create_subscription(
-            ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN, callback_group=self.inputs
-        )
-        self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM, callback_group=self.inputs)
-        self.create_subscription(
-            ClosedChainState, "reference", self.on_reference, REFERENCE, callback_group=self.inputs
-        )
-        self.create_subscription(
-            JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN, callback_group=self.inputs
-        )
-        # every request queued: a burst is answered, not lost (the default keeps the last 10)
-        self.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, qos_profile=SERVICE)
-        self.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes, qos_profile=SERVICE)
+        self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN)
+        self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
+        self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
+        self.create_subscription(JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN)
         self.last_switch = -1e9
         self.candidates = sorted(s for s in self.admissible if s.cooperative)
-        self.create_timer(p.get("auto_period"), self.auto_step, clock=STEADY)
+        # a switch waits for the driver: on a node and thread of its own (one switch at a time:
+        # its executor runs one callback at a time), the streams above keep coming in meanwhile
+        self.service_node = Node("scheme_manager_service", namespace=self.get_namespace(), context=self.context)
+        # every request queued: a burst is answered, not lost (the default keeps the last 10)
+        self.service_node.create_service(
+            SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, qos_profile=SERVICE
+        )
+        self.service_node.create_service(
+            ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes, qos_profile=SERVICE
+        )
+        self.service_node.create_timer(p.get("auto_period"), self.auto_step, clock=STEADY)
+        self.service_thread = SpinThread(self.service_node)
+
+    def close(self) -> None:
+        """Stop the service thread (run_node calls this at shutdown): a switch under way stops waiting."""
+        self.closing.set()
+        self.service_thread.stop()
+        self.service_node.destroy_node()
 
     def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
         return ActuationScheme(
@@ -113,9 +134,9 @@ class SchemeManager(Node):
     # ---------------------------------------------------------------- inputs
     def on_applied(self, msg: ActuationScheme) -> None:
         self.applied_sequence = max(self.applied_sequence, msg.sequence)
-        future = self.applied_futures.pop(msg.sequence, None)
-        if future is not None and not future.done():
-            future.set_result(True)
+        event = self.applied_events.pop(msg.sequence, None)
+        if event is not None:
+            event.set()
 
     def on_joint_states(self, msg: JointState) -> None:
         measured = measured_joint_states(self.config, msg, self.log)
@@ -160,25 +181,12 @@ class SchemeManager(Node):
             )
         return response
 
-    async def _sleep(self, seconds: float) -> None:
-        future = Future()
-        timer = None
-
-        def fire():
-            timer.cancel()
-            if not future.done():
-                future.set_result(True)
-
-        timer = self.create_timer(seconds, fire, callback_group=self.inputs, clock=STEADY)
-        await future
-        self.destroy_timer(timer)
-
-    async def _wait(self, future: Future, timeout: float) -> bool:
-        deadline = STEADY.now().nanoseconds * 1e-9 + timeout
-        while not future.done():
-            if STEADY.now().nanoseconds * 1e-9 >= deadline:
+    def _wait(self, event: threading.Event, timeout: float) -> bool:
+        """Whether ``event`` is set within ``timeout`` (steady time); False at once on shutdown."""
+        deadline = time.monotonic() + timeout
+        while not event.wait(min(0.05, max(0.0, deadline - time.monotonic()))):
+            if self.closing.is_set() or time.monotonic() >= deadline:
                 return False
-            await self._sleep(0.005)
         return True
 
     def switch_context(self) -> SwitchContext:
@@ -201,7 +209,7 @@ class SchemeManager(Node):
             self.params.get("default_timeout"),
         )
 
-    async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
+    def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
         response.active = self.active
         timeout = request.timeout.sec + request.timeout.nanosec * 1e-9
         plan = plan_switch(request.scheme, request.strictness, timeout, self.switch_context(), self.dynamics)
@@ -217,25 +225,25 @@ class SchemeManager(Node):
             start = STEADY.now().nanoseconds * 1e-9
             if not request.activate_asap:
                 while not self._reference_at_rest():
-                    if STEADY.now().nanoseconds * 1e-9 - start > plan.timeout:
+                    if STEADY.now().nanoseconds * 1e-9 - start > plan.timeout or self.closing.is_set():
                         response.message = f"refused: the reference did not come to rest within {plan.timeout:g} s"
                         self.log.info("switch/refused", f"set_scheme {request.scheme!r}: {response.message}")
                         return response
-                    await self._sleep(0.005)
+                    time.sleep(0.005)
             previous = self.active
             sequence = max(previous.sequence, self.applied_sequence) + 1
-            future = Future()
-            self.applied_futures[sequence] = future
+            applied = threading.Event()
+            self.applied_events[sequence] = applied
             candidate = self._message(plan.scheme, sequence)
             self.scheme_pub.publish(candidate)
             remaining = max(0.0, plan.timeout - (STEADY.now().nanoseconds * 1e-9 - start))
-            if await self._wait(future, remaining):
+            if self._wait(applied, remaining):
                 self.active = candidate
                 response.ok = True
                 response.message = plan.success_message(STEADY.now().nanoseconds * 1e-9 - start, candidate.paper_number)
                 self.get_logger().info(f"{previous.mask} -> {response.message}")
             else:
-                self.applied_futures.pop(sequence, None)
+                self.applied_events.pop(sequence, None)
                 revert = self._message(self.table.parse(previous.mask), sequence + 1)
                 self.scheme_pub.publish(revert)
                 self.active = revert
@@ -249,7 +257,7 @@ class SchemeManager(Node):
         finally:
             self.busy = False
 
-    async def auto_step(self) -> None:
+    def auto_step(self) -> None:
         """The automatic mode (the paper's future work): along the known reference, switch
         to the admissible cooperative scheme predicted to lose the least power, when the
         saving exceeds ``auto_threshold``, no sooner than ``auto_dwell`` after the last switch
@@ -272,7 +280,7 @@ class SchemeManager(Node):
         if choice is None:
             return
         request = SetScheme.Request(scheme=choice.mask, strictness=STRICT, activate_asap=True)
-        response = await self.on_set_scheme(request, SetScheme.Response())
+        response = self.on_set_scheme(request, SetScheme.Response())
         self.last_switch = STEADY.now().nanoseconds * 1e-9
         self.get_logger().info(
             f"auto: {current} -> {choice} (predicted eta {info['current_eta']:.3g} -> "

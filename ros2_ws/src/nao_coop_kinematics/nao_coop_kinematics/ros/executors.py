@@ -10,8 +10,10 @@ it at once; the timeout only bounds an idle wait).
 
 from __future__ import annotations
 
+import threading
+
 import rclpy
-from rclpy.executors import Executor, SingleThreadedExecutor
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from rclpy.task import Future
 
@@ -36,3 +38,30 @@ def spin_executor(executor, idle_timeout: float = 1.0) -> None:
     never = Future()  # never done: each call runs callbacks for up to idle_timeout
     while rclpy.ok():
         executor.spin_until_future_complete(never, timeout_sec=idle_timeout)
+
+
+class SpinThread:
+    """A node spun by a SingleThreadedExecutor on a thread of its own, beside the node the
+    process spins: for callbacks that block (a service that waits for another node's answer)
+    while the main node's stream callbacks keep running on their own executor.
+
+    Args:
+        node: the node to spin; its callbacks run on this thread only.
+    """
+
+    def __init__(self, node):
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(node)
+        self.thread = threading.Thread(target=self.run, name=f"{node.get_name()}_spin", daemon=True)
+        self.thread.start()
+
+    def run(self) -> None:
+        try:
+            self.executor.spin()
+        except ExternalShutdownException:  # rclpy's shutdown (SIGINT, SIGTERM): the end
+            pass
+
+    def stop(self, timeout: float = 2.0) -> None:
+        """Stop spinning and wait for the thread (a callback under way ends first)."""
+        self.executor.shutdown(timeout_sec=timeout)
+        self.thread.join(timeout)
