@@ -22,6 +22,7 @@ written with each run: on a shared machine the figures are noisy.
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import pathlib
 import shutil
@@ -72,9 +73,12 @@ def run_at(
 
     work = pathlib.Path(tempfile.mkdtemp(prefix="nao_coop_loop_"))
     params = work / "rate.yaml"
+    # the reference's lookahead: the same 0.1 s at every rate (10 samples at 100 Hz, as in config/suite.yaml);
+    # the kinematics node plans in its callback, and 10 samples at 500 Hz would cover 20 ms only
+    lookahead = {"kinematics": f"    lookahead: {max(10, round(0.1 * rate))}\n"}
     params.write_text(
         "".join(
-            f"/**/{node}:\n  ros__parameters:\n    rate: {rate}\n"
+            f"/**/{node}:\n  ros__parameters:\n    rate: {rate}\n" + lookahead.get(node, "")
             for node in ("sim_driver", "kinematics", "controller")
         )
     )
@@ -104,6 +108,7 @@ def run_at(
         "rate_hz": rate,
         "loaded": loaded,
         "engine": engine,
+        "lookahead_samples": max(10, round(0.1 * rate)),
         "load_average_1min_at_start": load,
         **{k: run[k] for k in RUN_KEYS},
         "tracking_error_rms_rad": run["tracking_error_rms"],
@@ -138,6 +143,9 @@ def controller_in_process(messages: list, root: pathlib.Path) -> dict:
     rclpy.init(args=["--ros-args", "--params-file", str(root / "config" / "suite.yaml"), "-p", "max_input_age:=3600.0"])
     try:
         node = Controller()
+        node.get_logger().info("in-process cycle benchmark")  # as run_node at start-up: rclpy's first log is slow
+        gc.collect()
+        gc.freeze()  # as run_node does
         listener = rclpy.create_node("bench_listener")
         got = {"commands": 0, "status": 0}
         listener.create_subscription(
