@@ -10,8 +10,9 @@ and read back from its bag:
 - CPU per node per cycle: utime + stime of each node's process (/proc/<pid>/stat) from the first
   joint_states to the stop, over the joint_states recorded in that window;
 - the controller's cycle in-process: the Controller node built here, fed the 100 Hz run's recorded
-  joint_states (deserialized) with its recorded reference buffered, time per ``on_joint_states`` call
-  (message in to command and status published, to a matched subscriber); and its parts.
+  joint_states serialized (as its raw subscription takes them) with its recorded reference buffered,
+  time per ``on_joint_states_raw`` call (bytes in to command and status published, to a matched
+  subscriber); and its parts.
 
 The plant engine is named (``--engine``, exact by default). The machine's load average is
 written with each run: on a shared machine the figures are noisy.
@@ -125,12 +126,12 @@ def percentiles(samples: list[float]) -> dict:
 
 
 def controller_in_process(messages: list, root: pathlib.Path) -> dict:
-    """The controller's cycle in this process: the recorded joint_states (deserialized, as its
-    subscription hands them over) through ``on_joint_states``, the recorded reference and
+    """The controller's cycle in this process: the recorded joint_states, serialized (as its raw
+    subscription hands them over), through ``on_joint_states_raw``, the recorded reference and
     schemes fed in their recorded order. ``max_input_age`` is widened so that the recorded
     stamps pass the stamp gate (which still runs); the command and the status go out to a
-    matched subscriber of this process. The parts: the JointState parse alone, the compiled
-    numerics alone, a JointState's deserialization."""
+    matched subscriber of this process. The parts: the fast parse of the bytes alone (and
+    rclpy's deserialization and the normal parse, which it replaces), the compiled numerics."""
     import rclpy
     from rclpy.serialization import deserialize_message, serialize_message
     from sensor_msgs.msg import JointState
@@ -168,26 +169,26 @@ def controller_in_process(messages: list, root: pathlib.Path) -> dict:
             elif topic.endswith("/actuation_scheme"):
                 node.on_scheme(msg)
             elif topic.endswith("/joint_states"):
+                data = serialize_message(msg)  # as the raw subscription hands it over
                 start = time.perf_counter()
-                node.on_joint_states(msg)
+                node.on_joint_states_raw(data)
                 cycle.append(time.perf_counter() - start)
-                states.append(msg)
+                states.append(data)
         commanded = node.health.report()
-        parse, numerics, deserialize = [], [], []
-        q, qd = measured_joint_states(node.config, states[0], node.log)[1:]
+        fast, normal, numerics = [], [], []
+        q, qd = measured_joint_states(node.config, deserialize_message(states[0], JointState), node.log)[1:]
         ref = node.ref_samples[-1]
         gains = node.params.get("kp"), node.params.get("kd")
-        data = serialize_message(states[0])
-        for msg in states:
+        for data in states:
             start = time.perf_counter()
-            measured_joint_states(node.config, msg, node.log)
-            parse.append(time.perf_counter() - start)
+            node.fast_joint_states.parse(data)
+            fast.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            measured_joint_states(node.config, deserialize_message(data, JointState), node.log)
+            normal.append(time.perf_counter() - start)
             start = time.perf_counter()
             node.kernel.control_cycle(q, qd, *ref, node.follower.scheme, *gains, node.config.peak_torque)
             numerics.append(time.perf_counter() - start)
-            start = time.perf_counter()
-            deserialize_message(data, JointState)
-            deserialize.append(time.perf_counter() - start)
         listener.destroy_node()
         node.destroy_node()
     finally:
@@ -197,9 +198,9 @@ def controller_in_process(messages: list, root: pathlib.Path) -> dict:
         "health": commanded,
         "cycle": percentiles(cycle),
         "on_reference": percentiles(reference),
-        "part_joint_state_parse": percentiles(parse),
+        "part_joint_state_fast_parse": percentiles(fast),
         "part_compiled_numerics": percentiles(numerics),
-        "part_joint_state_deserialize": percentiles(deserialize),
+        "joint_state_deserialize_and_parse": percentiles(normal),
     }
 
 
@@ -244,10 +245,10 @@ def main() -> None:
     c = inproc["cycle"]
     print(
         f"controller cycle in-process ({inproc['cycles']} recorded joint_states): p50 {c['p50_us']:.1f} us, "
-        f"p99 {c['p99_us']:.1f} us, mean {c['mean_us']:.1f} us (goal <= 60 us); parts p50: JointState parse "
-        f"{inproc['part_joint_state_parse']['p50_us']:.1f} us, compiled numerics "
-        f"{inproc['part_compiled_numerics']['p50_us']:.1f} us; a JointState's deserialization "
-        f"{inproc['part_joint_state_deserialize']['p50_us']:.1f} us; "
+        f"p99 {c['p99_us']:.1f} us, mean {c['mean_us']:.1f} us (goal <= 60 us); parts p50: fast parse of the bytes "
+        f"{inproc['part_joint_state_fast_parse']['p50_us']:.1f} us (deserialization and parse instead: "
+        f"{inproc['joint_state_deserialize_and_parse']['p50_us']:.1f} us), compiled numerics "
+        f"{inproc['part_compiled_numerics']['p50_us']:.1f} us; "
         f"on_reference {inproc['on_reference']['p50_us']:.1f} us"
     )
     result = {

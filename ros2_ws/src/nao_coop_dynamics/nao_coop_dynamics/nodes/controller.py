@@ -15,12 +15,15 @@ import bisect
 import time
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
 from nao_coop_kinematics.ros.parameters import (
     Parameters,
@@ -32,6 +35,7 @@ from nao_coop_kinematics.ros.parameters import (
 )
 from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_kinematics.stamp_gate import StampVerdict
@@ -82,9 +86,10 @@ class Controller(Node):
         self.names = self.config.joint_names
         self.command = EffortCommand(name=self.names)
         self.status = ControllerStatus()
+        self.fast_joint_states, self.stamp_in = JointStateLayout(self.names), Time()
         self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
         self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
-        self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
+        self.create_subscription(JointState, "joint_states", self.on_joint_states_raw, STREAM, raw=True)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         # the watchdog runs on the steady clock: when the driver (the source of simulated
@@ -141,11 +146,26 @@ class Controller(Node):
             del self.ref_times[:k], self.ref_samples[:k]
         return reference_sample(self.ref_times, self.ref_samples, t, self.params.get("reference_tolerance"))
 
+    def on_joint_states_raw(self, data: bytes) -> None:
+        """joint_states as bytes: the usual message parsed straight from them (ros/joint_state_cdr.py,
+        half the cost of rclpy's deserialization and the parse), any other deserialized and taken the
+        normal way, which logs what is wrong with it."""
+        fast = self.fast_joint_states.parse(data)
+        if fast is None:
+            self.on_joint_states(deserialize_message(data, JointState))
+            return
+        sec, nanosec, position, velocity = fast
+        self.stamp_in.sec, self.stamp_in.nanosec = sec, nanosec
+        q, qd = self.config.from_nao(position), self.config.rate_from_nao(velocity)
+        self.cycle(stamp_seconds(self.stamp_in), self.stamp_in, q, qd)
+
     def on_joint_states(self, msg: JointState) -> None:
         measured = measured_joint_states(self.config, msg, self.log)
-        if measured is None:
-            return
-        t, q, qd = measured
+        if measured is not None:
+            self.cycle(measured[0], msg.header.stamp, *measured[1:])
+
+    def cycle(self, t: float, stamp_in: Time, q: np.ndarray, qd: np.ndarray) -> None:
+        """One control cycle on the joint state of stamp ``stamp_in`` (``t`` s): q, qd in MDH angles."""
         clock_now = self.get_clock().now()  # the one clock read of the cycle
         now, steady = clock_now.nanoseconds * 1e-9, time.monotonic()
         verdict = self.gate.admit(t, now, self.log.warn)
@@ -180,7 +200,7 @@ class Controller(Node):
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time = t
         command = self.command
-        command.stamp, command.joint_states_stamp = stamp, msg.header.stamp
+        command.stamp, command.joint_states_stamp = stamp, stamp_in
         command.scheme_sequence = self.follower.sequence
         command.effort = self.config.rate_to_nao(out.tau).tolist()
         self.command_pub.publish(command)

@@ -1,0 +1,73 @@
+"""A checked fast parse of a serialized sensor_msgs/JointState (CDR, little endian), for a raw
+subscription on the control path: the stamp, positions and velocities straight from the bytes
+when the message has the usual shape (the known names in their order, as many positions and
+velocities, all finite); None otherwise, and the caller deserializes it the normal way (which
+also says what is wrong with it). It saves rclpy's deserialization into a Python message.
+
+The layout (XCDR1, as rmw_fastrtps writes it): a 4-byte encapsulation header, then the
+header (int32 sec, uint32 nanosec, frame_id string), the name sequence, then the position,
+velocity and effort sequences (uint32 count, 8-byte aligned doubles). Strings are a uint32
+length counting the terminating NUL, then the bytes; alignment is counted from the end of the
+encapsulation header. The padding bytes are not necessarily zero: only the names' own bytes
+are compared.
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Sequence
+
+import numpy as np
+
+CDR_LE = b"\x00\x01"  # the encapsulation: plain CDR, little endian
+HEADER = struct.Struct("<iII")  # sec, nanosec, frame_id's length
+COUNT = struct.Struct("<I")
+BODY = 4  # bytes of the encapsulation header before the aligned body
+
+
+class JointStateLayout:
+    """The fast parse for messages naming ``names`` in this order.
+
+    Args:
+        names: the joint names every usual message carries, in order.
+    """
+
+    def __init__(self, names: Sequence[str]):
+        self.count = len(names)
+        self.names: list[tuple[int, bytes]] = [(0, COUNT.pack(len(names)))]  # (offset in the name block, bytes)
+        offset = 4
+        for name in names:
+            offset += -offset % 4
+            encoded = name.encode() + b"\x00"
+            self.names.append((offset, COUNT.pack(len(encoded)) + encoded))
+            offset += 4 + len(encoded)
+        self.names_length = offset
+
+    def parse(self, data: bytes) -> tuple[int, int, np.ndarray, np.ndarray] | None:
+        """(sec, nanosec, position, velocity) of a serialized JointState, or None when it is
+        not the usual shape (the caller then deserializes it)."""
+        if len(data) < BODY + HEADER.size or data[:2] != CDR_LE:
+            return None
+        sec, nanosec, frame = HEADER.unpack_from(data, BODY)
+        o = HEADER.size + frame
+        o += -o % 4
+        start = BODY + o
+        for offset, expected in self.names:
+            if not data.startswith(expected, start + offset):
+                return None
+        o += self.names_length
+        arrays = []
+        for _ in range(2):  # position, velocity
+            o += -o % 4
+            if BODY + o + 4 > len(data) or COUNT.unpack_from(data, BODY + o)[0] != self.count:
+                return None
+            o += 4
+            o += -o % 8
+            if BODY + o + 8 * self.count > len(data):
+                return None
+            arrays.append(np.frombuffer(data, "<f8", self.count, BODY + o))
+            o += 8 * self.count
+        position, velocity = arrays
+        if not (np.isfinite(position).all() and np.isfinite(velocity).all()):
+            return None
+        return sec, nanosec, position, velocity

@@ -1,0 +1,78 @@
+"""The fast parse of a serialized JointState (ros/joint_state_cdr.py) against rclpy's own
+deserialization: the same stamp and values for the usual shape whatever the frame_id (its
+length moves the alignment), None for any other shape (the caller deserializes those)."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
+
+from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout
+
+NAMES = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
+NAMES += ["L" + n[1:] for n in NAMES]
+LAYOUT = JointStateLayout(NAMES)
+finite = st.floats(-1e3, 1e3, allow_nan=False)
+values = st.lists(finite, min_size=10, max_size=10)
+
+
+def message(frame: str, sec: int, nanosec: int, names, position, velocity, effort) -> bytes:
+    msg = JointState(name=list(names), position=list(position), velocity=list(velocity), effort=list(effort))
+    msg.header.frame_id, msg.header.stamp.sec, msg.header.stamp.nanosec = frame, sec, nanosec
+    return serialize_message(msg)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    frame=st.text(alphabet="abcdefgh_/", max_size=11),
+    sec=st.integers(-(2**31), 2**31 - 1),
+    nanosec=st.integers(0, 999_999_999),
+    position=values,
+    velocity=values,
+    effort=st.one_of(st.just([]), values),
+)
+def test_the_usual_message_parses_as_rclpy_deserializes_it(frame, sec, nanosec, position, velocity, effort):
+    data = message(frame, sec, nanosec, NAMES, position, velocity, effort)
+    parsed = LAYOUT.parse(data)
+    reference = deserialize_message(data, JointState)
+    assert parsed is not None
+    assert (parsed[0], parsed[1]) == (reference.header.stamp.sec, reference.header.stamp.nanosec)
+    np.testing.assert_array_equal(parsed[2], np.array(reference.position))
+    np.testing.assert_array_equal(parsed[3], np.array(reference.velocity))
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    frame=st.text(alphabet="abc", max_size=5),
+    change=st.sampled_from(["swap", "rename", "short_position", "no_velocity", "nan", "inf_velocity", "fewer"]),
+    position=values,
+    velocity=values,
+)
+def test_any_other_shape_is_left_to_the_normal_deserialization(frame, change, position, velocity):
+    names = list(NAMES)
+    if change == "swap":
+        names[0], names[1] = names[1], names[0]
+    elif change == "rename":
+        names[3] = names[3][:-1] + "x"
+    elif change == "short_position":
+        position = position[:9]
+    elif change == "no_velocity":
+        velocity = []
+    elif change == "nan":
+        position[4] = float("nan")
+    elif change == "inf_velocity":
+        velocity[7] = float("inf")
+    elif change == "fewer":
+        names, position, velocity = names[:9], position[:9], velocity[:9]
+    assert LAYOUT.parse(message(frame, 1, 2, names, position, velocity, [])) is None
+
+
+def test_truncated_or_foreign_bytes_are_left_to_the_normal_deserialization():
+    data = message("", 1, 2, NAMES, [0.0] * 10, [0.0] * 10, [])
+    assert LAYOUT.parse(data) is not None
+    for cut in (0, 3, 10, 100, len(data) - 90, len(data) - 1 - 80):
+        assert LAYOUT.parse(data[:cut]) is None
+    assert LAYOUT.parse(b"\x01\x00" + data[2:]) is None  # big endian
