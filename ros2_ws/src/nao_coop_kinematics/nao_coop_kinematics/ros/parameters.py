@@ -126,9 +126,18 @@ def declare_grasp(parameters: Parameters) -> tuple[list[float], float, list[floa
 
 
 def declare_executor(parameters: Parameters, default: str = "events") -> str:
-    """The executor the node runs on (ros/executors.py): ``events`` or ``single_threaded``."""
+    """The executor the node runs on (ros/executors.py): ``events`` or ``single_threaded``; and
+    ``realtime_priority`` (off by default), which run_node applies before it spins."""
     from .executors import EXECUTORS
 
+    parameters.declare(
+        "realtime_priority",
+        0,
+        "SCHED_FIFO priority of the spinning thread, with memory locked (ros/realtime.py); 0: off",
+        0,
+        99,
+        read_only=True,
+    )
     return parameters.declare(
         "executor",
         default,

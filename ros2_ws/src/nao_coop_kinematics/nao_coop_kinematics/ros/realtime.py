@@ -1,0 +1,37 @@
+"""The ``realtime_priority`` request: SCHED_FIFO for the thread that spins the node, and memory
+locked (mlockall), so that neither another process's work nor a page fault delays a cycle.
+Off by default; an OS that refuses (no CAP_SYS_NICE, an RLIMIT_RTPRIO or RLIMIT_MEMLOCK of 0)
+is reported in one line and the node runs on at normal priority."""
+
+from __future__ import annotations
+
+import ctypes
+import os
+
+MCL_CURRENT, MCL_FUTURE = 1, 2  # <sys/mman.h> on Linux
+
+
+def request_realtime(priority: int) -> str:
+    """Ask for SCHED_FIFO at ``priority`` (1-99) for the calling thread and lock the process's memory.
+
+    Args:
+        priority: the SCHED_FIFO priority; 0 asks for nothing.
+
+    Returns:
+        One line saying what was granted and what the OS refused (empty for 0).
+    """
+    if priority <= 0:
+        return ""
+    parts = []
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        parts.append(f"SCHED_FIFO priority {priority}")
+    except (OSError, AttributeError) as error:
+        parts.append(f"the OS refused SCHED_FIFO priority {priority} ({getattr(error, 'strerror', None) or error})")
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.mlockall(MCL_CURRENT | MCL_FUTURE) == 0:
+        parts.append("memory locked")
+    else:
+        parts.append(f"the OS refused to lock memory ({os.strerror(ctypes.get_errno())})")
+    refused = any("refused" in p for p in parts)
+    return f"realtime_priority {priority}: " + "; ".join(parts) + ("; running on at normal priority" if refused else "")
