@@ -17,7 +17,7 @@ and read back from its bag:
 The plant engine is named (``--engine``, exact by default). The machine's load average is
 written with each run: on a shared machine the figures are noisy.
 
-    python bench/bench_loop.py [--seconds 6] [--rates 100 200 500 1000] [--engine exact] [--no-loaded]
+    python bench/bench_loop.py [--seconds 6] [--rates 100 200 500 1000] [--engine exact] [--no-loaded] [--realtime 20]
 """
 
 from __future__ import annotations
@@ -63,9 +63,16 @@ def start_burner() -> subprocess.Popen:
 
 
 def run_at(
-    rate: float, seconds: float, root: pathlib.Path, engine: str, loaded: bool, keep: list | None = None
+    rate: float,
+    seconds: float,
+    root: pathlib.Path,
+    engine: str,
+    loaded: bool,
+    keep: list | None = None,
+    realtime: int = 0,
 ) -> dict:
-    """One real-time run of the suite at ``rate``; ``keep`` receives the decoded bag when given."""
+    """One real-time run of the suite at ``rate``; ``keep`` receives the decoded bag when given;
+    ``realtime`` > 0: the critical path's nodes (driver, controller, kinematics) ask for SCHED_FIFO."""
     from dataclasses import asdict
 
     from nao_coop_dynamics.bags.analysis import summarize
@@ -77,9 +84,10 @@ def run_at(
     # the reference's lookahead: the same 0.1 s at every rate (10 samples at 100 Hz, as in config/suite.yaml);
     # the kinematics node plans in its callback, and 10 samples at 500 Hz would cover 20 ms only
     lookahead = {"kinematics": f"    lookahead: {max(10, round(0.1 * rate))}\n"}
+    priority = f"    realtime_priority: {realtime}\n" if realtime else ""
     params.write_text(
         "".join(
-            f"/**/{node}:\n  ros__parameters:\n    rate: {rate}\n" + lookahead.get(node, "")
+            f"/**/{node}:\n  ros__parameters:\n    rate: {rate}\n" + lookahead.get(node, "") + priority
             for node in ("sim_driver", "kinematics", "controller")
         )
     )
@@ -110,6 +118,7 @@ def run_at(
         "loaded": loaded,
         "engine": engine,
         "lookahead_samples": max(10, round(0.1 * rate)),
+        "realtime_priority": realtime,
         "load_average_1min_at_start": load,
         **{k: run[k] for k in RUN_KEYS},
         "tracking_error_rms_rad": run["tracking_error_rms"],
@@ -206,7 +215,8 @@ def controller_in_process(messages: list, root: pathlib.Path) -> dict:
 
 def print_run(r: dict) -> None:
     print(
-        f"{r['rate_hz']:6.0f} Hz {'loaded  ' if r['loaded'] else 'unloaded'} "
+        f"{r['rate_hz']:6.0f} Hz {'loaded  ' if r['loaded'] else 'unloaded'}"
+        f"{' SCHED_FIFO ' + str(r['realtime_priority']) if r['realtime_priority'] else ''} "
         f"(load {r['load_average_1min_at_start']:.2f}): "
         f"{r['loop_rate_hz']:7.1f} Hz achieved, {r['commands']} commands, {100 * r['on_time_share']:6.2f} % on time, "
         f"latency p50 {r['latency_p50_ms']:.2f} ms p99 {r['latency_p99_ms']:.2f} ms, "
@@ -220,6 +230,12 @@ def main() -> None:
     parser.add_argument("--rates", type=float, nargs="+", default=[100.0, 200.0, 500.0, 1000.0])
     parser.add_argument("--engine", default="exact", choices=("exact", "mujoco"))
     parser.add_argument("--no-loaded", action="store_true", help="skip the run with one core busy")
+    parser.add_argument(
+        "--realtime",
+        type=int,
+        default=0,
+        help="also run 100 Hz unloaded and loaded with this realtime_priority on the driver, controller, kinematics",
+    )
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parents[1]
     rates = sorted(set(args.rates) | {100.0})
@@ -227,18 +243,28 @@ def main() -> None:
     runs = [run_at(rate, args.seconds, root, args.engine, False, recorded if rate == 100.0 else None) for rate in rates]
     loaded = None if args.no_loaded else run_at(100.0, args.seconds, root, args.engine, True)
     unloaded = next(r for r in runs if r["rate_hz"] == 100.0)
+    realtime = []
+    if args.realtime:
+        realtime.append(run_at(100.0, args.seconds, root, args.engine, False, realtime=args.realtime))
+        if not args.no_loaded:
+            realtime.append(run_at(100.0, args.seconds, root, args.engine, True, realtime=args.realtime))
     print(f"plant engine: {args.engine}; {os.cpu_count()} cores")
-    for r in runs + ([loaded] if loaded else []):
+    for r in runs + ([loaded] if loaded else []) + realtime:
         print_run(r)
     sustained = [r["rate_hz"] for r in runs if r["on_time_share"] >= 0.99 and r["loop_rate_hz"] >= 0.98 * r["rate_hz"]]
     ratio = loaded["tracking_error_rms_rad"] / unloaded["tracking_error_rms_rad"] if loaded else None
     print(f"highest rate with >= 99 % on time: {max(sustained) if sustained else None} Hz (goal >= 500)")
     if ratio is not None:
         print(f"tracking rms loaded / unloaded at 100 Hz: {ratio:.2f} (goal <= 1.5)")
-    for r in runs + ([loaded] if loaded else []):
+    rt_ratio = None
+    if len(realtime) == 2:
+        rt_ratio = realtime[1]["tracking_error_rms_rad"] / realtime[0]["tracking_error_rms_rad"]
+        print(f"with SCHED_FIFO {args.realtime}: tracking rms loaded / unloaded at 100 Hz: {rt_ratio:.2f}")
+    for r in runs + ([loaded] if loaded else []) + realtime:
         cpu = ", ".join(f"{name} {us:.0f}" for name, us in r["cpu_us_per_cycle"].items())
         print(
-            f"CPU per cycle [us] at {r['rate_hz']:.0f} Hz{' loaded' if r['loaded'] else ''} "
+            f"CPU per cycle [us] at {r['rate_hz']:.0f} Hz{' loaded' if r['loaded'] else ''}"
+            f"{' SCHED_FIFO' if r['realtime_priority'] else ''} "
             f"(resolution {r['cpu_resolution_us_per_cycle']:.0f} us): {cpu}"
         )
     inproc = controller_in_process(recorded, root)
@@ -256,6 +282,8 @@ def main() -> None:
         "cores": os.cpu_count(),
         "runs": runs,
         "loaded_100hz": loaded,
+        "realtime_100hz": realtime,
+        "tracking_rms_ratio_loaded_to_unloaded_realtime": rt_ratio,
         "highest_rate_99_on_time_hz": max(sustained) if sustained else None,
         "on_time_at_100hz": unloaded["on_time_share"],
         "on_time_at_100hz_loaded": loaded["on_time_share"] if loaded else None,

@@ -19,7 +19,7 @@ def test_zero_asks_for_nothing():
 def test_a_priority_is_granted_or_refused_in_one_line():
     line = request(1)
     assert line.startswith("realtime_priority 1: ") and "\n" not in line
-    assert ("SCHED_FIFO priority 1" in line) != ("refused SCHED_FIFO" in line)
+    assert ("SCHED_FIFO priority 1 for its" in line) != ("refused SCHED_FIFO" in line)
     assert ("memory locked" in line) != ("refused to lock memory" in line)
     assert ("running on at normal priority" in line) == ("refused" in line)
 

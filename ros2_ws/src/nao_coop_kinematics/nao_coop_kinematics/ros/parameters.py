@@ -133,7 +133,7 @@ def declare_executor(parameters: Parameters, default: str = "events") -> str:
     parameters.declare(
         "realtime_priority",
         0,
-        "SCHED_FIFO priority of the spinning thread, with memory locked (ros/realtime.py); 0: off",
+        "SCHED_FIFO priority of the node's threads, with memory locked (ros/realtime.py); 0: off",
         0,
         99,
         read_only=True,

@@ -1,4 +1,4 @@
-"""The ``realtime_priority`` request: SCHED_FIFO for the thread that spins the node, and memory
+"""The ``realtime_priority`` request: SCHED_FIFO for the node's threads, and memory
 locked (mlockall), so that neither another process's work nor a page fault delays a cycle.
 Off by default; an OS that refuses (no CAP_SYS_NICE, an RLIMIT_RTPRIO or RLIMIT_MEMLOCK of 0)
 is reported in one line and the node runs on at normal priority."""
@@ -12,7 +12,7 @@ MCL_CURRENT, MCL_FUTURE = 1, 2  # <sys/mman.h> on Linux
 
 
 def request_realtime(priority: int) -> str:
-    """Ask for SCHED_FIFO at ``priority`` (1-99) for the calling thread and lock the process's memory.
+    """Ask for SCHED_FIFO at ``priority`` (1-99) for the process's threads and lock its memory.
 
     Args:
         priority: the SCHED_FIFO priority; 0 asks for nothing.
@@ -24,8 +24,12 @@ def request_realtime(priority: int) -> str:
         return ""
     parts = []
     try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-        parts.append(f"SCHED_FIFO priority {priority}")
+        # every thread of the process: the DDS threads that deliver the messages too (threads
+        # started later inherit it from the one that starts them)
+        threads = [int(tid) for tid in os.listdir("/proc/self/task")]
+        for tid in threads:
+            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+        parts.append(f"SCHED_FIFO priority {priority} for its {len(threads)} threads")
     except (OSError, AttributeError) as error:
         parts.append(f"the OS refused SCHED_FIFO priority {priority} ({getattr(error, 'strerror', None) or error})")
     libc = ctypes.CDLL(None, use_errno=True)
