@@ -6,13 +6,14 @@ and read back from its bag:
   CPU-burning subprocess this benchmark starts and kills itself);
 - joint_states -> command latency p50 / p99 at 100 Hz, both cases (the stamps the command carries);
 - tracking error rms at 100 Hz, both cases, and their ratio;
-- the rate sweep (unloaded) and the highest rate with >= 99 % on time;
+- the rate sweep (unloaded) and the highest rate with >= 99 % on time (the reference 0.1 s ahead
+  at every rate, the passive joint states at most at 100 Hz: ``passive_rate``);
 - CPU per node per cycle: utime + stime of each node's process (/proc/<pid>/stat) from the first
   joint_states to the stop, over the joint_states recorded in that window;
 - the controller's cycle in-process: the Controller node built here, fed the 100 Hz run's recorded
   joint_states serialized (as its raw subscription takes them) with its recorded reference buffered,
   time per ``on_joint_states_raw`` call (bytes in to command and status published, to a matched
-  subscriber); and its parts.
+  subscriber); and its parts. The kinematics node's cycle the same way.
 
 The plant engine is named (``--engine``, exact by default). The machine's load average is
 written with each run: on a shared machine the figures are noisy.
@@ -82,8 +83,9 @@ def run_at(
     work = pathlib.Path(tempfile.mkdtemp(prefix="nao_coop_loop_"))
     params = work / "rate.yaml"
     # the reference's lookahead: the same 0.1 s at every rate (10 samples at 100 Hz, as in config/suite.yaml);
-    # the kinematics node plans in its callback, and 10 samples at 500 Hz would cover 20 ms only
-    lookahead = {"kinematics": f"    lookahead: {max(10, round(0.1 * rate))}\n"}
+    # the kinematics node plans in its callback, and 10 samples at 500 Hz would cover 20 ms only. The passive
+    # joints (watched, not controlled) at most at 100 Hz: every step at 100 Hz, as by default
+    lookahead = {"kinematics": f"    lookahead: {max(10, round(0.1 * rate))}\n    passive_rate: 100.0\n"}
     priority = f"    realtime_priority: {realtime}\n" if realtime else ""
     params.write_text(
         "".join(
@@ -118,6 +120,7 @@ def run_at(
         "loaded": loaded,
         "engine": engine,
         "lookahead_samples": max(10, round(0.1 * rate)),
+        "passive_rate_hz": 100.0,
         "realtime_priority": realtime,
         "load_average_1min_at_start": load,
         **{k: run[k] for k in RUN_KEYS},
@@ -213,6 +216,58 @@ def controller_in_process(messages: list, root: pathlib.Path) -> dict:
     }
 
 
+def kinematics_in_process(messages: list, root: pathlib.Path) -> dict:
+    """The kinematics node's cycle in this process, as the controller's: the recorded joint_states
+    (deserialized, as its subscription hands them over) through ``on_joint_states`` with the
+    recorded schemes, its reference, passive joint states and status out to matched
+    subscribers. The first call plans the demo trajectory: reported apart."""
+    import rclpy
+    from sensor_msgs.msg import JointState
+
+    from nao_coop_kinematics.ros.kinematics_node import Kinematics
+    from nao_coop_kinematics.ros.qos import REFERENCE, STREAM
+    from nao_coop_msgs.msg import ClosedChainState, KinematicsStatus
+
+    rclpy.init(args=["--ros-args", "--params-file", str(root / "config" / "suite.yaml"), "-p", "max_input_age:=3600.0"])
+    try:
+        node = Kinematics()
+        node.get_logger().info("in-process cycle benchmark")  # as run_node at start-up
+        gc.collect()
+        gc.freeze()
+        listener = rclpy.create_node("bench_listener")
+        for msg_type, topic, qos in (
+            (ClosedChainState, "reference", REFERENCE),
+            (JointState, "passive_joint_states", STREAM),
+            (KinematicsStatus, "kinematics/status", STREAM),
+        ):
+            listener.create_subscription(msg_type, topic, lambda m: None, qos)
+        deadline = time.monotonic() + 10
+        while (
+            time.monotonic() < deadline
+            and min(pub.get_subscription_count() for pub in (node.reference_pub, node.passive_pub, node.status_pub)) < 1
+        ):
+            rclpy.spin_once(listener, timeout_sec=0.05)
+        cycle = []
+        for topic, _, msg in messages:
+            if topic.endswith("/actuation_scheme"):
+                node.on_scheme(msg)
+            elif topic.endswith("/joint_states"):
+                start = time.perf_counter()
+                node.on_joint_states(msg)
+                cycle.append(time.perf_counter() - start)
+        health = node.health.report()
+        listener.destroy_node()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    return {
+        "cycles": len(cycle) - 1,
+        "health": health,
+        "first_call_ms": 1e3 * cycle[0],
+        "cycle": percentiles(cycle[1:]),
+    }
+
+
 def print_run(r: dict) -> None:
     print(
         f"{r['rate_hz']:6.0f} Hz {'loaded  ' if r['loaded'] else 'unloaded'}"
@@ -277,6 +332,13 @@ def main() -> None:
         f"{inproc['part_compiled_numerics']['p50_us']:.1f} us; "
         f"on_reference {inproc['on_reference']['p50_us']:.1f} us"
     )
+    kinematics = kinematics_in_process(recorded, root)
+    k = kinematics["cycle"]
+    print(
+        f"kinematics node cycle in-process ({kinematics['cycles']} recorded joint_states): p50 {k['p50_us']:.1f} us, "
+        f"p99 {k['p99_us']:.1f} us, mean {k['mean_us']:.1f} us (its first call, which plans the demo: "
+        f"{kinematics['first_call_ms']:.0f} ms)"
+    )
     result = {
         "engine": args.engine,
         "cores": os.cpu_count(),
@@ -289,6 +351,7 @@ def main() -> None:
         "on_time_at_100hz_loaded": loaded["on_time_share"] if loaded else None,
         "tracking_rms_ratio_loaded_to_unloaded": ratio,
         "controller_in_process": inproc,
+        "kinematics_in_process": kinematics,
         "goals": GOALS,
     }
     print(f"wrote {write('loop', result)}")

@@ -51,6 +51,21 @@ def test_loop_closes_and_tracks_the_demo_reference(suite):
     assert np.abs(positions - positions[0]).max() > 0.05  # the demo moves out and back
 
 
+def test_passive_rate_decimates_the_passive_joints_and_only_them(suite):
+    joints = record(suite, JointState, "joint_states", 500)
+    passive = record(suite, JointState, "passive_joint_states", 500)
+    reference = record(suite, ClosedChainState, "reference", 500)
+    suite.lockstep("kinematics", "controller", node_args=("passive_rate:=25.0",))
+    suite.wait_for(lambda: joints and stamp(joints[-1].header.stamp) > 1.5, 120, "1.5 s of simulated time")
+    steps = sorted({round(stamp(m.header.stamp), 6) for m in joints})
+    solved = [round(stamp(m.header.stamp), 6) for m in passive]
+    assert set(solved) <= set(steps)  # each for a measured state
+    gaps = np.diff(solved[:30])
+    np.testing.assert_allclose(gaps, 0.04, atol=1e-6)  # one in four of the 100 Hz steps
+    samples = sorted({round(stamp(m.stamp), 6) for m in reference})
+    np.testing.assert_allclose(np.diff(samples[:100]), 0.01, atol=1e-6)  # the reference at every step
+
+
 def test_switch_protocol(suite):
     commands = record(suite, EffortCommand, "controller/commands", 1000)
     joints = record(suite, JointState, "joint_states", 1000)

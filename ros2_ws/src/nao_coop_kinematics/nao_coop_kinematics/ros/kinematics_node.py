@@ -5,7 +5,8 @@
   parameters, then goals from ``kinematics/joint_trajectory`` (refused with a logged reason
   when they cannot be followed under the active scheme; with ``auto_scheme``, planned under
   another admissible cooperative scheme, switched to through the scheme manager first).
-- On every ``joint_states``: solves the closure from the measured actuated joints, publishes
+- On every ``joint_states`` (at most ``passive_rate`` times a second when it is not 0):
+  solves the closure from the measured actuated joints, publishes
   ``passive_joint_states`` and ``kinematics/status`` (disagreement with the measured passive
   joints; a closure failure or a near-singular pose is flagged with the nearest singularity
   type and never published as valid).
@@ -67,6 +68,16 @@ class Kinematics(Node):
         self.lookahead = p.declare(
             "lookahead", 10, "reference samples published ahead of the measured time", 1, 1000, read_only=True
         )
+        # the passive joints are watched, not controlled: above NAO's 100 Hz they need not follow every step
+        self.passive_rate = p.declare(
+            "passive_rate",
+            0.0,
+            "most passive_joint_states and kinematics/status per second of joint_states stamps; 0: every joint_states",
+            0.0,
+            5000.0,
+            read_only=True,
+        )
+        self.passive_slot: int | None = None
         p.declare(
             "singularity_margin",
             1e-2,
@@ -329,14 +340,17 @@ class Kinematics(Node):
         if verdict == StampVerdict.RESTART:
             # time went back with the clock: a restarted driver (simulated time from 0)
             self.get_logger().info(f"time went back to {t:.3f} s: the reference starts again")
-            self.t0, self.next_k = None, 0
+            self.t0, self.next_k, self.passive_slot = None, 0, None
             self.timeline = Timeline(self.q_grasp)
         switched = self.follower.adopt()  # a new scheme is adopted at this cycle
         if self.t0 is None:
             self.t0 = t
             self.plan_demo(t)
         self.stream_reference(t)
-        self.solve_passive(msg, q, qd)
+        slot = None if self.passive_rate == 0.0 else int((t - self.t0) * self.passive_rate + 1e-6)
+        if slot is None or slot != self.passive_slot:
+            self.passive_slot = slot
+            self.solve_passive(msg, q, qd)
         self.watch_tracking(t, q, switched)
 
     def watch_tracking(self, t: float, q: np.ndarray, switched: bool) -> None:
