@@ -268,6 +268,11 @@ def kinematics_in_process(messages: list, root: pathlib.Path) -> dict:
     }
 
 
+def sustains(r: dict) -> bool:
+    """The rate held: >= 99 % of commands on time, and >= 98 % of the requested joint_states rate."""
+    return r["on_time_share"] >= 0.99 and r["loop_rate_hz"] >= 0.98 * r["rate_hz"]
+
+
 def print_run(r: dict) -> None:
     print(
         f"{r['rate_hz']:6.0f} Hz {'loaded  ' if r['loaded'] else 'unloaded'}"
@@ -289,7 +294,8 @@ def main() -> None:
         "--realtime",
         type=int,
         default=0,
-        help="also run 100 Hz unloaded and loaded with this realtime_priority on the driver, controller, kinematics",
+        help="also run 100 Hz unloaded and loaded, and the sweep, with this realtime_priority on the driver, "
+        "controller and kinematics node",
     )
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parents[1]
@@ -303,16 +309,22 @@ def main() -> None:
         realtime.append(run_at(100.0, args.seconds, root, args.engine, False, realtime=args.realtime))
         if not args.no_loaded:
             realtime.append(run_at(100.0, args.seconds, root, args.engine, True, realtime=args.realtime))
+        realtime += [run_at(rate, args.seconds, root, args.engine, False, realtime=args.realtime) for rate in rates[1:]]
     print(f"plant engine: {args.engine}; {os.cpu_count()} cores")
     for r in runs + ([loaded] if loaded else []) + realtime:
         print_run(r)
-    sustained = [r["rate_hz"] for r in runs if r["on_time_share"] >= 0.99 and r["loop_rate_hz"] >= 0.98 * r["rate_hz"]]
+    sustained = [r["rate_hz"] for r in runs if sustains(r)]
     ratio = loaded["tracking_error_rms_rad"] / unloaded["tracking_error_rms_rad"] if loaded else None
     print(f"highest rate with >= 99 % on time: {max(sustained) if sustained else None} Hz (goal >= 500)")
     if ratio is not None:
         print(f"tracking rms loaded / unloaded at 100 Hz: {ratio:.2f} (goal <= 1.5)")
-    rt_ratio = None
-    if len(realtime) == 2:
+    rt_ratio, rt_sustained = None, []
+    if realtime:
+        rt_sustained = [r["rate_hz"] for r in realtime if not r["loaded"] and sustains(r)]
+        print(
+            f"with SCHED_FIFO {args.realtime}: highest rate with >= 99 % on time: {max(rt_sustained, default=None)} Hz"
+        )
+    if len(realtime) > 1 and realtime[1]["loaded"]:
         rt_ratio = realtime[1]["tracking_error_rms_rad"] / realtime[0]["tracking_error_rms_rad"]
         print(f"with SCHED_FIFO {args.realtime}: tracking rms loaded / unloaded at 100 Hz: {rt_ratio:.2f}")
     for r in runs + ([loaded] if loaded else []) + realtime:
@@ -346,6 +358,7 @@ def main() -> None:
         "loaded_100hz": loaded,
         "realtime_100hz": realtime,
         "tracking_rms_ratio_loaded_to_unloaded_realtime": rt_ratio,
+        "highest_rate_99_on_time_hz_realtime": max(rt_sustained, default=None),
         "highest_rate_99_on_time_hz": max(sustained) if sustained else None,
         "on_time_at_100hz": unloaded["on_time_share"],
         "on_time_at_100hz_loaded": loaded["on_time_share"] if loaded else None,
