@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
+from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 
 from .throttled_log import ThrottledLog
+
+RCLError = rclpy_implementation.RCLError
 
 
 class CountedPublisher:
@@ -19,7 +23,14 @@ class CountedPublisher:
         # counted first: a signal between the two must not hide a message that was sent (a
         # failed publish raises anyway)
         self.count += 1
-        self.publisher.publish(msg)
+        try:
+            self.publisher.publish(msg)
+        except RCLError:
+            if rclpy.ok():
+                raise
+            # SIGINT shut the context down while a callback ran (the EventsExecutor would log
+            # it as FATAL with a traceback): the message was not sent, the node is stopping
+            self.count -= 1
 
     def __getattr__(self, name: str):
         return getattr(self.publisher, name)
