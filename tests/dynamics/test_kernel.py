@@ -1,6 +1,7 @@
-"""The compiled kernel against the Python reference: same model, closure, rates, CLIDM,
+"""The compiled kernel against the Python reference: same model, rates, CLIDM,
 the study's paths, the control cycle and the direct dynamics, on random states and every
-scheme (joint 10 actuated or not), near singularities too, to 1e-10 relative."""
+scheme (joint 10 actuated or not), near singularities too, to 1e-10 relative. The closure it
+inherits is tested in tests/kinematics/test_closure_kernel.py."""
 
 from __future__ import annotations
 
@@ -9,6 +10,9 @@ import pinocchio as pin
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
+# tests/ is on sys.path (pytest's rootdir-relative import): the shared tolerances
+from kinematics.tolerances import RTOL, close, close_sigma
 
 from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
 from nao_coop_dynamics.control import computed_torque
@@ -23,27 +27,10 @@ from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
 from nao_coop_kinematics.sampling import random_grasp
 from nao_coop_kinematics.schemes import all_schemes, parse_mask
 
-RTOL = 1e-10
 PATH_RTOL = 1e-9
 SCHEMES = all_schemes()
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 schemes = st.sampled_from(SCHEMES)
-
-
-def close(a, b, rtol=RTOL, scale=None):
-    """|a - b| <= rtol * (the size of b, or ``scale``), elementwise, NaN and inf equal."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    assert a.shape == b.shape
-    same = (a == b) | (np.isnan(a) & np.isnan(b))
-    finite = np.isfinite(b)
-    size = np.abs(b[finite]).max(initial=0.0) if scale is None else scale
-    ok = same | (finite & (np.abs(a - b) <= rtol * max(size, 1e-300)))
-    assert ok.all(), f"kernel {a[~ok]} reference {b[~ok]}"
-
-
-def close_sigma(a, b):
-    """sigma to 1e-10 relative; at an exact singularity both are rounding noise (~1e-16)."""
-    close(a, b, scale=max(abs(b), 1e-5))
 
 
 def grasped(config, model, seed):
@@ -73,38 +60,17 @@ def test_both_sides_hold_the_same_model(config, model, seed):
 
 
 @settings(max_examples=60, deadline=None)
-@given(seed=seeds, scheme=schemes, spread=st.floats(0.0, 0.3))
-def test_closure_solve(config, model, seed, scheme, spread):
-    g, q, rng = grasped(config, model, seed)
-    chain, kernel = ClosedChain(g), Kernel(g)
-    q_act = q[scheme.actuated] + rng.uniform(-spread, spread, 4)
-    reference = chain.solve_positions(scheme, q_act, q)
-    compiled = kernel.solve_positions(scheme, q_act, q)
-    assert compiled.status == reference.status
-    if reference.status != "unreachable":
-        close(compiled.q, reference.q, scale=1.0)
-        close_sigma(compiled.min_sigma, reference.min_sigma)
-        assert abs(compiled.iterations - reference.iterations) <= 1
-
-
-@settings(max_examples=60, deadline=None)
 @given(seed=seeds, scheme=schemes, viscous=st.sampled_from([0.0, 0.3]), coulomb=st.sampled_from([0.0, 0.05]))
-def test_rates_and_clidm(config, model, seed, scheme, viscous, coulomb):
+def test_clidm(config, model, seed, scheme, viscous, coulomb):
     g, q, rng = grasped(config, model, seed)
     friction = PassiveFriction(viscous=viscous, coulomb=coulomb)
     dynamics, kernel = ClosedLoopDynamics(g, friction=friction), Kernel(g)
     qd_act, qdd_act = rng.normal(size=4), rng.normal(size=4)
-    close_sigma(kernel.sigma(q, scheme), dependent_sigma(dynamics.chain.constraint_jacobian(q), scheme.dependent))
-    try:
+    try:  # the rates by closure: the kernel's are tested in tests/kinematics/test_closure_kernel.py
         qd = dynamics.chain.velocities(q, scheme, qd_act)
         qdd = dynamics.chain.accelerations(q, qd, scheme, qdd_act)
     except ClosureError:
-        with pytest.raises(ClosureError):
-            kernel.rates(q, scheme, qd_act, qdd_act)
         return
-    k_qd, k_qdd, _ = kernel.rates(q, scheme, qd_act, qdd_act)
-    close(k_qd, qd)
-    close(k_qdd, qdd)
     reference = dynamics.inverse(q, qd, qdd, scheme)
     compiled = kernel.inverse(q, qd, qdd, scheme, friction=friction)
     assert compiled.status == reference.status
@@ -217,23 +183,6 @@ def test_control_cycle(config, model, seed, scheme):
 
 @settings(max_examples=30, deadline=None)
 @given(seed=seeds, scheme=schemes)
-def test_closure_state_of_the_kinematics_node(config, model, seed, scheme):
-    g, q, rng = grasped(config, model, seed)
-    chain, kernel = ClosedChain(g), Kernel(g)
-    q_act, qd_act = q[scheme.actuated] + rng.uniform(-0.05, 0.05, 4), rng.normal(size=4)
-    warm = q + rng.normal(scale=1e-3, size=10)
-    reference = chain.solve_positions(scheme, q_act, warm)
-    compiled = kernel.closure_state(scheme, q_act, qd_act, warm)
-    assert compiled.status == reference.status
-    if reference.status == "ok":
-        close(compiled.q, reference.q, scale=1.0)
-        close(compiled.qd, chain.velocities(reference.q, scheme, qd_act))
-    else:
-        assert np.isnan(compiled.qd).all()
-
-
-@settings(max_examples=30, deadline=None)
-@given(seed=seeds, scheme=schemes)
 def test_direct_dynamics_and_integrator(config, model, seed, scheme):
     g, q, rng = grasped(config, model, seed)
     passive = np.ones(10, bool)
@@ -249,6 +198,12 @@ def test_direct_dynamics_and_integrator(config, model, seed, scheme):
     qdd, force = kernel.accelerations(q, qd, tau, passive, friction)
     close(qdd, reference.qdd)
     close(force, reference.constraint_force)
+    # Pinocchio's constraintDynamics (what the integrator uses) and the KKT, at several states
+    states = np.vstack([q, q, q]), np.vstack([qd, 0.5 * qd, np.zeros(10)]), np.vstack([tau, -tau, tau])
+    for method in ("constraint_dynamics", "kkt"):
+        by_method = kernel.accelerations_path(*states, passive, friction, method=method)
+        for k in range(3):
+            close(by_method[k], direct.accelerations(states[0][k], states[1][k], states[2][k]).qdd)
     q_ref, qd_ref, residual_ref = direct.step(q, qd, tau, 0.002)
     q_k, qd_k, residual = kernel.step(q, qd, tau, 0.002, passive, friction)
     close(q_k, q_ref, scale=1.0)
@@ -263,3 +218,31 @@ def test_bad_input_is_one_clear_error(config, model):
         kernel.solve_positions(parse_mask("10100-10001"), np.zeros(3), q)  # sizes: checked in C++
     with pytest.raises(ValueError, match="mdh_11"):
         Kernel(model)
+    states = np.zeros((2, 10))
+    with pytest.raises(ValueError, match="method: kkt or constraint_dynamics"):
+        kernel.accelerations_path(states, states, states, method="aba")
+    with pytest.raises(ValueError, match="same number of states"):
+        kernel.accelerations_path(states, states[:1], states)
+    with pytest.raises(ValueError, match="same number of samples"):
+        kernel.inverse_path(states, states[:1], states, parse_mask("10100-10001"))
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=seeds, scheme=schemes)
+def test_the_clidm_of_a_whole_path_in_one_call(config, model, seed, scheme):
+    g, q, rng = grasped(config, model, seed)
+    dynamics, kernel = ClosedLoopDynamics(g), Kernel(g)
+    rows = []
+    for _ in range(4):
+        try:
+            qd, qdd, _ = dynamics.inverse_from_actuated(q, rng.normal(size=4), rng.normal(size=4), scheme)
+        except ClosureError:
+            return  # singular for this scheme at this grasp
+        rows.append((qd, qdd))
+    qs = np.repeat(q[None], 4, 0)
+    tau, status, sigma = kernel.inverse_path(qs, np.array([r[0] for r in rows]), np.array([r[1] for r in rows]), scheme)
+    for k, (qd, qdd) in enumerate(rows):
+        reference = dynamics.inverse(q, qd, qdd, scheme)
+        assert status[k] == reference.status
+        close(tau[k], reference.tau)
+        close_sigma(sigma[k], reference.min_sigma)
