@@ -18,12 +18,15 @@ import bisect
 import time
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
 from nao_coop_kinematics.ros.parameters import (
     Parameters,
@@ -35,6 +38,7 @@ from nao_coop_kinematics.ros.parameters import (
 )
 from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_kinematics.stamp_gate import StampVerdict
@@ -101,9 +105,14 @@ class Controller(Node):
         self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.eta = 0.0
         self.last_time: float | None = None
+        # the cycle's messages, built once and refilled (rclpy serializes at publish)
+        self.names = self.config.joint_names
+        self.command = EffortCommand(name=self.names)
+        self.status = ControllerStatus()
+        self.fast_joint_states, self.stamp_in = JointStateLayout(self.names), Time()
         self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
         self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
-        self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
+        self.create_subscription(JointState, "joint_states", self.on_joint_states_raw, STREAM, raw=True)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         # the watchdog runs on the steady clock: when the driver (the source of simulated
@@ -160,11 +169,26 @@ class Controller(Node):
             del self.ref_times[:k], self.ref_samples[:k]
         return reference_sample(self.ref_times, self.ref_samples, t, self.params.get("reference_tolerance"))
 
+    def on_joint_states_raw(self, data: bytes) -> None:
+        """joint_states as bytes: the usual message parsed straight from them (ros/joint_state_cdr.py,
+        half the cost of rclpy's deserialization and the parse), any other deserialized and taken the
+        normal way, which logs what is wrong with it."""
+        fast = self.fast_joint_states.parse(data)
+        if fast is None:
+            self.on_joint_states(deserialize_message(data, JointState))
+            return
+        sec, nanosec, position, velocity = fast
+        self.stamp_in.sec, self.stamp_in.nanosec = sec, nanosec
+        q, qd = self.config.from_nao(position), self.config.rate_from_nao(velocity)
+        self.cycle(stamp_seconds(self.stamp_in), self.stamp_in, q, qd)
+
     def on_joint_states(self, msg: JointState) -> None:
         measured = measured_joint_states(self.config, msg, self.log)
-        if measured is None:
-            return
-        t, q, qd = measured
+        if measured is not None:
+            self.cycle(measured[0], msg.header.stamp, *measured[1:])
+
+    def cycle(self, t: float, stamp_in: Time, q: np.ndarray, qd: np.ndarray) -> None:
+        """One control cycle on the joint state of stamp ``stamp_in`` (``t`` s): q, qd in MDH angles."""
         clock_now = self.get_clock().now()  # the one clock read of the cycle
         now, steady = clock_now.nanoseconds * 1e-9, time.monotonic()
         verdict = self.gate.admit(t, now, self.log.warn)
@@ -181,39 +205,49 @@ class Controller(Node):
         if self.reported_stale:
             self.log.info("recovered", "joint_states are back: control resumes")
             self.reported_stale = False
-        if self.follower.adopt():  # a new scheme is adopted at this cycle
-            self.log.info("switch", f"scheme {self.follower.joint_set} adopted (sequence {self.follower.sequence})")
+        adopted = self.follower.adopt()  # a new scheme is adopted at this cycle (logged once the command is out)
         reference = self.reference_at(t)
         stamp = clock_now.to_msg()
-        status = ControllerStatus(stamp=stamp, scheme_sequence=self.follower.sequence)
+        status = self.status
+        status.stamp, status.scheme_sequence, status.message = stamp, self.follower.sequence, ""
+        status.stale_input, status.saturated, status.saturated_joints = False, False, []
+        status.tracking_error = 0.0
+        # nothing of the last cycle's distribution is carried over (the message is reused)
+        status.qp_status, status.internal_wrench = "", NAN6
+        status.internal_wrench_target = status.internal_wrench_missing = NAN6
         if reference is None:
             status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
             self.status_pub.publish(status)
+            self.log_adopted(adopted)
             return
         gains = self.params.get("kp"), self.params.get("kd")  # live: a change applies at this cycle
         if self.follower.redundant:
             out = self.redundant_cycle(q, qd, reference, gains)
         else:
             out = self.kernel.control_cycle(q, qd, *reference, self.follower.scheme, *gains, self.config.peak_torque)
-        if out.status == "singular":
-            status.message = f"singular configuration for {self.follower.joint_set}: no torque commanded"
-        self.report(out.status == "singular", out.saturated, status.message)
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time = t
-        command = EffortCommand(
-            stamp=stamp,
-            joint_states_stamp=msg.header.stamp,
-            scheme_sequence=self.follower.sequence,
-            name=self.config.joint_names,
-            effort=self.config.rate_to_nao(out.tau).tolist(),
-        )
+        command = self.command
+        command.stamp, command.joint_states_stamp = stamp, stamp_in
+        command.scheme_sequence = self.follower.sequence
+        command.effort = self.config.rate_to_nao(out.tau).tolist()
         self.command_pub.publish(command)
+        if out.status == "singular":
+            status.message = f"singular configuration for {self.follower.joint_set}: no torque commanded"
         status.eta, status.tracking_error = self.eta, out.tracking_error
-        status.saturated = bool(out.saturated.any())
-        status.saturated_joints = [n for n, s in zip(self.config.joint_names, out.saturated) if s]
+        if out.saturated.any():
+            status.saturated = True
+            status.saturated_joints = [n for n, s in zip(self.names, out.saturated) if s]
         redundant_status(status, out)
         self.status_pub.publish(status)
+        # the log lines after the cycle's messages: an rclpy log call costs up to milliseconds
+        self.log_adopted(adopted)
+        self.report(out.status == "singular", out.saturated, status.message)
+
+    def log_adopted(self, adopted: bool) -> None:
+        if adopted:
+            self.log.info("switch", f"scheme {self.follower.joint_set} adopted (sequence {self.follower.sequence})")
 
     def redundant_cycle(self, q, qd, reference, gains):
         """The cycle for 5 to 10 motors (redundant_control.redundant_torque), its parameters live."""
