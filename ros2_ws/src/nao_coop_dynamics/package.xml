@@ -16,6 +16,7 @@
 
   <exec_depend>nao_coop_kinematics</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nao_coop_msgs</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -209,14 +209,17 @@ class Controller(Node):
         reference = self.reference_at(t)
         stamp = clock_now.to_msg()
         status = self.status
-        status.stamp, status.scheme_sequence, status.message = stamp, self.follower.sequence, ""
-        status.stale_input, status.saturated, status.saturated_joints = False, False, []
-        status.tracking_error = 0.0
-        # nothing of the last cycle's distribution is carried over (the message is reused)
-        status.qp_status, status.internal_wrench = "", NAN6
-        status.internal_wrench_target = status.internal_wrench_missing = NAN6
+        status.stamp, status.scheme_sequence, status.tracking_error = stamp, self.follower.sequence, 0.0
+        # the message is reused: a field is reset only when the last cycle set it (setters check types)
+        if status.message:
+            status.message = ""
+        if status.stale_input:
+            status.stale_input = False
+        if status.saturated:
+            status.saturated, status.saturated_joints = False, []
         if reference is None:
             status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
+            redundant_status(status, None)  # nothing of a last redundant cycle carried over
             self.status_pub.publish(status)
             self.log_adopted(adopted)
             return
@@ -282,10 +285,13 @@ def redundant_status(status: ControllerStatus, out) -> None:
     """The internal wrench and the distribution's status of a cycle (NaN and "not_used" for the
     compiled 4-motor cycle, which has none)."""
     qp_status = getattr(out, "qp_status", QP_NOT_USED)
-    status.qp_status = qp_status
     if qp_status == QP_NOT_USED:
-        status.internal_wrench = status.internal_wrench_target = status.internal_wrench_missing = NAN6
+        # the message is reused: reset only after a redundant cycle (an array setter costs microseconds)
+        if status.qp_status != QP_NOT_USED:
+            status.internal_wrench = status.internal_wrench_target = status.internal_wrench_missing = NAN6
+            status.qp_status = QP_NOT_USED
         return
+    status.qp_status = qp_status
     status.internal_wrench = out.internal.tolist()
     status.internal_wrench_target = out.target.tolist()
     status.internal_wrench_missing = out.missing.tolist()

@@ -34,12 +34,13 @@ SUITE_TYPES = {
     "actuation_scheme": "nao_coop_msgs/msg/ActuationScheme",
     "sim_driver/applied_scheme": "nao_coop_msgs/msg/ActuationScheme",
     "kinematics/status": "nao_coop_msgs/msg/KinematicsStatus",
+    "kinematics/plan": "trajectory_msgs/msg/JointTrajectory",
     "/clock": "rosgraph_msgs/msg/Clock",
     "nao_coop/scene": "visualization_msgs/msg/MarkerArray",
     "robot_description": "std_msgs/msg/String",
 }
 # offered transient-local: subscribed so too, so that a late match still gets the history
-LATCHED_TOPICS = {"actuation_scheme", "sim_driver/applied_scheme", "reference", "robot_description"}
+LATCHED_TOPICS = {"actuation_scheme", "sim_driver/applied_scheme", "reference", "robot_description", "kinematics/plan"}
 SUITE_TOPICS = list(SUITE_TYPES)
 
 
