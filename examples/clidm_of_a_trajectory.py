@@ -5,6 +5,7 @@ import numpy as np
 from nao_coop_dynamics.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.power import power_loss
 from nao_coop_dynamics.suite import grasped_suite_model, load_suite
+from nao_coop_kinematics.closure_kernel import ClosureKernel
 from nao_coop_kinematics.reference import plan_path
 
 config, table = load_suite()
@@ -16,7 +17,7 @@ for number in ("4", "41"):
     scheme = table.parse(number)
     # a quintic move of the actuated joints over 1.5 s; the others follow by closure
     path = plan_path(
-        dynamics.chain,
+        ClosureKernel(model),  # the compiled closure plans the whole path in one call
         scheme,
         q_grasp,
         q_grasp[scheme.actuated] + 0.1,

@@ -4,6 +4,7 @@ BEST_EFFORT switch never goes into a singularity (issue 13)."""
 from __future__ import annotations
 
 import signal
+import time
 
 import numpy as np
 from rclpy.qos import DurabilityPolicy, QoSProfile
@@ -79,10 +80,11 @@ def start_lockstep(suite):
 
 def switch(suite, client, scheme: str, strictness: int):
     request = SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=True)
-    for _ in range(20):  # the manager answers "no joint_states yet" until its first one
+    for _ in range(100):  # the manager answers "no joint_states yet" until its first one
         response = suite.call(client, request)
         if "no joint_states" not in response.message:
             return response
+        time.sleep(0.1)
     return response
 
 

@@ -120,6 +120,22 @@ class Suite:
         settings.update(dict(item.split(":=", 1) for item in driver_args))  # the test's values win
         self.start("nao_coop_dynamics", "sim_driver", *(f"{k}:={v}" for k, v in settings.items()))
 
+    def automatic_switch(self, applied: list, *manager_args: str) -> None:
+        """The scheme manager in automatic mode on simulated time (label ``manager``), deciding
+        quickly; returns once it has switched (``applied``: the recorded applied_scheme) and said so."""
+        self.start(
+            "nao_coop_dynamics",
+            "scheme_manager",
+            "use_sim_time:=true",
+            "auto:=true",
+            "auto_dwell:=0.5",
+            "auto_period:=0.2",
+            *manager_args,
+            label="manager",
+        )
+        self.wait_for(lambda: any(a.sequence >= 1 for a in applied), 120, "an automatic switch")
+        self.wait_for(lambda: "auto:" in self.log("manager"), 30, "the manager's report of it")
+
     def log(self, label: str) -> str:
         return self.processes[label][1].read_text()
 

@@ -45,7 +45,7 @@ def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
     kinematic = suite.record(KinematicsStatus, "kinematics/status", 2000)
     reference = suite.record(ClosedChainState, "reference", 2000)
     suite.lockstep(*NODES, node_args=("max_motors:=5",))
-    suite.wait_for(lambda: commands, 60, "the first command")
+    suite.wait_for(lambda: len(commands) > 40, 60, "40 commands under the first scheme")
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     masks = {}
     for sequence, scheme in enumerate(("41", FIVE, "41"), start=1):
@@ -62,19 +62,26 @@ def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
     names = list(joints[0].name)
     sequences = [c.scheme_sequence for c in commands]
     assert sequences == sorted(sequences) and set(sequences) == {0, 1, 2, 3}
+
     # every command loads only its scheme's joints, and the step it drives applies it to those
-    # joints only: the joint_states one step later carry the efforts the driver applied
+    # joints only: the joint_states one step later carry the efforts the driver applied. A state
+    # the lock-step driver sent again (a command it could not take yet, during a switch) has
+    # more than one command: the step is the last one's, the newest sequence.
     period = min(np.diff(sorted({stamp(m.header.stamp) for m in joints})))
     applied_effort = {stamp(m.header.stamp): m for m in joints}
-    checked = {0: 0, 1: 0, 2: 0, 3: 0}
-    all_five = 0
+    last_command = {}
     for command in commands:
         allowed = joints_of(masks[command.scheme_sequence], names)
         loaded = {n for n, e in zip(command.name, command.effort) if e != 0.0}
         assert loaded <= allowed, (command.scheme_sequence, loaded)
-        after = applied_effort.get(stamp(command.joint_states_stamp) + period)
+        last_command[stamp(command.joint_states_stamp)] = command
+    checked = {0: 0, 1: 0, 2: 0, 3: 0}
+    all_five = 0
+    for t, command in last_command.items():
+        after = applied_effort.get(t + period)
         if after is None:
             continue
+        allowed = joints_of(masks[command.scheme_sequence], names)
         carried = {n for n, e in zip(after.name, after.effort) if e != 0.0}
         assert carried <= allowed, (command.scheme_sequence, carried)
         checked[command.scheme_sequence] += 1
@@ -107,7 +114,9 @@ def test_a_squeeze_is_held_with_ten_motors_while_the_object_moves(suite):
     squeeze = 1.0
     joints = suite.record(JointState, "joint_states", 3000)
     status = suite.record(ControllerStatus, "controller/status", 3000)
-    suite.lockstep(*NODES, node_args=("max_motors:=10", "internal_target:=squeeze", f"squeeze:={squeeze}"))
+    suite.lockstep(
+        *NODES, node_args=("max_motors:=10", "internal_target:=squeeze", f"squeeze:={squeeze}", "demo_moves:=10")
+    )  # demo_moves: the object keeps moving for the whole test (lock-step runs faster than real time)
     suite.wait_for(lambda: joints, 60, "joint_states")
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     response = switch(suite, client, "11111-11111")
@@ -159,18 +168,7 @@ def test_the_automatic_mode_may_choose_a_redundant_scheme(suite):
     status = suite.record(ControllerStatus, "controller/status", 2000)
     suite.record(JointState, "joint_states", 100)  # a listener the lock-step driver waits for
     suite.lockstep("kinematics", "controller")
-    suite.start(
-        "nao_coop_dynamics",
-        "scheme_manager",
-        "use_sim_time:=true",
-        "auto:=true",
-        "auto_dwell:=0.5",
-        "auto_period:=0.2",
-        "max_motors:=5",
-        label="manager",
-    )
-    suite.wait_for(lambda: any(a.sequence >= 1 for a in applied), 120, "an automatic switch")
-    suite.wait_for(lambda: "auto:" in suite.log("manager"), 30, "the manager's report of it")
+    suite.automatic_switch(applied, "max_motors:=5")
     chosen = next(a for a in applied if a.sequence == 1)
     assert chosen.mask.count("1") == 5 and chosen.paper_number == 0, chosen.mask
     suite.wait_for(lambda: any(s.scheme_sequence == 1 and s.qp_status for s in status), 60, "a 5-motor cycle")

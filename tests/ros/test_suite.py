@@ -187,17 +187,7 @@ def test_automatic_mode_switches_to_a_scheme_that_loses_less_power(suite):
     applied = record(suite, ActuationScheme, "sim_driver/applied_scheme", LATCHED)
     record(suite, JointState, "joint_states", 100)  # a listener the lock-step driver waits for
     suite.lockstep("kinematics", "controller")
-    suite.start(
-        "nao_coop_dynamics",
-        "scheme_manager",
-        "use_sim_time:=true",
-        "auto:=true",
-        "auto_dwell:=0.5",
-        "auto_period:=0.2",
-        label="manager",
-    )
-    suite.wait_for(lambda: any(a.sequence >= 1 for a in applied), 120, "an automatic switch")
-    suite.wait_for(lambda: "auto:" in suite.log("manager"), 30, "the manager's report of it")
+    suite.automatic_switch(applied)
     log = suite.log("manager")
     assert "auto: 11100-00100 ->" in log and "saving" in log
     chosen = next(a for a in applied if a.sequence == 1)
@@ -261,6 +251,7 @@ def test_switch_without_a_driver_times_out_and_the_previous_scheme_stays(suite):
         response = suite.call(client, request)
         if "no joint_states" not in response.message:
             break
+        time.sleep(0.05)
     assert not response.ok and "did not apply" in response.message, response.message
     assert response.active.mask == "11100-00100" and response.active.sequence == 2
 
