@@ -137,6 +137,10 @@ class SimDriver(Node):
         )
         self.scheme = scheme
         self.pending: ActuationScheme | None = None
+        # a command for a newer scheme than the driver has been told of: the controller heard
+        # actuation_scheme first; it waits here for the announcement instead of being dropped
+        # (in lock-step a dropped one stalls the step until lockstep_timeout)
+        self.early: EffortCommand | None = None
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
         self.step_count = 0
@@ -216,6 +220,9 @@ class SimDriver(Node):
             self.log.warn("actuation_scheme/bad_scheme", f"actuation_scheme ignored: {error}")
             return
         self.pending = msg
+        early, self.early = self.early, None
+        if early is not None and early.scheme_sequence == msg.sequence:
+            self.on_command(early)
 
     def _command_torque(self, msg: EffortCommand) -> np.ndarray | None:
         """The torque of a command, or None (dropped, logged): checked whole before a
@@ -241,6 +248,10 @@ class SimDriver(Node):
             self.applied.stamp = self.now_stamp()
             self.applied_pub.publish(self.applied)
             self.get_logger().info(f"applied scheme {self.applied.mask} (sequence {self.applied.sequence})")
+        if msg.scheme_sequence == self.applied.sequence + 1 and self.pending is None:
+            # the next scheme, not announced here yet: taken when it is (on_scheme), checked again then
+            self.early = msg
+            return None
         if msg.scheme_sequence != self.applied.sequence:
             self.log.warn(
                 "controller/commands/wrong_sequence",
