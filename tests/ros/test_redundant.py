@@ -6,7 +6,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 
@@ -38,11 +37,70 @@ def joints_of(mask: str, names) -> set[str]:
     return {n for n, b in zip(names, bits) if b == "1"}
 
 
-@pytest.mark.skip(
-    reason="flaky in fresh-clone CI (3 of about 12 runs): a lock-step step carries another scheme's torques than the "
-    "command the test maps it to; under investigation (docs/nodes.md, the switch protocol; the closing note)"
-)
-def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
+class Progress:
+    """Steps the probe has seen answered under each sequence: the stamps of that sequence's
+    commands the driver has stepped past (a later state recorded). Incremental and cheap, for
+    waiting (the probe's spinning thread shares the interpreter)."""
+
+    def __init__(self, commands: list, joints: list):
+        self.commands, self.joints = commands, joints
+        self.seen_commands = 0
+        self.answered: dict[int, set[int]] = {}
+        self.latest = -1
+
+    def steps(self, sequence: int) -> int:
+        for command in self.commands[self.seen_commands :]:
+            self.answered.setdefault(command.scheme_sequence, set()).add(stamp(command.joint_states_stamp))
+            self.seen_commands += 1
+        if self.joints:
+            self.latest = stamp(self.joints[-1].header.stamp)
+        return sum(t < self.latest for t in self.answered.get(sequence, ()))
+
+
+def steps_driven(commands: list, joints: list, peak: dict[str, float]) -> list:
+    """The lock-step steps the probe saw whole, each with the command that drove it.
+
+    The joint_states of stamp t + period carry the efforts the driver applied over the step
+    from t: a step driven by a command carries exactly that command's torques (clipped at the
+    peak), so the step is matched to its command by its efforts, not by the order of arrival
+    (a state the driver offered again can have commands of two sequences, and the driver
+    steps on the first one it can take). Only steps before the last recorded command's stamp:
+    the controller's commands arrive in order, so every command for those stamps is recorded.
+
+    Returns:
+        (t [ns], the sequence of the command whose torques the step carries or None when no
+        recorded command's do, the joint_states after the step, the commands for t), by t.
+    """
+    commands, joints = list(commands), list(joints)
+    states = {stamp(m.header.stamp): m for m in joints}
+    if not commands or len(states) < 2:
+        return []
+    period = min(np.diff(sorted(states)))
+    by_stamp: dict[int, list] = {}
+    for command in commands:
+        by_stamp.setdefault(stamp(command.joint_states_stamp), []).append(command)
+    last = max(by_stamp)
+    steps = []
+    for t, answers in sorted(by_stamp.items()):
+        after = states.get(t + period)
+        if after is None or t >= last:
+            continue
+        carried = dict(zip(after.name, after.effort))
+        matched = set()
+        for c in answers:
+            bound = np.array([peak[n] for n in c.name])
+            if np.array_equal([carried[n] for n in c.name], np.clip(c.effort, -bound, bound)):
+                matched.add(c.scheme_sequence)
+        assert len(matched) <= 1, (t, matched)  # the same torques from two schemes' commands: never
+        steps.append((t, matched.pop() if matched else None, after, answers))
+    return steps
+
+
+def loaded_joints(names, efforts) -> set[str]:
+    return {n for n, e in zip(names, efforts) if e != 0.0}
+
+
+def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite, config):
     commands = suite.record(EffortCommand, "controller/commands", 2000)
     joints = suite.record(JointState, "joint_states", 2000)
     status = suite.record(ControllerStatus, "controller/status", 2000)
@@ -50,7 +108,11 @@ def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
     kinematic = suite.record(KinematicsStatus, "kinematics/status", 2000)
     reference = suite.record(ClosedChainState, "reference", 2000)
     suite.lockstep(*NODES, node_args=("max_motors:=5",))
-    suite.wait_for(lambda: len(commands) > 40, 60, "40 commands under the first scheme")
+    # 40 steps under each scheme before the next switch: counted in steps, not in commands
+    # (until its subscribers are all there the driver offers its first state again and again,
+    # and every offer is answered)
+    progress = Progress(commands, joints)
+    suite.wait_for(lambda: progress.steps(0) > 40, 60, "40 steps under the first scheme")
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     masks = {}
     for sequence, scheme in enumerate(("41", FIVE, "41"), start=1):
@@ -58,8 +120,7 @@ def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
         assert response.ok, response.message
         assert response.active.sequence == sequence
         masks[sequence] = response.active.mask
-        n_before = len(joints)
-        suite.wait_for(lambda n=n_before: len(joints) > n + 40, 60, "40 more steps")
+        suite.wait_for(lambda s=sequence: progress.steps(s) > 40, 60, f"40 steps under sequence {sequence}")
     assert masks == {1: "10100-10001", 2: FIVE, 3: "10100-10001"}
     five = next(a for a in applied if a.sequence == 2)
     assert five.paper_number == 0 and len(five.actuated_joint_names) == 5
@@ -67,31 +128,32 @@ def test_live_switch_to_five_motors_and_back_never_mixes_schemes(suite):
     names = list(joints[0].name)
     sequences = [c.scheme_sequence for c in commands]
     assert sequences == sorted(sequences) and set(sequences) == {0, 1, 2, 3}
+    for command in commands:  # every command loads only its scheme's joints
+        loaded = loaded_joints(command.name, command.effort)
+        assert loaded <= joints_of(masks[command.scheme_sequence], names), (command.scheme_sequence, loaded)
 
-    # every command loads only its scheme's joints, and the step it drives applies it to those
-    # joints only: the joint_states one step later carry the efforts the driver applied. A state
-    # the lock-step driver sent again (a command it could not take yet, during a switch) has
-    # more than one command: the step is the last one's, the newest sequence.
-    period = min(np.diff(sorted({stamp(m.header.stamp) for m in joints})))
-    applied_effort = {stamp(m.header.stamp): m for m in joints}
-    last_command = {}
-    for command in commands:
-        allowed = joints_of(masks[command.scheme_sequence], names)
-        loaded = {n for n, e in zip(command.name, command.effort) if e != 0.0}
-        assert loaded <= allowed, (command.scheme_sequence, loaded)
-        last_command[stamp(command.joint_states_stamp)] = command
+    # every step applies one whole command, under the scheme the driver announced for it: its
+    # efforts are that command's torques, on that command's scheme's joints only. A mixed step
+    # (one scheme's torques on another's joints, or torques of two commands) matches no command
+    starts = sorted((stamp(a.stamp), a.sequence) for a in applied)  # in force from the step at its stamp
+    peak = dict(zip(config.joint_names, config.peak_torque))
+    damping = 0.05  # the driver's stale_damping (default): a step taken without any command
     checked = {0: 0, 1: 0, 2: 0, 3: 0}
-    all_five = 0
-    for t, command in last_command.items():
-        after = applied_effort.get(t + period)
-        if after is None:
+    all_five = damped = 0
+    for t, sequence, after, answers in steps_driven(commands, joints, peak):
+        carried = loaded_joints(after.name, after.effort)
+        if sequence is None and np.array_equal(after.effort, -damping * np.asarray(after.velocity)):
+            damped += 1  # the lock-step timeout: no command reached the driver, no scheme's torques
             continue
-        allowed = joints_of(masks[command.scheme_sequence], names)
-        carried = {n for n, e in zip(after.name, after.effort) if e != 0.0}
-        assert carried <= allowed, (command.scheme_sequence, carried)
-        checked[command.scheme_sequence] += 1
-        all_five += command.scheme_sequence == 2 and carried == allowed
-    assert all(count > 10 for count in checked.values()), checked
+        sent = [(c.scheme_sequence, sorted(loaded_joints(c.name, c.effort))) for c in answers]
+        assert sequence is not None, f"the step from {t * 1e-9:.2f} s carries {sorted(carried)}: commands {sent}"
+        announced = max(s for start, s in starts if start <= t)
+        assert sequence == announced, (t * 1e-9, sequence, announced)
+        allowed = joints_of(masks[sequence], names)
+        assert carried <= allowed, (sequence, carried)
+        checked[sequence] += 1
+        all_five += sequence == 2 and carried == allowed
+    assert all(count > 10 for count in checked.values()), (checked, damped)
     assert all_five > 10  # the fifth motor really carries torque
     # the redundant cycles ran the distribution; the minimal ones the compiled kernel
     by_sequence = {}
