@@ -6,9 +6,16 @@ import numpy as np
 import pytest
 
 from nao_coop_dynamics.internal_wrench import squeeze_wrench
+from nao_coop_dynamics.kernel import Kernel
 from nao_coop_dynamics.power import power_loss
 from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
-from nao_coop_dynamics.redundant_study import containing_sets, distribute_on_path, path_arrays, summarize
+from nao_coop_dynamics.redundant_study import (
+    containing_sets,
+    distribute_on_path,
+    path_arrays,
+    path_arrays_reference,
+    summarize,
+)
 from nao_coop_dynamics.study_config import load_study_config
 from nao_coop_dynamics.trajectory import PathEvaluator, random_case
 from nao_coop_kinematics.actuation import ActuatedSet
@@ -41,12 +48,31 @@ def minimal_path(config, model):
     pytest.fail("no regular path in 20 cases")
 
 
+@pytest.mark.parametrize("with_object", [True, False])
+def test_the_kernel_s_path_arrays_equal_the_reference(minimal_path, with_object):
+    case, grasped, scheme, path = minimal_path
+    obj = case.grasped if with_object else None
+    args = (scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
+    mine = path_arrays(Kernel(grasped), obj, *args)
+    theirs = path_arrays_reference(grasped, obj, *args)
+    np.testing.assert_allclose(mine.basis, theirs.basis, rtol=0, atol=1e-11 * np.abs(theirs.basis).max())
+    np.testing.assert_allclose(mine.internal_offset, theirs.internal_offset, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(mine.internal_full_map, theirs.internal_full_map, rtol=0, atol=1e-10)
+    # the basis spans the admissible motions: J_s N = 0 at every sample, identity on the scheme's joints
+    np.testing.assert_array_equal(
+        mine.basis[:, list(scheme.actuated), :], np.broadcast_to(np.eye(4), (len(path.t), 4, 4))
+    )
+    without = path_arrays(Kernel(grasped), obj, scheme, path.t, path.q, path.qd, path.qdd, path.tau, False)
+    assert without.internal_offset is None and without.internal_full_map is None
+    np.testing.assert_array_equal(without.basis, mine.basis)
+
+
 @pytest.mark.parametrize("extra", [(1,), (6,), (3, 8)])
 def test_distribution_on_the_minimal_path_is_the_generalized_clidm(config, minimal_path, extra):
     case, grasped, scheme, path = minimal_path
     actuated = ActuatedSet(tuple(sorted(set(scheme.actuated) | set(extra))))
     target = squeeze_wrench(grasped, 2.0)
-    arrays = path_arrays(grasped, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
+    arrays = path_arrays(Kernel(grasped), case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
     peak = config.peak_torque * 100  # bounds that never bind: the comparison is of the distributions
     row = distribute_on_path(arrays, scheme, actuated, peak, load_study_config().friction, None)
     squeezed = distribute_on_path(arrays, scheme, actuated, peak, load_study_config().friction, target)
@@ -101,7 +127,7 @@ def test_passive_friction_on_the_path(config, model):
             break
     actuated = ActuatedSet((0, 1, 2, 5, 9))
     target = squeeze_wrench(grasped, 1.0)
-    arrays = path_arrays(grasped, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
+    arrays = path_arrays(Kernel(grasped), case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
     peak = config.peak_torque * 100
     row = distribute_on_path(arrays, scheme, actuated, peak, friction, None)
     squeezed = distribute_on_path(arrays, scheme, actuated, peak, friction, target)

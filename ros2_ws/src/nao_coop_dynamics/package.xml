@@ -12,6 +12,7 @@
   <build_depend>pybind11-dev</build_depend>
   <build_depend>pinocchio</build_depend>
   <build_depend>eigen</build_depend>
+  <build_depend>proxsuite</build_depend>
   <build_depend>nao_coop_kinematics</build_depend>
 
   <exec_depend>nao_coop_kinematics</exec_depend>

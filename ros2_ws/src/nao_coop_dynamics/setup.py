@@ -1,7 +1,8 @@
 """ament_python package: console scripts go to lib/nao_coop_dynamics (setup.cfg).
 
 It also builds the compiled kernel ``nao_coop_dynamics.native`` (src/*.cpp, pybind11)
-against Pinocchio's C++ API, with nao_coop_kinematics' C++ closure, which it extends
+against Pinocchio's C++ API and proxsuite's (the torque distribution), with nao_coop_kinematics'
+C++ closure, which it extends
 (nao_coop_kinematics.native_build: where Pinocchio and the closure are found).
 """
 
@@ -15,7 +16,10 @@ package_name = "nao_coop_dynamics"
 here = pathlib.Path(__file__).resolve().parent
 compile_in_parallel()
 native = kernel_extension(
-    f"{package_name}.native", sorted((here / "src").glob("*.cpp")), sorted((here / "src").glob("*.hpp"))
+    f"{package_name}.native",
+    sorted((here / "src").glob("*.cpp")),
+    sorted((here / "src").glob("*.hpp")),
+    with_proxsuite=True,
 )
 
 

@@ -12,6 +12,8 @@ readable reference it is tested against, not a second path for users:
 - :meth:`Kernel.evaluate_path`: ``PathEvaluator.evaluate_reference`` (closure, CLIDM, eta of eq. 48);
 - :meth:`Kernel.control_cycle`: ``control.computed_torque``, the controller's cycle;
 - :meth:`Kernel.inverse_path`: the same at every sample of a path, in one call;
+- :meth:`Kernel.redundant_path_arrays`: ``redundant_study.path_arrays_reference`` (the motion
+  basis and the internal wrench model along a path, for the k-motor distribution);
 - :meth:`Kernel.accelerations` and :meth:`Kernel.step`: ``ClosedChainDynamics`` (KKT, RK4 +
   projection); :meth:`Kernel.accelerations_path` evaluates the KKT or Pinocchio's
   ``constraintDynamics`` (equal at closed states, to rounding) at many states.
@@ -29,7 +31,7 @@ import pinocchio as pin
 
 from nao_coop_kinematics.closure import SINGULAR_SIGMA
 from nao_coop_kinematics.closure_kernel import FRAME_10, ClosureKernel
-from nao_coop_kinematics.model import GRASP_FRAME
+from nao_coop_kinematics.model import GRASP_FRAME, GraspedObject
 from nao_coop_kinematics.schemes import Scheme
 from nao_coop_kinematics.screws import LENGTH_SCALE
 
@@ -222,6 +224,41 @@ class Kernel(ClosureKernel):
             max_torque_ratio=d["max_torque_ratio"],
             samples=kept,
         )
+
+    # ------------------------------------------------------------------ redundant actuation
+    def redundant_path_arrays(
+        self,
+        scheme: Scheme,
+        q: np.ndarray,
+        qd: np.ndarray,
+        qdd: np.ndarray,
+        grasped: GraspedObject | None,
+        with_internal: bool,
+    ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+        """At every sample of a minimal scheme's regular path, what the k-motor sets containing
+        it need (reference: ``redundant_study.path_arrays_reference``).
+
+        Args:
+            scheme: the minimal scheme (its W at every sample must exist).
+            q, qd, qdd: the path's states, (samples, 10) each.
+            grasped: the object the model's link 5 carries (None: massless).
+            with_internal: also the internal wrench model.
+
+        Returns:
+            (basis (samples, 10, 4): N = [I; W] in the scheme's coordinates; offset (samples, 6)
+            and left_map (samples, 6, 10) with w_int = offset - left_map S_A^T tau_A, object
+            frame (:func:`internal_wrench.internal_wrench_map`), or None and None.)
+        """
+        inertia = None
+        if grasped is not None:
+            body = grasped.as_pinocchio()
+            inertia = (body.mass, np.asarray(body.lever, float), np.asarray(body.inertia, float))
+        basis, offset, left_map = self._chain.redundant_path_arrays(q, qd, qdd, scheme.actuated, with_internal, inertia)
+        samples = basis.shape[0]
+        basis = basis.reshape(samples, 10, 4)
+        if left_map is not None:
+            left_map = left_map.reshape(samples, 6, 10)
+        return basis, offset, left_map
 
     # ------------------------------------------------------------------ direct dynamics
     def accelerations(

@@ -8,7 +8,8 @@ admissible motion dq = N dv (the cut's constraint wrench does no work on them):
 with Gamma_tree the tree's RNEA at (q, qd, qdd) and tau_f the passive joints' friction torque
 (as in :mod:`clidm`). For k = 4, N_A is invertible where J_s,dep is, and with the basis
 N = [I; W] this is eq. 44-47 exactly. For k > 4 the k - 4 remaining directions are internal;
-:mod:`torque_distribution` chooses among them. The constraint wrench at the cut and both
+:mod:`torque_distribution` chooses among them (its compiled twin,
+:mod:`torque_distribution_kernel`, runs here). The constraint wrench at the cut and both
 hands' wrenches on the object follow (:mod:`internal_wrench`).
 
 One call per control cycle: :meth:`RedundantDynamics.inverse` takes the closed state and an
@@ -39,7 +40,8 @@ from .internal_wrench import (
     object_rotation6,
     object_wrench,
 )
-from .torque_distribution import INFEASIBLE, Distribution, InternalModel, distribute
+from .torque_distribution import INFEASIBLE, Distribution, InternalModel
+from .torque_distribution_kernel import distribute
 
 
 @dataclass(frozen=True)
@@ -172,6 +174,7 @@ class RedundantDynamics:
             *bounds,
             internal=InternalModel(offset, wrench_map),
             target=settings.internal_target,
+            with_sigma=False,  # sigma is the one above
         )
         tau = np.zeros(10)
         tau[act] = solution.tau

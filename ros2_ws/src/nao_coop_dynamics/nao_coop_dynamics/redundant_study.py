@@ -28,10 +28,12 @@ from nao_coop_kinematics.robot_config import RobotConfig
 from nao_coop_kinematics.schemes import Scheme, parse_mask
 
 from .internal_wrench import cut_to_left_wrench, internal_wrench_map, object_rotation6, object_wrench, squeeze_wrench
+from .kernel import Kernel
 from .power import power_loss
 from .study import admissible_schemes, trajectory_case
 from .study_config import StudyConfig
-from .torque_distribution import INFEASIBLE, WRENCH_SCALE, InternalModel, distribute
+from .torque_distribution import INFEASIBLE, WRENCH_SCALE, InternalModel
+from .torque_distribution_kernel import distribute
 from .trajectory import PathEvaluator
 
 DEFAULT_SQUEEZE = 2.0  # N, each hand towards the other
@@ -66,9 +68,18 @@ class PathArrays:
     internal_full_map: np.ndarray | None  # (n, 6, 10)
 
 
-def path_arrays(model: pin.Model, grasped, scheme: Scheme, t, q, qd, qdd, tau, with_internal: bool) -> PathArrays:
+def path_arrays(kernel: Kernel, grasped, scheme: Scheme, t, q, qd, qdd, tau, with_internal: bool) -> PathArrays:
     """Basis (and the internal-wrench model, friction left out) at every sample of a regular
-    minimal path (q, qd, qdd, tau: (n, 10) each, as :meth:`PathEvaluator.evaluate` keeps them)."""
+    minimal path (q, qd, qdd, tau: (n, 10) each, as :meth:`PathEvaluator.evaluate` keeps them),
+    by the compiled kernel of the grasped model (:meth:`Kernel.redundant_path_arrays`)."""
+    basis, offsets, maps = kernel.redundant_path_arrays(scheme, q, qd, qdd, grasped, with_internal)
+    return PathArrays(t=t, qd=qd, tau=tau, basis=basis, internal_offset=offsets, internal_full_map=maps)
+
+
+def path_arrays_reference(
+    model: pin.Model, grasped, scheme: Scheme, t, q, qd, qdd, tau, with_internal: bool
+) -> PathArrays:
+    """:func:`path_arrays` in Python, sample by sample: the reference the kernel is tested against."""
     chain = ClosedChain(model)
     data = model.createData()
     act, dep = list(scheme.actuated), list(scheme.dependent)
@@ -115,7 +126,14 @@ def distribute_on_path(
             )
         internal = InternalModel(offset=offset, map=arrays.internal_full_map[:, :, act])
     bounded = distribute(
-        n_act, force, lower=-peak[act], upper=peak[act], internal=internal, target=target, stop_at_infeasible=True
+        n_act,
+        force,
+        lower=-peak[act],
+        upper=peak[act],
+        internal=internal,
+        target=target,
+        stop_at_infeasible=True,
+        with_sigma=False,
     )
     tau_free, tau_bounded = np.zeros((len(arrays.t), 10)), np.zeros((len(arrays.t), 10))
     tau_free[:, act], tau_bounded[:, act] = bounded.tau_free, bounded.tau
@@ -169,10 +187,11 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     case = trajectory_case(w["model"], config, study, w["admissible"], seed, index)  # the minimal study's draw
     evaluator: PathEvaluator = w["evaluator"]
     grasped_model = evaluator.grasped_model(case)
+    kernel = Kernel(grasped_model)  # one per trajectory, for all its schemes
     target = squeeze_wrench(grasped_model, w["squeeze"]) if w["squeeze"] else None
     rows = []
     for scheme in w["admissible"]:
-        path = evaluator.evaluate(case, scheme, t_final, samples, model=grasped_model, keep_samples=True)
+        path = evaluator.evaluate(case, scheme, t_final, samples, kernel=kernel, keep_samples=True)
         status = path.status
         if status == "ok" and not np.all(np.isfinite(path.tau)):
             status = "singular_sample"  # W does not exist at a sample: no basis there
@@ -189,7 +208,7 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
         if not regular:
             continue
         arrays = path_arrays(
-            grasped_model, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, target is not None
+            kernel, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, target is not None
         )
         for actuated in w["containing"][scheme]:
             row = {

@@ -108,6 +108,43 @@ def _solve_qp(hessian, gradient, eq_matrix, eq_rhs, lower, upper):
     return False, qp.results.x.copy()
 
 
+def checked_problem(
+    n_act: np.ndarray,
+    force: np.ndarray,
+    weights: np.ndarray | None,
+    lower: np.ndarray | None,
+    upper: np.ndarray | None,
+    internal: InternalModel | None,
+    target: np.ndarray | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None, np.ndarray | None]:
+    """The arguments of :func:`distribute` checked and as float arrays.
+
+    Returns:
+        (n_act, force, weights (k,), lower (k,) or None, upper (k,) or None); raises
+        ValueError naming what is inconsistent.
+    """
+    n_act = np.asarray(n_act, float)
+    force = np.asarray(force, float)
+    if n_act.ndim < 2:
+        raise ValueError(f"N_A must be (..., k >= 4, 4); got {n_act.shape}")
+    k = n_act.shape[-2]
+    if n_act.shape[-1] != DOF or k < DOF or force.shape != n_act.shape[:-2] + (DOF,):
+        raise ValueError(f"N_A must be (..., k >= 4, 4) and the force (..., 4); got {n_act.shape} and {force.shape}")
+    w = np.ones(k) if weights is None else np.asarray(weights, float)
+    if w.shape != (k,) or not np.all(np.isfinite(w)) or not np.all(w > 0):
+        raise ValueError(f"weights must be {k} positive numbers, got {weights!r}")
+    if (lower is None) != (upper is None):
+        raise ValueError("give both torque bounds or neither")
+    if target is not None and internal is None:
+        raise ValueError("an internal-wrench target needs the internal wrench model")
+    if lower is not None:
+        lower = np.broadcast_to(np.asarray(lower, float), (k,))
+        upper = np.broadcast_to(np.asarray(upper, float), (k,))
+        if np.any(lower > upper):
+            raise ValueError("a lower torque bound exceeds its upper bound")
+    return n_act, force, w, lower, upper
+
+
 def distribute(
     n_act: np.ndarray,
     force: np.ndarray,
@@ -135,18 +172,8 @@ def distribute(
     Returns:
         The distribution; raises ValueError on inconsistent shapes or bounds.
     """
-    n_act = np.asarray(n_act, float)
-    force = np.asarray(force, float)
+    n_act, force, w, lower, upper = checked_problem(n_act, force, weights, lower, upper, internal, target)
     k = n_act.shape[-2]
-    if n_act.shape[-1] != DOF or k < DOF or force.shape != n_act.shape[:-2] + (DOF,):
-        raise ValueError(f"N_A must be (..., k >= 4, 4) and the force (..., 4); got {n_act.shape} and {force.shape}")
-    w = np.ones(k) if weights is None else np.asarray(weights, float)
-    if w.shape != (k,) or not np.all(np.isfinite(w)) or not np.all(w > 0):
-        raise ValueError(f"weights must be {k} positive numbers, got {weights!r}")
-    if (lower is None) != (upper is None):
-        raise ValueError("give both torque bounds or neither")
-    if target is not None and internal is None:
-        raise ValueError("an internal-wrench target needs the internal wrench model")
     scale = 1.0 / np.sqrt(w)
     b_mat = n_act * scale[:, None]
     u_full, sigma, vt = np.linalg.svd(b_mat, full_matrices=True)
@@ -172,10 +199,6 @@ def distribute(
     tau_free = tau.copy()
     status = np.full(shape, FREE, dtype=object)
     if lower is not None:
-        lower = np.broadcast_to(np.asarray(lower, float), (k,))
-        upper = np.broadcast_to(np.asarray(upper, float), (k,))
-        if np.any(lower > upper):
-            raise ValueError("a lower torque bound exceeds its upper bound")
         outside = ~_within(tau, lower, upper)
         stopped = False
         for index in zip(*np.nonzero(outside)) if shape else ([()] if outside else []):

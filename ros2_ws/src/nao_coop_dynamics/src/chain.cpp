@@ -49,6 +49,9 @@ class ChainImpl final : public Chain, public ClosureImpl {
             double coulomb, double near_singular_sigma, Vector10 & tau, Vector10 & gamma, double & sigma) override;
   PathOutcome evaluate_path(const Vector10 & q_start, const Vector10 & q_end, const Scheme & scheme,
                             const PathSettings & settings) override;
+  RedundantPathArrays redundant_path_arrays(const RowMatrix & q, const RowMatrix & qd, const RowMatrix & qdd,
+                                            const Scheme & scheme, bool with_internal,
+                                            const BodyInertia * object) override;
   ControlOutcome control_cycle(const Vector10 & q, const Vector10 & qd, const Vector10 & q_ref,
                                const Vector10 & qd_ref, const Vector10 & qdd_ref, const Scheme & scheme, double kp,
                                double kd, const Vector10 & peak, double near_singular_sigma) override;
@@ -131,6 +134,58 @@ int ChainImpl::clidm(const Vector10 & q, const Vector10 & qd, const Vector10 & q
   const Matrix6x4 w = -lu.solve(act);
   closed_loop_torques(gamma, w, scheme, qd, viscous, coulomb, tau);
   return sigma < near_singular_sigma ? kDynamicsNearSingular : kDynamicsOk;
+}
+
+// ------------------------------------------------------------------ the redundant study's arrays
+RedundantPathArrays ChainImpl::redundant_path_arrays(const RowMatrix & q, const RowMatrix & qd, const RowMatrix & qdd,
+                                                     const Scheme & scheme, bool with_internal,
+                                                     const BodyInertia * object) {
+  const Eigen::Index n = q.rows();
+  RedundantPathArrays out;
+  out.basis = RowMatrix::Zero(n, kJoints * kActuated);
+  if (with_internal) {
+    out.offset.resize(n, 6);
+    out.left_map.resize(n, 6 * kJoints);
+  }
+  const pinocchio::Frame & grasp = model_.frames[frame_11_];
+  const pinocchio::JointIndex body = grasp.parentJoint;  // the object rides on it
+  pinocchio::Inertia inertia = pinocchio::Inertia::Zero();
+  if (object) inertia = pinocchio::Inertia(object->mass, object->lever, object->rotational);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vector10 qi = q.row(i).transpose();
+    const Matrix6x10 constraint = constraint_jacobian(qi);
+    Matrix6 dep;
+    Matrix6x4 act;
+    split(constraint, scheme, dep, act);
+    const Matrix6x4 w = -dep.partialPivLu().solve(act);
+    for (int a = 0; a < kActuated; ++a) out.basis(i, scheme.act[a] * kActuated + a) = 1.0;
+    for (int d = 0; d < kDependent; ++d)
+      for (int c = 0; c < kActuated; ++c) out.basis(i, scheme.dep[d] * kActuated + c) = w(d, c);
+    if (!with_internal) continue;
+    const Vector10 qdi = qd.row(i).transpose(), qddi = qdd.row(i).transpose();
+    const Vector10 gamma = pinocchio::rnea(model_, data_, qi, qdi, qddi);
+    // the object's net wrench (internal_wrench.object_wrench), in the object frame
+    pinocchio::forwardKinematics(model_, data_, qi, qdi, qddi);
+    pinocchio::updateFramePlacements(model_, data_);
+    Vector6 net = Vector6::Zero();
+    if (object) {
+      const pinocchio::Motion & v = data_.v[body];
+      const pinocchio::Motion gravity(data_.oMi[body].rotation().transpose() * model_.gravity.linear(),
+                                      Eigen::Vector3d::Zero());
+      const pinocchio::Force wrench = inertia * (data_.a[body] - gravity) + v.cross(inertia * v);
+      net = grasp.placement.actInv(wrench).toVector();
+    }
+    // P = -R6 (J_s J_s^T)^-1 J_s (internal_wrench.cut_to_left_wrench)
+    const Eigen::Matrix3d rotation_t = data_.oMf[frame_11_].rotation().transpose();
+    Matrix6x10 multipliers = (constraint * constraint.transpose()).partialPivLu().solve(constraint);
+    Matrix6x10 left_map;
+    left_map.topRows<3>() = -rotation_t * multipliers.topRows<3>();
+    left_map.bottomRows<3>() = -rotation_t * multipliers.bottomRows<3>();
+    out.offset.row(i) = (left_map * gamma - 0.5 * net).transpose();
+    for (int r = 0; r < 6; ++r)
+      for (int j = 0; j < kJoints; ++j) out.left_map(i, r * kJoints + j) = left_map(r, j);
+  }
+  return out;
 }
 
 // ------------------------------------------------------------------ the study (PathEvaluator.evaluate)

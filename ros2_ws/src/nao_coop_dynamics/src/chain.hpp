@@ -52,6 +52,23 @@ struct ControlOutcome {
   double sigma;
 };
 
+// A rigid body's inertia: mass, centre of mass and rotational inertia about it (pin.Inertia's).
+struct BodyInertia {
+  double mass = 0.0;
+  Eigen::Vector3d lever = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotational = Eigen::Matrix3d::Zero();
+};
+
+// The redundant study's per-sample arrays on a minimal scheme's regular path (one row per
+// sample, row-major matrices flattened): N = [I; W] (10x4) in the scheme's coordinates and,
+// with the internal wrench, w_int = offset - P S_A^T tau (internal_wrench.internal_wrench_map,
+// P the cut-to-left-hand map, 6x10).
+struct RedundantPathArrays {
+  RowMatrix basis;     // (n, 40)
+  RowMatrix offset;    // (n, 6), when asked for
+  RowMatrix left_map;  // (n, 60), when asked for
+};
+
 struct KktOutcome {
   Vector10 qdd;
   Vector6 constraint_force;
@@ -72,6 +89,12 @@ class Chain : public virtual Closure {
   // ---- the study's per-path evaluation (reference: trajectory.PathEvaluator.evaluate)
   virtual PathOutcome evaluate_path(const Vector10 & q_start, const Vector10 & q_end, const Scheme & scheme,
                                     const PathSettings & settings) = 0;
+
+  // ---- the redundant study's arrays (reference: redundant_study.path_arrays). object: the
+  // grasped object's inertia in the frame of frame_11's joint; nullptr: massless.
+  virtual RedundantPathArrays redundant_path_arrays(const RowMatrix & q, const RowMatrix & qd, const RowMatrix & qdd,
+                                                    const Scheme & scheme, bool with_internal,
+                                                    const BodyInertia * object) = 0;
 
   // ---- one control cycle (reference: control.computed_torque)
   virtual ControlOutcome control_cycle(const Vector10 & q, const Vector10 & qd, const Vector10 & q_ref,

@@ -11,6 +11,7 @@
 #include "chain.hpp"
 #include "closure_bindings.hpp"
 #include "numpy_io.hpp"
+#include "torque_distribution.hpp"
 
 namespace py = pybind11;
 using namespace nao_coop;
@@ -133,6 +134,36 @@ PYBIND11_MODULE(native, m) {
              }
              return d;
            })
+      .def("redundant_path_arrays",
+           [](Chain & c, const Array & q_in, const Array & qd_in, const Array & qdd_in, const std::vector<int> & act,
+              bool with_internal, py::object object) {
+             // object: None (massless) or (mass, lever (3), rotational (3x3)) in frame_11's joint
+             const RowMatrix q = in_rows(q_in, kJoints, "q");
+             const RowMatrix qd = in_rows(qd_in, kJoints, "qd"), qdd = in_rows(qdd_in, kJoints, "qdd");
+             if (qd.rows() != q.rows() || qdd.rows() != q.rows()) {
+               throw std::invalid_argument("q, qd, qdd: expected the same number of samples");
+             }
+             BodyInertia inertia;
+             const bool has_object = !object.is_none();
+             if (has_object) {
+               const py::tuple t = object.cast<py::tuple>();
+               inertia.mass = t[0].cast<double>();
+               inertia.lever = in<3>(t[1].cast<Array>(), "lever");
+               const Array rotational = t[2].cast<Array>();
+               if (rotational.ndim() != 2 || rotational.shape(0) != 3 || rotational.shape(1) != 3) {
+                 throw std::invalid_argument("rotational: expected a 3x3 matrix");
+               }
+               inertia.rotational = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotational.data());
+             }
+             const Scheme scheme = make_scheme(act);
+             RedundantPathArrays o;
+             {
+               py::gil_scoped_release release;
+               o = c.redundant_path_arrays(q, qd, qdd, scheme, with_internal, has_object ? &inertia : nullptr);
+             }
+             if (!with_internal) return py::tuple(py::make_tuple(out(o.basis), py::none(), py::none()));
+             return py::tuple(py::make_tuple(out(o.basis), out(o.offset), out(o.left_map)));
+           })
       .def("control_cycle",
            [](Chain & c, const Array & q, const Array & qd, const Array & q_ref, const Array & qd_ref,
               const Array & qdd_ref, const std::vector<int> & act, double kp, double kd, const Array & peak,
@@ -196,4 +227,52 @@ PYBIND11_MODULE(native, m) {
              for (int i = 0; i < steps; ++i) residual = c.step(q, qd, tau, dt, passive_mask, viscous, coulomb);
              return py::make_tuple(out(q), out(qd), residual);
            });
+
+  m.def(
+      "distribute",
+      [](const Array & n_act_in, const Array & force_in, const Array & weights, py::object lower, py::object upper,
+         py::object offset_in, py::object map_in, py::object target_in, bool stop_at_infeasible,
+         bool with_sigma, const Array & wrench_scale, double qp_eps, double qp_eps_infeasible, int qp_max_iter, double bound_tol) {
+        // the batched torque distribution (see torque_distribution.hpp); samples in rows
+        DistributionSettings s;
+        const Eigen::Index k = weights.size();
+        if (weights.ndim() != 1 || k < kActuated || k > kJoints) throw std::invalid_argument("weights: 4 to 10 values");
+        s.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), k);
+        s.bounded = !lower.is_none();
+        if (s.bounded) {
+          const Array lo = lower.cast<Array>(), up = upper.cast<Array>();
+          if (lo.ndim() != 1 || lo.size() != k || up.ndim() != 1 || up.size() != k) {
+            throw std::invalid_argument("lower, upper: k values each");
+          }
+          s.lower = Eigen::Map<const Eigen::VectorXd>(lo.data(), k);
+          s.upper = Eigen::Map<const Eigen::VectorXd>(up.data(), k);
+        }
+        s.internal = !offset_in.is_none();
+        s.target = !target_in.is_none();
+        s.stop_at_infeasible = stop_at_infeasible;
+        s.with_sigma = with_sigma;
+        s.wrench_scale = in<6>(wrench_scale, "wrench_scale");
+        s.qp_eps = qp_eps;
+        s.qp_eps_infeasible = qp_eps_infeasible;
+        s.qp_max_iter = qp_max_iter;
+        s.bound_tol = bound_tol;
+        const RowMatrix n_act = in_rows(n_act_in, k * kActuated, "n_act", 0);
+        const RowMatrix force = in_rows(force_in, kActuated, "force", 0);
+        RowMatrix offset, map, target;
+        if (s.internal) {
+          offset = in_rows(offset_in.cast<Array>(), 6, "offset", 0);
+          map = in_rows(map_in.cast<Array>(), 6 * k, "map", 0);
+        }
+        if (s.target) target = in_rows(target_in.cast<Array>(), 6, "target", 0);
+        DistributionBatch o;
+        {
+          py::gil_scoped_release release;
+          o = distribute(n_act, force, offset, map, target, s);
+        }
+        return py::make_tuple(out(o.tau), out(o.tau_free), out_int(o.status), out(o.sigma),
+                              out(o.internal), out(o.missing));
+      },
+      py::arg("n_act"), py::arg("force"), py::arg("weights"), py::arg("lower"), py::arg("upper"), py::arg("offset"),
+      py::arg("map"), py::arg("target"), py::arg("stop_at_infeasible"), py::arg("with_sigma"), py::arg("wrench_scale"), py::arg("qp_eps"),
+      py::arg("qp_eps_infeasible"), py::arg("qp_max_iter"), py::arg("bound_tol"));
 }

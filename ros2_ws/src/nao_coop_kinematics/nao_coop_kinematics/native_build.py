@@ -88,13 +88,16 @@ def compile_in_parallel() -> None:
     ParallelCompile("NAO_COOP_BUILD_JOBS", default=0).install()
 
 
-def kernel_extension(name: str, sources: list[pathlib.Path], headers: list[pathlib.Path]) -> Extension:
+def kernel_extension(
+    name: str, sources: list[pathlib.Path], headers: list[pathlib.Path], with_proxsuite: bool = False
+) -> Extension:
     """A pybind11 module compiled with the closure's C++ against Pinocchio.
 
     Args:
         name: the module, e.g. ``nao_coop_kinematics.native``.
         sources: its own .cpp files (closure.cpp is added).
         headers: its own headers (the closure's are added), for setuptools' rebuild check.
+        with_proxsuite: also against proxsuite's header-only C++ (the ``proxsuite`` wheel ships it).
 
     Returns:
         The Extension for setup(ext_modules=...).
@@ -105,6 +108,11 @@ def kernel_extension(name: str, sources: list[pathlib.Path], headers: list[pathl
     pinocchio = find_prefix("include/pinocchio/multibody.hpp", "Pinocchio's C++ headers")
     eigen = find_prefix("include/eigen3/Eigen/Core", "Eigen")
     boost = find_prefix("include/boost/serialization/serialization.hpp", "Boost.Serialization")
+    extra_includes = []
+    if with_proxsuite:
+        extra_includes.append(
+            str(find_prefix("include/proxsuite/proxqp/dense/dense.hpp", "proxsuite's C++ headers") / "include")
+        )
     library_dirs = sorted(
         {str(library_dir(pinocchio, "pinocchio_default")), str(library_dir(boost, "boost_serialization"))}
     )
@@ -119,6 +127,7 @@ def kernel_extension(name: str, sources: list[pathlib.Path], headers: list[pathl
             str(pinocchio / "include"),
             str(eigen / "include" / "eigen3"),
             str(boost / "include"),
+            *extra_includes,
         ],
         library_dirs=library_dirs,
         runtime_library_dirs=library_dirs,

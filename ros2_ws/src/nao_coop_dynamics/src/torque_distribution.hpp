@@ -1,0 +1,51 @@
+// Torque distribution over k >= 4 motors in compiled code, sample by sample over a batch:
+// N_A^T tau_A = b, the internal wrench nearest a target, the least power, the motors' bounds.
+//
+// It follows the Python reference (nao_coop_dynamics.torque_distribution) step by step: the
+// closed form where no bound binds, ProxQP's dense solver (proxsuite's C++ API, the library
+// the reference calls from Python) where one does, with the same settings and the same two
+// stages; tests/dynamics/test_torque_distribution_kernel.py holds both together. No
+// Pinocchio here: Eigen and proxsuite only.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "closure.hpp"
+
+namespace nao_coop {
+
+// Per sample, as torque_distribution's FREE, BOUNDED, INFEASIBLE, SKIPPED.
+enum DistributionStatus {
+  kDistributionFree = 0,
+  kDistributionBounded = 1,
+  kDistributionInfeasible = 2,
+  kDistributionSkipped = 3
+};
+
+struct DistributionSettings {
+  Eigen::VectorXd weights;        // (k,) positive: power loss tau^T diag(w) tau
+  bool bounded = false;
+  Eigen::VectorXd lower, upper;   // (k,), when bounded
+  bool internal = false;          // offset and map given
+  bool target = false;            // a target internal wrench given (needs internal)
+  bool stop_at_infeasible = false;
+  bool with_sigma = true;         // sigma of every sample (NaN otherwise)
+  Vector6 wrench_scale;           // forces 1, moments 1 / length scale
+  double qp_eps = 1e-10, qp_eps_infeasible = 1e-14, bound_tol = 1e-7;
+  int qp_max_iter = 300;
+};
+
+// One row per sample; a (k, 4) or (6, k) matrix is a row of k*4 or 6*k values, row-major.
+struct DistributionBatch {
+  RowMatrix tau, tau_free;        // (n, k)
+  Eigen::VectorXi status;         // (n)
+  Eigen::VectorXd sigma;          // (n) smallest singular value of N_A / sqrt(w), when asked for
+  RowMatrix internal, missing;    // (n, 6); NaN without internal / target
+};
+
+// n_act (n, k*4), force (n, 4); offset (n, 6), map (n, 6*k), target (n, 6) when the
+// settings say so (otherwise ignored). Throws std::invalid_argument on inconsistent sizes.
+DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, const RowMatrix & offset,
+                             const RowMatrix & map, const RowMatrix & target, const DistributionSettings & settings);
+
+}  // namespace nao_coop
