@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from nao_coop_dynamics.cli.main import main
+from nao_coop_dynamics.redundant_study import RedundantStudySettings, run_redundant_study
 from nao_coop_dynamics.study import StudySettings, run_study
 from nao_coop_dynamics.study_config import load_study_config
 from nao_coop_kinematics.config_io import load_table2
@@ -47,6 +48,25 @@ def test_an_existing_cluster_of_two_workers_gives_the_in_process_rows(config):
             ran_on = {w["id"] for w in client.scheduler_info()["workers"].values()}
     assert len(ran_on) == 2
     assert [r["trajectory"] for r in there] == sorted(r["trajectory"] for r in there)
+    same_rows(there, here)
+
+
+def test_the_redundant_study_on_a_cluster_gives_the_in_process_rows(config):
+    study = load_study_config().with_overrides(samples=25)
+    common = dict(trajectories=2, seed=3, actuated=5, samples=25, t_final=1.0, squeeze=2.0)
+    _, here = run_redundant_study(config, study, RedundantStudySettings(workers=1, **common))
+    with distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    ) as cluster:
+        _, there = run_redundant_study(
+            config, study, RedundantStudySettings(workers=1, scheduler=cluster.scheduler_address, **common)
+        )
+    assert len(here) > 100 and [r["trajectory"] for r in there] == sorted(r["trajectory"] for r in there)
     same_rows(there, here)
 
 

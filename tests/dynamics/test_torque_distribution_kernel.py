@@ -66,6 +66,49 @@ def test_bounds_and_infeasibility_equal_the_reference(seed, k, with_target, stop
         assert np.all(np.isin(mine.status[first + 1 :], [FREE, SKIPPED]))
 
 
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), with_target=st.booleans())
+def test_paths_with_their_own_bounds_stop_each_on_its_own(seed, with_target):
+    """A (paths, samples) batch, bounds per path: each path stops at its own first infeasible
+    sample, and every path equals its own call."""
+    rng, n_act, force, internal = problem(seed, 5, batch=(4, 10))
+    target = rng.normal(size=6) if with_target else None
+    bound = rng.uniform(0.3, 1.5, size=(4, 1, 5))
+    args = {"lower": -bound, "upper": bound, "internal": internal, "target": target, "stop_at_infeasible": True}
+    mine = compiled.distribute(n_act, force, **args)
+    assert_same(mine, reference.distribute(n_act, force, **args), QP_TOL)
+    for p in range(4):
+        own = InternalModel(internal.offset[p], internal.map[p])
+        alone = compiled.distribute(
+            n_act[p],
+            force[p],
+            lower=-bound[p, 0],
+            upper=bound[p, 0],
+            internal=own,
+            target=target,
+            stop_at_infeasible=True,
+        )
+        assert_same(
+            alone,
+            reference.distribute(
+                n_act[p],
+                force[p],
+                lower=-bound[p, 0],
+                upper=bound[p, 0],
+                internal=own,
+                target=target,
+                stop_at_infeasible=True,
+            ),
+            QP_TOL,
+        )
+        np.testing.assert_array_equal(mine.status[p], alone.status)
+        np.testing.assert_allclose(mine.tau[p], alone.tau, rtol=0, atol=QP_TOL * max(1.0, np.abs(alone.tau).max()))
+        infeasible = np.flatnonzero(alone.status == INFEASIBLE)
+        assert infeasible.size <= 1
+        if infeasible.size:
+            assert not np.any(alone.status[: infeasible[0]] == SKIPPED)
+
+
 def test_a_feasible_binding_sample_is_solved_within_its_bounds():
     rng, n_act, force, _ = problem(3, 5)
     free = reference.distribute(n_act, force).tau
@@ -107,6 +150,7 @@ def test_batch_shapes_round_trip():
         (dict(lower=np.ones(5)), "both torque bounds"),
         (dict(lower=np.ones(5), upper=np.zeros(5)), "exceeds"),
         (dict(target=np.zeros(6)), "internal wrench model"),
+        (dict(lower=-np.ones(4), upper=np.ones(4)), "torque bounds"),
     ],
 )
 def test_bad_problems_raise_the_reference_s_error(change, message):

@@ -14,8 +14,6 @@ Pure computation: the command (:mod:`nao_coop_dynamics.cli.redundant_study`) wri
 from __future__ import annotations
 
 import math
-import sys
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -29,9 +27,9 @@ from nao_coop_kinematics.schemes import Scheme, parse_mask
 
 from .internal_wrench import cut_to_left_wrench, internal_wrench_map, object_rotation6, object_wrench, squeeze_wrench
 from .kernel import Kernel
-from .power import power_loss
 from .study import admissible_schemes, trajectory_case
 from .study_config import StudyConfig
+from .study_jobs import run_jobs
 from .torque_distribution import INFEASIBLE, WRENCH_SCALE, InternalModel
 from .torque_distribution_kernel import distribute
 from .trajectory import PathEvaluator
@@ -48,6 +46,7 @@ class RedundantStudySettings:
     t_final: float
     workers: int
     squeeze: float  # N; 0: no squeeze run
+    scheduler: str | None = None  # an existing Dask scheduler; None: here (study_jobs)
 
 
 def containing_sets(minimal: list[Scheme], k: int) -> dict[Scheme, list[ActuatedSet]]:
@@ -102,51 +101,84 @@ def path_arrays_reference(
 def distribute_on_path(
     arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet, peak: np.ndarray, friction, target: np.ndarray | None
 ) -> dict:
-    """The k-motor distribution on a minimal scheme's path: eta (NaN when some sample cannot
-    be served within the peak torques: the path is then over the peak) and eta of the
-    least-norm torques without bounds.
+    """:func:`distribute_sets_on_path` for one set."""
+    return distribute_sets_on_path(arrays, scheme, [actuated], peak, friction, target)[0]
+
+
+def distribute_sets_on_path(
+    arrays: PathArrays,
+    scheme: Scheme,
+    sets: list[ActuatedSet],
+    peak: np.ndarray,
+    friction,
+    target: np.ndarray | None,
+) -> list[dict]:
+    """The k-motor distribution of each set (all of the same k) on a minimal scheme's path, in
+    one batched call: eta (NaN when some sample cannot be served within the peak torques: the
+    path is then over the peak) and eta of the least-norm torques without bounds.
 
     With friction on the passive joints, the joints R actuates and S does not stop being
-    passive: b_R = tau_S + sum over them of N_j^T tau_f,j (:mod:`redundant`)."""
-    act = actuated.actuated
-    force = arrays.tau[:, list(scheme.actuated)].copy()
-    gained = [j for j in act if j not in scheme.actuated]
+    passive: b_R = tau_S + sum over them of N_j^T tau_f,j (:mod:`redundant`).
+
+    Args:
+        arrays: the path's :class:`PathArrays` (with the internal model when ``target`` is given).
+        scheme: the minimal scheme S whose path it is; every set contains it.
+        sets: the k-joint sets R.
+        peak: (10,) peak torques (the bounds).
+        friction: the passive joints' friction.
+        target: the internal wrench wanted (6,), or None.
+
+    Returns:
+        One dict per set: eta_free, eta, peak_exceeded, free_peak_exceeded (and missing_max,
+        missing_median of the scaled missing internal wrench with a target).
+    """
+    acts = np.array([r.actuated for r in sets])  # (S, k)
+    force = np.broadcast_to(arrays.tau[:, list(scheme.actuated)], (len(sets),) + (len(arrays.t), 4)).copy()
+    offset = arrays.internal_offset
+    offsets = None if target is None else np.broadcast_to(offset, (len(sets),) + offset.shape).copy()
     if friction.active:
-        force += np.einsum(
-            "nij,nj->ni", arrays.basis[:, gained, :].transpose(0, 2, 1), friction.torque(arrays.qd[:, gained])
-        )
-    n_act = arrays.basis[:, act, :]
+        for i, actuated in enumerate(sets):
+            gained = [j for j in actuated.actuated if j not in scheme.actuated]
+            force[i] += np.einsum(
+                "nij,nj->ni", arrays.basis[:, gained, :].transpose(0, 2, 1), friction.torque(arrays.qd[:, gained])
+            )
+            if target is not None:  # Gamma - tau_f on R's passive joints
+                passive = actuated.passive
+                offsets[i] -= np.einsum(
+                    "nij,nj->ni", arrays.internal_full_map[:, :, passive], friction.torque(arrays.qd[:, passive])
+                )
+    n_act = arrays.basis[:, acts, :].transpose(1, 0, 2, 3)  # (S, n, k, 4)
     internal = None
     if target is not None:
-        offset = arrays.internal_offset
-        if friction.active:  # Gamma - tau_f on R's passive joints
-            passive = actuated.passive
-            offset = offset - np.einsum(
-                "nij,nj->ni", arrays.internal_full_map[:, :, passive], friction.torque(arrays.qd[:, passive])
-            )
-        internal = InternalModel(offset=offset, map=arrays.internal_full_map[:, :, act])
+        maps = arrays.internal_full_map[:, :, acts].transpose(2, 0, 1, 3)  # (S, n, 6, k)
+        internal = InternalModel(offset=offsets, map=maps)
+    bound = peak[acts][:, None, :]  # (S, 1, k)
     bounded = distribute(
         n_act,
         force,
-        lower=-peak[act],
-        upper=peak[act],
+        lower=-bound,
+        upper=bound,
         internal=internal,
         target=target,
         stop_at_infeasible=True,
         with_sigma=False,
     )
-    tau_free, tau_bounded = np.zeros((len(arrays.t), 10)), np.zeros((len(arrays.t), 10))
-    tau_free[:, act], tau_bounded[:, act] = bounded.tau_free, bounded.tau
-    feasible = not np.any(bounded.status == INFEASIBLE)
-    out = {
-        "eta_free": power_loss(arrays.t, tau_free),
-        "eta": power_loss(arrays.t, tau_bounded) if feasible else math.nan,
-        "peak_exceeded": not feasible,
-        "free_peak_exceeded": bool(np.any(np.abs(bounded.tau_free) > peak[act])),
-    }
-    if target is not None:
-        scaled_missing = np.linalg.norm(WRENCH_SCALE * bounded.missing, axis=1)
-        out.update({"missing_max": float(scaled_missing.max()), "missing_median": float(np.median(scaled_missing))})
+    feasible = ~np.any(bounded.status == INFEASIBLE, axis=1)
+    eta_free = np.trapezoid(np.sum(bounded.tau_free**2, axis=-1), arrays.t, axis=-1)
+    eta = np.trapezoid(np.sum(bounded.tau**2, axis=-1), arrays.t, axis=-1)
+    free_over = np.any(np.abs(bounded.tau_free) > bound, axis=(1, 2))
+    out = []
+    for i in range(len(sets)):
+        row = {
+            "eta_free": float(eta_free[i]),
+            "eta": float(eta[i]) if feasible[i] else math.nan,
+            "peak_exceeded": not feasible[i],
+            "free_peak_exceeded": bool(free_over[i]),
+        }
+        if target is not None:
+            scaled_missing = np.linalg.norm(WRENCH_SCALE * bounded.missing[i], axis=1)
+            row.update({"missing_max": float(scaled_missing.max()), "missing_median": float(np.median(scaled_missing))})
+        out.append(row)
     return out
 
 
@@ -210,21 +242,27 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
         arrays = path_arrays(
             kernel, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, target is not None
         )
-        for actuated in w["containing"][scheme]:
+        sets = w["containing"][scheme]
+        plain = distribute_sets_on_path(arrays, scheme, sets, config.peak_torque, study.friction, None)
+        squeezed = (
+            distribute_sets_on_path(arrays, scheme, sets, config.peak_torque, study.friction, target)
+            if target is not None
+            else None
+        )
+        for i, actuated in enumerate(sets):
             row = {
                 **base,
                 "mask": actuated.mask,
                 "added": " ".join(str(j + 1) for j in actuated.actuated if j not in scheme.actuated),
+                **plain[i],
             }
-            row.update(distribute_on_path(arrays, scheme, actuated, config.peak_torque, study.friction, None))
-            if target is not None:
-                squeezed = distribute_on_path(arrays, scheme, actuated, config.peak_torque, study.friction, target)
+            if squeezed is not None:
                 row.update(
                     {
-                        "eta_squeeze": squeezed["eta"],
-                        "squeeze_peak_exceeded": squeezed["peak_exceeded"],
-                        "squeeze_missing_max": squeezed["missing_max"],
-                        "squeeze_missing_median": squeezed["missing_median"],
+                        "eta_squeeze": squeezed[i]["eta"],
+                        "squeeze_peak_exceeded": squeezed[i]["peak_exceeded"],
+                        "squeeze_missing_max": squeezed[i]["missing_max"],
+                        "squeeze_missing_median": squeezed[i]["missing_median"],
                     }
                 )
             rows.append(row)
@@ -234,26 +272,13 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
 def run_redundant_study(
     config: RobotConfig, study: StudyConfig, settings: RedundantStudySettings, progress: bool = False
 ) -> tuple[list[Scheme], list[dict]]:
-    """All rows, ordered by trajectory; the admissible minimal schemes."""
+    """All rows, ordered by trajectory; the admissible minimal schemes. Runs where
+    :func:`study_jobs.run_jobs` says (``workers``, ``scheduler``), with a progress bar if asked."""
     model = build_model(config)
     admissible = admissible_schemes(model, config)
     init_args = (config, study, [s.mask for s in admissible], settings.actuated, settings.squeeze)
     jobs = [(i, settings.seed, settings.samples, settings.t_final) for i in range(settings.trajectories)]
-    results: list[list[dict]] = []
-    if settings.workers <= 1:
-        init_worker(*init_args)
-        for done, job in enumerate(jobs, start=1):
-            results.append(run_trajectory(job))
-            if progress:
-                sys.stderr.write(f"\r{done}/{len(jobs)} trajectories")
-    else:
-        with ProcessPoolExecutor(max_workers=settings.workers, initializer=init_worker, initargs=init_args) as pool:
-            for done, rows in enumerate(pool.map(run_trajectory, jobs, chunksize=1), start=1):
-                results.append(rows)
-                if progress:
-                    sys.stderr.write(f"\r{done}/{len(jobs)} trajectories")
-    if progress:
-        sys.stderr.write("\n")
+    results = run_jobs(init_worker, init_args, run_trajectory, jobs, settings.workers, settings.scheduler, progress)
     return admissible, [row for rows in results for row in rows]
 
 

@@ -5,25 +5,19 @@ does not depend on how trajectories are shared among worker processes); every se
 scheme runs on it, each path in one call of the compiled kernel. Pure computation: files
 are written by :mod:`study_io`.
 
-Where it runs: in this process (one worker), on an embedded Dask ``LocalCluster`` of N
-worker processes whose scheduler listens on 127.0.0.1 only (the default), or on an
-existing Dask cluster given by its scheduler address (the user's explicit choice: a Dask
-worker runs whatever its scheduler sends; see docs/study.md for TLS). Rows come back
+Where it runs (:mod:`study_jobs`): in this process (one worker), on an embedded Dask
+``LocalCluster`` of N worker processes whose scheduler listens on 127.0.0.1 only (the
+default), or on an existing Dask cluster given by its scheduler address. Rows come back
 ordered by trajectory whatever ran them.
 """
 
 from __future__ import annotations
 
-import logging
 import math
-import os
-import sys
-import uuid
 from dataclasses import asdict, dataclass
 
 import numpy as np
 from scipy import stats
-from tqdm import tqdm
 
 from nao_coop_kinematics.census import census, sample_closed_configurations
 from nao_coop_kinematics.model import build_model
@@ -31,6 +25,7 @@ from nao_coop_kinematics.robot_config import RobotConfig
 from nao_coop_kinematics.schemes import Scheme, SchemeTable, all_schemes
 
 from .study_config import StudyConfig
+from .study_jobs import run_jobs
 from .trajectory import PathEvaluator, random_case
 
 SCHEME_SETS = ("admissible", "paper64", "all")
@@ -162,16 +157,6 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     return rows
 
 
-def _run_on_worker(job: tuple[int, int, int, float], context: tuple) -> list[dict]:
-    """A Dask task: set this worker process up once per study (``context``), then one trajectory."""
-    token, init_args = context
-    if _WORKER.get("token") != token:
-        _WORKER.clear()
-        _init_worker(*init_args)
-        _WORKER["token"] = token
-    return run_trajectory(job)
-
-
 def run_study(
     config: RobotConfig, study: StudyConfig, table: SchemeTable, settings: StudySettings, progress: bool = False
 ) -> tuple[list[StudyScheme], list[dict]]:
@@ -191,52 +176,10 @@ def run_study(
     schemes = select_schemes(settings.schemes, table, admissible)
     init_args = (config, study, [s.mask for s in admissible], schemes)
     jobs = [(i, settings.seed, settings.samples, settings.t_final) for i in range(settings.trajectories)]
-    bar = tqdm(total=len(jobs), unit="trajectory", disable=not progress, file=sys.stderr, dynamic_ncols=True)
-    with bar:
-        if settings.scheduler is None and settings.workers <= 1:
-            _init_worker(*init_args)
-            results = []
-            for job in jobs:
-                results.append(run_trajectory(job))
-                bar.update()
-        else:
-            results = _run_on_dask(settings, init_args, jobs, bar)
+    results = run_jobs(
+        _init_worker, init_args, run_trajectory, jobs, settings.workers, settings.scheduler, progress=progress
+    )
     return schemes, [row for rows in results for row in rows]
-
-
-def _run_on_dask(settings: StudySettings, init_args: tuple, jobs: list[tuple], bar: tqdm) -> list[list[dict]]:
-    from dask.distributed import Client, LocalCluster, as_completed
-
-    if settings.scheduler is not None:
-        client, cluster = Client(settings.scheduler), None
-    else:
-        # localhost only: a Dask worker runs whatever code its scheduler sends
-        cluster = LocalCluster(
-            n_workers=settings.workers,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
-        client = Client(cluster)
-    try:
-        context = client.scatter((uuid.uuid4().hex, init_args), broadcast=True)
-        futures = client.map(_run_on_worker, jobs, context=context, pure=False)
-        position = {future.key: i for i, future in enumerate(futures)}
-        results: list[list[dict] | None] = [None] * len(jobs)
-        for future in as_completed(futures):
-            results[position[future.key]] = future.result()
-            bar.update()
-        return results  # type: ignore[return-value]
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-
-
-def default_workers() -> int:
-    return os.cpu_count() or 1
 
 
 # ------------------------------------------------------------------ aggregation

@@ -15,7 +15,8 @@ Without active bounds the answer is closed form (weighted least norm plus a leas
 step in the internal directions, all batched over samples). Where that answer exceeds a
 bound, the same two stages are solved as small QPs in the k torques (the equality
 N_A^T tau = b, the bounds as a box) by ProxQP (``proxsuite``, the dense backend; the
-second stage also holds the internal wrench the first reached). The box form matters: the
+second stage also holds the internal wrench the first reached; when that leaves a single point,
+the usual case for k - 4 <= 6, the first stage's answer is it). The box form matters: the
 same problem written in the k - 4 internal coordinates with general inequalities made
 ProxQP 0.8 report non-optimal points as solved. A sample that no torque within the bounds can
 serve is ``infeasible``: its torques are the unbounded answer, reported as such.
@@ -120,7 +121,7 @@ def checked_problem(
     """The arguments of :func:`distribute` checked and as float arrays.
 
     Returns:
-        (n_act, force, weights (k,), lower (k,) or None, upper (k,) or None); raises
+        (n_act, force, weights (k,), lower and upper (..., k) or None); raises
         ValueError naming what is inconsistent.
     """
     n_act = np.asarray(n_act, float)
@@ -138,8 +139,13 @@ def checked_problem(
     if target is not None and internal is None:
         raise ValueError("an internal-wrench target needs the internal wrench model")
     if lower is not None:
-        lower = np.broadcast_to(np.asarray(lower, float), (k,))
-        upper = np.broadcast_to(np.asarray(upper, float), (k,))
+        try:
+            lower = np.broadcast_to(np.asarray(lower, float), force.shape[:-1] + (k,))
+            upper = np.broadcast_to(np.asarray(upper, float), force.shape[:-1] + (k,))
+        except ValueError:
+            raise ValueError(
+                f"torque bounds must be (k,) or (..., k) with k = {k}; got {np.shape(lower)} and {np.shape(upper)}"
+            ) from None
         if np.any(lower > upper):
             raise ValueError("a lower torque bound exceeds its upper bound")
     return n_act, force, w, lower, upper
@@ -161,13 +167,14 @@ def distribute(
         n_act: N_A, (..., k, 4), k >= 4: the actuated rows of a basis of the admissible motions.
         force: b = N^T Gamma, (..., 4), in the same basis.
         weights: (k,) positive; power loss tau^T diag(weights) tau (default ones: eq. 48).
-        lower, upper: (k,) torque bounds (both or neither), e.g. -peak and peak.
+        lower, upper: (k,) or (..., k) torque bounds (both or neither), e.g. -peak and peak.
         internal: the internal wrench as a function of tau (needed for a target, and to
             report the internal wrench reached).
         target: (6,) or (..., 6), the internal wrench wanted, object frame, [force; moment].
-        stop_at_infeasible: after the first infeasible sample (in C order), leave the other
-            samples outside the bounds unsolved (SKIPPED): for a study that only needs to
-            know whether a whole path can be served.
+        stop_at_infeasible: after the first infeasible sample of a path (the last leading
+            axis is the path's samples: each row of a (paths, samples) batch is one), leave the
+            path's later samples outside the bounds unsolved (SKIPPED): for a study that only
+            needs to know whether a whole path can be served.
 
     Returns:
         The distribution; raises ValueError on inconsistent shapes or bounds.
@@ -200,15 +207,18 @@ def distribute(
     status = np.full(shape, FREE, dtype=object)
     if lower is not None:
         outside = ~_within(tau, lower, upper)
-        stopped = False
+        stopped: set[tuple] = set()  # paths (indices but the last) past an infeasible sample
         for index in zip(*np.nonzero(outside)) if shape else ([()] if outside else []):
-            index = tuple(index)
-            if stopped:
+            index = tuple(int(i) for i in index)
+            path = index[:-1]
+            lower_i, upper_i = lower[index], upper[index]
+            if path in stopped:
                 status[index] = SKIPPED
                 continue
             if m == 0:
                 status[index] = INFEASIBLE
-                stopped = stop_at_infeasible
+                if stop_at_infeasible:
+                    stopped.add(path)
                 continue
             # in tau: least tau^T diag(w) tau, N_A^T tau = b, lower <= tau <= upper
             eq_matrix, eq_rhs = n_act[index].T, force[index]
@@ -217,20 +227,23 @@ def distribute(
                 t_i = np.asarray(target, float)[index if np.ndim(target) > 1 else ()]
                 e_i = WRENCH_SCALE[:, None] * internal.map[index]
                 miss = WRENCH_SCALE * (internal.offset[index] - t_i)  # scaled miss = miss - e_i tau
-                ok, tau_1 = _solve_qp(e_i.T @ e_i, -e_i.T @ miss, eq_matrix, eq_rhs, lower, upper)
+                ok, tau_1 = _solve_qp(e_i.T @ e_i, -e_i.T @ miss, eq_matrix, eq_rhs, lower_i, upper_i)
                 if ok:
                     # keep the internal wrench reached (its part the internal directions move)
                     _, s_f, vt_f = np.linalg.svd(f_mat[index], full_matrices=False)
                     rows = vt_f[s_f > 1e-10 * max(1.0, s_f.max(initial=0.0))] @ basis[index].T / scale
                     if rows.size:
                         eq_matrix, eq_rhs = np.vstack([eq_matrix, rows]), np.concatenate([eq_rhs, rows @ tau_1])
-            if ok:
-                ok, candidate = _solve_qp(np.diag(w), np.zeros(k), eq_matrix, eq_rhs, lower, upper)
-            if ok and _within(candidate, lower, upper):
+            if ok and eq_matrix.shape[0] == k:  # the equalities leave one point: the first stage's
+                candidate = tau_1
+            elif ok:
+                ok, candidate = _solve_qp(np.diag(w), np.zeros(k), eq_matrix, eq_rhs, lower_i, upper_i)
+            if ok and _within(candidate, lower_i, upper_i):
                 tau[index], status[index] = candidate, BOUNDED
             else:
                 status[index] = INFEASIBLE
-                stopped = stop_at_infeasible
+                if stop_at_infeasible:
+                    stopped.add(path)
     if internal is not None:
         reached = internal.offset - np.einsum("...ij,...j->...i", internal.map, tau)
     else:

@@ -66,6 +66,8 @@ def distribute(
         wrench_map = np.broadcast_to(np.asarray(internal.map, float), shape + (6, k)).reshape(count, 6 * k)
     if target is not None:
         target_rows = np.broadcast_to(np.asarray(target, float), shape + (6,)).reshape(count, 6)
+    if lower is not None:  # (..., k) already (checked_problem)
+        lower, upper = lower.reshape(count, k), upper.reshape(count, k)
     tau, tau_free, status, sigma, reached, missing = native.distribute(
         n_act.reshape(count, 4 * k),
         force.reshape(count, 4),
@@ -76,6 +78,7 @@ def distribute(
         wrench_map,
         target_rows,
         stop_at_infeasible,
+        max(shape[-1], 1) if shape else 1,  # samples per path
         with_sigma,
         WRENCH_SCALE,
         QP_EPS,

@@ -232,7 +232,7 @@ PYBIND11_MODULE(native, m) {
       "distribute",
       [](const Array & n_act_in, const Array & force_in, const Array & weights, py::object lower, py::object upper,
          py::object offset_in, py::object map_in, py::object target_in, bool stop_at_infeasible,
-         bool with_sigma, const Array & wrench_scale, double qp_eps, double qp_eps_infeasible, int qp_max_iter, double bound_tol) {
+         Eigen::Index path_samples, bool with_sigma, const Array & wrench_scale, double qp_eps, double qp_eps_infeasible, int qp_max_iter, double bound_tol) {
         // the batched torque distribution (see torque_distribution.hpp); samples in rows
         DistributionSettings s;
         const Eigen::Index k = weights.size();
@@ -240,13 +240,11 @@ PYBIND11_MODULE(native, m) {
         s.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), k);
         s.bounded = !lower.is_none();
         if (s.bounded) {
-          const Array lo = lower.cast<Array>(), up = upper.cast<Array>();
-          if (lo.ndim() != 1 || lo.size() != k || up.ndim() != 1 || up.size() != k) {
-            throw std::invalid_argument("lower, upper: k values each");
-          }
-          s.lower = Eigen::Map<const Eigen::VectorXd>(lo.data(), k);
-          s.upper = Eigen::Map<const Eigen::VectorXd>(up.data(), k);
+          s.lower = in_rows(lower.cast<Array>(), k, "lower", 0);
+          s.upper = in_rows(upper.cast<Array>(), k, "upper", 0);
         }
+        if (path_samples < 1) throw std::invalid_argument("path_samples: at least 1");
+        s.path_samples = path_samples;
         s.internal = !offset_in.is_none();
         s.target = !target_in.is_none();
         s.stop_at_infeasible = stop_at_infeasible;
@@ -273,6 +271,6 @@ PYBIND11_MODULE(native, m) {
                               out(o.internal), out(o.missing));
       },
       py::arg("n_act"), py::arg("force"), py::arg("weights"), py::arg("lower"), py::arg("upper"), py::arg("offset"),
-      py::arg("map"), py::arg("target"), py::arg("stop_at_infeasible"), py::arg("with_sigma"), py::arg("wrench_scale"), py::arg("qp_eps"),
+      py::arg("map"), py::arg("target"), py::arg("stop_at_infeasible"), py::arg("path_samples"), py::arg("with_sigma"), py::arg("wrench_scale"), py::arg("qp_eps"),
       py::arg("qp_eps_infeasible"), py::arg("qp_max_iter"), py::arg("bound_tol"));
 }

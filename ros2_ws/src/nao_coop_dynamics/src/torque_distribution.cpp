@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <proxsuite/proxqp/dense/dense.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace nao_coop {
 
@@ -25,33 +27,80 @@ using WrenchByMotors = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kJoints>;
 using WrenchByInternal = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kInternalMax>;
 using InternalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kInternalMax, 1>;
 
-bool within(const Eigen::Ref<const VectorXd> & tau, const DistributionSettings & s) {
+using Bound = Eigen::Ref<const VectorXd>;
+
+bool within(const Bound & tau, const Bound & lower, const Bound & upper, double tol) {
   for (Eigen::Index j = 0; j < tau.size(); ++j) {
-    const double slack = s.bound_tol * std::max(1.0, std::max(std::abs(s.lower(j)), std::abs(s.upper(j))));
-    if (!(tau(j) >= s.lower(j) - slack && tau(j) <= s.upper(j) + slack)) return false;
+    const double slack = tol * std::max(1.0, std::max(std::abs(lower(j)), std::abs(upper(j))));
+    if (!(tau(j) >= lower(j) - slack && tau(j) <= upper(j) + slack)) return false;
   }
   return true;
 }
 
 // ProxQP, dense, box constraints (reference: _solve_qp). A problem it calls infeasible is
 // solved again with the infeasibility test off: ProxQP 0.8 calls some feasible ones so.
-bool solve_qp(const MatrixXd & hessian, const VectorXd & gradient, const MatrixXd & eq_matrix,
-              const VectorXd & eq_rhs, const DistributionSettings & s, VectorXd & x) {
-  namespace qp = proxsuite::proxqp;
-  for (const double infeasibility_tolerance : {s.qp_eps_infeasible, 0.0}) {
-    qp::dense::QP<double> problem(hessian.rows(), eq_matrix.rows(), 0, true);
-    problem.settings.eps_abs = s.qp_eps;
-    problem.settings.eps_primal_inf = infeasibility_tolerance;
-    problem.settings.eps_dual_inf = infeasibility_tolerance;
-    problem.settings.max_iter = s.qp_max_iter;
-    problem.init(hessian, gradient, eq_matrix, eq_rhs, proxsuite::nullopt, proxsuite::nullopt, proxsuite::nullopt,
-                 s.lower, s.upper);
-    problem.solve();
-    x = problem.results.x;
-    if (problem.results.info.status == qp::QPSolverOutput::PROXQP_SOLVED) return true;
+//
+// Unlike the reference, one QP per number of equalities serves a whole batch: the next
+// sample's problem is an update of it, warm-started from the last solution (neighbouring
+// samples of a path have neighbouring solutions), keeping the last problem's Ruiz scaling (a third
+// fewer iterations than rescaling, in a probe on a smooth family). The optimum is the same (unique for
+// H = diag(w); for the first stage only its internal wrench is used, which is unique), to the
+// solver's tolerance; a solve it fails is repeated cold, as the reference does it.
+class QpSolver {
+ public:
+  bool solve(const MatrixXd & hessian, const VectorXd & gradient, const MatrixXd & eq_matrix, const VectorXd & eq_rhs,
+             const Bound & lower, const Bound & upper, const DistributionSettings & s, VectorXd & x) {
+    const Eigen::Index n_eq = eq_matrix.rows();
+    if (n_eq >= static_cast<Eigen::Index>(slots_.size())) slots_.resize(n_eq + 1);
+    Slot & slot = slots_[n_eq];
+    if (slot.qp && slot.qp->model.dim == hessian.rows()) {
+      configure(*slot.qp, s, s.qp_eps_infeasible);
+      slot.qp->settings.initial_guess = slot.warm ? InitialGuess::WARM_START_WITH_PREVIOUS_RESULT
+                                                  : InitialGuess::EQUALITY_CONSTRAINED_INITIAL_GUESS;
+      slot.qp->update(hessian, gradient, eq_matrix, eq_rhs, proxsuite::nullopt, proxsuite::nullopt,
+                      proxsuite::nullopt, lower, upper, false);  // the last scaling: neighbouring problems
+      slot.qp->solve();
+      x = slot.qp->results.x;
+      slot.warm = solved(*slot.qp);
+      if (slot.warm) return true;
+    }
+    // cold, as the reference: a fresh problem, then without the infeasibility test
+    for (const double infeasibility_tolerance : {s.qp_eps_infeasible, 0.0}) {
+      auto qp = std::make_unique<Qp>(hessian.rows(), n_eq, 0, true);
+      configure(*qp, s, infeasibility_tolerance);
+      qp->init(hessian, gradient, eq_matrix, eq_rhs, proxsuite::nullopt, proxsuite::nullopt, proxsuite::nullopt,
+               lower, upper);
+      qp->solve();
+      x = qp->results.x;
+      if (solved(*qp)) {
+        if (infeasibility_tolerance == s.qp_eps_infeasible) {
+          slot.qp = std::move(qp);  // the next sample updates this one
+          slot.warm = true;
+        }
+        return true;
+      }
+    }
+    return false;
   }
-  return false;
-}
+
+ private:
+  using Qp = proxsuite::proxqp::dense::QP<double>;
+  using InitialGuess = proxsuite::proxqp::InitialGuessStatus;
+  struct Slot {
+    std::unique_ptr<Qp> qp;
+    bool warm = false;
+  };
+  static void configure(Qp & qp, const DistributionSettings & s, double infeasibility_tolerance) {
+    qp.settings.eps_abs = s.qp_eps;
+    qp.settings.eps_primal_inf = infeasibility_tolerance;
+    qp.settings.eps_dual_inf = infeasibility_tolerance;
+    qp.settings.max_iter = s.qp_max_iter;
+  }
+  static bool solved(const Qp & qp) {
+    return qp.results.info.status == proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED;
+  }
+  std::vector<Slot> slots_;
+};
 
 void check(const RowMatrix & m, Eigen::Index rows, Eigen::Index cols, const char * name) {
   if (m.rows() != rows || m.cols() != cols) {
@@ -68,7 +117,11 @@ DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, c
   if (k < kActuated || k > kJoints) throw std::invalid_argument("weights: 4 to 10 motors");
   check(n_act, n, k * kActuated, "n_act");
   check(force, n, kActuated, "force");
-  if (s.bounded && (s.lower.size() != k || s.upper.size() != k)) throw std::invalid_argument("bounds: k values");
+  if (s.bounded) {
+    check(s.lower, n, k, "lower");
+    check(s.upper, n, k, "upper");
+  }
+  if (s.path_samples < 1) throw std::invalid_argument("path_samples: at least 1");
   if (s.target && !s.internal) throw std::invalid_argument("a target needs the internal wrench model");
   if (s.internal) {
     check(offset, n, 6, "offset");
@@ -86,6 +139,7 @@ DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, c
   const VectorXd scale = s.weights.cwiseSqrt().cwiseInverse();
   const auto wrench_scale = s.wrench_scale.asDiagonal();
   bool stopped = false;
+  QpSolver internal_stage, power_stage;  // one each: each warm-starts from its own last solution
   // fixed-capacity matrices (k <= 10): no heap allocation per sample
   Eigen::HouseholderQR<MotorsBy4> qr(k, kActuated);
   Eigen::JacobiSVD<Eigen::Matrix4d> svd_r;
@@ -126,7 +180,13 @@ DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, c
     }
     MotorVector tau = (u_p + basis * z).cwiseProduct(scale);
     out.tau_free.row(i) = tau.transpose();
-    if (s.bounded && !within(tau, s)) {
+    if (i % s.path_samples == 0) stopped = false;  // a new path
+    MotorVector lower, upper;
+    if (s.bounded) {
+      lower = s.lower.row(i).transpose();
+      upper = s.upper.row(i).transpose();
+    }
+    if (s.bounded && !within(tau, lower, upper, s.bound_tol)) {
       if (stopped) {
         out.status(i) = kDistributionSkipped;
       } else if (m == 0) {
@@ -137,11 +197,12 @@ DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, c
         MatrixXd eq_matrix = na.transpose();
         VectorXd eq_rhs = b;
         bool ok = true;
+        VectorXd tau_1;
         if (s.target) {
           const MatrixXd e_i = wrench_scale * e;
           const Vector6 miss = wrench_scale * (offset.row(i) - target.row(i)).transpose();
-          VectorXd tau_1;
-          ok = solve_qp(e_i.transpose() * e_i, -e_i.transpose() * miss, eq_matrix, eq_rhs, s, tau_1);
+          ok = internal_stage.solve(e_i.transpose() * e_i, -e_i.transpose() * miss, eq_matrix, eq_rhs, lower, upper, s,
+                                    tau_1);
           if (ok) {
             // keep the internal wrench reached (its part the internal directions move)
             Eigen::JacobiSVD<MatrixXd> svd_f(f_mat, Eigen::ComputeThinV);
@@ -162,9 +223,13 @@ DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, c
           }
         }
         VectorXd candidate;
-        if (ok) ok = solve_qp(s.weights.asDiagonal().toDenseMatrix(), VectorXd::Zero(k), eq_matrix, eq_rhs, s,
-                              candidate);
-        if (ok && within(candidate, s)) {
+        if (ok && eq_matrix.rows() == k) {
+          candidate = tau_1;  // the equalities leave one point: the first stage's (the reference's rule)
+        } else if (ok) {
+          ok = power_stage.solve(s.weights.asDiagonal().toDenseMatrix(), VectorXd::Zero(k), eq_matrix, eq_rhs, lower,
+                                 upper, s, candidate);
+        }
+        if (ok && within(candidate, lower, upper, s.bound_tol)) {
           tau = candidate;
           out.status(i) = kDistributionBounded;
         } else {

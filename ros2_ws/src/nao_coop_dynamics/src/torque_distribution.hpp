@@ -25,10 +25,11 @@ enum DistributionStatus {
 struct DistributionSettings {
   Eigen::VectorXd weights;        // (k,) positive: power loss tau^T diag(w) tau
   bool bounded = false;
-  Eigen::VectorXd lower, upper;   // (k,), when bounded
+  RowMatrix lower, upper;         // (n, k), when bounded: per sample
   bool internal = false;          // offset and map given
   bool target = false;            // a target internal wrench given (needs internal)
   bool stop_at_infeasible = false;
+  Eigen::Index path_samples = 1;  // consecutive samples forming one path (stop_at_infeasible is per path)
   bool with_sigma = true;         // sigma of every sample (NaN otherwise)
   Vector6 wrench_scale;           // forces 1, moments 1 / length scale
   double qp_eps = 1e-10, qp_eps_infeasible = 1e-14, bound_tol = 1e-7;

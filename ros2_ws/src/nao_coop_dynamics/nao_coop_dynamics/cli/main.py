@@ -71,7 +71,7 @@ def _cmd_study(args) -> int:
         from .redundant_study import run_redundant_command
 
         return run_redundant_command(args, config, study, UsageError)
-    from ..study import default_workers
+    from ..study_jobs import default_workers
 
     settings = StudySettings(
         trajectories=args.trajectories,

@@ -14,11 +14,11 @@ from ..redundant_study import RedundantStudySettings, run_redundant_study, setti
 
 
 def run_redundant_command(args, config, study, usage_error) -> int:
-    """Run the study for ``args`` (trajectories, seed, actuated, squeeze, workers, out) and
+    """Run the study for ``args`` (trajectories, seed, actuated, squeeze, workers, scheduler, out) and
     write rows.csv, summary.json and fig_redundant_k<K>.png to ``args.out``."""
     from .. import study_io
     from ..redundant_study_io import figure_redundant
-    from ..study import default_workers
+    from ..study_jobs import default_workers
 
     if not 5 <= args.actuated <= 10:
         raise usage_error(f"--actuated must be 4 to 10, got {args.actuated}")
@@ -35,9 +35,15 @@ def run_redundant_command(args, config, study, usage_error) -> int:
         t_final=study.t_final,
         workers=args.workers or default_workers(),
         squeeze=2.0 if args.squeeze is None else args.squeeze,
+        scheduler=args.scheduler,
     )
     start = time.perf_counter()
-    admissible, rows = run_redundant_study(config, study, settings, progress=sys.stderr.isatty())
+    try:
+        admissible, rows = run_redundant_study(config, study, settings, progress=sys.stderr.isatty())
+    except OSError as error:  # a scheduler that cannot be reached
+        if args.scheduler is None:
+            raise
+        raise usage_error(f"--scheduler {args.scheduler}: {error}") from None
     wall = time.perf_counter() - start
     summary = summarize(rows)
     summary.update(
