@@ -326,7 +326,8 @@ def summarize(rows: list[dict]) -> dict:
             best_red[r["trajectory"]] = min(best_red.get(r["trajectory"], math.inf), r["eta"])
     common = sorted(set(best_min) & set(best_red))
     over = {(r["trajectory"], r["minimal_mask"]) for r in minimal if r["status"] == "ok" and r["minimal_peak_exceeded"]}
-    over_regular = {key for key in over if any((r["trajectory"], r["minimal_mask"]) == key for r in pairs)}
+    paired = {(r["trajectory"], r["minimal_mask"]) for r in pairs}
+    over_regular = over & paired  # linear: a study has some 10^5-10^6 pairs
     fixed_by_some = {
         (r["trajectory"], r["minimal_mask"])
         for r in pairs
