@@ -12,8 +12,10 @@ from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
 from nao_coop_dynamics.redundant_study import (
     containing_sets,
     distribute_on_path,
+    distribute_sets_on_path,
     path_arrays,
     path_arrays_reference,
+    squeeze_on_path,
     summarize,
 )
 from nao_coop_dynamics.study_config import load_study_config
@@ -143,6 +145,37 @@ def test_passive_friction_on_the_path(config, model):
     )
     assert row["eta"] == pytest.approx(power_loss(path.t, tau), rel=1e-9)
     assert squeezed["eta"] == pytest.approx(power_loss(path.t, tau_squeezed), rel=1e-7)
+
+
+@pytest.mark.parametrize("mixed", [False, True])
+def test_the_squeeze_skips_only_what_cannot_be_served(config, minimal_path, mixed):
+    """A set over the peak without the squeeze is over it with the squeeze (same constraints):
+    the shortcut reports it so, and every other set as the full distribution does."""
+    import types
+
+    case, grasped, scheme, path = minimal_path
+    sets = containing_sets([scheme], 5)[scheme]
+    arrays = path_arrays(Kernel(grasped), case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
+    study = load_study_config()
+    target = squeeze_wrench(grasped, 2.0)
+    # mixed: peaks low enough that some sets cannot serve the path and others can
+    for scale in (0.5, 0.3, 0.2, 0.15, 0.1, 0.07, 0.05, 0.03) if mixed else (1.0,):
+        peak = config.peak_torque * scale
+        plain = distribute_sets_on_path(arrays, scheme, sets, peak, study.friction, None)
+        over = sum(r["peak_exceeded"] for r in plain)
+        if not mixed or 0 < over < len(sets):
+            break
+    else:
+        pytest.fail("no peak scale gives a mix of served and unserved sets")
+    full = distribute_sets_on_path(arrays, scheme, sets, peak, study.friction, target)
+    short = squeeze_on_path(arrays, scheme, sets, plain, types.SimpleNamespace(peak_torque=peak), study, target)
+    for p, f, s in zip(plain, full, short):
+        assert s["peak_exceeded"] == p["peak_exceeded"] == f["peak_exceeded"]
+        if p["peak_exceeded"]:
+            assert np.isnan(s["eta"]) and np.isnan(f["eta"])
+        else:  # the same QPs, warm-started from other samples: equal to ProxQP's tolerance
+            assert s.keys() == f.keys()
+            assert all(s[key] == pytest.approx(f[key], rel=1e-6) for key in s)
 
 
 def test_containing_sets(config):

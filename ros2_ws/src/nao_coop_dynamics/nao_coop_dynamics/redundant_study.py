@@ -182,6 +182,34 @@ def distribute_sets_on_path(
     return out
 
 
+def squeeze_on_path(
+    arrays: PathArrays, scheme: Scheme, sets: list[ActuatedSet], plain: list[dict], config, study, target
+) -> list[dict]:
+    """The distribution with the squeeze ``target`` for each set, given its distribution without.
+
+    Whether a path can be served within the peaks does not depend on the objective (the same
+    equalities N_A^T tau = b and the same bounds), so a set over the peak without the squeeze is
+    over it with the squeeze: its torques are the unbounded ones (for the missing internal
+    wrench) and its eta NaN, without solving QPs that must fail.
+    """
+    over = [i for i, row in enumerate(plain) if row["peak_exceeded"]]
+    within = [i for i, row in enumerate(plain) if not row["peak_exceeded"]]
+    out: list[dict] = [{}] * len(sets)
+    if within:
+        served = distribute_sets_on_path(
+            arrays, scheme, [sets[i] for i in within], config.peak_torque, study.friction, target
+        )
+        for i, row in zip(within, served):
+            out[i] = row
+    if over:
+        unbounded = distribute_sets_on_path(
+            arrays, scheme, [sets[i] for i in over], np.full(10, np.inf), study.friction, target
+        )
+        for i, row in zip(over, unbounded):
+            out[i] = {**row, "eta": math.nan, "peak_exceeded": True}
+    return out
+
+
 # the pair fields of a minimal path's own row (every row has the same fields)
 _EMPTY_PAIR = {"eta_free": math.nan, "eta": math.nan, "peak_exceeded": False, "free_peak_exceeded": False}
 _EMPTY_SQUEEZE = {
@@ -244,11 +272,7 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
         )
         sets = w["containing"][scheme]
         plain = distribute_sets_on_path(arrays, scheme, sets, config.peak_torque, study.friction, None)
-        squeezed = (
-            distribute_sets_on_path(arrays, scheme, sets, config.peak_torque, study.friction, target)
-            if target is not None
-            else None
-        )
+        squeezed = None if target is None else squeeze_on_path(arrays, scheme, sets, plain, config, study, target)
         for i, actuated in enumerate(sets):
             row = {
                 **base,
