@@ -48,6 +48,7 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         if rclpy.ok():
             raise
         return 0  # the context was shut down by a signal during start-up
+    executor = None
     try:
         if not rclpy.ok():
             pass  # a signal arrived while the node was starting: stop at once, cleanly
@@ -85,8 +86,22 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         health = getattr(node, "health", None)
         if health is not None:
             print(f"{node.get_name()}: {health.report()}", flush=True)
+        if executor is not None:
+            # first: destroy_node waits until no executor uses the node, and the events
+            # executor holds it until it is shut down (a hang seen in CI, killed after 15 s)
+            executor.shutdown(timeout_sec=2.0)
         try:
             node.destroy_node()
         finally:
-            rclpy.try_shutdown()
+            _try_shutdown()
     return 0
+
+
+def _try_shutdown() -> None:
+    """rclpy.try_shutdown, when rclpy's signal handler may be shutting the context down at the
+    same moment (then rcl says it is already shut down: done, not an error)."""
+    try:
+        rclpy.try_shutdown()
+    except Exception:
+        if rclpy.ok():
+            raise
