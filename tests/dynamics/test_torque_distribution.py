@@ -103,3 +103,28 @@ def test_bad_input(kwargs, fragment):
         distribute(n_act, force, **kwargs)
     with pytest.raises(ValueError, match="N_A must be"):
         distribute(n_act[:3], force)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), k=st.integers(5, 8), width=st.floats(0.05, 1.5))
+def test_infeasible_exactly_when_no_torques_within_the_bounds_exist(seed, k, width):
+    """The verdict against an independent oracle: a linear program (HiGHS, scipy) that looks for
+    torques with N_A^T tau = b inside the box, and its margin (the largest box shrink it survives),
+    so that problems on the edge (margin ~ 0) are left out."""
+    from scipy.optimize import linprog
+
+    rng, n_act, force, _ = problem(seed, k)
+    bound = width * rng.uniform(0.5, 1.5, size=k)
+    # max s with N_A^T tau = b and |tau_j| <= bound_j - s: s > 0 feasible with room, s < 0 not
+    c = np.zeros(k + 1)
+    c[-1] = -1.0
+    a_ub = np.block([[np.eye(k), np.ones((k, 1))], [-np.eye(k), np.ones((k, 1))]])
+    b_ub = np.concatenate([bound, bound])
+    a_eq = np.hstack([n_act.T, np.zeros((4, 1))])
+    lp = linprog(c, A_ub=a_ub, b_ub=b_ub, A_eq=a_eq, b_eq=force, bounds=[(None, None)] * k + [(None, 10.0)])
+    assert lp.status == 0
+    margin = lp.x[-1]
+    if abs(margin) < 1e-6 * max(1.0, bound.max()):
+        return  # on the edge: either verdict is right to rounding
+    result = distribute(n_act, force, lower=-bound, upper=bound)
+    assert (result.status[()] == INFEASIBLE) == (margin < 0), (margin, result.status[()])

@@ -16,6 +16,7 @@ from . import native
 from .torque_distribution import (
     BOUND_TOL,
     BOUNDED,
+    FEASIBILITY_TOL,
     FREE,
     INFEASIBLE,
     QP_EPS,
@@ -85,6 +86,7 @@ def distribute(
         QP_EPS_INFEASIBLE,
         QP_MAX_ITER,
         BOUND_TOL,
+        FEASIBILITY_TOL,
     )
     return Distribution(
         tau=tau.reshape(shape + (k,)),

@@ -232,7 +232,8 @@ PYBIND11_MODULE(native, m) {
       "distribute",
       [](const Array & n_act_in, const Array & force_in, const Array & weights, py::object lower, py::object upper,
          py::object offset_in, py::object map_in, py::object target_in, bool stop_at_infeasible,
-         Eigen::Index path_samples, bool with_sigma, const Array & wrench_scale, double qp_eps, double qp_eps_infeasible, int qp_max_iter, double bound_tol) {
+         Eigen::Index path_samples, bool with_sigma, const Array & wrench_scale, double qp_eps, double qp_eps_infeasible, int qp_max_iter, double bound_tol,
+         double feasibility_tol) {
         // the batched torque distribution (see torque_distribution.hpp); samples in rows
         DistributionSettings s;
         const Eigen::Index k = weights.size();
@@ -254,6 +255,7 @@ PYBIND11_MODULE(native, m) {
         s.qp_eps_infeasible = qp_eps_infeasible;
         s.qp_max_iter = qp_max_iter;
         s.bound_tol = bound_tol;
+        s.feasibility_tol = feasibility_tol;
         const RowMatrix n_act = in_rows(n_act_in, k * kActuated, "n_act", 0);
         const RowMatrix force = in_rows(force_in, kActuated, "force", 0);
         RowMatrix offset, map, target;
@@ -272,5 +274,5 @@ PYBIND11_MODULE(native, m) {
       },
       py::arg("n_act"), py::arg("force"), py::arg("weights"), py::arg("lower"), py::arg("upper"), py::arg("offset"),
       py::arg("map"), py::arg("target"), py::arg("stop_at_infeasible"), py::arg("path_samples"), py::arg("with_sigma"), py::arg("wrench_scale"), py::arg("qp_eps"),
-      py::arg("qp_eps_infeasible"), py::arg("qp_max_iter"), py::arg("bound_tol"));
+      py::arg("qp_eps_infeasible"), py::arg("qp_max_iter"), py::arg("bound_tol"), py::arg("feasibility_tol"));
 }

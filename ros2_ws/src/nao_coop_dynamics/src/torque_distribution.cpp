@@ -64,8 +64,10 @@ class QpSolver {
       slot.warm = solved(*slot.qp);
       if (slot.warm) return true;
     }
-    // cold, as the reference: a fresh problem, then without the infeasibility test
+    // cold, as the reference: a fresh problem; if not solved, and feasible, without the
+    // infeasibility test
     for (const double infeasibility_tolerance : {s.qp_eps_infeasible, 0.0}) {
+      if (infeasibility_tolerance == 0.0 && !feasible(eq_matrix, eq_rhs, lower, upper, s)) return false;
       auto qp = std::make_unique<Qp>(hessian.rows(), n_eq, 0, true);
       configure(*qp, s, infeasibility_tolerance);
       qp->init(hessian, gradient, eq_matrix, eq_rhs, proxsuite::nullopt, proxsuite::nullopt, proxsuite::nullopt,
@@ -81,6 +83,21 @@ class QpSolver {
       }
     }
     return false;
+  }
+
+  // Whether some x in the box meets A x = b (reference: _feasible): the box-constrained least
+  // squares, which has no infeasibility verdict to trust, reaches zero; true if it fails.
+  static bool feasible(const MatrixXd & eq_matrix, const VectorXd & eq_rhs, const Bound & lower, const Bound & upper,
+                       const DistributionSettings & s) {
+    Qp qp(eq_matrix.cols(), 0, 0, true);
+    configure(qp, s, s.qp_eps_infeasible);
+    const MatrixXd hessian = eq_matrix.transpose() * eq_matrix;
+    const VectorXd gradient = -eq_matrix.transpose() * eq_rhs;
+    qp.init(hessian, gradient, proxsuite::nullopt, proxsuite::nullopt, proxsuite::nullopt, proxsuite::nullopt,
+            proxsuite::nullopt, lower, upper);
+    qp.solve();
+    if (!solved(qp)) return true;
+    return (eq_matrix * qp.results.x - eq_rhs).norm() <= s.feasibility_tol * std::max(1.0, eq_rhs.norm());
   }
 
  private:

@@ -32,7 +32,7 @@ struct DistributionSettings {
   Eigen::Index path_samples = 1;  // consecutive samples forming one path (stop_at_infeasible is per path)
   bool with_sigma = true;         // sigma of every sample (NaN otherwise)
   Vector6 wrench_scale;           // forces 1, moments 1 / length scale
-  double qp_eps = 1e-10, qp_eps_infeasible = 1e-14, bound_tol = 1e-7;
+  double qp_eps = 1e-10, qp_eps_infeasible = 1e-14, bound_tol = 1e-7, feasibility_tol = 1e-6;
   int qp_max_iter = 300;
 };
 
