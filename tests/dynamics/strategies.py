@@ -47,3 +47,14 @@ def random_regular_state(config, model, seed, mask):
     dynamics = ClosedLoopDynamics(grasped)
     state = regular_state(dynamics, q, scheme, rng)
     return None if state is None else (grasped, dynamics, scheme, q, *state)
+
+
+def distribution_problem(seed: int, k: int, batch: tuple = ()):
+    """A random torque-distribution problem: (rng, N_A (..., k, 4), force (..., 4), internal model)."""
+    from nao_coop_dynamics.torque_distribution import InternalModel
+
+    rng = np.random.default_rng(seed)
+    n_act = rng.normal(size=batch + (k, 4))
+    force = rng.normal(size=batch + (4,))
+    internal = InternalModel(offset=rng.normal(size=batch + (6,)), map=rng.normal(size=batch + (6, k)))
+    return rng, n_act, force, internal

@@ -151,8 +151,6 @@ def test_passive_friction_on_the_path(config, model):
 def test_the_squeeze_skips_only_what_cannot_be_served(config, minimal_path, mixed):
     """A set over the peak without the squeeze is over it with the squeeze (same constraints):
     the shortcut reports it so, and every other set as the full distribution does."""
-    import types
-
     case, grasped, scheme, path = minimal_path
     sets = containing_sets([scheme], 5)[scheme]
     arrays = path_arrays(Kernel(grasped), case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, True)
@@ -168,7 +166,7 @@ def test_the_squeeze_skips_only_what_cannot_be_served(config, minimal_path, mixe
     else:
         pytest.fail("no peak scale gives a mix of served and unserved sets")
     full = distribute_sets_on_path(arrays, scheme, sets, peak, study.friction, target)
-    short = squeeze_on_path(arrays, scheme, sets, plain, types.SimpleNamespace(peak_torque=peak), study, target)
+    short = squeeze_on_path(arrays, scheme, sets, plain, peak, study.friction, target)
     for p, f, s in zip(plain, full, short):
         assert s["peak_exceeded"] == p["peak_exceeded"] == f["peak_exceeded"]
         if p["peak_exceeded"]:

@@ -28,19 +28,24 @@ def same_rows(a: list[dict], b: list[dict]) -> None:
                 assert x[key] == y[key], key
 
 
-def test_an_existing_cluster_of_two_workers_gives_the_in_process_rows(config):
-    table = SchemeTable(load_table2())
-    study = load_study_config().with_overrides(samples=25)
-    common = dict(trajectories=4, seed=11, schemes="admissible", samples=25, t_final=1.0)
-    _, here = run_study(config, study, table, StudySettings(workers=1, **common))
-    with distributed.LocalCluster(
+def two_worker_cluster():
+    """An existing cluster of two worker processes on 127.0.0.1 (as a user would start one)."""
+    return distributed.LocalCluster(
         n_workers=2,
         threads_per_worker=1,
         processes=True,
         host="127.0.0.1",
         dashboard_address=None,
         silence_logs=logging.ERROR,
-    ) as cluster:
+    )
+
+
+def test_an_existing_cluster_of_two_workers_gives_the_in_process_rows(config):
+    table = SchemeTable(load_table2())
+    study = load_study_config().with_overrides(samples=25)
+    common = dict(trajectories=4, seed=11, schemes="admissible", samples=25, t_final=1.0)
+    _, here = run_study(config, study, table, StudySettings(workers=1, **common))
+    with two_worker_cluster() as cluster:
         _, there = run_study(
             config, study, table, StudySettings(workers=1, scheduler=cluster.scheduler_address, **common)
         )
@@ -55,14 +60,7 @@ def test_the_redundant_study_on_a_cluster_gives_the_in_process_rows(config):
     study = load_study_config().with_overrides(samples=25)
     common = dict(trajectories=2, seed=3, actuated=5, samples=25, t_final=1.0, squeeze=2.0)
     _, here = run_redundant_study(config, study, RedundantStudySettings(workers=1, **common))
-    with distributed.LocalCluster(
-        n_workers=2,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    ) as cluster:
+    with two_worker_cluster() as cluster:
         _, there = run_redundant_study(
             config, study, RedundantStudySettings(workers=1, scheduler=cluster.scheduler_address, **common)
         )

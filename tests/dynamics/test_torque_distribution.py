@@ -9,13 +9,7 @@ from hypothesis import strategies as st
 
 from nao_coop_dynamics.torque_distribution import BOUNDED, FREE, INFEASIBLE, WRENCH_SCALE, InternalModel, distribute
 
-
-def problem(seed, k, batch=()):
-    rng = np.random.default_rng(seed)
-    n_act = rng.normal(size=batch + (k, 4))
-    force = rng.normal(size=batch + (4,))
-    internal = InternalModel(offset=rng.normal(size=batch + (6,)), map=rng.normal(size=batch + (6, k)))
-    return rng, n_act, force, internal
+from .strategies import distribution_problem as problem
 
 
 @settings(max_examples=40, deadline=None)

@@ -11,16 +11,10 @@ from nao_coop_dynamics import torque_distribution as reference
 from nao_coop_dynamics import torque_distribution_kernel as compiled
 from nao_coop_dynamics.torque_distribution import BOUNDED, FREE, INFEASIBLE, SKIPPED, InternalModel
 
+from .strategies import distribution_problem as problem
+
 FREE_TOL = 1e-10  # the closed form: rounding only
 QP_TOL = 1e-6  # ProxQP to eps_abs 1e-10 in both, on differently compiled builds of it
-
-
-def problem(seed, k, batch=()):
-    rng = np.random.default_rng(seed)
-    n_act = rng.normal(size=batch + (k, 4))
-    force = rng.normal(size=batch + (4,))
-    internal = InternalModel(offset=rng.normal(size=batch + (6,)), map=rng.normal(size=batch + (6, k)))
-    return rng, n_act, force, internal
 
 
 def assert_same(mine, theirs, tol=FREE_TOL):
@@ -78,29 +72,15 @@ def test_paths_with_their_own_bounds_stop_each_on_its_own(seed, with_target):
     mine = compiled.distribute(n_act, force, **args)
     assert_same(mine, reference.distribute(n_act, force, **args), QP_TOL)
     for p in range(4):
-        own = InternalModel(internal.offset[p], internal.map[p])
-        alone = compiled.distribute(
-            n_act[p],
-            force[p],
-            lower=-bound[p, 0],
-            upper=bound[p, 0],
-            internal=own,
-            target=target,
-            stop_at_infeasible=True,
-        )
-        assert_same(
-            alone,
-            reference.distribute(
-                n_act[p],
-                force[p],
-                lower=-bound[p, 0],
-                upper=bound[p, 0],
-                internal=own,
-                target=target,
-                stop_at_infeasible=True,
-            ),
-            QP_TOL,
-        )
+        one = {
+            "lower": -bound[p, 0],
+            "upper": bound[p, 0],
+            "internal": InternalModel(internal.offset[p], internal.map[p]),
+            "target": target,
+            "stop_at_infeasible": True,
+        }
+        alone = compiled.distribute(n_act[p], force[p], **one)
+        assert_same(alone, reference.distribute(n_act[p], force[p], **one), QP_TOL)
         np.testing.assert_array_equal(mine.status[p], alone.status)
         np.testing.assert_allclose(mine.tau[p], alone.tau, rtol=0, atol=QP_TOL * max(1.0, np.abs(alone.tau).max()))
         infeasible = np.flatnonzero(alone.status == INFEASIBLE)

@@ -183,7 +183,7 @@ def distribute_sets_on_path(
 
 
 def squeeze_on_path(
-    arrays: PathArrays, scheme: Scheme, sets: list[ActuatedSet], plain: list[dict], config, study, target
+    arrays: PathArrays, scheme: Scheme, sets: list[ActuatedSet], plain: list[dict], peak: np.ndarray, friction, target
 ) -> list[dict]:
     """The distribution with the squeeze ``target`` for each set, given its distribution without.
 
@@ -196,14 +196,12 @@ def squeeze_on_path(
     within = [i for i, row in enumerate(plain) if not row["peak_exceeded"]]
     out: list[dict] = [{}] * len(sets)
     if within:
-        served = distribute_sets_on_path(
-            arrays, scheme, [sets[i] for i in within], config.peak_torque, study.friction, target
-        )
+        served = distribute_sets_on_path(arrays, scheme, [sets[i] for i in within], peak, friction, target)
         for i, row in zip(within, served):
             out[i] = row
     if over:
         unbounded = distribute_sets_on_path(
-            arrays, scheme, [sets[i] for i in over], np.full(10, np.inf), study.friction, target
+            arrays, scheme, [sets[i] for i in over], np.full(10, np.inf), friction, target
         )
         for i, row in zip(over, unbounded):
             out[i] = {**row, "eta": math.nan, "peak_exceeded": True}
@@ -272,7 +270,11 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
         )
         sets = w["containing"][scheme]
         plain = distribute_sets_on_path(arrays, scheme, sets, config.peak_torque, study.friction, None)
-        squeezed = None if target is None else squeeze_on_path(arrays, scheme, sets, plain, config, study, target)
+        squeezed = (
+            None
+            if target is None
+            else squeeze_on_path(arrays, scheme, sets, plain, config.peak_torque, study.friction, target)
+        )
         for i, actuated in enumerate(sets):
             row = {
                 **base,
