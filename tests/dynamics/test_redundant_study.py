@@ -69,6 +69,28 @@ def test_the_kernel_s_path_arrays_equal_the_reference(minimal_path, with_object)
     np.testing.assert_array_equal(without.basis, mine.basis)
 
 
+@pytest.mark.parametrize("with_internal", [True, False])
+def test_the_path_s_own_pass_gives_the_path_arrays(config, model, minimal_path, with_internal):
+    """evaluate(keep_redundant=True) fills the arrays from the path's own per-sample work (J_s, W,
+    the RNEA): the same as the separate pass over its samples (Kernel.redundant_path_arrays)."""
+    case, grasped, scheme, _ = minimal_path
+    evaluator = PathEvaluator(
+        model, config.lower_mdh, config.upper_mdh, config.peak_torque, config.nominal_torque, config.speed_limit
+    )
+    kernel = Kernel(grasped)
+    path = evaluator.evaluate(
+        case, scheme, 1.0, 25, kernel=kernel, keep_samples=True, keep_redundant=True, with_internal=with_internal
+    )
+    basis, offset, left_map = path.redundant
+    separate = path_arrays(kernel, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, with_internal)
+    np.testing.assert_allclose(basis, separate.basis, rtol=0, atol=1e-12 * np.abs(separate.basis).max())
+    if with_internal:
+        np.testing.assert_allclose(offset, separate.internal_offset, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(left_map, separate.internal_full_map, rtol=0, atol=1e-10)
+    else:
+        assert offset is None and left_map is None
+
+
 @pytest.mark.parametrize("extra", [(1,), (6,), (3, 8)])
 def test_distribution_on_the_minimal_path_is_the_generalized_clidm(config, minimal_path, extra):
     case, grasped, scheme, path = minimal_path

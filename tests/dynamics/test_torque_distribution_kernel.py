@@ -107,7 +107,9 @@ def test_without_sigma_only_sigma_is_left_out():
     full = compiled.distribute(n_act, force, **args)
     lean = compiled.distribute(n_act, force, with_sigma=False, **args)
     assert np.all(np.isnan(lean.sigma)) and np.all(np.isfinite(full.sigma))
-    np.testing.assert_array_equal(lean.tau, full.tau)
+    # without sigma no QR is needed for the free samples (the semi-normal equations): the
+    # same torques to rounding
+    np.testing.assert_allclose(lean.tau, full.tau, rtol=0, atol=FREE_TOL * max(1.0, np.abs(full.tau).max()))
     np.testing.assert_array_equal(lean.status, full.status)
 
 
@@ -139,3 +141,50 @@ def test_bad_problems_raise_the_reference_s_error(change, message):
     for module in (compiled, reference):
         with pytest.raises(ValueError, match=message):
             module.distribute(**args)
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), k=st.integers(4, 10), with_target=st.booleans(), stop=st.booleans())
+def test_pairs_on_shared_paths_equal_the_gathered_call(seed, k, with_target, stop):
+    """distribute_on_paths reads each pair's N_A and E from its path's 10-joint arrays: the same
+    answer as distribute on the arrays gathered by numpy, to the bit."""
+    rng = np.random.default_rng(seed)
+    paths, n, pairs = 3, 6, 5
+    basis = rng.normal(size=(paths, n, 10, 4))
+    full_map = rng.normal(size=(paths, n, 6, 10))
+    joints = np.array([np.sort(rng.choice(10, k, replace=False)) for _ in range(pairs)])
+    path_of = rng.integers(0, paths, size=pairs)
+    force = rng.normal(size=(pairs, n, 4))
+    offset = rng.normal(size=(pairs, n, 6))
+    bound = rng.uniform(0.3, 1.5, size=(pairs, 1, k))
+    target = rng.normal(size=6) if with_target else None
+    n_act = np.stack([basis[p][:, j, :] for p, j in zip(path_of, joints)])
+    wrench_map = np.stack([full_map[p][:, :, j] for p, j in zip(path_of, joints)])
+    args = {"lower": -bound, "upper": bound, "target": target, "stop_at_infeasible": stop}
+    gathered = compiled.distribute(n_act, force, internal=InternalModel(offset, wrench_map), **args)
+    mine = compiled.distribute_on_paths(basis, joints, path_of, force, offset=offset, paths_map=full_map, **args)
+    for field in ("tau", "tau_free", "sigma", "internal", "missing"):
+        np.testing.assert_array_equal(getattr(mine, field), getattr(gathered, field))
+    np.testing.assert_array_equal(mine.status, gathered.status)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (dict(joints=np.array([[0, 1, 2, 3, 10]])), "joint index"),
+        (dict(path_of=np.array([2])), "path index"),
+        (dict(paths_basis=np.zeros((2, 3, 10, 3))), "paths_basis"),
+        (dict(offset=np.zeros((1, 3, 6))), "together"),
+        (dict(force=np.zeros((1, 3, 3))), "force"),
+    ],
+)
+def test_bad_gathered_problems_raise_one_clear_error(change, message):
+    args = {
+        "paths_basis": np.ones((2, 3, 10, 4)),
+        "joints": np.array([[0, 1, 2, 3, 4]]),
+        "path_of": np.array([1]),
+        "force": np.zeros((1, 3, 4)),
+        **change,
+    }
+    with pytest.raises(ValueError, match=message):
+        compiled.distribute_on_paths(**args)

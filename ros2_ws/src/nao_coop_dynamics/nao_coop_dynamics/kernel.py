@@ -72,6 +72,18 @@ class PathOutcome:
     speed_exceeded: bool
     max_torque_ratio: float
     samples: dict[str, np.ndarray] | None  # q, qd, qdd, tau (samples, 10) when asked for
+    # the redundant study's arrays when asked for: basis (samples, 10, 4), and with the
+    # internal model offset (samples, 6) and left_map (samples, 6, 10) (else None, None), as
+    # Kernel.redundant_path_arrays returns them
+    redundant: tuple[np.ndarray, np.ndarray | None, np.ndarray | None] | None = None
+
+
+def _inertia(grasped: GraspedObject | None) -> tuple | None:
+    """The object's inertia as the native calls take it: (mass, lever, rotational), or None."""
+    if grasped is None:
+        return None
+    body = grasped.as_pinocchio()
+    return (body.mass, np.asarray(body.lever, float), np.asarray(body.inertia, float))
 
 
 class Kernel(ClosureKernel):
@@ -178,6 +190,9 @@ class Kernel(ClosureKernel):
         near_singular_sigma: float = 1e-3,
         branch_jump: float = 0.2,
         keep_samples: bool = False,
+        keep_redundant: bool = False,
+        with_internal: bool = False,
+        grasped: GraspedObject | None = None,
     ) -> PathOutcome:
         """One path of the study: closure at every sample, rates, CLIDM, eta and the limits.
 
@@ -186,6 +201,9 @@ class Kernel(ClosureKernel):
             scheme: the scheme whose actuated joints follow the quintic between them.
             t_final, samples: duration (s) and number of samples (>= 3).
             lower, upper, peak, nominal, speed: joint ranges and motor limits (10 each).
+            keep_redundant: also what :meth:`redundant_path_arrays` gives (with the internal
+                model when ``with_internal``, of the object ``grasped``), from the same
+                per-sample work instead of a second pass.
 
         Returns:
             A PathOutcome.
@@ -207,8 +225,16 @@ class Kernel(ClosureKernel):
             nominal,
             speed,
             keep_samples,
+            keep_redundant,
+            with_internal,
+            _inertia(grasped),
         )
         kept = {k: d[k] for k in ("q", "qd", "qdd", "tau")} if keep_samples and "q" in d else None
+        redundant = None
+        if keep_redundant and "basis" in d:
+            n = d["basis"].shape[0]
+            left_map = d["left_map"].reshape(n, 6, 10) if with_internal else None
+            redundant = (d["basis"].reshape(n, 10, 4), d.get("internal_offset"), left_map)
         return PathOutcome(
             status=PATH_STATUS[d["status"]],
             failed_sample=d["failed_sample"],
@@ -223,6 +249,7 @@ class Kernel(ClosureKernel):
             speed_exceeded=d["speed_exceeded"],
             max_torque_ratio=d["max_torque_ratio"],
             samples=kept,
+            redundant=redundant,
         )
 
     # ------------------------------------------------------------------ redundant actuation
@@ -249,10 +276,7 @@ class Kernel(ClosureKernel):
             and left_map (samples, 6, 10) with w_int = offset - left_map S_A^T tau_A, object
             frame (:func:`internal_wrench.internal_wrench_map`), or None and None.)
         """
-        inertia = None
-        if grasped is not None:
-            body = grasped.as_pinocchio()
-            inertia = (body.mass, np.asarray(body.lever, float), np.asarray(body.inertia, float))
+        inertia = _inertia(grasped)
         basis, offset, left_map = self._chain.redundant_path_arrays(q, qd, qdd, scheme.actuated, with_internal, inertia)
         samples = basis.shape[0]
         basis = basis.reshape(samples, 10, 4)

@@ -30,11 +30,12 @@ from .kernel import Kernel
 from .study import admissible_schemes, trajectory_case
 from .study_config import StudyConfig
 from .study_jobs import run_jobs
-from .torque_distribution import INFEASIBLE, WRENCH_SCALE, InternalModel
-from .torque_distribution_kernel import distribute
+from .torque_distribution import INFEASIBLE, WRENCH_SCALE
+from .torque_distribution_kernel import distribute_on_paths
 from .trajectory import PathEvaluator
 
 DEFAULT_SQUEEZE = 2.0  # N, each hand towards the other
+PAIRS_PER_CALL = 60  # (path, set) pairs per batched distribution: bounds its arrays (some 10 MB)
 
 
 @dataclass(frozen=True)
@@ -98,10 +99,76 @@ def path_arrays_reference(
     return PathArrays(t=t, qd=qd, tau=tau, basis=basis, internal_offset=offsets, internal_full_map=maps)
 
 
+@dataclass(frozen=True)
+class PathSets:
+    """A regular minimal path and the k-joint sets that distribute torques on it."""
+
+    arrays: PathArrays
+    scheme: Scheme  # the minimal scheme S whose path it is
+    sets: list[ActuatedSet]  # the sets R, all of the same k, each containing S
+
+
+@dataclass(frozen=True)
+class PairBatch:
+    """Every (path, set) pair of L paths, as the distribution takes them (P pairs, n samples):
+    each pair reads N_A and E from its path's arrays of all 10 joints (no copy per set)."""
+
+    basis: np.ndarray  # (L, n, 10, 4) N = [I; W] of each path
+    map: np.ndarray | None  # (L, n, 6, 10) the internal wrench's map of each path, when built
+    path_of: np.ndarray  # (P,) each pair's path
+    acts: np.ndarray  # (P, k) each pair's actuated joints
+    force: np.ndarray  # (P, n, 4) b = N^T Gamma (with friction: of the set's passive joints)
+    offset: np.ndarray | None  # (P, n, 6) the internal wrench's offset, when built
+    t: np.ndarray  # (P, n)
+    sets_per_path: list[int]
+
+
+def pair_batch(paths: list[PathSets], friction, with_internal: bool) -> PairBatch:
+    """The pairs of ``paths`` (the same number of samples each; with the internal model when
+    ``with_internal``).
+
+    With friction on the passive joints, the joints R actuates and S does not stop being
+    passive: b_R = tau_S + sum over them of N_j^T tau_f,j (:mod:`redundant`), and the internal
+    wrench's offset holds Gamma - tau_f on R's passive joints.
+    """
+    counts = [len(p.sets) for p in paths]
+    path_of = np.repeat(np.arange(len(paths)), counts)
+    acts = np.array([r.actuated for p in paths for r in p.sets])  # (P, k)
+    force = np.concatenate(
+        [
+            np.broadcast_to(p.arrays.tau[:, list(p.scheme.actuated)], (len(p.sets),) + p.arrays.tau.shape[:1] + (4,))
+            for p in paths
+        ]
+    )
+    t = np.stack([p.arrays.t for p in paths])[path_of]
+    offset = np.stack([p.arrays.internal_offset for p in paths])[path_of] if with_internal else None
+    if friction.active:
+        first = 0
+        for path, size in zip(paths, counts):
+            a, pairs = path.arrays, slice(first, first + size)
+            tau_f = friction.torque(a.qd)  # (n, 10)
+            gained = np.array([[j for j in r.actuated if j not in path.scheme.actuated] for r in path.sets])
+            force[pairs] += np.einsum("nsgc,nsg->snc", a.basis[:, gained, :], tau_f[:, gained])
+            if with_internal:
+                passive = np.array([r.passive for r in path.sets])
+                offset[pairs] -= np.einsum("nhsj,nsj->snh", a.internal_full_map[:, :, passive], tau_f[:, passive])
+            first += size
+    return PairBatch(
+        basis=np.stack([p.arrays.basis for p in paths]),
+        map=np.stack([p.arrays.internal_full_map for p in paths]) if with_internal else None,
+        path_of=path_of,
+        acts=acts,
+        force=force,
+        offset=offset,
+        t=t,
+        sets_per_path=counts,
+    )
+
+
 def distribute_on_path(
     arrays: PathArrays, scheme: Scheme, actuated: ActuatedSet, peak: np.ndarray, friction, target: np.ndarray | None
 ) -> dict:
-    """:func:`distribute_sets_on_path` for one set."""
+    """:func:`distribute_pairs` for one set on one path."""
     return distribute_sets_on_path(arrays, scheme, [actuated], peak, friction, target)[0]
 
 
@@ -113,62 +180,54 @@ def distribute_sets_on_path(
     friction,
     target: np.ndarray | None,
 ) -> list[dict]:
-    """The k-motor distribution of each set (all of the same k) on a minimal scheme's path, in
-    one batched call: eta (NaN when some sample cannot be served within the peak torques: the
-    path is then over the peak) and eta of the least-norm torques without bounds.
+    """:func:`distribute_pairs` for the sets of one path."""
+    batch = pair_batch([PathSets(arrays, scheme, sets)], friction, target is not None)
+    return distribute_pairs(batch, peak, target)[0]
 
-    With friction on the passive joints, the joints R actuates and S does not stop being
-    passive: b_R = tau_S + sum over them of N_j^T tau_f,j (:mod:`redundant`).
+
+def distribute_pairs(
+    batch: PairBatch, peak: np.ndarray, target: np.ndarray | None = None, unbounded: np.ndarray | None = None
+) -> list[list[dict]]:
+    """The k-motor distribution of every (path, set) pair, in one batched call: eta (NaN when
+    some sample cannot be served within the peak torques: the path is then over the peak)
+    and eta of the least-norm torques without bounds.
 
     Args:
-        arrays: the path's :class:`PathArrays` (with the internal model when ``target`` is given).
-        scheme: the minimal scheme S whose path it is; every set contains it.
-        sets: the k-joint sets R.
+        batch: the pairs (:func:`pair_batch`; with the internal model when ``target`` is given).
         peak: (10,) peak torques (the bounds).
-        friction: the passive joints' friction.
         target: the internal wrench wanted (6,), or None.
+        unbounded: (P,) bool: the pairs distributed without bounds (their eta is then that of
+            the unbounded torques).
 
     Returns:
-        One dict per set: eta_free, eta, peak_exceeded, free_peak_exceeded (and missing_max,
-        missing_median of the scaled missing internal wrench with a target).
+        Per path, one dict per set: eta_free, eta, peak_exceeded, free_peak_exceeded (and
+        missing_max, missing_median of the scaled missing internal wrench with a target).
     """
-    acts = np.array([r.actuated for r in sets])  # (S, k)
-    force = np.broadcast_to(arrays.tau[:, list(scheme.actuated)], (len(sets),) + (len(arrays.t), 4)).copy()
-    offset = arrays.internal_offset
-    offsets = None if target is None else np.broadcast_to(offset, (len(sets),) + offset.shape).copy()
-    if friction.active:
-        for i, actuated in enumerate(sets):
-            gained = [j for j in actuated.actuated if j not in scheme.actuated]
-            force[i] += np.einsum(
-                "nij,nj->ni", arrays.basis[:, gained, :].transpose(0, 2, 1), friction.torque(arrays.qd[:, gained])
-            )
-            if target is not None:  # Gamma - tau_f on R's passive joints
-                passive = actuated.passive
-                offsets[i] -= np.einsum(
-                    "nij,nj->ni", arrays.internal_full_map[:, :, passive], friction.torque(arrays.qd[:, passive])
-                )
-    n_act = arrays.basis[:, acts, :].transpose(1, 0, 2, 3)  # (S, n, k, 4)
-    internal = None
-    if target is not None:
-        maps = arrays.internal_full_map[:, :, acts].transpose(2, 0, 1, 3)  # (S, n, 6, k)
-        internal = InternalModel(offset=offsets, map=maps)
-    bound = peak[acts][:, None, :]  # (S, 1, k)
-    bounded = distribute(
-        n_act,
-        force,
+    bound = np.array(peak, float)[batch.acts][:, None, :]  # (P, 1, k)
+    if unbounded is not None:
+        bound[np.asarray(unbounded, bool)] = np.inf
+    bounded = distribute_on_paths(
+        batch.basis,
+        batch.acts,
+        batch.path_of,
+        batch.force,
         lower=-bound,
         upper=bound,
-        internal=internal,
+        offset=None if target is None else batch.offset,
+        paths_map=None if target is None else batch.map,
         target=target,
         stop_at_infeasible=True,
         with_sigma=False,
     )
     feasible = ~np.any(bounded.status == INFEASIBLE, axis=1)
-    eta_free = np.trapezoid(np.sum(bounded.tau_free**2, axis=-1), arrays.t, axis=-1)
-    eta = np.trapezoid(np.sum(bounded.tau**2, axis=-1), arrays.t, axis=-1)
+    eta_free = np.trapezoid(np.sum(bounded.tau_free**2, axis=-1), batch.t, axis=-1)
+    eta = np.trapezoid(np.sum(bounded.tau**2, axis=-1), batch.t, axis=-1)
     free_over = np.any(np.abs(bounded.tau_free) > bound, axis=(1, 2))
-    out = []
-    for i in range(len(sets)):
+    if target is not None:
+        scaled_missing = np.linalg.norm(WRENCH_SCALE * bounded.missing, axis=-1)  # (P, n)
+        missing_max, missing_median = scaled_missing.max(axis=1), np.median(scaled_missing, axis=1)
+    rows = []
+    for i in range(len(batch.acts)):
         row = {
             "eta_free": float(eta_free[i]),
             "eta": float(eta[i]) if feasible[i] else math.nan,
@@ -176,36 +235,37 @@ def distribute_sets_on_path(
             "free_peak_exceeded": bool(free_over[i]),
         }
         if target is not None:
-            scaled_missing = np.linalg.norm(WRENCH_SCALE * bounded.missing[i], axis=1)
-            row.update({"missing_max": float(scaled_missing.max()), "missing_median": float(np.median(scaled_missing))})
-        out.append(row)
-    return out
+            row.update({"missing_max": float(missing_max[i]), "missing_median": float(missing_median[i])})
+        rows.append(row)
+    starts = np.cumsum([0] + batch.sets_per_path)
+    return [rows[a:b] for a, b in zip(starts[:-1], starts[1:])]
 
 
 def squeeze_on_path(
     arrays: PathArrays, scheme: Scheme, sets: list[ActuatedSet], plain: list[dict], peak: np.ndarray, friction, target
 ) -> list[dict]:
-    """The distribution with the squeeze ``target`` for each set, given its distribution without.
+    """:func:`squeeze_pairs` for the sets of one path."""
+    return squeeze_pairs(pair_batch([PathSets(arrays, scheme, sets)], friction, True), [plain], peak, target)[0]
+
+
+def squeeze_pairs(batch: PairBatch, plain: list[list[dict]], peak: np.ndarray, target: np.ndarray) -> list[list[dict]]:
+    """The distribution with the squeeze ``target`` of every pair, given its distribution without
+    (``plain``, as :func:`distribute_pairs` returns it; ``batch`` with the internal model).
 
     Whether a path can be served within the peaks does not depend on the objective (the same
     equalities N_A^T tau = b and the same bounds), so a set over the peak without the squeeze is
     over it with the squeeze: its torques are the unbounded ones (for the missing internal
     wrench) and its eta NaN, without solving QPs that must fail.
     """
-    over = [i for i, row in enumerate(plain) if row["peak_exceeded"]]
-    within = [i for i, row in enumerate(plain) if not row["peak_exceeded"]]
-    out: list[dict] = [{}] * len(sets)
-    if within:
-        served = distribute_sets_on_path(arrays, scheme, [sets[i] for i in within], peak, friction, target)
-        for i, row in zip(within, served):
-            out[i] = row
-    if over:
-        unbounded = distribute_sets_on_path(
-            arrays, scheme, [sets[i] for i in over], np.full(10, np.inf), friction, target
-        )
-        for i, row in zip(over, unbounded):
-            out[i] = {**row, "eta": math.nan, "peak_exceeded": True}
-    return out
+    over = np.array([row["peak_exceeded"] for rows in plain for row in rows], bool)
+    squeezed = distribute_pairs(batch, peak, target, unbounded=over)
+    return [
+        [
+            {**row, "eta": math.nan, "peak_exceeded": True} if before["peak_exceeded"] else row
+            for row, before in zip(rows, old)
+        ]
+        for rows, old in zip(squeezed, plain)
+    ]
 
 
 # the pair fields of a minimal path's own row (every row has the same fields)
@@ -231,7 +291,11 @@ def init_worker(config: RobotConfig, study: StudyConfig, admissible_masks: list[
         model=model,
         admissible=admissible,
         squeeze=squeeze,
-        containing=containing_sets(admissible, k),
+        containing=(containing := containing_sets(admissible, k)),
+        labels={  # per scheme, each set's (mask, added joints), as the rows write them
+            s: [(r.mask, " ".join(str(j + 1) for j in r.actuated if j not in s.actuated)) for r in sets]
+            for s, sets in containing.items()
+        },
         evaluator=PathEvaluator.for_study(model, config, study),
     )
 
@@ -247,13 +311,21 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     grasped_model = evaluator.grasped_model(case)
     kernel = Kernel(grasped_model)  # one per trajectory, for all its schemes
     target = squeeze_wrench(grasped_model, w["squeeze"]) if w["squeeze"] else None
-    rows = []
+    groups, paths, bases = [], [], []  # groups: per scheme, its minimal row, then its pairs
     for scheme in w["admissible"]:
-        path = evaluator.evaluate(case, scheme, t_final, samples, kernel=kernel, keep_samples=True)
+        path = evaluator.evaluate(
+            case,
+            scheme,
+            t_final,
+            samples,
+            kernel=kernel,
+            keep_samples=True,
+            keep_redundant=True,
+            with_internal=target is not None,
+        )
         status = path.status
         if status == "ok" and not np.all(np.isfinite(path.tau)):
             status = "singular_sample"  # W does not exist at a sample: no basis there
-        regular = status == "ok"
         base = {
             "trajectory": index,
             "minimal_mask": scheme.mask,
@@ -262,37 +334,40 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
             "minimal_peak_exceeded": path.peak_exceeded,
             "object_mass": case.grasped.mass,
         }
-        rows.append({**base, "mask": "", "added": "", **_EMPTY_PAIR, **(_EMPTY_SQUEEZE if target is not None else {})})
-        if not regular:
+        groups.append(
+            [{**base, "mask": "", "added": "", **_EMPTY_PAIR, **(_EMPTY_SQUEEZE if target is not None else {})}]
+        )
+        if status != "ok":
             continue
-        arrays = path_arrays(
-            kernel, case.grasped, scheme, path.t, path.q, path.qd, path.qdd, path.tau, target is not None
+        basis, offsets, maps = path.redundant  # path_arrays, from the path's own pass
+        arrays = PathArrays(
+            t=path.t, qd=path.qd, tau=path.tau, basis=basis, internal_offset=offsets, internal_full_map=maps
         )
-        sets = w["containing"][scheme]
-        plain = distribute_sets_on_path(arrays, scheme, sets, config.peak_torque, study.friction, None)
-        squeezed = (
-            None
-            if target is None
-            else squeeze_on_path(arrays, scheme, sets, plain, config.peak_torque, study.friction, target)
-        )
-        for i, actuated in enumerate(sets):
-            row = {
-                **base,
-                "mask": actuated.mask,
-                "added": " ".join(str(j + 1) for j in actuated.actuated if j not in scheme.actuated),
-                **plain[i],
-            }
-            if squeezed is not None:
-                row.update(
-                    {
-                        "eta_squeeze": squeezed[i]["eta"],
-                        "squeeze_peak_exceeded": squeezed[i]["peak_exceeded"],
-                        "squeeze_missing_max": squeezed[i]["missing_max"],
-                        "squeeze_missing_median": squeezed[i]["missing_median"],
-                    }
-                )
-            rows.append(row)
-    return rows
+        paths.append(PathSets(arrays, scheme, w["containing"][scheme]))
+        bases.append((base, groups[-1]))
+    # a few batched calls per trajectory, a bounded number of pairs each (memory)
+    per_call = max(1, PAIRS_PER_CALL // max(len(p.sets) for p in paths)) if paths else 1
+    for first in range(0, len(paths), per_call):
+        chunk = paths[first : first + per_call]
+        batch = pair_batch(chunk, study.friction, target is not None)
+        plain = distribute_pairs(batch, config.peak_torque)
+        squeezed = None if target is None else squeeze_pairs(batch, plain, config.peak_torque, target)
+        for c, path_sets in enumerate(chunk):
+            scheme, (base, group) = path_sets.scheme, bases[first + c]
+            for i, (mask, added) in enumerate(w["labels"][scheme]):
+                row = {**base, "mask": mask, "added": added, **plain[c][i]}
+                if squeezed is not None:
+                    sq = squeezed[c][i]
+                    row.update(
+                        {
+                            "eta_squeeze": sq["eta"],
+                            "squeeze_peak_exceeded": sq["peak_exceeded"],
+                            "squeeze_missing_max": sq["missing_max"],
+                            "squeeze_missing_median": sq["missing_median"],
+                        }
+                    )
+                group.append(row)
+    return [row for group in groups for row in group]
 
 
 def run_redundant_study(

@@ -96,3 +96,96 @@ def distribute(
         internal=reached.reshape(shape + (6,)),
         missing=missing.reshape(shape + (6,)),
     )
+
+
+def distribute_on_paths(
+    paths_basis: np.ndarray,
+    joints: np.ndarray,
+    path_of: np.ndarray,
+    force: np.ndarray,
+    weights: np.ndarray | None = None,
+    lower: np.ndarray | None = None,
+    upper: np.ndarray | None = None,
+    offset: np.ndarray | None = None,
+    paths_map: np.ndarray | None = None,
+    target: np.ndarray | None = None,
+    stop_at_infeasible: bool = False,
+    with_sigma: bool = True,
+) -> Distribution:
+    """:func:`distribute` for P (path, set) pairs whose N_A and internal-wrench map are rows and
+    columns of per-path arrays of all 10 joints: pair p is path ``path_of[p]`` with the joints
+    ``joints[p]``. The same answer as :func:`distribute` on the gathered arrays, without
+    gathering them (sets sharing a path share its arrays: the study's batches).
+
+    Args:
+        paths_basis: (L, n, 10, 4) N = [I; W] of L paths of n samples.
+        joints: (P, k) each pair's actuated joints (0-9).
+        path_of: (P,) each pair's path.
+        force: (P, n, 4) b of each pair.
+        weights, lower, upper, target, stop_at_infeasible, with_sigma: as :func:`distribute`
+            (bounds (k,), (P, 1, k) or (P, n, k); ``stop_at_infeasible`` per pair).
+        offset: (P, n, 6) the internal wrench's offset of each pair, with ``paths_map``
+            (L, n, 6, 10), the map of all 10 joints: w = offset - map[:, joints] tau.
+
+    Returns:
+        The distribution, (P, n, ...); raises ValueError on inconsistent shapes or indices.
+    """
+    paths_basis = np.ascontiguousarray(paths_basis, float)
+    joints = np.asarray(joints)
+    path_of = np.asarray(path_of)
+    if paths_basis.ndim != 4 or paths_basis.shape[2:] != (10, 4):
+        raise ValueError(f"paths_basis must be (paths, samples, 10, 4); got {paths_basis.shape}")
+    paths, n = paths_basis.shape[:2]
+    if joints.ndim != 2 or path_of.shape != joints.shape[:1] or not 4 <= joints.shape[1] <= 10:
+        raise ValueError(f"joints must be (pairs, 4..10) and path_of (pairs,); got {joints.shape} and {path_of.shape}")
+    if joints.size and (joints.min() < 0 or joints.max() > 9 or path_of.min() < 0 or path_of.max() >= paths):
+        raise ValueError("a joint index outside 0-9 or a path index outside the paths given")
+    pairs, k = joints.shape
+    if (offset is None) != (paths_map is None):
+        raise ValueError("give the internal wrench's offset and paths_map together")
+    if offset is not None and (np.shape(offset) != (pairs, n, 6) or np.shape(paths_map) != (paths, n, 6, 10)):
+        raise ValueError(f"offset must be ({pairs}, {n}, 6) and paths_map ({paths}, {n}, 6, 10)")
+    # the checks of the gathered problem, on a stand-in N_A of the right shape (never read)
+    stand_in = np.broadcast_to(np.zeros(1), (pairs, n, k, 4))
+    internal = (
+        None if offset is None else InternalModel(offset=offset, map=np.broadcast_to(np.zeros(1), (pairs, n, 6, k)))
+    )
+    _, force, w, lower, upper = checked_problem(stand_in, force, weights, lower, upper, internal, target)
+    count = pairs * n
+    target_rows = None
+    if target is not None:
+        target_rows = np.broadcast_to(np.asarray(target, float), (pairs, n, 6)).reshape(count, 6)
+    if lower is not None:
+        lower, upper = lower.reshape(count, k), upper.reshape(count, k)
+    tau, tau_free, status, sigma, reached, missing = native.distribute(
+        np.empty((0, 4 * k)),
+        force.reshape(count, 4),
+        w,
+        lower,
+        upper,
+        None if offset is None else np.asarray(offset, float).reshape(count, 6),
+        None,
+        target_rows,
+        stop_at_infeasible,
+        n,
+        with_sigma,
+        WRENCH_SCALE,
+        QP_EPS,
+        QP_EPS_INFEASIBLE,
+        QP_MAX_ITER,
+        BOUND_TOL,
+        FEASIBILITY_TOL,
+        paths_basis=paths_basis.reshape(paths * n, 40),
+        paths_map=None if paths_map is None else np.ascontiguousarray(paths_map, float).reshape(paths * n, 60),
+        joints=joints.astype(int).ravel().tolist(),
+        path_of=path_of.astype(int).tolist(),
+    )
+    shape = (pairs, n)
+    return Distribution(
+        tau=tau.reshape(shape + (k,)),
+        tau_free=tau_free.reshape(shape + (k,)),
+        status=STATUS_NAMES[status].reshape(shape),
+        sigma=sigma.reshape(shape),
+        internal=reached.reshape(shape + (6,)),
+        missing=missing.reshape(shape + (6,)),
+    )

@@ -91,6 +91,8 @@ class PathResult:
     speed_exceeded: bool = False
     max_torque_ratio: float = np.nan  # max over samples and joints of |tau| / peak
     reason: str = ""
+    # with keep_redundant: (basis, offset, left_map) as Kernel.redundant_path_arrays gives them
+    redundant: tuple | None = None
 
 
 class PathEvaluator:
@@ -154,6 +156,8 @@ class PathEvaluator:
         model: pin.Model | None = None,
         keep_samples: bool = False,
         kernel: Kernel | None = None,
+        keep_redundant: bool = False,
+        with_internal: bool = False,
     ) -> PathResult:
         """The path of ``case`` under ``scheme``, by the compiled kernel.
 
@@ -164,6 +168,8 @@ class PathEvaluator:
             model: the grasped model (used only when ``kernel`` is None; built when both are).
             keep_samples: keep t, q, qd, qdd, tau in the result.
             kernel: ``self.kernel(case)``: build it once per case for all its schemes.
+            keep_redundant, with_internal: also the redundant study's arrays of a regular path
+                (``redundant``; with the internal model of the case's object), in the same pass.
 
         Returns:
             A PathResult.
@@ -185,6 +191,9 @@ class PathEvaluator:
             near_singular_sigma=self.near_singular_sigma,
             branch_jump=self.branch_jump,
             keep_samples=keep_samples,
+            keep_redundant=keep_redundant,
+            with_internal=with_internal,
+            grasped=case.grasped,
         )
         result = PathResult(scheme=scheme, status=out.status)
         if out.near_singular:
@@ -208,6 +217,7 @@ class PathEvaluator:
         if keep_samples and out.samples is not None:
             result.t = t
             result.q, result.qd, result.qdd, result.tau = (out.samples[k] for k in ("q", "qd", "qdd", "tau"))
+        result.redundant = out.redundant
         return result
 
     def evaluate_reference(

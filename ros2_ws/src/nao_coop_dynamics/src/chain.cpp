@@ -67,6 +67,10 @@ class ChainImpl final : public Chain, public ClosureImpl {
   Eigen::Matrix4d frame_placement(const Vector10 & q, const std::string & frame) override;
 
  private:
+  // Row i of the redundant study's arrays, from J_s and W at q and, with gamma (the RNEA just
+  // run at the sample: its v and a_gf in data_), the internal model; the placements at q.
+  void redundant_sample(Eigen::Index i, const Matrix6x10 & constraint, const Matrix6x4 & w, const Scheme & scheme,
+                        const Vector10 * gamma, const pinocchio::Inertia & inertia, RedundantPathArrays & out);
   // constraintDynamics' own workspace (it leaves the closure's untouched)
   pinocchio::Data constrained_data_;
   PINOCCHIO_STD_VECTOR_WITH_EIGEN_ALLOCATOR(pinocchio::RigidConstraintModel) constraint_models_;
@@ -137,53 +141,63 @@ int ChainImpl::clidm(const Vector10 & q, const Vector10 & qd, const Vector10 & q
 }
 
 // ------------------------------------------------------------------ the redundant study's arrays
+namespace {
+
+RedundantPathArrays redundant_arrays_for(Eigen::Index n, bool with_internal) {
+  RedundantPathArrays out;
+  out.basis = RowMatrix::Constant(n, kJoints * kActuated, std::numeric_limits<double>::quiet_NaN());
+  if (with_internal) {
+    out.offset = RowMatrix::Constant(n, 6, std::numeric_limits<double>::quiet_NaN());
+    out.left_map = RowMatrix::Constant(n, 6 * kJoints, std::numeric_limits<double>::quiet_NaN());
+  }
+  return out;
+}
+
+}  // namespace
+
+void ChainImpl::redundant_sample(Eigen::Index i, const Matrix6x10 & constraint, const Matrix6x4 & w,
+                                 const Scheme & scheme, const Vector10 * gamma, const pinocchio::Inertia & inertia,
+                                 RedundantPathArrays & out) {
+  out.basis.row(i).setZero();
+  for (int a = 0; a < kActuated; ++a) out.basis(i, scheme.act[a] * kActuated + a) = 1.0;
+  for (int d = 0; d < kDependent; ++d)
+    for (int c = 0; c < kActuated; ++c) out.basis(i, scheme.dep[d] * kActuated + c) = w(d, c);
+  if (!gamma) return;
+  // the object's net wrench (internal_wrench.object_wrench), in the object frame, from the
+  // RNEA's own pass: v and a_gf (the acceleration minus gravity, in the body's frame) of the
+  // body carrying it (zero for a zero inertia)
+  const pinocchio::Frame & grasp = model_.frames[frame_11_];
+  const pinocchio::Motion & v = data_.v[grasp.parentJoint];
+  const pinocchio::Force wrench = inertia * data_.a_gf[grasp.parentJoint] + v.cross(inertia * v);
+  const Vector6 net = grasp.placement.actInv(wrench).toVector();
+  // P = -R6 (J_s J_s^T)^-1 J_s (internal_wrench.cut_to_left_wrench)
+  const Eigen::Matrix3d rotation_t = data_.oMf[frame_11_].rotation().transpose();
+  Matrix6x10 multipliers = (constraint * constraint.transpose()).partialPivLu().solve(constraint);
+  Matrix6x10 left_map;
+  left_map.topRows<3>() = -rotation_t * multipliers.topRows<3>();
+  left_map.bottomRows<3>() = -rotation_t * multipliers.bottomRows<3>();
+  out.offset.row(i) = (left_map * *gamma - 0.5 * net).transpose();
+  for (int r = 0; r < 6; ++r)
+    for (int j = 0; j < kJoints; ++j) out.left_map(i, r * kJoints + j) = left_map(r, j);
+}
+
 RedundantPathArrays ChainImpl::redundant_path_arrays(const RowMatrix & q, const RowMatrix & qd, const RowMatrix & qdd,
                                                      const Scheme & scheme, bool with_internal,
                                                      const BodyInertia * object) {
   const Eigen::Index n = q.rows();
-  RedundantPathArrays out;
-  out.basis = RowMatrix::Zero(n, kJoints * kActuated);
-  if (with_internal) {
-    out.offset.resize(n, 6);
-    out.left_map.resize(n, 6 * kJoints);
-  }
-  const pinocchio::Frame & grasp = model_.frames[frame_11_];
-  const pinocchio::JointIndex body = grasp.parentJoint;  // the object rides on it
+  RedundantPathArrays out = redundant_arrays_for(n, with_internal);
   pinocchio::Inertia inertia = pinocchio::Inertia::Zero();
   if (object) inertia = pinocchio::Inertia(object->mass, object->lever, object->rotational);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vector10 qi = q.row(i).transpose();
-    const Matrix6x10 constraint = constraint_jacobian(qi);
+    const Matrix6x10 constraint = constraint_jacobian(qi);  // and the placements at q
     Matrix6 dep;
     Matrix6x4 act;
     split(constraint, scheme, dep, act);
     const Matrix6x4 w = -dep.partialPivLu().solve(act);
-    for (int a = 0; a < kActuated; ++a) out.basis(i, scheme.act[a] * kActuated + a) = 1.0;
-    for (int d = 0; d < kDependent; ++d)
-      for (int c = 0; c < kActuated; ++c) out.basis(i, scheme.dep[d] * kActuated + c) = w(d, c);
-    if (!with_internal) continue;
-    const Vector10 qdi = qd.row(i).transpose(), qddi = qdd.row(i).transpose();
-    const Vector10 gamma = pinocchio::rnea(model_, data_, qi, qdi, qddi);
-    // the object's net wrench (internal_wrench.object_wrench), in the object frame
-    pinocchio::forwardKinematics(model_, data_, qi, qdi, qddi);
-    pinocchio::updateFramePlacements(model_, data_);
-    Vector6 net = Vector6::Zero();
-    if (object) {
-      const pinocchio::Motion & v = data_.v[body];
-      const pinocchio::Motion gravity(data_.oMi[body].rotation().transpose() * model_.gravity.linear(),
-                                      Eigen::Vector3d::Zero());
-      const pinocchio::Force wrench = inertia * (data_.a[body] - gravity) + v.cross(inertia * v);
-      net = grasp.placement.actInv(wrench).toVector();
-    }
-    // P = -R6 (J_s J_s^T)^-1 J_s (internal_wrench.cut_to_left_wrench)
-    const Eigen::Matrix3d rotation_t = data_.oMf[frame_11_].rotation().transpose();
-    Matrix6x10 multipliers = (constraint * constraint.transpose()).partialPivLu().solve(constraint);
-    Matrix6x10 left_map;
-    left_map.topRows<3>() = -rotation_t * multipliers.topRows<3>();
-    left_map.bottomRows<3>() = -rotation_t * multipliers.bottomRows<3>();
-    out.offset.row(i) = (left_map * gamma - 0.5 * net).transpose();
-    for (int r = 0; r < 6; ++r)
-      for (int j = 0; j < kJoints; ++j) out.left_map(i, r * kJoints + j) = left_map(r, j);
+    Vector10 gamma;
+    if (with_internal) gamma = pinocchio::rnea(model_, data_, qi, qd.row(i).transpose(), qdd.row(i).transpose());
+    redundant_sample(i, constraint, w, scheme, with_internal ? &gamma : nullptr, inertia, out);
   }
   return out;
 }
@@ -209,6 +223,8 @@ PathOutcome ChainImpl::evaluate_path(const Vector10 & q_start, const Vector10 & 
   Vector10 q = q_start, qd = Vector10::Zero(), qdd = Vector10::Zero();
   const double dt = t[1] - t[0];
   Eigen::PartialPivLU<Matrix6> lu;
+  RedundantPathArrays redundant = s.keep_redundant ? redundant_arrays_for(n, s.with_internal) : RedundantPathArrays();
+  const pinocchio::Inertia inertia(s.object.mass, s.object.lever, s.object.rotational);
   for (int k = 0; k < n; ++k) {
     const double sk = std::min(std::max(t[k] / s.t_final, 0.0), 1.0);
     const double r = 10 * std::pow(sk, 3) - 15 * std::pow(sk, 4) + 6 * std::pow(sk, 5);
@@ -243,9 +259,10 @@ PathOutcome ChainImpl::evaluate_path(const Vector10 & q_start, const Vector10 & 
       continue;
     }
     // the workspace holds q: J_s there
+    const Matrix6x10 constraint = constraint_at_current();
     Matrix6 dep;
     Matrix6x4 act;
-    split(constraint_at_current(), scheme, dep, act);
+    split(constraint, scheme, dep, act);
     lu_factor(dep, lu);
     const Matrix6x4 w = -lu.solve(act);
     const Vector6 qd_dep = w * qd_act;
@@ -255,6 +272,10 @@ PathOutcome ChainImpl::evaluate_path(const Vector10 & q_start, const Vector10 & 
     for (int i = 0; i < kActuated; ++i) qdd(scheme.act[i]) = qdd_act(i);
     for (int i = 0; i < kDependent; ++i) qdd(scheme.dep[i]) = qdd_dep(i);
     const Vector10 gamma = pinocchio::rnea(model_, data_, q, qd, qdd);
+    // the placements are still the closure's at q (drift and the RNEA leave them)
+    if (s.keep_redundant) {
+      redundant_sample(k, constraint, w, scheme, s.with_internal ? &gamma : nullptr, inertia, redundant);
+    }
     Vector10 tau;
     closed_loop_torques(gamma, w, scheme, qd, s.viscous, s.coulomb, tau);
     tau_all.row(k) = tau.transpose();
@@ -303,6 +324,7 @@ PathOutcome ChainImpl::evaluate_path(const Vector10 & q_start, const Vector10 & 
     out.qdd = std::move(qdd_all);
     out.tau = std::move(tau_all);
   }
+  if (s.keep_redundant) out.redundant = std::move(redundant);
   return out;
 }
 

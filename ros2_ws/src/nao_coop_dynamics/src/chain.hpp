@@ -21,38 +21,6 @@ enum DynamicsStatus { kDynamicsOk = 0, kDynamicsNearSingular = 1, kDynamicsSingu
 // Path status, as PathResult.status.
 enum PathStatus { kPathOk = 0, kPathClosureFailure = 1, kPathBranchJump = 2 };
 
-struct PathSettings {
-  double t_final;
-  int samples;
-  double viscous = 0.0, coulomb = 0.0;
-  double near_singular_sigma = 1e-3;
-  double branch_jump = 0.2;
-  Vector10 lower, upper, peak, nominal, speed;
-  bool keep_samples = false;
-};
-
-struct PathOutcome {
-  int status = kPathOk;
-  int failed_sample = -1;     // where a closure failure or a jump happened
-  double jump = 0.0;          // its size (rad), for a jump
-  bool end_on_other_branch = false;
-  bool near_singular = false, out_of_range = false;
-  double min_sigma = std::numeric_limits<double>::quiet_NaN();
-  double eta = std::numeric_limits<double>::quiet_NaN();
-  bool peak_exceeded = false, nominal_exceeded = false, speed_exceeded = false;
-  double max_torque_ratio = std::numeric_limits<double>::quiet_NaN();
-  Eigen::MatrixXd q, qd, qdd, tau;  // (samples, 10), filled when keep_samples
-};
-
-struct ControlOutcome {
-  Vector10 tau;
-  std::array<bool, kJoints> saturated;
-  double tracking_error;
-  int status;
-  double sigma;
-};
-
-// A rigid body's inertia: mass, centre of mass and rotational inertia about it (pin.Inertia's).
 struct BodyInertia {
   double mass = 0.0;
   Eigen::Vector3d lever = Eigen::Vector3d::Zero();
@@ -69,6 +37,43 @@ struct RedundantPathArrays {
   RowMatrix left_map;  // (n, 60), when asked for
 };
 
+struct PathSettings {
+  double t_final;
+  int samples;
+  double viscous = 0.0, coulomb = 0.0;
+  double near_singular_sigma = 1e-3;
+  double branch_jump = 0.2;
+  Vector10 lower, upper, peak, nominal, speed;
+  bool keep_samples = false;
+  // also the redundant study's arrays (RedundantPathArrays) of this path, from the same
+  // per-sample work (J_s, W, the RNEA); with the internal model when with_internal
+  bool keep_redundant = false, with_internal = false;
+  BodyInertia object;  // the grasped object (zero: massless), for the internal model
+};
+
+struct PathOutcome {
+  int status = kPathOk;
+  int failed_sample = -1;     // where a closure failure or a jump happened
+  double jump = 0.0;          // its size (rad), for a jump
+  bool end_on_other_branch = false;
+  bool near_singular = false, out_of_range = false;
+  double min_sigma = std::numeric_limits<double>::quiet_NaN();
+  double eta = std::numeric_limits<double>::quiet_NaN();
+  bool peak_exceeded = false, nominal_exceeded = false, speed_exceeded = false;
+  double max_torque_ratio = std::numeric_limits<double>::quiet_NaN();
+  Eigen::MatrixXd q, qd, qdd, tau;  // (samples, 10), filled when keep_samples
+  RedundantPathArrays redundant;    // filled when keep_redundant
+};
+
+struct ControlOutcome {
+  Vector10 tau;
+  std::array<bool, kJoints> saturated;
+  double tracking_error;
+  int status;
+  double sigma;
+};
+
+// A rigid body's inertia: mass, centre of mass and rotational inertia about it (pin.Inertia's).
 struct KktOutcome {
   Vector10 qdd;
   Vector6 constraint_force;

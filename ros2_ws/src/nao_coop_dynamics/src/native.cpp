@@ -27,6 +27,20 @@ std::array<bool, kJoints> mask(const std::vector<bool> & values) {
   return out;
 }
 
+// object: (mass, lever (3), rotational (3x3)) in frame_11's joint
+BodyInertia body_inertia(const py::object & object) {
+  BodyInertia inertia;
+  const py::tuple t = object.cast<py::tuple>();
+  inertia.mass = t[0].cast<double>();
+  inertia.lever = in<3>(t[1].cast<Array>(), "lever");
+  const Array rotational = t[2].cast<Array>();
+  if (rotational.ndim() != 2 || rotational.shape(0) != 3 || rotational.shape(1) != 3) {
+    throw std::invalid_argument("rotational: expected a 3x3 matrix");
+  }
+  inertia.rotational = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotational.data());
+  return inertia;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(native, m) {
@@ -91,7 +105,7 @@ PYBIND11_MODULE(native, m) {
            [](Chain & c, const Array & q_start, const Array & q_end, const std::vector<int> & act, double t_final,
               int samples, double viscous, double coulomb, double near_singular_sigma, double branch_jump,
               const Array & lower, const Array & upper, const Array & peak, const Array & nominal,
-              const Array & speed, bool keep_samples) {
+              const Array & speed, bool keep_samples, bool keep_redundant, bool with_internal, py::object object) {
              if (samples < 3) throw std::invalid_argument("samples: at least 3");
              PathSettings s;
              s.t_final = t_final;
@@ -106,6 +120,9 @@ PYBIND11_MODULE(native, m) {
              s.nominal = in<10>(nominal, "nominal");
              s.speed = in<10>(speed, "speed");
              s.keep_samples = keep_samples;
+             s.keep_redundant = keep_redundant;
+             s.with_internal = with_internal;
+             if (!object.is_none()) s.object = body_inertia(object);
              const Vector10 start = in<10>(q_start, "q_start"), end = in<10>(q_end, "q_end");
              const Scheme scheme = make_scheme(act);
              PathOutcome o;
@@ -132,8 +149,20 @@ PYBIND11_MODULE(native, m) {
                d["qdd"] = out(o.qdd);
                d["tau"] = out(o.tau);
              }
+             if (keep_redundant && o.redundant.basis.size()) {
+               d["basis"] = out(o.redundant.basis);
+               if (with_internal) {
+                 d["internal_offset"] = out(o.redundant.offset);
+                 d["left_map"] = out(o.redundant.left_map);
+               }
+             }
              return d;
-           })
+           },
+           py::arg("q_start"), py::arg("q_end"), py::arg("act"), py::arg("t_final"), py::arg("samples"),
+           py::arg("viscous"), py::arg("coulomb"), py::arg("near_singular_sigma"), py::arg("branch_jump"),
+           py::arg("lower"), py::arg("upper"), py::arg("peak"), py::arg("nominal"), py::arg("speed"),
+           py::arg("keep_samples"), py::arg("keep_redundant") = false, py::arg("with_internal") = false,
+           py::arg("object") = py::none())
       .def("redundant_path_arrays",
            [](Chain & c, const Array & q_in, const Array & qd_in, const Array & qdd_in, const std::vector<int> & act,
               bool with_internal, py::object object) {
@@ -143,18 +172,8 @@ PYBIND11_MODULE(native, m) {
              if (qd.rows() != q.rows() || qdd.rows() != q.rows()) {
                throw std::invalid_argument("q, qd, qdd: expected the same number of samples");
              }
-             BodyInertia inertia;
              const bool has_object = !object.is_none();
-             if (has_object) {
-               const py::tuple t = object.cast<py::tuple>();
-               inertia.mass = t[0].cast<double>();
-               inertia.lever = in<3>(t[1].cast<Array>(), "lever");
-               const Array rotational = t[2].cast<Array>();
-               if (rotational.ndim() != 2 || rotational.shape(0) != 3 || rotational.shape(1) != 3) {
-                 throw std::invalid_argument("rotational: expected a 3x3 matrix");
-               }
-               inertia.rotational = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotational.data());
-             }
+             const BodyInertia inertia = has_object ? body_inertia(object) : BodyInertia();
              const Scheme scheme = make_scheme(act);
              RedundantPathArrays o;
              {
@@ -232,9 +251,11 @@ PYBIND11_MODULE(native, m) {
       "distribute",
       [](const Array & n_act_in, const Array & force_in, const Array & weights, py::object lower, py::object upper,
          py::object offset_in, py::object map_in, py::object target_in, bool stop_at_infeasible,
-         Eigen::Index path_samples, bool with_sigma, const Array & wrench_scale, double qp_eps, double qp_eps_infeasible, int qp_max_iter, double bound_tol,
-         double feasibility_tol) {
-        // the batched torque distribution (see torque_distribution.hpp); samples in rows
+         Eigen::Index path_samples, bool with_sigma, const Array & wrench_scale, double qp_eps,
+         double qp_eps_infeasible, int qp_max_iter, double bound_tol, double feasibility_tol, py::object paths_basis,
+         py::object paths_map, py::object joints, py::object path_of) {
+        // the batched torque distribution (see torque_distribution.hpp); samples in rows; with
+        // paths_basis (paths * path_samples, 40), N_A and E are gathered (DistributionGather)
         DistributionSettings s;
         const Eigen::Index k = weights.size();
         if (weights.ndim() != 1 || k < kActuated || k > kJoints) throw std::invalid_argument("weights: 4 to 10 values");
@@ -256,23 +277,48 @@ PYBIND11_MODULE(native, m) {
         s.qp_max_iter = qp_max_iter;
         s.bound_tol = bound_tol;
         s.feasibility_tol = feasibility_tol;
-        const RowMatrix n_act = in_rows(n_act_in, k * kActuated, "n_act", 0);
+        const bool gathered = !paths_basis.is_none();
+        DistributionGather gather;
+        Array basis_view, map_view;  // alive for the call: gather points into them
+        if (gathered) {
+          basis_view = paths_basis.cast<Array>();
+          if (basis_view.ndim() != 2 || basis_view.shape(1) != kJoints * kActuated) {
+            throw std::invalid_argument("paths_basis: expected (rows, 40)");
+          }
+          gather.basis = basis_view.data();
+          gather.paths = basis_view.shape(0) / path_samples;
+          if (gather.paths * path_samples != basis_view.shape(0)) {
+            throw std::invalid_argument("paths_basis: whole paths of path_samples rows expected");
+          }
+          if (s.internal) {
+            map_view = paths_map.cast<Array>();
+            if (map_view.ndim() != 2 || map_view.shape(0) != basis_view.shape(0) || map_view.shape(1) != 6 * kJoints) {
+              throw std::invalid_argument("paths_map: expected (rows of paths_basis, 60)");
+            }
+            gather.map = map_view.data();
+          }
+          gather.joints = joints.cast<std::vector<int>>();
+          gather.path_of = path_of.cast<std::vector<int>>();
+        }
+        const RowMatrix n_act = gathered ? RowMatrix() : in_rows(n_act_in, k * kActuated, "n_act", 0);
         const RowMatrix force = in_rows(force_in, kActuated, "force", 0);
         RowMatrix offset, map, target;
         if (s.internal) {
           offset = in_rows(offset_in.cast<Array>(), 6, "offset", 0);
-          map = in_rows(map_in.cast<Array>(), 6 * k, "map", 0);
+          if (!gathered) map = in_rows(map_in.cast<Array>(), 6 * k, "map", 0);
         }
         if (s.target) target = in_rows(target_in.cast<Array>(), 6, "target", 0);
         DistributionBatch o;
         {
           py::gil_scoped_release release;
-          o = distribute(n_act, force, offset, map, target, s);
+          o = distribute(n_act, force, offset, map, target, s, gathered ? &gather : nullptr);
         }
         return py::make_tuple(out(o.tau), out(o.tau_free), out_int(o.status), out(o.sigma),
                               out(o.internal), out(o.missing));
       },
       py::arg("n_act"), py::arg("force"), py::arg("weights"), py::arg("lower"), py::arg("upper"), py::arg("offset"),
-      py::arg("map"), py::arg("target"), py::arg("stop_at_infeasible"), py::arg("path_samples"), py::arg("with_sigma"), py::arg("wrench_scale"), py::arg("qp_eps"),
-      py::arg("qp_eps_infeasible"), py::arg("qp_max_iter"), py::arg("bound_tol"), py::arg("feasibility_tol"));
+      py::arg("map"), py::arg("target"), py::arg("stop_at_infeasible"), py::arg("path_samples"), py::arg("with_sigma"),
+      py::arg("wrench_scale"), py::arg("qp_eps"), py::arg("qp_eps_infeasible"), py::arg("qp_max_iter"),
+      py::arg("bound_tol"), py::arg("feasibility_tol"), py::arg("paths_basis") = py::none(),
+      py::arg("paths_map") = py::none(), py::arg("joints") = py::none(), py::arg("path_of") = py::none());
 }

@@ -1,6 +1,7 @@
 // See torque_distribution.hpp; the reference is nao_coop_dynamics/torque_distribution.py.
 #include "torque_distribution.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -19,13 +20,22 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kInternalMax = kJoints - kActuated;
-using MotorsBy4 = Eigen::Matrix<double, Eigen::Dynamic, kActuated, 0, kJoints, kActuated>;
-using MotorsSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kJoints, kJoints>;
-using MotorVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kJoints, 1>;
-using WrenchByMotors = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kJoints>;
-using WrenchByInternal = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kInternalMax>;
-using InternalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kInternalMax, 1>;
+// Per-sample matrices at compile-time sizes for the k the study runs (5 and 6: Eigen unrolls
+// them, a third of the time of a free sample), capacity-bounded dynamic sizes otherwise; no
+// heap allocation per sample either way.
+template <int K>
+struct Sizes {
+  static constexpr int kMax = K == Eigen::Dynamic ? kJoints : K;
+  static constexpr int M = K == Eigen::Dynamic ? Eigen::Dynamic : K - kActuated;
+  static constexpr int kMaxInternal = kMax - kActuated;
+  using MotorsBy4 = Eigen::Matrix<double, K, kActuated, 0, kMax, kActuated>;
+  using MotorsSquare = Eigen::Matrix<double, K, K, 0, kMax, kMax>;
+  using MotorVector = Eigen::Matrix<double, K, 1, 0, kMax, 1>;
+  using WrenchByMotors = Eigen::Matrix<double, 6, K, 0, 6, kMax>;
+  using WrenchByInternal = Eigen::Matrix<double, 6, M, 0, 6, kMaxInternal>;
+  using InternalVector = Eigen::Matrix<double, M, 1, 0, kMaxInternal, 1>;
+  using MotorsByInternal = Eigen::Matrix<double, K, M, 0, kMax, kMaxInternal>;
+};
 
 using Bound = Eigen::Ref<const VectorXd>;
 
@@ -119,6 +129,40 @@ class QpSolver {
   std::vector<Slot> slots_;
 };
 
+// k - 4 = 1 (reference: the same two stages by ProxQP). The torques meeting N_A^T tau = b are
+// the line tau_p + s d, which the box cuts to an interval of s; each stage is a convex
+// quadratic in s, and the minimizer of a convex quadratic over an interval is its stationary
+// point clamped to the interval: exact, no iterations. Stage 1 (given c): min ||a + c s||^2,
+// which fixes s when c moves the internal wrench (the reference's rule: its singular value
+// above 1e-10 max(1, ||c||)); otherwise stage 2, min sum w_j (tau_p,j + d_j s)^2. An empty
+// interval gives its midpoint, which the caller's bound check (with its slack) then judges.
+template <typename MotorVector>
+MotorVector solve_on_line(const MotorVector & tau_p, const MotorVector & d, const Bound & lower, const Bound & upper,
+                          const Eigen::VectorXd & weights, const Vector6 * a, const Vector6 * c, double bound_tol) {
+  double s_lo = -std::numeric_limits<double>::infinity(), s_hi = std::numeric_limits<double>::infinity();
+  const double d_scale = d.cwiseAbs().maxCoeff();
+  for (Eigen::Index j = 0; j < d.size(); ++j) {
+    if (std::abs(d(j)) <= 1e-14 * d_scale) {
+      const double slack = bound_tol * std::max(1.0, std::max(std::abs(lower(j)), std::abs(upper(j))));
+      if (tau_p(j) < lower(j) - slack || tau_p(j) > upper(j) + slack) return tau_p;  // no s helps: out of bounds
+      continue;
+    }
+    double from = (lower(j) - tau_p(j)) / d(j), to = (upper(j) - tau_p(j)) / d(j);
+    if (d(j) < 0) std::swap(from, to);
+    s_lo = std::max(s_lo, from);
+    s_hi = std::min(s_hi, to);
+  }
+  if (!(s_lo <= s_hi)) return tau_p + d * (0.5 * (s_lo + s_hi));
+  double s = 0.0;
+  const double cc = c ? c->squaredNorm() : 0.0;
+  if (c && std::sqrt(cc) > 1e-10 * std::max(1.0, std::sqrt(cc))) {
+    s = -a->dot(*c) / cc;
+  } else {
+    s = -(weights.array() * tau_p.array() * d.array()).sum() / (weights.array() * d.array().square()).sum();
+  }
+  return tau_p + d * std::clamp(s, s_lo, s_hi);
+}
+
 void check(const RowMatrix & m, Eigen::Index rows, Eigen::Index cols, const char * name) {
   if (m.rows() != rows || m.cols() != cols) {
     throw std::invalid_argument(std::string(name) + ": expected (" + std::to_string(rows) + ", " +
@@ -126,34 +170,20 @@ void check(const RowMatrix & m, Eigen::Index rows, Eigen::Index cols, const char
   }
 }
 
-}  // namespace
-
-DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, const RowMatrix & offset,
-                             const RowMatrix & map, const RowMatrix & target, const DistributionSettings & s) {
+template <int K>
+void distribute_rows(const RowMatrix & n_act, const RowMatrix & force, const RowMatrix & offset, const RowMatrix & map,
+                     const RowMatrix & target, const DistributionSettings & s, const DistributionGather * g,
+                     DistributionBatch & out) {
+  using T = Sizes<K>;
+  using MotorsBy4 = typename T::MotorsBy4;
+  using MotorsSquare = typename T::MotorsSquare;
+  using MotorVector = typename T::MotorVector;
+  using WrenchByMotors = typename T::WrenchByMotors;
+  using WrenchByInternal = typename T::WrenchByInternal;
+  using InternalVector = typename T::InternalVector;
+  using MotorsByInternal = typename T::MotorsByInternal;
   const Eigen::Index k = s.weights.size(), n = force.rows(), m = k - kActuated;
-  if (k < kActuated || k > kJoints) throw std::invalid_argument("weights: 4 to 10 motors");
-  check(n_act, n, k * kActuated, "n_act");
-  check(force, n, kActuated, "force");
-  if (s.bounded) {
-    check(s.lower, n, k, "lower");
-    check(s.upper, n, k, "upper");
-  }
-  if (s.path_samples < 1) throw std::invalid_argument("path_samples: at least 1");
-  if (s.target && !s.internal) throw std::invalid_argument("a target needs the internal wrench model");
-  if (s.internal) {
-    check(offset, n, 6, "offset");
-    check(map, n, 6 * k, "map");
-  }
-  if (s.target) check(target, n, 6, "target");
-
-  DistributionBatch out;
-  out.tau.resize(n, k);
-  out.tau_free.resize(n, k);
-  out.status = Eigen::VectorXi::Constant(n, kDistributionFree);
-  out.sigma = Eigen::VectorXd::Constant(n, kNaN);
-  out.internal = RowMatrix::Constant(n, 6, kNaN);
-  out.missing = RowMatrix::Constant(n, 6, kNaN);
-  const VectorXd scale = s.weights.cwiseSqrt().cwiseInverse();
+  const MotorVector scale = s.weights.cwiseSqrt().cwiseInverse();
   const auto wrench_scale = s.wrench_scale.asDiagonal();
   bool stopped = false;
   QpSolver internal_stage, power_stage;  // one each: each warm-starts from its own last solution
@@ -162,40 +192,107 @@ DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, c
   Eigen::JacobiSVD<Eigen::Matrix4d> svd_r;
   Eigen::CompleteOrthogonalDecomposition<WrenchByInternal> pinv_f(6, m);
   MotorsSquare q_full(k, k);
+  Eigen::Matrix4d r;
+  Eigen::LLT<Eigen::Matrix4d> gram;
+  Eigen::Matrix<double, kActuated, K, 0, kActuated, T::kMax> x_mat(kActuated, k);
+  MotorsByInternal basis(k, m);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, kActuated, Eigen::RowMajor>> na(n_act.row(i).data(),
-                                                                                                 k, kActuated);
-    const Vector4 b = force.row(i).transpose();
-    // u = sqrt(w) tau, B = N_A / sqrt(w) = Q [R; 0]: the least-norm solution of B^T u = b is
-    // u_p = Q_1 R^-T b and Q_2 = Q[:, 4:] spans the internal directions (orthonormal), as the
-    // reference's U_4 S^-1 V^T b and U[:, 4:]; R has B's singular values.
-    qr.compute(scale.asDiagonal() * na);
-    q_full.setIdentity(k, k);
-    q_full.applyOnTheLeft(qr.householderQ());
-    const Eigen::Matrix4d r = qr.matrixQR().topRows<kActuated>().triangularView<Eigen::Upper>();
-    if (s.with_sigma) {
-      svd_r.compute(r);  // the costliest step of a free sample (2 us of 3): on request only
-      out.sigma(i) = svd_r.singularValues()(kActuated - 1);
-    }
-    const Vector4 y = r.transpose().triangularView<Eigen::Lower>().solve(b);
-    const MotorVector u_p = q_full.leftCols<kActuated>() * y;
-    const auto basis = q_full.rightCols(m);
-    InternalVector z = InternalVector::Zero(m);
-    WrenchByInternal f_mat(6, m);
-    Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> e(
-        s.internal ? map.row(i).data() : nullptr, 6, s.internal ? k : 0);
-    if (s.internal) {
-      const WrenchByMotors e_scaled = wrench_scale * e * scale.asDiagonal();
-      f_mat = e_scaled * basis;
-      if (s.target && m) {
-        const Vector6 reached_p = wrench_scale * offset.row(i).transpose() - e_scaled * u_p;
-        // numpy.linalg.pinv(F) @ residual: the least-squares z of least norm
-        pinv_f.setThreshold(std::max<Eigen::Index>(6, m) * std::numeric_limits<double>::epsilon());
-        pinv_f.compute(f_mat);
-        z = pinv_f.solve(reached_p - wrench_scale * target.row(i).transpose());
+    MotorsBy4 na(k, kActuated);
+    Eigen::Matrix<double, 6, K, 0, 6, T::kMax> e(6, k);  // read only with the internal model
+    if (g) {
+      const Eigen::Index pair = i / s.path_samples, row = g->path_of[pair] * s.path_samples + i % s.path_samples;
+      const double * basis_row = g->basis + row * kJoints * kActuated;
+      const int * joints = g->joints.data() + pair * k;
+      for (Eigen::Index r = 0; r < k; ++r)
+        for (int c = 0; c < kActuated; ++c) na(r, c) = basis_row[joints[r] * kActuated + c];
+      if (s.internal) {
+        const double * map_row = g->map + row * 6 * kJoints;
+        for (int h = 0; h < 6; ++h)
+          for (Eigen::Index r = 0; r < k; ++r) e(h, r) = map_row[h * kJoints + joints[r]];
+      }
+    } else {
+      na = Eigen::Map<const Eigen::Matrix<double, K, kActuated, Eigen::RowMajor, T::kMax, kActuated>>(
+          n_act.row(i).data(), k, kActuated);
+      if (s.internal) {
+        e = Eigen::Map<const Eigen::Matrix<double, 6, K, Eigen::RowMajor, 6, T::kMax>>(map.row(i).data(), 6, k);
       }
     }
-    MotorVector tau = (u_p + basis * z).cwiseProduct(scale);
+    const Vector4 b = force.row(i).transpose();
+    // u = sqrt(w) tau, B = N_A / sqrt(w); the least-norm solution u_p of B^T u = b, and an
+    // orthonormal basis of the internal directions (B^T Z = 0), only where it is used.
+    const MotorsBy4 bm = scale.asDiagonal() * na;
+    bool have_basis = false;
+    MotorVector u_p;
+    // B = Q [R; 0]: u_p = Q_1 R^-T b, Z = Q_2, as the reference's U_4 S^-1 V^T b and U[:, 4:];
+    // R has B's singular values (the reference's sigma).
+    const auto by_qr = [&]() {
+      qr.compute(bm);
+      q_full.setIdentity(k, k);
+      q_full.applyOnTheLeft(qr.householderQ());
+      r = qr.matrixQR().template topRows<kActuated>().template triangularView<Eigen::Upper>();
+      basis = q_full.template rightCols<T::M>(m);
+      have_basis = true;
+      const Vector4 y = r.transpose().template triangularView<Eigen::Lower>().solve(b);
+      return MotorVector(q_full.template leftCols<kActuated>() * y);
+    };
+    if (s.with_sigma) {
+      u_p = by_qr();
+      svd_r.compute(r);  // the costliest step of a free sample: on request only
+      out.sigma(i) = svd_r.singularValues()(kActuated - 1);
+    } else {
+      // Most samples need u_p only: the semi-normal equations u_p = B (B^T B)^-1 b with one
+      // step of refinement (as accurate as the QR while cond(B)^2 eps << 1; a third of its
+      // time). Where B is far from well conditioned (the Cholesky factor's diagonal spread
+      // beyond 1e5), the QR.
+      // With B^T B = L L^T and X = L^-1 B^T (one triangular solve), B (B^T B)^-1 = X^T L^-1
+      // and the projection on B's columns is X^T X: matrix-vector products from here on.
+      gram.compute(bm.transpose() * bm);
+      const Vector4 l = gram.matrixLLT().diagonal();
+      if (gram.info() == Eigen::Success && l.minCoeff() > 1e-5 * l.maxCoeff()) {
+        x_mat = gram.matrixL().solve(bm.transpose());
+        u_p = x_mat.transpose() * gram.matrixL().solve(b);
+        const Vector4 residual = b - bm.transpose() * u_p;
+        u_p += x_mat.transpose() * gram.matrixL().solve(residual);
+      } else {
+        u_p = by_qr();
+      }
+    }
+    const auto find_basis = [&]() {
+      if (have_basis || m == 0) return;
+      if (m == 1 && gram.info() == Eigen::Success && !s.with_sigma) {
+        // one direction: the projection I - B (B^T B)^-1 B^T of the unit vector it keeps most
+        // of (its diagonal sums to 1, so that one keeps at least 1/k), projected twice
+        // (orthogonal to B's columns to rounding), normalized
+        const MotorVector kept = MotorVector::Ones(k) - x_mat.colwise().squaredNorm().transpose();
+        Eigen::Index j = 0;
+        kept.maxCoeff(&j);
+        MotorVector v = MotorVector::Unit(k, j);
+        for (int pass = 0; pass < 2; ++pass) v -= x_mat.transpose() * (x_mat * v);
+        basis.col(0) = v.normalized();
+        have_basis = true;
+      } else {
+        by_qr();
+      }
+    };
+    InternalVector z = InternalVector::Zero(m);
+    WrenchByInternal f_mat(6, m);
+    if (s.target && m) {
+      find_basis();
+      const WrenchByMotors e_scaled = wrench_scale * e * scale.asDiagonal();
+      f_mat = e_scaled * basis;
+      const Vector6 reached_p = wrench_scale * offset.row(i).transpose() - e_scaled * u_p;
+      // numpy.linalg.pinv(F) @ residual: the least-squares z of least norm
+      const Vector6 residual = reached_p - wrench_scale * target.row(i).transpose();
+      if (m == 1) {  // F is one column: its pseudo-inverse is f^T / ||f||^2 (0 for f = 0)
+        const double ff = f_mat.col(0).squaredNorm();
+        z(0) = ff > 0.0 ? f_mat.col(0).dot(residual) / ff : 0.0;
+      } else {
+        pinv_f.setThreshold(std::max<Eigen::Index>(6, m) * std::numeric_limits<double>::epsilon());
+        pinv_f.compute(f_mat);
+        z = pinv_f.solve(residual);
+      }
+    }
+    MotorVector tau = (s.target && m ? MotorVector(u_p + basis * z) : u_p).cwiseProduct(scale);
     out.tau_free.row(i) = tau.transpose();
     if (i % s.path_samples == 0) stopped = false;  // a new path
     MotorVector lower, upper;
@@ -209,6 +306,23 @@ DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, c
       } else if (m == 0) {
         out.status(i) = kDistributionInfeasible;
         stopped = s.stop_at_infeasible;
+      } else if (m == 1) {
+        find_basis();
+        const MotorVector tau_p = u_p.cwiseProduct(scale), d = basis.col(0).cwiseProduct(scale);
+        Vector6 a, c;
+        if (s.target) {
+          c = f_mat.col(0);
+          a = wrench_scale * (e * tau_p - (offset.row(i) - target.row(i)).transpose());
+        }
+        const MotorVector candidate = solve_on_line(tau_p, d, lower, upper, s.weights, s.target ? &a : nullptr,
+                                                    s.target ? &c : nullptr, s.bound_tol);
+        if (within(candidate, lower, upper, s.bound_tol)) {
+          tau = candidate;
+          out.status(i) = kDistributionBounded;
+        } else {
+          out.status(i) = kDistributionInfeasible;
+          stopped = s.stop_at_infeasible;
+        }
       } else {
         // in tau: least tau^T diag(w) tau, N_A^T tau = b, lower <= tau <= upper
         MatrixXd eq_matrix = na.transpose();
@@ -261,6 +375,58 @@ DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, c
       out.internal.row(i) = reached.transpose();
       if (s.target) out.missing.row(i) = target.row(i) - reached.transpose();
     }
+  }
+}
+
+}  // namespace
+
+DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, const RowMatrix & offset,
+                             const RowMatrix & map, const RowMatrix & target, const DistributionSettings & s,
+                             const DistributionGather * g) {
+  const Eigen::Index k = s.weights.size(), n = force.rows();
+  if (k < kActuated || k > kJoints) throw std::invalid_argument("weights: 4 to 10 motors");
+  if (g) {
+    const auto pairs = static_cast<Eigen::Index>(g->path_of.size());
+    if (!g->basis || (s.internal && !g->map)) throw std::invalid_argument("gather: the basis (and map) arrays");
+    if (pairs * s.path_samples != n || static_cast<Eigen::Index>(g->joints.size()) != pairs * k) {
+      throw std::invalid_argument("gather: pairs * path_samples rows and k joints per pair expected");
+    }
+    for (const int path : g->path_of)
+      if (path < 0 || path >= g->paths) throw std::invalid_argument("gather: a path index out of range");
+    for (const int j : g->joints)
+      if (j < 0 || j >= kJoints) throw std::invalid_argument("gather: a joint index out of range");
+  } else {
+    check(n_act, n, k * kActuated, "n_act");
+  }
+  check(force, n, kActuated, "force");
+  if (s.bounded) {
+    check(s.lower, n, k, "lower");
+    check(s.upper, n, k, "upper");
+  }
+  if (s.path_samples < 1) throw std::invalid_argument("path_samples: at least 1");
+  if (s.target && !s.internal) throw std::invalid_argument("a target needs the internal wrench model");
+  if (s.internal) {
+    check(offset, n, 6, "offset");
+    if (!g) check(map, n, 6 * k, "map");
+  }
+  if (s.target) check(target, n, 6, "target");
+
+  DistributionBatch out;
+  out.tau.resize(n, k);
+  out.tau_free.resize(n, k);
+  out.status = Eigen::VectorXi::Constant(n, kDistributionFree);
+  out.sigma = Eigen::VectorXd::Constant(n, kNaN);
+  out.internal = RowMatrix::Constant(n, 6, kNaN);
+  out.missing = RowMatrix::Constant(n, 6, kNaN);
+  switch (k) {  // the study's k at fixed sizes
+    case 5:
+      distribute_rows<5>(n_act, force, offset, map, target, s, g, out);
+      break;
+    case 6:
+      distribute_rows<6>(n_act, force, offset, map, target, s, g, out);
+      break;
+    default:
+      distribute_rows<Eigen::Dynamic>(n_act, force, offset, map, target, s, g, out);
   }
   return out;
 }
