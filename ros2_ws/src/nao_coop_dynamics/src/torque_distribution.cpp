@@ -203,12 +203,12 @@ void distribute_rows(const RowMatrix & n_act, const RowMatrix & force, const Row
       const Eigen::Index pair = i / s.path_samples, row = g->path_of[pair] * s.path_samples + i % s.path_samples;
       const double * basis_row = g->basis + row * kJoints * kActuated;
       const int * joints = g->joints.data() + pair * k;
-      for (Eigen::Index r = 0; r < k; ++r)
-        for (int c = 0; c < kActuated; ++c) na(r, c) = basis_row[joints[r] * kActuated + c];
+      for (Eigen::Index motor = 0; motor < k; ++motor)
+        for (int c = 0; c < kActuated; ++c) na(motor, c) = basis_row[joints[motor] * kActuated + c];
       if (s.internal) {
         const double * map_row = g->map + row * 6 * kJoints;
         for (int h = 0; h < 6; ++h)
-          for (Eigen::Index r = 0; r < k; ++r) e(h, r) = map_row[h * kJoints + joints[r]];
+          for (Eigen::Index motor = 0; motor < k; ++motor) e(h, motor) = map_row[h * kJoints + joints[motor]];
       }
     } else {
       na = Eigen::Map<const Eigen::Matrix<double, K, kActuated, Eigen::RowMajor, T::kMax, kActuated>>(
@@ -241,11 +241,10 @@ void distribute_rows(const RowMatrix & n_act, const RowMatrix & force, const Row
       out.sigma(i) = svd_r.singularValues()(kActuated - 1);
     } else {
       // Most samples need u_p only: the semi-normal equations u_p = B (B^T B)^-1 b with one
-      // step of refinement (as accurate as the QR while cond(B)^2 eps << 1; a third of its
-      // time). Where B is far from well conditioned (the Cholesky factor's diagonal spread
-      // beyond 1e5), the QR.
-      // With B^T B = L L^T and X = L^-1 B^T (one triangular solve), B (B^T B)^-1 = X^T L^-1
-      // and the projection on B's columns is X^T X: matrix-vector products from here on.
+      // step of refinement (as accurate as the QR while cond(B)^2 eps << 1, at a third of its
+      // cost); where B is far from well conditioned (the Cholesky factor's diagonal spread
+      // beyond 1e5), the QR. With B^T B = L L^T and X = L^-1 B^T (one triangular solve),
+      // B (B^T B)^-1 = X^T L^-1 and the projection on B's columns is X^T X.
       gram.compute(bm.transpose() * bm);
       const Vector4 l = gram.matrixLLT().diagonal();
       if (gram.info() == Eigen::Success && l.minCoeff() > 1e-5 * l.maxCoeff()) {
