@@ -35,6 +35,7 @@
     demo_offsets: [0.2, 0.1, 0.1, 0.1]
     demo_duration: 1.5
     demo_moves: 4
+    niceness: 10                # off the critical path: its reference runs lookahead steps ahead
 
 /**/scheme_manager:
   ros__parameters:
@@ -43,3 +44,14 @@
     singularity_margin: 0.01
     rest_velocity: 1.0e-6
     max_motors: 4               # 5-10: set_scheme and the automatic mode may choose redundant schemes
+
+# Off the critical path: a higher nice value, so that when the driver's
+# joint_states wake every node at once the scheduler serves the driver and the controller first
+# (taking a higher nice value needs no privileges; 0 leaves it unchanged).
+/**/recorder:
+  ros__parameters:
+    niceness: 10
+
+/**/scene:
+  ros__parameters:
+    niceness: 10

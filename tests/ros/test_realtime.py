@@ -3,8 +3,11 @@ granted or refused. Run in a subprocess: a granted SCHED_FIFO must not stay with
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
+
+import pytest
 
 
 def request(priority: int) -> str:
@@ -28,3 +31,31 @@ def test_a_refusal_names_the_reason_and_the_node_runs_on():
     line = request(100)  # above SCHED_FIFO's range: refused whatever the privileges
     assert "the OS refused SCHED_FIFO priority 100 (Invalid argument)" in line
     assert line.endswith("running on at normal priority")
+
+
+def nice(niceness: int) -> tuple[str, list[int]]:
+    """request_niceness in a subprocess (the niceness must not stay with pytest): its line, and
+    the nice value of every thread of that process afterwards (a DDS-like extra thread too)."""
+    code = (
+        "import os, threading, time\n"
+        "from nao_coop_kinematics.ros.realtime import request_niceness\n"
+        "threading.Thread(target=time.sleep, args=(2,), daemon=True).start()\n"
+        f"print(request_niceness({niceness}))\n"
+        "print(*[os.getpriority(os.PRIO_PROCESS, int(t)) for t in os.listdir('/proc/self/task')])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    line, values = out.splitlines()
+    return line, [int(v) for v in values.split()]
+
+
+def test_zero_niceness_changes_nothing():
+    line, values = nice(0)
+    assert line == "" and values == [os.getpriority(os.PRIO_PROCESS, 0)] * len(values)
+
+
+def test_a_niceness_is_taken_by_every_thread():
+    if os.getpriority(os.PRIO_PROCESS, 0) > 10:
+        pytest.skip("pytest itself runs above nice 10: going back down needs privileges")
+    line, values = nice(10)
+    assert line.startswith("niceness 10 for its ") and len(values) >= 2
+    assert values == [10] * len(values)

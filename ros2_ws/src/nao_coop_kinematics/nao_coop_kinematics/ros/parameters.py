@@ -128,8 +128,18 @@ def declare_grasp(parameters: Parameters) -> tuple[list[float], float, list[floa
 
 def declare_executor(parameters: Parameters, default: str = "events") -> str:
     """The executor the node runs on (ros/executors.py): ``events`` or ``single_threaded``; and
-    ``realtime_priority`` (off by default), which run_node applies before it spins."""
+    ``realtime_priority`` and ``niceness`` (off by default), which run_node applies before it spins."""
     from .executors import EXECUTORS
+
+    parameters.declare(
+        "niceness",
+        0,
+        "nice value of the node's threads (ros/realtime.py), for nodes off the critical path: "
+        "the scheduler serves the driver and controller first; 0: unchanged",
+        0,
+        19,
+        read_only=True,
+    )
 
     parameters.declare(
         "realtime_priority",

@@ -1,7 +1,10 @@
-"""The ``realtime_priority`` request: SCHED_FIFO for the node's threads, and memory
-locked (mlockall), so that neither another process's work nor a page fault delays a cycle.
-Off by default; an OS that refuses (no CAP_SYS_NICE, an RLIMIT_RTPRIO or RLIMIT_MEMLOCK of 0)
-is reported in one line and the node runs on at normal priority."""
+"""The node's scheduling requests. ``realtime_priority``: SCHED_FIFO for the node's threads,
+and memory locked (mlockall), so that neither another process's work nor a page fault delays
+a cycle; off by default; an OS that refuses (no CAP_SYS_NICE, an RLIMIT_RTPRIO or
+RLIMIT_MEMLOCK of 0) is reported in one line and the node runs on at normal priority.
+``niceness``: the opposite, for the nodes off the critical path: a higher nice value, which any
+process may take without privileges, so that the scheduler serves the critical path's nodes
+first when they wake at the same step."""
 
 from __future__ import annotations
 
@@ -39,3 +42,24 @@ def request_realtime(priority: int) -> str:
         parts.append(f"the OS refused to lock memory ({os.strerror(ctypes.get_errno())})")
     refused = any("refused" in p for p in parts)
     return f"realtime_priority {priority}: " + "; ".join(parts) + ("; running on at normal priority" if refused else "")
+
+
+def request_niceness(niceness: int) -> str:
+    """Raise the nice value of the process's threads to ``niceness`` (0-19).
+
+    Args:
+        niceness: the nice value; 0 asks for nothing.
+
+    Returns:
+        One line saying what was set or why not (empty for 0).
+    """
+    if niceness <= 0:
+        return ""
+    try:
+        # Linux keeps a nice value per thread: every one of them, the DDS threads included
+        threads = [int(tid) for tid in os.listdir("/proc/self/task")]
+        for tid in threads:
+            os.setpriority(os.PRIO_PROCESS, tid, niceness)
+    except OSError as error:
+        return f"niceness {niceness}: the OS refused it ({error.strerror or error}); running on at normal priority"
+    return f"niceness {niceness} for its {len(threads)} threads"

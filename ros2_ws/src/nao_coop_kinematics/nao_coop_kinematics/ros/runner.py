@@ -12,7 +12,7 @@ from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 
 from .executors import make_executor, spin_executor
-from .realtime import request_realtime
+from .realtime import request_niceness, request_realtime
 
 
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:
@@ -57,12 +57,13 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
             # rclpy's logger looks its caller up (inspect) at every call: the first lookup walks
             # every loaded module, tens of ms; paid here, not in the first cycle that logs
             node.get_logger().info(f"running on the {kind} executor")
-            if node.has_parameter("realtime_priority"):
-                line = request_realtime(node.get_parameter("realtime_priority").value)
-                if "refused" in line:
-                    node.get_logger().warning(line)
-                elif line:
-                    node.get_logger().info(line)
+            for name, request in (("realtime_priority", request_realtime), ("niceness", request_niceness)):
+                if node.has_parameter(name):
+                    line = request(node.get_parameter(name).value)
+                    if "refused" in line:
+                        node.get_logger().warning(line)
+                    elif line:
+                        node.get_logger().info(line)
             # what start-up allocated is never collected again: no collection pause in a cycle
             gc.collect()
             gc.freeze()
