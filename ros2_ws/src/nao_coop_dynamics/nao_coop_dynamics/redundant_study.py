@@ -71,7 +71,10 @@ class PathArrays:
 def path_arrays(kernel: Kernel, grasped, scheme: Scheme, t, q, qd, qdd, tau, with_internal: bool) -> PathArrays:
     """Basis (and the internal-wrench model, friction left out) at every sample of a regular
     minimal path (q, qd, qdd, tau: (n, 10) each, as :meth:`PathEvaluator.evaluate` keeps them),
-    by the compiled kernel of the grasped model (:meth:`Kernel.redundant_path_arrays`)."""
+    by the compiled kernel of the grasped model in a pass of its own
+    (:meth:`Kernel.redundant_path_arrays`). The study takes the same arrays from the path's own
+    pass (``evaluate(keep_redundant=True)``); this one is what that pass and the reference are
+    tested against."""
     basis, offsets, maps = kernel.redundant_path_arrays(scheme, q, qd, qdd, grasped, with_internal)
     return PathArrays(t=t, qd=qd, tau=tau, basis=basis, internal_offset=offsets, internal_full_map=maps)
 
@@ -311,7 +314,7 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
     grasped_model = evaluator.grasped_model(case)
     kernel = Kernel(grasped_model)  # one per trajectory, for all its schemes
     target = squeeze_wrench(grasped_model, w["squeeze"]) if w["squeeze"] else None
-    groups, paths, bases = [], [], []  # groups: per scheme, its minimal row, then its pairs
+    groups, paths, path_rows = [], [], []  # groups: per scheme, its minimal row, then its pairs
     for scheme in w["admissible"]:
         path = evaluator.evaluate(
             case,
@@ -344,7 +347,7 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
             t=path.t, qd=path.qd, tau=path.tau, basis=basis, internal_offset=offsets, internal_full_map=maps
         )
         paths.append(PathSets(arrays, scheme, w["containing"][scheme]))
-        bases.append((base, groups[-1]))
+        path_rows.append((base, groups[-1]))  # per path: its rows' common fields, its group
     # a few batched calls per trajectory, a bounded number of pairs each (memory)
     per_call = max(1, PAIRS_PER_CALL // max(len(p.sets) for p in paths)) if paths else 1
     for first in range(0, len(paths), per_call):
@@ -353,7 +356,7 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
         plain = distribute_pairs(batch, config.peak_torque)
         squeezed = None if target is None else squeeze_pairs(batch, plain, config.peak_torque, target)
         for c, path_sets in enumerate(chunk):
-            scheme, (base, group) = path_sets.scheme, bases[first + c]
+            scheme, (base, group) = path_sets.scheme, path_rows[first + c]
             for i, (mask, added) in enumerate(w["labels"][scheme]):
                 row = {**base, "mask": mask, "added": added, **plain[c][i]}
                 if squeezed is not None:

@@ -61,25 +61,58 @@ def distribute(
     k = n_act.shape[-2]
     shape = force.shape[:-1]
     count = int(np.prod(shape, dtype=int))
-    offset = wrench_map = target_rows = None
+    offset = wrench_map = None
     if internal is not None:
         offset = np.broadcast_to(np.asarray(internal.offset, float), shape + (6,)).reshape(count, 6)
         wrench_map = np.broadcast_to(np.asarray(internal.map, float), shape + (6, k)).reshape(count, 6 * k)
-    if target is not None:
-        target_rows = np.broadcast_to(np.asarray(target, float), shape + (6,)).reshape(count, 6)
-    if lower is not None:  # (..., k) already (checked_problem)
-        lower, upper = lower.reshape(count, k), upper.reshape(count, k)
-    tau, tau_free, status, sigma, reached, missing = native.distribute(
+    return _native_distribute(
         n_act.reshape(count, 4 * k),
-        force.reshape(count, 4),
+        force,
         w,
         lower,
         upper,
         offset,
         wrench_map,
-        target_rows,
+        target,
         stop_at_infeasible,
         max(shape[-1], 1) if shape else 1,  # samples per path
+        with_sigma,
+        shape,
+    )
+
+
+def _native_distribute(
+    n_act_rows,
+    force,
+    w,
+    lower,
+    upper,
+    offset_rows,
+    map_rows,
+    target,
+    stop_at_infeasible,
+    path_samples,
+    with_sigma,
+    shape,
+    **gather,
+) -> Distribution:
+    """native.distribute on rows (one per sample of the batch ``shape``), with the reference's
+    tolerances; its answer reshaped to ``shape``. ``gather``: distribute_on_paths's arrays."""
+    count, k = int(np.prod(shape, dtype=int)), len(w)
+    target_rows = None if target is None else np.broadcast_to(np.asarray(target, float), shape + (6,)).reshape(count, 6)
+    if lower is not None:  # (..., k) already (checked_problem)
+        lower, upper = lower.reshape(count, k), upper.reshape(count, k)
+    tau, tau_free, status, sigma, reached, missing = native.distribute(
+        n_act_rows,
+        force.reshape(count, 4),
+        w,
+        lower,
+        upper,
+        offset_rows,
+        map_rows,
+        target_rows,
+        stop_at_infeasible,
+        path_samples,
         with_sigma,
         WRENCH_SCALE,
         QP_EPS,
@@ -87,6 +120,7 @@ def distribute(
         QP_MAX_ITER,
         BOUND_TOL,
         FEASIBILITY_TOL,
+        **gather,
     )
     return Distribution(
         tau=tau.reshape(shape + (k,)),
@@ -152,40 +186,21 @@ def distribute_on_paths(
     )
     _, force, w, lower, upper = checked_problem(stand_in, force, weights, lower, upper, internal, target)
     count = pairs * n
-    target_rows = None
-    if target is not None:
-        target_rows = np.broadcast_to(np.asarray(target, float), (pairs, n, 6)).reshape(count, 6)
-    if lower is not None:
-        lower, upper = lower.reshape(count, k), upper.reshape(count, k)
-    tau, tau_free, status, sigma, reached, missing = native.distribute(
+    return _native_distribute(
         np.empty((0, 4 * k)),
-        force.reshape(count, 4),
+        force,
         w,
         lower,
         upper,
         None if offset is None else np.asarray(offset, float).reshape(count, 6),
         None,
-        target_rows,
+        target,
         stop_at_infeasible,
         n,
         with_sigma,
-        WRENCH_SCALE,
-        QP_EPS,
-        QP_EPS_INFEASIBLE,
-        QP_MAX_ITER,
-        BOUND_TOL,
-        FEASIBILITY_TOL,
+        (pairs, n),
         paths_basis=paths_basis.reshape(paths * n, 40),
         paths_map=None if paths_map is None else np.ascontiguousarray(paths_map, float).reshape(paths * n, 60),
         joints=joints.astype(int).ravel().tolist(),
         path_of=path_of.astype(int).tolist(),
-    )
-    shape = (pairs, n)
-    return Distribution(
-        tau=tau.reshape(shape + (k,)),
-        tau_free=tau_free.reshape(shape + (k,)),
-        status=STATUS_NAMES[status].reshape(shape),
-        sigma=sigma.reshape(shape),
-        internal=reached.reshape(shape + (6,)),
-        missing=missing.reshape(shape + (6,)),
     )

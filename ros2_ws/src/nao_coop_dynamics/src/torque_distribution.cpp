@@ -39,11 +39,15 @@ struct Sizes {
 
 using Bound = Eigen::Ref<const VectorXd>;
 
+// Whether tau(j) is within its bounds, with the relative slack of the reference's _within.
+bool within_one(double tau, double lower, double upper, double tol) {
+  const double slack = tol * std::max(1.0, std::max(std::abs(lower), std::abs(upper)));
+  return tau >= lower - slack && tau <= upper + slack;
+}
+
 bool within(const Bound & tau, const Bound & lower, const Bound & upper, double tol) {
-  for (Eigen::Index j = 0; j < tau.size(); ++j) {
-    const double slack = tol * std::max(1.0, std::max(std::abs(lower(j)), std::abs(upper(j))));
-    if (!(tau(j) >= lower(j) - slack && tau(j) <= upper(j) + slack)) return false;
-  }
+  for (Eigen::Index j = 0; j < tau.size(); ++j)
+    if (!within_one(tau(j), lower(j), upper(j), tol)) return false;
   return true;
 }
 
@@ -143,8 +147,7 @@ MotorVector solve_on_line(const MotorVector & tau_p, const MotorVector & d, cons
   const double d_scale = d.cwiseAbs().maxCoeff();
   for (Eigen::Index j = 0; j < d.size(); ++j) {
     if (std::abs(d(j)) <= 1e-14 * d_scale) {
-      const double slack = bound_tol * std::max(1.0, std::max(std::abs(lower(j)), std::abs(upper(j))));
-      if (tau_p(j) < lower(j) - slack || tau_p(j) > upper(j) + slack) return tau_p;  // no s helps: out of bounds
+      if (!within_one(tau_p(j), lower(j), upper(j), bound_tol)) return tau_p;  // no s helps: out of bounds
       continue;
     }
     double from = (lower(j) - tau_p(j)) / d(j), to = (upper(j) - tau_p(j)) / d(j);
