@@ -35,7 +35,6 @@
     demo_offsets: [0.2, 0.1, 0.1, 0.1]
     demo_duration: 1.5
     demo_moves: 4
-    niceness: 10                # off the critical path: its reference runs lookahead steps ahead
 
 /**/scheme_manager:
   ros__parameters:
