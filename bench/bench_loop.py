@@ -18,7 +18,11 @@ and read back from its bag:
 The plant engine is named (``--engine``, exact by default). The machine's load average is
 written with each run: on a shared machine the figures are noisy.
 
-    python bench/bench_loop.py [--seconds 6] [--rates 100 200 500 1000] [--engine exact] [--no-loaded] [--realtime 20]
+Both layouts are run by default: the driver and the controller in two processes, and composed
+in one (``control_loop``, ``--layouts composed``).
+
+    python bench/bench_loop.py [--seconds 6] [--rates 100 200 500 1000] [--engine exact] [--no-loaded]
+                               [--layouts separate composed] [--realtime 20]
 """
 
 from __future__ import annotations
@@ -71,6 +75,7 @@ def run_at(
     loaded: bool,
     keep: list | None = None,
     realtime: int = 0,
+    composed: bool = False,
 ) -> dict:
     """One real-time run of the suite at ``rate``; ``keep`` receives the decoded bag when given;
     ``realtime`` > 0: the critical path's nodes (driver, controller, kinematics) ask for SCHED_FIFO."""
@@ -102,7 +107,15 @@ def run_at(
     load = os.getloadavg()[0]
     burner = start_burner() if loaded else None
     try:
-        run_demo(root, seconds_before_switch=seconds / 2, total=seconds, out=work / "bag", engine=engine, watch=watch)
+        run_demo(
+            root,
+            seconds_before_switch=seconds / 2,
+            total=seconds,
+            out=work / "bag",
+            engine=engine,
+            watch=watch,
+            compose=composed,
+        )
         messages = list(read_messages(work / "bag"))
     finally:
         if burner is not None:
@@ -122,6 +135,7 @@ def run_at(
         "lookahead_samples": max(10, round(0.1 * rate)),
         "passive_rate_hz": 100.0,
         "realtime_priority": realtime,
+        "composed": composed,
         "load_average_1min_at_start": load,
         **{k: run[k] for k in RUN_KEYS},
         "tracking_error_rms_rad": run["tracking_error_rms"],
@@ -284,33 +298,33 @@ def print_run(r: dict) -> None:
     )
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run")
-    parser.add_argument("--rates", type=float, nargs="+", default=[100.0, 200.0, 500.0, 1000.0])
-    parser.add_argument("--engine", default="exact", choices=("exact", "mujoco"))
-    parser.add_argument("--no-loaded", action="store_true", help="skip the run with one core busy")
-    parser.add_argument(
-        "--realtime",
-        type=int,
-        default=0,
-        help="also run 100 Hz unloaded and loaded, and the sweep, with this realtime_priority on the driver, "
-        "controller and kinematics node",
-    )
-    args = parser.parse_args()
-    root = pathlib.Path(__file__).resolve().parents[1]
+def own_domain() -> None:
+    """A ROS domain of its own for the in-process benchmarks: a run's nodes that are still going
+    away must not be matched (their readers would slow every publish)."""
+    used = int(os.environ.get("ROS_DOMAIN_ID", "0"))
+    os.environ["ROS_DOMAIN_ID"] = str(used % 101 + 1)
+
+
+def sweep(args, root: pathlib.Path, composed: bool) -> dict:
+    """Every run of one layout (the driver and the controller in two processes, or composed),
+    printed; its figures against the goals."""
     rates = sorted(set(args.rates) | {100.0})
     recorded: list = []
-    runs = [run_at(rate, args.seconds, root, args.engine, False, recorded if rate == 100.0 else None) for rate in rates]
-    loaded = None if args.no_loaded else run_at(100.0, args.seconds, root, args.engine, True)
+
+    def run(rate, loaded=False, keep=None, realtime=0):
+        return run_at(rate, args.seconds, root, args.engine, loaded, keep, realtime, composed)
+
+    runs = [run(rate, keep=recorded if rate == 100.0 else None) for rate in rates]
+    loaded = None if args.no_loaded else run(100.0, loaded=True)
     unloaded = next(r for r in runs if r["rate_hz"] == 100.0)
     realtime = []
     if args.realtime:
-        realtime.append(run_at(100.0, args.seconds, root, args.engine, False, realtime=args.realtime))
+        realtime.append(run(100.0, realtime=args.realtime))
         if not args.no_loaded:
-            realtime.append(run_at(100.0, args.seconds, root, args.engine, True, realtime=args.realtime))
-        realtime += [run_at(rate, args.seconds, root, args.engine, False, realtime=args.realtime) for rate in rates[1:]]
-    print(f"plant engine: {args.engine}; {os.cpu_count()} cores")
+            realtime.append(run(100.0, loaded=True, realtime=args.realtime))
+        realtime += [run(rate, realtime=args.realtime) for rate in rates[1:]]
+    layout = "composed (control_loop: driver and controller in one process)" if composed else "separate processes"
+    print(f"layout: {layout}; plant engine: {args.engine}; {os.cpu_count()} cores")
     for r in runs + ([loaded] if loaded else []) + realtime:
         print_run(r)
     sustained = [r["rate_hz"] for r in runs if sustains(r)]
@@ -334,6 +348,48 @@ def main() -> None:
             f"{' SCHED_FIFO' if r['realtime_priority'] else ''} "
             f"(resolution {r['cpu_resolution_us_per_cycle']:.0f} us): {cpu}"
         )
+    return {
+        "composed": composed,
+        "runs": runs,
+        "loaded_100hz": loaded,
+        "realtime_100hz": realtime,
+        "tracking_rms_ratio_loaded_to_unloaded_realtime": rt_ratio,
+        "highest_rate_99_on_time_hz_realtime": max(rt_sustained, default=None),
+        "highest_rate_99_on_time_hz": max(sustained) if sustained else None,
+        "on_time_at_100hz": unloaded["on_time_share"],
+        "on_time_at_100hz_loaded": loaded["on_time_share"] if loaded else None,
+        "tracking_rms_ratio_loaded_to_unloaded": ratio,
+        "recorded": recorded,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run")
+    parser.add_argument("--rates", type=float, nargs="+", default=[100.0, 200.0, 500.0, 1000.0])
+    parser.add_argument("--engine", default="exact", choices=("exact", "mujoco"))
+    parser.add_argument("--no-loaded", action="store_true", help="skip the run with one core busy")
+    parser.add_argument(
+        "--layouts",
+        nargs="+",
+        default=["separate", "composed"],
+        choices=("separate", "composed"),
+        help="the driver and the controller in two processes, or composed in one (control_loop)",
+    )
+    parser.add_argument(
+        "--realtime",
+        type=int,
+        default=0,
+        help="also run 100 Hz unloaded and loaded, and the sweep, with this realtime_priority on the driver, "
+        "controller and kinematics node",
+    )
+    args = parser.parse_args()
+    root = pathlib.Path(__file__).resolve().parents[1]
+    layouts = {name: sweep(args, root, name == "composed") for name in args.layouts}
+    recorded = next(iter(layouts.values())).pop("recorded")
+    for figures in layouts.values():
+        figures.pop("recorded", None)
+    own_domain()
     inproc = controller_in_process(recorded, root)
     c = inproc["cycle"]
     print(
@@ -354,15 +410,7 @@ def main() -> None:
     result = {
         "engine": args.engine,
         "cores": os.cpu_count(),
-        "runs": runs,
-        "loaded_100hz": loaded,
-        "realtime_100hz": realtime,
-        "tracking_rms_ratio_loaded_to_unloaded_realtime": rt_ratio,
-        "highest_rate_99_on_time_hz_realtime": max(rt_sustained, default=None),
-        "highest_rate_99_on_time_hz": max(sustained) if sustained else None,
-        "on_time_at_100hz": unloaded["on_time_share"],
-        "on_time_at_100hz_loaded": loaded["on_time_share"] if loaded else None,
-        "tracking_rms_ratio_loaded_to_unloaded": ratio,
+        "layouts": layouts,
         "controller_in_process": inproc,
         "kinematics_in_process": kinematics,
         "goals": GOALS,

@@ -43,6 +43,7 @@
     singularity_margin: 0.01
     rest_velocity: 1.0e-6
     max_motors: 4               # 5-10: set_scheme and the automatic mode may choose redundant schemes
+    batch_period: 0.02          # s: joint_states and the reference taken in one batch (0: at each message)
 
 # Off the critical path: a higher nice value, so that when the driver's
 # joint_states wake every node at once the scheduler serves the driver and the controller first
@@ -50,7 +51,9 @@
 /**/recorder:
   ros__parameters:
     niceness: 10
+    batch_period: 0.05          # s: every topic taken in one batch, each message at its DDS reception time
 
 /**/scene:
   ros__parameters:
     niceness: 10
+    batch_inputs: true          # its inputs taken when it publishes (rate), the newest of each

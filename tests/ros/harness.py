@@ -105,20 +105,43 @@ class Suite:
         self.recorded_topics.append(topic)
         return box
 
-    def lockstep(self, *extra_nodes: str, driver_args: tuple[str, ...] = (), node_args: tuple[str, ...] = ()):
+    def lockstep(
+        self,
+        *extra_nodes: str,
+        driver_args: tuple[str, ...] = (),
+        node_args: tuple[str, ...] = (),
+        composed: bool = False,
+    ):
         """The nodes on simulated time, then the driver in lock-step once the probe sees every
         publisher it listens to (a lock-step run is faster than real time: a late match would
-        miss its start)."""
+        miss its start). ``composed``: the controller and the driver in one process
+        (``control_loop``, label ``sim_driver``)."""
         for name in extra_nodes:
+            if composed and name == "controller":
+                continue
             package = "nao_coop_kinematics" if name == "kinematics" else "nao_coop_dynamics"
             self.start(package, name, "use_sim_time:=true", *node_args)
         driven = [t for t in self.recorded_topics if t not in ("joint_states", "/clock", "sim_driver/applied_scheme")]
+        if composed:  # the controller starts with the driver
+            driven = [t for t in driven if not t.startswith("controller/")]
         self.wait_for(lambda: all(self.probe.count_publishers(t) > 0 for t in driven), 60, f"publishers of {driven}")
         # the first step waits for every subscriber of joint_states: the nodes and this probe
         subscribers = len([n for n in extra_nodes if n in ("kinematics", "controller", "scheme_manager")]) + 1
         settings = {"mode": "lockstep", "start_subscribers": str(subscribers)}
         settings.update(dict(item.split(":=", 1) for item in driver_args))  # the test's values win
-        self.start("nao_coop_dynamics", "sim_driver", *(f"{k}:={v}" for k, v in settings.items()))
+        if not composed:
+            self.start("nao_coop_dynamics", "sim_driver", *(f"{k}:={v}" for k, v in settings.items()))
+            return
+        controller = dict(item.split(":=", 1) for item in ("use_sim_time:=true", *node_args))
+        both = self.tmp / "control_loop.params.yaml"
+        both.write_text(
+            "".join(
+                f"/**/{node}:\n  ros__parameters:\n" + "".join(f"    {k}: {v}\n" for k, v in values.items())
+                for node, values in (("controller", controller), ("sim_driver", settings))
+            )
+        )
+        self.start("nao_coop_dynamics", "control_loop", "--params-file", str(both), label="sim_driver")
+        self.node_names["sim_driver"] = "sim_driver"  # and the controller
 
     def automatic_switch(self, applied: list, *manager_args: str) -> None:
         """The scheme manager in automatic mode on simulated time (label ``manager``), deciding

@@ -111,13 +111,18 @@ def test_recorder_writes_a_complete_bag_on_sigint(tmp_path):
     from nao_coop_dynamics.bags.analysis import seconds
     from nao_coop_dynamics.bags.reader import read_messages
 
-    steps, answered = set(), set()
+    steps, answered, in_log_order = set(), set(), []
     for topic, _, msg in read_messages(bag, {"/joint_states", "/controller/commands"}):
         if topic == "/joint_states":
             steps.add(round(seconds(msg.header.stamp), 6))
+            in_log_order.append(seconds(msg.header.stamp))
         else:
             answered.add(round(seconds(msg.joint_states_stamp), 6))
     assert min(steps) == 0.0  # the driver's first step waited for the recorder
+    # taken in batches, nothing is lost, the last batch at the stop included, and each message's
+    # log time is when it arrived: the steps in log-time order are in time order
+    assert {round(seconds(m.header.stamp), 6) for m in joints} <= steps
+    assert in_log_order == sorted(in_log_order)
     # the commands of those steps are there too once the recorder has discovered the
     # controller (DDS discovery between two new participants can take a few seconds)
     if answered:

@@ -66,11 +66,13 @@ def test_passive_rate_decimates_the_passive_joints_and_only_them(suite):
     np.testing.assert_allclose(np.diff(samples[:100]), 0.01, atol=1e-6)  # the reference at every step
 
 
-def test_switch_protocol(suite):
+@pytest.mark.parametrize("composed", [False, True], ids=["separate", "composed"])
+def test_switch_protocol(suite, composed):
+    """The same protocol with the driver and the controller in one process (control_loop)."""
     commands = record(suite, EffortCommand, "controller/commands", 1000)
     joints = record(suite, JointState, "joint_states", 1000)
     applied = record(suite, ActuationScheme, "sim_driver/applied_scheme", LATCHED)
-    suite.lockstep(*NODES)
+    suite.lockstep(*NODES, composed=composed)
     suite.wait_for(lambda: commands, 60, "the first command")
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     request = SetScheme.Request(scheme="41", activate_asap=True)

@@ -44,6 +44,7 @@ setup(
             "controller = nao_coop_dynamics.nodes.controller:main",
             "scheme_manager = nao_coop_dynamics.nodes.scheme_manager:main",
             "sim_driver = nao_coop_dynamics.nodes.sim_driver:main",
+            "control_loop = nao_coop_dynamics.nodes.control_loop:main",
             "recorder = nao_coop_dynamics.nodes.recorder:main",
             "replay = nao_coop_dynamics.nodes.replay:main",
         ]

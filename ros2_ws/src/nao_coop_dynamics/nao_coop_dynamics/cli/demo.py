@@ -80,6 +80,12 @@ def demo_trajectory_end(params: list[pathlib.Path]) -> float:
     return float(values["demo_moves"] * values["demo_duration"])
 
 
+def node_yaml(node: str, values: dict) -> str:
+    """A params file's entry for one node (any namespace)."""
+    lines = "".join(f"    {k}: {v}\n" for k, v in values.items())
+    return f"/**/{node}:\n  ros__parameters:\n{lines}"
+
+
 def run_demo(
     root: pathlib.Path,
     seconds_before_switch: float = 2.5,
@@ -91,6 +97,7 @@ def run_demo(
     engine: str = "exact",
     scene: bool = True,
     watch: Callable[[str, dict[str, int]], None] | None = None,
+    compose: bool = False,
 ) -> dict:
     """Run the suite; ``lockstep`` runs it on simulated time (deterministic steps), as the
     committed sample bag was recorded.
@@ -102,7 +109,8 @@ def run_demo(
     last log lines), as does a simulated clock that stands still for ``stall_timeout`` s.
     ``watch(phase, pids)``, when given, is called with the nodes' process ids by name at the first
     joint_states (``"running"``) and before the nodes are stopped (``"stopping"``): the window a
-    benchmark measures the nodes' CPU over (bench/bench_loop.py).
+    benchmark measures the nodes' CPU over (bench/bench_loop.py). ``compose`` runs the driver and
+    the controller in one process (``control_loop``: their messages never leave it).
     """
     import rclpy
     from rclpy.node import Node
@@ -126,10 +134,14 @@ def run_demo(
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
     processes: list[tuple[str, subprocess.Popen]] = []
 
-    def start(package, name, *args):
+    def start(package, name, *args, node_params: str = ""):
         command = [_executable(install, package, name), "--ros-args", "--params-file", str(params), *args]
         if extra_params:
             command += ["--params-file", extra_params]
+        if node_params:  # per node, read last: a composed process's -p would reach both of its nodes
+            path = logs / f"{name}_params.yaml"
+            path.write_text(node_params)
+            command += ["--params-file", str(path)]
         log = open(logs / f"{name}.log", "w")
         processes.append((name, subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT)))
 
@@ -162,33 +174,37 @@ def run_demo(
             if clock["first"] is not None and time.monotonic() - clock["wall"] > stall_timeout:
                 raise NodeExited(
                     f"simulated time stood still at {simulated():.2f} s for {stall_timeout:g} s; "
-                    f"the last lines of the driver's log:\n{log_tail(logs / 'sim_driver.log')}"
+                    f"the last lines of the driver's log:\n{log_tail(logs / driver_log)}"
                 )
             rclpy.spin_once(probe, timeout_sec=0.01)
 
     rclpy.init()
     probe = Node("demo_probe")
     probe.create_subscription(JointState, "joint_states", on_joint_states, 100)
-    summary: dict = {"bag": str(bag), "lockstep": lockstep, "engine": engine}
+    summary: dict = {"bag": str(bag), "lockstep": lockstep, "engine": engine, "composed": compose}
+    driver_log = "control_loop.log" if compose else "sim_driver.log"
     try:
         sim_time = ["-p", "use_sim_time:=true"] if lockstep else []
         start("nao_coop_dynamics", "recorder", "-p", f"output:={bag}")
         start("nao_coop_dynamics", "scheme_manager", *sim_time)
-        start("nao_coop_dynamics", "controller", *sim_time)
+        if not compose:
+            start("nao_coop_dynamics", "controller", *sim_time)
         start("nao_coop_kinematics", "kinematics", *sim_time)
         if scene:
             start("nao_coop_kinematics", "scene")  # the markers for Foxglove, recorded with the run
         client = probe.create_client(SetScheme, "scheme_manager/set_scheme")
         wait(lambda: client.wait_for_service(timeout_sec=0.05), 60, "the scheme manager's service")
-        nodes = {"controller", "kinematics", "recorder"} | ({"scene"} if scene else set())
+        nodes = {"kinematics", "recorder"} | ({"scene"} if scene else set()) | (set() if compose else {"controller"})
         wait(lambda: nodes <= set(probe.get_node_names()), 60, f"the nodes {', '.join(sorted(nodes))}")
         # the driver's first step waits for every joint_states subscriber (the recorder too)
         # joint_states listeners: recorder, manager, controller, kinematics, this probe, the scene node
         listeners = 6 if scene else 5
-        driver = ["-p", f"start_subscribers:={listeners}", "-p", f"engine:={engine}"] + (
-            ["-p", "mode:=lockstep"] if lockstep else []
-        )
-        start("nao_coop_dynamics", "sim_driver", *driver)
+        driver = {"start_subscribers": listeners, "engine": engine} | ({"mode": "lockstep"} if lockstep else {})
+        if compose:
+            controller = "/**/controller:\n  ros__parameters:\n    use_sim_time: true\n" if lockstep else ""
+            start("nao_coop_dynamics", "control_loop", node_params=controller + node_yaml("sim_driver", driver))
+        else:
+            start("nao_coop_dynamics", "sim_driver", *(a for k, v in driver.items() for a in ("-p", f"{k}:={v}")))
         wait(lambda: clock["first"] is not None, 60, "the first joint_states")
         if watch is not None:
             watch("running", {name: process.pid for name, process in processes})

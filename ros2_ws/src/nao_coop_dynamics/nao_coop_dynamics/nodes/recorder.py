@@ -3,7 +3,9 @@
 ``bags/<name>_<time>/`` by default, or the ``output`` parameter: metadata.yaml (version 9)
 and one MCAP file (profile ros2, ros2msg schemas with their dependencies, cdr messages,
 QoS profiles and type hashes in the channel metadata). Messages are kept as raw bytes
-(no decoding on the hot path); chunks are flushed every ``flush_period`` so that a killed
+(no decoding on the hot path), taken in batches every ``batch_period`` (ros/batched_streams.py:
+one wake-up per batch, not per message, with each message's DDS reception time as its log
+time); chunks are flushed every ``flush_period`` so that a killed
 recorder loses at most that much. A topic is subscribed to once a publisher shows its type.
 """
 
@@ -16,8 +18,10 @@ import time
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from nao_coop_kinematics.ros.parameters import Parameters, declare_executor
+from nao_coop_kinematics.ros.batched_streams import BatchedStreams
+from nao_coop_kinematics.ros.parameters import Parameters, declare_batch_period, declare_executor
 from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 
 from ..bags.format import qos_records
 from ..bags.writer import BagError, BagWriter
@@ -60,13 +64,18 @@ class Recorder(Node):
         )
         self.flush_period = p.declare("flush_period", 0.5, "chunk flush period [s]", 0.01, 10.0, read_only=True)
         declare_executor(p)  # it takes every message of every cycle: a third of the classic executor's CPU
+        # a batch holds at most depth (1000) messages of a topic: 0.5 s at 2 kHz
+        batch_period = declare_batch_period(p, 0.05, 0.5)
         if not output:
             output = f"bags/{name}_{datetime.datetime.now().strftime('%Y%m%d_%H%M%S')}"
         try:
             self.bag = BagWriter(output)
         except BagError as error:
             raise ValueError(str(error)) from None
-        self.subscriptions_by_topic: dict[str, object] = {}
+        self.log = ThrottledLog(self)
+        self.streams = BatchedStreams(self, batch_period > 0, self.log.warn)
+        self.batch: list[tuple[int, str, bytes]] = []
+        self.subscribed: set[str] = set()  # including those whose type is not installed
         self.types: dict[str, str] = {}
         self.failed = False
         for topic in self.wanted:
@@ -74,6 +83,8 @@ class Recorder(Node):
                 self.subscribe(self.resolved(topic), SUITE_TYPES[topic], topic in LATCHED_TOPICS)
         self.create_timer(0.1, self.discover)
         self.create_timer(self.flush_period, self.flush)
+        if batch_period > 0:
+            self.create_timer(batch_period, self.write_batch)
         self.get_logger().info(f"recording to {self.bag.directory}")
 
     def resolved(self, topic: str) -> str:
@@ -82,7 +93,7 @@ class Recorder(Node):
     def discover(self) -> None:
         for topic in self.wanted:
             full = self.resolved(topic)
-            if full in self.subscriptions_by_topic:
+            if full in self.subscribed:
                 continue
             publishers = self.get_publishers_info_by_topic(full)
             if publishers:
@@ -94,7 +105,7 @@ class Recorder(Node):
             cls = message_class(type_name)
         except (ImportError, AttributeError, ValueError):
             self.get_logger().error(f"cannot record {full}: type {type_name} is not installed")
-            self.subscriptions_by_topic[full] = None
+            self.subscribed.add(full)
             return
         qos = QoSProfile(
             depth=1000,
@@ -102,8 +113,9 @@ class Recorder(Node):
             durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
         )
         self.types[full] = type_name
-        self.subscriptions_by_topic[full] = self.create_subscription(
-            cls, full, lambda data, t=full: self.on_message(t, data), qos, raw=True
+        self.subscribed.add(full)
+        self.streams.subscribe(
+            cls, full, lambda data, info, t=full: self.on_message(t, data, info), qos, raw=True, with_info=True
         )
 
     def register(self, topic: str) -> None:
@@ -112,13 +124,27 @@ class Recorder(Node):
         type_hash = str(publishers[0].topic_type_hash) if publishers else ""
         self.bag.add_topic(topic, self.types[topic], qos_records([p.qos_profile for p in publishers]), type_hash)
 
-    def on_message(self, topic: str, data: bytes) -> None:
+    def on_message(self, topic: str, data: bytes, info: dict | None) -> None:
+        if info is None:  # not batched: it has just arrived
+            self.write(topic, time.time_ns(), data)
+        else:  # when DDS received it: a batch is taken later
+            self.batch.append((info["received_timestamp"], topic, data))
+
+    def write_batch(self) -> None:
+        """What arrived since the last batch, written in the order of reception over all topics."""
+        self.streams.take_all()
+        self.batch.sort(key=lambda item: item[0])
+        for received, topic, data in self.batch:
+            self.write(topic, received, data)
+        self.batch.clear()
+
+    def write(self, topic: str, log_time: int, data: bytes) -> None:
         if self.failed:
             return
         if topic not in self.bag.channels:
             self.register(topic)
         try:
-            self.bag.write(topic, time.time_ns(), data)
+            self.bag.write(topic, log_time, data)
         except BagError as error:
             self.fail(error)
 
@@ -137,6 +163,8 @@ class Recorder(Node):
         self.get_logger().error(f"recording stopped: {error}")
 
     def close(self) -> None:
+        self.write_batch()  # what arrived since the last batch
+        self.streams.close()
         try:
             path = self.bag.close()
             print(f"recorder: wrote {path} ({sum(self.bag.counts.values())} messages)", flush=True)

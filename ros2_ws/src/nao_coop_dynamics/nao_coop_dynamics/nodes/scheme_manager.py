@@ -11,7 +11,9 @@ actuated joints (redundant actuation) up to ``max_motors``; the automatic mode c
 admissible cooperative sets of up to ``max_motors`` joints, grown from the best 4-joint one.
 
 The streams (joint_states, reference, the plan, applied_scheme) are taken on the node's
-executor (``executor``, the EventsExecutor by default); the two services and the automatic mode
+executor (``executor``, the EventsExecutor by default); joint_states (the newest only) and the
+reference in one batch every ``batch_period`` (ros/batched_streams.py: not a wake-up per
+message of every cycle; the reference's depth, 200, holds a batch at 2 kHz); the two services and the automatic mode
 run on a second node of this process, ``scheme_manager_service``, spun on a thread of its own:
 a switch waits there for the driver while the streams keep coming in (a blocking callback on
 one single-threaded executor would deadlock, an ``async def`` one fails on the EventsExecutor).
@@ -31,11 +33,13 @@ from trajectory_msgs.msg import JointTrajectory
 from nao_coop_kinematics.actuation import parse_joint_set, table_number
 from nao_coop_kinematics.census import admissibility
 from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan_samples, reference_state
 from nao_coop_kinematics.ros.parameters import (
     Parameters,
+    declare_batch_period,
     declare_executor,
     declare_grasp,
     declare_model_armature,
@@ -74,6 +78,7 @@ class SchemeManager(Node):
             "auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0, read_only=True
         )
         declare_executor(p)
+        batch_period = declare_batch_period(p, 0.02, 0.1)
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
@@ -103,8 +108,11 @@ class SchemeManager(Node):
         self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.scheme_pub.publish(self.active)
         self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN)
-        self.create_subscription(JointState, "joint_states", self.on_joint_states, STREAM)
-        self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
+        self.streams = BatchedStreams(self, batch_period > 0, self.log.warn)
+        self.streams.subscribe(JointState, "joint_states", self.on_joint_states, STREAM, latest_only=True)
+        self.streams.subscribe(ClosedChainState, "reference", self.on_reference, REFERENCE)
+        if batch_period > 0:
+            self.create_timer(batch_period, self.streams.take_all, clock=STEADY)
         self.create_subscription(JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN)
         self.last_switch = -1e9
         self.candidates = sorted(s for s in self.admissible if s.cooperative)
@@ -126,6 +134,7 @@ class SchemeManager(Node):
         self.closing.set()
         self.service_thread.stop()
         self.service_node.destroy_node()
+        self.streams.close()
 
     def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
         return ActuationScheme(

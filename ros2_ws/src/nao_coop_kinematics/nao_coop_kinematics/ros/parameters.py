@@ -158,6 +158,28 @@ def declare_executor(parameters: Parameters, default: str = "events") -> str:
     )
 
 
+def declare_batch_period(parameters: Parameters, default: float, high: float) -> float:
+    """``batch_period``: a node off the control path takes its streams in one batch every this
+    many seconds (ros/batched_streams.py), not one executor wake-up per message; 0: per message.
+
+    Args:
+        parameters: the node's parameters.
+        default: the node's default [s].
+        high: the longest period the node's buffers allow [s].
+
+    Returns:
+        The period [s].
+    """
+    return parameters.declare(
+        "batch_period",
+        default,
+        "take the watched streams in one batch every this many seconds (steady time); 0: at each message [s]",
+        0.0,
+        high,
+        read_only=True,
+    )
+
+
 def declare_model_armature(parameters: Parameters) -> bool:
     """Whether the controller's model includes the motors' rotor inertia (the plant always has it)."""
     return parameters.declare(

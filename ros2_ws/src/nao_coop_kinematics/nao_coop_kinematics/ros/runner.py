@@ -1,11 +1,13 @@
-"""Running one node: init, spin until SIGINT or SIGTERM, shut down cleanly."""
+"""Running nodes: init, spin until SIGINT or SIGTERM, shut down cleanly. One node per process,
+or several composed in one process on one executor (run_nodes: the driver and the controller,
+whose messages then never leave the process)."""
 
 from __future__ import annotations
 
 import gc
 import signal
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import rclpy
 from rclpy.impl.implementation_singleton import rclpy_implementation
@@ -27,48 +29,64 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     Returns:
         The exit code: 0, or 2 for a bad parameter or ROS argument (one line, no traceback).
     """
+    return run_nodes([node_factory], args)
+
+
+def run_nodes(node_factories: Sequence[Callable[[], Node]], args: list[str] | None = None) -> int:
+    """:func:`run_node` for several nodes composed in one process, built in order and spun by one
+    executor (the first node's ``executor``); the process takes the highest ``realtime_priority``
+    and the lowest ``niceness`` its nodes ask for. A bad parameter of any node: exit 2."""
     try:
         rclpy.init(args=args)  # rclpy handles SIGINT and SIGTERM: both shut the context down
     except rclpy_implementation.RCLError as error:  # e.g. --params-file of a missing file
         # rcl's message ends with its source locations (", at /project/src/...")
         print(f"error: bad ROS arguments: {str(error).split(', at /')[0]}", flush=True)
         return 2
+    nodes: list[Node] = []
     try:
-        node = node_factory()
+        for factory in node_factories:
+            nodes.append(factory())
     except ValueError as error:
         print(f"error: {error}", flush=True)
+        _destroy(nodes)
         rclpy.try_shutdown()
         return 2
     except KeyboardInterrupt:
-        # SIGINT while the node is being built (it is in the graph before its constructor
+        # SIGINT while a node is being built (it is in the graph before its constructor
         # ends: the kinematics node's census takes a moment): a clean exit
+        _destroy(nodes)
         rclpy.try_shutdown()
         return 0
     except Exception:
         if rclpy.ok():
             raise
         return 0  # the context was shut down by a signal during start-up
+    first = nodes[0]
     executor = None
     try:
         if not rclpy.ok():
             pass  # a signal arrived while the node was starting: stop at once, cleanly
         else:
-            kind = node.get_parameter("executor").value if node.has_parameter("executor") else "single_threaded"
+            kind = first.get_parameter("executor").value if first.has_parameter("executor") else "single_threaded"
             # rclpy's logger looks its caller up (inspect) at every call: the first lookup walks
             # every loaded module, tens of ms; paid here, not in the first cycle that logs
-            node.get_logger().info(f"running on the {kind} executor")
-            for name, request in (("realtime_priority", request_realtime), ("niceness", request_niceness)):
-                if node.has_parameter(name):
-                    line = request(node.get_parameter(name).value)
+            composed = f" with {', '.join(n.get_name() for n in nodes[1:])} composed" if len(nodes) > 1 else ""
+            first.get_logger().info(f"running on the {kind} executor{composed}")
+            requests = (("realtime_priority", request_realtime, max), ("niceness", request_niceness, min))
+            for name, request, pick in requests:
+                asked = [n.get_parameter(name).value for n in nodes if n.has_parameter(name)]
+                if asked:
+                    line = request(pick(asked))
                     if "refused" in line:
-                        node.get_logger().warning(line)
+                        first.get_logger().warning(line)
                     elif line:
-                        node.get_logger().info(line)
+                        first.get_logger().info(line)
             # what start-up allocated is never collected again: no collection pause in a cycle
             gc.collect()
             gc.freeze()
             executor = make_executor(kind)
-            executor.add_node(node)
+            for node in nodes:
+                executor.add_node(node)
             spin_executor(executor)
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
@@ -81,21 +99,27 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
         # a second signal during the clean-up must not interrupt it (a bag being finished)
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
-        closer = getattr(node, "close", None)
-        if closer is not None:
-            closer()
-        health = getattr(node, "health", None)
-        if health is not None:
-            print(f"{node.get_name()}: {health.report()}", flush=True)
+        for node in nodes:
+            closer = getattr(node, "close", None)
+            if closer is not None:
+                closer()
+            health = getattr(node, "health", None)
+            if health is not None:
+                print(f"{node.get_name()}: {health.report()}", flush=True)
         if executor is not None:
             # first: destroy_node waits until no executor uses the node, and the events
             # executor holds it until it is shut down (a hang seen in CI, killed after 15 s)
             executor.shutdown(timeout_sec=2.0)
         try:
-            node.destroy_node()
+            _destroy(nodes)
         finally:
             _try_shutdown()
     return 0
+
+
+def _destroy(nodes: list[Node]) -> None:
+    for node in nodes:
+        node.destroy_node()
 
 
 def _try_shutdown() -> None:

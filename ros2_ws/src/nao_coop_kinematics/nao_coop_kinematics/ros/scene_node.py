@@ -4,7 +4,9 @@ Publishes ``nao_coop/scene`` (visualization_msgs/MarkerArray, NAO's torso frame 
 at ``rate`` (steady time, 30 Hz by default) whenever an input changed, from the latest
 ``joint_states``, ``actuation_scheme``, ``controller/status`` and ``kinematics/status``
 (:mod:`nao_coop_kinematics.scene`); the markers carry the stamp of the joint_states they
-show. Off the control path: nothing waits for it. With ``publish_robot_description: true``
+show. Off the control path: nothing waits for it, and with ``batch_inputs`` (the default) it
+takes its inputs only when it publishes, the newest of each (ros/batched_streams.py), instead
+of waking at every message of every cycle. With ``publish_robot_description: true``
 (false by default: in the suite the kinematics node publishes it) it also publishes
 ``robot_description`` (std_msgs/String, the URDF with the run's object, transient local),
 for a scene node run on its own beside a replayed bag.
@@ -23,6 +25,7 @@ from ..config_io import load_robot_config
 from ..model import build_model
 from ..object_box import grasped_box
 from ..scene import Scene
+from .batched_streams import BatchedStreams
 from .health import Health
 from .parameters import Parameters, declare_executor, declare_grasp
 from .qos import LATCHED_IN, STREAM
@@ -37,7 +40,13 @@ class SceneNode(Node):
         super().__init__("scene")
         p = self.params = Parameters(self)
         rate = p.declare("rate", 30.0, "marker publishing rate, steady time [Hz]", 0.1, 200.0, read_only=True)
-        declare_executor(p)  # three streams in at every cycle: a third of the classic executor's CPU
+        declare_executor(p)
+        batch = p.declare(
+            "batch_inputs",
+            True,
+            "take the inputs when publishing, the newest of each; false: at each message",
+            read_only=True,
+        )
         margin = p.declare(
             "singularity_margin",
             1e-2,
@@ -59,13 +68,14 @@ class SceneNode(Node):
         self.scene_pub = self.health.publisher(MarkerArray, SCENE_TOPIC, STREAM)
         # the kinematics node publishes it in the suite; on its own (a replayed bag) this one can
         self.description_pub = publish_robot_description(p, self.health, config, grasp, mass, sides, default=False)
+        self.streams = BatchedStreams(self, batch, self.log.warn)
         for topic, msg_type, qos in (
             ("joint_states", JointState, STREAM),
             ("actuation_scheme", ActuationScheme, LATCHED_IN),
             ("controller/status", ControllerStatus, STREAM),
             ("kinematics/status", KinematicsStatus, STREAM),
         ):
-            self.create_subscription(msg_type, topic, lambda msg, t=topic: self.on_input(t, msg), qos)
+            self.streams.subscribe(msg_type, topic, lambda msg, t=topic: self.on_input(t, msg), qos, latest_only=True)
         self.create_timer(1.0 / rate, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def on_input(self, topic: str, msg) -> None:
@@ -74,10 +84,14 @@ class SceneNode(Node):
             self.log.warn(f"{topic}/invalid", f"{problem} (message ignored)")
 
     def publish(self) -> None:
+        self.streams.take_all()
         if not self.tracker.changed:
             return
         stamp = self.tracker.stamp if self.tracker.stamp is not None else self.get_clock().now().to_msg()
         self.scene_pub.publish(marker_array(self.tracker.markers(), stamp))
+
+    def close(self) -> None:
+        self.streams.close()
 
 
 def main(args=None) -> int:
