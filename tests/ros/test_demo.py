@@ -44,3 +44,22 @@ def test_a_node_that_exits_stops_the_demo_with_its_log(tmp_path):
     assert result.returncode == 1
     assert "demo stopped: the controller node exited (code 2)" in result.stderr, result.stderr
     assert "kp" in result.stderr and "timed out" not in result.stderr and "Traceback" not in result.stderr
+
+
+def test_the_composed_demo_runs_the_driver_and_the_controller_in_one_process(tmp_path):
+    result = demo(tmp_path, "--composed", "--engine", "exact", "--no-scene")
+    assert result.returncode == 0, result.stdout + result.stderr
+    summary = json.loads((tmp_path / "bag_summary.json").read_text())
+    assert summary["composed"] and summary["switch"]["ok"]
+    assert set(summary["exit_codes"]) == {"recorder", "scheme_manager", "kinematics", "control_loop"}
+    assert all(code == 0 for code in summary["exit_codes"].values()), summary["exit_codes"]
+    assert summary["run"]["commands"] > 500 and summary["run"]["tracking_error_rms"] < 5e-3
+    log = (tmp_path / "bag_logs" / "control_loop.log").read_text()
+    assert "running on the events executor with sim_driver composed" in log
+
+
+def test_a_bad_parameter_of_either_composed_node_stops_the_demo_with_one_line(tmp_path):
+    result = demo(tmp_path, "--composed", extra_params="/**/controller:\n  ros__parameters:\n    kp: -5.0\n")
+    assert result.returncode == 1
+    assert "demo stopped: the control_loop node exited (code 2)" in result.stderr, result.stderr
+    assert "kp" in result.stderr and "Traceback" not in result.stderr

@@ -1,6 +1,8 @@
 """The fast parse of a serialized JointState (ros/joint_state_cdr.py) against rclpy's own
 deserialization: the same stamp and values for the usual shape whatever the frame_id (its
-length moves the alignment), None for any other shape (the caller deserializes those)."""
+length moves the alignment), None for any other shape (the caller deserializes those); the
+writer against rclpy: bytes it deserializes into the same message, as long as its own, whatever
+the frame_id and the values (rclpy leaves padding bytes as it finds them: not compared)."""
 
 from __future__ import annotations
 
@@ -10,7 +12,7 @@ from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
-from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout
+from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout, JointStateWriter
 
 NAMES = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
 NAMES += ["L" + n[1:] for n in NAMES]
@@ -76,3 +78,22 @@ def test_truncated_or_foreign_bytes_are_left_to_the_normal_deserialization():
     for cut in (0, 3, 10, 100, len(data) - 90, len(data) - 1 - 80):
         assert LAYOUT.parse(data[:cut]) is None
     assert LAYOUT.parse(b"\x01\x00" + data[2:]) is None  # big endian
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    frame=st.text(alphabet="abcdefgh_/", max_size=11),
+    stamps=st.lists(st.tuples(st.integers(-(2**31), 2**31 - 1), st.integers(0, 2**32 - 1)), min_size=1, max_size=3),
+    arrays=st.lists(st.tuples(values, values, values), min_size=3, max_size=3),
+)
+def test_the_writer_gives_the_message_at_every_call(frame, stamps, arrays):
+    writer = JointStateWriter(NAMES, frame)
+    for (sec, nanosec), (position, velocity, effort) in zip(stamps, arrays):  # the buffer is reused
+        written = writer.write(sec, nanosec, np.array(position), np.array(velocity), np.array(effort))
+        expected = message(frame, sec, nanosec, NAMES, position, velocity, effort)
+        assert deserialize_message(written, JointState) == deserialize_message(expected, JointState)
+        assert len(written) == len(expected)
+        parsed = LAYOUT.parse(written)  # the controller's fast parse reads what the driver writes
+        assert parsed is not None and parsed[:2] == (sec, nanosec)
+        np.testing.assert_array_equal(parsed[2], position)
+        np.testing.assert_array_equal(parsed[3], velocity)

@@ -93,7 +93,7 @@ def test_watch_shows_the_running_loop(suite):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["run", "nao_coop_dynamics", "no_such_node"], "it has: controller"),
+        (["run", "nao_coop_dynamics", "no_such_node"], "it has: control_loop, controller"),
         (["run", "no_such_package", "x"], "not found in AMENT_PREFIX_PATH"),
         (["run", "nao_coop_dynamics"], "required"),
         (["set-scheme", "1111-00000"], "not 5+5 bits"),

@@ -308,7 +308,12 @@ def format_summary(summary: dict) -> str:
 
 
 def main(
-    lockstep: bool = False, out: str | None = None, engine: str = "mujoco", scene: bool = True, compare: bool = False
+    lockstep: bool = False,
+    out: str | None = None,
+    engine: str = "mujoco",
+    scene: bool = True,
+    compare: bool = False,
+    compose: bool = False,
 ) -> int:
     """``nao-coop demo``: bad input (no repository, a bag directory that cannot be used) is a
     :class:`UsageError` before anything starts; a node that exits stops the run (exit 1).
@@ -325,7 +330,9 @@ def main(
     summaries = []
     for run_engine, run_lockstep, run_out in runs:
         try:
-            summary = run_demo(root, out=run_out, lockstep=run_lockstep, engine=run_engine, scene=scene)
+            summary = run_demo(
+                root, out=run_out, lockstep=run_lockstep, engine=run_engine, scene=scene, compose=compose
+            )
         except NodeExited as error:
             print(f"nao-coop: demo stopped: {error}", file=sys.stderr)
             return 1

@@ -220,7 +220,12 @@ def _cmd_demo(args) -> int:
     from .demo import main as demo_main
 
     return demo_main(
-        lockstep=args.lockstep, out=args.out, engine=args.engine, scene=not args.no_scene, compare=args.compare_engines
+        lockstep=args.lockstep,
+        out=args.out,
+        engine=args.engine,
+        scene=not args.no_scene,
+        compare=args.compare_engines,
+        compose=args.composed,
     )
 
 
@@ -400,6 +405,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--no-scene", action="store_true", help="without the scene node (markers) in the bag")
     demo.add_argument(
         "--compare-engines", action="store_true", help="then the other engine in lock-step, and both engines' tracking"
+    )
+    demo.add_argument(
+        "--composed", action="store_true", help="the driver and the controller in one process (control_loop)"
     )
     demo.set_defaults(run=_cmd_demo)
 

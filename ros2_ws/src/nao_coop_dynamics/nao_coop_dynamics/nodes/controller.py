@@ -25,6 +25,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.edges import Edge, EdgeDetector
+from nao_coop_kinematics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
@@ -107,7 +108,7 @@ class Controller(Node):
         self.last_time: float | None = None
         # the cycle's messages, built once and refilled (rclpy serializes at publish)
         self.names = self.config.joint_names
-        self.command = EffortCommand(name=self.names)
+        self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
         self.status = ControllerStatus()
         self.fast_joint_states, self.stamp_in = JointStateLayout(self.names), Time()
         self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
@@ -231,10 +232,7 @@ class Controller(Node):
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time = t
-        command = self.command
-        command.stamp, command.joint_states_stamp = stamp, stamp_in
-        command.scheme_sequence = self.follower.sequence
-        command.effort = self.config.rate_to_nao(out.tau).tolist()
+        command = self.command.write(stamp, stamp_in, self.follower.sequence, self.config.rate_to_nao(out.tau))
         self.command_pub.publish(command)
         if out.status == "singular":
             status.message = f"singular configuration for {self.follower.joint_set}: no torque commanded"

@@ -11,9 +11,10 @@ actuated joints (redundant actuation) up to ``max_motors``; the automatic mode c
 admissible cooperative sets of up to ``max_motors`` joints, grown from the best 4-joint one.
 
 The streams (joint_states, reference, the plan, applied_scheme) are taken on the node's
-executor (``executor``, the EventsExecutor by default); joint_states (the newest only) and the
-reference in one batch every ``batch_period`` (ros/batched_streams.py: not a wake-up per
-message of every cycle; the reference's depth, 200, holds a batch at 2 kHz); the two services and the automatic mode
+executor (``executor``, the EventsExecutor by default); joint_states and the reference in one
+batch every ``batch_period`` (ros/batched_streams.py: not a wake-up per message of every cycle;
+each message is still checked, a bad one logged and counted; the readers' depths, 100 and 200,
+hold a batch at 5 and 10 kHz); the two services and the automatic mode
 run on a second node of this process, ``scheme_manager_service``, spun on a thread of its own:
 a switch waits there for the driver while the streams keep coming in (a blocking callback on
 one single-threaded executor would deadlock, an ``async def`` one fails on the EventsExecutor).
@@ -45,7 +46,7 @@ from nao_coop_kinematics.ros.parameters import (
     declare_model_armature,
     declare_stamp_gate,
 )
-from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
+from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED, LATCHED_IN, REFERENCE, SERVICE
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
@@ -109,7 +110,7 @@ class SchemeManager(Node):
         self.scheme_pub.publish(self.active)
         self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN)
         self.streams = BatchedStreams(self, batch_period > 0, self.log.warn)
-        self.streams.subscribe(JointState, "joint_states", self.on_joint_states, STREAM, latest_only=True)
+        self.streams.subscribe(JointState, "joint_states", self.on_joint_states, BATCHED_STREAM)
         self.streams.subscribe(ClosedChainState, "reference", self.on_reference, REFERENCE)
         if batch_period > 0:
             self.create_timer(batch_period, self.streams.take_all, clock=STEADY)

@@ -30,6 +30,7 @@ from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.joint_limits import apply_stops
 from nao_coop_kinematics.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.joint_state_cdr import JointStateWriter
 from nao_coop_kinematics.ros.parameters import Parameters, declare_executor, declare_grasp
 from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
@@ -152,7 +153,8 @@ class SimDriver(Node):
         self.stops = EdgeDetector()
         self.controlled_steps = 0
 
-        self.state = JointState(name=self.config.joint_names)  # built once, refilled at every step
+        # laid out once, written in place at every step: the publish sends bytes
+        self.state = JointStateWriter(self.config.joint_names)
         self.joint_pub = self.health.publisher(JointState, "joint_states", STREAM)
         self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
         self.clock_pub = self.health.publisher(Clock, "/clock", 10) if self.mode == "lockstep" else None
@@ -378,12 +380,11 @@ class SimDriver(Node):
         stamp = self.now_stamp()
         if self.clock_pub is not None and clock:
             self.clock_pub.publish(Clock(clock=stamp))
-        msg = self.state
-        msg.header.stamp = stamp
-        msg.position = self.config.to_nao(self.q).tolist()
-        msg.velocity = self.config.rate_to_nao(self.qd).tolist()
-        msg.effort = self.config.rate_to_nao(self.last_effort).tolist()
-        self.joint_pub.publish(msg)
+        c = self.config
+        state = self.state.write(
+            stamp.sec, stamp.nanosec, c.to_nao(self.q), c.rate_to_nao(self.qd), c.rate_to_nao(self.last_effort)
+        )
+        self.joint_pub.publish(state)
 
 
 def main(args=None) -> int:

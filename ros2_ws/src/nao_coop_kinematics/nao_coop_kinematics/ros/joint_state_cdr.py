@@ -1,5 +1,8 @@
-"""A checked fast parse of a serialized sensor_msgs/JointState (CDR, little endian), for a raw
-subscription on the control path: the stamp, positions and velocities straight from the bytes
+"""sensor_msgs/JointState straight from and into its CDR bytes (little endian), on the control
+path. :class:`JointStateWriter` writes the driver's joint_states into a buffer laid out once by
+rclpy (the names fixed; the stamp and the three arrays in place), so that the publish sends
+bytes and no Python message is converted. :class:`JointStateLayout` is a checked fast parse for
+a raw subscription: the stamp, positions and velocities straight from the bytes
 when the message has the usual shape (the known names in their order, as many positions and
 velocities, all finite); None otherwise, and the caller deserializes it the normal way (which
 also says what is wrong with it). It saves rclpy's deserialization into a Python message.
@@ -18,9 +21,13 @@ import struct
 from collections.abc import Sequence
 
 import numpy as np
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
 
 CDR_LE = b"\x00\x01"  # the encapsulation: plain CDR, little endian
 HEADER = struct.Struct("<iII")  # sec, nanosec, frame_id's length
+STAMP = struct.Struct("<iI")  # builtin_interfaces/Time
 COUNT = struct.Struct("<I")
 BODY = 4  # bytes of the encapsulation header before the aligned body
 
@@ -71,3 +78,41 @@ class JointStateLayout:
         if not (np.isfinite(position).all() and np.isfinite(velocity).all()):
             return None
         return sec, nanosec, position, velocity
+
+
+class JointStateWriter:
+    """The CDR bytes of a JointState naming ``names`` with as many positions, velocities and
+    efforts, for :meth:`Publisher.publish` (which sends bytes as they are).
+
+    Args:
+        names: the joint names, in order.
+        frame_id: the header's frame.
+    """
+
+    def __init__(self, names: Sequence[str], frame_id: str = ""):
+        n = len(names)
+        zeros = [0.0] * n
+        # rclpy lays the message out once: the names, the counts and the padding are its own
+        template = JointState(header=Header(frame_id=frame_id), name=list(names), position=zeros, velocity=zeros)
+        template.effort = zeros
+        self.buffer = bytearray(serialize_message(template))
+        o = HEADER.size + len(frame_id.encode()) + 1
+        o += -o % 4
+        o += JointStateLayout(names).names_length
+        self.arrays = []
+        for _ in range(3):  # position, velocity, effort
+            o += -o % 4
+            o += 4
+            o += -o % 8
+            self.arrays.append(np.frombuffer(self.buffer, "<f8", n, BODY + o))
+            o += 8 * n
+        if BODY + o != len(self.buffer):
+            raise ValueError(f"unexpected JointState layout: {len(self.buffer)} bytes, {BODY + o} expected")
+
+    def write(self, sec: int, nanosec: int, position, velocity, effort) -> bytes:
+        """The message's bytes with this stamp and these arrays (each of len(names) values)."""
+        STAMP.pack_into(self.buffer, BODY, sec, nanosec)
+        self.arrays[0][:] = position
+        self.arrays[1][:] = velocity
+        self.arrays[2][:] = effort
+        return bytes(self.buffer)
