@@ -10,7 +10,7 @@ and read back from its bag:
   at every rate, the passive joint states at most at 100 Hz: ``passive_rate``);
 - CPU per node per cycle: utime + stime of each node's process (/proc/<pid>/stat) from the first
   joint_states to the stop, over the joint_states recorded in that window;
-- the controller's cycle in-process: the Controller node built here, fed the 100 Hz run's recorded
+- the controller's cycle in-process, first: the Controller node built here, fed a 4 s 100 Hz run's recorded
   joint_states serialized (as its raw subscription takes them) with its recorded reference buffered,
   time per ``on_joint_states_raw`` call (bytes in to command and status published, to a matched
   subscriber); and its parts. The kinematics node's cycle the same way.
@@ -309,12 +309,11 @@ def sweep(args, root: pathlib.Path, composed: bool) -> dict:
     """Every run of one layout (the driver and the controller in two processes, or composed),
     printed; its figures against the goals."""
     rates = sorted(set(args.rates) | {100.0})
-    recorded: list = []
 
-    def run(rate, loaded=False, keep=None, realtime=0):
-        return run_at(rate, args.seconds, root, args.engine, loaded, keep, realtime, composed)
+    def run(rate, loaded=False, realtime=0):
+        return run_at(rate, args.seconds, root, args.engine, loaded, None, realtime, composed)
 
-    runs = [run(rate, keep=recorded if rate == 100.0 else None) for rate in rates]
+    runs = [run(rate) for rate in rates]
     loaded = None if args.no_loaded else run(100.0, loaded=True)
     unloaded = next(r for r in runs if r["rate_hz"] == 100.0)
     realtime = []
@@ -359,7 +358,6 @@ def sweep(args, root: pathlib.Path, composed: bool) -> dict:
         "on_time_at_100hz": unloaded["on_time_share"],
         "on_time_at_100hz_loaded": loaded["on_time_share"] if loaded else None,
         "tracking_rms_ratio_loaded_to_unloaded": ratio,
-        "recorded": recorded,
     }
 
 
@@ -385,10 +383,10 @@ def main() -> None:
     )
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parents[1]
-    layouts = {name: sweep(args, root, name == "composed") for name in args.layouts}
-    recorded = next(iter(layouts.values())).pop("recorded")
-    for figures in layouts.values():
-        figures.pop("recorded", None)
+    # the in-process cycles first, on a short run's recording: measured after the sweeps, on this
+    # shared machine, they came out up to 1.8x slower (every part alike: the host, not the code)
+    recorded: list = []
+    run_at(100.0, 4.0, root, args.engine, False, recorded)
     own_domain()
     inproc = controller_in_process(recorded, root)
     c = inproc["cycle"]
@@ -398,7 +396,8 @@ def main() -> None:
         f"{inproc['part_joint_state_fast_parse']['p50_us']:.1f} us (deserialization and parse instead: "
         f"{inproc['joint_state_deserialize_and_parse']['p50_us']:.1f} us), compiled numerics "
         f"{inproc['part_compiled_numerics']['p50_us']:.1f} us; "
-        f"on_reference {inproc['on_reference']['p50_us']:.1f} us"
+        f"on_reference {inproc['on_reference']['p50_us']:.1f} us; the cycle is "
+        f"{c['p50_us'] / inproc['part_compiled_numerics']['p50_us']:.1f}x its compiled numerics"
     )
     kinematics = kinematics_in_process(recorded, root)
     k = kinematics["cycle"]
@@ -407,6 +406,7 @@ def main() -> None:
         f"p99 {k['p99_us']:.1f} us, mean {k['mean_us']:.1f} us (its first call, which plans the demo: "
         f"{kinematics['first_call_ms']:.0f} ms)"
     )
+    layouts = {name: sweep(args, root, name == "composed") for name in args.layouts}
     result = {
         "engine": args.engine,
         "cores": os.cpu_count(),

@@ -35,6 +35,7 @@
     demo_offsets: [0.2, 0.1, 0.1, 0.1]
     demo_duration: 1.5
     demo_moves: 4
+    niceness: 10                # its reference runs lookahead steps ahead: a late cycle delays no command
 
 /**/scheme_manager:
   ros__parameters:
@@ -44,10 +45,12 @@
     rest_velocity: 1.0e-6
     max_motors: 4               # 5-10: set_scheme and the automatic mode may choose redundant schemes
     batch_period: 0.02          # s: joint_states and the reference taken in one batch (0: at each message)
+    niceness: 10
 
 # Off the critical path: a higher nice value, so that when the driver's
 # joint_states wake every node at once the scheduler serves the driver and the controller first
-# (taking a higher nice value needs no privileges; 0 leaves it unchanged).
+# (taking a higher nice value needs no privileges; 0 leaves it unchanged). Not taken on simulated
+# time: a lock-step run waits for every node.
 /**/recorder:
   ros__parameters:
     niceness: 10

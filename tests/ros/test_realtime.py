@@ -59,3 +59,34 @@ def test_a_niceness_is_taken_by_every_thread():
     line, values = nice(10)
     assert line.startswith("niceness 10 for its ") and len(values) >= 2
     assert values == [10] * len(values)
+
+
+def nice_of(pid: int) -> list[int]:
+    """The nice value of every thread of a process (proc(5): field 19 of each task's stat)."""
+    values = []
+    for task in os.listdir(f"/proc/{pid}/task"):
+        with open(f"/proc/{pid}/task/{task}/stat") as stat:
+            values.append(int(stat.read().rsplit(")", 1)[1].split()[16]))
+    return values
+
+
+@pytest.mark.parametrize("simulated", [False, True], ids=["real_time", "simulated_time"])
+def test_a_node_takes_its_niceness_in_real_time_only(tmp_path, simulated):
+    """config/suite.yaml gives the scene node niceness 10; on simulated time (a lock-step run
+    waits for every node) it is not taken, and the log says so."""
+    if os.getpriority(os.PRIO_PROCESS, 0) > 0:
+        pytest.skip("pytest itself runs niced")
+    from .harness import Suite
+
+    suite = Suite(tmp_path)
+    try:
+        process = suite.start("nao_coop_kinematics", "scene", *(["use_sim_time:=true"] if simulated else []))
+        suite.wait_for(lambda: "running on the events executor" in suite.log("scene"), 60, "the scene node's start")
+        suite.wait_for(lambda: "niceness 10" in suite.log("scene"), 10, "its niceness line")
+        values = nice_of(process.pid)
+        if simulated:
+            assert "niceness 10 not taken: on simulated time" in suite.log("scene") and set(values) == {0}
+        else:
+            assert set(values) == {10}, values
+    finally:
+        suite.close()

@@ -6,7 +6,8 @@ QoS profiles and type hashes in the channel metadata). Messages are kept as raw 
 (no decoding on the hot path), taken in batches every ``batch_period`` (ros/batched_streams.py:
 one wake-up per batch, not per message, with each message's DDS reception time as its log
 time); chunks are flushed every ``flush_period`` so that a killed
-recorder loses at most that much. A topic is subscribed to once a publisher shows its type.
+recorder loses at most that much and a batch (SIGINT and SIGTERM lose nothing: the last batch
+is taken at the stop). A topic is subscribed to once a publisher shows its type.
 """
 
 from __future__ import annotations

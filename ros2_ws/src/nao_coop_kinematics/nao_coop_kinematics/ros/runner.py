@@ -35,7 +35,8 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
 def run_nodes(node_factories: Sequence[Callable[[], Node]], args: list[str] | None = None) -> int:
     """:func:`run_node` for several nodes composed in one process, built in order and spun by one
     executor (the first node's ``executor``); the process takes the highest ``realtime_priority``
-    and the lowest ``niceness`` its nodes ask for. A bad parameter of any node: exit 2."""
+    and the lowest ``niceness`` its nodes ask for (none on simulated time: in a lock-step run every
+    node is on the critical path). A bad parameter of any node: exit 2."""
     try:
         rclpy.init(args=args)  # rclpy handles SIGINT and SIGTERM: both shut the context down
     except rclpy_implementation.RCLError as error:  # e.g. --params-file of a missing file
@@ -73,9 +74,14 @@ def run_nodes(node_factories: Sequence[Callable[[], Node]], args: list[str] | No
             composed = f" with {', '.join(n.get_name() for n in nodes[1:])} composed" if len(nodes) > 1 else ""
             first.get_logger().info(f"running on the {kind} executor{composed}")
             requests = (("realtime_priority", request_realtime, max), ("niceness", request_niceness, min))
+            simulated = any(n.get_parameter("use_sim_time").value for n in nodes)
             for name, request, pick in requests:
                 asked = [n.get_parameter(name).value for n in nodes if n.has_parameter(name)]
-                if asked:
+                if asked and name == "niceness" and simulated and pick(asked) > 0:
+                    # lock-step: time waits for every node, each is on the loop's critical path,
+                    # and one that yields its core slows the whole run (a switch then times out)
+                    first.get_logger().info(f"niceness {pick(asked)} not taken: on simulated time")
+                elif asked:
                     line = request(pick(asked))
                     if "refused" in line:
                         first.get_logger().warning(line)
