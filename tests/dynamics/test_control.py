@@ -17,3 +17,26 @@ def test_reference_sample_exact_on_the_grid_interpolated_between():
     assert np.allclose(reference_sample(times, samples, 0.025, 0.006)[0], 2.0)  # past the last, within tolerance
     assert reference_sample(times, samples, 0.03, 0.006) is None  # the stream stopped
     assert reference_sample(times, samples, -0.001, 0.006) is None
+
+
+def test_stacked_samples_give_the_same_reference_to_the_last_bit():
+    """The controller keeps each sample as one (3, 10) array: the same numbers as three arrays."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from nao_coop_dynamics.control import reference_sample
+
+    values = st.lists(st.floats(-10, 10), min_size=30, max_size=30)
+
+    @settings(max_examples=200, deadline=None)
+    @given(a=values, b=values, t=st.floats(0.0, 0.016))
+    def check(a, b, t):
+        times = [0.0, 0.01]
+        tuples = [tuple(np.reshape(v, (3, 10))) for v in (a, b)]
+        stacked = [np.reshape(v, (3, 10)) for v in (a, b)]
+        from_tuples = reference_sample(times, tuples, t, 0.006)
+        from_stacked = reference_sample(times, stacked, t, 0.006)
+        for row_t, row_s in zip(from_tuples, from_stacked):
+            np.testing.assert_array_equal(row_t, row_s)
+
+    check()

@@ -64,7 +64,9 @@ def reference_sample(times: Sequence[float], samples: Sequence[tuple], t: float,
     """The reference (q, qd, qdd) for time t from samples at increasing ``times``: the sample
     itself when t falls on one (lock-step: exact); between the two around t, linearly (in real
     time the driver's stamps and the kinematics node's grid differ by a phase); the last one
-    when t is past it by at most ``tolerance``; None when there is none (the stream stopped)."""
+    when t is past it by at most ``tolerance``; None when there is none (the stream stopped).
+    A sample is (q, qd, qdd), or the three stacked in a (3, n) array (the controller's: one
+    interpolation for all three, the same numbers); an interpolated one is a (3, n) array."""
     k = bisect.bisect_right(times, t + 1e-9) - 1
     if k < 0:
         return None
@@ -72,5 +74,5 @@ def reference_sample(times: Sequence[float], samples: Sequence[tuple], t: float,
         return samples[k]
     if k + 1 < len(times):
         w = (t - times[k]) / (times[k + 1] - times[k])
-        return tuple((1.0 - w) * a + w * b for a, b in zip(samples[k], samples[k + 1]))
+        return (1.0 - w) * np.asarray(samples[k]) + w * np.asarray(samples[k + 1])
     return samples[k] if t - times[k] <= tolerance else None

@@ -103,7 +103,7 @@ class Controller(Node):
         self.kernel = Kernel(self.dynamics.model)
         self.redundant = suite_redundant_dynamics(self.config, grasp, mass, sides, self.dynamics)
         self.ref_times: list[float] = []
-        self.ref_samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self.ref_samples: list[np.ndarray] = []  # (q, qd, qdd) stacked: one interpolation per cycle
         self.eta = 0.0
         self.last_time: float | None = None
         # the cycle's messages, built once and refilled (rclpy serializes at publish)
@@ -161,7 +161,7 @@ class Controller(Node):
             cut = bisect.bisect_left(self.ref_times, t)
             del self.ref_times[cut:], self.ref_samples[cut:]
         self.ref_times.append(t)
-        self.ref_samples.append(sample)
+        self.ref_samples.append(np.stack(sample))
 
     def reference_at(self, t: float):
         """The reference for time t (control.reference_sample); what is past is dropped."""

@@ -27,7 +27,10 @@ class Parameters:
     def __init__(self, node: Node):
         self.node = node
         self.checks: dict[str, Callable[[Any], str | None]] = {}
+        # scalar values as last set: a cycle reads its gains without rclpy's lookup (0.9 us each)
+        self.scalars: dict[str, Any] = {}
         node.add_on_set_parameters_callback(self._on_set)
+        node.add_post_set_parameters_callback(self._remember)
 
     def declare(
         self,
@@ -85,14 +88,30 @@ class Parameters:
             self.node.declare_parameter(name, default, descriptor)
         except rclpy.exceptions.ParameterException as error:  # e.g. a params file with 31 for "31"
             raise ValueError(f"parameter {name}: {error}") from None
+        value = self.node.get_parameter(name).value
+        self._cache(name, value)
         problem = check(self.get(name))
         if problem:
             raise ValueError(f"parameter {problem}")
         return self.get(name)
 
     def get(self, name: str) -> Any:
-        """The current value (a list for array parameters)."""
-        return _listed(self.node.get_parameter(name).value)
+        """The current value (a list for array parameters, a new one at each call)."""
+        try:
+            return self.scalars[name]
+        except KeyError:
+            return _listed(self.node.get_parameter(name).value)
+
+    def _remember(self, parameters) -> None:
+        for parameter in parameters:
+            if parameter.name in self.checks:
+                self._cache(parameter.name, parameter.value)
+
+    def _cache(self, name: str, value: Any) -> None:
+        if isinstance(value, (bool, int, float, str)):
+            self.scalars[name] = value
+        else:
+            self.scalars.pop(name, None)
 
     def _on_set(self, parameters) -> SetParametersResult:
         for parameter in parameters:
