@@ -20,7 +20,8 @@ def test_reference_sample_exact_on_the_grid_interpolated_between():
 
 
 def test_stacked_samples_give_the_same_reference_to_the_last_bit():
-    """The controller keeps each sample as one (3, 10) array: the same numbers as three arrays."""
+    """The controller keeps each sample as one (3, 10) array: the same numbers as the
+    interpolation of three arrays, each on its own."""
     from hypothesis import given, settings
     from hypothesis import strategies as st
 
@@ -32,11 +33,19 @@ def test_stacked_samples_give_the_same_reference_to_the_last_bit():
     @given(a=values, b=values, t=st.floats(0.0, 0.016))
     def check(a, b, t):
         times = [0.0, 0.01]
-        tuples = [tuple(np.reshape(v, (3, 10))) for v in (a, b)]
         stacked = [np.reshape(v, (3, 10)) for v in (a, b)]
-        from_tuples = reference_sample(times, tuples, t, 0.006)
-        from_stacked = reference_sample(times, stacked, t, 0.006)
-        for row_t, row_s in zip(from_tuples, from_stacked):
-            np.testing.assert_array_equal(row_t, row_s)
+        got = reference_sample(times, stacked, t, 0.006)
+        if t > 0.01 + 0.006:
+            assert got is None
+            return
+        if t >= 0.01 - 1e-9:
+            expected = stacked[1]
+        elif t <= 1e-9:
+            expected = stacked[0]
+        else:
+            w = t / 0.01
+            expected = [(1.0 - w) * x + w * y for x, y in zip(stacked[0], stacked[1])]  # row by row
+        for row_got, row_expected in zip(got, expected):
+            np.testing.assert_array_equal(row_got, row_expected)
 
     check()

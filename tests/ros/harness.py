@@ -18,6 +18,8 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
+from nao_coop_dynamics.cli.demo import node_yaml
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
 INSTALL = REPO / "ros2_ws" / "install"
 PARAMS = REPO / "config" / "suite.yaml"
@@ -134,12 +136,7 @@ class Suite:
             return
         controller = dict(item.split(":=", 1) for item in ("use_sim_time:=true", *node_args))
         both = self.tmp / "control_loop.params.yaml"
-        both.write_text(
-            "".join(
-                f"/**/{node}:\n  ros__parameters:\n" + "".join(f"    {k}: {v}\n" for k, v in values.items())
-                for node, values in (("controller", controller), ("sim_driver", settings))
-            )
-        )
+        both.write_text(node_yaml("controller", controller) + node_yaml("sim_driver", settings))
         self.start("nao_coop_dynamics", "control_loop", "--params-file", str(both), label="sim_driver")
         self.node_names["sim_driver"] = "sim_driver"  # and the controller
 

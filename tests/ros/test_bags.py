@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import pathlib
 import shutil
+import signal
+import time
 
 import pytest
 from mcap.writer import Writer
@@ -127,6 +129,34 @@ def test_recorder_writes_a_complete_bag_on_sigint(tmp_path):
     # controller (DDS discovery between two new participants can take a few seconds)
     if answered:
         assert len({s for s in steps if s >= min(answered)} - answered) <= 2
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["sigint", "sigterm"])
+def test_the_last_batch_is_taken_at_the_stop(tmp_path, sig):
+    """With batches of 0.1 s (the longest), the messages of the last batch (and a topic whose
+    first message is in it) are in the bag when the recorder is stopped right after they were
+    published."""
+    suite = Suite(tmp_path)
+    try:
+        bag = tmp_path / "run"
+        suite.start("nao_coop_dynamics", "recorder", f"output:={bag}", "batch_period:=0.1", params_file=False)
+        publisher = suite.probe.create_publisher(JointState, "joint_states", 100)
+        commands = suite.probe.create_publisher(EffortCommand, "controller/commands", 100)
+        suite.wait_for(lambda: publisher.get_subscription_count() >= 1, 30, "the recorder's subscription")
+        suite.wait_for(lambda: commands.get_subscription_count() >= 1, 30, "the recorder's subscription")
+        time.sleep(1.0)  # the recorder's readers matched our writers too (discovery goes both ways)
+        for k in range(60):
+            msg = JointState(name=["a"], position=[float(k)])
+            msg.header.stamp.sec = k
+            publisher.publish(msg)
+            time.sleep(0.002)
+        commands.publish(EffortCommand(name=["a"], effort=[1.0]))  # its topic's first message
+        time.sleep(0.005)  # delivered (shared memory); the next batch is most likely the last one
+        assert suite.stop("recorder", sig) == 0
+    finally:
+        suite.close()
+    contents = verify(bag)
+    assert contents.counts["/joint_states"] == 60 and contents.counts["/controller/commands"] == 1
 
 
 def test_unwritable_bag_path_is_a_clear_error(tmp_path):

@@ -101,7 +101,7 @@ def test_a_sample_that_cannot_be_read_is_reported_and_the_rest_taken(nodes):
     take_until(streams, lambda: reports)
     assert len(newest) == 1 and len(reports) == 1
     kind, line = reports[0]
-    assert kind == "/joint_states/malformed" and "\n" not in line
+    assert kind == "joint_states/malformed" and "\n" not in line
     publisher.publish(JointState(name=["b"], position=[2.0]))
     take_until(streams, lambda: len(newest) == 2)
     assert newest[-1].name == ["b"]

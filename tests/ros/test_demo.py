@@ -6,6 +6,7 @@ import json
 import os
 import subprocess
 
+import pytest
 from conftest import REPO
 
 
@@ -58,8 +59,10 @@ def test_the_composed_demo_runs_the_driver_and_the_controller_in_one_process(tmp
     assert "running on the events executor with sim_driver composed" in log
 
 
-def test_a_bad_parameter_of_either_composed_node_stops_the_demo_with_one_line(tmp_path):
-    result = demo(tmp_path, "--composed", extra_params="/**/controller:\n  ros__parameters:\n    kp: -5.0\n")
+@pytest.mark.parametrize("node, bad", [("controller", "kp: -5.0"), ("sim_driver", "stale_damping: -1.0")])
+def test_a_bad_parameter_of_either_composed_node_stops_the_demo_with_one_line(tmp_path, node, bad):
+    # the driver is built second: the controller built before it is closed and destroyed first
+    result = demo(tmp_path, "--composed", extra_params=f"/**/{node}:\n  ros__parameters:\n    {bad}\n")
     assert result.returncode == 1
     assert "demo stopped: the control_loop node exited (code 2)" in result.stderr, result.stderr
-    assert "kp" in result.stderr and "Traceback" not in result.stderr
+    assert f"error: {node}: parameter {bad.split(':')[0]}" in result.stderr and "Traceback" not in result.stderr

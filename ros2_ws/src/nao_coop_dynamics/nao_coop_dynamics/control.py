@@ -60,7 +60,7 @@ def computed_torque(
     return ControlOutput(tau=tau, saturated=np.abs(result.tau) > peak, tracking_error=tracking, status=result.status)
 
 
-def reference_sample(times: Sequence[float], samples: Sequence[tuple], t: float, tolerance: float):
+def reference_sample(times: Sequence[float], samples: Sequence, t: float, tolerance: float):
     """The reference (q, qd, qdd) for time t from samples at increasing ``times``: the sample
     itself when t falls on one (lock-step: exact); between the two around t, linearly (in real
     time the driver's stamps and the kinematics node's grid differ by a phase); the last one

@@ -81,7 +81,7 @@ def demo_trajectory_end(params: list[pathlib.Path]) -> float:
 
 
 def node_yaml(node: str, values: dict) -> str:
-    """A params file's entry for one node (any namespace)."""
+    """A params file's entry for one node (any namespace), the values written as YAML scalars."""
     lines = "".join(f"    {k}: {v}\n" for k, v in values.items())
     return f"/**/{node}:\n  ros__parameters:\n{lines}"
 
@@ -201,7 +201,7 @@ def run_demo(
         listeners = 6 if scene else 5
         driver = {"start_subscribers": listeners, "engine": engine} | ({"mode": "lockstep"} if lockstep else {})
         if compose:
-            controller = "/**/controller:\n  ros__parameters:\n    use_sim_time: true\n" if lockstep else ""
+            controller = node_yaml("controller", {"use_sim_time": "true"}) if lockstep else ""
             start("nao_coop_dynamics", "control_loop", node_params=controller + node_yaml("sim_driver", driver))
         else:
             start("nao_coop_dynamics", "sim_driver", *(a for k, v in driver.items() for a in ("-p", f"{k}:={v}")))

@@ -8,7 +8,9 @@ listener thread to wake), so a joint_states reaches the controller when the driv
 returns, and its command the driver when the cycle returns; the other nodes still get both over
 DDS. The controller is built first so that its subscriptions exist when the driver counts its
 listeners (``start_subscribers``). The process takes the higher ``realtime_priority`` and the
-lower ``niceness`` of the two.
+lower ``niceness`` of the two, and runs on the controller's ``executor``. A ``-p`` on its command
+line reaches both nodes: per-node values go in a params file's ``/**/controller`` and
+``/**/sim_driver`` sections.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from .sim_driver import SimDriver
 
 
 def main(args=None) -> int:
-    return run_nodes([Controller, SimDriver], args)
+    return run_nodes([("controller", Controller), ("sim_driver", SimDriver)], args)
 
 
 if __name__ == "__main__":

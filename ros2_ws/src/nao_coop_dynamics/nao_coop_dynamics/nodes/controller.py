@@ -106,7 +106,7 @@ class Controller(Node):
         self.ref_samples: list[np.ndarray] = []  # (q, qd, qdd) stacked: one interpolation per cycle
         self.eta = 0.0
         self.last_time: float | None = None
-        # the cycle's messages, built once and refilled (rclpy serializes at publish)
+        # the cycle's messages, built once and refilled: the command as bytes, the status as a message
         self.names = self.config.joint_names
         self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
         self.status = ControllerStatus()

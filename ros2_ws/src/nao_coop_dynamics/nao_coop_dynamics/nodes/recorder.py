@@ -16,6 +16,7 @@ import datetime
 import importlib
 import time
 
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
@@ -64,9 +65,9 @@ class Recorder(Node):
             "topics", SUITE_TOPICS, "topics to record (relative names follow the namespace)", read_only=True
         )
         self.flush_period = p.declare("flush_period", 0.5, "chunk flush period [s]", 0.01, 10.0, read_only=True)
-        declare_executor(p)  # it takes every message of every cycle: a third of the classic executor's CPU
-        # a batch holds at most depth (1000) messages of a topic: 0.5 s at 2 kHz
-        batch_period = declare_batch_period(p, 0.05, 0.5)
+        declare_executor(p)
+        # at most 0.1 s: a reader's depth (1000) holds a batch at 5 kHz twice over
+        batch_period = declare_batch_period(p, 0.05, 0.1)
         if not output:
             output = f"bags/{name}_{datetime.datetime.now().strftime('%Y%m%d_%H%M%S')}"
         try:
@@ -85,7 +86,7 @@ class Recorder(Node):
         self.create_timer(0.1, self.discover)
         self.create_timer(self.flush_period, self.flush)
         if batch_period > 0:
-            self.create_timer(batch_period, self.write_batch)
+            self.create_timer(batch_period, self.write_batch, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"recording to {self.bag.directory}")
 
     def resolved(self, topic: str) -> str:
@@ -120,8 +121,12 @@ class Recorder(Node):
         )
 
     def register(self, topic: str) -> None:
-        """The channel, on the first message: the publishers' QoS and type hash from the graph."""
-        publishers = self.get_publishers_info_by_topic(topic)
+        """The channel, on the first message: the publishers' QoS and type hash from the graph
+        (none when the graph is gone: a first message in the last batch, taken at the stop)."""
+        try:
+            publishers = self.get_publishers_info_by_topic(topic)
+        except Exception:  # noqa: BLE001 - rclpy's context already shut down (SIGINT)
+            publishers = []
         type_hash = str(publishers[0].topic_type_hash) if publishers else ""
         self.bag.add_topic(topic, self.types[topic], qos_records([p.qos_profile for p in publishers]), type_hash)
 
@@ -164,7 +169,10 @@ class Recorder(Node):
         self.get_logger().error(f"recording stopped: {error}")
 
     def close(self) -> None:
-        self.write_batch()  # what arrived since the last batch
+        try:
+            self.write_batch()  # what arrived since the last batch
+        except Exception as error:  # noqa: BLE001 - the bag must still be finished
+            print(f"recorder: the last batch could not be written ({error}); the rest is kept", flush=True)
         self.streams.close()
         try:
             path = self.bag.close()

@@ -13,8 +13,8 @@ admissible cooperative sets of up to ``max_motors`` joints, grown from the best 
 The streams (joint_states, reference, the plan, applied_scheme) are taken on the node's
 executor (``executor``, the EventsExecutor by default); joint_states and the reference in one
 batch every ``batch_period`` (ros/batched_streams.py: not a wake-up per message of every cycle;
-each message is still checked, a bad one logged and counted; the readers' depths, 100 and 200,
-hold a batch at 5 and 10 kHz); the two services and the automatic mode
+each message is still checked, a bad one logged and counted; the readers' depths, 200, hold a
+batch of at most 20 ms at 5 kHz twice over); the two services and the automatic mode
 run on a second node of this process, ``scheme_manager_service``, spun on a thread of its own:
 a switch waits there for the driver while the streams keep coming in (a blocking callback on
 one single-threaded executor would deadlock, an ``async def`` one fails on the EventsExecutor).
@@ -79,7 +79,8 @@ class SchemeManager(Node):
             "auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0, read_only=True
         )
         declare_executor(p)
-        batch_period = declare_batch_period(p, 0.02, 0.1)
+        # at most 20 ms: the readers' depth (200) holds a batch at 5 kHz twice over
+        batch_period = declare_batch_period(p, 0.02, 0.02)
         grasp, mass, sides = declare_grasp(p)
         self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
@@ -110,8 +111,10 @@ class SchemeManager(Node):
         self.scheme_pub.publish(self.active)
         self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN)
         self.streams = BatchedStreams(self, batch_period > 0, self.log.warn)
-        self.streams.subscribe(JointState, "joint_states", self.on_joint_states, BATCHED_STREAM)
+        # the reference first: each joint_states drops the samples it has passed, and the service
+        # thread must never see the buffer emptied halfway through a batch
         self.streams.subscribe(ClosedChainState, "reference", self.on_reference, REFERENCE)
+        self.streams.subscribe(JointState, "joint_states", self.on_joint_states, BATCHED_STREAM)
         if batch_period > 0:
             self.create_timer(batch_period, self.streams.take_all, clock=STEADY)
         self.create_subscription(JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN)

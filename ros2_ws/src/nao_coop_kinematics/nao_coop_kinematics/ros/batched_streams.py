@@ -50,12 +50,15 @@ class BatchedStreams:
         self.holder: Node | None = None
         if batched:
             # no executor spins this node: its readers only fill their histories
+            # not the command line's arguments: a `__node:=` remap would give it the watching
+            # node's name, `use_sim_time` a /clock reader; its topics come resolved
             self.holder = Node(
                 f"{node.get_name()}_streams",
                 namespace=node.get_namespace(),
                 context=node.context,
                 start_parameter_services=False,
                 enable_rosout=False,
+                use_global_arguments=False,
             )
 
     @property
@@ -119,7 +122,7 @@ class BatchedStreams:
             except Exception as error:  # noqa: BLE001 - one failed take is reported, never raised
                 # the rest of this stream waits for the next batch: a take that keeps failing
                 # (a destroyed reader) must not spin here
-                self.report(f"{subscription.topic_name}/take", f"a message could not be taken: {error}")
+                self.report(f"{subscription.topic_name.lstrip('/')}/take", f"a message could not be taken: {error}")
                 return
             if taken is None:
                 return
@@ -131,7 +134,7 @@ class BatchedStreams:
             try:
                 msg = deserialize_message(msg, stream.msg_type)
             except Exception as error:  # noqa: BLE001 - a malformed sample is reported, never raised
-                self.report(f"{stream.subscription.topic_name}/malformed", f"message ignored: {error}")
+                self.report(f"{stream.subscription.topic_name.lstrip('/')}/malformed", f"message ignored: {error}")
                 return
         if stream.with_info:
             stream.callback(msg, taken[1])

@@ -12,13 +12,15 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Sequence
+from types import SimpleNamespace
 
 import numpy as np
-from rclpy.serialization import serialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 
 from nao_coop_msgs.msg import EffortCommand
 
-BODY = 4  # bytes of the encapsulation header
+from .joint_state_cdr import BODY
+
 FIXED = struct.Struct("<iIiII")  # stamp, joint_states_stamp, scheme_sequence
 
 
@@ -33,6 +35,12 @@ class EffortCommandWriter:
         n = len(names)
         self.buffer = bytearray(serialize_message(EffortCommand(name=list(names), effort=[0.0] * n)))
         self.effort = np.frombuffer(self.buffer, "<f8", n, len(self.buffer) - 8 * n)  # the last field
+        self.count = n
+        # the layout checked once, by rclpy itself: distinct values read back in their places
+        stamp, probe = SimpleNamespace(sec=3, nanosec=5), np.arange(n) + 1.0
+        read = deserialize_message(self.write(stamp, stamp, 11, probe), EffortCommand)
+        if list(read.effort) != list(probe) or (read.scheme_sequence, read.joint_states_stamp.nanosec) != (11, 5):
+            raise ValueError("unexpected EffortCommand layout")
 
     def write(self, stamp, joint_states_stamp, scheme_sequence: int, effort) -> bytes:
         """The message's bytes.
@@ -43,8 +51,10 @@ class EffortCommandWriter:
             effort: len(names) torques [N m].
 
         Returns:
-            What serialize_message would give for the same message.
+            What rclpy deserializes into that EffortCommand.
         """
+        if len(effort) != self.count:  # numpy would broadcast one value into every joint
+            raise ValueError(f"EffortCommandWriter: {len(effort)} torques for {self.count} joints")
         FIXED.pack_into(
             self.buffer,
             BODY,

@@ -21,7 +21,7 @@ import struct
 from collections.abc import Sequence
 
 import numpy as np
-from rclpy.serialization import serialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
@@ -106,11 +106,28 @@ class JointStateWriter:
             o += -o % 8
             self.arrays.append(np.frombuffer(self.buffer, "<f8", n, BODY + o))
             o += 8 * n
-        if BODY + o != len(self.buffer):
-            raise ValueError(f"unexpected JointState layout: {len(self.buffer)} bytes, {BODY + o} expected")
+        self.count = n
+        # the layout checked once, by rclpy itself: distinct values read back in their places
+        probe = [np.arange(n) + 10 * k for k in range(1, 4)]
+        read = deserialize_message(self.write(7, 9, *probe), JointState)
+        if BODY + o != len(self.buffer) or [list(read.position), list(read.velocity), list(read.effort)] != [
+            list(p.astype(float)) for p in probe
+        ]:
+            raise ValueError("unexpected JointState layout")
 
     def write(self, sec: int, nanosec: int, position, velocity, effort) -> bytes:
-        """The message's bytes with this stamp and these arrays (each of len(names) values)."""
+        """The message's bytes.
+
+        Args:
+            sec, nanosec: the header's stamp.
+            position, velocity, effort: len(names) values each.
+
+        Returns:
+            What rclpy deserializes into that JointState.
+        """
+        for array in (position, velocity, effort):
+            if len(array) != self.count:  # numpy would broadcast one value into every joint
+                raise ValueError(f"JointStateWriter: {len(array)} values for {self.count} joints")
         STAMP.pack_into(self.buffer, BODY, sec, nanosec)
         self.arrays[0][:] = position
         self.arrays[1][:] = velocity

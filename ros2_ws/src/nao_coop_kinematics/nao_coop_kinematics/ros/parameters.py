@@ -27,7 +27,8 @@ class Parameters:
     def __init__(self, node: Node):
         self.node = node
         self.checks: dict[str, Callable[[Any], str | None]] = {}
-        # scalar values as last set: a cycle reads its gains without rclpy's lookup (0.9 us each)
+        # scalar values as last set: a cycle reads its gains without rclpy's lookup (0.9 us each);
+        # the suite never undeclares a parameter
         self.scalars: dict[str, Any] = {}
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._remember)

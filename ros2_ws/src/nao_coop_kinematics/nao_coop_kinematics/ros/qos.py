@@ -20,8 +20,9 @@ LATCHED_IN = QoSProfile(
 )
 # Streams: reliable, a few samples of slack (the controller buffers the reference).
 STREAM = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-# A stream taken in batches (ros/batched_streams.py): the depth holds a batch (20 ms at 5 kHz).
-BATCHED_STREAM = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+# A stream taken in batches (ros/batched_streams.py): the depth holds a batch of 20 ms at 5 kHz
+# (the highest rate) twice over.
+BATCHED_STREAM = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 # The reference: kept for late joiners too (a controller matched after the first samples
 # were streamed would otherwise wait for them forever in lock-step, where time stands still).
 REFERENCE = QoSProfile(

@@ -29,14 +29,24 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     Returns:
         The exit code: 0, or 2 for a bad parameter or ROS argument (one line, no traceback).
     """
-    return run_nodes([node_factory], args)
+    return run_nodes([("", node_factory)], args)
 
 
-def run_nodes(node_factories: Sequence[Callable[[], Node]], args: list[str] | None = None) -> int:
-    """:func:`run_node` for several nodes composed in one process, built in order and spun by one
-    executor (the first node's ``executor``); the process takes the highest ``realtime_priority``
-    and the lowest ``niceness`` its nodes ask for (none on simulated time: in a lock-step run every
-    node is on the critical path). A bad parameter of any node: exit 2."""
+def run_nodes(node_factories: Sequence[tuple[str, Callable[[], Node]]], args: list[str] | None = None) -> int:
+    """:func:`run_node` for several nodes composed in one process.
+
+    Args:
+        node_factories: (name, factory) pairs, built in this order and spun by one executor (the
+            first node's ``executor``; a node asking for another is named in a warning). The
+            name prefixes a bad parameter's line when there are several nodes.
+        args: command-line arguments (``--ros-args ...``; a ``-p`` reaches every node).
+
+    Returns:
+        The exit code: 0, or 2 for a bad parameter of any node or a bad ROS argument. The
+        process takes the highest ``realtime_priority`` and the lowest ``niceness`` its nodes
+        ask for (no niceness on simulated time: in a lock-step run every node is on the
+        critical path).
+    """
     try:
         rclpy.init(args=args)  # rclpy handles SIGINT and SIGTERM: both shut the context down
     except rclpy_implementation.RCLError as error:  # e.g. --params-file of a missing file
@@ -44,17 +54,21 @@ def run_nodes(node_factories: Sequence[Callable[[], Node]], args: list[str] | No
         print(f"error: bad ROS arguments: {str(error).split(', at /')[0]}", flush=True)
         return 2
     nodes: list[Node] = []
+    name = ""  # of the node being built: a bad parameter's line names it
     try:
-        for factory in node_factories:
+        for label, factory in node_factories:
+            name = label
             nodes.append(factory())
     except ValueError as error:
-        print(f"error: {error}", flush=True)
+        print(f"error: {name + ': ' if len(node_factories) > 1 else ''}{error}", flush=True)
+        _close(nodes)  # those built before it: a thread of theirs must not outlive the process's end
         _destroy(nodes)
         rclpy.try_shutdown()
         return 2
     except KeyboardInterrupt:
         # SIGINT while a node is being built (it is in the graph before its constructor
         # ends: the kinematics node's census takes a moment): a clean exit
+        _close(nodes)
         _destroy(nodes)
         rclpy.try_shutdown()
         return 0
@@ -73,6 +87,12 @@ def run_nodes(node_factories: Sequence[Callable[[], Node]], args: list[str] | No
             # every loaded module, tens of ms; paid here, not in the first cycle that logs
             composed = f" with {', '.join(n.get_name() for n in nodes[1:])} composed" if len(nodes) > 1 else ""
             first.get_logger().info(f"running on the {kind} executor{composed}")
+            for node in nodes[1:]:
+                if node.has_parameter("executor") and node.get_parameter("executor").value != kind:
+                    first.get_logger().warning(
+                        f"{node.get_name()} asks for the {node.get_parameter('executor').value} executor: "
+                        f"composed, it runs on {first.get_name()}'s ({kind})"
+                    )
             requests = (("realtime_priority", request_realtime, max), ("niceness", request_niceness, min))
             simulated = any(n.get_parameter("use_sim_time").value for n in nodes)
             for name, request, pick in requests:
@@ -105,10 +125,8 @@ def run_nodes(node_factories: Sequence[Callable[[], Node]], args: list[str] | No
         # a second signal during the clean-up must not interrupt it (a bag being finished)
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        _close(nodes)
         for node in nodes:
-            closer = getattr(node, "close", None)
-            if closer is not None:
-                closer()
             health = getattr(node, "health", None)
             if health is not None:
                 print(f"{node.get_name()}: {health.report()}", flush=True)
@@ -121,6 +139,19 @@ def run_nodes(node_factories: Sequence[Callable[[], Node]], args: list[str] | No
         finally:
             _try_shutdown()
     return 0
+
+
+def _close(nodes: list[Node]) -> None:
+    """Each node's ``close`` (its threads, its bag), the last built first; one that fails is one
+    line, and the others still close."""
+    for node in reversed(nodes):
+        closer = getattr(node, "close", None)
+        if closer is None:
+            continue
+        try:
+            closer()
+        except Exception as error:  # noqa: BLE001 - the other nodes must still be closed
+            print(f"{node.get_name()}: could not close cleanly: {type(error).__name__}: {error}", flush=True)
 
 
 def _destroy(nodes: list[Node]) -> None:
