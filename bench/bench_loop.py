@@ -10,8 +10,9 @@ and read back from its bag:
   at every rate, the passive joint states at most at 100 Hz: ``passive_rate``);
 - CPU per node per cycle: utime + stime of each node's process (/proc/<pid>/stat) from the first
   joint_states to the stop, over the joint_states recorded in that window;
-- the controller's cycle in-process, first: the Controller node built here, fed a 4 s 100 Hz run's recorded
-  joint_states serialized (as its raw subscription takes them) with its recorded reference buffered,
+- the controller's cycle in-process, first, the best of three passes: the Controller node built
+  here, fed a 4 s 100 Hz run's recorded joint_states serialized (as its raw subscription takes
+  them) with its recorded reference buffered,
   time per ``on_joint_states_raw`` call (bytes in to command and status published, to a matched
   subscriber); and its parts. The kinematics node's cycle the same way.
 
@@ -151,7 +152,15 @@ def percentiles(samples: list[float]) -> dict:
     return {"p50_us": float(np.percentile(a, 50)), "p99_us": float(np.percentile(a, 99)), "mean_us": float(a.mean())}
 
 
-def controller_in_process(messages: list, root: pathlib.Path) -> dict:
+def controller_in_process(messages: list, root: pathlib.Path, passes: int = 3) -> dict:
+    """The best of ``passes`` runs of :func:`controller_pass` (the lowest cycle p50): on a shared
+    machine a pass can fall in a slower minute, every part alike; each pass's p50 is kept."""
+    runs = [controller_pass(messages, root) for _ in range(passes)]
+    best = min(runs, key=lambda r: r["cycle"]["p50_us"])
+    return {**best, "cycle_p50_us_of_each_pass": [r["cycle"]["p50_us"] for r in runs]}
+
+
+def controller_pass(messages: list, root: pathlib.Path) -> dict:
     """The controller's cycle in this process: the recorded joint_states, serialized (as its raw
     subscription hands them over), through ``on_joint_states_raw``, the recorded reference and
     schemes fed in their recorded order. ``max_input_age`` is widened so that the recorded
@@ -399,7 +408,9 @@ def main() -> None:
         f"{inproc['joint_state_deserialize_and_parse']['p50_us']:.1f} us), compiled numerics "
         f"{inproc['part_compiled_numerics']['p50_us']:.1f} us; "
         f"on_reference {inproc['on_reference']['p50_us']:.1f} us; the cycle is "
-        f"{c['p50_us'] / inproc['part_compiled_numerics']['p50_us']:.1f}x its compiled numerics"
+        f"{c['p50_us'] / inproc['part_compiled_numerics']['p50_us']:.1f}x its compiled numerics (the best of "
+        f"{len(inproc['cycle_p50_us_of_each_pass'])} passes: "
+        f"{', '.join(f'{v:.1f}' for v in inproc['cycle_p50_us_of_each_pass'])} us)"
     )
     kinematics = kinematics_in_process(recorded, root)
     k = kinematics["cycle"]
