@@ -84,13 +84,8 @@ class Suite:
         if overrides:
             # a node-specific entry of a params file wins over -p (which is global), so the
             # test's values go in a second file, under the node's name, read last
-            node_name = name
-            lines = [f"/**/{node_name}:", "  ros__parameters:"]  # any namespace
-            for item in overrides:
-                key, value = item.split(":=", 1)
-                lines.append(f"    {key}: {value}")
             override_file = self.tmp / f"{label}.params.yaml"
-            override_file.write_text("\n".join(lines) + "\n")
+            override_file.write_text(node_yaml(name, dict(item.split(":=", 1) for item in overrides)))
             args += ["--params-file", str(override_file)]
         args += others
         process = subprocess.Popen(

@@ -138,7 +138,7 @@ def run_demo(
         command = [_executable(install, package, name), "--ros-args", "--params-file", str(params), *args]
         if extra_params:
             command += ["--params-file", extra_params]
-        if node_params:  # per node, read last: a composed process's -p would reach both of its nodes
+        if node_params:  # per node, read last (a -p would reach both nodes of a composed process)
             path = logs / f"{name}_params.yaml"
             path.write_text(node_params)
             command += ["--params-file", str(path)]
@@ -204,7 +204,7 @@ def run_demo(
             controller = node_yaml("controller", {"use_sim_time": "true"}) if lockstep else ""
             start("nao_coop_dynamics", "control_loop", node_params=controller + node_yaml("sim_driver", driver))
         else:
-            start("nao_coop_dynamics", "sim_driver", *(a for k, v in driver.items() for a in ("-p", f"{k}:={v}")))
+            start("nao_coop_dynamics", "sim_driver", node_params=node_yaml("sim_driver", driver))
         wait(lambda: clock["first"] is not None, 60, "the first joint_states")
         if watch is not None:
             watch("running", {name: process.pid for name, process in processes})

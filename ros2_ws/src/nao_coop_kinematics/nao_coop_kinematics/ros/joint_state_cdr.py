@@ -96,23 +96,16 @@ class JointStateWriter:
         template = JointState(header=Header(frame_id=frame_id), name=list(names), position=zeros, velocity=zeros)
         template.effort = zeros
         self.buffer = bytearray(serialize_message(template))
-        o = HEADER.size + len(frame_id.encode()) + 1
-        o += -o % 4
-        o += JointStateLayout(names).names_length
-        self.arrays = []
-        for _ in range(3):  # position, velocity, effort
-            o += -o % 4
-            o += 4
-            o += -o % 8
-            self.arrays.append(np.frombuffer(self.buffer, "<f8", n, BODY + o))
-            o += 8 * n
+        parsed = JointStateLayout(names).parse(self.buffer)  # its arrays are views into the buffer
+        if parsed is None:
+            raise ValueError("unexpected JointState layout")
+        # the effort is the last field
+        self.arrays = [parsed[2], parsed[3], np.frombuffer(self.buffer, "<f8", n, len(self.buffer) - 8 * n)]
         self.count = n
         # the layout checked once, by rclpy itself: distinct values read back in their places
         probe = [np.arange(n) + 10 * k for k in range(1, 4)]
         read = deserialize_message(self.write(7, 9, *probe), JointState)
-        if BODY + o != len(self.buffer) or [list(read.position), list(read.velocity), list(read.effort)] != [
-            list(p.astype(float)) for p in probe
-        ]:
+        if [list(read.position), list(read.velocity), list(read.effort)] != [list(p.astype(float)) for p in probe]:
             raise ValueError("unexpected JointState layout")
 
     def write(self, sec: int, nanosec: int, position, velocity, effort) -> bytes:

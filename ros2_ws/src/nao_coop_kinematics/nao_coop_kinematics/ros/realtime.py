@@ -14,6 +14,12 @@ import os
 MCL_CURRENT, MCL_FUTURE = 1, 2  # <sys/mman.h> on Linux
 
 
+def _threads() -> list[int]:
+    """The process's thread ids: Linux schedules each thread on its own, the DDS threads that
+    deliver the messages too (threads started later inherit from the one that starts them)."""
+    return [int(tid) for tid in os.listdir("/proc/self/task")]
+
+
 def request_realtime(priority: int) -> str:
     """Ask for SCHED_FIFO at ``priority`` (1-99) for the process's threads and lock its memory.
 
@@ -27,9 +33,7 @@ def request_realtime(priority: int) -> str:
         return ""
     parts = []
     try:
-        # every thread of the process: the DDS threads that deliver the messages too (threads
-        # started later inherit it from the one that starts them)
-        threads = [int(tid) for tid in os.listdir("/proc/self/task")]
+        threads = _threads()
         for tid in threads:
             os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
         parts.append(f"SCHED_FIFO priority {priority} for its {len(threads)} threads")
@@ -56,8 +60,7 @@ def request_niceness(niceness: int) -> str:
     if niceness <= 0:
         return ""
     try:
-        # Linux keeps a nice value per thread: every one of them, the DDS threads included
-        threads = [int(tid) for tid in os.listdir("/proc/self/task")]
+        threads = _threads()
         for tid in threads:
             os.setpriority(os.PRIO_PROCESS, tid, niceness)
     except OSError as error:

@@ -93,20 +93,7 @@ def run_nodes(node_factories: Sequence[tuple[str, Callable[[], Node]]], args: li
                         f"{node.get_name()} asks for the {node.get_parameter('executor').value} executor: "
                         f"composed, it runs on {first.get_name()}'s ({kind})"
                     )
-            requests = (("realtime_priority", request_realtime, max), ("niceness", request_niceness, min))
-            simulated = any(n.get_parameter("use_sim_time").value for n in nodes)
-            for name, request, pick in requests:
-                asked = [n.get_parameter(name).value for n in nodes if n.has_parameter(name)]
-                if asked and name == "niceness" and simulated and pick(asked) > 0:
-                    # lock-step: time waits for every node, each is on the loop's critical path,
-                    # and one that yields its core slows the whole run (a switch then times out)
-                    first.get_logger().info(f"niceness {pick(asked)} not taken: on simulated time")
-                elif asked:
-                    line = request(pick(asked))
-                    if "refused" in line:
-                        first.get_logger().warning(line)
-                    elif line:
-                        first.get_logger().info(line)
+            _request_scheduling(nodes)
             # what start-up allocated is never collected again: no collection pause in a cycle
             gc.collect()
             gc.freeze()
@@ -139,6 +126,27 @@ def run_nodes(node_factories: Sequence[tuple[str, Callable[[], Node]]], args: li
         finally:
             _try_shutdown()
     return 0
+
+
+def _request_scheduling(nodes: list[Node]) -> None:
+    """The process's ``realtime_priority`` (the highest its nodes ask for) and ``niceness`` (the
+    lowest), each in one line of the first node's log."""
+    logger = nodes[0].get_logger()
+    simulated = any(n.get_parameter("use_sim_time").value for n in nodes)
+    for parameter, request, pick in (("realtime_priority", request_realtime, max), ("niceness", request_niceness, min)):
+        asked = [n.get_parameter(parameter).value for n in nodes if n.has_parameter(parameter)]
+        if not asked:
+            continue
+        if parameter == "niceness" and simulated and pick(asked) > 0:
+            # lock-step: time waits for every node, each is on the loop's critical path, and
+            # one that yields its core slows the whole run (a switch then times out)
+            logger.info(f"niceness {pick(asked)} not taken: on simulated time")
+            continue
+        line = request(pick(asked))
+        if "refused" in line:
+            logger.warning(line)
+        elif line:
+            logger.info(line)
 
 
 def _close(nodes: list[Node]) -> None:
