@@ -324,7 +324,6 @@ PARAMS_BAD = [
     "params_int_scheme",
     "params_unknown_scheme",
     "params_huge_sides",
-    "config_binary",
 ]
 
 
@@ -359,7 +358,9 @@ def bag_case(draw, files, tmp):
             + (
                 []
                 if valid
+                # a binary file fails on parse, for every action: the option's type reads it
                 else [("parse", "/nonexistent.yaml"), ("parse", str(files["bag_empty"]))]
+                + [("parse", str(files["config_binary"]))]
                 + [("content", str(files[k])) for k in PARAMS_BAD]
             )
         )
