@@ -4,7 +4,8 @@ and read back from its bag:
 
 - commands on time (out before the next step) at 100 Hz, unloaded and with one core busy (a
   CPU-burning subprocess this benchmark starts and kills itself);
-- joint_states -> command latency p50 / p99 at 100 Hz, both cases (the stamps the command carries);
+- joint_states -> command latency p50 / p99 at 100 Hz, both cases (the stamps the command carries),
+  and the round trip to the command's arrival at the driver (the driver's line at its stop);
 - tracking error rms at 100 Hz, both cases, and their ratio;
 - the rate sweep (unloaded) and the highest rate with >= 99 % on time (the reference 0.1 s ahead
   at every rate, the passive joint states at most at 100 Hz: ``passive_rate``);
@@ -32,6 +33,7 @@ import argparse
 import gc
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -50,7 +52,15 @@ GOALS = {
     "highest_rate_hz": 500,
     "tracking_ratio_loaded": 1.5,
 }
-RUN_KEYS = ("loop_rate_hz", "commands", "on_time_share", "latency_p50_ms", "latency_p99_ms", "joint_states")
+RUN_KEYS = (
+    "loop_rate_hz",
+    "commands",
+    "on_time_share",
+    "answered_share",
+    "latency_p50_ms",
+    "latency_p99_ms",
+    "joint_states",
+)
 TICK = os.sysconf("SC_CLK_TCK")
 
 
@@ -118,6 +128,7 @@ def run_at(
             compose=composed,
         )
         messages = list(read_messages(work / "bag"))
+        round_trip = command_round_trip(work / "bag_logs" / ("control_loop.log" if composed else "sim_driver.log"))
     finally:
         if burner is not None:
             burner.kill()
@@ -139,11 +150,23 @@ def run_at(
         "composed": composed,
         "load_average_1min_at_start": load,
         **{k: run[k] for k in RUN_KEYS},
+        **round_trip,
         "tracking_error_rms_rad": run["tracking_error_rms"],
         "tracking_error_max_rad": run["tracking_error_max"],
         "cpu_window_cycles": cycles,
         "cpu_resolution_us_per_cycle": 1e6 / TICK / max(cycles, 1),
         "cpu_us_per_cycle": {name: 1e6 * (cpu1[name] - cpu0[name]) / max(cycles, 1) for name in cpu0},
+    }
+
+
+def command_round_trip(log: pathlib.Path) -> dict:
+    """The driver's line at its stop: joint_states stamp -> the command answering it at the driver,
+    p50 / p99 [ms] (the latency above ends at the controller's stamp, before the command's way back)."""
+    found = re.search(r"command round trip p50 ([0-9.]+) ms p99 ([0-9.]+) ms", log.read_text() if log.exists() else "")
+    nan = float("nan")
+    return {
+        "round_trip_p50_ms": float(found[1]) if found else nan,
+        "round_trip_p99_ms": float(found[2]) if found else nan,
     }
 
 
@@ -292,8 +315,9 @@ def kinematics_in_process(messages: list, root: pathlib.Path) -> dict:
 
 
 def sustains(r: dict) -> bool:
-    """The rate held: >= 99 % of commands on time, and >= 98 % of the requested joint_states rate."""
-    return r["on_time_share"] >= 0.99 and r["loop_rate_hz"] >= 0.98 * r["rate_hz"]
+    """The rate held: >= 99 % of commands on time, >= 99 % of the states answered (from the first
+    answered on), and >= 98 % of the requested joint_states rate."""
+    return r["on_time_share"] >= 0.99 and r["answered_share"] >= 0.99 and r["loop_rate_hz"] >= 0.98 * r["rate_hz"]
 
 
 def print_run(r: dict) -> None:
@@ -301,8 +325,10 @@ def print_run(r: dict) -> None:
         f"{r['rate_hz']:6.0f} Hz {'loaded  ' if r['loaded'] else 'unloaded'}"
         f"{' SCHED_FIFO ' + str(r['realtime_priority']) if r['realtime_priority'] else ''} "
         f"(load {r['load_average_1min_at_start']:.2f}): "
-        f"{r['loop_rate_hz']:7.1f} Hz achieved, {r['commands']} commands, {100 * r['on_time_share']:6.2f} % on time, "
-        f"latency p50 {r['latency_p50_ms']:.2f} ms p99 {r['latency_p99_ms']:.2f} ms, "
+        f"{r['loop_rate_hz']:7.1f} Hz achieved, {r['commands']} commands ({100 * r['answered_share']:.2f} % of the "
+        f"states answered), {100 * r['on_time_share']:6.2f} % on time, "
+        f"latency p50 {r['latency_p50_ms']:.2f} ms p99 {r['latency_p99_ms']:.2f} ms "
+        f"(round trip {r['round_trip_p50_ms']:.2f} / {r['round_trip_p99_ms']:.2f} ms), "
         f"tracking rms {1e3 * r['tracking_error_rms_rad']:.2f} mrad"
     )
 
@@ -339,14 +365,14 @@ def sweep(args, root: pathlib.Path, composed: bool) -> dict:
         print_run(r)
     sustained = [r["rate_hz"] for r in runs if sustains(r)]
     ratio = loaded["tracking_error_rms_rad"] / unloaded["tracking_error_rms_rad"] if loaded else None
-    print(f"highest rate with >= 99 % on time: {max(sustained) if sustained else None} Hz (goal >= 500)")
+    print(f"highest rate with >= 99 % on time and answered: {max(sustained) if sustained else None} Hz (goal >= 500)")
     if ratio is not None:
         print(f"tracking rms loaded / unloaded at 100 Hz: {ratio:.2f} (goal <= 1.5)")
     rt_ratio, rt_sustained = None, []
     if realtime:
         rt_sustained = [r["rate_hz"] for r in realtime if not r["loaded"] and sustains(r)]
         print(
-            f"with SCHED_FIFO {args.realtime}: highest rate with >= 99 % on time: {max(rt_sustained, default=None)} Hz"
+            f"with SCHED_FIFO {args.realtime}: highest rate with >= 99 % on time and answered: {max(rt_sustained, default=None)} Hz"
         )
     if len(realtime) > 1 and realtime[1]["loaded"]:
         rt_ratio = realtime[1]["tracking_error_rms_rad"] / realtime[0]["tracking_error_rms_rad"]

@@ -45,6 +45,7 @@ class RunSummary:
     loop_rate_hz: float = 0.0
     commands: int = 0
     on_time_share: float = float("nan")  # commands out before the next step
+    answered_share: float = float("nan")  # states from the first answered one on that got a command
     latency_p50_ms: float = float("nan")
     latency_p99_ms: float = float("nan")
     tracking_error_max: float = float("nan")
@@ -55,6 +56,19 @@ class RunSummary:
     switches: list[dict] = field(default_factory=list)
     saturated_cycles: int = 0
     stale_cycles: int = 0
+
+
+def answered_share(state_stamps: list, commands: list) -> float:
+    """The share of the states, from the first one a command answers on, that a command answers
+    (the stamps compared exactly: a command carries its state's stamp)."""
+    key = lambda stamp: (stamp.sec, stamp.nanosec)  # noqa: E731
+    answered = {key(c.joint_states_stamp) for c in commands}
+    states = sorted({key(s) for s in state_stamps})
+    first = next((i for i, s in enumerate(states) if s in answered), None)
+    if first is None:
+        return 0.0
+    later = states[first:]
+    return sum(s in answered for s in later) / len(later)
 
 
 def summarize(messages: list[tuple[str, int, object]], rate_hz: float) -> RunSummary:
@@ -77,6 +91,7 @@ def summarize(messages: list[tuple[str, int, object]], rate_hz: float) -> RunSum
         summary.latency_p50_ms = float(np.percentile(latency, 50) * 1e3)
         summary.latency_p99_ms = float(np.percentile(latency, 99) * 1e3)
         summary.on_time_share = float(np.mean(latency < 1.0 / rate_hz))
+        summary.answered_share = answered_share([m.header.stamp for _, m in joints], [m for _, m in commands])
         taus = {}
         for _, m in commands:
             taus.setdefault(m.scheme_sequence, []).append((seconds(m.joint_states_stamp), np.array(m.effort)))

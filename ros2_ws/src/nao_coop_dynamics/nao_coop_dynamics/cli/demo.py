@@ -295,7 +295,8 @@ def format_summary(summary: dict) -> str:
         lines.append(f"  driver applied {item['mask']} {item['announced_to_applied_ms']:.1f} ms after it was announced")
     lines += [
         f"  loop: {run['joint_states']} joint_states over {run['duration_s']:.2f} s = {run['loop_rate_hz']:.1f} Hz; "
-        f"{run['commands']} commands, {100 * run['on_time_share']:.2f} % before the next step; latency p50 "
+        f"{run['commands']} commands ({100 * run.get('answered_share', float('nan')):.2f} % of the states "
+        f"answered), {100 * run['on_time_share']:.2f} % before the next step; latency p50 "
         f"{run['latency_p50_ms']:.2f} ms, p99 {run['latency_p99_ms']:.2f} ms",
         f"  tracking error: max {run['tracking_error_max']:.2e} rad, rms {run['tracking_error_rms']:.2e} rad; "
         f"closure residual max {run['closure_residual_max']:.1e}; measured passive joints off the rigid closure "

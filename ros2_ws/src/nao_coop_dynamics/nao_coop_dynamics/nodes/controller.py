@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import bisect
 import time
+from collections import deque
+from collections.abc import Callable
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -50,6 +52,7 @@ from ..control import reference_sample
 from ..kernel import Kernel
 from ..redundant_control import QP_NOT_USED, TARGET_MODES, internal_target, redundant_torque
 from ..suite import load_suite, suite_dynamics, suite_redundant_dynamics
+from .in_process import HANDED, Command, Stamp
 
 
 class Controller(Node):
@@ -111,6 +114,11 @@ class Controller(Node):
         self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
         self.status = ControllerStatus()
         self.fast_joint_states, self.stamp_in = JointStateLayout(self.names), Time()
+        # the stamps of the last joint_states handed over in-process (control_loop): a few, since the
+        # executor may run the driver's next step before the DDS copy of the last one
+        self.handed_stamps: deque[bytes] = deque(maxlen=HANDED)
+        # control_loop in real time: each command handed to the driver before it is published
+        self.command_sink: Callable[[Command], None] | None = None
         self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
         self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
         self.create_subscription(JointState, "joint_states", self.on_joint_states_raw, STREAM, raw=True)
@@ -170,7 +178,18 @@ class Controller(Node):
             del self.ref_times[:k], self.ref_samples[:k]
         return reference_sample(self.ref_times, self.ref_samples, t, self.params.get("reference_tolerance"))
 
+    def on_local_joint_states(self, data: bytes) -> None:
+        """joint_states handed over in-process by a composed driver before it publishes them
+        (nodes/control_loop.py): the copy DDS delivers after carries the same stamp and is skipped."""
+        self.handed_stamps.append(data[4:12])  # after the CDR header: header.stamp's sec and nanosec
+        self.take_joint_states(data)
+
     def on_joint_states_raw(self, data: bytes) -> None:
+        if data[4:12] in self.handed_stamps:
+            return  # handed over already (on_local_joint_states)
+        self.take_joint_states(data)
+
+    def take_joint_states(self, data: bytes) -> None:
         """joint_states as bytes: the usual message parsed straight from them (ros/joint_state_cdr.py,
         half the cost of rclpy's deserialization and the parse), any other deserialized and taken the
         normal way, which logs what is wrong with it."""
@@ -232,8 +251,11 @@ class Controller(Node):
         if self.last_time is not None:
             self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
         self.last_time = t
-        command = self.command.write(stamp, stamp_in, self.follower.sequence, self.config.rate_to_nao(out.tau))
-        self.command_pub.publish(command)
+        effort = self.config.rate_to_nao(out.tau)
+        if self.command_sink is not None:
+            answered = Stamp(stamp_in.sec, stamp_in.nanosec)  # a copy: stamp_in is refilled next cycle
+            self.command_sink(Command(self.names, effort, answered, self.follower.sequence))
+        self.command_pub.publish(self.command.write(stamp, stamp_in, self.follower.sequence, effort))
         if out.status == "singular":
             status.message = f"singular configuration for {self.follower.joint_set}: no torque commanded"
         status.eta, status.tracking_error = self.eta, out.tracking_error

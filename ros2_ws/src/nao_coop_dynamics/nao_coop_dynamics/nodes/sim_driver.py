@@ -18,6 +18,8 @@ computed from the previous joint_states; simulated time on ``/clock``), for dete
 from __future__ import annotations
 
 import time
+from collections import deque
+from collections.abc import Callable
 
 import numpy as np
 from rclpy.node import Node
@@ -44,6 +46,9 @@ from ..mujoco_io import load_mujoco_settings
 from ..plant import ENGINES, PlantMismatch, Push, make_plant
 from ..plant import advance as advance_plant
 from ..suite import grasped_suite_model, load_suite, suite_object
+from .in_process import HANDED, Command, command_key
+
+ROUND_TRIPS = 1 << 16
 
 
 class SimDriver(Node):
@@ -141,7 +146,7 @@ class SimDriver(Node):
         # a command for a newer scheme than the driver has been told of: the controller heard
         # actuation_scheme first; it waits here for the announcement instead of being dropped
         # (in lock-step a dropped one stalls the step until lockstep_timeout)
-        self.early: EffortCommand | None = None
+        self.early: EffortCommand | Command | None = None
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
         self.step_count = 0
@@ -155,10 +160,14 @@ class SimDriver(Node):
 
         # laid out once, written in place at every step: the publish sends bytes
         self.state = JointStateWriter(self.config.joint_names)
+        self.local_readers: list[Callable[[bytes], None]] = []
+        # real time: joint_states stamp -> its command here, for the last ROUND_TRIPS commands
+        self.round_trips, self.commands_timed = np.full(ROUND_TRIPS, np.nan), 0
         self.joint_pub = self.health.publisher(JointState, "joint_states", STREAM)
         self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
         self.clock_pub = self.health.publisher(Clock, "/clock", 10) if self.mode == "lockstep" else None
-        self.create_subscription(EffortCommand, "controller/commands", self.on_command, STREAM)
+        self.handed_commands: deque[tuple[int, int, int]] = deque(maxlen=HANDED)  # the last few handed over
+        self.create_subscription(EffortCommand, "controller/commands", self.on_command_topic, STREAM)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         self.applied.stamp = to_stamp(self.t)
         self.applied_pub.publish(self.applied)
@@ -226,7 +235,7 @@ class SimDriver(Node):
         if early is not None and early.scheme_sequence == msg.sequence:
             self.on_command(early)
 
-    def _command_torque(self, msg: EffortCommand) -> np.ndarray | None:
+    def _command_torque(self, msg: EffortCommand | Command) -> np.ndarray | None:
         """The torque of a command, or None (dropped, logged): checked whole before a
         pending scheme is applied on its sequence, so that a bad command changes nothing."""
         try:
@@ -243,6 +252,9 @@ class SimDriver(Node):
                 f"command for the joint_states of {answered:.3f} s dropped at {now:.3f} s (window {window:g} s)",
             )
             return None
+        if self.mode == "realtime":
+            self.round_trips[self.commands_timed % ROUND_TRIPS] = now - answered
+            self.commands_timed += 1
         if self.pending is not None and msg.scheme_sequence == self.pending.sequence:
             self.applied, self.pending = self.pending, None
             self.scheme = parse_joint_set(self.table, self.applied.mask)
@@ -265,7 +277,18 @@ class SimDriver(Node):
         tau[act] = self.config.rate_from_nao(effort)[act]  # passive joints carry no motor torque
         return np.clip(tau, -self.config.peak_torque, self.config.peak_torque)
 
-    def on_command(self, msg: EffortCommand) -> None:
+    def on_command_topic(self, msg: EffortCommand) -> None:
+        if command_key(msg) in self.handed_commands:
+            return  # handed over already (take_local_command)
+        self.on_command(msg)
+
+    def take_local_command(self, command: Command) -> None:
+        """A command handed over in-process by a composed controller before it publishes it
+        (nodes/in_process.py): checked and applied as one from DDS, whose copy is then skipped."""
+        self.handed_commands.append(command_key(command))
+        self.on_command(command)
+
+    def on_command(self, msg: EffortCommand | Command) -> None:
         if self.mode == "lockstep" and self.t == 0.0:
             if not self._participants_ready():
                 return
@@ -372,6 +395,23 @@ class SimDriver(Node):
         elif waited > 0.1:
             self.publish_state(clock=self.t == 0.0)  # offer the state again (a subscriber may have joined late)
 
+    def close(self) -> None:
+        """At the stop, in real time: one line of the round trip, joint_states stamp -> the
+        command answering it here (what the controller's stamps leave out: the command's way back)."""
+        timed = self.round_trips[np.isfinite(self.round_trips)]
+        if len(timed):
+            p50, p99 = np.percentile(timed, [50, 99]) * 1e3
+            print(
+                f"sim_driver: command round trip p50 {p50:.3f} ms p99 {p99:.3f} ms (last {len(timed)} commands)",
+                flush=True,
+            )
+
+    def add_local_reader(self, reader: Callable[[bytes], None]) -> None:
+        """A joint_states reader in this process (control_loop's controller, nodes/in_process.py),
+        handed each state's bytes before the publish, so that its cycle does not wait for the
+        hand-off to every other reader. Real time only (wired by control_loop then)."""
+        self.local_readers.append(reader)
+
     def now_stamp(self):
         """Simulated time in lock-step, the node's clock in real time."""
         return to_stamp(self.t) if self.mode == "lockstep" else self.get_clock().now().to_msg()
@@ -384,6 +424,8 @@ class SimDriver(Node):
         state = self.state.write(
             stamp.sec, stamp.nanosec, c.to_nao(self.q), c.rate_to_nao(self.qd), c.rate_to_nao(self.last_effort)
         )
+        for reader in self.local_readers:
+            reader(state)
         self.joint_pub.publish(state)
 
 

@@ -32,7 +32,11 @@ def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) ->
     return run_nodes([("", node_factory)], args)
 
 
-def run_nodes(node_factories: Sequence[tuple[str, Callable[[], Node]]], args: list[str] | None = None) -> int:
+def run_nodes(
+    node_factories: Sequence[tuple[str, Callable[[], Node]]],
+    args: list[str] | None = None,
+    wire: Callable[[list[Node]], None] | None = None,
+) -> int:
     """:func:`run_node` for several nodes composed in one process.
 
     Args:
@@ -40,6 +44,8 @@ def run_nodes(node_factories: Sequence[tuple[str, Callable[[], Node]]], args: li
             first node's ``executor``; a node asking for another is named in a warning). The
             name prefixes a bad parameter's line when there are several nodes.
         args: command-line arguments (``--ros-args ...``; a ``-p`` reaches every node).
+        wire: called with the nodes once all are built, before the spin: what they hand each
+            other in-process, beside their topics.
 
     Returns:
         The exit code: 0, or 2 for a bad parameter of any node or a bad ROS argument. The
@@ -59,6 +65,8 @@ def run_nodes(node_factories: Sequence[tuple[str, Callable[[], Node]]], args: li
         for label, factory in node_factories:
             name = label
             nodes.append(factory())
+        if wire is not None:
+            wire(nodes)
     except ValueError as error:
         print(f"error: {name + ': ' if len(node_factories) > 1 else ''}{error}", flush=True)
         _close(nodes)  # those built before it: a thread of theirs must not outlive the process's end
