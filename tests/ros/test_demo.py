@@ -57,6 +57,12 @@ def test_the_composed_demo_runs_the_driver_and_the_controller_in_one_process(tmp
     assert summary["run"]["commands"] > 500 and summary["run"]["tracking_error_rms"] < 5e-3
     log = (tmp_path / "bag_logs" / "control_loop.log").read_text()
     assert "running on the events executor with sim_driver composed" in log
+    # in real time each state and each command is handed over in-process, and answered once: a DDS
+    # copy taken as a second state would be dropped as out of order, or answered twice
+    assert "joint_states and commands handed over in-process, then published" in log
+    assert "joint_states dropped" not in log and "command dropped" not in log
+    assert summary["run"]["answered_share"] > 0.99 and summary["run"]["commands"] <= summary["run"]["joint_states"]
+    assert "sim_driver: command round trip p50" in log
 
 
 @pytest.mark.parametrize("node, bad", [("controller", "kp: -5.0"), ("sim_driver", "stale_damping: -1.0")])
