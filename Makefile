@@ -12,7 +12,7 @@ help:
 	@echo "make fuzz    the CLI generator with many more cases (NAO_COOP_FUZZ_EXAMPLES, default 20000)"
 	@echo "make demo    the main job"
 	@echo "make bench   run the benchmarks (print and write JSON to bench/results/)"
-	@echo "make soak    the 10-minute soak of the whole suite (bench/bench_soak.py)"
+	@echo "make soak    the 10-minute soak of the whole suite, in both layouts (bench/bench_soak.py)"
 	@echo "make clean   remove the colcon build (keeps .venv)"
 
 setup:
@@ -43,7 +43,7 @@ bench:
 	@source setup.bash && for b in bench/bench_*.py; do [ "$$b" = bench/bench_soak.py ] || python "$$b" || exit 1; done
 
 soak:
-	@source setup.bash && python bench/bench_soak.py
+	@source setup.bash && python bench/bench_soak.py && python bench/bench_soak.py --composed
 
 # Regenerate requirements.txt from the current .venv.
 freeze:

@@ -372,7 +372,8 @@ def sweep(args, root: pathlib.Path, composed: bool) -> dict:
     if realtime:
         rt_sustained = [r["rate_hz"] for r in realtime if not r["loaded"] and sustains(r)]
         print(
-            f"with SCHED_FIFO {args.realtime}: highest rate with >= 99 % on time and answered: {max(rt_sustained, default=None)} Hz"
+            f"with SCHED_FIFO {args.realtime}: highest rate with >= 99 % on time and answered: "
+            f"{max(rt_sustained, default=None)} Hz"
         )
     if len(realtime) > 1 and realtime[1]["loaded"]:
         rt_ratio = realtime[1]["tracking_error_rms_rad"] / realtime[0]["tracking_error_rms_rad"]

@@ -6,7 +6,10 @@ node (growth from the end of the first minute to the end; goal <= 10 %), the clo
 residual of every passive-joint solution and reference sample (goal < 1e-9), and the bag
 against what the nodes published (each prints its counts at shutdown; goal: nothing lost).
 
-    python bench/bench_soak.py [--minutes 10]
+    python bench/bench_soak.py [--minutes 10] [--composed]
+
+``--composed`` runs the driver and the controller in one process (``control_loop``: in real time
+they hand each other their messages in-process, and publish them for the others).
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from common import write
 from processes import Processes
 
 NODES = ["recorder", "scheme_manager", "controller", "kinematics", "sim_driver"]
+COMPOSED = ["recorder", "scheme_manager", "kinematics", "control_loop"]
 
 
 def rss_kib(pid: int) -> int:
@@ -34,7 +38,9 @@ def rss_kib(pid: int) -> int:
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--minutes", type=float, default=10.0)
+    parser.add_argument("--composed", action="store_true", help="the driver and the controller in one process")
     args = parser.parse_args()
+    nodes = COMPOSED if args.composed else NODES
     import numpy as np
     import rclpy
     from builtin_interfaces.msg import Duration
@@ -54,6 +60,7 @@ def main() -> None:
         "recorder": [f"output:={bag}"],
         "kinematics": ["demo_moves:=0"],
         "sim_driver": ["start_subscribers:=5"],
+        "control_loop": ["start_subscribers:=5"],
     }
     rclpy.init()
     probe = Node("soak_probe")
@@ -71,18 +78,15 @@ def main() -> None:
     memory: dict[str, list[tuple[float, int]]] = {}
     switches = {"ok": 0, "refused": 0}
     try:
-        for name in NODES:
+        for name in nodes:
             suite.start(name, *overrides.get(name, []))
             if name == "kinematics":
                 # the driver's first step waits for its own subscribers only: let the other
                 # matches (the recorder with every publisher) settle first
                 deadline = time.monotonic() + 60
-                while time.monotonic() < deadline and not {
-                    "recorder",
-                    "scheme_manager",
-                    "controller",
-                    "kinematics",
-                } <= set(probe.get_node_names()):
+                # composed, the controller starts with the driver, after this
+                expected = {"recorder", "scheme_manager", "kinematics"} | (set() if args.composed else {"controller"})
+                while time.monotonic() < deadline and not expected <= set(probe.get_node_names()):
                     rclpy.spin_once(probe, timeout_sec=0.1)
                 time.sleep(3.0)
         deadline = time.monotonic() + 60
@@ -129,7 +133,8 @@ def main() -> None:
                 next_sample += 10.0
     finally:
         # publishers first, the recorder last (it drains what is in flight)
-        for name in ("sim_driver", "kinematics", "controller", "scheme_manager", "recorder"):
+        first = ("control_loop", "kinematics") if args.composed else ("sim_driver", "kinematics", "controller")
+        for name in first + ("scheme_manager", "recorder"):
             if name == "recorder":
                 time.sleep(1.0)
             suite.stop(name)
@@ -137,7 +142,7 @@ def main() -> None:
         rclpy.try_shutdown()
 
     published: dict[str, int] = {}
-    for name in NODES:
+    for name in nodes:
         for topic, count in re.findall(r"published (\S+) (\d+)", suite.log(name)):
             published[topic] = published.get(topic, 0) + int(count)
     contents = verify(bag)
@@ -162,6 +167,7 @@ def main() -> None:
         }
     result = {
         "minutes": args.minutes,
+        "composed": args.composed,
         "memory": growth,
         "memory_series_kib": memory,
         "max_closure_residual_passive": worst_status,
@@ -187,7 +193,7 @@ def main() -> None:
     for topic in sorted(recorded):
         print(f"{topic:28s} published {published[topic]:7d} recorded {recorded[topic]:7d} lost {lost[topic]}")
     print(f"{move} goals, switches {switches}")
-    print(f"wrote {write('soak', result)}")
+    print(f"wrote {write('soak_composed' if args.composed else 'soak', result)}")
     shutil.rmtree(work, ignore_errors=True)
 
 

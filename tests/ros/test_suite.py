@@ -89,6 +89,8 @@ def test_switch_protocol(suite, composed):
     suite.wait_for(lambda: any(a.sequence == 1 for a in applied), 10, "applied_scheme")
     n_before = len(joints)
     suite.wait_for(lambda: len(joints) > n_before + 50, 60, "50 more steps")
+    # the probe takes its topics in its own order, and may take the commands later than the states
+    suite.wait_for(lambda: any(c.scheme_sequence == 1 for c in commands), 10, "a command of the new scheme")
     sequences = [c.scheme_sequence for c in commands]
     assert sequences == sorted(sequences) and set(sequences) == {0, 1}  # one switch, never back
     old = {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "LElbowYaw"}
