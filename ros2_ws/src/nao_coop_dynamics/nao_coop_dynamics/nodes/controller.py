@@ -27,6 +27,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from nao_coop_kinematics.edges import Edge, EdgeDetector
+from nao_coop_kinematics.ros.controller_status_cdr import SteadyStatusWriter
 from nao_coop_kinematics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout
@@ -113,6 +114,7 @@ class Controller(Node):
         self.names = self.config.joint_names
         self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
         self.status = ControllerStatus()
+        self.steady_status = SteadyStatusWriter(QP_NOT_USED)
         self.fast_joint_states, self.stamp_in = JointStateLayout(self.names), Time()
         # the stamps of the last joint_states handed over in-process (control_loop): a few, since the
         # executor may run the driver's next step before the DDS copy of the last one
@@ -259,13 +261,17 @@ class Controller(Node):
         if out.status == "singular":
             status.message = f"singular configuration for {self.follower.joint_set}: no torque commanded"
         status.eta, status.tracking_error = self.eta, out.tracking_error
-        if out.saturated.any():
+        saturated = bool(out.saturated.any())
+        if saturated:
             status.saturated = True
             status.saturated_joints = [n for n, s in zip(self.names, out.saturated) if s]
         redundant_status(status, out)
-        self.status_pub.publish(status)
+        steady = self.steady_status.steady(status)  # the usual status: its bytes written in place
+        self.status_pub.publish(self.steady_status.write(status) if steady else status)
         # the log lines after the cycle's messages: an rclpy log call costs up to milliseconds
         self.log_adopted(adopted)
+        if steady and not (self.singular.active or self.saturation.active):
+            return  # regular, unsaturated, as the last cycle: no edge to report
         self.report(out.status == "singular", out.saturated, status.message)
 
     def log_adopted(self, adopted: bool) -> None:
