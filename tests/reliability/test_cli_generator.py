@@ -286,6 +286,9 @@ def demo_case(draw, files, tmp):
     case.argv.append("demo")
     if draw(st.booleans()):
         case.argv.append("--lockstep")
+    layout = draw(st.sampled_from([[], ["--composed"], ["--separate"], ["--separate", "--composed"]]))
+    case.argv += layout
+    case.bad |= len(layout) == 2  # the two layouts exclude each other
     used = files["bag_small"]  # exists and is not empty
     case.add(
         "--out",

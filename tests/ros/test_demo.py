@@ -41,14 +41,14 @@ def test_lockstep_demo_switches_and_stops_on_simulated_time(tmp_path):
 
 def test_a_node_that_exits_stops_the_demo_with_its_log(tmp_path):
     # the controller refuses a gain out of its declared range and exits at start-up
-    result = demo(tmp_path, extra_params="/**/controller:\n  ros__parameters:\n    kp: -5.0\n")
+    result = demo(tmp_path, "--separate", extra_params="/**/controller:\n  ros__parameters:\n    kp: -5.0\n")
     assert result.returncode == 1
     assert "demo stopped: the controller node exited (code 2)" in result.stderr, result.stderr
     assert "kp" in result.stderr and "timed out" not in result.stderr and "Traceback" not in result.stderr
 
 
 def test_the_composed_demo_runs_the_driver_and_the_controller_in_one_process(tmp_path):
-    result = demo(tmp_path, "--composed", "--engine", "exact", "--no-scene")
+    result = demo(tmp_path, "--engine", "exact", "--no-scene")  # composed by default
     assert result.returncode == 0, result.stdout + result.stderr
     summary = json.loads((tmp_path / "bag_summary.json").read_text())
     assert summary["composed"] and summary["switch"]["ok"]
@@ -68,7 +68,7 @@ def test_the_composed_demo_runs_the_driver_and_the_controller_in_one_process(tmp
 @pytest.mark.parametrize("node, bad", [("controller", "kp: -5.0"), ("sim_driver", "stale_damping: -1.0")])
 def test_a_bad_parameter_of_either_composed_node_stops_the_demo_with_one_line(tmp_path, node, bad):
     # the driver is built second: the controller built before it is closed and destroyed first
-    result = demo(tmp_path, "--composed", extra_params=f"/**/{node}:\n  ros__parameters:\n    {bad}\n")
+    result = demo(tmp_path, extra_params=f"/**/{node}:\n  ros__parameters:\n    {bad}\n")
     assert result.returncode == 1
     assert "demo stopped: the control_loop node exited (code 2)" in result.stderr, result.stderr
     assert f"error: {node}: parameter {bad.split(':')[0]}" in result.stderr and "Traceback" not in result.stderr

@@ -314,7 +314,7 @@ def main(
     engine: str = "mujoco",
     scene: bool = True,
     compare: bool = False,
-    compose: bool = False,
+    compose: bool = True,
 ) -> int:
     """``nao-coop demo``: bad input (no repository, a bag directory that cannot be used) is a
     :class:`UsageError` before anything starts; a node that exits stops the run (exit 1).

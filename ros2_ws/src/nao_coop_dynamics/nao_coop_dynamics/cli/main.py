@@ -225,7 +225,7 @@ def _cmd_demo(args) -> int:
         engine=args.engine,
         scene=not args.no_scene,
         compare=args.compare_engines,
-        compose=args.composed,
+        compose=not args.separate,
     )
 
 
@@ -406,10 +406,17 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument(
         "--compare-engines", action="store_true", help="then the other engine in lock-step, and both engines' tracking"
     )
-    demo.add_argument(
-        "--composed", action="store_true", help="the driver and the controller in one process (control_loop)"
+    layout = demo.add_mutually_exclusive_group()
+    layout.add_argument(
+        "--composed",
+        dest="separate",
+        action="store_false",
+        help="the driver and the controller in one process (control_loop; the default)",
     )
-    demo.set_defaults(run=_cmd_demo)
+    layout.add_argument(
+        "--separate", action="store_true", help="the driver and the controller in processes of their own"
+    )
+    demo.set_defaults(run=_cmd_demo, separate=False)
 
     bag = commands.add_parser("bag", help="check a recorded bag, recompute its torques, or add the scene to it")
     bag.add_argument("action", choices=["verify", "info", "recompute", "repair", "scene"])
