@@ -335,8 +335,8 @@ def print_run(r: dict) -> None:
 
 def own_domain() -> None:
     """A ROS domain other than the last run's, for the in-process benchmarks that follow it: a
-        run's nodes that are still going away must not be matched (their readers would slow every
-        publish). The sweeps after them run on it too (run_demo keeps a domain it is given): their
+    run's nodes that are still going away must not be matched (their readers would slow every
+    publish). The sweeps after them run on it too (run_demo keeps a domain it is given): their
     nodes are gone by the next run, run_demo waits for each to exit."""
     used = int(os.environ.get("ROS_DOMAIN_ID", "0"))
     os.environ["ROS_DOMAIN_ID"] = str(used % 101 + 1)

@@ -31,7 +31,12 @@ def build(mode: str) -> tuple[Controller, SimDriver]:
 @pytest.fixture
 def nodes():
     built: list = []
-    yield lambda mode: built.extend(build(mode)) or built
+
+    def make(mode: str) -> list:
+        built.extend(build(mode))
+        return built
+
+    yield make
     for node in built:
         node.destroy_node()
     rclpy.try_shutdown()

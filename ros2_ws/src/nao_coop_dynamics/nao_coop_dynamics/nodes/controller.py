@@ -30,7 +30,7 @@ from nao_coop_kinematics.edges import Edge, EdgeDetector
 from nao_coop_kinematics.ros.controller_status_cdr import SteadyStatusWriter
 from nao_coop_kinematics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout
+from nao_coop_kinematics.ros.joint_state_cdr import HEADER_STAMP, JointStateLayout
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
 from nao_coop_kinematics.ros.parameters import (
     Parameters,
@@ -183,11 +183,11 @@ class Controller(Node):
     def on_local_joint_states(self, data: bytes) -> None:
         """joint_states handed over in-process by a composed driver before it publishes them
         (nodes/control_loop.py): the copy DDS delivers after carries the same stamp and is skipped."""
-        self.handed_stamps.append(data[4:12])  # after the CDR header: header.stamp's sec and nanosec
+        self.handed_stamps.append(data[HEADER_STAMP])
         self.take_joint_states(data)
 
     def on_joint_states_raw(self, data: bytes) -> None:
-        if data[4:12] in self.handed_stamps:
+        if data[HEADER_STAMP] in self.handed_stamps:
             return  # handed over already (on_local_joint_states)
         self.take_joint_states(data)
 

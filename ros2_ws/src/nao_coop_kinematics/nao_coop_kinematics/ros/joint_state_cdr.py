@@ -30,6 +30,7 @@ HEADER = struct.Struct("<iII")  # sec, nanosec, frame_id's length
 STAMP = struct.Struct("<iI")  # builtin_interfaces/Time
 COUNT = struct.Struct("<I")
 BODY = 4  # bytes of the encapsulation header before the aligned body
+HEADER_STAMP = slice(BODY, BODY + STAMP.size)  # a JointState's header.stamp in its bytes
 
 
 class JointStateLayout:
