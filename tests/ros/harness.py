@@ -145,6 +145,9 @@ class Suite:
             "auto:=true",
             "auto_dwell:=0.5",
             "auto_period:=0.2",
+            # the switch's wait for the driver is steady time: a lock-step run on a loaded machine
+            # can take more than the default 2 s to apply it, and the manager would revert it
+            "default_timeout:=10.0",
             *manager_args,
             label="manager",
         )

@@ -236,7 +236,8 @@ def test_the_automatic_mode_may_choose_a_redundant_scheme(suite):
     suite.record(JointState, "joint_states", 100)  # a listener the lock-step driver waits for
     suite.lockstep("kinematics", "controller")
     suite.automatic_switch(applied, "max_motors:=5")
-    chosen = next(a for a in applied if a.sequence == 1)
+    chosen = next((a for a in applied if a.sequence == 1), None)
+    assert chosen is not None, ([(a.sequence, a.mask) for a in applied], suite.log("manager")[-2000:])
     assert chosen.mask.count("1") == 5 and chosen.paper_number == 0, chosen.mask
     suite.wait_for(lambda: any(s.scheme_sequence == 1 and s.qp_status for s in status), 60, "a 5-motor cycle")
     assert {s.qp_status for s in status if s.scheme_sequence == 1 and not s.stale_input} <= {"unbounded", "solved"}
