@@ -7,9 +7,9 @@ import time
 
 from common import write
 
-from nao_coop_kinematics.census import census, sample_closed_configurations
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.analysis.census import census, sample_closed_configurations
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.schemes import all_schemes
 
 SAMPLES = 100

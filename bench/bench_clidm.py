@@ -9,11 +9,11 @@ import numpy as np
 import pinocchio as pin
 from common import timed, write
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.objects import random_object
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.model import build_model, with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import build_model, with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 

@@ -17,11 +17,11 @@ import numpy as np
 import pinocchio as pin
 from common import timed, write
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.closure_kernel import ClosureKernel
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.model import build_model, with_grasp
-from nao_coop_kinematics.sampling import nearby_closed_configuration, random_grasp
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
+from nao_coop_kinematics.closure.sampling import nearby_closed_configuration, random_grasp
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import build_model, with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 SAMPLES = 200

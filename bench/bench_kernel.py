@@ -27,16 +27,16 @@ import numpy as np
 import pinocchio as pin
 from common import timed, write
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.control import computed_torque
-from nao_coop_dynamics.direct import ClosedChainDynamics
+from nao_coop_dynamics.control.control import computed_torque
 from nao_coop_dynamics.kernel import Kernel
-from nao_coop_dynamics.objects import random_object
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.model import GRASP_FRAME, LEFT_HAND_JOINT, RIGHT_HAND_JOINT, build_model, with_grasp
-from nao_coop_kinematics.reference import quintic
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.direct import ClosedChainDynamics
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import GRASP_FRAME, LEFT_HAND_JOINT, RIGHT_HAND_JOINT, build_model, with_grasp
+from nao_coop_kinematics.planning.reference import quintic
 from nao_coop_kinematics.schemes import parse_mask
 
 ROUNDS, CALLS = 25, 200

@@ -270,7 +270,7 @@ def kinematics_in_process(messages: list, root: pathlib.Path) -> dict:
     import rclpy
     from sensor_msgs.msg import JointState
 
-    from nao_coop_kinematics.ros.kinematics_node import Kinematics
+    from nao_coop_kinematics.nodes.kinematics import Kinematics
     from nao_coop_kinematics.ros.qos import REFERENCE, STREAM
     from nao_coop_msgs.msg import ClosedChainState, KinematicsStatus
 

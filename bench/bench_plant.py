@@ -25,15 +25,16 @@ import numpy as np
 import yaml
 from common import RESULTS, timed, write
 
-from nao_coop_dynamics.closed_loop import demo_timeline, run_lockstep
-from nao_coop_dynamics.control import computed_torque
-from nao_coop_dynamics.controller_model import controller_dynamics
-from nao_coop_dynamics.mujoco_io import load_mujoco_settings
-from nao_coop_dynamics.objects import box_object
-from nao_coop_dynamics.plant import PlantMismatch, make_plant
-from nao_coop_dynamics.suite import grasped_suite_model, load_suite
-from nao_coop_kinematics.closure_kernel import ClosureKernel
-from nao_coop_kinematics.model import build_model
+from nao_coop_dynamics.control.control import computed_torque
+from nao_coop_dynamics.model.controller_model import controller_dynamics
+from nao_coop_dynamics.model.objects import box_object
+from nao_coop_dynamics.model.suite import grasped_suite_model, load_suite
+from nao_coop_dynamics.sim.closed_loop import demo_timeline, run_lockstep
+from nao_coop_dynamics.sim.engines import make_plant
+from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
+from nao_coop_dynamics.sim.plant import PlantMismatch
+from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
+from nao_coop_kinematics.model.model import build_model
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 SCHEMES = ("4", "41", "56", "12")

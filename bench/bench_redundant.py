@@ -23,20 +23,20 @@ import numpy as np
 import yaml
 from common import timed, write
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.internal_wrench import squeeze_wrench
+from nao_coop_dynamics.control.redundant_control import redundant_torque
 from nao_coop_dynamics.kernel import Kernel
-from nao_coop_dynamics.objects import random_object
-from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
-from nao_coop_dynamics.redundant_control import redundant_torque
-from nao_coop_dynamics.redundant_study import RedundantStudySettings, run_redundant_study
-from nao_coop_dynamics.study import StudySettings, run_study
-from nao_coop_dynamics.study_config import load_study_config
-from nao_coop_dynamics.suite import suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.internal_wrench import squeeze_wrench
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_dynamics.model.redundant import DistributionSettings, RedundantDynamics
+from nao_coop_dynamics.model.suite import suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.study.redundant_study import RedundantStudySettings, run_redundant_study
+from nao_coop_dynamics.study.study import StudySettings, run_study
+from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_kinematics.actuation import ActuatedSet, parse_actuated
-from nao_coop_kinematics.config_io import config_dir, load_robot_config, load_table2
-from nao_coop_kinematics.model import build_model, with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.config_io import config_dir, load_robot_config, load_table2
+from nao_coop_kinematics.model.model import build_model, with_grasp
 from nao_coop_kinematics.schemes import SchemeTable, parse_mask
 
 

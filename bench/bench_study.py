@@ -16,10 +16,10 @@ import time
 import psutil
 from common import write
 
-from nao_coop_dynamics.study import StudySettings, run_study
-from nao_coop_dynamics.study_config import load_study_config
-from nao_coop_dynamics.study_jobs import default_workers
-from nao_coop_kinematics.config_io import load_robot_config, load_table2
+from nao_coop_dynamics.study.study import StudySettings, run_study
+from nao_coop_dynamics.study.study_config import load_study_config
+from nao_coop_dynamics.study.study_jobs import default_workers
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.schemes import SchemeTable
 
 

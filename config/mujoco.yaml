@@ -1,4 +1,4 @@
-# Settings of the MuJoCo plant (nao_coop_dynamics.mujoco_model / mujoco_plant). The robot
+# Settings of the MuJoCo plant (nao_coop_dynamics.sim.mujoco.mujoco_model / mujoco_plant). The robot
 # itself (links, inertias, joint ranges, motors, armature, joint losses) comes from
 # nao_t14.yaml; only the engine's own numerics live here. SI units. docs/model.md
 # ("The MuJoCo plant") explains each choice and the closure residual it gives.

@@ -1,7 +1,7 @@
 # NAO T14 dual-arm closed chain (Long, Khalil, Caro, Robotica 2014): the one source
 # of truth for the robot, its motors and its inertias. Everything else (the Pinocchio
 # model, the limits, the joint-name mapping) is built from this file by
-# nao_coop_kinematics.robot_config.
+# nao_coop_kinematics.model.robot_config.
 #
 # Units: SI (m, kg, rad, s) unless a block says otherwise in its own `units:` entry,
 # which the loader converts (known units: m, mm, kg, g, rad, deg, s, rpm, Nm, mNm,
@@ -24,7 +24,7 @@ named_values:
 #   a(j)T_j = rot_z(gamma) trans_z(b) rot_x(alpha) trans_x(d) rot_z(theta_j) trans_z(r)
 # theta_j = q_j. Frame 0 is NAO's torso frame (x forward, y left, z up).
 # Joints 1-5: right arm, joints 6-10: left arm. Frame 11 (grasp) is not here: it is
-# defined by the grasp configuration (see nao_coop_kinematics.model).
+# defined by the grasp configuration (see nao_coop_kinematics.model.model).
 mdh:
   units: {length: m, angle: rad}
   joints:

@@ -1,5 +1,5 @@
 # What the paper says about its actuation-scheme study (Section 8.2 and 9, Fig. 14-15), as
-# numbers: the study report (`nao-coop report`, nao_coop_dynamics.findings) checks our
+# numbers: the study report (`nao-coop report`, nao_coop_dynamics.study.findings) checks our
 # results against each of them. Joints are numbered 1-10 as in the paper; schemes by their
 # Table 2 number. Counts are out of the paper's `trajectories`.
 schema_version: 1

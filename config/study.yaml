@@ -1,6 +1,6 @@
 # The actuation-scheme study (Section 8.2, Fig. 14-15, Appendix C): the distributions the
 # random objects and trajectories are drawn from, and the study's defaults. SI units.
-# Loaded by nao_coop_dynamics.study_config; every value can be overridden on the CLI
+# Loaded by nao_coop_dynamics.study.study_config; every value can be overridden on the CLI
 # where it has an option.
 schema_version: 1
 

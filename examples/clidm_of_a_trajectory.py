@@ -2,11 +2,11 @@
 
 import numpy as np
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.power import power_loss
-from nao_coop_dynamics.suite import grasped_suite_model, load_suite
-from nao_coop_kinematics.closure_kernel import ClosureKernel
-from nao_coop_kinematics.reference import plan_path
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.power import power_loss
+from nao_coop_dynamics.model.suite import grasped_suite_model, load_suite
+from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
+from nao_coop_kinematics.planning.reference import plan_path
 
 config, table = load_suite()
 grasp_nao = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.config_io import load_robot_config, load_table2
-from nao_coop_kinematics.model import build_model, with_grasp
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.model.model import build_model, with_grasp
 from nao_coop_kinematics.schemes import SchemeTable
 
 config = load_robot_config()  # config/nao_t14.yaml: the one source of truth

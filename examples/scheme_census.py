@@ -2,9 +2,9 @@
 
 from collections import Counter
 
-from nao_coop_kinematics.census import admissibility
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.analysis.census import admissibility
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import build_model
 
 config = load_robot_config()
 # each scheme checked at 30 random closed configurations within NAO's joint ranges

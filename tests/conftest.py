@@ -18,14 +18,14 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 @pytest.fixture(scope="session")
 def config():
-    from nao_coop_kinematics.config_io import load_robot_config
+    from nao_coop_kinematics.model.config_io import load_robot_config
 
     return load_robot_config()
 
 
 @pytest.fixture(scope="session")
 def model(config):
-    from nao_coop_kinematics.model import build_model
+    from nao_coop_kinematics.model.model import build_model
 
     return build_model(config)
 

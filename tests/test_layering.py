@@ -5,7 +5,10 @@
   nor an application layer (``cli``);
 - the kinematics package imports nothing of the dynamics package;
 - the dynamics core imports only the kinematics core;
-- no module imports a private name (``_x``) from another module.
+- no module imports a private name (``_x``) from another module;
+- each room (a subpackage, or a module at a package's top level) imports only the rooms below
+  it, as :data:`ROOMS` lists them: the mathematics never reaches up into the study, the plants
+  or a report.
 """
 
 from __future__ import annotations
@@ -20,8 +23,62 @@ PACKAGES = {
     "nao_coop_kinematics": SRC / "nao_coop_kinematics" / "nao_coop_kinematics",
     "nao_coop_dynamics": SRC / "nao_coop_dynamics" / "nao_coop_dynamics",
 }
-ROS_SIDES = {"nao_coop_kinematics.ros", "nao_coop_dynamics.nodes", "nao_coop_dynamics.bags", "nao_coop_dynamics.tools"}
+ROS_SIDES = {
+    "nao_coop_kinematics.ros",
+    "nao_coop_kinematics.nodes",
+    "nao_coop_dynamics.ros",
+    "nao_coop_dynamics.nodes",
+    "nao_coop_dynamics.bags",
+    "nao_coop_dynamics.tools",
+}
 APPS = {"nao_coop_kinematics.cli", "nao_coop_dynamics.cli"}
+
+
+KIN_CORE = {"model", "schemes", "actuation", "closure", "analysis", "planning", "runtime", "viz", "native"}
+# room -> the rooms of its own package it may import (a room always imports itself). The other
+# package's rooms: the dynamics package may import every kinematics room but cli and nodes.
+ROOMS = {
+    "nao_coop_kinematics": {
+        "model": set(),
+        "schemes": {"model"},
+        "actuation": {"model", "schemes"},
+        "closure": {"model", "schemes", "actuation", "native"},
+        "analysis": {"model", "schemes", "actuation", "closure"},
+        "planning": {"model", "schemes", "actuation", "closure", "analysis"},
+        "runtime": {"model", "schemes", "actuation"},
+        "viz": {"model", "schemes", "actuation", "closure"},
+        "native_build": set(),
+        "ros": KIN_CORE,
+        "cli": KIN_CORE,
+        "nodes": KIN_CORE | {"ros"},
+    },
+    "nao_coop_dynamics": {
+        "distribution": {"native"},
+        "model": {"distribution", "native"},
+        "kernel": {"model", "native"},
+        "control": {"model", "distribution", "kernel"},
+        "sim": {"model", "control", "kernel"},
+        "study": {"model", "distribution", "kernel", "control"},
+        "report": {"model", "study"},
+        "ros": set(),
+        "bags": {"model", "control", "report"},
+        "tools": set(),
+        "cli": {"model", "study", "report", "bags", "tools", "sim"},
+        "nodes": {"model", "distribution", "kernel", "control", "sim", "ros", "bags"},
+    },
+}
+KINEMATICS_ROOMS_FOR_DYNAMICS = {
+    "nodes": KIN_CORE | {"ros"},
+    "bags": KIN_CORE | {"ros"},
+    "tools": KIN_CORE | {"ros", "cli"},
+    "cli": KIN_CORE | {"cli"},
+}
+
+
+def room_of(module: str) -> tuple[str, str]:
+    """(package, room) of a dotted module name: its first subpackage, or its top-level module."""
+    parts = module.split(".")
+    return parts[0], (parts[1] if len(parts) > 1 else "")
 
 
 def modules() -> list[tuple[str, pathlib.Path]]:
@@ -66,8 +123,8 @@ MODULES = modules()
 def test_the_layout_is_found():
     names = {name for name, _ in MODULES}
     assert {
-        "nao_coop_kinematics.closure",
-        "nao_coop_kinematics.ros.kinematics_node",
+        "nao_coop_kinematics.closure.closure",
+        "nao_coop_kinematics.nodes.kinematics",
         "nao_coop_dynamics.nodes.controller",
         "nao_coop_dynamics.bags.reader",
     } <= names
@@ -98,6 +155,31 @@ def test_no_private_name_is_imported(name, path):
             p for p in module.split(".") if p.startswith("_") and p != "__init__"
         ]
         assert not private, (name, module, private)
+
+
+@pytest.mark.parametrize("name, path", MODULES, ids=lambda x: str(x))
+def test_rooms_import_only_the_rooms_below(name, path):
+    package, room = room_of(name)
+    if not room:
+        return
+    assert room in ROOMS[package], f"{name}: room {room!r} is not in test_layering.ROOMS"
+    for module, _ in imports(name, path):
+        other, target = room_of(module)
+        if other not in ROOMS or not target or target == room and other == package:
+            continue
+        if other == package:
+            allowed = ROOMS[package][room]
+        else:  # the dynamics package importing a kinematics room
+            allowed = KINEMATICS_ROOMS_FOR_DYNAMICS.get(room, KIN_CORE)
+        assert target in allowed, f"{name} imports {module}: {other}.{room} may not import {other}.{target}"
+
+
+def test_every_room_is_listed():
+    """ROOMS names exactly the rooms on disk: a new subpackage is placed in it on purpose."""
+    for package, root in PACKAGES.items():
+        on_disk = {p.name for p in root.iterdir() if p.is_dir() and (p / "__init__.py").is_file()}
+        on_disk |= {p.stem for p in root.glob("*.py") if p.stem != "__init__"}
+        assert on_disk == set(ROOMS[package]), (package, sorted(on_disk ^ set(ROOMS[package])))
 
 
 def test_the_rule_catches_a_violation(tmp_path):

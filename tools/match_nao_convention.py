@@ -18,9 +18,9 @@ import math
 
 import numpy as np
 
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.mdh import forward_kinematics
-from nao_coop_kinematics.nao_description import nao_forward_kinematics
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.mdh import forward_kinematics
+from nao_coop_kinematics.model.nao_description import nao_forward_kinematics
 
 CANDIDATES = list(itertools.product((1, -1), (0.0, math.pi / 2, -math.pi / 2, math.pi)))
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.objects import random_object
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 ADMISSIBLE = [
@@ -32,7 +32,7 @@ def grasped_model(config, model, seed):
 
 
 def regular_state(dynamics, q, scheme, rng, sigma=1e-2):
-    from nao_coop_kinematics.closure import dependent_sigma
+    from nao_coop_kinematics.closure.closure import dependent_sigma
 
     if dependent_sigma(dynamics.chain.constraint_jacobian(q), scheme.dependent) < sigma:
         return None
@@ -51,7 +51,7 @@ def random_regular_state(config, model, seed, mask):
 
 def distribution_problem(seed: int, k: int, batch: tuple = ()):
     """A random torque-distribution problem: (rng, N_A (..., k, 4), force (..., 4), internal model)."""
-    from nao_coop_dynamics.torque_distribution import InternalModel
+    from nao_coop_dynamics.distribution.torque_distribution import InternalModel
 
     rng = np.random.default_rng(seed)
     n_act = rng.normal(size=batch + (k, 4))

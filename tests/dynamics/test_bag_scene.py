@@ -11,9 +11,9 @@ import pytest
 
 from nao_coop_dynamics.bags.reader import BagFormatError, iter_raw, mcap_file, read_messages, verify
 from nao_coop_dynamics.bags.scene import add_scene
-from nao_coop_kinematics.mdh import forward_kinematics
-from nao_coop_kinematics.scene import JOINTS
-from nao_coop_kinematics.suite_io import load_suite_object
+from nao_coop_kinematics.model.mdh import forward_kinematics
+from nao_coop_kinematics.model.suite_io import load_suite_object
+from nao_coop_kinematics.viz.scene import JOINTS
 
 SAMPLE = pathlib.Path(__file__).resolve().parents[2] / "bags" / "sample_lockstep"
 

@@ -7,10 +7,10 @@ import pinocchio as pin
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
-from nao_coop_dynamics.direct import ClosedChainDynamics
-from nao_coop_kinematics.model import GraspedObject, with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics, PassiveFriction
+from nao_coop_dynamics.model.direct import ClosedChainDynamics
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import GraspedObject, with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 from .strategies import ADMISSIBLE, grasped_model, random_regular_state, seeds

@@ -7,7 +7,7 @@ import numpy as np
 
 def test_reference_sample_exact_on_the_grid_interpolated_between():
 
-    from nao_coop_dynamics.control import reference_sample
+    from nao_coop_dynamics.control.control import reference_sample
 
     times = [0.0, 0.01, 0.02]
     samples = [tuple(np.full(10, v) * s for s in (1.0, 2.0, 3.0)) for v in (0.0, 1.0, 2.0)]
@@ -25,7 +25,7 @@ def test_stacked_samples_give_the_same_reference_to_the_last_bit():
     from hypothesis import given, settings
     from hypothesis import strategies as st
 
-    from nao_coop_dynamics.control import reference_sample
+    from nao_coop_dynamics.control.control import reference_sample
 
     values = st.lists(st.floats(-10, 10), min_size=30, max_size=30)
 

@@ -8,8 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.direct import ClosedChainDynamics
-from nao_coop_kinematics.closure import ClosedChain
+from nao_coop_dynamics.model.direct import ClosedChainDynamics
+from nao_coop_kinematics.closure.closure import ClosedChain
 from nao_coop_kinematics.schemes import parse_mask
 
 from .strategies import ADMISSIBLE, grasped_model, random_regular_state, seeds

@@ -7,10 +7,10 @@ import pinocchio as pin
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.internal_wrench import decompose, object_wrench, squeeze_wrench
-from nao_coop_dynamics.objects import random_object
-from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_dynamics.model.internal_wrench import decompose, object_wrench, squeeze_wrench
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import GRASP_FRAME, with_grasp
 
 
 @settings(max_examples=25, deadline=None)

@@ -14,17 +14,17 @@ from hypothesis import strategies as st
 # tests/ is on sys.path (pytest's rootdir-relative import): the shared tolerances
 from kinematics.tolerances import RTOL, close, close_sigma
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
-from nao_coop_dynamics.control import computed_torque
-from nao_coop_dynamics.direct import ClosedChainDynamics
+from nao_coop_dynamics.control.control import computed_torque
 from nao_coop_dynamics.kernel import Kernel
-from nao_coop_dynamics.objects import random_object
-from nao_coop_dynamics.study import admissible_schemes
-from nao_coop_dynamics.study_config import load_study_config
-from nao_coop_dynamics.trajectory import PathEvaluator, random_case
-from nao_coop_kinematics.closure import ClosedChain, ClosureError, dependent_sigma
-from nao_coop_kinematics.model import GRASP_FRAME, with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics, PassiveFriction
+from nao_coop_dynamics.model.direct import ClosedChainDynamics
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_dynamics.study.study import admissible_schemes
+from nao_coop_dynamics.study.study_config import load_study_config
+from nao_coop_dynamics.study.trajectory import PathEvaluator, random_case
+from nao_coop_kinematics.closure.closure import ClosedChain, ClosureError, dependent_sigma
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import GRASP_FRAME, with_grasp
 from nao_coop_kinematics.schemes import all_schemes, parse_mask
 
 PATH_RTOL = 1e-9

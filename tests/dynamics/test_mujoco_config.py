@@ -7,8 +7,8 @@ import pathlib
 import pytest
 import yaml
 
-from nao_coop_dynamics.mujoco_io import load_mujoco_settings
-from nao_coop_kinematics.robot_config import ConfigError
+from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
+from nao_coop_kinematics.model.robot_config import ConfigError
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 

@@ -11,8 +11,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.mujoco_io import load_mujoco_settings
-from nao_coop_dynamics.mujoco_model import (
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
+from nao_coop_dynamics.sim.mujoco.mujoco_model import (
     OBJECT_BODY,
     PlantBuild,
     body_pose,
@@ -20,9 +21,8 @@ from nao_coop_dynamics.mujoco_model import (
     hands_residual,
     link_body,
 )
-from nao_coop_dynamics.objects import random_object
-from nao_coop_kinematics.model import grasp_placement, with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import grasp_placement, with_grasp
 
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 

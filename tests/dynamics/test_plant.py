@@ -10,15 +10,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.clidm import PassiveFriction
-from nao_coop_dynamics.controller_model import controller_dynamics, with_armature
-from nao_coop_dynamics.direct import ClosedChainDynamics
-from nao_coop_dynamics.mujoco_io import load_mujoco_settings
-from nao_coop_dynamics.mujoco_model import OBJECT_BODY, body_pose
-from nao_coop_dynamics.objects import random_object
-from nao_coop_dynamics.plant import PlantMismatch, Push, make_plant, step_verdict
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_dynamics.model.clidm import PassiveFriction
+from nao_coop_dynamics.model.controller_model import controller_dynamics, with_armature
+from nao_coop_dynamics.model.direct import ClosedChainDynamics
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_dynamics.sim.engines import make_plant
+from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
+from nao_coop_dynamics.sim.mujoco.mujoco_model import OBJECT_BODY, body_pose
+from nao_coop_dynamics.sim.plant import PlantMismatch, Push, step_verdict
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import with_grasp
 
 ACTUATED = [0, 1, 2, 7]  # Table 2 no. 4, 11100-00100
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
@@ -167,7 +168,7 @@ def test_with_armature_adds_the_rotor_inertia_to_the_mass_matrix(config, model):
 
 @pytest.mark.parametrize("engine", ["exact", "mujoco"])
 def test_advance_holds_the_state_at_rest_after_a_failed_step(config, model, mj_settings, engine):
-    from nao_coop_dynamics.plant import advance
+    from nao_coop_dynamics.sim.plant import advance
 
     q, grasped, _ = grasp(config, model, 12)
     options = {"settings": mj_settings} if engine == "mujoco" else {}

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.power import check_limits, power_loss
+from nao_coop_dynamics.model.power import check_limits, power_loss
 
 
 def test_power_loss_of_a_constant_torque_is_tau_squared_times_time():

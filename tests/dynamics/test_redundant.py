@@ -10,15 +10,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics, PassiveFriction
-from nao_coop_dynamics.direct import ClosedChainDynamics
-from nao_coop_dynamics.internal_wrench import squeeze_wrench
-from nao_coop_dynamics.objects import random_object
-from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics, PassiveFriction
+from nao_coop_dynamics.model.direct import ClosedChainDynamics
+from nao_coop_dynamics.model.internal_wrench import squeeze_wrench
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_dynamics.model.redundant import DistributionSettings, RedundantDynamics
 from nao_coop_kinematics.actuation import ActuatedSet
-from nao_coop_kinematics.closure import dependent_sigma
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.closure.closure import dependent_sigma
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 ADMISSIBLE = [
@@ -186,7 +186,7 @@ def test_a_reachable_internal_target_is_reached_and_the_squeeze_reports_its_miss
 
 def _internal_at(redundant, q, qd, qdd, actuated, tau):
     """The internal wrench that torques ``tau`` (a solution) produce, via the multipliers."""
-    from nao_coop_dynamics.internal_wrench import cut_to_left_wrench, decompose, object_rotation6, object_wrench
+    from nao_coop_dynamics.model.internal_wrench import cut_to_left_wrench, decompose, object_rotation6, object_wrench
 
     constraint = redundant.chain.constraint_jacobian(q)
     gamma = pin.rnea(redundant.model, redundant.data, q, qd, qdd).copy()

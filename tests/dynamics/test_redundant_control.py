@@ -9,12 +9,8 @@ import pinocchio as pin
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.control import computed_torque
-from nao_coop_dynamics.internal_wrench import squeeze_wrench
-from nao_coop_dynamics.objects import random_object
-from nao_coop_dynamics.redundant import RedundantDynamics
-from nao_coop_dynamics.redundant_control import (
+from nao_coop_dynamics.control.control import computed_torque
+from nao_coop_dynamics.control.redundant_control import (
     QP_INFEASIBLE,
     QP_NOT_USED,
     QP_SINGULAR,
@@ -22,11 +18,15 @@ from nao_coop_dynamics.redundant_control import (
     QP_UNBOUNDED,
     redundant_torque,
 )
-from nao_coop_dynamics.torque_distribution import WRENCH_SCALE
+from nao_coop_dynamics.distribution.torque_distribution import WRENCH_SCALE
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.internal_wrench import squeeze_wrench
+from nao_coop_dynamics.model.objects import random_object
+from nao_coop_dynamics.model.redundant import RedundantDynamics
 from nao_coop_kinematics.actuation import ActuatedSet, motion_basis, parse_actuated
-from nao_coop_kinematics.closure import dependent_sigma
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.closure.closure import dependent_sigma
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 ADMISSIBLE = ["10100-10001", "11100-00100", "11000-10100", "10011-01000", "00001-11100", "10001-10001"]

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nao_coop_dynamics.internal_wrench import squeeze_wrench
 from nao_coop_dynamics.kernel import Kernel
-from nao_coop_dynamics.power import power_loss
-from nao_coop_dynamics.redundant import DistributionSettings, RedundantDynamics
-from nao_coop_dynamics.redundant_study import (
+from nao_coop_dynamics.model.internal_wrench import squeeze_wrench
+from nao_coop_dynamics.model.power import power_loss
+from nao_coop_dynamics.model.redundant import DistributionSettings, RedundantDynamics
+from nao_coop_dynamics.study.redundant_study import (
     containing_sets,
     distribute_on_path,
     distribute_sets_on_path,
@@ -18,8 +18,8 @@ from nao_coop_dynamics.redundant_study import (
     squeeze_on_path,
     summarize,
 )
-from nao_coop_dynamics.study_config import load_study_config
-from nao_coop_dynamics.trajectory import PathEvaluator, random_case
+from nao_coop_dynamics.study.study_config import load_study_config
+from nao_coop_dynamics.study.trajectory import PathEvaluator, random_case
 from nao_coop_kinematics.actuation import ActuatedSet
 from nao_coop_kinematics.schemes import parse_mask
 
@@ -119,7 +119,7 @@ def test_distribution_on_the_minimal_path_is_the_generalized_clidm(config, minim
 def test_passive_friction_on_the_path(config, model):
     """With friction, the joints a set adds stop being passive: the shortcut corrects the force
     and the internal-wrench offset, and still equals the generalized CLIDM with friction."""
-    from nao_coop_dynamics.clidm import PassiveFriction
+    from nao_coop_dynamics.model.clidm import PassiveFriction
 
     friction = PassiveFriction(viscous=0.05, coulomb=0.02)
     study = load_study_config()

@@ -13,9 +13,9 @@ import pytest
 
 from nao_coop_dynamics.cli import main as dynamics_cli
 from nao_coop_dynamics.cli import report as report_command
-from nao_coop_dynamics.report import build_report, figure14_svg, scheme_label
-from nao_coop_dynamics.report_io import load_paper_findings, load_results
-from nao_coop_dynamics.study import band_labels
+from nao_coop_dynamics.report.report import build_report, figure14_svg, scheme_label
+from nao_coop_dynamics.report.report_io import load_paper_findings, load_results
+from nao_coop_dynamics.study.study import band_labels
 from nao_coop_kinematics.cli.support import run
 
 RESULTS = pathlib.Path(__file__).resolve().parents[2] / "docs" / "study" / "results"

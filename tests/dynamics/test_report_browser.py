@@ -14,8 +14,8 @@ import shutil
 
 import pytest
 
-from nao_coop_dynamics.report import build_report, scheme_label
-from nao_coop_dynamics.report_io import load_paper_findings, load_results
+from nao_coop_dynamics.report.report import build_report, scheme_label
+from nao_coop_dynamics.report.report_io import load_paper_findings, load_results
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "study" / "results"  # committed study runs (the ones docs/study.md describes)

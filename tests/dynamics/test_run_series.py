@@ -53,7 +53,7 @@ def test_no_joint_states_is_refused(config):
 
 
 def test_demo_plot_keeps_the_legend_off_the_data(series):
-    from nao_coop_dynamics.demo_plot import figure
+    from nao_coop_dynamics.report.demo_plot import figure
 
     fig = figure(series)
     fig.canvas.draw()

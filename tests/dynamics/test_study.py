@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from nao_coop_dynamics.cli.main import main
-from nao_coop_dynamics.study import (
+from nao_coop_dynamics.study.study import (
     PAPER_UNTESTED,
     StudySettings,
     admissible_schemes,
@@ -18,9 +18,9 @@ from nao_coop_dynamics.study import (
     select_schemes,
     torque_violations,
 )
-from nao_coop_dynamics.study_config import load_study_config
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.reference import quintic
+from nao_coop_dynamics.study.study_config import load_study_config
+from nao_coop_kinematics.model.config_io import load_table2
+from nao_coop_kinematics.planning.reference import quintic
 from nao_coop_kinematics.schemes import SchemeTable, parse_mask
 
 
@@ -105,8 +105,8 @@ def test_trajectory_export_recomputes_independently(capsys):
     the exported numbers only): RNEA then the closure projection must give tau."""
     import pinocchio as pin
 
-    from nao_coop_kinematics.config_io import load_robot_config
-    from nao_coop_kinematics.mdh import mdh_placement
+    from nao_coop_kinematics.model.config_io import load_robot_config
+    from nao_coop_kinematics.model.mdh import mdh_placement
 
     code = main(["trajectory", "--scheme", "41", "--seed", "3", "--samples", "25"])
     out, _ = capsys.readouterr()

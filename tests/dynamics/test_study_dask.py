@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from nao_coop_dynamics.cli.main import main
-from nao_coop_dynamics.redundant_study import RedundantStudySettings, run_redundant_study
-from nao_coop_dynamics.study import StudySettings, run_study
-from nao_coop_dynamics.study_config import load_study_config
-from nao_coop_kinematics.config_io import load_table2
+from nao_coop_dynamics.study.redundant_study import RedundantStudySettings, run_redundant_study
+from nao_coop_dynamics.study.study import StudySettings, run_study
+from nao_coop_dynamics.study.study_config import load_study_config
+from nao_coop_kinematics.model.config_io import load_table2
 from nao_coop_kinematics.schemes import SchemeTable
 
 distributed = pytest.importorskip("distributed")

@@ -8,9 +8,7 @@ import re
 import numpy as np
 import pytest
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.suite import grasped_suite_model, load_suite, suite_redundant_dynamics
-from nao_coop_dynamics.switching import (
+from nao_coop_dynamics.control.switching import (
     Strictness,
     SwitchContext,
     best_grown_scheme,
@@ -19,9 +17,11 @@ from nao_coop_dynamics.switching import (
     plan_switch,
     predicted_eta,
 )
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.suite import grasped_suite_model, load_suite, suite_redundant_dynamics
 from nao_coop_kinematics.actuation import actuated_sigma, motion_basis, parse_actuated
-from nao_coop_kinematics.census import admissibility
-from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.analysis.census import admissibility
+from nao_coop_kinematics.model.model import build_model
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml

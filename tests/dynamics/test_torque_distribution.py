@@ -7,7 +7,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.torque_distribution import BOUNDED, FREE, INFEASIBLE, WRENCH_SCALE, InternalModel, distribute
+from nao_coop_dynamics.distribution.torque_distribution import (
+    BOUNDED,
+    FREE,
+    INFEASIBLE,
+    WRENCH_SCALE,
+    InternalModel,
+    distribute,
+)
 
 from .strategies import distribution_problem as problem
 

@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_dynamics import torque_distribution as reference
-from nao_coop_dynamics import torque_distribution_kernel as compiled
-from nao_coop_dynamics.torque_distribution import BOUNDED, FREE, INFEASIBLE, SKIPPED, InternalModel
+from nao_coop_dynamics.distribution import torque_distribution as reference
+from nao_coop_dynamics.distribution import torque_distribution_kernel as compiled
+from nao_coop_dynamics.distribution.torque_distribution import BOUNDED, FREE, INFEASIBLE, SKIPPED, InternalModel
 
 from .strategies import distribution_problem as problem
 

@@ -24,12 +24,12 @@ from nao_coop_kinematics.actuation import (
     regular_minimal,
     table_number,
 )
-from nao_coop_kinematics.actuation_census import actuated_census, actuated_records, actuated_totals
-from nao_coop_kinematics.census import census, sample_closed_configurations
-from nao_coop_kinematics.closure import ClosedChain, dependent_sigma
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.analysis.actuation_census import actuated_census, actuated_records, actuated_totals
+from nao_coop_kinematics.analysis.census import census, sample_closed_configurations
+from nao_coop_kinematics.closure.closure import ClosedChain, dependent_sigma
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.config_io import load_table2
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable, all_schemes
 
 SAMPLES = 30

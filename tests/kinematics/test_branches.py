@@ -1,4 +1,4 @@
-"""Every closure branch for given actuated joints (nao_coop_kinematics.branches): each one
+"""Every closure branch for given actuated joints (nao_coop_kinematics.analysis.branches): each one
 closes, they are distinct, and a known closed configuration is found again from its
 actuated joints."""
 
@@ -9,11 +9,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.branches import MIN_STARTS, SAME_BRANCH, solve_branches, starts, wrap
-from nao_coop_kinematics.census import random_grasp
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.margins import nearest, singularity_margins
-from nao_coop_kinematics.model import with_grasp
+from nao_coop_kinematics.analysis.branches import MIN_STARTS, SAME_BRANCH, solve_branches, starts, wrap
+from nao_coop_kinematics.analysis.census import random_grasp
+from nao_coop_kinematics.analysis.margins import nearest, singularity_margins
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 SCHEMES = ["10100-10001", "11110-00000", "11100-10000", "10011-10000"]

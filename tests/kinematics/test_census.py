@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nao_coop_kinematics.census import census
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.analysis.census import census
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.config_io import load_table2
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import SchemeTable, all_schemes, parse_mask
 
 

@@ -12,8 +12,8 @@ import pytest
 from nao_coop_kinematics.cli import main as cli_main
 from nao_coop_kinematics.cli import solve as solve_command
 from nao_coop_kinematics.cli.support import run
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.model import with_grasp
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import parse_mask
 
 

@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import nearby_closed_configuration, random_grasp
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.closure.sampling import nearby_closed_configuration, random_grasp
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import Scheme, all_schemes
 
 SCHEMES = all_schemes()

@@ -10,11 +10,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.closure import ClosedChain, ClosureError, dependent_sigma
-from nao_coop_kinematics.closure_kernel import ClosureKernel
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.reference import quintic
-from nao_coop_kinematics.sampling import random_grasp
+from nao_coop_kinematics.closure.closure import ClosedChain, ClosureError, dependent_sigma
+from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import with_grasp
+from nao_coop_kinematics.planning.reference import quintic
 from nao_coop_kinematics.schemes import all_schemes
 
 from .tolerances import close, close_sigma

@@ -7,8 +7,8 @@ import pathlib
 import pytest
 import yaml
 
-from nao_coop_kinematics.config_io import load_robot_config, load_table2
-from nao_coop_kinematics.robot_config import ConfigError
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.model.robot_config import ConfigError
 
 
 def write(tmp_path: pathlib.Path, data) -> pathlib.Path:

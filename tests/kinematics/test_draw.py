@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.draw import VIEWS, convex_hull, figure, project
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.object_box import grasped_box
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.model.model import with_grasp
+from nao_coop_kinematics.model.object_box import grasped_box
 from nao_coop_kinematics.schemes import parse_mask
+from nao_coop_kinematics.viz.draw import VIEWS, convex_hull, figure, project
 
 GRASP_NAO = np.array([0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0])
 
@@ -47,8 +47,8 @@ def test_convex_hull_keeps_the_corners_only():
 
 def test_constraint_force_lines_run_through_b_along_ab(config, model):
     """Eq. 24-25: the force of arm i acts along A_iB_i through B_i (A, B from the closure's points)."""
-    from nao_coop_kinematics.draw import force_lines
-    from nao_coop_kinematics.scene import Scene, SceneInputs
+    from nao_coop_kinematics.viz.draw import force_lines
+    from nao_coop_kinematics.viz.scene import Scene, SceneInputs
 
     q = config.from_nao(GRASP_NAO) + 0.1
     chain = ClosedChain(with_grasp(model, config.from_nao(GRASP_NAO), None))

@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.edges import Edge, EdgeDetector
+from nao_coop_kinematics.runtime.edges import Edge, EdgeDetector
 
 
 @given(st.lists(st.booleans(), max_size=50))

@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.config_io import load_robot_config, load_table2
-from nao_coop_kinematics.goal import GoalError, parse_goal
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.planning.goal import GoalError, parse_goal
 from nao_coop_kinematics.schemes import SchemeTable
 
 CONFIG = load_robot_config()

@@ -6,11 +6,11 @@ import numpy as np
 import pinocchio as pin
 from hypothesis import given, settings
 
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.inertia import mdh_to_nao_link, nao_link_to_mdh, pinocchio_to_table5, table5_to_pinocchio
-from nao_coop_kinematics.model import build_model, nao_link_transforms
-from nao_coop_kinematics.nao_description import nao_forward_kinematics
-from nao_coop_kinematics.units import from_si
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.inertia import mdh_to_nao_link, nao_link_to_mdh, pinocchio_to_table5, table5_to_pinocchio
+from nao_coop_kinematics.model.model import build_model, nao_link_transforms
+from nao_coop_kinematics.model.nao_description import nao_forward_kinematics
+from nao_coop_kinematics.model.units import from_si
 
 from .strategies import configurations
 

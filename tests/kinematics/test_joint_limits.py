@@ -6,9 +6,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.joint_limits import apply_stops
-from nao_coop_kinematics.model import with_grasp
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.closure.joint_limits import apply_stops
+from nao_coop_kinematics.model.model import with_grasp
 
 GRASP_NAO = np.array([0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0])  # config/suite.yaml
 

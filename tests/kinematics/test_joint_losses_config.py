@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.robot_config import ConfigError
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.robot_config import ConfigError
 
 
 def expect_error(tmp_path: pathlib.Path, data, *fragments):

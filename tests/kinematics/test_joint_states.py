@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.joint_states import JointStateError, order_by_name
+from nao_coop_kinematics.runtime.joint_states import JointStateError, order_by_name
 
 KNOWN = [f"J{i}" for i in range(10)]
 floats = st.floats(-10.0, 10.0, allow_nan=False)

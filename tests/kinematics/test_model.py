@@ -6,9 +6,9 @@ import numpy as np
 import pinocchio as pin
 from hypothesis import given, settings
 
-from nao_coop_kinematics.mdh import forward_kinematics
-from nao_coop_kinematics.model import GRASP_FRAME, GraspedObject, grasp_placement, with_grasp
-from nao_coop_kinematics.nao_description import nao_forward_kinematics
+from nao_coop_kinematics.model.mdh import forward_kinematics
+from nao_coop_kinematics.model.model import GRASP_FRAME, GraspedObject, grasp_placement, with_grasp
+from nao_coop_kinematics.model.nao_description import nao_forward_kinematics
 
 from .strategies import configurations
 

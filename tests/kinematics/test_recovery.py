@@ -6,11 +6,11 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.closure_kernel import ClosureKernel
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.recovery import TrackingMonitor, recovery_path
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
+from nao_coop_kinematics.model.config_io import load_table2
+from nao_coop_kinematics.model.model import with_grasp
+from nao_coop_kinematics.planning.recovery import TrackingMonitor, recovery_path
 from nao_coop_kinematics.schemes import SchemeTable
 
 GRASP_NAO = np.array([0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0])  # config/suite.yaml

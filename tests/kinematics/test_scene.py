@@ -8,9 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.mdh import forward_kinematics
-from nao_coop_kinematics.object_box import grasped_box
-from nao_coop_kinematics.scene import (
+from nao_coop_kinematics.model.mdh import forward_kinematics
+from nao_coop_kinematics.model.object_box import grasped_box
+from nao_coop_kinematics.schemes import all_schemes
+from nao_coop_kinematics.viz.scene import (
     ACTUATED,
     DANGER,
     GOOD,
@@ -26,7 +27,6 @@ from nao_coop_kinematics.scene import (
     SceneInputs,
     margin_colour,
 )
-from nao_coop_kinematics.schemes import all_schemes
 
 GRASP_NAO = np.array([0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0])
 SCHEMES = all_schemes()

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.reference import PlanningError
-from nao_coop_kinematics.scheme_crossing import CrossingSearch, crossing_candidates
+from nao_coop_kinematics.model.config_io import load_table2
+from nao_coop_kinematics.planning.reference import PlanningError
+from nao_coop_kinematics.planning.scheme_crossing import CrossingSearch, crossing_candidates
 from nao_coop_kinematics.schemes import SchemeTable, all_schemes
 
 TABLE = SchemeTable(load_table2())

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from nao_coop_kinematics.actuation import ActuatedSet
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.scheme_follower import SchemeFollower
+from nao_coop_kinematics.model.config_io import load_table2
+from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
 from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 
 TABLE = SchemeTable(load_table2())

@@ -6,11 +6,18 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.mobility import dof_from_constraint_jacobian, nao_closed_chain_cgk
-from nao_coop_kinematics.model import with_grasp
-from nao_coop_kinematics.sampling import random_grasp
-from nao_coop_kinematics.screws import DELTA, constraint_force_geometry, motion_type, rank, screw_system, zero_pitch
+from nao_coop_kinematics.analysis.mobility import dof_from_constraint_jacobian, nao_closed_chain_cgk
+from nao_coop_kinematics.analysis.screws import (
+    DELTA,
+    constraint_force_geometry,
+    motion_type,
+    rank,
+    screw_system,
+    zero_pitch,
+)
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.model import with_grasp
 
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 
@@ -75,7 +82,7 @@ def test_motion_type_from_constraint_force_geometry():
     parallel = np.column_stack([zero_pitch(z, x), zero_pitch(z, -x)])
     intersecting = np.column_stack([zero_pitch(z, x), zero_pitch(y, x)])
     skew = np.column_stack([zero_pitch(z, x), zero_pitch(y, -x)])
-    from nao_coop_kinematics.screws import reciprocal
+    from nao_coop_kinematics.analysis.screws import reciprocal
 
     assert constraint_force_geometry(parallel) == "parallel"
     assert motion_type(reciprocal(parallel)) == "2T2R"

@@ -7,13 +7,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.mdh import forward_kinematics
-from nao_coop_kinematics.model import with_grasp
+from nao_coop_kinematics.analysis.singularities import analyze, s_joint_on_base_axis_angle, wrench_margin
+from nao_coop_kinematics.analysis.table3 import ROWS, base_equal_elbow_yaw, row_configuration
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.model.config_io import load_table2
+from nao_coop_kinematics.model.mdh import forward_kinematics
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import SchemeTable, parse_mask
-from nao_coop_kinematics.singularities import analyze, s_joint_on_base_axis_angle, wrench_margin
-from nao_coop_kinematics.table3 import ROWS, base_equal_elbow_yaw, row_configuration
 
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 def test_stamp_gate_takes_recent_states_in_order():
-    from nao_coop_kinematics.stamp_gate import StampGate
+    from nao_coop_kinematics.runtime.stamp_gate import StampGate
 
     gate = StampGate(max_age=0.25)
     assert gate.check(10.0, 10.0) == "ok"
@@ -18,7 +18,7 @@ def test_stamp_gate_takes_recent_states_in_order():
 
 
 def test_admit_warns_and_drops_or_accepts():
-    from nao_coop_kinematics.stamp_gate import StampGate, StampVerdict
+    from nao_coop_kinematics.runtime.stamp_gate import StampGate, StampVerdict
 
     gate, warned = StampGate(max_age=0.25), []
     assert gate.admit(5.0, 5.0, lambda kind, message: warned.append(kind)) == StampVerdict.OK

@@ -10,8 +10,8 @@ import pinocchio as pin
 import pytest
 import yaml
 
-from nao_coop_kinematics.robot_config import ConfigError
-from nao_coop_kinematics.suite_io import load_suite_object, parse_suite_object
+from nao_coop_kinematics.model.robot_config import ConfigError
+from nao_coop_kinematics.model.suite_io import load_suite_object, parse_suite_object
 
 
 def test_the_committed_suite_file(config):
@@ -60,7 +60,7 @@ def test_urdf_command_writes_the_run_object(tmp_path, config, capsys):
 
 
 def test_a_node_section_overrides_the_shared_one(tmp_path):
-    from nao_coop_kinematics.suite_io import read_suite_parameters
+    from nao_coop_kinematics.model.suite_io import read_suite_parameters
 
     params = tmp_path / "p.yaml"
     params.write_text(

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_coop_kinematics.reference import ReferencePath
-from nao_coop_kinematics.timeline import Timeline
+from nao_coop_kinematics.planning.reference import ReferencePath
+from nao_coop_kinematics.planning.timeline import Timeline
 
 
 def ramp(q0: float, q1: float, duration: float, n: int = 11) -> ReferencePath:

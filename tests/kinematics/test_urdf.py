@@ -8,9 +8,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from nao_coop_kinematics.model import build_model
-from nao_coop_kinematics.object_box import grasped_box
-from nao_coop_kinematics.urdf import BASE_LINK, OBJECT_LINK, robot_urdf
+from nao_coop_kinematics.model.model import build_model
+from nao_coop_kinematics.model.object_box import grasped_box
+from nao_coop_kinematics.model.urdf import BASE_LINK, OBJECT_LINK, robot_urdf
 
 GRASP_NAO = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]
 SIDES = [0.1, 0.05, 0.04]
@@ -54,7 +54,7 @@ def test_forward_kinematics_matches_the_model(config, model, described):
 def test_object_rides_on_the_right_hand(config, model, described):
     """The box link is at the box pose on frame 5 (centre midway between the hands at the
     grasp, the dynamics' convention), whatever the angles."""
-    from nao_coop_dynamics.objects import box_object
+    from nao_coop_dynamics.model.objects import box_object
 
     _, urdf_model, box = described
     q_grasp = config.from_nao(np.array(GRASP_NAO))

@@ -6,15 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from nao_coop_kinematics.analysis.margins import nearest, singularity_margins
+from nao_coop_kinematics.analysis.singularities import analyze
+from nao_coop_kinematics.analysis.table3 import ROWS, row_configuration
+from nao_coop_kinematics.analysis.verdict import NEAR, figures, format_analysis, verdict
 from nao_coop_kinematics.cli.main import main, status_record
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.config_io import load_table2
-from nao_coop_kinematics.margins import nearest, singularity_margins
-from nao_coop_kinematics.model import with_grasp
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.model.config_io import load_table2
+from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.schemes import SchemeTable
-from nao_coop_kinematics.singularities import analyze
-from nao_coop_kinematics.table3 import ROWS, row_configuration
-from nao_coop_kinematics.verdict import NEAR, figures, format_analysis, verdict
 
 Q = ["0.1", "0.5", "0.2", "0.8", "0", "0.1", "2.5", "-0.2", "-0.8", "0"]
 AT = 1e-6

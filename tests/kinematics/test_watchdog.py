@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 def test_watchdog_counts_cycles():
-    from nao_coop_kinematics.watchdog import Watchdog
+    from nao_coop_kinematics.runtime.watchdog import Watchdog
 
     dog = Watchdog(period=0.01, cycles=3)
     assert not dog.stale(5.0)  # nothing received yet: not stale, simply not started

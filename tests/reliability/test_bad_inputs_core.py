@@ -13,9 +13,9 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.config_io import load_robot_config, load_table2
-from nao_coop_kinematics.joint_states import JointStateError, measured_state
-from nao_coop_kinematics.robot_config import ConfigError, parse_robot_config
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.model.robot_config import ConfigError, parse_robot_config
+from nao_coop_kinematics.runtime.joint_states import JointStateError, measured_state
 from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 
 NAMES = list(load_robot_config().joint_names)  # NAO's names, from config/

@@ -29,7 +29,7 @@ from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from nao_coop_kinematics.actuation import parse_joint_set
-from nao_coop_kinematics.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
 from nao_coop_msgs.srv import SetScheme

@@ -11,12 +11,12 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.suite import grasped_suite_model, load_suite
-from nao_coop_kinematics.census import admissibility
-from nao_coop_kinematics.closure_kernel import ClosureKernel
-from nao_coop_kinematics.model import build_model
-from nao_coop_kinematics.reference import plan_path
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.suite import grasped_suite_model, load_suite
+from nao_coop_kinematics.analysis.census import admissibility
+from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
+from nao_coop_kinematics.model.model import build_model
+from nao_coop_kinematics.planning.reference import plan_path
 from nao_coop_msgs.msg import ActuationScheme, ControllerStatus
 from nao_coop_msgs.srv import SetScheme
 

@@ -15,11 +15,11 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from nao_coop_dynamics.clidm import ClosedLoopDynamics
-from nao_coop_dynamics.control import computed_torque
-from nao_coop_dynamics.suite import grasped_suite_model, load_suite
-from nao_coop_kinematics.closure_kernel import ClosureKernel
-from nao_coop_kinematics.reference import PlanningError, plan_path
+from nao_coop_dynamics.control.control import computed_torque
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.suite import grasped_suite_model, load_suite
+from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
+from nao_coop_kinematics.planning.reference import PlanningError, plan_path
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, KinematicsStatus
 
 GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml

@@ -11,7 +11,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
-from nao_coop_kinematics.config_io import load_robot_config
+from nao_coop_kinematics.model.config_io import load_robot_config
 from nao_coop_msgs.msg import ClosedChainState
 from nao_coop_msgs.srv import SetScheme
 

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message
 
-from nao_coop_kinematics.ros.controller_status_cdr import NAN6, SteadyStatusWriter
+from nao_coop_dynamics.ros.controller_status_cdr import NAN6, SteadyStatusWriter
 from nao_coop_msgs.msg import ControllerStatus
 
 WRITER = SteadyStatusWriter("not_used")

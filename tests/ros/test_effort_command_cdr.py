@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message, serialize_message
 
-from nao_coop_kinematics.ros.effort_command_cdr import EffortCommandWriter
+from nao_coop_dynamics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_msgs.msg import EffortCommand
 
 NAMES = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]

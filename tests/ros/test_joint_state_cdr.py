@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
-from nao_coop_kinematics.ros.joint_state_cdr import JointStateLayout, JointStateWriter
+from nao_coop_dynamics.ros.joint_state_cdr import JointStateLayout, JointStateWriter
 
 NAMES = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
 NAMES += ["L" + n[1:] for n in NAMES]

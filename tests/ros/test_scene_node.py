@@ -10,10 +10,10 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
-from nao_coop_kinematics.mdh import forward_kinematics
+from nao_coop_kinematics.model.mdh import forward_kinematics
 from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, STREAM
-from nao_coop_kinematics.scene import ACTUATED, JOINTS, PASSIVE
 from nao_coop_kinematics.schemes import parse_mask
+from nao_coop_kinematics.viz.scene import ACTUATED, JOINTS, PASSIVE
 from nao_coop_msgs.msg import ActuationScheme
 
 GRASP_NAO = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]

@@ -240,7 +240,7 @@ def test_switch_without_a_driver_times_out_and_the_previous_scheme_stays(suite):
     publisher = suite.probe.create_publisher(JointState, "joint_states", 10)
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     assert client.wait_for_service(timeout_sec=60)
-    from nao_coop_kinematics.config_io import load_robot_config
+    from nao_coop_kinematics.model.config_io import load_robot_config
 
     config = load_robot_config()
     grasp = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]

@@ -48,8 +48,8 @@ setup(
     # commands); `python -m nao_coop_kinematics.cli.main` runs the kinematics commands alone
     entry_points={
         "console_scripts": [
-            "kinematics = nao_coop_kinematics.ros.kinematics_node:main",
-            "scene = nao_coop_kinematics.ros.scene_node:main",
+            "kinematics = nao_coop_kinematics.nodes.kinematics:main",
+            "scene = nao_coop_kinematics.nodes.scene:main",
         ]
     },
 )

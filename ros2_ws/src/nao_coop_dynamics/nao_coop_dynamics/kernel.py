@@ -7,7 +7,7 @@ robot (tests/dynamics/test_kernel.py checks it). The Python modules it mirrors a
 readable reference it is tested against, not a second path for users:
 
 - the closure (``solve_positions``, ``rates``, ``closure_state``, ``solve_path``): as
-  :class:`~nao_coop_kinematics.closure_kernel.ClosureKernel`, whose C++ it extends;
+  :class:`~nao_coop_kinematics.closure.closure_kernel.ClosureKernel`, whose C++ it extends;
 - :meth:`Kernel.inverse`: ``ClosedLoopDynamics.inverse`` (CLIDM, eq. 44-47);
 - :meth:`Kernel.evaluate_path`: ``PathEvaluator.evaluate_reference`` (closure, CLIDM, eta of eq. 48);
 - :meth:`Kernel.control_cycle`: ``control.computed_torque``, the controller's cycle;
@@ -29,15 +29,14 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from nao_coop_kinematics.closure import SINGULAR_SIGMA
-from nao_coop_kinematics.closure_kernel import FRAME_10, ClosureKernel
-from nao_coop_kinematics.model import GRASP_FRAME, GraspedObject
+from nao_coop_dynamics import native
+from nao_coop_dynamics.model.clidm import NEAR_SINGULAR_SIGMA, ClidmResult, DynamicsStatus, PassiveFriction
+from nao_coop_dynamics.model.path_status import PATH_STATUS
+from nao_coop_kinematics.closure.closure import SINGULAR_SIGMA
+from nao_coop_kinematics.closure.closure_kernel import FRAME_10, ClosureKernel
+from nao_coop_kinematics.model.model import GRASP_FRAME, GraspedObject
+from nao_coop_kinematics.model.units import LENGTH_SCALE
 from nao_coop_kinematics.schemes import Scheme
-from nao_coop_kinematics.screws import LENGTH_SCALE
-
-from . import native
-from .clidm import NEAR_SINGULAR_SIGMA, ClidmResult, DynamicsStatus, PassiveFriction
-from .path_status import PATH_STATUS
 
 DYNAMICS_STATUS = tuple(DynamicsStatus)
 
@@ -88,10 +87,10 @@ def _inertia(grasped: GraspedObject | None) -> tuple | None:
 
 class Kernel(ClosureKernel):
     """The compiled closed chain of one grasped model (frames ``mdh_10`` and ``mdh_11``): the
-    closure of :class:`~nao_coop_kinematics.closure_kernel.ClosureKernel`, and the dynamics.
+    closure of :class:`~nao_coop_kinematics.closure.closure_kernel.ClosureKernel`, and the dynamics.
 
     Args:
-        model: a grasped model (``nao_coop_kinematics.model.with_grasp``).
+        model: a grasped model (``nao_coop_kinematics.model.model.with_grasp``).
     """
 
     def __init__(self, model: pin.Model):

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lapack
 
-from .schemes import N_ACTUATED, N_JOINTS, JointSet, Scheme, SchemeError, SchemeTable
+from nao_coop_kinematics.schemes import N_ACTUATED, N_JOINTS, JointSet, Scheme, SchemeError, SchemeTable
 
 MIN_ACTUATED = N_ACTUATED
 DOF = 4  # degrees of freedom of the closed chain (Section 3)

@@ -14,7 +14,7 @@ import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-from .robot_config import ARM_JOINTS, N_JOINTS
+from nao_coop_kinematics.model.robot_config import ARM_JOINTS, N_JOINTS
 
 N_ACTUATED = 4  # a minimal scheme: the closed chain has 4 degrees of freedom
 ARM = ARM_JOINTS

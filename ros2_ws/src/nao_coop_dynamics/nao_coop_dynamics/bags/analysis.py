@@ -8,12 +8,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from nao_coop_kinematics.joint_states import measured_state, order_by_name
-from nao_coop_kinematics.robot_config import RobotConfig
+from nao_coop_dynamics.control.control import computed_torque, reference_sample
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_kinematics.model.robot_config import RobotConfig
+from nao_coop_kinematics.runtime.joint_states import measured_state, order_by_name
 from nao_coop_kinematics.schemes import SchemeTable
-
-from ..clidm import ClosedLoopDynamics
-from ..control import computed_torque, reference_sample
 
 
 def seconds(stamp) -> float:

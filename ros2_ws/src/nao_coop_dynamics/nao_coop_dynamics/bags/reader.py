@@ -118,7 +118,7 @@ class Decoder:
         """The recorded definition lays the data out as the installed one does."""
         key = (type_name, definition)
         if key not in self.current:
-            from .format import message_definition
+            from nao_coop_dynamics.bags.format import message_definition
 
             try:
                 self.current[key] = _fields(message_definition(type_name)) == _fields(definition)

@@ -12,8 +12,8 @@ from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
-from .format import dump_metadata, metadata
-from .reader import BagFormatError, mcap_file
+from nao_coop_dynamics.bags.format import dump_metadata, metadata
+from nao_coop_dynamics.bags.reader import BagFormatError, mcap_file
 
 
 def salvage(path: pathlib.Path) -> tuple[dict[int, Schema], dict[int, Channel], list[Message], bool]:

@@ -15,8 +15,14 @@ import json
 import pathlib
 from dataclasses import dataclass
 
-from nao_coop_kinematics.config_io import load_robot_config
-from nao_coop_kinematics.model import build_model
+from nao_coop_dynamics.bags.analysis import topic_key
+from nao_coop_dynamics.bags.format import qos_records
+from nao_coop_dynamics.bags.reader import BagFormatError, Decoder, iter_raw, mcap_file, read_metadata
+from nao_coop_dynamics.bags.writer import BagWriter
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import build_model
+from nao_coop_kinematics.model.suite_io import SuiteObject
+from nao_coop_kinematics.model.urdf import robot_urdf
 from nao_coop_kinematics.ros.scene_markers import (
     DESCRIPTION_TOPIC,
     INPUT_TOPICS,
@@ -24,14 +30,7 @@ from nao_coop_kinematics.ros.scene_markers import (
     SceneTracker,
     marker_array,
 )
-from nao_coop_kinematics.scene import Scene
-from nao_coop_kinematics.suite_io import SuiteObject
-from nao_coop_kinematics.urdf import robot_urdf
-
-from .analysis import topic_key
-from .format import qos_records
-from .reader import BagFormatError, Decoder, iter_raw, mcap_file, read_metadata
-from .writer import BagWriter
+from nao_coop_kinematics.viz.scene import Scene
 
 SCENE_TYPE = "visualization_msgs/msg/MarkerArray"
 DESCRIPTION_TYPE = "std_msgs/msg/String"

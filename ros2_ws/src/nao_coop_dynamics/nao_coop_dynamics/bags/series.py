@@ -1,4 +1,4 @@
-"""A recorded run's time series (:class:`nao_coop_dynamics.run_series.RunSeries`) from its
+"""A recorded run's time series (:class:`nao_coop_dynamics.report.run_series.RunSeries`) from its
 decoded messages (:func:`.reader.read_messages`); times are the messages' stamps (simulated
 time in a lock-step run), from the first joint_states.
 """
@@ -7,10 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_coop_kinematics.joint_states import order_by_name
-
-from ..run_series import RunSeries, SchemeSegment
-from .analysis import seconds, topic_key
+from nao_coop_dynamics.bags.analysis import seconds, topic_key
+from nao_coop_dynamics.report.run_series import RunSeries, SchemeSegment
+from nao_coop_kinematics.runtime.joint_states import order_by_name
 
 
 def run_series(messages: list[tuple[str, int, object]], names: list[str]) -> RunSeries:

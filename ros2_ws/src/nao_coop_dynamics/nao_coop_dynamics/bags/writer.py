@@ -6,7 +6,7 @@ import pathlib
 
 from mcap.writer import CompressionType, Writer
 
-from .format import dump_metadata, dump_qos, message_definition, metadata
+from nao_coop_dynamics.bags.format import dump_metadata, dump_qos, message_definition, metadata
 
 
 class BagError(OSError):

@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 
 from nao_coop_kinematics.cli.support import UsageError
-from nao_coop_kinematics.suite_io import load_suite_object
+from nao_coop_kinematics.model.suite_io import load_suite_object
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -20,9 +20,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Copy ``args.bag`` to ``args.out`` with the scene and robot_description added, and verify the copy."""
-    from ..bags.reader import BagFormatError, verify
-    from ..bags.scene import add_scene
-    from ..bags.writer import BagError
+    from nao_coop_dynamics.bags.reader import BagFormatError, verify
+    from nao_coop_dynamics.bags.scene import add_scene
+    from nao_coop_dynamics.bags.writer import BagError
 
     if not getattr(args, "out", None):
         raise UsageError("bag scene needs --out NEW (the bag with the scene added)")

@@ -244,8 +244,8 @@ def run_demo(
 def analyze_bag(bag: pathlib.Path, root: pathlib.Path) -> dict:
     from dataclasses import asdict
 
-    from ..bags.analysis import summarize
-    from ..bags.reader import read_messages, verify
+    from nao_coop_dynamics.bags.analysis import summarize
+    from nao_coop_dynamics.bags.reader import read_messages, verify
 
     contents = verify(bag)
     messages = list(read_messages(bag))
@@ -256,13 +256,13 @@ def analyze_bag(bag: pathlib.Path, root: pathlib.Path) -> dict:
 
 
 def plot_run(messages, path: pathlib.Path) -> None:
-    """The demo plot (:func:`nao_coop_dynamics.demo_plot.figure`) of a run's messages; none without joint_states."""
+    """The demo plot (:func:`~nao_coop_dynamics.report.demo_plot.figure`) of a run's messages; none without
+    joint_states."""
     import matplotlib.pyplot as plt
 
-    from nao_coop_kinematics.config_io import load_robot_config
-
-    from ..bags.series import run_series
-    from ..demo_plot import figure
+    from nao_coop_dynamics.bags.series import run_series
+    from nao_coop_dynamics.report.demo_plot import figure
+    from nao_coop_kinematics.model.config_io import load_robot_config
 
     try:
         series = run_series(messages, load_robot_config().joint_names)

@@ -16,17 +16,16 @@ import time
 
 import numpy as np
 
+from nao_coop_dynamics.cli import bag_scene as bag_scene_command
+from nao_coop_dynamics.cli import render as render_command
+from nao_coop_dynamics.cli import report as report_command
+from nao_coop_dynamics.study.study_config import load_study_config
+from nao_coop_dynamics.tools import commands as tool_commands
 from nao_coop_kinematics.cli import main as kinematics_cli
 from nao_coop_kinematics.cli.support import UsageError, load, number, parse_scheme, run, text_file
-from nao_coop_kinematics.config_io import load_robot_config, load_table2
-from nao_coop_kinematics.inertia import pinocchio_to_table5
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.model.inertia import pinocchio_to_table5
 from nao_coop_kinematics.schemes import SchemeTable
-
-from ..study_config import load_study_config
-from ..tools import commands as tool_commands
-from . import bag_scene as bag_scene_command
-from . import render as render_command
-from . import report as report_command
 
 
 def _study_config(args):
@@ -39,8 +38,7 @@ def _study_config(args):
 
 
 def _cmd_study(args) -> int:
-    from .. import study_io
-    from ..study import (
+    from nao_coop_dynamics.study.study import (
         StudySettings,
         band_counts,
         band_labels,
@@ -49,6 +47,7 @@ def _cmd_study(args) -> int:
         recommend,
         run_study,
         settings_record,
+        study_io,
         torque_violations,
     )
 
@@ -68,10 +67,10 @@ def _cmd_study(args) -> int:
     except OSError as error:
         raise UsageError(f"cannot write to {out}: {error.strerror or error}") from None
     if args.actuated != 4:
-        from .redundant_study import run_redundant_command
+        from nao_coop_dynamics.cli.redundant_study import run_redundant_command
 
         return run_redundant_command(args, config, study, UsageError)
-    from ..study_jobs import default_workers
+    from nao_coop_dynamics.study.study_jobs import default_workers
 
     settings = StudySettings(
         trajectories=args.trajectories,
@@ -139,10 +138,9 @@ def _cmd_study(args) -> int:
 
 def trajectory_record(config, table, study, scheme, seed: int) -> dict:
     """One trajectory with all that is needed to recompute it independently."""
-    from nao_coop_kinematics.model import build_model
-
-    from ..study import admissible_schemes
-    from ..trajectory import PathEvaluator, random_case
+    from nao_coop_dynamics.study.study import admissible_schemes
+    from nao_coop_dynamics.study.trajectory import PathEvaluator, random_case
+    from nao_coop_kinematics.model.model import build_model
 
     model = build_model(config)
     admissible = admissible_schemes(model, config)
@@ -217,7 +215,7 @@ def _cmd_trajectory(args) -> int:
 
 
 def _cmd_demo(args) -> int:
-    from .demo import main as demo_main
+    from nao_coop_dynamics.cli.demo import main as demo_main
 
     return demo_main(
         lockstep=args.lockstep,
@@ -231,9 +229,8 @@ def _cmd_demo(args) -> int:
 
 def _suite_parameters(path: str | None) -> dict:
     """The controller's parameters from a suite params file (default config/suite.yaml), checked."""
-    from nao_coop_kinematics.config_io import config_dir
-
-    from .suite_params import read_suite_parameters
+    from nao_coop_dynamics.cli.suite_params import read_suite_parameters
+    from nao_coop_kinematics.model.config_io import config_dir
 
     return read_suite_parameters(pathlib.Path(path) if path else config_dir() / "suite.yaml")
 
@@ -253,7 +250,7 @@ def bag_directory(text: str) -> str:
 def _cmd_bag(args) -> int:
     import struct
 
-    from ..bags.reader import BagFormatError
+    from nao_coop_dynamics.bags.reader import BagFormatError
 
     # recompute: the parameters file is checked first (it is cheap, the bag is not)
     params = _suite_parameters(args.params_file) if args.action == "recompute" else {}
@@ -266,12 +263,12 @@ def _cmd_bag(args) -> int:
 
 
 def _bag_action(args, params: dict) -> int:
-    from ..bags.reader import read_messages, verify
+    from nao_coop_dynamics.bags.reader import read_messages, verify
 
     if args.action == "scene":
         return bag_scene_command.run(args)
     if args.action == "repair":
-        from ..bags.repair import repair
+        from nao_coop_dynamics.bags.repair import repair
 
         result = repair(args.bag)
         print(
@@ -287,10 +284,9 @@ def _bag_action(args, params: dict) -> int:
             f"every message decodes (rclpy) and rosbags reads it"
         )
         return 0
+    from nao_coop_dynamics.bags.analysis import recompute_torques
+    from nao_coop_dynamics.model.suite import load_suite, suite_dynamics
     from nao_coop_kinematics.schemes import SchemeError
-
-    from ..bags.analysis import recompute_torques
-    from ..suite import load_suite, suite_dynamics
 
     config, table = load_suite()
     try:

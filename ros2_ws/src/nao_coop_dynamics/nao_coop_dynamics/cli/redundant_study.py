@@ -10,15 +10,20 @@ import pathlib
 import sys
 import time
 
-from ..redundant_study import RedundantStudySettings, run_redundant_study, settings_record, summarize
+from nao_coop_dynamics.study.redundant_study import (
+    RedundantStudySettings,
+    run_redundant_study,
+    settings_record,
+    summarize,
+)
 
 
 def run_redundant_command(args, config, study, usage_error) -> int:
     """Run the study for ``args`` (trajectories, seed, actuated, squeeze, workers, scheduler, out) and
     write rows.csv, summary.json and fig_redundant_k<K>.png to ``args.out``."""
-    from .. import study_io
-    from ..redundant_study_io import figure_redundant
-    from ..study_jobs import default_workers
+    from nao_coop_dynamics.study.redundant_study_io import figure_redundant
+    from nao_coop_dynamics.study.study import study_io
+    from nao_coop_dynamics.study.study_jobs import default_workers
 
     if not 5 <= args.actuated <= 10:
         raise usage_error(f"--actuated must be 4 to 10, got {args.actuated}")

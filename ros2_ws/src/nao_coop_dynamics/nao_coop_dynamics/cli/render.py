@@ -40,14 +40,13 @@ def save(anim, out: pathlib.Path, fps: float) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Animate ``args.bag`` into ``args.out``."""
-    from nao_coop_kinematics.config_io import load_robot_config
-    from nao_coop_kinematics.model import build_model
-    from nao_coop_kinematics.scene import Scene
-    from nao_coop_kinematics.suite_io import load_suite_object
-
-    from ..bags.reader import BagFormatError, read_messages
-    from ..bags.series import run_series
-    from ..render import animation
+    from nao_coop_dynamics.bags.reader import BagFormatError, read_messages
+    from nao_coop_dynamics.bags.series import run_series
+    from nao_coop_dynamics.report.render import animation
+    from nao_coop_kinematics.model.config_io import load_robot_config
+    from nao_coop_kinematics.model.model import build_model
+    from nao_coop_kinematics.model.suite_io import load_suite_object
+    from nao_coop_kinematics.viz.scene import Scene
 
     out = pathlib.Path(args.out)
     if out.suffix.lower() not in (".gif", ".mp4"):

@@ -6,10 +6,9 @@ import argparse
 
 
 def run(args: argparse.Namespace) -> int:
+    from nao_coop_dynamics.report.report import build_report
+    from nao_coop_dynamics.report.report_io import ResultsError, load_paper_findings, load_results, write_report
     from nao_coop_kinematics.cli import UsageError
-
-    from ..report import build_report
-    from ..report_io import ResultsError, load_paper_findings, load_results, write_report
 
     try:
         paper = load_paper_findings(args.paper)

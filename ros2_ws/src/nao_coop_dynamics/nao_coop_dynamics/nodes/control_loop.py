@@ -23,10 +23,9 @@ line reaches both nodes: per-node values go in a params file's ``/**/controller`
 
 from __future__ import annotations
 
+from nao_coop_dynamics.nodes.controller import Controller
+from nao_coop_dynamics.nodes.sim_driver import SimDriver
 from nao_coop_kinematics.ros.runner import run_nodes
-
-from .controller import Controller
-from .sim_driver import SimDriver
 
 
 def hand_over(nodes: list) -> None:

@@ -4,7 +4,7 @@ On every ``joint_states`` message: tau_act = CLIDM at the measured state with th
 actuated acceleration (kernel.Kernel.control_cycle, control.computed_torque compiled), the
 reference for that stamp taken from the buffered ``reference`` stream
 (control.reference_sample); clamped at the peak torque. joint_states are used only when
-whole, recent and in order (nao_coop_kinematics.stamp_gate). The command carries the
+whole, recent and in order (nao_coop_kinematics.runtime.stamp_gate). The command carries the
 joint_states stamp and the scheme sequence. Nothing on this path waits for another node.
 A new scheme from ``actuation_scheme`` is adopted at the next cycle. A redundant scheme (5 to
 10 motors) runs redundant_control.redundant_torque instead (feedback on the 4 DoF, the k
@@ -26,11 +26,15 @@ from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
-from nao_coop_kinematics.edges import Edge, EdgeDetector
-from nao_coop_kinematics.ros.controller_status_cdr import SteadyStatusWriter
-from nao_coop_kinematics.ros.effort_command_cdr import EffortCommandWriter
+from nao_coop_dynamics.control.control import reference_sample
+from nao_coop_dynamics.control.redundant_control import QP_NOT_USED, TARGET_MODES, internal_target, redundant_torque
+from nao_coop_dynamics.kernel import Kernel
+from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.nodes.in_process import HANDED, Command, Stamp
+from nao_coop_dynamics.ros.controller_status_cdr import SteadyStatusWriter
+from nao_coop_dynamics.ros.effort_command_cdr import EffortCommandWriter
+from nao_coop_dynamics.ros.joint_state_cdr import HEADER_STAMP, JointStateLayout
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.joint_state_cdr import HEADER_STAMP, JointStateLayout
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
 from nao_coop_kinematics.ros.parameters import (
     Parameters,
@@ -44,16 +48,11 @@ from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
+from nao_coop_kinematics.runtime.edges import Edge, EdgeDetector
+from nao_coop_kinematics.runtime.stamp_gate import StampVerdict
+from nao_coop_kinematics.runtime.watchdog import Watchdog
 from nao_coop_kinematics.schemes import SchemeError
-from nao_coop_kinematics.stamp_gate import StampVerdict
-from nao_coop_kinematics.watchdog import Watchdog
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
-
-from ..control import reference_sample
-from ..kernel import Kernel
-from ..redundant_control import QP_NOT_USED, TARGET_MODES, internal_target, redundant_torque
-from ..suite import load_suite, suite_dynamics, suite_redundant_dynamics
-from .in_process import HANDED, Command, Stamp
 
 
 class Controller(Node):

@@ -20,13 +20,12 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from nao_coop_dynamics.bags.format import qos_records
+from nao_coop_dynamics.bags.writer import BagError, BagWriter
 from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.parameters import Parameters, declare_batch_period, declare_executor
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-
-from ..bags.format import qos_records
-from ..bags.writer import BagError, BagWriter
 
 # The suite's topics and their types: subscribed to at start, before any publisher exists,
 # so that nothing published after the recorder is up is missed. Other topics are found by

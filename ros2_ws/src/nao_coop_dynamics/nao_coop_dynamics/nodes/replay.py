@@ -17,9 +17,8 @@ from mcap.reader import make_reader
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from nao_coop_dynamics.bags.reader import BagFormatError, iter_raw, mcap_file, message_class, upgraded
 from nao_coop_kinematics.ros.parameters import Parameters
-
-from ..bags.reader import BagFormatError, iter_raw, mcap_file, message_class, upgraded
 
 
 def _latched_topics(path) -> set[str]:

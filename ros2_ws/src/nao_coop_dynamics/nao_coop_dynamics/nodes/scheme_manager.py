@@ -31,9 +31,18 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
+from nao_coop_dynamics.control.switching import (
+    STRICT,
+    SwitchContext,
+    best_grown_scheme,
+    best_scheme,
+    is_admissible,
+    plan_switch,
+)
+from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
 from nao_coop_kinematics.actuation import parse_joint_set, table_number
-from nao_coop_kinematics.census import admissibility
-from nao_coop_kinematics.model import build_model
+from nao_coop_kinematics.analysis.census import admissibility
+from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
@@ -52,9 +61,6 @@ from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
-
-from ..suite import load_suite, suite_dynamics, suite_redundant_dynamics
-from ..switching import STRICT, SwitchContext, best_grown_scheme, best_scheme, is_admissible, plan_switch
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
 

@@ -26,27 +26,27 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from nao_coop_dynamics.model.clidm import PassiveFriction
+from nao_coop_dynamics.model.suite import grasped_suite_model, load_suite, suite_object
+from nao_coop_dynamics.nodes.in_process import HANDED, Command, command_key
+from nao_coop_dynamics.ros.joint_state_cdr import JointStateWriter
+from nao_coop_dynamics.sim.engines import make_plant
+from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
+from nao_coop_dynamics.sim.plant import ENGINES, PlantMismatch, Push
+from nao_coop_dynamics.sim.plant import advance as advance_plant
 from nao_coop_kinematics.actuation import parse_joint_set, table_number
-from nao_coop_kinematics.closure import ClosedChain
-from nao_coop_kinematics.edges import Edge, EdgeDetector
-from nao_coop_kinematics.joint_limits import apply_stops
-from nao_coop_kinematics.joint_states import JointStateError, order_by_name
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.closure.joint_limits import apply_stops
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.joint_state_cdr import JointStateWriter
 from nao_coop_kinematics.ros.parameters import Parameters, declare_executor, declare_grasp
 from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
+from nao_coop_kinematics.runtime.edges import Edge, EdgeDetector
+from nao_coop_kinematics.runtime.joint_states import JointStateError, order_by_name
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
-
-from ..clidm import PassiveFriction
-from ..mujoco_io import load_mujoco_settings
-from ..plant import ENGINES, PlantMismatch, Push, make_plant
-from ..plant import advance as advance_plant
-from ..suite import grasped_suite_model, load_suite, suite_object
-from .in_process import HANDED, Command, command_key
 
 ROUND_TRIPS = 1 << 16
 

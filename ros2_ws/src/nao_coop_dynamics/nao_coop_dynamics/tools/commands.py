@@ -7,9 +7,8 @@ import sys
 
 
 def _run(args: argparse.Namespace) -> int:
+    from nao_coop_dynamics.tools.launcher import LaunchError, exec_node
     from nao_coop_kinematics.cli.support import UsageError
-
-    from .launcher import LaunchError, exec_node
 
     try:
         exec_node(args.package, args.executable, list(args.args))
@@ -19,11 +18,10 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _set_scheme(args: argparse.Namespace) -> int:
+    from nao_coop_dynamics.tools.set_scheme import call
     from nao_coop_kinematics.cli.support import parse_scheme
-    from nao_coop_kinematics.config_io import load_robot_config, load_table2
+    from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
     from nao_coop_kinematics.schemes import SchemeTable
-
-    from .set_scheme import call
 
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     # the same parse as the manager's: a typo is bad input here, not a refusal there
@@ -36,7 +34,7 @@ def _set_scheme(args: argparse.Namespace) -> int:
 
 
 def _watch(args: argparse.Namespace) -> int:
-    from .watch import watch
+    from nao_coop_dynamics.tools.watch import watch
 
     code = watch(args.duration, args.refresh, args.plain or not sys.stdout.isatty())
     if code:
@@ -46,9 +44,8 @@ def _watch(args: argparse.Namespace) -> int:
 
 def register(subparsers) -> None:
     """Add the ``run``, ``set-scheme`` and ``watch`` commands."""
+    from nao_coop_dynamics.tools.set_scheme import STRICTNESS
     from nao_coop_kinematics.cli.support import number
-
-    from .set_scheme import STRICTNESS
 
     seconds = number(1e-3, 3600.0, what="seconds")
     run = subparsers.add_parser("run", help="start a node as 'ros2 run PKG EXECUTABLE' does")

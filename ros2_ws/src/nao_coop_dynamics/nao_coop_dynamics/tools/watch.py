@@ -12,7 +12,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 
-from .set_scheme import scheme_label
+from nao_coop_dynamics.tools.set_scheme import scheme_label
 
 RATE_WINDOW = 2.0  # s: rates are counted over the last this much
 

@@ -10,9 +10,9 @@ import csv
 import io
 import json
 
-from ..actuation_census import actuated_census, actuated_records, actuated_totals
-from ..census import census, sample_closed_configurations
-from ..schemes import all_schemes
+from nao_coop_kinematics.analysis.actuation_census import actuated_census, actuated_records, actuated_totals
+from nao_coop_kinematics.analysis.census import census, sample_closed_configurations
+from nao_coop_kinematics.schemes import all_schemes
 
 
 def actuated_scheme_records(config, model, k: int, samples: int, seed: int) -> list[dict]:

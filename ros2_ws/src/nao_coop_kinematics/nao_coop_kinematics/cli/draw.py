@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import pathlib
 
-from .support import UsageError, closed_chain, load, parse_angles, parse_scheme, warn_ranges
+from nao_coop_kinematics.cli.support import UsageError, closed_chain, load, parse_angles, parse_scheme, warn_ranges
 
 PICTURE_FORMATS = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
@@ -30,9 +30,9 @@ def picture_path(text: str) -> pathlib.Path:
 
 def run(args: argparse.Namespace) -> int:
     """Draw the configuration of ``args`` into ``args.out``."""
-    from ..draw import figure
-    from ..object_box import grasped_box
-    from ..suite_io import load_suite_object
+    from nao_coop_kinematics.model.object_box import grasped_box
+    from nao_coop_kinematics.model.suite_io import load_suite_object
+    from nao_coop_kinematics.viz.draw import figure
 
     config, model, table = load(args)
     q = parse_angles(args.q, "--q", config, args.angles)

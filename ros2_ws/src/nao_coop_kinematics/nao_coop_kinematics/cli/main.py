@@ -14,17 +14,13 @@ import json
 import math
 import sys
 
-from ..census import census, sample_closed_configurations
-from ..closure import ClosedChain
-from ..config_io import load_robot_config
-from ..model import build_model, with_grasp
-from ..schemes import SchemeTable, all_schemes
-from ..singularities import analyze
-from ..summary import format_summary, model_summary
-from . import draw as draw_command
-from . import solve as solve_command
-from . import urdf as urdf_command
-from .support import (
+from nao_coop_kinematics.analysis.census import census, sample_closed_configurations
+from nao_coop_kinematics.analysis.singularities import analyze
+from nao_coop_kinematics.analysis.summary import format_summary, model_summary
+from nao_coop_kinematics.cli import draw as draw_command
+from nao_coop_kinematics.cli import solve as solve_command
+from nao_coop_kinematics.cli import urdf as urdf_command
+from nao_coop_kinematics.cli.support import (
     ArgumentParser,
     UsageError,
     add_common_options,
@@ -36,6 +32,10 @@ from .support import (
     run,
     warn_ranges,
 )
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import build_model, with_grasp
+from nao_coop_kinematics.schemes import SchemeTable, all_schemes
 
 
 # ------------------------------------------------------------------ commands
@@ -88,7 +88,7 @@ def census_totals(records: list[dict], samples: int) -> dict:
 def _cmd_schemes(args) -> int:
     config, model, table = load(args)
     if args.actuated != 4:
-        from .actuation import actuated_scheme_records, format_actuated
+        from nao_coop_kinematics.cli.actuation import actuated_scheme_records, format_actuated
 
         if args.distinct:
             raise UsageError("--distinct is Table 2's numbering, for --actuated 4 only")
@@ -157,8 +157,8 @@ def _cmd_analyze(args) -> int:
         "closure_residual": chain.residual(q),
         **status_record(analyze(chain, q, scheme)),
     }
-    from ..margins import singularity_margins
-    from ..verdict import format_analysis
+    from nao_coop_kinematics.analysis.margins import singularity_margins
+    from nao_coop_kinematics.analysis.verdict import format_analysis
 
     margins = singularity_margins(chain, q, scheme)
     if args.format == "json":
@@ -169,7 +169,7 @@ def _cmd_analyze(args) -> int:
 
 
 def table3_records(config, model, table) -> list[dict]:
-    from ..table3 import ROWS, row_configuration
+    from nao_coop_kinematics.analysis.table3 import ROWS, row_configuration
 
     records = []
     for row in ROWS:

@@ -14,17 +14,24 @@ SUITE_FILE = "suite.yaml"
 
 def default_grasp_nao() -> list[float]:
     """The suite's grasp (``config/suite.yaml``, NAO's angles)."""
-    from ..config_io import config_dir, read_yaml
+    from nao_coop_kinematics.model.config_io import config_dir, read_yaml
 
     data = read_yaml(config_dir() / SUITE_FILE)
     return list(((data or {}).get("/**") or {}).get("ros__parameters", {})["grasp_nao"])
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..branches import MIN_STARTS, solve_branches
-    from ..closure import ClosedChain
-    from ..model import with_grasp
-    from .support import UsageError, joint_values, load, parse_scheme, range_warnings, warn_ranges
+    from nao_coop_kinematics.analysis.branches import MIN_STARTS, solve_branches
+    from nao_coop_kinematics.cli.support import (
+        UsageError,
+        joint_values,
+        load,
+        parse_scheme,
+        range_warnings,
+        warn_ranges,
+    )
+    from nao_coop_kinematics.closure.closure import ClosedChain
+    from nao_coop_kinematics.model.model import with_grasp
 
     config, model, table = load(args)
     scheme = parse_scheme(args.scheme, table, config)

@@ -19,11 +19,11 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from ..closure import ClosedChain
-from ..config_io import load_robot_config, load_table2
-from ..model import build_model, with_grasp
-from ..robot_config import N_JOINTS, ConfigError, RobotConfig
-from ..schemes import Scheme, SchemeError, SchemeTable
+from nao_coop_kinematics.closure.closure import ClosedChain
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
+from nao_coop_kinematics.model.model import build_model, with_grasp
+from nao_coop_kinematics.model.robot_config import N_JOINTS, ConfigError, RobotConfig
+from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable
 
 CLOSED_TOL = 1e-9
 EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_BROKEN_PIPE = 2, 1, 141

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import argparse
 
-from ..config_io import load_robot_config
-from ..model import build_model
-from ..suite_io import load_suite_object
-from ..urdf import robot_urdf
-from .support import UsageError
+from nao_coop_kinematics.cli.support import UsageError
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import build_model
+from nao_coop_kinematics.model.suite_io import load_suite_object
+from nao_coop_kinematics.model.urdf import robot_urdf
 
 
 def suite_urdf(params_file: str | None = None, config_file: str | None = None) -> str:

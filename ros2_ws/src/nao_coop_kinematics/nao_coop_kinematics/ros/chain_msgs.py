@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from nao_coop_kinematics.model.robot_config import RobotConfig
+from nao_coop_kinematics.ros.stamps import to_duration, to_stamp
 from nao_coop_msgs.msg import ClosedChainState
-
-from ..robot_config import RobotConfig
-from .stamps import to_duration, to_stamp
 
 
 def reference_msg(

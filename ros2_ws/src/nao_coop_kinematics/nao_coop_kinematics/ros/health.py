@@ -8,7 +8,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 
-from .throttled_log import ThrottledLog
+from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 
 RCLError = rclpy_implementation.RCLError
 

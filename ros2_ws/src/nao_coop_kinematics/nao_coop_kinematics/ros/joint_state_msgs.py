@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..joint_states import JointStateError, measured_state, order_by_name
-from ..robot_config import RobotConfig
-from .stamps import stamp_seconds
-from .throttled_log import ThrottledLog
+from nao_coop_kinematics.model.robot_config import RobotConfig
+from nao_coop_kinematics.ros.stamps import stamp_seconds
+from nao_coop_kinematics.ros.throttled_log import ThrottledLog
+from nao_coop_kinematics.runtime.joint_states import JointStateError, measured_state, order_by_name
 
 
 def measured_joint_states(

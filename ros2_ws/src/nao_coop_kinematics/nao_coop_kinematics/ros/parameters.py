@@ -11,10 +11,10 @@ import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 
-from ..actuation import parse_joint_set
-from ..scheme_follower import SchemeFollower
-from ..schemes import SchemeError, SchemeTable
-from ..stamp_gate import StampGate
+from nao_coop_kinematics.actuation import parse_joint_set
+from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
+from nao_coop_kinematics.runtime.stamp_gate import StampGate
+from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 
 
 def _listed(value: Any) -> Any:
@@ -149,7 +149,7 @@ def declare_grasp(parameters: Parameters) -> tuple[list[float], float, list[floa
 def declare_executor(parameters: Parameters, default: str = "events") -> str:
     """The executor the node runs on (ros/executors.py): ``events`` or ``single_threaded``; and
     ``realtime_priority`` and ``niceness`` (off by default), which run_node applies before it spins."""
-    from .executors import EXECUTORS
+    from nao_coop_kinematics.ros.executors import EXECUTORS
 
     parameters.declare(
         "niceness",

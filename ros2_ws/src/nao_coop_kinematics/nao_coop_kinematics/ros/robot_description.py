@@ -5,14 +5,14 @@ from __future__ import annotations
 
 from std_msgs.msg import String
 
-from ..model import build_model
-from ..object_box import grasped_box
-from ..robot_config import RobotConfig
-from ..urdf import robot_urdf
-from .health import Health
-from .parameters import Parameters
-from .qos import LATCHED
-from .scene_markers import DESCRIPTION_TOPIC
+from nao_coop_kinematics.model.model import build_model
+from nao_coop_kinematics.model.object_box import grasped_box
+from nao_coop_kinematics.model.robot_config import RobotConfig
+from nao_coop_kinematics.model.urdf import robot_urdf
+from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.parameters import Parameters
+from nao_coop_kinematics.ros.qos import LATCHED
+from nao_coop_kinematics.ros.scene_markers import DESCRIPTION_TOPIC
 
 
 def publish_robot_description(

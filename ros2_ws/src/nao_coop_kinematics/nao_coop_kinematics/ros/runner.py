@@ -13,8 +13,8 @@ import rclpy
 from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 
-from .executors import make_executor, spin_executor
-from .realtime import request_niceness, request_realtime
+from nao_coop_kinematics.ros.executors import make_executor, spin_executor
+from nao_coop_kinematics.ros.realtime import request_niceness, request_realtime
 
 
 def run_node(node_factory: Callable[[], Node], args: list[str] | None = None) -> int:

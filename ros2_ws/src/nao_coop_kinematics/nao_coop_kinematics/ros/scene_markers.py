@@ -1,4 +1,4 @@
-"""The scene (:mod:`nao_coop_kinematics.scene`) on ROS: markers to a MarkerArray, and the
+"""The scene (:mod:`nao_coop_kinematics.viz.scene`) on ROS: markers to a MarkerArray, and the
 suite's messages to the scene's inputs. Shared by the scene node and ``nao-coop bag scene``
 (which replays a bag through :class:`SceneTracker`)."""
 
@@ -10,10 +10,10 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker as MarkerMsg
 from visualization_msgs.msg import MarkerArray
 
-from ..joint_states import JointStateError, measured_state
-from ..robot_config import RobotConfig
-from ..scene import FRAME_ID, Marker, Scene, SceneInputs
-from ..schemes import SchemeError, parse_mask
+from nao_coop_kinematics.model.robot_config import RobotConfig
+from nao_coop_kinematics.runtime.joint_states import JointStateError, measured_state
+from nao_coop_kinematics.schemes import SchemeError, parse_mask
+from nao_coop_kinematics.viz.scene import FRAME_ID, Marker, Scene, SceneInputs
 
 KINDS = {
     "CUBE": MarkerMsg.CUBE,

@@ -1,0 +1,1 @@
+"""The controller's laws (4 and k motors) and the checks of a scheme switch."""

@@ -1,0 +1,1 @@
+"""The k-motor torque distribution: the Python reference and its compiled twin."""

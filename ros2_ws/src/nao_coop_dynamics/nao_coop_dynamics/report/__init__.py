@@ -1,0 +1,1 @@
+"""Reports of a study or a run: the HTML report, the rendering, the demo's plot, run series."""

@@ -1,0 +1,1 @@
+"""The MuJoCo plant: its settings, its model built from the robot, and the plant itself."""

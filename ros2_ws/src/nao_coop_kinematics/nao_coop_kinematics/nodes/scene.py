@@ -1,0 +1,101 @@
+"""``ros2 run nao_coop_kinematics scene``: the suite as markers, for Foxglove and RViz.
+
+Publishes ``nao_coop/scene`` (visualization_msgs/MarkerArray, NAO's torso frame ``torso``)
+at ``rate`` (steady time, 30 Hz by default) whenever an input changed, from the latest
+``joint_states``, ``actuation_scheme``, ``controller/status`` and ``kinematics/status``
+(:mod:`nao_coop_kinematics.viz.scene`); the markers carry the stamp of the joint_states they
+show. Off the control path: nothing waits for it, and with ``batch_inputs`` (the default) it
+takes its inputs only when it publishes, the newest of each (ros/batched_streams.py), instead
+of waking at every message of every cycle. With ``publish_robot_description: true``
+(false by default: in the suite the kinematics node publishes it) it also publishes
+``robot_description`` (std_msgs/String, the URDF with the run's object, transient local),
+for a scene node run on its own beside a replayed bag.
+"""
+
+from __future__ import annotations
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from visualization_msgs.msg import MarkerArray
+
+from nao_coop_kinematics.model.config_io import load_robot_config
+from nao_coop_kinematics.model.model import build_model
+from nao_coop_kinematics.model.object_box import grasped_box
+from nao_coop_kinematics.ros.batched_streams import BatchedStreams
+from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.parameters import Parameters, declare_executor, declare_grasp
+from nao_coop_kinematics.ros.qos import LATCHED_IN, STREAM
+from nao_coop_kinematics.ros.robot_description import publish_robot_description
+from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.scene_markers import SCENE_TOPIC, SceneTracker, marker_array
+from nao_coop_kinematics.ros.throttled_log import ThrottledLog
+from nao_coop_kinematics.viz.scene import Scene
+from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, KinematicsStatus
+
+
+class SceneNode(Node):
+    def __init__(self):
+        super().__init__("scene")
+        p = self.params = Parameters(self)
+        rate = p.declare("rate", 30.0, "marker publishing rate, steady time [Hz]", 0.1, 200.0, read_only=True)
+        declare_executor(p)
+        batch = p.declare(
+            "batch_inputs",
+            True,
+            "take the inputs when publishing, the newest of each; false: at each message",
+            read_only=True,
+        )
+        margin = p.declare(
+            "singularity_margin",
+            1e-2,
+            "sigma_min of J_s,dep below which the margin is shown as singular",
+            0.0,
+            1.0,
+            read_only=True,
+        )
+        grasp, mass, sides = declare_grasp(p)
+        config = load_robot_config()
+        model = build_model(config)
+        try:
+            box = grasped_box(model, config.from_nao(grasp), sides, mass)
+        except ValueError as error:
+            raise ValueError(f"object_sides: {error}") from None
+        self.tracker = SceneTracker(Scene(config, model, box), config, margin)
+        self.log = ThrottledLog(self)
+        self.health = Health(self, self.log)
+        self.scene_pub = self.health.publisher(MarkerArray, SCENE_TOPIC, STREAM)
+        # the kinematics node publishes it in the suite; on its own (a replayed bag) this one can
+        self.description_pub = publish_robot_description(p, self.health, config, grasp, mass, sides, default=False)
+        self.streams = BatchedStreams(self, batch, self.log.warn)
+        for topic, msg_type, qos in (
+            ("joint_states", JointState, STREAM),
+            ("actuation_scheme", ActuationScheme, LATCHED_IN),
+            ("controller/status", ControllerStatus, STREAM),
+            ("kinematics/status", KinematicsStatus, STREAM),
+        ):
+            self.streams.subscribe(msg_type, topic, lambda msg, t=topic: self.on_input(t, msg), qos, latest_only=True)
+        self.create_timer(1.0 / rate, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def on_input(self, topic: str, msg) -> None:
+        problem = self.tracker.update(topic, msg)
+        if problem is not None:
+            self.log.warn(f"{topic}/invalid", f"{problem} (message ignored)")
+
+    def publish(self) -> None:
+        self.streams.take_all()
+        if not self.tracker.changed:
+            return
+        stamp = self.tracker.stamp if self.tracker.stamp is not None else self.get_clock().now().to_msg()
+        self.scene_pub.publish(marker_array(self.tracker.markers(), stamp))
+
+    def close(self) -> None:
+        self.streams.close()
+
+
+def main(args=None) -> int:
+    return run_node(SceneNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""The kinematics node's policies: reference paths, their timeline, goals, crossings and recovery."""

@@ -1,0 +1,1 @@
+"""Pictures of the model: the drawing and the scene geometry (ROS-free)."""
