@@ -38,6 +38,7 @@ def _study_config(args):
 
 
 def _cmd_study(args) -> int:
+    from nao_coop_dynamics.study import study_io
     from nao_coop_dynamics.study.study import (
         StudySettings,
         band_counts,
@@ -47,7 +48,6 @@ def _cmd_study(args) -> int:
         recommend,
         run_study,
         settings_record,
-        study_io,
         torque_violations,
     )
 

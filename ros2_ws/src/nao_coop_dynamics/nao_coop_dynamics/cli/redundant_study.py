@@ -22,7 +22,7 @@ def run_redundant_command(args, config, study, usage_error) -> int:
     """Run the study for ``args`` (trajectories, seed, actuated, squeeze, workers, scheduler, out) and
     write rows.csv, summary.json and fig_redundant_k<K>.png to ``args.out``."""
     from nao_coop_dynamics.study.redundant_study_io import figure_redundant
-    from nao_coop_dynamics.study.study import study_io
+    from nao_coop_dynamics.study import study_io
     from nao_coop_dynamics.study.study_jobs import default_workers
 
     if not 5 <= args.actuated <= 10:
