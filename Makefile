@@ -3,7 +3,7 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 PYTEST_ARGS ?=
 
-.PHONY: lint help setup build test fuzz demo bench soak freeze clean
+.PHONY: lint help setup build test fuzz demo bench soak docs-images freeze clean
 
 help:
 	@echo "make setup   install everything (.venv, ROS 2 wheels, colcon build)"
@@ -13,6 +13,7 @@ help:
 	@echo "make demo    the main job"
 	@echo "make bench   run the benchmarks (print and write JSON to bench/results/)"
 	@echo "make soak    the 10-minute soak of the whole suite, in both layouts (bench/bench_soak.py)"
+	@echo "make docs-images  regenerate the pictures in docs/ (tools/docs_images.py; tests never write them)"
 	@echo "make clean   remove the colcon build (keeps .venv)"
 
 setup:
@@ -44,6 +45,11 @@ bench:
 
 soak:
 	@source setup.bash && python bench/bench_soak.py && python bench/bench_soak.py --composed
+
+# The pictures the docs show, from the committed sample bag and study runs (tools/docs_images.py);
+# the report page's screenshot needs chromium, as its test does.
+docs-images: build
+	@source setup.bash && python tools/docs_images.py
 
 # Regenerate requirements.txt from the current .venv.
 freeze:

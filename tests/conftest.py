@@ -7,6 +7,7 @@ import pathlib
 import random
 
 import pytest
+from hypothesis import settings
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
@@ -14,6 +15,11 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 # Linux: domains above 101 put DDS ports in the ephemeral range (random clashes)
 os.environ.setdefault("ROS_DOMAIN_ID", str(random.Random(os.getpid()).randint(1, 101)))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+# Hypothesis' 200 ms deadline is a timing assert: on a shared, loaded 2-core machine it fails
+# cases that are merely slow. Correctness is what the properties test, so no deadline anywhere.
+settings.register_profile("nao_coop", deadline=None)
+settings.load_profile("nao_coop")
 
 
 @pytest.fixture(scope="session")

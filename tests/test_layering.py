@@ -60,11 +60,14 @@ ROOMS = {
         "sim": {"model", "control", "kernel"},
         "study": {"model", "distribution", "kernel", "control"},
         "report": {"model", "study"},
+        # the nodes' protocols (state machines, time passed in), apart from the laws they run
+        # so that a node is an adapter and a compiled twin can pass the same tables
+        "runtime": {"model", "control"},
         "ros": set(),
         "bags": {"model", "control", "report"},
         "tools": set(),
         "cli": {"model", "study", "report", "bags", "tools", "sim"},
-        "nodes": {"model", "distribution", "kernel", "control", "sim", "ros", "bags"},
+        "nodes": {"model", "distribution", "kernel", "control", "sim", "runtime", "ros", "bags"},
     },
 }
 KINEMATICS_ROOMS_FOR_DYNAMICS = {

@@ -12,7 +12,7 @@ import pytest
 from nao_coop_dynamics.bags.reader import BagFormatError, iter_raw, mcap_file, read_messages, verify
 from nao_coop_dynamics.bags.scene import add_scene
 from nao_coop_kinematics.model.mdh import forward_kinematics
-from nao_coop_kinematics.model.suite_io import load_suite_object
+from nao_coop_kinematics.runtime.params_file import load_suite_object
 from nao_coop_kinematics.viz.scene import JOINTS
 
 SAMPLE = pathlib.Path(__file__).resolve().parents[2] / "bags" / "sample_lockstep"

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.model.power import check_limits, power_loss
+from nao_coop_dynamics.model.power import PowerLossIntegral, check_limits, power_loss
 
 
 def test_power_loss_of_a_constant_torque_is_tau_squared_times_time():
@@ -30,6 +30,31 @@ def test_power_loss_is_non_negative_and_additive_over_joints(samples, joints, se
     total = power_loss(t, tau)
     assert total >= 0
     assert np.isclose(total, sum(power_loss(t, tau[:, [j]]) for j in range(joints)))
+
+
+@given(st.integers(1, 60), st.integers(1, 10), st.integers(0, 2**31))
+def test_the_running_integral_is_power_loss_sample_by_sample(samples, joints, seed):
+    """The controller's eta (one sample per cycle) and the bag's and the study's (power_loss):
+    one rule, the trapezoid; repeated stamps add nothing."""
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.choice([0.0, 0.01, 0.013], samples))
+    tau = rng.normal(size=(samples, joints)) * 3.0
+    integral = PowerLossIntegral()
+    running = [integral.add(float(ti), row) for ti, row in zip(t, tau)]
+    assert running[0] == 0.0
+    assert np.isclose(integral.eta, power_loss(t, tau) if samples > 1 else 0.0, rtol=1e-12, atol=1e-15)
+    assert all(b >= a for a, b in zip(running, running[1:]))
+
+
+def test_a_restart_starts_a_new_stretch_and_keeps_eta():
+    integral = PowerLossIntegral()
+    integral.add(0.0, np.array([1.0]))
+    integral.add(1.0, np.array([3.0]))  # trapezoid: (1 + 9) / 2
+    assert integral.eta == 5.0
+    integral.restart()
+    assert integral.last_time is None
+    assert integral.add(0.0, np.array([2.0])) == 5.0  # time went back: nothing across the gap
+    assert integral.add(0.5, np.array([2.0])) == 7.0
 
 
 def test_limits_report_the_first_sample_over_each_limit():

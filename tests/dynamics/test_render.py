@@ -11,7 +11,7 @@ import pytest
 from nao_coop_dynamics.bags.reader import read_messages
 from nao_coop_dynamics.bags.series import run_series
 from nao_coop_dynamics.report.render import animation, frame_times, inputs_at
-from nao_coop_kinematics.model.suite_io import load_suite_object
+from nao_coop_kinematics.runtime.params_file import load_suite_object
 from nao_coop_kinematics.viz.scene import Scene
 
 SAMPLE = pathlib.Path(__file__).resolve().parents[2] / "bags" / "sample_lockstep"

@@ -1,7 +1,8 @@
 """The study report page in a real headless browser (Debian's chromium, driven by Playwright
 over the DevTools protocol): it loads with no network and no console error, both figures
 render one column per scheme, hovering a column shows its numbers, and a screenshot of the
-page is saved to docs/img/report.png (shown in docs/study.md).
+page is taken: to a temporary file, or to $NAO_COOP_REPORT_SCREENSHOT (``make docs-images`` sets it
+to docs/img/report.png, shown in docs/study.md; a test never writes into the tree itself).
 
 Skipped, with the reason, where there is no chromium or no Playwright.
 """
@@ -19,7 +20,7 @@ from nao_coop_dynamics.report.report_io import load_paper_findings, load_results
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "study" / "results"  # committed study runs (the ones docs/study.md describes)
-SCREENSHOT = ROOT / "docs" / "img" / "report.png"
+SCREENSHOT_VARIABLE = "NAO_COOP_REPORT_SCREENSHOT"  # where make docs-images wants the picture
 
 
 def _chromium() -> str | None:
@@ -52,8 +53,9 @@ def page_file(tmp_path_factory):
     return path, results
 
 
-def test_report_renders_in_chromium(browser, page_file):
+def test_report_renders_in_chromium(browser, page_file, tmp_path):
     path, results = page_file
+    screenshot = pathlib.Path(os.environ.get(SCREENSHOT_VARIABLE) or tmp_path / "report.png")
     page = browser.new_page(viewport={"width": 1280, "height": 900})
     errors, requests = [], []
     page.on("console", lambda message: errors.append(message.text) if message.type == "error" else None)
@@ -115,8 +117,8 @@ def test_report_renders_in_chromium(browser, page_file):
     page.evaluate("window.scrollTo(0, 0)")
     page.locator("#fig14 g.col").nth(5).locator("rect.hit").hover()
     assert page.locator("#tip").is_visible()
-    SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(SCREENSHOT), full_page=True)
-    assert SCREENSHOT.stat().st_size > 10_000
+    screenshot.parent.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(screenshot), full_page=True)
+    assert screenshot.stat().st_size > 10_000
     assert errors == [], f"console errors: {errors}"
     page.close()

@@ -1,4 +1,4 @@
-"""A run's series from the committed sample bag, and the demo plot drawn from it."""
+"""A run's series from the committed sample bag (the demo plot drawn from it: tests/dynamics/test_demo_plot.py)."""
 
 from __future__ import annotations
 
@@ -50,20 +50,3 @@ def test_arrays_are_the_recorded_values(series, messages, config):
 def test_no_joint_states_is_refused(config):
     with pytest.raises(ValueError, match="joint_states"):
         run_series([], config.joint_names)
-
-
-def test_demo_plot_keeps_the_legend_off_the_data(series):
-    from nao_coop_dynamics.report.demo_plot import figure
-
-    fig = figure(series)
-    fig.canvas.draw()
-    renderer = fig.canvas.get_renderer()
-    (legend,) = fig.legends
-    box = legend.get_window_extent(renderer)
-    panels = fig.axes
-    assert len(panels) == len(series.actuated_ever()) + 2
-    for ax in panels:
-        assert not box.overlaps(ax.get_window_extent(renderer))
-    labels = [text.get_text() for text in legend.get_texts()]
-    assert all(any(s.mask in label for label in labels) for s in series.segments)
-    assert {"measured", "reference"} <= set(labels)

@@ -104,7 +104,9 @@ def make_fixtures(root: pathlib.Path) -> dict[str, pathlib.Path]:
     write("params_grasp_strings.yaml", suite.replace("grasp_nao: [0.2,", "grasp_nao: [a,"))
     write("params_int_scheme.yaml", suite.replace('initial_scheme: "4"', "initial_scheme: 4"))
     write("params_unknown_scheme.yaml", suite.replace('initial_scheme: "4"', 'initial_scheme: "999"'))
-    write("params_huge_sides.yaml", suite.replace("object_sides: [0.1, 0.05, 0.05]", "object_sides: [1.0e+300, 1, 1]"))
+    write(
+        "params_huge_sides.yaml", suite.replace("object_sides: [0.1, 0.05, 0.05]", "object_sides: [1.0e+300, 1.0, 1.0]")
+    )
     write("a_file.txt", "not a directory\n")
     return files
 

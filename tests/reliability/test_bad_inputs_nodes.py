@@ -284,7 +284,8 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
             sent["joint_states/timing" if defect in ("stale", "out_of_order") else "joint_states/other"] += 1
         publishers[topic].publish(msg)
         sent[topic] += 1
-        time.sleep(0.0005 if topic != "kinematics/joint_trajectory" else 0.005)  # a 3 rad goal is planned
+        # kept: the flood's pace is part of the load under test (2 kHz; 200 Hz of goals: a 3 rad goal is planned)
+        time.sleep(0.0005 if topic != "kinematics/joint_trajectory" else 0.005)
 
     send()
     assert sum(sent[topic] for topic in LISTENERS) == 7000 and set(LISTENERS) <= set(sent)
@@ -470,7 +471,7 @@ def test_a_flood_of_set_scheme_requests_is_answered(suite):
         future = client.call_async(request)
         future.add_done_callback(lambda f, sent=time.monotonic(): latencies.append(time.monotonic() - sent))
         futures.append(future)
-        time.sleep(max(0.0, start + (k + 1) * 1e-3 - time.monotonic()))
+        time.sleep(max(0.0, start + (k + 1) * 1e-3 - time.monotonic()))  # kept: the flood's 1 kHz schedule
     rate = 2000 / (time.monotonic() - start)
     suite.wait_for(
         lambda: all(f.done() for f in futures),

@@ -7,8 +7,11 @@ import shutil
 
 import pytest
 
-from nao_coop_dynamics.cli.suite_params import CONTROLLER_PARAMETERS, parse_suite_parameters, read_suite_parameters
-from nao_coop_kinematics.cli.support import UsageError
+from nao_coop_dynamics.cli.suite_params import SUITE_SCHEMAS, controller_parameters
+from nao_coop_dynamics.model.suite import load_suite
+from nao_coop_kinematics.model.robot_config import ConfigError
+from nao_coop_kinematics.runtime.parameter_schema import load_schema, robot_quantities
+from nao_coop_kinematics.runtime.params_file import node_parameters
 
 from .cli_fixtures import REPO, SAMPLE_BAG, Q, failure_lines, make_fixtures, run_cli
 
@@ -98,14 +101,15 @@ def test_recompute_with_the_suite_parameters_agrees_with_the_recording():
 
 
 def test_the_suite_parameters_are_the_nodes_values():
-    values = read_suite_parameters(REPO / "config" / "suite.yaml")
-    assert values["kp"] == 400.0 and values["kd"] == 40.0 and values["initial_scheme"] == "4"
-    assert len(values["grasp_nao"]) == 10 and set(values) == set(CONTROLLER_PARAMETERS)
+    values = controller_parameters(REPO / "config" / "suite.yaml", *load_suite())
+    assert values.kp == 400.0 and values.kd == 40.0 and values.initial_scheme == "4"
+    assert len(values.grasp_nao) == 10
     # the controller's own section overrides the shared one, as ROS applies them
+    schema = load_schema(SUITE_SCHEMAS["controller"]).resolve(robot_quantities(load_suite()[0]))
     data = {"/**": {"ros__parameters": {"kp": 1.0}}, "/**/controller": {"ros__parameters": {"kp": 2.0}}}
-    assert parse_suite_parameters(data, "x")["kp"] == 2.0
-    with pytest.raises(UsageError, match="x: kp: expected a number, got True"):
-        parse_suite_parameters({"/**": {"ros__parameters": {"kp": True}}}, "x")
+    assert node_parameters(data, "x", schema).kp == 2.0
+    with pytest.raises(ConfigError, match="x: /\\*\\*: kp: expected a number, got True"):
+        node_parameters({"/**": {"ros__parameters": {"kp": True}}}, "x", schema)
 
 
 @pytest.mark.parametrize("value", ["abc", "nan", "-1", "inf", ""])

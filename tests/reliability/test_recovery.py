@@ -80,12 +80,7 @@ def start_lockstep(suite):
 
 def switch(suite, client, scheme: str, strictness: int):
     request = SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=True)
-    for _ in range(100):  # the manager answers "no joint_states yet" until its first one
-        response = suite.call(client, request)
-        if "no joint_states" not in response.message:
-            return response
-        time.sleep(0.1)
-    return response
+    return suite.call_when_ready(client, request)  # "no joint_states yet" until the manager's first one
 
 
 def tracking_after(status, t_from: float) -> list[ControllerStatus]:
@@ -151,9 +146,8 @@ def test_a_controller_outage_recovers_within_2_s_of_the_restart(suite):
     suite.wait_for(lambda: sum(not s.stale_input for s in status) > 100, 90, "the loop under control")
     suite.stop("controller", signal.SIGKILL)
     suite.wait_for(lambda: "zero torque with joint damping" in suite.log("sim_driver"), 30, "the driver damping")
-    import time
-
-    time.sleep(2.0)  # the arms sag
+    # kept: the outage is the behaviour under test, 2 s of real time in which the arms sag
+    time.sleep(2.0)
     count = len(status)
     suite.start("nao_coop_dynamics", "controller", label="controller_2")
     suite.wait_for(lambda: any(not s.stale_input for s in status[count:]), 60, "the new controller commanding")

@@ -4,8 +4,6 @@ peak torque; a closure failure holds the last safe state."""
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from builtin_interfaces.msg import Duration
@@ -79,7 +77,8 @@ def test_a_goal_through_a_singularity_is_refused(suite):
     applied, _, joints, _ = run_goal(suite, auto=False)
     suite.wait_for(lambda: "refused" in suite.log("kinematics"), 30, "the refusal")
     assert "singularity of 10101-00010" in suite.log("kinematics")
-    time.sleep(0.5)
+    seen = len(joints)  # then 50 more steps of the loop (0.5 s at 100 Hz) in which nothing may happen
+    suite.wait_for(lambda: len(joints) >= seen + 50, 30, "50 more joint_states after the refusal")
     assert {a.mask for a in applied} == {"10101-00010"}  # nothing switched, nothing moved
     recent = np.array([m.position for m in joints[-20:]])
     assert np.abs(recent - recent[0]).max() < 1e-3
@@ -154,22 +153,21 @@ def test_a_closure_failure_holds_the_last_safe_state(suite):
         msg.header.stamp = suite.probe.get_clock().now().to_msg()
         publisher.publish(msg)
 
-    for _ in range(5):  # the grasp itself: valid
-        send(GRASP)
-        time.sleep(0.05)
-    suite.wait_for(lambda: any(s.valid for s in status), 30, "a valid solution")
-    valid_before = len(passive)
+    def send_until(position, predicate, what: str) -> None:
+        """``position`` sent again at every poll until the node's answers satisfy ``predicate``."""
+        suite.wait_for(lambda: send(position) or predicate(), 30, what, period=0.05)
+
+    def invalid() -> int:
+        return sum(not s.valid and "closure" in s.message for s in status)
+
+    send_until(GRASP, lambda: any(s.valid for s in status), "a valid solution")  # the grasp itself: valid
     far = list(GRASP)
     far[1] += 1.5  # the right shoulder roll 1.5 rad out: the hands cannot keep the object
-    for _ in range(5):
-        send(far)
-        time.sleep(0.05)
-    suite.wait_for(lambda: any(not s.valid and "closure" in s.message for s in status), 30, "an invalid status")
-    time.sleep(0.2)
+    send_until(far, lambda: invalid() > 0, "an invalid status")
+    valid_before = len(passive)  # the node answers in order: the grasp's answers are in
+    first = invalid()
+    send_until(far, lambda: invalid() >= first + 3, "three more invalid statuses")
     assert len(passive) == valid_before  # nothing published as valid
-    for _ in range(5):
-        send(GRASP)
-        time.sleep(0.05)
-    suite.wait_for(lambda: len(passive) > valid_before, 30, "valid again")
+    send_until(GRASP, lambda: len(passive) > valid_before, "valid again")
     assert status[-1].valid and status[-1].closure_residual < 1e-10
     assert "passive joints not valid" in suite.log("kinematics")

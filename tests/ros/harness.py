@@ -26,6 +26,38 @@ PARAMS = REPO / "config" / "suite.yaml"
 _domain = [int(os.environ.get("ROS_DOMAIN_ID", "100"))]
 
 
+def wait_for(
+    predicate: Callable[[], bool],
+    timeout: float = 30.0,
+    what: str | Callable[[], str] = "",
+    period: float = 0.01,
+    check: Callable[[], None] | None = None,
+) -> None:
+    """Return once ``predicate()`` is true; fail after ``timeout`` seconds (steady time).
+
+    Args:
+        predicate: the condition, polled every ``period`` seconds.
+        timeout: the deadline [s].
+        what: what is awaited, for the failure's message (or a function that says it then).
+        period: the pause between two polls [s].
+        check: called at each poll; raises when waiting longer is pointless (a process exited).
+
+    Raises:
+        AssertionError: naming ``what`` once the deadline has passed.
+    """
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return
+        if check is not None:
+            check()
+        time.sleep(period)
+    if predicate():
+        return
+    what = what() if callable(what) else what
+    raise AssertionError(f"timed out after {timeout:g} s waiting for {what or predicate}")
+
+
 def executable(package: str, name: str) -> pathlib.Path:
     path = INSTALL / package / "lib" / package / name
     assert path.is_file(), f"{path} not built: run make build"
@@ -157,22 +189,46 @@ class Suite:
     def log(self, label: str) -> str:
         return self.processes[label][1].read_text()
 
-    def wait_for(self, predicate: Callable[[], bool], timeout: float = 30.0, what: str = "") -> None:
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            time.sleep(0.01)
-            if predicate():
-                return
-            for label, (process, _) in self.processes.items():
-                if label in self.stopped:
-                    continue
-                if process.poll() is not None and process.returncode not in (0, None):
-                    raise AssertionError(f"{label} exited with {process.returncode}:\n{self.log(label)[-3000:]}")
-        what = what() if callable(what) else what
-        raise AssertionError(
-            f"timed out waiting for {what or predicate}\n"
-            + "\n".join(f"--- {k}\n{self.log(k)[-1500:]}" for k in self.processes)
-        )
+    def wait_for(
+        self, predicate: Callable[[], bool], timeout: float = 30.0, what: str | Callable[[], str] = "", period=0.01
+    ) -> None:
+        """:func:`wait_for`, failing at once when a process of the suite exits with an error, and
+        with the processes' last log lines on a timeout."""
+        try:
+            wait_for(predicate, timeout, what, period, check=self._check_processes)
+        except AssertionError as error:
+            if "timed out" not in str(error):
+                raise
+            raise AssertionError(
+                f"{error}\n" + "\n".join(f"--- {k}\n{self.log(k)[-1500:]}" for k in self.processes)
+            ) from None
+
+    def _check_processes(self) -> None:
+        for label, (process, _) in self.processes.items():
+            if label in self.stopped:
+                continue
+            if process.poll() is not None and process.returncode not in (0, None):
+                raise AssertionError(f"{label} exited with {process.returncode}:\n{self.log(label)[-3000:]}")
+
+    def call_when_ready(self, client, request, timeout: float = 30.0, before: Callable[[], None] | None = None):
+        """:meth:`call`, asked again while the scheme manager answers that it has no joint_states
+        yet (its first one may still be on its way); the last answer.
+
+        Args:
+            client, request: as for :meth:`call`.
+            timeout: the deadline for an answer about the request itself [s].
+            before: called before each ask (e.g. a fresh joint state for the manager).
+        """
+        answers: list = []
+
+        def answered() -> bool:
+            if before is not None:
+                before()
+            answers.append(self.call(client, request))
+            return "no joint_states" not in answers[-1].message
+
+        self.wait_for(answered, timeout, lambda: f"the manager's first joint_states ({answers[-1].message})", 0.05)
+        return answers[-1]
 
     def wait_for_nodes(self, *names: str, timeout: float = 30.0) -> None:
         self.wait_for(lambda: set(names) <= set(self.probe.get_node_names()), timeout, f"nodes {names}")

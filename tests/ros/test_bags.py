@@ -10,6 +10,7 @@ import time
 
 import pytest
 from mcap.writer import Writer
+from rclpy.duration import Duration
 from sensor_msgs.msg import JointState
 
 from nao_coop_dynamics.bags.reader import BagFormatError, verify
@@ -144,14 +145,16 @@ def test_the_last_batch_is_taken_at_the_stop(tmp_path, sig):
         commands = suite.probe.create_publisher(EffortCommand, "controller/commands", 100)
         suite.wait_for(lambda: publisher.get_subscription_count() >= 1, 30, "the recorder's subscription")
         suite.wait_for(lambda: commands.get_subscription_count() >= 1, 30, "the recorder's subscription")
-        time.sleep(1.0)  # the recorder's readers matched our writers too (discovery goes both ways)
         for k in range(60):
             msg = JointState(name=["a"], position=[float(k)])
             msg.header.stamp.sec = k
             publisher.publish(msg)
-            time.sleep(0.002)
+            time.sleep(0.002)  # kept: a driver's 500 Hz pace, the recorder's load under test
         commands.publish(EffortCommand(name=["a"], effort=[1.0]))  # its topic's first message
-        time.sleep(0.005)  # delivered (shared memory); the next batch is most likely the last one
+        # reliable writers matched to the recorder's readers: every message acknowledged, i.e. in
+        # the recorder's queues, so the batch taken at the stop is the one that holds them
+        for writer in (publisher, commands):
+            assert writer.wait_for_all_acked(Duration(seconds=30)), "the recorder did not acknowledge"
         assert suite.stop("recorder", sig) == 0
     finally:
         suite.close()
@@ -211,7 +214,7 @@ def test_a_killed_recorder_loses_at_most_a_second_and_bag_repair_rebuilds_it(tmp
         )
         mcap = bag / "killed_0.mcap"
         suite.wait_for(lambda: mcap.exists() and mcap.stat().st_size > 50_000, 60, "a recording under way")
-        time.sleep(1.5)
+        time.sleep(1.5)  # kept: the recording's run time before the kill is the behaviour under test
         killed_at = time.time_ns()
         suite.stop("recorder", signal.SIGKILL)
     finally:

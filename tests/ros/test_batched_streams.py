@@ -16,6 +16,8 @@ from std_msgs.msg import String
 from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.executors import make_executor
 
+from .harness import wait_for
+
 QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 
 
@@ -29,18 +31,17 @@ def nodes():
 
 
 def wait_matched(publisher, count: int = 1) -> None:
-    deadline = time.monotonic() + 10
-    while publisher.get_subscription_count() < count:
-        assert time.monotonic() < deadline, "no subscriber matched"
-        time.sleep(0.01)
+    wait_for(lambda: publisher.get_subscription_count() >= count, 10, f"{count} matched subscribers")
 
 
 def take_until(streams: BatchedStreams, predicate, timeout: float = 5.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        assert time.monotonic() < deadline, "the batch never came"
-        time.sleep(0.02)
+    """The node's batches, taken until ``predicate``."""
+
+    def taken() -> bool:
         streams.take_all()
+        return bool(predicate())
+
+    wait_for(lambda: bool(predicate()) or taken(), timeout, "the batch", period=0.02)
 
 
 def test_a_batch_holds_every_message_in_order_with_its_reception_time(nodes):
@@ -57,7 +58,7 @@ def test_a_batch_holds_every_message_in_order_with_its_reception_time(nodes):
     for k in range(20):
         publisher.publish(String(data=str(k)))
     after = time.time_ns()
-    time.sleep(0.2)
+    time.sleep(0.2)  # kept: time passes with no take_all, the behaviour under test
     assert not every and not newest  # nothing is taken before the batch
     take_until(streams, lambda: len(every) == 20)
     assert [data for data, _ in every] == [str(k) for k in range(20)]

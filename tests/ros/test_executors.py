@@ -13,6 +13,8 @@ from rclpy.node import Node
 
 from nao_coop_kinematics.ros.executors import EXECUTORS, make_executor, spin_executor
 
+from .harness import wait_for
+
 
 def spin_until_shutdown(executor) -> None:
     try:
@@ -32,8 +34,8 @@ def test_a_100_hz_timer_ticks_and_the_executor_stops_on_shutdown(kind):
         executor.add_node(node)
         thread = threading.Thread(target=spin_until_shutdown, args=(executor,), daemon=True)
         thread.start()
-        time.sleep(1.0)
-        assert len(ticks) >= 50, f"{kind}: {len(ticks)} ticks in 1 s"
+        wait_for(lambda: len(ticks) >= 50, 10, f"50 ticks of the {kind} executor")
+        assert ticks[49] - ticks[0] < 1.0, f"{kind}: 50 ticks in {ticks[49] - ticks[0]:.2f} s"
     finally:
         rclpy.try_shutdown()
     thread.join(timeout=5.0)
@@ -51,11 +53,11 @@ def test_a_blocking_callback_on_a_spin_thread_leaves_the_main_executor_running()
     rclpy.init()
     try:
         main, side = Node("executor_main"), Node("executor_side")
-        ticks, blocked = [], threading.Event()
+        ticks, blocked, release = [], threading.Event(), threading.Event()
 
         def block():  # as a switch waiting for the driver: the main node's callbacks must go on
             blocked.set()
-            time.sleep(1.0)
+            release.wait(timeout=30.0)
 
         side.create_timer(0.01, block)
         main.create_timer(0.01, lambda: ticks.append(blocked.is_set()))
@@ -64,8 +66,9 @@ def test_a_blocking_callback_on_a_spin_thread_leaves_the_main_executor_running()
         executor.add_node(main)
         thread = threading.Thread(target=spin_until_shutdown, args=(executor,), daemon=True)
         thread.start()
-        time.sleep(1.0)
-        assert blocked.is_set() and sum(ticks) >= 50, f"{sum(ticks)} ticks while the side node was blocked"
+        wait_for(lambda: sum(ticks) >= 50, 10, lambda: f"50 ticks while the side node was blocked ({sum(ticks)})")
+        assert blocked.is_set()
+        release.set()
         spinner.stop(timeout=3.0)
         assert not spinner.thread.is_alive()
     finally:

@@ -51,7 +51,7 @@ def hold_reference(controller: Controller, driver: SimDriver) -> None:
             ClosedChainState(
                 stamp=Time(sec=int(t), nanosec=int((t % 1) * 1e9)),
                 name=list(c.joint_names),
-                position=list(c.to_nao(driver.q)),
+                position=list(c.to_nao(driver.stepper.q)),
                 velocity=[0.0] * 10,
                 acceleration=[0.0] * 10,
             )
@@ -78,15 +78,15 @@ def test_in_real_time_the_command_is_at_the_driver_when_its_step_returns(nodes):
     assert controller.command_sink == driver.take_local_command
     hold_reference(controller, driver)
     driver.realtime_step()  # the state out, the cycle, the command back: one call
-    assert driver.command is not None and driver.commands_timed == 1 and published_commands(controller) == 1
+    assert driver.command is not None and driver.round_trips.count == 1 and published_commands(controller) == 1
     # the driver's timer steps too now: every state answered once, every command taken once (the
     # DDS copies of both skipped, also those the executor takes after the next step)
     spin_for(0.5, controller, driver)
     assert driver.joint_pub.count >= 30
-    assert published_commands(controller) == driver.joint_pub.count == driver.commands_timed
+    assert published_commands(controller) == driver.joint_pub.count == driver.round_trips.count
     # the driver checked each as from DDS: the torque on the scheme's motors only, within the peak
     tau = driver.command[1]
-    assert np.all(tau[np.setdiff1d(np.arange(10), driver.scheme.actuated)] == 0.0)
+    assert np.all(tau[np.setdiff1d(np.arange(10), driver.protocol.applied.scheme.actuated)] == 0.0)
     assert np.all(np.abs(tau) <= driver.config.peak_torque)
     assert not any(k.startswith("dropped") for k in controller.health.values())
     assert not any(k.startswith("dropped") for k in driver.health.values())
@@ -96,13 +96,13 @@ def test_a_handed_command_is_still_checked_and_only_its_own_copy_skipped(nodes):
     controller, driver = nodes("realtime")
     stamp = driver.now_stamp()
     names = list(driver.config.joint_names)
-    wrong = Command(names, np.ones(10), Stamp(stamp.sec, stamp.nanosec), driver.applied.sequence + 5)
+    wrong = Command(names, np.ones(10), Stamp(stamp.sec, stamp.nanosec), driver.protocol.applied.sequence + 5)
     driver.take_local_command(wrong)
     assert driver.command is None  # a scheme the driver does not apply: dropped, as from DDS
     assert driver.health.values().get("dropped controller/commands/wrong_sequence") == 1
     # another command (another sequence) over DDS is not mistaken for the handed one's copy
     other = EffortCommand(
-        joint_states_stamp=stamp, scheme_sequence=driver.applied.sequence, name=names, effort=[0.1] * 10
+        joint_states_stamp=stamp, scheme_sequence=driver.protocol.applied.sequence, name=names, effort=[0.1] * 10
     )
     assert command_key(other) != command_key(wrong)
     driver.on_command_topic(other)

@@ -19,7 +19,7 @@ import time
 
 import pytest
 
-from ros.harness import PARAMS, REPO, executable
+from ros.harness import PARAMS, REPO, executable, wait_for
 
 INET_TABLES = ("udp", "udp6", "tcp", "tcp6", "raw", "raw6")
 
@@ -114,12 +114,15 @@ class SetupBashProcesses:
         return self.processes[label][1].read_text()
 
     def wait_for_log(self, label: str, text: str, timeout: float = 60.0) -> None:
-        deadline = time.monotonic() + timeout
         process = self.processes[label][0]
-        while text not in self.log(label):
+
+        def running() -> None:
             assert process.poll() is None, f"{label} exited with {process.returncode}:\n{self.log(label)[-2000:]}"
-            assert time.monotonic() < deadline, f"{label}: no {text!r} after {timeout} s:\n{self.log(label)[-2000:]}"
-            time.sleep(0.05)
+
+        def what() -> str:
+            return f"{text!r} in the log of {label}:\n{self.log(label)[-2000:]}"
+
+        wait_for(lambda: text in self.log(label), timeout, what, period=0.05, check=running)
 
     def stop_all(self) -> dict[str, int]:
         codes = {}
@@ -147,7 +150,9 @@ def _discovered_suite(tmp_path: pathlib.Path, env: dict[str, str]) -> SetupBashP
     run.node("nao_coop_dynamics", "controller")
     run.start("probe", "python", "-c", PROBE, "sim_driver", "controller")
     run.wait_for_log("probe", "discovered")
-    time.sleep(1.0)  # the nodes' endpoints match in both directions
+    # kept: the probe sees the nodes in its graph, but not whether their endpoints have matched
+    # each other in both directions (the sockets a match opens); nothing outside them tells
+    time.sleep(1.0)
     return run
 
 

@@ -3,8 +3,6 @@ back with no mixed cycle, and a squeeze held with all 10 motors while the object
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
@@ -24,12 +22,7 @@ def stamp(msg_stamp) -> int:
 def switch(suite, client, scheme: str):
     request = SetScheme.Request(scheme=scheme, activate_asap=True)
     request.timeout.sec = 10
-    for _ in range(100):  # the manager may not have its first joint_states yet
-        response = suite.call(client, request)
-        if "no joint_states received yet" not in response.message:
-            return response
-        time.sleep(0.1)
-    return response
+    return suite.call_when_ready(client, request)  # the manager may not have its first joint_states yet
 
 
 def joints_of(mask: str, names) -> set[str]:

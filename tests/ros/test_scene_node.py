@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pinocchio as pin
 from sensor_msgs.msg import JointState
@@ -118,8 +116,14 @@ def test_the_kinematics_node_publishes_the_description_and_a_parameter_turns_it_
     model = pin.buildModelFromXML(descriptions[0].data)
     assert model.existFrame("object") and sorted(model.names[1:]) == sorted(config.joint_names)
     suite.stop("kinematics")
+    gone = ("robot_description", "kinematics/joint_trajectory")  # the first node's endpoints, out of the graph
+    suite.wait_for(
+        lambda: not suite.probe.count_publishers(gone[0]) and not suite.probe.count_subscribers(gone[1]), 30, "its exit"
+    )
     suite.start("nao_coop_kinematics", "kinematics", "publish_robot_description:=false", label="quiet")
-    # its plan's publisher is created just before the description's would be: then wait a moment more
-    suite.wait_for(lambda: suite.probe.count_publishers("kinematics/plan") > 0, 60, "the kinematics node's publishers")
-    time.sleep(1.0)
+    # its joint_trajectory subscription is created after the description's publisher would be, and
+    # a participant announces its endpoints in order: once the probe sees it, it would see that one
+    suite.wait_for(
+        lambda: suite.probe.count_subscribers("kinematics/joint_trajectory") > 0, 60, "the kinematics node's endpoints"
+    )
     assert suite.probe.count_publishers("robot_description") == 0

@@ -3,8 +3,6 @@ services answer good and bad requests, parameters are validated, shutdown is cle
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
@@ -57,8 +55,10 @@ def test_passive_rate_decimates_the_passive_joints_and_only_them(suite):
     reference = record(suite, ClosedChainState, "reference", 500)
     suite.lockstep("kinematics", "controller", node_args=("passive_rate:=25.0",))
     suite.wait_for(lambda: joints and stamp(joints[-1].header.stamp) > 1.5, 120, "1.5 s of simulated time")
-    steps = sorted({round(stamp(m.header.stamp), 6) for m in joints})
-    solved = [round(stamp(m.header.stamp), 6) for m in passive]
+    # the passive joints first: each state's joint_states came before its passive_joint_states,
+    # and the run goes on meanwhile (a snapshot of the steps first missed the newest, once)
+    solved = [round(stamp(m.header.stamp), 6) for m in list(passive)]
+    steps = sorted({round(stamp(m.header.stamp), 6) for m in list(joints)})
     assert set(solved) <= set(steps)  # each for a measured state
     gaps = np.diff(solved[:30])
     np.testing.assert_allclose(gaps, 0.04, atol=1e-6)  # one in four of the 100 Hz steps
@@ -77,11 +77,7 @@ def test_switch_protocol(suite, composed):
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     request = SetScheme.Request(scheme="41", activate_asap=True)
     request.timeout.sec = 10
-    for _ in range(100):  # the manager may not have its first joint_states yet
-        response = suite.call(client, request)
-        if "no joint_states received yet" not in response.message:
-            break
-        time.sleep(0.1)
+    response = suite.call_when_ready(client, request)  # the manager may not have its first joint_states yet
     assert response.ok, response.message
     assert response.active.mask == "10100-10001" and response.active.sequence == 1
     assert response.active.paper_number == 41
@@ -125,11 +121,10 @@ def test_bad_set_scheme_requests_are_refused_with_the_reason(suite, scheme, stri
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     joints = record(suite, JointState, "joint_states")
     suite.wait_for(lambda: joints, 60, "joint_states")
-    for _ in range(50):  # the manager may not have its first joint_states yet
-        response = suite.call(client, SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=True))
-        if "no joint_states received yet" not in response.message:
-            break
-        time.sleep(0.1)
+    # the manager may not have its first joint_states yet
+    response = suite.call_when_ready(
+        client, SetScheme.Request(scheme=scheme, strictness=strictness, activate_asap=True)
+    )
     assert not response.ok and fragment in response.message, response.message
     assert response.active.mask == "11100-00100"  # the previous scheme stays
 
@@ -248,14 +243,12 @@ def test_switch_without_a_driver_times_out_and_the_previous_scheme_stays(suite):
     suite.wait_for(lambda: publisher.get_subscription_count() > 0, 30, "the manager's subscription")
     request = SetScheme.Request(scheme="41", activate_asap=True)
     request.timeout.nanosec = 300_000_000
-    response = None
-    for _ in range(20):  # until the manager has seen the joint state
-        message.header.stamp = suite.probe.get_clock().now().to_msg()  # older ones are stale
+
+    def fresh_joint_state() -> None:  # older ones are stale
+        message.header.stamp = suite.probe.get_clock().now().to_msg()
         publisher.publish(message)
-        response = suite.call(client, request)
-        if "no joint_states" not in response.message:
-            break
-        time.sleep(0.05)
+
+    response = suite.call_when_ready(client, request, before=fresh_joint_state)  # until the manager has seen it
     assert not response.ok and "did not apply" in response.message, response.message
     assert response.active.mask == "11100-00100" and response.active.sequence == 2
 

@@ -9,7 +9,6 @@ import random
 import subprocess
 import sys
 import threading
-import time
 
 import pytest
 from sensor_msgs.msg import JointState
@@ -40,11 +39,12 @@ def test_run_set_scheme_and_watch_against_a_running_manager(suite, config):
     stop = threading.Event()
 
     def publish():  # recent joint states for the manager, as a driver would send
-        while not stop.is_set():
+        while True:
             message = JointState(name=config.joint_names, position=grasp, velocity=[0.0] * 10)
             message.header.stamp = suite.probe.get_clock().now().to_msg()
             publisher.publish(message)
-            time.sleep(0.05)
+            if stop.wait(0.05):  # a slow driver's 20 Hz, until the test ends
+                return
 
     thread = threading.Thread(target=publish, daemon=True)
     thread.start()

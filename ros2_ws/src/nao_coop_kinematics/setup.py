@@ -31,6 +31,7 @@ setup(
     name=package_name,
     version="0.1.0",
     packages=find_packages(exclude=["test"]),
+    package_data={package_name: ["nodes/*.yaml"]},  # the nodes' parameter schemas, beside them
     ext_modules=[native],
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),

@@ -78,7 +78,7 @@ def add_scene(
     Args:
         source: a rosbag2 directory recorded by the suite (read only).
         out: the new bag's directory (must not exist, or be empty).
-        suite: the run's grasp and object (``suite_io.load_suite_object`` of its params file).
+        suite: the run's grasp and object (``runtime.params_file.load_suite_object`` of its params file).
         rate: scene rate in log time [Hz].
         margin: singularity threshold the margin is shown against.
         config_file: the robot file (default ``config/nao_t14.yaml``).

@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 
 from nao_coop_kinematics.cli.support import UsageError
-from nao_coop_kinematics.model.suite_io import load_suite_object
+from nao_coop_kinematics.runtime.params_file import load_suite_object
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -1,7 +1,11 @@
-"""``nao-coop``: the kinematics commands plus the dynamics ones (study, trajectory, demo, bag, render).
+"""``nao-coop``: two cooperating arms holding one object (Long, Khalil, Caro 2014). The model,
+the census of the actuation schemes, analysis at a configuration, the closure's branches,
+Table 3, pictures and the URDF; the dynamics study and its report, one trajectory; the node
+suite's demo, its bags and the running suite.
 
-The entry point lives here because the dynamics package depends on the kinematics one,
-not the other way round.
+The kinematics commands plus the dynamics ones (study, trajectory, demo, bag, render). The
+entry point lives here because the dynamics package depends on the kinematics one, not the
+other way round.
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ from nao_coop_dynamics.cli import report as report_command
 from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_dynamics.tools import commands as tool_commands
 from nao_coop_kinematics.cli import main as kinematics_cli
-from nao_coop_kinematics.cli.support import UsageError, load, number, parse_scheme, run, text_file
+from nao_coop_kinematics.cli.support import UsageError, load, naming, number, parse_scheme, plural, run, text_file
 from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.model.inertia import pinocchio_to_table5
 from nao_coop_kinematics.schemes import SchemeTable
@@ -125,7 +129,7 @@ def _cmd_study(args) -> int:
     best = summary["recommended"]
     print(
         f"study: {settings.trajectories} trajectories x {len(schemes)} schemes x {settings.samples} samples "
-        f"in {wall:.1f} s ({settings.workers} workers); {summary['failed']} closure failures or branch jumps"
+        f"in {wall:.1f} s ({plural(settings.workers, 'worker')}); {summary['failed']} closure failures or branch jumps"
     )
     if best:
         print(
@@ -228,11 +232,14 @@ def _cmd_demo(args) -> int:
 
 
 def _suite_parameters(path: str | None) -> dict:
-    """The controller's parameters from a suite params file (default config/suite.yaml), checked."""
-    from nao_coop_dynamics.cli.suite_params import read_suite_parameters
-    from nao_coop_kinematics.model.config_io import config_dir
+    """The controller's parameters from a suite params file (default config/suite.yaml), checked
+    against its schema (nodes/controller.yaml)."""
+    import dataclasses
 
-    return read_suite_parameters(pathlib.Path(path) if path else config_dir() / "suite.yaml")
+    from nao_coop_dynamics.cli.suite_params import controller_parameters
+    from nao_coop_dynamics.model.suite import load_suite
+
+    return dataclasses.asdict(controller_parameters(path, *load_suite()))
 
 
 def bag_directory(text: str) -> str:
@@ -257,7 +264,7 @@ def _cmd_bag(args) -> int:
     try:
         return _bag_action(args, params)
     except BagFormatError as error:
-        raise UsageError(str(error) if str(args.bag) in str(error) else f"{args.bag}: {error}") from None
+        raise UsageError(naming(args.bag, error)) from None
     except struct.error as error:  # the MCAP reader on a file cut inside a record header
         raise UsageError(f"{args.bag}: unreadable or truncated MCAP ({error})") from None
 
@@ -338,8 +345,10 @@ T_FINAL = number(1e-3, MAX_T_FINAL, what="t_final [s]")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser, commands = kinematics_cli.new_parser()
-    parser.add_argument("--study-config", type=text_file("study YAML"), help="study YAML (default: config/study.yaml)")
+    parser, commands = kinematics_cli.new_parser(__doc__)
+    parser.add_global_argument(
+        "--study-config", type=text_file("study YAML"), help="study YAML (default: config/study.yaml)"
+    )
     kinematics_cli.add_commands(commands)
 
     study = commands.add_parser("study", help="power loss and torque limits of every scheme (Fig. 14-15)")
@@ -349,8 +358,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=300,
         help=f"random trajectories (default 300, at most {MAX_TRAJECTORIES})",
     )
-    study.add_argument("--seed", type=SEED, default=0)
-    study.add_argument("--schemes", choices=["admissible", "paper64", "all"], default="admissible")
+    study.add_argument("--seed", type=SEED, default=0, help="seed of the random trajectories (default 0)")
+    study.add_argument(
+        "--schemes",
+        choices=["admissible", "paper64", "all"],
+        default="admissible",
+        help="admissible: Table 2's admissible schemes, one per mirror pair (default); paper64: the 64 the paper "
+        "studied; all: every admissible scheme and its mirror",
+    )
     study.add_argument(
         "--samples", type=SAMPLES, help=f"samples per trajectory (default: config/study.yaml; 3 to {MAX_SAMPLES})"
     )
@@ -382,11 +397,20 @@ def build_parser() -> argparse.ArgumentParser:
     study.set_defaults(run=_cmd_study)
 
     trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")
-    trajectory.add_argument("--scheme", required=True)
-    trajectory.add_argument("--seed", type=SEED, required=True)
+    trajectory.add_argument(
+        "--scheme", required=True, help="an admissible scheme: a mask, a Table 2 number or joint names"
+    )
+    trajectory.add_argument(
+        "--seed", type=SEED, required=True, help="the random object and path: trajectory 0 of study --seed SEED"
+    )
     trajectory.add_argument("--t-final", type=T_FINAL, help=f"duration, s (at most {MAX_T_FINAL:g})")
     trajectory.add_argument("--samples", type=SAMPLES, help=f"samples (3 to {MAX_SAMPLES})")
-    trajectory.add_argument("--format", choices=["json", "csv"], default="json")
+    trajectory.add_argument(
+        "--format",
+        choices=["json", "csv"],
+        default="json",
+        help="JSON with the bodies and the samples (default), or CSV of the samples alone",
+    )
     trajectory.set_defaults(run=_cmd_trajectory)
 
     demo = commands.add_parser("demo", help="the node suite on the demo trajectory, with a scheme switch")
@@ -415,7 +439,12 @@ def build_parser() -> argparse.ArgumentParser:
     demo.set_defaults(run=_cmd_demo, separate=False)
 
     bag = commands.add_parser("bag", help="check a recorded bag, recompute its torques, or add the scene to it")
-    bag.add_argument("action", choices=["verify", "info", "recompute", "repair", "scene"])
+    bag.add_argument(
+        "action",
+        choices=["verify", "info", "recompute", "repair", "scene"],
+        help="verify or info: its topics and counts, every message decoded; recompute: its torques from "
+        "its inputs; repair: rebuild a cut recording; scene: add the scene (--out)",
+    )
     bag.add_argument("bag", type=bag_directory, help="the rosbag2 directory")
     bag.add_argument(
         "--params-file",

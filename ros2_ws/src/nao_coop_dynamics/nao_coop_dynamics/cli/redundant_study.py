@@ -16,13 +16,14 @@ from nao_coop_dynamics.study.redundant_study import (
     settings_record,
     summarize,
 )
+from nao_coop_kinematics.cli.support import plural
 
 
 def run_redundant_command(args, config, study, usage_error) -> int:
     """Run the study for ``args`` (trajectories, seed, actuated, squeeze, workers, scheduler, out) and
     write rows.csv, summary.json and fig_redundant_k<K>.png to ``args.out``."""
-    from nao_coop_dynamics.study.redundant_study_io import figure_redundant
     from nao_coop_dynamics.study import study_io
+    from nao_coop_dynamics.study.redundant_study_io import figure_redundant
     from nao_coop_dynamics.study.study_jobs import default_workers
 
     if not 5 <= args.actuated <= 10:
@@ -73,7 +74,7 @@ def run_redundant_command(args, config, study, usage_error) -> int:
     violations = summary["violations"]
     print(
         f"study --actuated {args.actuated}: {settings.trajectories} trajectories, {len(admissible)} 4-motor "
-        f"schemes, {summary['pairs']} (path, set) pairs in {wall:.1f} s ({settings.workers} workers)"
+        f"schemes, {summary['pairs']} (path, set) pairs in {wall:.1f} s ({plural(settings.workers, 'worker')})"
     )
     print(
         f"best set / best 4-motor scheme, eta per trajectory: median {best['median']:.3g} "

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import pathlib
 
-from nao_coop_kinematics.cli.support import UsageError
+from nao_coop_kinematics.cli.support import UsageError, naming
 
 
 def save(anim, out: pathlib.Path, fps: float) -> None:
@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     from nao_coop_dynamics.report.render import animation
     from nao_coop_kinematics.model.config_io import load_robot_config
     from nao_coop_kinematics.model.model import build_model
-    from nao_coop_kinematics.model.suite_io import load_suite_object
+    from nao_coop_kinematics.runtime.params_file import load_suite_object
     from nao_coop_kinematics.viz.scene import Scene
 
     out = pathlib.Path(args.out)
@@ -61,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         series = run_series(list(read_messages(args.bag)), config.joint_names)
     except (BagFormatError, ValueError) as error:
-        raise UsageError(f"{args.bag}: {error}") from None
+        raise UsageError(naming(args.bag, error)) from None
     scene = Scene(config, model, suite.box(config, model))
     title = f"{pathlib.Path(args.bag).name}: NAO's arms and the object, from the front and from above"
     _, anim, frames = animation(series, config, scene, fps=args.fps, speed=args.speed, title=title)

@@ -1,125 +1,75 @@
-"""The controller's parameters that ``nao-coop bag recompute`` needs, from a ROS 2 parameters
-file (``config/suite.yaml`` by default), checked as the nodes declare them: type, length,
-finite, range. A file that is not a parameters file, or a bad value, is a :class:`UsageError`
-naming the file and the parameter.
+"""The suite's parameter schemas (one YAML beside each node) and a params file read against them.
+
+``nao-coop bag recompute`` takes the controller's values from the file a run used
+(:func:`controller_parameters`), checked as the controller declares them; a test checks
+``config/suite.yaml`` against every schema (:func:`check_suite_file`). A file that is not a
+params file, or a bad value, is one line naming the file, the section and the parameter.
 """
 
 from __future__ import annotations
 
-import math
+import os
 import pathlib
-from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
-from nao_coop_kinematics.cli.support import UsageError, one_line
+from nao_coop_kinematics.model.config_io import config_dir
+from nao_coop_kinematics.model.robot_config import RobotConfig
+from nao_coop_kinematics.model.suite_io import SUITE_FILE
+from nao_coop_kinematics.runtime.parameter_docs import parameter_table
+from nao_coop_kinematics.runtime.parameter_schema import SHARED_SCHEMA, ResolvedSchema, load_schema, robot_quantities
+from nao_coop_kinematics.runtime.params_file import check_params_file, node_parameters, read_params_file
+from nao_coop_kinematics.schemes import SchemeTable
 
-
-@dataclass(frozen=True)
-class Spec:
-    """One parameter as the node declares it: its default (which fixes its type) and range."""
-
-    default: Any
-    low: float | None = None
-    high: float | None = None
-    length: int | None = None
-
-
-# as declared by the controller (nodes/controller.py) and the shared grasp (ros/parameters.py)
-CONTROLLER_PARAMETERS: dict[str, Spec] = {
-    "grasp_nao": Spec([0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0], -3.2, 3.2, length=10),
-    "object_mass": Spec(0.2, 0.0, 5.0),
-    "object_sides": Spec([0.1, 0.05, 0.05], 0.0, 1.0, length=3),
-    "initial_scheme": Spec("11100-00100"),
-    "kp": Spec(400.0, 0.0, 1e5),
-    "kd": Spec(40.0, 0.0, 1e4),
-    "reference_tolerance": Spec(0.006, 0.0, 1.0),
-    "model_armature": Spec(True),
+KINEMATICS_NODES = SHARED_SCHEMA.parent
+DYNAMICS_NODES = pathlib.Path(__file__).resolve().parents[1] / "nodes"
+# node -> its schema; control_loop composes controller and sim_driver and declares none of its own
+SUITE_SCHEMAS = {
+    "kinematics": KINEMATICS_NODES / "kinematics.yaml",
+    "scene": KINEMATICS_NODES / "scene.yaml",
+    "controller": DYNAMICS_NODES / "controller.yaml",
+    "scheme_manager": DYNAMICS_NODES / "scheme_manager.yaml",
+    "sim_driver": DYNAMICS_NODES / "sim_driver.yaml",
+    "recorder": DYNAMICS_NODES / "recorder.yaml",
+    "replay": DYNAMICS_NODES / "replay.yaml",
 }
-# the sections a parameters file may give the controller's values in, the shared one first
-SECTIONS = ("/**", "/**/controller", "/controller", "controller")
+# the defaults a node's code gives (its schema has none): any value of the right type checks a file
+NODE_DEFAULTS: dict[str, dict[str, Any]] = {"recorder": {"topics": []}}
 
 
-def _number(value: Any, name: str, spec: Spec, source: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise UsageError(f"{source}: {name}: expected a number, got {value!r}")
-    if not math.isfinite(value):
-        raise UsageError(f"{source}: {name}: {value!r} is not finite")
-    if spec.low is not None and spec.high is not None and not spec.low <= value <= spec.high:
-        raise UsageError(f"{source}: {name}: {value:g} is outside [{spec.low:g}, {spec.high:g}]")
-    return float(value)
+def suite_schemas(config: RobotConfig, table: SchemeTable | None = None) -> dict[str, ResolvedSchema]:
+    """Every node's schema, resolved for a robot (and its Table 2, to check schemes)."""
+    robot = robot_quantities(config, table)
+    return {node: load_schema(path).resolve(robot, NODE_DEFAULTS.get(node)) for node, path in SUITE_SCHEMAS.items()}
 
 
-def check_parameter(name: str, value: Any, source: str) -> Any:
-    """One controller parameter, checked against :data:`CONTROLLER_PARAMETERS`.
+def params_path(path: str | os.PathLike | None) -> pathlib.Path:
+    """A params file given on the command line, or ``config/suite.yaml``."""
+    return pathlib.Path(path) if path else config_dir() / SUITE_FILE
 
-    Args:
-        name: the parameter's name.
-        value: its value as YAML gave it.
-        source: the file, for the message.
+
+def controller_parameters(path: str | os.PathLike | None, config: RobotConfig, table: SchemeTable) -> Any:
+    """The controller's values from a params file (None: ``config/suite.yaml``), defaults filled in.
 
     Returns:
-        The value: a float, a list of floats or a string.
+        The controller's frozen values; a problem is a ConfigError naming the file, section and parameter.
     """
-    spec = CONTROLLER_PARAMETERS[name]
-    if isinstance(spec.default, bool):
-        if not isinstance(value, bool):
-            raise UsageError(f"{source}: {name}: expected true or false, got {value!r}")
-        return value
-    if isinstance(spec.default, str):
-        if not isinstance(value, str):
-            raise UsageError(f'{source}: {name}: expected a string (quote it: "{value}"), got {value!r}')
-        return value
-    if isinstance(spec.default, list):
-        if not isinstance(value, list):
-            raise UsageError(f"{source}: {name}: expected a list of {spec.length} numbers, got {value!r}")
-        if len(value) != spec.length:
-            raise UsageError(f"{source}: {name}: expected {spec.length} values, got {len(value)}")
-        return [_number(v, name, spec, source) for v in value]
-    return _number(value, name, spec, source)
+    file = params_path(path)
+    schema = load_schema(SUITE_SCHEMAS["controller"]).resolve(robot_quantities(config, table))
+    return node_parameters(read_params_file(file), str(file), schema)
 
 
-def parse_suite_parameters(data: Any, source: str) -> dict[str, Any]:
-    """The controller's parameters from a parsed parameters file, defaults filled in.
-
-    Args:
-        data: the file's YAML.
-        source: the file, for the messages.
+def check_suite_file(path: str | os.PathLike | None, config: RobotConfig, table: SchemeTable) -> dict[str, Any]:
+    """A whole params file against every node's schema (every section a node, every key
+    declared, every value valid).
 
     Returns:
-        Every name of :data:`CONTROLLER_PARAMETERS` with its checked value; a later section
-        (the controller's own) overrides the shared ``/**`` one, as ROS applies them.
+        Node -> the values it takes from the file.
     """
-    if not isinstance(data, Mapping):
-        raise UsageError(f"{source}: not a ROS 2 parameters file (expected a mapping of node names)")
-    found = [key for key in SECTIONS if key in data]
-    if not found:
-        raise UsageError(f"{source}: not a ROS 2 parameters file for the suite (no section {', '.join(SECTIONS)})")
-    values: dict[str, Any] = {name: spec.default for name, spec in CONTROLLER_PARAMETERS.items()}
-    for key in found:
-        section = data[key]
-        parameters = section.get("ros__parameters") if isinstance(section, Mapping) else None
-        if not isinstance(parameters, Mapping):
-            raise UsageError(f"{source}: {key}: expected a mapping with ros__parameters")
-        for name, value in parameters.items():
-            if name in CONTROLLER_PARAMETERS:
-                values[name] = check_parameter(name, value, source)
-    return values
+    file = params_path(path)
+    return check_params_file(read_params_file(file), str(file), suite_schemas(config, table))
 
 
-def read_suite_parameters(path: str | pathlib.Path) -> dict[str, Any]:
-    """:func:`parse_suite_parameters` of a file (YAML)."""
-    import yaml
-
-    file = pathlib.Path(path)
-    try:
-        text = file.read_text()
-    except OSError as error:
-        raise UsageError(f"cannot read {file}: {error.strerror or error}") from None
-    except UnicodeDecodeError:
-        raise UsageError(f"{file}: not a text file (a ROS 2 parameters YAML)") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise UsageError(f"{file}: not valid YAML: {one_line(error)}") from None
-    return parse_suite_parameters(data, str(file))
+def suite_tables(config: RobotConfig) -> dict[str, str]:
+    """Each node's parameter table for docs/nodes.md (its values for ``config``'s robot)."""
+    shared = set(load_schema(SHARED_SCHEMA).resolve(robot_quantities(config)).names)
+    return {node: parameter_table(schema, shared) for node, schema in suite_schemas(config).items()}

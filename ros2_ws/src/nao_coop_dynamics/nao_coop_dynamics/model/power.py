@@ -13,6 +13,30 @@ def power_loss(t: np.ndarray, tau: np.ndarray) -> float:
     return float(np.trapezoid(squared, t))
 
 
+class PowerLossIntegral:
+    """eta accumulated one sample at a time by :func:`power_loss`'s trapezoidal rule: what the
+    controller reports so far. A sample at or before the last one adds nothing."""
+
+    __slots__ = ("eta", "last_time", "last_squared")
+
+    def __init__(self) -> None:
+        self.eta = 0.0
+        self.last_time: float | None = None  # None: the next sample starts a stretch
+        self.last_squared = 0.0
+
+    def add(self, t: float, tau: np.ndarray) -> float:
+        """The torques ``tau`` at time ``t`` [s]; eta so far [N^2 m^2 s]."""
+        squared = float(tau @ tau)
+        if self.last_time is not None:
+            self.eta += 0.5 * (self.last_squared + squared) * max(0.0, t - self.last_time)
+        self.last_time, self.last_squared = t, squared
+        return self.eta
+
+    def restart(self) -> None:
+        """A new stretch (time went back): its first sample adds nothing; eta carries on."""
+        self.last_time = None
+
+
 @dataclass(frozen=True)
 class LimitReport:
     """Per joint: whether and where (first sample index, -1 if never) each limit is exceeded."""

@@ -1,20 +1,16 @@
 """``ros2 run nao_coop_dynamics controller``: computed-torque control of the closed chain.
 
-On every ``joint_states`` message: tau_act = CLIDM at the measured state with the commanded
-actuated acceleration (kernel.Kernel.control_cycle, control.computed_torque compiled), the
-reference for that stamp taken from the buffered ``reference`` stream
-(control.reference_sample); clamped at the peak torque. joint_states are used only when
-whole, recent and in order (nao_coop_kinematics.runtime.stamp_gate). The command carries the
-joint_states stamp and the scheme sequence. Nothing on this path waits for another node.
-A new scheme from ``actuation_scheme`` is adopted at the next cycle. A redundant scheme (5 to
-10 motors) runs redundant_control.redundant_torque instead (feedback on the 4 DoF, the k
-torques distributed within the peak torques towards the ``internal_target``); its internal
-wrench and the distribution's status are on ``controller/status``.
+On every whole, recent, in-order ``joint_states`` (runtime.stamp_gate): tau_act = CLIDM at the
+measured state with the commanded acceleration (kernel.Kernel.control_cycle; 5 to 10 motors:
+redundant_control.redundant_torque), the reference for its stamp from the buffered ``reference``
+stream (runtime/reference_buffer.py), clamped at the peak torque; the command carries the
+joint_states stamp and the scheme sequence. Nothing on this path waits for another node. eta on
+``controller/status`` by power.py's rule (PowerLossIntegral); log lines at the edges
+(runtime/controller_edges.py). A new scheme from ``actuation_scheme`` is adopted at the next cycle.
 """
 
 from __future__ import annotations
 
-import bisect
 import time
 from collections import deque
 from collections.abc import Callable
@@ -26,30 +22,25 @@ from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
-from nao_coop_dynamics.control.control import reference_sample
-from nao_coop_dynamics.control.redundant_control import QP_NOT_USED, TARGET_MODES, internal_target, redundant_torque
+from nao_coop_dynamics.control.redundant_control import QP_NOT_USED, internal_target, redundant_torque
 from nao_coop_dynamics.kernel import Kernel
+from nao_coop_dynamics.model.power import PowerLossIntegral
 from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
 from nao_coop_dynamics.nodes.in_process import HANDED, Command, Stamp
 from nao_coop_dynamics.ros.controller_status_cdr import SteadyStatusWriter
 from nao_coop_dynamics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_dynamics.ros.joint_state_cdr import HEADER_STAMP, JointStateLayout
+from nao_coop_dynamics.runtime.controller_edges import ControllerEdges, Report
+from nao_coop_dynamics.runtime.reference_buffer import ReferenceBuffer
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
-from nao_coop_kinematics.ros.parameters import (
-    Parameters,
-    declare_executor,
-    declare_grasp,
-    declare_model_armature,
-    declare_scheme_follower,
-    declare_stamp_gate,
-)
+from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
 from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.edges import Edge, EdgeDetector
-from nao_coop_kinematics.runtime.stamp_gate import StampVerdict
+from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
+from nao_coop_kinematics.runtime.stamp_gate import StampGate, StampVerdict
 from nao_coop_kinematics.runtime.watchdog import Watchdog
 from nao_coop_kinematics.schemes import SchemeError
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
@@ -59,56 +50,23 @@ class Controller(Node):
     def __init__(self):
         super().__init__("controller")
         p = self.params = Parameters(self)
-        # gains and tolerance apply at the next cycle; the rest is fixed at start (read-only)
-        p.declare("kp", 400.0, "position gain [1/s^2]", 0.0, 1e5)
-        p.declare("kd", 40.0, "velocity gain [1/s]", 0.0, 1e4)
-        self.rate = p.declare(
-            "rate", 100.0, "control rate, for the joint_states watchdog [Hz]", 1.0, 5000.0, read_only=True
-        )
-        self.stale_cycles = p.declare(
-            "stale_cycles", 3, "joint_states missing for this many cycles: stale input", 1, 1000, read_only=True
-        )
-        p.declare(
-            "reference_tolerance",
-            0.006,
-            "largest gap between a joint_states stamp and the last reference sample, when no later one has come [s]",
-            0.0,
-            1.0,
-        )
-        p.declare(
-            "internal_target",
-            "none",
-            "redundant schemes: none (least power), squeeze or wrench (internal_wrench_target)",
-            choices=TARGET_MODES,
-        )
-        p.declare("squeeze", 0.0, "redundant schemes: the squeeze between the hands [N]", -100.0, 100.0)
-        p.declare(
-            "internal_wrench_target",
-            [0.0] * 6,
-            "redundant schemes: the left hand's internal wrench [N; N m], object frame",
-            -100.0,
-            100.0,
-            length=6,
-        )
-        p.declare(
-            "motor_weights", [1.0] * 10, "redundant schemes: power-loss weight of each joint", 1e-6, 1e6, length=10
-        )
-        declare_executor(p)
-        grasp, mass, sides = declare_grasp(p)
-        self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
+        # nodes/controller.yaml: the values at start; gains and tolerance are live (p.get, each cycle)
+        v = self.values = p.declare_node(__file__, robot_quantities(self.config, self.table))
+        self.rate, self.stale_cycles = v.rate, v.stale_cycles
+        grasp, mass, sides = v.grasp_nao, v.object_mass, v.object_sides
+        self.gate = StampGate(v.max_input_age)
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
-        self.follower = declare_scheme_follower(p, self.table, self.config.joint_names)
-        self.dynamics = suite_dynamics(self.config, grasp, mass, sides, declare_model_armature(p))
+        self.follower = initial_scheme_follower(p, self.table, self.config.joint_names)
+        self.dynamics = suite_dynamics(self.config, grasp, mass, sides, v.model_armature)
         # the cycle's numerics (closure rates, CLIDM, the law) in one compiled call; control.computed_torque
         # is the readable reference it is tested against (tests/dynamics/test_kernel.py)
         self.kernel = Kernel(self.dynamics.model)
         self.redundant = suite_redundant_dynamics(self.config, grasp, mass, sides, self.dynamics)
-        self.ref_times: list[float] = []
-        self.ref_samples: list[np.ndarray] = []  # (q, qd, qdd) stacked: one interpolation per cycle
-        self.eta = 0.0
-        self.last_time: float | None = None
+        self.reference = ReferenceBuffer()
+        self.power = PowerLossIntegral()  # eta so far, by power.py's trapezoid
+        self.edges = ControllerEdges()
         # the cycle's messages, built once and refilled: the command as bytes, the status as a message
         self.names = self.config.joint_names
         self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
@@ -129,26 +87,22 @@ class Controller(Node):
         # time) dies, simulated time stops too
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.watchdog = Watchdog(1.0 / self.rate, self.stale_cycles)
-        self.reported_stale = False
-        self.saturation, self.singular = EdgeDetector(), EdgeDetector()
         self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
 
     def watch(self) -> None:
         now = time.monotonic()  # the steady clock, as the watchdog is fed
-        if self.last_time is None or not self.watchdog.stale(now):
+        if self.power.last_time is None or not self.watchdog.stale(now):
             return  # not controlling yet, or the input is fresh
-        if not self.reported_stale:
+        if self.edges.input(stale=True) is not None:
+            missed = self.watchdog.missed_cycles(now)
             self.log.warn(
-                "stale_input",
-                f"no joint_states for {self.watchdog.missed_cycles(now)} cycles: "
-                f"no torque commanded until they come back",
+                "stale_input", f"no joint_states for {missed} cycles: no torque commanded until they come back"
             )
-            self.reported_stale = True
         self.status_pub.publish(
             ControllerStatus(
                 stamp=self.get_clock().now().to_msg(),
                 scheme_sequence=self.follower.sequence,
-                eta=self.eta,
+                eta=self.power.eta,
                 stale_input=True,
                 message=f"no joint_states for {self.watchdog.missed_cycles(now)} cycles",
             )
@@ -164,20 +118,7 @@ class Controller(Node):
         parsed = reference_state(self.config, msg, self.log)
         if parsed is None:
             return
-        t, sample = parsed
-        if self.ref_times and t <= self.ref_times[-1]:
-            # a re-planned reference replaces what it overlaps
-            cut = bisect.bisect_left(self.ref_times, t)
-            del self.ref_times[cut:], self.ref_samples[cut:]
-        self.ref_times.append(t)
-        self.ref_samples.append(np.stack(sample))
-
-    def reference_at(self, t: float):
-        """The reference for time t (control.reference_sample); what is past is dropped."""
-        k = bisect.bisect_right(self.ref_times, t + 1e-9) - 1
-        if k > 0:  # keep the sample at or before t
-            del self.ref_times[:k], self.ref_samples[:k]
-        return reference_sample(self.ref_times, self.ref_samples, t, self.params.get("reference_tolerance"))
+        self.reference.add(parsed[0], np.stack(parsed[1]))  # (q, qd, qdd) stacked: one interpolation per cycle
 
     def on_local_joint_states(self, data: bytes) -> None:
         """joint_states handed over in-process by a composed driver before it publishes them
@@ -219,28 +160,19 @@ class Controller(Node):
             # time going back with the clock is a restarted driver (simulated time from 0):
             # start afresh; the reference is re-streamed for the new time line
             self.get_logger().info(f"time went back to {t:.3f} s with the clock: the driver restarted")
-            self.last_time = None
-            self.ref_times.clear()
-            self.ref_samples.clear()
+            self.power.restart()
+            self.reference.clear()
         self.watchdog.feed(steady)
-        if self.reported_stale:
+        if self.edges.input(stale=False) is not None:
             self.log.info("recovered", "joint_states are back: control resumes")
-            self.reported_stale = False
         adopted = self.follower.adopt()  # a new scheme is adopted at this cycle (logged once the command is out)
-        reference = self.reference_at(t)
+        reference = self.reference.at(t, self.params.get("reference_tolerance"))
         stamp = clock_now.to_msg()
-        status = self.status
-        status.stamp, status.scheme_sequence, status.tracking_error = stamp, self.follower.sequence, 0.0
-        # the message is reused: a field is reset only when the last cycle set it (setters check types)
-        if status.message:
-            status.message = ""
-        if status.stale_input:
-            status.stale_input = False
-        if status.saturated:
-            status.saturated, status.saturated_joints = False, []
+        status = self.status  # reused: refilled at every cycle
+        self.steady_status.begin(status, stamp, self.follower.sequence)
         if reference is None:
-            status.stale_input, status.message, status.eta = True, "no reference for this time", self.eta
-            redundant_status(status, None)  # nothing of a last redundant cycle carried over
+            status.stale_input, status.message, status.eta = True, "no reference for this time", self.power.eta
+            self.steady_status.fill_redundant(status, None)  # nothing of a last redundant cycle carried over
             self.status_pub.publish(status)
             self.log_adopted(adopted)
             return
@@ -249,9 +181,7 @@ class Controller(Node):
             out = self.redundant_cycle(q, qd, reference, gains)
         else:
             out = self.kernel.control_cycle(q, qd, *reference, self.follower.scheme, *gains, self.config.peak_torque)
-        if self.last_time is not None:
-            self.eta += float(out.tau @ out.tau) * max(0.0, t - self.last_time)
-        self.last_time = t
+        eta = self.power.add(t, out.tau)
         effort = self.config.rate_to_nao(out.tau)
         if self.command_sink is not None:
             answered = Stamp(stamp_in.sec, stamp_in.nanosec)  # a copy: stamp_in is refilled next cycle
@@ -259,17 +189,17 @@ class Controller(Node):
         self.command_pub.publish(self.command.write(stamp, stamp_in, self.follower.sequence, effort))
         if out.status == "singular":
             status.message = f"singular configuration for {self.follower.joint_set}: no torque commanded"
-        status.eta, status.tracking_error = self.eta, out.tracking_error
+        status.eta, status.tracking_error = eta, out.tracking_error
         saturated = bool(out.saturated.any())
         if saturated:
             status.saturated = True
             status.saturated_joints = [n for n, s in zip(self.names, out.saturated) if s]
-        redundant_status(status, out)
+        self.steady_status.fill_redundant(status, out)
         steady = self.steady_status.steady(status)  # the usual status: its bytes written in place
         self.status_pub.publish(self.steady_status.write(status) if steady else status)
         # the log lines after the cycle's messages: an rclpy log call costs up to milliseconds
         self.log_adopted(adopted)
-        if steady and not (self.singular.active or self.saturation.active):
+        if steady and self.edges.quiet:
             return  # regular, unsaturated, as the last cycle: no edge to report
         self.report(out.status == "singular", out.saturated, status.message)
 
@@ -290,36 +220,16 @@ class Controller(Node):
 
     def report(self, singular: bool, saturated: np.ndarray, message: str) -> None:
         """One log line (counted) at each onset and clear of a singular pose or a saturation."""
-        edge = self.singular.update(singular)
-        if edge == Edge.ONSET:
-            self.log.warn("singular", message)
-        elif edge == Edge.CLEAR:
-            self.log.info("singular_clear", f"regular again under {self.follower.scheme}: torque commanded")
-        edge = self.saturation.update(bool(saturated.any()))
-        if edge == Edge.ONSET:
-            joints = [n for n, s in zip(self.config.joint_names, saturated) if s]
-            self.log.warn("saturation", f"peak torque reached on {', '.join(joints)}: the command is clamped")
-        elif edge == Edge.CLEAR:
-            self.log.info("saturation_clear", "no motor at its peak torque any more")
-
-
-NAN6 = [float("nan")] * 6
-
-
-def redundant_status(status: ControllerStatus, out) -> None:
-    """The internal wrench and the distribution's status of a cycle (NaN and "not_used" for the
-    compiled 4-motor cycle, which has none)."""
-    qp_status = getattr(out, "qp_status", QP_NOT_USED)
-    if qp_status == QP_NOT_USED:
-        # the message is reused: reset only after a redundant cycle (an array setter costs microseconds)
-        if status.qp_status != QP_NOT_USED:
-            status.internal_wrench = status.internal_wrench_target = status.internal_wrench_missing = NAN6
-            status.qp_status = QP_NOT_USED
-        return
-    status.qp_status = qp_status
-    status.internal_wrench = out.internal.tolist()
-    status.internal_wrench_target = out.target.tolist()
-    status.internal_wrench_missing = out.missing.tolist()
+        for report in self.edges.cycle(singular, bool(saturated.any())):
+            if report == Report.SINGULAR:
+                self.log.warn(report, message)
+            elif report == Report.SINGULAR_CLEAR:
+                self.log.info(report, f"regular again under {self.follower.scheme}: torque commanded")
+            elif report == Report.SATURATION:
+                joints = ", ".join(n for n, s in zip(self.names, saturated) if s)
+                self.log.warn(report, f"peak torque reached on {joints}: the command is clamped")
+            else:
+                self.log.info(report, "no motor at its peak torque any more")
 
 
 def main(args=None) -> int:

@@ -23,7 +23,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from nao_coop_dynamics.bags.format import qos_records
 from nao_coop_dynamics.bags.writer import BagError, BagWriter
 from nao_coop_kinematics.ros.batched_streams import BatchedStreams
-from nao_coop_kinematics.ros.parameters import Parameters, declare_batch_period, declare_executor
+from nao_coop_kinematics.ros.parameters import Parameters
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 
@@ -58,15 +58,10 @@ class Recorder(Node):
     def __init__(self):
         super().__init__("recorder")
         p = self.params = Parameters(self)
-        output = p.declare("output", "", "bag directory (default: bags/<name>_<time>)", read_only=True)
-        name = p.declare("name", "run", "bag name prefix when output is not given", read_only=True)
-        self.wanted = p.declare(
-            "topics", SUITE_TOPICS, "topics to record (relative names follow the namespace)", read_only=True
-        )
-        self.flush_period = p.declare("flush_period", 0.5, "chunk flush period [s]", 0.01, 10.0, read_only=True)
-        declare_executor(p)
-        # at most 0.1 s: a reader's depth (1000) holds a batch at 5 kHz twice over
-        batch_period = declare_batch_period(p, 0.05, 0.1)
+        # nodes/recorder.yaml; the topics' default is SUITE_TYPES'
+        v = self.values = p.declare_node(__file__, defaults={"topics": SUITE_TOPICS})
+        output, name, self.wanted, self.flush_period = v.output, v.name, list(v.topics), v.flush_period
+        batch_period = v.batch_period
         if not output:
             output = f"bags/{name}_{datetime.datetime.now().strftime('%Y%m%d_%H%M%S')}"
         try:

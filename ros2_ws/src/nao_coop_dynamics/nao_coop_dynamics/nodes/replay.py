@@ -38,18 +38,9 @@ def _latched_topics(path) -> set[str]:
 class Replay(Node):
     def __init__(self, bag: str):
         super().__init__("replay")
-        p = Parameters(self)
-        self.rate = p.declare("rate", 1.0, "time factor (2.0: twice as fast)", 0.001, 1000.0, read_only=True)
-        self.topics = set(p.declare("topics", [""], "topics to play (empty: all)", read_only=True)) - {""}
-        self.loop = p.declare("loop", False, "start again at the end", read_only=True)
-        self.wait_for = p.declare(
-            "wait_for_subscribers",
-            0,
-            "wait (up to 30 s) until every topic has this many subscribers",
-            0,
-            100,
-            read_only=True,
-        )
+        v = self.values = Parameters(self).declare_node(__file__)  # nodes/replay.yaml
+        self.rate, self.loop, self.wait_for = v.rate, v.loop, v.wait_for_subscribers
+        self.topics = set(v.topics) - {""}
         try:
             path = mcap_file(pathlib.Path(bag))
             raw = (r for r in iter_raw(path, with_schema=True) if not self.topics or r[0] in self.topics)

@@ -10,27 +10,29 @@ sequence) and answers ``ok: false`` with the reason. ``scheme_manager/list_schem
 actuated joints (redundant actuation) up to ``max_motors``; the automatic mode chooses among
 admissible cooperative sets of up to ``max_motors`` joints, grown from the best 4-joint one.
 
-The streams (joint_states, reference, the plan, applied_scheme) are taken on the node's
+The streams (joint_states, reference, the plan) are taken on the node's
 executor (``executor``, the EventsExecutor by default); joint_states and the reference in one
 batch every ``batch_period`` (ros/batched_streams.py: not a wake-up per message of every cycle;
 each message is still checked, a bad one logged and counted; the readers' depths, 200, hold a
-batch of at most 20 ms at 5 kHz twice over); the two services and the automatic mode
-run on a second node of this process, ``scheme_manager_service``, spun on a thread of its own:
-a switch waits there for the driver while the streams keep coming in (a blocking callback on
-one single-threaded executor would deadlock, an ``async def`` one fails on the EventsExecutor).
+batch of at most 20 ms at 5 kHz twice over). The two services, the automatic mode and
+``sim_driver/applied_scheme`` are on a second node of this process, ``scheme_manager_service``,
+spun by a SingleThreadedExecutor on a thread of its own (an ``async def`` callback fails on the
+EventsExecutor). A switch is a control/switch_transaction.py transaction: ``set_scheme`` is a
+coroutine that awaits its end, one request at a time (their callback group: a burst is queued,
+not refused), while the driver's report and a 5 ms steady tick, in a group of their own, drive it.
 """
 
 from __future__ import annotations
 
-import threading
-import time
-
 import numpy as np
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
+from nao_coop_dynamics.control.switch_transaction import Phase, Step, SwitchTransaction
 from nao_coop_dynamics.control.switching import (
     STRICT,
     SwitchContext,
@@ -47,54 +49,36 @@ from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan_samples, reference_state
-from nao_coop_kinematics.ros.parameters import (
-    Parameters,
-    declare_batch_period,
-    declare_executor,
-    declare_grasp,
-    declare_model_armature,
-    declare_stamp_gate,
-)
+from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
 from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED, LATCHED_IN, REFERENCE, SERVICE
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.schemes import Scheme, SchemeError, all_schemes
+from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
+from nao_coop_kinematics.runtime.stamp_gate import StampGate
+from nao_coop_kinematics.schemes import Scheme, all_schemes
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
+TICK = 0.005  # [s] how often a switch under way looks at the reference and its deadline
+
+
+def steady_now() -> float:
+    return STEADY.now().nanoseconds * 1e-9
 
 
 class SchemeManager(Node):
     def __init__(self):
         super().__init__("scheme_manager")
         p = self.params = Parameters(self)
-        initial = p.declare("initial_scheme", "11100-00100", "scheme at start (mask or Table 2 number)", read_only=True)
-        p.declare("default_strictness", STRICT, "strictness when a request gives 0", 1, 2)
-        p.declare("default_timeout", 2.0, "wait for the driver when a request gives 0 [s]", 0.01, 600.0)
-        p.declare("singularity_margin", 1e-2, "unit-free sigma of J_s,dep a switch must keep", 0.0, 1.0)
-        p.declare("rest_velocity", 1e-6, "the reference is at rest below this joint rate [rad/s]", 0.0, 10.0)
-        p.declare("max_motors", 4, "most actuated joints a set_scheme request or the automatic mode may choose", 4, 10)
-        p.declare("census_samples", 30, "random configurations of the admissibility census", 1, 10000, read_only=True)
-        p.declare("auto", False, "automatic mode: switch to the scheme predicted to lose the least power")
-        p.declare(
-            "auto_threshold", 0.1, "automatic mode: the smallest saving of eta worth a switch (fraction)", 0.0, 1.0
-        )
-        p.declare("auto_dwell", 2.0, "automatic mode: least time between two switches [s]", 0.0, 3600.0)
-        p.declare(
-            "auto_period", 0.5, "automatic mode: how often the schemes are compared [s]", 0.01, 60.0, read_only=True
-        )
-        declare_executor(p)
-        # at most 20 ms: the readers' depth (200) holds a batch at 5 kHz twice over
-        batch_period = declare_batch_period(p, 0.02, 0.02)
-        grasp, mass, sides = declare_grasp(p)
-        self.gate = declare_stamp_gate(p)
         self.config, self.table = load_suite()
-        try:
-            scheme = parse_joint_set(self.table, initial, self.config.joint_names)
-        except SchemeError as error:
-            raise ValueError(f"initial_scheme: {error}") from None
-        self.dynamics = suite_dynamics(self.config, grasp, mass, sides, declare_model_armature(p))
+        # nodes/scheme_manager.yaml: the values at start; the live ones (not read-only) through p.get
+        v = self.values = p.declare_node(__file__, robot_quantities(self.config, self.table))
+        batch_period = v.batch_period
+        grasp, mass, sides = v.grasp_nao, v.object_mass, v.object_sides
+        self.gate = StampGate(v.max_input_age)
+        scheme = initial_scheme_follower(p, self.table, self.config.joint_names).joint_set
+        self.dynamics = suite_dynamics(self.config, grasp, mass, sides, v.model_armature)
         self.redundant = suite_redundant_dynamics(self.config, grasp, mass, sides, self.dynamics)
         self.verdicts = admissibility(
             build_model(self.config), self.config.lower_mdh, self.config.upper_mdh, p.get("census_samples")
@@ -105,17 +89,15 @@ class SchemeManager(Node):
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
         self.active = self._message(scheme, 0)
-        self.applied_sequence = 0
-        self.applied_events: dict[int, threading.Event] = {}  # set from the stream thread
-        self.closing = threading.Event()
-        self.busy = False
+        self.switch = SwitchTransaction(self.active.sequence)
+        # the transaction under way: its plan, the scheme it replaces, the one announced, its end
+        self.pending: tuple = (None, None, None, Future())
         self.q_measured: np.ndarray | None = None
         self.reference: list[tuple[float, tuple]] = []
         self.now = 0.0
         self.plan: list[tuple[float, tuple]] = []  # the kinematics node's whole plan ahead
         self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.scheme_pub.publish(self.active)
-        self.create_subscription(ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN)
         self.streams = BatchedStreams(self, batch_period > 0, self.log.warn)
         # the reference first: each joint_states drops the samples it has passed, and the service
         # thread must never see the buffer emptied halfway through a batch
@@ -126,23 +108,33 @@ class SchemeManager(Node):
         self.create_subscription(JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN)
         self.last_switch = -1e9
         self.candidates = sorted(s for s in self.admissible if s.cooperative)
-        # a switch waits for the driver: on a node and thread of its own (one switch at a time:
-        # its executor runs one callback at a time), the streams above keep coming in meanwhile
+        # a switch waits for the driver: on a node and thread of its own, the streams above keep
+        # coming in meanwhile. One request at a time: a coroutine holds its group while it awaits
         self.service_node = Node("scheme_manager_service", namespace=self.get_namespace(), context=self.context)
+        requests, events = MutuallyExclusiveCallbackGroup(), MutuallyExclusiveCallbackGroup()
         # every request queued: a burst is answered, not lost (the default keeps the last 10)
-        self.service_node.create_service(
-            SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, qos_profile=SERVICE
+        for kind, name, callback in (
+            (SetScheme, "set_scheme", self.on_set_scheme),
+            (ListSchemes, "list_schemes", self.on_list_schemes),
+        ):
+            self.service_node.create_service(
+                kind, f"scheme_manager/{name}", callback, qos_profile=SERVICE, callback_group=requests
+            )
+        self.service_node.create_timer(p.get("auto_period"), self.auto_step, callback_group=requests, clock=STEADY)
+        self.service_node.create_subscription(
+            ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN, callback_group=events
         )
-        self.service_node.create_service(
-            ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes, qos_profile=SERVICE
+        self.ticker = self.service_node.create_timer(
+            TICK, self.on_tick, callback_group=events, clock=STEADY, autostart=False
         )
-        self.service_node.create_timer(p.get("auto_period"), self.auto_step, clock=STEADY)
         self.service_thread = SpinThread(self.service_node)
 
     def close(self) -> None:
-        """Stop the service thread (run_node calls this at shutdown): a switch under way stops waiting."""
-        self.closing.set()
+        """Stop the service thread (run_node calls this at shutdown): a switch under way ends as
+        if its time were up (the previous scheme published again; its answer goes nowhere)."""
         self.service_thread.stop()
+        if self.switch.busy and self.context.ok():
+            self.carry_out(self.switch.close(steady_now()))
         self.service_node.destroy_node()
         self.streams.close()
 
@@ -157,10 +149,10 @@ class SchemeManager(Node):
 
     # ---------------------------------------------------------------- inputs
     def on_applied(self, msg: ActuationScheme) -> None:
-        self.applied_sequence = max(self.applied_sequence, msg.sequence)
-        event = self.applied_events.pop(msg.sequence, None)
-        if event is not None:
-            event.set()
+        self.carry_out(self.switch.applied(msg.sequence, steady_now()))
+
+    def on_tick(self) -> None:
+        self.carry_out(self.switch.tick(steady_now(), self._reference_at_rest()))
 
     def on_joint_states(self, msg: JointState) -> None:
         measured = measured_joint_states(self.config, msg, self.log)
@@ -205,14 +197,6 @@ class SchemeManager(Node):
             )
         return response
 
-    def _wait(self, event: threading.Event, timeout: float) -> bool:
-        """Whether ``event`` is set within ``timeout`` (steady time); False at once on shutdown."""
-        deadline = time.monotonic() + timeout
-        while not event.wait(min(0.05, max(0.0, deadline - time.monotonic()))):
-            if self.closing.is_set() or time.monotonic() >= deadline:
-                return False
-        return True
-
     def switch_context(self) -> SwitchContext:
         """What a request is screened against; the reference ahead is the buffered stream and
         then the kinematics node's whole plan (a singularity further on refuses a switch too)."""
@@ -224,7 +208,7 @@ class SchemeManager(Node):
             self.config.joint_names,
             parse_joint_set(self.table, self.active.mask),
             self.admissible,
-            self.busy,
+            self.switch.busy,
             self.q_measured,
             ahead,
             self.params.get("singularity_margin"),
@@ -235,7 +219,7 @@ class SchemeManager(Node):
             self.redundant,
         )
 
-    def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
+    async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
         response.active = self.active
         timeout = request.timeout.sec + request.timeout.nanosec * 1e-9
         plan = plan_switch(request.scheme, request.strictness, timeout, self.switch_context(), self.dynamics)
@@ -246,50 +230,51 @@ class SchemeManager(Node):
                 f"set_scheme {request.scheme!r}: {response.message}",
             )
             return response
-        self.busy = True
-        try:
-            start = STEADY.now().nanoseconds * 1e-9
-            if not request.activate_asap:
-                while not self._reference_at_rest():
-                    if STEADY.now().nanoseconds * 1e-9 - start > plan.timeout or self.closing.is_set():
-                        response.message = f"refused: the reference did not come to rest within {plan.timeout:g} s"
-                        self.log.info("switch/refused", f"set_scheme {request.scheme!r}: {response.message}")
-                        return response
-                    time.sleep(0.005)
-            previous = self.active
-            sequence = max(previous.sequence, self.applied_sequence) + 1
-            applied = threading.Event()
-            self.applied_events[sequence] = applied
-            candidate = self._message(plan.scheme, sequence)
-            self.scheme_pub.publish(candidate)
-            remaining = max(0.0, plan.timeout - (STEADY.now().nanoseconds * 1e-9 - start))
-            if self._wait(applied, remaining):
-                self.active = candidate
-                response.ok = True
-                response.message = plan.success_message(STEADY.now().nanoseconds * 1e-9 - start, candidate.paper_number)
-                self.get_logger().info(f"{previous.mask} -> {response.message}")
-            else:
-                self.applied_events.pop(sequence, None)
-                revert = self._message(parse_joint_set(self.table, previous.mask), sequence + 1)
-                self.scheme_pub.publish(revert)
-                self.active = revert
-                response.message = (
-                    f"refused: the driver did not apply {plan.scheme} within {plan.timeout:g} s; "
-                    f"{previous.mask} stays (sequence {revert.sequence})"
-                )
-                self.log.warn("switch/timeout", response.message)
-            response.active = self.active
-            return response
-        finally:
-            self.busy = False
+        previous, ended = self.active, Future()
+        self.pending = (plan, previous, None, ended)
+        self.ticker.reset()
+        at_rest = self._reference_at_rest()
+        self.carry_out(self.switch.begin(steady_now(), plan.timeout, not request.activate_asap, at_rest))
+        step: Step = await ended  # set by carry_out, from on_tick or on_applied
+        response.ok = step.outcome == Phase.SWITCHED
+        if step.outcome == Phase.SWITCHED:
+            response.message = plan.success_message(step.waited, self.active.paper_number)
+            self.get_logger().info(f"{previous.mask} -> {response.message}")
+        elif step.outcome == Phase.NOT_AT_REST:
+            response.message = f"refused: the reference did not come to rest within {plan.timeout:g} s"
+            self.log.info("switch/refused", f"set_scheme {request.scheme!r}: {response.message}")
+        else:
+            response.message = (
+                f"refused: the driver did not apply {plan.scheme} within {plan.timeout:g} s; "
+                f"{previous.mask} stays (sequence {self.active.sequence})"
+            )
+            self.log.warn("switch/timeout", response.message)
+        response.active = self.active
+        return response
 
-    def auto_step(self) -> None:
+    def carry_out(self, step: Step) -> None:
+        """Publish what a step of the transaction says; at its end, stop the tick and wake the request."""
+        plan, previous, candidate, ended = self.pending
+        if step.publish is not None:
+            candidate = self._message(plan.scheme, step.publish)
+            self.pending = (plan, previous, candidate, ended)
+            self.scheme_pub.publish(candidate)
+        if step.revert is not None:
+            self.active = self._message(parse_joint_set(self.table, previous.mask), step.revert)
+            self.scheme_pub.publish(self.active)
+        if step.outcome is not None:
+            if step.outcome == Phase.SWITCHED:
+                self.active = candidate
+            self.ticker.cancel()
+            ended.set_result(step)
+
+    async def auto_step(self) -> None:
         """The automatic mode (the paper's future work): along the known reference, switch
         to the admissible cooperative scheme predicted to lose the least power, when the
         saving exceeds ``auto_threshold``, no sooner than ``auto_dwell`` after the last switch
         and never to one that comes nearer a singularity than the margin."""
-        now = STEADY.now().nanoseconds * 1e-9
-        if not self.params.get("auto") or self.busy or now - self.last_switch < self.params.get("auto_dwell"):
+        now = steady_now()
+        if not self.params.get("auto") or self.switch.busy or now - self.last_switch < self.params.get("auto_dwell"):
             return
         if len(self.reference) < 2 or self.q_measured is None:
             return
@@ -298,8 +283,8 @@ class SchemeManager(Node):
         if choice is None:
             return
         request = SetScheme.Request(scheme=choice.mask, strictness=STRICT, activate_asap=True)
-        response = self.on_set_scheme(request, SetScheme.Response())
-        self.last_switch = STEADY.now().nanoseconds * 1e-9
+        response = await self.on_set_scheme(request, SetScheme.Response())
+        self.last_switch = steady_now()
         self.get_logger().info(
             f"auto: {current} -> {choice} (predicted eta {info['current_eta']:.3g} -> "
             f"{info['best_eta']:.3g}, saving {100 * info['saving']:.0f} %): {response.message}"

@@ -52,6 +52,34 @@ class SteadyStatusWriter:
             raise ValueError("unexpected ControllerStatus layout")
 
     @staticmethod
+    def begin(status: ControllerStatus, stamp: Time, sequence: int) -> None:
+        """The (reused) ``status`` made a cycle's: its stamp and scheme sequence, nothing of the
+        last cycle's message, stale input or saturation (a field is reset only when set: setters
+        check types)."""
+        status.stamp, status.scheme_sequence, status.tracking_error = stamp, sequence, 0.0
+        if status.message:
+            status.message = ""
+        if status.stale_input:
+            status.stale_input = False
+        if status.saturated:
+            status.saturated, status.saturated_joints = False, []
+
+    def fill_redundant(self, status: ControllerStatus, out) -> None:
+        """A cycle's internal wrench and distribution status onto the (reused) ``status``: NaN and
+        the steady ``qp_status`` for a cycle that has none (the compiled 4-motor one)."""
+        qp_status = getattr(out, "qp_status", self.qp_status)
+        if qp_status == self.qp_status:
+            # reset only after a redundant cycle (an array setter costs microseconds)
+            if status.qp_status != self.qp_status:
+                status.internal_wrench = status.internal_wrench_target = status.internal_wrench_missing = NAN6
+                status.qp_status = self.qp_status
+            return
+        status.qp_status = qp_status
+        status.internal_wrench = out.internal.tolist()
+        status.internal_wrench_target = out.target.tolist()
+        status.internal_wrench_missing = out.missing.tolist()
+
+    @staticmethod
     def _same_but_wrenches(a: ControllerStatus, b: ControllerStatus) -> bool:
         names = [n for n in ControllerStatus.get_fields_and_field_types() if not n.startswith("internal_wrench")]
         return all(getattr(a, n) == getattr(b, n) for n in names)

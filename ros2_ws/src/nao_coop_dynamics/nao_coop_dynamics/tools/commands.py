@@ -49,8 +49,8 @@ def register(subparsers) -> None:
 
     seconds = number(1e-3, 3600.0, what="seconds")
     run = subparsers.add_parser("run", help="start a node as 'ros2 run PKG EXECUTABLE' does")
-    run.add_argument("package", metavar="PKG")
-    run.add_argument("executable", metavar="EXECUTABLE")
+    run.add_argument("package", metavar="PKG", help="the package: nao_coop_kinematics or nao_coop_dynamics")
+    run.add_argument("executable", metavar="EXECUTABLE", help="the node's executable, e.g. controller")
     run.add_argument("args", nargs=argparse.REMAINDER, help="passed on, e.g. --ros-args -p name:=value")
     run.set_defaults(run=_run)
 
@@ -70,7 +70,9 @@ def register(subparsers) -> None:
         default=0.0,
         help="how long the manager waits for the driver [s] (0: its default)",
     )
-    set_scheme.add_argument("--service", default="scheme_manager/set_scheme")
+    set_scheme.add_argument(
+        "--service", default="scheme_manager/set_scheme", help="the manager's service (default %(default)s)"
+    )
     set_scheme.set_defaults(run=_set_scheme)
 
     watch = subparsers.add_parser("watch", help="the live suite in the terminal, refreshed in place")

@@ -10,7 +10,15 @@ from __future__ import annotations
 import argparse
 import pathlib
 
-from nao_coop_kinematics.cli.support import UsageError, closed_chain, load, parse_angles, parse_scheme, warn_ranges
+from nao_coop_kinematics.cli.support import (
+    UsageError,
+    add_configuration_options,
+    closed_chain,
+    load,
+    parse_angles,
+    parse_scheme,
+    warn_ranges,
+)
 
 PICTURE_FORMATS = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
@@ -31,7 +39,7 @@ def picture_path(text: str) -> pathlib.Path:
 def run(args: argparse.Namespace) -> int:
     """Draw the configuration of ``args`` into ``args.out``."""
     from nao_coop_kinematics.model.object_box import grasped_box
-    from nao_coop_kinematics.model.suite_io import load_suite_object
+    from nao_coop_kinematics.runtime.params_file import load_suite_object
     from nao_coop_kinematics.viz.draw import figure
 
     config, model, table = load(args)
@@ -65,14 +73,8 @@ def register(subparsers) -> None:
     """Add ``draw`` to the ``nao-coop`` subparsers."""
     sub = subparsers.add_parser("draw", help="a picture of the arms at a configuration: front, side and top views")
     sub.add_argument("--out", required=True, help=f"picture file to write ({', '.join(PICTURE_FORMATS)})")
-    sub.add_argument("--title", default="")
-    sub.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
-    sub.add_argument(
-        "--grasp", nargs="+", metavar="G", help="the grasp configuration defining the object (default: q itself)"
-    )
-    sub.add_argument(
-        "--angles", choices=["mdh", "nao"], default="mdh", help="MDH angles of Table 1 (default) or NAO's joint angles"
-    )
+    sub.add_argument("--title", default="", help="a title above the views (default: none)")
+    add_configuration_options(sub)
     sub.add_argument("--scheme", help="colour the actuated joints of this scheme (mask, Table 2 number or names)")
     sub.add_argument("--params-file", help="suite parameters: the object's sides and mass (default: config/suite.yaml)")
     sub.set_defaults(run=run)

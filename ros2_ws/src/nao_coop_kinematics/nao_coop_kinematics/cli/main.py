@@ -1,5 +1,5 @@
-"""The ``nao-coop`` command line: the model, the scheme census, analysis at a
-configuration, the reproduced Table 3, a picture, the URDF.
+"""The ``nao-coop`` kinematics commands: the model, the scheme census, analysis at a
+configuration, the closure's branches, the reproduced Table 3, a picture, the URDF.
 
 Angles on the command line are MDH angles (theta_j of Table 1, rad) unless
 ``--angles nao`` is given. Exit codes and the error path: :mod:`.support`.
@@ -24,7 +24,9 @@ from nao_coop_kinematics.cli.support import (
     ArgumentParser,
     UsageError,
     add_common_options,
+    add_configuration_options,
     closed_chain,
+    description,
     load,
     number,
     parse_angles,
@@ -221,9 +223,21 @@ def _cmd_singularities(args) -> int:
     return 0
 
 
-def new_parser() -> tuple[argparse.ArgumentParser, argparse.Action]:
-    """The ``nao-coop`` parser with the common options, and its (empty) set of commands."""
-    parser = ArgumentParser(prog="nao-coop", description=__doc__.splitlines()[0])
+def new_parser(docstring: str = __doc__) -> tuple[ArgumentParser, argparse.Action]:
+    """The ``nao-coop`` parser with the common options, and its (empty) set of commands.
+
+    Args:
+        docstring: the module docstring whose first paragraph is the description.
+
+    Returns:
+        The parser and its commands (``add_parser``).
+    """
+    parser = ArgumentParser(
+        prog="nao-coop",
+        description=description(docstring),
+        epilog="The global options (--config, --inertia-source, --debug...) go before the command or after it. "
+        "Angles are in rad, MDH angles unless --angles nao.",
+    )
     add_common_options(parser)
     return parser, parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser)
 
@@ -231,19 +245,26 @@ def new_parser() -> tuple[argparse.ArgumentParser, argparse.Action]:
 def add_commands(commands) -> None:
     """The kinematics commands: summary, schemes, analyze, draw, urdf, singularities."""
     summary = commands.add_parser("summary", help="print the model: joints, limits, masses")
-    summary.add_argument("--format", choices=["table", "json"], default="table")
+    summary.add_argument("--format", choices=["table", "json"], default="table", help="a table (default) or JSON")
     summary.set_defaults(run=_cmd_summary)
 
     schemes = commands.add_parser("schemes", help="the census of the 210 (or 110 distinct) schemes")
     schemes.add_argument("--distinct", action="store_true", help="the 110 of Table 2, in its order")
-    schemes.add_argument("--format", choices=["table", "json", "csv"], default="table")
+    schemes.add_argument(
+        "--format", choices=["table", "json", "csv"], default="table", help="a table (default), JSON or CSV"
+    )
     schemes.add_argument(
         "--samples",
         type=number(1, 100_000, integer=True, what="samples"),
         default=100,
         help="random closed configurations (default 100, at most 100000)",
     )
-    schemes.add_argument("--seed", type=number(0, 2**32 - 1, integer=True, what="seed"), default=0)
+    schemes.add_argument(
+        "--seed",
+        type=number(0, 2**32 - 1, integer=True, what="seed"),
+        default=0,
+        help="seed of the random configurations (default 0)",
+    )
     schemes.add_argument(
         "--actuated",
         type=number(4, 10, integer=True, what="motors"),
@@ -255,14 +276,8 @@ def add_commands(commands) -> None:
 
     analyze_ = commands.add_parser("analyze", help="status of a scheme at a configuration")
     analyze_.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")
-    analyze_.add_argument("--format", choices=["table", "json"], default="table")
-    analyze_.add_argument("--q", nargs="+", required=True, metavar="Q", help="the 10 joint angles")
-    analyze_.add_argument(
-        "--grasp", nargs="+", metavar="G", help="the grasp configuration defining the object (default: q itself)"
-    )
-    analyze_.add_argument(
-        "--angles", choices=["mdh", "nao"], default="mdh", help="MDH angles of Table 1 (default) or NAO's joint angles"
-    )
+    analyze_.add_argument("--format", choices=["table", "json"], default="table", help="in words (default) or JSON")
+    add_configuration_options(analyze_)
     analyze_.set_defaults(run=_cmd_analyze)
 
     draw_command.register(commands)
@@ -270,7 +285,7 @@ def add_commands(commands) -> None:
     solve_command.register(commands)
 
     singularities = commands.add_parser("singularities", help="the reproduced Table 3")
-    singularities.add_argument("--format", choices=["table", "json"], default="table")
+    singularities.add_argument("--format", choices=["table", "json"], default="table", help="a table (default) or JSON")
     singularities.set_defaults(run=_cmd_singularities)
 
 

@@ -122,13 +122,13 @@ def register(subparsers) -> None:
         nargs="+",
         required=True,
         metavar="Q",
-        help="the 4 actuated joints' angles, in increasing joint order",
+        help="the 4 actuated joints' angles, rad, in increasing joint order",
     )
     solve.add_argument(
         "--grasp",
         nargs="+",
         metavar="G",
-        help="the grasp configuration defining the object (default: config/suite.yaml's grasp)",
+        help="the 10 joint angles (rad) of the grasp that defines the object (default: config/suite.yaml's grasp)",
     )
     solve.add_argument(
         "--angles",
@@ -137,5 +137,5 @@ def register(subparsers) -> None:
         help="MDH angles of Table 1 (default) or NAO's joint angles, for input and table output",
     )
     solve.add_argument("--starts", type=int, default=32, help="deterministic starts (default 32, at least 32)")
-    solve.add_argument("--format", choices=["table", "json"], default="table")
+    solve.add_argument("--format", choices=["table", "json"], default="table", help="a table (default) or JSON")
     solve.set_defaults(run=run)

@@ -39,15 +39,72 @@ NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infini
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """argparse with its errors as :class:`UsageError` (one line, exit 2, no usage dump), and
-    negative numbers in any notation taken as values."""
+    """argparse with its errors as :class:`UsageError` (one line, exit 2, no usage dump),
+    negative numbers in any notation taken as values, and global options (``--config``...)
+    taken before the command or after it."""
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = NEGATIVE_NUMBER  # argparse's own hook for this (3.11-3.13)
+        self.global_options: list[tuple[tuple[str, ...], dict, argparse.Action]] = []
+        self.commands: argparse.Action | None = None
 
     def error(self, message: str):
         raise UsageError(message)
+
+    def add_subparsers(self, **kwargs):
+        self.commands = super().add_subparsers(**kwargs)
+        return self.commands
+
+    def add_global_argument(self, *flags: str, **kwargs) -> argparse.Action:
+        """An option of the whole command line, accepted before the command and after it.
+
+        Args:
+            flags, kwargs: as for ``add_argument``.
+
+        Returns:
+            The top-level action; each command gets a copy (default SUPPRESS, its own dest)
+            when the line is parsed, so that a command's copy never overwrites the global one.
+        """
+        action = self.add_argument(*flags, **kwargs)
+        self.global_options.append((flags, kwargs, action))
+        return action
+
+    def parse_known_args(self, args=None, namespace=None):
+        self._share_global_options()
+        parsed, rest = super().parse_known_args(args, namespace)
+        for flags, _, action in self.global_options:
+            after = _after_command(action)
+            if not hasattr(parsed, after):
+                continue
+            value, before = getattr(parsed, after), getattr(parsed, action.dest)
+            delattr(parsed, after)
+            if before != action.default and before != value:
+                raise UsageError(
+                    f"{flags[0]} given twice, {before} before the command and {value} after it: give it once"
+                )
+            setattr(parsed, action.dest, value)
+        return parsed, rest
+
+    def _share_global_options(self) -> None:
+        """Each global option on every command that does not have it yet (commands are added
+        after the global options, by several modules)."""
+        if self.commands is None or not self.global_options:
+            return
+        for command in self.commands.choices.values():
+            for flags, kwargs, action in self.global_options:
+                copy = dict(kwargs, dest=_after_command(action), default=argparse.SUPPRESS)
+                if kwargs.get("action") is None and "choices" not in kwargs:
+                    copy.setdefault("metavar", action.dest.upper())
+                try:
+                    command.add_argument(*flags, **copy)
+                except argparse.ArgumentError:  # added by an earlier parse, or the command's own option
+                    pass
+
+
+def _after_command(action: argparse.Action) -> str:
+    """The dest of a global option's copy on a command."""
+    return f"{action.dest} (after the command)"
 
 
 def number(
@@ -110,6 +167,25 @@ def text_file(what: str) -> Callable[[str], str]:
 def one_line(text: object) -> str:
     """A message on one line (YAML and LAPACK errors span several)."""
     return " ".join(str(text).split())
+
+
+def naming(subject: object, error: object) -> str:
+    """An error's message on one line, prefixed with ``subject`` (a path) unless it names it already.
+
+    Args:
+        subject: what the message is about, e.g. the bag's directory.
+        error: the exception or message.
+
+    Returns:
+        ``"subject: message"``, or the message alone when it contains ``subject``.
+    """
+    message = one_line(error)
+    return message if str(subject) in message else f"{subject}: {message}"
+
+
+def plural(count: int, noun: str) -> str:
+    """``count`` and ``noun``, with an s unless it is one: "1 worker", "2 workers"."""
+    return f"{count} {noun}{'' if count == 1 else 's'}"
 
 
 def _show(bound: float) -> str:
@@ -182,13 +258,41 @@ def closed_chain(model, q: np.ndarray, grasp: np.ndarray | None) -> ClosedChain:
     return chain
 
 
-def add_common_options(parser: argparse.ArgumentParser) -> None:
-    """The options every ``nao-coop`` command takes."""
-    parser.add_argument("--config", type=text_file("robot YAML"), help="robot YAML (default: config/nao_t14.yaml)")
-    parser.add_argument(
+def add_common_options(parser: ArgumentParser) -> None:
+    """The options every ``nao-coop`` command takes, before the command or after it."""
+    parser.add_global_argument(
+        "--config", type=text_file("robot YAML"), help="robot YAML (default: config/nao_t14.yaml)"
+    )
+    parser.add_global_argument(
         "--inertia-source", choices=["nao_urdf", "paper_literal"], help="override the config's inertia_source"
     )
-    parser.add_argument("--debug", action="store_true", help="show the traceback of a failure")
+    parser.add_global_argument("--debug", action="store_true", help="show the traceback of a failure")
+
+
+def add_configuration_options(parser: argparse.ArgumentParser) -> None:
+    """``--q``, ``--grasp`` and ``--angles``: a configuration of the arms, read by :func:`parse_angles`."""
+    parser.add_argument(
+        "--q",
+        nargs="+",
+        required=True,
+        metavar="Q",
+        help=f"the {N_JOINTS} joint angles, rad (MDH angles, theta_j of Table 1, unless --angles nao)",
+    )
+    parser.add_argument(
+        "--grasp",
+        nargs="+",
+        metavar="G",
+        help=f"the {N_JOINTS} joint angles (rad) of the grasp that defines the object (default: q itself)",
+    )
+    parser.add_argument(
+        "--angles", choices=["mdh", "nao"], default="mdh", help="MDH angles of Table 1 (default) or NAO's joint angles"
+    )
+
+
+def description(docstring: str) -> str:
+    """A command line's description from its module docstring: the first paragraph, on one
+    line, without reST markup."""
+    return one_line(docstring.strip().split("\n\n")[0].replace("``", ""))
 
 
 def _quiet_stdout() -> None:

@@ -12,14 +12,14 @@ import argparse
 from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.model.config_io import load_robot_config
 from nao_coop_kinematics.model.model import build_model
-from nao_coop_kinematics.model.suite_io import load_suite_object
 from nao_coop_kinematics.model.urdf import robot_urdf
+from nao_coop_kinematics.runtime.params_file import load_suite_object
 
 
 def suite_urdf(params_file: str | None = None, config_file: str | None = None) -> str:
     """The URDF text for a params file (None: ``config/suite.yaml``) and a robot file (None: the default)."""
     config = load_robot_config(config_file)
-    suite = load_suite_object(params_file)
+    suite = load_suite_object(params_file, config)
     return robot_urdf(config, suite.box(config, build_model(config)))
 
 

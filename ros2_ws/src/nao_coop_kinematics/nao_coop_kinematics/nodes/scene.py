@@ -24,12 +24,13 @@ from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.model.object_box import grasped_box
 from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.parameters import Parameters, declare_executor, declare_grasp
+from nao_coop_kinematics.ros.parameters import Parameters
 from nao_coop_kinematics.ros.qos import LATCHED_IN, STREAM
 from nao_coop_kinematics.ros.robot_description import publish_robot_description
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.scene_markers import SCENE_TOPIC, SceneTracker, marker_array
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
+from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
 from nao_coop_kinematics.viz.scene import Scene
 from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, KinematicsStatus
 
@@ -38,24 +39,10 @@ class SceneNode(Node):
     def __init__(self):
         super().__init__("scene")
         p = self.params = Parameters(self)
-        rate = p.declare("rate", 30.0, "marker publishing rate, steady time [Hz]", 0.1, 200.0, read_only=True)
-        declare_executor(p)
-        batch = p.declare(
-            "batch_inputs",
-            True,
-            "take the inputs when publishing, the newest of each; false: at each message",
-            read_only=True,
-        )
-        margin = p.declare(
-            "singularity_margin",
-            1e-2,
-            "sigma_min of J_s,dep below which the margin is shown as singular",
-            0.0,
-            1.0,
-            read_only=True,
-        )
-        grasp, mass, sides = declare_grasp(p)
         config = load_robot_config()
+        v = self.values = p.declare_node(__file__, robot_quantities(config))  # nodes/scene.yaml
+        rate, batch, margin = v.rate, v.batch_inputs, v.singularity_margin
+        grasp, mass, sides = v.grasp_nao, v.object_mass, v.object_sides
         model = build_model(config)
         try:
             box = grasped_box(model, config.from_nao(grasp), sides, mass)
@@ -66,7 +53,7 @@ class SceneNode(Node):
         self.health = Health(self, self.log)
         self.scene_pub = self.health.publisher(MarkerArray, SCENE_TOPIC, STREAM)
         # the kinematics node publishes it in the suite; on its own (a replayed bag) this one can
-        self.description_pub = publish_robot_description(p, self.health, config, grasp, mass, sides, default=False)
+        self.description_pub = publish_robot_description(p, self.health, config, grasp, mass, sides)
         self.streams = BatchedStreams(self, batch, self.log.warn)
         for topic, msg_type, qos in (
             ("joint_states", JointState, STREAM),

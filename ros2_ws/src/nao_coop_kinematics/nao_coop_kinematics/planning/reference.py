@@ -93,7 +93,7 @@ def plan_path(
         if jumped[k]:
             raise PlanningError(f"jump to another closure branch at t = {t[k]:.3f} s under {scheme}")
         if outside[k].any():
-            joints = [j + 1 for j in np.flatnonzero(outside[k])]
+            joints = [int(j) + 1 for j in np.flatnonzero(outside[k])]
             raise PlanningError(f"leaves the joint ranges at t = {t[k]:.3f} s (joints {joints})")
         if near[k]:
             raise PlanningError(

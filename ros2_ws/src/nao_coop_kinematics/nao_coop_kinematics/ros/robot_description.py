@@ -22,19 +22,13 @@ def publish_robot_description(
     grasp_nao: list[float],
     mass: float,
     sides: list[float],
-    default: bool,
 ):
-    """Declare ``publish_robot_description`` and, when true, publish the URDF once, latched.
+    """When the declared ``publish_robot_description`` is true, publish the URDF once, latched.
 
     Returns:
         The publisher, or None when turned off (where robot_state_publisher publishes it).
     """
-    if not parameters.declare(
-        "publish_robot_description",
-        default,
-        "publish the URDF on robot_description (false where robot_state_publisher does)",
-        read_only=True,
-    ):
+    if not parameters.get("publish_robot_description"):
         return None
     try:
         box = grasped_box(build_model(config), config.from_nao(grasp_nao), sides, mass)

@@ -50,8 +50,8 @@ def run_nodes(
     Returns:
         The exit code: 0, or 2 for a bad parameter of any node or a bad ROS argument. The
         process takes the highest ``realtime_priority`` and the lowest ``niceness`` its nodes
-        ask for (no niceness on simulated time: in a lock-step run every node is on the
-        critical path).
+        ask for (a niceness never below the nice value the process was started with; none on
+        simulated time: in a lock-step run every node is on the critical path).
     """
     try:
         rclpy.init(args=args)  # rclpy handles SIGINT and SIGTERM: both shut the context down

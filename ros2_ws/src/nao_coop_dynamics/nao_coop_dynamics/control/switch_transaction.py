@@ -1,0 +1,137 @@
+"""The switch transaction of the scheme manager (docs/nodes.md, "The switch protocol", steps 2-4).
+
+A screened request (switching.plan_switch) becomes a transaction: wait for the reference to
+come to rest (unless ``activate_asap``), publish the new scheme under the next sequence, wait
+for the driver to report that sequence applied; within ``timeout`` of the start it ends
+switched, otherwise not at rest (nothing was published) or reverted (the previous scheme is
+published again under a new sequence). Pure: events and times are passed in, and each event
+returns what to publish and how the transaction ended, so the node only converts messages.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+
+class Phase(StrEnum):
+    """Where the transaction is: waiting, or how it ended."""
+
+    IDLE = "idle"  # no switch under way
+    AWAITING_REST = "awaiting_rest"
+    AWAITING_DRIVER = "awaiting_driver"
+    SWITCHED = "switched"
+    NOT_AT_REST = "not_at_rest"  # refused: the reference did not come to rest in time; nothing published
+    REVERTED = "reverted"  # the driver did not apply it in time: the previous scheme published again
+
+    @property
+    def waiting(self) -> bool:
+        """A switch is under way."""
+        return self in (Phase.AWAITING_REST, Phase.AWAITING_DRIVER)
+
+
+@dataclass(frozen=True)
+class Step:
+    """What one event leads to.
+
+    Attributes:
+        publish: publish the requested scheme under this sequence.
+        revert: publish the previous scheme again under this sequence (it is active again).
+        outcome: how the transaction ended with this event (answer the request now), or None.
+        waited: seconds from the start to this event.
+    """
+
+    publish: int | None = None
+    revert: int | None = None
+    outcome: Phase | None = None
+    waited: float = 0.0
+
+
+NOTHING = Step()
+
+
+class SwitchTransaction:
+    """The scheme manager's switches, one at a time, and the sequences they are announced under.
+
+    Args:
+        active_sequence: the sequence of the scheme in force at start (0).
+    """
+
+    def __init__(self, active_sequence: int = 0):
+        self.active_sequence = active_sequence
+        self.applied_sequence = 0  # the highest the driver reported
+        self.phase = Phase.IDLE
+        self.start = 0.0
+        self.timeout = 0.0
+        self.sequence: int | None = None  # the requested scheme's, once published
+
+    @property
+    def busy(self) -> bool:
+        """A switch is under way."""
+        return self.phase.waiting
+
+    def begin(self, now: float, timeout: float, wait_for_rest: bool, at_rest: bool) -> Step:
+        """A screened request starts a switch.
+
+        Args:
+            now: steady time [s].
+            timeout: from now to the driver's report [s] (> 0).
+            wait_for_rest: wait for the reference to be at rest first (``activate_asap`` false).
+            at_rest: the reference is at rest now.
+
+        Returns:
+            The step: the scheme published at once unless it waits for rest.
+        """
+        if self.busy:
+            raise RuntimeError("a switch is already under way")  # the node runs one at a time
+        self.phase, self.start, self.timeout, self.sequence = Phase.AWAITING_REST, now, timeout, None
+        if not wait_for_rest:
+            return self._publish(now)
+        return self.tick(now, at_rest)
+
+    def tick(self, now: float, at_rest: bool) -> Step:
+        """Time passes (``now``, steady [s]); ``at_rest``: the reference is at rest now."""
+        if self.phase == Phase.AWAITING_REST:
+            if at_rest:
+                return self._publish(now)
+            if now - self.start > self.timeout:
+                return self._end(Phase.NOT_AT_REST, now)
+        elif self.phase == Phase.AWAITING_DRIVER and now - self.start >= self.timeout:
+            return self._revert(now)
+        return NOTHING
+
+    def applied(self, sequence: int, now: float) -> Step:
+        """The driver reports ``sequence`` applied (``sim_driver/applied_scheme``) at ``now``."""
+        self.applied_sequence = max(self.applied_sequence, sequence)
+        if self.phase != Phase.AWAITING_DRIVER or sequence != self.sequence:
+            return NOTHING
+        if now - self.start >= self.timeout:  # late: what a tick at the deadline would have done
+            return self._revert(now)
+        self.active_sequence = sequence
+        return self._end(Phase.SWITCHED, now)
+
+    def close(self, now: float) -> Step:
+        """The node shuts down: a switch under way ends as if its time were up."""
+        if self.phase == Phase.AWAITING_REST:
+            return self._end(Phase.NOT_AT_REST, now)
+        if self.phase == Phase.AWAITING_DRIVER:
+            return self._revert(now)
+        return NOTHING
+
+    def _publish(self, now: float) -> Step:
+        # after every sequence announced or applied: a restarted driver may be ahead of us
+        self.sequence = max(self.active_sequence, self.applied_sequence) + 1
+        self.phase = Phase.AWAITING_DRIVER
+        step = self.tick(now, True)  # a zero time left reverts at once
+        return Step(self.sequence, step.revert, step.outcome, now - self.start)
+
+    def _revert(self, now: float) -> Step:
+        self.active_sequence = self.sequence + 1
+        return Step(revert=self.active_sequence, outcome=self._finish(Phase.REVERTED), waited=now - self.start)
+
+    def _end(self, outcome: Phase, now: float) -> Step:
+        return Step(outcome=self._finish(outcome), waited=now - self.start)
+
+    def _finish(self, outcome: Phase) -> Phase:
+        self.phase = outcome
+        return outcome

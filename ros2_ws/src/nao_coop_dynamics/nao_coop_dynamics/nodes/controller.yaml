@@ -1,0 +1,72 @@
+# The controller's parameters (nodes/controller.py), in generate_parameter_library's format;
+# `__include` takes shared ones from nao_coop_kinematics/nodes/shared.yaml. The gains and the
+# tolerance apply at the next cycle; the rest is fixed at start (read-only).
+controller:
+  kp:
+    type: double
+    default_value: 400.0
+    description: "position gain [1/s^2]"
+    validation:
+      bounds<>: [0.0, 1.0e+5]
+  kd:
+    type: double
+    default_value: 40.0
+    description: "velocity gain [1/s]"
+    validation:
+      bounds<>: [0.0, 1.0e+4]
+  rate:
+    type: double
+    default_value: 100.0
+    description: "control rate, for the joint_states watchdog [Hz]"
+    read_only: true
+    validation:
+      bounds<>: [1.0, 5000.0]
+  stale_cycles:
+    type: int
+    default_value: 3
+    description: "joint_states missing for this many cycles: stale input"
+    read_only: true
+    validation:
+      bounds<>: [1, 1000]
+  reference_tolerance:
+    type: double
+    default_value: 0.006
+    description: "largest gap between a joint_states stamp and the last reference sample, when no later one has come [s]"
+    validation:
+      bounds<>: [0.0, 1.0]
+  internal_target:
+    type: string
+    default_value: none
+    description: "redundant schemes: none (least power), squeeze or wrench (internal_wrench_target)"
+    validation:
+      one_of<>: [[none, squeeze, wrench]]
+  squeeze:
+    type: double
+    default_value: 0.0
+    description: "redundant schemes: the squeeze between the hands [N]"
+    validation:
+      bounds<>: [-100.0, 100.0]
+  internal_wrench_target:
+    type: double_array
+    default_value: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    description: "redundant schemes: the left hand's internal wrench [N; N m], object frame"
+    validation:
+      fixed_size<>: [6]
+      element_bounds<>: [-100.0, 100.0]
+  motor_weights:
+    type: double_array
+    default_value: {fill: 1.0, size: n_joints}
+    description: "redundant schemes: power-loss weight of each joint"
+    validation:
+      fixed_size<>: [n_joints]
+      element_bounds<>: [1.0e-6, 1.0e+6]
+  __include:
+    - niceness
+    - realtime_priority
+    - executor
+    - grasp_nao
+    - object_mass
+    - object_sides
+    - max_input_age
+    - initial_scheme
+    - model_armature
