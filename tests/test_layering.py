@@ -45,7 +45,8 @@ ROOMS = {
         "closure": {"model", "schemes", "actuation", "native"},
         "analysis": {"model", "schemes", "actuation", "closure"},
         "planning": {"model", "schemes", "actuation", "closure", "analysis"},
-        "runtime": {"model", "schemes", "actuation"},
+        # the nodes' pure pieces (protocols, time passed in), above the cores they drive
+        "runtime": {"model", "schemes", "actuation", "closure", "analysis", "planning"},
         "viz": {"model", "schemes", "actuation", "closure"},
         "native_build": set(),
         "ros": KIN_CORE,

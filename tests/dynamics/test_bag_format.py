@@ -9,7 +9,7 @@ import pytest
 import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from rclpy.duration import Duration
+from rclpy.duration import Duration, Infinite
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.typesys import get_types_from_msg
 
@@ -64,8 +64,9 @@ def test_a_definition_holds_each_dependency_once_and_parses(type_name):
     # every type any part refers to is among them: the schema is complete
     parts = text.split(SEPARATOR + "\n")
     for part in parts[1:]:
-        name = part.splitlines()[0].removeprefix("MSG: ")
-        for needed in field_types(part, name.split("/")[0]):
+        head, body = part.split("\n", 1)
+        name = head.removeprefix("MSG: ")
+        for needed in field_types(body, name.split("/")[0]):
             assert needed.replace("/msg/", "/") in dependencies, (name, needed)
     assert type_name in get_types_from_msg(text, type_name)  # rosbags reads it as ros2 bag does
 
@@ -88,6 +89,7 @@ def test_qos_as_rosbag2_writes_it():
         reliability=ReliabilityPolicy.BEST_EFFORT,
         durability=DurabilityPolicy.TRANSIENT_LOCAL,
         deadline=Duration(seconds=1, nanoseconds=500_000_000),
+        lifespan=Infinite,
     )
     (record,) = qos_records([profile])
     assert record == {
@@ -96,9 +98,9 @@ def test_qos_as_rosbag2_writes_it():
         "reliability": "best_effort",
         "durability": "transient_local",
         "deadline": {"sec": 1, "nsec": 500_000_000},
-        "lifespan": INFINITE,
+        "lifespan": INFINITE,  # as rmw's infinite duration, which rosbag2 writes
         "liveliness": "system_default",
-        "liveliness_lease_duration": INFINITE,
+        "liveliness_lease_duration": {"sec": 0, "nsec": 0},  # the default: rmw's own
         "avoid_ros_namespace_conventions": False,
     }
     assert yaml.safe_load(dump_qos([record])) == [record]

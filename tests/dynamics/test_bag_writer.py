@@ -18,22 +18,29 @@ from std_msgs.msg import String
 
 from nao_coop_dynamics.bags.format import message_definition, qos_records
 from nao_coop_dynamics.bags.reader import iter_raw, mcap_file, read_messages, verify
+from nao_coop_dynamics.bags.scene import type_hash
 from nao_coop_dynamics.bags.writer import BagError, BagWriter
 
-QOS = qos_records([QoSProfile(depth=10)])
-finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
-joint_states = st.builds(
-    lambda names, values, sec: _joint_state(names, values, sec),
-    st.lists(st.text(st.characters(codec="utf-8", exclude_characters="\x00"), max_size=12), max_size=4),
-    st.lists(finite, min_size=4, max_size=4),
-    st.integers(0, 2**31 - 1),
-)
-
-
 def _joint_state(names, values, sec):
-    msg = JointState(name=names, position=values[: len(names)], effort=values)
+    n = len(names)
+    msg = JointState(name=names, position=values[:n], velocity=values[n : 2 * n], effort=values[2 * n :])
     msg.header.stamp.sec = sec
     return msg
+
+
+QOS = qos_records([QoSProfile(depth=10)])
+JS_HASH, S_HASH = type_hash("sensor_msgs/msg/JointState"), type_hash("std_msgs/msg/String")  # rosbags checks them
+finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+# the suite's joint states: names, and as many positions, velocities and efforts (rosbags, which
+# verify() reads the bag with too, takes an empty float64 array's padding otherwise than rclpy)
+joint_states = st.integers(1, 4).flatmap(
+    lambda n: st.builds(
+        _joint_state,
+        st.lists(st.text(st.characters(codec="utf-8", exclude_characters="\x00"), max_size=12), min_size=n, max_size=n),
+        st.lists(finite, min_size=3 * n, max_size=3 * n),
+        st.integers(0, 2**31 - 1),
+    )
+)
 
 
 @settings(max_examples=25)
@@ -49,8 +56,8 @@ def test_what_is_written_reads_back(messages, chatter):
     with tempfile.TemporaryDirectory() as tmp:
         bag = BagWriter(pathlib.Path(tmp) / "run")
         for topic in ("/joint_states", "/x/joint_states"):
-            bag.add_topic(topic, "sensor_msgs/msg/JointState", QOS, "RIHS01_js")
-        bag.add_topic("/chatter", "std_msgs/msg/String", QOS, "RIHS01_s")
+            bag.add_topic(topic, "sensor_msgs/msg/JointState", QOS, JS_HASH)
+        bag.add_topic("/chatter", "std_msgs/msg/String", QOS, S_HASH)
         written = []
         for topic, log_ns, msg in messages:
             written.append((topic, log_ns, serialize_message(msg)))
@@ -82,9 +89,9 @@ def test_what_is_written_reads_back(messages, chatter):
 def test_a_topic_added_twice_is_one_channel_and_a_given_definition_is_the_schema(tmp_path):
     bag = BagWriter(tmp_path / "copy")
     recorded = message_definition("std_msgs/msg/String") + "# as recorded\n"
-    first = bag.add_topic("/a", "std_msgs/msg/String", QOS, "RIHS01_s", definition=recorded)
-    assert bag.add_topic("/a", "std_msgs/msg/String", QOS, "RIHS01_s") == first
-    bag.add_topic("/b", "std_msgs/msg/String", QOS, "RIHS01_s")  # the type's schema, registered once
+    first = bag.add_topic("/a", "std_msgs/msg/String", QOS, S_HASH, definition=recorded)
+    assert bag.add_topic("/a", "std_msgs/msg/String", QOS, S_HASH) == first
+    bag.add_topic("/b", "std_msgs/msg/String", QOS, S_HASH)  # the type's schema, registered once
     bag.write("/a", 5, serialize_message(String(data="x")))
     directory = bag.close({"source": "test"})
     assert bag.close() == directory  # a second close does nothing

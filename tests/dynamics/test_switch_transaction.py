@@ -214,3 +214,53 @@ def test_the_new_sequence_comes_after_every_one_announced_or_applied(active, app
     transaction.applied(applied, 0.0)
     step = transaction.begin(0.0, 1.0, False, False)
     assert step.publish == max(active, applied) + 1
+
+
+# The answers: (outcome, waited, revert sequence) -> (ok, message, the log line's kind and severity)
+from nao_coop_dynamics.control.switch_transaction import screened_answer, switch_answer  # noqa: E402
+from nao_coop_dynamics.control.switching import SwitchPlan  # noqa: E402
+from nao_coop_kinematics.schemes import parse_mask  # noqa: E402
+
+PLAN = SwitchPlan(None, parse_mask("11100-00100"), timeout=2.0)
+ANSWERS = [
+    {
+        "name": "switched: the success message, a plain line from the previous scheme",
+        "step": Step(publish=1, outcome=Phase.SWITCHED, waited=0.0123),
+        "answer": (True, "switched to 11100-00100 (no. 7) in 12.3 ms", None, "info"),
+        "line": "10110-00100 -> switched to 11100-00100 (no. 7) in 12.3 ms",
+    },
+    {
+        "name": "not at rest: refused, counted as switch/refused",
+        "step": Step(outcome=Phase.NOT_AT_REST, waited=2.0),
+        "answer": (False, "refused: the reference did not come to rest within 2 s", "switch/refused", "info"),
+        "line": "set_scheme '7': refused: the reference did not come to rest within 2 s",
+    },
+    {
+        "name": "reverted: refused, the previous scheme stays under the revert's sequence, a warning",
+        "step": Step(revert=4, outcome=Phase.REVERTED, waited=2.0),
+        "answer": (
+            False,
+            "refused: the driver did not apply 11100-00100 within 2 s; 10110-00100 stays (sequence 4)",
+            "switch/timeout",
+            "warn",
+        ),
+        "line": "refused: the driver did not apply 11100-00100 within 2 s; 10110-00100 stays (sequence 4)",
+    },
+]
+
+
+@pytest.mark.parametrize("case", ANSWERS, ids=[c["name"] for c in ANSWERS])
+def test_each_outcome_is_answered_and_logged(case):
+    answer = switch_answer(case["step"], PLAN, "7", "10110-00100", 7)
+    assert (answer.ok, answer.message, answer.line.kind, answer.line.severity) == case["answer"]
+    assert answer.line.text == case["line"]
+
+
+@pytest.mark.parametrize(
+    "plan, kind",
+    [(SwitchPlan((False, "refused: no joint_states received yet")), "switch/refused"), (SwitchPlan((True, "x")), "switch/noop")],
+)
+def test_a_screened_request_is_answered_at_once(plan, kind):
+    answer = screened_answer(plan, "7")
+    assert (answer.ok, answer.message) == plan.answer
+    assert answer.line == (f"set_scheme '7': {plan.answer[1]}", kind, "info")

@@ -3,6 +3,7 @@ file and what was wrong, exit 2 for bad input, never a traceback."""
 
 from __future__ import annotations
 
+import re
 import shutil
 
 import pytest
@@ -97,7 +98,12 @@ def test_recompute_checks_its_parameters_file(files, name, fragment):
 def test_recompute_with_the_suite_parameters_agrees_with_the_recording():
     suite = REPO / "config" / "suite.yaml"
     code, out, err = run_cli(["bag", "recompute", str(SAMPLE_BAG), "--params-file", str(suite)])
-    assert code == 0 and "largest difference 0.000e+00" in out, err
+    assert code == 0, err
+    # Exactly 0 on the CPU that recorded the bag; numpy picks its SIMD kernels (sin, cos, ...) by
+    # the CPU at run time, so another CPU may differ in the last bit (1.0e-15 N m on an AMD EPYC
+    # without AVX-512, with the code of the recording too). A real change is orders larger.
+    difference = float(re.search(r"largest difference (\S+) N m", out).group(1))
+    assert difference <= 1e-13, out
 
 
 def test_the_suite_parameters_are_the_nodes_values():

@@ -5,13 +5,18 @@ come to rest (unless ``activate_asap``), publish the new scheme under the next s
 for the driver to report that sequence applied; within ``timeout`` of the start it ends
 switched, otherwise not at rest (nothing was published) or reverted (the previous scheme is
 published again under a new sequence). Pure: events and times are passed in, and each event
-returns what to publish and how the transaction ended, so the node only converts messages.
+returns what to publish and how the transaction ended, so the node only converts messages;
+:func:`screened_answer` and :func:`switch_answer` word the service's answer and its log line.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import NamedTuple
+
+from nao_coop_dynamics.control.switching import SwitchPlan
+from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 
 
 class Phase(StrEnum):
@@ -135,3 +140,41 @@ class SwitchTransaction:
     def _finish(self, outcome: Phase) -> Phase:
         self.phase = outcome
         return outcome
+
+
+class Answer(NamedTuple):
+    """A set_scheme answer (``ok``, ``message``) and the line logged with it."""
+
+    ok: bool
+    message: str
+    line: LogLine
+
+
+def screened_answer(plan: SwitchPlan, requested: str) -> Answer:
+    """The answer of a request the screening settled at once (``plan.answer``: refused or already active)."""
+    ok, message = plan.answer
+    kind = "switch/noop" if ok else "switch/refused"
+    return Answer(ok, message, LogLine(f"set_scheme {requested!r}: {message}", kind))
+
+
+def switch_answer(step: Step, plan: SwitchPlan, requested: str, previous_mask: str, paper_number: int) -> Answer:
+    """The answer once the transaction ended with ``step``.
+
+    Args:
+        step: the step with the outcome.
+        plan: the screened request.
+        requested: the request's scheme, as written.
+        previous_mask: the scheme the switch would replace.
+        paper_number: the requested scheme's Table 2 number (0: a redundant one).
+    """
+    if step.outcome == Phase.SWITCHED:
+        message = plan.success_message(step.waited, paper_number)
+        return Answer(True, message, LogLine(f"{previous_mask} -> {message}"))
+    if step.outcome == Phase.NOT_AT_REST:
+        message = f"refused: the reference did not come to rest within {plan.timeout:g} s"
+        return Answer(False, message, LogLine(f"set_scheme {requested!r}: {message}", "switch/refused"))
+    message = (
+        f"refused: the driver did not apply {plan.scheme} within {plan.timeout:g} s; "
+        f"{previous_mask} stays (sequence {step.revert})"
+    )
+    return Answer(False, message, LogLine(message, "switch/timeout", Severity.WARN))

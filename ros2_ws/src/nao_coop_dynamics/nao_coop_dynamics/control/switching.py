@@ -387,3 +387,44 @@ def best_grown_scheme(
     saving = 1.0 - best_eta / current_eta if current_eta > 0 else 0.0
     info = {"current_eta": current_eta, "best_eta": best_eta, "saving": saving}
     return (best if saving > threshold else None), info
+
+
+def auto_due(enabled: bool, busy: bool, since_switch: float, dwell: float, known: bool) -> bool:
+    """Whether the automatic mode looks for a better scheme now.
+
+    Args:
+        enabled: the mode is on (``auto``).
+        busy: a switch is under way.
+        since_switch: seconds since the last automatic switch ended.
+        dwell: the least time between two (``auto_dwell``) [s].
+        known: a measured state and a reference ahead (two samples at least) are known.
+    """
+    return enabled and not busy and since_switch >= dwell and known
+
+
+def auto_choice(
+    dynamics: ClosedLoopDynamics,
+    redundant: RedundantDynamics | None,
+    current: Scheme | ActuatedSet,
+    candidates: list[Scheme],
+    admissible: set[Scheme],
+    reference: list[tuple[float, tuple]],
+    margin: float,
+    peak: np.ndarray,
+    threshold: float,
+    max_motors: int,
+) -> tuple[Scheme | ActuatedSet | None, dict]:
+    """The automatic mode's choice: :func:`best_scheme` over the 4-joint candidates, or with
+    ``max_motors`` above 4 :func:`best_grown_scheme` (redundant sets grown from the best 4-joint one)."""
+    common = (reference, margin, peak, threshold)
+    if max_motors == 4:
+        return best_scheme(dynamics, current, candidates, *common, redundant)
+    return best_grown_scheme(dynamics, redundant, current, candidates, admissible, *common, max_motors)
+
+
+def auto_report(current: Scheme | ActuatedSet, choice: Scheme | ActuatedSet, info: dict, answer: str) -> str:
+    """The automatic mode's log line once the switch to ``choice`` was answered with ``answer``."""
+    return (
+        f"auto: {current} -> {choice} (predicted eta {info['current_eta']:.3g} -> "
+        f"{info['best_eta']:.3g}, saving {100 * info['saving']:.0f} %): {answer}"
+    )

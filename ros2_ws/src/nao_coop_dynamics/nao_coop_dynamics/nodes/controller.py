@@ -163,7 +163,7 @@ class Controller(Node):
             self.power.restart()
             self.reference.clear()
         self.watchdog.feed(steady)
-        if self.edges.input(stale=False) is not None:
+        if self.edges.input(False) is not None:  # the input is fresh
             self.log.info("recovered", "joint_states are back: control resumes")
         adopted = self.follower.adopt()  # a new scheme is adopted at this cycle (logged once the command is out)
         reference = self.reference.at(t, self.params.get("reference_tolerance"))

@@ -41,10 +41,9 @@ class ControllerEdges:
 
     def input(self, stale: bool) -> Report | None:
         """The input stale (the watchdog) or fresh (a cycle ran); its report, if it changed."""
-        edge = self.stale.update(stale)
-        if edge is None:
-            return None
-        return Report.STALE_INPUT if edge == Edge.ONSET else Report.RECOVERED
+        if stale == self.stale.active:
+            return None  # the usual case, at every cycle: kept to one comparison
+        return Report.STALE_INPUT if self.stale.update(stale) == Edge.ONSET else Report.RECOVERED
 
     def cycle(self, singular: bool, saturated: bool) -> tuple[Report, ...]:
         """A cycle singular (no torque commanded) and/or saturated (the command clamped): its

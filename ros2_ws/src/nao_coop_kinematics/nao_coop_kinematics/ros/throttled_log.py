@@ -6,6 +6,8 @@ import time
 
 from rclpy.node import Node
 
+from nao_coop_kinematics.runtime.log_line import LogLine, Severity
+
 
 class ThrottledLog:
     """One log line per kind of problem per period, with the count of the suppressed ones.
@@ -32,6 +34,19 @@ class ThrottledLog:
         if line is not None:
             # a line of its own: rclpy refuses two severities from one call site
             self.node.get_logger().info(line)
+
+    def emit(self, line: LogLine) -> None:
+        """A core's line: throttled and counted under its kind, or a plain line when it has none."""
+        if line.kind is not None and line.severity == Severity.WARN:
+            self.warn(line.kind, line.text)
+        elif line.kind is not None:
+            self.info(line.kind, line.text)
+        elif line.severity == Severity.ERROR:  # each severity on a line of its own (see info)
+            self.node.get_logger().error(line.text)
+        elif line.severity == Severity.WARN:
+            self.node.get_logger().warning(line.text)
+        else:
+            self.node.get_logger().info(line.text)
 
     def _admit(self, kind: str, message: str) -> str | None:
         """Count; the line to log, or None when this kind was logged less than a period ago."""
