@@ -235,7 +235,7 @@ def controller_pass(messages: list, root: pathlib.Path) -> dict:
         commanded = node.health.report()
         fast, normal, numerics = [], [], []
         q, qd = measured_joint_states(node.config, deserialize_message(states[0], JointState), node.log)[1:]
-        ref = node.reference.samples[-1]
+        ref = node.core.reference.samples[-1]
         gains = node.params.get("kp"), node.params.get("kd")
         for data in states:
             start = time.perf_counter()

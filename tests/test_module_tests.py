@@ -28,7 +28,6 @@ NAMED_OTHERWISE = {
 }
 
 RESHAPED = "being reshaped (issue 23)"
-NOT_YET = "ROS side or command line: its own test file is still to write (issue 23, item 5); tested through"
 # module -> why it has no test file of its own.
 WITHOUT_OWN_TEST = {
     # setup.py's build support, run by every build; the C++ build is being reworked (issue 23, item 4)
@@ -42,30 +41,6 @@ WITHOUT_OWN_TEST = {
     "nao_coop_dynamics.nodes.recorder": RESHAPED,
     "nao_coop_dynamics.nodes.replay": RESHAPED,
     "nao_coop_dynamics.cli.suite_params": RESHAPED,
-    # ROS side and command lines (not the cores): to do, each named with what tests it today
-    "nao_coop_kinematics.ros.chain_msgs": f"{NOT_YET} tests/ros/test_suite.py",
-    "nao_coop_kinematics.ros.joint_state_msgs": f"{NOT_YET} tests/ros/test_suite.py",
-    "nao_coop_kinematics.ros.robot_description": f"{NOT_YET} tests/ros/test_scene_node.py",
-    "nao_coop_kinematics.ros.runner": f"{NOT_YET} tests/ros/test_suite.py, tests/reliability/test_bad_inputs_nodes.py",
-    "nao_coop_kinematics.ros.scene_markers": f"{NOT_YET} tests/ros/test_scene_node.py",
-    "nao_coop_kinematics.ros.stamps": f"{NOT_YET} tests/ros/test_suite.py",
-    "nao_coop_kinematics.ros.throttled_log": f"{NOT_YET} tests/reliability/test_bad_inputs_nodes.py",
-    "nao_coop_dynamics.bags.format": f"{NOT_YET} tests/ros/test_bags.py, tests/dynamics/test_bag_reader.py",
-    "nao_coop_dynamics.bags.repair": f"{NOT_YET} tests/ros/test_bags.py",
-    "nao_coop_dynamics.bags.series": f"{NOT_YET} tests/dynamics/test_run_series.py",
-    "nao_coop_dynamics.bags.writer": f"{NOT_YET} tests/ros/test_bags.py",
-    "nao_coop_dynamics.tools.commands": f"{NOT_YET} tests/ros/test_tools.py",
-    "nao_coop_dynamics.tools.launcher": f"{NOT_YET} tests/ros/test_tools.py",
-    "nao_coop_dynamics.tools.set_scheme": f"{NOT_YET} tests/ros/test_tools.py",
-    "nao_coop_dynamics.tools.watch": f"{NOT_YET} tests/ros/test_tools.py",
-    "nao_coop_kinematics.cli.actuation": f"{NOT_YET} tests/kinematics/test_cli.py",
-    "nao_coop_kinematics.cli.draw": f"{NOT_YET} tests/kinematics/test_cli.py",
-    "nao_coop_kinematics.cli.urdf": f"{NOT_YET} tests/kinematics/test_urdf.py",
-    "nao_coop_dynamics.cli.bag_scene": f"{NOT_YET} tests/dynamics/test_bag_scene.py",
-    "nao_coop_dynamics.cli.demo": f"{NOT_YET} tests/ros/test_demo.py",
-    "nao_coop_dynamics.cli.redundant_study": f"{NOT_YET} tests/dynamics/test_redundant_study.py",
-    "nao_coop_dynamics.cli.render": f"{NOT_YET} tests/dynamics/test_render.py",
-    "nao_coop_dynamics.cli.report": f"{NOT_YET} tests/dynamics/test_report.py",
 }
 
 

@@ -39,7 +39,7 @@ def test_field_types_are_the_message_fields_only():
             "geometry_msgs/msg/Pose pose",
             "SchemeInfo[<=4] schemes",
             "uint8 MODE_A = 1",
-            "string NAME=\"x\"",
+            'string NAME="x"',
             "int32 count 7",
             "",
         ]

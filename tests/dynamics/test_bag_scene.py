@@ -1,5 +1,6 @@
-"""``nao-coop bag scene``: the committed sample gains the scene and the description, and
-reads back with the project's reader; the copied messages are untouched."""
+"""The scene added to a bag (bags/scene.py; its command: test_cli_bag_scene.py): the committed
+sample gains the scene and the description, and reads back with the project's reader; the
+copied messages are untouched."""
 
 from __future__ import annotations
 
@@ -79,38 +80,3 @@ def test_the_foxglove_layout_shows_what_the_bag_holds(scene_bag):
     for config in layout["configById"].values():
         if "topicPath" in config:
             assert config["topicPath"] in contents.types
-
-
-def test_bag_scene_command_bad_input(tmp_path, capsys):
-    import argparse
-
-    from nao_coop_dynamics.cli import bag_scene as bag_scene_command
-    from nao_coop_kinematics.cli.support import UsageError
-
-    def args(**values):
-        defaults = {"bag": str(SAMPLE), "out": str(tmp_path / "new"), "params_file": None, "rate": 30.0}
-        return argparse.Namespace(**{**defaults, **values})
-
-    with pytest.raises(UsageError, match="--out"):
-        bag_scene_command.run(args(out=None))
-    with pytest.raises(UsageError, match="no such directory"):
-        bag_scene_command.run(args(bag=str(tmp_path / "absent")))
-    with pytest.raises(UsageError, match="--rate"):
-        bag_scene_command.run(args(rate=0.0))
-    (tmp_path / "full").mkdir()
-    (tmp_path / "full" / "x").write_text("")
-    with pytest.raises(UsageError, match="not empty"):
-        bag_scene_command.run(args(out=str(tmp_path / "full")))
-
-
-def test_bag_scene_through_the_command_line(tmp_path, capsys):
-    from nao_coop_dynamics.cli.main import main
-
-    out = tmp_path / "sample_scene"
-    assert main(["bag", "scene", str(SAMPLE), "--out", str(out), "--rate", "10"]) == 0
-    contents = verify(out)
-    assert contents.counts["/nao_coop/scene"] > 5 and contents.counts["/robot_description"] == 1
-    capsys.readouterr()
-    assert main(["bag", "scene", str(SAMPLE)]) == 2
-    assert "--out" in capsys.readouterr().err
-    assert main(["bag-scene", str(SAMPLE), "--out", str(tmp_path / "x")]) == 2  # no stand-alone command

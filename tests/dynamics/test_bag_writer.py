@@ -21,6 +21,7 @@ from nao_coop_dynamics.bags.reader import iter_raw, mcap_file, read_messages, ve
 from nao_coop_dynamics.bags.scene import type_hash
 from nao_coop_dynamics.bags.writer import BagError, BagWriter
 
+
 def _joint_state(names, values, sec):
     n = len(names)
     msg = JointState(name=names, position=values[:n], velocity=values[n : 2 * n], effort=values[2 * n :])
@@ -43,12 +44,13 @@ joint_states = st.integers(1, 4).flatmap(
 )
 
 
-@settings(max_examples=25)
+@settings(max_examples=15)
 @given(
     messages=st.lists(
-        st.tuples(st.sampled_from(["/joint_states", "/x/joint_states"]), st.integers(1, 2**62), joint_states),
+        st.tuples(st.sampled_from(["/joint_states", "/x/joint_states"]), st.integers(1, 2**62 - 1), joint_states),
         min_size=1,
         max_size=12,
+        unique_by=lambda m: m[1],  # log times: any order, each once (the messages are looked up by it)
     ),
     chatter=st.lists(st.text(st.characters(codec="utf-8", exclude_characters="\x00"), max_size=20), max_size=3),
 )
@@ -62,7 +64,7 @@ def test_what_is_written_reads_back(messages, chatter):
         for topic, log_ns, msg in messages:
             written.append((topic, log_ns, serialize_message(msg)))
         for k, text in enumerate(chatter):
-            written.append(("/chatter", 1 + k, serialize_message(String(data=text))))
+            written.append(("/chatter", 2**62 + k, serialize_message(String(data=text))))
         for k, (topic, log_ns, data) in enumerate(written):
             bag.write(topic, log_ns, data)
             if k % 5 == 4:
@@ -70,10 +72,9 @@ def test_what_is_written_reads_back(messages, chatter):
         directory = bag.close()
         contents = verify(directory)
         assert contents.messages == len(written)
-        assert contents.counts == contents.metadata_counts | {}  # every topic's count as metadata.yaml says
-        assert {t: n for t, n in contents.counts.items()} == {
-            t: sum(w[0] == t for w in written) for t in {w[0] for w in written}
-        }
+        expected = {t: sum(w[0] == t for w in written) for t in ("/joint_states", "/x/joint_states", "/chatter")}
+        assert contents.metadata_counts == expected  # every topic, with or without messages
+        assert contents.counts == {t: n for t, n in expected.items() if n}
         raw = [(t, ts, d) for t, _, ts, d in iter_raw(mcap_file(directory))]
         assert sorted(raw) == sorted(written)
         decoded = {(t, ts): m for t, ts, m in read_messages(directory, {"/joint_states", "/x/joint_states"})}

@@ -73,4 +73,4 @@ def test_tracking_and_eta_of_a_run():
     run = synthetic_run(np.array([0.0, 3.0, 4.0, 0.0]), tau)
     assert run.tracking() == pytest.approx((np.sqrt(25.0 / 4), 4.0))
     assert run.tracking(start=0.15) == pytest.approx((np.sqrt(16.0 / 2), 4.0))  # from the third cycle
-    assert run.eta() == pytest.approx(4 * 4.0 * 0.1)  # rectangle rule: sum of tau.tau dt
+    assert run.eta() == pytest.approx(3 * 4.0 * 0.1)  # power.py's trapezoid: 3 intervals of tau.tau 4, 0.1 s

@@ -373,3 +373,20 @@ def test_in_real_time_the_arms_are_never_free_before_control_is_established(step
             assert controlled >= START_COMMANDS
         controlled += verdict in (StepVerdict.CONTROLLED, StepVerdict.RESUMED)
         assert verdict != StepVerdict.WAIT
+
+
+def test_a_step_is_worth_a_line_when_commands_stop_or_resume():
+    """Lock-step: plain lines; real time: throttled and counted under their kinds (/diagnostics)."""
+    lockstep, realtime = protocol_for("lockstep"), protocol_for("realtime")
+    lines = {
+        (mode, verdict): (line.kind, line.severity) if (line := p.step_line(verdict)) else None
+        for mode, p in (("lockstep", lockstep), ("realtime", realtime))
+        for verdict in StepVerdict
+    }
+    assert {key: value for key, value in lines.items() if value is not None} == {
+        ("lockstep", StepVerdict.RESUMED): (None, "info"),
+        ("lockstep", StepVerdict.SILENT): (None, "warn"),
+        ("realtime", StepVerdict.RESUMED): ("recovered", "info"),
+        ("realtime", StepVerdict.SILENT): ("stale_input", "warn"),
+    }
+    assert [v for v in StepVerdict if v.commanded] == [StepVerdict.CONTROLLED, StepVerdict.RESUMED]

@@ -16,6 +16,7 @@ from nao_coop_dynamics.control.redundant_control import (
     QP_SINGULAR,
     QP_SOLVED,
     QP_UNBOUNDED,
+    redundant_cycle,
     redundant_torque,
 )
 from nao_coop_dynamics.distribution.torque_distribution import WRENCH_SCALE
@@ -187,3 +188,22 @@ def test_a_reachable_target_is_reached_with_five_motors_or_more(config, model, s
     np.testing.assert_allclose(cycle.missing, 0.0, atol=1e-8 * scale)
     # the same motion: the torques differ only along the internal directions
     np.testing.assert_allclose(cycle.qdd, other.qdd, rtol=0, atol=0)
+
+
+@settings(max_examples=10, deadline=None)
+@given(seed=seeds, mask=st.sampled_from(ADMISSIBLE), extra=extra_joints, squeeze=st.floats(0.2, 3.0))
+def test_the_node_cycle_is_the_law_under_its_live_parameters(config, model, seed, mask, extra, squeeze):
+    """redundant_cycle: the controller's parameters (a squeeze target, the motor weights) read by name."""
+    drawn = drawn_state(config, model, seed, mask)
+    if drawn is None:
+        return
+    grasped_model, _, _, redundant, scheme, q, qd, reference = drawn
+    joints, weights = superset(scheme, extra), np.linspace(1.0, 2.0, 10)
+    values = {"internal_target": "squeeze", "squeeze": squeeze, "internal_wrench_target": [0.0] * 6}
+    values["motor_weights"] = list(weights)
+    cycle = redundant_cycle(redundant, joints, q, qd, np.stack(reference), 100.0, 20.0, config.peak_torque, values.get)
+    target = squeeze_wrench(grasped_model, squeeze)
+    law = redundant_torque(redundant, joints, q, qd, *reference, 100.0, 20.0, config.peak_torque, weights, target)
+    np.testing.assert_array_equal(cycle.tau, law.tau)
+    np.testing.assert_array_equal(cycle.target, target)
+    assert cycle.qp_status == law.qp_status

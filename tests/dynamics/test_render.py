@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import pathlib
 
 import numpy as np
@@ -45,23 +44,3 @@ def test_a_short_gif_is_written(series, config, model, tmp_path):
     render_command.save(anim, out, 5.0)
     with Image.open(out) as image:
         assert image.n_frames == frames == len(frame_times(series, 5.0, 2.0))
-
-
-def test_bad_output_is_a_usage_error(tmp_path):
-    from nao_coop_dynamics.cli import render as render_command
-    from nao_coop_kinematics.cli.support import UsageError
-
-    args = argparse.Namespace(bag=str(SAMPLE), out=str(tmp_path / "arms.avi"), fps=15.0, speed=1.0, params_file=None)
-    with pytest.raises(UsageError, match="gif or .mp4"):
-        render_command.run(args)
-    args.out, args.fps = str(tmp_path / "arms.gif"), 0.0
-    with pytest.raises(UsageError, match="fps"):
-        render_command.run(args)
-
-
-def test_render_is_a_command(tmp_path, capsys):
-    from nao_coop_dynamics.cli.main import main
-
-    assert main(["render", str(SAMPLE), "--out", str(tmp_path / "arms.avi")]) == 2
-    assert ".gif or .mp4" in capsys.readouterr().err
-    assert main(["render", str(tmp_path / "absent"), "--out", str(tmp_path / "arms.gif")]) == 2

@@ -1,9 +1,8 @@
-"""The study report page (pure builder) and its command: self-contained, one column per
-scheme, bar heights proportional to the counts, the numbers in each column's tooltip."""
+"""The study report page (pure builder; its command: test_cli_report.py): self-contained, one
+column per scheme, bar heights proportional to the counts, the numbers in each column's tooltip."""
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import html.parser
 import pathlib
@@ -11,12 +10,9 @@ import re
 
 import pytest
 
-from nao_coop_dynamics.cli import main as dynamics_cli
-from nao_coop_dynamics.cli import report as report_command
 from nao_coop_dynamics.report.report import build_report, figure14_svg, scheme_label
 from nao_coop_dynamics.report.report_io import load_paper_findings, load_results
 from nao_coop_dynamics.study.study import band_labels
-from nao_coop_kinematics.cli.support import run
 
 RESULTS = pathlib.Path(__file__).resolve().parents[2] / "docs" / "study" / "results"
 LABELS = band_labels((0.5, 2.0, 10.0, 100.0))
@@ -80,31 +76,6 @@ def test_fig14_bars_are_proportional_to_the_counts(results):
 def test_text_is_escaped(results):
     page = build_report(dataclasses.replace(results, source="<script>alert(1)</script>"))
     assert "<script>alert(1)" not in page and "&lt;script&gt;alert(1)" in page
-
-
-def _parser():
-    parser = dynamics_cli.build_parser()
-    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    if "report" not in commands.choices:  # until nao-coop's parser registers it
-        report_command.register(commands)
-    return parser
-
-
-def test_command_writes_the_page(tmp_path, capsys):
-    out = tmp_path / "report.html"
-    assert run(_parser(), ["report", str(RESULTS), "--out", str(out)]) == 0
-    assert out.read_text().count('<g class="col"') > 0
-    assert "wrote" in capsys.readouterr().out
-
-
-@pytest.mark.parametrize("target", ["missing_dir", "empty_dir", "bad_out"])
-def test_command_bad_input_is_one_line(tmp_path, capsys, target):
-    (tmp_path / "empty_dir").mkdir()
-    results = {"missing_dir": tmp_path / "nope", "empty_dir": tmp_path / "empty_dir", "bad_out": RESULTS}[target]
-    out = tmp_path / ("no/such/dir/r.html" if target == "bad_out" else "r.html")
-    assert run(_parser(), ["report", str(results), "--out", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("nao-coop: ")
 
 
 def test_committed_page_is_up_to_date(results):

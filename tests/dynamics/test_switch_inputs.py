@@ -111,5 +111,7 @@ def test_the_reference_ahead_is_in_time_order_and_never_behind_the_measured_time
     if last is not None and not any(e[0] == "streamed" for e in events[last:]):  # nothing streamed since
         assert all(t >= events[last][1] - 1e-9 for t in times)
     # the plan adds only what comes after the last streamed sample
-    assert len(inputs.ahead()) == len(times) + sum(t > (times[-1] if times else inputs.now) + 1e-9 for t, _ in inputs.plan)
+    assert len(inputs.ahead()) == len(times) + sum(
+        t > (times[-1] if times else inputs.now) + 1e-9 for t, _ in inputs.plan
+    )
     assert inputs.at_rest(0.1) == all(np.abs(qd).max() <= 0.1 for _, (_, qd, _) in inputs.reference)

@@ -10,7 +10,15 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.control.switch_transaction import Phase, Step, SwitchTransaction
+from nao_coop_dynamics.control.switch_transaction import (
+    Phase,
+    Step,
+    SwitchTransaction,
+    screened_answer,
+    switch_answer,
+)
+from nao_coop_dynamics.control.switching import SwitchPlan
+from nao_coop_kinematics.schemes import parse_mask
 
 # Events: ("begin", now, timeout, wait_for_rest, at_rest), ("tick", now, at_rest),
 # ("applied", sequence, now), ("close", now). Expected: what was announced, in order
@@ -217,9 +225,6 @@ def test_the_new_sequence_comes_after_every_one_announced_or_applied(active, app
 
 
 # The answers: (outcome, waited, revert sequence) -> (ok, message, the log line's kind and severity)
-from nao_coop_dynamics.control.switch_transaction import screened_answer, switch_answer  # noqa: E402
-from nao_coop_dynamics.control.switching import SwitchPlan  # noqa: E402
-from nao_coop_kinematics.schemes import parse_mask  # noqa: E402
 
 PLAN = SwitchPlan(None, parse_mask("11100-00100"), timeout=2.0)
 ANSWERS = [
@@ -258,7 +263,10 @@ def test_each_outcome_is_answered_and_logged(case):
 
 @pytest.mark.parametrize(
     "plan, kind",
-    [(SwitchPlan((False, "refused: no joint_states received yet")), "switch/refused"), (SwitchPlan((True, "x")), "switch/noop")],
+    [
+        (SwitchPlan((False, "refused: no joint_states received yet")), "switch/refused"),
+        (SwitchPlan((True, "x")), "switch/noop"),
+    ],
 )
 def test_a_screened_request_is_answered_at_once(plan, kind):
     answer = screened_answer(plan, "7")

@@ -11,6 +11,9 @@ import pytest
 from nao_coop_dynamics.control.switching import (
     Strictness,
     SwitchContext,
+    auto_choice,
+    auto_due,
+    auto_report,
     best_grown_scheme,
     best_scheme,
     check_switch,
@@ -170,3 +173,33 @@ def test_the_automatic_mode_grows_redundant_sets_from_the_best_minimal_scheme():
     # the current scheme already the best one found: no switch
     again, info = best_grown_scheme(DYNAMICS, REDUNDANT, grown, cooperative, ADMISSIBLE, *args, 6)
     assert again is None and info["saving"] == 0.0
+
+
+# (enabled, busy, since the last switch, dwell, known) -> whether the automatic mode looks now
+AUTO_DUE = [
+    ("on, idle, dwell passed, known", (True, False, 5.0, 5.0, True), True),
+    ("off", (False, False, 9.0, 5.0, True), False),
+    ("a switch under way", (True, True, 9.0, 5.0, True), False),
+    ("too soon after the last switch", (True, False, 4.9, 5.0, True), False),
+    ("no measured state or reference yet", (True, False, 9.0, 5.0, False), False),
+]
+
+
+@pytest.mark.parametrize("name, args, due", AUTO_DUE, ids=[c[0] for c in AUTO_DUE])
+def test_the_automatic_mode_looks_only_when_due(name, args, due):
+    assert auto_due(*args) is due
+
+
+def test_the_automatic_choice_is_the_best_minimal_scheme_or_the_grown_one():
+    reference = [(0.01 * i, REST) for i in range(3)]
+    cooperative = sorted(s for s in ADMISSIBLE if s.cooperative)
+    current, args = TABLE.parse("4"), (reference, 1e-2, CONFIG.peak_torque, 0.0)
+    minimal = best_scheme(DYNAMICS, current, cooperative, *args, REDUNDANT)
+    assert auto_choice(DYNAMICS, REDUNDANT, current, cooperative, ADMISSIBLE, *args, 4) == minimal
+    grown = best_grown_scheme(DYNAMICS, REDUNDANT, current, cooperative, ADMISSIBLE, *args, 5)
+    choice = auto_choice(DYNAMICS, REDUNDANT, current, cooperative, ADMISSIBLE, *args, 5)
+    assert choice[0] == grown[0] and len(choice[0].joints) == 5
+    info = {"current_eta": 0.5, "best_eta": 0.25, "saving": 0.5}
+    assert auto_report(current, choice[0], info, "switched") == (
+        f"auto: {current} -> {choice[0]} (predicted eta 0.5 -> 0.25, saving 50 %): switched"
+    )

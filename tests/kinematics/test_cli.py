@@ -91,38 +91,3 @@ def test_installed_console_script_runs():
     assert exe, "nao-coop not on PATH: source setup.bash"
     result = subprocess.run([exe, "analyze", "--scheme", "9", "--q", "1"], capture_output=True, text=True)
     assert result.returncode == 2 and "10 joint values" in result.stderr
-
-
-def test_draw_writes_a_png(tmp_path, capsys):
-    out = tmp_path / "arms.png"
-    code, _, _ = run(capsys, "draw", "--q", *Q, "--out", str(out))
-    assert code == 0 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    code, _, err = run(capsys, "draw", "--q", *Q, "--out", str(tmp_path / "missing" / "x.png"))
-    assert code == 2 and "cannot write" in err
-
-
-def test_draw_with_a_scheme_and_its_bad_outputs(tmp_path, capsys):
-    out = tmp_path / "arms.svg"
-    code, _, _ = run(capsys, "draw", "--q", *Q, "--scheme", "41", "--out", str(out))
-    assert code == 0 and b"<svg" in out.read_bytes()[:400]
-    code, _, err = run(capsys, "draw", "--q", *Q, "--out", str(tmp_path))
-    assert code == 2 and "is a directory" in err and not (tmp_path / ".png").exists()
-    code, _, err = run(capsys, "draw", "--q", *Q, "--out", str(tmp_path / "arms.bmp"))
-    assert code == 2 and "unsupported picture format" in err
-    code, _, err = run(capsys, "draw", "--q", *Q, "--scheme", "nonsense", "--out", str(out))
-    assert code == 2 and err.count("\n") == 1
-
-
-def test_draw_warns_about_angles_outside_nao_ranges(tmp_path, capsys):
-    far = ["3.0"] + Q[1:]
-    code, _, err = run(capsys, "draw", "--q", *far, "--grasp", *far, "--out", str(tmp_path / "a.png"))
-    assert code == 0 and "outside NAO's range" in err
-
-
-def test_urdf_prints_a_description_pinocchio_reads(capsys):
-    import pinocchio as pin
-
-    code, out, _ = run(capsys, "urdf")
-    assert code == 0
-    model = pin.buildModelFromXML(out)
-    assert model.existFrame("object") and model.nq == 10

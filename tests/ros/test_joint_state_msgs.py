@@ -95,7 +95,9 @@ def test_a_reference_that_cannot_be_used_is_none_and_names_the_field(config):
     log = new_log()
     assert reference_state(config, msg, log) is None
     assert log.counts == {"reference/wrong_length": 1}
-    assert log.node.logger.lines == ["[reference/wrong_length] reference dropped: reference acceleration: 9 values for 10 names"]
+    assert log.node.logger.lines == [
+        "[reference/wrong_length] reference dropped: reference acceleration: 9 values for 10 names"
+    ]
 
 
 @settings(max_examples=20, deadline=None)

@@ -18,7 +18,6 @@ from nao_coop_kinematics.ros.runner import run_node, run_nodes
 
 from .harness import wait_for
 
-
 # A child process runs the nodes (a signal stops the whole process: rclpy's handlers, installed
 # once per process, are the runner's to take down). Its nodes print what the runner does to them.
 CHILD = """

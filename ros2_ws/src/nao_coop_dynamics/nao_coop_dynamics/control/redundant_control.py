@@ -22,7 +22,9 @@ the compiled kernel for it and calls this law only for k > 4.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -206,3 +208,32 @@ def internal_target(model, mode: str, squeeze: float, wrench) -> np.ndarray | No
     if mode == "wrench":
         return np.asarray(wrench, float).reshape(6)
     raise ValueError(f"internal target mode {mode!r} is not one of {', '.join(TARGET_MODES)}")
+
+
+def redundant_cycle(
+    dynamics: RedundantDynamics,
+    joint_set: Scheme | ActuatedSet,
+    q: np.ndarray,
+    qd: np.ndarray,
+    reference: np.ndarray,
+    kp: float,
+    kd: float,
+    peak: np.ndarray,
+    setting: Callable[[str], Any],
+) -> RedundantCycle:
+    """The controller node's cycle for 5 to 10 motors: :func:`redundant_torque` under its live parameters.
+
+    Args:
+        dynamics, joint_set, q, qd, kp, kd, peak: as :func:`redundant_torque`'s.
+        reference: (3, 10): q_ref, qd_ref, qdd_ref stacked.
+        setting: a parameter's current value by name: ``internal_target`` (a mode of
+            :func:`internal_target`), ``squeeze``, ``internal_wrench_target``, ``motor_weights``.
+
+    Returns:
+        A RedundantCycle.
+    """
+    target = internal_target(
+        dynamics.model, setting("internal_target"), setting("squeeze"), setting("internal_wrench_target")
+    )
+    weights = np.asarray(setting("motor_weights"), float)
+    return redundant_torque(dynamics, joint_set, q, qd, *reference, kp, kd, peak, weights, target)

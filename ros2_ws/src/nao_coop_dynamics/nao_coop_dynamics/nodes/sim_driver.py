@@ -145,17 +145,9 @@ class SimDriver(Node):
             self.publish_state(clock=self.stepper.step_count == 0)  # (a subscriber may have joined late)
         if not verdict.steps:
             return
-        if verdict == StepVerdict.RESUMED:
-            if self.lockstep:
-                self.get_logger().info("commands are back: control resumes")
-            else:
-                self.log.info("recovered", "commands are back: control resumes")
-        elif verdict == StepVerdict.SILENT:
-            if self.lockstep:
-                self.get_logger().warning("no command from the controller: stepping with zero torque and damping")
-            else:
-                self.log.warn("stale_input", "no command from the controller: zero torque with joint damping")
-        self.advance(tau if verdict in (StepVerdict.CONTROLLED, StepVerdict.RESUMED) else None)
+        if (line := self.protocol.step_line(verdict)) is not None:
+            self.log.emit(line)
+        self.advance(tau if verdict.commanded else None)
 
     def advance(self, tau: np.ndarray | None) -> None:
         """One step (sim/stepper.py) under ``tau``, or joint damping alone when it is None."""

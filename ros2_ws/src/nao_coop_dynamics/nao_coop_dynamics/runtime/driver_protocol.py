@@ -20,6 +20,7 @@ from collections.abc import Callable
 from enum import StrEnum
 from typing import Any, NamedTuple
 
+from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 from nao_coop_kinematics.schemes import SchemeError
 
 # lock-step: the state is offered again after this long without a command [s] (a late subscriber)
@@ -77,6 +78,25 @@ class StepVerdict(StrEnum):
     @property
     def steps(self) -> bool:
         return self not in (StepVerdict.WAIT, StepVerdict.HOLD)
+
+    @property
+    def commanded(self) -> bool:
+        """A step under the command (else under damping alone)."""
+        return self in (StepVerdict.CONTROLLED, StepVerdict.RESUMED)
+
+
+RESUMED_TEXT = "commands are back: control resumes"
+# (lock-step, verdict) -> its line: plain in lock-step; in real time throttled and counted on /diagnostics
+STEP_LINES = {
+    (True, StepVerdict.RESUMED): LogLine(RESUMED_TEXT),
+    (True, StepVerdict.SILENT): LogLine(
+        "no command from the controller: stepping with zero torque and damping", severity=Severity.WARN
+    ),
+    (False, StepVerdict.RESUMED): LogLine(RESUMED_TEXT, "recovered"),
+    (False, StepVerdict.SILENT): LogLine(
+        "no command from the controller: zero torque with joint damping", "stale_input", Severity.WARN
+    ),
+}
 
 
 class DriverProtocol:
@@ -177,6 +197,10 @@ class DriverProtocol:
             self.offered_to_all = True
             return StepVerdict.HOLD
         return None
+
+    def step_line(self, verdict: StepVerdict) -> LogLine | None:
+        """The line a step's verdict is worth: when commands stop (SILENT) or resume (RESUMED)."""
+        return STEP_LINES.get((self.lockstep, verdict))
 
     def commanded(self) -> StepVerdict:
         """A step under a taken command (lock-step: every taken command)."""

@@ -17,6 +17,7 @@ import numpy as np
 
 from nao_coop_dynamics.control.control import computed_torque
 from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.power import power_loss
 from nao_coop_dynamics.sim.plant import Plant, step_verdict
 from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
 from nao_coop_kinematics.model.robot_config import RobotConfig
@@ -76,9 +77,8 @@ class LoopRun:
         return float(np.sqrt(np.mean(error**2))), float(error.max())
 
     def eta(self) -> float:
-        """Eq. 48 on the applied torques: the integral of tau.tau, rectangle rule over the cycles."""
-        dt = np.diff(self.t).mean() if len(self.t) > 1 else 0.0
-        return float(np.sum(self.tau_applied**2) * dt)
+        """Eq. 48 on the applied torques over the cycles' times, by power.py's rule (the controller's)."""
+        return power_loss(self.t, self.tau_applied)
 
 
 def run_lockstep(
