@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from nao_coop_dynamics.report.report_io import load_paper_findings, load_results
-from nao_coop_dynamics.study.study import band_labels
 from nao_coop_dynamics.study import findings as f
+from nao_coop_dynamics.study.study import band_labels
 
 RESULTS = pathlib.Path(__file__).resolve().parents[2] / "docs" / "study" / "results"
 PAPER = load_paper_findings()

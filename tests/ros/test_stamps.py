@@ -31,9 +31,10 @@ def test_a_duration_is_the_seconds_to_the_nanosecond_either_sign(seconds):
     assert stamp_seconds(duration) == pytest.approx(seconds, abs=1e-9)
 
 
-# up to ~48 days: beyond, a float64 of seconds holds fewer than nanosecond digits
+# up to ~12 days (simulated time): there a float64 of seconds still resolves a quarter nanosecond
+# (a wall-clock stamp, ~1.7e9 s, comes back within a few hundred ns only)
 @settings(deadline=None)
-@given(st.integers(min_value=0, max_value=2**22), st.integers(min_value=0, max_value=999_999_999))
+@given(st.integers(min_value=0, max_value=2**20), st.integers(min_value=0, max_value=999_999_999))
 def test_a_stamp_read_and_written_again_is_the_same_stamp(sec, nanosec):
     assert to_stamp(stamp_seconds(Time(sec=sec, nanosec=nanosec))) == Time(sec=sec, nanosec=nanosec)
 

@@ -166,9 +166,7 @@ class Parameters:
         return SetParametersResult(successful=True)
 
 
-def initial_scheme_follower(
-    parameters: Parameters, table: SchemeTable, joint_names: Sequence[str]
-) -> SchemeFollower:
+def initial_scheme_follower(parameters: Parameters, table: SchemeTable, joint_names: Sequence[str]) -> SchemeFollower:
     """The scheme follower, starting from the declared ``initial_scheme`` (a mask or a Table 2 number)."""
     try:
         return SchemeFollower(table, parse_joint_set(table, parameters.get("initial_scheme"), joint_names))
