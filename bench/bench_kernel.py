@@ -5,7 +5,9 @@ to quote on a shared machine.
 
 - closure per sample, warm start, against computeJointJacobians + updateFramePlacements
   (goal <= 4x): per sample of a 200-sample path solved in one call (ClosureKernel.solve_path,
-  how the kernel is used: once per path) and, for comparison, one call per sample;
+  how the kernel is used: once per path): THE closure's figure; one call per sample beside it
+  carries the Python call's own cost (bench_closure.py measures the compiled closure against
+  the Python reference instead, and has no floor);
 - CLIDM per sample against rnea + computeJointJacobians (goal <= 3x): per sample of one
   inverse_path call, and one call per sample;
 - direct dynamics, one evaluation, against aba + computeJointJacobians (goal <= 4x): the

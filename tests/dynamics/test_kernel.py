@@ -46,10 +46,10 @@ def test_both_sides_hold_the_same_model(config, model, seed):
     kernel = Kernel(g)
     assert kernel.native.nv == g.nv and kernel.native.nframes == g.nframes
     for joint in range(1, g.njoints):
-        mass, lever, rotational = kernel.native.inertia(joint)
-        assert mass == g.inertias[joint].mass
-        np.testing.assert_array_equal(lever, g.inertias[joint].lever)
-        np.testing.assert_array_equal(rotational, g.inertias[joint].inertia)
+        inertia = kernel.native.inertia(joint)
+        assert inertia.mass == g.inertias[joint].mass
+        np.testing.assert_array_equal(inertia.lever, g.inertias[joint].lever)
+        np.testing.assert_array_equal(inertia.rotational, g.inertias[joint].inertia)
     qd, qdd = rng.normal(size=10), rng.normal(size=10)
     close(kernel.native.rnea(q, qd, qdd), pin.rnea(g, g.createData(), q, qd, qdd), rtol=1e-13)
     data = g.createData()
