@@ -16,7 +16,7 @@ from kinematics.tolerances import RTOL, close, close_sigma
 
 from nao_coop_dynamics.control.control import computed_torque
 from nao_coop_dynamics.kernel import Kernel
-from nao_coop_dynamics.model.clidm import ClosedLoopDynamics, PassiveFriction
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics, DynamicsStatus, PassiveFriction
 from nao_coop_dynamics.model.direct import ClosedChainDynamics
 from nao_coop_dynamics.model.objects import random_object
 from nao_coop_dynamics.study.study import admissible_schemes
@@ -102,6 +102,9 @@ def test_clidm_near_singularities(config, model):
         reference = dynamics.inverse(q, qd, qdd, scheme)
         compiled = kernel.inverse(q, qd, qdd, scheme)
         assert compiled.status == reference.status
+        if sigma == 0.0:  # exactly singular (an inadmissible scheme; the CPU's SVD may give 0 or 1e-17)
+            assert reference.status is DynamicsStatus.SINGULAR
+            continue
         # rounding grows as 1/sigma on both sides
         close(compiled.tau, reference.tau, rtol=RTOL * max(1.0, 1e-3 / sigma))
 
