@@ -15,23 +15,7 @@ from nao_coop_dynamics.cli import redundant_study
 from nao_coop_dynamics.cli.main import main
 from nao_coop_kinematics.schemes import parse_mask
 
-
-def row(trajectory, minimal, mask, eta_minimal, eta, over_min, over, added="1"):
-    return {
-        "trajectory": trajectory,
-        "minimal_mask": minimal,
-        "status": "ok",
-        "eta_minimal": eta_minimal,
-        "minimal_peak_exceeded": over_min,
-        "object_mass": 0.1,
-        "mask": mask,
-        "added": added if mask else "",
-        "eta_free": eta,
-        "eta": eta if not over else np.nan,
-        "peak_exceeded": over,
-        "free_peak_exceeded": over,
-    }
-
+from .test_redundant_study import study_row as row
 
 ROWS = [
     row(0, "10100-10001", "", 2.0, np.nan, True, False),

@@ -207,7 +207,7 @@ def test_containing_sets(config):
             assert all(set(scheme.actuated) <= set(r.actuated) and r.k == k for r in supersets)
 
 
-def _row(trajectory, minimal, mask, eta_minimal, eta, over_min, over, added="1"):
+def study_row(trajectory, minimal, mask, eta_minimal, eta, over_min, over, added="1"):
     return {
         "trajectory": trajectory,
         "minimal_mask": minimal,
@@ -226,12 +226,12 @@ def _row(trajectory, minimal, mask, eta_minimal, eta, over_min, over, added="1")
 
 def test_summary_counts_and_ratios():
     rows = [
-        _row(0, "a", "", 2.0, np.nan, True, False),
-        _row(0, "a", "A", 2.0, 1.0, True, False),
-        _row(0, "b", "", 4.0, np.nan, False, False),
-        _row(0, "b", "B", 4.0, 3.0, False, False, "2"),
-        _row(1, "a", "", 1.0, np.nan, True, False),
-        _row(1, "a", "A", 1.0, 0.9, True, True),
+        study_row(0, "a", "", 2.0, np.nan, True, False),
+        study_row(0, "a", "A", 2.0, 1.0, True, False),
+        study_row(0, "b", "", 4.0, np.nan, False, False),
+        study_row(0, "b", "B", 4.0, 3.0, False, False, "2"),
+        study_row(1, "a", "", 1.0, np.nan, True, False),
+        study_row(1, "a", "A", 1.0, 0.9, True, True),
     ]
     summary = summarize(rows)
     assert summary["best_vs_best"]["n"] == 1 and summary["best_vs_best"]["median"] == pytest.approx(0.5)
