@@ -371,7 +371,8 @@ def bag_case(draw, files, tmp):
     if params:
         case.argv += ["--params-file", params[1]]
         case.bad |= params[0] == "parse" or (params[0] == "content" and action == "recompute")
-    case.add("--tolerance", draw(slot(["1e-9", "0.5", "0"], NOT_NUMBERS + ["-1", "1e7", "1e-9x"])))
+    # not 0: on another CPU than the recording's, numpy's SIMD kernels change the last bit (1e-15 N m)
+    case.add("--tolerance", draw(slot(["1e-9", "0.5", "1e-13"], NOT_NUMBERS + ["-1", "1e7", "1e-9x"])))
     return case, {}
 
 
