@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import pathlib
 import shutil
 import subprocess
 
@@ -91,3 +92,38 @@ def test_installed_console_script_runs():
     assert exe, "nao-coop not on PATH: source setup.bash"
     result = subprocess.run([exe, "analyze", "--scheme", "9", "--q", "1"], capture_output=True, text=True)
     assert result.returncode == 2 and "10 joint values" in result.stderr
+
+
+def test_schemes_faults_json_is_one_object_per_lost_joint_and_pair(capsys, config):
+    code, out, _ = run(capsys, "schemes", "--faults", "--format", "json", "--samples", "20")
+    assert code == 0
+    records = json.loads(out)
+    names = config.joint_names
+    singles = [[name] for name in names]
+    pairs = [[names[a], names[b]] for a in range(len(names)) for b in range(a + 1, len(names))]
+    assert [r["lost"] for r in records] == singles + pairs
+    assert all(set(r) == {"lost", "admissible", "redundant_sets"} for r in records)
+    assert all(type(r["admissible"]) is int and type(r["redundant_sets"]) is int for r in records)
+    assert records[0] == {"lost": ["RShoulderPitch"], "admissible": 56, "redundant_sets": 382}
+    by_lost = {tuple(r["lost"]): r for r in records}
+    assert by_lost[("RShoulderPitch", "LShoulderPitch")]["admissible"] == 0
+
+
+def test_schemes_faults_csv_and_bad_combinations(capsys):
+    code, out, _ = run(capsys, "schemes", "--faults", "--format", "csv", "--samples", "3")
+    lines = out.strip().splitlines()
+    assert code == 0 and lines[0] == "lost,admissible,redundant_sets" and len(lines) == 1 + 10 + 45
+    assert lines[-1] == "LElbowRoll LWristYaw,54,506"
+    for extra in (["--distinct"], ["--actuated", "5"]):
+        code, out, err = run(capsys, "schemes", "--faults", "--samples", "3", *extra)
+        assert code == 2 and out == "" and "leave out --actuated and --distinct" in err
+        assert len(err.strip().splitlines()) == 1
+
+
+def test_the_docs_fault_table_is_the_commands_output(capsys):
+    text = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "kinematics.md").read_text()
+    begin, end = "<!-- fault-census -->\n", "<!-- /fault-census -->"
+    assert text.count(begin) == 1 and text.count(end) == 1, "docs/kinematics.md: the fault-census markers"
+    documented = text[text.index(begin) + len(begin) : text.index(end)]
+    code, out, _ = run(capsys, "schemes", "--faults")  # the command the docs name, its defaults
+    assert code == 0 and documented == out, "docs/kinematics.md: regenerate with nao-coop schemes --faults"

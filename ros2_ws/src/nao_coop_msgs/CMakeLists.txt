@@ -12,6 +12,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/EffortCommand.msg"
   "msg/ControllerStatus.msg"
   "msg/KinematicsStatus.msg"
+  "msg/MotorHealth.msg"
   "srv/SetScheme.srv"
   "srv/ListSchemes.srv"
   DEPENDENCIES builtin_interfaces

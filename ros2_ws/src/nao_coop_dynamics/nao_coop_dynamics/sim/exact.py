@@ -11,7 +11,14 @@ import pinocchio as pin
 from nao_coop_dynamics.kernel import Kernel
 from nao_coop_dynamics.model.clidm import PassiveFriction
 from nao_coop_dynamics.model.controller_model import with_armature
-from nao_coop_dynamics.sim.plant import EXACT_CLOSURE_FAIL, EXACT_CLOSURE_WARN, PlantMismatch, PlantStep
+from nao_coop_dynamics.sim.faults import MotorFault, apply_faults
+from nao_coop_dynamics.sim.plant import (
+    EXACT_CLOSURE_FAIL,
+    EXACT_CLOSURE_WARN,
+    PlantMismatch,
+    PlantStep,
+    motor_torque,
+)
 from nao_coop_kinematics.model.model import GraspedObject, build_model, with_grasp
 from nao_coop_kinematics.model.robot_config import N_JOINTS, RobotConfig
 
@@ -30,6 +37,7 @@ class ExactPlant:
         peak: np.ndarray,
         actuated: Sequence[int],
         passive_friction: PassiveFriction | None = None,
+        faults: Sequence[MotorFault] = (),
     ):
         """Args:
         model: the grasped model (object on link 5, frame mdh_11), as the plant has it.
@@ -37,11 +45,13 @@ class ExactPlant:
         peak: the motors' peak torques (10,).
         actuated: the 0-based joints with a live motor.
         passive_friction: friction of the joints without a live motor.
+        faults: motor faults to inject (none by default).
         """
         self.model = model
         self.kernel = Kernel(model)
         self.peak = np.asarray(peak, float)
         self.friction = passive_friction or PassiveFriction()
+        self.faults = tuple(faults)
         self.q, self.qd, self.t = np.array(q, float), np.zeros(N_JOINTS), 0.0
         self.set_scheme(actuated)
 
@@ -61,18 +71,23 @@ class ExactPlant:
             return q, qd, np.inf
 
     def step(self, tau: np.ndarray, dt: float) -> PlantStep:
-        applied = np.where(self.live, np.clip(np.asarray(tau, float), -self.peak, self.peak), 0.0)
+        applied = motor_torque(tau, self.live, self.peak, self.t, self.faults)
         q, qd, residual = self._advance(self.q, self.qd, applied, dt)
         self.q, self.qd, self.t = q, qd, self.t + dt
         return PlantStep(q=q, qd=qd, tau=applied, residual=float(residual))
 
     def step_free(self, dt: float, damping: float, max_substep: float) -> PlantStep:
-        q, qd, residual = self.q, self.qd, 0.0
+        q, qd, residual, t = self.q, self.qd, 0.0, self.t
         substeps = int(np.ceil(dt / max_substep - 1e-9))
         for _ in range(substeps):
-            q, qd, residual = self._advance(q, qd, -damping * qd, dt / substeps)
+            q, qd, residual = self._advance(q, qd, self._damping(damping, qd, t), dt / substeps)
         self.q, self.qd, self.t = q, qd, self.t + dt
-        return PlantStep(q=q, qd=qd, tau=-damping * qd, residual=float(residual))
+        return PlantStep(q=q, qd=qd, tau=self._damping(damping, qd, t), residual=float(residual))
+
+    def _damping(self, damping: float, qd: np.ndarray, t: float) -> np.ndarray:
+        # the motors damp the joints without a command: a faulty motor damps within its peak only
+        tau = -damping * qd
+        return apply_faults(tau, self.faults, t) if self.faults else tau
 
 
 def exact_plant(
@@ -100,4 +115,4 @@ def exact_plant(
     model = with_grasp(base, q_grasp, mismatch.true_object(grasped))
     if armature:
         model = with_armature(model, config.armature)
-    return ExactPlant(model, q_grasp, config.peak_torque, actuated, passive_friction)
+    return ExactPlant(model, q_grasp, config.peak_torque, actuated, passive_friction, mismatch.faults)

@@ -22,6 +22,7 @@ from typing import Protocol
 
 import numpy as np
 
+from nao_coop_dynamics.sim.faults import MotorFault, apply_faults
 from nao_coop_kinematics.model.model import GraspedObject
 from nao_coop_kinematics.model.robot_config import N_JOINTS
 
@@ -63,12 +64,14 @@ class PlantMismatch:
         com_offset: the true centre of mass minus the nominal one, in frame 5 [m].
         link_mass_scale: a factor on every link's mass and inertia.
         push: an external wrench on the object, or None.
+        faults: motors that stop producing torque, or saturate lower, from a time on (none by default).
     """
 
     object_mass: float | None = None
     com_offset: np.ndarray | None = None
     link_mass_scale: float = 1.0
     push: Push | None = None
+    faults: tuple[MotorFault, ...] = ()
 
     def __post_init__(self) -> None:
         if self.object_mass is not None and not self.object_mass > 0:
@@ -77,6 +80,9 @@ class PlantMismatch:
             raise ValueError(f"link_mass_scale must be positive, got {self.link_mass_scale}")
         if self.push is not None and (not self.push.duration > 0 or np.shape(self.push.wrench) != (6,)):
             raise ValueError("push: duration must be positive and wrench 6 values [force; moment]")
+        object.__setattr__(self, "faults", tuple(self.faults))  # frozen: a list given stays unshared
+        if any(not isinstance(f, MotorFault) or f.joint >= N_JOINTS for f in self.faults):
+            raise ValueError(f"faults: MotorFault values on joints 0-{N_JOINTS - 1}, got {self.faults!r}")
 
     def true_object(self, nominal: GraspedObject | None) -> GraspedObject | None:
         """The object as the plant has it."""
@@ -114,6 +120,26 @@ class Plant(Protocol):
     def step_free(self, dt: float, damping: float, max_substep: float) -> PlantStep:
         """Advance dt with no command: the motor torque of every joint is -damping * qd,
         updated at substeps of at most ``max_substep``."""
+
+
+def motor_torque(
+    tau: np.ndarray, live: np.ndarray, peak: np.ndarray, t: float, faults: Sequence[MotorFault] = ()
+) -> np.ndarray:
+    """What the motors apply under the command ``tau``: the one place a command enters a plant.
+
+    Args:
+        tau: the commanded torques (MDH signs, one per joint).
+        live: the joints with a live motor (bool per joint).
+        peak: the motors' peak torques.
+        t: the plant time at the start of the step [s].
+        faults: the plant's motor faults (:mod:`~nao_coop_dynamics.sim.faults`); none by default.
+
+    Returns:
+        ``tau`` clamped at the peak torque, zero on joints without a live motor, then the faults
+        active at ``t`` applied.
+    """
+    applied = np.where(live, np.clip(np.asarray(tau, float), -peak, peak), 0.0)
+    return apply_faults(applied, faults, t) if faults else applied
 
 
 def step_verdict(plant: Plant, step: PlantStep, runaway_speed: float) -> str:

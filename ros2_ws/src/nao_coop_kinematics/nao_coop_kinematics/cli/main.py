@@ -15,6 +15,7 @@ import math
 import sys
 
 from nao_coop_kinematics.analysis.census import census, sample_closed_configurations
+from nao_coop_kinematics.analysis.fault_census import FaultCensus, fault_census, fault_records, format_faults
 from nao_coop_kinematics.analysis.singularities import analyze
 from nao_coop_kinematics.analysis.summary import format_summary, model_summary
 from nao_coop_kinematics.cli import draw as draw_command
@@ -37,7 +38,7 @@ from nao_coop_kinematics.cli.support import (
 from nao_coop_kinematics.closure.closure import ClosedChain
 from nao_coop_kinematics.model.config_io import load_robot_config
 from nao_coop_kinematics.model.model import build_model, with_grasp
-from nao_coop_kinematics.schemes import SchemeTable, all_schemes
+from nao_coop_kinematics.schemes import N_ACTUATED, SchemeTable, all_schemes
 
 
 # ------------------------------------------------------------------ commands
@@ -87,8 +88,40 @@ def census_totals(records: list[dict], samples: int) -> dict:
     }
 
 
+def fault_scheme_census(config, model, table: SchemeTable, samples: int, seed: int) -> FaultCensus:
+    """Every single and every paired motor loss over the census of ``schemes`` (same samples, same verdicts)."""
+    records = scheme_records(config, model, table, samples, seed, distinct=False)
+    admissible = [[j - 1 for j in r["actuated"]] for r in records if r["admissible"]]
+    return fault_census(admissible, len(config.joint_names), N_ACTUATED)
+
+
+def _print_faults(args, config, model, table) -> int:
+    if args.actuated != N_ACTUATED or args.distinct:
+        raise UsageError(
+            f"--faults counts the {N_ACTUATED}-motor schemes of all {len(all_schemes())} and every larger set: "
+            "leave out --actuated and --distinct"
+        )
+    faults = fault_scheme_census(config, model, table, args.samples, args.seed)
+    records = fault_records(faults, config.joint_names)
+    if args.format == "json":
+        print(json.dumps(records, indent=1))
+    elif args.format == "csv":
+        out = io.StringIO()
+        writer = csv.DictWriter(out, fieldnames=list(records[0]))
+        writer.writeheader()
+        for record in records:
+            writer.writerow({**record, "lost": " ".join(record["lost"])})
+        print(out.getvalue(), end="")
+    else:
+        print(format_faults(faults, config.joint_names), end="")
+        print(f"\nChecked over {args.samples} random closed configurations (seed {args.seed}).")
+    return 0
+
+
 def _cmd_schemes(args) -> int:
     config, model, table = load(args)
+    if args.faults:
+        return _print_faults(args, config, model, table)
     if args.actuated != 4:
         from nao_coop_kinematics.cli.actuation import actuated_scheme_records, format_actuated
 
@@ -271,6 +304,13 @@ def add_commands(commands) -> None:
         default=4,
         metavar="K",
         help="number of motors, 4 (Table 2's schemes) to 10 (default 4)",
+    )
+    schemes.add_argument(
+        "--faults",
+        action="store_true",
+        help="which motor losses the schemes survive: per lost joint and per lost pair, the admissible "
+        f"{N_ACTUATED}-motor schemes left and the sets of more motors still admissible without them "
+        "(counts of schemes and of sets)",
     )
     schemes.set_defaults(run=_cmd_schemes)
 

@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from nao_coop_dynamics.sim.faults import apply_faults
 from nao_coop_dynamics.sim.mujoco.mujoco_config import MujocoSettings
 from nao_coop_dynamics.sim.mujoco.mujoco_model import (
     OBJECT_BODY,
@@ -23,7 +24,7 @@ from nao_coop_dynamics.sim.mujoco.mujoco_model import (
     hands_residual,
     link_body,
 )
-from nao_coop_dynamics.sim.plant import PlantMismatch, PlantStep
+from nao_coop_dynamics.sim.plant import PlantMismatch, PlantStep, motor_torque
 from nao_coop_kinematics.model.model import RIGHT_HAND_JOINT, GraspedObject, build_model, grasp_placement
 from nao_coop_kinematics.model.robot_config import N_JOINTS, RobotConfig
 
@@ -145,11 +146,17 @@ class MujocoPlant:
         return PlantStep(q=self.q, qd=self.qd, tau=applied, residual=residual)
 
     def step(self, tau: np.ndarray, dt: float) -> PlantStep:
-        command = np.where(self.live, np.clip(np.asarray(tau, float), -self.peak, self.peak), 0.0)
+        command = motor_torque(tau, self.live, self.peak, self.t, self.mismatch.faults)
         return self._run(dt, self.settings.timestep, lambda: command)
 
     def step_free(self, dt: float, damping: float, max_substep: float) -> PlantStep:
-        return self._run(dt, max_substep, lambda: -damping * self.data.qvel[:N_JOINTS])
+        faults, t = self.mismatch.faults, self.t  # a faulty motor damps within its peak only
+
+        def control() -> np.ndarray:
+            tau = -damping * self.data.qvel[:N_JOINTS]
+            return apply_faults(tau, faults, t) if faults else tau
+
+        return self._run(dt, max_substep, control)
 
 
 def mujoco_plant(
