@@ -78,3 +78,29 @@ def test_a_global_option_given_twice_with_two_values_is_bad_input(capsys):
 def test_a_bad_global_option_after_the_command_names_it(capsys):
     code, _, err = run(capsys, "summary", "--config", "no/such.yaml")
     assert code == 2 and "no/such.yaml: no such file (robot YAML)" in err and len(err.strip().splitlines()) == 1
+
+
+def test_hold_prints_each_schemes_hold_and_the_rotations_schedule(capsys):
+    code, out, err = run(capsys, "hold", "--duration", "300", "--format", "json")
+    assert code == 0 and err == ""
+    record = json.loads(out)
+    assert record["horizon_s"] == 300.0 and record["configuration"]["object_mass"] == 0.2
+    assert "assumed" in record["thermal"]["provenance"] and len(record["thermal"]["motors"]) == 5
+    assert record["rotation"]["start"] == "11100-00100"  # config/suite.yaml's initial_scheme, no. 4
+    assert not record["rotation"]["reached_limit"] and record["rotation"]["held_s"] == 300.0
+    code, out, err = run(capsys, "hold", "--duration", "300", "--start", "auto", "--mass", "0.5")
+    assert code == 0 and err == "" and "rotation from " in out and "first limit" in out.splitlines()[0]
+
+
+def test_hold_refuses_bad_input_in_one_line(capsys, tmp_path):
+    thermal = tmp_path / "thermal.yaml"
+    text = (config_dir() / "thermal" / "nao_t14.yaml").read_text()
+    thermal.write_text(text.replace("r_th: 38.0, time_constant: 300.0", "r_th: -38.0, time_constant: 300.0", 1))
+    for argv, fragment in [
+        (["--thermal", str(thermal)], "motors[0].r_th: must be positive"),
+        (["--start", "14"], "--start: scheme 11000-00011 cannot hold the object here"),
+        (["--duration", "nan"], "--duration"),
+        (["--mass", "-1"], "--mass"),
+    ]:
+        code, out, err = run(capsys, "hold", *argv)
+        assert code == 2 and out == "" and fragment in err and len(err.strip().splitlines()) == 1, err

@@ -20,5 +20,11 @@ def close(a, b, rtol=RTOL, scale=None):
 
 
 def close_sigma(a, b):
-    """sigma to 1e-10 relative; at an exact singularity both are rounding noise (~1e-16)."""
-    close(a, b, scale=max(abs(b), 1e-5))
+    """sigma to 1e-10 relative, and to 1e-11 absolute below 0.1.
+
+    Near a singularity the solved q itself is only fixed to about eps / sigma (1.5e-12 at sigma
+    7e-5, a case hypothesis found), and sigma moves with q at a rate of order one, so the two
+    solvers' sigmas may differ by that much whatever their relative size; at an exact
+    singularity both are rounding noise (~1e-16).
+    """
+    close(a, b, scale=max(abs(b), 0.1))

@@ -18,7 +18,9 @@ from nao_coop_kinematics.native_build import compile_in_parallel, kernel_extensi
 
 package_name = "nao_coop_kinematics"
 here = os.path.dirname(os.path.abspath(__file__))
-config_files = sorted(glob.glob(os.path.join(here, "..", "..", "..", "config", "*")))
+config_files = sorted(f for f in glob.glob(os.path.join(here, "..", "..", "..", "config", "*")) if os.path.isfile(f))
+# the motors' thermal data (issue 27), a file per robot until the robot description holds them
+thermal_files = sorted(glob.glob(os.path.join(here, "..", "..", "..", "config", "thermal", "*.yaml")))
 cpp = pathlib.Path(here) / "src"
 # the closure's C++ without this package's binding, for nao_coop_dynamics' kernel
 closure_files = sorted(
@@ -37,6 +39,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", [os.path.relpath(f, here) for f in config_files]),
+        ("share/" + package_name + "/config/thermal", [os.path.relpath(f, here) for f in thermal_files]),
         ("share/" + package_name + "/src", closure_files),
     ],
     install_requires=["setuptools"],

@@ -3,7 +3,7 @@ the census of the actuation schemes, analysis at a configuration, the closure's 
 Table 3, pictures and the URDF; the dynamics study and its report, one trajectory; the node
 suite's demo, its bags and the running suite.
 
-The kinematics commands plus the dynamics ones (study, trajectory, demo, bag, render). The
+The kinematics commands plus the dynamics ones (study, trajectory, demo, hold, bag, render). The
 entry point lives here because the dynamics package depends on the kinematics one, not the
 other way round.
 """
@@ -228,6 +228,7 @@ def _cmd_demo(args) -> int:
         scene=not args.no_scene,
         compare=args.compare_engines,
         compose=not args.separate,
+        motor_fault=args.motor_fault,
     )
 
 
@@ -240,6 +241,44 @@ def _suite_parameters(path: str | None) -> dict:
     from nao_coop_dynamics.model.suite import load_suite
 
     return dataclasses.asdict(controller_parameters(path, *load_suite()))
+
+
+def _cmd_hold(args) -> int:
+    from nao_coop_dynamics.model.motor_heat import heat_coefficients
+    from nao_coop_dynamics.model.suite import suite_dynamics
+    from nao_coop_dynamics.model.thermal_config import load_thermal_config
+    from nao_coop_dynamics.study.study import admissible_schemes
+    from nao_coop_dynamics.study.thermal_hold import hold_schemes, hold_study, hold_text, thermal_record
+
+    config, model, table = load(args)
+    thermal = load_thermal_config(args.thermal)  # the cheap files first, the census after
+    params = _suite_parameters(args.params_file)
+    mass = params["object_mass"] if args.mass is None else args.mass
+    chosen = args.start or params["initial_scheme"]
+    start = None if chosen == "auto" else parse_scheme(chosen, table, config)
+    dynamics = suite_dynamics(config, params["grasp_nao"], mass, params["object_sides"], params["model_armature"])
+    q = config.from_nao(np.asarray(params["grasp_nao"], float))
+    candidates, skipped = hold_schemes(
+        dynamics, q, admissible_schemes(model, config), table, heat_coefficients(config.motors)
+    )
+    masks = [c.scheme for c in candidates]
+    if start is not None and start not in masks:
+        raise UsageError(
+            f"--start: scheme {start} cannot hold the object here (inadmissible, or singular at the grasp)"
+        )
+    first = None if start is None else masks.index(start)
+    record = hold_study(candidates, thermal.joint_model(), config.joint_names, args.duration, first)
+    record = {
+        "configuration": {
+            "grasp_nao": list(params["grasp_nao"]),
+            "object_mass": mass,
+            "object_sides": list(params["object_sides"]),
+        },
+        "thermal": thermal_record(thermal),
+        "skipped": [{"mask": s.mask, "status": status} for s, status in skipped],
+    } | record
+    print(json.dumps(record) if args.format == "json" else hold_text(record))
+    return 0
 
 
 def bag_directory(text: str) -> str:
@@ -424,6 +463,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demo.add_argument("--no-scene", action="store_true", help="without the scene node (markers) in the bag")
     demo.add_argument(
+        "--motor-fault",
+        action="append",
+        default=[],
+        metavar="JOINT:T",
+        help="cut joint JOINT's motor (a NAO name or 1-10) at T s of simulated time; repeatable",
+    )
+    demo.add_argument(
         "--compare-engines", action="store_true", help="then the other engine in lock-step, and both engines' tracking"
     )
     layout = demo.add_mutually_exclusive_group()
@@ -437,6 +483,29 @@ def build_parser() -> argparse.ArgumentParser:
         "--separate", action="store_true", help="the driver and the controller in processes of their own"
     )
     demo.set_defaults(run=_cmd_demo, separate=False)
+
+    hold = commands.add_parser("hold", help="how long each scheme holds the object still before a motor overheats")
+    hold.add_argument(
+        "--duration", type=number(1.0, 86400.0, what="duration [s]"), default=600.0, help="the hold, s (default 600)"
+    )
+    hold.add_argument(
+        "--start",
+        help="the scheme the rotation starts from: a mask, a Table 2 number or joint names; auto: the rotation's "
+        "own choice (default: the params file's initial_scheme)",
+    )
+    hold.add_argument(
+        "--mass", type=number(0.0, 10.0, what="mass [kg]"), help="the object's mass, kg (default: the params file's)"
+    )
+    hold.add_argument(
+        "--params-file",
+        type=text_file("ROS 2 parameters YAML"),
+        help="the grasp and the object held (default: config/suite.yaml)",
+    )
+    hold.add_argument(
+        "--thermal", type=text_file("thermal YAML"), help="motor thermal data (default: config/thermal/nao_t14.yaml)"
+    )
+    hold.add_argument("--format", choices=["text", "json"], default="text", help="a table (default) or JSON")
+    hold.set_defaults(run=_cmd_hold)
 
     bag = commands.add_parser("bag", help="check a recorded bag, recompute its torques, or add the scene to it")
     bag.add_argument(
