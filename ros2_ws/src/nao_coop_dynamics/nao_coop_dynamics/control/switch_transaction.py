@@ -4,9 +4,12 @@ A screened request (switching.plan_switch) becomes a transaction: wait for the r
 come to rest (unless ``activate_asap``), publish the new scheme under the next sequence, wait
 for the driver to report that sequence applied; within ``timeout`` of the start it ends
 switched, otherwise not at rest (nothing was published) or reverted (the previous scheme is
-published again under a new sequence). Pure: events and times are passed in, and each event
-returns what to publish and how the transaction ended, so the node only converts messages;
-:func:`screened_answer` and :func:`switch_answer` word the service's answer and its log line.
+published again under a new sequence), or superseded by a fault switch the loop made meanwhile.
+The manager's sequences skip the multiples of :data:`FAULT_SEQUENCE_STRIDE`, which only a fault
+switch takes (docs/nodes.md, "A fault switch"): the two can never announce the same one.
+Pure: events and times are passed in, and each event returns what to publish and how the
+transaction ended, so the node only converts messages; :func:`screened_answer` and
+:func:`switch_answer` word the service's answer and its log line.
 """
 
 from __future__ import annotations
@@ -18,6 +21,28 @@ from typing import NamedTuple
 from nao_coop_dynamics.control.switching import SwitchPlan
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 
+# a fault switch's sequence is the next multiple of this above every one announced: the manager never takes one
+FAULT_SEQUENCE_STRIDE = 1000
+
+
+def is_fault_sequence(sequence: int) -> bool:
+    """A sequence only a fault switch announces (a positive multiple of the stride)."""
+    return sequence > 0 and sequence % FAULT_SEQUENCE_STRIDE == 0
+
+
+def next_sequence(after: int) -> int:
+    """The manager's next sequence after ``after``: the next one that is not a fault switch's."""
+    sequence = after + 1
+    return sequence + 1 if is_fault_sequence(sequence) else sequence
+
+
+def fault_sequence(after: int) -> int:
+    """A fault switch's sequence: the first multiple of :data:`FAULT_SEQUENCE_STRIDE` more than half
+    a stride above ``after`` (the highest sequence the loop knows), so that the manager, announcing
+    one at a time and waiting for the driver each time, cannot reach it before it has heard of it:
+    every sequence it announced meanwhile is below it, and ignored once the fault switch is known."""
+    return ((after + FAULT_SEQUENCE_STRIDE // 2) // FAULT_SEQUENCE_STRIDE + 1) * FAULT_SEQUENCE_STRIDE
+
 
 class Phase(StrEnum):
     """Where the transaction is: waiting, or how it ended."""
@@ -28,6 +53,7 @@ class Phase(StrEnum):
     SWITCHED = "switched"
     NOT_AT_REST = "not_at_rest"  # refused: the reference did not come to rest in time; nothing published
     REVERTED = "reverted"  # the driver did not apply it in time: the previous scheme published again
+    SUPERSEDED = "superseded"  # a fault switch came first: its scheme is in force, nothing published
 
     @property
     def waiting(self) -> bool:
@@ -115,6 +141,14 @@ class SwitchTransaction:
         self.active_sequence = sequence
         return self._end(Phase.SWITCHED, now)
 
+    def ratify(self, sequence: int, now: float) -> Step:
+        """A fault switch the loop announced under ``sequence``: in force from now (the next sequence
+        comes after it); a switch under way ends superseded (nothing published, nothing reverted)."""
+        self.active_sequence = max(self.active_sequence, sequence)
+        if self.busy:
+            return self._end(Phase.SUPERSEDED, now)
+        return NOTHING
+
     def close(self, now: float) -> Step:
         """The node shuts down: a switch under way ends as if its time were up."""
         if self.phase == Phase.AWAITING_REST:
@@ -125,13 +159,13 @@ class SwitchTransaction:
 
     def _publish(self, now: float) -> Step:
         # after every sequence announced or applied: a restarted driver may be ahead of us
-        self.sequence = max(self.active_sequence, self.applied_sequence) + 1
+        self.sequence = next_sequence(max(self.active_sequence, self.applied_sequence))
         self.phase = Phase.AWAITING_DRIVER
         step = self.tick(now, True)  # a zero time left reverts at once
         return Step(self.sequence, step.revert, step.outcome, now - self.start)
 
     def _revert(self, now: float) -> Step:
-        self.active_sequence = self.sequence + 1
+        self.active_sequence = next_sequence(self.sequence)
         return Step(revert=self.active_sequence, outcome=self._finish(Phase.REVERTED), waited=now - self.start)
 
     def _end(self, outcome: Phase, now: float) -> Step:
@@ -170,6 +204,9 @@ def switch_answer(step: Step, plan: SwitchPlan, requested: str, previous_mask: s
     if step.outcome == Phase.SWITCHED:
         message = plan.success_message(step.waited, paper_number)
         return Answer(True, message, LogLine(f"{previous_mask} -> {message}"))
+    if step.outcome == Phase.SUPERSEDED:
+        message = f"refused: a fault switch came first (a motor was lost); {plan.scheme} not switched to"
+        return Answer(False, message, LogLine(f"set_scheme {requested!r}: {message}", "switch/refused"))
     if step.outcome == Phase.NOT_AT_REST:
         message = f"refused: the reference did not come to rest within {plan.timeout:g} s"
         return Answer(False, message, LogLine(f"set_scheme {requested!r}: {message}", "switch/refused"))

@@ -4,6 +4,8 @@ On each ``joint_states`` taken (runtime/controller_core.py: the stamp gate, the 
 adopted at a cycle, the buffered ``reference``, eta, the lines at the edges): CLIDM at the measured state
 with the commanded acceleration (kernel.Kernel.control_cycle; 5 to 10 motors: redundant_control), clamped
 at the peak torque; the command carries the state's stamp and the scheme sequence. Nothing waits here.
+A lost motor (runtime/fault_response.py: the detector after each cycle's messages, reports on
+``motor_health``) is answered from a fallback table computed off the cycle (runtime/fallback_worker.py).
 """
 
 from __future__ import annotations
@@ -27,15 +29,23 @@ from nao_coop_dynamics.ros.controller_status_cdr import SteadyStatusWriter
 from nao_coop_dynamics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_dynamics.ros.joint_state_cdr import HEADER_STAMP, JointStateLayout
 from nao_coop_dynamics.runtime.controller_core import NO_JOINTS, ControllerCore
+from nao_coop_dynamics.runtime.fallback_worker import FallbackWorker, TableRequest, held_reference, table_computer
+from nao_coop_dynamics.runtime.fault_detector import DetectorSettings, FaultDetector
+from nao_coop_dynamics.runtime.fault_response import NOTHING, FaultResponse, Outcome
+from nao_coop_dynamics.runtime.motor_health import MotorHealthRecord
+from nao_coop_kinematics.actuation import table_number
+from nao_coop_kinematics.analysis.census import admissibility
+from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
-from nao_coop_kinematics.ros.qos import LATCHED_IN, REFERENCE, STREAM
+from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
-from nao_coop_kinematics.ros.stamps import stamp_seconds
+from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
+from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
 from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
-from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, MotorHealth
 
 
 class Controller(Node):
@@ -69,9 +79,67 @@ class Controller(Node):
         self.create_subscription(JointState, "joint_states", self.on_joint_states_raw, STREAM, raw=True)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
+        self.start_faults(v)
         # the watchdog on the steady clock: when the driver (the source of simulated time) dies, time stops too
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
+
+    def start_faults(self, v) -> None:
+        """The fault response: the health, the detector, the fallback tables (the first one now, at
+        the grasp held: no cycle runs without one), a fault switch's and the detector's topics."""
+        c, health = self.config, MotorHealthRecord.nominal(self.config.joint_names, self.config.peak_torque)
+        settings = DetectorSettings(threshold=v.fault_threshold)
+        detector = FaultDetector(self.dynamics.model, self.dynamics.friction, settings) if v.fault_detection else None
+        self.faults, self.fault_message, self.new_table = FaultResponse(health, detector), "", None
+        census = AdmissibleSchemes(admissibility(build_model(c), c.lower_mdh, c.upper_mdh))
+        margin = lambda: self.params.get("fallback_margin")  # noqa: E731 - live, read at each table
+        compute = table_computer(self.dynamics, self.redundant, census, c.joint_names, margin)
+        self.tables = FallbackWorker(compute, self.take_table, v.fallback_period)
+        self.q_last = c.from_nao(np.asarray(v.grasp_nao, float))
+        self.tables.compute_now(self.table_request(), time.monotonic())
+        self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
+        self.motor_health_pub = self.health.publisher(MotorHealth, "motor_health", LATCHED)
+        self.create_subscription(MotorHealth, "motor_health", self.on_motor_health, STREAM)
+        self.create_timer(0.1, self.renew_table, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def table_request(self) -> TableRequest:
+        """The fallback table due now: the scheme in force, the buffered reference ahead (a hold at the
+        last measured pose when fewer than two samples), the peaks and the lost joints."""
+        buffer, f = self.core.reference, self.faults
+        ahead = [(t, (s[0], s[1], s[2])) for t, s in zip(list(buffer.times), list(buffer.samples))]
+        reference = ahead if len(ahead) >= 2 else held_reference(0.0, self.q_last)
+        return TableRequest(self.follower.joint_set, reference, f.peak.copy(), f.failed)
+
+    def renew_table(self) -> None:
+        self.tables.request(self.table_request(), time.monotonic())
+
+    def take_table(self, table) -> None:
+        self.new_table = table  # the worker's thread: taken by the next cycle (on the executor's)
+
+    def on_motor_health(self, msg: MotorHealth) -> None:
+        fields = (stamp_seconds(msg.stamp), msg.source, msg.name, list(msg.state), msg.peak_torque, msg.temperature)
+        self.act(self.faults.report(*fields, self.follower.joint_set, self.core.known_sequence))
+
+    def act(self, outcome: Outcome) -> None:
+        """What the fault response says: the detector's report, a fault switch (announced and
+        offered to this controller's follower: adopted at the next cycle), the lines, the error."""
+        if outcome.report is not None:
+            r = outcome.report
+            msg = MotorHealth(stamp=to_stamp(r.stamp), source=r.source, name=list(r.name), state=list(r.state))
+            msg.peak_torque = list(r.peak_torque)
+            self.motor_health_pub.publish(msg)
+        if outcome.announce is not None:
+            scheme, sequence = outcome.announce
+            names = [self.config.joint_names[j] for j in scheme.joints]
+            number = table_number(self.table, scheme)
+            msg = ActuationScheme(stamp=self.get_clock().now().to_msg(), mask=scheme.mask, actuated_joint_names=names)
+            msg.paper_number, msg.sequence = number, sequence
+            self.scheme_pub.publish(msg)
+            self.core.offer(scheme.mask, sequence)
+        for line in outcome.lines:
+            self.log.emit(line)
+        if outcome.error is not None:
+            self.fault_message = self.health.error = outcome.error
 
     def watch(self) -> None:
         message = self.core.watch(time.monotonic())  # the steady clock, as the watchdog is fed
@@ -126,7 +194,7 @@ class Controller(Node):
             self.steady_status.fill_redundant(status, None)  # nothing of a last redundant cycle carried over
             self.status_pub.publish(status)
             return core.end(False)
-        kp, kd, peak = p.get("kp"), p.get("kd"), self.config.peak_torque  # live: a change applies at this cycle
+        kp, kd, peak = p.get("kp"), p.get("kd"), self.faults.peak  # live; a lost motor's peak 0
         if follower.redundant:
             out = redundant_cycle(self.redundant, follower.joint_set, q, qd, reference, kp, kd, peak, p.get)
         else:
@@ -137,8 +205,8 @@ class Controller(Node):
         self.command_pub.publish(self.command.write(stamp, stamp_in, follower.sequence, effort))
         status.eta, status.tracking_error = eta, out.tracking_error
         singular, joints = out.status == "singular", NO_JOINTS
-        if singular:
-            status.message = core.singular_text
+        if singular or self.fault_message:
+            status.message = core.singular_text if singular else self.fault_message
         if out.saturated.any():
             joints = status.saturated_joints = [n for n, s in zip(self.names, out.saturated) if s]
             status.saturated = True
@@ -146,6 +214,20 @@ class Controller(Node):
         steady = self.steady_status.steady(status)  # the usual status: its bytes written in place
         self.status_pub.publish(self.steady_status.write(status) if steady else status)
         core.end(True, singular, joints)  # the log lines after the cycle's messages
+        self.after_cycle(t, q, qd, out.tau)
+
+    def after_cycle(self, t: float, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> None:
+        """Off the cycle's path (its messages are out): a new fallback table taken, the detector."""
+        self.q_last, faults, known = q, self.faults, self.core.known_sequence
+        if (table := self.new_table) is not None:
+            self.new_table = None
+            self.act(faults.table_ready(table, self.follower.joint_set, known))
+        outcome = faults.cycle(t, q, qd, tau, self.follower.joint_set, known)
+        if outcome is not NOTHING:
+            self.act(outcome)
+
+    def close(self) -> None:
+        self.tables.stop()
 
 
 def main(args=None) -> int:

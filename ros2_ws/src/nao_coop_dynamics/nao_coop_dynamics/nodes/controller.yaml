@@ -60,6 +60,31 @@ controller:
     validation:
       fixed_size<>: [n_joints]
       element_bounds<>: [1.0e-6, 1.0e+6]
+  fault_detection:
+    type: bool
+    default_value: true
+    description: "find a lost or weak motor from the model each cycle (runtime/fault_detector.py); false: motor_health reports only"
+    read_only: true
+  fault_threshold:
+    type: double
+    default_value: 0.15
+    description: "constrained residual above which a cycle is abnormal [N m] (the MuJoCo plant's model error leaves 0.05 on the demo)"
+    read_only: true
+    validation:
+      bounds<>: [1.0e-6, 100.0]
+  fallback_margin:
+    type: double
+    default_value: 0.01
+    description: "least singularity margin (unit-free) of a fault's fallback scheme; none keeps it: fatal, hold what it can"
+    validation:
+      bounds<>: [0.0, 1.0]
+  fallback_period:
+    type: double
+    default_value: 1.0
+    description: "the fallback table is computed again for the reference ahead this often, off the cycle (and at each scheme or health change) [s]"
+    read_only: true
+    validation:
+      bounds<>: [0.05, 3600.0]
   __include:
     - niceness
     - realtime_priority

@@ -3,7 +3,8 @@ switch protocol"), an adapter of runtime/scheme_switcher.py. The streams are tak
 executor; the services, the automatic mode and ``sim_driver/applied_scheme`` on a second node,
 ``scheme_manager_service``, spun by a SingleThreadedExecutor on a thread of its own (an ``async def``
 callback fails on the EventsExecutor): ``set_scheme`` is a coroutine awaiting the transaction's end,
-one request at a time, while the driver's report and a 5 ms steady tick drive it."""
+one request at a time, while the driver's report and a 5 ms steady tick drive it. A fault switch the
+loop announced on ``actuation_scheme`` is ratified there too, and ``motor_health`` followed."""
 
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from trajectory_msgs.msg import JointTrajectory
 from nao_coop_dynamics.control.switch_transaction import Phase, Step, screened_answer
 from nao_coop_dynamics.control.switching import STRICT, auto_report
 from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.runtime.fault_response import refusal_kind
 from nao_coop_dynamics.runtime.scheme_switcher import SchemeSwitcher
 from nao_coop_kinematics.actuation import table_number
 from nao_coop_kinematics.analysis.census import admissibility
@@ -26,14 +28,15 @@ from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan_samples, reference_state
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
-from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED, LATCHED_IN, REFERENCE, SERVICE
+from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
 from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
 from nao_coop_kinematics.runtime.stamp_gate import StampGate
-from nao_coop_kinematics.schemes import Scheme, all_schemes
-from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, SchemeInfo
+from nao_coop_kinematics.schemes import Scheme, all_schemes, parse_mask
+from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, MotorHealth, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
@@ -88,6 +91,10 @@ class SchemeManager(Node):
         side.create_subscription(
             ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN, callback_group=events
         )
+        side.create_subscription(
+            ActuationScheme, "actuation_scheme", self.on_announced, LATCHED_IN, callback_group=events
+        )
+        side.create_subscription(MotorHealth, "motor_health", self.on_motor_health, STREAM, callback_group=events)
         self.ticker = side.create_timer(TICK, self.on_tick, callback_group=events, clock=STEADY, autostart=False)
         self.service_thread = SpinThread(self.service_node)
 
@@ -113,6 +120,23 @@ class SchemeManager(Node):
     def on_applied(self, msg: ActuationScheme) -> None:
         self.carry_out(self.switch.applied(msg.sequence, steady_now()))
 
+    def on_announced(self, msg: ActuationScheme) -> None:
+        """A fault switch (the loop's): ratified, in force under its sequence, republished as ours."""
+        step = self.switch.ratify(msg.sequence, msg.mask, steady_now())
+        if step is None:
+            return
+        self.active = msg
+        self.scheme_pub.publish(self.active)
+        lost = ", ".join(self.config.joint_names[j] for j in sorted(self.switch.health.failed)) or "none reported yet"
+        text = f"fault switch to {msg.mask} (sequence {msg.sequence}) ratified, recorded BEST_EFFORT"
+        self.get_logger().warning(f"{text}; failed motors: {lost}")
+        self.carry_out(step)  # a request under way is answered: superseded
+
+    def on_motor_health(self, msg: MotorHealth) -> None:
+        fields = (stamp_seconds(msg.stamp), msg.source, msg.name, list(msg.state), msg.peak_torque, msg.temperature)
+        if (error := self.switch.health_report(*fields)) is not None:
+            self.log.warn(refusal_kind(error), error)
+
     def on_tick(self) -> None:
         self.carry_out(self.switch.tick(steady_now()))
 
@@ -137,6 +161,9 @@ class SchemeManager(Node):
         schemes = self.table.distinct() if request.distinct else all_schemes()
         rows = self.census.rows(self.table, schemes, request.admissible_only)
         response.schemes = [SchemeInfo(**row._asdict()) for row in rows]
+        for info in response.schemes:
+            if (failed := self.switch.failed_reason(parse_mask(info.mask))) is not None:  # marked, not dropped
+                info.reason = f"{info.reason}; {failed}" if info.reason else failed
         return response
 
     async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
@@ -166,7 +193,8 @@ class SchemeManager(Node):
             if step.outcome == Phase.SWITCHED:
                 self.active = self.candidate
             self.ticker.cancel()
-            self.ended.set_result(step)
+            if not self.ended.done():
+                self.ended.set_result(step)
 
     async def auto_step(self) -> None:
         """The automatic mode (the paper's future work): a switch to SchemeSwitcher.auto's choice."""

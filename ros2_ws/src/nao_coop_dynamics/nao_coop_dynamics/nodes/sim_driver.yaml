@@ -121,6 +121,11 @@ sim_driver:
     validation:
       fixed_size<>: [6]
       element_bounds<>: [-100.0, 100.0]
+  motor_faults:
+    type: string_array
+    default_value: [""]
+    description: "motor faults the plant injects (sim/faults.py), each JOINT:T (the motor cut at T s of plant time) or JOINT:T:PEAK (saturating at PEAK N m from T), JOINT a name or 1-based index; empty: none"
+    read_only: true
   __include:
     - initial_scheme
     - niceness

@@ -8,7 +8,10 @@ A cycle is :meth:`ControllerCore.begin`, the law (the node's: compiled or redund
 call costs up to milliseconds, so no line comes before the cycle's messages but a dropped
 stamp's and a restart's. The steady cycle is on the real-time path: nothing here allocates on it
 but the reference's interpolation, and the parts' trivial steps are inlined (each Python call
-saved is a tenth of a microsecond). A scheme announced between cycles is :meth:`offer`-ed.
+saved is a tenth of a microsecond). A scheme announced between cycles is :meth:`offer`-ed; once
+a fault switch is announced (the controller's own, docs/nodes.md "A fault switch"), an
+announcement of a lower sequence is ignored: it was made before the fault, for a scheme that may
+actuate the lost joint.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from nao_coop_dynamics.control.switch_transaction import is_fault_sequence
 from nao_coop_dynamics.model.power import PowerLossIntegral
 from nao_coop_dynamics.runtime.controller_edges import ControllerEdges, Report
 from nao_coop_dynamics.runtime.reference_buffer import ReferenceBuffer
@@ -59,14 +63,28 @@ class ControllerCore:
         self.edges = ControllerEdges()
         self.sample: np.ndarray | None = None  # the cycle's reference, (q, qd, qdd) stacked; None: none
         self.adopted = False  # a new scheme adopted at the cycle's start: its line at end()
+        self.fault_floor = 0  # the last fault switch's sequence: nothing announced below it is taken
 
     def offer(self, mask: str, sequence: int) -> None:
         """A scheme announced on ``actuation_scheme``: adopted at the next cycle; a mask that cannot be
-        parsed is ignored, with a line."""
+        parsed is ignored, with a line, and so is one below the last fault switch."""
+        if sequence < self.fault_floor:
+            floor = self.fault_floor
+            text = f"actuation_scheme {mask} (sequence {sequence}) ignored: older than the fault switch {floor}"
+            self.emit(LogLine(text, "actuation_scheme/superseded", WARN))
+            return
+        if is_fault_sequence(sequence):
+            self.fault_floor = sequence
         try:
             self.follower.offer(mask, sequence)
         except SchemeError as error:
             self.emit(LogLine(f"actuation_scheme ignored: {error}", "actuation_scheme/bad_scheme", WARN))
+
+    @property
+    def known_sequence(self) -> int:
+        """The highest sequence in force or announced: a fault switch is announced above it."""
+        pending = self.follower.pending
+        return max(self.follower.sequence, pending[0] if pending is not None else 0, self.fault_floor)
 
     def begin(self, t: float, now: float, steady: float, tolerance: float) -> bool:
         """A cycle's start, on the joint_states of stamp ``t``.

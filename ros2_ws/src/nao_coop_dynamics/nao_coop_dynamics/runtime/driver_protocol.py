@@ -7,6 +7,12 @@ comes before its announcement (the controller heard it first) is held early and 
 when the announcement comes: dropped, it would stall a lock-step run until ``lockstep_timeout``.
 A command for any other sequence, or answering a state outside the window, is dropped.
 
+A fault switch (the controller's, under a sequence only it takes: switch_transaction's
+``is_fault_sequence``) is sequenced the same way; a command for it that comes first is held
+early too, and once one is announced every announcement of a lower sequence (a switch of the
+manager's it superseded, or that switch's revert) is ignored: no scheme that actuates the lost
+joint comes back behind it.
+
 Stepping: in real time the arms are held (the state offered again, not integrated) until
 ``start_commands`` steps have run under a fresh command, as NAO holds its pose before a
 controller takes over; after that a step without a fresh command runs under damping alone. In
@@ -20,6 +26,7 @@ from collections.abc import Callable
 from enum import StrEnum
 from typing import Any, NamedTuple
 
+from nao_coop_dynamics.control.switch_transaction import is_fault_sequence
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 from nao_coop_kinematics.schemes import SchemeError
 
@@ -40,6 +47,7 @@ class SchemeVerdict(StrEnum):
     """What :meth:`DriverProtocol.announce` did with an announcement."""
 
     CURRENT = "current"  # its sequence is the applied one: nothing to do
+    SUPERSEDED = "superseded"  # below a fault switch announced: ignored
     BAD_SCHEME = "bad_scheme"  # its mask cannot be parsed: ignored
     PENDING = "pending"  # applied with the first command carrying its sequence
 
@@ -117,18 +125,23 @@ class DriverProtocol:
         self.silent = False  # stepping without commands
         self.offered_to_all = False  # lock-step: the first state offered again once all listen
         self.controlled_steps = 0
+        self.fault_floor = 0  # the last fault switch's sequence: nothing below it is taken any more
 
     def announce(self, sequence: int, mask: str, message: Any, warn: Callable[[str, str], None]) -> Announced:
         """A scheme announced with its sequence; a held early command for it is released. A bad
         mask is ``warn(kind, message)``-ed."""
         if sequence == self.applied.sequence:
             return Announced(SchemeVerdict.CURRENT)
+        if sequence < self.fault_floor:
+            return Announced(SchemeVerdict.SUPERSEDED)
         try:
             scheme = self.parse(mask)
         except SchemeError as error:
             warn("actuation_scheme/bad_scheme", f"actuation_scheme ignored: {error}")
             return Announced(SchemeVerdict.BAD_SCHEME)
         self.pending = Announcement(sequence, scheme, message)
+        if is_fault_sequence(sequence):
+            self.fault_floor = sequence
         early, self.early = self.early, None
         return Announced(SchemeVerdict.PENDING, early[1] if early is not None and early[0] == sequence else None)
 
@@ -161,7 +174,7 @@ class DriverProtocol:
         if self.pending is not None and sequence == self.pending.sequence:
             self.applied, self.pending = self.pending, None
             verdict = CommandVerdict.SWITCH
-        if sequence == self.applied.sequence + 1 and self.pending is None:
+        if self.is_early(sequence):
             self.early = (sequence, command)
             return CommandVerdict.EARLY
         if sequence != self.applied.sequence:
@@ -171,6 +184,14 @@ class DriverProtocol:
             )
             return CommandVerdict.WRONG_SEQUENCE
         return verdict
+
+    def is_early(self, sequence: int) -> bool:
+        """A command for a scheme not announced yet: the next sequence, or a fault switch's above
+        every one announced (the controller announced it and commands under it at once)."""
+        if sequence == self.applied.sequence + 1 and self.pending is None:
+            return True
+        newest = self.applied.sequence if self.pending is None else self.pending.sequence
+        return is_fault_sequence(sequence) and sequence > newest
 
     def tick(
         self, ready: bool, now: float, command_at: float | None, command_timeout: float, start_commands: int

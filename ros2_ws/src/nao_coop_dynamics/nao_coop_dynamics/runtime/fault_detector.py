@@ -38,6 +38,8 @@ from nao_coop_dynamics.model.clidm import PassiveFriction
 from nao_coop_kinematics.actuation import motion_basis
 from nao_coop_kinematics.closure.closure import ClosedChain
 
+# an isolated motor missing at least this fraction of its torque is cut (FAILED), less is weak
+CUT_FRACTION = 0.9
 # a column shorter than this (unit-free, rows of an orthonormal N): the motor barely moves the chain
 TINY_COLUMN = 1e-9
 
@@ -346,7 +348,7 @@ def alarm_message(
     over = f"{abnormal} of the last {settings.window} cycles over {settings.threshold:g} N m"
     shares = ", ".join(f"joint {j} {100 * f:.0f} %" for j, f in zip(candidates, fractions))
     if verdict == Verdict.ISOLATED:
-        kind = "cut" if missing > 0.9 else "weak"
+        kind = "cut" if missing >= CUT_FRACTION else "weak"
         return f"motor fault: joint {candidates[0]} ({kind}: {100 * missing:.0f} % of its torque missing; {over})"
     if verdict == Verdict.AMBIGUOUS:
         return f"motor fault, joint ambiguous (columns of N_A^T alike, near a singularity): {shares}; {over}"

@@ -3,6 +3,12 @@
 (:class:`SwitchTransaction`), answered (switch_transaction's wording), and the automatic
 mode's choice. Pure: times and the live parameters (``setting``) are passed in; the node turns
 the steps into ActuationScheme messages and the answers into SetScheme responses.
+
+A fault switch (the loop's, docs/nodes.md "A fault switch") is ratified: its scheme and sequence
+in force, recorded BEST_EFFORT (no check held it back), a switch under way superseded. The motors'
+health (``motor_health``) is followed: a scheme that actuates a failed joint is refused with the
+reason, skipped by the automatic mode and marked in ``list_schemes``; a weak motor's peak is the
+one the torque checks use.
 """
 
 from __future__ import annotations
@@ -11,8 +17,16 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from nao_coop_dynamics.control.switch_transaction import Answer, Phase, Step, SwitchTransaction, switch_answer
+from nao_coop_dynamics.control.switch_transaction import (
+    Answer,
+    Phase,
+    Step,
+    SwitchTransaction,
+    is_fault_sequence,
+    switch_answer,
+)
 from nao_coop_dynamics.control.switching import (
+    Strictness,
     SwitchContext,
     SwitchPlan,
     auto_choice,
@@ -22,10 +36,11 @@ from nao_coop_dynamics.control.switching import (
 )
 from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.model.redundant import RedundantDynamics
+from nao_coop_dynamics.runtime.motor_health import MotorHealthRecord
 from nao_coop_dynamics.runtime.switch_inputs import SwitchInputs
-from nao_coop_kinematics.actuation import ActuatedSet
+from nao_coop_kinematics.actuation import ActuatedSet, parse_joint_set
 from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
-from nao_coop_kinematics.schemes import Scheme, SchemeTable
+from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable
 
 
 class SchemeSwitcher:
@@ -64,6 +79,8 @@ class SchemeSwitcher:
         self.plan = SwitchPlan(None)  # the switch under way (or the last one)
         self.requested = ""  # its request's scheme, as written
         self.last_switch = -1e9  # when the automatic mode's last switch ended [s]
+        self.health = MotorHealthRecord.nominal(joint_names, peak)
+        self.fault_switches: list[tuple[int, Scheme | ActuatedSet, Strictness]] = []  # ratified, in order
 
     @property
     def busy(self) -> bool:
@@ -81,7 +98,7 @@ class SchemeSwitcher:
             self.inputs.q_measured,
             self.inputs.ahead(),
             s("singularity_margin"),
-            self.peak,
+            self.health.peak_torque,
             s("default_strictness"),
             s("default_timeout"),
             s("max_motors"),
@@ -89,8 +106,49 @@ class SchemeSwitcher:
         )
 
     def screen(self, requested: str, strictness: int, timeout: float) -> SwitchPlan:
-        """A set_scheme request screened (switching.plan_switch): an answer now, or a switch to begin."""
+        """A set_scheme request screened (switching.plan_switch): an answer now, or a switch to begin.
+        A scheme that actuates a failed joint is refused first, with the reason."""
+        try:
+            scheme = parse_joint_set(self.table, requested, self.joint_names)
+        except SchemeError:
+            scheme = None  # plan_switch says what is wrong with it
+        if scheme is not None and (reason := self.failed_reason(scheme)) is not None:
+            return SwitchPlan((False, f"refused: {reason}"))
         return plan_switch(requested, strictness, timeout, self.context(), self.dynamics)
+
+    def failed_reason(self, scheme: Scheme | ActuatedSet) -> str | None:
+        """Why ``scheme`` cannot be switched to: the failed joints it actuates; None when it actuates none."""
+        failed = sorted(self.health.failed & set(scheme.joints))
+        if not failed:
+            return None
+        names = ", ".join(self.joint_names[j] for j in failed)
+        return f"{scheme} actuates {names}, whose motor failed (motor_health)"
+
+    def health_report(self, *fields) -> str | None:
+        """A motor_health report (MotorHealthRecord.report's arguments): the error line when refused."""
+        update = self.health.report(*fields)
+        if update.error is None:
+            self.health = update.health
+        return update.error
+
+    def ratify(self, sequence: int, mask: str, now: float) -> Step | None:
+        """A scheme announced on ``actuation_scheme``: a fault switch newer than the scheme in force
+        is ratified (see the module); None for any other (the manager's own, an older one).
+
+        Returns:
+            The transaction's step (a switch under way ends SUPERSEDED), or None when not ratified.
+        """
+        if not is_fault_sequence(sequence) or sequence <= self.transaction.active_sequence:
+            return None
+        try:
+            scheme = parse_joint_set(self.table, mask)
+        except SchemeError:
+            return None
+        step = self.transaction.ratify(sequence, now)
+        self.active = self.previous = scheme
+        self.fault_switches.append((sequence, scheme, Strictness.BEST_EFFORT))
+        self.last_switch = now
+        return step
 
     def at_rest(self) -> bool:
         return self.inputs.at_rest(self.setting("rest_velocity"))
@@ -127,16 +185,17 @@ class SchemeSwitcher:
         s = self.setting
         if not auto_due(s("auto"), self.busy, now - self.last_switch, s("auto_dwell"), self.inputs.known):
             return None
+        failed = self.health.failed
         choice, info = auto_choice(
             self.dynamics,
             self.redundant,
             self.active,
-            self.census.cooperative,
+            [c for c in self.census.cooperative if not failed & set(c.joints)],
             self.census.admissible,
             list(self.inputs.reference),
             s("singularity_margin"),
-            self.peak,
+            self.health.peak_torque,
             s("auto_threshold"),
             s("max_motors"),
         )
-        return None if choice is None else (choice, info)
+        return None if choice is None or failed & set(choice.joints) else (choice, info)

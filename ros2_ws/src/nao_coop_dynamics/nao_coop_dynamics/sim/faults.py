@@ -75,3 +75,36 @@ def apply_faults(tau: np.ndarray, faults: Sequence[MotorFault], t: float) -> np.
         if fault.active(t):
             out[fault.joint] = np.clip(out[fault.joint], -fault.peak, fault.peak)
     return out
+
+
+def parse_motor_fault(text: str, joint_names: Sequence[str]) -> MotorFault:
+    """One ``JOINT:T`` (the motor cut at T s of plant time) or ``JOINT:T:PEAK`` (saturating at PEAK N m
+    from T), JOINT a joint name or its 1-based index: the sim driver's ``motor_faults``.
+
+    Raises:
+        ValueError: one line naming what is wrong.
+    """
+    parts = text.strip().split(":")
+    if len(parts) not in (2, 3):
+        raise ValueError(f"motor fault {text!r}: expected JOINT:T or JOINT:T:PEAK")
+    joint = parts[0].strip()
+    index = int(joint) - 1 if joint.isdigit() else joint_names.index(joint) if joint in joint_names else -1
+    if not 0 <= index < len(joint_names):
+        raise ValueError(
+            f"motor fault {text!r}: unknown joint {joint!r} (a name, {', '.join(joint_names)}, or 1-{len(joint_names)})"
+        )
+    try:
+        values = [float(v) for v in parts[1:]]
+    except ValueError:
+        raise ValueError(f"motor fault {text!r}: T and PEAK must be numbers (seconds, N m)") from None
+    if not (math.isfinite(values[0]) and values[0] >= 0.0):
+        raise ValueError(f"motor fault {text!r}: the time must be at least 0 s, got {parts[1]}")
+    try:
+        return MotorFault(index, values[0], values[1] if len(values) == 2 else 0.0)
+    except ValueError as error:
+        raise ValueError(f"motor fault {text!r}: {error}") from None
+
+
+def parse_motor_faults(texts: Sequence[str], joint_names: Sequence[str]) -> tuple[MotorFault, ...]:
+    """Every fault of the sim driver's ``motor_faults`` (:func:`parse_motor_fault`); empty strings skipped."""
+    return tuple(parse_motor_fault(t, joint_names) for t in texts if t.strip())

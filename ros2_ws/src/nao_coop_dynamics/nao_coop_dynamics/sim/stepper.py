@@ -11,6 +11,7 @@ import numpy as np
 from nao_coop_dynamics.model.clidm import PassiveFriction
 from nao_coop_dynamics.model.suite import grasped_suite_model, suite_object
 from nao_coop_dynamics.sim.engines import make_plant
+from nao_coop_dynamics.sim.faults import parse_motor_faults
 from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.sim.plant import Plant, PlantMismatch, Push
 from nao_coop_dynamics.sim.plant import advance as advance_plant
@@ -110,9 +111,10 @@ class Stepper:
         return result.q, result.qd, NO_LINES
 
 
-def plant_mismatch(values: Any) -> PlantMismatch:
+def plant_mismatch(values: Any, joint_names: Sequence[str] = ()) -> PlantMismatch:
     """What the arms really are, not what the controller is told: from the driver's parameters
-    (nodes/sim_driver.yaml: ``plant_*``, ``push_*``)."""
+    (nodes/sim_driver.yaml: ``plant_*``, ``push_*``, ``motor_faults``, whose joints are named by
+    ``joint_names``)."""
     v = values
     push = Push(v.push_time, v.push_duration, np.asarray(v.push_wrench, float)) if v.push_time >= 0 else None
     return PlantMismatch(
@@ -120,6 +122,7 @@ def plant_mismatch(values: Any) -> PlantMismatch:
         com_offset=np.asarray(v.plant_com_offset, float),
         link_mass_scale=v.plant_link_mass_scale,
         push=push,
+        faults=parse_motor_faults(getattr(v, "motor_faults", ()), joint_names),
     )
 
 
@@ -142,5 +145,5 @@ def suite_stepper(config: RobotConfig, values: Any, actuated: Sequence[int]) -> 
         if v.engine == "exact"
         else {"settings": load_mujoco_settings()}
     )
-    plant = make_plant(v.engine, config, q_grasp, grasped, actuated, plant_mismatch(v), **options)
+    plant = make_plant(v.engine, config, q_grasp, grasped, actuated, plant_mismatch(v, config.joint_names), **options)
     return Stepper(plant, ClosedChain(model), config, v.rate, q)

@@ -44,6 +44,7 @@ class Health:
     def __init__(self, node: Node, log: ThrottledLog, period: float = 1.0):
         self.node, self.log = node, log
         self.publishers: dict[str, CountedPublisher] = {}
+        self.error: str | None = None  # a fault the node cannot make good (a lost motor): level ERROR
         self.diagnostics_pub = node.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.timer = node.create_timer(period, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
@@ -61,11 +62,12 @@ class Health:
 
     def publish(self) -> None:
         dropped = sum(n for kind, n in self.log.counts.items() if "/" in kind)
+        level = DiagnosticStatus.ERROR if self.error else DiagnosticStatus.WARN if dropped else DiagnosticStatus.OK
         status = DiagnosticStatus(
-            level=DiagnosticStatus.WARN if dropped else DiagnosticStatus.OK,
+            level=level,
             name=self.node.get_fully_qualified_name(),
             hardware_id="nao_t14",
-            message=f"{dropped} inputs dropped" if dropped else "ok",
+            message=self.error or (f"{dropped} inputs dropped" if dropped else "ok"),
             values=[KeyValue(key=k, value=str(v)) for k, v in self.values().items()],
         )
         array = DiagnosticArray(status=[status])

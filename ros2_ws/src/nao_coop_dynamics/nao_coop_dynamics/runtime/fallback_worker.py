@@ -1,0 +1,148 @@
+"""The controller's fallback table kept fresh off the control cycle: computed on a thread of its
+own (a table takes 0.2 to 0.5 s, 20 to 50 cycles) at each scheme change, each health change and
+every ``period``; the cycle only looks the newest up. Pure (no ROS): times are passed in.
+
+Only the newest request is computed (one superseded while waiting is dropped): a table is for
+the scheme in force, and the loop uses no table of another.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from nao_coop_dynamics.control.fallbacks import FallbackTable, JointSet, Reference, fallback_table
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.redundant import RedundantDynamics
+from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
+
+
+@dataclass(frozen=True)
+class TableRequest:
+    """What a table is computed for: the scheme in force, the reference ahead, the peak torques
+    now (0 for a lost motor) and the joints lost (no fallback actuates them)."""
+
+    current: JointSet
+    reference: Reference
+    peak: np.ndarray
+    lost: frozenset[int]
+
+    def key(self) -> tuple:
+        """What makes a new table due at once (the reference aside: it is renewed by the period)."""
+        return self.current, self.lost, tuple(np.round(self.peak, 9))
+
+
+def held_reference(t: float, q: np.ndarray) -> Reference:
+    """A hold at ``q`` (two samples at rest): the reference when none is buffered."""
+    rest = (np.asarray(q, float), np.zeros(len(q)), np.zeros(len(q)))
+    return [(t, rest), (t + 1.0, rest)]
+
+
+class FallbackWorker:
+    """Computes tables on a daemon thread, the newest request first, and hands each to ``ready``.
+
+    Args:
+        compute: a request to its table (control/fallbacks.fallback_table with the suite's model).
+        ready: called with each table, on the worker's thread (an attribute set: the GIL makes it atomic).
+        period: a table older than this is renewed for the reference ahead [s].
+        threaded: False computes in the caller's thread (tests, and the first table at start).
+    """
+
+    def __init__(
+        self,
+        compute: Callable[[TableRequest], FallbackTable],
+        ready: Callable[[FallbackTable], None],
+        period: float,
+        threaded: bool = True,
+    ):
+        self.compute, self.ready, self.period = compute, ready, period
+        self.last_key: tuple | None = None
+        self.last_at = -float("inf")
+        self.failures = 0
+        self.error: str | None = None  # the last computation's failure, one line
+        self.wanted: TableRequest | None = None
+        self.wake = threading.Condition()
+        self.stopped = False
+        self.thread = threading.Thread(target=self.run, name="fallback_tables", daemon=True) if threaded else None
+        if self.thread is not None:
+            self.thread.start()
+
+    def due(self, request: TableRequest, now: float) -> bool:
+        """A new table is due: the scheme, the lost joints or the peaks changed, or ``period`` passed."""
+        return request.key() != self.last_key or now - self.last_at >= self.period
+
+    def compute_now(self, request: TableRequest, now: float) -> None:
+        """A table computed in the caller's thread (the first, at start: the loop never runs without one)."""
+        self.last_key, self.last_at = request.key(), now
+        self.work(request)
+
+    def request(self, request: TableRequest, now: float) -> bool:
+        """Ask for a table when one is due (see :meth:`due`); True when asked."""
+        if not self.due(request, now):
+            return False
+        self.last_key, self.last_at = request.key(), now
+        if self.thread is None:
+            self.work(request)
+            return True
+        with self.wake:
+            self.wanted = request
+            self.wake.notify()
+        return True
+
+    def work(self, request: TableRequest) -> None:
+        try:
+            table = self.compute(request)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as error:
+            self.failures += 1
+            self.error = f"fallback table for {request.current} not computed: {error}"
+            return
+        self.error = None
+        self.ready(table)
+
+    def run(self) -> None:
+        while True:
+            with self.wake:
+                while self.wanted is None and not self.stopped:
+                    self.wake.wait()
+                if self.stopped:
+                    return
+                request, self.wanted = self.wanted, None
+            self.work(request)
+
+    def stop(self) -> None:
+        """End the thread (at the node's shutdown); a table being computed is finished first."""
+        with self.wake:
+            self.stopped = True
+            self.wake.notify()
+        if self.thread is not None:
+            self.thread.join(timeout=5.0)
+
+
+def table_computer(
+    dynamics: ClosedLoopDynamics,
+    redundant: RedundantDynamics | None,
+    census: AdmissibleSchemes,
+    joint_names: Sequence[str],
+    margin: Callable[[], float],
+) -> Callable[[TableRequest], FallbackTable]:
+    """The suite's :func:`fallback_table` for a request: the census' cooperative schemes as
+    candidates, ``margin()`` read at each table (a live parameter)."""
+
+    def compute(request: TableRequest) -> FallbackTable:
+        return fallback_table(
+            dynamics,
+            request.current,
+            census.cooperative,
+            census.admissible,
+            request.reference,
+            margin(),
+            request.peak,
+            redundant,
+            request.lost,
+            joint_names,
+        )
+
+    return compute

@@ -1,0 +1,79 @@
+"""The fallback tables off the cycle (runtime/fallback_worker.py): due at a change of scheme,
+health or peaks and every period, the newest request computed on the worker's thread, a failure
+one line, a hold when no reference is buffered."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+
+from nao_coop_dynamics.control.fallbacks import FallbackTable
+from nao_coop_dynamics.runtime.fallback_worker import FallbackWorker, TableRequest, held_reference
+from nao_coop_kinematics.schemes import parse_mask
+
+FIRST, OTHER = parse_mask("11100-00100"), parse_mask("10100-10001")
+PEAK = np.ones(10)
+
+
+def request(current=FIRST, lost=(), peak=PEAK):
+    return TableRequest(current, held_reference(0.0, np.zeros(10)), np.asarray(peak, float), frozenset(lost))
+
+
+def fake(req: TableRequest) -> FallbackTable:
+    return FallbackTable(req.current, ())
+
+
+# (what changed since the last request, seconds later) -> due
+DUE = [
+    ("nothing", {}, 0.5, False),
+    ("the period passed", {}, 1.0, True),
+    ("the scheme", {"current": OTHER}, 0.1, True),
+    ("a lost joint", {"lost": (2,)}, 0.1, True),
+    ("a peak", {"peak": [1.0] * 9 + [0.5]}, 0.1, True),
+]
+
+
+@pytest.mark.parametrize("name, change, later, due", DUE, ids=[c[0] for c in DUE])
+def test_a_table_is_due_at_a_change_or_after_the_period(name, change, later, due):
+    tables = []
+    worker = FallbackWorker(fake, tables.append, 1.0, threaded=False)
+    assert worker.request(request(), 10.0) and len(tables) == 1
+    assert worker.request(request(**change), 10.0 + later) == due
+    assert len(tables) == 1 + due
+
+
+def test_the_worker_computes_off_the_callers_thread_and_hands_the_table_over():
+    done, threads = threading.Event(), []
+
+    def compute(req):
+        threads.append(threading.current_thread())
+        return fake(req)
+
+    worker = FallbackWorker(compute, lambda table: done.set(), 1.0)
+    try:
+        worker.compute_now(request(), 0.0)  # the first, in the caller's thread
+        assert threads == [threading.current_thread()]
+        done.clear()
+        assert worker.request(request(OTHER), 0.1)
+        assert done.wait(10.0) and threads[-1] is worker.thread
+    finally:
+        worker.stop()
+    assert not worker.thread.is_alive()
+
+
+def test_a_failed_table_is_one_line_and_no_table():
+    def compute(req):
+        raise ValueError("a fallback table needs two reference samples at least, got 1")
+
+    tables = []
+    worker = FallbackWorker(compute, tables.append, 1.0, threaded=False)
+    worker.request(request(), 0.0)
+    assert tables == [] and worker.failures == 1 and "not computed: a fallback table needs" in worker.error
+
+
+def test_a_hold_is_two_samples_at_rest():
+    q = np.arange(10.0)
+    (t0, (q0, qd0, qdd0)), (t1, (q1, _, _)) = held_reference(2.0, q)
+    assert t1 > t0 == 2.0 and np.array_equal(q0, q) and np.array_equal(q1, q) and not qd0.any() and not qdd0.any()
