@@ -1,7 +1,8 @@
 """``nao-coop demo`` (cli/demo.py) without running the suite: the bag directory refused at once
 when the recorder would refuse it, the demo's length from the params files, a node's params
-entry, the failure report's log tail, the summary's lines, and main's exit code and summary file
-(the run itself: tests/ros/test_demo.py)."""
+entry, ``--motor-fault`` (read, refused, passed to the driver), the failure report's log tail,
+the summary's lines (the faults' among them), and main's exit code and summary file (the run
+itself: tests/ros/test_demo.py, with faults tests/ros/test_demo_faults.py)."""
 
 from __future__ import annotations
 
@@ -13,8 +14,10 @@ import yaml
 from hypothesis import given
 from hypothesis import strategies as st
 
+from nao_coop_dynamics.bags.faults import InjectedFault
 from nao_coop_dynamics.cli import demo
 from nao_coop_kinematics.cli.support import UsageError
+from nao_coop_kinematics.model.config_io import load_robot_config
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SAMPLE = REPO / "bags" / "sample_lockstep"
@@ -148,7 +151,9 @@ def runs(monkeypatch, tmp_path):
 def test_main_writes_the_summary_and_its_code_is_the_switch_s(runs, tmp_path, capsys):
     out = tmp_path / "bag"
     assert demo.main(out=str(out)) == 0
-    assert runs["calls"] == [{"out": out, "lockstep": False, "engine": "mujoco", "scene": True, "compose": True}]
+    assert runs["calls"] == [
+        {"out": out, "lockstep": False, "engine": "mujoco", "scene": True, "compose": True, "faults": []}
+    ]
     assert json.loads((tmp_path / "bag_summary.json").read_text())["bag"] == str(out)
     assert capsys.readouterr().out.startswith(f"demo: bag {out}")
     runs["ok"] = False
@@ -183,3 +188,145 @@ def test_outside_the_repository_nothing_starts(runs, monkeypatch, tmp_path):
 def test_no_plot_for_a_run_without_joint_states(tmp_path):
     demo.plot_run([], tmp_path / "plot.png")
     assert not (tmp_path / "plot.png").exists()
+
+
+# ---------------------------------------------------------------- --motor-fault
+JOINTS = load_robot_config().joint_names
+END = 7.5  # the run's end [s]
+
+
+@pytest.mark.parametrize(
+    "text, joint, t",
+    [
+        ("RShoulderPitch:2.5", "RShoulderPitch", 2.5),
+        ("3:1", "RElbowYaw", 1.0),  # a 1-based joint number
+        ("10:0", "LWristYaw", 0.0),
+        ("LElbowYaw:7.49", "LElbowYaw", 7.49),
+        ("1:1e-3", "RShoulderPitch", 1e-3),
+    ],
+)
+def test_a_motor_fault_names_its_joint_and_time(text, joint, t):
+    assert demo.parse_motor_fault(text, JOINTS, END) == InjectedFault(joint, t)
+
+
+@pytest.mark.parametrize(
+    "text, reason",
+    [
+        ("Elbow:1", "unknown joint 'Elbow'"),
+        ("rshoulderpitch:1", "unknown joint"),  # names as in JointState, exactly
+        ("0:1", "unknown joint '0'"),
+        ("11:1", "unknown joint '11'"),
+        ("\u00b2:1", ""),  # a digit, but not one int() reads: one line all the same
+        (":1", "unknown joint ''"),
+        ("RShoulderPitch:abc", "must be numbers"),
+        ("RShoulderPitch:", "must be numbers"),
+        ("RShoulderPitch", "expected JOINT:T"),
+        ("RShoulderPitch:1:0.5", "the demo cuts a motor, JOINT:T (no PEAK)"),
+        ("RShoulderPitch:1:0.5:2", "expected JOINT:T"),
+        ("RShoulderPitch:-0.5", "at least 0 s"),
+        ("RShoulderPitch:nan", "at least 0 s"),
+        ("RShoulderPitch:inf", "at least 0 s"),
+        ("RShoulderPitch:7.5", "before the run's end, 7.5 s"),
+        ("RShoulderPitch:100", "before the run's end"),
+    ],
+)
+def test_a_bad_motor_fault_is_one_line_naming_it(text, reason):
+    with pytest.raises(UsageError) as error:
+        demo.parse_motor_fault(text, JOINTS, END)
+    message = str(error.value)
+    assert reason in message and message.startswith(f"--motor-fault {text!r}") and "\n" not in message
+
+
+def test_a_motor_is_cut_once():
+    assert demo.motor_faults(["1:1", "LWristYaw:2"], JOINTS, END) == [
+        InjectedFault("RShoulderPitch", 1.0),
+        InjectedFault("LWristYaw", 2.0),
+    ]
+    with pytest.raises(UsageError, match="RShoulderPitch given more than once"):
+        demo.motor_faults(["1:1", "RShoulderPitch:2"], JOINTS, END)
+
+
+@given(joint=st.integers(0, len(JOINTS) - 1), by_number=st.booleans(), t=st.floats(0.0, END, exclude_max=True))
+def test_the_driver_reads_back_the_faults_given(joint, by_number, t):
+    """What the CLI reads, the driver's params file says again: the joint by name, the time exactly."""
+    fault = demo.parse_motor_fault(f"{joint + 1 if by_number else JOINTS[joint]}:{t!r}", JOINTS, END)
+    assert fault == InjectedFault(JOINTS[joint], t)
+    data = yaml.safe_load(demo.node_yaml("sim_driver", {"motor_faults": demo.fault_parameter([fault])}))
+    (given,) = data["/**/sim_driver"]["ros__parameters"]["motor_faults"]
+    assert demo.parse_motor_fault(given, JOINTS, END) == fault
+
+
+def test_main_refuses_a_bad_fault_before_anything_starts(runs):
+    with pytest.raises(UsageError, match="unknown joint 'Nose'"):
+        demo.main(motor_fault=["Nose:1"])
+    with pytest.raises(UsageError, match="before the run's end, 7.5 s"):  # config/suite.yaml's demo: 4 x 1.5 s + 1.5 s
+        demo.main(motor_fault=["1:8"])
+    assert runs["calls"] == []
+
+
+def test_main_passes_the_faults_and_a_refused_switch_is_no_failure_then(runs, tmp_path):
+    runs["ok"] = False  # a lost motor may rule the scheduled switch's scheme out
+    assert demo.main(out=str(tmp_path / "bag"), motor_fault=["2:1.5"], compare=True) == 0
+    assert [c["faults"] for c in runs["calls"]] == [[InjectedFault("RShoulderRoll", 1.5)]] * 2  # both engines
+
+
+def fault(**changes) -> dict:
+    record = {
+        "joint": "RShoulderRoll",
+        "t": 1.0,
+        "actuated": True,
+        "detected_after_s": 0.03,
+        "switched_to": "10100-10001",
+        "switched_after_s": 0.04,
+        "recovered_after_s": 0.25,
+        "recovery_threshold": 5e-3,
+        "fatal": False,
+    }
+    return record | changes
+
+
+@pytest.mark.parametrize(
+    "record, line",
+    [
+        (
+            fault(),
+            "  motor fault: RShoulderRoll cut at 1.00 s: detected after 30 ms, switched to 10100-10001 after 40 ms, "
+            "tracking back under 5.0 mrad after 250 ms",
+        ),
+        (
+            fault(detected_after_s=None, switched_to=None, switched_after_s=None, recovered_after_s=None),
+            "  motor fault: RShoulderRoll cut at 1.00 s: not detected, no switch, tracking never back under 5.0 mrad",
+        ),
+        (
+            fault(actuated=False, detected_after_s=None, switched_to=None, switched_after_s=None),
+            "  motor fault: RShoulderRoll cut at 1.00 s: passive then, no torque lost; not detected",
+        ),
+        (
+            fault(fatal=True, switched_to=None, switched_after_s=None, recovered_after_s=None),
+            "  motor fault: RShoulderRoll cut at 1.00 s: FATAL, no admissible scheme avoids the joints lost "
+            "(holding what it can); detected after 30 ms",
+        ),
+    ],
+)
+def test_a_fault_s_line(record, line):
+    assert demo.fault_line(record) == line
+
+
+def test_the_faults_follow_the_switches_in_the_summary():
+    lines = demo.format_summary(summary() | {"faults": [fault(), fault(joint="LWristYaw", t=5.0)]}).splitlines()
+    assert lines[2].startswith("  driver applied")
+    assert lines[3].startswith("  motor fault: RShoulderRoll") and lines[4].startswith("  motor fault: LWristYaw")
+    assert "motor fault" not in demo.format_summary(summary())
+
+
+def test_the_command_line_s_motor_faults_reach_the_run(runs, tmp_path, capsys):
+    from nao_coop_dynamics.cli.main import main as cli
+
+    out = str(tmp_path / "bag")
+    assert cli(["demo", "--out", out, "--motor-fault", "1:1", "--motor-fault", "LWristYaw:2.5"]) == 0
+    assert runs["calls"][0]["faults"] == [InjectedFault("RShoulderPitch", 1.0), InjectedFault("LWristYaw", 2.5)]
+    capsys.readouterr()
+    assert cli(["demo", "--motor-fault", "Nose:1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("nao-coop: --motor-fault 'Nose:1': unknown joint 'Nose'")
+    assert len(runs["calls"]) == 1

@@ -301,7 +301,30 @@ def demo_case(draw, files, tmp):
         ),
     )
     case.add("--frequency", draw(slot([], ["10"])))
+    cut = []  # the joints of the good --motor-fault values drawn: a motor is cut once
+    for _ in range(draw(st.integers(0, 2))):
+        value, bad = draw(slot(list(MOTOR_FAULTS_GOOD), MOTOR_FAULTS_BAD))
+        case.add("--motor-fault", (value, bad or (value is not None and MOTOR_FAULTS_GOOD[value] in cut)))
+        cut += [MOTOR_FAULTS_GOOD[value]] if value is not None and not bad else []
     return case, {}
+
+
+MOTOR_FAULTS_GOOD = {"RShoulderPitch:2.5": "RShoulderPitch", "1:4": "RShoulderPitch", "LWristYaw:0": "LWristYaw"}
+MOTOR_FAULTS_BAD = [
+    "Nose:1",
+    "0:1",
+    "11:1",
+    "RShoulderPitch",
+    "RShoulderPitch:",
+    "RShoulderPitch:1:0.5",
+    "RShoulderPitch:abc",
+    "RShoulderPitch:nan",
+    "RShoulderPitch:1e309",
+    "RShoulderPitch:-0.5",
+    "RShoulderPitch:7.5",
+    "RShoulderPitch:100",
+    "",
+]
 
 
 BAG_EXPECTED = {  # bag fixture: (exit code of verify/info/recompute, of repair)

@@ -28,6 +28,7 @@ KNOWN = (
     "actuation_scheme",
     "sim_driver/applied_scheme",
     "kinematics/status",
+    "motor_health",
     "clock",
 )
 

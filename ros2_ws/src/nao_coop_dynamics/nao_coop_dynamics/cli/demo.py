@@ -4,7 +4,9 @@ Starts the recorder, the scheme manager, the kinematics node, the scene node, th
 and the simulated driver as subprocesses (100 Hz, real time or lock-step), watches them, lets the demo trajectory run,
 switches the scheme mid-run through the service (Table 2 no. 4 -> 41) at 2.5 s of simulated time, stops everything
 with SIGINT, then reads the bag back: tracking error, closure residual, eta per scheme
-segment, switch timing, loop rate and latency, and the demo plot (:mod:`..demo_plot`).
+segment, switch timing, loop rate and latency, and the demo plot (:mod:`..demo_plot`). With
+``--motor-fault JOINT:T`` the driver cuts those motors (its ``motor_faults``) and the summary
+says what became of each fault (:mod:`..bags.faults`).
 """
 
 from __future__ import annotations
@@ -18,8 +20,9 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
+from nao_coop_dynamics.bags.faults import InjectedFault
 from nao_coop_kinematics.cli.support import UsageError
 
 REPO_MARKERS = ("config", "ros2_ws")
@@ -80,6 +83,58 @@ def demo_trajectory_end(params: list[pathlib.Path]) -> float:
     return float(values["demo_moves"] * values["demo_duration"])
 
 
+def demo_total(root: pathlib.Path) -> float:
+    """How long a demo runs by default [s of simulated time]: the demo trajectory, then 1.5 s at
+    rest (config/suite.yaml, then ``NAO_COOP_EXTRA_PARAMS``'s file when set)."""
+    extra = os.environ.get("NAO_COOP_EXTRA_PARAMS")
+    return demo_trajectory_end([root / "config" / "suite.yaml"] + ([pathlib.Path(extra)] if extra else [])) + 1.5
+
+
+def parse_motor_fault(text: str, joint_names: Sequence[str], end: float) -> InjectedFault:
+    """One ``--motor-fault JOINT:T``: joint JOINT's motor cut at T s of simulated time.
+
+    Read as the driver reads its ``motor_faults`` (:func:`~nao_coop_dynamics.sim.faults.parse_motor_fault`),
+    a cut only (no ``:PEAK``), before the run's end.
+
+    Args:
+        text: ``JOINT:T``, JOINT a NAO joint name or a 1-based joint number, T in seconds.
+        joint_names: NAO's joint names, in joint order.
+        end: when the run stops [s]: T must come before.
+
+    Returns:
+        The fault, its joint by name; :class:`UsageError` naming what is wrong otherwise.
+    """
+    from nao_coop_dynamics.sim.faults import parse_motor_fault as parse_plant_fault
+
+    what = f"--motor-fault {text!r}"
+    try:
+        fault = parse_plant_fault(text, joint_names)
+    except ValueError as error:  # the driver's line, said of the option
+        reason = str(error).removeprefix(f"motor fault {text!r}: ")
+        raise UsageError(f"{what}: {reason}") from None
+    if not fault.cut:
+        raise UsageError(f"{what}: the demo cuts a motor, JOINT:T (no PEAK)")
+    if fault.t >= end:
+        raise UsageError(f"{what}: the time must be before the run's end, {end:g} s")
+    return InjectedFault(joint_names[fault.joint], fault.t)
+
+
+def motor_faults(texts: Sequence[str], joint_names: Sequence[str], end: float) -> list[InjectedFault]:
+    """Every ``--motor-fault`` (:func:`parse_motor_fault`), at most one per joint."""
+    faults = [parse_motor_fault(text, joint_names, end) for text in texts]
+    joints = [f.joint for f in faults]
+    twice = sorted({j for j in joints if joints.count(j) > 1})
+    if twice:
+        raise UsageError(f"--motor-fault: {', '.join(twice)} given more than once (a motor is cut once)")
+    return faults
+
+
+def fault_parameter(faults: Sequence[InjectedFault]) -> str:
+    """The driver's ``motor_faults`` for ``faults``, as a params file's value: ``JOINT:T`` each
+    (the joint by name, the time exactly), a YAML flow sequence (JSON's quoting)."""
+    return json.dumps([f"{f.joint}:{f.t!r}" for f in faults])
+
+
 def node_yaml(node: str, values: dict) -> str:
     """A params file's entry for one node (any namespace), the values written as YAML scalars."""
     lines = "".join(f"    {k}: {v}\n" for k, v in values.items())
@@ -98,6 +153,7 @@ def run_demo(
     scene: bool = True,
     watch: Callable[[str, dict[str, int]], None] | None = None,
     compose: bool = False,
+    faults: Sequence[InjectedFault] = (),
 ) -> dict:
     """Run the suite; ``lockstep`` runs it on simulated time (deterministic steps), as the
     committed sample bag was recorded.
@@ -110,7 +166,8 @@ def run_demo(
     ``watch(phase, pids)``, when given, is called with the nodes' process ids by name at the first
     joint_states (``"running"``) and before the nodes are stopped (``"stopping"``): the window a
     benchmark measures the nodes' CPU over (bench/bench_loop.py). ``compose`` runs the driver and
-    the controller in one process (``control_loop``: their messages never leave it).
+    the controller in one process (``control_loop``: their messages never leave it). ``faults``
+    are cut in the plant (the driver's ``motor_faults``) and summarized from the bag.
     """
     import rclpy
     from rclpy.node import Node
@@ -122,7 +179,7 @@ def run_demo(
     params = root / "config" / "suite.yaml"
     extra_params = os.environ.get("NAO_COOP_EXTRA_PARAMS")  # a second params file, read last (benchmarks)
     if total is None:
-        total = demo_trajectory_end([params] + ([pathlib.Path(extra_params)] if extra_params else [])) + 1.5
+        total = demo_total(root)
     stamp = datetime.datetime.now().strftime("%Y%m%d_%H%M%S")
     bag = out or root / "bags" / f"demo_{stamp}"
     check_out(bag)
@@ -200,6 +257,8 @@ def run_demo(
         # joint_states listeners: recorder, manager, controller, kinematics, this probe, the scene node
         listeners = 6 if scene else 5
         driver = {"start_subscribers": listeners, "engine": engine} | ({"mode": "lockstep"} if lockstep else {})
+        if faults:
+            driver["motor_faults"] = fault_parameter(faults)
         if compose:
             controller = node_yaml("controller", {"use_sim_time": "true"}) if lockstep else ""
             start("nao_coop_dynamics", "control_loop", node_params=controller + node_yaml("sim_driver", driver))
@@ -237,14 +296,27 @@ def run_demo(
         probe.destroy_node()
         rclpy.try_shutdown()
     summary["exit_codes"] = {name: process.returncode for name, process in processes}
-    summary.update(analyze_bag(bag, root))
+    summary.update(analyze_bag(bag, root, faults))
     return summary
 
 
-def analyze_bag(bag: pathlib.Path, root: pathlib.Path) -> dict:
+def admissible_joint_sets() -> list[frozenset[str]]:
+    """The census' admissible schemes as sets of actuated joints (NAO names)."""
+    from nao_coop_dynamics.study.study import admissible_schemes
+    from nao_coop_kinematics.model.config_io import load_robot_config
+    from nao_coop_kinematics.model.model import build_model
+
+    config = load_robot_config()
+    return [
+        frozenset(config.joint_names[j] for j in s.actuated) for s in admissible_schemes(build_model(config), config)
+    ]
+
+
+def analyze_bag(bag: pathlib.Path, root: pathlib.Path, faults: Sequence[InjectedFault] = ()) -> dict:
     from dataclasses import asdict
 
     from nao_coop_dynamics.bags.analysis import summarize
+    from nao_coop_dynamics.bags.faults import fault_summary
     from nao_coop_dynamics.bags.reader import read_messages, verify
 
     contents = verify(bag)
@@ -252,7 +324,10 @@ def analyze_bag(bag: pathlib.Path, root: pathlib.Path) -> dict:
     run = summarize(messages, rate_hz=100.0)
     plot = bag.parent / f"{bag.name}.png"
     plot_run(messages, plot)
-    return {"recorded": contents.counts, "run": asdict(run), "plot": str(plot)}
+    result = {"recorded": contents.counts, "run": asdict(run), "plot": str(plot)}
+    if faults:
+        result["faults"] = fault_summary(messages, faults, admissible_joint_sets())
+    return result
 
 
 def plot_run(messages, path: pathlib.Path) -> None:
@@ -271,6 +346,32 @@ def plot_run(messages, path: pathlib.Path) -> None:
     fig = figure(series)
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def fault_line(fault: dict) -> str:
+    """The summary's line for one fault record (:func:`~nao_coop_dynamics.bags.faults.fault_summary`)."""
+
+    def after(key: str) -> str:
+        return f"after {fault[key] * 1e3:.0f} ms"
+
+    detected = "not detected" if fault["detected_after_s"] is None else f"detected {after('detected_after_s')}"
+    head = f"  motor fault: {fault['joint']} cut at {fault['t']:.2f} s: "
+    if fault["fatal"]:
+        return head + f"FATAL, no admissible scheme avoids the joints lost (holding what it can); {detected}"
+    if not fault["actuated"]:
+        return head + f"passive then, no torque lost; {detected}"
+    switched = (
+        "no switch"
+        if fault["switched_to"] is None
+        else f"switched to {fault['switched_to']} {after('switched_after_s')}"
+    )
+    threshold = f"{fault['recovery_threshold'] * 1e3:.1f} mrad"
+    recovered = (
+        f"tracking never back under {threshold}"
+        if fault["recovered_after_s"] is None
+        else f"tracking back under {threshold} {after('recovered_after_s')}"
+    )
+    return head + ", ".join([detected, switched, recovered])
 
 
 def format_summary(summary: dict) -> str:
@@ -293,6 +394,7 @@ def format_summary(summary: dict) -> str:
         )
     for item in run["switches"]:
         lines.append(f"  driver applied {item['mask']} {item['announced_to_applied_ms']:.1f} ms after it was announced")
+    lines += [fault_line(fault) for fault in summary.get("faults", [])]
     lines += [
         f"  loop: {run['joint_states']} joint_states over {run['duration_s']:.2f} s = {run['loop_rate_hz']:.1f} Hz; "
         f"{run['commands']} commands ({100 * run.get('answered_share', float('nan')):.2f} % of the states "
@@ -315,13 +417,21 @@ def main(
     scene: bool = True,
     compare: bool = False,
     compose: bool = True,
+    motor_fault: Sequence[str] = (),
 ) -> int:
-    """``nao-coop demo``: bad input (no repository, a bag directory that cannot be used) is a
-    :class:`UsageError` before anything starts; a node that exits stops the run (exit 1).
-    ``compare`` runs the other engine too, in lock-step, and prints both engines' tracking."""
+    """``nao-coop demo``: bad input (no repository, a bag directory that cannot be used, a bad
+    ``--motor-fault``) is a :class:`UsageError` before anything starts; a node that exits stops
+    the run (exit 1). ``compare`` runs the other engine too, in lock-step, and prints both
+    engines' tracking. ``motor_fault``: ``JOINT:T`` texts (:func:`parse_motor_fault`); with
+    faults, a refused scheduled switch is not a failure (a lost motor may rule its scheme out)."""
     root = pathlib.Path(os.environ.get("NAO_COOP_ROOT", pathlib.Path.cwd()))
     if not all((root / marker).exists() for marker in REPO_MARKERS):
         raise UsageError(f"demo: run from the repository (or set NAO_COOP_ROOT); {root} has no config/ and ros2_ws/")
+    faults = []
+    if motor_fault:
+        from nao_coop_kinematics.model.config_io import load_robot_config
+
+        faults = motor_faults(motor_fault, load_robot_config().joint_names, demo_total(root))
     if out is not None:
         check_out(pathlib.Path(out))
     runs = [(engine, lockstep, pathlib.Path(out) if out else None)]
@@ -332,7 +442,7 @@ def main(
     for run_engine, run_lockstep, run_out in runs:
         try:
             summary = run_demo(
-                root, out=run_out, lockstep=run_lockstep, engine=run_engine, scene=scene, compose=compose
+                root, out=run_out, lockstep=run_lockstep, engine=run_engine, scene=scene, compose=compose, faults=faults
             )
         except NodeExited as error:
             print(f"nao-coop: demo stopped: {error}", file=sys.stderr)
@@ -352,4 +462,4 @@ def main(
                 f"passive joints off the rigid closure by at most "
                 f"{run.get('passive_disagreement_max', float('nan')):.1e} rad"
             )
-    return 0 if all(s.get("switch", {}).get("ok") for s in summaries) else 1
+    return 0 if faults or all(s.get("switch", {}).get("ok") for s in summaries) else 1

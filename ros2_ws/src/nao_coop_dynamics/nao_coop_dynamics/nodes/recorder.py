@@ -40,6 +40,7 @@ SUITE_TYPES = {
     "sim_driver/applied_scheme": "nao_coop_msgs/msg/ActuationScheme",
     "kinematics/status": "nao_coop_msgs/msg/KinematicsStatus",
     "kinematics/plan": "trajectory_msgs/msg/JointTrajectory",
+    "motor_health": "nao_coop_msgs/msg/MotorHealth",  # operators' reports and the detector's
     "/clock": "rosgraph_msgs/msg/Clock",
     "nao_coop/scene": "visualization_msgs/msg/MarkerArray",
     "robot_description": "std_msgs/msg/String",
