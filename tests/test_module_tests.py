@@ -27,20 +27,17 @@ NAMED_OTHERWISE = {
     "nao_coop_kinematics.nodes.scene": "tests/ros/test_scene_node.py",
 }
 
-RESHAPED = "being reshaped (issue 23)"
 # module -> why it has no test file of its own.
 WITHOUT_OWN_TEST = {
-    # setup.py's build support, run by every build; the C++ build is being reworked (issue 23, item 4)
-    "nao_coop_kinematics.native_build": RESHAPED,
-    # other engineers are reshaping these right now and add their own tests
-    "nao_coop_kinematics.nodes.kinematics": RESHAPED,
-    "nao_coop_dynamics.nodes.control_loop": RESHAPED,
-    "nao_coop_dynamics.nodes.controller": RESHAPED,
-    "nao_coop_dynamics.nodes.scheme_manager": RESHAPED,
-    "nao_coop_dynamics.nodes.sim_driver": RESHAPED,
-    "nao_coop_dynamics.nodes.recorder": RESHAPED,
-    "nao_coop_dynamics.nodes.replay": RESHAPED,
-    "nao_coop_dynamics.cli.suite_params": RESHAPED,
+    # the nodes are adapters over their cores (each core has its own test file); each node is tested running
+    "nao_coop_kinematics.nodes.kinematics": "runs in every suite test (tests/ros/test_suite.py, test_set_scheme.py)",
+    "nao_coop_dynamics.nodes.control_loop": "the composed layout: tests/ros/test_in_process.py, test_demo.py",
+    "nao_coop_dynamics.nodes.controller": "runs in every suite test (tests/ros/test_suite.py, test_fault_switch.py)",
+    "nao_coop_dynamics.nodes.scheme_manager": "tests/ros/test_set_scheme.py, test_thermal_rotation_node.py",
+    "nao_coop_dynamics.nodes.sim_driver": "tests/ros/test_suite.py, test_mujoco_driver.py, test_fault_switch.py",
+    "nao_coop_dynamics.nodes.recorder": "tests/ros/test_bags.py (recording, a kill -9 and its repair)",
+    "nao_coop_dynamics.nodes.replay": "tests/ros/test_bags.py (a bag played back)",
+    "nao_coop_dynamics.cli.suite_params": "tests/dynamics/test_suite_params.py (the schemas and a params file)",
 }
 
 

@@ -165,3 +165,69 @@ def test_the_automatic_mode_finds_a_saving_scheme_when_any_saving_will_do():
     s.inputs.streamed(0.01, rest())
     choice, info = s.auto(10.0)
     assert choice in CENSUS.cooperative and choice != s.active and info["best_eta"] <= info["current_eta"]
+
+
+def thermal_switcher(**settings):
+    """A switcher with the thermal rotation on, holding still at the grasp."""
+    from nao_coop_dynamics.model.motor_heat import heat_coefficients
+    from nao_coop_dynamics.model.thermal_config import load_thermal_config
+    from nao_coop_dynamics.runtime.hold_rotation import HoldRotation
+
+    values = {**SETTINGS, "thermal_rotation": True, "thermal_margin": 5.0, "thermal_hysteresis": 5.0}
+    values.update({"thermal_dwell": 10.0, **settings})
+    rotation = HoldRotation(load_thermal_config().joint_model(), heat_coefficients(CONFIG.motors), DYNAMICS)
+    args = (TABLE, CONFIG.joint_names, CONFIG.peak_torque, DYNAMICS, REDUNDANT, CENSUS)
+    s = SchemeSwitcher(*args, TABLE.parse("4"), values.get, rotation)
+    s.inputs.measured(0.0, Q_GRASP)
+    s.inputs.streamed(0.0, rest())
+    s.inputs.streamed(0.01, rest())
+    return s
+
+
+def hot_shoulder() -> np.ndarray:
+    temperature = np.full(10, 25.0)
+    temperature[0] = 84.0  # RShoulderPitch, which no. 4 heats most, 1 K under its limit
+    return temperature
+
+
+def test_the_thermal_rotation_asks_for_a_switch_in_a_hold_and_the_auto_mode_yields_to_it():
+    s = thermal_switcher(auto=True, auto_threshold=-1.0)
+    assert s.thermal_look(0.0, hot_shoulder()).request is None  # the first report: no interval yet
+    request = s.thermal_look(1.0, hot_shoulder()).request
+    assert request is not None and request.scheme != s.active and s.rotation.holding
+    assert s.auto(10.0) is None  # the rotation is in charge of the hold
+
+
+@pytest.mark.parametrize(
+    "what, settings, moving",
+    [("off", {"thermal_rotation": False}, False), ("no hold: the reference moves", {}, True)],
+)
+def test_the_thermal_rotation_asks_nothing(what, settings, moving):
+    s = thermal_switcher(**settings)
+    if moving:
+        s.inputs.streamed(0.02, rest(0.3))
+    s.thermal_look(0.0, hot_shoulder())
+    assert s.thermal_look(1.0, hot_shoulder()).request is None and not s.rotation.holding
+
+
+def test_the_thermal_rotation_never_asks_for_a_scheme_actuating_a_failed_joint():
+    s = thermal_switcher()
+    first = TABLE.parse("4")
+    s.thermal_look(0.0, hot_shoulder())
+    usual = s.thermal_look(1.0, hot_shoulder()).request.scheme
+    lost = next(j for j in usual.actuated if j not in first.actuated)
+    s = thermal_switcher()
+    assert s.health_report(0.0, "operator", [CONFIG.joint_names[lost]], [1], [], []) is None
+    s.thermal_look(0.0, hot_shoulder())
+    request = s.thermal_look(1.0, hot_shoulder()).request
+    assert s.rotation.holding and all(lost not in c.actuated for c in s.rotation.candidates)
+    assert request is None or lost not in request.scheme.actuated  # here none is cooler: it stays
+
+
+def test_list_reason_and_the_ratified_line_name_the_failed_joint():
+    s = switcher()
+    assert s.health_report(0.0, "operator", ["RElbowYaw"], [1], [], []) is None
+    assert "RElbowYaw, whose motor failed" in s.list_reason("11100-00100", "")
+    assert s.list_reason("11100-00100", "why").startswith("why; ")
+    assert s.list_reason("10001-10001", "kept") == "kept"
+    assert s.ratified_line("10100-10001", 1000).endswith("BEST_EFFORT; failed motors: RElbowYaw")

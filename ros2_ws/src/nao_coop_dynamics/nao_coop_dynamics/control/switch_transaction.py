@@ -5,8 +5,8 @@ come to rest (unless ``activate_asap``), publish the new scheme under the next s
 for the driver to report that sequence applied; within ``timeout`` of the start it ends
 switched, otherwise not at rest (nothing was published) or reverted (the previous scheme is
 published again under a new sequence), or superseded by a fault switch the loop made meanwhile.
-The manager's sequences skip the multiples of :data:`FAULT_SEQUENCE_STRIDE`, which only a fault
-switch takes (docs/nodes.md, "A fault switch"): the two can never announce the same one.
+The manager's sequences skip the multiples of ``FAULT_SEQUENCE_STRIDE``, which only a fault
+switch takes (nao_coop_kinematics/runtime/scheme_sequences.py): the two can never announce the same one.
 Pure: events and times are passed in, and each event returns what to publish and how the
 transaction ended, so the node only converts messages; :func:`screened_answer` and
 :func:`switch_answer` word the service's answer and its log line.
@@ -21,27 +21,14 @@ from typing import NamedTuple
 from nao_coop_dynamics.control.switching import SwitchPlan
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 
-# a fault switch's sequence is the next multiple of this above every one announced: the manager never takes one
-FAULT_SEQUENCE_STRIDE = 1000
-
-
-def is_fault_sequence(sequence: int) -> bool:
-    """A sequence only a fault switch announces (a positive multiple of the stride)."""
-    return sequence > 0 and sequence % FAULT_SEQUENCE_STRIDE == 0
-
-
-def next_sequence(after: int) -> int:
-    """The manager's next sequence after ``after``: the next one that is not a fault switch's."""
-    sequence = after + 1
-    return sequence + 1 if is_fault_sequence(sequence) else sequence
-
-
-def fault_sequence(after: int) -> int:
-    """A fault switch's sequence: the first multiple of :data:`FAULT_SEQUENCE_STRIDE` more than half
-    a stride above ``after`` (the highest sequence the loop knows), so that the manager, announcing
-    one at a time and waiting for the driver each time, cannot reach it before it has heard of it:
-    every sequence it announced meanwhile is below it, and ignored once the fault switch is known."""
-    return ((after + FAULT_SEQUENCE_STRIDE // 2) // FAULT_SEQUENCE_STRIDE + 1) * FAULT_SEQUENCE_STRIDE
+# the sequences' numbering is the kinematics runtime's (the kinematics node follows it too); its names
+# stay importable from here, where the manager's and the loop's cores take them
+from nao_coop_kinematics.runtime.scheme_sequences import (  # noqa: F401
+    FAULT_SEQUENCE_STRIDE,
+    fault_sequence,
+    is_fault_sequence,
+    next_sequence,
+)
 
 
 class Phase(StrEnum):

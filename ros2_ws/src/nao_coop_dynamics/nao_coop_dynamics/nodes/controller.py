@@ -4,8 +4,9 @@ On each ``joint_states`` taken (runtime/controller_core.py: the stamp gate, the 
 adopted at a cycle, the buffered ``reference``, eta, the lines at the edges): CLIDM at the measured state
 with the commanded acceleration (kernel.Kernel.control_cycle; 5 to 10 motors: redundant_control), clamped
 at the peak torque; the command carries the state's stamp and the scheme sequence. Nothing waits here.
-A lost motor (runtime/fault_response.py: the detector after each cycle's messages, reports on
-``motor_health``) is answered from a fallback table computed off the cycle (runtime/fallback_worker.py).
+After the cycle's messages: the motors' temperatures (runtime/motor_temperatures.py, on /diagnostics)
+and the fault loop (runtime/fault_loop.py: the detector, reports on ``motor_health``, a lost motor
+answered from a fallback table computed off the cycle).
 """
 
 from __future__ import annotations
@@ -23,19 +24,18 @@ from sensor_msgs.msg import JointState
 
 from nao_coop_dynamics.control.redundant_control import QP_NOT_USED, redundant_cycle
 from nao_coop_dynamics.kernel import Kernel
+from nao_coop_dynamics.model.motor_heat import heat_coefficients
 from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.model.thermal_config import load_thermal_config
 from nao_coop_dynamics.nodes.in_process import HANDED, Command, Stamp
 from nao_coop_dynamics.ros.controller_status_cdr import SteadyStatusWriter
 from nao_coop_dynamics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_dynamics.ros.joint_state_cdr import HEADER_STAMP, JointStateLayout
 from nao_coop_dynamics.runtime.controller_core import NO_JOINTS, ControllerCore
-from nao_coop_dynamics.runtime.fallback_worker import FallbackWorker, TableRequest, held_reference, table_computer
-from nao_coop_dynamics.runtime.fault_detector import DetectorSettings, FaultDetector
-from nao_coop_dynamics.runtime.fault_response import NOTHING, FaultResponse, Outcome
-from nao_coop_dynamics.runtime.motor_health import MotorHealthRecord
+from nao_coop_dynamics.runtime.fault_loop import suite_fault_loop
+from nao_coop_dynamics.runtime.fault_response import Outcome
+from nao_coop_dynamics.runtime.motor_temperatures import MotorTemperatures
 from nao_coop_kinematics.actuation import table_number
-from nao_coop_kinematics.analysis.census import admissibility
-from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
@@ -43,7 +43,6 @@ from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, REFERENCE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
 from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, MotorHealth
 
@@ -53,20 +52,22 @@ class Controller(Node):
         super().__init__("controller")
         p = self.params = Parameters(self)
         self.config, self.table = load_suite()
+        c, self.names = self.config, self.config.joint_names
         # nodes/controller.yaml: the values at start; gains and tolerance are live (p.get, each cycle)
-        v = self.values = p.declare_node(__file__, robot_quantities(self.config, self.table))
+        v = self.values = p.declare_node(__file__, robot_quantities(c, self.table))
         self.rate, self.stale_cycles = v.rate, v.stale_cycles
-        grasp, mass, sides = v.grasp_nao, v.object_mass, v.object_sides
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
-        self.follower = initial_scheme_follower(p, self.table, self.config.joint_names)
+        self.follower = initial_scheme_follower(p, self.table, c.joint_names)
         self.core = ControllerCore(self.follower, self.rate, self.stale_cycles, v.max_input_age, self.log.emit)
-        self.dynamics = suite_dynamics(self.config, grasp, mass, sides, v.model_armature)
+        self.dynamics = suite_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, v.model_armature)
         # the cycle's numerics in one compiled call (control.computed_torque: its reference, test_kernel.py)
         self.kernel = Kernel(self.dynamics.model)
-        self.redundant = suite_redundant_dynamics(self.config, grasp, mass, sides, self.dynamics)
+        self.redundant = suite_redundant_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, self.dynamics)
+        thermal = load_thermal_config(v.thermal_file or None).joint_model()
+        self.temperatures = MotorTemperatures(thermal, heat_coefficients(c.motors), v.stale_cycles / v.rate)
+        self.health.parts.append(lambda: self.temperatures.status(self.names, p.get("thermal_warning_margin")))
         # the cycle's messages, built once and refilled: the command as bytes, the status as a message
-        self.names = self.config.joint_names
         self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
         self.status, self.steady_status = ControllerStatus(), SteadyStatusWriter(QP_NOT_USED)
         self.fast_joint_states, self.stamp_in = JointStateLayout(self.names), Time()
@@ -79,61 +80,36 @@ class Controller(Node):
         self.create_subscription(JointState, "joint_states", self.on_joint_states_raw, STREAM, raw=True)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
-        self.start_faults(v)
-        # the watchdog on the steady clock: when the driver (the source of simulated time) dies, time stops too
-        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
-
-    def start_faults(self, v) -> None:
-        """The fault response: the health, the detector, the fallback tables (the first one now, at
-        the grasp held: no cycle runs without one), a fault switch's and the detector's topics."""
-        c, health = self.config, MotorHealthRecord.nominal(self.config.joint_names, self.config.peak_torque)
-        settings = DetectorSettings(threshold=v.fault_threshold)
-        detector = FaultDetector(self.dynamics.model, self.dynamics.friction, settings) if v.fault_detection else None
-        self.faults, self.fault_message, self.new_table = FaultResponse(health, detector), "", None
-        census = AdmissibleSchemes(admissibility(build_model(c), c.lower_mdh, c.upper_mdh))
-        margin = lambda: self.params.get("fallback_margin")  # noqa: E731 - live, read at each table
-        compute = table_computer(self.dynamics, self.redundant, census, c.joint_names, margin)
-        self.tables = FallbackWorker(compute, self.take_table, v.fallback_period)
-        self.q_last = c.from_nao(np.asarray(v.grasp_nao, float))
-        self.tables.compute_now(self.table_request(), time.monotonic())
+        margin = lambda: p.get("fallback_margin")  # noqa: E731 - live, read at each table
+        self.faults, self.fault_message = suite_fault_loop(c, self.dynamics, self.redundant, v, margin), ""
+        self.faults.start(self.follower.joint_set, self.core.reference, time.monotonic())  # no cycle without one
         self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.motor_health_pub = self.health.publisher(MotorHealth, "motor_health", LATCHED)
         self.create_subscription(MotorHealth, "motor_health", self.on_motor_health, STREAM)
-        self.create_timer(0.1, self.renew_table, clock=Clock(clock_type=ClockType.STEADY_TIME))
-
-    def table_request(self) -> TableRequest:
-        """The fallback table due now: the scheme in force, the buffered reference ahead (a hold at the
-        last measured pose when fewer than two samples), the peaks and the lost joints."""
-        buffer, f = self.core.reference, self.faults
-        ahead = [(t, (s[0], s[1], s[2])) for t, s in zip(list(buffer.times), list(buffer.samples))]
-        reference = ahead if len(ahead) >= 2 else held_reference(0.0, self.q_last)
-        return TableRequest(self.follower.joint_set, reference, f.peak.copy(), f.failed)
+        # the watchdog on the steady clock: when the driver (the source of simulated time) dies, time stops too
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
+        self.create_timer(0.1, self.renew_table, clock=self.steady)
 
     def renew_table(self) -> None:
-        self.tables.request(self.table_request(), time.monotonic())
-
-    def take_table(self, table) -> None:
-        self.new_table = table  # the worker's thread: taken by the next cycle (on the executor's)
+        self.faults.renew(self.follower.joint_set, self.core.reference, time.monotonic())
 
     def on_motor_health(self, msg: MotorHealth) -> None:
         fields = (stamp_seconds(msg.stamp), msg.source, msg.name, list(msg.state), msg.peak_torque, msg.temperature)
-        self.act(self.faults.report(*fields, self.follower.joint_set, self.core.known_sequence))
+        self.act(self.faults.response.report(*fields, self.follower.joint_set, self.core.known_sequence))
 
     def act(self, outcome: Outcome) -> None:
-        """What the fault response says: the detector's report, a fault switch (announced and
-        offered to this controller's follower: adopted at the next cycle), the lines, the error."""
-        if outcome.report is not None:
-            r = outcome.report
+        """What the fault response says, as messages: the detector's report, a fault switch (announced
+        and offered to this controller's follower: adopted at the next cycle), the lines, the error."""
+        if (r := outcome.report) is not None:
             msg = MotorHealth(stamp=to_stamp(r.stamp), source=r.source, name=list(r.name), state=list(r.state))
             msg.peak_torque = list(r.peak_torque)
             self.motor_health_pub.publish(msg)
         if outcome.announce is not None:
             scheme, sequence = outcome.announce
-            names = [self.config.joint_names[j] for j in scheme.joints]
-            number = table_number(self.table, scheme)
+            names = [self.names[j] for j in scheme.joints]
             msg = ActuationScheme(stamp=self.get_clock().now().to_msg(), mask=scheme.mask, actuated_joint_names=names)
-            msg.paper_number, msg.sequence = number, sequence
+            msg.paper_number, msg.sequence = table_number(self.table, scheme), sequence
             self.scheme_pub.publish(msg)
             self.core.offer(scheme.mask, sequence)
         for line in outcome.lines:
@@ -152,8 +128,7 @@ class Controller(Node):
         self.core.offer(msg.mask, msg.sequence)
 
     def on_reference(self, msg: ClosedChainState) -> None:
-        parsed = reference_state(self.config, msg, self.log)
-        if parsed is not None:  # (q, qd, qdd) stacked: one interpolation per cycle
+        if (parsed := reference_state(self.config, msg, self.log)) is not None:  # (q, qd, qdd) stacked
             self.core.reference.add(parsed[0], np.stack(parsed[1]))
 
     def on_local_joint_states(self, data: bytes) -> None:
@@ -163,16 +138,14 @@ class Controller(Node):
         self.take_joint_states(data)
 
     def on_joint_states_raw(self, data: bytes) -> None:
-        if data[HEADER_STAMP] in self.handed_stamps:
-            return  # handed over already (on_local_joint_states)
-        self.take_joint_states(data)
+        if data[HEADER_STAMP] not in self.handed_stamps:  # else handed over already (on_local_joint_states)
+            self.take_joint_states(data)
 
     def take_joint_states(self, data: bytes) -> None:
         """joint_states as bytes: the usual message parsed straight from them (ros/joint_state_cdr.py,
         half the cost of rclpy's deserialization and the parse), any other deserialized and taken the
         normal way, which logs what is wrong with it."""
-        fast = self.fast_joint_states.parse(data)
-        if fast is None:
+        if (fast := self.fast_joint_states.parse(data)) is None:
             msg = deserialize_message(data, JointState)
             if (measured := measured_joint_states(self.config, msg, self.log)) is not None:
                 self.cycle(measured[0], msg.header.stamp, *measured[1:])
@@ -194,7 +167,7 @@ class Controller(Node):
             self.steady_status.fill_redundant(status, None)  # nothing of a last redundant cycle carried over
             self.status_pub.publish(status)
             return core.end(False)
-        kp, kd, peak = p.get("kp"), p.get("kd"), self.faults.peak  # live; a lost motor's peak 0
+        kp, kd, peak = p.get("kp"), p.get("kd"), self.faults.response.peak  # live; a lost motor's peak 0
         if follower.redundant:
             out = redundant_cycle(self.redundant, follower.joint_set, q, qd, reference, kp, kd, peak, p.get)
         else:
@@ -214,20 +187,12 @@ class Controller(Node):
         steady = self.steady_status.steady(status)  # the usual status: its bytes written in place
         self.status_pub.publish(self.steady_status.write(status) if steady else status)
         core.end(True, singular, joints)  # the log lines after the cycle's messages
-        self.after_cycle(t, q, qd, out.tau)
-
-    def after_cycle(self, t: float, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> None:
-        """Off the cycle's path (its messages are out): a new fallback table taken, the detector."""
-        self.q_last, faults, known = q, self.faults, self.core.known_sequence
-        if (table := self.new_table) is not None:
-            self.new_table = None
-            self.act(faults.table_ready(table, self.follower.joint_set, known))
-        outcome = faults.cycle(t, q, qd, tau, self.follower.joint_set, known)
-        if outcome is not NOTHING:
+        self.temperatures.update(t, out.tau)  # off the cycle's path too: its messages are out
+        for outcome in self.faults.after_cycle(t, q, qd, out.tau, follower.joint_set, core.known_sequence):
             self.act(outcome)
 
     def close(self) -> None:
-        self.tables.stop()
+        self.faults.stop()
 
 
 def main(args=None) -> int:

@@ -85,6 +85,17 @@ controller:
     read_only: true
     validation:
       bounds<>: [0.05, 3600.0]
+  thermal_file:
+    type: string
+    default_value: ""
+    description: "the motors' thermal parameters (config/thermal/*.yaml) of the temperatures estimated on /diagnostics; empty: the robot's own, config/thermal/nao_t14.yaml through the config lookup"
+    read_only: true
+  thermal_warning_margin:
+    type: double
+    default_value: 10.0
+    description: "/diagnostics is WARN from this far below a motor's limit (ERROR at it) [K]"
+    validation:
+      bounds<>: [0.0, 200.0]
   __include:
     - niceness
     - realtime_priority

@@ -1,14 +1,16 @@
 """``ros2 run nao_coop_dynamics scheme_manager``: switches actuation schemes (docs/nodes.md, "The
 switch protocol"), an adapter of runtime/scheme_switcher.py. The streams are taken on the node's
-executor; the services, the automatic mode and ``sim_driver/applied_scheme`` on a second node,
+executor; the services, the automatic modes and ``sim_driver/applied_scheme`` on a second node,
 ``scheme_manager_service``, spun by a SingleThreadedExecutor on a thread of its own (an ``async def``
 callback fails on the EventsExecutor): ``set_scheme`` is a coroutine awaiting the transaction's end,
 one request at a time, while the driver's report and a 5 ms steady tick drive it. A fault switch the
-loop announced on ``actuation_scheme`` is ratified there too, and ``motor_health`` followed."""
+loop announced on ``actuation_scheme`` is ratified there too, ``motor_health`` followed, and the
+controller's temperatures on /diagnostics handed to the thermal rotation (runtime/hold_rotation.py)."""
 
 from __future__ import annotations
 
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup as Group
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
@@ -17,12 +19,11 @@ from trajectory_msgs.msg import JointTrajectory
 
 from nao_coop_dynamics.control.switch_transaction import Phase, Step, screened_answer
 from nao_coop_dynamics.control.switching import STRICT, auto_report
-from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.model.suite import load_suite
 from nao_coop_dynamics.runtime.fault_response import refusal_kind
-from nao_coop_dynamics.runtime.scheme_switcher import SchemeSwitcher
+from nao_coop_dynamics.runtime.motor_temperatures import parse_temperatures
+from nao_coop_dynamics.runtime.scheme_switcher import suite_switcher
 from nao_coop_kinematics.actuation import table_number
-from nao_coop_kinematics.analysis.census import admissibility
-from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
@@ -32,10 +33,9 @@ from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED, LATCHED_IN, REF
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
 from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
 from nao_coop_kinematics.runtime.stamp_gate import StampGate
-from nao_coop_kinematics.schemes import Scheme, all_schemes, parse_mask
+from nao_coop_kinematics.schemes import Scheme, all_schemes
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, MotorHealth, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
@@ -54,46 +54,38 @@ class SchemeManager(Node):
         self.config, self.table = load_suite()
         # nodes/scheme_manager.yaml: the values at start; the live ones (not read-only) through p.get
         v = self.values = p.declare_node(__file__, robot_quantities(self.config, self.table))
-        batch_period = v.batch_period
-        grasp, mass, sides = v.grasp_nao, v.object_mass, v.object_sides
         self.gate = StampGate(v.max_input_age)
         scheme = initial_scheme_follower(p, self.table, self.config.joint_names).joint_set
-        self.dynamics = suite_dynamics(self.config, grasp, mass, sides, v.model_armature)
-        self.redundant = suite_redundant_dynamics(self.config, grasp, mass, sides, self.dynamics)
-        self.verdicts = admissibility(
-            build_model(self.config), self.config.lower_mdh, self.config.upper_mdh, p.get("census_samples")
-        )
-        self.census = AdmissibleSchemes(self.verdicts)
+        self.switch = suite_switcher(self.config, self.table, v, scheme, p.get)  # raises for an inadmissible one
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
+        self.controller = f"{self.get_namespace().rstrip('/')}/controller"  # its status on /diagnostics
         self.active = self._message(scheme, 0)
-        args = (self.table, self.config.joint_names, self.config.peak_torque, self.dynamics, self.redundant)
-        self.switch = SchemeSwitcher(*args, self.census, scheme, p.get)  # raises for an inadmissible one
         self.candidate, self.ended = self.active, Future()  # the scheme announced, the request's end
         self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.scheme_pub.publish(self.active)
-        self.streams = BatchedStreams(self, batch_period > 0, self.log.warn)
+        self.streams = BatchedStreams(self, v.batch_period > 0, self.log.warn)
         # the reference first: each joint_states drops the samples it has passed, and the service
         # thread must never see the buffer emptied halfway through a batch
         self.streams.subscribe(ClosedChainState, "reference", self.on_reference, REFERENCE)
         self.streams.subscribe(JointState, "joint_states", self.on_joint_states, BATCHED_STREAM)
-        if batch_period > 0:
-            self.create_timer(batch_period, self.streams.take_all, clock=STEADY)
+        if v.batch_period > 0:
+            self.create_timer(v.batch_period, self.streams.take_all, clock=STEADY)
         self.create_subscription(JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN)
         # a switch waits for the driver: on a node and thread of its own, the streams above keep
         # coming in meanwhile. One request at a time: a coroutine holds its group while it awaits
-        self.service_node = Node("scheme_manager_service", namespace=self.get_namespace(), context=self.context)
-        side, requests, events = self.service_node, MutuallyExclusiveCallbackGroup(), MutuallyExclusiveCallbackGroup()
+        side = self.service_node = Node("scheme_manager_service", namespace=self.get_namespace(), context=self.context)
+        requests, events = Group(), Group()
         queued = dict(qos_profile=SERVICE, callback_group=requests)  # a burst is answered, not lost (SERVICE)
         side.create_service(SetScheme, "scheme_manager/set_scheme", self.on_set_scheme, **queued)
         side.create_service(ListSchemes, "scheme_manager/list_schemes", self.on_list_schemes, **queued)
         side.create_timer(p.get("auto_period"), self.auto_step, callback_group=requests, clock=STEADY)
-        side.create_subscription(
-            ActuationScheme, "sim_driver/applied_scheme", self.on_applied, LATCHED_IN, callback_group=events
-        )
-        side.create_subscription(
-            ActuationScheme, "actuation_scheme", self.on_announced, LATCHED_IN, callback_group=events
-        )
+        side.create_subscription(DiagnosticArray, "/diagnostics", self.on_diagnostics, 10, callback_group=requests)
+        for topic, callback in (
+            ("sim_driver/applied_scheme", self.on_applied),
+            ("actuation_scheme", self.on_announced),
+        ):
+            side.create_subscription(ActuationScheme, topic, callback, LATCHED_IN, callback_group=events)
         side.create_subscription(MotorHealth, "motor_health", self.on_motor_health, STREAM, callback_group=events)
         self.ticker = side.create_timer(TICK, self.on_tick, callback_group=events, clock=STEADY, autostart=False)
         self.service_thread = SpinThread(self.service_node)
@@ -108,13 +100,10 @@ class SchemeManager(Node):
         self.streams.close()
 
     def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
-        return ActuationScheme(
-            stamp=self.get_clock().now().to_msg(),
-            mask=scheme.mask,
-            actuated_joint_names=[self.config.joint_names[j] for j in scheme.actuated],
-            paper_number=table_number(self.table, scheme),
-            sequence=sequence,
-        )
+        names = [self.config.joint_names[j] for j in scheme.actuated]
+        msg = ActuationScheme(stamp=self.get_clock().now().to_msg(), mask=scheme.mask, actuated_joint_names=names)
+        msg.paper_number, msg.sequence = table_number(self.table, scheme), sequence
+        return msg
 
     # ---------------------------------------------------------------- inputs
     def on_applied(self, msg: ActuationScheme) -> None:
@@ -122,15 +111,11 @@ class SchemeManager(Node):
 
     def on_announced(self, msg: ActuationScheme) -> None:
         """A fault switch (the loop's): ratified, in force under its sequence, republished as ours."""
-        step = self.switch.ratify(msg.sequence, msg.mask, steady_now())
-        if step is None:
-            return
-        self.active = msg
-        self.scheme_pub.publish(self.active)
-        lost = ", ".join(self.config.joint_names[j] for j in sorted(self.switch.health.failed)) or "none reported yet"
-        text = f"fault switch to {msg.mask} (sequence {msg.sequence}) ratified, recorded BEST_EFFORT"
-        self.get_logger().warning(f"{text}; failed motors: {lost}")
-        self.carry_out(step)  # a request under way is answered: superseded
+        if (step := self.switch.ratify(msg.sequence, msg.mask, steady_now())) is not None:
+            self.active = msg
+            self.scheme_pub.publish(self.active)
+            self.get_logger().warning(self.switch.ratified_line(msg.mask, msg.sequence))
+            self.carry_out(step)  # a request under way is answered: superseded
 
     def on_motor_health(self, msg: MotorHealth) -> None:
         fields = (stamp_seconds(msg.stamp), msg.source, msg.name, list(msg.state), msg.peak_torque, msg.temperature)
@@ -147,23 +132,35 @@ class SchemeManager(Node):
             self.switch.inputs.measured(measured[0], measured[1])
 
     def on_plan(self, msg: JointTrajectory) -> None:
-        plan = plan_samples(self.config, msg, self.log)
-        if plan is not None:
+        if (plan := plan_samples(self.config, msg, self.log)) is not None:
             self.switch.inputs.planned(plan)
 
     def on_reference(self, msg: ClosedChainState) -> None:
-        parsed = reference_state(self.config, msg, self.log)
-        if parsed is not None:
+        if (parsed := reference_state(self.config, msg, self.log)) is not None:
             self.switch.inputs.streamed(*parsed)
+
+    async def on_diagnostics(self, msg: DiagnosticArray) -> None:
+        """The controller's estimated temperatures: the thermal rotation's look, and the switch it asks for."""
+        for status in (s for s in msg.status if s.name == self.controller):
+            temperature = parse_temperatures(self.config.joint_names, {kv.key: kv.value for kv in status.values})
+            if temperature is None:
+                continue
+            look = self.switch.thermal_look(stamp_seconds(msg.header.stamp), temperature)
+            if look.line is not None:
+                self.log.warn("thermal_rotation", look.line)
+            if (asked := look.request) is not None:
+                current, answer = self.switch.active, await self.request(asked.scheme.mask, asked.strictness)
+                self.switch.rotation.answered(answer.ok)
+                text = f"thermal rotation ({asked.reason}): {current} -> {asked.scheme}: {answer.message}"
+                self.get_logger().info(text)
 
     # ---------------------------------------------------------------- services
     def on_list_schemes(self, request: ListSchemes.Request, response: ListSchemes.Response) -> ListSchemes.Response:
         schemes = self.table.distinct() if request.distinct else all_schemes()
-        rows = self.census.rows(self.table, schemes, request.admissible_only)
+        rows = self.switch.census.rows(self.table, schemes, request.admissible_only)
         response.schemes = [SchemeInfo(**row._asdict()) for row in rows]
-        for info in response.schemes:
-            if (failed := self.switch.failed_reason(parse_mask(info.mask))) is not None:  # marked, not dropped
-                info.reason = f"{info.reason}; {failed}" if info.reason else failed
+        for info in response.schemes:  # a scheme actuating a failed joint is marked, not dropped
+            info.reason = self.switch.list_reason(info.mask, info.reason)
         return response
 
     async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:
@@ -180,6 +177,11 @@ class SchemeManager(Node):
         self.log.emit(answer.line)
         response.ok, response.message, response.active = answer.ok, answer.message, self.active
         return response
+
+    async def request(self, mask: str, strictness: int) -> SetScheme.Response:
+        """A switch of the automatic modes, as a set_scheme request at once."""
+        request = SetScheme.Request(scheme=mask, strictness=strictness, activate_asap=True)
+        return await self.on_set_scheme(request, SetScheme.Response())
 
     def carry_out(self, step: Step) -> None:
         """Publish what a step of the transaction says; at its end, stop the tick and wake the request."""
@@ -199,12 +201,10 @@ class SchemeManager(Node):
     async def auto_step(self) -> None:
         """The automatic mode (the paper's future work): a switch to SchemeSwitcher.auto's choice."""
         current, found = self.switch.active, self.switch.auto(steady_now())
-        if found is None:
-            return
-        request = SetScheme.Request(scheme=found[0].mask, strictness=STRICT, activate_asap=True)
-        response = await self.on_set_scheme(request, SetScheme.Response())
-        self.switch.last_switch = steady_now()
-        self.get_logger().info(auto_report(current, *found, response.message))
+        if found is not None:
+            response = await self.request(found[0].mask, STRICT)
+            self.switch.last_switch = steady_now()
+            self.get_logger().info(auto_report(current, *found, response.message))
 
 
 def main(args=None) -> int:

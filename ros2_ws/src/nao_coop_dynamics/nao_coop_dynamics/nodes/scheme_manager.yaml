@@ -61,6 +61,33 @@ scheme_manager:
     read_only: true
     validation:
       bounds<>: [0.01, 60.0]
+  thermal_rotation:
+    type: bool
+    default_value: false
+    description: "thermal rotation: during a hold (the reference at rest), rotate schemes on the controller's estimated temperatures (/diagnostics) to keep every motor under its limit"
+  thermal_file:
+    type: string
+    default_value: ""
+    description: "the motors' thermal parameters (config/thermal/*.yaml); empty: the robot's own, config/thermal/nao_t14.yaml through the config lookup"
+    read_only: true
+  thermal_margin:
+    type: double
+    default_value: 5.0
+    description: "thermal rotation: a scheme is due this far below a motor's limit [K] (the hold study's, RotationSettings)"
+    validation:
+      bounds<>: [0.0, 100.0]
+  thermal_hysteresis:
+    type: double
+    default_value: 5.0
+    description: "thermal rotation: a scheme is entered only if it keeps its motors this much further below [K]"
+    validation:
+      bounds<>: [0.0, 100.0]
+  thermal_dwell:
+    type: double
+    default_value: 10.0
+    description: "thermal rotation: the least time a scheme is held before the next rotation [s]"
+    validation:
+      bounds<>: [0.0, 3600.0]
   __include:
     - niceness
     - realtime_priority

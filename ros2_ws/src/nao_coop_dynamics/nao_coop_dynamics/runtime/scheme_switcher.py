@@ -8,7 +8,8 @@ A fault switch (the loop's, docs/nodes.md "A fault switch") is ratified: its sch
 in force, recorded BEST_EFFORT (no check held it back), a switch under way superseded. The motors'
 health (``motor_health``) is followed: a scheme that actuates a failed joint is refused with the
 reason, skipped by the automatic mode and marked in ``list_schemes``; a weak motor's peak is the
-one the torque checks use.
+one the torque checks use. The thermal rotation (runtime/hold_rotation.py) looks at each
+temperature report during a hold; the power-saving automatic mode yields to it meanwhile.
 """
 
 from __future__ import annotations
@@ -34,13 +35,21 @@ from nao_coop_dynamics.control.switching import (
     is_admissible,
     plan_switch,
 )
+from nao_coop_dynamics.control.thermal_rotation import RotationSettings
 from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+from nao_coop_dynamics.model.motor_heat import heat_coefficients
 from nao_coop_dynamics.model.redundant import RedundantDynamics
+from nao_coop_dynamics.model.suite import suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.model.thermal_config import load_thermal_config
+from nao_coop_dynamics.runtime.hold_rotation import NOTHING, HoldRotation, Look
 from nao_coop_dynamics.runtime.motor_health import MotorHealthRecord
 from nao_coop_dynamics.runtime.switch_inputs import SwitchInputs
 from nao_coop_kinematics.actuation import ActuatedSet, parse_joint_set
+from nao_coop_kinematics.analysis.census import admissibility
+from nao_coop_kinematics.model.model import build_model
+from nao_coop_kinematics.model.robot_config import RobotConfig
 from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
-from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable
+from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable, parse_mask
 
 
 class SchemeSwitcher:
@@ -55,7 +64,9 @@ class SchemeSwitcher:
         census: the admissible schemes.
         active: the scheme in force at start (sequence 0); ValueError when inadmissible.
         setting: a live parameter by name (rest_velocity, singularity_margin, default_strictness,
-            default_timeout, max_motors, auto, auto_dwell, auto_threshold).
+            default_timeout, max_motors, auto, auto_dwell, auto_threshold; with ``rotation``:
+            thermal_rotation, thermal_margin, thermal_hysteresis, thermal_dwell).
+        rotation: the thermal rotation, or None (no thermal model).
     """
 
     def __init__(
@@ -68,7 +79,9 @@ class SchemeSwitcher:
         census: AdmissibleSchemes,
         active: Scheme | ActuatedSet,
         setting: Callable[[str], object],
+        rotation: HoldRotation | None = None,
     ):
+        self.rotation = rotation
         self.table, self.joint_names, self.peak = table, joint_names, peak
         self.dynamics, self.redundant, self.census, self.setting = dynamics, redundant, census, setting
         if not is_admissible(active, census.admissible):
@@ -150,6 +163,33 @@ class SchemeSwitcher:
         self.last_switch = now
         return step
 
+    def list_reason(self, mask: str, reason: str) -> str:
+        """A list_schemes row's reason, with why it cannot be switched to when it actuates a failed joint."""
+        failed = self.failed_reason(parse_mask(mask))
+        return reason if failed is None else f"{reason}; {failed}" if reason else failed
+
+    def ratified_line(self, mask: str, sequence: int) -> str:
+        """The manager's WARN line on a fault switch it ratified."""
+        lost = ", ".join(self.joint_names[j] for j in sorted(self.health.failed)) or "none reported yet"
+        return f"fault switch to {mask} (sequence {sequence}) ratified, recorded BEST_EFFORT; failed motors: {lost}"
+
+    def thermal_look(self, t: float, temperature: np.ndarray) -> Look:
+        """A report of the motors' temperatures [deg C] at ``t`` [s]: the thermal rotation's look
+        (runtime/hold_rotation.py) while ``thermal_rotation`` is on; a hold is the reference at rest."""
+        s, rotation = self.setting, self.rotation
+        if rotation is None or not s("thermal_rotation"):
+            if rotation is not None:
+                rotation.end_hold()
+            return NOTHING
+        if self.busy:
+            return NOTHING
+        held = self.inputs.ahead()[0][0] if self.inputs.known and self.at_rest() else None
+        failed = self.health.failed
+        schemes = [c for c in self.census.cooperative if not failed & set(c.joints)]
+        settings = RotationSettings(s("thermal_margin"), s("thermal_hysteresis"), s("thermal_dwell"))
+        peak = self.health.peak_torque
+        return rotation.look(t, temperature, self.active, schemes, held, peak, settings, self.health.hot)
+
     def at_rest(self) -> bool:
         return self.inputs.at_rest(self.setting("rest_velocity"))
 
@@ -183,6 +223,8 @@ class SchemeSwitcher:
     def auto(self, now: float) -> tuple[Scheme | ActuatedSet, dict] | None:
         """The automatic mode at ``now``: the scheme to switch to and its prediction (auto_choice), or None."""
         s = self.setting
+        if self.rotation is not None and self.rotation.holding:
+            return None  # the thermal rotation is in charge of this hold
         if not auto_due(s("auto"), self.busy, now - self.last_switch, s("auto_dwell"), self.inputs.known):
             return None
         failed = self.health.failed
@@ -199,3 +241,25 @@ class SchemeSwitcher:
             s("max_motors"),
         )
         return None if choice is None or failed & set(choice.joints) else (choice, info)
+
+
+def suite_switcher(
+    config: RobotConfig, table: SchemeTable, values, active: Scheme | ActuatedSet, setting: Callable[[str], object]
+) -> SchemeSwitcher:
+    """The suite's switcher as the scheme manager's parameters say.
+
+    Args:
+        config, table: the robot and Table 2.
+        values: the manager's parameters at start (grasp_nao, object_mass, object_sides,
+            model_armature, census_samples, thermal_file: "" for the robot's own).
+        active: the scheme at start; setting: the live parameters (see :class:`SchemeSwitcher`).
+    """
+    grasp, mass, sides = values.grasp_nao, values.object_mass, values.object_sides
+    dynamics = suite_dynamics(config, grasp, mass, sides, values.model_armature)
+    redundant = suite_redundant_dynamics(config, grasp, mass, sides, dynamics)
+    verdicts = admissibility(build_model(config), config.lower_mdh, config.upper_mdh, values.census_samples)
+    thermal = load_thermal_config(values.thermal_file or None).joint_model()
+    rotation = HoldRotation(thermal, heat_coefficients(config.motors), dynamics)
+    census = AdmissibleSchemes(verdicts)
+    args = (table, config.joint_names, config.peak_torque, dynamics, redundant, census)
+    return SchemeSwitcher(*args, active, setting, rotation)

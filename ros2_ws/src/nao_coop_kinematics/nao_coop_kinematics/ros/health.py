@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
+
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
@@ -45,6 +47,9 @@ class Health:
         self.node, self.log = node, log
         self.publishers: dict[str, CountedPublisher] = {}
         self.error: str | None = None  # a fault the node cannot make good (a lost motor): level ERROR
+        # more of the node's status, asked at each publish: (level 0-2, message, key/values); the
+        # highest level's message is the status's (the controller's motor temperatures)
+        self.parts: list[Callable[[], tuple[int, str, Iterable[tuple[str, str]]]]] = []
         self.diagnostics_pub = node.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.timer = node.create_timer(period, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
@@ -62,13 +67,20 @@ class Health:
 
     def publish(self) -> None:
         dropped = sum(n for kind, n in self.log.counts.items() if "/" in kind)
-        level = DiagnosticStatus.ERROR if self.error else DiagnosticStatus.WARN if dropped else DiagnosticStatus.OK
+        level = 2 if self.error else 1 if dropped else 0
+        message = self.error or (f"{dropped} inputs dropped" if dropped else "ok")
+        values = [KeyValue(key=k, value=str(v)) for k, v in self.values().items()]
+        for part in self.parts:
+            part_level, part_message, part_values = part()
+            values += [KeyValue(key=k, value=v) for k, v in part_values]
+            if part_level > level:
+                level, message = part_level, part_message
         status = DiagnosticStatus(
-            level=level,
+            level=bytes([level]),  # DiagnosticStatus.OK, WARN, ERROR
             name=self.node.get_fully_qualified_name(),
             hardware_id="nao_t14",
-            message=self.error or (f"{dropped} inputs dropped" if dropped else "ok"),
-            values=[KeyValue(key=k, value=str(v)) for k, v in self.values().items()],
+            message=message,
+            values=values,
         )
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.node.get_clock().now().to_msg()

@@ -11,15 +11,20 @@ LATCHED = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     history=HistoryPolicy.KEEP_LAST,
 )
-# Its subscribers: a few of slack, so that a burst (bad ones among them) does not hide the last.
+# Its subscribers: deep, so that a burst (bad ones among them) hides no announcement from a
+# node the scheduler leaves waiting (see DEEP_INPUT).
 LATCHED_IN = QoSProfile(
-    depth=10,
+    depth=1000,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
     reliability=ReliabilityPolicy.RELIABLE,
     history=HistoryPolicy.KEEP_LAST,
 )
 # Streams: reliable, a few samples of slack (the controller buffers the reference).
 STREAM = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+# The inputs of a niced node (the kinematics node's states and goals): a KEEP_LAST queue drops
+# its oldest samples unseen when the node is not scheduled for a while on a loaded machine, and a
+# lost goal is never answered; 1000 hold half a second of the bad-input flood (2 kHz, issue 6).
+DEEP_INPUT = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 # A stream taken in batches (ros/batched_streams.py): the depth holds a batch of 20 ms at 5 kHz
 # (the highest rate) twice over.
 BATCHED_STREAM = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)

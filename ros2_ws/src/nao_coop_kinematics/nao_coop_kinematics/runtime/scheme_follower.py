@@ -1,11 +1,32 @@
-"""The actuation scheme a node works under, adopted at the node's next cycle. Pure."""
+"""The actuation scheme a node works under, adopted at the node's next cycle. Pure.
+
+Once a fault switch is announced (scheme_sequences.py), an announcement of a lower sequence is
+ignored: it was made before the fault, for a scheme that may actuate the lost joint.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from enum import StrEnum
 
 from nao_coop_kinematics.actuation import ActuatedSet, parse_joint_set
+from nao_coop_kinematics.runtime.log_line import LogLine, Severity
+from nao_coop_kinematics.runtime.scheme_sequences import is_fault_sequence
 from nao_coop_kinematics.schemes import Scheme, SchemeTable
+
+
+class Offer(StrEnum):
+    """What :meth:`SchemeFollower.offer` did with an announcement."""
+
+    CURRENT = "current"  # the sequence in force: nothing to do
+    PENDING = "pending"  # adopted at the next cycle
+    SUPERSEDED = "superseded"  # below the last fault switch: ignored
+
+
+def superseded_line(mask: str, sequence: int, floor: int) -> LogLine:
+    """The line of an announcement ignored below the fault switch ``floor`` (counted on /diagnostics)."""
+    text = f"actuation_scheme {mask} (sequence {sequence}) ignored: older than the fault switch {floor}"
+    return LogLine(text, "actuation_scheme/superseded", Severity.WARN)
 
 
 def first_minimal(actuated: ActuatedSet) -> Scheme:
@@ -44,6 +65,7 @@ class SchemeFollower:
         self.scheme = self._stand_in(initial)
         self.sequence = 0
         self.pending: tuple[int, Scheme | ActuatedSet] | None = None
+        self.fault_floor = 0  # the last fault switch's sequence: nothing announced below it is taken
 
     def _stand_in(self, joint_set: Scheme | ActuatedSet) -> Scheme:
         return joint_set if isinstance(joint_set, Scheme) else self.minimal(joint_set)
@@ -58,11 +80,29 @@ class SchemeFollower:
         """More than 4 joints are actuated."""
         return not isinstance(self.joint_set, Scheme)
 
-    def offer(self, mask: str, sequence: int) -> None:
-        """An announced scheme (4 to 10 joints); raises SchemeError for a mask that cannot be parsed."""
+    def offer(self, mask: str, sequence: int) -> Offer:
+        """An announced scheme (4 to 10 joints).
+
+        Args:
+            mask: its actuated joints.
+            sequence: its sequence on ``actuation_scheme``.
+
+        Returns:
+            PENDING (adopted at the next cycle; a fault switch's sequence becomes the floor),
+            CURRENT (the sequence in force) or SUPERSEDED (below the floor: ignored, unparsed).
+
+        Raises:
+            SchemeError: the mask cannot be parsed (the floor stays).
+        """
+        if sequence < self.fault_floor:
+            return Offer.SUPERSEDED
         joint_set = parse_joint_set(self.table, mask)
-        if sequence != self.sequence:
-            self.pending = (sequence, joint_set)
+        if sequence == self.sequence:
+            return Offer.CURRENT
+        self.pending = (sequence, joint_set)
+        if is_fault_sequence(sequence):
+            self.fault_floor = sequence
+        return Offer.PENDING
 
     def adopt(self) -> bool:
         """Take the pending scheme, if any; True when the actuated joints changed."""
