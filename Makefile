@@ -19,9 +19,11 @@ help:
 setup:
 	@tools/setup.sh
 
-# Rebuild the workspace after a source change (setup does this too).
+# Rebuild the workspace after a source change (setup does this too). MAKEFLAGS: one compile job
+# per core, without colcon's default load limit (-l), which serializes the build on a busy machine.
 build:
-	@source setup.bash && cd ros2_ws && colcon --log-base log build --event-handlers console_direct- summary+ \
+	@source setup.bash && cd ros2_ws && MAKEFLAGS="$${NAO_COOP_MAKEFLAGS:--j$$(nproc)}" \
+	    colcon --log-base log build --event-handlers console_direct- summary+ \
 	    --cmake-args -DPython3_EXECUTABLE="$$VIRTUAL_ENV/bin/python" -DBUILD_TESTING=OFF
 
 # ruff (pyproject.toml): the lint rules and the formatting

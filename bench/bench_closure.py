@@ -1,11 +1,12 @@
-"""Loop closure along a 200-sample trajectory with warm start.
+"""The compiled closure against its Python reference along a 200-sample trajectory.
 
-Prints the median microseconds and Newton iterations per sample, and the ratio to a
-floor measured in the same run on the same model: one Pinocchio forwardKinematics +
-computeJointJacobians call (the least a Newton iteration must do). Goal: <= 4x. The
-compiled closure solves the whole path in one call (ClosureKernel.solve_path, the same
-warm start: linear extrapolation of the last two solutions); the Python reference
-(ClosedChain.solve_positions), one call per sample, is printed beside it.
+What it measures: the speed-up of the compiled closure (ClosureKernel.solve_path, the whole
+path in one call) over the Python reference (ClosedChain.solve_positions, one call per
+sample), both warm-started by linear extrapolation of the last two solutions, and the Newton
+iterations per sample of each. The closure's figure against a floor (the goal of <= 4x) is
+bench_kernel.py's "closure per sample ... in a path": this benchmark has no floor of its own.
+
+    python bench/bench_closure.py
 """
 
 from __future__ import annotations
@@ -14,7 +15,6 @@ import statistics
 import time
 
 import numpy as np
-import pinocchio as pin
 from common import timed, write
 
 from nao_coop_kinematics.closure.closure import ClosedChain
@@ -59,18 +59,8 @@ def main() -> None:
     kernel_times = []
     for _ in range(20):
         kernel_times += [t / SAMPLES for t in timed(lambda: kernel.solve_path(scheme, path, q0, dt), 5)]
-    data = model.createData()
-
-    def floor():
-        pin.computeJointJacobians(model, data, q0)  # does the forward kinematics too
-        pin.framesForwardKinematics(model, data, q0)
-
-    floor_times = []
-    for _ in range(20):
-        floor_times += [t for t in timed(floor, 100)]
     median_us = statistics.median(per_sample) * 1e6
     kernel_us = statistics.median(kernel_times) * 1e6
-    floor_us = statistics.median(floor_times) * 1e6
     result = {
         "samples": SAMPLES,
         "repeats": 5,
@@ -79,16 +69,12 @@ def main() -> None:
         "python_us_per_sample": median_us,
         "median_iterations": statistics.median(iterations),
         "mean_iterations": statistics.mean(iterations),
-        "floor_us": floor_us,
-        "ratio_to_floor": kernel_us / floor_us,
-        "python_ratio_to_floor": median_us / floor_us,
-        "goal_ratio": 4.0,
+        "speedup_over_python": median_us / kernel_us,
     }
     print(
-        f"closure: compiled {kernel_us:.2f} us/sample ({result['kernel_mean_iterations']:.2f} Newton iterations), "
-        f"Python {median_us:.1f} us/sample ({result['mean_iterations']:.2f}); floor (computeJointJacobians + "
-        f"framesForwardKinematics) {floor_us:.2f} us; ratio {result['ratio_to_floor']:.1f} (Python "
-        f"{result['python_ratio_to_floor']:.0f}) (goal <= 4)"
+        f"closure along a path: compiled {kernel_us:.2f} us/sample ({result['kernel_mean_iterations']:.2f} Newton "
+        f"iterations), Python reference {median_us:.1f} us/sample ({result['mean_iterations']:.2f}): "
+        f"{result['speedup_over_python']:.0f}x faster (the figure against a floor: bench_kernel.py)"
     )
     print(f"wrote {write('closure', result)}")
 

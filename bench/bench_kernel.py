@@ -5,13 +5,15 @@ to quote on a shared machine.
 
 - closure per sample, warm start, against computeJointJacobians + updateFramePlacements
   (goal <= 4x): per sample of a 200-sample path solved in one call (ClosureKernel.solve_path,
-  how the kernel is used: once per path) and, for comparison, one call per sample;
+  how the kernel is used: once per path): THE closure's figure; one call per sample beside it
+  carries the Python call's own cost (bench_closure.py measures the compiled closure against
+  the Python reference instead, and has no floor);
 - CLIDM per sample against rnea + computeJointJacobians (goal <= 3x): per sample of one
   inverse_path call, and one call per sample;
 - direct dynamics, one evaluation, against aba + computeJointJacobians (goal <= 4x): the
-  kernel's KKT and Pinocchio's constraintDynamics inside the kernel (accelerations_path, per
-  state), the kernel's KKT per call, and Pinocchio's constraintDynamics and lcaba from Python,
-  with their differences to the KKT;
+  kernel's KKT inside the kernel (accelerations_path, per state) and per call, and Pinocchio's
+  constraintDynamics and lcaba from Python, with their differences to the KKT (constraintDynamics
+  is not compiled into the kernel: it cost a minute of build CPU for this comparison only);
 - the controller's numerics per cycle, arrays in, torques out (goal <= 15 us);
 - the same per sample inside one path (Kernel.evaluate_path / samples): the study's cost.
 
@@ -141,8 +143,7 @@ def main() -> None:
         "clidm_python": lambda: dynamics.inverse(q, qd, qdd, scheme),
         "direct_floor": direct_floor,
         "direct_kernel_kkt": lambda: kernel.accelerations(q, qd, tau),
-        "direct_kernel_kkt_batch": lambda: kernel.accelerations_path(*states, method="kkt"),
-        "direct_kernel_constraint_dynamics_batch": lambda: kernel.accelerations_path(*states),
+        "direct_kernel_kkt_batch": lambda: kernel.accelerations_path(*states),
         "direct_python_kkt": lambda: direct.accelerations(q, qd, tau),
         "control_kernel": lambda: kernel.control_cycle(q, qd, q_ref, qd_ref, qdd_ref, scheme, 100.0, 20.0, peak),
         "control_python": lambda: computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, 100.0, 20.0, peak),
@@ -169,7 +170,6 @@ def main() -> None:
     us["closure_kernel_path"] /= samples
     us["clidm_kernel_path"] /= samples
     us["direct_kernel_kkt_batch"] /= batch
-    us["direct_kernel_constraint_dynamics_batch"] /= batch
     # the study's per-sample cost: one path of 200 samples in one call
     q_end = kernel.solve_positions(scheme, q[scheme.actuated] + 0.3, q).q
     path_args = (
@@ -198,7 +198,6 @@ def main() -> None:
         "clidm_ratio_to_floor_one_call_per_sample": us["clidm_kernel"] / us["clidm_floor"],
         "clidm_goal_ratio": 3.0,
         "direct_ratio_to_floor": us["direct_kernel_kkt_batch"] / us["direct_floor"],
-        "direct_constraint_dynamics_ratio_to_floor": us["direct_kernel_constraint_dynamics_batch"] / us["direct_floor"],
         "direct_kkt_ratio_to_floor_one_call": us["direct_kernel_kkt"] / us["direct_floor"],
         "lcaba_relative_difference_to_kkt": {f"{mu:g}": d for mu, d in lcaba_difference.items()},
         "direct_goal_ratio": 4.0,
@@ -221,10 +220,10 @@ def main() -> None:
     )
     print(
         f"direct dynamics per evaluation, inside the kernel: KKT {us['direct_kernel_kkt_batch']:.2f} us (the "
-        f"integrator's), constraintDynamics {us['direct_kernel_constraint_dynamics_batch']:.2f} us; one call from "
+        f"integrator's); one call from "
         f"Python: kernel KKT {us['direct_kernel_kkt']:.1f} us, Python KKT {us['direct_python_kkt']:.1f} us; floor "
         f"(aba + computeJointJacobians) {us['direct_floor']:.2f} us; ratio {result['direct_ratio_to_floor']:.1f} "
-        f"(constraintDynamics {result['direct_constraint_dynamics_ratio_to_floor']:.1f}) (goal <= 4)"
+        f"(goal <= 4)"
     )
     if "direct_pinocchio_constraint_dynamics" in us:
         print(

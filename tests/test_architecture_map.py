@@ -68,7 +68,18 @@ def test_every_room_has_its_heading():
 
 def test_the_map_has_its_sections():
     text = MAP.read_text()
-    assert "## The import rule" in text and "## C++" in text and "## `nao_coop_msgs`" in text
+    assert "## The import rule" in text and "## `nao_coop_native`" in text and "## `nao_coop_msgs`" in text
+
+
+def test_the_map_names_every_cpp_source():
+    """Each file of the compiled kernel (nao_coop_native/src) is named in its section, and only those."""
+    text = MAP.read_text()
+    section = text[text.index("## `nao_coop_native`") :]
+    native = SRC / "nao_coop_native" / "src"
+    disk = {f.name for f in native.rglob("*") if f.suffix in (".cpp", ".hpp")}
+    named = set(re.findall(r"`([A-Za-z0-9_]+\.[ch]pp)`", section))
+    assert not disk - named, f"C++ sources missing from docs/architecture.md: {sorted(disk - named)}"
+    assert not named - disk, f"docs/architecture.md names C++ sources that do not exist: {sorted(named - disk)}"
 
 
 def test_the_parser_sees_a_missing_and_an_extra_module():

@@ -34,7 +34,7 @@ ROS_SIDES = {
 APPS = {"nao_coop_kinematics.cli", "nao_coop_dynamics.cli"}
 
 
-KIN_CORE = {"model", "schemes", "actuation", "closure", "analysis", "planning", "runtime", "viz", "native"}
+KIN_CORE = {"model", "schemes", "actuation", "closure", "analysis", "planning", "runtime", "viz"}
 # room -> the rooms of its own package it may import (a room always imports itself). The other
 # package's rooms: the dynamics package may import every kinematics room but cli and nodes.
 ROOMS = {
@@ -42,21 +42,20 @@ ROOMS = {
         "model": set(),
         "schemes": {"model"},
         "actuation": {"model", "schemes"},
-        "closure": {"model", "schemes", "actuation", "native"},
+        "closure": {"model", "schemes", "actuation"},
         "analysis": {"model", "schemes", "actuation", "closure"},
         "planning": {"model", "schemes", "actuation", "closure", "analysis"},
         # the nodes' pure pieces (protocols, time passed in), above the cores they drive
         "runtime": {"model", "schemes", "actuation", "closure", "analysis", "planning"},
         "viz": {"model", "schemes", "actuation", "closure"},
-        "native_build": set(),
         "ros": KIN_CORE,
         "cli": KIN_CORE,
         "nodes": KIN_CORE | {"ros"},
     },
     "nao_coop_dynamics": {
-        "distribution": {"native"},
-        "model": {"distribution", "native"},
-        "kernel": {"model", "native"},
+        "distribution": set(),
+        "model": {"distribution"},
+        "kernel": {"model"},
         "control": {"model", "distribution", "kernel"},
         "sim": {"model", "control", "kernel"},
         "study": {"model", "distribution", "kernel", "control"},

@@ -31,7 +31,6 @@ RESHAPED = "being reshaped (issue 23)"
 # module -> why it has no test file of its own.
 WITHOUT_OWN_TEST = {
     # setup.py's build support, run by every build; the C++ build is being reworked (issue 23, item 4)
-    "nao_coop_kinematics.native_build": RESHAPED,
     # other engineers are reshaping these right now and add their own tests
     "nao_coop_kinematics.nodes.kinematics": RESHAPED,
     "nao_coop_dynamics.nodes.control_loop": RESHAPED,

@@ -37,8 +37,8 @@ ROSDEP = {
     "selenium": "python3-selenium",
     "ament_index_python": "ament_index_python",
 }
-# imported only by the build (native_build.py, run by setup.py): declared as <build_depend>
-BUILD = {"setuptools": "python3-setuptools", "pybind11": "pybind11-dev"}
+# imported only by the build (setup.py): declared as <build_depend>
+BUILD = {"setuptools": "python3-setuptools"}
 ROS = {"rclpy", "builtin_interfaces", "rcl_interfaces", "rosgraph_msgs", "std_srvs"}
 
 
@@ -84,10 +84,12 @@ def test_every_import_is_a_declared_dependency(package):
     assert not missing, f"{package}/package.xml lacks: {missing}"
 
 
-@pytest.mark.parametrize("package", ["nao_coop_kinematics", "nao_coop_dynamics"])
-def test_the_compiled_kernel_declares_its_build_dependencies(package):
-    """setup.py compiles a pybind11 module against Pinocchio and Eigen: rosdep must know."""
-    needed = {"pybind11-dev", "pinocchio", "eigen", "python3-setuptools"}
-    if package == "nao_coop_dynamics":
-        needed.add("nao_coop_kinematics")  # its setup.py imports native_build and compiles the closure
-    assert needed <= declared(package, ("depend", "build_depend")), needed - declared(package, ("build_depend",))
+def test_the_compiled_kernel_declares_its_build_dependencies():
+    """nao_coop_native compiles one pybind11 module against Pinocchio, Eigen and proxsuite (CMake):
+    rosdep must know; both Python packages run on it."""
+    needed = {"pybind11-dev", "pinocchio", "eigen", "proxsuite"}
+    native = declared("nao_coop_native", ("depend", "build_depend"))
+    assert needed <= native, needed - native
+    assert {"ament_cmake", "ament_cmake_python"} <= declared("nao_coop_native", ("buildtool_depend",))
+    for package in ("nao_coop_kinematics", "nao_coop_dynamics"):
+        assert "nao_coop_native" in declared(package), package

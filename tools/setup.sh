@@ -4,7 +4,7 @@
 #     when missing and possible, else a message naming what is missing;
 #  2. .venv with the exact wheels of requirements.txt (reinstalled only when it changes);
 #  3. the fixes of docs/ros2-from-pypi.md (tools/fix_ros_wheels.py);
-#  4. colcon build of the three packages in ros2_ws.
+#  4. colcon build of the four packages in ros2_ws.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -70,6 +70,7 @@ set +u  # colcon's setup scripts read unset variables
 . ./setup.bash
 set -u
 cd ros2_ws
-colcon --log-base log build --event-handlers console_direct- summary+ \
+# one compile job per core, without colcon's default load limit (-l: serial on a busy machine)
+MAKEFLAGS="${NAO_COOP_MAKEFLAGS:--j$(nproc)}" colcon --log-base log build --event-handlers console_direct- summary+ \
     --cmake-args -DPython3_EXECUTABLE="$VIRTUAL_ENV/bin/python" -DBUILD_TESTING=OFF
 echo "setup: done. Now: source setup.bash"

@@ -24,7 +24,7 @@ from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_dynamics.study.trajectory import PathEvaluator, random_case
 from nao_coop_kinematics.closure.closure import ClosedChain, ClosureError, dependent_sigma
 from nao_coop_kinematics.closure.sampling import random_grasp
-from nao_coop_kinematics.model.model import GRASP_FRAME, with_grasp
+from nao_coop_kinematics.model.model import GRASP_FRAME, LEFT_HAND_JOINT, RIGHT_HAND_JOINT, with_grasp
 from nao_coop_kinematics.schemes import all_schemes, parse_mask
 
 PATH_RTOL = 1e-9
@@ -46,10 +46,10 @@ def test_both_sides_hold_the_same_model(config, model, seed):
     kernel = Kernel(g)
     assert kernel.native.nv == g.nv and kernel.native.nframes == g.nframes
     for joint in range(1, g.njoints):
-        mass, lever, rotational = kernel.native.inertia(joint)
-        assert mass == g.inertias[joint].mass
-        np.testing.assert_array_equal(lever, g.inertias[joint].lever)
-        np.testing.assert_array_equal(rotational, g.inertias[joint].inertia)
+        inertia = kernel.native.inertia(joint)
+        assert inertia.mass == g.inertias[joint].mass
+        np.testing.assert_array_equal(inertia.lever, g.inertias[joint].lever)
+        np.testing.assert_array_equal(inertia.rotational, g.inertias[joint].inertia)
     qd, qdd = rng.normal(size=10), rng.normal(size=10)
     close(kernel.native.rnea(q, qd, qdd), pin.rnea(g, g.createData(), q, qd, qdd), rtol=1e-13)
     data = g.createData()
@@ -201,17 +201,41 @@ def test_direct_dynamics_and_integrator(config, model, seed, scheme):
     qdd, force = kernel.accelerations(q, qd, tau, passive, friction)
     close(qdd, reference.qdd)
     close(force, reference.constraint_force)
-    # Pinocchio's constraintDynamics (what the integrator uses) and the KKT, at several states
+    # the KKT at several states in one call
     states = np.vstack([q, q, q]), np.vstack([qd, 0.5 * qd, np.zeros(10)]), np.vstack([tau, -tau, tau])
-    for method in ("constraint_dynamics", "kkt"):
-        by_method = kernel.accelerations_path(*states, passive, friction, method=method)
-        for k in range(3):
-            close(by_method[k], direct.accelerations(states[0][k], states[1][k], states[2][k]).qdd)
+    by_path = kernel.accelerations_path(*states, passive, friction)
+    for k in range(3):
+        close(by_path[k], direct.accelerations(states[0][k], states[1][k], states[2][k]).qdd)
     q_ref, qd_ref, residual_ref = direct.step(q, qd, tau, 0.002)
     q_k, qd_k, residual = kernel.step(q, qd, tau, 0.002, passive, friction)
     close(q_k, q_ref, scale=1.0)
     close(qd_k, qd_ref)
     assert residual < 1e-12 and residual_ref < 1e-12
+
+
+@settings(max_examples=10, deadline=None)
+@given(seed=st.integers(0, 10_000))
+def test_the_kkt_equals_pinocchios_constraint_dynamics(config, model, seed):
+    """The kernel's KKT and Pinocchio's own closed-loop algorithm (constraintDynamics, a 6-D rigid
+    constraint frame 10 = frame 11, from Python) agree at a closed state, to rounding."""
+    g, q, rng = grasped(config, model, seed)
+    direct, kernel = ClosedChainDynamics(g), Kernel(g)
+    constraint = direct.chain.constraint_jacobian(q)
+    qd = rng.normal(size=10)
+    qd -= constraint.T @ np.linalg.solve(constraint @ constraint.T, constraint @ qd)  # onto null(J_s)
+    tau = rng.normal(size=10)
+    grasp = g.frames[g.getFrameId(GRASP_FRAME)]
+    rigid = pin.RigidConstraintModel(
+        pin.ContactType.CONTACT_6D, g, LEFT_HAND_JOINT, pin.SE3.Identity(), RIGHT_HAND_JOINT, grasp.placement,
+        pin.ReferenceFrame.LOCAL,
+    )
+    models, datas = pin.StdVec_RigidConstraintModel(), pin.StdVec_RigidConstraintData()
+    models.append(rigid)
+    datas.append(rigid.createData())
+    data = g.createData()
+    pin.initConstraintDynamics(g, data, models, datas)
+    pinocchio_qdd = pin.constraintDynamics(g, data, q, qd, tau, models, datas, pin.ProximalSettings(1e-13, 1e-8, 20))
+    close(kernel.accelerations_path(q[None], qd[None], tau[None])[0], pinocchio_qdd, rtol=1e-7)
 
 
 def test_bad_input_is_one_clear_error(config, model):
@@ -222,8 +246,6 @@ def test_bad_input_is_one_clear_error(config, model):
     with pytest.raises(ValueError, match="mdh_11"):
         Kernel(model)
     states = np.zeros((2, 10))
-    with pytest.raises(ValueError, match="method: kkt or constraint_dynamics"):
-        kernel.accelerations_path(states, states, states, method="aba")
     with pytest.raises(ValueError, match="same number of states"):
         kernel.accelerations_path(states, states[:1], states)
     with pytest.raises(ValueError, match="same number of samples"):

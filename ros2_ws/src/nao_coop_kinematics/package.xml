@@ -7,12 +7,10 @@
   <maintainer email="maintainers@nao-coop.example.org">nao-coop maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <!-- the compiled kernel (setup.py: a pybind11 module against Pinocchio's C++ API) -->
   <build_depend>python3-setuptools</build_depend>
-  <build_depend>pybind11-dev</build_depend>
-  <build_depend>pinocchio</build_depend>
-  <build_depend>eigen</build_depend>
 
+  <!-- the compiled closure: the module nao_coop_native -->
+  <exec_depend>nao_coop_native</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>

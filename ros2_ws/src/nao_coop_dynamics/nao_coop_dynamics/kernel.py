@@ -1,13 +1,15 @@
 """The compiled kernel of the closed chain: the hot paths, one Python call per path or cycle.
 
-:class:`Kernel` wraps ``nao_coop_dynamics.native`` (C++, ``src/chain.cpp``, built by
-setup.py against Pinocchio's C++ API). Its model is the caller's ``pin.Model`` itself,
-carried across by ``saveToString`` / ``loadFromString``, so both sides hold the same
-robot (tests/dynamics/test_kernel.py checks it). The Python modules it mirrors are the
+:class:`Kernel` wraps ``nao_coop_native.Chain`` (C++, the colcon package ``nao_coop_native``:
+``src/core/chain.hpp`` and its parts, against Pinocchio's C++ API). Its model is the caller's
+``pin.Model`` itself, carried across by ``saveToString`` / ``loadFromString``, so both sides
+hold the same robot (tests/dynamics/test_kernel.py checks it). Results come back as bound
+structs with named fields (``nao_coop_native.PathOutcome``, ...), turned here into the typed
+results below. The Python modules it mirrors are the
 readable reference it is tested against, not a second path for users:
 
 - the closure (``solve_positions``, ``rates``, ``closure_state``, ``solve_path``): as
-  :class:`~nao_coop_kinematics.closure.closure_kernel.ClosureKernel`, whose C++ it extends;
+  :class:`~nao_coop_kinematics.closure.closure_kernel.ClosureKernel`, on the chain's own closure;
 - :meth:`Kernel.inverse`: ``ClosedLoopDynamics.inverse`` (CLIDM, eq. 44-47);
 - :meth:`Kernel.evaluate_path`: ``PathEvaluator.evaluate_reference`` (closure, CLIDM, eta of eq. 48);
 - :meth:`Kernel.control_cycle`: ``control.computed_torque``, the controller's cycle;
@@ -15,8 +17,7 @@ readable reference it is tested against, not a second path for users:
 - :meth:`Kernel.redundant_path_arrays`: ``redundant_study.path_arrays_reference`` (the motion
   basis and the internal wrench model along a path, for the k-motor distribution);
 - :meth:`Kernel.accelerations` and :meth:`Kernel.step`: ``ClosedChainDynamics`` (KKT, RK4 +
-  projection); :meth:`Kernel.accelerations_path` evaluates the KKT or Pinocchio's
-  ``constraintDynamics`` (equal at closed states, to rounding) at many states.
+  projection); :meth:`Kernel.accelerations_path` evaluates the KKT at many states.
 
 Singularity measure: as ClosureKernel (sigma of J_s,dep from its Gram matrix, an SVD near the
 thresholds).
@@ -26,19 +27,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import nao_coop_native
 import numpy as np
 import pinocchio as pin
 
-from nao_coop_dynamics import native
 from nao_coop_dynamics.model.clidm import NEAR_SINGULAR_SIGMA, ClidmResult, DynamicsStatus, PassiveFriction
-from nao_coop_dynamics.model.path_status import PATH_STATUS
+from nao_coop_dynamics.model.path_status import PathStatus
 from nao_coop_kinematics.closure.closure import SINGULAR_SIGMA
-from nao_coop_kinematics.closure.closure_kernel import FRAME_10, ClosureKernel
+from nao_coop_kinematics.closure.closure_kernel import FRAME_10, ClosureKernel, status_table
 from nao_coop_kinematics.model.model import GRASP_FRAME, GraspedObject
 from nao_coop_kinematics.model.units import LENGTH_SCALE
 from nao_coop_kinematics.schemes import Scheme
 
-DYNAMICS_STATUS = tuple(DynamicsStatus)
+DYNAMICS_STATUS = status_table(nao_coop_native.DynamicsStatus, DynamicsStatus)
+PATH_STATUS = status_table(nao_coop_native.PathStatus, PathStatus)
 
 
 @dataclass(frozen=True)
@@ -77,6 +79,15 @@ class PathOutcome:
     redundant: tuple[np.ndarray, np.ndarray | None, np.ndarray | None] | None = None
 
 
+def _shaped(
+    basis: np.ndarray, offset: np.ndarray | None, left_map: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+    """The redundant study's arrays as the native rows hold them, reshaped per sample:
+    basis (samples, 10, 4), offset (samples, 6), left_map (samples, 6, 10) (None without the model)."""
+    samples = basis.shape[0]
+    return basis.reshape(samples, 10, 4), offset, None if left_map is None else left_map.reshape(samples, 6, 10)
+
+
 def _inertia(grasped: GraspedObject | None) -> tuple | None:
     """The object's inertia as the native calls take it: (mass, lever, rotational), or None."""
     if grasped is None:
@@ -96,7 +107,13 @@ class Kernel(ClosureKernel):
     def __init__(self, model: pin.Model):
         if not model.existFrame(GRASP_FRAME):
             raise ValueError(f"the model has no frame {GRASP_FRAME}: build it with model.with_grasp")
-        super().__init__(model, native.Chain(model.saveToString(), FRAME_10, GRASP_FRAME, LENGTH_SCALE, SINGULAR_SIGMA))
+        self._chain = nao_coop_native.Chain(model.saveToString(), FRAME_10, GRASP_FRAME, LENGTH_SCALE, SINGULAR_SIGMA)
+        super().__init__(model, self._chain.closure)
+
+    @property
+    def native(self):
+        """The compiled chain (for tests and benchmarks)."""
+        return self._chain
 
     # ------------------------------------------------------------------ CLIDM and control
     def inverse(
@@ -110,10 +127,8 @@ class Kernel(ClosureKernel):
     ) -> ClidmResult:
         """CLIDM (eq. 44-47) at a closed state of all 10 joints, as ClosedLoopDynamics.inverse."""
         friction = friction or PassiveFriction()
-        tau, status, sigma, gamma = self._chain.clidm(
-            q, qd, qdd, scheme.actuated, friction.viscous, friction.coulomb, near_singular_sigma
-        )
-        return ClidmResult(tau=tau, status=DYNAMICS_STATUS[status], min_sigma=sigma, gamma_tree=gamma)
+        out = self._chain.clidm(q, qd, qdd, scheme.actuated, friction.viscous, friction.coulomb, near_singular_sigma)
+        return ClidmResult(tau=out.tau, status=DYNAMICS_STATUS[out.status], min_sigma=out.sigma, gamma_tree=out.gamma)
 
     def inverse_path(
         self,
@@ -134,10 +149,10 @@ class Kernel(ClosureKernel):
             (tau (samples, 10), the status of each sample, sigma of each sample).
         """
         friction = friction or PassiveFriction()
-        tau, status, sigma = self._chain.clidm_path(
+        out = self._chain.clidm_path(
             q, qd, qdd, scheme.actuated, friction.viscous, friction.coulomb, near_singular_sigma
         )
-        return tau, tuple(DYNAMICS_STATUS[s] for s in status), sigma
+        return out.tau, tuple(DYNAMICS_STATUS[code] for code in out.status), out.sigma
 
     def control_cycle(
         self,
@@ -165,11 +180,15 @@ class Kernel(ClosureKernel):
         Returns:
             A ControlCycle.
         """
-        tau, saturated, tracking, status, sigma = self._chain.control_cycle(
+        out = self._chain.control_cycle(
             q, qd, q_ref, qd_ref, qdd_ref, scheme.actuated, float(kp), float(kd), peak, near_singular_sigma
         )
         return ControlCycle(
-            tau=tau, saturated=saturated, tracking_error=tracking, status=DYNAMICS_STATUS[status], sigma=sigma
+            tau=out.tau,
+            saturated=out.saturated,
+            tracking_error=out.tracking_error,
+            status=DYNAMICS_STATUS[out.status],
+            sigma=out.sigma,
         )
 
     # ------------------------------------------------------------------ the study
@@ -208,7 +227,7 @@ class Kernel(ClosureKernel):
             A PathOutcome.
         """
         friction = friction or PassiveFriction()
-        d = self._chain.evaluate_path(
+        out = self._chain.evaluate_path(
             q_start,
             q_end,
             scheme.actuated,
@@ -228,25 +247,27 @@ class Kernel(ClosureKernel):
             with_internal,
             _inertia(grasped),
         )
-        kept = {k: d[k] for k in ("q", "qd", "qdd", "tau")} if keep_samples and "q" in d else None
+        q = out.q if keep_samples else None
+        kept = None if q is None else {"q": q, "qd": out.qd, "qdd": out.qdd, "tau": out.tau}
         redundant = None
-        if keep_redundant and "basis" in d:
-            n = d["basis"].shape[0]
-            left_map = d["left_map"].reshape(n, 6, 10) if with_internal else None
-            redundant = (d["basis"].reshape(n, 10, 4), d.get("internal_offset"), left_map)
+        if keep_redundant:
+            arrays = out.redundant
+            basis = arrays.basis
+            if len(basis):
+                redundant = _shaped(basis, arrays.offset, arrays.left_map)
         return PathOutcome(
-            status=PATH_STATUS[d["status"]],
-            failed_sample=d["failed_sample"],
-            jump=d["jump"],
-            end_on_other_branch=d["end_on_other_branch"],
-            near_singular=d["near_singular"],
-            out_of_range=d["out_of_range"],
-            min_sigma=d["min_sigma"],
-            eta=d["eta"],
-            peak_exceeded=d["peak_exceeded"],
-            nominal_exceeded=d["nominal_exceeded"],
-            speed_exceeded=d["speed_exceeded"],
-            max_torque_ratio=d["max_torque_ratio"],
+            status=PATH_STATUS[out.status],
+            failed_sample=out.failed_sample,
+            jump=out.jump,
+            end_on_other_branch=out.end_on_other_branch,
+            near_singular=out.near_singular,
+            out_of_range=out.out_of_range,
+            min_sigma=out.min_sigma,
+            eta=out.eta,
+            peak_exceeded=out.peak_exceeded,
+            nominal_exceeded=out.nominal_exceeded,
+            speed_exceeded=out.speed_exceeded,
+            max_torque_ratio=out.max_torque_ratio,
             samples=kept,
             redundant=redundant,
         )
@@ -275,13 +296,8 @@ class Kernel(ClosureKernel):
             and left_map (samples, 6, 10) with w_int = offset - left_map S_A^T tau_A, object
             frame (:func:`internal_wrench.internal_wrench_map`), or None and None.)
         """
-        inertia = _inertia(grasped)
-        basis, offset, left_map = self._chain.redundant_path_arrays(q, qd, qdd, scheme.actuated, with_internal, inertia)
-        samples = basis.shape[0]
-        basis = basis.reshape(samples, 10, 4)
-        if left_map is not None:
-            left_map = left_map.reshape(samples, 6, 10)
-        return basis, offset, left_map
+        arrays = self._chain.redundant_path_arrays(q, qd, qdd, scheme.actuated, with_internal, _inertia(grasped))
+        return _shaped(arrays.basis, arrays.offset, arrays.left_map)
 
     # ------------------------------------------------------------------ direct dynamics
     def accelerations(
@@ -299,7 +315,8 @@ class Kernel(ClosureKernel):
         """
         friction = friction or PassiveFriction()
         passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
-        return self._chain.kkt(q, qd, tau, passive.tolist(), friction.viscous, friction.coulomb)
+        out = self._chain.kkt(q, qd, tau, passive.tolist(), friction.viscous, friction.coulomb)
+        return out.qdd, out.constraint_force
 
     def accelerations_path(
         self,
@@ -308,29 +325,26 @@ class Kernel(ClosureKernel):
         tau: np.ndarray,
         passive: np.ndarray | None = None,
         friction: PassiveFriction | None = None,
-        method: str = "constraint_dynamics",
     ) -> np.ndarray:
-        """The direct dynamics at many states in one call.
+        """The direct dynamics at many states in one call (the KKT of :meth:`accelerations`).
 
         Args:
             q, qd, tau: (states, 10) each.
             passive: which joints the friction acts on (10 booleans).
-            method: "constraint_dynamics" (Pinocchio's constraintDynamics with a 6-D rigid
-                constraint) or "kkt" (crba + nonLinearEffects and the dense KKT solve, as
-                direct.ClosedChainDynamics and :meth:`step`).
 
         Returns:
             qdd, (states, 10).
         """
         friction = friction or PassiveFriction()
         passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
-        return self._chain.accelerations_path(q, qd, tau, passive.tolist(), friction.viscous, friction.coulomb, method)
+        return self._chain.accelerations_path(q, qd, tau, passive.tolist(), friction.viscous, friction.coulomb)
 
     def project(
         self, q: np.ndarray, qd: np.ndarray, tol: float = 1e-13, max_iterations: int = 10
     ) -> tuple[np.ndarray, np.ndarray, float]:
-        """Closest closed state (direct.ClosedChainDynamics.project)."""
-        return self._chain.project(q, qd, tol, max_iterations)
+        """Closest closed state (direct.ClosedChainDynamics.project): (q, qd, closure residual)."""
+        out = self._chain.project(q, qd, tol, max_iterations)
+        return out.q, out.qd, out.residual
 
     def step(
         self,
@@ -349,4 +363,5 @@ class Kernel(ClosureKernel):
         """
         friction = friction or PassiveFriction()
         passive = np.zeros(10, bool) if passive is None else np.asarray(passive, bool)
-        return self._chain.step(q, qd, tau, float(dt), passive.tolist(), friction.viscous, friction.coulomb, int(steps))
+        out = self._chain.step(q, qd, tau, float(dt), passive.tolist(), friction.viscous, friction.coulomb, int(steps))
+        return out.q, out.qd, out.residual

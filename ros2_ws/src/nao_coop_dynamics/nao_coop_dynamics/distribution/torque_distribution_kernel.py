@@ -10,9 +10,9 @@ one call serves a whole path.
 
 from __future__ import annotations
 
+import nao_coop_native
 import numpy as np
 
-from nao_coop_dynamics import native
 from nao_coop_dynamics.distribution.torque_distribution import (
     BOUND_TOL,
     BOUNDED,
@@ -28,9 +28,16 @@ from nao_coop_dynamics.distribution.torque_distribution import (
     InternalModel,
     checked_problem,
 )
+from nao_coop_kinematics.closure.closure_kernel import status_table
 
-# native status codes (torque_distribution.hpp's DistributionStatus) -> the reference's names
-STATUS_NAMES = np.array([FREE, BOUNDED, INFEASIBLE, SKIPPED], dtype=object)
+# native status codes (nao_coop_native.DistributionStatus) -> the reference's names
+STATUS_NAMES = np.array(
+    status_table(
+        nao_coop_native.DistributionStatus,
+        {"FREE": FREE, "BOUNDED": BOUNDED, "INFEASIBLE": INFEASIBLE, "SKIPPED": SKIPPED},
+    ),
+    dtype=object,
+)
 
 
 def distribute(
@@ -96,13 +103,13 @@ def _native_distribute(
     shape,
     **gather,
 ) -> Distribution:
-    """native.distribute on rows (one per sample of the batch ``shape``), with the reference's
+    """nao_coop_native.distribute on rows (one per sample of the batch ``shape``), with the reference's
     tolerances; its answer reshaped to ``shape``. ``gather``: distribute_on_paths's arrays."""
     count, k = int(np.prod(shape, dtype=int)), len(w)
     target_rows = None if target is None else np.broadcast_to(np.asarray(target, float), shape + (6,)).reshape(count, 6)
     if lower is not None:  # (..., k) already (checked_problem)
         lower, upper = lower.reshape(count, k), upper.reshape(count, k)
-    tau, tau_free, status, sigma, reached, missing = native.distribute(
+    out = nao_coop_native.distribute(
         n_act_rows,
         force.reshape(count, 4),
         w,
@@ -123,12 +130,12 @@ def _native_distribute(
         **gather,
     )
     return Distribution(
-        tau=tau.reshape(shape + (k,)),
-        tau_free=tau_free.reshape(shape + (k,)),
-        status=STATUS_NAMES[status].reshape(shape),
-        sigma=sigma.reshape(shape),
-        internal=reached.reshape(shape + (6,)),
-        missing=missing.reshape(shape + (6,)),
+        tau=out.tau.reshape(shape + (k,)),
+        tau_free=out.tau_free.reshape(shape + (k,)),
+        status=STATUS_NAMES[out.status].reshape(shape),
+        sigma=out.sigma.reshape(shape),
+        internal=out.internal.reshape(shape + (6,)),
+        missing=out.missing.reshape(shape + (6,)),
     )
 
 

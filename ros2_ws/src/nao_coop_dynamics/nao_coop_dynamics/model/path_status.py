@@ -6,11 +6,8 @@ from enum import StrEnum
 
 
 class PathStatus(StrEnum):
-    """The outcome of one path; the compiled kernel's codes index :data:`PATH_STATUS`."""
+    """The outcome of one path (``nao_coop_native.PathStatus`` has the same names)."""
 
     OK = "ok"
     CLOSURE_FAILURE = "closure_failure"  # a sample cannot be solved
     BRANCH_JUMP = "branch_jump"  # the path jumps to another closure branch
-
-
-PATH_STATUS = tuple(PathStatus)

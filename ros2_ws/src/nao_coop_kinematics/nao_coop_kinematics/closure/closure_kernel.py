@@ -1,8 +1,10 @@
 """The compiled loop closure: closure, rates and whole paths, one Python call each.
 
-:class:`ClosureKernel` wraps ``nao_coop_kinematics.native`` (C++, ``src/closure.cpp``,
-built by setup.py against Pinocchio's C++ API: :mod:`native_build`). Its model is the
-caller's ``pin.Model`` itself, carried across by ``saveToString`` / ``loadFromString``.
+:class:`ClosureKernel` wraps ``nao_coop_native.Closure`` (C++, the colcon package
+``nao_coop_native``: ``src/core/closure.cpp``, against Pinocchio's C++ API). Its model is the
+caller's ``pin.Model`` itself, carried across by ``saveToString`` / ``loadFromString``; its
+results come back as bound structs with named fields (``nao_coop_native.ClosureSolution``, ...),
+which this module turns into the typed results below.
 The Python :class:`~nao_coop_kinematics.closure.closure.ClosedChain` is the readable reference it
 is tested against (tests/kinematics/test_closure_kernel.py), not a second path for users:
 
@@ -20,19 +22,38 @@ sigma < 2e-3, which covers both thresholds, 1e-7 and 1e-3).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from enum import IntEnum
+from typing import TypeVar
 
+import nao_coop_native
 import numpy as np
 import pinocchio as pin
 
-from nao_coop_kinematics import native
 from nao_coop_kinematics.closure.closure import SINGULAR_SIGMA, ClosureError, ClosureResult, ClosureStatus
 from nao_coop_kinematics.model.model import GRASP_FRAME
 from nao_coop_kinematics.model.units import LENGTH_SCALE
 from nao_coop_kinematics.schemes import Scheme
 
-CLOSURE_STATUS = tuple(ClosureStatus)  # the C++ codes index these
 FRAME_10 = "mdh_10"
+Status = TypeVar("Status")
+
+
+def status_table(native_enum: type[IntEnum], members: Mapping[str, Status]) -> tuple[Status, ...]:
+    """The Python status of each native code, indexed by the code: the member of the same name.
+
+    Args:
+        native_enum: a status enum of ``nao_coop_native`` (codes 0, 1, ...).
+        members: the Python core's statuses by name (an enum class, or a dict of names).
+
+    Returns:
+        ``table[code]`` is the Python status of ``native_enum(code)``.
+    """
+    return tuple(members[native_enum(code).name] for code in range(len(native_enum)))
+
+
+CLOSURE_STATUS = status_table(nao_coop_native.ClosureStatus, ClosureStatus)
 
 
 @dataclass(frozen=True)
@@ -73,20 +94,22 @@ class ClosureKernel:
 
     Args:
         model: a grasped model (``nao_coop_kinematics.model.model.with_grasp``).
-        chain: a compiled chain that is a Closure too (nao_coop_dynamics' kernel passes its
-            own); by default this package's ``native.Closure`` of ``model``.
+        closure: the compiled closure of ``model`` (nao_coop_dynamics' kernel passes its chain's,
+            which shares the chain's workspace); by default a new ``nao_coop_native.Closure``.
     """
 
-    def __init__(self, model: pin.Model, chain=None):
+    def __init__(self, model: pin.Model, closure: nao_coop_native.Closure | None = None):
         if not model.existFrame(GRASP_FRAME):
             raise ValueError(f"the model has no frame {GRASP_FRAME}: build it with model.with_grasp")
         self.model = model
-        self._chain = chain or native.Closure(model.saveToString(), FRAME_10, GRASP_FRAME, LENGTH_SCALE, SINGULAR_SIGMA)
+        self._closure = closure or nao_coop_native.Closure(
+            model.saveToString(), FRAME_10, GRASP_FRAME, LENGTH_SCALE, SINGULAR_SIGMA
+        )
 
     @property
     def native(self):
-        """The compiled chain (for tests and benchmarks)."""
-        return self._chain
+        """The compiled closure (for tests and benchmarks)."""
+        return self._closure
 
     def solve_positions(
         self, scheme: Scheme, q_act: np.ndarray, q_warm: np.ndarray, tol: float = 1e-12, max_iterations: int = 50
@@ -103,12 +126,7 @@ class ClosureKernel:
         Returns:
             The solution, with its residual, iterations, status and sigma.
         """
-        q, residual, iterations, status, sigma = self._chain.solve_positions(
-            scheme.actuated, q_act, q_warm, tol, max_iterations
-        )
-        return ClosureResult(
-            q=q, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status], min_sigma=sigma
-        )
+        return _result(self._closure.solve_positions(scheme.actuated, q_act, q_warm, tol, max_iterations))
 
     def rates(
         self, q: np.ndarray, scheme: Scheme, qd_act: np.ndarray, qdd_act: np.ndarray
@@ -118,18 +136,18 @@ class ClosureKernel:
         Returns:
             (qd, qdd, sigma). Raises ClosureError where J_s,dep is singular.
         """
-        ok, qd, qdd, sigma = self._chain.rates(q, scheme.actuated, qd_act, qdd_act)
-        if not ok:
-            raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {sigma:.2e})")
-        return qd, qdd, sigma
+        rates = self._closure.rates(q, scheme.actuated, qd_act, qdd_act)
+        if not rates.ok:
+            raise ClosureError(f"J_s,dep singular for {scheme} (smallest singular value {rates.sigma:.2e})")
+        return rates.qd, rates.qdd, rates.sigma
 
     def sigma(self, q: np.ndarray, scheme: Scheme) -> float:
         """sigma of J_s,dep at q (the hot-path measure; see the module docstring)."""
-        return self._chain.dependent_sigma(self._chain.constraint_jacobian(q), scheme.actuated)
+        return self._closure.dependent_sigma(self._closure.constraint_jacobian(q), scheme.actuated)
 
     def residual(self, q: np.ndarray) -> float:
         """Norm of the closure error log6 at q (m and rad), as ``ClosedChain.residual``."""
-        return float(np.linalg.norm(self._chain.closure_error(q)))
+        return float(np.linalg.norm(self._closure.closure_error(q)))
 
     def closure_state(
         self,
@@ -150,11 +168,15 @@ class ClosureKernel:
         Returns:
             A ClosureState (qd NaN unless the status is "ok").
         """
-        q, qd, residual, iterations, status, sigma = self._chain.closure_state(
-            scheme.actuated, q_act, qd_act, q_warm, tol, max_iterations
-        )
+        state = self._closure.closure_state(scheme.actuated, q_act, qd_act, q_warm, tol, max_iterations)
+        solved = state.solution
         return ClosureState(
-            q=q, qd=qd, residual=residual, iterations=iterations, status=CLOSURE_STATUS[status], sigma=sigma
+            q=solved.q,
+            qd=state.qd,
+            residual=solved.residual,
+            iterations=solved.iterations,
+            status=CLOSURE_STATUS[solved.status],
+            sigma=solved.sigma,
         )
 
     def solve_path(
@@ -184,7 +206,7 @@ class ClosureKernel:
         """
         if (qd_act is None) != (qdd_act is None):
             raise ValueError("qd_act and qdd_act: give both or neither")
-        d = self._chain.solve_path(
+        path = self._closure.solve_path(
             scheme.actuated,
             np.asarray(q_act, float),
             None if qd_act is None else np.asarray(qd_act, float),
@@ -195,12 +217,23 @@ class ClosureKernel:
             max_iterations,
         )
         return PathClosure(
-            q=d["q"],
-            qd=d.get("qd"),
-            qdd=d.get("qdd"),
-            residual=d["residual"],
-            sigma=d["sigma"],
-            iterations=d["iterations"],
-            status=tuple(CLOSURE_STATUS[s] for s in d["status"]),
-            solved=d["solved"],
+            q=path.q,
+            qd=path.qd,
+            qdd=path.qdd,
+            residual=path.residual,
+            sigma=path.sigma,
+            iterations=path.iterations,
+            status=tuple(CLOSURE_STATUS[code] for code in path.status),
+            solved=path.solved,
         )
+
+
+def _result(solved: nao_coop_native.ClosureSolution) -> ClosureResult:
+    """A compiled position solve as the Python reference's result."""
+    return ClosureResult(
+        q=solved.q,
+        residual=solved.residual,
+        iterations=solved.iterations,
+        status=CLOSURE_STATUS[solved.status],
+        min_sigma=solved.sigma,
+    )

@@ -1,5 +1,5 @@
-// See closure.hpp. Every function names the Python reference it follows.
-#include "closure_impl.hpp"
+// See closure.hpp and closure_model.hpp. Every function names the Python reference it follows.
+#include "closure_model.hpp"
 
 #include <cmath>
 #include <limits>
@@ -8,7 +8,6 @@
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
-#include <pinocchio/serialization.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -50,10 +49,9 @@ void split(const Matrix6x10 & constraint, const Scheme & scheme, Matrix6 & dep, 
   for (int i = 0; i < kActuated; ++i) act.col(i) = constraint.col(scheme.act[i]);
 }
 
-
 std::unique_ptr<Closure> make_closure(const std::string & model_text, const std::string & frame_10,
                                       const std::string & frame_11, double length_scale, double singular_sigma) {
-  return std::make_unique<ClosureImpl>(model_text, frame_10, frame_11, length_scale, singular_sigma);
+  return std::make_unique<ClosureModel>(model_text, frame_10, frame_11, length_scale, singular_sigma);
 }
 
 Scheme make_scheme(const std::vector<int> & actuated) {
@@ -73,10 +71,10 @@ Scheme make_scheme(const std::vector<int> & actuated) {
   return scheme;
 }
 
-ClosureImpl::ClosureImpl(const std::string & model_text, const std::string & frame_10, const std::string & frame_11,
+ClosureModel::ClosureModel(const std::string & model_text, const std::string & frame_10, const std::string & frame_11,
              double length_scale, double singular_sigma)
     : length_scale_(length_scale), singular_sigma_(singular_sigma) {
-  model_.loadFromString(model_text);
+  load_model(model_text, model_);
   if (model_.nv != kJoints || model_.nq != kJoints) throw std::invalid_argument("the model must have 10 joints");
   if (!model_.existFrame(frame_10) || !model_.existFrame(frame_11))
     throw std::invalid_argument("the model has no frame " + frame_10 + " or " + frame_11);
@@ -88,17 +86,17 @@ ClosureImpl::ClosureImpl(const std::string & model_text, const std::string & fra
 }
 
 // ------------------------------------------------------------------ positions (ClosedChain)
-void ClosureImpl::update(const Vector10 & q) {
-  pinocchio::computeJointJacobians(model_, data_, q);
+void ClosureModel::update(const Vector10 & q) {
+  pinocchio::computeJointJacobians(model_, data_, VectorRef(q));
   pinocchio::updateFramePlacement(model_, data_, frame_10_);
   pinocchio::updateFramePlacement(model_, data_, frame_11_);
 }
 
-Vector6 ClosureImpl::error() const {
+Vector6 ClosureModel::error() const {
   return pinocchio::log6(data_.oMf[frame_11_].actInv(data_.oMf[frame_10_])).toVector();
 }
 
-Vector6 ClosureImpl::world_error() const {
+Vector6 ClosureModel::world_error() const {
   const Vector6 e = error();
   const Eigen::Matrix3d & rotation = data_.oMf[frame_11_].rotation();
   Vector6 out;
@@ -107,7 +105,7 @@ Vector6 ClosureImpl::world_error() const {
   return out;
 }
 
-Matrix6x10 ClosureImpl::constraint_at_current() {
+Matrix6x10 ClosureModel::constraint_at_current() {
   j10_.setZero();
   j11_.setZero();
   pinocchio::getFrameJacobian(model_, data_, frame_10_, pinocchio::LOCAL_WORLD_ALIGNED, j10_);
@@ -115,7 +113,7 @@ Matrix6x10 ClosureImpl::constraint_at_current() {
   return j10_ - j11_;
 }
 
-Eigen::Matrix<double, 6, kJoints> ClosureImpl::error_jacobian() {
+Eigen::Matrix<double, 6, kJoints> ClosureModel::error_jacobian() {
   j10_.setZero();
   j11_.setZero();
   pinocchio::getFrameJacobian(model_, data_, frame_10_, pinocchio::LOCAL, j10_);
@@ -128,31 +126,32 @@ Eigen::Matrix<double, 6, kJoints> ClosureImpl::error_jacobian() {
   return jlog * body_twist;
 }
 
-Vector6 ClosureImpl::closure_error(const Vector10 & q) {
+Vector6 ClosureModel::closure_error(const Vector10 & q) {
   update(q);
   return error();
 }
 
-Matrix6x10 ClosureImpl::constraint_jacobian(const Vector10 & q) {
+Matrix6x10 ClosureModel::constraint_jacobian(const Vector10 & q) {
   update(q);
   return constraint_at_current();
 }
 
-Vector6 ClosureImpl::drift(const Vector10 & q, const Vector10 & qd) {
-  pinocchio::forwardKinematics(model_, data_, q, qd, Vector10::Zero());
+Vector6 ClosureModel::drift(const Vector10 & q, const Vector10 & qd) {
+  const Vector10 zero = Vector10::Zero();
+  pinocchio::forwardKinematics(model_, data_, VectorRef(q), VectorRef(qd), VectorRef(zero));
   return (pinocchio::getFrameClassicalAcceleration(model_, data_, frame_10_, pinocchio::LOCAL_WORLD_ALIGNED).toVector()
           - pinocchio::getFrameClassicalAcceleration(model_, data_, frame_11_, pinocchio::LOCAL_WORLD_ALIGNED)
                 .toVector());
 }
 
-double ClosureImpl::dependent_sigma(const Matrix6x10 & constraint, const Scheme & scheme) const {
+double ClosureModel::dependent_sigma(const Matrix6x10 & constraint, const Scheme & scheme) const {
   Matrix6 dep;
   for (int i = 0; i < kDependent; ++i) dep.col(i) = constraint.col(scheme.dep[i]);
   dep.topRows<3>() /= length_scale_;
   return smallest_singular_value(dep);
 }
 
-ClosureSolution ClosureImpl::solve_positions(const Scheme & scheme, const Vector4 & q_act, const Vector10 & q_warm,
+ClosureSolution ClosureModel::solve_positions(const Scheme & scheme, const Vector4 & q_act, const Vector10 & q_warm,
                                        double tol, int max_iterations) {
   Vector10 q = q_warm;
   for (int i = 0; i < kActuated; ++i) q(scheme.act[i]) = q_act(i);
@@ -201,24 +200,26 @@ ClosureSolution ClosureImpl::solve_positions(const Scheme & scheme, const Vector
   }
   // the workspace holds q here (the last accepted iterate)
   const double sigma = dependent_sigma(constraint_at_current(), scheme);
-  int status = kClosureOk;
+  ClosureStatus status = ClosureStatus::kOk;
   if (norm > tol) {
-    status = kClosureUnreachable;
+    status = ClosureStatus::kUnreachable;
   } else if (sigma < singular_sigma_) {
-    status = kClosureSingular;
+    status = ClosureStatus::kSingular;
   }
   return {q, norm, iterations, status, sigma};
 }
 
 // ------------------------------------------------------------------ rates (velocities, accelerations)
-bool ClosureImpl::rates(const Vector10 & q, const Scheme & scheme, const Vector4 & qd_act, const Vector4 & qdd_act,
-                        Vector10 & qd, Vector10 & qdd, double & sigma) {
+ClosureRates ClosureModel::rates(const Vector10 & q, const Scheme & scheme, const Vector4 & qd_act,
+                                 const Vector4 & qdd_act) {
   const Matrix6x10 constraint = constraint_jacobian(q);
-  sigma = dependent_sigma(constraint, scheme);
-  return rates_with(constraint, sigma, q, scheme, qd_act, qdd_act, qd, qdd);
+  ClosureRates out;
+  out.sigma = dependent_sigma(constraint, scheme);
+  out.ok = rates_with(constraint, out.sigma, q, scheme, qd_act, qdd_act, out.qd, out.qdd);
+  return out;
 }
 
-bool ClosureImpl::rates_with(const Matrix6x10 & constraint, double sigma, const Vector10 & q, const Scheme & scheme,
+bool ClosureModel::rates_with(const Matrix6x10 & constraint, double sigma, const Vector10 & q, const Scheme & scheme,
                              const Vector4 & qd_act, const Vector4 & qdd_act, Vector10 & qd, Vector10 & qdd) {
   if (sigma < singular_sigma_) return false;
   Matrix6 dep;
@@ -237,23 +238,22 @@ bool ClosureImpl::rates_with(const Matrix6x10 & constraint, double sigma, const 
 }
 
 
-ClosureSolution ClosureImpl::closure_state(const Scheme & scheme, const Vector4 & q_act, const Vector4 & qd_act,
-                                           const Vector10 & q_warm, double tol, int max_iterations, Vector10 & qd) {
-  const ClosureSolution solved = solve_positions(scheme, q_act, q_warm, tol, max_iterations);
-  qd.setConstant(kNaN);
-  if (solved.status == kClosureOk) {
+ClosureState ClosureModel::closure_state(const Scheme & scheme, const Vector4 & q_act, const Vector4 & qd_act,
+                                        const Vector10 & q_warm, double tol, int max_iterations) {
+  ClosureState out{solve_positions(scheme, q_act, q_warm, tol, max_iterations), Vector10::Constant(kNaN)};
+  if (out.solution.status == ClosureStatus::kOk) {
     Vector10 qdd;
-    double sigma;
     // the workspace holds the solution: its J_s and sigma are the solve's
-    if (!rates_with(constraint_at_current(), solved.sigma, solved.q, scheme, qd_act, Vector4::Zero(), qd, qdd)) {
-      qd.setConstant(kNaN);
+    if (!rates_with(constraint_at_current(), out.solution.sigma, out.solution.q, scheme, qd_act, Vector4::Zero(),
+                    out.qd, qdd)) {
+      out.qd.setConstant(kNaN);
     }
   }
-  return solved;
+  return out;
 }
 
 // ------------------------------------------------------------------ a whole path (reference.plan_path's loop)
-PathClosure ClosureImpl::solve_path(const Scheme & scheme, const RowMatrix & q_act, const RowMatrix & qd_act,
+PathClosure ClosureModel::solve_path(const Scheme & scheme, const RowMatrix & q_act, const RowMatrix & qd_act,
                                     const RowMatrix & qdd_act, bool with_rates, const Vector10 & q_start, double dt,
                                     double tol, int max_iterations) {
   const Eigen::Index n = q_act.rows();
@@ -271,7 +271,7 @@ PathClosure ClosureImpl::solve_path(const Scheme & scheme, const RowMatrix & q_a
   out.residual = Eigen::VectorXd::Constant(n, kNaN);
   out.sigma = Eigen::VectorXd::Constant(n, kNaN);
   out.iterations = Eigen::VectorXi::Zero(n);
-  out.status = Eigen::VectorXi::Constant(n, kClosureUnreachable);
+  out.status.assign(n, ClosureStatus::kUnreachable);
   Vector10 q = q_start, previous = q_start, qd = Vector10::Zero(), qdd = Vector10::Zero();
   for (Eigen::Index k = 0; k < n; ++k) {
     Vector10 warm = q;
@@ -282,15 +282,15 @@ PathClosure ClosureImpl::solve_path(const Scheme & scheme, const RowMatrix & q_a
     out.residual(k) = solved.residual;
     out.sigma(k) = solved.sigma;
     out.iterations(k) = solved.iterations;
-    out.status(k) = solved.status;
-    if (solved.status == kClosureUnreachable || (with_rates && solved.status != kClosureOk)) return out;
+    out.status[k] = solved.status;
+    if (solved.status == ClosureStatus::kUnreachable || (with_rates && solved.status != ClosureStatus::kOk)) return out;
     previous = q;
     q = solved.q;
     if (with_rates) {
       // the workspace holds q: its J_s and sigma are the solve's
       if (!rates_with(constraint_at_current(), solved.sigma, q, scheme, qd_act.row(k).transpose(),
                       qdd_act.row(k).transpose(), qd, qdd)) {
-        out.status(k) = kClosureSingular;
+        out.status[k] = ClosureStatus::kSingular;
         return out;
       }
       out.qd.row(k) = qd.transpose();

@@ -1,16 +1,17 @@
-// numpy arrays in and out of the compiled kernels (this package's native module and
-// nao_coop_dynamics'). Arrays cross as numpy arrays read in place (py::array_t +
-// Eigen::Map) and fresh numpy arrays out: pybind11's Eigen casters cost 1-2 us per
-// argument, more than the numerics of a CLIDM. A wrong size raises ValueError naming the
+// numpy arrays in and out of the compiled kernel's calls. Arrays cross as numpy arrays read
+// in place (py::array_t + Eigen::Map) and fresh numpy arrays out: pybind11's Eigen casters
+// cost 1-2 us per argument, more than the numerics of a CLIDM. A wrong size raises ValueError naming the
 // argument.
 #pragma once
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <stdexcept>
 #include <string>
+#include <vector>
 
-#include "closure.hpp"
+#include "../core/types.hpp"
 
 namespace nao_coop {
 namespace numpy_io {
@@ -53,6 +54,14 @@ py::array_t<double> out(const Eigen::MatrixBase<Derived> & m) {
 inline py::array_t<int> out_int(const Eigen::VectorXi & v) {
   py::array_t<int> a(v.size());
   for (Eigen::Index i = 0; i < v.size(); ++i) a.mutable_data()[i] = v(i);
+  return a;
+}
+
+// Per-sample statuses as an array of their codes (the enum's values: Enum(code) is the member).
+template <typename Enum>
+py::array_t<int> out_codes(const std::vector<Enum> & v) {
+  py::array_t<int> a(static_cast<py::ssize_t>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) a.mutable_data()[i] = static_cast<int>(v[i]);
   return a;
 }
 

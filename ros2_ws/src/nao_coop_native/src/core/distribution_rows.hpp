@@ -1,28 +1,34 @@
-// See torque_distribution.hpp; the reference is nao_coop_dynamics/torque_distribution.py.
-#include "torque_distribution.hpp"
+// The torque distribution's per-sample work (torque_distribution.hpp), a template on the number
+// of motors, instantiated once (distribution_rows_dynamic.cpp) at capacity-bounded dynamic sizes:
+// fixed instantiations for k = 5 and 6 cost 110 s of compile time and did not measurably speed
+// the redundant study (bench_redundant: 15.9 vs 15.7 CPU s for 20 trajectories).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <Eigen/SVD>
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <memory>
-#include <proxsuite/proxqp/dense/dense.hpp>
-#include <stdexcept>
-#include <string>
-#include <vector>
+
+#include "distribution_qp.hpp"
+#include "torque_distribution.hpp"
 
 namespace nao_coop {
-
-namespace {
+namespace distribution_rows {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Per-sample matrices at compile-time sizes for the k the study runs (5 and 6: Eigen unrolls
-// them, a third of the time of a free sample), capacity-bounded dynamic sizes otherwise; no
-// heap allocation per sample either way.
+
+// The right singular vectors of F (6 x m) whose singular values exceed 1e-10 max(1, their
+// largest), largest first: the internal directions that move the internal wrench
+// (torque_distribution.cpp: one dynamic-size SVD for every instantiation below).
+MatrixXd moving_directions(const MatrixXd & f);
+
+// Per-sample matrices at capacity-bounded sizes (K = Dynamic, at most kJoints motors): no heap
+// allocation per sample.
 template <int K>
 struct Sizes {
   static constexpr int kMax = K == Eigen::Dynamic ? kJoints : K;
@@ -37,101 +43,17 @@ struct Sizes {
   using MotorsByInternal = Eigen::Matrix<double, K, M, 0, kMax, kMaxInternal>;
 };
 
-using Bound = Eigen::Ref<const VectorXd>;
-
 // Whether tau(j) is within its bounds, with the relative slack of the reference's _within.
-bool within_one(double tau, double lower, double upper, double tol) {
+inline bool within_one(double tau, double lower, double upper, double tol) {
   const double slack = tol * std::max(1.0, std::max(std::abs(lower), std::abs(upper)));
   return tau >= lower - slack && tau <= upper + slack;
 }
 
-bool within(const Bound & tau, const Bound & lower, const Bound & upper, double tol) {
+inline bool within(const Bound & tau, const Bound & lower, const Bound & upper, double tol) {
   for (Eigen::Index j = 0; j < tau.size(); ++j)
     if (!within_one(tau(j), lower(j), upper(j), tol)) return false;
   return true;
 }
-
-// ProxQP, dense, box constraints (reference: _solve_qp). A problem it calls infeasible is
-// solved again with the infeasibility test off: ProxQP 0.8 calls some feasible ones so.
-//
-// Unlike the reference, one QP per number of equalities serves a whole batch: the next
-// sample's problem is an update of it, warm-started from the last solution (neighbouring
-// samples of a path have neighbouring solutions), keeping the last problem's Ruiz scaling (a third
-// fewer iterations than rescaling, in a probe on a smooth family). The optimum is the same (unique for
-// H = diag(w); for the first stage only its internal wrench is used, which is unique), to the
-// solver's tolerance; a solve it fails is repeated cold, as the reference does it.
-class QpSolver {
- public:
-  bool solve(const MatrixXd & hessian, const VectorXd & gradient, const MatrixXd & eq_matrix, const VectorXd & eq_rhs,
-             const Bound & lower, const Bound & upper, const DistributionSettings & s, VectorXd & x) {
-    const Eigen::Index n_eq = eq_matrix.rows();
-    if (n_eq >= static_cast<Eigen::Index>(slots_.size())) slots_.resize(n_eq + 1);
-    Slot & slot = slots_[n_eq];
-    if (slot.qp && slot.qp->model.dim == hessian.rows()) {
-      configure(*slot.qp, s, s.qp_eps_infeasible);
-      slot.qp->settings.initial_guess = slot.warm ? InitialGuess::WARM_START_WITH_PREVIOUS_RESULT
-                                                  : InitialGuess::EQUALITY_CONSTRAINED_INITIAL_GUESS;
-      slot.qp->update(hessian, gradient, eq_matrix, eq_rhs, proxsuite::nullopt, proxsuite::nullopt,
-                      proxsuite::nullopt, lower, upper, false);  // the last scaling: neighbouring problems
-      slot.qp->solve();
-      x = slot.qp->results.x;
-      slot.warm = solved(*slot.qp);
-      if (slot.warm) return true;
-    }
-    // cold, as the reference: a fresh problem; if not solved, and feasible, without the
-    // infeasibility test
-    for (const double infeasibility_tolerance : {s.qp_eps_infeasible, 0.0}) {
-      if (infeasibility_tolerance == 0.0 && !feasible(eq_matrix, eq_rhs, lower, upper, s)) return false;
-      auto qp = std::make_unique<Qp>(hessian.rows(), n_eq, 0, true);
-      configure(*qp, s, infeasibility_tolerance);
-      qp->init(hessian, gradient, eq_matrix, eq_rhs, proxsuite::nullopt, proxsuite::nullopt, proxsuite::nullopt,
-               lower, upper);
-      qp->solve();
-      x = qp->results.x;
-      if (solved(*qp)) {
-        if (infeasibility_tolerance == s.qp_eps_infeasible) {
-          slot.qp = std::move(qp);  // the next sample updates this one
-          slot.warm = true;
-        }
-        return true;
-      }
-    }
-    return false;
-  }
-
-  // Whether some x in the box meets A x = b (reference: _feasible): the box-constrained least
-  // squares, which has no infeasibility verdict to trust, reaches zero; true if it fails.
-  static bool feasible(const MatrixXd & eq_matrix, const VectorXd & eq_rhs, const Bound & lower, const Bound & upper,
-                       const DistributionSettings & s) {
-    Qp qp(eq_matrix.cols(), 0, 0, true);
-    configure(qp, s, s.qp_eps_infeasible);
-    const MatrixXd hessian = eq_matrix.transpose() * eq_matrix;
-    const VectorXd gradient = -eq_matrix.transpose() * eq_rhs;
-    qp.init(hessian, gradient, proxsuite::nullopt, proxsuite::nullopt, proxsuite::nullopt, proxsuite::nullopt,
-            proxsuite::nullopt, lower, upper);
-    qp.solve();
-    if (!solved(qp)) return true;
-    return (eq_matrix * qp.results.x - eq_rhs).norm() <= s.feasibility_tol * std::max(1.0, eq_rhs.norm());
-  }
-
- private:
-  using Qp = proxsuite::proxqp::dense::QP<double>;
-  using InitialGuess = proxsuite::proxqp::InitialGuessStatus;
-  struct Slot {
-    std::unique_ptr<Qp> qp;
-    bool warm = false;
-  };
-  static void configure(Qp & qp, const DistributionSettings & s, double infeasibility_tolerance) {
-    qp.settings.eps_abs = s.qp_eps;
-    qp.settings.eps_primal_inf = infeasibility_tolerance;
-    qp.settings.eps_dual_inf = infeasibility_tolerance;
-    qp.settings.max_iter = s.qp_max_iter;
-  }
-  static bool solved(const Qp & qp) {
-    return qp.results.info.status == proxsuite::proxqp::QPSolverOutput::PROXQP_SOLVED;
-  }
-  std::vector<Slot> slots_;
-};
 
 // k - 4 = 1 (reference: the same two stages by ProxQP). The torques meeting N_A^T tau = b are
 // the line tau_p + s d, which the box cuts to an interval of s; each stage is a convex
@@ -164,13 +86,6 @@ MotorVector solve_on_line(const MotorVector & tau_p, const MotorVector & d, cons
     s = -(weights.array() * tau_p.array() * d.array()).sum() / (weights.array() * d.array().square()).sum();
   }
   return tau_p + d * std::clamp(s, s_lo, s_hi);
-}
-
-void check(const RowMatrix & m, Eigen::Index rows, Eigen::Index cols, const char * name) {
-  if (m.rows() != rows || m.cols() != cols) {
-    throw std::invalid_argument(std::string(name) + ": expected (" + std::to_string(rows) + ", " +
-                                std::to_string(cols) + ")");
-  }
 }
 
 template <int K>
@@ -304,9 +219,9 @@ void distribute_rows(const RowMatrix & n_act, const RowMatrix & force, const Row
     }
     if (s.bounded && !within(tau, lower, upper, s.bound_tol)) {
       if (stopped) {
-        out.status(i) = kDistributionSkipped;
+        out.status[i] = DistributionStatus::kSkipped;
       } else if (m == 0) {
-        out.status(i) = kDistributionInfeasible;
+        out.status[i] = DistributionStatus::kInfeasible;
         stopped = s.stop_at_infeasible;
       } else if (m == 1) {
         find_basis();
@@ -320,9 +235,9 @@ void distribute_rows(const RowMatrix & n_act, const RowMatrix & force, const Row
                                                     s.target ? &c : nullptr, s.bound_tol);
         if (within(candidate, lower, upper, s.bound_tol)) {
           tau = candidate;
-          out.status(i) = kDistributionBounded;
+          out.status[i] = DistributionStatus::kBounded;
         } else {
-          out.status(i) = kDistributionInfeasible;
+          out.status[i] = DistributionStatus::kInfeasible;
           stopped = s.stop_at_infeasible;
         }
       } else {
@@ -338,14 +253,10 @@ void distribute_rows(const RowMatrix & n_act, const RowMatrix & force, const Row
                                     tau_1);
           if (ok) {
             // keep the internal wrench reached (its part the internal directions move)
-            Eigen::JacobiSVD<MatrixXd> svd_f(f_mat, Eigen::ComputeThinV);
-            const VectorXd & s_f = svd_f.singularValues();
-            const double cut = 1e-10 * std::max(1.0, s_f.size() ? s_f.maxCoeff() : 0.0);
-            Eigen::Index kept = 0;
-            while (kept < s_f.size() && s_f(kept) > cut) ++kept;  // decreasing order
+            const MatrixXd moving = moving_directions(f_mat);
+            const Eigen::Index kept = moving.cols();
             if (kept) {
-              const MatrixXd rows =
-                  (basis * svd_f.matrixV().leftCols(kept)).transpose() * scale.cwiseInverse().asDiagonal();
+              const MatrixXd rows = (basis * moving).transpose() * scale.cwiseInverse().asDiagonal();
               MatrixXd stacked(eq_matrix.rows() + kept, k);
               stacked << eq_matrix, rows;
               VectorXd rhs(eq_rhs.size() + kept);
@@ -364,9 +275,9 @@ void distribute_rows(const RowMatrix & n_act, const RowMatrix & force, const Row
         }
         if (ok && within(candidate, lower, upper, s.bound_tol)) {
           tau = candidate;
-          out.status(i) = kDistributionBounded;
+          out.status[i] = DistributionStatus::kBounded;
         } else {
-          out.status(i) = kDistributionInfeasible;
+          out.status[i] = DistributionStatus::kInfeasible;
           stopped = s.stop_at_infeasible;
         }
       }
@@ -380,57 +291,11 @@ void distribute_rows(const RowMatrix & n_act, const RowMatrix & force, const Row
   }
 }
 
-}  // namespace
 
-DistributionBatch distribute(const RowMatrix & n_act, const RowMatrix & force, const RowMatrix & offset,
-                             const RowMatrix & map, const RowMatrix & target, const DistributionSettings & s,
-                             const DistributionGather * g) {
-  const Eigen::Index k = s.weights.size(), n = force.rows();
-  if (k < kActuated || k > kJoints) throw std::invalid_argument("weights: 4 to 10 motors");
-  if (g) {
-    const auto pairs = static_cast<Eigen::Index>(g->path_of.size());
-    if (!g->basis || (s.internal && !g->map)) throw std::invalid_argument("gather: the basis (and map) arrays");
-    if (pairs * s.path_samples != n || static_cast<Eigen::Index>(g->joints.size()) != pairs * k) {
-      throw std::invalid_argument("gather: pairs * path_samples rows and k joints per pair expected");
-    }
-    for (const int path : g->path_of)
-      if (path < 0 || path >= g->paths) throw std::invalid_argument("gather: a path index out of range");
-    for (const int j : g->joints)
-      if (j < 0 || j >= kJoints) throw std::invalid_argument("gather: a joint index out of range");
-  } else {
-    check(n_act, n, k * kActuated, "n_act");
-  }
-  check(force, n, kActuated, "force");
-  if (s.bounded) {
-    check(s.lower, n, k, "lower");
-    check(s.upper, n, k, "upper");
-  }
-  if (s.path_samples < 1) throw std::invalid_argument("path_samples: at least 1");
-  if (s.target && !s.internal) throw std::invalid_argument("a target needs the internal wrench model");
-  if (s.internal) {
-    check(offset, n, 6, "offset");
-    if (!g) check(map, n, 6 * k, "map");
-  }
-  if (s.target) check(target, n, 6, "target");
+extern template void distribute_rows<Eigen::Dynamic>(const RowMatrix &, const RowMatrix &, const RowMatrix &,
+                                                     const RowMatrix &, const RowMatrix &,
+                                                     const DistributionSettings &, const DistributionGather *,
+                                                     DistributionBatch &);
 
-  DistributionBatch out;
-  out.tau.resize(n, k);
-  out.tau_free.resize(n, k);
-  out.status = Eigen::VectorXi::Constant(n, kDistributionFree);
-  out.sigma = Eigen::VectorXd::Constant(n, kNaN);
-  out.internal = RowMatrix::Constant(n, 6, kNaN);
-  out.missing = RowMatrix::Constant(n, 6, kNaN);
-  switch (k) {  // the study's k at fixed sizes
-    case 5:
-      distribute_rows<5>(n_act, force, offset, map, target, s, g, out);
-      break;
-    case 6:
-      distribute_rows<6>(n_act, force, offset, map, target, s, g, out);
-      break;
-    default:
-      distribute_rows<Eigen::Dynamic>(n_act, force, offset, map, target, s, g, out);
-  }
-  return out;
-}
-
+}  // namespace distribution_rows
 }  // namespace nao_coop

@@ -10,20 +10,11 @@
 // proxsuite only.
 #pragma once
 
-#include <Eigen/Core>
 #include <vector>
 
-#include "closure.hpp"
+#include "types.hpp"
 
 namespace nao_coop {
-
-// Per sample, as torque_distribution's FREE, BOUNDED, INFEASIBLE, SKIPPED.
-enum DistributionStatus {
-  kDistributionFree = 0,
-  kDistributionBounded = 1,
-  kDistributionInfeasible = 2,
-  kDistributionSkipped = 3
-};
 
 struct DistributionSettings {
   Eigen::VectorXd weights;        // (k,) positive: power loss tau^T diag(w) tau
@@ -42,7 +33,7 @@ struct DistributionSettings {
 // One row per sample; a (k, 4) or (6, k) matrix is a row of k*4 or 6*k values, row-major.
 struct DistributionBatch {
   RowMatrix tau, tau_free;        // (n, k)
-  Eigen::VectorXi status;         // (n)
+  std::vector<DistributionStatus> status;  // (n)
   Eigen::VectorXd sigma;          // (n) smallest singular value of N_A / sqrt(w), when asked for
   RowMatrix internal, missing;    // (n, 6); NaN without internal / target
 };
