@@ -226,7 +226,12 @@ def test_the_kkt_equals_pinocchios_constraint_dynamics(config, model, seed):
     tau = rng.normal(size=10)
     grasp = g.frames[g.getFrameId(GRASP_FRAME)]
     rigid = pin.RigidConstraintModel(
-        pin.ContactType.CONTACT_6D, g, LEFT_HAND_JOINT, pin.SE3.Identity(), RIGHT_HAND_JOINT, grasp.placement,
+        pin.ContactType.CONTACT_6D,
+        g,
+        LEFT_HAND_JOINT,
+        pin.SE3.Identity(),
+        RIGHT_HAND_JOINT,
+        grasp.placement,
         pin.ReferenceFrame.LOCAL,
     )
     models, datas = pin.StdVec_RigidConstraintModel(), pin.StdVec_RigidConstraintData()
