@@ -216,7 +216,7 @@ def test_a_motor_fault_names_its_joint_and_time(text, joint, t):
         ("rshoulderpitch:1", "unknown joint"),  # names as in JointState, exactly
         ("0:1", "unknown joint '0'"),
         ("11:1", "unknown joint '11'"),
-        ("\u00b2:1", ""),  # a digit, but not one int() reads: one line all the same
+        ("\u00b2:1", "unknown joint '\u00b2'"),  # a digit to isdigit(), but not one int() reads
         (":1", "unknown joint ''"),
         ("RShoulderPitch:abc", "must be numbers"),
         ("RShoulderPitch:", "must be numbers"),

@@ -205,6 +205,17 @@ CASES = [
         + [("state", 1.0, 1.0, 10.0, "regular"), ("watch", 10.045), ("state", 1.05, 1.05, 10.05, "regular")],
         ["-", "controlled", "no joint_states for 4 cycles + stale_input", "no reference + recovered"],
     ),
+    # ------------------------------------------------------------ fault switches (a multiple of 1000)
+    Case(
+        "a fault switch is adopted and what is announced below it ignored, with a line",
+        references(1.0) + [("scheme", NO_41, 1000), ("scheme", "11100-00100", 5), ("state", 1.0, 1.0, 10.0, "regular")],
+        ["-", "-", "- + actuation_scheme/superseded", "controlled + switch"],
+    ),
+    Case(
+        "a mask that cannot be parsed under a fault sequence is ignored and sets no floor",
+        references(1.0) + [("scheme", "1111", 1000), ("scheme", NO_41, 5), ("state", 1.0, 1.0, 10.0, "regular")],
+        ["-", "ignored + actuation_scheme/bad_scheme", "-", "controlled + switch"],
+    ),
 ]
 
 
@@ -240,8 +251,9 @@ class Node:
             core.reference.add(args[0], np.full((3, 10), args[0]))
             return "-"
         if kind == "scheme":
+            before = len(self.lines)
             core.offer(*args)
-            return "ignored" if self.lines and self.lines[-1].kind == "actuation_scheme/bad_scheme" else "-"
+            return "ignored" if any(x.kind == "actuation_scheme/bad_scheme" for x in self.lines[before:]) else "-"
         if kind == "state":
             return self.state(*args)
         if kind == "watch":
@@ -314,6 +326,14 @@ def test_the_lines_are_worded_as_the_node_logged_them():
 def test_the_singular_status_message_is_the_line():
     core = new_core(lambda line: None)
     assert core.singular_text == f"singular configuration for {TABLE.parse('4')}: no torque commanded"
+
+
+def test_the_sequence_known_counts_a_fault_switch_only_once_its_mask_parses():
+    core = new_core(lambda line: None)
+    core.offer("1111", 2000)  # refused: no floor, nothing known above what was
+    assert core.known_sequence == 0 and core.follower.fault_floor == 0
+    core.offer(NO_41, 1000)
+    assert core.known_sequence == 1000 and core.follower.fault_floor == 1000
 
 
 def test_a_cycle_gives_the_reference_for_its_time():

@@ -43,7 +43,7 @@ def test_the_first_table_is_taken_after_a_cycle_and_a_lost_motor_is_answered_fro
     f = loop(fault_detection=False)
     f.start(FOUR, ReferenceBuffer(), 0.0)
     assert f.new_table is not None and f.response.table is None
-    assert f.after_cycle(0.0, Q, np.zeros(10), np.zeros(10), FOUR, 0) == []  # taken; nothing to answer
+    assert f.after_cycle(0.0, Q, np.zeros(10), np.zeros(10), FOUR, 0, 0.0) == []  # taken; nothing to answer
     assert f.new_table is None and f.response.table.current == FOUR
     outcome = f.response.report(0.0, "operator", ["RElbowYaw"], [1], [], [], FOUR, 0)
     assert outcome.actions == ((2, Action.SWITCH),) and 2 not in outcome.announce[0].joints
@@ -53,5 +53,43 @@ def test_a_lost_motor_before_its_table_is_answered_when_the_table_comes():
     f = loop(fault_detection=False)
     assert f.response.report(0.0, "operator", ["RElbowYaw"], [1], [], [], FOUR, 0).actions == ((2, Action.PENDING),)
     f.renew(FOUR, ReferenceBuffer(), 0.0)  # unthreaded: computed at once
-    (outcome,) = f.after_cycle(0.01, Q, np.zeros(10), np.zeros(10), FOUR, 0)
+    (outcome,) = f.after_cycle(0.01, Q, np.zeros(10), np.zeros(10), FOUR, 0, 0.01)
     assert outcome.actions == ((2, Action.SWITCH),)
+
+
+def test_a_lost_motor_without_a_table_for_the_scheme_in_force_gets_one_computed_at_once():
+    # the worker's table is for no. 4; the loop is under no. 41 (a switch the worker has not caught up with)
+    f, reference = loop(fault_detection=False), ReferenceBuffer()
+    f.start(FOUR, reference, 0.0)
+    f.after_cycle(0.0, Q, np.zeros(10), np.zeros(10), FOUR, 0, 0.0)
+    fortyone = TABLE.parse("41")
+    pending, answered = f.report((0.1, "operator", ["LWristYaw"], [1], [], []), fortyone, 5, 0.1)
+    assert pending.actions == ((9, Action.PENDING),)
+    assert [line.kind for line in pending.lines] == ["fault/table_at_once"]  # not "its torque is zero until"
+    assert answered.actions == ((9, Action.SWITCH),) and 9 not in answered.announce[0].joints
+    assert f.response.table.current == fortyone and f.tables.last_key[0] == fortyone
+
+
+def test_a_table_computed_at_once_is_tried_once_per_request():
+    f, calls = loop(fault_detection=False), []
+
+    def compute(request):
+        calls.append(request.current)
+        raise ValueError("no reference")
+
+    f.tables.compute = compute
+    fortyone = TABLE.parse("41")
+    (pending,) = f.report((0.1, "operator", ["LWristYaw"], [1], [], []), fortyone, 5, 0.1)
+    assert pending.actions == ((9, Action.PENDING),) and pending.lines[0].kind == "fault/pending"
+    assert f.unblocked(pending, fortyone, 5, 0.11) == [pending]  # the same request: not computed again
+    assert calls == [fortyone] and "no reference" in f.tables.error
+
+
+def test_a_table_for_another_scheme_does_not_replace_the_one_in_force():
+    f = loop(fault_detection=False)
+    f.start(FOUR, ReferenceBuffer(), 0.0)
+    f.after_cycle(0.0, Q, np.zeros(10), np.zeros(10), FOUR, 0, 0.0)
+    four = f.response.table
+    f.renew(TABLE.parse("41"), ReferenceBuffer(), 0.05)  # asked for before a switch that did not come
+    assert f.after_cycle(0.01, Q, np.zeros(10), np.zeros(10), FOUR, 0, 0.06) == []
+    assert f.response.table is four

@@ -22,7 +22,7 @@ from nao_coop_dynamics.control.switch_transaction import (
 )
 from nao_coop_dynamics.runtime.driver_protocol import Announcement, CommandVerdict, DriverProtocol, SchemeVerdict
 from nao_coop_dynamics.runtime.fault_detector import Detection, Verdict
-from nao_coop_dynamics.runtime.fault_response import Action, FaultResponse, refusal_kind
+from nao_coop_dynamics.runtime.fault_response import FAILED_FRACTION, Action, FaultResponse, refusal_kind
 from nao_coop_dynamics.runtime.motor_health import MotorHealthRecord, MotorState
 from nao_coop_kinematics.actuation import parse_actuated
 from nao_coop_kinematics.runtime.log_line import Severity
@@ -139,9 +139,11 @@ def detection(verdict, joint=None, missing=1.0):
     return Detection(verdict, joint, (joint,) if joint is not None else (0, 1), (0.99,), missing, 1.0, 3, "motor fault")
 
 
-def test_a_cut_found_by_the_detector_is_reported_failed_and_answered(config, response):
+# 1.0: a cut on the exact engine; 0.75: a cut on MuJoCo, its friction standing in for part of the motor
+@pytest.mark.parametrize("missing", [1.0, 0.75, FAILED_FRACTION])
+def test_a_cut_found_by_the_detector_is_reported_failed_and_answered(config, response, missing):
     response.table = table(CURRENT, FallbackKind.SWITCH)
-    out = response.detected(detection(Verdict.ISOLATED, 2), 1.04, CURRENT, 0)
+    out = response.detected(detection(Verdict.ISOLATED, 2, missing), 1.04, CURRENT, 0)
     assert out.report.source == "detector" and out.report.name == (config.joint_names[2],)
     assert out.report.state == (int(MotorState.FAILED),) and out.report.stamp == 1.04
     assert out.actions == ((2, Action.SWITCH),) and out.announce == (FALLBACK, 1000)
@@ -150,7 +152,7 @@ def test_a_cut_found_by_the_detector_is_reported_failed_and_answered(config, res
 
 def test_a_weak_motor_found_is_reported_weak_and_only_its_peak_lowered(config, response):
     response.table = table(CURRENT, FallbackKind.SWITCH)
-    out = response.detected(detection(Verdict.ISOLATED, 2, missing=0.5), 1.04, CURRENT, 0)
+    out = response.detected(detection(Verdict.ISOLATED, 2, missing=0.3), 1.04, CURRENT, 0)
     assert out.report.state == (int(MotorState.WEAK),) and 0.0 <= out.report.peak_torque[0] <= config.peak_torque[2]
     assert out.actions == () and out.announce is None and response.failed == frozenset()
 

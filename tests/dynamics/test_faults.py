@@ -10,7 +10,14 @@ from hypothesis import strategies as st
 
 from nao_coop_dynamics.model.suite import grasped_suite_model, suite_object
 from nao_coop_dynamics.sim.engines import make_plant
-from nao_coop_dynamics.sim.faults import TIME_TOLERANCE, MotorFault, apply_faults, motor_cut, motor_weak
+from nao_coop_dynamics.sim.faults import (
+    TIME_TOLERANCE,
+    MotorFault,
+    apply_faults,
+    motor_cut,
+    motor_weak,
+    parse_motor_fault,
+)
 from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.sim.plant import PlantMismatch, motor_torque
 
@@ -60,6 +67,35 @@ def test_no_fault_and_a_future_fault_change_nothing_and_the_input_is_not_written
 def test_bad_faults_are_refused_with_their_reason(args, match):
     with pytest.raises(ValueError, match=match):
         MotorFault(*args)
+
+
+JOINTS = [f"J{i}" for i in range(1, 11)]
+
+
+@pytest.mark.parametrize(
+    "text, fault",
+    [("J3:1.5", motor_cut(2, 1.5)), ("10:0", motor_cut(9, 0.0)), (" 1:2:0.25 ", motor_weak(0, 2.0, 0.25))],
+)
+def test_a_motor_fault_parameter_names_its_joint_by_name_or_number(text, fault):
+    assert parse_motor_fault(text, JOINTS) == fault
+
+
+@pytest.mark.parametrize(
+    "text, reason",
+    [
+        ("\u00b2:1", "unknown joint '\u00b2'"),  # "²".isdigit() is True, int("²") raises
+        ("\u0661:1", "unknown joint '\u0661'"),  # an Arabic-Indic one: int() would read it as 1
+        ("J1:\u0661", "must be numbers"),  # and float() too
+        ("0:1", "unknown joint '0'"),
+        ("J1:1:-1", "at least 0"),
+        ("J1", "expected JOINT:T"),
+    ],
+)
+def test_a_bad_motor_fault_parameter_is_one_line_naming_it(text, reason):
+    with pytest.raises(ValueError) as error:
+        parse_motor_fault(text, JOINTS)
+    message = str(error.value)
+    assert message.startswith(f"motor fault {text!r}") and reason in message and "\n" not in message
 
 
 def test_a_fault_outside_the_robot_is_refused_by_the_mismatch():

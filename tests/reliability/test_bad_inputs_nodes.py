@@ -36,7 +36,23 @@ from nao_coop_msgs.srv import SetScheme
 
 NAMES = list(load_robot_config().joint_names)  # NAO's names, from config/
 TABLE = SchemeTable(load_table2())
-LATCHED = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+FLOOD_MESSAGES = 7000  # the flood of test_random_bad_messages_are_dropped_and_counted, over all topics
+# The flood's publishers keep all it sends until acknowledged: a reliable KEEP_LAST writer
+# overwrites unacknowledged samples, so on a loaded machine a slow reader would miss the older
+# ones in transport, which no node can count. The latched ones as deep.
+FLOOD_DEPTH = FLOOD_MESSAGES + 1000
+FLOOD = QoSProfile(
+    depth=FLOOD_DEPTH,
+    history=HistoryPolicy.KEEP_LAST,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
+FLOOD_LATCHED = QoSProfile(
+    depth=FLOOD_DEPTH,
+    history=HistoryPolicy.KEEP_LAST,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
 GENERATOR = dict(deadline=None, database=None, suppress_health_check=list(HealthCheck))
 # which running node drops what is sent on each topic
 LISTENERS = {
@@ -244,12 +260,12 @@ def bad_trajectory(draw, position):
 def test_random_bad_messages_are_dropped_and_counted(suite):
     status, joints, diagnostics = start_realtime(suite)
     publishers = {
-        "joint_states": suite.probe.create_publisher(JointState, "joint_states", 100),
-        "reference": suite.probe.create_publisher(ClosedChainState, "reference", LATCHED),
-        "controller/commands": suite.probe.create_publisher(EffortCommand, "controller/commands", 100),
-        "actuation_scheme": suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED),
+        "joint_states": suite.probe.create_publisher(JointState, "joint_states", FLOOD),
+        "reference": suite.probe.create_publisher(ClosedChainState, "reference", FLOOD_LATCHED),
+        "controller/commands": suite.probe.create_publisher(EffortCommand, "controller/commands", FLOOD),
+        "actuation_scheme": suite.probe.create_publisher(ActuationScheme, "actuation_scheme", FLOOD_LATCHED),
         "kinematics/joint_trajectory": suite.probe.create_publisher(
-            JointTrajectory, "kinematics/joint_trajectory", 100
+            JointTrajectory, "kinematics/joint_trajectory", FLOOD
         ),
     }
     for topic, publisher in publishers.items():
@@ -275,7 +291,7 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
         st.tuples(st.just("kinematics/joint_trajectory"), bad_trajectory(position())),
     )
 
-    @settings(max_examples=7000, **GENERATOR)
+    @settings(max_examples=FLOOD_MESSAGES, **GENERATOR)
     @given(item=messages)
     def send(item):
         topic, msg = item
@@ -288,7 +304,7 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
         time.sleep(0.0005 if topic != "kinematics/joint_trajectory" else 0.005)
 
     send()
-    assert sum(sent[topic] for topic in LISTENERS) == 7000 and set(LISTENERS) <= set(sent)
+    assert sum(sent[topic] for topic in LISTENERS) == FLOOD_MESSAGES and set(LISTENERS) <= set(sent)
 
     def counted() -> dict:
         return {

@@ -39,7 +39,7 @@ from nao_coop_kinematics.actuation import table_number
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
-from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, REFERENCE, STREAM
+from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, REFERENCE_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
@@ -77,8 +77,8 @@ class Controller(Node):
         self.command_sink: Callable[[Command], None] | None = None
         self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
         self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
-        self.create_subscription(JointState, "joint_states", self.on_joint_states_raw, STREAM, raw=True)
-        self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE)
+        self.create_subscription(JointState, "joint_states", self.on_joint_states_raw, DEEP_INPUT, raw=True)
+        self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE_IN)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         margin = lambda: p.get("fallback_margin")  # noqa: E731 - live, read at each table
         self.faults, self.fault_message = suite_fault_loop(c, self.dynamics, self.redundant, v, margin), ""
@@ -96,7 +96,8 @@ class Controller(Node):
 
     def on_motor_health(self, msg: MotorHealth) -> None:
         fields = (stamp_seconds(msg.stamp), msg.source, msg.name, list(msg.state), msg.peak_torque, msg.temperature)
-        self.act(self.faults.response.report(*fields, self.follower.joint_set, self.core.known_sequence))
+        for outcome in self.faults.report(fields, self.follower.joint_set, self.core.known_sequence, time.monotonic()):
+            self.act(outcome)
 
     def act(self, outcome: Outcome) -> None:
         """What the fault response says, as messages: the detector's report, a fault switch (announced
@@ -188,7 +189,8 @@ class Controller(Node):
         self.status_pub.publish(self.steady_status.write(status) if steady else status)
         core.end(True, singular, joints)  # the log lines after the cycle's messages
         self.temperatures.update(t, out.tau)  # off the cycle's path too: its messages are out
-        for outcome in self.faults.after_cycle(t, q, qd, out.tau, follower.joint_set, core.known_sequence):
+        known, now = core.known_sequence, time.monotonic()
+        for outcome in self.faults.after_cycle(t, q, qd, out.tau, follower.joint_set, known, now):
             self.act(outcome)
 
     def close(self) -> None:

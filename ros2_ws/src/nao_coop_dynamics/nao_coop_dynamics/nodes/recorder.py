@@ -41,6 +41,8 @@ SUITE_TYPES = {
     "kinematics/status": "nao_coop_msgs/msg/KinematicsStatus",
     "kinematics/plan": "trajectory_msgs/msg/JointTrajectory",
     "motor_health": "nao_coop_msgs/msg/MotorHealth",  # operators' reports and the detector's
+    # every node's counters and the controller's estimated motor temperatures (about 1 Hz a node)
+    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
     "/clock": "rosgraph_msgs/msg/Clock",
     "nao_coop/scene": "visualization_msgs/msg/MarkerArray",
     "robot_description": "std_msgs/msg/String",

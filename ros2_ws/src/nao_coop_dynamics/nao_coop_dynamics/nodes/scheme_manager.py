@@ -29,7 +29,7 @@ from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan_samples, reference_state
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
-from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
+from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED, LATCHED_IN, REFERENCE_IN, SERVICE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
@@ -67,7 +67,7 @@ class SchemeManager(Node):
         self.streams = BatchedStreams(self, v.batch_period > 0, self.log.warn)
         # the reference first: each joint_states drops the samples it has passed, and the service
         # thread must never see the buffer emptied halfway through a batch
-        self.streams.subscribe(ClosedChainState, "reference", self.on_reference, REFERENCE)
+        self.streams.subscribe(ClosedChainState, "reference", self.on_reference, REFERENCE_IN)
         self.streams.subscribe(JointState, "joint_states", self.on_joint_states, BATCHED_STREAM)
         if v.batch_period > 0:
             self.create_timer(v.batch_period, self.streams.take_all, clock=STEADY)

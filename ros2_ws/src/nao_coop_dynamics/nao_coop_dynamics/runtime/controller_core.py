@@ -20,12 +20,11 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from nao_coop_dynamics.control.switch_transaction import is_fault_sequence
 from nao_coop_dynamics.model.power import PowerLossIntegral
 from nao_coop_dynamics.runtime.controller_edges import ControllerEdges, Report
 from nao_coop_dynamics.runtime.reference_buffer import ReferenceBuffer
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
-from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
+from nao_coop_kinematics.runtime.scheme_follower import Offer, SchemeFollower, superseded_line
 from nao_coop_kinematics.runtime.stamp_gate import StampGate, StampVerdict
 from nao_coop_kinematics.runtime.watchdog import Watchdog
 from nao_coop_kinematics.schemes import SchemeError
@@ -63,28 +62,23 @@ class ControllerCore:
         self.edges = ControllerEdges()
         self.sample: np.ndarray | None = None  # the cycle's reference, (q, qd, qdd) stacked; None: none
         self.adopted = False  # a new scheme adopted at the cycle's start: its line at end()
-        self.fault_floor = 0  # the last fault switch's sequence: nothing announced below it is taken
 
     def offer(self, mask: str, sequence: int) -> None:
         """A scheme announced on ``actuation_scheme``: adopted at the next cycle; a mask that cannot be
-        parsed is ignored, with a line, and so is one below the last fault switch."""
-        if sequence < self.fault_floor:
-            floor = self.fault_floor
-            text = f"actuation_scheme {mask} (sequence {sequence}) ignored: older than the fault switch {floor}"
-            self.emit(LogLine(text, "actuation_scheme/superseded", WARN))
-            return
-        if is_fault_sequence(sequence):
-            self.fault_floor = sequence
+        parsed is ignored, with a line (the fault floor stays), and so is one below the last fault switch."""
         try:
-            self.follower.offer(mask, sequence)
+            offer = self.follower.offer(mask, sequence)  # parsed before a fault sequence becomes the floor
         except SchemeError as error:
             self.emit(LogLine(f"actuation_scheme ignored: {error}", "actuation_scheme/bad_scheme", WARN))
+            return
+        if offer == Offer.SUPERSEDED:
+            self.emit(superseded_line(mask, sequence, self.follower.fault_floor))
 
     @property
     def known_sequence(self) -> int:
         """The highest sequence in force or announced: a fault switch is announced above it."""
         pending = self.follower.pending
-        return max(self.follower.sequence, pending[0] if pending is not None else 0, self.fault_floor)
+        return max(self.follower.sequence, pending[0] if pending is not None else 0, self.follower.fault_floor)
 
     def begin(self, t: float, now: float, steady: float, tolerance: float) -> bool:
         """A cycle's start, on the joint_states of stamp ``t``.

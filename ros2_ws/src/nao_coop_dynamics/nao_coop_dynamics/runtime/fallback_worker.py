@@ -65,6 +65,8 @@ class FallbackWorker:
         self.error: str | None = None  # the last computation's failure, one line
         self.wanted: TableRequest | None = None
         self.wake = threading.Condition()
+        # one computation at a time: a table computed at once (fault_loop) shares the model's data with the thread's
+        self.computing = threading.Lock()
         self.stopped = False
         self.thread = threading.Thread(target=self.run, name="fallback_tables", daemon=True) if threaded else None
         if self.thread is not None:
@@ -75,7 +77,8 @@ class FallbackWorker:
         return request.key() != self.last_key or now - self.last_at >= self.period
 
     def compute_now(self, request: TableRequest, now: float) -> None:
-        """A table computed in the caller's thread (the first, at start: the loop never runs without one)."""
+        """A table computed in the caller's thread (the first, at start: the loop never runs without
+        one; a lost motor's when none is for the scheme in force), after the thread's computation under way."""
         self.last_key, self.last_at = request.key(), now
         self.work(request)
 
@@ -94,7 +97,8 @@ class FallbackWorker:
 
     def work(self, request: TableRequest) -> None:
         try:
-            table = self.compute(request)
+            with self.computing:
+                table = self.compute(request)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as error:
             self.failures += 1
             self.error = f"fallback table for {request.current} not computed: {error}"

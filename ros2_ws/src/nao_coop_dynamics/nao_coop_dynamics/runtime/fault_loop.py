@@ -6,11 +6,17 @@ The first table is computed at start, at the grasp held: no cycle runs without o
 are asked for every 0.1 s of the node's steady timer (:meth:`FaultLoop.renew`: the worker computes
 one when the scheme, the health or the period says so) and taken by the next cycle
 (:meth:`FaultLoop.after_cycle`), on the executor's thread.
+
+A lost motor that finds no table for the scheme in force (the worker has not caught up since a
+switch: in lock-step the run outpaces it) gets that table computed at once, in the caller's
+thread, once per request (0.2 to 0.5 s: in lock-step the plant waits meanwhile, in real time
+the cycles of that time are missed, and a WARN line says so), rather than waiting for the worker.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -19,13 +25,14 @@ from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.model.redundant import RedundantDynamics
 from nao_coop_dynamics.runtime.fallback_worker import FallbackWorker, TableRequest, held_reference, table_computer
 from nao_coop_dynamics.runtime.fault_detector import DetectorSettings, FaultDetector
-from nao_coop_dynamics.runtime.fault_response import NOTHING, FaultResponse, Outcome
+from nao_coop_dynamics.runtime.fault_response import NOTHING, Action, FaultResponse, Outcome
 from nao_coop_dynamics.runtime.motor_health import MotorHealthRecord
 from nao_coop_dynamics.runtime.reference_buffer import ReferenceBuffer
 from nao_coop_kinematics.analysis.census import admissibility
 from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.model.robot_config import RobotConfig
 from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
+from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 
 
 class FaultLoop:
@@ -50,6 +57,8 @@ class FaultLoop:
         self.response, self.q_last = response, q_start
         self.new_table: FallbackTable | None = None  # set on the worker's thread, taken by the next cycle
         self.tables = FallbackWorker(compute, self.take_table, period, threaded)
+        self.reference = ReferenceBuffer()  # the controller's buffer, as last passed in (start, renew)
+        self.forced_key: tuple | None = None  # the last request computed at once for a pending loss
 
     def take_table(self, table: FallbackTable) -> None:
         self.new_table = table  # one assignment: atomic under the GIL
@@ -63,20 +72,23 @@ class FaultLoop:
 
     def start(self, current: JointSet, reference: ReferenceBuffer, now: float) -> None:
         """The first table, computed now in the caller's thread."""
+        self.reference = reference
         self.tables.compute_now(self.table_request(current, reference), now)
 
     def renew(self, current: JointSet, reference: ReferenceBuffer, now: float) -> None:
         """Ask the worker for a table when one is due (steady time ``now`` [s])."""
+        self.reference = reference
         self.tables.request(self.table_request(current, reference), now)
 
     def after_cycle(
-        self, t: float, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, current: JointSet, known: int
+        self, t: float, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, current: JointSet, known: int, now: float
     ) -> list[Outcome]:
         """Off the cycle's path (its messages are out): a new table taken, then the detector.
 
         Args:
             t: the state's time [s]; q, qd: MDH; tau: the torque commanded (MDH).
             current: the scheme in force; known: the highest sequence known (in force or announced).
+            now: the steady time [s] (a table computed at once counts as the worker's).
 
         Returns:
             What each led to, NOTHING left out.
@@ -85,8 +97,44 @@ class FaultLoop:
         if (table := self.new_table) is not None:
             self.new_table = None
             outcomes.append(response.table_ready(table, current, known))
-        outcomes.append(response.cycle(t, q, qd, tau, current, known))
+        outcomes += self.unblocked(response.cycle(t, q, qd, tau, current, known), current, known, now)
         return [o for o in outcomes if o is not NOTHING]
+
+    def report(
+        self,
+        fields: tuple[float, str, Sequence[str], Sequence[int], Sequence[float], Sequence[float]],
+        current: JointSet,
+        known: int,
+        now: float,
+    ) -> list[Outcome]:
+        """A ``motor_health`` report (FaultResponse.report's message fields), a pending loss unblocked.
+
+        Args:
+            fields: (stamp, source, names, states, peak_torque, temperature) of the message.
+            current, known: as for :meth:`after_cycle`; now: the steady time [s].
+        """
+        outcomes = self.unblocked(self.response.report(*fields, current, known), current, known, now)
+        return [o for o in outcomes if o is not NOTHING]
+
+    def unblocked(self, outcome: Outcome, current: JointSet, known: int, now: float) -> list[Outcome]:
+        """A loss left pending (no table for ``current``) answered from a table computed at once,
+        once per request; the pending line replaced by one saying the loop had to compute it."""
+        if not any(action == Action.PENDING for _, action in outcome.actions):
+            return [outcome]
+        request = self.table_request(current, self.reference)
+        if request.key() == self.forced_key:
+            return [outcome]  # computed at once already and still none: the worker's next is waited for
+        self.forced_key, started = request.key(), time.perf_counter()
+        self.tables.compute_now(request, now)
+        table, self.new_table = self.new_table, None
+        if table is None or table.current != current:  # the computation failed (the worker's error says why)
+            return [outcome]
+        took = 1e3 * (time.perf_counter() - started)
+        text = f"no fallback table for {current} yet: computed at once in the loop's thread ({took:.0f} ms)"
+        line = LogLine(text, "fault/table_at_once", Severity.WARN)
+        lines = tuple(x for x in outcome.lines if x.kind != "fault/pending") + (line,)
+        held = Outcome(outcome.actions, outcome.announce, outcome.report, lines, outcome.error)
+        return [held, self.response.table_ready(table, current, known)]
 
     def stop(self) -> None:
         self.tables.stop()

@@ -16,7 +16,11 @@ the cycle (runtime/fallback_worker.py) and only looked up here:
 - ``pending``: no table for the scheme in force yet: the joint's torque is zero until one comes
   (:meth:`FaultResponse.table_ready`).
 
-A WEAK motor found by the detector lowers that motor's peak torque: the law clamps at it.
+A motor the detector finds missing at least ``FAILED_FRACTION`` of the torque commanded to it is
+reported FAILED and switched away from, as a cut one: it cannot deliver what the scheme needs (on
+MuJoCo a cut motor reads 75-84 % missing, the joint's friction standing in for the rest). One
+missing less is reported WEAK: that motor's peak torque is lowered to what it applied, and the
+law clamps at it.
 """
 
 from __future__ import annotations
@@ -30,11 +34,14 @@ import numpy as np
 
 from nao_coop_dynamics.control.fallbacks import FallbackKind, FallbackTable, JointSet
 from nao_coop_dynamics.control.switch_transaction import fault_sequence
-from nao_coop_dynamics.runtime.fault_detector import CUT_FRACTION, Detection, DetectorState, FaultDetector, Verdict
+from nao_coop_dynamics.runtime.fault_detector import Detection, DetectorState, FaultDetector, Verdict
 from nao_coop_dynamics.runtime.motor_health import MotorHealthRecord, MotorState
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 
 DETECTOR = "detector"  # the source of the detector's reports on motor_health
+# a motor found missing at least this fraction of its commanded torque is FAILED (switched away
+# from), less is WEAK (its peak lowered): half a motor cannot carry a scheme sized for a whole one
+FAILED_FRACTION = 0.5
 
 
 class Action(StrEnum):
@@ -172,7 +179,7 @@ class FaultResponse:
             return NOTHING
         stamp = max(t, self.health.last_stamp or t)  # a report older than the last would be refused
         self.detector_state = DetectorState()  # the next alarm from a clean window, under the answer
-        if detection.missing >= CUT_FRACTION:
+        if detection.missing >= FAILED_FRACTION:
             report = HealthReport(stamp, DETECTOR, (self.name(joint),), (int(MotorState.FAILED),), ())
         else:
             peak = min(self.health.own_peak[joint], self.estimated_peak(joint, detection))
@@ -240,10 +247,14 @@ class FaultResponse:
 
     def table_ready(self, table: FallbackTable, current: JointSet, after: int) -> Outcome:
         """A new fallback table (from the worker): the lost joints still actuated and not yet
-        switched away from (pending, or held when it was fatal) are answered from it."""
+        switched away from (pending, or held when it was fatal) are answered from it. A table for
+        another scheme (one asked for before a switch, come after it) is dropped: it would only
+        hide the one in force."""
+        if table.current != current:
+            return NOTHING
         self.table = table
         waiting = sorted(j for j in self.unresolved if j in current.joints)
-        if table.current != current or not waiting:
+        if not waiting:
             return NOTHING
         if self.error is not None and all(table.for_joint(j).kind == FallbackKind.FATAL for j in waiting):
             return NOTHING  # still fatal: said once already

@@ -4,7 +4,7 @@ for at each temperature report (docs/nodes.md, "The thermal rotation"). Pure: ti
 A hold begins when the reference is at rest (the manager's ``rest_velocity``). Its candidates
 are the cooperative admissible schemes that actuate no failed joint and hold the object still
 at the held pose within the peak torques; each one's heat is the Joule heat of its CLIDM torques
-there (motor_heat, constant while the arms are still). At each report of the motors'
+there (control/hold_torques.py, constant while the arms are still). At each report of the motors'
 temperatures (the controller's estimate on /diagnostics, or hotter ones reported HOT on
 ``motor_health``) control/thermal_rotation.py's :class:`SchemeRotation` decides; a switch it
 decides is asked for by the normal protocol: STRICT for a rotation, BEST_EFFORT when a motor needs
@@ -21,10 +21,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from nao_coop_dynamics.control.hold_torques import hold_torques
 from nao_coop_dynamics.control.switching import BEST_EFFORT, STRICT, Strictness
 from nao_coop_dynamics.control.thermal_rotation import Reason, RotationSettings, RotationState, SchemeRotation
-from nao_coop_dynamics.model.clidm import ClosedLoopDynamics, DynamicsStatus
-from nao_coop_dynamics.model.motor_heat import joule_heat
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.model.thermal import ThermalModel
 from nao_coop_kinematics.actuation import ActuatedSet
 from nao_coop_kinematics.schemes import Scheme
@@ -65,14 +65,8 @@ def hold_heat(
     Returns:
         The schemes kept (regular at ``q``, within the peaks) and their heat per motor [W], (kept, n).
     """
-    rest = np.zeros(len(q))
-    kept, heat = [], []
-    for scheme in schemes:
-        result = dynamics.inverse(q, rest, rest, scheme)
-        if result.status == DynamicsStatus.OK and np.all(np.abs(result.tau) <= peak):
-            kept.append(scheme)
-            heat.append(joule_heat(result.tau, coefficients))
-    return kept, np.array(heat).reshape(len(kept), len(q))
+    kept = [h for h in hold_torques(dynamics, q, schemes, coefficients) if h.ok and np.all(np.abs(h.tau) <= peak)]
+    return [h.scheme for h in kept], np.array([h.heat for h in kept]).reshape(len(kept), len(q))
 
 
 class HoldRotation:

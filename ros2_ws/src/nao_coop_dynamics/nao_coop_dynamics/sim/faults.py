@@ -9,6 +9,7 @@ that starts at ``t`` or later: the torque is held over a step, as on the robot.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -88,12 +89,16 @@ def parse_motor_fault(text: str, joint_names: Sequence[str]) -> MotorFault:
     if len(parts) not in (2, 3):
         raise ValueError(f"motor fault {text!r}: expected JOINT:T or JOINT:T:PEAK")
     joint = parts[0].strip()
-    index = int(joint) - 1 if joint.isdigit() else joint_names.index(joint) if joint in joint_names else -1
+    # ASCII digits only: "²".isdigit() is True and int("²") raises
+    number = re.fullmatch(r"[0-9]+", joint) is not None
+    index = int(joint) - 1 if number else joint_names.index(joint) if joint in joint_names else -1
     if not 0 <= index < len(joint_names):
         raise ValueError(
             f"motor fault {text!r}: unknown joint {joint!r} (a name, {', '.join(joint_names)}, or 1-{len(joint_names)})"
         )
     try:
+        if not all(v.isascii() for v in parts[1:]):  # float() reads other scripts' digits too ("١")
+            raise ValueError
         values = [float(v) for v in parts[1:]]
     except ValueError:
         raise ValueError(f"motor fault {text!r}: T and PEAK must be numbers (seconds, N m)") from None

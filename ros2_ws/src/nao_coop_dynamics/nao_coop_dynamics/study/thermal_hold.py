@@ -2,8 +2,8 @@
 and how long the rotation of schemes holds it. Pure computation (the command prints it).
 
 At a static configuration (rates and accelerations zero) the CLIDM gives each admissible scheme's
-torques, constant for the hold; :mod:`nao_coop_dynamics.model.motor_heat` turns them into each
-motor's heat and :mod:`nao_coop_dynamics.model.thermal` into temperatures, in closed form from a
+torques, constant for the hold, and each motor's heat (:mod:`nao_coop_dynamics.control.hold_torques`);
+:mod:`nao_coop_dynamics.model.thermal` turns the heat into temperatures, in closed form from a
 cold start. The rotation (:mod:`nao_coop_dynamics.control.thermal_rotation`) is run as the suite
 would run it: it looks at the temperatures every ``RotationSettings.period`` seconds, and between
 two looks the temperatures follow the model exactly; the hold ends the moment a motor reaches
@@ -17,9 +17,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from nao_coop_dynamics.control.hold_torques import hold_torques
 from nao_coop_dynamics.control.thermal_rotation import RotationSettings, SchemeRotation
-from nao_coop_dynamics.model.clidm import ClosedLoopDynamics, DynamicsStatus
-from nao_coop_dynamics.model.motor_heat import joule_heat
+from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.model.thermal import (
     ThermalModel,
     ThermalState,
@@ -58,14 +58,12 @@ def hold_schemes(
         The candidates, and the schemes left out with their status at ``q`` (singular or
         near-singular there: torques without bound, or none).
     """
-    rest = np.zeros(len(q))
     kept, skipped = [], []
-    for scheme in schemes:
-        result = dynamics.inverse(q, rest, rest, scheme)
-        if result.status != DynamicsStatus.OK:
-            skipped.append((scheme, str(result.status)))
+    for held in hold_torques(dynamics, q, schemes, coefficients):
+        if not held.ok:
+            skipped.append((held.scheme, str(held.status)))
             continue
-        kept.append(HoldScheme(scheme, table.number(scheme), result.tau, joule_heat(result.tau, coefficients)))
+        kept.append(HoldScheme(held.scheme, table.number(held.scheme), held.tau, held.heat))
     return kept, skipped
 
 
