@@ -44,6 +44,18 @@ def test_a_table_is_due_at_a_change_or_after_the_period(name, change, later, due
     assert len(tables) == 1 + due
 
 
+def test_a_change_is_asked_for_once_it_has_held_settle():
+    """A flood of switches asks for no table; the scheme that stays gets one after ``settle``."""
+    tables = []
+    worker = FallbackWorker(fake, tables.append, 10.0, threaded=False, settle=0.3)
+    worker.compute_now(request(), 10.0)  # the first, at start
+    for k in range(40):  # a switch every 20 ms, back and forth, for 0.8 s
+        assert not worker.request(request(current=OTHER if k % 2 == 0 else FIRST), 11.0 + 0.02 * k)
+    assert not worker.request(request(current=OTHER), 12.0)
+    assert not worker.request(request(current=OTHER), 12.29)
+    assert worker.request(request(current=OTHER), 12.3) and len(tables) == 2
+
+
 def test_the_worker_computes_off_the_callers_thread_and_hands_the_table_over():
     done, threads = threading.Event(), []
 

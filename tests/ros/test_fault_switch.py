@@ -89,7 +89,7 @@ def test_a_motor_cut_is_found_switched_within_3_cycles_and_ratified(suite, confi
 def test_an_operator_report_switches_without_the_detector_composed(suite, config):
     applied, status, joints = recorders(suite)
     suite.lockstep(*NODES, node_args=("fault_detection:=false",), composed=True)
-    suite.wait_for(lambda: len(status) > 50, 120, "0.5 s under control")
+    suite.wait_for(lambda: len(status) > 50 and joints, 120, "0.5 s under control, and the joint states heard")
     publisher = suite.probe.create_publisher(MotorHealth, "motor_health", 10)
     suite.wait_for(lambda: publisher.get_subscription_count() >= 2, 30, "the controller and the manager")
     reported_at = seconds(joints[-1].header.stamp)
@@ -107,7 +107,7 @@ def test_a_fatal_loss_is_said_loudly_and_the_joint_held_at_zero_torque(suite):
     diagnostics = suite.record(DiagnosticArray, "/diagnostics", 500)
     # no fallback keeps a margin of 0.99: every loss is fatal
     suite.lockstep(*NODES, node_args=("fault_detection:=false", "fallback_margin:=0.99"))
-    suite.wait_for(lambda: len(status) > 50, 120, "0.5 s under control")
+    suite.wait_for(lambda: len(status) > 50 and joints, 120, "0.5 s under control, and the joint states heard")
     publisher = suite.probe.create_publisher(MotorHealth, "motor_health", 10)
     suite.wait_for(lambda: publisher.get_subscription_count() >= 2, 30, "the controller and the manager")
     report(suite, publisher, (LOST, MotorHealth.FAILED), stamp=seconds(joints[-1].header.stamp))

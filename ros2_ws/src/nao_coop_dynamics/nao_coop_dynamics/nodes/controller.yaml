@@ -80,7 +80,7 @@ controller:
       bounds<>: [0.0, 1.0]
   fallback_period:
     type: double
-    default_value: 1.0
+    default_value: 5.0
     description: "the fallback table is computed again for the reference ahead this often, off the cycle (and at each scheme or health change) [s]"
     read_only: true
     validation:

@@ -3,7 +3,10 @@ own (a table takes 0.2 to 0.5 s, 20 to 50 cycles) at each scheme change, each he
 every ``period``; the cycle only looks the newest up. Pure (no ROS): times are passed in.
 
 Only the newest request is computed (one superseded while waiting is dropped): a table is for
-the scheme in force, and the loop uses no table of another.
+the scheme in force, and the loop uses no table of another. A change must have held for ``settle``
+before its table is asked for: a flood of switches (one every 20 ms) would otherwise keep the
+worker computing tables nobody uses, a core's worth of CPU and the GIL away from the cycle; a
+motor lost meanwhile has its table computed at once (runtime/fault_loop.py).
 """
 
 from __future__ import annotations
@@ -49,6 +52,7 @@ class FallbackWorker:
         ready: called with each table, on the worker's thread (an attribute set: the GIL makes it atomic).
         period: a table older than this is renewed for the reference ahead [s].
         threaded: False computes in the caller's thread (tests, and the first table at start).
+        settle: a changed scheme, health or peak is asked for once it has held this long [s].
     """
 
     def __init__(
@@ -57,8 +61,11 @@ class FallbackWorker:
         ready: Callable[[FallbackTable], None],
         period: float,
         threaded: bool = True,
+        settle: float = 0.0,
     ):
-        self.compute, self.ready, self.period = compute, ready, period
+        self.compute, self.ready, self.period, self.settle = compute, ready, period, settle
+        self.changed: tuple | None = None  # a changed key, and since when it has been asked for
+        self.changed_since = 0.0
         self.last_key: tuple | None = None
         self.last_at = -float("inf")
         self.failures = 0
@@ -73,8 +80,15 @@ class FallbackWorker:
             self.thread.start()
 
     def due(self, request: TableRequest, now: float) -> bool:
-        """A new table is due: the scheme, the lost joints or the peaks changed, or ``period`` passed."""
-        return request.key() != self.last_key or now - self.last_at >= self.period
+        """A new table is due: the scheme, the lost joints or the peaks changed and held ``settle``,
+        or ``period`` passed."""
+        key = request.key()
+        if key == self.last_key:
+            self.changed = None  # back before it held: a change starts again from here
+            return now - self.last_at >= self.period
+        if key != self.changed:
+            self.changed, self.changed_since = key, now
+        return now - self.changed_since >= self.settle
 
     def compute_now(self, request: TableRequest, now: float) -> None:
         """A table computed in the caller's thread (the first, at start: the loop never runs without

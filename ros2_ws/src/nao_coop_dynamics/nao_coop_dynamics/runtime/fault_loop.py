@@ -35,6 +35,9 @@ from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 
 
+SETTLE = 0.3  # [s] how long a scheme or health change holds before its table is asked for
+
+
 class FaultLoop:
     """The fault response, the newest table from the worker and the last measured pose.
 
@@ -56,7 +59,8 @@ class FaultLoop:
     ):
         self.response, self.q_last = response, q_start
         self.new_table: FallbackTable | None = None  # set on the worker's thread, taken by the next cycle
-        self.tables = FallbackWorker(compute, self.take_table, period, threaded)
+        # threaded: a change is asked for once it has held SETTLE (a flood of switches costs no tables)
+        self.tables = FallbackWorker(compute, self.take_table, period, threaded, SETTLE if threaded else 0.0)
         self.reference = ReferenceBuffer()  # the controller's buffer, as last passed in (start, renew)
         self.forced_key: tuple | None = None  # the last request computed at once for a pending loss
 
