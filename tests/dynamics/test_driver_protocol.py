@@ -145,6 +145,13 @@ CASES = [
         0,
     ),
     Case(
+        "below a fault switch a good scheme is superseded, a bad one still counted as bad",
+        "realtime",
+        [("scheme", 1000, "b", 1.0), ("scheme", 5, "c", 1.0), ("scheme", 6, "bad", 1.0)],
+        ["pending", "superseded", "bad_scheme"],
+        0,
+    ),
+    Case(
         "a dropped command changes nothing: the pending scheme waits for a good one",
         "realtime",
         [("scheme", 1, "b", 1.0), ("command", 1, 0.5, 1.0), ("command", 1, 1.0, 1.0)],

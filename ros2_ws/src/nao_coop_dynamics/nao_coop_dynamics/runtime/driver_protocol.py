@@ -132,13 +132,13 @@ class DriverProtocol:
         mask is ``warn(kind, message)``-ed."""
         if sequence == self.applied.sequence:
             return Announced(SchemeVerdict.CURRENT)
-        if sequence < self.fault_floor:
-            return Announced(SchemeVerdict.SUPERSEDED)
-        try:
+        try:  # parsed first: a bad one is counted as bad whatever its sequence (as the other followers do)
             scheme = self.parse(mask)
         except SchemeError as error:
             warn("actuation_scheme/bad_scheme", f"actuation_scheme ignored: {error}")
             return Announced(SchemeVerdict.BAD_SCHEME)
+        if sequence < self.fault_floor:
+            return Announced(SchemeVerdict.SUPERSEDED)
         self.pending = Announcement(sequence, scheme, message)
         if is_fault_sequence(sequence):
             self.fault_floor = sequence
