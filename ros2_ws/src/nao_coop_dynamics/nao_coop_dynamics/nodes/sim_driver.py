@@ -27,7 +27,7 @@ from nao_coop_dynamics.sim.stepper import suite_stepper
 from nao_coop_kinematics.actuation import parse_joint_set, table_number
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
-from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, STREAM
+from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
@@ -62,7 +62,7 @@ class SimDriver(Node):
         self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
         self.clock_pub = self.health.publisher(Clock, "/clock", 10) if self.lockstep else None
         self.handed_commands: deque[tuple[int, int, int]] = deque(maxlen=HANDED)  # the last few handed over
-        self.create_subscription(EffortCommand, "controller/commands", self.on_command_topic, STREAM)
+        self.create_subscription(EffortCommand, "controller/commands", self.on_command_topic, DEEP_INPUT)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         applied.stamp = to_stamp(0.0)
         self.applied_pub.publish(applied)

@@ -24,7 +24,7 @@ STREAM = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=Hi
 # The inputs of a niced node (the kinematics node's states and goals): a KEEP_LAST queue drops
 # its oldest samples unseen when the node is not scheduled for a while on a loaded machine, and a
 # lost goal is never answered; 1000 hold half a second of the bad-input flood (2 kHz, issue 6).
-# The controller takes its joint_states so too: a stale one its stamp gate drops at once.
+# The controller takes its joint_states so too, and the driver its commands: a stale one is dropped at once.
 DEEP_INPUT = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 # A stream taken in batches (ros/batched_streams.py): the depth holds a batch of 20 ms at 5 kHz
 # (the highest rate) twice over.
