@@ -34,7 +34,6 @@ from nao_coop_kinematics.model.robot_config import RobotConfig
 from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 
-
 SETTLE = 0.3  # [s] how long a scheme or health change holds before its table is asked for
 
 
