@@ -313,6 +313,20 @@ def test_the_table(case: Case):
     assert protocol.applied.sequence == case.applied
 
 
+def test_an_early_command_whose_scheme_never_comes_is_dropped_and_counted():
+    """A command under a fault-like sequence nobody announces is held early, then dropped and warned
+    (counted on /diagnostics) once the commands have moved past its window."""
+    protocol, warned = protocol_for("realtime"), []
+
+    def warn(kind, message):
+        warned.append(kind)
+
+    assert protocol.command(5000, 1.0, 1.0, COMMAND_TIMEOUT, None, warn) == CommandVerdict.EARLY
+    assert protocol.command(0, 1.01, 1.01, COMMAND_TIMEOUT, None, warn) == CommandVerdict.TAKEN and warned == []
+    assert protocol.command(0, 1.2, 1.2, COMMAND_TIMEOUT, None, warn) == CommandVerdict.TAKEN
+    assert warned == ["controller/commands/old_command"] and protocol.early is None
+
+
 def test_a_dropped_command_is_warned_with_its_kind_and_why():
     protocol, warned = protocol_for("realtime"), []
     protocol.command(0, 1.0, 1.2, COMMAND_TIMEOUT, None, lambda kind, message: warned.append((kind, message)))

@@ -120,7 +120,7 @@ class DriverProtocol:
     def __init__(self, applied: Announcement, parse: Callable[[str], Any], lockstep: bool, period: float):
         self.applied = applied
         self.pending: Announcement | None = None
-        self.early: tuple[int, Any] | None = None  # (sequence, command)
+        self.early: tuple[int, Any, float] | None = None  # (sequence, command, the time of the state it answers)
         self.parse, self.lockstep, self.period = parse, lockstep, period
         self.silent = False  # stepping without commands
         self.offered_to_all = False  # lock-step: the first state offered again once all listen
@@ -164,6 +164,13 @@ class DriverProtocol:
         dropped one is ``warn(kind, message)``-ed.
         """
         window = self.window(command_timeout)
+        if self.early is not None and abs(self.early[2] - now) > window:
+            # its scheme never came (a bad sequence that looked like a fault switch's): dropped, and counted
+            warn(
+                "controller/commands/old_command",
+                f"early command for scheme sequence {self.early[0]} dropped at {now:.3f} s: that scheme never came",
+            )
+            self.early = None
         if abs(answered - now) > window:
             warn(
                 "controller/commands/old_command",
@@ -175,7 +182,7 @@ class DriverProtocol:
             self.applied, self.pending = self.pending, None
             verdict = CommandVerdict.SWITCH
         if self.is_early(sequence):
-            self.early = (sequence, command)
+            self.early = (sequence, command, answered)
             return CommandVerdict.EARLY
         if sequence != self.applied.sequence:
             warn(
