@@ -471,8 +471,8 @@ def test_random_parameter_changes_are_validated(suite):
 
 
 def test_a_flood_of_set_scheme_requests_is_answered(suite):
-    """1000 requests per second for 2 s, a mix of bad, no-op and real switches: each answered
-    within its timeout; the manager neither crashes nor hangs."""
+    """1000 requests per second for 2 s, a mix of bad, no-op and real switches: each answered,
+    and the manager neither crashes nor hangs."""
     status, _, _ = start_realtime(suite)
     # this client takes 2000 answers at once
     deep = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL)
