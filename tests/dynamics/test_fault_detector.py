@@ -210,3 +210,15 @@ def test_time_going_back_starts_again_without_an_alarm(config, loop):
     state, _ = detector.update(DetectorState(), 1.0, q_grasp, np.zeros(10), np.zeros(10), SCHEME.actuated)
     state, detection = detector.update(state, 0.0, q_grasp, np.zeros(10), np.zeros(10), SCHEME.actuated)
     assert detection.verdict == Verdict.OK and state.last.t == 0.0 and state.window == ()
+
+
+def test_a_cycle_off_the_period_is_not_judged_and_clears_the_window(config, loop):
+    """A state missed on a starved machine: the residual assumes one command over one period."""
+    _, _, q_grasp, dynamics = loop
+    detector = FaultDetector(dynamics.model, dynamics.friction, DetectorSettings(period=DT))
+    tau, rest = np.full(10, 5.0), np.zeros(10)  # a large command, the arms at rest: an abnormal residual
+    state, _ = detector.update(DetectorState(), 0.0, q_grasp, rest, tau, SCHEME.actuated)
+    state, _ = detector.update(state, DT, q_grasp, rest, tau, SCHEME.actuated)
+    assert state.window and state.window[-1] is not None  # judged: abnormal
+    state, detection = detector.update(state, 3 * DT, q_grasp, rest, tau, SCHEME.actuated)
+    assert detection.verdict == Verdict.OK and state.window == ()

@@ -17,7 +17,7 @@ CONFIG, TABLE = load_suite()
 GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml
 DYNAMICS = suite_dynamics(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05], True)
 REDUNDANT = suite_redundant_dynamics(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05], DYNAMICS)
-VALUES = SimpleNamespace(fault_detection=True, fault_threshold=0.15, fallback_period=1.0, grasp_nao=GRASP)
+VALUES = SimpleNamespace(fault_detection=True, fault_threshold=0.15, fallback_period=1.0, grasp_nao=GRASP, rate=100.0)
 FOUR = TABLE.parse("4")
 Q = CONFIG.from_nao(np.array(GRASP))
 

@@ -64,6 +64,10 @@ class DetectorSettings:
         explained: the least fraction of the residual's energy one motor must explain to be isolated.
         isolation_margin: a joint whose explained fraction is within this of the best is a candidate too.
         parallel_cos: columns of N_A^T more parallel than this (|cosine|) cannot be told apart.
+        period: the control period [s]; a cycle whose interval is off it by more than ``jitter``
+            (a state missed on a starved machine) is not judged and clears the window: the
+            residual assumes one command held over one period. None judges every cycle.
+        jitter: the relative tolerance on ``period``.
     """
 
     threshold: float = 0.05
@@ -72,6 +76,8 @@ class DetectorSettings:
     explained: float = 0.9
     isolation_margin: float = 0.05
     parallel_cos: float = 0.98
+    period: float | None = None
+    jitter: float = 0.25
 
     def __post_init__(self) -> None:
         if not self.threshold > 0:
@@ -296,6 +302,11 @@ class FaultDetector:
         if last is None or not sample.t > last.t:  # the first cycle, or time went back (a restart)
             return DetectorState(last=sample), Detection(Verdict.OK)
         dt = sample.t - last.t
+        if (
+            self.settings.period is not None
+            and abs(dt - self.settings.period) > self.settings.jitter * self.settings.period
+        ):
+            return DetectorState(last=sample), Detection(Verdict.OK)  # not one command over one period
         qdd = (sample.qd - last.qd) / dt
         res = self.residual((sample.q + last.q) / 2, (sample.qd + last.qd) / 2, qdd, last.tau_cmd, last.actuated)
         window, detection = assess(state.window, res, last.tau_cmd, self.settings)

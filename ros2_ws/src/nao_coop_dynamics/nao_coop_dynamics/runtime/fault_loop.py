@@ -156,12 +156,12 @@ def suite_fault_loop(
     Args:
         config: the robot; dynamics, redundant: the controller's model.
         values: the controller's parameters at start (fault_detection, fault_threshold,
-            fallback_period, grasp_nao).
+            fallback_period, grasp_nao, rate: the detector judges only cycles one period long).
         margin: the live fallback_margin, read at each table.
         threaded: as for :class:`FaultLoop`.
     """
     health = MotorHealthRecord.nominal(config.joint_names, config.peak_torque)
-    settings = DetectorSettings(threshold=values.fault_threshold)
+    settings = DetectorSettings(threshold=values.fault_threshold, period=1.0 / values.rate)
     detector = FaultDetector(dynamics.model, dynamics.friction, settings) if values.fault_detection else None
     census = AdmissibleSchemes(admissibility(build_model(config), config.lower_mdh, config.upper_mdh))
     compute = table_computer(dynamics, redundant, census, config.joint_names, margin)
