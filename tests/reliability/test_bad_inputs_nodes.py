@@ -356,7 +356,9 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
             times.setdefault(kind, []).append(float(stamp_text))
         assert times, node
         for kind, seen in times.items():
-            assert min(np.diff(seen), default=2.0) > 1.95, (node, kind, seen)
+            # the throttle decides on a steady clock, the log stamps when the line is written: in a
+            # node of two threads the GIL can hold a line back by tens of ms, never a 2 s gap
+            assert min(np.diff(seen), default=2.0) > 1.9, (node, kind, seen)
     # the loop never stopped: the controller kept commanding on the driver's states
     count = len(status)
     suite.wait_for(lambda: sum(not s.stale_input for s in status[count:]) > 20, 30, "control after the messages")
