@@ -14,7 +14,7 @@ and read back from its bag:
 - the controller's cycle in-process, first, the best of three passes: the Controller node built
   here, fed a 4 s 100 Hz run's recorded joint_states serialized (as its raw subscription takes
   them) with its recorded reference buffered,
-  time per ``on_joint_states_raw`` call (bytes in to command and status published, to a matched
+  time per ``intake.delivered`` call (bytes in to command and status published, to a matched
   subscriber); and its parts. The kinematics node's cycle the same way.
 
 The plant engine is named (``--engine``, exact by default). The machine's load average is
@@ -185,7 +185,7 @@ def controller_in_process(messages: list, root: pathlib.Path, passes: int = 3) -
 
 def controller_pass(messages: list, root: pathlib.Path) -> dict:
     """The controller's cycle in this process: the recorded joint_states, serialized (as its raw
-    subscription hands them over), through ``on_joint_states_raw``, the recorded reference and
+    subscription hands them over), through ``intake.delivered``, the recorded reference and
     schemes fed in their recorded order. ``max_input_age`` is widened so that the recorded
     stamps pass the stamp gate (which still runs); the command and the status go out to a
     matched subscriber of this process. The parts: the fast parse of the bytes alone (and
@@ -229,7 +229,7 @@ def controller_pass(messages: list, root: pathlib.Path) -> dict:
             elif topic.endswith("/joint_states"):
                 data = serialize_message(msg)  # as the raw subscription hands it over
                 start = time.perf_counter()
-                node.on_joint_states_raw(data)
+                node.intake.delivered(data)
                 cycle.append(time.perf_counter() - start)
                 states.append(data)
         commanded = node.health.report()
@@ -239,7 +239,7 @@ def controller_pass(messages: list, root: pathlib.Path) -> dict:
         gains = node.params.get("kp"), node.params.get("kd")
         for data in states:
             start = time.perf_counter()
-            node.fast_joint_states.parse(data)
+            node.intake.layout.parse(data)
             fast.append(time.perf_counter() - start)
             start = time.perf_counter()
             measured_joint_states(node.config, deserialize_message(data, JointState), node.log)

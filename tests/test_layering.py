@@ -63,7 +63,8 @@ ROOMS = {
         # the nodes' protocols (state machines, time passed in), apart from the laws they run
         # so that a node is an adapter and a compiled twin can pass the same tables
         "runtime": {"model", "control"},
-        "ros": set(),
+        # messages to and from the runtime cores (and the controller's CDR writers)
+        "ros": {"runtime"},
         "bags": {"model", "control", "report"},
         "tools": set(),
         "cli": {"model", "study", "report", "bags", "tools", "sim"},
@@ -71,6 +72,7 @@ ROOMS = {
     },
 }
 KINEMATICS_ROOMS_FOR_DYNAMICS = {
+    "ros": KIN_CORE | {"ros"},
     "nodes": KIN_CORE | {"ros"},
     "bags": KIN_CORE | {"ros"},
     "tools": KIN_CORE | {"ros", "cli"},

@@ -101,3 +101,12 @@ def test_bad_arguments_are_refused():
         MotorTemperatures(MODEL, HEAT[:9], HOLD)
     with pytest.raises(ValueError, match="hold must be positive"):
         MotorTemperatures(MODEL, HEAT, 0.0)
+
+
+def test_the_suites_estimate_is_the_shipped_thermal_file_and_the_robots_motors():
+    suite = MotorTemperatures.of_suite(CONFIG, "", HOLD)
+    mine = estimator()
+    tau = np.linspace(-1.0, 1.0, len(NAMES))
+    for t in (0.0, 0.01, 0.02):
+        np.testing.assert_array_equal(suite.update(t, tau), mine.update(t, tau))
+    assert suite.hold == HOLD

@@ -15,6 +15,7 @@ from nao_coop_dynamics.runtime.scheme_switcher import SchemeSwitcher
 from nao_coop_kinematics.analysis.census import admissibility
 from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
+from nao_coop_kinematics.schemes import all_schemes
 
 GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.yaml
 CONFIG, TABLE = load_suite()
@@ -231,3 +232,17 @@ def test_list_reason_and_the_ratified_line_name_the_failed_joint():
     assert s.list_reason("11100-00100", "why").startswith("why; ")
     assert s.list_reason("10001-10001", "kept") == "kept"
     assert s.ratified_line("10100-10001", 1000).endswith("BEST_EFFORT; failed motors: RElbowYaw")
+
+
+@pytest.mark.parametrize("distinct, admissible_only", [(True, False), (False, True), (False, False)])
+def test_the_listed_rows_are_the_censuss_with_a_failed_joint_marked(distinct, admissible_only):
+    s = switcher()
+    schemes = TABLE.distinct() if distinct else all_schemes()
+    before = s.scheme_rows(TABLE, distinct, admissible_only)
+    assert before == s.census.rows(TABLE, schemes, admissible_only)
+    assert s.health_report(0.0, "operator", ["RElbowYaw"], [1], [], []) is None
+    after = s.scheme_rows(TABLE, distinct, admissible_only)
+    assert [r.mask for r in after] == [r.mask for r in before]  # marked, not dropped
+    for old, new in zip(before, after):
+        marked = new.mask[2] == "1"  # RElbowYaw, joint 3
+        assert (new.reason != old.reason) == marked and new._replace(reason=old.reason) == old

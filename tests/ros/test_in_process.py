@@ -74,7 +74,7 @@ def published_commands(controller: Controller) -> int:
 
 def test_in_real_time_the_command_is_at_the_driver_when_its_step_returns(nodes):
     controller, driver = nodes("realtime")
-    assert driver.local_readers == [controller.on_local_joint_states]
+    assert driver.local_readers == [controller.intake.handed_over]
     assert controller.command_sink == driver.take_local_command
     hold_reference(controller, driver)
     driver.realtime_step()  # the state out, the cycle, the command back: one call

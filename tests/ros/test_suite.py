@@ -59,7 +59,14 @@ def test_passive_rate_decimates_the_passive_joints_and_only_them(suite):
     # and the run goes on meanwhile (a snapshot of the steps first missed the newest, once)
     solved = [round(stamp(m.header.stamp), 6) for m in list(passive)]
     steps = sorted({round(stamp(m.header.stamp), 6) for m in list(joints)})
-    assert set(solved) <= set(steps)  # each for a measured state
+    # each for a measured state. The driver's joint_states writer keeps 10 (KEEP_LAST): a probe
+    # starved for a moment loses a state that the kinematics node took (seen: 2 of 50). Such a
+    # state must be a hole in the probe's record on the driver's 10 ms grid: the step before it
+    # seen, and the one after it unless none after it has reached the probe yet.
+    holes = [t for t in solved if t not in set(steps)]
+    assert len(holes) <= len(solved) // 10, holes
+    for t in holes:
+        assert round(t - 0.01, 6) in steps and (round(t + 0.01, 6) in steps or t > steps[-1]), (t, holes)
     gaps = np.diff(solved[:30])
     np.testing.assert_allclose(gaps, 0.04, atol=1e-6)  # one in four of the 100 Hz steps
     samples = sorted({round(stamp(m.stamp), 6) for m in reference})

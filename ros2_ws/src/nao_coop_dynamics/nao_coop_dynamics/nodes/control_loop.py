@@ -33,7 +33,7 @@ def hand_over(nodes: list) -> None:
     controller, driver = nodes
     if driver.mode != "realtime":
         return  # lock-step: the controller's clock is /clock, not taken yet when a state is handed
-    driver.add_local_reader(controller.on_local_joint_states)
+    driver.add_local_reader(controller.intake.handed_over)
     controller.command_sink = driver.take_local_command
     driver.get_logger().info("joint_states and commands handed over in-process, then published")
 

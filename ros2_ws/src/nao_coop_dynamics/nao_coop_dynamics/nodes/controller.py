@@ -12,36 +12,32 @@ answered from a fallback table computed off the cycle).
 from __future__ import annotations
 
 import time
-from collections import deque
 from collections.abc import Callable
 
 import numpy as np
 from builtin_interfaces.msg import Time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from nao_coop_dynamics.control.redundant_control import QP_NOT_USED, redundant_cycle
 from nao_coop_dynamics.kernel import Kernel
-from nao_coop_dynamics.model.motor_heat import heat_coefficients
 from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
-from nao_coop_dynamics.model.thermal_config import load_thermal_config
 from nao_coop_dynamics.nodes.in_process import HANDED, Command, Stamp
 from nao_coop_dynamics.ros.controller_status_cdr import SteadyStatusWriter
 from nao_coop_dynamics.ros.effort_command_cdr import EffortCommandWriter
-from nao_coop_dynamics.ros.joint_state_cdr import HEADER_STAMP, JointStateLayout
+from nao_coop_dynamics.ros.joint_state_intake import JointStateIntake
+from nao_coop_dynamics.ros.motor_health_msgs import health_fields, health_message
 from nao_coop_dynamics.runtime.controller_core import NO_JOINTS, ControllerCore
 from nao_coop_dynamics.runtime.fault_loop import suite_fault_loop
 from nao_coop_dynamics.runtime.fault_response import Outcome
 from nao_coop_dynamics.runtime.motor_temperatures import MotorTemperatures
-from nao_coop_kinematics.actuation import table_number
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, reference_state
+from nao_coop_kinematics.ros.joint_state_msgs import reference_state
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
 from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, REFERENCE_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
-from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
+from nao_coop_kinematics.ros.scheme_msgs import scheme_message
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, MotorHealth
@@ -64,20 +60,17 @@ class Controller(Node):
         # the cycle's numerics in one compiled call (control.computed_torque: its reference, test_kernel.py)
         self.kernel = Kernel(self.dynamics.model)
         self.redundant = suite_redundant_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, self.dynamics)
-        thermal = load_thermal_config(v.thermal_file or None).joint_model()
-        self.temperatures = MotorTemperatures(thermal, heat_coefficients(c.motors), v.stale_cycles / v.rate)
+        self.temperatures = MotorTemperatures.of_suite(c, v.thermal_file, v.stale_cycles / v.rate)
         self.health.parts.append(lambda: self.temperatures.status(self.names, p.get("thermal_warning_margin")))
         # the cycle's messages, built once and refilled: the command as bytes, the status as a message
         self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
         self.status, self.steady_status = ControllerStatus(), SteadyStatusWriter(QP_NOT_USED)
-        self.fast_joint_states, self.stamp_in = JointStateLayout(self.names), Time()
-        # the stamps of the last few joint_states handed over in-process (control_loop): see in_process.HANDED
-        self.handed_stamps: deque[bytes] = deque(maxlen=HANDED)
+        self.intake = JointStateIntake(c, self.cycle, self.log, HANDED)  # control_loop hands states to it, too
         # control_loop in real time: each command handed to the driver before it is published
         self.command_sink: Callable[[Command], None] | None = None
         self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
         self.status_pub = self.health.publisher(ControllerStatus, "controller/status", STREAM)
-        self.create_subscription(JointState, "joint_states", self.on_joint_states_raw, DEEP_INPUT, raw=True)
+        self.create_subscription(JointState, "joint_states", self.intake.delivered, DEEP_INPUT, raw=True)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE_IN)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
         margin = lambda: p.get("fallback_margin")  # noqa: E731 - live, read at each table
@@ -95,23 +88,20 @@ class Controller(Node):
         self.faults.renew(self.follower.joint_set, self.core.reference, time.monotonic())
 
     def on_motor_health(self, msg: MotorHealth) -> None:
-        fields = (stamp_seconds(msg.stamp), msg.source, msg.name, list(msg.state), msg.peak_torque, msg.temperature)
-        for outcome in self.faults.report(fields, self.follower.joint_set, self.core.known_sequence, time.monotonic()):
+        for outcome in self.faults.report(
+            health_fields(msg), self.follower.joint_set, self.core.known_sequence, time.monotonic()
+        ):
             self.act(outcome)
 
     def act(self, outcome: Outcome) -> None:
         """What the fault response says, as messages: the detector's report, a fault switch (announced
         and offered to this controller's follower: adopted at the next cycle), the lines, the error."""
-        if (r := outcome.report) is not None:
-            msg = MotorHealth(stamp=to_stamp(r.stamp), source=r.source, name=list(r.name), state=list(r.state))
-            msg.peak_torque = list(r.peak_torque)
-            self.motor_health_pub.publish(msg)
+        if outcome.report is not None:
+            self.motor_health_pub.publish(health_message(outcome.report))
         if outcome.announce is not None:
             scheme, sequence = outcome.announce
-            names = [self.names[j] for j in scheme.joints]
-            msg = ActuationScheme(stamp=self.get_clock().now().to_msg(), mask=scheme.mask, actuated_joint_names=names)
-            msg.paper_number, msg.sequence = table_number(self.table, scheme), sequence
-            self.scheme_pub.publish(msg)
+            stamp = self.get_clock().now().to_msg()
+            self.scheme_pub.publish(scheme_message(self.names, self.table, scheme, sequence, stamp))
             self.core.offer(scheme.mask, sequence)
         for line in outcome.lines:
             self.log.emit(line)
@@ -131,30 +121,6 @@ class Controller(Node):
     def on_reference(self, msg: ClosedChainState) -> None:
         if (parsed := reference_state(self.config, msg, self.log)) is not None:  # (q, qd, qdd) stacked
             self.core.reference.add(parsed[0], np.stack(parsed[1]))
-
-    def on_local_joint_states(self, data: bytes) -> None:
-        """joint_states handed over in-process by a composed driver before it publishes them
-        (nodes/control_loop.py): the copy DDS delivers after carries the same stamp and is skipped."""
-        self.handed_stamps.append(data[HEADER_STAMP])
-        self.take_joint_states(data)
-
-    def on_joint_states_raw(self, data: bytes) -> None:
-        if data[HEADER_STAMP] not in self.handed_stamps:  # else handed over already (on_local_joint_states)
-            self.take_joint_states(data)
-
-    def take_joint_states(self, data: bytes) -> None:
-        """joint_states as bytes: the usual message parsed straight from them (ros/joint_state_cdr.py,
-        half the cost of rclpy's deserialization and the parse), any other deserialized and taken the
-        normal way, which logs what is wrong with it."""
-        if (fast := self.fast_joint_states.parse(data)) is None:
-            msg = deserialize_message(data, JointState)
-            if (measured := measured_joint_states(self.config, msg, self.log)) is not None:
-                self.cycle(measured[0], msg.header.stamp, *measured[1:])
-            return
-        sec, nanosec, position, velocity = fast
-        self.stamp_in.sec, self.stamp_in.nanosec = sec, nanosec
-        q, qd = self.config.from_nao(position), self.config.rate_from_nao(velocity)
-        self.cycle(stamp_seconds(self.stamp_in), self.stamp_in, q, qd)
 
     def cycle(self, t: float, stamp_in: Time, q: np.ndarray, qd: np.ndarray) -> None:
         """One control cycle on the joint state of stamp ``stamp_in`` (``t`` s): q, qd in MDH angles."""

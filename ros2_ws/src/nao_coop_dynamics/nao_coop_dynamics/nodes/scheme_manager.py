@@ -14,29 +14,25 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup as Group
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
-from sensor_msgs.msg import JointState
-from trajectory_msgs.msg import JointTrajectory
 
 from nao_coop_dynamics.control.switch_transaction import Phase, Step, screened_answer
 from nao_coop_dynamics.control.switching import STRICT, auto_report
 from nao_coop_dynamics.model.suite import load_suite
+from nao_coop_dynamics.ros.motor_health_msgs import diagnostics_temperatures, health_fields
+from nao_coop_dynamics.ros.switch_streams import SwitchStreams
 from nao_coop_dynamics.runtime.fault_response import refusal_kind
-from nao_coop_dynamics.runtime.motor_temperatures import parse_temperatures
 from nao_coop_dynamics.runtime.scheme_switcher import suite_switcher
-from nao_coop_kinematics.actuation import table_number
-from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan_samples, reference_state
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
-from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED, LATCHED_IN, REFERENCE_IN, SERVICE, STREAM
+from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, SERVICE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
+from nao_coop_kinematics.ros.scheme_msgs import scheme_message
 from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
-from nao_coop_kinematics.runtime.stamp_gate import StampGate
-from nao_coop_kinematics.schemes import Scheme, all_schemes
-from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, MotorHealth, SchemeInfo
+from nao_coop_kinematics.schemes import JointSet
+from nao_coop_msgs.msg import ActuationScheme, MotorHealth, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
 
 STEADY = Clock(clock_type=ClockType.STEADY_TIME)
@@ -54,7 +50,6 @@ class SchemeManager(Node):
         self.config, self.table = load_suite()
         # nodes/scheme_manager.yaml: the values at start; the live ones (not read-only) through p.get
         v = self.values = p.declare_node(__file__, robot_quantities(self.config, self.table))
-        self.gate = StampGate(v.max_input_age)
         scheme = initial_scheme_follower(p, self.table, self.config.joint_names).joint_set
         self.switch = suite_switcher(self.config, self.table, v, scheme, p.get)  # raises for an inadmissible one
         self.log = ThrottledLog(self)
@@ -64,14 +59,8 @@ class SchemeManager(Node):
         self.candidate, self.ended = self.active, Future()  # the scheme announced, the request's end
         self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.scheme_pub.publish(self.active)
-        self.streams = BatchedStreams(self, v.batch_period > 0, self.log.warn)
-        # the reference first: each joint_states drops the samples it has passed, and the service
-        # thread must never see the buffer emptied halfway through a batch
-        self.streams.subscribe(ClosedChainState, "reference", self.on_reference, REFERENCE_IN)
-        self.streams.subscribe(JointState, "joint_states", self.on_joint_states, BATCHED_STREAM)
-        if v.batch_period > 0:
-            self.create_timer(v.batch_period, self.streams.take_all, clock=STEADY)
-        self.create_subscription(JointTrajectory, "kinematics/plan", self.on_plan, LATCHED_IN)
+        inputs = self.switch.inputs
+        self.streams = SwitchStreams(self, self.config, inputs, v.max_input_age, v.batch_period, self.log, STEADY)
         # a switch waits for the driver: on a node and thread of its own, the streams above keep
         # coming in meanwhile. One request at a time: a coroutine holds its group while it awaits
         side = self.service_node = Node("scheme_manager_service", namespace=self.get_namespace(), context=self.context)
@@ -99,11 +88,8 @@ class SchemeManager(Node):
         self.service_node.destroy_node()
         self.streams.close()
 
-    def _message(self, scheme: Scheme, sequence: int) -> ActuationScheme:
-        names = [self.config.joint_names[j] for j in scheme.actuated]
-        msg = ActuationScheme(stamp=self.get_clock().now().to_msg(), mask=scheme.mask, actuated_joint_names=names)
-        msg.paper_number, msg.sequence = table_number(self.table, scheme), sequence
-        return msg
+    def _message(self, scheme: JointSet, sequence: int) -> ActuationScheme:
+        return scheme_message(self.config.joint_names, self.table, scheme, sequence, self.get_clock().now().to_msg())
 
     # ---------------------------------------------------------------- inputs
     def on_applied(self, msg: ActuationScheme) -> None:
@@ -118,33 +104,15 @@ class SchemeManager(Node):
             self.carry_out(step)  # a request under way is answered: superseded
 
     def on_motor_health(self, msg: MotorHealth) -> None:
-        fields = (stamp_seconds(msg.stamp), msg.source, msg.name, list(msg.state), msg.peak_torque, msg.temperature)
-        if (error := self.switch.health_report(*fields)) is not None:
+        if (error := self.switch.health_report(*health_fields(msg))) is not None:
             self.log.warn(refusal_kind(error), error)
 
     def on_tick(self) -> None:
         self.carry_out(self.switch.tick(steady_now()))
 
-    def on_joint_states(self, msg: JointState) -> None:
-        measured = measured_joint_states(self.config, msg, self.log)
-        now = self.get_clock().now().nanoseconds * 1e-9
-        if measured is not None and self.gate.admit(measured[0], now, self.log.warn) is not None:
-            self.switch.inputs.measured(measured[0], measured[1])
-
-    def on_plan(self, msg: JointTrajectory) -> None:
-        if (plan := plan_samples(self.config, msg, self.log)) is not None:
-            self.switch.inputs.planned(plan)
-
-    def on_reference(self, msg: ClosedChainState) -> None:
-        if (parsed := reference_state(self.config, msg, self.log)) is not None:
-            self.switch.inputs.streamed(*parsed)
-
     async def on_diagnostics(self, msg: DiagnosticArray) -> None:
         """The controller's estimated temperatures: the thermal rotation's look, and the switch it asks for."""
-        for status in (s for s in msg.status if s.name == self.controller):
-            temperature = parse_temperatures(self.config.joint_names, {kv.key: kv.value for kv in status.values})
-            if temperature is None:
-                continue
+        for temperature in diagnostics_temperatures(msg, self.controller, self.config.joint_names):
             look = self.switch.thermal_look(stamp_seconds(msg.header.stamp), temperature)
             if look.line is not None:
                 self.log.warn("thermal_rotation", look.line)
@@ -156,11 +124,8 @@ class SchemeManager(Node):
 
     # ---------------------------------------------------------------- services
     def on_list_schemes(self, request: ListSchemes.Request, response: ListSchemes.Response) -> ListSchemes.Response:
-        schemes = self.table.distinct() if request.distinct else all_schemes()
-        rows = self.switch.census.rows(self.table, schemes, request.admissible_only)
+        rows = self.switch.scheme_rows(self.table, request.distinct, request.admissible_only)
         response.schemes = [SchemeInfo(**row._asdict()) for row in rows]
-        for info in response.schemes:  # a scheme actuating a failed joint is marked, not dropped
-            info.reason = self.switch.list_reason(info.mask, info.reason)
         return response
 
     async def on_set_scheme(self, request: SetScheme.Request, response: SetScheme.Response) -> SetScheme.Response:

@@ -21,7 +21,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from nao_coop_dynamics.model.motor_heat import heat_coefficients
 from nao_coop_dynamics.model.thermal import ThermalModel
+from nao_coop_dynamics.model.thermal_config import load_thermal_config
+from nao_coop_kinematics.model.robot_config import RobotConfig
 
 
 class Level(IntEnum):
@@ -105,6 +108,13 @@ class MotorTemperatures:
     def status(self, names: Sequence[str], warning_margin: float) -> ThermalStatus:
         """:func:`thermal_status` of the temperatures now, against the motors' limits."""
         return thermal_status(names, self.temperature, self.model.t_max, warning_margin)
+
+    @classmethod
+    def of_suite(cls, config: RobotConfig, thermal_file: str, hold: float) -> MotorTemperatures:
+        """The controller's estimate: the robot's motors, the thermal file (the shipped one when
+        empty), ``hold`` its stale time [s]."""
+        thermal = load_thermal_config(thermal_file or None).joint_model()
+        return cls(thermal, heat_coefficients(config.motors), hold)
 
 
 def thermal_status(

@@ -48,8 +48,8 @@ from nao_coop_kinematics.actuation import ActuatedSet, parse_joint_set
 from nao_coop_kinematics.analysis.census import admissibility
 from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.model.robot_config import RobotConfig
-from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
-from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable, parse_mask
+from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes, SchemeRow
+from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable, all_schemes, parse_mask
 
 
 class SchemeSwitcher:
@@ -162,6 +162,12 @@ class SchemeSwitcher:
         self.fault_switches.append((sequence, scheme, Strictness.BEST_EFFORT))
         self.last_switch = now
         return step
+
+    def scheme_rows(self, table: SchemeTable, distinct: bool, admissible_only: bool) -> list[SchemeRow]:
+        """The list_schemes answer (Table 2's distinct schemes or all of them); a scheme actuating a
+        failed joint is marked in its reason, not dropped."""
+        rows = self.census.rows(table, table.distinct() if distinct else all_schemes(), admissible_only)
+        return [row._replace(reason=self.list_reason(row.mask, row.reason)) for row in rows]
 
     def list_reason(self, mask: str, reason: str) -> str:
         """A list_schemes row's reason, with why it cannot be switched to when it actuates a failed joint."""
