@@ -1,0 +1,59 @@
+"""The loop-closure constraint of any described pair (model/arm_pair.py): eq. 7's J_s for N joints.
+
+The loop is closed when the frame ``grasp_second`` (on the first tip) coincides with the second
+tip. Its Jacobian, in the description's joint order, is J_c = J_second - J_grasp: both twists
+in world axes at their common origin, Pinocchio's [linear; angular]. At a random configuration
+the grasp is taken where the second tip is (a random object, as the census does for NAO), so
+J_grasp is the first tip's body twist moved to the second tip's origin.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from nao_coop_kinematics.model.arm_pair import ArmPair
+
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def frame_jacobian(pair: ArmPair, data: pin.Data, frame: int) -> np.ndarray:
+    """A frame's 6xN Jacobian in world axes at its origin, description order (kinematics computed)."""
+    return pin.getFrameJacobian(pair.model, data, frame, LWA)[:, pair.v_index]
+
+
+def constraint_jacobian(pair: ArmPair, data: pin.Data, q: np.ndarray) -> np.ndarray:
+    """J_c at ``q`` (description order) for the object closed there (module docstring).
+
+    Args:
+        pair: the arms.
+        data: the model's data (overwritten).
+        q: the configuration [rad], description order.
+
+    Returns:
+        J_c, 6xN: a joint-rate vector keeps the loop closed iff J_c qd = 0.
+    """
+    pin.computeJointJacobians(pair.model, data, pair.to_pinocchio(q))
+    pin.updateFramePlacements(pair.model, data)
+    first, second = pair.tip_frames
+    j_first, j_second = frame_jacobian(pair, data, first), frame_jacobian(pair, data, second)
+    offset = data.oMf[second].translation - data.oMf[first].translation
+    moved = j_first.copy()
+    moved[:3] -= skew(offset) @ j_first[3:]  # v at the second tip's origin: v1 + w1 x offset
+    return j_second - moved
+
+
+def scaled(jacobian: np.ndarray, length_scale: float) -> np.ndarray:
+    """The linear rows divided by the characteristic length: unit-free, for rank tests."""
+    out = jacobian.copy()
+    out[:3] /= length_scale
+    return out
+
+
+def random_configuration(pair: ArmPair, rng: np.random.Generator) -> np.ndarray:
+    """A configuration uniform within the joint limits, description order."""
+    return rng.uniform(pair.lower, pair.upper)
