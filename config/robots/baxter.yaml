@@ -2,7 +2,7 @@
 # pan and the fingers held. The schema: docs/robots.md.
 name: baxter
 description: Baxter's two arms, right first
-licence: BSD-3-Clause (Rethink Robotics' baxter_description, shipped in example-robot-data)
+licence: BSD (Rethink Robotics' baxter_description, shipped in example-robot-data)
 source:
   urdf: example-robot-data:baxter_description/urdf/baxter.urdf
   base: torso

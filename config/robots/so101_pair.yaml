@@ -2,7 +2,7 @@
 # between their grippers. The schema: docs/robots.md.
 name: so101_pair
 description: two SO-101 arms facing each other across a table
-licence: Apache-2.0 (SO-101 URDF, TheRobotStudio; shipped in example-robot-data, BSD-3-Clause)
+licence: Apache-2.0 (the SO-101 URDF, shipped in example-robot-data)
 placeholders:
   - "the URDF's effort and velocity limits (10 N m, 10 rad/s for every joint) are placeholders, not the STS3215 servo's"
   - "the motors' peak and nominal torques are assumed (STS3215-class: 2.9 N m stall at 12 V)"

@@ -2,7 +2,7 @@
 # The schema: docs/robots.md.
 name: talos
 description: Talos's arms, right first, the torso held
-licence: LGPL-3.0 (PAL Robotics' talos_data, shipped in example-robot-data)
+licence: Apache-2.0 (PAL Robotics' talos_data, shipped in example-robot-data)
 source:
   urdf: example-robot-data:talos_data/robots/talos_reduced.urdf
   base: base_link

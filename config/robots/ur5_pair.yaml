@@ -2,7 +2,7 @@
 # flanges. The schema: docs/robots.md.
 name: ur5_pair
 description: two UR5 arms on a table, 1 m apart, facing each other
-licence: BSD-3-Clause (Universal Robots' ur_description, shipped in example-robot-data)
+licence: BSD (Universal Robots' ur_description, shipped in example-robot-data)
 source:
   arm_urdf: example-robot-data:ur_description/urdf/ur5_robot.urdf
   tip: tool0

@@ -15,6 +15,7 @@ here = os.path.dirname(os.path.abspath(__file__))
 config_files = sorted(f for f in glob.glob(os.path.join(here, "..", "..", "..", "config", "*")) if os.path.isfile(f))
 # the motors' thermal data (issue 27), a file per robot until the robot description holds them
 thermal_files = sorted(glob.glob(os.path.join(here, "..", "..", "..", "config", "thermal", "*.yaml")))
+robot_files = sorted(glob.glob(os.path.join(here, "..", "..", "..", "config", "robots", "*.yaml")))
 
 setup(
     name=package_name,
@@ -26,6 +27,7 @@ setup(
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", [os.path.relpath(f, here) for f in config_files]),
         ("share/" + package_name + "/config/thermal", [os.path.relpath(f, here) for f in thermal_files]),
+        ("share/" + package_name + "/config/robots", [os.path.relpath(f, here) for f in robot_files]),
     ],
     install_requires=["setuptools"],
     zip_safe=False,

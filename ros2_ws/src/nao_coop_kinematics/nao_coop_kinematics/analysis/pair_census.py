@@ -148,11 +148,17 @@ def describe_free(pair: ArmPair, data: pin.Data, q: np.ndarray, basis: np.ndarra
     return "free " + _axis_words(pair, data, twist, data.oMf[pair.object_frame].translation)
 
 
+def words_direction(direction: np.ndarray) -> list[float]:
+    """A line's direction as the words give it: its largest component positive, to 3 decimals, no -0.0."""
+    d = direction if direction[np.argmax(np.abs(direction))] > 0 else -direction
+    return (np.round(d, 3) + 0.0).tolist()
+
+
 def _axis_words(pair: ArmPair, data: pin.Data, twist: np.ndarray, origin: np.ndarray) -> str:
     """A twist (Pinocchio order, linear at ``origin``) named by its axis."""
     v, w = twist[:3], twist[3:]
     axis = twist_axis(np.concatenate([w, v - np.cross(w, origin)]))  # [omega; v at the world origin]
-    direction = np.round(axis.direction, 3).tolist()
+    direction = words_direction(axis.direction)
     if np.isinf(axis.pitch):
         return f"translation along {direction}"
     tol = 1e-6 * pair.length_scale

@@ -21,6 +21,8 @@ from nao_coop_kinematics.analysis.summary import format_summary, model_summary
 from nao_coop_kinematics.cli import draw as draw_command
 from nao_coop_kinematics.cli import solve as solve_command
 from nao_coop_kinematics.cli import urdf as urdf_command
+from nao_coop_kinematics.cli.pair_schemes import run_schemes
+from nao_coop_kinematics.cli.robot_options import add_robot_options, robot_pair
 from nao_coop_kinematics.cli.support import (
     ArgumentParser,
     UsageError,
@@ -119,7 +121,13 @@ def _print_faults(args, config, model, table) -> int:
 
 
 def _cmd_schemes(args) -> int:
+    if (pair := robot_pair(args)) is not None:
+        return run_schemes(args, pair)
     config, model, table = load(args)
+    if args.actuated is None:
+        args.actuated = N_ACTUATED
+    elif not N_ACTUATED <= args.actuated <= len(config.joint_names):
+        raise UsageError(f"--actuated: {args.actuated} is outside [{N_ACTUATED}, {len(config.joint_names)}] for NAO")
     if args.faults:
         return _print_faults(args, config, model, table)
     if args.actuated != 4:
@@ -272,6 +280,7 @@ def new_parser(docstring: str = __doc__) -> tuple[ArgumentParser, argparse.Actio
         "Angles are in rad, MDH angles unless --angles nao.",
     )
     add_common_options(parser)
+    add_robot_options(parser)
     return parser, parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser)
 
 
@@ -300,10 +309,10 @@ def add_commands(commands) -> None:
     )
     schemes.add_argument(
         "--actuated",
-        type=number(4, 10, integer=True, what="motors"),
-        default=4,
+        type=number(1, 16, integer=True, what="motors"),
         metavar="K",
-        help="number of motors, 4 (Table 2's schemes) to 10 (default 4)",
+        help="number of motors, from the mobility m (the schemes; NAO: 4, Table 2's) to the joints N "
+        "(NAO: 10); default m",
     )
     schemes.add_argument(
         "--faults",
@@ -312,7 +321,7 @@ def add_commands(commands) -> None:
         f"{N_ACTUATED}-motor schemes left and the sets of more motors still admissible without them "
         "(counts of schemes and of sets)",
     )
-    schemes.set_defaults(run=_cmd_schemes)
+    schemes.set_defaults(run=_cmd_schemes, any_robot=True)
 
     analyze_ = commands.add_parser("analyze", help="status of a scheme at a configuration")
     analyze_.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")

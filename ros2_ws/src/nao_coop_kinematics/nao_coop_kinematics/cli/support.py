@@ -311,6 +311,10 @@ def run(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
     debug = "--debug" in argv
     try:
         args = parser.parse_args(argv)
+        if not getattr(args, "any_robot", False):  # the commands that take any robot say so (set_defaults)
+            from nao_coop_kinematics.cli.robot_options import paper_only
+
+            paper_only(args, f"nao-coop {args.command}" if getattr(args, "command", None) else "nao-coop")
         code = args.run(args)
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
         return code

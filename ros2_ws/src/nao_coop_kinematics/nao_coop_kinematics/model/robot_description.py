@@ -6,8 +6,9 @@ A description names where the two arms come from and what the URDF cannot say:
   or one arm's URDF used twice (``arm_urdf``, ``tip``, ``bases``: each copy's pose
   ``[x, y, z, roll, pitch, yaw]`` in a common frame; the copies' names are prefixed ``left_``
   for the first base and ``right_`` for the second). A path is relative to the description's
-  file, or ``example-robot-data:<path>`` inside that wheel's ``robots/`` directory; a
-  ``.xacro`` file is expanded with the ``xacro`` package.
+  file, or ``example-robot-data:<path>`` inside that wheel's ``robots/`` directory, or
+  ``generated:nao_t14`` (the paper's model as URDF); a ``.xacro`` file is expanded with the
+  ``xacro`` package.
 - ``held``: joints off the two chains held at a value [rad or m]; any other joint off the
   chains is held at 0.
 - ``grasp``: the object's frame in the first tip's frame; the second tip's grasp, ``initial``
@@ -40,6 +41,7 @@ from nao_coop_kinematics.model.config_reader import ConfigError, ConfigReader
 
 ROBOTS_DIR = "robots"  # under the config directory
 EXAMPLE_ROBOT_DATA = "example-robot-data:"
+GENERATED_NAO = "generated:nao_t14"  # `nao-coop urdf` of config/nao_t14.yaml, the arms only
 FIRST_PREFIX, SECOND_PREFIX = "left_", "right_"  # the two copies' names (issue: first base is left_)
 JOINT_KEYS = ("lower", "upper", "effort", "velocity", "damping", "friction", "armature")
 MOTOR_KEYS = ("peak_torque", "nominal_torque", "stall_torque", "no_load_speed", "gear_ratio")
@@ -148,7 +150,10 @@ def example_robot_data_dir() -> pathlib.Path:
 
 def resolve_path(text: str, relative_to: pathlib.Path | None) -> pathlib.Path:
     """A description's file name: ``example-robot-data:<path>``, absolute, or relative to the
-    description's directory (the working directory without one)."""
+    description's directory (the working directory without one); ``generated:nao_t14`` is kept
+    as it is (the URDF of the paper's model, made when read: urdf_reduction.read_urdf_text)."""
+    if text == GENERATED_NAO:
+        return pathlib.Path(text)
     if text.startswith(EXAMPLE_ROBOT_DATA):
         return example_robot_data_dir() / text[len(EXAMPLE_ROBOT_DATA) :]
     path = pathlib.Path(os.path.expanduser(text))

@@ -30,6 +30,7 @@ import pinocchio as pin
 from nao_coop_kinematics.model.config_reader import ConfigError
 from nao_coop_kinematics.model.robot_description import (
     FIRST_PREFIX,
+    GENERATED_NAO,
     SECOND_PREFIX,
     CopiesSource,
     RobotDescription,
@@ -74,6 +75,11 @@ def read_urdf_text(path: pathlib.Path) -> str:
     Raises:
         ConfigError: the file cannot be read or expanded (one line).
     """
+    if str(path) == GENERATED_NAO:  # one source of truth: the MDH model's own URDF (model/urdf.py)
+        from nao_coop_kinematics.model.config_io import load_robot_config
+        from nao_coop_kinematics.model.urdf import robot_urdf
+
+        return robot_urdf(load_robot_config())
     if not path.is_file():
         raise ConfigError(f"{path}: no such URDF file")
     if path.suffix == ".xacro":

@@ -1,0 +1,110 @@
+"""Which robot a command analyses: ``--robot NAME|FILE`` (default ``nao_t14``, the paper's model),
+or a quick look at any URDF without writing a description:
+
+- ``--urdf FILE --base LINK --tips FIRST_TIP SECOND_TIP`` (both arms in one URDF);
+- ``--arm-urdf FILE --tip LINK --bases "x y z roll pitch yaw" "x y z roll pitch yaw"`` (one arm
+  used twice; the copies' names prefixed ``left_`` and ``right_``).
+
+A quick look holds every other joint at 0, takes a 1 kg object of 0.1 m at the first tip and
+picks its own initial configuration (arm_pair.pick_initial), and says so on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+
+from nao_coop_kinematics.cli.support import UsageError
+from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair
+from nao_coop_kinematics.model.robot_description import load_description, parse_description
+
+PAPER_ROBOT = "nao_t14"  # the paper's MDH model (config/nao_t14.yaml), not a URDF description
+QUICK_OBJECT = {"mass": 1.0, "com": [0.0, 0.0, 0.0], "inertia": [1 / 600, 0.0, 0.0, 1 / 600, 0.0, 1 / 600]}
+
+
+def add_robot_options(parser) -> None:
+    """The robot options, global (before the command or after it)."""
+    parser.add_global_argument(
+        "--robot",
+        metavar="NAME|FILE",
+        help=f"a robot description: a shipped one (config/robots/NAME.yaml) or a file (default: {PAPER_ROBOT})",
+    )
+    parser.add_global_argument("--urdf", metavar="FILE", help="quick look: one URDF holding both arms")
+    parser.add_global_argument("--base", metavar="LINK", help="quick look with --urdf: the arms' base link")
+    parser.add_global_argument(
+        "--tips", nargs=2, metavar=("FIRST_TIP", "SECOND_TIP"), help="quick look with --urdf: the two tip links"
+    )
+    parser.add_global_argument("--arm-urdf", metavar="FILE", help="quick look: one arm's URDF, used twice")
+    parser.add_global_argument("--tip", metavar="LINK", help="quick look with --arm-urdf: the arm's tip link")
+    parser.add_global_argument(
+        "--bases",
+        nargs=2,
+        metavar=("FIRST_POSE", "SECOND_POSE"),
+        help='quick look with --arm-urdf: each copy\'s base pose, "x y z roll pitch yaw" (m, rad)',
+    )
+
+
+def _pose(text: str, which: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split()]
+    except ValueError:
+        raise UsageError(f"--bases: the {which} pose {text!r} is not numbers") from None
+    if len(values) != 6:
+        raise UsageError(f"--bases: the {which} pose has {len(values)} numbers, not 6 (x y z roll pitch yaw)")
+    return values
+
+
+def quick_look(args) -> dict | None:
+    """The description's mapping of a quick look, or None without one."""
+    tree = [getattr(args, k, None) for k in ("urdf", "base", "tips")]
+    copies = [getattr(args, k, None) for k in ("arm_urdf", "tip", "bases")]
+    if not any(tree) and not any(copies):
+        return None
+    if any(tree) and any(copies):
+        raise UsageError("--urdf/--base/--tips and --arm-urdf/--tip/--bases are two forms: give one")
+    if getattr(args, "robot", None):
+        raise UsageError("--robot and a quick look (--urdf or --arm-urdf) name two robots: give one")
+    if any(tree):
+        if not all(tree):
+            raise UsageError("a quick look with --urdf needs --base LINK and --tips FIRST_TIP SECOND_TIP")
+        urdf, base, tips = tree
+        source = {"urdf": str(pathlib.Path(urdf).resolve()), "base": base, "tips": list(tips)}
+    else:
+        if not all(copies):
+            raise UsageError("a quick look with --arm-urdf needs --tip LINK and --bases FIRST_POSE SECOND_POSE")
+        urdf, tip, bases = copies
+        poses = [_pose(bases[0], "first"), _pose(bases[1], "second")]
+        source = {"arm_urdf": str(pathlib.Path(urdf).resolve()), "tip": tip, "bases": poses}
+    name = pathlib.Path(urdf).stem.removesuffix(".urdf")
+    return {"name": name, "source": source, "grasp": {"object": [0.0] * 6}, "object": QUICK_OBJECT}
+
+
+def robot_pair(args) -> ArmPair | None:
+    """The robot the command names, as an arm pair; None for the paper's model (``nao_t14``).
+
+    Raises:
+        ConfigError, UsageError: one line naming what is wrong.
+    """
+    data = quick_look(args)
+    if data is not None:
+        pair = build_arm_pair(parse_description(data, "the quick look"))
+        picked = ", ".join(f"{n} {v:.3f}" for n, v in zip(pair.joint_names, pair.q_initial))
+        print(f"nao-coop: quick look at {data['name']}: initial configuration picked: {picked} (rad)", file=sys.stderr)
+        return pair
+    robot = getattr(args, "robot", None)
+    if robot in (None, PAPER_ROBOT):
+        return None
+    config_file = getattr(args, "config", None)
+    if config_file:
+        raise UsageError(f"--config is the paper model's file; --robot {robot} is a description: give one")
+    return build_arm_pair(load_description(robot))
+
+
+def paper_only(args: argparse.Namespace, command: str) -> None:
+    """Refuse another robot for a command that so far runs the paper's model only."""
+    if quick_look(args) is not None or getattr(args, "robot", None) not in (None, PAPER_ROBOT):
+        raise UsageError(
+            f"{command} runs the paper's NAO model ({PAPER_ROBOT}) only so far; "
+            "`nao-coop schemes` takes any robot (docs/robots.md)"
+        )
