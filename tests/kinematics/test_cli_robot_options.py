@@ -48,3 +48,38 @@ def test_a_quick_look_at_one_urdf_with_both_arms(capsys):
 def test_a_quick_look_mistake_is_one_line(capsys, argv, fragment):
     code, out, err = run(capsys, "schemes", *argv)
     assert code == 2 and out == "" and fragment in err and err.count("\n") == 1, err
+
+
+def test_a_config_file_reaches_the_nodes_through_their_config_directory(tmp_path, monkeypatch):
+    import argparse
+    import os
+
+    from nao_coop_kinematics.cli.robot_options import nodes_config
+    from nao_coop_kinematics.model.config_io import config_dir, load_robot_config
+
+    text = (config_dir() / "nao_t14.yaml").read_text().replace("inertia_source: nao_urdf", "inertia_source: paper_literal")
+    mine = tmp_path / "mine.yaml"
+    mine.write_text(text)
+    before = os.environ.get("NAO_COOP_CONFIG")
+    with nodes_config(argparse.Namespace(config=str(mine), inertia_source=None)):
+        assert os.environ["NAO_COOP_CONFIG"] != before
+        assert load_robot_config().inertia_source == "paper_literal"  # what a node started now reads
+        assert (config_dir() / "table2_schemes.csv").is_file()  # the rest of the config beside it
+    assert os.environ.get("NAO_COOP_CONFIG") == before
+    with nodes_config(argparse.Namespace(config=None, inertia_source="paper_literal")):
+        assert load_robot_config().inertia_source == "paper_literal"
+    assert load_robot_config().inertia_source == "nao_urdf"
+
+
+def test_the_demo_runs_the_named_config_and_a_bad_one_is_one_line(tmp_path, monkeypatch, capsys):
+    from nao_coop_dynamics.cli import demo
+    from nao_coop_dynamics.cli.main import main as dynamics_main
+    from nao_coop_kinematics.model.config_io import load_robot_config
+
+    seen = []
+    monkeypatch.setattr(demo, "main", lambda **kwargs: seen.append(load_robot_config().inertia_source) or 0)
+    assert dynamics_main(["--inertia-source", "paper_literal", "demo"]) == 0 and seen == ["paper_literal"]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("gravity: [0, 0]\n")
+    assert dynamics_main(["--config", str(bad), "demo"]) == 2 and seen == ["paper_literal"]
+    assert capsys.readouterr().err.count("\n") == 1

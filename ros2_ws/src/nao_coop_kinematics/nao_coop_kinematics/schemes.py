@@ -151,3 +151,43 @@ class SchemeTable:
                 raise SchemeError(f"{len(names)} joint names given, a scheme actuates 4")
             return Scheme(tuple(sorted(list(joint_names).index(name) for name in names)))
         return parse_mask(text)
+
+
+# ----------------------------------------------------------------- any described pair
+def joint_mask(actuated: Iterable[int], n: int, n_first: int) -> str:
+    """A joint set of a described pair as a mask: the first arm's digits, a dash, the second's."""
+    chosen = set(actuated)
+    bits = "".join("1" if j in chosen else "0" for j in range(n))
+    return f"{bits[:n_first]}-{bits[n_first:]}"
+
+
+def parse_joint_set_text(text: str, joint_names: Sequence[str], n_first: int) -> tuple[int, ...]:
+    """A described pair's joint set from a mask of N_first + N_second digits (the dash between
+    the arms optional) or a list of joint names (commas or spaces).
+
+    Returns:
+        The actuated joints, sorted, 0-based in the description's order.
+
+    Raises:
+        SchemeError: one line saying what is wrong.
+    """
+    text = text.strip()
+    n = len(joint_names)
+    if re.fullmatch(r"[01-]+", text):
+        parts = text.split("-")
+        if len(parts) > 2 or (len(parts) == 2 and (len(parts[0]), len(parts[1])) != (n_first, n - n_first)):
+            raise SchemeError(f"mask {text!r} is not {n_first}+{n - n_first} digits with a dash between the arms")
+        bits = "".join(parts)
+        if len(bits) != n:
+            raise SchemeError(f"mask {text!r} has {len(bits)} digits for {n} joints")
+        actuated = tuple(j for j, bit in enumerate(bits) if bit == "1")
+    else:
+        names = [name for name in re.split(r"[,\s]+", text) if name]
+        if unknown := [name for name in names if name not in joint_names]:
+            raise SchemeError(f"no joint {unknown[0]!r} (the joints: {', '.join(joint_names)})")
+        if len(set(names)) != len(names):
+            raise SchemeError(f"joint set {text!r} names a joint twice")
+        actuated = tuple(sorted(joint_names.index(name) for name in names))
+    if not actuated:
+        raise SchemeError(f"joint set {text!r} actuates no joint")
+    return actuated

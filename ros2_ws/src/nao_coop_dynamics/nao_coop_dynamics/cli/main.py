@@ -202,16 +202,28 @@ def trajectory_record(config, table, study, scheme, seed: int) -> dict:
 
 
 def _cmd_trajectory(args) -> int:
+    from nao_coop_kinematics.cli.robot_options import robot_pair
+
+    if (pair := robot_pair(args)) is not None:
+        from nao_coop_dynamics.cli.pair_trajectory import pair_trajectory_record
+
+        record = pair_trajectory_record(pair, args.scheme, args.seed, args.t_final, args.samples)
+        return _print_trajectory(record, args.format)
     config, _, table = load(args)
     study = _study_config(args)
     scheme = parse_scheme(args.scheme, table, config)
     record = trajectory_record(config, table, study, scheme, args.seed)
-    if args.format == "json":
+    return _print_trajectory(record, args.format)
+
+
+def _print_trajectory(record: dict, fmt: str) -> int:
+    if fmt == "json":
         print(json.dumps(record))
         return 0
     out = io.StringIO()
     writer = csv.writer(out)
-    writer.writerow(["t"] + [f"{k}{j}" for k in ("q", "qd", "qdd", "tau") for j in range(1, 11)])
+    joints = record.get("joints") or [str(j) for j in range(1, 11)]
+    writer.writerow(["t"] + [f"{k}{j}" for k in ("q", "qd", "qdd", "tau") for j in joints])
     for sample in record["samples"]:
         writer.writerow([sample["t"], *sample["q"], *sample["qd"], *sample["qdd"], *sample["tau"]])
     print(out.getvalue(), end="")
@@ -220,7 +232,13 @@ def _cmd_trajectory(args) -> int:
 
 def _cmd_demo(args) -> int:
     from nao_coop_dynamics.cli.demo import main as demo_main
+    from nao_coop_kinematics.cli.robot_options import nodes_config
 
+    with nodes_config(args):  # --config reaches the nodes, not only this process
+        return _run_demo(demo_main, args)
+
+
+def _run_demo(demo_main, args) -> int:
     return demo_main(
         lockstep=args.lockstep,
         out=args.out,
@@ -450,7 +468,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="json",
         help="JSON with the bodies and the samples (default), or CSV of the samples alone",
     )
-    trajectory.set_defaults(run=_cmd_trajectory)
+    trajectory.set_defaults(run=_cmd_trajectory, any_robot=True)
 
     demo = commands.add_parser("demo", help="the node suite on the demo trajectory, with a scheme switch")
     demo.add_argument("--lockstep", action="store_true", help="on simulated time, deterministic steps")

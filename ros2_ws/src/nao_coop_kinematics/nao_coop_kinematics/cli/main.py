@@ -22,6 +22,7 @@ from nao_coop_kinematics.cli import draw as draw_command
 from nao_coop_kinematics.cli import solve as solve_command
 from nao_coop_kinematics.cli import urdf as urdf_command
 from nao_coop_kinematics.cli.pair_schemes import run_schemes
+from nao_coop_kinematics.cli.pair_summary import run_summary
 from nao_coop_kinematics.cli.robot_options import add_robot_options, robot_pair
 from nao_coop_kinematics.cli.support import (
     ArgumentParser,
@@ -45,6 +46,8 @@ from nao_coop_kinematics.schemes import N_ACTUATED, SchemeTable, all_schemes
 
 # ------------------------------------------------------------------ commands
 def _cmd_summary(args) -> int:
+    if (pair := robot_pair(args)) is not None:
+        return run_summary(args, pair)
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     summary = model_summary(config, build_model(config))
     print(json.dumps(summary, indent=2) if args.format == "json" else format_summary(summary))
@@ -288,7 +291,7 @@ def add_commands(commands) -> None:
     """The kinematics commands: summary, schemes, analyze, draw, urdf, singularities."""
     summary = commands.add_parser("summary", help="print the model: joints, limits, masses")
     summary.add_argument("--format", choices=["table", "json"], default="table", help="a table (default) or JSON")
-    summary.set_defaults(run=_cmd_summary)
+    summary.set_defaults(run=_cmd_summary, any_robot=True)
 
     schemes = commands.add_parser("schemes", help="the census of the 210 (or 110 distinct) schemes")
     schemes.add_argument("--distinct", action="store_true", help="the 110 of Table 2, in its order")

@@ -12,11 +12,19 @@ picks its own initial configuration (arm_pair.pick_initial), and says so on stde
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
 import pathlib
+import shutil
 import sys
+import tempfile
+from collections.abc import Iterator
+
+import yaml
 
 from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair
+from nao_coop_kinematics.model.config_io import ROBOT_FILE, config_dir, load_robot_config, read_yaml
 from nao_coop_kinematics.model.robot_description import load_description, parse_description
 
 PAPER_ROBOT = "nao_t14"  # the paper's MDH model (config/nao_t14.yaml), not a URDF description
@@ -108,3 +116,35 @@ def paper_only(args: argparse.Namespace, command: str) -> None:
             f"{command} runs the paper's NAO model ({PAPER_ROBOT}) only so far; "
             "`nao-coop schemes` takes any robot (docs/robots.md)"
         )
+
+
+@contextlib.contextmanager
+def nodes_config(args: argparse.Namespace) -> Iterator[None]:
+    """The robot of a command that starts nodes (demo, hold's suite...), reaching them.
+
+    The nodes read their robot from ``$NAO_COOP_CONFIG/nao_t14.yaml``: a ``--config`` file or an
+    ``--inertia-source`` given to the command is checked here (one line if wrong, before any
+    node starts), then handed to the nodes through a copy of the config directory with that
+    file in its place, for the command's duration.
+    """
+    config_file, inertia = getattr(args, "config", None), getattr(args, "inertia_source", None)
+    if not config_file and not inertia:
+        yield
+        return
+    load_robot_config(config_file, inertia_source=inertia)  # raises ConfigError: one line
+    source = pathlib.Path(config_file) if config_file else config_dir() / ROBOT_FILE
+    data = read_yaml(source)
+    if inertia:
+        data["inertia_source"] = inertia
+    previous = os.environ.get("NAO_COOP_CONFIG")
+    with tempfile.TemporaryDirectory(prefix="nao_coop_config_") as directory:
+        shutil.copytree(config_dir(), directory, dirs_exist_ok=True)
+        (pathlib.Path(directory) / ROBOT_FILE).write_text(yaml.safe_dump(data, sort_keys=False))
+        os.environ["NAO_COOP_CONFIG"] = directory
+        try:
+            yield
+        finally:
+            if previous is None:
+                os.environ.pop("NAO_COOP_CONFIG", None)
+            else:
+                os.environ["NAO_COOP_CONFIG"] = previous

@@ -21,9 +21,10 @@ def skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-def frame_jacobian(pair: ArmPair, data: pin.Data, frame: int) -> np.ndarray:
-    """A frame's 6xN Jacobian in world axes at its origin, description order (kinematics computed)."""
-    return pin.getFrameJacobian(pair.model, data, frame, LWA)[:, pair.v_index]
+def frame_jacobian(pair: ArmPair, data: pin.Data, frame: int, model: pin.Model | None = None) -> np.ndarray:
+    """A frame's 6xN Jacobian in world axes at its origin, description order (kinematics computed
+    on ``data``, of ``model``: the pair's unless another grasp of it is given)."""
+    return pin.getFrameJacobian(model if model is not None else pair.model, data, frame, LWA)[:, pair.v_index]
 
 
 def constraint_jacobian(pair: ArmPair, data: pin.Data, q: np.ndarray) -> np.ndarray:

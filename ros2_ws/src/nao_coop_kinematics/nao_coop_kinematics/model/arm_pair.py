@@ -54,6 +54,7 @@ class ArmPair:
     length_scale: float
     reduced: ReducedRobot
     description: RobotDescription
+    bare: pin.Model  # the same without the object's inertia
 
     @property
     def n(self) -> int:
@@ -73,16 +74,24 @@ class ArmPair:
     def from_pinocchio(self, q: np.ndarray) -> np.ndarray:
         return np.asarray(q)[self.q_index]
 
-    def with_grasp(self, q: np.ndarray) -> pin.Model:
+    def with_grasp(self, q: np.ndarray, body: tuple[pin.Inertia, pin.SE3] | None = None) -> pin.Model:
         """A copy of the model whose second grasp closes the loop at ``q`` (description order):
-        the random objects of the census, as ``model.with_grasp`` for NAO."""
-        model = pin.Model(self.model)
+        the random objects of the census, as ``model.with_grasp`` for NAO.
+
+        Args:
+            q: the configuration the loop is closed at [rad].
+            body: another object instead of the description's: its inertia, and its frame's
+                placement in the first tip's joint frame.
+        """
+        if body is None:
+            model = pin.Model(self.model)
+        else:
+            model = pin.Model(self.bare)
+            model.appendBodyToJoint(model.frames[self.grasp_frame].parentJoint, body[0], body[1])
         data = model.createData()
         pin.framesForwardKinematics(model, data, self.to_pinocchio(q))
-        first, second = self.tip_frames
         parent = model.frames[self.grasp_frame].parentJoint
-        model.frames[self.grasp_frame].placement = data.oMi[parent].actInv(data.oMf[second])
-        del first
+        model.frames[self.grasp_frame].placement = data.oMi[parent].actInv(data.oMf[self.tip_frames[1]])
         return model
 
 
@@ -137,8 +146,6 @@ def build_arm_pair(description: RobotDescription, reduced: ReducedRobot | None =
     first_tip = model.frames[tips[0]]
     object_placement = first_tip.placement * pin.SE3(pose_matrix(description.grasp.object_in_first))
     joint = first_tip.parentJoint
-    spec = description.object
-    model.appendBodyToJoint(joint, pin.Inertia(spec.mass, spec.com, spec.inertia), object_placement)
     object_frame = model.addFrame(pin.Frame(OBJECT_FRAME, joint, tips[0], object_placement, pin.FrameType.OP_FRAME))
     q_initial = _initial(description, names, q_index, lower, upper, model)
     second = description.grasp.second_in_object
@@ -149,6 +156,9 @@ def build_arm_pair(description: RobotDescription, reduced: ReducedRobot | None =
     else:
         grasp = object_placement * pin.SE3(pose_matrix(second))
     grasp_frame = model.addFrame(pin.Frame(GRASP_FRAME, joint, tips[0], grasp, pin.FrameType.OP_FRAME))
+    bare = pin.Model(model)  # the arms alone: the study's random objects are added to it
+    spec = description.object
+    model.appendBodyToJoint(joint, pin.Inertia(spec.mass, spec.com, spec.inertia), object_placement)
     return ArmPair(
         name=description.name,
         model=model,
@@ -167,6 +177,7 @@ def build_arm_pair(description: RobotDescription, reduced: ReducedRobot | None =
         length_scale=description.length_scale,
         reduced=reduced,
         description=description,
+        bare=bare,
     )
 
 
