@@ -359,10 +359,17 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
             # the throttle decides on a steady clock, the log stamps when the line is written: in a
             # node of two threads the GIL can hold a line back by tens of ms, never a 2 s gap
             assert min(np.diff(seen), default=2.0) > 1.9, (node, kind, seen)
-    # the loop never stopped: the controller kept commanding on the driver's states
+    # the loop never stopped: the controller kept commanding on the driver's states, and tracks
+    # within 10 mrad again (in real time a starved moment after the flood may leave a transient:
+    # seen 20 mrad once on a fresh clone, on a loaded machine)
     count = len(status)
     suite.wait_for(lambda: sum(not s.stale_input for s in status[count:]) > 20, 30, "control after the messages")
-    assert max(s.tracking_error for s in status[count:]) < 0.01
+
+    def tracking_again() -> bool:
+        recent = [s for s in list(status)[count:] if not s.stale_input][-20:]
+        return len(recent) == 20 and max(s.tracking_error for s in recent) < 0.01
+
+    suite.wait_for(tracking_again, 30, "20 statuses in a row tracking within 10 mrad")
 
 
 def test_random_set_scheme_requests_are_answered_with_a_reason(suite):

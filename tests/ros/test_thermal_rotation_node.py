@@ -1,8 +1,8 @@
 """The motors' temperatures and the thermal rotation in the running suite, lock-step on the exact
-engine, with scaled thermal constants (a 10 s time constant: a hold of seconds of simulated time
-heats no. 4's RShoulderPitch towards its limit, 3.8 W there): the controller's estimate on /diagnostics (WARN
-near a limit), and the manager rotating the scheme by the normal protocol before any motor
-reaches its limit."""
+engine, with scaled thermal constants (a 40 s time constant: a hold of some 30 s of simulated
+time heats no. 4's RShoulderPitch towards its limit, 3.8 W there): the controller's estimate on
+/diagnostics (WARN near a limit), and the manager rotating the scheme by the normal protocol
+before any motor reaches its limit."""
 
 from __future__ import annotations
 
@@ -19,7 +19,10 @@ from nao_coop_msgs.msg import ActuationScheme
 
 NODES = ("kinematics", "controller", "scheme_manager")
 LATCHED = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-TIME_CONSTANT = 10.0  # [s] instead of the shipped 300 s
+# [s] instead of the shipped 300 s. The temperatures come on /diagnostics once a second of steady
+# time, several seconds of simulated time apart in lock-step: with 10 s a motor once went from
+# below the rotation's due level to its limit between two reports (a fresh clone, a fast minute)
+TIME_CONSTANT = 40.0
 WARNING_MARGIN = 20.0  # [K]
 
 
