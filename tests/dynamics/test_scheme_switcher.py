@@ -199,6 +199,20 @@ def test_the_thermal_rotation_asks_for_a_switch_in_a_hold_and_the_auto_mode_yiel
     assert s.auto(10.0) is None  # the rotation is in charge of the hold
 
 
+def test_a_report_that_finds_the_reference_buffer_short_keeps_the_hold():
+    """The manager's batches may take a joint_states after the reference samples it passes: the
+    hold goes on, and ends on the first streamed sample that moves."""
+    s = thermal_switcher()
+    s.thermal_look(0.0, hot_shoulder())
+    s.inputs.measured(0.011, Q_GRASP)  # both samples passed: none buffered
+    assert not s.inputs.known
+    request = s.thermal_look(1.0, hot_shoulder()).request
+    assert request is not None and s.rotation.holding
+    s.rotation.answered(False)
+    s.inputs.streamed(0.02, rest(0.3))  # the reference moves again: the hold is over
+    assert s.thermal_look(2.0, hot_shoulder()).request is None and not s.rotation.holding
+
+
 @pytest.mark.parametrize(
     "what, settings, moving",
     [("off", {"thermal_rotation": False}, False), ("no hold: the reference moves", {}, True)],

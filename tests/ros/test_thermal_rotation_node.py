@@ -53,7 +53,8 @@ def test_the_manager_rotates_schemes_in_a_hold_and_every_motor_stays_under_its_l
     suite.wait_for(lambda: "thermal rotation (" in suite.log("scheme_manager"), 30, "the manager's line")
     switched = next(a for a in applied if a.sequence >= 1)
     line = suite.log("scheme_manager").split("thermal rotation (")[1].splitlines()[0]
-    assert switched.mask != "11100-00100" and line.startswith("rotate): 11100-00100 ->") and "switched to" in line
+    rotated = line.startswith("rotate): 11100-00100 ->") and "switched to" in line
+    assert switched.mask != "11100-00100" and rotated, suite.log("scheme_manager")
     # two more reports after the switch: no motor reaches its limit under the new scheme either
     count = len(controller_statuses())
     suite.wait_for(lambda: len(controller_statuses()) >= count + 2, 30, "the controller's reports after it")

@@ -88,6 +88,7 @@ class SchemeSwitcher:
             raise ValueError(f"initial_scheme: {active} is inadmissible")
         self.active = self.previous = active
         self.inputs = SwitchInputs()
+        self.hold_pose: np.ndarray | None = None  # the pose of the hold under way (_held_pose)
         self.transaction = SwitchTransaction(0)
         self.plan = SwitchPlan(None)  # the switch under way (or the last one)
         self.requested = ""  # its request's scheme, as written
@@ -189,12 +190,24 @@ class SchemeSwitcher:
             return NOTHING
         if self.busy:
             return NOTHING
-        held = self.inputs.ahead()[0][0] if self.inputs.known and self.at_rest() else None
+        held = self._held_pose()
         failed = self.health.failed
         schemes = [c for c in self.census.cooperative if not failed & set(c.joints)]
         settings = RotationSettings(s("thermal_margin"), s("thermal_hysteresis"), s("thermal_dwell"))
         peak = self.health.peak_torque
         return rotation.look(t, temperature, self.active, schemes, held, peak, settings, self.health.hot)
+
+    def _held_pose(self) -> np.ndarray | None:
+        """The pose held, or None while the reference moves. A hold ends only on a streamed sample
+        that moves: a report that finds fewer than two samples buffered (the manager's batches of
+        reference and joint_states come in their own order on a loaded machine) keeps the hold
+        as last seen, or the rotation would start over at each such report and meet a motor's
+        limit before its due switch."""
+        if self.inputs.reference and not self.at_rest():
+            self.hold_pose = None
+        elif self.inputs.known:
+            self.hold_pose = self.inputs.ahead()[0][0]
+        return self.hold_pose
 
     def at_rest(self) -> bool:
         return self.inputs.at_rest(self.setting("rest_velocity"))
