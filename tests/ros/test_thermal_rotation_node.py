@@ -64,6 +64,8 @@ def test_the_manager_rotates_schemes_in_a_hold_and_every_motor_stays_under_its_l
     hottest = np.max(temperatures, axis=0)
     assert hottest[0] > 50.0 and np.all(hottest < t_max), hottest  # RShoulderPitch heated, no motor at a limit
     for status, temperature in zip(statuses, temperatures):  # WARN within 20 K of a limit, named
+        if np.any(np.abs(temperature - (t_max - WARNING_MARGIN)) <= 0.005):
+            continue  # written to 0.01 K: at the edge the level was decided on the unrounded value
         near = bool(np.any(temperature >= t_max - WARNING_MARGIN))
         assert (status.level == DiagnosticStatus.WARN) == near, (status.level, status.message, temperature)
         assert not near or f"{config.joint_names[int(np.argmax(temperature - t_max))]}'s motor" in status.message
