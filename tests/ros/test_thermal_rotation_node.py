@@ -1,8 +1,8 @@
 """The motors' temperatures and the thermal rotation in the running suite, lock-step on the exact
-engine, with scaled thermal constants (a 10 s time constant: a hold of seconds of simulated time
-heats no. 4's RShoulderPitch towards its limit, 3.8 W there): the controller's estimate on /diagnostics (WARN
-near a limit), and the manager rotating the scheme by the normal protocol before any motor
-reaches its limit."""
+engine, with scaled thermal constants (a 40 s time constant: a hold of some 30 s of simulated
+time heats no. 4's RShoulderPitch towards its limit, 3.8 W there): the controller's estimate on
+/diagnostics (WARN near a limit), and the manager rotating the scheme by the normal protocol
+before any motor reaches its limit."""
 
 from __future__ import annotations
 
@@ -19,7 +19,10 @@ from nao_coop_msgs.msg import ActuationScheme
 
 NODES = ("kinematics", "controller", "scheme_manager")
 LATCHED = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-TIME_CONSTANT = 10.0  # [s] instead of the shipped 300 s
+# [s] instead of the shipped 300 s. The temperatures come on /diagnostics once a second of steady
+# time, several seconds of simulated time apart in lock-step: with 10 s a motor once went from
+# below the rotation's due level to its limit between two reports (a fresh clone, a fast minute)
+TIME_CONSTANT = 40.0
 WARNING_MARGIN = 20.0  # [K]
 
 
@@ -50,7 +53,8 @@ def test_the_manager_rotates_schemes_in_a_hold_and_every_motor_stays_under_its_l
     suite.wait_for(lambda: "thermal rotation (" in suite.log("scheme_manager"), 30, "the manager's line")
     switched = next(a for a in applied if a.sequence >= 1)
     line = suite.log("scheme_manager").split("thermal rotation (")[1].splitlines()[0]
-    assert switched.mask != "11100-00100" and line.startswith("rotate): 11100-00100 ->") and "switched to" in line
+    rotated = line.startswith("rotate): 11100-00100 ->") and "switched to" in line
+    assert switched.mask != "11100-00100" and rotated, suite.log("scheme_manager")
     # two more reports after the switch: no motor reaches its limit under the new scheme either
     count = len(controller_statuses())
     suite.wait_for(lambda: len(controller_statuses()) >= count + 2, 30, "the controller's reports after it")
@@ -60,6 +64,8 @@ def test_the_manager_rotates_schemes_in_a_hold_and_every_motor_stays_under_its_l
     hottest = np.max(temperatures, axis=0)
     assert hottest[0] > 50.0 and np.all(hottest < t_max), hottest  # RShoulderPitch heated, no motor at a limit
     for status, temperature in zip(statuses, temperatures):  # WARN within 20 K of a limit, named
+        if np.any(np.abs(temperature - (t_max - WARNING_MARGIN)) <= 0.005):
+            continue  # written to 0.01 K: at the edge the level was decided on the unrounded value
         near = bool(np.any(temperature >= t_max - WARNING_MARGIN))
         assert (status.level == DiagnosticStatus.WARN) == near, (status.level, status.message, temperature)
         assert not near or f"{config.joint_names[int(np.argmax(temperature - t_max))]}'s motor" in status.message
