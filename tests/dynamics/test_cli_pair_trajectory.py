@@ -10,12 +10,11 @@ import pathlib
 import numpy as np
 import pinocchio as pin
 import pytest
+from kinematics.robots import pair
 
 from nao_coop_dynamics.cli.main import main
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_kinematics.analysis.pair_census import pair_census
-
-from kinematics.robots import pair
 
 
 def run(capsys, *argv):
@@ -56,8 +55,20 @@ def test_the_trajectory_contract(capsys):
 
 def test_the_same_seed_gives_the_same_trajectory(capsys):
     p = pair("so101_pair")
-    mask = "".join("1" if j in next(v.actuated for v in pair_census(p).verdicts if v.admissible) else "0" for j in range(10))
-    argv = ["trajectory", "--robot", "so101_pair", "--scheme", f"{mask[:5]}-{mask[5:]}", "--seed", "4", "--samples", "10"]
+    mask = "".join(
+        "1" if j in next(v.actuated for v in pair_census(p).verdicts if v.admissible) else "0" for j in range(10)
+    )
+    argv = [
+        "trajectory",
+        "--robot",
+        "so101_pair",
+        "--scheme",
+        f"{mask[:5]}-{mask[5:]}",
+        "--seed",
+        "4",
+        "--samples",
+        "10",
+    ]
     first, second = (run(capsys, *argv)[1] for _ in range(2))
     assert first == second and json.loads(first)["scheme"]["mask"] == f"{mask[:5]}-{mask[5:]}"
 
@@ -73,7 +84,9 @@ def test_the_same_seed_gives_the_same_trajectory(capsys):
     ],
 )
 def test_a_scheme_it_cannot_take_is_one_line(capsys, scheme, fragment):
-    code, out, err = run(capsys, "trajectory", "--robot", "so101_pair", "--scheme", scheme, "--seed", "0", "--samples", "5")
+    code, out, err = run(
+        capsys, "trajectory", "--robot", "so101_pair", "--scheme", scheme, "--seed", "0", "--samples", "5"
+    )
     if fragment is None:  # the same inadmissible scheme without the dash
         assert code == 2 and "inadmissible" in err
         return

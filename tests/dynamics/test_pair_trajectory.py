@@ -8,13 +8,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from kinematics.robots import pair
 
 from nao_coop_dynamics.study.pair_trajectory import evaluate, pair_case
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure
 from nao_coop_kinematics.planning.reference import quintic
-
-from kinematics.robots import pair
 
 ROBOTS = ["so101_pair", "ur5_pair", "baxter"]
 

@@ -57,7 +57,9 @@ def test_a_config_file_reaches_the_nodes_through_their_config_directory(tmp_path
     from nao_coop_kinematics.cli.robot_options import nodes_config
     from nao_coop_kinematics.model.config_io import config_dir, load_robot_config
 
-    text = (config_dir() / "nao_t14.yaml").read_text().replace("inertia_source: nao_urdf", "inertia_source: paper_literal")
+    text = (
+        (config_dir() / "nao_t14.yaml").read_text().replace("inertia_source: nao_urdf", "inertia_source: paper_literal")
+    )
     mine = tmp_path / "mine.yaml"
     mine.write_text(text)
     before = os.environ.get("NAO_COOP_CONFIG")

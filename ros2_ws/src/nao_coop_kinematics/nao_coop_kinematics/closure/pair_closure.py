@@ -105,7 +105,8 @@ class PairClosure:
         jacobian, dependent = self.jacobian(q), [j for j in range(self.pair.n) if j not in actuated]
         qd = np.zeros(self.pair.n)
         qd[list(actuated)] = qd_actuated
-        qd[dependent] = np.linalg.lstsq(jacobian[:, dependent], -jacobian[:, list(actuated)] @ qd_actuated, rcond=None)[0]
+        rhs = -jacobian[:, list(actuated)] @ qd_actuated
+        qd[dependent] = np.linalg.lstsq(jacobian[:, dependent], rhs, rcond=None)[0]
         return qd
 
     def drift(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
