@@ -55,7 +55,8 @@ def test_rates_and_accelerations_are_the_derivatives_of_the_closure(name, seed):
     before, here, after = at(-h), at(0.0), at(h)
     qd = closure.rates(here, qd_a, actuated)
     qdd = closure.accelerations(here, qd, qdd_a, actuated)
-    np.testing.assert_allclose(qd, (after - before) / (2 * h), atol=1e-5 * (1 + np.abs(qd).max()))
+    fine = 1e-5  # the rates by a finer central difference: its error is h^2/6 of a third derivative
+    np.testing.assert_allclose(qd, (at(fine) - at(-fine)) / (2 * fine), atol=1e-5 * (1 + np.abs(qd).max()))
     np.testing.assert_allclose(qdd, (after - 2 * here + before) / h**2, atol=2e-3 * (1 + np.abs(qdd).max()))
     np.testing.assert_allclose(closure.jacobian(here) @ qd, 0.0, atol=1e-10)
 
