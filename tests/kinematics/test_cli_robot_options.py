@@ -85,3 +85,9 @@ def test_the_demo_runs_the_named_config_and_a_bad_one_is_one_line(tmp_path, monk
     bad.write_text("gravity: [0, 0]\n")
     assert dynamics_main(["--config", str(bad), "demo"]) == 2 and seen == ["paper_literal"]
     assert capsys.readouterr().err.count("\n") == 1
+
+
+@pytest.mark.parametrize("extra", [["--config", "config/nao_t14.yaml"], ["--inertia-source", "paper_literal"]])
+def test_the_paper_models_options_with_a_described_robot_are_refused(capsys, extra):
+    code, out, err = run(capsys, *extra, "schemes", "--robot", "so101_pair")
+    assert code == 2 and out == "" and "are the paper model's; --robot so101_pair is a description" in err

@@ -192,6 +192,28 @@ def schemes_case(draw, files, tmp):
 
 
 @st.composite
+def robot_case(draw, files, tmp):
+    """summary or schemes of a described robot (--robot): the description's name or file, good or bad."""
+    case = Case()
+    command = draw(st.sampled_from(["summary", "schemes"]))
+    case.argv.append(command)
+    robots = ["so101_pair", str(REPO / "config" / "robots" / "so101_pair.yaml")]
+    bad_robots = ["no_such_robot", "", str(tmp), str(files["a_file"]), str(files["config_not_yaml"]), "x/y.yaml"]
+    robot = draw(slot(robots, bad_robots, omit=False))
+    case.add("--robot", robot)
+    if command == "schemes":
+        case.add("--samples", draw(slot(["1", "2"], NOT_NUMBERS + ["0", "-1"], omit=False)))
+        case.add("--actuated", draw(slot(["4", "5", "10"], ["3", "11", "0", "17", "x", "nan"])))
+        case.add("--format", draw(slot(["table", "json", "csv"], ["yaml"])))
+        if draw(st.booleans()):
+            case.argv.append("--distinct")  # Table 2's numbering: NAO's only
+            case.bad = True
+    else:
+        case.add("--format", draw(slot(["table", "json"], ["xml"])))
+    return case, {"config": False, "described": True}
+
+
+@st.composite
 def configuration_case(draw, files, tmp, command: str):
     case = Case()
     case.argv.append(command)
@@ -447,6 +469,7 @@ COMMANDS = {
     "demo": demo_case,
     "bag": bag_case,
     "junk": junk_case,
+    "robot": robot_case,
 }
 
 
@@ -463,6 +486,8 @@ def cases(draw, files, tmp):
         argv, bad = draw(global_options(files, reads.get("config", False), reads.get("study", False)))
         case.argv[:0] = argv
         case.bad |= bad
+        if reads.get("described") and ("--config" in argv or "--inertia-source" in argv):
+            case.bad = True  # the paper model's options with a described robot: refused
     if reads.get("must_fail") and not case.bad:  # study, trajectory: a good case would start the work
         case.argv += [
             reads["must_fail"],

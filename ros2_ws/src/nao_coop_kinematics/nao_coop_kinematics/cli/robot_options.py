@@ -95,17 +95,18 @@ def robot_pair(args) -> ArmPair | None:
         ConfigError, UsageError: one line naming what is wrong.
     """
     data = quick_look(args)
+    robot = getattr(args, "robot", None)
+    described = data is not None or robot not in (None, PAPER_ROBOT)
+    if described and (getattr(args, "config", None) or getattr(args, "inertia_source", None)):
+        named = f"--robot {robot}" if data is None else "a quick look"
+        raise UsageError(f"--config and --inertia-source are the paper model's; {named} is a description: give one")
     if data is not None:
         pair = build_arm_pair(parse_description(data, "the quick look"))
         picked = ", ".join(f"{n} {v:.3f}" for n, v in zip(pair.joint_names, pair.q_initial))
         print(f"nao-coop: quick look at {data['name']}: initial configuration picked: {picked} (rad)", file=sys.stderr)
         return pair
-    robot = getattr(args, "robot", None)
     if robot in (None, PAPER_ROBOT):
         return None
-    config_file = getattr(args, "config", None)
-    if config_file:
-        raise UsageError(f"--config is the paper model's file; --robot {robot} is a description: give one")
     return build_arm_pair(load_description(robot))
 
 
