@@ -77,3 +77,21 @@ def test_an_initial_angle_outside_its_limits_is_refused():
     initial = {**d.initial, "left_elbow_flex": 3.0}
     with pytest.raises(ConfigError, match=r"initial.left_elbow_flex: 3.0 outside its limits"):
         build_arm_pair(dataclasses.replace(d, initial=initial))
+
+
+@pytest.mark.parametrize(
+    "motors, fragment",
+    [
+        (
+            {"default": None, "elbow": {"peak_torque": 1, "nominal_torque": 1}},
+            "motors.elbow: not a joint of either chain",
+        ),
+        ({"left_shoulder_pan": {"peak_torque": 1, "nominal_torque": 1}}, "motors: no motor for left_shoulder_lift"),
+    ],
+)
+def test_a_motor_table_that_does_not_match_the_joints_is_refused(motors, fragment):
+    from nao_coop_kinematics.model.robot_description import MotorSpec
+
+    table = {k: MotorSpec(**v) for k, v in motors.items() if v is not None}
+    with pytest.raises(ConfigError, match=fragment):
+        build_arm_pair(dataclasses.replace(description("so101_pair"), motors=table))

@@ -132,6 +132,10 @@ def build_arm_pair(description: RobotDescription, reduced: ReducedRobot | None =
     model.name = description.name
     model.gravity = pin.Motion(reduced.gravity, np.zeros(3))
     names = reduced.joints
+    if unknown := sorted(set(description.motors) - set(names) - {"default"}):
+        raise ConfigError(f"motors.{unknown[0]}: not a joint of either chain ({', '.join(names)}), nor default")
+    if (missing := [n for n in names if description.motor(n) is None]) and description.motors:
+        raise ConfigError(f"motors: no motor for {', '.join(missing)} (name each chain joint, or give a default)")
     q_index, v_index = _index(model, names)
     for name, v in zip(names, v_index):
         model.armature[v] = reduced.armature.get(name, 0.0)
