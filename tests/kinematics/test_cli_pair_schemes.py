@@ -69,7 +69,7 @@ def test_what_it_refuses(capsys, argv, fragment):
 
 
 def test_another_command_refuses_another_robot_in_one_line(capsys):
-    code, out, err = run(capsys, "singularities", "--robot", "baxter")
+    code, out, err = run(capsys, "analyze", "--robot", "baxter", "--scheme", "41", "--q", *["0"] * 10)
     assert code == 2 and out == "" and "runs the paper's NAO model (nao_t14) only so far" in err
 
 

@@ -68,3 +68,35 @@ def test_an_inadmissible_scheme_is_singular():
     q = p.q_initial.copy()
     result = closure.solve(bad, q[list(bad)] + 0.01, q)
     assert result.status == PairClosureStatus.SINGULAR
+
+
+def test_a_given_second_grasp_is_closed_from_the_initial_configuration_or_refused():
+    import dataclasses
+
+    import pytest
+
+    from nao_coop_kinematics.closure.pair_closure import closed_initial
+    from nao_coop_kinematics.model.arm_pair import build_arm_pair
+    from nao_coop_kinematics.model.config_reader import ConfigError
+
+    from .robots import description
+
+    d = description("so101_pair")
+    p = pair("so101_pair")
+    assert closed_initial(p) is p  # "as at the initial configuration": closed already
+    # the second tip 1 cm off where it is at the initial configuration: closed nearby
+    model = p.model
+    data = model.createData()
+    import pinocchio as pin
+
+    pin.framesForwardKinematics(model, data, p.to_pinocchio(p.q_initial))
+    second = data.oMf[p.object_frame].actInv(data.oMf[p.tip_frames[1]])
+    pose = np.concatenate([second.translation + [0.01, 0.0, 0.0], pin.rpy.matrixToRpy(second.rotation)])
+    moved = build_arm_pair(dataclasses.replace(d, grasp=dataclasses.replace(d.grasp, second_in_object=pose)))
+    closed = closed_initial(moved)
+    assert np.linalg.norm(PairClosure(closed).error(closed.q_initial)) < 1e-12
+    assert 0.0 < np.abs(closed.q_initial - p.q_initial).max() < 0.5
+    far = np.array([5.0, 0.0, 0.0, 0.0, 0.0, 0.0])  # 5 m away: no closed configuration
+    unreachable = build_arm_pair(dataclasses.replace(d, grasp=dataclasses.replace(d.grasp, second_in_object=far)))
+    with pytest.raises(ConfigError, match="grasp.second: the loop cannot be closed from the initial configuration"):
+        closed_initial(unreachable)

@@ -22,6 +22,7 @@ from nao_coop_kinematics.cli import draw as draw_command
 from nao_coop_kinematics.cli import solve as solve_command
 from nao_coop_kinematics.cli import urdf as urdf_command
 from nao_coop_kinematics.cli.pair_schemes import run_schemes
+from nao_coop_kinematics.cli.pair_singularities import run_singularities
 from nao_coop_kinematics.cli.pair_summary import run_summary
 from nao_coop_kinematics.cli.robot_options import add_robot_options, robot_pair
 from nao_coop_kinematics.cli.support import (
@@ -249,6 +250,10 @@ def table3_records(config, model, table) -> list[dict]:
 
 
 def _cmd_singularities(args) -> int:
+    if (pair := robot_pair(args)) is not None:
+        return run_singularities(args, pair)
+    if any(getattr(args, k) is not None for k in ("samples", "seed", "threshold")):
+        raise UsageError("--samples, --seed and --threshold are for a described robot (--robot): Table 3 is NAO's")
     config, model, table = load(args)
     records = table3_records(config, model, table)
     if args.format == "json":
@@ -336,9 +341,24 @@ def add_commands(commands) -> None:
     urdf_command.register(commands)
     solve_command.register(commands)
 
-    singularities = commands.add_parser("singularities", help="the reproduced Table 3")
+    singularities = commands.add_parser(
+        "singularities", help="the reproduced Table 3; a described robot's singularities over its workspace"
+    )
     singularities.add_argument("--format", choices=["table", "json"], default="table", help="a table (default) or JSON")
-    singularities.set_defaults(run=_cmd_singularities)
+    singularities.add_argument(
+        "--samples",
+        type=number(1, 100_000, integer=True, what="samples"),
+        help="a described robot's random configurations (default 100)",
+    )
+    singularities.add_argument(
+        "--seed", type=number(0, 2**32 - 1, integer=True, what="seed"), help="their seed (default 1)"
+    )
+    singularities.add_argument(
+        "--threshold",
+        type=number(1e-12, 1.0, what="threshold"),
+        help="a margin below this counts as near a singularity (default 0.01)",
+    )
+    singularities.set_defaults(run=_cmd_singularities, any_robot=True)
 
 
 def build_parser() -> argparse.ArgumentParser:

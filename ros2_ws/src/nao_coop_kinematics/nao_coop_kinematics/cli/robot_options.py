@@ -23,6 +23,7 @@ from collections.abc import Iterator
 import yaml
 
 from nao_coop_kinematics.cli.support import UsageError
+from nao_coop_kinematics.closure.pair_closure import closed_initial
 from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair
 from nao_coop_kinematics.model.config_io import ROBOT_FILE, config_dir, load_robot_config, read_yaml
 from nao_coop_kinematics.model.robot_description import load_description, parse_description
@@ -101,13 +102,13 @@ def robot_pair(args) -> ArmPair | None:
         named = f"--robot {robot}" if data is None else "a quick look"
         raise UsageError(f"--config and --inertia-source are the paper model's; {named} is a description: give one")
     if data is not None:
-        pair = build_arm_pair(parse_description(data, "the quick look"))
+        pair = closed_initial(build_arm_pair(parse_description(data, "the quick look")))
         picked = ", ".join(f"{n} {v:.3f}" for n, v in zip(pair.joint_names, pair.q_initial))
         print(f"nao-coop: quick look at {data['name']}: initial configuration picked: {picked} (rad)", file=sys.stderr)
         return pair
     if robot in (None, PAPER_ROBOT):
         return None
-    return build_arm_pair(load_description(robot))
+    return closed_initial(build_arm_pair(load_description(robot)))
 
 
 def paper_only(args: argparse.Namespace, command: str) -> None:

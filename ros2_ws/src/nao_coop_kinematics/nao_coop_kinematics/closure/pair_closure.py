@@ -11,6 +11,7 @@ where the loop is closed.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -19,6 +20,7 @@ import pinocchio as pin
 
 from nao_coop_kinematics.closure.pair_constraint import LWA, frame_jacobian, scaled
 from nao_coop_kinematics.model.arm_pair import ArmPair
+from nao_coop_kinematics.model.config_reader import ConfigError
 
 TOLERANCE = 1e-12  # the closure error's norm (m and rad) taken as closed
 MAX_STEP = 0.5  # [rad] the largest joint step of a Newton iteration (a damped step beyond)
@@ -130,3 +132,26 @@ class PairClosure:
         rhs = -(jacobian[:, list(actuated)] @ qdd_actuated + self.drift(q, qd))
         qdd[dependent] = np.linalg.lstsq(jacobian[:, dependent], rhs, rcond=None)[0]
         return qdd
+
+
+def closed_initial(pair: ArmPair) -> ArmPair:
+    """The pair with its initial configuration closed for its grasp: as it is when the loop is
+    closed there (a second grasp "as at the initial configuration" always is), else the closed
+    configuration Newton's minimum-norm steps reach from it, within the limits.
+
+    Raises:
+        ConfigError: the loop cannot be closed from there (one line, naming grasp.second).
+    """
+    closure = PairClosure(pair)
+    residual = float(np.linalg.norm(closure.error(pair.q_initial)))
+    if residual < TOLERANCE:
+        return pair
+    result = closure.solve((), np.zeros(0), pair.q_initial, iterations=100)
+    inside = np.all(result.q >= pair.lower) and np.all(result.q <= pair.upper)
+    if result.status != PairClosureStatus.OK or not inside:
+        why = "outside the joint limits" if result.status == PairClosureStatus.OK else f"residual {result.residual:.3g}"
+        raise ConfigError(
+            f"grasp.second: the loop cannot be closed from the initial configuration "
+            f"({why}; it starts {residual:.3g} m/rad open)"
+        )
+    return dataclasses.replace(pair, q_initial=result.q)
