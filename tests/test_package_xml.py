@@ -36,6 +36,7 @@ ROSDEP = {
     "playwright": "python3-playwright",
     "selenium": "python3-selenium",
     "ament_index_python": "ament_index_python",
+    "xacro": "xacro",
 }
 # imported only by the build (setup.py): declared as <build_depend>
 BUILD = {"setuptools": "python3-setuptools"}

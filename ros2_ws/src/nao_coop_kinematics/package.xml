@@ -27,6 +27,9 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>xacro</exec_depend>
+  <!-- the shipped robot descriptions' URDFs and meshes (found through its files, not imported) -->
+  <exec_depend>example-robot-data</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>
