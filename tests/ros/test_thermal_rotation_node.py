@@ -41,7 +41,10 @@ def test_the_manager_rotates_schemes_in_a_hold_and_every_motor_stays_under_its_l
     applied = suite.record(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
     diagnostics = suite.record(DiagnosticArray, "/diagnostics", 1000)
     suite.record(JointState, "joint_states", 5000)  # the driver's first step waits for the probe too
-    args = (f"thermal_file:={thermal}", "thermal_rotation:=true", "thermal_dwell:=1.0")
+    # a margin of 15 K: near the limit the motor heats some 2 K per second of simulated time, and the
+    # reports (a second of steady time apart) are up to 2.5 s of simulated time apart in lock-step on
+    # a quiet machine: the default 5 K could be crossed, due level to limit, between two reports
+    args = (f"thermal_file:={thermal}", "thermal_rotation:=true", "thermal_dwell:=1.0", "thermal_margin:=15.0")
     args += (f"thermal_warning_margin:={WARNING_MARGIN}",)
     # one short move, then the reference holds: a hold for the manager
     suite.lockstep(*NODES, node_args=(*args, "demo_moves:=1", "demo_duration:=0.5", "default_timeout:=10.0"))
