@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 import pathlib
 import random
+import signal
+import time
 
 import pytest
 from hypothesis import settings
@@ -20,6 +22,44 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 # cases that are merely slow. Correctness is what the properties test, so no deadline anywhere.
 settings.register_profile("nao_coop", deadline=None)
 settings.load_profile("nao_coop")
+
+# Every process this run starts inherits the mark, so that one a test leaves behind is found
+# even when it was re-parented (a node left running on a later test's domain is cross-talk).
+MARK = f"NAO_COOP_TEST_RUN={os.getpid()}"
+os.environ["NAO_COOP_TEST_RUN"] = str(os.getpid())
+NODE_WORDS = ("/install/nao_coop_", "nao-coop", "nao_coop_")
+
+
+def leftover_nodes() -> dict[int, str]:
+    """This run's processes, other than pytest itself, that run nao-coop code: pid -> command line."""
+    found = {}
+    for entry in pathlib.Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            if MARK.encode() not in (entry / "environ").read_bytes().split(b"\0"):
+                continue
+            command = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace").strip()
+        except OSError:  # gone, or not ours
+            continue
+        if any(word in command for word in NODE_WORDS):
+            found[int(entry.name)] = command
+    return found
+
+
+@pytest.fixture(autouse=True)
+def no_node_left_running():
+    """A test ends with none of its nodes running: what it started, it stops (waits up to 10 s)."""
+    yield
+    deadline = time.monotonic() + 10.0
+    while (left := leftover_nodes()) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    for pid in left:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+    assert not left, f"processes left running by this test (killed): {left}"
 
 
 @pytest.fixture(scope="session")

@@ -369,7 +369,16 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
         recent = [s for s in list(status)[count:] if not s.stale_input][-20:]
         return len(recent) == 20 and max(s.tracking_error for s in recent) < 0.01
 
-    suite.wait_for(tracking_again, 30, "20 statuses in a row tracking within 10 mrad")
+    def what() -> str:  # enough of the state to tell a slow recovery from a loop that never settles
+        recent = [s for s in list(status)[count:] if not s.stale_input]
+        errors = [round(s.tracking_error, 3) for s in recent[-400::20]]
+        replans = suite.log("kinematics").count("recovery/replanned")
+        return (
+            f"20 statuses in a row tracking within 10 mrad (the last 400 errors, every 20th: {errors}; "
+            f"{replans} re-plan lines; last joint_states {np.round(position(), 3).tolist()})"
+        )
+
+    suite.wait_for(tracking_again, 30, what)
 
 
 def test_random_set_scheme_requests_are_answered_with_a_reason(suite):
