@@ -14,6 +14,7 @@ import sys
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.model.arm_pair import build_arm_pair
 from nao_coop_kinematics.model.robot_description import load_description
+from nao_coop_kinematics.runtime.parameter_docs import replace_between
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 DOCS = REPO / "docs" / "robots.md"
@@ -41,10 +42,10 @@ def census_table(config: pathlib.Path) -> str:
 
 
 def replaced(text: str, table: str) -> str:
-    if BEGIN not in text or END not in text:
-        raise SystemExit(f"{DOCS}: the markers {BEGIN} and {END} are missing")
-    head, rest = text.split(BEGIN, 1)
-    return head + BEGIN + "\n" + table + "\n" + END + rest.split(END, 1)[1]
+    try:
+        return replace_between(text, BEGIN, END, table)
+    except ValueError as error:
+        raise SystemExit(f"{DOCS}: {error}") from None
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -7,6 +7,7 @@ import argparse
 import json
 
 import pytest
+from cli_runner import runner
 
 from nao_coop_dynamics.cli import main as cli
 from nao_coop_kinematics.cli.support import description
@@ -45,10 +46,7 @@ def test_the_description_is_whole():
     assert "analysis at a configuration" in text and "``" not in text
 
 
-def run(capsys, *argv):
-    code = cli.main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(cli.main)
 
 
 @pytest.mark.parametrize(

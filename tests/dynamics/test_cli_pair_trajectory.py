@@ -10,17 +10,14 @@ import pathlib
 import numpy as np
 import pinocchio as pin
 import pytest
+from cli_runner import runner
 from kinematics.robots import pair
 
 from nao_coop_dynamics.cli.main import main
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_kinematics.analysis.pair_census import pair_census
 
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(main)
 
 
 def test_the_trajectory_contract(capsys):

@@ -9,6 +9,7 @@ import pickle
 import nao_coop_native
 import numpy as np
 import pytest
+from kinematics.robots import pair
 
 from nao_coop_dynamics.distribution.torque_distribution import BOUNDED, FREE, INFEASIBLE, SKIPPED
 from nao_coop_dynamics.distribution.torque_distribution_kernel import STATUS_NAMES
@@ -16,10 +17,15 @@ from nao_coop_dynamics.kernel import DYNAMICS_STATUS, PATH_STATUS, Kernel
 from nao_coop_dynamics.model.clidm import DynamicsStatus
 from nao_coop_dynamics.model.objects import random_object
 from nao_coop_dynamics.model.path_status import PathStatus
+from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
+from nao_coop_dynamics.study.pair_study import peak_torques
+from nao_coop_dynamics.study.pair_trajectory import pair_case
+from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.closure import ClosureStatus
 from nao_coop_kinematics.closure.closure_kernel import CLOSURE_STATUS, status_table
 from nao_coop_kinematics.closure.sampling import random_grasp
 from nao_coop_kinematics.model.model import with_grasp
+from nao_coop_kinematics.planning.reference import quintic
 from nao_coop_kinematics.schemes import parse_mask
 
 # native member -> its code -> the Python core's status (the string written to CSV)
@@ -80,6 +86,17 @@ def setting(config, model):
     return kernel, scheme, q, q_end, grasped, config
 
 
+def pair_path_outcome():
+    """A described pair's path with its samples (nao_coop_native.PairPath)."""
+    p = pair("so101_pair")
+    admissible = [v.actuated for v in pair_census(p).admissible]
+    case = pair_case(p, admissible, p.description.study, np.random.default_rng(0))
+    kernel = PairPathKernel(p, case, peak_torques(p))
+    t = np.linspace(0.0, 1.0, 20)
+    profile = np.column_stack([t, *quintic(t, 1.0)])
+    return kernel.native.evaluate(case.q_start, case.q_end, list(case.end_scheme), profile, 0.2, 1e-6, 1e-9, True)
+
+
 def results(setting) -> dict[str, object]:
     """One native result of each kind, straight from nao_coop_native (the wrappers' inputs)."""
     kernel, scheme, q, q_end, grasped, config = setting
@@ -108,6 +125,7 @@ def results(setting) -> dict[str, object]:
         "path": path,
         "path_failed": chain.evaluate_path(q, q_end, act, 1.0, 20, 0.0, 0.0, 1e-3, 1e-9, *limits, True, True, True),
         "redundant": chain.redundant_path_arrays(states, 0 * states, 0 * states, act, False, None),
+        "pair_path": pair_path_outcome(),
         "distribution": nao_coop_native.distribute(
             n_act, np.ones((3, 4)), np.ones(5), None, None, None, None, None, False, 3, True, np.ones(6),
             1e-10, 1e-14, 300, 1e-7, 1e-6,

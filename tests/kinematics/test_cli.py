@@ -8,16 +8,14 @@ import shutil
 import subprocess
 
 import pytest
+from cli_runner import runner
 
 from nao_coop_kinematics.cli.main import main
 
 Q = ["0.1", "0.5", "0.2", "0.8", "0", "0.1", "2.5", "-0.2", "-0.8", "0"]
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(main)
 
 
 def test_schemes_json_fields_and_totals(capsys):

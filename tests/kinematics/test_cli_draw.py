@@ -5,6 +5,7 @@ line, exit 2, and nothing written."""
 from __future__ import annotations
 
 import pytest
+from cli_runner import runner
 
 from nao_coop_kinematics.cli.draw import PICTURE_FORMATS, picture_path
 from nao_coop_kinematics.cli.main import main
@@ -13,10 +14,7 @@ from nao_coop_kinematics.cli.support import UsageError
 Q = ["0.1", "0.5", "0.2", "0.8", "0", "0.1", "2.5", "-0.2", "-0.8", "0"]
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(main)
 
 
 @pytest.mark.parametrize("name", ["arms.png", "arms.PDF", "a.b.svg", "arms.jpeg"])

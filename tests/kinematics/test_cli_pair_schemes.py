@@ -10,16 +10,13 @@ import json
 import math
 
 import pytest
+from cli_runner import runner
 
 from nao_coop_kinematics.cli.main import main
 
 from .robots import pair
 
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(main)
 
 
 def test_the_json_contract(capsys):

@@ -5,13 +5,11 @@ from __future__ import annotations
 
 import json
 
+from cli_runner import runner
+
 from nao_coop_kinematics.cli.main import main
 
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(main)
 
 
 def test_the_record_and_the_table(capsys):

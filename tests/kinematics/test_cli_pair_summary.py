@@ -6,16 +6,13 @@ from __future__ import annotations
 import json
 
 import pytest
+from cli_runner import runner
 
 from nao_coop_kinematics.cli.main import main
 
 from .robots import pair
 
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(main)
 
 
 @pytest.mark.parametrize("name, m", [("so101_pair", 4), ("g1", 8)])

@@ -6,17 +6,14 @@ from __future__ import annotations
 import json
 
 import pytest
+from cli_runner import runner
 
 from nao_coop_kinematics.cli.main import main
 from nao_coop_kinematics.model.robot_description import example_robot_data_dir
 
 from .robots import description
 
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(main)
 
 
 def test_a_quick_look_at_one_arm_used_twice(capsys):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import pinocchio as pin
+from cli_runner import runner
 
 from nao_coop_kinematics.cli.main import main
 from nao_coop_kinematics.cli.urdf import suite_urdf
@@ -17,10 +18,7 @@ PARAMS = """/**:
 """
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = runner(main)
 
 
 def object_link(text: str):

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from nao_coop_kinematics.analysis.census import admissibility
-from nao_coop_kinematics.analysis.pair_census import MobilityError, mobility, numeric_rank, pair_census
-from nao_coop_kinematics.closure.pair_constraint import constraint_jacobian, scaled
+from nao_coop_kinematics.analysis.pair_census import MobilityError, mobility, pair_census
+from nao_coop_kinematics.closure.pair_constraint import constraint_jacobian, numeric_rank, scaled
 from nao_coop_kinematics.model.arm_pair import build_arm_pair
 from nao_coop_kinematics.model.config_io import load_robot_config
 from nao_coop_kinematics.model.model import build_model

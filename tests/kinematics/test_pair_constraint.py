@@ -8,7 +8,7 @@ import pinocchio as pin
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_coop_kinematics.closure.pair_constraint import constraint_jacobian, scaled
+from nao_coop_kinematics.closure.pair_constraint import constraint_jacobian, motion_basis, scaled
 
 from .robots import SHIPPED, pair
 
@@ -52,3 +52,18 @@ def test_a_null_space_motion_keeps_the_loop_closed_to_second_order(name, seed):
     for h in (1e-3, 5e-4):
         gap = np.linalg.norm(closure_error(p, model, data, q + h * qd))
         assert gap < 50 * h**2, (h, gap)
+
+
+@settings(max_examples=20)
+@given(st.sampled_from(ROBOTS), st.integers(0, 2**32 - 1))
+def test_the_motion_basis_is_orthonormal_in_the_null_space(name, seed):
+    p = pair(name)
+    q = np.random.default_rng(seed).uniform(p.lower, p.upper)
+    data = p.with_grasp(q).createData()
+    m = p.n - 6 if p.n > 6 else 1
+    basis = motion_basis(p, data, q, m)
+    assert basis is not None  # a random configuration is generic: J_c has rank 6 for every shipped pair
+    assert basis.shape == (p.n, m)
+    np.testing.assert_allclose(basis.T @ basis, np.eye(m), atol=1e-12)
+    np.testing.assert_allclose(constraint_jacobian(p, data, q) @ basis, 0.0, atol=1e-10)
+    assert motion_basis(p, data, q, m + 1) is None  # the rank is not N - (m + 1)

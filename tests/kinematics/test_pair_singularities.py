@@ -9,7 +9,7 @@ import pytest
 
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.analysis.pair_singularities import pair_singularities
-from nao_coop_kinematics.closure.pair_constraint import constraint_jacobian, frame_jacobian, scaled
+from nao_coop_kinematics.closure.pair_constraint import frame_jacobian, motion_basis, scaled
 
 from .robots import pair
 
@@ -22,12 +22,11 @@ def test_the_worst_margins_are_recomputed_at_their_configurations(name):
     assert found.samples == 30 and set(found.parallel) == {v.actuated for v in census.admissible}
     data = p.model.createData()
     for actuated, near in list(found.parallel.items())[:: max(1, len(found.parallel) // 10)]:
-        _, _, vt = np.linalg.svd(scaled(constraint_jacobian(p, data, near.worst_q), p.length_scale))
-        basis = vt[-census.mobility.m :].T
+        basis = motion_basis(p, data, near.worst_q, census.mobility.m)
         assert np.linalg.svd(basis[list(actuated)], compute_uv=False)[-1] == pytest.approx(near.worst_sigma, rel=1e-9)
         assert 0.0 <= near.share <= 1.0
-    _, _, vt = np.linalg.svd(scaled(constraint_jacobian(p, data, found.serial.worst_q), p.length_scale))
-    twists = scaled(frame_jacobian(p, data, p.object_frame) @ vt[-census.mobility.m :].T, p.length_scale)
+    basis = motion_basis(p, data, found.serial.worst_q, census.mobility.m)
+    twists = scaled(frame_jacobian(p, data, p.object_frame) @ basis, p.length_scale)
     assert np.linalg.svd(twists, compute_uv=False)[-1] == pytest.approx(found.serial.worst_sigma, rel=1e-9)
 
 

@@ -46,6 +46,7 @@ set(core_pinocchio  # the chain's mathematics on Pinocchio, no Python
   src/core/closure.cpp
   src/core/model_text.cpp
   src/core/path_evaluation.cpp
+  src/core/pair_path.cpp
   src/core/integrator.cpp
   src/core/control_cycle.cpp
   src/core/chain.cpp)
@@ -58,6 +59,7 @@ set(bindings  # pybind11, no Pinocchio
   src/bindings/bind_closure.cpp
   src/bindings/bind_distribution.cpp
   src/bindings/bind_enums.cpp
+  src/bindings/bind_pair.cpp
   src/bindings/module.cpp)
 
 function(native_part name header)

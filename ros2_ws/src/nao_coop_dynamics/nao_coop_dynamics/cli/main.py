@@ -41,6 +41,21 @@ def _study_config(args):
     return study.with_overrides(samples=args.samples, t_final=args.t_final)
 
 
+def _output_directory(text: str) -> pathlib.Path:
+    """The results' directory, made and checked writable."""
+    if not text.strip():
+        raise UsageError("--out: an empty path (give the directory for the results)")
+    out = pathlib.Path(text)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as error:
+        raise UsageError(f"cannot write to {out}: {error.strerror or error}") from None
+    return out
+
+
 def _cmd_study(args) -> int:
     from nao_coop_dynamics.study import study_io
     from nao_coop_dynamics.study.study import (
@@ -54,23 +69,22 @@ def _cmd_study(args) -> int:
         settings_record,
         torque_violations,
     )
+    from nao_coop_kinematics.cli.robot_options import robot_pair
 
+    pair = robot_pair(args)
+    if pair is None and args.mode != "auto":
+        raise UsageError(f"--mode {args.mode}: the modes are for described robots (the paper's model: its own study)")
+    if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://")):
+        raise UsageError(f"--scheduler: expected tcp://HOST:PORT or tls://HOST:PORT, got {args.scheduler!r}")
+    if pair is not None:
+        from nao_coop_dynamics.cli.pair_study import run_pair_study_command
+
+        return run_pair_study_command(args, pair, _output_directory(args.out))
     config = load_robot_config(args.config, inertia_source=args.inertia_source)
     table = SchemeTable(load_table2())
     study = _study_config(args)
-    if not args.out.strip():
-        raise UsageError("--out: an empty path (give the directory for the results)")
-    if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://")):
-        raise UsageError(f"--scheduler: expected tcp://HOST:PORT or tls://HOST:PORT, got {args.scheduler!r}")
-    out = pathlib.Path(args.out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        probe = out / ".write_test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as error:
-        raise UsageError(f"cannot write to {out}: {error.strerror or error}") from None
-    if args.actuated != 4:
+    out = _output_directory(args.out)
+    if args.actuated not in (None, 4):
         from nao_coop_dynamics.cli.redundant_study import run_redundant_command
 
         return run_redundant_command(args, config, study, UsageError)
@@ -442,16 +456,23 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument(
         "--actuated",
         type=number(4, 10, integer=True, what="motors"),
-        default=4,
+        default=None,
         metavar="K",
-        help="motors: 4 (the paper's study) or 5-10 (each set against the 4-motor schemes it contains)",
+        help="motors: 4 (the paper's study; default) or 5-10 (each set against the 4-motor schemes it contains)",
     )
     study.add_argument(
         "--squeeze",
         type=number(0.0, 100.0, what="squeeze [N]"),
         help="with --actuated: squeeze target, N (default 2; 0: none; at most 100)",
     )
-    study.set_defaults(run=_cmd_study)
+    study.add_argument(
+        "--mode",
+        choices=["auto", "per-scheme", "shared"],
+        default="auto",
+        help="with --robot: per-scheme (each scheme on its own path, the paper's study), shared (one motion "
+        "per trajectory, every scheme's torques on it) or auto (shared above 2000 per-scheme paths; default)",
+    )
+    study.set_defaults(run=_cmd_study, any_robot=True)
 
     trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")
     trajectory.add_argument(

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from nao_coop_dynamics.model.objects import box_inertia
 from nao_coop_dynamics.study.pair_trajectory import evaluate, pair_case
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.cli.support import UsageError
@@ -42,8 +43,7 @@ def object_record(pair: ArmPair, mass: float, sides: np.ndarray, placement: pin.
     """The box in the first tip link's frame (its placement is in the tip's joint frame)."""
     tip = pair.bare.frames[pair.tip_frames[0]]
     in_tip = tip.placement.actInv(placement)
-    a, b, c = sides
-    inertia = mass / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+    inertia = box_inertia(mass, np.asarray(sides))
     rotation = in_tip.rotation
     return {
         "frame": pair.reduced.tips[0],

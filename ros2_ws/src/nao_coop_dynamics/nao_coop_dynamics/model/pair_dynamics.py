@@ -20,8 +20,8 @@ import numpy as np
 import pinocchio as pin
 
 from nao_coop_dynamics.model.clidm import NEAR_SINGULAR_SIGMA, DynamicsStatus
-from nao_coop_kinematics.analysis.pair_census import ADMISSIBLE_SIGMA, numeric_rank
-from nao_coop_kinematics.closure.pair_constraint import constraint_jacobian, scaled
+from nao_coop_kinematics.analysis.pair_census import ADMISSIBLE_SIGMA
+from nao_coop_kinematics.closure.pair_constraint import motion_basis
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 
@@ -66,12 +66,10 @@ class PairDynamics:
         Raises:
             ValueError: J_c's rank at ``q`` is not N - m (a special configuration).
         """
-        jacobian = scaled(constraint_jacobian(self.pair, self.data, q), self.pair.length_scale)
-        _, sigmas, vt = np.linalg.svd(jacobian)
-        rank = numeric_rank(sigmas)
-        if rank != self.pair.n - m:
-            raise ValueError(f"J_c has rank {rank} here, not {self.pair.n - m}: a special configuration")
-        return vt[-m:].T.copy()
+        basis = motion_basis(self.pair, self.data, q, m)
+        if basis is None:
+            raise ValueError(f"J_c's rank here is not {self.pair.n - m}: a special configuration")
+        return basis
 
     def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, actuated: tuple[int, ...]) -> PairClidmResult:
         """The motor torques of scheme ``actuated`` (m joints, description order) for the closed

@@ -31,6 +31,7 @@ from nao_coop_kinematics.planning.reference import quintic
 
 BRANCH_JUMP = 0.2  # [rad] a larger step of a dependent joint between samples is another branch
 END_TOL = 1e-6  # [rad] the path's end against q_end
+RANGE_TOL = 1e-9  # [rad] out of range by more than rounding (an end may sit on a limit: pair_case clips)
 CONTINUATION_STEPS = 20
 
 
@@ -131,11 +132,15 @@ def evaluate(pair: ArmPair, case: PairCase, actuated: tuple[int, ...], t_final: 
         q = solved.q
         qd = closure.rates(q, rd[k] * delta, actuated)
         qdd = closure.accelerations(q, qd, rdd[k] * delta, actuated)
-        result = dynamics.inverse(q, qd, qdd, actuated)
+        try:
+            result = dynamics.inverse(q, qd, qdd, actuated)
+        except ValueError:  # J_c's rank is not N - m here: a special configuration
+            status = "closure_failure"
+            break
         if not np.isfinite(result.tau).all():
             status = "closure_failure"
             break
-        if np.any(q < pair.lower) or np.any(q > pair.upper):
+        if np.any(q < pair.lower - RANGE_TOL) or np.any(q > pair.upper + RANGE_TOL):
             flags.add("out_of_range")
         q_all[k], qd_all[k], qdd_all[k], tau_all[k] = q, qd, qdd, result.tau
     if status == "ok" and np.abs(q - case.q_end).max() > END_TOL:

@@ -31,6 +31,8 @@ from nao_coop_kinematics.analysis.screws import twist_axis
 from nao_coop_kinematics.closure.pair_constraint import (
     constraint_jacobian,
     frame_jacobian,
+    motion_basis,
+    numeric_rank,
     random_configuration,
     scaled,
 )
@@ -38,8 +40,6 @@ from nao_coop_kinematics.model.arm_pair import ArmPair
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
-RANK_GAP = 1e6  # a ratio of consecutive singular values this large splits the rank
-RANK_TOL = 1e-9  # singular values below this share of the largest are zero
 ADMISSIBLE_SIGMA = 1e-6  # as the NAO census (analysis/census.py)
 STILL = 1e-7  # a twist (scaled) or a joint rate below this is still
 
@@ -80,17 +80,6 @@ class PairCensus:
     @property
     def admissible(self) -> list[PairVerdict]:
         return [v for v in self.verdicts if v.admissible]
-
-
-def numeric_rank(sigmas: np.ndarray) -> int:
-    """The rank at the largest gap of the (descending) singular values."""
-    if sigmas.size == 0 or sigmas[0] <= 0.0:
-        return 0
-    keep = sigmas > RANK_TOL * sigmas[0]
-    rank = int(np.sum(keep))
-    ratios = sigmas[:-1] / np.maximum(sigmas[1:], 1e-300)
-    gaps = np.nonzero(ratios >= RANK_GAP)[0]
-    return min(rank, int(gaps[0]) + 1) if gaps.size else rank
 
 
 def closed_samples(pair: ArmPair, count: int, seed: int) -> list[np.ndarray]:
@@ -197,10 +186,8 @@ def pair_census(pair: ArmPair, samples: int = 40, seed: int = 0, moving: Mobilit
     data = pair.model.createData()
     last: tuple[np.ndarray, np.ndarray] | None = None
     for q in closed_samples(pair, samples, seed):
-        _, sigmas, vt = np.linalg.svd(scaled(constraint_jacobian(pair, data, q), pair.length_scale))
-        if numeric_rank(sigmas) != moving.rank:
+        if (basis := motion_basis(pair, data, q, moving.m)) is None:
             continue  # a special sample: its basis has the wrong size
-        basis = vt[-moving.m :].T.copy()  # N: scaling J_c's rows leaves its null space as it is
         last = (q, basis)
         if not open_.any():
             continue

@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from nao_coop_kinematics.analysis.pair_census import PairCensus, closed_samples, numeric_rank
-from nao_coop_kinematics.closure.pair_constraint import constraint_jacobian, frame_jacobian, scaled
+from nao_coop_kinematics.analysis.pair_census import PairCensus, closed_samples
+from nao_coop_kinematics.closure.pair_constraint import frame_jacobian, motion_basis, scaled
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 NEAR = 1e-2  # a margin below this counts as near a singularity (N_A's columns are orthonormal: <= 1)
@@ -66,11 +66,9 @@ def pair_singularities(
     serial_near, serial_worst, serial_q = 0, np.inf, np.zeros(pair.n)
     m = census.mobility.m
     for q in closed_samples(pair, samples, seed):
-        _, sigmas, vt = np.linalg.svd(scaled(constraint_jacobian(pair, data, q), pair.length_scale))
-        if numeric_rank(sigmas) != census.mobility.rank:
+        if (basis := motion_basis(pair, data, q, m)) is None:
             continue  # a special configuration of the chain itself: its basis has another size
         taken += 1
-        basis = vt[-m:].T
         margin = np.linalg.svd(basis[schemes], compute_uv=False)[:, -1]
         near_parallel += margin < threshold
         lower = margin < worst_parallel

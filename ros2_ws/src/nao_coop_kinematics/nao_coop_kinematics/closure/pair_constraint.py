@@ -15,6 +15,8 @@ import pinocchio as pin
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+RANK_GAP = 1e6  # a ratio of consecutive singular values this large splits the rank
+RANK_TOL = 1e-9  # singular values below this share of the largest are zero
 
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -58,3 +60,33 @@ def scaled(jacobian: np.ndarray, length_scale: float) -> np.ndarray:
 def random_configuration(pair: ArmPair, rng: np.random.Generator) -> np.ndarray:
     """A configuration uniform within the joint limits, description order."""
     return rng.uniform(pair.lower, pair.upper)
+
+
+def numeric_rank(sigmas: np.ndarray) -> int:
+    """The rank at the largest gap of the (descending) singular values."""
+    if sigmas.size == 0 or sigmas[0] <= 0.0:
+        return 0
+    keep = sigmas > RANK_TOL * sigmas[0]
+    rank = int(np.sum(keep))
+    ratios = sigmas[:-1] / np.maximum(sigmas[1:], 1e-300)
+    gaps = np.nonzero(ratios >= RANK_GAP)[0]
+    return min(rank, int(gaps[0]) + 1) if gaps.size else rank
+
+
+def motion_basis(pair: ArmPair, data: pin.Data, q: np.ndarray, m: int) -> np.ndarray | None:
+    """N at ``q``: an orthonormal basis (N x m) of the joint rates that keep the loop closed.
+
+    Args:
+        pair: the arms.
+        data: the model's data (overwritten).
+        q: a closed configuration [rad], description order.
+        m: the mobility.
+
+    Returns:
+        N, or None where J_c's rank is not N - m (a special configuration).
+    """
+    # scaling J_c's linear rows leaves its null space as it is; it makes the rank test unit-free
+    _, sigmas, vt = np.linalg.svd(scaled(constraint_jacobian(pair, data, q), pair.length_scale))
+    if numeric_rank(sigmas) != pair.n - m:
+        return None
+    return vt[-m:].T.copy()

@@ -61,6 +61,18 @@ def parameter_table(schema: ResolvedSchema, shared_names: frozenset[str] | set[s
     return "\n".join([head, *rows])
 
 
+def replace_between(text: str, begin: str, end: str, table: str) -> str:
+    """``text`` with ``table`` between the markers ``begin`` and ``end`` (the first pair).
+
+    Raises:
+        ValueError: the markers are missing, naming them.
+    """
+    pattern = re.compile(re.escape(begin) + r".*?" + re.escape(end), re.DOTALL)
+    if not pattern.search(text):
+        raise ValueError(f"no {begin} ... {end} markers")
+    return pattern.sub(lambda _: f"{begin}\n{table}\n{end}", text, count=1)
+
+
 def replace_tables(text: str, tables: Mapping[str, str]) -> str:
     """``text`` with each node's table between its markers.
 
@@ -72,9 +84,8 @@ def replace_tables(text: str, tables: Mapping[str, str]) -> str:
         The new text; a node whose markers are missing is a ValueError naming it.
     """
     for node, table in tables.items():
-        pattern = re.compile(re.escape(begin_marker(node)) + r".*?" + re.escape(end_marker(node)), re.DOTALL)
-        if not pattern.search(text):
-            raise ValueError(f"no {begin_marker(node)} ... {end_marker(node)} markers for {node}")
-        block = f"{begin_marker(node)}\n{table}\n{end_marker(node)}"
-        text = pattern.sub(lambda _, block=block: block, text, count=1)
+        try:
+            text = replace_between(text, begin_marker(node), end_marker(node), table)
+        except ValueError as error:
+            raise ValueError(f"{error} for {node}") from None
     return text

@@ -6,9 +6,10 @@
 
 PYBIND11_MODULE(nao_coop_native, m) {
   m.doc() = "Compiled kernel of the closed two-arm chain: closure, dynamics, study paths, control cycle, "
-            "integrator and torque distribution (see nao_coop_dynamics.kernel).";
+            "integrator, torque distribution and the path of any described pair (see nao_coop_dynamics.kernel).";
   nao_coop::bind_enums(m);
   nao_coop::bind_closure(m);
   nao_coop::bind_chain(m);
   nao_coop::bind_distribution(m);
+  nao_coop::bind_pair(m);
 }

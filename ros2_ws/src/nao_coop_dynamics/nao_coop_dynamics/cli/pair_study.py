@@ -1,0 +1,98 @@
+"""``nao-coop study --robot R``: the study of a described pair (study/pair_study.py), its files
+and its summary lines. Every output names the mode that ran and the variant of eta."""
+
+from __future__ import annotations
+
+import pathlib
+import sys
+import time
+
+from nao_coop_dynamics.cli.pair_trajectory import ETA, robot_record
+from nao_coop_dynamics.study import study_io
+from nao_coop_dynamics.study.pair_study import PairStudySettings, choose_mode, run_pair_study, scheme_summary
+from nao_coop_dynamics.study.study_jobs import default_workers
+from nao_coop_kinematics.analysis.pair_census import pair_census
+from nao_coop_kinematics.cli.support import UsageError, plural
+from nao_coop_kinematics.model.arm_pair import ArmPair
+from nao_coop_kinematics.schemes import parse_joint_set_text
+
+DEFAULT_SAMPLES = 200
+SHOWN = 5  # schemes on the summary lines
+
+
+def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
+    """The study of ``pair`` with the command's options; writes power_loss.csv, schemes.csv and
+    summary.json to ``out``.
+
+    Raises:
+        UsageError: an option that is the paper model's only, or a description without draws.
+    """
+    draws = pair.description.study
+    if draws is None:
+        raise UsageError(f"{pair.name}: the description has no study: block (the draws of the random paths)")
+    if args.schemes == "paper64":
+        raise UsageError("--schemes paper64 is Table 2's, NAO's only: a described robot studies its admissible schemes")
+    census = pair_census(pair)
+    m = census.mobility.m
+    if args.actuated not in (None, m):
+        raise UsageError(f"--actuated {args.actuated}: {pair.name}'s study takes its m = {m} motors (more: not yet)")
+    if args.squeeze is not None:
+        raise UsageError("--squeeze goes with sets of more than m motors: not yet for described robots")
+    admissible = [v.actuated for v in census.admissible]
+    mode, why = choose_mode(args.mode, args.trajectories, len(admissible))
+    settings = PairStudySettings(
+        trajectories=args.trajectories,
+        seed=args.seed,
+        mode=mode,
+        samples=args.samples or DEFAULT_SAMPLES,
+        workers=args.workers or default_workers(),
+        scheduler=args.scheduler,
+        t_final=args.t_final,
+    )
+    start = time.perf_counter()
+    try:
+        rows = run_pair_study(pair, admissible, settings, progress=sys.stderr.isatty())
+    except OSError as error:  # a scheduler that cannot be reached
+        if args.scheduler is None:
+            raise
+        raise UsageError(f"--scheduler {args.scheduler}: {error}") from None
+    wall = time.perf_counter() - start
+    schemes = scheme_summary(rows, draws.eta_bands)
+    for entry in schemes:
+        actuated = parse_joint_set_text(entry["scheme"], pair.joint_names, pair.n_first)
+        entry["actuated"] = " ".join(pair.joint_names[j] for j in actuated)
+    study_io.write_csv(out / "power_loss.csv", rows)
+    study_io.write_csv(out / "schemes.csv", schemes)
+    failed = sum(r["status"] != "ok" for r in rows)
+    summary = {
+        "robot": robot_record(pair),
+        "name": pair.name,
+        "mode": mode,
+        "mode_reason": why,
+        "eta_variant": ETA,
+        "mobility": m,
+        "schemes": len(admissible),
+        "trajectories": settings.trajectories,
+        "seed": settings.seed,
+        "samples": settings.samples,
+        "t_final": settings.t_final or draws.t_final,
+        "eta_bands": list(draws.eta_bands),
+        "wall_time_s": wall,
+        "workers": settings.workers,
+        "rows": len(rows),
+        "not_ok": failed,
+        "best": schemes[:SHOWN],
+    }
+    study_io.write_json(out / "summary.json", summary)
+    print(
+        f"study of {pair.name}, mode {mode} ({why}), eta {ETA}: {settings.trajectories} trajectories x "
+        f"{len(admissible)} schemes x {settings.samples} samples in {wall:.1f} s "
+        f"({plural(settings.workers, 'worker')}); {failed} of {len(rows)} paths not ok"
+    )
+    for entry in schemes[:SHOWN]:
+        print(
+            f"  {entry['scheme']} ({entry['actuated']}): median eta {entry['median_eta']:.3g}, "
+            f"ok on {entry['ok']} of {entry['trajectories']}, {entry['above_peak_torque']} above a peak torque"
+        )
+    print(f"wrote {out}/power_loss.csv, schemes.csv, summary.json")
+    return 0

@@ -1,0 +1,74 @@
+// nao_coop_native.PairPath and its outcome (pair_path.hpp): the study's path of any described
+// pair at run-time sizes. Called through nao_coop_dynamics.study.pair_path_kernel, never directly.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "../core/pair_path.hpp"
+#include "bindings.hpp"
+#include "fields.hpp"
+#include "numpy_io.hpp"
+
+namespace py = pybind11;
+
+namespace nao_coop {
+
+namespace {
+
+using namespace numpy_io;
+
+Eigen::VectorXd vector(const Array & a, const char * name) {
+  if (a.ndim() != 1) throw std::invalid_argument(std::string(name) + ": expected a vector");
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
+}
+
+}  // namespace
+
+void bind_pair(py::module_ & m) {
+  using fields::Struct;
+  Struct<PairPathOutcome>(m, "PairPathOutcome", "One path of a described pair (PairPath.evaluate).")
+      .field("status", &PairPathOutcome::status, "a PathStatus")
+      .field("failed_sample", &PairPathOutcome::failed_sample, "where the path failed, else -1")
+      .field("out_of_range", &PairPathOutcome::out_of_range, "a joint left its range")
+      .field("eta", &PairPathOutcome::eta, "the power loss (eq. 48), NaN unless ok")
+      .field("peak_ratio", &PairPathOutcome::peak_ratio, "largest |tau_j| / peak_j, NaN unless ok")
+      .optional("q", &PairPathOutcome::q, "(samples, N) with keep_samples, else None")
+      .optional("qd", &PairPathOutcome::qd, "(samples, N) with keep_samples, else None")
+      .optional("qdd", &PairPathOutcome::qdd, "(samples, N) with keep_samples, else None")
+      .optional("tau", &PairPathOutcome::tau, "(samples, N) with keep_samples, else None")
+      .done();
+  py::class_<PairPath>(m, "PairPath", "The compiled path of a described pair: closure, rates and CLIDM.")
+      .def(py::init([](const std::string & text, const std::vector<int> & q_index, const std::vector<int> & v_index,
+                       int second, int grasp, const Array & neutral, double length_scale, const Array & lower,
+                       const Array & upper, const Array & peak) {
+             return std::make_unique<PairPath>(text, q_index, v_index, second, grasp, vector(neutral, "neutral"),
+                                               length_scale, vector(lower, "lower"), vector(upper, "upper"),
+                                               vector(peak, "peak"));
+           }),
+           py::arg("model_text"), py::arg("q_index"), py::arg("v_index"), py::arg("second_tip_frame"),
+           py::arg("grasp_frame"), py::arg("neutral"), py::arg("length_scale"), py::arg("lower"), py::arg("upper"),
+           py::arg("peak"))
+      .def_property_readonly("joints", &PairPath::joints)
+      .def(
+          "evaluate",
+          [](PairPath & p, const Array & q_start, const Array & q_end, const std::vector<int> & actuated,
+             const Array & profile, double branch_jump, double end_tolerance, double range_tolerance,
+             bool keep_samples) {
+            PairPathSettings s;
+            s.branch_jump = branch_jump;
+            s.end_tolerance = end_tolerance;
+            s.range_tolerance = range_tolerance;
+            s.keep_samples = keep_samples;
+            const Eigen::VectorXd start = vector(q_start, "q_start"), end = vector(q_end, "q_end");
+            const RowMatrix rows = in_rows(profile, 4, "profile", 2);
+            py::gil_scoped_release release;
+            return p.evaluate(start, end, actuated, rows, s);
+          },
+          py::arg("q_start"), py::arg("q_end"), py::arg("actuated"), py::arg("profile"), py::arg("branch_jump"),
+          py::arg("end_tolerance"), py::arg("range_tolerance"), py::arg("keep_samples") = false);
+}
+
+}  // namespace nao_coop

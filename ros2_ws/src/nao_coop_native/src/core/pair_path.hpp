@@ -1,0 +1,70 @@
+// One path of the study of any described pair, compiled at run-time sizes (reference:
+// nao_coop_dynamics.study.pair_trajectory.evaluate, with nao_coop_kinematics.closure.pair_closure
+// and nao_coop_dynamics.model.pair_dynamics). N joints up to kMaxPairJoints, any mobility m.
+// The Eigen types have a fixed maximum size: the workspace is allocated once, with the kernel.
+// No Pinocchio in this header.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "types.hpp"
+
+namespace nao_coop {
+
+constexpr int kMaxPairJoints = 16;
+
+using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairJoints, 1>;
+using PairJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxPairJoints>;
+
+struct PairPathSettings {
+  double branch_jump = 0.2;      // [rad] a larger step of a joint between samples: another branch
+  double end_tolerance = 1e-6;   // [rad] the path's end against q_end
+  double range_tolerance = 1e-9;  // [rad] out of range by more than rounding
+  double closure_tolerance = 1e-12;
+  int max_iterations = 50;
+  double max_step = 0.5;         // [rad] a Newton step's largest joint change
+  double regular_sigma = 1e-7;   // J_c,D (scaled) below this is singular (the closure)
+  double admissible_sigma = 1e-6;  // N_A below this is singular (the CLIDM)
+  double rank_tolerance = 1e-9, rank_gap = 1e6;  // pair_census.numeric_rank
+  bool keep_samples = false;
+};
+
+struct PairPathOutcome {
+  PathStatus status = PathStatus::kOk;
+  int failed_sample = -1;
+  bool out_of_range = false;
+  double eta = std::numeric_limits<double>::quiet_NaN();
+  double peak_ratio = std::numeric_limits<double>::quiet_NaN();  // max |tau_j| / peak_j, ok paths
+  RowMatrix q, qd, qdd, tau;  // (samples, N) when keep_samples (rows past a failure: NaN)
+};
+
+class PairModel;  // Pinocchio's model and data (pair_path.cpp)
+
+class PairPath {
+ public:
+  // model_text: pin.Model.saveToString() of the pair with its object and grasp; q_index and
+  // v_index: each joint's entry in Pinocchio's q and v (description order); the frames: the
+  // second tip and the grasp frame on the first; neutral: Pinocchio's neutral q.
+  PairPath(const std::string & model_text, const std::vector<int> & q_index, const std::vector<int> & v_index,
+           int second_tip_frame, int grasp_frame, const Eigen::VectorXd & neutral, double length_scale,
+           const Eigen::VectorXd & lower, const Eigen::VectorXd & upper, const Eigen::VectorXd & peak);
+  ~PairPath();
+
+  int joints() const { return n_; }
+  // The path from q_start to q_end under ``actuated`` (sorted, distinct); profile: (samples, 4),
+  // the columns t, r, rd, rdd of the quintic (reference.quintic).
+  PairPathOutcome evaluate(const Eigen::VectorXd & q_start, const Eigen::VectorXd & q_end,
+                           const std::vector<int> & actuated, const RowMatrix & profile,
+                           const PairPathSettings & settings);
+
+ private:
+  int n_;
+  double length_scale_;
+  PairVector lower_, upper_, peak_;
+  std::unique_ptr<PairModel> model_;
+};
+
+}  // namespace nao_coop
