@@ -3,9 +3,8 @@
 - ``nao-coop --robot baxter study --mode shared --trajectories 300``: 3003 schemes on one motion
   per trajectory (goal, issue 24: <= 120 s);
 - ``nao-coop --robot so101_pair study --mode shared --trajectories 300``;
-- ``so101_pair`` per-scheme paths (goal: 300 trajectories in <= 30 s): timed on a few
-  trajectories and scaled, since in Python a path costs far more than the goal allows (the
-  compiled kernel at run-time sizes is still to come);
+- ``nao-coop --robot so101_pair study --mode per-scheme --trajectories 300``: 209 schemes, each
+  on its own path in the compiled kernel (goal: <= 30 s);
 - the floor, in the same run: the shared mode's torques of all 3003 schemes by one numpy solve
   per scheme and sample, against the expansion of minors (model/every_scheme_torques.py).
 
@@ -29,7 +28,6 @@ from nao_coop_dynamics.model.every_scheme_torques import EverySchemeTorques
 
 QUICK = "--quick" in sys.argv
 TRAJECTORIES = 20 if QUICK else 300
-PER_SCHEME_TRAJECTORIES = 2
 
 
 def study(robot: str, mode: str, trajectories: int) -> dict:
@@ -72,16 +70,13 @@ def torque_floor(samples: int = 20) -> dict:
 
 def main() -> None:
     runs = [study("baxter", "shared", TRAJECTORIES), study("so101_pair", "shared", TRAJECTORIES)]
-    per_scheme = study("so101_pair", "per-scheme", PER_SCHEME_TRAJECTORIES)
-    per_scheme["scaled_to_300_s"] = per_scheme["study_s"] * 300 / PER_SCHEME_TRAJECTORIES
-    runs.append(per_scheme)
+    runs.append(study("so101_pair", "per-scheme", TRAJECTORIES))
     for r in runs:
         print(
             f"{r['robot']:11s} {r['mode']:10s} {r['trajectories']:3d} trajectories x {r['schemes']} schemes: "
             f"study {r['study_s']:.1f} s, command {r['command_s']:.1f} s ({r['workers']} workers), "
             f"{r['not_ok']} of {r['rows']} paths not ok"
         )
-    print(f"so101_pair per-scheme scaled to 300 trajectories: {per_scheme['scaled_to_300_s']:.0f} s (goal <= 30 s)")
     floor = torque_floor()
     print(
         f"3003 schemes x {floor['samples']} samples: numpy solves {floor['batched_solve_s']:.3f} s, "
@@ -89,6 +84,7 @@ def main() -> None:
     )
     if not QUICK:
         print(f"goal: baxter shared 300 trajectories in <= 120 s: {runs[0]['command_s']:.1f} s")
+        print(f"goal: so101_pair per-scheme 300 trajectories in <= 30 s: {runs[2]['command_s']:.1f} s")
     write("pair_study", {"quick": QUICK, "runs": runs, "torque_floor": floor})
 
 

@@ -48,6 +48,18 @@ PairVector least_squares(const DependentBlock & matrix, const Vector6 & rhs) {
   return Eigen::ColPivHouseholderQR<DependentBlock>(matrix).solve(rhs);
 }
 
+// sigma_min(block) >= threshold (PairClosure.dependent_sigma's test). Square: first the cheap
+// certificate sigma_min >= 1 / ||block^-1||_F from the LU, the exact value only where it fails.
+bool regular(const DependentBlock & block, bool square, double threshold) {
+  if (square) {
+    const Matrix6 matrix(block);
+    Eigen::PartialPivLU<Matrix6> lu;
+    if (lu_factor(matrix, lu) && lu.inverse().norm() * threshold < 1.0) return true;
+    return smallest_singular_value(matrix) >= threshold;
+  }
+  return Eigen::JacobiSVD<DependentBlock>(block).singularValues().minCoeff() >= threshold;
+}
+
 }  // namespace
 
 // Pinocchio's model and data with the pair's maps and the workspace of one path.
@@ -93,7 +105,12 @@ class PairModel {
   void update(const PairVector & q) {
     set_q(q);
     pinocchio::computeJointJacobians(model_, data_, q_);
-    pinocchio::updateFramePlacements(model_, data_);
+    update_frames();
+  }
+  // only the two frames the closure reads (all of a model's frames cost as much as its joints)
+  void update_frames() {
+    pinocchio::updateFramePlacement(model_, data_, second_);
+    pinocchio::updateFramePlacement(model_, data_, grasp_);
   }
   PairJacobian frame_jacobian(int frame, pinocchio::ReferenceFrame where) {
     pinocchio::Data::Matrix6x & out = frame == second_ ? j_second_ : j_grasp_;
@@ -105,10 +122,11 @@ class PairModel {
   PairJacobian constraint() {
     return frame_jacobian(second_, pinocchio::LOCAL_WORLD_ALIGNED) - frame_jacobian(grasp_, pinocchio::LOCAL_WORLD_ALIGNED);
   }
-  // log6 of the second tip in the grasp frame and its exact Jacobian (PairClosure._local_error)
-  void local_error(Vector6 & error, PairJacobian & jacobian) {
+  // log6 of the second tip in the grasp frame (PairClosure._local_error)
+  Vector6 local_error() const { return pinocchio::log6(data_.oMf[grasp_].actInv(data_.oMf[second_])).toVector(); }
+  // its exact Jacobian, Jlog6(M) (J_second - Ad(M^-1) J_grasp), both local
+  void local_error_jacobian(PairJacobian & jacobian) {
     const pinocchio::SE3 relative = data_.oMf[grasp_].actInv(data_.oMf[second_]);
-    error = pinocchio::log6(relative).toVector();
     Matrix6 jlog;
     pinocchio::Jlog6(relative, jlog);
     const PairJacobian second = frame_jacobian(second_, pinocchio::LOCAL);
@@ -120,7 +138,7 @@ class PairModel {
     set_q(q);
     set_velocity(qd, v_);
     pinocchio::forwardKinematics(model_, data_, q_, v_, zero_);
-    pinocchio::updateFramePlacements(model_, data_);
+    update_frames();
     return pinocchio::getFrameClassicalAcceleration(model_, data_, second_, pinocchio::LOCAL_WORLD_ALIGNED).toVector() -
            pinocchio::getFrameClassicalAcceleration(model_, data_, grasp_, pinocchio::LOCAL_WORLD_ALIGNED).toVector();
   }
@@ -212,19 +230,17 @@ PairPathOutcome PairPath::evaluate(const Eigen::VectorXd & q_start, const Eigen:
     bool closed = false;
     for (int iteration = 0; iteration < s.max_iterations; ++iteration) {
       model.update(solved);
-      Vector6 error;
-      PairJacobian error_jacobian(6, n_);
-      model.local_error(error, error_jacobian);
+      const Vector6 error = model.local_error();
       if (error.norm() < s.closure_tolerance) {
         closed = true;
         break;
       }
+      PairJacobian error_jacobian(6, n_);
+      model.local_error_jacobian(error_jacobian);
       PairJacobian scaled = model.constraint();
       scaled.topRows<3>() /= length_scale_;
       const DependentBlock block = columns(scaled, dependent);
-      const double sigma = square ? smallest_singular_value(Matrix6(block))
-                                  : Eigen::JacobiSVD<DependentBlock>(block).singularValues().minCoeff();
-      if (sigma < s.regular_sigma) break;
+      if (!regular(block, square, s.regular_sigma)) break;
       PairVector step = square ? PairVector(Eigen::PartialPivLU<Matrix6>(Matrix6(columns(error_jacobian, dependent)))
                                                 .solve(Vector6(-error)))
                                : least_squares(columns(error_jacobian, dependent), -error);
