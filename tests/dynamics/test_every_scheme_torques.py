@@ -28,22 +28,22 @@ def test_the_torques_solve_every_schemes_equations(size, seed, samples):
     picked = schemes[rng.choice(len(schemes), min(len(schemes), 40), replace=False)]
     basis, g = orthonormal(rng, samples, n, m), rng.normal(size=(samples, m))
     tau, det = EverySchemeTorques(n, m, picked, chunk=7)(basis, g)
-    assert tau.shape == (samples, len(picked), m) and det.shape == (samples, len(picked))
+    assert tau.shape == (len(picked), m, samples) and det.shape == (len(picked), samples)
     for k in range(samples):
         for s, scheme in enumerate(picked):
             rows = basis[k][scheme]
             sigmas = np.linalg.svd(rows, compute_uv=False)
-            assert det[k, s] == np.float64(det[k, s]) and abs(det[k, s] - np.linalg.det(rows)) < 1e-12
-            assert abs(det[k, s]) <= sigmas[-1] + 1e-12
+            assert abs(det[s, k] - np.linalg.det(rows)) < 1e-12
+            assert abs(det[s, k]) <= sigmas[-1] + 1e-12
             if sigmas[-1] > 1e-3:  # the solve's own error grows as 1 / sigma
-                np.testing.assert_allclose(rows.T @ tau[k, s], g[k], atol=1e-9)
+                np.testing.assert_allclose(rows.T @ tau[s, :, k], g[k], atol=1e-9)
 
 
 def test_the_minors_are_the_determinants_in_combination_order():
     rng = np.random.default_rng(1)
     n, m = 5, 3
     matrix = rng.normal(size=(2, n + 1, m))
-    minors = MinorTable(n, m).minors(matrix)
+    minors = MinorTable(n, m).minors(matrix).T
     expected = [
         [np.linalg.det(matrix[t][list(rows)]) for rows in itertools.combinations(range(n + 1), m)] for t in (0, 1)
     ]
@@ -55,5 +55,5 @@ def test_a_singular_scheme_has_a_zero_determinant():
     basis[0, 0, 0] = basis[0, 1, 0] = np.sqrt(0.5)  # joints 0 and 1 move together, 2 alone, 3 never
     basis[0, 2, 1] = 1.0
     tau, det = EverySchemeTorques(4, 2, np.array([[0, 1], [0, 2], [2, 3]]))(basis, np.array([[1.0, 2.0]]))
-    assert det[0, 0] == 0.0 and det[0, 2] == 0.0 and abs(det[0, 1]) > 0.5
-    np.testing.assert_allclose(tau[0, 1], [np.sqrt(2.0), 2.0])
+    assert det[0, 0] == 0.0 and det[2, 0] == 0.0 and abs(det[1, 0]) > 0.5
+    np.testing.assert_allclose(tau[1, :, 0], [np.sqrt(2.0), 2.0])

@@ -46,8 +46,8 @@ class MinorTable:
         self.index = previous  # an m-subset of rows -> its minor's column in :meth:`minors`
 
     def minors(self, matrix: np.ndarray) -> np.ndarray:
-        """All m x m minors of ``matrix`` ((T, n+1, m): T matrices), shape (T, C(n+1, m)),
-        ordered as itertools.combinations(range(n+1), m)."""
+        """All m x m minors of ``matrix`` ((T, n+1, m): T matrices), shape (C(n+1, m), T) with
+        the samples innermost, ordered as itertools.combinations(range(n+1), m)."""
         by_sample = np.ascontiguousarray(np.moveaxis(matrix, 0, -1))  # (n+1, m, T): samples innermost
         level = by_sample[:, 0, :]
         for k, (rows, sub, sign) in enumerate(self.levels, start=2):
@@ -57,7 +57,7 @@ class MinorTable:
             for j in range(k):
                 expanded += sign[j] * column[rows[:, j]] * level[sub[:, j]]
             level = expanded
-        return level.T
+        return level
 
     def scheme_indices(self, schemes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """For schemes (S, m) of sorted joints: the column of det N_A, the columns of each
@@ -93,15 +93,16 @@ class EverySchemeTorques:
             g: N^T Gamma at each sample, (T, m).
 
         Returns:
-            tau (T, S, m): each scheme's torques, in the order of its joints (inf or NaN where
-            det N_A = 0); det (T, S): det N_A, whose absolute value bounds sigma_min(N_A) from below.
+            tau (S, m, T): each scheme's torques, in the order of its joints, samples innermost
+            (inf or NaN where det N_A = 0); det (S, T): det N_A, whose absolute value bounds
+            sigma_min(N_A) from below.
         """
         samples, count = basis.shape[0], len(self.schemes)
-        tau, det = np.empty((samples, count, self.table.m)), np.empty((samples, count))
+        tau, det = np.empty((count, self.table.m, samples)), np.empty((count, samples))
         for start in range(0, samples, self.chunk):
             stop = min(start + self.chunk, samples)
             minors = self.table.minors(np.concatenate([basis[start:stop], g[start:stop, None, :]], axis=1))
-            det[start:stop] = minors[:, self.det_index]
+            det[:, start:stop] = minors[self.det_index]
             with np.errstate(divide="ignore", invalid="ignore"):
-                tau[start:stop] = minors[:, self.numerators] * self.signs / det[start:stop, :, None]
+                tau[:, :, start:stop] = minors[self.numerators] * self.signs[:, None] / det[:, None, start:stop]
         return tau, det

@@ -20,15 +20,15 @@ seed, so a study gives the same rows on any number of workers.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from nao_coop_dynamics.model.every_scheme_torques import EverySchemeTorques
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
-from nao_coop_dynamics.model.power import power_loss
 from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
-from nao_coop_dynamics.study.pair_trajectory import evaluate, pair_case
+from nao_coop_dynamics.study.pair_trajectory import pair_case
 from nao_coop_dynamics.study.study_jobs import run_jobs
 from nao_coop_kinematics.analysis.pair_census import ADMISSIBLE_SIGMA
 from nao_coop_kinematics.closure.pair_closure import closed_initial
@@ -76,16 +76,16 @@ def peak_torques(pair: ArmPair) -> np.ndarray:
     return np.array(peaks)
 
 
+@functools.cache
+def _masks(n: int, n_first: int, schemes: tuple[tuple[int, ...], ...]) -> tuple[str, ...]:
+    return tuple(joint_mask(s, n, n_first) for s in schemes)  # once per study: 3003 strings cost 50 ms
+
+
 def _rows(index: int, pair: ArmPair, schemes, statuses, etas, ratios) -> list[dict]:
+    masks = _masks(pair.n, pair.n_first, tuple(tuple(s) for s in schemes))
     return [
-        {
-            "trajectory": index,
-            "scheme": joint_mask(tuple(s), pair.n, pair.n_first),
-            "status": status,
-            "eta": float(eta),
-            "peak_ratio": float(ratio),
-        }
-        for s, status, eta, ratio in zip(schemes, statuses, etas, ratios)
+        {"trajectory": index, "scheme": mask, "status": str(status), "eta": float(eta), "peak_ratio": float(ratio)}
+        for mask, status, eta, ratio in zip(masks, statuses, etas, ratios)
     ]
 
 
@@ -108,9 +108,11 @@ def shared_trajectory(pair: ArmPair, admissible, torques: EverySchemeTorques, in
     """One trajectory's shared motion (module docstring), every scheme's torques on it."""
     draws = pair.description.study
     rng = np.random.default_rng([settings.seed, index])
+    peaks = peak_torques(pair)
     for _ in range(MOTION_ATTEMPTS):  # the motion must exist: another case when the end scheme's path fails
         case = pair_case(pair, admissible, draws, rng)
-        path = evaluate(pair, case, case.end_scheme, settings.t_final or draws.t_final, settings.samples)
+        kernel = PairPathKernel(pair, case, peaks)
+        path, _ = kernel.evaluate(case.end_scheme, settings.t_final or draws.t_final, settings.samples, True)
         if path.status == "ok":
             break
     else:
@@ -122,12 +124,12 @@ def shared_trajectory(pair: ArmPair, admissible, torques: EverySchemeTorques, in
     gamma = np.stack([dynamics.tree_torques(q, qd, qdd) for q, qd, qdd in zip(path.q, path.qd, path.qdd)])
     tau, det = torques(basis, np.einsum("tnm,tn->tm", basis, gamma))
     singular = np.zeros(len(admissible), dtype=bool)
-    for k, s in zip(*np.nonzero(np.abs(det) <= ADMISSIBLE_SIGMA)):  # |det| bounds sigma_min from below
+    for s, k in zip(*np.nonzero(np.abs(det) <= ADMISSIBLE_SIGMA)):  # |det| bounds sigma_min from below
         sigma = np.linalg.svd(basis[k][torques.schemes[s]], compute_uv=False)[-1]
         singular[s] |= sigma <= ADMISSIBLE_SIGMA
-    peaks = peak_torques(pair)[torques.schemes]  # (S, m)
-    etas = np.array([power_loss(path.t, tau[:, s]) for s in range(len(admissible))])
-    ratios = np.max(np.abs(tau) / peaks, axis=0).max(axis=1)
+    etas = np.trapezoid(np.sum(tau**2, axis=1), path.t, axis=1)  # power.power_loss for every scheme at once
+    ratios = np.max(np.abs(tau), axis=2) / peaks[torques.schemes]
+    ratios = ratios.max(axis=1)
     etas[singular], ratios[singular] = np.nan, np.nan
     statuses = ["singular" if s else "ok" for s in singular]
     return _rows(index, pair, admissible, statuses, etas, ratios)
