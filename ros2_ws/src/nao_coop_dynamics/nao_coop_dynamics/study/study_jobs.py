@@ -71,19 +71,25 @@ def _run_on_worker(job: Any, context: tuple) -> Any:
 
 
 def _run_on_dask(init, init_args, task, jobs, workers: int, scheduler: str | None, bar: tqdm) -> list:
+    import dask
     from dask.distributed import Client, LocalCluster, as_completed
 
     if scheduler is not None:
         client, cluster = Client(scheduler), None
     else:
-        cluster = LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
+        # Dask's nanny sets MALLOC_TRIM_THRESHOLD_ in its workers, and an explicit threshold turns
+        # off glibc's adaptive mmap threshold: every array above 128 kB is then a fresh mmap, paid
+        # in page faults (a shared-motion study of Baxter: 17 s of system time in 20 trajectories,
+        # slower on 2 workers than on 1). Unset, the workers allocate as this process does.
+        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+            cluster = LocalCluster(
+                n_workers=workers,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
         client = Client(cluster)
     try:
         context = client.scatter((uuid.uuid4().hex, init, init_args, task), broadcast=True)
