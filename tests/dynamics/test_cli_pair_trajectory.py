@@ -73,7 +73,7 @@ def test_the_same_seed_gives_the_same_trajectory(capsys):
 @pytest.mark.parametrize(
     "scheme, fragment",
     [
-        ("11111-00000", "actuates 5 joints; so101_pair's schemes actuate m = 4"),
+        ("11100-00000", "actuates 3 joints; so101_pair needs m = 4"),
         ("10001-10001", "is inadmissible: free translation"),
         ("1000110001", None),
         ("111-0000000", "is not 5+5 digits"),
@@ -88,3 +88,30 @@ def test_a_scheme_it_cannot_take_is_one_line(capsys, scheme, fragment):
         assert code == 2 and "inadmissible" in err
         return
     assert code == 2 and out == "" and fragment in err and err.count("\n") == 1, err
+
+
+def test_a_redundant_set_shares_the_torques_at_least_power(capsys):
+    p = pair("so101_pair")
+    names = ["left_shoulder_lift", "left_elbow_flex", "left_wrist_flex", "right_shoulder_lift", "right_elbow_flex"]
+    argv = ["trajectory", "--robot", "so101_pair", "--scheme", ",".join(names), "--seed", "1", "--samples", "12"]
+    code, out, err = run(capsys, *argv)
+    assert code == 0, err
+    record = json.loads(out)
+    assert record["scheme"]["actuated"] == names and len(record["motion"]) == 4
+    assert set(record["motion"]) <= set(names) and record["distribution"].startswith("least power")
+    tip = p.bare.frames[p.tip_frames[0]]
+    body = (
+        pin.Inertia(record["object"]["mass"], np.zeros(3), np.array(record["object"]["inertia"])),
+        tip.placement * pin.SE3(np.eye(3), np.array(record["object"]["com"])),
+    )
+    dynamics = PairDynamics(p, p.with_grasp(np.array(record["samples"][0]["q"]), body))
+    motors = [p.joint_names.index(n) for n in names]
+    for sample in record["samples"][::4]:
+        q, qd, qdd, tau = (np.array(sample[k]) for k in ("q", "qd", "qdd", "tau"))
+        basis, gamma = dynamics.basis(q, 4), dynamics.tree_torques(q, qd, qdd)
+        np.testing.assert_allclose(basis.T @ tau, basis.T @ gamma, atol=1e-9)  # the motors do the tree's work
+        rows = basis[motors]
+        # least power: tau_A lies in the range of N_A (no part along the null space of N_A^T)
+        projected = rows @ np.linalg.lstsq(rows, tau[motors], rcond=None)[0]
+        np.testing.assert_allclose(projected, tau[motors], atol=1e-9)
+        assert np.all(tau[[j for j in range(p.n) if j not in motors]] == 0.0)

@@ -67,19 +67,20 @@ def pair_trajectory_record(pair: ArmPair, scheme_text: str, seed: int, t_final: 
     actuated = parse_joint_set_text(scheme_text, pair.joint_names, pair.n_first)
     census = pair_census(pair)
     m = census.mobility.m
-    if len(actuated) != m:
-        raise UsageError(
-            f"scheme {scheme_text!r} actuates {len(actuated)} joints; {pair.name}'s schemes actuate m = {m} "
-            "(sets of more motors: not yet for described robots)"
-        )
+    if len(actuated) < m:
+        raise UsageError(f"scheme {scheme_text!r} actuates {len(actuated)} joints; {pair.name} needs m = {m}")
     admissible = [v.actuated for v in census.admissible]
-    if actuated not in admissible:
+    # a redundant set moves as its first admissible m-joint scheme; its k motors share the torques
+    motion = actuated if len(actuated) == m else next((s for s in admissible if set(s) <= set(actuated)), None)
+    if motion is None:
+        raise UsageError(f"scheme {scheme_text!r} contains no admissible scheme of {m} joints")
+    if motion not in admissible:
         reason = next(v.reason for v in census.verdicts if v.actuated == actuated)
         raise UsageError(f"scheme {scheme_text!r} is inadmissible: {reason}")
     rng = np.random.default_rng([seed, 0])
     case = pair_case(pair, admissible, draws, rng)
     t_final = draws.t_final if t_final is None else t_final
-    path = evaluate(pair, case, actuated, t_final, samples or DEFAULT_SAMPLES)
+    path = evaluate(pair, case, motion, t_final, samples or DEFAULT_SAMPLES, motors=actuated)
     if path.status != "ok":
         raise UsageError(f"scheme {scheme_text!r} on seed {seed}: {path.status}")
     names = list(pair.joint_names)
@@ -88,6 +89,8 @@ def pair_trajectory_record(pair: ArmPair, scheme_text: str, seed: int, t_final: 
         "name": pair.name,
         "joints": names,
         "scheme": {"actuated": [names[j] for j in actuated], "mask": joint_mask(actuated, pair.n, pair.n_first)},
+        "motion": [names[j] for j in motion],  # the m joints on their quintic
+        "distribution": "least power (min tau^T tau, no internal-wrench target)" if motion != actuated else None,
         "mode": MODE,
         "eta_variant": ETA,
         "seed": seed,

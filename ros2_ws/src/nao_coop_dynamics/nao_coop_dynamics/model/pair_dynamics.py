@@ -71,21 +71,33 @@ class PairDynamics:
             raise ValueError(f"J_c's rank here is not {self.pair.n - m}: a special configuration")
         return basis
 
-    def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, actuated: tuple[int, ...]) -> PairClidmResult:
-        """The motor torques of scheme ``actuated`` (m joints, description order) for the closed
-        motion (q, qd, qdd) [rad, rad/s, rad/s^2].
+    def inverse(
+        self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, actuated: tuple[int, ...], m: int | None = None
+    ) -> PairClidmResult:
+        """The motor torques of ``actuated`` (description order) for the closed motion
+        (q, qd, qdd) [rad, rad/s, rad/s^2].
+
+        Args:
+            actuated: the motors: a scheme of m joints, or a redundant set of k > m.
+            m: the mobility (None: len(actuated), a scheme).
 
         Returns:
-            The torques; NaN and SINGULAR where N_A is singular (no finite torque).
+            The torques; NaN and SINGULAR where N_A has rank below m (no finite torque). A
+            redundant set's are the least-power ones, min tau_A^T tau_A with N_A^T tau_A = N^T Gamma
+            (the controller's default distribution, no internal-wrench target): N_A's pseudo-inverse.
         """
         gamma = self.tree_torques(q, qd, qdd)
-        basis = self.basis(q, len(actuated))
+        m = len(actuated) if m is None else m
+        basis = self.basis(q, m)
         rows = basis[list(actuated)]
-        sigma = float(np.linalg.svd(rows, compute_uv=False)[-1])
+        sigma = float(np.linalg.svd(rows, compute_uv=False)[m - 1])
         tau = np.zeros(self.pair.n)
         if sigma <= ADMISSIBLE_SIGMA:
             tau[list(actuated)] = np.nan
             return PairClidmResult(tau, gamma, sigma, DynamicsStatus.SINGULAR)
-        tau[list(actuated)] = np.linalg.solve(rows.T, basis.T @ gamma)
+        if len(actuated) == m:
+            tau[list(actuated)] = np.linalg.solve(rows.T, basis.T @ gamma)
+        else:  # the minimum-norm solution of the m x k system
+            tau[list(actuated)] = np.linalg.lstsq(rows.T, basis.T @ gamma, rcond=None)[0]
         status = DynamicsStatus.NEAR_SINGULAR if sigma < NEAR_SINGULAR_SIGMA else DynamicsStatus.OK
         return PairClidmResult(tau, gamma, sigma, status)

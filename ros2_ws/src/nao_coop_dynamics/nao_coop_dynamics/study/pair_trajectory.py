@@ -111,8 +111,16 @@ def pair_case(
     raise RuntimeError(f"{pair.name}: no regular second configuration found in {attempts} objects")
 
 
-def evaluate(pair: ArmPair, case: PairCase, actuated: tuple[int, ...], t_final: float, samples: int) -> PairPath:
-    """The path of ``case`` under scheme ``actuated`` (module docstring)."""
+def evaluate(
+    pair: ArmPair,
+    case: PairCase,
+    actuated: tuple[int, ...],
+    t_final: float,
+    samples: int,
+    motors: tuple[int, ...] | None = None,
+) -> PairPath:
+    """The path of ``case`` under scheme ``actuated`` (module docstring); the torques are those
+    of ``motors`` when given (a redundant set containing ``actuated``: least power)."""
     rows = list(actuated)
     closure, dynamics = PairClosure(pair, case.model), PairDynamics(pair, case.model)
     t = np.linspace(0.0, t_final, samples)
@@ -133,7 +141,7 @@ def evaluate(pair: ArmPair, case: PairCase, actuated: tuple[int, ...], t_final: 
         qd = closure.rates(q, rd[k] * delta, actuated)
         qdd = closure.accelerations(q, qd, rdd[k] * delta, actuated)
         try:
-            result = dynamics.inverse(q, qd, qdd, actuated)
+            result = dynamics.inverse(q, qd, qdd, motors or actuated, len(actuated))
         except ValueError:  # J_c's rank is not N - m here: a special configuration
             status = "closure_failure"
             break
