@@ -37,6 +37,7 @@ def test_a_shared_study_writes_its_files_and_names_its_mode(capsys, tmp_path):
     "argv, message",
     [
         (["study", "--mode", "shared"], "--mode shared: the modes are for described robots"),
+        (["study", "--eta", "joule"], "--eta joule: for described robots so far"),
         (["--robot", "so101_pair", "study", "--schemes", "paper64"], "--schemes paper64 is Table 2's, NAO's only"),
         (["--robot", "so101_pair", "study", "--actuated", "5"], "so101_pair's study takes its m = 4 motors"),
         (["--robot", "so101_pair", "study", "--squeeze", "2"], "--squeeze goes with sets of more than m motors"),
@@ -47,3 +48,11 @@ def test_what_a_described_robots_study_refuses(capsys, tmp_path, argv, message):
     code, out, err = run(capsys, *argv, "--out", str(tmp_path))
     assert code != 0 and message in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1, err
+
+
+def test_the_joule_variant_is_named_in_every_output(capsys, tmp_path):
+    argv = ["--robot", "so101_pair", "study", "--trajectories", "1", "--samples", "15", "--workers", "1"]
+    code, out, err = run(capsys, *argv, "--eta", "joule", "--mode", "shared", "--out", str(tmp_path))
+    assert code == 0, err
+    assert "eta joule (relative)" in out
+    assert json.loads((tmp_path / "summary.json").read_text())["eta_variant"].startswith("joule (relative)")

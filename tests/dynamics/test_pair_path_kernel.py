@@ -61,8 +61,8 @@ def test_bad_arguments_are_value_errors_naming_them():
     with pytest.raises(ValueError, match="one value per joint"):
         nao_coop_native.PairPath(
             case.model.saveToString(),
-            list(p.q_index),
-            list(p.v_index),
+            [int(i) for i in p.q_index],
+            [int(i) for i in p.v_index],
             1,
             1,
             np.zeros(case.model.nq),
@@ -71,3 +71,18 @@ def test_bad_arguments_are_value_errors_naming_them():
             p.upper,
             p.lower,
         )
+
+
+def test_weights_weigh_each_joints_squared_torque():
+    p = pair("ur5_pair")
+    admissible = [v.actuated for v in pair_census(p).admissible]
+    draws = p.description.study
+    case = pair_case(p, admissible, draws, np.random.default_rng(3))
+    weights = np.random.default_rng(4).uniform(0.1, 3.0, p.n)
+    reference = evaluate(p, case, case.end_scheme, draws.t_final, SAMPLES, weights=weights)
+    plain = evaluate(p, case, case.end_scheme, draws.t_final, SAMPLES)
+    path, _ = PairPathKernel(p, case, peak_torques(p), weights).evaluate(case.end_scheme, draws.t_final, SAMPLES)
+    assert reference.status == path.status == "ok"
+    assert path.eta == pytest.approx(reference.eta, rel=1e-10) and reference.eta != pytest.approx(plain.eta)
+    squared = np.sum(weights * plain.tau**2, axis=1)
+    assert reference.eta == pytest.approx(float(np.trapezoid(squared, plain.t)), rel=1e-12)

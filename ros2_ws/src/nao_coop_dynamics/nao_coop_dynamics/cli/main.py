@@ -23,6 +23,7 @@ import numpy as np
 from nao_coop_dynamics.cli import bag_scene as bag_scene_command
 from nao_coop_dynamics.cli import render as render_command
 from nao_coop_dynamics.cli import report as report_command
+from nao_coop_dynamics.model.eta_weights import VARIANTS
 from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_dynamics.tools import commands as tool_commands
 from nao_coop_kinematics.cli import main as kinematics_cli
@@ -30,6 +31,11 @@ from nao_coop_kinematics.cli.support import UsageError, load, naming, number, pa
 from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.model.inertia import pinocchio_to_table5
 from nao_coop_kinematics.schemes import SchemeTable
+
+ETA_HELP = (
+    "with --robot: paper (eq. 48, integral of tau^T tau dt; default) or joule (each tau_j^2 weighted by its "
+    "motor's Joule heat, omega_0 / (tau_stall n^2); relative where only the URDF's limits are known)"
+)
 
 
 def _study_config(args):
@@ -56,6 +62,11 @@ def _output_directory(text: str) -> pathlib.Path:
     return out
 
 
+def _paper_eta(pair, eta: str) -> None:
+    if pair is None and eta != "paper":
+        raise UsageError(f"--eta {eta}: for described robots so far (the paper's model: eq. 48's eta)")
+
+
 def _cmd_study(args) -> int:
     from nao_coop_dynamics.study import study_io
     from nao_coop_dynamics.study.study import (
@@ -74,6 +85,7 @@ def _cmd_study(args) -> int:
     pair = robot_pair(args)
     if pair is None and args.mode != "auto":
         raise UsageError(f"--mode {args.mode}: the modes are for described robots (the paper's model: its own study)")
+    _paper_eta(pair, args.eta)
     if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://")):
         raise UsageError(f"--scheduler: expected tcp://HOST:PORT or tls://HOST:PORT, got {args.scheduler!r}")
     if pair is not None:
@@ -221,8 +233,9 @@ def _cmd_trajectory(args) -> int:
     if (pair := robot_pair(args)) is not None:
         from nao_coop_dynamics.cli.pair_trajectory import pair_trajectory_record
 
-        record = pair_trajectory_record(pair, args.scheme, args.seed, args.t_final, args.samples)
+        record = pair_trajectory_record(pair, args.scheme, args.seed, args.t_final, args.samples, args.eta)
         return _print_trajectory(record, args.format)
+    _paper_eta(None, args.eta)
     config, _, table = load(args)
     study = _study_config(args)
     scheme = parse_scheme(args.scheme, table, config)
@@ -472,6 +485,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --robot: per-scheme (each scheme on its own path, the paper's study), shared (one motion "
         "per trajectory, every scheme's torques on it) or auto (shared above 2000 per-scheme paths; default)",
     )
+    study.add_argument("--eta", choices=VARIANTS, default="paper", help=ETA_HELP)
     study.set_defaults(run=_cmd_study, any_robot=True)
 
     trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")
@@ -483,6 +497,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     trajectory.add_argument("--t-final", type=T_FINAL, help=f"duration, s (at most {MAX_T_FINAL:g})")
     trajectory.add_argument("--samples", type=SAMPLES, help=f"samples (3 to {MAX_SAMPLES})")
+    trajectory.add_argument("--eta", choices=VARIANTS, default="paper", help=ETA_HELP)
     trajectory.add_argument(
         "--format",
         choices=["json", "csv"],

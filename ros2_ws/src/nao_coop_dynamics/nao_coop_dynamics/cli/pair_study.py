@@ -7,7 +7,8 @@ import pathlib
 import sys
 import time
 
-from nao_coop_dynamics.cli.pair_trajectory import ETA, robot_record
+from nao_coop_dynamics.cli.pair_trajectory import robot_record
+from nao_coop_dynamics.model.eta_weights import eta_variant
 from nao_coop_dynamics.study import study_io
 from nao_coop_dynamics.study.pair_study import PairStudySettings, choose_mode, run_pair_study, scheme_summary
 from nao_coop_dynamics.study.study_jobs import default_workers
@@ -39,6 +40,7 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
     if args.squeeze is not None:
         raise UsageError("--squeeze goes with sets of more than m motors: not yet for described robots")
     admissible = [v.actuated for v in census.admissible]
+    variant = eta_variant(pair, args.eta).text
     mode, why = choose_mode(args.mode, args.trajectories, len(admissible))
     settings = PairStudySettings(
         trajectories=args.trajectories,
@@ -48,6 +50,7 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         workers=args.workers or default_workers(),
         scheduler=args.scheduler,
         t_final=args.t_final,
+        eta=args.eta,
     )
     start = time.perf_counter()
     try:
@@ -69,7 +72,7 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         "name": pair.name,
         "mode": mode,
         "mode_reason": why,
-        "eta_variant": ETA,
+        "eta_variant": variant,
         "mobility": m,
         "schemes": len(admissible),
         "trajectories": settings.trajectories,
@@ -85,7 +88,7 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
     }
     study_io.write_json(out / "summary.json", summary)
     print(
-        f"study of {pair.name}, mode {mode} ({why}), eta {ETA}: {settings.trajectories} trajectories x "
+        f"study of {pair.name}, mode {mode} ({why}), eta {variant}: {settings.trajectories} trajectories x "
         f"{len(admissible)} schemes x {settings.samples} samples in {wall:.1f} s "
         f"({plural(settings.workers, 'worker')}); {failed} of {len(rows)} paths not ok"
     )

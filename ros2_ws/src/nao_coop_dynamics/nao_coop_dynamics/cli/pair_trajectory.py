@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from nao_coop_dynamics.model.eta_weights import eta_variant
 from nao_coop_dynamics.model.objects import box_inertia
 from nao_coop_dynamics.study.pair_trajectory import evaluate, pair_case
 from nao_coop_kinematics.analysis.pair_census import pair_census
@@ -22,7 +23,6 @@ from nao_coop_kinematics.model.robot_description import CopiesSource
 from nao_coop_kinematics.schemes import joint_mask, parse_joint_set_text
 
 MODE = "per-scheme paths"
-ETA = "paper: integral of tau^T tau dt (eq. 48)"
 DEFAULT_SAMPLES = 200
 
 
@@ -54,7 +54,9 @@ def object_record(pair: ArmPair, mass: float, sides: np.ndarray, placement: pin.
     }
 
 
-def pair_trajectory_record(pair: ArmPair, scheme_text: str, seed: int, t_final: float | None, samples: int | None):
+def pair_trajectory_record(
+    pair: ArmPair, scheme_text: str, seed: int, t_final: float | None, samples: int | None, eta: str = "paper"
+):
     """One trajectory of ``pair`` under the scheme ``scheme_text`` (a mask or joint names).
 
     Raises:
@@ -80,7 +82,8 @@ def pair_trajectory_record(pair: ArmPair, scheme_text: str, seed: int, t_final: 
     rng = np.random.default_rng([seed, 0])
     case = pair_case(pair, admissible, draws, rng)
     t_final = draws.t_final if t_final is None else t_final
-    path = evaluate(pair, case, motion, t_final, samples or DEFAULT_SAMPLES, motors=actuated)
+    variant = eta_variant(pair, eta)
+    path = evaluate(pair, case, motion, t_final, samples or DEFAULT_SAMPLES, motors=actuated, weights=variant.weights)
     if path.status != "ok":
         raise UsageError(f"scheme {scheme_text!r} on seed {seed}: {path.status}")
     names = list(pair.joint_names)
@@ -92,7 +95,7 @@ def pair_trajectory_record(pair: ArmPair, scheme_text: str, seed: int, t_final: 
         "motion": [names[j] for j in motion],  # the m joints on their quintic
         "distribution": "least power (min tau^T tau, no internal-wrench target)" if motion != actuated else None,
         "mode": MODE,
-        "eta_variant": ETA,
+        "eta_variant": variant.text,
         "seed": seed,
         "t_final": t_final,
         "object": object_record(pair, case.mass, case.sides, case.placement),

@@ -27,9 +27,10 @@ class PairPathKernel:
         pair: the arms.
         case: the case whose model (with its box, closed at q_start) the paths run on.
         peaks: each joint's peak torque [N m], description order (the paths' ``peak_ratio``).
+        weights: eta's w_j (model/eta_weights.py); None: ones, the paper's eta.
     """
 
-    def __init__(self, pair: ArmPair, case: PairCase, peaks: np.ndarray):
+    def __init__(self, pair: ArmPair, case: PairCase, peaks: np.ndarray, weights: np.ndarray | None = None):
         self.case = case
         self.native = nao_coop_native.PairPath(
             case.model.saveToString(),
@@ -42,6 +43,7 @@ class PairPathKernel:
             pair.lower,
             pair.upper,
             np.asarray(peaks, dtype=float),
+            np.ones(pair.n) if weights is None else np.asarray(weights, dtype=float),
         )
 
     def evaluate(

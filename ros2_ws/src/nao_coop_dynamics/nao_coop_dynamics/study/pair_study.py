@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from nao_coop_dynamics.model.eta_weights import eta_variant
 from nao_coop_dynamics.model.every_scheme_torques import EverySchemeTorques
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
@@ -55,6 +56,7 @@ class PairStudySettings:
     workers: int = 1
     scheduler: str | None = None
     t_final: float | None = None
+    eta: str = "paper"  # model/eta_weights.VARIANTS
 
 
 def choose_mode(requested: str, trajectories: int, schemes: int) -> tuple[str, str]:
@@ -94,7 +96,7 @@ def per_scheme_trajectory(pair: ArmPair, admissible, index: int, settings: PairS
     study/pair_path_kernel.py; study/pair_trajectory.evaluate is its reference)."""
     draws = pair.description.study
     case = pair_case(pair, admissible, draws, np.random.default_rng([settings.seed, index]))
-    kernel = PairPathKernel(pair, case, peak_torques(pair))
+    kernel = PairPathKernel(pair, case, peak_torques(pair), eta_variant(pair, settings.eta).weights)
     statuses, etas, ratios = [], [], []
     for scheme in admissible:
         path, ratio = kernel.evaluate(scheme, settings.t_final or draws.t_final, settings.samples)
@@ -127,7 +129,8 @@ def shared_trajectory(pair: ArmPair, admissible, torques: EverySchemeTorques, in
     for s, k in zip(*np.nonzero(np.abs(det) <= ADMISSIBLE_SIGMA)):  # |det| bounds sigma_min from below
         sigma = np.linalg.svd(basis[k][torques.schemes[s]], compute_uv=False)[-1]
         singular[s] |= sigma <= ADMISSIBLE_SIGMA
-    etas = np.trapezoid(np.sum(tau**2, axis=1), path.t, axis=1)  # power.power_loss for every scheme at once
+    weights = eta_variant(pair, settings.eta).weights[torques.schemes][:, :, None]
+    etas = np.trapezoid(np.sum(weights * tau**2, axis=1), path.t, axis=1)  # power.power_loss, every scheme
     ratios = np.max(np.abs(tau), axis=2) / peaks[torques.schemes]
     ratios = ratios.max(axis=1)
     etas[singular], ratios[singular] = np.nan, np.nan

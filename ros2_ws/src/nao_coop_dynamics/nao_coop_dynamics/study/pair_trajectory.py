@@ -118,9 +118,11 @@ def evaluate(
     t_final: float,
     samples: int,
     motors: tuple[int, ...] | None = None,
+    weights: np.ndarray | None = None,
 ) -> PairPath:
     """The path of ``case`` under scheme ``actuated`` (module docstring); the torques are those
-    of ``motors`` when given (a redundant set containing ``actuated``: least power)."""
+    of ``motors`` when given (a redundant set containing ``actuated``: least power); eta weighs
+    each joint's tau^2 by ``weights`` when given (model/eta_weights.py)."""
     rows = list(actuated)
     closure, dynamics = PairClosure(pair, case.model), PairDynamics(pair, case.model)
     t = np.linspace(0.0, t_final, samples)
@@ -153,5 +155,6 @@ def evaluate(
         q_all[k], qd_all[k], qdd_all[k], tau_all[k] = q, qd, qdd, result.tau
     if status == "ok" and np.abs(q - case.q_end).max() > END_TOL:
         status = "branch_jump"
-    eta = power_loss(t, tau_all) if status == "ok" else float("nan")
+    scale = 1.0 if weights is None else np.sqrt(weights)
+    eta = power_loss(t, tau_all * scale) if status == "ok" else float("nan")
     return PairPath(actuated, status, eta, frozenset(flags), t, q_all, qd_all, qdd_all, tau_all)

@@ -43,14 +43,14 @@ void bind_pair(py::module_ & m) {
   py::class_<PairPath>(m, "PairPath", "The compiled path of a described pair: closure, rates and CLIDM.")
       .def(py::init([](const std::string & text, const std::vector<int> & q_index, const std::vector<int> & v_index,
                        int second, int grasp, const Array & neutral, double length_scale, const Array & lower,
-                       const Array & upper, const Array & peak) {
+                       const Array & upper, const Array & peak, const Array & weights) {
              return std::make_unique<PairPath>(text, q_index, v_index, second, grasp, vector(neutral, "neutral"),
                                                length_scale, vector(lower, "lower"), vector(upper, "upper"),
-                                               vector(peak, "peak"));
+                                               vector(peak, "peak"), vector(weights, "weights"));
            }),
            py::arg("model_text"), py::arg("q_index"), py::arg("v_index"), py::arg("second_tip_frame"),
            py::arg("grasp_frame"), py::arg("neutral"), py::arg("length_scale"), py::arg("lower"), py::arg("upper"),
-           py::arg("peak"))
+           py::arg("peak"), py::arg("weights"))
       .def_property_readonly("joints", &PairPath::joints)
       .def(
           "evaluate",

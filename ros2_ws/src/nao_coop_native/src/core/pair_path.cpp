@@ -164,13 +164,15 @@ class PairModel {
 
 PairPath::PairPath(const std::string & model_text, const std::vector<int> & q_index, const std::vector<int> & v_index,
                    int second_tip_frame, int grasp_frame, const Eigen::VectorXd & neutral, double length_scale,
-                   const Eigen::VectorXd & lower, const Eigen::VectorXd & upper, const Eigen::VectorXd & peak)
+                   const Eigen::VectorXd & lower, const Eigen::VectorXd & upper, const Eigen::VectorXd & peak,
+                   const Eigen::VectorXd & weights)
     : n_(static_cast<int>(q_index.size())), length_scale_(length_scale) {
   if (n_ < 2 || n_ > kMaxPairJoints) throw std::invalid_argument("a pair has 2 to 16 joints");
   if (static_cast<int>(v_index.size()) != n_) throw std::invalid_argument("q_index and v_index: different lengths");
-  if (lower.size() != n_ || upper.size() != n_ || peak.size() != n_) {
-    throw std::invalid_argument("lower, upper, peak: one value per joint expected");
+  if (lower.size() != n_ || upper.size() != n_ || peak.size() != n_ || weights.size() != n_) {
+    throw std::invalid_argument("lower, upper, peak, weights: one value per joint expected");
   }
+  weights_ = weights;
   lower_ = lower;
   upper_ = upper;
   peak_ = peak;
@@ -309,7 +311,7 @@ PairPathOutcome PairPath::evaluate(const Eigen::VectorXd & q_start, const Eigen:
     qdd_last = qdd;
     out.out_of_range = out.out_of_range || (q.array() < lower_.array() - s.range_tolerance).any() ||
                        (q.array() > upper_.array() + s.range_tolerance).any();
-    squared(k) = tau.squaredNorm();
+    squared(k) = (tau.array().square() * weights_.array()).sum();
     peak_ratio = std::max(peak_ratio, (tau.cwiseAbs().array() / peak_.array()).maxCoeff());
     if (s.keep_samples) {
       out.q.row(k) = q.transpose();

@@ -47,10 +47,12 @@ class PairPath {
  public:
   // model_text: pin.Model.saveToString() of the pair with its object and grasp; q_index and
   // v_index: each joint's entry in Pinocchio's q and v (description order); the frames: the
-  // second tip and the grasp frame on the first; neutral: Pinocchio's neutral q.
+  // second tip and the grasp frame on the first; neutral: Pinocchio's neutral q; weights: eta's
+  // w_j (eta = integral of sum_j w_j tau_j^2 dt; ones: eq. 48).
   PairPath(const std::string & model_text, const std::vector<int> & q_index, const std::vector<int> & v_index,
            int second_tip_frame, int grasp_frame, const Eigen::VectorXd & neutral, double length_scale,
-           const Eigen::VectorXd & lower, const Eigen::VectorXd & upper, const Eigen::VectorXd & peak);
+           const Eigen::VectorXd & lower, const Eigen::VectorXd & upper, const Eigen::VectorXd & peak,
+           const Eigen::VectorXd & weights);
   ~PairPath();
 
   int joints() const { return n_; }
@@ -63,7 +65,7 @@ class PairPath {
  private:
   int n_;
   double length_scale_;
-  PairVector lower_, upper_, peak_;
+  PairVector lower_, upper_, peak_, weights_;
   std::unique_ptr<PairModel> model_;
 };
 
