@@ -70,6 +70,7 @@ def test_bad_arguments_are_value_errors_naming_them():
             p.lower[:2],
             p.upper,
             p.lower,
+            np.ones(p.n),
         )
 
 
