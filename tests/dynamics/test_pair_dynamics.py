@@ -5,6 +5,7 @@ singular N_A gives no finite torque."""
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -64,3 +65,50 @@ def test_gravity_alone_is_held_by_every_admissible_scheme_tried(name):
             np.testing.assert_allclose(
                 basis[list(verdict.actuated)].T @ result.tau[list(verdict.actuated)], basis.T @ result.gamma, atol=1e-8
             )
+
+
+@settings(max_examples=15)
+@given(st.integers(0, 2**32 - 1))
+def test_nao_from_its_urdf_has_the_mdh_models_torques(seed):
+    """nao_t14_urdf (the generated URDF, NAO's angles and link frames) and the paper's MDH model
+    (model/clidm.py's Gamma_act + W^T Gamma_dep) give the same torques for the same object, at
+    the same closed state, under every scheme tried: tau_nao = sign * tau_mdh."""
+    from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
+    from nao_coop_dynamics.model.objects import random_object
+    from nao_coop_kinematics.closure.sampling import random_grasp
+    from nao_coop_kinematics.model.config_io import load_robot_config
+    from nao_coop_kinematics.model.model import build_model, with_grasp
+    from nao_coop_kinematics.schemes import Scheme
+
+    config = load_robot_config()
+    if config.inertia_source != "nao_urdf":
+        pytest.skip("the generated URDF carries NAO's inertial data; the config uses another source")
+    p = pair("nao_t14_urdf")
+    assert list(p.joint_names) == list(config.joint_names)
+    rng = np.random.default_rng(seed)
+    model = build_model(config)
+    q = random_grasp(config.lower_mdh, config.upper_mdh, rng)
+    grasped = random_object(model, q, (0.05, 0.5), (0.03, 0.15), rng)
+    mdh = ClosedLoopDynamics(with_grasp(model, q, grasped))
+    # the same body, moved from MDH frame 5 to the URDF's first tip joint frame through the world
+    data, q_nao = model.createData(), config.to_nao(q)
+    pin.forwardKinematics(model, data, q)
+    in_world = data.oMi[5].act(grasped.as_pinocchio())
+    urdf_data = p.bare.createData()
+    pin.forwardKinematics(p.bare, urdf_data, p.to_pinocchio(q_nao))
+    tip_joint = p.bare.frames[p.tip_frames[0]].parentJoint
+    body = (urdf_data.oMi[tip_joint].actInv(in_world), pin.SE3.Identity())
+    urdf = PairDynamics(p, p.with_grasp(q_nao, body))
+    sign = config.nao_sign
+    qd_nao = urdf.basis(q_nao, 4) @ rng.normal(size=4)  # a closed motion
+    qdd_nao = rng.normal(size=10)
+    compared = 0
+    for actuated in [(0, 2, 5, 9), (0, 1, 2, 7), (1, 3, 6, 8)]:
+        ours = urdf.inverse(q_nao, qd_nao, qdd_nao, actuated)
+        theirs = mdh.inverse(q, sign * qd_nao, sign * qdd_nao, Scheme(actuated))
+        if ours.status == DynamicsStatus.SINGULAR or not np.isfinite(theirs.tau).all():
+            continue
+        scale = 1e-9 * max(1.0, np.abs(theirs.tau).max()) / max(ours.sigma, 1e-3)
+        np.testing.assert_allclose(ours.tau, sign * theirs.tau, atol=scale)
+        compared += 1
+    assert compared >= 1  # three admissible schemes are singular together on a set of measure zero
