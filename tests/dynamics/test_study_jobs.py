@@ -8,7 +8,7 @@ from __future__ import annotations
 from hypothesis import given
 from hypothesis import strategies as st
 
-from nao_coop_dynamics.study.study_jobs import default_workers, run_jobs
+from nao_coop_dynamics.study.study_jobs import WorkerPlan, default_workers, plan_workers, run_jobs
 
 SET_UP: list[tuple] = []
 
@@ -36,3 +36,24 @@ def test_progress_goes_to_stderr_only(capsys):
 
 def test_default_workers_is_the_cpu_count():
     assert default_workers() >= 1
+
+
+def test_a_small_job_stays_here_and_a_large_one_goes_to_the_cores():
+    workers, why = plan_workers(first_s=0.25, init_s=1.0, remaining=19, cores=2)
+    assert workers == 1 and "in this process" in why  # 4.75 s here against 5 + 1 + 2.4 s
+    workers, why = plan_workers(first_s=0.25, init_s=1.0, remaining=299, cores=2)
+    assert workers == 2 and "2 workers" in why  # 75 s here against about 43 s
+    assert plan_workers(first_s=10.0, init_s=0.0, remaining=1, cores=8)[0] == 1  # one job: no cluster
+    assert plan_workers(first_s=10.0, init_s=0.0, remaining=3, cores=8)[0] == 3  # no more workers than jobs
+    assert plan_workers(first_s=10.0, init_s=0.0, remaining=50, cores=1)[0] == 1
+
+
+def test_auto_runs_the_first_job_here_then_says_where_the_rest_ran():
+    SET_UP.clear()
+    plan = WorkerPlan()
+    assert run_jobs(init, ("x",), square, [1, 2, 3, 4], workers=None, on_plan=plan) == [1, 4, 9, 16]
+    assert plan.workers == 1 and "in this process" in plan.why and SET_UP == [("x",)]
+    assert plan.words().startswith("1 worker; auto:")
+    explicit = WorkerPlan()
+    run_jobs(init, (), square, [1], workers=1, on_plan=explicit)
+    assert explicit.workers == 1 and explicit.words() == "1 worker"

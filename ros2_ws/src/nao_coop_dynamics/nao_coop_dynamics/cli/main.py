@@ -27,7 +27,7 @@ from nao_coop_dynamics.model.eta_weights import VARIANTS
 from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_dynamics.tools import commands as tool_commands
 from nao_coop_kinematics.cli import main as kinematics_cli
-from nao_coop_kinematics.cli.support import UsageError, load, naming, number, parse_scheme, plural, run, text_file
+from nao_coop_kinematics.cli.support import UsageError, load, naming, number, parse_scheme, run, text_file
 from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.model.inertia import pinocchio_to_table5
 from nao_coop_kinematics.schemes import SchemeTable
@@ -100,7 +100,7 @@ def _cmd_study(args) -> int:
         from nao_coop_dynamics.cli.redundant_study import run_redundant_command
 
         return run_redundant_command(args, config, study, UsageError)
-    from nao_coop_dynamics.study.study_jobs import default_workers
+    from nao_coop_dynamics.study.study_jobs import WorkerPlan
 
     settings = StudySettings(
         trajectories=args.trajectories,
@@ -108,12 +108,13 @@ def _cmd_study(args) -> int:
         schemes=args.schemes,
         samples=study.samples,
         t_final=study.t_final,
-        workers=args.workers or default_workers(),
+        workers=args.workers,
         scheduler=args.scheduler,
     )
+    plan = WorkerPlan()
     start = time.perf_counter()
     try:
-        schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty())
+        schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty(), on_plan=plan)
     except OSError as error:  # a scheduler that cannot be reached
         if args.scheduler is None:
             raise
@@ -144,6 +145,7 @@ def _cmd_study(args) -> int:
             "python": sys.version.split()[0],
         },
         "wall_time_s": wall,
+        "workers": {"used": plan.workers, "why": plan.why},
         "schemes": len(schemes),
         "rows": len(rows),
         "failed": sum(r["status"] != "ok" for r in rows),
@@ -155,7 +157,7 @@ def _cmd_study(args) -> int:
     best = summary["recommended"]
     print(
         f"study: {settings.trajectories} trajectories x {len(schemes)} schemes x {settings.samples} samples "
-        f"in {wall:.1f} s ({plural(settings.workers, 'worker')}); {summary['failed']} closure failures or branch jumps"
+        f"in {wall:.1f} s ({plan.words()}); {summary['failed']} closure failures or branch jumps"
     )
     if best:
         print(
@@ -461,8 +463,8 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument(
         "--workers",
         type=number(1, 256, integer=True, what="workers"),
-        help="worker processes of the embedded Dask cluster, on 127.0.0.1 (default: all cores; "
-        "1: in this process; at most 256)",
+        help="worker processes of the embedded Dask cluster, on 127.0.0.1 (default: chosen by the size of the "
+        "job, after the first trajectory; 1: in this process; at most 256)",
     )
     study.add_argument("--scheduler", help="run on an existing Dask cluster instead: tcp://HOST:PORT or tls://...")
     study.add_argument("--out", required=True, help="directory for the results")

@@ -11,9 +11,9 @@ from nao_coop_dynamics.cli.pair_trajectory import robot_record
 from nao_coop_dynamics.model.eta_weights import eta_variant
 from nao_coop_dynamics.study import study_io
 from nao_coop_dynamics.study.pair_study import PairStudySettings, choose_mode, run_pair_study, scheme_summary
-from nao_coop_dynamics.study.study_jobs import default_workers
+from nao_coop_dynamics.study.study_jobs import WorkerPlan
 from nao_coop_kinematics.analysis.pair_census import pair_census
-from nao_coop_kinematics.cli.support import UsageError, plural
+from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.model.arm_pair import ArmPair
 from nao_coop_kinematics.schemes import parse_joint_set_text
 
@@ -47,14 +47,15 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         seed=args.seed,
         mode=mode,
         samples=args.samples or DEFAULT_SAMPLES,
-        workers=args.workers or default_workers(),
+        workers=args.workers,
         scheduler=args.scheduler,
         t_final=args.t_final,
         eta=args.eta,
     )
+    plan = WorkerPlan()
     start = time.perf_counter()
     try:
-        rows = run_pair_study(pair, admissible, settings, progress=sys.stderr.isatty())
+        rows = run_pair_study(pair, admissible, settings, progress=sys.stderr.isatty(), on_plan=plan)
     except OSError as error:  # a scheduler that cannot be reached
         if args.scheduler is None:
             raise
@@ -81,7 +82,8 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         "t_final": settings.t_final or draws.t_final,
         "eta_bands": list(draws.eta_bands),
         "wall_time_s": wall,
-        "workers": settings.workers,
+        "workers": plan.workers,
+        "workers_why": plan.why,
         "rows": len(rows),
         "not_ok": failed,
         "best": schemes[:SHOWN],
@@ -90,7 +92,7 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
     print(
         f"study of {pair.name}, mode {mode} ({why}), eta {variant}: {settings.trajectories} trajectories x "
         f"{len(admissible)} schemes x {settings.samples} samples in {wall:.1f} s "
-        f"({plural(settings.workers, 'worker')}); {failed} of {len(rows)} paths not ok"
+        f"({plan.words()}); {failed} of {len(rows)} paths not ok"
     )
     for entry in schemes[:SHOWN]:
         print(

@@ -16,7 +16,6 @@ from nao_coop_dynamics.study.redundant_study import (
     settings_record,
     summarize,
 )
-from nao_coop_kinematics.cli.support import plural
 
 
 def run_redundant_command(args, config, study, usage_error) -> int:
@@ -24,7 +23,7 @@ def run_redundant_command(args, config, study, usage_error) -> int:
     write rows.csv, summary.json and fig_redundant_k<K>.png to ``args.out``."""
     from nao_coop_dynamics.study import study_io
     from nao_coop_dynamics.study.redundant_study_io import figure_redundant
-    from nao_coop_dynamics.study.study_jobs import default_workers
+    from nao_coop_dynamics.study.study_jobs import WorkerPlan
 
     if not 5 <= args.actuated <= 10:
         raise usage_error(f"--actuated must be 4 to 10, got {args.actuated}")
@@ -39,13 +38,14 @@ def run_redundant_command(args, config, study, usage_error) -> int:
         actuated=args.actuated,
         samples=study.samples,
         t_final=study.t_final,
-        workers=args.workers or default_workers(),
+        workers=args.workers,
         squeeze=2.0 if args.squeeze is None else args.squeeze,
         scheduler=args.scheduler,
     )
+    plan = WorkerPlan()
     start = time.perf_counter()
     try:
-        admissible, rows = run_redundant_study(config, study, settings, progress=sys.stderr.isatty())
+        admissible, rows = run_redundant_study(config, study, settings, progress=sys.stderr.isatty(), on_plan=plan)
     except OSError as error:  # a scheduler that cannot be reached
         if args.scheduler is None:
             raise
@@ -57,6 +57,7 @@ def run_redundant_command(args, config, study, usage_error) -> int:
             "settings": settings_record(settings, study),
             "inertia_source": config.inertia_source,
             "wall_time_s": wall,
+            "workers": {"used": plan.workers, "why": plan.why},
             "minimal_schemes": len(admissible),
         }
     )
@@ -74,7 +75,7 @@ def run_redundant_command(args, config, study, usage_error) -> int:
     violations = summary["violations"]
     print(
         f"study --actuated {args.actuated}: {settings.trajectories} trajectories, {len(admissible)} 4-motor "
-        f"schemes, {summary['pairs']} (path, set) pairs in {wall:.1f} s ({plural(settings.workers, 'worker')})"
+        f"schemes, {summary['pairs']} (path, set) pairs in {wall:.1f} s ({plan.words()})"
     )
     print(
         f"best set / best 4-motor scheme, eta per trajectory: median {best['median']:.3g} "

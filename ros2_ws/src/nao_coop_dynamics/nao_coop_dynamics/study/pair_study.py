@@ -46,14 +46,15 @@ MOTION_ATTEMPTS = 10  # cases drawn for a trajectory before its shared motion is
 
 @dataclass(frozen=True)
 class PairStudySettings:
-    """trajectories, seed; mode: one of MODES; samples per trajectory; workers (1: this process);
+    """trajectories, seed; mode: one of MODES; samples per trajectory; workers (1: this process;
+    None: chosen by the size of the job);
     scheduler: an existing Dask cluster's address; t_final [s]: None for the description's."""
 
     trajectories: int
     seed: int
     mode: str
     samples: int
-    workers: int = 1
+    workers: int | None = 1
     scheduler: str | None = None
     t_final: float | None = None
     eta: str = "paper"  # model/eta_weights.VARIANTS
@@ -157,7 +158,11 @@ def _run_trajectory(index: int) -> list[dict]:
 
 
 def run_pair_study(
-    pair: ArmPair, admissible: list[tuple[int, ...]], settings: PairStudySettings, progress: bool = False
+    pair: ArmPair,
+    admissible: list[tuple[int, ...]],
+    settings: PairStudySettings,
+    progress: bool = False,
+    on_plan=None,
 ) -> list[dict]:
     """Every trajectory's rows, in trajectory order.
 
@@ -176,7 +181,9 @@ def run_pair_study(
         raise ValueError(f"unknown study mode {settings.mode!r}: expected one of {', '.join(MODES)}")
     jobs = list(range(settings.trajectories))
     init_args = (pair.description, [tuple(s) for s in admissible], settings)
-    results = run_jobs(_init_worker, init_args, _run_trajectory, jobs, settings.workers, settings.scheduler, progress)
+    results = run_jobs(
+        _init_worker, init_args, _run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan
+    )
     return [row for rows in results for row in rows]
 
 

@@ -80,7 +80,7 @@ class StudySettings:
     schemes: str
     samples: int
     t_final: float
-    workers: int
+    workers: int | None  # None: chosen by the size of the job (study_jobs.plan_workers)
     scheduler: str | None = None  # address of an existing Dask scheduler; None: workers here
 
 
@@ -157,7 +157,12 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
 
 
 def run_study(
-    config: RobotConfig, study: StudyConfig, table: SchemeTable, settings: StudySettings, progress: bool = False
+    config: RobotConfig,
+    study: StudyConfig,
+    table: SchemeTable,
+    settings: StudySettings,
+    progress: bool = False,
+    on_plan=None,
 ) -> tuple[list[StudyScheme], list[dict]]:
     """Rows of (trajectory, scheme) results, ordered by trajectory then scheme.
 
@@ -176,7 +181,7 @@ def run_study(
     init_args = (config, study, [s.mask for s in admissible], schemes)
     jobs = [(i, settings.seed, settings.samples, settings.t_final) for i in range(settings.trajectories)]
     results = run_jobs(
-        _init_worker, init_args, run_trajectory, jobs, settings.workers, settings.scheduler, progress=progress
+        _init_worker, init_args, run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan
     )
     return schemes, [row for rows in results for row in rows]
 

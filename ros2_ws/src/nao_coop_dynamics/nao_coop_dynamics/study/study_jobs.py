@@ -14,8 +14,10 @@ from __future__ import annotations
 import logging
 import os
 import sys
+import time
 import uuid
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from tqdm import tqdm
@@ -23,8 +25,49 @@ from tqdm import tqdm
 _WORKER_TOKEN: dict[str, str] = {}  # per process: the study it is set up for
 
 
+# An embedded cluster's start and close, each worker's own set-up aside [s]: on this 2-core
+# machine a 20-trajectory NAO study took 8.1 s on 2 workers against 5.4 s on 1 (issue 24).
+CLUSTER_START_S = 5.0
+
+
+@dataclass
+class WorkerPlan:
+    """What :func:`run_jobs` chose, as its ``on_plan`` callback records it: the workers (1: this
+    process; 0: an existing cluster) and why."""
+
+    workers: int = 1
+    why: str = ""
+
+    def __call__(self, workers: int, why: str) -> None:
+        self.workers, self.why = workers, why
+
+    def words(self) -> str:
+        where = "on an existing cluster" if self.workers == 0 else f"{self.workers} worker" + "s" * (self.workers > 1)
+        return f"{where}; {self.why}" if self.why and self.why != "requested" else where
+
+
 def default_workers() -> int:
     return os.cpu_count() or 1
+
+
+def plan_workers(first_s: float, init_s: float, remaining: int, cores: int) -> tuple[int, str]:
+    """How many workers should run the ``remaining`` jobs, from the first one's time here.
+
+    Args:
+        first_s: the first job's time in this process [s].
+        init_s: the set-up's time (each new worker pays it again) [s].
+        remaining: the jobs left.
+        cores: the processes that may run them.
+
+    Returns:
+        (1: go on in this process, or the embedded cluster's workers; why, in words).
+    """
+    here = remaining * first_s
+    workers = max(1, min(cores, remaining))
+    there = CLUSTER_START_S + init_s + here / workers
+    if workers > 1 and there < here:
+        return workers, f"auto: {remaining} more jobs of {first_s:.2g} s, about {there:.0f} s on {workers} workers"
+    return 1, f"auto: {remaining} more jobs of {first_s:.2g} s, about {here:.0f} s in this process"
 
 
 def run_jobs(
@@ -32,9 +75,10 @@ def run_jobs(
     init_args: tuple,
     task: Callable[[Any], Any],
     jobs: Sequence,
-    workers: int,
+    workers: int | None,
     scheduler: str | None = None,
     progress: bool = False,
+    on_plan: Callable[[int, str], None] | None = None,
 ) -> list:
     """``task(job)`` for every job, after ``init(*init_args)`` once in each process that runs some.
 
@@ -42,23 +86,42 @@ def run_jobs(
         init, task: module-level functions (Dask sends them by reference).
         init_args: their set-up arguments (picklable; scattered once to every worker).
         jobs: one per trajectory.
-        workers: <= 1 with no ``scheduler``: in this process; more: an embedded LocalCluster.
+        workers: <= 1 with no ``scheduler``: in this process; more: an embedded LocalCluster;
+            None: chosen by the size of the job (:func:`plan_workers`, after the first job here).
         scheduler: the address of an existing Dask scheduler (tcp://HOST:PORT or tls://...).
         progress: a progress bar on stderr (tqdm).
+        on_plan: told the workers that ran (1: this process; 0: an existing cluster) and why.
 
     Returns:
         The results, in the order of ``jobs``.
     """
+    tell = on_plan or (lambda count, why: None)
     bar = tqdm(total=len(jobs), unit="trajectory", disable=not progress, file=sys.stderr, dynamic_ncols=True)
     with bar:
-        if scheduler is None and workers <= 1:
-            init(*init_args)
-            results = []
-            for job in jobs:
-                results.append(task(job))
-                bar.update()
-            return results
-        return _run_on_dask(init, init_args, task, jobs, workers, scheduler, bar)
+        if scheduler is not None:
+            tell(0, f"the cluster at {scheduler}")
+            return _run_on_dask(init, init_args, task, jobs, 0, scheduler, bar)
+        if workers is not None and workers > 1:
+            tell(workers, "requested")
+            return _run_on_dask(init, init_args, task, jobs, workers, None, bar)
+        start = time.perf_counter()
+        init(*init_args)
+        init_s = time.perf_counter() - start
+        results: list = []
+        if workers is None and jobs:
+            start = time.perf_counter()
+            results.append(task(jobs[0]))
+            bar.update()
+            workers, why = plan_workers(time.perf_counter() - start, init_s, len(jobs) - 1, default_workers())
+            tell(workers, why)
+            if workers > 1:
+                return results + _run_on_dask(init, init_args, task, jobs[1:], workers, None, bar)
+        else:
+            tell(1, "requested")
+        for job in jobs[len(results) :]:
+            results.append(task(job))
+            bar.update()
+        return results
 
 
 def _run_on_worker(job: Any, context: tuple) -> Any:
