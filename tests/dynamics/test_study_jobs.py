@@ -25,7 +25,7 @@ def square(job):
 def test_in_process_runs_every_job_in_order_after_one_set_up(jobs):
     SET_UP.clear()
     assert run_jobs(init, ("model", 3), square, jobs, workers=1) == [j * j for j in jobs]
-    assert SET_UP == [("model", 3)]
+    assert ([("model", 3)] if jobs else []) == SET_UP  # set up only where some job runs
 
 
 def test_progress_goes_to_stderr_only(capsys):

@@ -17,12 +17,14 @@ import json
 import pathlib
 import sys
 import time
+from dataclasses import asdict
 
 import numpy as np
 
 from nao_coop_dynamics.cli import bag_scene as bag_scene_command
 from nao_coop_dynamics.cli import render as render_command
 from nao_coop_dynamics.cli import report as report_command
+from nao_coop_dynamics.cli.study_resume import interrupted, open_store
 from nao_coop_dynamics.model.eta_weights import VARIANTS
 from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_dynamics.tools import commands as tool_commands
@@ -112,9 +114,16 @@ def _cmd_study(args) -> int:
         scheduler=args.scheduler,
     )
     plan = WorkerPlan()
+    key = {"study": "paper", "robot_config": config.source, "inertia_source": config.inertia_source}
+    key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
+    store = open_store(out, key, args.resume)
     start = time.perf_counter()
     try:
-        schemes, rows = run_study(config, study, table, settings, progress=sys.stderr.isatty(), on_plan=plan)
+        schemes, rows = run_study(
+            config, study, table, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store
+        )
+    except KeyboardInterrupt:
+        return interrupted(store, settings.trajectories, out)
     except OSError as error:  # a scheduler that cannot be reached
         if args.scheduler is None:
             raise
@@ -154,6 +163,7 @@ def _cmd_study(args) -> int:
         "mirror_pairs": mirror_comparison(rows, schemes) if args.schemes == "all" else [],
     }
     study_io.write_json(out / "summary.json", summary)
+    store.finish()
     best = summary["recommended"]
     print(
         f"study: {settings.trajectories} trajectories x {len(schemes)} schemes x {settings.samples} samples "
@@ -488,6 +498,11 @@ def build_parser() -> argparse.ArgumentParser:
         "per trajectory, every scheme's torques on it) or auto (shared above 2000 per-scheme paths; default)",
     )
     study.add_argument("--eta", choices=VARIANTS, default="paper", help=ETA_HELP)
+    study.add_argument(
+        "--resume",
+        action="store_true",
+        help="finish an interrupted study in --out: the trajectories it kept are not run again (same options)",
+    )
     study.set_defaults(run=_cmd_study, any_robot=True)
 
     trajectory = commands.add_parser("trajectory", help="one trajectory, exported for independent checks")

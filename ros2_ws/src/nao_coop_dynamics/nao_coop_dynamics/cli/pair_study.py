@@ -6,8 +6,10 @@ from __future__ import annotations
 import pathlib
 import sys
 import time
+from dataclasses import asdict
 
 from nao_coop_dynamics.cli.pair_trajectory import robot_record
+from nao_coop_dynamics.cli.study_resume import interrupted, open_store
 from nao_coop_dynamics.model.eta_weights import eta_variant
 from nao_coop_dynamics.study import study_io
 from nao_coop_dynamics.study.pair_study import PairStudySettings, choose_mode, run_pair_study, scheme_summary
@@ -53,9 +55,14 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         eta=args.eta,
     )
     plan = WorkerPlan()
+    key = {"study": "pair", "robot": robot_record(pair), "name": pair.name}
+    key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
+    store = open_store(out, key, args.resume)
     start = time.perf_counter()
     try:
-        rows = run_pair_study(pair, admissible, settings, progress=sys.stderr.isatty(), on_plan=plan)
+        rows = run_pair_study(pair, admissible, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store)
+    except KeyboardInterrupt:
+        return interrupted(store, settings.trajectories, out)
     except OSError as error:  # a scheduler that cannot be reached
         if args.scheduler is None:
             raise
@@ -89,6 +96,7 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         "best": schemes[:SHOWN],
     }
     study_io.write_json(out / "summary.json", summary)
+    store.finish()
     print(
         f"study of {pair.name}, mode {mode} ({why}), eta {variant}: {settings.trajectories} trajectories x "
         f"{len(admissible)} schemes x {settings.samples} samples in {wall:.1f} s "

@@ -9,7 +9,9 @@ from __future__ import annotations
 import pathlib
 import sys
 import time
+from dataclasses import asdict
 
+from nao_coop_dynamics.cli.study_resume import interrupted, open_store
 from nao_coop_dynamics.study.redundant_study import (
     RedundantStudySettings,
     run_redundant_study,
@@ -43,9 +45,16 @@ def run_redundant_command(args, config, study, usage_error) -> int:
         scheduler=args.scheduler,
     )
     plan = WorkerPlan()
+    key = {"study": "redundant", "robot_config": config.source, "inertia_source": config.inertia_source}
+    key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
+    store = open_store(out, key, args.resume)
     start = time.perf_counter()
     try:
-        admissible, rows = run_redundant_study(config, study, settings, progress=sys.stderr.isatty(), on_plan=plan)
+        admissible, rows = run_redundant_study(
+            config, study, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store
+        )
+    except KeyboardInterrupt:
+        return interrupted(store, settings.trajectories, out)
     except OSError as error:  # a scheduler that cannot be reached
         if args.scheduler is None:
             raise
@@ -63,6 +72,7 @@ def run_redundant_command(args, config, study, usage_error) -> int:
     )
     study_io.write_csv(out / "rows.csv", rows)
     study_io.write_json(out / "summary.json", summary)
+    store.finish()
     figure = out / f"fig_redundant_k{args.actuated}.png"
     figure_redundant(
         rows,

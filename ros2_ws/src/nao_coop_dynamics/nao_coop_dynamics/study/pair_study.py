@@ -163,6 +163,7 @@ def run_pair_study(
     settings: PairStudySettings,
     progress: bool = False,
     on_plan=None,
+    store=None,
 ) -> list[dict]:
     """Every trajectory's rows, in trajectory order.
 
@@ -182,7 +183,7 @@ def run_pair_study(
     jobs = list(range(settings.trajectories))
     init_args = (pair.description, [tuple(s) for s in admissible], settings)
     results = run_jobs(
-        _init_worker, init_args, _run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan
+        _init_worker, init_args, _run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan, store
     )
     return [row for rows in results for row in rows]
 

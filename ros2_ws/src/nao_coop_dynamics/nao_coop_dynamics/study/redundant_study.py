@@ -379,7 +379,12 @@ def run_trajectory(args: tuple[int, int, int, float]) -> list[dict]:
 
 
 def run_redundant_study(
-    config: RobotConfig, study: StudyConfig, settings: RedundantStudySettings, progress: bool = False, on_plan=None
+    config: RobotConfig,
+    study: StudyConfig,
+    settings: RedundantStudySettings,
+    progress: bool = False,
+    on_plan=None,
+    store=None,
 ) -> tuple[list[Scheme], list[dict]]:
     """All rows, ordered by trajectory; the admissible minimal schemes. Runs where
     :func:`study_jobs.run_jobs` says (``workers``, ``scheduler``), with a progress bar if asked."""
@@ -388,7 +393,7 @@ def run_redundant_study(
     init_args = (config, study, [s.mask for s in admissible], settings.actuated, settings.squeeze)
     jobs = [(i, settings.seed, settings.samples, settings.t_final) for i in range(settings.trajectories)]
     results = run_jobs(
-        init_worker, init_args, run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan
+        init_worker, init_args, run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan, store
     )
     return admissible, [row for rows in results for row in rows]
 

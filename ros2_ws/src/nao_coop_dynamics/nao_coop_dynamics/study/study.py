@@ -163,6 +163,7 @@ def run_study(
     settings: StudySettings,
     progress: bool = False,
     on_plan=None,
+    store=None,
 ) -> tuple[list[StudyScheme], list[dict]]:
     """Rows of (trajectory, scheme) results, ordered by trajectory then scheme.
 
@@ -181,7 +182,7 @@ def run_study(
     init_args = (config, study, [s.mask for s in admissible], schemes)
     jobs = [(i, settings.seed, settings.samples, settings.t_final) for i in range(settings.trajectories)]
     results = run_jobs(
-        _init_worker, init_args, run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan
+        _init_worker, init_args, run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan, store
     )
     return schemes, [row for rows in results for row in rows]
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
 import sys
 import time
 import uuid
@@ -21,6 +22,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from tqdm import tqdm
+
+from nao_coop_dynamics.study.job_store import JobStore
 
 _WORKER_TOKEN: dict[str, str] = {}  # per process: the study it is set up for
 
@@ -79,6 +82,7 @@ def run_jobs(
     scheduler: str | None = None,
     progress: bool = False,
     on_plan: Callable[[int, str], None] | None = None,
+    store: JobStore | None = None,
 ) -> list:
     """``task(job)`` for every job, after ``init(*init_args)`` once in each process that runs some.
 
@@ -91,37 +95,53 @@ def run_jobs(
         scheduler: the address of an existing Dask scheduler (tcp://HOST:PORT or tls://...).
         progress: a progress bar on stderr (tqdm).
         on_plan: told the workers that ran (1: this process; 0: an existing cluster) and why.
+        store: where each finished job is kept as it finishes; the jobs it holds are not run again.
 
     Returns:
         The results, in the order of ``jobs``.
     """
     tell = on_plan or (lambda count, why: None)
-    bar = tqdm(total=len(jobs), unit="trajectory", disable=not progress, file=sys.stderr, dynamic_ncols=True)
+    results: dict[int, Any] = store.done() if store is not None else {}
+    results = {i: r for i, r in results.items() if i < len(jobs)}
+
+    def finished(index: int, result: Any) -> None:
+        results[index] = result
+        if store is not None:
+            store.save(index, result)
+        bar.update()
+
+    pending = [i for i in range(len(jobs)) if i not in results]
+    bar = tqdm(
+        total=len(jobs), initial=len(results), unit="trajectory", disable=not progress, file=sys.stderr,
+        dynamic_ncols=True,
+    )  # fmt: skip
     with bar:
-        if scheduler is not None:
+        if pending and scheduler is not None:
             tell(0, f"the cluster at {scheduler}")
-            return _run_on_dask(init, init_args, task, jobs, 0, scheduler, bar)
-        if workers is not None and workers > 1:
+            _run_on_dask(init, init_args, task, jobs, pending, 0, scheduler, finished)
+        elif pending and workers is not None and workers > 1:
             tell(workers, "requested")
-            return _run_on_dask(init, init_args, task, jobs, workers, None, bar)
-        start = time.perf_counter()
-        init(*init_args)
-        init_s = time.perf_counter() - start
-        results: list = []
-        if workers is None and jobs:
+            _run_on_dask(init, init_args, task, jobs, pending, workers, None, finished)
+        elif pending:
             start = time.perf_counter()
-            results.append(task(jobs[0]))
-            bar.update()
-            workers, why = plan_workers(time.perf_counter() - start, init_s, len(jobs) - 1, default_workers())
-            tell(workers, why)
-            if workers > 1:
-                return results + _run_on_dask(init, init_args, task, jobs[1:], workers, None, bar)
+            init(*init_args)
+            init_s = time.perf_counter() - start
+            if workers is None:
+                start = time.perf_counter()
+                finished(pending[0], task(jobs[pending[0]]))
+                workers, why = plan_workers(time.perf_counter() - start, init_s, len(pending) - 1, default_workers())
+                tell(workers, why)
+                pending = pending[1:]
+                if workers > 1:
+                    _run_on_dask(init, init_args, task, jobs, pending, workers, None, finished)
+                    pending = []
+            else:
+                tell(1, "requested")
+            for index in pending:
+                finished(index, task(jobs[index]))
         else:
-            tell(1, "requested")
-        for job in jobs[len(results) :]:
-            results.append(task(job))
-            bar.update()
-        return results
+            tell(1, "every trajectory was done already")
+    return [results[i] for i in range(len(jobs))]
 
 
 def _run_on_worker(job: Any, context: tuple) -> Any:
@@ -133,7 +153,7 @@ def _run_on_worker(job: Any, context: tuple) -> Any:
     return task(job)
 
 
-def _run_on_dask(init, init_args, task, jobs, workers: int, scheduler: str | None, bar: tqdm) -> list:
+def _run_on_dask(init, init_args, task, jobs, pending, workers: int, scheduler: str | None, finished) -> None:
     import dask
     from dask.distributed import Client, LocalCluster, as_completed
 
@@ -144,25 +164,29 @@ def _run_on_dask(init, init_args, task, jobs, workers: int, scheduler: str | Non
         # off glibc's adaptive mmap threshold: every array above 128 kB is then a fresh mmap, paid
         # in page faults (a shared-motion study of Baxter: 17 s of system time in 20 trajectories,
         # slower on 2 workers than on 1). Unset, the workers allocate as this process does.
-        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
-            cluster = LocalCluster(
-                n_workers=workers,
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",
-                dashboard_address=None,
-                silence_logs=logging.ERROR,
-            )
+        # The workers start with SIGINT ignored (Python keeps an ignored SIGINT at start-up): a
+        # Ctrl-C reaches this process alone, which stops the cluster, rather than every worker
+        # printing its own KeyboardInterrupt.
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+                cluster = LocalCluster(
+                    n_workers=workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",
+                    dashboard_address=None,
+                    silence_logs=logging.CRITICAL,  # a task's error reaches its future; closing logs none
+                )
+        finally:
+            signal.signal(signal.SIGINT, previous)
         client = Client(cluster)
     try:
         context = client.scatter((uuid.uuid4().hex, init, init_args, task), broadcast=True)
-        futures = client.map(_run_on_worker, jobs, context=context, pure=False)
-        position = {future.key: i for i, future in enumerate(futures)}
-        results: list = [None] * len(jobs)
+        futures = client.map(_run_on_worker, [jobs[i] for i in pending], context=context, pure=False)
+        position = {future.key: index for future, index in zip(futures, pending)}
         for future in as_completed(futures):
-            results[position[future.key]] = future.result()
-            bar.update()
-        return results
+            finished(position[future.key], future.result())
     finally:
         client.close()
         if cluster is not None:

@@ -1,0 +1,71 @@
+"""cli/study_resume.py through the running command: Ctrl-C mid-study prints one line, keeps the
+finished trajectories, and --resume gives the rows an uninterrupted study gives."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+
+import pytest
+from ros.harness import wait_for
+
+from nao_coop_dynamics.study.job_store import PARTIAL
+
+STUDY = [
+    "--robot",
+    "so101_pair",
+    "study",
+    "--mode",
+    "per-scheme",
+    "--trajectories",
+    "12",
+    "--seed",
+    "5",
+    "--samples",
+    "120",
+]
+
+
+def nao_coop(*argv: str) -> subprocess.Popen:
+    command = [sys.executable, "-m", "nao_coop_dynamics.cli.main", *argv]
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def kept(out) -> int:
+    return len(list((out / PARTIAL).glob("*.pkl"))) if (out / PARTIAL).is_dir() else 0
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_ctrl_c_keeps_the_finished_trajectories_and_resume_runs_the_rest(tmp_path, workers):
+    out, whole = tmp_path / "interrupted", tmp_path / "whole"
+    process = nao_coop(*STUDY, "--workers", workers, "--out", str(out))
+    wait_for(lambda: kept(out) >= 2 or process.poll() is not None, 120, "two trajectories kept")
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    if process.returncode == 0:
+        pytest.skip("the study finished before the interrupt: nothing to test")  # a very fast machine
+    assert process.returncode == 130, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "study interrupted:" in lines[0] and "of 12 trajectories kept" in lines[0], err
+    assert "--resume" in lines[0] and "Traceback" not in err
+    before = kept(out)
+    resumed = nao_coop(*STUDY, "--workers", "1", "--out", str(out), "--resume")
+    resumed_out, resumed_err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0, resumed_err
+    assert not (out / PARTIAL).exists() and before >= 2
+    fresh = nao_coop(*STUDY, "--workers", "1", "--out", str(whole))
+    assert fresh.communicate(timeout=300)[0] and fresh.returncode == 0
+    assert (out / "power_loss.csv").read_text() == (whole / "power_loss.csv").read_text()
+
+
+def test_resume_with_nothing_interrupted_is_one_line(tmp_path):
+    code = subprocess.run(
+        [sys.executable, "-m", "nao_coop_dynamics.cli.main", *STUDY, "--out", str(tmp_path), "--resume"],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ),
+    )
+    assert code.returncode == 2 and code.stderr.strip().count("\n") == 0
+    assert "--resume: no interrupted study in" in code.stderr
