@@ -26,4 +26,4 @@ study:
   object_size: [0.1, 0.3]
   t_final: 3.0
   end_spread: 0.4
-  eta_bands: [10.0, 100.0, 1000.0, 10000.0]
+  eta_bands: [1.0e+4, 3.0e+4, 1.0e+5, 1.0e+6]  # N^2 m^2 s: about the 1st, 25th, 50th and 75th percentiles of the schemes' median eta (a 6-trajectory shared study)

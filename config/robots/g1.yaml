@@ -28,4 +28,4 @@ study:
   object_size: [0.05, 0.25]
   t_final: 2.5
   end_spread: 0.4
-  eta_bands: [1.0, 10.0, 100.0, 1000.0]
+  eta_bands: [100.0, 500.0, 2000.0, 10000.0]  # N^2 m^2 s: about the 1st, 25th, 50th and 75th percentiles of the schemes' median eta (a 6-trajectory shared study)

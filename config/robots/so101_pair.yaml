@@ -41,4 +41,4 @@ study:
   object_size: [0.03, 0.1]
   t_final: 2.0
   end_spread: 0.3
-  eta_bands: [0.01, 0.1, 1.0, 10.0]
+  eta_bands: [1.0, 5.0, 20.0, 100.0]  # N^2 m^2 s: about the 1st, 25th, 50th and 75th percentiles of the schemes' median eta (a 6-trajectory shared study)

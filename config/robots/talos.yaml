@@ -27,4 +27,4 @@ study:
   object_size: [0.1, 0.35]
   t_final: 3.0
   end_spread: 0.4
-  eta_bands: [10.0, 100.0, 1000.0, 10000.0]
+  eta_bands: [2000.0, 10000.0, 50000.0, 200000.0]  # N^2 m^2 s: about the 1st, 25th, 50th and 75th percentiles of the schemes' median eta (a 6-trajectory shared study)

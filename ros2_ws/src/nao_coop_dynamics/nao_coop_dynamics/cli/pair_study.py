@@ -11,7 +11,7 @@ from dataclasses import asdict
 from nao_coop_dynamics.cli.pair_trajectory import robot_record
 from nao_coop_dynamics.cli.study_resume import interrupted, open_store
 from nao_coop_dynamics.model.eta_weights import eta_variant
-from nao_coop_dynamics.study import study_io
+from nao_coop_dynamics.study import pair_study_io, study_io
 from nao_coop_dynamics.study.pair_study import PairStudySettings, choose_mode, run_pair_study, scheme_summary
 from nao_coop_dynamics.study.study_jobs import WorkerPlan
 from nao_coop_kinematics.analysis.pair_census import pair_census
@@ -74,6 +74,10 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         entry["actuated"] = " ".join(pair.joint_names[j] for j in actuated)
     study_io.write_csv(out / "power_loss.csv", rows)
     study_io.write_csv(out / "schemes.csv", schemes)
+    title = f"{pair.name}: {settings.trajectories} trajectories, {len(admissible)} schemes, mode {mode}"
+    unit = "J" if variant.endswith("[J]") else ("relative" if "relative" in variant else "N^2 m^2 s")
+    pair_study_io.figure_distribution(schemes, out / "eta_distribution.png", title, unit)
+    pair_study_io.figure_best(schemes, draws.eta_bands, out / "best_schemes.png", title)
     failed = sum(r["status"] != "ok" for r in rows)
     summary = {
         "robot": robot_record(pair),
@@ -107,5 +111,5 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
             f"  {entry['scheme']} ({entry['actuated']}): median eta {entry['median_eta']:.3g}, "
             f"ok on {entry['ok']} of {entry['trajectories']}, {entry['above_peak_torque']} above a peak torque"
         )
-    print(f"wrote {out}/power_loss.csv, schemes.csv, summary.json")
+    print(f"wrote {out}/power_loss.csv, schemes.csv, eta_distribution.png, best_schemes.png, summary.json")
     return 0

@@ -12,6 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 
 def write_csv(path: pathlib.Path, rows: list[dict]) -> None:
@@ -42,8 +43,10 @@ def figure14(bands: list[dict], band_labels: list[str], path: pathlib.Path, titl
     ax.set_xticks(x, _labels(bands), rotation=90, fontsize=6)
     ax.set_xlabel("actuation scheme (Table 2 number; m: run as its mirror)")
     ax.set_ylabel("trajectories")
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # counts: no fractional ticks
     ax.set_title(title)
-    ax.legend(fontsize=7, ncol=3, loc="upper right")
+    # below the axes: inside, a legend hides the tallest bars
+    ax.legend(fontsize=7, ncol=6, loc="upper center", bbox_to_anchor=(0.5, -0.28))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -57,8 +60,9 @@ def figure15(violations: list[dict], path: pathlib.Path, title: str) -> None:
     ax.set_xticks(x, _labels(violations), rotation=90, fontsize=6)
     ax.set_xlabel("actuation scheme (Table 2 number; m: run as its mirror)")
     ax.set_ylabel("trajectories")
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_title(title)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.28))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
