@@ -61,3 +61,13 @@ def test_bad_output_or_params_file_is_one_line(capsys, tmp_path):
     assert (code, out) == (2, "") and "object_sides" in err and err.count("\n") == 1
     code, out, err = run(capsys, "urdf", "--params-file", str(tmp_path / "absent.yaml"))
     assert (code, out) == (2, "") and "absent.yaml" in err and err.count("\n") == 1
+
+
+def test_a_described_robots_urdf_is_its_reduced_tree_and_object(capsys, tmp_path):
+    out = tmp_path / "baxter.urdf"
+    code, printed, err = run(capsys, "--robot", "baxter", "urdf", "--out", str(out))
+    assert code == 0 and printed == f"wrote {out}\n", err
+    model = pin.buildModelFromXML(out.read_text())
+    assert model.existFrame("held_object") and model.nq == 14  # the held joints are fixed origins
+    code, _, err = run(capsys, "--robot", "baxter", "urdf", "--params-file", "config/suite.yaml")
+    assert code == 2 and "--params-file is the node suite's" in err and err.count("\n") == 1
