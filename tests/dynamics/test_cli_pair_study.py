@@ -18,7 +18,7 @@ def test_a_shared_study_writes_its_files_and_names_its_mode(capsys, tmp_path):
     argv = ["--robot", "so101_pair", "study", "--trajectories", "2", "--samples", "20", "--workers", "1"]
     code, out, err = run(capsys, *argv, "--out", str(tmp_path))
     assert code == 0, err
-    assert "mode per-scheme (auto: 418 per-scheme paths, at most 2000)" in out
+    assert "mode per-scheme (auto: 418 per-scheme paths, at most 100000)" in out
     code, out, err = run(capsys, *argv, "--mode", "shared", "--out", str(tmp_path))
     assert code == 0, err
     assert "mode shared (requested), eta paper: integral of tau^T tau dt (eq. 48)" in out

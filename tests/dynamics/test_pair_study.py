@@ -87,8 +87,8 @@ def test_the_per_scheme_rows_are_each_schemes_own_path():
 
 
 def test_auto_chooses_by_the_number_of_paths():
-    assert choose_mode("auto", 2, 209)[0] == "per-scheme"
-    assert choose_mode("auto", 300, 209)[0] == "shared"
+    assert choose_mode("auto", 300, 209)[0] == "per-scheme"  # two SO-101s: the paper's study
+    assert choose_mode("auto", 300, 3003)[0] == "shared"  # Baxter
     assert choose_mode("per-scheme", 300, 3003) == ("per-scheme", "requested")
 
 

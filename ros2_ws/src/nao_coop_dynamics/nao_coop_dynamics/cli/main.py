@@ -495,7 +495,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["auto", "per-scheme", "shared"],
         default="auto",
         help="with --robot: per-scheme (each scheme on its own path, the paper's study), shared (one motion "
-        "per trajectory, every scheme's torques on it) or auto (shared above 2000 per-scheme paths; default)",
+        "per trajectory, every scheme's torques on it) or auto (shared above 100000 per-scheme paths; default)",
     )
     study.add_argument("--eta", choices=VARIANTS, default="paper", help=ETA_HELP)
     study.add_argument(

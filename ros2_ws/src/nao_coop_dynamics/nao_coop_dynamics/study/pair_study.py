@@ -38,9 +38,10 @@ from nao_coop_kinematics.model.robot_description import RobotDescription
 from nao_coop_kinematics.schemes import joint_mask
 
 MODES = ("per-scheme", "shared")
-# ``auto`` runs per-scheme paths up to this many (trajectories x schemes): in Python a path of
-# 200 samples costs about 0.2-0.4 s here (bench/bench_pair_study.py), so more would take hours
-AUTO_PER_SCHEME_PATHS = 2000
+# ``auto`` runs per-scheme paths up to this many (trajectories x schemes): a path of 200 samples
+# costs 2-4 ms in the compiled kernel here (bench/bench_pair_study.py), so about 3 minutes on
+# 2 cores; Baxter's 300 x 3003 would take most of an hour, the shared mode under two minutes
+AUTO_PER_SCHEME_PATHS = 100_000
 MOTION_ATTEMPTS = 10  # cases drawn for a trajectory before its shared motion is given up
 
 
