@@ -30,8 +30,10 @@ def study(monkeypatch):
     """The study's settings as it was called with; it answers ROWS."""
     seen: dict = {}
 
-    def run(config, study_config, settings, progress=False):
+    def run(config, study_config, settings, progress=False, on_plan=None, store=None):
         seen["settings"] = settings
+        if on_plan is not None:
+            on_plan(1, "requested")
         if seen.get("unreachable"):
             raise OSError("Timed out trying to connect to tcp://127.0.0.1:9")
         return [parse_mask("10100-10001")], ROWS
@@ -69,7 +71,7 @@ def test_the_files_and_the_lines(study, tmp_path, capsys):
 
 def test_a_squeeze_of_zero_is_none(study, tmp_path, capsys):
     assert main(["study", "--actuated", "6", "--squeeze", "0", "--trajectories", "1", "--out", str(tmp_path)]) == 0
-    assert study["settings"].squeeze == 0.0 and study["settings"].workers >= 1
+    assert study["settings"].squeeze == 0.0 and study["settings"].workers is None  # chosen by the size of the job
 
 
 def test_an_unreachable_scheduler_is_one_line(study, tmp_path, capsys):
