@@ -39,8 +39,7 @@ def test_a_shared_study_writes_its_files_and_names_its_mode(capsys, tmp_path):
         (["study", "--mode", "shared"], "--mode shared: the modes are for described robots"),
         (["study", "--eta", "joule"], "--eta joule: for described robots so far"),
         (["--robot", "so101_pair", "study", "--schemes", "paper64"], "--schemes paper64 is Table 2's, NAO's only"),
-        (["--robot", "so101_pair", "study", "--actuated", "5"], "so101_pair's study takes its m = 4 motors"),
-        (["--robot", "so101_pair", "study", "--squeeze", "2"], "--squeeze goes with sets of more than m motors"),
+        (["--robot", "so101_pair", "study", "--squeeze", "2"], "--squeeze goes with sets of more than m = 4 motors"),
         (["--robot", "so101_pair", "study", "--scheduler", "x"], "--scheduler: expected tcp://HOST:PORT"),
     ],
 )

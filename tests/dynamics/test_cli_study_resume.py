@@ -69,3 +69,25 @@ def test_resume_with_nothing_interrupted_is_one_line(tmp_path):
     )
     assert code.returncode == 2 and code.stderr.strip().count("\n") == 0
     assert "--resume: no interrupted study in" in code.stderr
+
+
+def test_run_kept_gives_the_result_the_exit_code_or_one_line(tmp_path, capsys):
+    from nao_coop_dynamics.cli.study_resume import INTERRUPTED, open_store, run_kept
+    from nao_coop_kinematics.cli.support import UsageError
+
+    store = open_store(tmp_path, {"study": "test"}, False)
+    assert run_kept(lambda: 41, store, 3, tmp_path, None) == (41, None)
+
+    def ctrl_c():
+        raise KeyboardInterrupt
+
+    assert run_kept(ctrl_c, store, 3, tmp_path, None) == (None, INTERRUPTED)
+    assert "0 of 3 trajectories kept" in capsys.readouterr().err
+
+    def unreachable():
+        raise OSError("Timed out")
+
+    with pytest.raises(UsageError, match="--scheduler tcp://x:1: Timed out"):
+        run_kept(unreachable, store, 3, tmp_path, "tcp://x:1")
+    with pytest.raises(OSError):  # no scheduler named: not the user's input, a real failure
+        run_kept(unreachable, store, 3, tmp_path, None)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from kinematics.robots import pair
 
-from nao_coop_dynamics.model.eta_weights import PAPER_TEXT, eta_variant
+from nao_coop_dynamics.model.eta_weights import PAPER_TEXT, eta_unit, eta_variant
 from nao_coop_kinematics.model.robot_description import MotorSpec
 
 
@@ -43,3 +43,9 @@ def test_motor_data_gives_the_joule_heat_per_squared_torque():
 def test_an_unknown_variant_is_refused():
     with pytest.raises(ValueError, match="unknown eta variant 'watts'"):
         eta_variant(pair("so101_pair"), "watts")
+
+
+def test_eta_units_follow_the_variant():
+    assert eta_unit("paper: integral of tau^T tau dt (eq. 48)") == "N^2 m^2 s"
+    assert eta_unit("joule: integral of sum_j w_j tau_j^2 dt, w_j = omega_0 / (tau_stall n^2) of each motor [J]") == "J"
+    assert eta_unit("joule (relative): ... 10 of 12 joints") == "relative"

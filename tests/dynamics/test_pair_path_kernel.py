@@ -1,6 +1,7 @@
 """study/pair_path_kernel.py: the compiled path of a described pair gives its Python
 reference's numbers (study/pair_trajectory.evaluate) to 1e-10 for every shipped robot with
-study draws: the status, eta, and every sample's q, qd, qdd and tau; and a bad argument is a
+study draws: the status, eta, and every sample's q, qd, qdd and tau; its CLIDM alone
+(``inverse_path``) is PairDynamics.inverse at the path's states; and a bad argument is a
 ValueError naming it."""
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 from kinematics.robots import SHIPPED, description, pair
 
+from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
 from nao_coop_dynamics.study.pair_study import peak_torques
 from nao_coop_dynamics.study.pair_trajectory import evaluate, pair_case
@@ -44,6 +46,28 @@ def test_the_kernel_gives_the_references_paths(name):
         np.testing.assert_allclose(path.tau, reference.tau, rtol=0, atol=1e-10 * max(1.0, np.abs(reference.tau).max()))
         assert ratio == pytest.approx(np.max(np.abs(reference.tau) / peak_torques(p)), rel=1e-10)
     assert compared >= 1  # the end scheme's own path at least (pair_case reached q_end under it)
+
+
+@pytest.mark.parametrize("name", STUDIED)
+def test_the_clidm_alone_is_the_references_at_closed_states(name):
+    p = pair(name)
+    admissible = [v.actuated for v in pair_census(p).admissible]
+    case = pair_case(p, admissible, p.description.study, np.random.default_rng(5))
+    kernel = PairPathKernel(p, case, peak_torques(p))
+    path, _ = kernel.evaluate(case.end_scheme, p.description.study.t_final, SAMPLES, keep_samples=True)
+    assert path.status == "ok"
+    dynamics = PairDynamics(p, case.model)
+    rng = np.random.default_rng(6)
+    for scheme in [case.end_scheme] + [admissible[i] for i in rng.choice(len(admissible), 4, replace=False)]:
+        tau = kernel.native.inverse_path(path.q, path.qd, path.qdd, list(scheme))
+        for k in range(0, SAMPLES, 7):
+            reference = dynamics.inverse(path.q[k], path.qd[k], path.qdd[k], scheme).tau
+            if np.isnan(reference).any():
+                assert np.isnan(tau[k]).all()
+                continue
+            np.testing.assert_allclose(tau[k], reference, rtol=0, atol=1e-10 * max(1.0, np.abs(reference).max()))
+    with pytest.raises(ValueError, match="q"):
+        kernel.native.inverse_path(path.q[:, :3], path.qd, path.qdd, list(case.end_scheme))
 
 
 def test_bad_arguments_are_value_errors_naming_them():

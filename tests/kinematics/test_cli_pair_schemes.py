@@ -66,7 +66,9 @@ def test_what_it_refuses(capsys, argv, fragment):
 
 
 def test_another_command_refuses_another_robot_in_one_line(capsys):
-    code, out, err = run(capsys, "analyze", "--robot", "baxter", "--scheme", "41", "--q", *["0"] * 10)
+    from nao_coop_dynamics.cli.main import main as nao_coop  # every kinematics command takes any robot now
+
+    code, out, err = runner(nao_coop)(capsys, "--robot", "baxter", "demo")
     assert code == 2 and out == "" and "runs the paper's NAO model (nao_t14) only so far" in err
 
 

@@ -24,7 +24,7 @@ import numpy as np
 from nao_coop_dynamics.cli import bag_scene as bag_scene_command
 from nao_coop_dynamics.cli import render as render_command
 from nao_coop_dynamics.cli import report as report_command
-from nao_coop_dynamics.cli.study_resume import interrupted, open_store
+from nao_coop_dynamics.cli.study_resume import open_store, run_kept
 from nao_coop_dynamics.model.eta_weights import VARIANTS
 from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_dynamics.tools import commands as tool_commands
@@ -118,16 +118,16 @@ def _cmd_study(args) -> int:
     key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
     store = open_store(out, key, args.resume)
     start = time.perf_counter()
-    try:
-        schemes, rows = run_study(
-            config, study, table, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store
-        )
-    except KeyboardInterrupt:
-        return interrupted(store, settings.trajectories, out)
-    except OSError as error:  # a scheduler that cannot be reached
-        if args.scheduler is None:
-            raise
-        raise UsageError(f"--scheduler {args.scheduler}: {error}") from None
+    result, code = run_kept(
+        lambda: run_study(config, study, table, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store),
+        store,
+        settings.trajectories,
+        out,
+        args.scheduler,
+    )
+    if code is not None:
+        return code
+    schemes, rows = result
     wall = time.perf_counter() - start
     bands = band_counts(rows, schemes, study.bands)
     violations = torque_violations(rows, schemes)
@@ -480,10 +480,11 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--out", required=True, help="directory for the results")
     study.add_argument(
         "--actuated",
-        type=number(4, 10, integer=True, what="motors"),
+        type=number(1, 16, integer=True, what="motors"),
         default=None,
         metavar="K",
-        help="motors: 4 (the paper's study; default) or 5-10 (each set against the 4-motor schemes it contains)",
+        help="motors: 4 (the paper's study; default) or 5-10 (each set against the 4-motor schemes it contains); "
+        "a described robot: its m (default) or m+1 to N, each set on the shared motions",
     )
     study.add_argument(
         "--squeeze",

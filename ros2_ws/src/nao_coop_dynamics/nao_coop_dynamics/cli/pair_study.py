@@ -9,8 +9,8 @@ import time
 from dataclasses import asdict
 
 from nao_coop_dynamics.cli.pair_trajectory import robot_record
-from nao_coop_dynamics.cli.study_resume import interrupted, open_store
-from nao_coop_dynamics.model.eta_weights import eta_variant
+from nao_coop_dynamics.cli.study_resume import open_store, run_kept
+from nao_coop_dynamics.model.eta_weights import eta_unit, eta_variant
 from nao_coop_dynamics.study import pair_study_io, study_io
 from nao_coop_dynamics.study.pair_study import PairStudySettings, choose_mode, run_pair_study, scheme_summary
 from nao_coop_dynamics.study.study_jobs import WorkerPlan
@@ -37,11 +37,13 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         raise UsageError("--schemes paper64 is Table 2's, NAO's only: a described robot studies its admissible schemes")
     census = pair_census(pair)
     m = census.mobility.m
-    if args.actuated not in (None, m):
-        raise UsageError(f"--actuated {args.actuated}: {pair.name}'s study takes its m = {m} motors (more: not yet)")
-    if args.squeeze is not None:
-        raise UsageError("--squeeze goes with sets of more than m motors: not yet for described robots")
     admissible = [v.actuated for v in census.admissible]
+    if args.actuated not in (None, m):
+        from nao_coop_dynamics.cli.pair_redundant_study import run_pair_redundant_command
+
+        return run_pair_redundant_command(args, pair, admissible, out, args.samples or DEFAULT_SAMPLES)
+    if args.squeeze is not None:
+        raise UsageError(f"--squeeze goes with sets of more than m = {m} motors (--actuated K > {m})")
     variant = eta_variant(pair, args.eta).text
     mode, why = choose_mode(args.mode, args.trajectories, len(admissible))
     settings = PairStudySettings(
@@ -59,14 +61,16 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
     key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
     store = open_store(out, key, args.resume)
     start = time.perf_counter()
-    try:
-        rows = run_pair_study(pair, admissible, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store)
-    except KeyboardInterrupt:
-        return interrupted(store, settings.trajectories, out)
-    except OSError as error:  # a scheduler that cannot be reached
-        if args.scheduler is None:
-            raise
-        raise UsageError(f"--scheduler {args.scheduler}: {error}") from None
+    result, code = run_kept(
+        lambda: run_pair_study(pair, admissible, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store),
+        store,
+        settings.trajectories,
+        out,
+        args.scheduler,
+    )
+    if code is not None:
+        return code
+    rows = result
     wall = time.perf_counter() - start
     schemes = scheme_summary(rows, draws.eta_bands)
     for entry in schemes:
@@ -75,7 +79,7 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
     study_io.write_csv(out / "power_loss.csv", rows)
     study_io.write_csv(out / "schemes.csv", schemes)
     title = f"{pair.name}: {settings.trajectories} trajectories, {len(admissible)} schemes, mode {mode}"
-    unit = "J" if variant.endswith("[J]") else ("relative" if "relative" in variant else "N^2 m^2 s")
+    unit = eta_unit(variant)
     pair_study_io.figure_distribution(schemes, out / "eta_distribution.png", title, unit)
     pair_study_io.figure_best(schemes, draws.eta_bands, out / "best_schemes.png", title)
     failed = sum(r["status"] != "ok" for r in rows)

@@ -11,7 +11,7 @@ import sys
 import time
 from dataclasses import asdict
 
-from nao_coop_dynamics.cli.study_resume import interrupted, open_store
+from nao_coop_dynamics.cli.study_resume import open_store, run_kept
 from nao_coop_dynamics.study.redundant_study import (
     RedundantStudySettings,
     run_redundant_study,
@@ -49,16 +49,16 @@ def run_redundant_command(args, config, study, usage_error) -> int:
     key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
     store = open_store(out, key, args.resume)
     start = time.perf_counter()
-    try:
-        admissible, rows = run_redundant_study(
-            config, study, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store
-        )
-    except KeyboardInterrupt:
-        return interrupted(store, settings.trajectories, out)
-    except OSError as error:  # a scheduler that cannot be reached
-        if args.scheduler is None:
-            raise
-        raise usage_error(f"--scheduler {args.scheduler}: {error}") from None
+    result, code = run_kept(
+        lambda: run_redundant_study(config, study, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store),
+        store,
+        settings.trajectories,
+        out,
+        args.scheduler,
+    )
+    if code is not None:
+        return code
+    admissible, rows = result
     wall = time.perf_counter() - start
     summary = summarize(rows)
     summary.update(

@@ -5,11 +5,14 @@ from __future__ import annotations
 
 import pathlib
 import sys
+from collections.abc import Callable
+from typing import TypeVar
 
 from nao_coop_dynamics.study.job_store import PARTIAL, JobStore, StoreError
 from nao_coop_kinematics.cli.support import UsageError
 
 INTERRUPTED = 130  # the shell's code for a Ctrl-C
+T = TypeVar("T")
 
 
 def open_store(out: pathlib.Path, settings: dict, resume: bool) -> JobStore:
@@ -29,3 +32,24 @@ def interrupted(store: JobStore, total: int, out: pathlib.Path) -> int:
         file=sys.stderr,
     )
     return INTERRUPTED
+
+
+def run_kept(
+    run: Callable[[], T], store: JobStore, total: int, out: pathlib.Path, scheduler: str | None
+) -> tuple[T | None, int | None]:
+    """``run()``, the study, with its interruptions handled the one way.
+
+    Returns:
+        (its result, None); or (None, the exit code) after a Ctrl-C, said in one line.
+
+    Raises:
+        UsageError: ``--scheduler`` names a scheduler that cannot be reached.
+    """
+    try:
+        return run(), None
+    except KeyboardInterrupt:
+        return None, interrupted(store, total, out)
+    except OSError as error:
+        if scheduler is None:
+            raise
+        raise UsageError(f"--scheduler {scheduler}: {error}") from None

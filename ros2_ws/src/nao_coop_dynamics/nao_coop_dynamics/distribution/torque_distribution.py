@@ -1,9 +1,10 @@
-"""Torque distribution over k >= 4 motors: N_A^T tau_A = N^T Gamma, and what to do with the rest.
+"""Torque distribution over k >= m motors: N_A^T tau_A = N^T Gamma, and what to do with the rest.
 
-The actuated torques must deliver the generalized force on the 4 admissible motions,
-``N_A^T tau_A = b`` (b = N^T Gamma, :mod:`redundant`). With k > 4 motors the solutions form
-a (k - 4)-dimensional affine set; its directions load the object without moving it
-(internal loading). This module chooses one, sample by sample, lexicographically:
+The actuated torques must deliver the generalized force on the m admissible motions,
+``N_A^T tau_A = b`` (b = N^T Gamma, :mod:`redundant`; NAO's m is 4, a described pair's its
+mobility). With k > m motors the solutions form a (k - m)-dimensional affine set; its
+directions load the object without moving it (internal loading). This module chooses one,
+sample by sample, lexicographically:
 
 1. if an internal-wrench target is given, the internal wrench closest to it (least squares,
    moments divided by ``LENGTH_SCALE`` so that forces and moments weigh alike);
@@ -16,14 +17,14 @@ step in the internal directions, all batched over samples). Where that answer ex
 bound, the same two stages are solved as small QPs in the k torques (the equality
 N_A^T tau = b, the bounds as a box) by ProxQP (``proxsuite``, the dense backend; the
 second stage also holds the internal wrench the first reached; when that leaves a single point,
-the usual case for k - 4 <= 6, the first stage's answer is it). The box form matters: the
-same problem written in the k - 4 internal coordinates with general inequalities made
+the usual case for k - m <= 6, the first stage's answer is it). The box form matters: the
+same problem written in the k - m internal coordinates with general inequalities made
 ProxQP 0.8 report non-optimal points as solved. A sample that no torque within the bounds can
 serve is ``infeasible``: its torques are the unbounded answer, reported as such.
 
 Change of variables: u = sqrt(w) tau, B = N_A / sqrt(w); B^T u = b. With B = U S V^T
-(full SVD), the least-norm u_p = U_4 S^-1 V^T b and the internal directions are
-Z = U[:, 4:]; u = u_p + Z z with ||u||^2 = ||u_p||^2 + ||z||^2, so the least power among
+(full SVD), the least-norm u_p = U_m S^-1 V^T b and the internal directions are
+Z = U[:, m:]; u = u_p + Z z with ||u||^2 = ||u_p||^2 + ||z||^2, so the least power among
 the target's minimizers is the least-norm z, and every z reproduces b exactly.
 """
 
@@ -34,7 +35,6 @@ from dataclasses import dataclass
 import numpy as np
 from proxsuite import proxqp
 
-from nao_coop_kinematics.actuation import DOF
 from nao_coop_kinematics.model.units import LENGTH_SCALE
 
 # statuses, per sample
@@ -48,7 +48,14 @@ QP_MAX_ITER = 300
 QP_EPS_INFEASIBLE = 1e-14
 BOUND_TOL = 1e-7  # relative slack when checking a torque against its bound
 FEASIBILITY_TOL = 1e-6  # relative residual of N_A^T tau = b at which the box admits a solution
-WRENCH_SCALE = np.array([1.0, 1.0, 1.0, 1.0 / LENGTH_SCALE, 1.0 / LENGTH_SCALE, 1.0 / LENGTH_SCALE])
+
+
+def wrench_scale(length_scale: float) -> np.ndarray:
+    """Forces as they are, moments over the characteristic length: the internal wrench's weights."""
+    return np.array([1.0, 1.0, 1.0, 1.0 / length_scale, 1.0 / length_scale, 1.0 / length_scale])
+
+
+WRENCH_SCALE = wrench_scale(LENGTH_SCALE)  # NAO's
 
 
 @dataclass(frozen=True)
@@ -143,11 +150,11 @@ def checked_problem(
     """
     n_act = np.asarray(n_act, float)
     force = np.asarray(force, float)
-    if n_act.ndim < 2:
-        raise ValueError(f"N_A must be (..., k >= 4, 4); got {n_act.shape}")
-    k = n_act.shape[-2]
-    if n_act.shape[-1] != DOF or k < DOF or force.shape != n_act.shape[:-2] + (DOF,):
-        raise ValueError(f"N_A must be (..., k >= 4, 4) and the force (..., 4); got {n_act.shape} and {force.shape}")
+    if n_act.ndim < 2 or n_act.shape[-1] < 1:
+        raise ValueError(f"N_A must be (..., k >= m, m); got {n_act.shape}")
+    k, m = n_act.shape[-2:]
+    if k < m or force.shape != n_act.shape[:-2] + (m,):
+        raise ValueError(f"N_A must be (..., k >= m, m) and the force (..., m); got {n_act.shape} and {force.shape}")
     w = np.ones(k) if weights is None else np.asarray(weights, float)
     if w.shape != (k,) or not np.all(np.isfinite(w)) or not np.all(w > 0):
         raise ValueError(f"weights must be {k} positive numbers, got {weights!r}")
@@ -177,12 +184,13 @@ def distribute(
     internal: InternalModel | None = None,
     target: np.ndarray | None = None,
     stop_at_infeasible: bool = False,
+    length_scale: float = LENGTH_SCALE,
 ) -> Distribution:
     """Actuated torques with N_A^T tau = force, batched over leading dimensions.
 
     Args:
-        n_act: N_A, (..., k, 4), k >= 4: the actuated rows of a basis of the admissible motions.
-        force: b = N^T Gamma, (..., 4), in the same basis.
+        n_act: N_A, (..., k, m), k >= m: the actuated rows of a basis of the m admissible motions.
+        force: b = N^T Gamma, (..., m), in the same basis.
         weights: (k,) positive; power loss tau^T diag(weights) tau (default ones: eq. 48).
         lower, upper: (k,) or (..., k) torque bounds (both or neither), e.g. -peak and peak.
         internal: the internal wrench as a function of tau (needed for a target, and to
@@ -192,31 +200,34 @@ def distribute(
             axis is the path's samples: each row of a (paths, samples) batch is one), leave the
             path's later samples outside the bounds unsolved (SKIPPED): for a study that only
             needs to know whether a whole path can be served.
+        length_scale: [m] the moments' weight in the internal wrench's least squares (NAO's by
+            default; a described pair's ``length_scale``).
 
     Returns:
         The distribution; raises ValueError on inconsistent shapes or bounds.
     """
     n_act, force, w, lower, upper = checked_problem(n_act, force, weights, lower, upper, internal, target)
-    k = n_act.shape[-2]
+    scaling = wrench_scale(length_scale)
+    k, dof = n_act.shape[-2:]
     scale = 1.0 / np.sqrt(w)
     b_mat = n_act * scale[:, None]
     u_full, sigma, vt = np.linalg.svd(b_mat, full_matrices=True)
-    sigma_min = sigma[..., DOF - 1]
+    sigma_min = sigma[..., dof - 1]
     with np.errstate(divide="ignore", invalid="ignore"):
         coeff = np.einsum("...ij,...j->...i", vt, force) / sigma
-    u_p = np.einsum("...ij,...j->...i", u_full[..., :, :DOF], coeff)
-    basis = u_full[..., :, DOF:]  # (..., k, m): internal directions in u
-    m = k - DOF
+    u_p = np.einsum("...ij,...j->...i", u_full[..., :, :dof], coeff)
+    basis = u_full[..., :, dof:]  # (..., k, k - dof): internal directions in u
+    m = k - dof
     shape = force.shape[:-1]
     z = np.zeros(shape + (m,))
     tau_p = u_p * scale
     if internal is not None:
         # internal wrench, scaled: D (offset - E diag(s) (u_p + Z z)) = reached_p - F z
-        e_scaled = WRENCH_SCALE[:, None] * internal.map * scale  # (..., 6, k)
-        reached_p = WRENCH_SCALE * internal.offset - np.einsum("...ij,...j->...i", e_scaled, u_p)
+        e_scaled = scaling[:, None] * internal.map * scale  # (..., 6, k)
+        reached_p = scaling * internal.offset - np.einsum("...ij,...j->...i", e_scaled, u_p)
         f_mat = e_scaled @ basis  # (..., 6, m)
         if target is not None:
-            residual = reached_p - WRENCH_SCALE * np.asarray(target, float)
+            residual = reached_p - scaling * np.asarray(target, float)
             if m:
                 z = np.einsum("...ij,...j->...i", np.linalg.pinv(f_mat), residual)
     tau = tau_p + scale * np.einsum("...ij,...j->...i", basis, z)
@@ -242,8 +253,8 @@ def distribute(
             ok = True
             if target is not None:
                 t_i = np.asarray(target, float)[index if np.ndim(target) > 1 else ()]
-                e_i = WRENCH_SCALE[:, None] * internal.map[index]
-                miss = WRENCH_SCALE * (internal.offset[index] - t_i)  # scaled miss = miss - e_i tau
+                e_i = scaling[:, None] * internal.map[index]
+                miss = scaling * (internal.offset[index] - t_i)  # scaled miss = miss - e_i tau
                 ok, tau_1 = _solve_qp(e_i.T @ e_i, -e_i.T @ miss, eq_matrix, eq_rhs, lower_i, upper_i)
                 if ok:
                     # keep the internal wrench reached (its part the internal directions move)

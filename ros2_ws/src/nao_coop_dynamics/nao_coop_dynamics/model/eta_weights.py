@@ -60,3 +60,10 @@ def eta_variant(pair: ArmPair, name: str) -> EtaVariant:
             f"for {shared} (no motor data): a ratio, not joules"
         )
     return EtaVariant(name, np.array(weights), text)
+
+
+def eta_unit(variant: str) -> str:
+    """eta's unit from its variant's text (model/eta_weights.py): J, relative, or eq. 48's."""
+    if variant.endswith("[J]"):
+        return "J"
+    return "relative" if "relative" in variant else "N^2 m^2 s"

@@ -48,11 +48,13 @@ class StudyResults:
     source: str = ""
 
 
-def _e(value) -> str:
+def escape(value) -> str:
+    """Any value as HTML text, quotes escaped too (safe in an attribute)."""
     return html.escape(str(value), quote=True)
 
 
-def _number(value, digits: int = 3) -> str:
+def number_text(value, digits: int = 3) -> str:
+    """A float in ``digits`` significant digits, NaN as "n/a" and inf as "inf"; anything else as str."""
     if isinstance(value, float):
         if math.isnan(value):
             return "n/a"
@@ -114,16 +116,16 @@ def _axes(frame: _Frame, labels: list[str], y_title: str, x_title: str) -> list[
         x = frame.x(i) + frame.step / 2
         parts.append(
             f'<text class="xtick" x="{x:.1f}" y="{base + 6:.1f}" '
-            f'transform="rotate(-90 {x:.1f} {base + 6:.1f})" text-anchor="end">{_e(label)}</text>'
+            f'transform="rotate(-90 {x:.1f} {base + 6:.1f})" text-anchor="end">{escape(label)}</text>'
         )
     mid = frame.top + frame.height / 2
     parts.append(
         f'<text class="title" x="12" y="{mid:.1f}" transform="rotate(-90 12 {mid:.1f})" '
-        f'text-anchor="middle">{_e(y_title)}</text>'
+        f'text-anchor="middle">{escape(y_title)}</text>'
     )
     parts.append(
         f'<text class="title" x="{frame.left + frame.columns * frame.step / 2:.1f}" '
-        f'y="{frame.total_height - 4:.1f}" text-anchor="middle">{_e(x_title)}</text>'
+        f'y="{frame.total_height - 4:.1f}" text-anchor="middle">{escape(x_title)}</text>'
     )
     return parts
 
@@ -131,14 +133,14 @@ def _axes(frame: _Frame, labels: list[str], y_title: str, x_title: str) -> list[
 def _svg(frame: _Frame, figure_id: str, label: str, body: list[str]) -> str:
     return (
         f'<svg id="{figure_id}" class="figure" viewBox="0 0 {frame.width:.0f} {frame.total_height:.0f}" '
-        f'role="img" aria-label="{_e(label)}" xmlns="http://www.w3.org/2000/svg">' + "".join(body) + "</svg>"
+        f'role="img" aria-label="{escape(label)}" xmlns="http://www.w3.org/2000/svg">' + "".join(body) + "</svg>"
     )
 
 
 def _column(frame: _Frame, i: int, tip: str, bars: list[str], number) -> str:
     """A scheme's bars and a transparent full-height target that carries the tooltip."""
     hit = f'<rect class="hit" x="{frame.x(i):.1f}" y="{frame.top}" width="{frame.step:.1f}" height="{frame.height}"/>'
-    return f'<g class="col" data-scheme="{_e(number)}"><title>{_e(tip)}</title>' + "".join(bars) + hit + "</g>"
+    return f'<g class="col" data-scheme="{escape(number)}"><title>{escape(tip)}</title>' + "".join(bars) + hit + "</g>"
 
 
 def figure14_svg(bands: list[dict], labels: list[str], trajectories: int) -> str:
@@ -167,7 +169,7 @@ def figure14_svg(bands: list[dict], labels: list[str], trajectories: int) -> str
             if count:
                 y_top, y_bottom = frame.y(bottom + count), frame.y(bottom)
                 bars.append(
-                    f'<rect class="bar" data-band="{_e(label)}" x="{frame.x(i) + frame.step * 0.1:.1f}" '
+                    f'<rect class="bar" data-band="{escape(label)}" x="{frame.x(i) + frame.step * 0.1:.1f}" '
                     f'y="{y_top:.1f}" width="{width:.1f}" height="{y_bottom - y_top:.1f}" fill="{colour}"/>'
                 )
             bottom += count
@@ -175,7 +177,7 @@ def figure14_svg(bands: list[dict], labels: list[str], trajectories: int) -> str
         lines += [f"eta {label}: {int(row[label])}" for label in labels]
         lines += [
             f"failed (closure / branch jump): {int(row['failed'])}",
-            f"median eta: {_number(float(row['median_eta']))} N\u00b2 m\u00b2 s",
+            f"median eta: {number_text(float(row['median_eta']))} N\u00b2 m\u00b2 s",
         ]
         body.append(_column(frame, i, "\n".join(lines), bars, row["paper_number"]))
     return _svg(frame, "fig14", "Fig. 14: power loss bands per scheme", body)
@@ -224,17 +226,18 @@ def _joints(row: dict) -> list[int]:
     return parse_mask(row["run_mask"]).joint_numbers
 
 
-def _legend(items: list[tuple[str, str]]) -> str:
+def legend(items: list[tuple[str, str]]) -> str:
+    """A row of colour swatches, each with its (text, colour)."""
     return (
         '<div class="legend">'
-        + "".join(f'<span><i style="background:{colour}"></i>{_e(text)}</span>' for text, colour in items)
+        + "".join(f'<span><i style="background:{colour}"></i>{escape(text)}</span>' for text, colour in items)
         + "</div>"
     )
 
 
 # ------------------------------------------------------------------ tables
 def _badge(verdict: str) -> str:
-    return f'<span class="verdict" style="background:{VERDICT_COLOURS[verdict]}">{_e(verdict)}</span>'
+    return f'<span class="verdict" style="background:{VERDICT_COLOURS[verdict]}">{escape(verdict)}</span>'
 
 
 def _findings_table(runs: list[tuple[str, list[Finding]]]) -> str:
@@ -242,17 +245,17 @@ def _findings_table(runs: list[tuple[str, list[Finding]]]) -> str:
     rows = []
     for k, first in enumerate(runs[0][1]):
         if len(runs) == 1:
-            cells = f"<td>{_e(first.ours)}</td><td>{_badge(first.verdict)}</td>"
+            cells = f"<td>{escape(first.ours)}</td><td>{_badge(first.verdict)}</td>"
         else:  # each run's verdict beside its own figure
             cells = (
                 "<td>"
                 + "".join(
-                    f'<div class="run">{_badge(found[k].verdict)} <b>{_e(label)}:</b> {_e(found[k].ours)}</div>'
+                    f'<div class="run">{_badge(found[k].verdict)} <b>{escape(label)}:</b> {escape(found[k].ours)}</div>'
                     for label, found in runs
                 )
                 + "</td>"
             )
-        rows.append(f"<tr><td>{_e(first.claim)}</td><td>{_e(first.paper)}</td>{cells}</tr>")
+        rows.append(f"<tr><td>{escape(first.claim)}</td><td>{escape(first.paper)}</td>{cells}</tr>")
     head = "<th>ours</th><th>verdict</th>" if len(runs) == 1 else "<th>ours, run by run, with the verdict</th>"
     return (
         f'<table id="findings"><thead><tr><th>the paper says</th><th>its numbers</th>{head}</tr></thead>'
@@ -264,7 +267,7 @@ def run_label(summary: dict) -> str:
     """A study run in a few words: inertia source, t_final, trajectories."""
     settings = summary.get("settings", {})
     return (
-        f"{summary.get('inertia_source', '?')}, t_final {_number(_float(settings.get('t_final')))} s, "
+        f"{summary.get('inertia_source', '?')}, t_final {number_text(_float(settings.get('t_final')))} s, "
         f"{settings.get('trajectories', '?')} trajectories"
     )
 
@@ -295,10 +298,10 @@ def _ranking_table(ranking: list[dict], recommended: dict, paper_choice: int) ->
         cls = ' class="chosen"' if marks else ""
         note = " and ".join(marks) + " recommendation" if marks else ""
         rows.append(
-            f"<tr{cls}><td>{rank}</td><td>{_e(scheme_label(entry))}</td><td><code>{_e(entry['run_mask'])}"
-            f"</code></td><td>{_e(' '.join(map(str, _joints(entry))))}</td>"
-            f"<td>{int(entry['peak_violations'])}</td><td>{_e(_number(_float(entry['median_eta'])))}</td>"
-            f"<td>{criteria} of 4</td><td>{_e(note)}</td></tr>"
+            f"<tr{cls}><td>{rank}</td><td>{escape(scheme_label(entry))}</td><td><code>{escape(entry['run_mask'])}"
+            f"</code></td><td>{escape(' '.join(map(str, _joints(entry))))}</td>"
+            f"<td>{int(entry['peak_violations'])}</td><td>{escape(number_text(_float(entry['median_eta'])))}</td>"
+            f"<td>{criteria} of 4</td><td>{escape(note)}</td></tr>"
         )
     return (
         '<div class="scroll"><table id="ranking"><thead><tr><th>rank</th><th>no.</th><th>mask (as run)</th>'
@@ -324,11 +327,11 @@ def _settings_table(summary: dict, source: str) -> str:
         "schemes run": summary.get("schemes"),
         "(trajectory, scheme) paths": summary.get("rows"),
         "failed paths": summary.get("failed"),
-        "wall time [s]": _number(_float(summary.get("wall_time_s")), 4),
+        "wall time [s]": number_text(_float(summary.get("wall_time_s")), 4),
     }
     extra.update({f"version of {k}": v for k, v in summary.get("versions", {}).items()})
     rows = "".join(
-        f"<tr><th>{_e(k)}</th><td>{_e(json.dumps(v) if isinstance(v, (dict, list)) else v)}</td></tr>"
+        f"<tr><th>{escape(k)}</th><td>{escape(json.dumps(v) if isinstance(v, (dict, list)) else v)}</td></tr>"
         for k, v in {**settings, **extra}.items()
         if v is not None and v != ""
     )
@@ -336,7 +339,8 @@ def _settings_table(summary: dict, source: str) -> str:
 
 
 # ------------------------------------------------------------------ page
-_CSS = """
+# the look of both report pages (NAO's and a described robot's: pair_report.py)
+CSS = """
 :root{--fg:#1f2328;--muted:#59636e;--line:#d1d9e0;--bg:#f6f8fa}
 *{box-sizing:border-box}
 body{font:15px/1.45 system-ui,-apple-system,"Segoe UI",Roboto,"DejaVu Sans",sans-serif;color:var(--fg);
@@ -444,7 +448,7 @@ def build_report(results: StudyResults, others: tuple[StudyResults, ...] = ()) -
     best = summary.get("recommended") or {}
     paper_choice = int(results.paper["recommended"]["number"])
     title = (
-        f"{trajectories} trajectories per scheme, t_final {_number(_float(settings.get('t_final')))} s, "
+        f"{trajectories} trajectories per scheme, t_final {number_text(_float(settings.get('t_final')))} s, "
         f"inertia {summary.get('inertia_source', '?')}, seed {settings.get('seed', '?')}, "
         f"schemes: {settings.get('schemes', '?')}"
     )
@@ -471,32 +475,32 @@ def build_report(results: StudyResults, others: tuple[StudyResults, ...] = ()) -
         '<html lang="en"><head><meta charset="utf-8">',
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
         "<title>nao-coop: actuation-scheme study</title>",
-        f"<style>{_CSS}</style></head><body>",
+        f"<style>{CSS}</style></head><body>",
         "<header><h1>Actuation schemes of two cooperating NAO arms: the study</h1>",
-        f"<p>Power loss and torque limits of every scheme (Fig. 14-15 of Long, Khalil and Caro), {_e(title)}</p>"
+        f"<p>Power loss and torque limits of every scheme (Fig. 14-15 of Long, Khalil and Caro), {escape(title)}</p>"
         "</header><main>",
         '<div class="cards">'
-        + "".join(f'<div class="card"><b>{_e(a)}</b><span>{_e(b)}</span></div>' for a, b in cards)
+        + "".join(f'<div class="card"><b>{escape(a)}</b><span>{escape(b)}</span></div>' for a, b in cards)
         + "</div>",
         "<h2>Fig. 14: power loss</h2>",
         '<p class="note">For each scheme, how many trajectories have their power loss '
         "eta = \u222b \u03c4\u1d40\u03c4 dt (N\u00b2 m\u00b2 s) in each band. Hover a column for its numbers.</p>",
-        _legend(band_legend),
+        legend(band_legend),
         figure14_svg(results.bands, labels, trajectories),
         "<h2>Fig. 15: torque limits</h2>",
         '<p class="note">For each scheme, how many of its evaluated trajectories need more than a motor\'s peak '
         "or nominal torque at some instant. Hover a column for its numbers.</p>",
-        _legend([("above peak torque", PEAK_COLOUR), ("above nominal torque", NOMINAL_COLOUR)]),
+        legend([("above peak torque", PEAK_COLOUR), ("above nominal torque", NOMINAL_COLOUR)]),
         figure15_svg(results.violations),
         "<h2>The paper's findings against ours</h2>",
         f'<p class="note">Each claim of Sections 8.2 and 9, with the paper\'s numbers (of '
-        f"{_e(results.paper['trajectories'])} trajectories) and the same quantity from "
+        f"{escape(results.paper['trajectories'])} trajectories) and the same quantity from "
         + ("these results." if not others else f"each of the {len(runs)} runs (the figures: the first).")
         + "</p>",
         _findings_table(runs),
         "<h2>Ranking</h2>",
         '<p class="note">By peak-torque violations, then median eta (click a column to sort by it). Highlighted: our '
-        "recommended scheme and the paper's (no. " + _e(paper_choice) + ").</p>",
+        "recommended scheme and the paper's (no. " + escape(paper_choice) + ").</p>",
         _ranking_table(ranking, best, paper_choice),
         "<h2>Settings</h2>",
         _settings_table(summary, results.source),

@@ -29,7 +29,7 @@ from nao_coop_dynamics.model.eta_weights import eta_variant
 from nao_coop_dynamics.model.every_scheme_torques import EverySchemeTorques
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
-from nao_coop_dynamics.study.pair_trajectory import pair_case
+from nao_coop_dynamics.study.pair_trajectory import PairCase, PairPath, pair_case
 from nao_coop_dynamics.study.study_jobs import run_jobs
 from nao_coop_kinematics.analysis.pair_census import ADMISSIBLE_SIGMA
 from nao_coop_kinematics.closure.pair_closure import closed_initial
@@ -108,29 +108,57 @@ def per_scheme_trajectory(pair: ArmPair, admissible, index: int, settings: PairS
     return _rows(index, pair, admissible, statuses, etas, ratios)
 
 
-def shared_trajectory(pair: ArmPair, admissible, torques: EverySchemeTorques, index: int, settings) -> list[dict]:
-    """One trajectory's shared motion (module docstring), every scheme's torques on it."""
+@dataclass(frozen=True)
+class SharedMotion:
+    """One trajectory's shared motion (module docstring) and what every scheme's torques need:
+    the path (its samples), the basis N (samples, N, m), Gamma (samples, N), b = N^T Gamma."""
+
+    case: PairCase
+    path: PairPath
+    basis: np.ndarray
+    gamma: np.ndarray
+    force: np.ndarray
+
+
+def shared_motion(pair: ArmPair, admissible, index: int, settings) -> SharedMotion | None:
+    """The motion of trajectory ``index``: its end scheme's path, another case drawn when that
+    path fails (up to MOTION_ATTEMPTS); None when none can be followed."""
     draws = pair.description.study
     rng = np.random.default_rng([settings.seed, index])
     peaks = peak_torques(pair)
-    for _ in range(MOTION_ATTEMPTS):  # the motion must exist: another case when the end scheme's path fails
+    for _ in range(MOTION_ATTEMPTS):
         case = pair_case(pair, admissible, draws, rng)
         kernel = PairPathKernel(pair, case, peaks)
         path, _ = kernel.evaluate(case.end_scheme, settings.t_final or draws.t_final, settings.samples, True)
         if path.status == "ok":
             break
     else:
-        nan = [float("nan")] * len(admissible)
-        return _rows(index, pair, admissible, ["motion_failure"] * len(admissible), nan, nan)
-    m = len(admissible[0])
+        return None
     dynamics = PairDynamics(pair, case.model)
+    m = len(admissible[0])
     basis = np.stack([dynamics.basis(q, m) for q in path.q])
     gamma = np.stack([dynamics.tree_torques(q, qd, qdd) for q, qd, qdd in zip(path.q, path.qd, path.qdd)])
-    tau, det = torques(basis, np.einsum("tnm,tn->tm", basis, gamma))
-    singular = np.zeros(len(admissible), dtype=bool)
+    return SharedMotion(case, path, basis, gamma, np.einsum("tnm,tn->tm", basis, gamma))
+
+
+def scheme_torques(motion: SharedMotion, torques: EverySchemeTorques) -> tuple[np.ndarray, np.ndarray]:
+    """Every scheme's torques on the motion (schemes, samples, m) and which are singular there."""
+    tau, det = torques(motion.basis, motion.force)
+    singular = np.zeros(len(torques.schemes), dtype=bool)
     for s, k in zip(*np.nonzero(np.abs(det) <= ADMISSIBLE_SIGMA)):  # |det| bounds sigma_min from below
-        sigma = np.linalg.svd(basis[k][torques.schemes[s]], compute_uv=False)[-1]
+        sigma = np.linalg.svd(motion.basis[k][torques.schemes[s]], compute_uv=False)[-1]
         singular[s] |= sigma <= ADMISSIBLE_SIGMA
+    return tau, singular
+
+
+def shared_trajectory(pair: ArmPair, admissible, torques: EverySchemeTorques, index: int, settings) -> list[dict]:
+    """One trajectory's shared motion (module docstring), every scheme's torques on it."""
+    motion = shared_motion(pair, admissible, index, settings)
+    if motion is None:
+        nan = [float("nan")] * len(admissible)
+        return _rows(index, pair, admissible, ["motion_failure"] * len(admissible), nan, nan)
+    peaks, path = peak_torques(pair), motion.path
+    tau, singular = scheme_torques(motion, torques)
     weights = eta_variant(pair, settings.eta).weights[torques.schemes][:, :, None]
     etas = np.trapezoid(np.sum(weights * tau**2, axis=1), path.t, axis=1)  # power.power_loss, every scheme
     ratios = np.max(np.abs(tau), axis=2) / peaks[torques.schemes]

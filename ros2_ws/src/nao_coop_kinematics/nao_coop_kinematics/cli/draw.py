@@ -2,7 +2,8 @@
 
 The options of the configuration (``--q``, ``--grasp``, ``--angles``), plus the run's object
 (``--params-file``: grasp, box sides and mass; the box is drawn where that grasp puts it on
-the right hand) and ``--scheme`` to colour the actuated joints.
+the right hand) and ``--scheme`` to colour the actuated joints. A described robot
+(``--robot``, or a quick look) is drawn by :mod:`.pair_draw`.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import argparse
 import pathlib
 
+from nao_coop_kinematics.cli.robot_options import robot_pair
 from nao_coop_kinematics.cli.support import (
     UsageError,
     add_configuration_options,
@@ -17,6 +19,7 @@ from nao_coop_kinematics.cli.support import (
     load,
     parse_angles,
     parse_scheme,
+    required_q,
     warn_ranges,
 )
 
@@ -36,8 +39,26 @@ def picture_path(text: str) -> pathlib.Path:
     return path
 
 
+def write_picture(fig, out: pathlib.Path) -> None:
+    """Save ``fig`` to ``out`` (its format from the suffix) and close it; a file that cannot be
+    written is bad input."""
+    import matplotlib.pyplot as plt
+
+    try:
+        fig.savefig(out, dpi=110)
+    except OSError as error:
+        raise UsageError(f"cannot write {out}: {error.strerror or error}") from None
+    finally:
+        plt.close(fig)
+
+
 def run(args: argparse.Namespace) -> int:
     """Draw the configuration of ``args`` into ``args.out``."""
+    if (pair := robot_pair(args)) is not None:
+        from nao_coop_kinematics.cli.pair_draw import run_pair_draw  # it imports this module
+
+        return run_pair_draw(args, pair)
+    required_q(args)
     from nao_coop_kinematics.model.object_box import grasped_box
     from nao_coop_kinematics.runtime.params_file import load_suite_object
     from nao_coop_kinematics.viz.draw import figure
@@ -61,10 +82,7 @@ def run(args: argparse.Namespace) -> int:
         scheme=scheme,
         paper_number=table.number(scheme) if scheme is not None else None,
     )
-    try:
-        fig.savefig(out, dpi=110)
-    except OSError as error:
-        raise UsageError(f"cannot write {out}: {error.strerror or error}") from None
+    write_picture(fig, out)
     print(f"wrote {out}")
     return 0
 
@@ -74,7 +92,11 @@ def register(subparsers) -> None:
     sub = subparsers.add_parser("draw", help="a picture of the arms at a configuration: front, side and top views")
     sub.add_argument("--out", required=True, help=f"picture file to write ({', '.join(PICTURE_FORMATS)})")
     sub.add_argument("--title", default="", help="a title above the views (default: none)")
-    add_configuration_options(sub)
-    sub.add_argument("--scheme", help="colour the actuated joints of this scheme (mask, Table 2 number or names)")
+    add_configuration_options(sub, any_robot=True)
+    sub.add_argument(
+        "--scheme",
+        help="colour the actuated joints of this scheme (mask, Table 2 number or names; "
+        "a described robot: a mask of N_first + N_second digits or joint names)",
+    )
     sub.add_argument("--params-file", help="suite parameters: the object's sides and mass (default: config/suite.yaml)")
-    sub.set_defaults(run=run)
+    sub.set_defaults(run=run, any_robot=True)

@@ -21,6 +21,7 @@ from nao_coop_kinematics.analysis.summary import format_summary, model_summary
 from nao_coop_kinematics.cli import draw as draw_command
 from nao_coop_kinematics.cli import solve as solve_command
 from nao_coop_kinematics.cli import urdf as urdf_command
+from nao_coop_kinematics.cli.pair_analyze import run_pair_analyze
 from nao_coop_kinematics.cli.pair_schemes import run_schemes
 from nao_coop_kinematics.cli.pair_singularities import run_singularities
 from nao_coop_kinematics.cli.pair_summary import run_summary
@@ -36,6 +37,7 @@ from nao_coop_kinematics.cli.support import (
     number,
     parse_angles,
     parse_scheme,
+    required_q,
     run,
     warn_ranges,
 )
@@ -192,6 +194,9 @@ def status_record(status) -> dict:
 
 
 def _cmd_analyze(args) -> int:
+    if (pair := robot_pair(args)) is not None:
+        return run_pair_analyze(args, pair)
+    required_q(args)
     config, model, table = load(args)
     q = parse_angles(args.q, "--q", config, args.angles)
     grasp = parse_angles(args.grasp, "--grasp", config, args.angles)
@@ -334,8 +339,8 @@ def add_commands(commands) -> None:
     analyze_ = commands.add_parser("analyze", help="status of a scheme at a configuration")
     analyze_.add_argument("--scheme", required=True, help="a mask, a Table 2 number or joint names")
     analyze_.add_argument("--format", choices=["table", "json"], default="table", help="in words (default) or JSON")
-    add_configuration_options(analyze_)
-    analyze_.set_defaults(run=_cmd_analyze)
+    add_configuration_options(analyze_, any_robot=True)
+    analyze_.set_defaults(run=_cmd_analyze, any_robot=True)
 
     draw_command.register(commands)
     urdf_command.register(commands)

@@ -6,13 +6,16 @@ or a quick look at any URDF without writing a description:
   used twice; the copies' names prefixed ``left_`` and ``right_``).
 
 A quick look holds every other joint at 0, takes a 1 kg object of 0.1 m at the first tip and
-picks its own initial configuration (arm_pair.pick_initial), and says so on stderr.
+picks its own initial configuration (arm_pair.pick_initial), and says so on stderr. A
+described robot's configuration on the command line is N values in its joint order
+(:func:`pair_configuration`).
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import math
 import os
 import pathlib
 import shutil
@@ -20,15 +23,17 @@ import sys
 import tempfile
 from collections.abc import Iterator
 
+import numpy as np
 import yaml
 
-from nao_coop_kinematics.cli.support import UsageError
+from nao_coop_kinematics.cli.support import UsageError, joint_values
 from nao_coop_kinematics.closure.pair_closure import closed_initial
 from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair
 from nao_coop_kinematics.model.config_io import ROBOT_FILE, config_dir, load_robot_config, read_yaml
 from nao_coop_kinematics.model.robot_description import load_description, parse_description
 
 PAPER_ROBOT = "nao_t14"  # the paper's MDH model (config/nao_t14.yaml), not a URDF description
+OPEN = 1e-6  # [m, rad] a residual above this: q does not close the described loop
 QUICK_OBJECT = {"mass": 1.0, "com": [0.0, 0.0, 0.0], "inertia": [1 / 600, 0.0, 0.0, 1 / 600, 0.0, 1 / 600]}
 
 
@@ -150,3 +155,24 @@ def nodes_config(args: argparse.Namespace) -> Iterator[None]:
                 os.environ.pop("NAO_COOP_CONFIG", None)
             else:
                 os.environ["NAO_COOP_CONFIG"] = previous
+
+
+def pair_configuration(pair: ArmPair, values, what: str) -> np.ndarray | None:
+    """N joint values from the command line (description order), warnings for the limits."""
+    if values is None:
+        return None
+    q = joint_values(values, pair.n, what)
+    if np.any(np.abs(q) > 100.0):
+        raise UsageError(f"{what} values must be angles in rad (|q| <= 100), got {np.abs(q).max():g}")
+    for j in np.nonzero((q < pair.lower - 1e-9) | (q > pair.upper + 1e-9))[0]:
+        print(
+            f"nao-coop: warning: {what}: {pair.joint_names[j]} = {q[j]:.3f} rad is outside its limits "
+            f"[{pair.lower[j]:.3f}, {pair.upper[j]:.3f}]",
+            file=sys.stderr,
+        )
+    return q
+
+
+def finite_or_none(value: float) -> float | None:
+    """A margin for JSON: None where it is not a number (a special configuration)."""
+    return None if math.isnan(value) or math.isinf(value) else value

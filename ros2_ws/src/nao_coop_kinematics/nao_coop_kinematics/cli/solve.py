@@ -22,6 +22,7 @@ def default_grasp_nao() -> list[float]:
 
 def run(args: argparse.Namespace) -> int:
     from nao_coop_kinematics.analysis.branches import MIN_STARTS, solve_branches
+    from nao_coop_kinematics.cli.robot_options import robot_pair
     from nao_coop_kinematics.cli.support import (
         UsageError,
         joint_values,
@@ -33,6 +34,10 @@ def run(args: argparse.Namespace) -> int:
     from nao_coop_kinematics.closure.closure import ClosedChain
     from nao_coop_kinematics.model.model import with_grasp
 
+    if (pair := robot_pair(args)) is not None:
+        from nao_coop_kinematics.cli.pair_solve import run_pair_solve
+
+        return run_pair_solve(args, pair)
     config, model, table = load(args)
     scheme = parse_scheme(args.scheme, table, config)
     if args.starts < MIN_STARTS:
@@ -122,7 +127,8 @@ def register(subparsers) -> None:
         nargs="+",
         required=True,
         metavar="Q",
-        help="the 4 actuated joints' angles, rad, in increasing joint order",
+        help="the actuated joints' angles, rad, in increasing joint order (NAO: 4; a described robot: "
+        "one per joint of --scheme)",
     )
     solve.add_argument(
         "--grasp",
@@ -138,4 +144,4 @@ def register(subparsers) -> None:
     )
     solve.add_argument("--starts", type=int, default=32, help="deterministic starts (default 32, at least 32)")
     solve.add_argument("--format", choices=["table", "json"], default="table", help="a table (default) or JSON")
-    solve.set_defaults(run=run)
+    solve.set_defaults(run=run, any_robot=True)

@@ -269,14 +269,24 @@ def add_common_options(parser: ArgumentParser) -> None:
     parser.add_global_argument("--debug", action="store_true", help="show the traceback of a failure")
 
 
-def add_configuration_options(parser: argparse.ArgumentParser) -> None:
-    """``--q``, ``--grasp`` and ``--angles``: a configuration of the arms, read by :func:`parse_angles`."""
+def add_configuration_options(parser: argparse.ArgumentParser, any_robot: bool = False) -> None:
+    """``--q``, ``--grasp`` and ``--angles``: a configuration of the arms, read by :func:`parse_angles`.
+
+    Args:
+        any_robot: the command takes a described robot too: ``--q`` is then optional (its
+            initial configuration), and the paper model's path checks it with :func:`required_q`.
+    """
     parser.add_argument(
         "--q",
         nargs="+",
-        required=True,
+        required=not any_robot,
         metavar="Q",
-        help=f"the {N_JOINTS} joint angles, rad (MDH angles, theta_j of Table 1, unless --angles nao)",
+        help=f"the {N_JOINTS} joint angles, rad (MDH angles, theta_j of Table 1, unless --angles nao)"
+        + (
+            "; a described robot's N values in its joint order, its initial configuration by default"
+            if any_robot
+            else ""
+        ),
     )
     parser.add_argument(
         "--grasp",
@@ -287,6 +297,12 @@ def add_configuration_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--angles", choices=["mdh", "nao"], default="mdh", help="MDH angles of Table 1 (default) or NAO's joint angles"
     )
+
+
+def required_q(args: argparse.Namespace) -> None:
+    """The paper model's ``--q`` is required (a described robot has an initial configuration)."""
+    if getattr(args, "q", None) is None:
+        raise UsageError(f"--q: the {N_JOINTS} joint angles are required for the paper's NAO model")
 
 
 def description(docstring: str) -> str:

@@ -68,7 +68,21 @@ void bind_pair(py::module_ & m) {
             return p.evaluate(start, end, actuated, rows, s);
           },
           py::arg("q_start"), py::arg("q_end"), py::arg("actuated"), py::arg("profile"), py::arg("branch_jump"),
-          py::arg("end_tolerance"), py::arg("range_tolerance"), py::arg("keep_samples") = false);
+          py::arg("end_tolerance"), py::arg("range_tolerance"), py::arg("keep_samples") = false)
+      .def(
+          "inverse_path",
+          [](PairPath & p, const Array & q, const Array & qd, const Array & qdd, const std::vector<int> & actuated) {
+            const int n = p.joints();
+            const RowMatrix rq = in_rows(q, n, "q", 1), rqd = in_rows(qd, n, "qd", 1), rqdd = in_rows(qdd, n, "qdd", 1);
+            RowMatrix tau;
+            {
+              py::gil_scoped_release release;
+              tau = p.inverse_path(rq, rqd, rqdd, actuated, PairPathSettings{});
+            }
+            return out(tau);
+          },
+          py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("actuated"),
+          "The CLIDM alone at closed states (samples, N): tau (samples, N), NaN rows where N_A is singular.");
 }
 
 }  // namespace nao_coop

@@ -60,6 +60,16 @@ bool regular(const DependentBlock & block, bool square, double threshold) {
   return Eigen::JacobiSVD<DependentBlock>(block).singularValues().minCoeff() >= threshold;
 }
 
+// sigma_min of the orthonormal basis' N_A is 1 / sqrt(1 + sigma_max(W)^2): far from the
+// threshold when even W's Frobenius norm (>= sigma_max) is small
+bool admissible_w(const DependentBlock & w, double threshold) {
+  const double frobenius = w.norm();
+  if (!std::isfinite(frobenius)) return false;
+  if (frobenius * threshold <= 0.1) return true;
+  const double largest = Eigen::JacobiSVD<DependentBlock>(w).singularValues()(0);
+  return 1.0 / std::sqrt(1.0 + largest * largest) > threshold;
+}
+
 }  // namespace
 
 // Pinocchio's model and data with the pair's maps and the workspace of one path.
@@ -162,6 +172,60 @@ class PairModel {
   pinocchio::Data::Matrix6x j_second_, j_grasp_;
 };
 
+namespace {
+
+// The square route's CLIDM: tau_A = Gamma_A + W^T Gamma_D (N = [I; W], qd_D = W qd_A), zero off A.
+PairVector square_torques(PairModel & model, const DependentBlock & w, const PairVector & q, const PairVector & qd,
+                          const PairVector & qdd, const std::vector<int> & actuated, const std::vector<int> & dependent) {
+  const PairVector gamma = model.tree_torques(q, qd, qdd);
+  PairVector gamma_dep(6);
+  for (int i = 0; i < 6; ++i) gamma_dep(i) = gamma(dependent[i]);
+  const PairVector tau_act = w.transpose() * gamma_dep;
+  PairVector tau = PairVector::Zero(q.size());
+  for (std::size_t i = 0; i < actuated.size(); ++i) tau(actuated[i]) = gamma(actuated[i]) + tau_act(static_cast<Eigen::Index>(i));
+  return tau;
+}
+
+// The general route: the CLIDM through the SVD's motion basis, N_A^T tau_A = N^T Gamma
+// (PairDynamics.inverse); false at a special configuration or where N_A is singular.
+bool basis_torques(PairModel & model, const PairJacobian & jacobian, const PairVector & q, const PairVector & qd,
+                   const PairVector & qdd, const std::vector<int> & actuated, const PairPathSettings & s,
+                   double length_scale, PairVector & tau) {
+  const int n = static_cast<int>(q.size()), m = static_cast<int>(actuated.size());
+  const PairVector gamma = model.tree_torques(q, qd, qdd);
+  PairJacobian scaled = jacobian;
+  scaled.topRows<3>() /= length_scale;
+  const Eigen::JacobiSVD<PairJacobian> svd(scaled, Eigen::ComputeFullV);
+  if (numeric_rank(svd.singularValues(), s.rank_tolerance, s.rank_gap) != n - m) return false;  // special
+  const SquareBlock basis = svd.matrixV().rightCols(m);
+  SquareBlock rows(m, m);
+  for (int i = 0; i < m; ++i) rows.row(i) = basis.row(actuated[i]);
+  if (Eigen::JacobiSVD<SquareBlock>(rows).singularValues().minCoeff() <= s.admissible_sigma) return false;
+  const PairVector tau_act = Eigen::PartialPivLU<SquareBlock>(rows.transpose()).solve(PairVector(basis.transpose() * gamma));
+  tau = PairVector::Zero(n);
+  for (int i = 0; i < m; ++i) tau(actuated[i]) = tau_act(i);
+  return true;
+}
+
+// The joints off ``actuated`` (checked: distinct joints of the pair, increasing), increasing.
+std::vector<int> dependent_joints(const std::vector<int> & actuated, int n) {
+  std::vector<bool> is_actuated(n, false);
+  for (std::size_t i = 0; i < actuated.size(); ++i) {
+    const int j = actuated[i];
+    if (j < 0 || j >= n || is_actuated[j] || (i > 0 && j < actuated[i - 1])) {
+      throw std::invalid_argument("actuated: distinct joints of the pair, increasing");
+    }
+    is_actuated[j] = true;
+  }
+  std::vector<int> dependent;
+  for (int j = 0; j < n; ++j) {
+    if (!is_actuated[j]) dependent.push_back(j);
+  }
+  return dependent;
+}
+
+}  // namespace
+
 PairPath::PairPath(const std::string & model_text, const std::vector<int> & q_index, const std::vector<int> & v_index,
                    int second_tip_frame, int grasp_frame, const Eigen::VectorXd & neutral, double length_scale,
                    const Eigen::VectorXd & lower, const Eigen::VectorXd & upper, const Eigen::VectorXd & peak,
@@ -186,18 +250,7 @@ PairPathOutcome PairPath::evaluate(const Eigen::VectorXd & q_start, const Eigen:
                                    const PairPathSettings & s) {
   if (q_start.size() != n_ || q_end.size() != n_) throw std::invalid_argument("q_start, q_end: N values expected");
   if (profile.cols() != 4 || profile.rows() < 2) throw std::invalid_argument("profile: expected (samples, 4)");
-  std::vector<bool> is_actuated(n_, false);
-  for (std::size_t i = 0; i < actuated.size(); ++i) {
-    const int j = actuated[i];
-    if (j < 0 || j >= n_ || is_actuated[j] || (i > 0 && j < actuated[i - 1])) {
-      throw std::invalid_argument("actuated: distinct joints of the pair, increasing");
-    }
-    is_actuated[j] = true;
-  }
-  std::vector<int> dependent;
-  for (int j = 0; j < n_; ++j) {
-    if (!is_actuated[j]) dependent.push_back(j);
-  }
+  const std::vector<int> dependent = dependent_joints(actuated, n_);
   const int m = static_cast<int>(actuated.size()), samples = static_cast<int>(profile.rows());
   PairPathOutcome out;
   if (s.keep_samples) {
@@ -269,19 +322,8 @@ PairPathOutcome PairPath::evaluate(const Eigen::VectorXd & q_start, const Eigen:
       const Vector6 drift = model.drift(q, qd);
       const PairVector qdd_dep = lu.solve(Vector6(-(j_act * qdd_act + drift)));
       for (std::size_t i = 0; i < dependent.size(); ++i) qdd(dependent[i]) = qdd_dep(static_cast<Eigen::Index>(i));
-      // sigma_min of the orthonormal basis' N_A is 1 / sqrt(1 + sigma_max(W)^2): far from the
-      // threshold when even W's Frobenius norm (>= sigma_max) is small
-      const double frobenius = w.norm();
-      if (!std::isfinite(frobenius)) return fail(PathStatus::kClosureFailure, k);
-      if (frobenius * s.admissible_sigma > 0.1) {
-        const double largest = Eigen::JacobiSVD<DependentBlock>(w).singularValues()(0);
-        if (1.0 / std::sqrt(1.0 + largest * largest) <= s.admissible_sigma) return fail(PathStatus::kClosureFailure, k);
-      }
-      const PairVector gamma = model.tree_torques(q, qd, qdd);
-      PairVector gamma_dep(6);
-      for (int i = 0; i < 6; ++i) gamma_dep(i) = gamma(dependent[i]);
-      const PairVector tau_act = w.transpose() * gamma_dep;
-      for (int i = 0; i < m; ++i) tau(actuated[i]) = gamma(actuated[i]) + tau_act(i);
+      if (!admissible_w(w, s.admissible_sigma)) return fail(PathStatus::kClosureFailure, k);
+      tau = square_torques(model, w, q, qd, qdd, actuated, dependent);
     } else {
       const Eigen::ColPivHouseholderQR<DependentBlock> qr(j_dep);
       const PairVector qd_dep = qr.solve(Vector6(-(j_act * qd_act)));
@@ -289,22 +331,7 @@ PairPathOutcome PairPath::evaluate(const Eigen::VectorXd & q_start, const Eigen:
       const Vector6 drift = model.drift(q, qd);
       const PairVector qdd_dep = qr.solve(Vector6(-(j_act * qdd_act + drift)));
       for (std::size_t i = 0; i < dependent.size(); ++i) qdd(dependent[i]) = qdd_dep(static_cast<Eigen::Index>(i));
-      // the CLIDM through the motion basis, N_A^T tau_A = N^T Gamma (PairDynamics.inverse)
-      const PairVector gamma = model.tree_torques(q, qd, qdd);
-      PairJacobian scaled = jacobian;
-      scaled.topRows<3>() /= length_scale_;
-      const Eigen::JacobiSVD<PairJacobian> svd(scaled, Eigen::ComputeFullV);
-      const int rank = numeric_rank(svd.singularValues(), s.rank_tolerance, s.rank_gap);
-      if (rank != n_ - m) return fail(PathStatus::kClosureFailure, k);  // a special configuration
-      const SquareBlock basis = svd.matrixV().rightCols(m);
-      SquareBlock rows(m, m);
-      for (int i = 0; i < m; ++i) rows.row(i) = basis.row(actuated[i]);
-      if (Eigen::JacobiSVD<SquareBlock>(rows).singularValues().minCoeff() <= s.admissible_sigma) {
-        return fail(PathStatus::kClosureFailure, k);  // no finite torque
-      }
-      const PairVector tau_act =
-          Eigen::PartialPivLU<SquareBlock>(rows.transpose()).solve(PairVector(basis.transpose() * gamma));
-      for (int i = 0; i < m; ++i) tau(actuated[i]) = tau_act(i);
+      if (!basis_torques(model, jacobian, q, qd, qdd, actuated, s, length_scale_, tau)) return fail(PathStatus::kClosureFailure, k);
     }
     if (!tau.allFinite()) return fail(PathStatus::kClosureFailure, k);
     qd_last = qd;
@@ -325,6 +352,38 @@ PairPathOutcome PairPath::evaluate(const Eigen::VectorXd & q_start, const Eigen:
   for (int k = 1; k < samples; ++k) eta += 0.5 * (squared(k) + squared(k - 1)) * (profile(k, 0) - profile(k - 1, 0));
   out.eta = eta;
   out.peak_ratio = peak_ratio;
+  return out;
+}
+
+RowMatrix PairPath::inverse_path(const RowMatrix & q, const RowMatrix & qd, const RowMatrix & qdd,
+                                  const std::vector<int> & actuated, const PairPathSettings & s) {
+  if (q.cols() != n_ || qd.cols() != n_ || qdd.cols() != n_ || qd.rows() != q.rows() || qdd.rows() != q.rows()) {
+    throw std::invalid_argument("q, qd, qdd: (samples, N) each, the same samples");
+  }
+  const std::vector<int> dependent = dependent_joints(actuated, n_);
+  const bool square = dependent.size() == 6;  // as evaluate's routes
+  PairModel & model = *model_;
+  RowMatrix out(q.rows(), n_);
+  for (Eigen::Index k = 0; k < q.rows(); ++k) {
+    const PairVector qk = q.row(k).transpose(), qdk = qd.row(k).transpose(), qddk = qdd.row(k).transpose();
+    model.update(qk);
+    const PairJacobian jacobian = model.constraint();
+    PairVector tau;
+    bool ok = true;
+    if (square) {
+      const DependentBlock w = -Eigen::PartialPivLU<Matrix6>(Matrix6(columns(jacobian, dependent))).solve(
+          columns(jacobian, actuated));
+      ok = admissible_w(w, s.admissible_sigma);
+      if (ok) tau = square_torques(model, w, qk, qdk, qddk, actuated, dependent);
+    } else {
+      ok = basis_torques(model, jacobian, qk, qdk, qddk, actuated, s, length_scale_, tau);
+    }
+    if (ok && tau.allFinite()) {
+      out.row(k) = tau.transpose();
+    } else {
+      out.row(k).setConstant(kNaN);
+    }
+  }
   return out;
 }
 
