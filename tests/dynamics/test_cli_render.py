@@ -40,8 +40,11 @@ def test_bad_output_is_a_usage_error(tmp_path):
 
 def test_save_takes_the_writer_from_the_suffix_and_names_what_it_cannot_write(tmp_path):
     class Animation:  # what save hands the writer to
-        def save(self, path, writer, dpi):
+        def save(self, path, writer, dpi, progress_callback=None):
             self.saved = (path, type(writer).__name__, dpi)
+            for i in range(3):
+                if progress_callback is not None:
+                    progress_callback(i, 3)
             pathlib.Path(path).write_bytes(b"")
 
     anim = Animation()
@@ -51,11 +54,22 @@ def test_save_takes_the_writer_from_the_suffix_and_names_what_it_cannot_write(tm
         render_command.save(anim, tmp_path / "a.webm", 10.0)
 
     class Unwritable:
-        def save(self, path, writer, dpi):
+        def save(self, path, writer, dpi, progress_callback=None):
             raise PermissionError(13, "Permission denied")
 
     with pytest.raises(UsageError, match=r"^cannot write .*a.gif: Permission denied$"):
         render_command.save(Unwritable(), tmp_path / "a.gif", 10.0)
+
+
+def test_a_progress_bar_counts_the_frames_on_stderr(tmp_path, capsys):
+    class Animation:
+        def save(self, path, writer, dpi, progress_callback=None):
+            for i in range(4):
+                progress_callback(i, 4)
+
+    render_command.save(Animation(), tmp_path / "a.gif", 10.0, frames=4, progress=True)
+    err = capsys.readouterr().err
+    assert err.startswith("\rrender:") and "/4 [" in err  # a bar over the 4 frames, cleared at the end
 
 
 def test_render_is_a_command(tmp_path, capsys):

@@ -7,12 +7,14 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import sys
 
 from nao_coop_kinematics.cli.support import UsageError, naming
 
 
-def save(anim, out: pathlib.Path, fps: float) -> None:
-    """Write the animation; the writer from the suffix (.gif or .mp4)."""
+def save(anim, out: pathlib.Path, fps: float, frames: int | None = None, progress: bool = False) -> None:
+    """Write the animation; the writer from the suffix (.gif or .mp4); with ``progress``, a bar
+    over its ``frames`` on stderr (tqdm)."""
     suffix = out.suffix.lower()
     if suffix == ".gif":
         from matplotlib.animation import PillowWriter
@@ -32,10 +34,19 @@ def save(anim, out: pathlib.Path, fps: float) -> None:
         writer = FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
     else:
         raise UsageError(f"--out {out}: the suffix must be .gif or .mp4")
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=frames, desc="render", unit="frame", leave=False)
     try:
-        anim.save(str(out), writer=writer, dpi=90)
+        callback = (lambda i, n: bar.update(1)) if bar is not None else None
+        anim.save(str(out), writer=writer, dpi=90, progress_callback=callback)
     except OSError as error:
         raise UsageError(f"cannot write {out}: {error.strerror or error}") from None
+    finally:
+        if bar is not None:
+            bar.close()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -65,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     scene = Scene(config, model, suite.box(config, model))
     title = f"{pathlib.Path(args.bag).name}: NAO's arms and the object, from the front and from above"
     _, anim, frames = animation(series, config, scene, fps=args.fps, speed=args.speed, title=title)
-    save(anim, out, args.fps)
+    save(anim, out, args.fps, frames, progress=sys.stderr.isatty())
     print(
         f"wrote {out}: {frames} frames, {series.t[-1]:.2f} s of run at {args.speed:g}x, "
         f"{len(series.segments)} scheme segments"

@@ -12,6 +12,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from nao_coop_kinematics.model.arm_pair import ArmPair
+from nao_coop_kinematics.model.urdf import inertial
 
 OBJECT_LINK = "held_object"
 
@@ -31,20 +32,7 @@ def pair_urdf(pair: ArmPair) -> str:
         raise ValueError(f"the URDF already has a link {OBJECT_LINK!r}")
     spec, pose = pair.description.object, np.asarray(pair.description.grasp.object_in_first, float)
     link = ET.SubElement(root, "link", name=OBJECT_LINK)
-    inertial = ET.SubElement(link, "inertial")
-    ET.SubElement(inertial, "origin", xyz=_numbers(spec.com), rpy="0 0 0")
-    ET.SubElement(inertial, "mass", value=f"{spec.mass:.17g}")
-    i = spec.inertia
-    ET.SubElement(
-        inertial,
-        "inertia",
-        ixx=f"{i[0, 0]:.17g}",
-        ixy=f"{i[0, 1]:.17g}",
-        ixz=f"{i[0, 2]:.17g}",
-        iyy=f"{i[1, 1]:.17g}",
-        iyz=f"{i[1, 2]:.17g}",
-        izz=f"{i[2, 2]:.17g}",
-    )
+    inertial(link, spec.mass, spec.com, np.eye(3), spec.inertia, digits=17)
     joint = ET.SubElement(root, "joint", name=f"{OBJECT_LINK}_fixed", type="fixed")
     ET.SubElement(joint, "parent", link=pair.reduced.tips[0])
     ET.SubElement(joint, "child", link=OBJECT_LINK)

@@ -40,12 +40,13 @@ COLOURS = {
 }
 
 
-def _numbers(values) -> str:
-    return " ".join(f"{float(v) + 0.0:.9g}" for v in values)  # + 0.0: no "-0"
+def _numbers(values, digits: int = 9) -> str:
+    return " ".join(f"{float(v) + 0.0:.{digits}g}" for v in values)  # + 0.0: no "-0"
 
 
-def _origin(parent: ET.Element, pose: np.ndarray) -> None:
-    ET.SubElement(parent, "origin", xyz=_numbers(pose[:3, 3]), rpy=_numbers(pin.rpy.matrixToRpy(pose[:3, :3])))
+def _origin(parent: ET.Element, pose: np.ndarray, digits: int = 9) -> None:
+    xyz, rpy = _numbers(pose[:3, 3], digits), _numbers(pin.rpy.matrixToRpy(pose[:3, :3]), digits)
+    ET.SubElement(parent, "origin", xyz=xyz, rpy=rpy)
 
 
 def z_towards(direction: np.ndarray) -> np.ndarray:
@@ -83,22 +84,18 @@ def _segment(link: ET.Element, start: np.ndarray, end: np.ndarray, material: str
     _visual(link, pose, material, "cylinder", radius=f"{LINK_RADIUS:g}", length=f"{length:.9g}")
 
 
-def _inertial(link: ET.Element, mass: float, com: np.ndarray, rotation: np.ndarray, inertia: np.ndarray) -> None:
-    inertial = ET.SubElement(link, "inertial")
+def inertial(
+    link: ET.Element, mass: float, com: np.ndarray, rotation: np.ndarray, inertia: np.ndarray, digits: int = 9
+) -> None:
+    """A link's <inertial>: ``mass`` [kg] at ``com`` [m], ``inertia`` [kg m^2] about it in axes
+    ``rotation``, written to ``digits`` significant digits (17: the numbers exactly)."""
+    element = ET.SubElement(link, "inertial")
     pose = np.eye(4)
     pose[:3, :3], pose[:3, 3] = rotation, com
-    _origin(inertial, pose)
-    ET.SubElement(inertial, "mass", value=f"{mass:.9g}")
-    ET.SubElement(
-        inertial,
-        "inertia",
-        ixx=f"{inertia[0, 0]:.9g}",
-        ixy=f"{inertia[0, 1]:.9g}",
-        ixz=f"{inertia[0, 2]:.9g}",
-        iyy=f"{inertia[1, 1]:.9g}",
-        iyz=f"{inertia[1, 2]:.9g}",
-        izz=f"{inertia[2, 2]:.9g}",
-    )
+    _origin(element, pose, digits)
+    ET.SubElement(element, "mass", value=f"{mass:.{digits}g}")
+    names = {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2), "izz": (2, 2)}
+    ET.SubElement(element, "inertia", **{k: f"{inertia[i, j]:.{digits}g}" for k, (i, j) in names.items()})
 
 
 def box_inertia(mass: float, sides: np.ndarray) -> np.ndarray:
@@ -171,7 +168,7 @@ def robot_urdf(config: RobotConfig, box: ObjectBox | None = None) -> str:
             velocity=f"{motor.speed_limit_joint:.9g}",
         )
         link = ET.SubElement(robot, "link", name=links[index].name)
-        _inertial(link, links[index].mass, links[index].com, np.eye(3), links[index].inertia_com)
+        inertial(link, links[index].mass, links[index].com, np.eye(3), links[index].inertia_com)
         axis_pose = np.eye(4)
         axis_pose[:3, :3] = z_towards(joint.axis)
         _visual(link, axis_pose, "joint", "cylinder", radius=f"{JOINT_RADIUS:g}", length=f"{JOINT_LENGTH:g}")
@@ -186,7 +183,7 @@ def robot_urdf(config: RobotConfig, box: ObjectBox | None = None) -> str:
         ET.SubElement(element, "child", link=OBJECT_LINK)
         _origin(element, in_wrist)
         link = ET.SubElement(robot, "link", name=OBJECT_LINK)
-        _inertial(link, box.mass, np.zeros(3), np.eye(3), box_inertia(box.mass, box.sides))
+        inertial(link, box.mass, np.zeros(3), np.eye(3), box_inertia(box.mass, box.sides))
         _visual(link, np.eye(4), "object", "box", size=_numbers(box.sides))
     ET.indent(robot)
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
