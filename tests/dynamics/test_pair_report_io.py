@@ -145,3 +145,10 @@ def test_read_schemes_takes_the_band_count(tmp_path):
     assert [len(s["bands"]) for s in read_schemes(tmp_path / "schemes.csv", 3)] == [3] * 4
     with pytest.raises(ResultsError, match="has 3 counts"):
         read_schemes(tmp_path / "schemes.csv", 4)
+
+
+def test_a_study_of_more_motors_is_named_not_reported(tmp_path):
+    (tmp_path / "sets.csv").write_text("set\n")
+    (tmp_path / "summary.json").write_text("{}")
+    with pytest.raises(ResultsError, match="a study of sets of more motors"):
+        load_pair_results(tmp_path)

@@ -182,6 +182,11 @@ def load_pair_results(directory: str | os.PathLike) -> PairStudyResults:
     if not root.is_dir():
         raise ResultsError(f"{root}: not a directory (give the --out directory of nao-coop --robot R study)")
     missing = [name for name in PAIR_FILES if not (root / name).is_file()]
+    if missing and (root / "sets.csv").is_file():  # study --actuated K: its summary is sets.csv
+        raise ResultsError(
+            f"{root}: a study of sets of more motors (study --actuated K): sets.csv and summary.json hold its "
+            "results; the report page is for the study of the m-motor schemes"
+        )
     if missing:
         raise ResultsError(f"{root}: missing {', '.join(missing)} (not a nao-coop --robot R study directory?)")
     summary = _check_summary(root / "summary.json", _json(root / "summary.json"))
