@@ -11,7 +11,6 @@ from __future__ import annotations
 import os
 import statistics
 
-import numpy as np
 from common import timed, write
 
 from nao_coop_dynamics.control.pair_auto_choice import PairAutoChoice
