@@ -72,7 +72,13 @@ class PairDynamics:
         return basis
 
     def inverse(
-        self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, actuated: tuple[int, ...], m: int | None = None
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        qdd: np.ndarray,
+        actuated: tuple[int, ...],
+        m: int | None = None,
+        extra: np.ndarray | None = None,
     ) -> PairClidmResult:
         """The motor torques of ``actuated`` (description order) for the closed motion
         (q, qd, qdd) [rad, rad/s, rad/s^2].
@@ -80,6 +86,8 @@ class PairDynamics:
         Args:
             actuated: the motors: a scheme of m joints, or a redundant set of k > m.
             m: the mobility (None: len(actuated), a scheme).
+            extra: generalized forces the motors must also overcome, added to Gamma (description
+                order), e.g. every joint's friction: a passive joint's reaches the motors through N.
 
         Returns:
             The torques; NaN and SINGULAR where N_A has rank below m (no finite torque). A
@@ -87,6 +95,8 @@ class PairDynamics:
             (the controller's default distribution, no internal-wrench target): N_A's pseudo-inverse.
         """
         gamma = self.tree_torques(q, qd, qdd)
+        if extra is not None:
+            gamma = gamma + extra
         m = len(actuated) if m is None else m
         basis = self.basis(q, m)
         rows = basis[list(actuated)]

@@ -28,13 +28,13 @@ from nao_coop_kinematics.model.robot_config import N_JOINTS, RobotConfig
 
 OBJECT_BODY = "object"
 WELD_NAMES = ("grasp_right", "grasp_left")
-_INTEGRATOR = {
+INTEGRATORS = {
     "Euler": mujoco.mjtIntegrator.mjINT_EULER,
     "RK4": mujoco.mjtIntegrator.mjINT_RK4,
     "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
     "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
 }
-_SOLVER = {"PGS": mujoco.mjtSolver.mjSOL_PGS, "CG": mujoco.mjtSolver.mjSOL_CG, "Newton": mujoco.mjtSolver.mjSOL_NEWTON}
+SOLVERS = {"PGS": mujoco.mjtSolver.mjSOL_PGS, "CG": mujoco.mjtSolver.mjSOL_CG, "Newton": mujoco.mjtSolver.mjSOL_NEWTON}
 
 
 def link_body(j: int) -> str:
@@ -104,8 +104,8 @@ def build_spec(config: RobotConfig, settings: MujocoSettings, build: PlantBuild)
     spec.compiler.degree = False  # joint ranges in radians (MJCF's default is degrees)
     option = spec.option
     option.timestep = settings.timestep
-    option.integrator = _INTEGRATOR[settings.integrator]
-    option.solver = _SOLVER[settings.solver]
+    option.integrator = INTEGRATORS[settings.integrator]
+    option.solver = SOLVERS[settings.solver]
     option.iterations = settings.iterations
     option.tolerance = settings.tolerance
     option.gravity = np.asarray(config.gravity, float)

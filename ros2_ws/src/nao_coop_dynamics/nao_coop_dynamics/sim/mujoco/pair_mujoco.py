@@ -50,49 +50,64 @@ def without_geometry(urdf: str) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def _quat(rotation: np.ndarray) -> np.ndarray:
+def quaternion(rotation: np.ndarray) -> np.ndarray:
+    """MuJoCo's quaternion (w x y z) of a rotation matrix."""
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, np.ascontiguousarray(rotation, float).reshape(9))
     return quat
 
 
-def _parent_body(spec: mujoco.MjSpec, pair: ArmPair, frame: int):
+def parent_body(spec: mujoco.MjSpec, pair: ArmPair, frame: int):
     """The MuJoCo body that moves a Pinocchio frame: its parent joint's body."""
     joint_name = pair.bare.names[pair.bare.frames[frame].parentJoint]
     return spec.joint(joint_name).parent
 
 
-def build_pair_mujoco(pair: ArmPair, body: tuple[pin.Inertia, pin.SE3] | None = None) -> PairMujoco:
-    """MuJoCo's model of ``pair``'s reduced URDF, the tips marked by sites.
+def pair_spec(pair: ArmPair, body: tuple[pin.Inertia, pin.SE3] | None = None) -> mujoco.MjSpec:
+    """The uncompiled MuJoCo model of ``pair``'s reduced URDF (module docstring): the tips marked
+    by sites, the object a body on the first tip's parent.
 
     Args:
         pair: the arms.
         body: the grasped object: its inertia and its frame in the first tip's joint frame (as
             ``ArmPair.with_grasp``); None: the arms alone.
-
-    Returns:
-        The model and its data, with each joint's addresses.
     """
     spec = mujoco.MjSpec.from_string(without_geometry(pair.reduced.urdf))
     for name, frame in zip(TIP_SITES, pair.tip_frames):
         placement = pair.bare.frames[frame].placement  # in its parent joint's frame, the body's
-        site = _parent_body(spec, pair, frame).add_site()
-        site.name, site.pos, site.quat = name, placement.translation, _quat(placement.rotation)
+        site = parent_body(spec, pair, frame).add_site()
+        site.name, site.pos, site.quat = name, placement.translation, quaternion(placement.rotation)
     if body is not None:
         inertia, placement = body
-        added = _parent_body(spec, pair, pair.tip_frames[0]).add_body()
-        added.name, added.pos, added.quat = OBJECT_BODY, placement.translation, _quat(placement.rotation)
+        added = parent_body(spec, pair, pair.tip_frames[0]).add_body()
+        added.name, added.pos, added.quat = OBJECT_BODY, placement.translation, quaternion(placement.rotation)
         added.explicitinertial = True
         added.mass, added.ipos = inertia.mass, inertia.lever
         i = inertia.inertia  # about the centre of mass
         added.fullinertia = [i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]
-    model = spec.compile()
+    return spec
+
+
+def joint_addresses(model: mujoco.MjModel, pair: ArmPair) -> tuple[np.ndarray, np.ndarray]:
+    """Each joint's qpos and dof address (description order)."""
+    qpos = np.array([model.joint(name).qposadr[0] for name in pair.joint_names])
+    dofs = np.array([model.joint(name).dofadr[0] for name in pair.joint_names])
+    return qpos, dofs
+
+
+def build_pair_mujoco(pair: ArmPair, body: tuple[pin.Inertia, pin.SE3] | None = None) -> PairMujoco:
+    """MuJoCo's model of ``pair``'s reduced URDF, the tips marked by sites (:func:`pair_spec`),
+    damping and friction loss off.
+
+    Returns:
+        The model and its data, with each joint's addresses.
+    """
+    model = pair_spec(pair, body).compile()
     model.opt.gravity[:] = pair.reduced.gravity
     model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
     model.dof_damping[:] = 0.0
     model.dof_frictionloss[:] = 0.0
-    qpos = np.array([model.joint(name).qposadr[0] for name in pair.joint_names])
-    dofs = np.array([model.joint(name).dofadr[0] for name in pair.joint_names])
+    qpos, dofs = joint_addresses(model, pair)
     return PairMujoco(model, mujoco.MjData(model), qpos, dofs)
 
 

@@ -1,0 +1,78 @@
+"""Computed torque for any described pair (control/control.computed_torque for NAO's).
+
+The actuated joints' accelerations are the reference's plus the PD on their errors,
+qdd_A = qdd_ref,A + Kd (qd_ref,A - qd_A) + Kp (q_ref,A - q_A); the dependent ones follow by
+closure at the measured state (pair_closure.accelerations), and the torques are the pair's
+CLIDM there (model/pair_dynamics.py), clamped at the peak torques. A redundant set of k > m
+motors takes the least-power distribution (PairDynamics.inverse with m).
+
+The joints' friction, as the URDF gives it (``<dynamics damping friction>``, which Pinocchio and
+MuJoCo both read), is fed forward on every joint, added to Gamma, so that a passive joint's
+friction reaches the motors through the CLIDM's projection: viscous d qd at the measured rate,
+and the dry part f tanh(qd_ref / FRICTION_SPEED) in the reference's direction (the measured
+rate's sign flickers near rest, and a flickering feed-forward shakes the chain: Talos' 1 N m
+on every joint tracked at 202 mrad rms that way, 22 mrad this way). Dry friction at rest cannot
+be fed forward (the tanh is 0 there); integral action is not part of this law.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from nao_coop_dynamics.model.clidm import DynamicsStatus
+from nao_coop_dynamics.model.pair_dynamics import PairDynamics
+from nao_coop_kinematics.closure.pair_closure import PairClosure
+from nao_coop_kinematics.model.arm_pair import ArmPair
+
+FRICTION_SPEED = 0.01  # [rad/s] the dry friction's feed-forward reaches 76 % of f at this speed
+
+
+def joint_friction(pair: ArmPair) -> tuple[np.ndarray, np.ndarray]:
+    """Each joint's viscous [N m s/rad] and dry [N m] friction from the URDF (description order)."""
+    return pair.model.damping[pair.v_index].copy(), pair.model.friction[pair.v_index].copy()
+
+
+@dataclass(frozen=True)
+class PairCommand:
+    """tau: every joint's torque [N m] (zero off the actuated set), clamped; saturated: a clamp
+    acted; status: the CLIDM's (``singular``: no finite torque, tau is zero)."""
+
+    tau: np.ndarray
+    saturated: bool
+    status: str
+
+
+class PairComputedTorque:
+    """The law for ``actuated`` on ``dynamics`` (its model: the object held) with gains kp, kd."""
+
+    def __init__(
+        self,
+        dynamics: PairDynamics,
+        closure: PairClosure,
+        kp: float,
+        kd: float,
+        peaks: np.ndarray,
+        m: int,
+        friction: tuple[np.ndarray, np.ndarray] | None = None,
+    ):
+        """friction: (viscous, dry) per joint to feed forward (:func:`joint_friction`); None: none."""
+        self.dynamics, self.closure = dynamics, closure
+        self.kp, self.kd, self.peaks, self.m = kp, kd, np.asarray(peaks, dtype=float), m
+        self.friction = friction
+
+    def command(self, actuated: tuple[int, ...], q, qd, q_ref, qd_ref, qdd_ref) -> PairCommand:
+        """The torques at the measured (q, qd) [rad, rad/s] for the reference (description order)."""
+        a = list(actuated)
+        qdd_a = qdd_ref[a] + self.kd * (qd_ref[a] - qd[a]) + self.kp * (q_ref[a] - q[a])
+        qdd = self.closure.accelerations(q, qd, qdd_a, actuated)
+        extra = None
+        if self.friction is not None:
+            viscous, dry = self.friction
+            extra = viscous * qd + dry * np.tanh(qd_ref / FRICTION_SPEED)
+        result = self.dynamics.inverse(q, qd, qdd, actuated, self.m, extra)
+        if result.status == DynamicsStatus.SINGULAR:
+            return PairCommand(np.zeros(len(q)), False, str(result.status))
+        tau = np.clip(result.tau, -self.peaks, self.peaks)
+        return PairCommand(tau, bool(np.any(tau != result.tau)), str(result.status))

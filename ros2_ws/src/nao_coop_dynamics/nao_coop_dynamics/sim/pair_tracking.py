@@ -1,0 +1,73 @@
+"""A described pair tracking a closed reference path on a plant, in one process: the loop the
+node suite runs (the driver's step, the controller's cycle), without ROS. Pure.
+
+Each control period the law (control/pair_computed_torque.py) takes the measured state and the
+reference sample at that time, the plant integrates the period under the torques (zero-order
+hold), and the actuated joints' error is read against the reference at the period's end.
+The reference: a study path (study/pair_study.shared_motion) within the peak torques.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque
+from nao_coop_dynamics.study.pair_study import PairStudySettings, SharedMotion, peak_torques, shared_motion
+from nao_coop_kinematics.model.arm_pair import ArmPair
+
+
+@dataclass(frozen=True)
+class Tracking:
+    """The actuated joints' tracking error [rad] (rms over joints and samples, and the largest),
+    the plant's largest closure residual [m, rad] and the periods a torque was clamped."""
+
+    rms: float
+    max: float
+    residual: float
+    saturated: int
+    periods: int
+
+
+def track(plant, law: PairComputedTorque, actuated: tuple[int, ...], t, q, qd, qdd) -> Tracking:
+    """Run ``law`` on ``plant`` along the reference (t, q, qd, qdd: a closed path, (samples, N)).
+
+    Args:
+        plant: a pair plant (sim/mujoco/pair_plant.py): set_state, step, q, qd.
+        law: the controller.
+        actuated: the scheme (or redundant set) the motors drive.
+        t, q, qd, qdd: the reference's samples; its period is the control period.
+    """
+    plant.set_scheme(actuated)
+    plant.set_state(q[0], qd[0])
+    errors, residual, saturated = [], 0.0, 0
+    a = list(actuated)
+    for k in range(len(t) - 1):
+        command = law.command(actuated, plant.q, plant.qd, q[k], qd[k], qdd[k])
+        step = plant.step(command.tau, float(t[k + 1] - t[k]))
+        errors.append(step.q[a] - q[k + 1][a])
+        residual = max(residual, step.residual)
+        saturated += command.saturated
+    errors = np.array(errors)
+    return Tracking(
+        rms=float(np.sqrt(np.mean(errors**2))),
+        max=float(np.abs(errors).max()),
+        residual=float(residual),
+        saturated=int(saturated),
+        periods=len(errors),
+    )
+
+
+def study_reference(pair: ArmPair, admissible, rate: float, seed: int = 1, tries: int = 20) -> SharedMotion | None:
+    """The first of the study's shared motions (trajectories 0, 1, ... of ``seed``) sampled at
+    ``rate`` [Hz] whose torques stay within the peaks (a random box may ask more than a robot's
+    motors give); None when none of ``tries`` does."""
+    samples = int(round(rate * pair.description.study.t_final)) + 1
+    settings = PairStudySettings(trajectories=1, seed=seed, mode="shared", samples=samples)
+    peaks = peak_torques(pair)
+    for index in range(tries):
+        motion = shared_motion(pair, admissible, index, settings)
+        if motion is not None and np.max(np.abs(motion.path.tau) / peaks) <= 1.0:
+            return motion
+    return None
