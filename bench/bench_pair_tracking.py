@@ -1,5 +1,5 @@
 """Tracking on MuJoCo for every shipped pair with study draws: a study path within the peak
-torques (sim/pair_tracking.study_reference) at 100 Hz, the suite's gains, the plant built from
+torques (study/pair_study.motion_within_peaks) at 100 Hz, the suite's gains, the plant built from
 the URDF (sim/mujoco/pair_plant.py), with and without the URDF's joint losses and the law's
 friction feed-forward (control/pair_computed_torque.py). Issue 25's figure: <= 5 mrad rms.
 
@@ -16,8 +16,8 @@ from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque, j
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.sim.mujoco.pair_plant import PairMujocoPlant
-from nao_coop_dynamics.sim.pair_tracking import study_reference, track
-from nao_coop_dynamics.study.pair_study import peak_torques
+from nao_coop_dynamics.sim.pair_tracking import track
+from nao_coop_dynamics.study.pair_study import motion_within_peaks, peak_torques
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
 from nao_coop_kinematics.model.arm_pair import build_arm_pair
@@ -30,7 +30,7 @@ CASES = [("no losses", False, False), ("URDF losses", True, False), ("URDF losse
 
 def measure(name: str) -> list[dict]:
     pair = closed_initial(build_arm_pair(load_description(name)))
-    motion = study_reference(pair, [v.actuated for v in pair_census(pair).admissible], RATE)
+    motion = motion_within_peaks(pair, [v.actuated for v in pair_census(pair).admissible], RATE)
     if motion is None:
         return [{"robot": name, "case": "none", "error": "no study path within the peak torques"}]
     model, path, scheme = motion.case.model, motion.path, motion.case.end_scheme

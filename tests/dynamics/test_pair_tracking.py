@@ -15,8 +15,8 @@ from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque, j
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.sim.mujoco.pair_plant import PairMujocoPlant
-from nao_coop_dynamics.sim.pair_tracking import study_reference, track
-from nao_coop_dynamics.study.pair_study import peak_torques
+from nao_coop_dynamics.sim.pair_tracking import track
+from nao_coop_dynamics.study.pair_study import motion_within_peaks, peak_torques
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
 
@@ -27,7 +27,7 @@ KD = 40.0
 @functools.cache
 def reference(name: str):
     p = closed_initial(pair(name))
-    motion = study_reference(p, [v.actuated for v in pair_census(p).admissible], 100.0)
+    motion = motion_within_peaks(p, [v.actuated for v in pair_census(p).admissible], 100.0)
     assert motion is not None, f"{name}: no study path within the peak torques"
     return p, motion
 
@@ -46,7 +46,7 @@ def run(name: str, losses: bool, feed_forward: bool):
 @pytest.mark.parametrize("name", ["so101_pair", "ur5_pair", "baxter", "g1"])
 def test_a_study_path_is_tracked_within_5_mrad(name):
     p, motion = reference(name)
-    assert np.max(np.abs(motion.path.tau) / peak_torques(p)) <= 1.0  # study_reference's promise
+    assert np.max(np.abs(motion.path.tau) / peak_torques(p)) <= 1.0  # motion_within_peaks' promise
     result = run(name, losses=False, feed_forward=False)
     assert result.rms <= 5e-3 and result.residual < 1e-3, result
     assert result.periods == round(100 * reference(name)[0].description.study.t_final)

@@ -4,7 +4,7 @@ node suite runs (the driver's step, the controller's cycle), without ROS. Pure.
 Each control period the law (control/pair_computed_torque.py) takes the measured state and the
 reference sample at that time, the plant integrates the period under the torques (zero-order
 hold), and the actuated joints' error is read against the reference at the period's end.
-The reference: a study path (study/pair_study.shared_motion) within the peak torques.
+The reference: e.g. a study path within the peak torques (study/pair_study.motion_within_peaks).
 """
 
 from __future__ import annotations
@@ -14,8 +14,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque
-from nao_coop_dynamics.study.pair_study import PairStudySettings, SharedMotion, peak_torques, shared_motion
-from nao_coop_kinematics.model.arm_pair import ArmPair
 
 
 @dataclass(frozen=True)
@@ -57,17 +55,3 @@ def track(plant, law: PairComputedTorque, actuated: tuple[int, ...], t, q, qd, q
         saturated=int(saturated),
         periods=len(errors),
     )
-
-
-def study_reference(pair: ArmPair, admissible, rate: float, seed: int = 1, tries: int = 20) -> SharedMotion | None:
-    """The first of the study's shared motions (trajectories 0, 1, ... of ``seed``) sampled at
-    ``rate`` [Hz] whose torques stay within the peaks (a random box may ask more than a robot's
-    motors give); None when none of ``tries`` does."""
-    samples = int(round(rate * pair.description.study.t_final)) + 1
-    settings = PairStudySettings(trajectories=1, seed=seed, mode="shared", samples=samples)
-    peaks = peak_torques(pair)
-    for index in range(tries):
-        motion = shared_motion(pair, admissible, index, settings)
-        if motion is not None and np.max(np.abs(motion.path.tau) / peaks) <= 1.0:
-            return motion
-    return None

@@ -141,6 +141,20 @@ def shared_motion(pair: ArmPair, admissible, index: int, settings) -> SharedMoti
     return SharedMotion(case, path, basis, gamma, np.einsum("tnm,tn->tm", basis, gamma))
 
 
+def motion_within_peaks(pair: ArmPair, admissible, rate: float, seed: int = 1, tries: int = 20) -> SharedMotion | None:
+    """The first of the study's shared motions (trajectories 0, 1, ... of ``seed``) sampled at
+    ``rate`` [Hz] whose torques stay within the peaks (a random box may ask more than a robot's
+    motors give); None when none of ``tries`` does."""
+    samples = int(round(rate * pair.description.study.t_final)) + 1
+    settings = PairStudySettings(trajectories=1, seed=seed, mode="shared", samples=samples)
+    peaks = peak_torques(pair)
+    for index in range(tries):
+        motion = shared_motion(pair, admissible, index, settings)
+        if motion is not None and np.max(np.abs(motion.path.tau) / peaks) <= 1.0:
+            return motion
+    return None
+
+
 def scheme_torques(motion: SharedMotion, torques: EverySchemeTorques) -> tuple[np.ndarray, np.ndarray]:
     """Every scheme's torques on the motion (schemes, samples, m) and which are singular there."""
     tau, det = torques(motion.basis, motion.force)
