@@ -1,0 +1,59 @@
+"""Whether two described pairs are the same robot: the reduced chain's kinematics and inertias
+compared, not its names or files.
+
+The numbers are what the models compute from, read the same way from any URDF that describes
+the chain: at two fixed configurations (all joints 0, all 0.3 rad), each chain joint's world
+placement and axis (its column of the world-aligned Jacobian), each moving body's spatial
+inertia in world axes (the object included), the tips' and the grasp frame's placements, and
+gravity; in the description's joint order. Joint, link and file names do not enter: a copy of
+the description elsewhere, or the chain renamed, is the same robot; another mass or length is not.
+
+:func:`same_robot` decides, within ``TOLERANCE`` (a URDF written back with 9 significant
+digits is the same robot). :func:`robot_fingerprint` is a short hash of the numbers rounded, a
+label for logs and bag metadata: equal labels mean the same robot, but a hash of rounded floats
+cannot decide alone (a number at a rounding boundary flips the label for a difference of 1e-12).
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+import numpy as np
+import pinocchio as pin
+
+from nao_coop_kinematics.model.arm_pair import ArmPair
+
+TOLERANCE = 1e-6  # [m, rad, kg, kg m^2]: above a 9-digit URDF's rounding, below any real change
+DECIMALS = 6  # the label's rounding
+CONFIGURATIONS = (0.0, 0.3)  # [rad] every joint at once
+
+
+def fingerprint_numbers(pair: ArmPair) -> np.ndarray:
+    """The numbers compared (module docstring)."""
+    model = pair.model
+    data = model.createData()
+    joints = [model.getJointId(name) for name in pair.joint_names]
+    frames = (*pair.tip_frames, pair.grasp_frame)
+    parts = [np.asarray(model.gravity.linear)]
+    for value in CONFIGURATIONS:
+        q = pair.to_pinocchio(np.full(pair.n, value))
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for j, joint in enumerate(joints):
+            parts.append(data.oMi[joint].homogeneous.ravel())
+            parts.append(pin.getJointJacobian(model, data, joint, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, pair.v_index[j]])
+            parts.append(data.oMi[joint].act(model.inertias[joint]).matrix().ravel())
+        parts += [data.oMf[f].homogeneous.ravel() for f in frames]
+    return np.concatenate(parts)
+
+
+def same_robot(a: ArmPair, b: ArmPair) -> bool:
+    """Whether ``a`` and ``b`` are the same robot (module docstring)."""
+    x, y = fingerprint_numbers(a), fingerprint_numbers(b)
+    return x.shape == y.shape and bool(np.all(np.abs(x - y) <= TOLERANCE))
+
+
+def robot_fingerprint(pair: ArmPair) -> str:
+    """A 16-digit label of the robot: the hash of its numbers rounded to ``DECIMALS``."""
+    rounded = np.round(fingerprint_numbers(pair), DECIMALS) + 0.0  # + 0.0: no -0
+    return hashlib.sha256(rounded.tobytes()).hexdigest()[:16]
