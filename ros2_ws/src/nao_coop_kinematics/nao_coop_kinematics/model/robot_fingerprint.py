@@ -41,7 +41,8 @@ def fingerprint_numbers(pair: ArmPair) -> np.ndarray:
         pin.updateFramePlacements(model, data)
         for j, joint in enumerate(joints):
             parts.append(data.oMi[joint].homogeneous.ravel())
-            parts.append(pin.getJointJacobian(model, data, joint, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, pair.v_index[j]])
+            axis = pin.getJointJacobian(model, data, joint, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, pair.v_index[j]]
+            parts.append(axis)
             parts.append(data.oMi[joint].act(model.inertias[joint]).matrix().ravel())
         parts += [data.oMf[f].homogeneous.ravel() for f in frames]
     return np.concatenate(parts)
