@@ -245,7 +245,7 @@ def test_summary_counts_and_ratios():
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["--actuated", "11"], "--actuated: 11 is outside [4, 10]"),
+        (["--actuated", "11"], "--actuated must be 4 to 10, got 11"),
         (["--actuated", "5", "--squeeze", "-1"], "--squeeze"),
         (["--actuated", "5", "--schemes", "all"], "--schemes"),
     ],

@@ -39,24 +39,32 @@ class Recorder(Node):
         batch_period = v.batch_period
         if not output:
             output = f"bags/{name}_{datetime.datetime.now().strftime('%Y%m%d_%H%M%S')}"
-        try:
-            self.bag = BagWriter(output)
-        except BagError as error:
-            raise ValueError(str(error)) from None
         self.log = ThrottledLog(self)
         self.streams = BatchedStreams(self, batch_period > 0, self.log.warn)
         self.batch: list[tuple[int, str, bytes]] = []
         self.subscribed: set[str] = set()  # including those whose type is not installed
         self.types: dict[str, str] = {}
         self.failed = False
-        for topic in self.wanted:
-            if topic in SUITE_TYPES:
-                self.subscribe(self.resolved(topic), SUITE_TYPES[topic], topic in LATCHED_TOPICS)
-        self.create_timer(0.1, self.discover)
-        self.create_timer(self.flush_period, self.flush)
-        if batch_period > 0:
-            self.create_timer(batch_period, self.write_batch, clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.get_logger().info(f"recording to {self.bag.directory}")
+        try:
+            self.bag = BagWriter(output)
+        except BagError as error:
+            raise ValueError(str(error)) from None
+        try:
+            for topic in self.wanted:
+                if topic in SUITE_TYPES:
+                    self.subscribe(self.resolved(topic), SUITE_TYPES[topic], topic in LATCHED_TOPICS)
+            self.create_timer(0.1, self.discover)
+            self.create_timer(self.flush_period, self.flush)
+            if batch_period > 0:
+                self.create_timer(batch_period, self.write_batch, clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self.get_logger().info(f"recording to {self.bag.directory}")
+        except BaseException:
+            # a signal while starting, once the readers are in the graph (rclpy's first log line
+            # alone takes tens of ms): SIGINT's KeyboardInterrupt, or an error of the context
+            # SIGTERM shut down. The runner never gets this node to close: finish the bag here
+            # with what the readers already hold
+            self.close()
+            raise
 
     def resolved(self, topic: str) -> str:
         return self.resolve_topic_name(topic)
