@@ -42,6 +42,7 @@ import time
 
 import numpy as np
 from common import write
+from processes import TICK, cpu_seconds
 
 GOALS = {
     "on_time_100hz_unloaded": 0.999,
@@ -61,16 +62,6 @@ RUN_KEYS = (
     "latency_p99_ms",
     "joint_states",
 )
-TICK = os.sysconf("SC_CLK_TCK")
-
-
-def cpu_seconds(pid: int) -> float:
-    """utime + stime of a process (every thread, exited ones too) [s]; nan once it is gone."""
-    try:
-        fields = pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    except OSError:
-        return float("nan")
-    return (int(fields[11]) + int(fields[12])) / TICK  # fields 14 and 15 of proc(5)
 
 
 def start_burner() -> subprocess.Popen:

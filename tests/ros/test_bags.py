@@ -194,7 +194,7 @@ def test_replay_plays_the_bag(tmp_path):
         suite.close()
 
 
-def test_a_killed_recorder_loses_at_most_a_second_and_bag_repair_rebuilds_it(tmp_path):
+def test_a_killed_recorder_loses_under_half_a_second_and_bag_repair_rebuilds_it(tmp_path):
     import signal
     import time
 
@@ -227,4 +227,4 @@ def test_a_killed_recorder_loses_at_most_a_second_and_bag_repair_rebuilds_it(tmp
     from nao_coop_dynamics.bags.reader import iter_raw
 
     last = max(log_time for _, _, log_time, _ in iter_raw(contents.mcap))
-    assert (killed_at - last) * 1e-9 <= 1.0  # chunks are flushed every 0.5 s
+    assert (killed_at - last) * 1e-9 <= 0.5  # chunks flushed every 0.05 s, batches of 0.05 s, a loaded machine

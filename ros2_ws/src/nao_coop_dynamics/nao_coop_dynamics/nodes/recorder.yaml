@@ -16,9 +16,11 @@ recorder:
     type: string_array
     description: "topics to record (relative names follow the namespace); default: the suite's topics"
     read_only: true
+  # what a kill -9 loses is at most this plus a batch: 0.05 s keeps it under 0.1 s
+  # (bench/bench_recorder.py: 84-86 ms lost, against up to 404 ms at 0.5 s, for 5 % more CPU)
   flush_period:
     type: double
-    default_value: 0.5
+    default_value: 0.05
     description: "chunk flush period [s]"
     read_only: true
     validation:
