@@ -189,6 +189,8 @@ def run_demo(
     env.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))  # above 101: ephemeral ports
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")})
+    # a client on another shell needs the domain (examples/switch_scheme_client.py --domain NN)
+    print(f"nao-coop demo: the suite runs on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}", file=sys.stderr, flush=True)
     processes: list[tuple[str, subprocess.Popen]] = []
 
     def start(package, name, *args, node_params: str = ""):
