@@ -25,7 +25,13 @@ from nao_coop_kinematics.model.robot_description import load_description
 
 ROBOTS = ["so101_pair", "ur5_pair", "baxter", "g1", "talos"]
 RATE, KP, KD = 100.0, 400.0, 40.0
-CASES = [("no losses", False, False), ("URDF losses", True, False), ("URDF losses + feed-forward", True, True)]
+KI = 2000.0  # [1/s^3] under kp kd = 16000, the bound of a stable PID on a double integrator
+CASES = [
+    ("no losses", False, False, 0.0),
+    ("URDF losses", True, False, 0.0),
+    ("URDF losses + feed-forward", True, True, 0.0),
+    ("URDF losses + feed-forward + integral", True, True, KI),
+]
 
 
 def measure(name: str) -> list[dict]:
@@ -36,7 +42,7 @@ def measure(name: str) -> list[dict]:
     model, path, scheme = motion.case.model, motion.path, motion.case.end_scheme
     friction = joint_friction(pair)
     out = []
-    for label, losses, feed_forward in CASES:
+    for label, losses, feed_forward, ki in CASES:
         plant = PairMujocoPlant(pair, model, scheme, load_mujoco_settings(), losses)
         law = PairComputedTorque(
             PairDynamics(pair, model),
@@ -46,6 +52,7 @@ def measure(name: str) -> list[dict]:
             peak_torques(pair),
             len(scheme),
             friction if feed_forward else None,
+            ki,
         )
         start = time.perf_counter()
         result = track(plant, law, scheme, path.t, path.q, path.qd, path.qdd)
@@ -68,13 +75,13 @@ def measure(name: str) -> list[dict]:
 
 def main() -> None:
     runs = [row for name in ROBOTS for row in measure(name)]
-    print(f"{'robot':12s} {'case':28s} {'rms':>9s} {'max':>9s} {'residual':>9s}  (mrad, m/rad; at {RATE:g} Hz)")
+    print(f"{'robot':12s} {'case':38s} {'rms':>9s} {'max':>9s} {'residual':>9s}  (mrad, m/rad; at {RATE:g} Hz)")
     for r in runs:
         if "error" in r:
             print(f"{r['robot']:12s} {r['error']}")
             continue
-        print(f"{r['robot']:12s} {r['case']:28s} {r['rms_mrad']:9.2f} {r['max_mrad']:9.2f} {r['residual']:9.1e}")
-    print(f"wrote {write('pair_tracking', {'rate_hz': RATE, 'kp': KP, 'kd': KD, 'runs': runs})}")
+        print(f"{r['robot']:12s} {r['case']:38s} {r['rms_mrad']:9.2f} {r['max_mrad']:9.2f} {r['residual']:9.1e}")
+    print(f"wrote {write('pair_tracking', {'rate_hz': RATE, 'kp': KP, 'kd': KD, 'ki': KI, 'runs': runs})}")
 
 
 if __name__ == "__main__":

@@ -55,3 +55,26 @@ def test_the_peaks_clamp_and_a_singular_set_gives_zero():
     (bad,) = [v.actuated for v in pair_census(p).verdicts if not v.admissible]
     command = law.command(bad, q, qd, q, qd, qdd)
     assert command.status == "singular" and np.all(command.tau == 0.0)
+
+
+def test_the_integral_grows_by_the_error_holds_when_clamped_and_resets():
+    p, dynamics, closure, q, qd, qdd, actuated, m = closed_state("so101_pair")
+    law = PairComputedTorque(dynamics, closure, 400.0, 40.0, np.full(p.n, 1e6), m, ki=100.0, integral_limit=0.01)
+    q_ref = q + 0.001  # every joint 1 mrad behind
+    law.command(actuated, q, qd, q_ref, qd, qdd, dt=0.0)
+    assert np.all(law.integral == 0.0)  # no time passed
+    law.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)
+    np.testing.assert_allclose(law.integral, 0.0005)  # every joint's, not only the actuated ones'
+    for _ in range(30):
+        law.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)
+    np.testing.assert_allclose(law.integral, 0.01)  # the anti-windup clamp
+    plain = PairComputedTorque(dynamics, closure, 400.0, 40.0, np.full(p.n, 1e6), m)
+    with_integral = law.command(actuated, q, qd, q_ref, qd, qdd, dt=0.0).tau
+    assert not np.allclose(with_integral, plain.command(actuated, q, qd, q_ref, qd, qdd).tau)
+    law.reset()
+    assert np.all(law.integral == 0.0)
+    clamped = PairComputedTorque(dynamics, closure, 400.0, 40.0, np.full(p.n, 1e-3), m, ki=100.0)
+    clamped.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)  # saturates: the next step holds
+    before = clamped.integral.copy()
+    clamped.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)
+    np.testing.assert_array_equal(clamped.integral, before)

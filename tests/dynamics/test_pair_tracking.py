@@ -32,13 +32,13 @@ def reference(name: str):
     return p, motion
 
 
-def run(name: str, losses: bool, feed_forward: bool):
+def run(name: str, losses: bool, feed_forward: bool, ki: float = 0.0):
     p, motion = reference(name)
     model, path, scheme = motion.case.model, motion.path, motion.case.end_scheme
     plant = PairMujocoPlant(p, model, scheme, load_mujoco_settings(), losses)
     friction = joint_friction(p) if feed_forward else None
     law = PairComputedTorque(
-        PairDynamics(p, model), PairClosure(p, model), KP, KD, peak_torques(p), len(scheme), friction
+        PairDynamics(p, model), PairClosure(p, model), KP, KD, peak_torques(p), len(scheme), friction, ki
     )
     return track(plant, law, scheme, path.t, path.q, path.qd, path.qdd)
 
@@ -56,3 +56,9 @@ def test_baxters_damping_needs_the_feed_forward():
     without = run("baxter", losses=True, feed_forward=False)
     with_it = run("baxter", losses=True, feed_forward=True)
     assert with_it.rms <= 5e-3 < without.rms, (with_it, without)
+
+
+def test_the_integral_takes_out_what_dry_friction_leaves():
+    fed = run("talos", losses=True, feed_forward=True)  # 1 N m of dry friction on every joint
+    integral = run("talos", losses=True, feed_forward=True, ki=2000.0)
+    assert integral.rms < 0.7 * fed.rms, (integral, fed)

@@ -1,7 +1,8 @@
 """Computed torque for any described pair (control/control.computed_torque for NAO's).
 
-The actuated joints' accelerations are the reference's plus the PD on their errors,
-qdd_A = qdd_ref,A + Kd (qd_ref,A - qd_A) + Kp (q_ref,A - q_A); the dependent ones follow by
+The actuated joints' accelerations are the reference's plus the PD on their errors, and with
+``ki`` an integral, qdd_A = qdd_ref,A + Kd (qd_ref,A - qd_A) + Kp (q_ref,A - q_A) + Ki z_A; the
+dependent ones follow by
 closure at the measured state (pair_closure.accelerations), and the torques are the pair's
 CLIDM there (model/pair_dynamics.py), clamped at the peak torques. A redundant set of k > m
 motors takes the least-power distribution (PairDynamics.inverse with m).
@@ -12,7 +13,10 @@ friction reaches the motors through the CLIDM's projection: viscous d qd at the 
 and the dry part f tanh(qd_ref / FRICTION_SPEED) in the reference's direction (the measured
 rate's sign flickers near rest, and a flickering feed-forward shakes the chain: Talos' 1 N m
 on every joint tracked at 202 mrad rms that way, 22 mrad this way). Dry friction at rest cannot
-be fed forward (the tanh is 0 there); integral action is not part of this law.
+be fed forward (the tanh is 0 there): the integral is for that. It integrates every joint's
+error, z = integral of (q_ref - q) dt, so that it does not depend on the scheme and carries
+across a switch as it is; it is clamped at ``integral_limit`` (anti-windup), it does not grow
+while a torque is clamped, and ``reset`` empties it (a recovery's new reference).
 """
 
 from __future__ import annotations
@@ -56,16 +60,30 @@ class PairComputedTorque:
         peaks: np.ndarray,
         m: int,
         friction: tuple[np.ndarray, np.ndarray] | None = None,
+        ki: float = 0.0,
+        integral_limit: float = 0.01,
     ):
-        """friction: (viscous, dry) per joint to feed forward (:func:`joint_friction`); None: none."""
+        """friction: (viscous, dry) per joint to feed forward (:func:`joint_friction`); None: none.
+        ki [1/s^3], integral_limit [rad s]: the integral (module docstring); ki 0: none."""
         self.dynamics, self.closure = dynamics, closure
         self.kp, self.kd, self.peaks, self.m = kp, kd, np.asarray(peaks, dtype=float), m
         self.friction = friction
+        self.ki, self.integral_limit = ki, integral_limit
+        self.integral = np.zeros(dynamics.pair.n)
+        self.saturated = False  # the last command's: the integral holds while a torque is clamped
 
-    def command(self, actuated: tuple[int, ...], q, qd, q_ref, qd_ref, qdd_ref) -> PairCommand:
-        """The torques at the measured (q, qd) [rad, rad/s] for the reference (description order)."""
+    def reset(self) -> None:
+        """Empty the integral (a new reference after a recovery)."""
+        self.integral[:] = 0.0
+
+    def command(self, actuated: tuple[int, ...], q, qd, q_ref, qd_ref, qdd_ref, dt: float = 0.0) -> PairCommand:
+        """The torques at the measured (q, qd) [rad, rad/s] for the reference (description order);
+        ``dt`` [s]: the time since the last command, what the integral grows by (0: it holds)."""
         a = list(actuated)
-        qdd_a = qdd_ref[a] + self.kd * (qd_ref[a] - qd[a]) + self.kp * (q_ref[a] - q[a])
+        if self.ki and dt > 0 and not self.saturated:
+            limit = self.integral_limit
+            self.integral = np.clip(self.integral + (q_ref - q) * dt, -limit, limit)
+        qdd_a = qdd_ref[a] + self.kd * (qd_ref[a] - qd[a]) + self.kp * (q_ref[a] - q[a]) + self.ki * self.integral[a]
         qdd = self.closure.accelerations(q, qd, qdd_a, actuated)
         extra = None
         if self.friction is not None:
@@ -75,4 +93,5 @@ class PairComputedTorque:
         if result.status == DynamicsStatus.SINGULAR:
             return PairCommand(np.zeros(len(q)), False, str(result.status))
         tau = np.clip(result.tau, -self.peaks, self.peaks)
-        return PairCommand(tau, bool(np.any(tau != result.tau)), str(result.status))
+        self.saturated = bool(np.any(tau != result.tau))
+        return PairCommand(tau, self.saturated, str(result.status))

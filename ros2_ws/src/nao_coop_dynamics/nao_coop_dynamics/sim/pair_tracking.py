@@ -42,7 +42,8 @@ def track(plant, law: PairComputedTorque, actuated: tuple[int, ...], t, q, qd, q
     errors, residual, saturated = [], 0.0, 0
     a = list(actuated)
     for k in range(len(t) - 1):
-        command = law.command(actuated, plant.q, plant.qd, q[k], qd[k], qdd[k])
+        since = float(t[k] - t[k - 1]) if k else 0.0  # the integral's growth: the period just run
+        command = law.command(actuated, plant.q, plant.qd, q[k], qd[k], qdd[k], since)
         step = plant.step(command.tau, float(t[k + 1] - t[k]))
         errors.append(step.q[a] - q[k + 1][a])
         residual = max(residual, step.residual)
