@@ -13,6 +13,7 @@ import pytest
 
 from nao_coop_dynamics.cli import redundant_study
 from nao_coop_dynamics.cli.main import main
+from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.schemes import parse_mask
 
 from .test_redundant_study import study_row as row
@@ -92,10 +93,6 @@ def test_an_unreachable_scheduler_is_one_line(study, tmp_path, capsys):
     assert err == "nao-coop: --scheduler tcp://127.0.0.1:9: Timed out trying to connect to tcp://127.0.0.1:9\n"
 
 
-class Refused(Exception):
-    pass
-
-
 @pytest.mark.parametrize(
     "values, fragment",
     [
@@ -105,10 +102,10 @@ class Refused(Exception):
         ({"schemes": "all"}, "--schemes is for the 4-motor study"),
     ],
 )
-def test_bad_options_are_the_caller_s_usage_error_before_any_work(study, tmp_path, values, fragment):
+def test_bad_options_are_a_usage_error_before_any_work(study, tmp_path, values, fragment):
     args = argparse.Namespace(
         **{"actuated": 5, "squeeze": None, "schemes": "admissible", "out": str(tmp_path), "trajectories": 1} | values
     )
-    with pytest.raises(Refused, match=fragment.replace("(", r"\(")):
-        redundant_study.run_redundant_command(args, None, None, Refused)
+    with pytest.raises(UsageError, match=fragment.replace("(", r"\(")):
+        redundant_study.run_redundant_command(args, None, None)
     assert study == {} and list(tmp_path.iterdir()) == []

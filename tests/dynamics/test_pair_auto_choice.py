@@ -69,3 +69,11 @@ def test_the_choice_is_the_brute_force_one(margin, threshold):
     assert choice.current_eta == pytest.approx(current_eta, rel=1e-7)
     if expected is not None:
         assert choice.saving > threshold and choice.best_eta < choice.current_eta
+
+
+def test_a_current_scheme_that_is_not_admissible_is_refused():
+    p, admissible, dynamics, reference, _ = setting("so101_pair")
+    chooser = PairAutoChoice(dynamics, admissible, peak_torques(p))
+    (bad,) = [v.actuated for v in pair_census(p).verdicts if not v.admissible]
+    with pytest.raises(ValueError, match="is not one of the admissible ones"):
+        chooser.choose(bad, reference, 0.0, 0.0)

@@ -78,3 +78,15 @@ def test_the_integral_grows_by_the_error_holds_when_clamped_and_resets():
     before = clamped.integral.copy()
     clamped.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)
     np.testing.assert_array_equal(clamped.integral, before)
+
+
+def test_a_special_configuration_gives_zero_not_a_traceback(monkeypatch):
+    p, dynamics, closure, q, qd, qdd, actuated, m = closed_state("so101_pair")
+    law = PairComputedTorque(dynamics, closure, 400.0, 40.0, np.full(p.n, 1e6), m)
+
+    def special(*args, **kwargs):
+        raise ValueError("J_c's rank here is not 6: a special configuration")
+
+    monkeypatch.setattr(dynamics, "inverse", special)
+    command = law.command(actuated, q, qd, q, qd, qdd)
+    assert command.status == "special" and np.all(command.tau == 0.0)

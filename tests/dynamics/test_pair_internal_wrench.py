@@ -1,14 +1,14 @@
 """model/pair_internal_wrench.py across the shipped pairs: each hand's wrench is the one its
 own arm's bare dynamics need (tau = Gamma_bare + J^T w on every joint of each arm, an
-independent check of the cut, the balance and the frames), the hands' wrenches add up to the
-object's, the affine model is exact in tau_A, and a squeeze is internal."""
+independent check of the cut, the balance and the frames), the affine model is exact in tau_A,
+and a squeeze is a pure force along the tips' line."""
 
 from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from kinematics.robots import SHIPPED, pair
 
@@ -40,8 +40,7 @@ def test_each_hands_wrench_is_what_its_bare_arm_needs(name, seed):
     actuated = tuple(sorted(rng.choice(p.n, m, replace=False)))
     qdd = closure.accelerations(q, qd, rng.normal(size=m), actuated)
     result = dynamics.inverse(q, qd, qdd, actuated)
-    if result.status != DynamicsStatus.OK:
-        return
+    assume(result.status == DynamicsStatus.OK)  # near a singularity the torques lose digits as 1 / sigma
     hands = wrench.wrenches(q, qd, qdd, result.gamma, actuated, result.tau[list(actuated)])
     np.testing.assert_allclose(
         hands.first + hands.second, hands.object, atol=1e-12 * max(1.0, np.abs(hands.object).max())
@@ -86,7 +85,15 @@ def test_the_affine_model_is_exact_and_a_squeeze_is_internal(name, seed):
     )
     squeeze = wrench.squeeze(q, 3.0)
     assert np.linalg.norm(squeeze[:3]) == pytest.approx(3.0, rel=1e-12)
-    assert np.all(squeeze[3:] == 0.0)
+    # a pure force along the tips' line: no moment about either tip, and directed from the second to the first
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, p.to_pinocchio(q))
+    frame = data.oMf[p.object_frame]
+    first, second = (frame.rotation.T @ (data.oMf[f].translation - frame.translation) for f in p.tip_frames)
+    for tip in (first, second):
+        moment = squeeze[3:] - np.cross(tip, squeeze[:3])
+        assert np.linalg.norm(moment) < 1e-12 * max(1.0, np.linalg.norm(tip))
+    np.testing.assert_allclose(squeeze[:3], -3.0 * (second - first) / np.linalg.norm(second - first), atol=1e-12)
 
 
 def test_the_objects_inertia_is_the_described_one():

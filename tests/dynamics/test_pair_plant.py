@@ -35,7 +35,8 @@ def test_the_plant_moves_as_the_exact_closed_chain(name):
     plant = PairMujocoPlant(p, p.model, actuated, load_mujoco_settings())
     plant.set_state(q, qd)
     assert plant.residual() < 1e-12
-    np.testing.assert_allclose(plant.q, q) and np.testing.assert_allclose(plant.qd, qd)
+    np.testing.assert_allclose(plant.q, q)
+    np.testing.assert_allclose(plant.qd, qd)
     plant.data.qfrc_applied[plant.dofs] = tau
     mujoco.mj_forward(plant.model, plant.data)
     exact = PairDirectDynamics(p).accelerations(q, qd, tau).qdd

@@ -25,6 +25,7 @@ from nao_coop_dynamics.study.pair_redundant_study import (
 from nao_coop_dynamics.study.pair_study import shared_motion
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import closed_initial
+from nao_coop_kinematics.schemes import joint_mask
 
 SAMPLES = 40
 
@@ -41,7 +42,7 @@ def test_a_sets_least_power_is_at_most_its_best_schemes(name, k):
     sets = redundant_sets(p.n, admissible, k)
     torques = EverySchemeTorques(p.n, len(admissible[0]), np.array(admissible))
     rows = redundant_trajectory(p, admissible, sets, torques, 0, settings)
-    assert len(rows) == len(sets) and {r["set"] for r in rows} == {r["set"] for r in rows}
+    assert [r["set"] for r in rows] == [joint_mask(s, p.n, p.n_first) for s in sets]
     compared = 0
     for r in rows:
         if r["status"] == "singular" or math.isnan(r["eta_best_scheme"]):
@@ -90,7 +91,9 @@ def test_the_study_runs_and_the_summary_ranks(tmp_path):
     p, admissible = study_pair("so101_pair")
     settings = PairRedundantSettings(trajectories=2, seed=1, actuated=5, samples=SAMPLES, workers=1, squeeze=2.0)
     sets, rows = run_pair_redundant_study(p, admissible, settings)
-    assert len(rows) == 2 * len(sets) and not math.isnan(rows[0]["eta_squeeze"])
+    assert len(rows) == 2 * len(sets)
+    squeezed = [r for r in rows if not math.isnan(r["eta_squeeze"])]  # within the peaks with the squeeze too
+    assert squeezed and all(r["status"] == "ok" for r in squeezed)
     summary = set_summary(rows)
     medians = [s["median_eta"] for s in summary if not math.isnan(s["median_eta"])]
     assert medians == sorted(medians) and len(summary) == len(sets)

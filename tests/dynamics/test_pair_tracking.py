@@ -62,3 +62,8 @@ def test_the_integral_takes_out_what_dry_friction_leaves():
     fed = run("talos", losses=True, feed_forward=True)  # 1 N m of dry friction on every joint
     integral = run("talos", losses=True, feed_forward=True, ki=2000.0)
     assert integral.rms < 0.7 * fed.rms, (integral, fed)
+
+
+def test_a_reference_of_one_sample_is_refused():
+    with pytest.raises(ValueError, match="tracking needs two at least"):
+        track(None, None, (0, 1, 2, 3), np.zeros(1), np.zeros((1, 10)), np.zeros((1, 10)), np.zeros((1, 10)))

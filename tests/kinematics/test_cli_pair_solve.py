@@ -48,3 +48,11 @@ def test_bad_input_is_one_line(capsys):
     ):
         code, out, err = run(capsys, "--robot", "so101_pair", "solve", *SCHEME, *argv)
         assert code == 2 and out == "" and message in err and "Traceback" not in err
+
+
+def test_not_m_actuated_joints_is_one_line(capsys):
+    for mask, count in (("11111-11111", 10), ("11100-11000", 5), ("11000-01000", 3)):
+        values = ["0"] * count
+        code, out, err = run(capsys, "--robot", "so101_pair", "solve", "--scheme", mask, "--actuated", *values)
+        assert code == 2 and out == "" and f"actuates {count} joints: solve takes exactly m = 4" in err
+        assert "Traceback" not in err and "internal error" not in err

@@ -40,6 +40,8 @@ def test_the_starts_are_deterministic_and_within_the_limits():
     assert np.all(a[:, [2, 3, 4, 8]] == p.q_initial[[2, 3, 4, 8]])
     with pytest.raises(ValueError, match=f"at least {MIN_STARTS}"):
         pair_branches(p, (2, 3, 4, 8), p.q_initial[[2, 3, 4, 8]], 4, count=3)
+    with pytest.raises(ValueError, match="exactly m = 4"):
+        pair_branches(p, (2, 3, 4, 8, 9), p.q_initial[[2, 3, 4, 8, 9]], 4)
 
 
 def test_whole_turns_bring_a_joint_into_its_limits_only_where_they_can():

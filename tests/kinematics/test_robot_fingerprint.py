@@ -39,6 +39,11 @@ def test_a_copy_elsewhere_is_the_same_robot_and_a_change_is_not(tmp_path):
 
     assert not same_robot(original, copied("so101_pair", tmp_path, heavier))
 
+    def stiffer(data):  # a small inertia 1 % off: relative, not absolute, tolerance
+        data["object"]["inertia"] = [1.01 * v for v in data["object"]["inertia"]]
+
+    assert not same_robot(original, copied("so101_pair", tmp_path, stiffer))
+
 
 def test_every_shipped_robot_differs_from_every_other():
     pairs = [pair(name) for name in SHIPPED if name != "nao_t14"]

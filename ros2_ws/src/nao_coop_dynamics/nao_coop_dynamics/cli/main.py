@@ -101,7 +101,7 @@ def _cmd_study(args) -> int:
     if args.actuated not in (None, 4):
         from nao_coop_dynamics.cli.redundant_study import run_redundant_command
 
-        return run_redundant_command(args, config, study, UsageError)
+        return run_redundant_command(args, config, study)
     from nao_coop_dynamics.study.study_jobs import WorkerPlan
 
     settings = StudySettings(

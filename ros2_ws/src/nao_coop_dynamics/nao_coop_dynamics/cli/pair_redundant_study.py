@@ -16,6 +16,7 @@ from nao_coop_dynamics.model.eta_weights import eta_unit, eta_variant
 from nao_coop_dynamics.study import study_io
 from nao_coop_dynamics.study.pair_redundant_study import (
     PairRedundantSettings,
+    ratios_to_best_scheme,
     run_pair_redundant_study,
     set_summary,
 )
@@ -72,7 +73,7 @@ def run_pair_redundant_command(args, pair: ArmPair, admissible, out: pathlib.Pat
         entry["actuated"] = " ".join(pair.joint_names[j] for j in joints)
     study_io.write_csv(out / "rows.csv", rows)
     study_io.write_csv(out / "sets.csv", summary_sets)
-    ratios = [r["eta_free"] / r["eta_best_scheme"] for r in rows if r["eta_best_scheme"] > 0]
+    ratios = ratios_to_best_scheme(rows)
     summary = {
         "robot": robot_record(pair),
         "name": pair.name,

@@ -18,9 +18,10 @@ from nao_coop_dynamics.study.redundant_study import (
     settings_record,
     summarize,
 )
+from nao_coop_kinematics.cli.support import UsageError
 
 
-def run_redundant_command(args, config, study, usage_error) -> int:
+def run_redundant_command(args, config, study) -> int:
     """Run the study for ``args`` (trajectories, seed, actuated, squeeze, workers, scheduler, out) and
     write rows.csv, summary.json and fig_redundant_k<K>.png to ``args.out``."""
     from nao_coop_dynamics.study import study_io
@@ -28,11 +29,11 @@ def run_redundant_command(args, config, study, usage_error) -> int:
     from nao_coop_dynamics.study.study_jobs import WorkerPlan
 
     if not 5 <= args.actuated <= 10:
-        raise usage_error(f"--actuated must be 4 to 10, got {args.actuated}")
+        raise UsageError(f"--actuated must be 4 to 10, got {args.actuated}")
     if args.squeeze is not None and not args.squeeze >= 0:
-        raise usage_error(f"--squeeze must be a force >= 0 N, got {args.squeeze}")
+        raise UsageError(f"--squeeze must be a force >= 0 N, got {args.squeeze}")
     if args.schemes != "admissible":
-        raise usage_error("--schemes is for the 4-motor study; --actuated runs every admissible set")
+        raise UsageError("--schemes is for the 4-motor study; --actuated runs every admissible set")
     out = pathlib.Path(args.out)
     settings = RedundantStudySettings(
         trajectories=args.trajectories,

@@ -76,7 +76,12 @@ class PairAutoChoice:
             reference: [(t, q, qd, qdd)] the closed states ahead, at least two.
             margin: the least smallest singular value of N_A allowed along the reference.
             threshold: the least saving (a fraction of the current eta) worth a switch.
+
+        Raises:
+            ValueError: ``current`` is not an admissible scheme.
         """
+        if tuple(current) not in self.index:
+            raise ValueError(f"the current scheme {tuple(current)} is not one of the admissible ones")
         eta, ratio, basis = self.predictions(reference)
         current_eta = float(eta[self.index[tuple(current)]])
         tried = 0

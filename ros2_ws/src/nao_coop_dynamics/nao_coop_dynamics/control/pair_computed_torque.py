@@ -41,7 +41,8 @@ def joint_friction(pair: ArmPair) -> tuple[np.ndarray, np.ndarray]:
 @dataclass(frozen=True)
 class PairCommand:
     """tau: every joint's torque [N m] (zero off the actuated set), clamped; saturated: a clamp
-    acted; status: the CLIDM's (``singular``: no finite torque, tau is zero)."""
+    acted; status: the CLIDM's (``singular``: no finite torque; ``special``: J_c loses rank at the
+    measured state; tau is zero for both)."""
 
     tau: np.ndarray
     saturated: bool
@@ -89,7 +90,10 @@ class PairComputedTorque:
         if self.friction is not None:
             viscous, dry = self.friction
             extra = viscous * qd + dry * np.tanh(qd_ref / FRICTION_SPEED)
-        result = self.dynamics.inverse(q, qd, qdd, actuated, self.m, extra)
+        try:
+            result = self.dynamics.inverse(q, qd, qdd, actuated, self.m, extra)
+        except ValueError:  # J_c's rank is not N - m here: a special configuration, no basis
+            return PairCommand(np.zeros(len(q)), False, "special")
         if result.status == DynamicsStatus.SINGULAR:
             return PairCommand(np.zeros(len(q)), False, str(result.status))
         tau = np.clip(result.tau, -self.peaks, self.peaks)

@@ -7,7 +7,8 @@ directions load the object without moving it (internal loading). This module cho
 sample by sample, lexicographically:
 
 1. if an internal-wrench target is given, the internal wrench closest to it (least squares,
-   moments divided by ``LENGTH_SCALE`` so that forces and moments weigh alike);
+   moments divided by ``length_scale``, NAO's ``LENGTH_SCALE`` by default, so that forces and
+   moments weigh alike);
 2. among those, the least power loss: least tau^T diag(weights) tau (eq. 48 is unweighted:
    weights 1);
 3. within the motors' torque bounds, when given.
@@ -208,27 +209,27 @@ def distribute(
     """
     n_act, force, w, lower, upper = checked_problem(n_act, force, weights, lower, upper, internal, target)
     scaling = wrench_scale(length_scale)
-    k, dof = n_act.shape[-2:]
+    k, m = n_act.shape[-2:]
     scale = 1.0 / np.sqrt(w)
     b_mat = n_act * scale[:, None]
     u_full, sigma, vt = np.linalg.svd(b_mat, full_matrices=True)
-    sigma_min = sigma[..., dof - 1]
+    sigma_min = sigma[..., m - 1]
     with np.errstate(divide="ignore", invalid="ignore"):
         coeff = np.einsum("...ij,...j->...i", vt, force) / sigma
-    u_p = np.einsum("...ij,...j->...i", u_full[..., :, :dof], coeff)
-    basis = u_full[..., :, dof:]  # (..., k, k - dof): internal directions in u
-    m = k - dof
+    u_p = np.einsum("...ij,...j->...i", u_full[..., :, :m], coeff)
+    basis = u_full[..., :, m:]  # (..., k, k - m): the internal directions in u
+    n_internal = k - m
     shape = force.shape[:-1]
-    z = np.zeros(shape + (m,))
+    z = np.zeros(shape + (n_internal,))
     tau_p = u_p * scale
     if internal is not None:
         # internal wrench, scaled: D (offset - E diag(s) (u_p + Z z)) = reached_p - F z
         e_scaled = scaling[:, None] * internal.map * scale  # (..., 6, k)
         reached_p = scaling * internal.offset - np.einsum("...ij,...j->...i", e_scaled, u_p)
-        f_mat = e_scaled @ basis  # (..., 6, m)
+        f_mat = e_scaled @ basis  # (..., 6, k - m)
         if target is not None:
             residual = reached_p - scaling * np.asarray(target, float)
-            if m:
+            if n_internal:
                 z = np.einsum("...ij,...j->...i", np.linalg.pinv(f_mat), residual)
     tau = tau_p + scale * np.einsum("...ij,...j->...i", basis, z)
     tau_free = tau.copy()
@@ -243,7 +244,7 @@ def distribute(
             if path in stopped:
                 status[index] = SKIPPED
                 continue
-            if m == 0:
+            if n_internal == 0:
                 status[index] = INFEASIBLE
                 if stop_at_infeasible:
                     stopped.add(path)

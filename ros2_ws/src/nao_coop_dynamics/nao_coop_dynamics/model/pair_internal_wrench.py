@@ -18,9 +18,10 @@ object's inertia, the model's on the first tip's joint less the bare arms' (arm_
 Convention: [force; moment] in the object frame (``pair.object_frame``: its axes, moments
 about its origin). The internal wrench is the second hand's internal part,
 w_int = (w_second - w_first) / 2 (the first hand's is its opposite); a squeeze of s newtons
-(each hand pushing towards the other along the line between the tips) is [-s u; 0], u the unit
-vector from the first tip to the second. The study's torque distribution takes it as
-w_int = offset - map tau_A (distribution/torque_distribution.InternalModel).
+(each hand pushing towards the other along the line between the tips) is a pure force along
+that line, -s u with u the unit vector from the first tip to the second (its moment about the
+object frame's origin is that of a force through the tips' midpoint). The study's torque
+distribution takes it as w_int = offset - map tau_A (distribution/torque_distribution.InternalModel).
 """
 
 from __future__ import annotations
@@ -112,8 +113,14 @@ class PairInternalWrench:
         return PairWrenches(first=net - second, second=second, internal=internal, object=net)
 
     def squeeze(self, q: np.ndarray, squeeze: float) -> np.ndarray:
-        """The internal wrench of a squeeze of ``squeeze`` newtons at ``q``, object frame."""
+        """The internal wrench of a squeeze of ``squeeze`` newtons at ``q``, object frame: each
+        hand pushing towards the other along the line between the tips, so the second hand's
+        internal part is [-s u; -s (mid - o) x u] about the object frame's origin o (mid: the
+        tips' midpoint), a pure force along that line."""
         pin.framesForwardKinematics(self.model, self.data, self.pair.to_pinocchio(q))
         first, second = (self.data.oMf[f].translation for f in self.pair.tip_frames)
-        between = self.data.oMf[self.pair.object_frame].rotation.T @ (second - first)
-        return np.concatenate([-squeeze * between / np.linalg.norm(between), np.zeros(3)])
+        frame = self.data.oMf[self.pair.object_frame]
+        u = frame.rotation.T @ (second - first)
+        u /= np.linalg.norm(u)
+        mid = frame.rotation.T @ (0.5 * (first + second) - frame.translation)
+        return np.concatenate([-squeeze * u, -squeeze * np.cross(mid, u)])

@@ -35,8 +35,13 @@ def track(plant, law: PairComputedTorque, actuated: tuple[int, ...], t, q, qd, q
         plant: a pair plant (sim/mujoco/pair_plant.py): set_state, step, q, qd.
         law: the controller.
         actuated: the scheme (or redundant set) the motors drive.
-        t, q, qd, qdd: the reference's samples; its period is the control period.
+        t, q, qd, qdd: the reference's samples (two at least); its period is the control period.
+
+    Raises:
+        ValueError: fewer than two samples.
     """
+    if len(t) < 2:
+        raise ValueError(f"a reference of {len(t)} samples: tracking needs two at least")
     plant.set_scheme(actuated)
     plant.set_state(q[0], qd[0])
     errors, residual, saturated = [], 0.0, 0

@@ -9,8 +9,9 @@ torques over its motors (distribution/torque_distribution.distribute, N_R^T tau_
   are one of R's solutions, so eta_free <= the best contained scheme's eta on the motion;
 - ``eta``: least power within the motors' peak torques (ProxQP where a bound is active);
   NaN where no torque within the peaks serves a sample (``infeasible``);
-- with a squeeze s > 0, ``eta_squeeze``: the same with the internal wrench held at a squeeze of
-  s newtons between the tips (model/pair_internal_wrench.py), least squares over its six
+- with a squeeze s > 0, ``eta_squeeze``: the same, within the peaks too, with the internal wrench
+  held at a squeeze of s newtons between the tips (model/pair_internal_wrench.py; NaN where no
+  torque within the peaks serves a sample), least squares over its six
   components, and ``squeeze_miss``, the largest distance of the internal force reached from the
   squeeze's along the path [N]: 0 only when the k - m internal directions can reach it.
 
@@ -42,6 +43,16 @@ from nao_coop_kinematics.model.robot_description import RobotDescription
 from nao_coop_kinematics.schemes import joint_mask
 
 SETS_PER_CALL = 64  # sets per batched distribution: bounds its arrays (Baxter: 2002 sets x 200 samples)
+NO_MOTION = {  # a trajectory whose motion could not be followed: every set's row
+    "status": "motion_failure",
+    "best_scheme": "",
+    "eta_best_scheme": float("nan"),
+    "best_scheme_peak_ratio": float("nan"),
+    "eta_free": float("nan"),
+    "eta": float("nan"),
+    "eta_squeeze": float("nan"),
+    "squeeze_miss": float("nan"),
+}
 
 
 @dataclass(frozen=True)
@@ -95,7 +106,7 @@ def _set_row(index, pair, admissible, schemes, actuated, t, w, bounded, squeezed
         "eta_squeeze": np.nan,
         "squeeze_miss": np.nan,
     }
-    if squeezed is not None and status != "singular":
+    if squeezed is not None and status != "singular" and not np.any(squeezed.status[g] == INFEASIBLE):
         row["eta_squeeze"] = float(_eta(squeezed.tau[g], w, t))
         row["squeeze_miss"] = float(np.max(np.linalg.norm(squeezed.missing[g][:, :3], axis=-1)))
     return row
@@ -108,21 +119,7 @@ def redundant_trajectory(
     motion = shared_motion(pair, admissible, index, settings)
     masks = [joint_mask(s, pair.n, pair.n_first) for s in sets]
     if motion is None:
-        return [
-            {
-                "trajectory": index,
-                "set": mask,
-                "status": "motion_failure",
-                "best_scheme": "",
-                "eta_best_scheme": np.nan,
-                "best_scheme_peak_ratio": np.nan,
-                "eta_free": np.nan,
-                "eta": np.nan,
-                "eta_squeeze": np.nan,
-                "squeeze_miss": np.nan,
-            }
-            for mask in masks
-        ]
+        return [{"trajectory": index, "set": mask, **NO_MOTION} for mask in masks]
     t, weights, peaks = motion.path.t, eta_variant(pair, settings.eta).weights, peak_torques(pair)
     tau_schemes, singular = scheme_torques(motion, torques)
     scheme_weights = weights[torques.schemes]
@@ -157,7 +154,18 @@ def redundant_trajectory(
             if target is not None:
                 mapping = np.moveaxis(full_map[:, :, joints], 2, 0)  # (sets, samples, 6, k)
                 model = InternalModel(np.broadcast_to(offset, mapping.shape[:-1]), mapping)
-                squeezed = distribute(n_act, force, w, internal=model, target=target, length_scale=pair.length_scale)
+                wanted = np.broadcast_to(target, mapping.shape[:-1])  # per set and sample, as the QPs index it
+                squeezed = distribute(
+                    n_act,
+                    force,
+                    w,
+                    -bound,
+                    bound,
+                    internal=model,
+                    target=wanted,
+                    stop_at_infeasible=True,
+                    length_scale=pair.length_scale,
+                )
             for g, actuated in zip(range(len(joints)), joints):
                 rows.append(_set_row(index, pair, admissible, schemes, actuated, t, w, bounded, squeezed, g))
     return rows
@@ -211,26 +219,37 @@ def run_pair_redundant_study(
     return sets, [row for rows in results for row in rows]
 
 
+def ratios_to_best_scheme(rows: list[dict]) -> list[float]:
+    """Each row's least-power eta over its best contained scheme's, where both are numbers."""
+    ratios = (r["eta_free"] / r["eta_best_scheme"] for r in rows if r["eta_best_scheme"] > 0)
+    return [x for x in ratios if np.isfinite(x)]
+
+
+def _median(values) -> float:
+    finite = [v for v in values if np.isfinite(v)]
+    return float(np.median(finite)) if finite else float("nan")
+
+
 def set_summary(rows: list[dict]) -> list[dict]:
     """Per set: trajectories served within the peaks (and of them, those its best contained scheme
     served above a peak torque), the medians of eta, of eta over the best contained scheme's and
-    of the squeeze's miss; sorted by median eta (the sets never served last)."""
+    of the squeeze's miss (over the rows that have them); sorted by median eta (the sets never
+    served last)."""
     by_set: dict[str, list[dict]] = {}
     for row in rows:
         by_set.setdefault(row["set"], []).append(row)
     out = []
     for mask, group in by_set.items():
         ok = [r for r in group if r["status"] == "ok"]
-        ratios = [r["eta_free"] / r["eta_best_scheme"] for r in group if r["eta_best_scheme"] > 0]
         out.append(
             {
                 "set": mask,
                 "trajectories": len(group),
                 "within_peaks": len(ok),
-                "median_eta": float(np.median([r["eta"] for r in ok])) if ok else float("nan"),
-                "median_ratio_to_best_scheme": float(np.median(ratios)) if ratios else float("nan"),
+                "median_eta": _median([r["eta"] for r in ok]),
+                "median_ratio_to_best_scheme": _median(ratios_to_best_scheme(group)),
                 "served_over_best_scheme_peak": int(sum(r["best_scheme_peak_ratio"] > 1.0 for r in ok)),
-                "median_squeeze_miss": float(np.median([r["squeeze_miss"] for r in group])),
+                "median_squeeze_miss": _median([r["squeeze_miss"] for r in group]),
             }
         )
     out.sort(key=lambda s: (np.isnan(s["median_eta"]), s["median_eta"]))

@@ -33,7 +33,8 @@ class PairBranch:
 
 
 def _turns_into_range(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Each joint moved by whole turns to the nearest value within its limits, where one is."""
+    """Each joint out of its limits moved by the whole turns that bring it nearest the middle of
+    its range, when that lands within the limits (the same pose)."""
     out = q.copy()
     for j in range(len(q)):
         if lower[j] <= q[j] <= upper[j]:
@@ -72,7 +73,7 @@ def pair_branches(
 
     Args:
         pair: the arms, with the described object.
-        actuated: the actuated joints (sorted indices, description order), at least m.
+        actuated: the actuated joints (sorted indices, description order): m of them.
         q_actuated: their values [rad], in that order.
         m: the generic mobility (the statuses' margins).
         warm: the first start (default: the initial configuration).
@@ -80,7 +81,12 @@ def pair_branches(
 
     Returns:
         The distinct branches, the largest margin first.
+
+    Raises:
+        ValueError: fewer than MIN_STARTS starts, or not m actuated joints.
     """
+    if len(actuated) != m:
+        raise ValueError(f"{len(actuated)} actuated joints: the closure takes exactly m = {m}")
     if count < MIN_STARTS:
         raise ValueError(f"at least {MIN_STARTS} starts, got {count}")
     closure = PairClosure(pair)
@@ -97,7 +103,6 @@ def pair_branches(
         found.append(PairBranch(q, result.residual, pair_status(pair, q, actuated, m), inside))
 
     def largest_margin_first(branch: PairBranch) -> float:
-        margin = min(branch.status.parallel_margin, branch.status.serial_margin)
-        return -margin if math.isfinite(margin) else math.inf
+        return -branch.status.margin if math.isfinite(branch.status.margin) else math.inf
 
     return sorted(found, key=largest_margin_first)

@@ -12,8 +12,10 @@ orthonormal basis of the joint rates that keep the loop closed (J_c N = 0):
 - the **parallel margin** of the set A: the smallest singular value of N_A (its m-th, for a
   redundant set of k > m joints). 0: the motors leave a motion free (named in words, as the
   census names it, pair_census.describe_free);
-- the **serial margin**: the smallest singular value of J_obj N, scaled; 0: a motion of the
-  chain leaves the object still, whatever the motors (pair_singularities).
+- the **serial margin**: the smallest singular value of J_obj N, scaled (its min(6, m)-th): 0
+  when the object's twists over the admissible motions lose a direction, whatever the motors
+  (pair_singularities). With m > 6 (Baxter: 8) some motion always leaves the object still; the
+  margin measures the object's own freedoms.
 
 The kind is the first that holds: special, parallel, serial, else regular.
 """
@@ -37,7 +39,6 @@ from nao_coop_kinematics.closure.pair_constraint import (
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 SINGULAR = ADMISSIBLE_SIGMA  # a margin at or below this is a singularity (the census's threshold)
-KINDS = ("special", "parallel singularity", "serial singularity", "regular")
 
 
 @dataclass(frozen=True)
@@ -54,11 +55,9 @@ class PairStatus:
     free: str  # what the motors leave free, at a parallel singularity ("" otherwise)
 
     @property
-    def nearest(self) -> tuple[str, float]:
-        """The nearer singularity and its margin."""
-        if self.parallel_margin <= self.serial_margin:
-            return "parallel", self.parallel_margin
-        return "serial", self.serial_margin
+    def margin(self) -> float:
+        """The nearer singularity's margin (NaN at a special configuration)."""
+        return min(self.parallel_margin, self.serial_margin)
 
 
 def _object_twists(pair: ArmPair, data: pin.Data, basis: np.ndarray) -> np.ndarray:

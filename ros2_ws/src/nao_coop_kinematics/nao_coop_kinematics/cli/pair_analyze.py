@@ -16,7 +16,7 @@ import numpy as np
 
 from nao_coop_kinematics.analysis.pair_census import mobility
 from nao_coop_kinematics.analysis.pair_status import PairStatus, pair_status
-from nao_coop_kinematics.cli.robot_options import OPEN, finite_or_none, pair_configuration
+from nao_coop_kinematics.cli.robot_options import CLOSED_RESIDUAL, finite_or_none, pair_configuration
 from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.closure.pair_closure import PairClosure
 from nao_coop_kinematics.model.arm_pair import ArmPair
@@ -52,7 +52,7 @@ def _words(record: dict) -> str:
     elif record["kind"] == "parallel singularity":
         head = f"parallel singularity: {motors} do not fix the chain: {record['free']}"
     elif record["kind"] == "serial singularity":
-        head = f"serial singularity: a motion of the closed chain leaves the object still ({motors} still fix it)"
+        head = f"serial singularity: the object cannot move in some direction here, whatever the motors ({motors})"
     else:
         extra = f", {k - m} redundant" if k > m else ""
         head = f"regular: {motors} control the object's {m} degrees of freedom{extra}"
@@ -69,7 +69,7 @@ def _words(record: dict) -> str:
             "parallel_margin",
             "smallest singular value of N_A: 0 when the motors leave a motion free",
         ),
-        ("margin: serial", "serial_margin", "smallest singular value of J_obj N: 0 when the object stops following"),
+        ("margin: serial", "serial_margin", "smallest singular value of J_obj N: 0 when the object loses a direction"),
     ):
         value = record[key]
         rows.append((label, "-" if value is None else f"{value:.3g}", why))
@@ -91,7 +91,7 @@ def run_pair_analyze(args, pair: ArmPair) -> int:
         raise UsageError(f"--scheme actuates {len(actuated)} joints: {pair.name} needs at least m = {m}")
     model = pair.model if grasp is None else pair.with_grasp(grasp)
     residual = float(np.linalg.norm(PairClosure(pair, model).error(q)))
-    if residual > OPEN:
+    if residual > CLOSED_RESIDUAL:
         print(
             f"nao-coop: warning: q is {residual:.3g} m/rad from closing the loop of "
             f"{'the description' if grasp is None else '--grasp'}: the object is taken where q holds it",

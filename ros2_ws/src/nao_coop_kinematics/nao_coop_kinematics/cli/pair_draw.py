@@ -15,7 +15,7 @@ import sys
 import numpy as np
 
 from nao_coop_kinematics.cli.draw import picture_path, write_picture
-from nao_coop_kinematics.cli.robot_options import OPEN, pair_configuration
+from nao_coop_kinematics.cli.robot_options import CLOSED_RESIDUAL, pair_configuration
 from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.closure.pair_closure import PairClosure
 from nao_coop_kinematics.model.arm_pair import ArmPair
@@ -40,7 +40,7 @@ def run_pair_draw(args, pair: ArmPair) -> int:
         q = pair.q_initial
         print(f"nao-coop: {pair.name}: drawn at its initial configuration (no --q)", file=sys.stderr)
     residual = float(np.linalg.norm(PairClosure(pair).error(q)))
-    if residual > OPEN:
+    if residual > CLOSED_RESIDUAL:
         print(
             f"nao-coop: warning: --q does not close the loop (residual {residual:.3g} m/rad): "
             "drawn anyway, the second tip away from the grasp",

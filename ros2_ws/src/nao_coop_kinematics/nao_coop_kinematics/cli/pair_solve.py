@@ -8,7 +8,7 @@ import sys
 
 from nao_coop_kinematics.analysis.pair_branches import MIN_STARTS, pair_branches
 from nao_coop_kinematics.analysis.pair_census import mobility
-from nao_coop_kinematics.cli.robot_options import finite_or_none
+from nao_coop_kinematics.cli.robot_options import finite_or_none, warn_outside_limits
 from nao_coop_kinematics.cli.support import UsageError, joint_values
 from nao_coop_kinematics.model.arm_pair import ArmPair
 from nao_coop_kinematics.schemes import joint_mask, parse_joint_set_text
@@ -22,16 +22,10 @@ def run_pair_solve(args, pair: ArmPair) -> int:
         raise UsageError(f"--starts must be at least {MIN_STARTS}")
     actuated = parse_joint_set_text(args.scheme, pair.joint_names, pair.n_first)
     values = joint_values(args.actuated, len(actuated), "--actuated")
-    for j, value in zip(actuated, values):
-        if not pair.lower[j] - 1e-9 <= value <= pair.upper[j] + 1e-9:
-            print(
-                f"nao-coop: warning: --actuated: {pair.joint_names[j]} = {value:.3f} rad is outside its limits "
-                f"[{pair.lower[j]:.3f}, {pair.upper[j]:.3f}]",
-                file=sys.stderr,
-            )
+    warn_outside_limits(pair, actuated, values, "--actuated")
     m = mobility(pair).m
-    if len(actuated) < m:
-        raise UsageError(f"--scheme actuates {len(actuated)} joints: {pair.name} needs at least m = {m}")
+    if len(actuated) != m:  # fewer leave the chain free, more over-determine the closure
+        raise UsageError(f"--scheme actuates {len(actuated)} joints: solve takes exactly m = {m} for {pair.name}")
     branches = pair_branches(pair, actuated, values, m, count=args.starts)
     mask = joint_mask(actuated, pair.n, pair.n_first)
     if args.format == "json":
@@ -73,7 +67,7 @@ def run_pair_solve(args, pair: ArmPair) -> int:
             print(f"{name:{name_width}s}{mark}" + "".join(f"{b.q[j]:{width}.6f}" for b in branches))
         for label, cells in (
             ("residual", [f"{b.residual:.2e}" for b in branches]),
-            ("margin", [f"{min(b.status.parallel_margin, b.status.serial_margin):.3g}" for b in branches]),
+            ("margin", [f"{b.status.margin:.3g}" for b in branches]),
             ("kind", [b.status.kind.split()[0] for b in branches]),
             ("in limits", ["yes" if b.in_range else "no" for b in branches]),
         ):

@@ -33,7 +33,7 @@ from nao_coop_kinematics.model.config_io import ROBOT_FILE, config_dir, load_rob
 from nao_coop_kinematics.model.robot_description import load_description, parse_description
 
 PAPER_ROBOT = "nao_t14"  # the paper's MDH model (config/nao_t14.yaml), not a URDF description
-OPEN = 1e-6  # [m, rad] a residual above this: q does not close the described loop
+CLOSED_RESIDUAL = 1e-6  # [m, rad] a closure residual above this: q does not close the described loop
 QUICK_OBJECT = {"mass": 1.0, "com": [0.0, 0.0, 0.0], "inertia": [1 / 600, 0.0, 0.0, 1 / 600, 0.0, 1 / 600]}
 
 
@@ -157,6 +157,17 @@ def nodes_config(args: argparse.Namespace) -> Iterator[None]:
                 os.environ["NAO_COOP_CONFIG"] = previous
 
 
+def warn_outside_limits(pair: ArmPair, joints, values, what: str) -> None:
+    """One warning line on stderr per joint of ``joints`` whose value is outside its limits."""
+    for j, value in zip(joints, values):
+        if not pair.lower[j] - 1e-9 <= value <= pair.upper[j] + 1e-9:
+            print(
+                f"nao-coop: warning: {what}: {pair.joint_names[j]} = {value:.3f} rad is outside its limits "
+                f"[{pair.lower[j]:.3f}, {pair.upper[j]:.3f}]",
+                file=sys.stderr,
+            )
+
+
 def pair_configuration(pair: ArmPair, values, what: str) -> np.ndarray | None:
     """N joint values from the command line (description order), warnings for the limits."""
     if values is None:
@@ -164,12 +175,7 @@ def pair_configuration(pair: ArmPair, values, what: str) -> np.ndarray | None:
     q = joint_values(values, pair.n, what)
     if np.any(np.abs(q) > 100.0):
         raise UsageError(f"{what} values must be angles in rad (|q| <= 100), got {np.abs(q).max():g}")
-    for j in np.nonzero((q < pair.lower - 1e-9) | (q > pair.upper + 1e-9))[0]:
-        print(
-            f"nao-coop: warning: {what}: {pair.joint_names[j]} = {q[j]:.3f} rad is outside its limits "
-            f"[{pair.lower[j]:.3f}, {pair.upper[j]:.3f}]",
-            file=sys.stderr,
-        )
+    warn_outside_limits(pair, range(pair.n), q, what)
     return q
 
 

@@ -8,10 +8,11 @@ inertia in world axes (the object included), the tips' and the grasp frame's pla
 gravity; in the description's joint order. Joint, link and file names do not enter: a copy of
 the description elsewhere, or the chain renamed, is the same robot; another mass or length is not.
 
-:func:`same_robot` decides, within ``TOLERANCE`` (a URDF written back with 9 significant
-digits is the same robot). :func:`robot_fingerprint` is a short hash of the numbers rounded, a
-label for logs and bag metadata: equal labels mean the same robot, but a hash of rounded floats
-cannot decide alone (a number at a rounding boundary flips the label for a difference of 1e-12).
+:func:`same_robot` decides, each number within ``RTOL`` of itself (and ``ATOL`` near zero): a
+URDF written back with 9 significant digits is the same robot, a link's inertia 1 % off is not.
+:func:`robot_fingerprint` is a short hash of the numbers rounded, a label (e.g. for a log line):
+equal labels mean the same robot, but a hash of rounded floats cannot decide alone (a number at
+a rounding boundary flips the label for a difference of 1e-12).
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import pinocchio as pin
 
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
-TOLERANCE = 1e-6  # [m, rad, kg, kg m^2]: above a 9-digit URDF's rounding, below any real change
+RTOL, ATOL = 1e-6, 1e-9  # above a 9-digit URDF's rounding, below any real change
 DECIMALS = 6  # the label's rounding
 CONFIGURATIONS = (0.0, 0.3)  # [rad] every joint at once
 
@@ -51,7 +52,7 @@ def fingerprint_numbers(pair: ArmPair) -> np.ndarray:
 def same_robot(a: ArmPair, b: ArmPair) -> bool:
     """Whether ``a`` and ``b`` are the same robot (module docstring)."""
     x, y = fingerprint_numbers(a), fingerprint_numbers(b)
-    return x.shape == y.shape and bool(np.all(np.abs(x - y) <= TOLERANCE))
+    return x.shape == y.shape and bool(np.allclose(x, y, rtol=RTOL, atol=ATOL))
 
 
 def robot_fingerprint(pair: ArmPair) -> str:

@@ -6,9 +6,10 @@ stripped, tips as sites, the object a body on the first tip's parent, the reduct
 contacts off). The loop: a site at the grasp frame (on the first tip's body, placed as the
 model's grasp frame is) welded to the second tip's site, MuJoCo's soft equality. The engine's
 numerics are NAO's plant's, from the one file (config/mujoco.yaml: the substep, the integrator,
-the solver, the weld's solref and solimp). With ``losses`` the URDF's ``<dynamics damping
-friction>`` (as MuJoCo reads them) and the description's armature act, which the controller
-does not model; without, none. The joint limits are not walls here: they are the planner's.
+the solver, the weld's solref and solimp). The description's armature is inertia, as in
+Pinocchio's model (rnea adds it), so it is always there; with ``losses`` the URDF's ``<dynamics
+damping friction>`` (as MuJoCo reads them) act too, which the controller knows only through
+its feed-forward; without, none. The joint limits are not walls here: they are the planner's.
 
 A step of dt is cut into equal substeps of at most ``timestep``, the motor torques held over
 them (zero-order hold), applied on the actuated joints as generalized forces.
@@ -58,10 +59,9 @@ class PairMujocoPlant:
         self.model.opt.gravity[:] = pair.reduced.gravity
         self.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
         self.qpos, self.dofs = joint_addresses(self.model, pair)
-        if losses:
-            for name, dof in zip(pair.joint_names, self.dofs):
-                self.model.dof_armature[dof] = pair.reduced.armature.get(name, 0.0)
-        else:
+        for name, dof in zip(pair.joint_names, self.dofs):
+            self.model.dof_armature[dof] = pair.reduced.armature.get(name, 0.0)
+        if not losses:
             self.model.dof_damping[:] = 0.0
             self.model.dof_frictionloss[:] = 0.0
         self.model.jnt_limited[:] = 0  # the limits are the planner's and the driver's, not a wall here
