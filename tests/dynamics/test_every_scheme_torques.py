@@ -57,3 +57,18 @@ def test_a_singular_scheme_has_a_zero_determinant():
     tau, det = EverySchemeTorques(4, 2, np.array([[0, 1], [0, 2], [2, 3]]))(basis, np.array([[1.0, 2.0]]))
     assert det[0, 0] == 0.0 and det[2, 0] == 0.0 and abs(det[1, 0]) > 0.5
     np.testing.assert_allclose(tau[1, :, 0], [np.sqrt(2.0), 2.0])
+
+
+@settings(max_examples=15, deadline=None)
+@given(SIZES, st.integers(0, 2**32 - 1), st.integers(1, 60))
+def test_the_compiled_expansion_is_the_numpy_one(size, seed, samples):
+    n, m = size
+    rng = np.random.default_rng(seed)
+    schemes = np.array(list(itertools.combinations(range(n), m)))
+    picked = schemes[rng.choice(len(schemes), min(len(schemes), 60), replace=False)]
+    basis, g = orthonormal(rng, samples, n, m), rng.normal(size=(samples, m))
+    compiled = EverySchemeTorques(n, m, picked)(basis, g)
+    reference = EverySchemeTorques(n, m, picked, chunk=9, numpy=True)(basis, g)
+    for ours, theirs in zip(compiled, reference):
+        assert ours.shape == theirs.shape
+        np.testing.assert_allclose(ours, theirs, rtol=1e-12, atol=1e-13)

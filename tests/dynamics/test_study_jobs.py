@@ -57,3 +57,12 @@ def test_auto_runs_the_first_job_here_then_says_where_the_rest_ran():
     explicit = WorkerPlan()
     run_jobs(init, (), square, [1], workers=1, on_plan=explicit)
     assert explicit.workers == 1 and explicit.words() == "1 worker"
+
+
+def test_memory_bound_jobs_stay_in_this_process_whatever_their_size(monkeypatch):
+    import nao_coop_dynamics.study.study_jobs as study_jobs
+
+    monkeypatch.setattr(study_jobs, "plan_workers", lambda *args: (2, "auto: about 1 s on 2 workers"))
+    plan = WorkerPlan()
+    got = run_jobs(init, ("y",), square, [1, 2, 3], workers=None, on_plan=plan, one_process="memory-bound")
+    assert got == [1, 4, 9] and plan.workers == 1 and plan.why == "auto: in this process (memory-bound)"

@@ -52,6 +52,7 @@ set(core_pinocchio  # the chain's mathematics on Pinocchio, no Python
   src/core/chain.cpp)
 set(core_eigen  # the torque distribution: Eigen and proxsuite, no Pinocchio
   src/core/distribution_rows_dynamic.cpp
+  src/core/scheme_minors.cpp
   src/core/distribution_qp.cpp
   src/core/torque_distribution.cpp)
 set(bindings  # pybind11, no Pinocchio

@@ -14,6 +14,11 @@ instead of C(n, m) LU factorisations (3003 of them, each a LAPACK call from nump
 Since N's columns are orthonormal, every singular value of N_A is at most 1, so
 |det N_A| <= sigma_min(N_A): a scheme whose |det| is above the singularity threshold is
 regular without an SVD; only the others are checked with one.
+
+:class:`EverySchemeTorques` runs the expansion compiled (``nao_coop_native.scheme_torques``, the
+same tables and order, sample by sample so that a level stays in the cache: about 10x faster
+for Baxter, and two study workers no longer halve each other's speed on memory); ``numpy``
+selects the readable version here, its reference (tests/dynamics/test_every_scheme_torques.py).
 """
 
 from __future__ import annotations
@@ -79,11 +84,21 @@ class EverySchemeTorques:
         chunk: samples computed at a time: 25 keeps a level of 3003 minors in the cache.
     """
 
-    def __init__(self, n: int, m: int, schemes: np.ndarray, chunk: int = 25):
+    def __init__(self, n: int, m: int, schemes: np.ndarray, chunk: int = 25, numpy: bool = False):
         self.table = MinorTable(n, m)
         self.schemes = np.asarray(schemes)
         self.det_index, self.numerators, self.signs = self.table.scheme_indices(self.schemes)
         self.chunk = chunk
+        self.numpy = numpy
+        # the compiled expansion's tables: the same levels, flattened row by row
+        self.native_tables = (
+            [rows.ravel().tolist() for rows, _, _ in self.table.levels],
+            [sub.ravel().tolist() for _, sub, _ in self.table.levels],
+            [sign.tolist() for _, _, sign in self.table.levels],
+            self.det_index.tolist(),
+            self.numerators.ravel().tolist(),
+            self.signs.tolist(),
+        )
 
     def __call__(self, basis: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Every scheme's torques.
@@ -97,6 +112,10 @@ class EverySchemeTorques:
             (inf or NaN where det N_A = 0); det (S, T): det N_A, whose absolute value bounds
             sigma_min(N_A) from below.
         """
+        if not self.numpy:
+            import nao_coop_native
+
+            return nao_coop_native.scheme_torques(np.asarray(basis, float), np.asarray(g, float), *self.native_tables)
         samples, count = basis.shape[0], len(self.schemes)
         tau, det = np.empty((count, self.table.m, samples)), np.empty((count, samples))
         for start in range(0, samples, self.chunk):

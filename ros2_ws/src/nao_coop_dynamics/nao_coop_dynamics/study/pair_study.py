@@ -43,6 +43,10 @@ MODES = ("per-scheme", "shared")
 # 2 cores; Baxter's 300 x 3003 would take most of an hour, the shared mode under two minutes
 AUTO_PER_SCHEME_PATHS = 100_000
 MOTION_ATTEMPTS = 10  # cases drawn for a trajectory before its shared motion is given up
+# the shared mode streams every scheme's torques through memory: on this 2-core machine two
+# workers each ran at half speed (Baxter's 300 trajectories: 98 s on 2 workers, 71 s in one
+# process), so by default it stays in one process; --workers still asks for more
+SHARED_ONE_PROCESS = "the shared mode is memory-bound: a second worker slows it here"
 
 
 @dataclass(frozen=True)
@@ -226,7 +230,16 @@ def run_pair_study(
     jobs = list(range(settings.trajectories))
     init_args = (pair.description, [tuple(s) for s in admissible], settings)
     results = run_jobs(
-        _init_worker, init_args, _run_trajectory, jobs, settings.workers, settings.scheduler, progress, on_plan, store
+        _init_worker,
+        init_args,
+        _run_trajectory,
+        jobs,
+        settings.workers,
+        settings.scheduler,
+        progress,
+        on_plan,
+        store,
+        SHARED_ONE_PROCESS if settings.mode == "shared" else "",
     )
     return [row for rows in results for row in rows]
 

@@ -83,6 +83,7 @@ def run_jobs(
     progress: bool = False,
     on_plan: Callable[[int, str], None] | None = None,
     store: JobStore | None = None,
+    one_process: str = "",
 ) -> list:
     """``task(job)`` for every job, after ``init(*init_args)`` once in each process that runs some.
 
@@ -96,6 +97,8 @@ def run_jobs(
         progress: a progress bar on stderr (tqdm).
         on_plan: told the workers that ran (1: this process; 0: an existing cluster) and why.
         store: where each finished job is kept as it finishes; the jobs it holds are not run again.
+        one_process: when ``workers`` is None, why the jobs stay in this process whatever their
+            size (jobs that a second worker slows: memory-bound ones); "" lets their size decide.
 
     Returns:
         The results, in the order of ``jobs``.
@@ -130,6 +133,8 @@ def run_jobs(
                 start = time.perf_counter()
                 finished(pending[0], task(jobs[pending[0]]))
                 workers, why = plan_workers(time.perf_counter() - start, init_s, len(pending) - 1, default_workers())
+                if one_process:
+                    workers, why = 1, f"auto: in this process ({one_process})"
                 tell(workers, why)
                 pending = pending[1:]
                 if workers > 1:

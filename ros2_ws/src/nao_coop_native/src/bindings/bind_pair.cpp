@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../core/pair_path.hpp"
+#include "../core/scheme_minors.hpp"
 #include "bindings.hpp"
 #include "fields.hpp"
 #include "numpy_io.hpp"
@@ -28,6 +29,41 @@ Eigen::VectorXd vector(const Array & a, const char * name) {
 }  // namespace
 
 void bind_pair(py::module_ & m) {
+  m.def(
+      "scheme_torques",
+      [](const Array & basis, const Array & g, const std::vector<std::vector<int>> & rows,
+         const std::vector<std::vector<int>> & sub, const std::vector<std::vector<double>> & sign,
+         const std::vector<int> & det_index, const std::vector<int> & numerators, const std::vector<double> & signs) {
+        if (basis.ndim() != 3 || g.ndim() != 2 || g.shape(0) != basis.shape(0) || g.shape(1) != basis.shape(2)) {
+          throw std::invalid_argument("basis (samples, n, m) and g (samples, m) expected");
+        }
+        const int samples = static_cast<int>(basis.shape(0)), n = static_cast<int>(basis.shape(1));
+        const int mm = static_cast<int>(basis.shape(2)), count = static_cast<int>(det_index.size());
+        if (rows.size() != sub.size() || rows.size() != sign.size()) throw std::invalid_argument("levels: rows, sub, sign");
+        std::vector<MinorLevel> levels(rows.size());
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          levels[i].k = static_cast<int>(sign[i].size());
+          levels[i].rows = rows[i];
+          levels[i].sub = sub[i];
+          levels[i].sign = sign[i];
+          if (levels[i].rows.size() != levels[i].sub.size() || levels[i].rows.size() % levels[i].k != 0) {
+            throw std::invalid_argument("levels: a level's tables do not match its k");
+          }
+        }
+        py::array_t<double> tau({count, mm, samples}), det({count, samples});
+        const double * b = basis.data();
+        const double * gd = g.data();
+        double * t = tau.mutable_data();
+        double * d = det.mutable_data();
+        {
+          py::gil_scoped_release release;
+          scheme_torques(b, gd, samples, n, mm, levels, det_index, numerators, signs, t, d);
+        }
+        return py::make_tuple(tau, det);
+      },
+      py::arg("basis"), py::arg("g"), py::arg("rows"), py::arg("sub"), py::arg("sign"), py::arg("det_index"),
+      py::arg("numerators"), py::arg("signs"),
+      "Every scheme's torques (S, m, samples) and det N_A (S, samples) by the expansion of minors.");
   using fields::Struct;
   Struct<PairPathOutcome>(m, "PairPathOutcome", "One path of a described pair (PairPath.evaluate).")
       .field("status", &PairPathOutcome::status, "a PathStatus")

@@ -61,9 +61,11 @@ class PairPath {
   PairPathOutcome evaluate(const Eigen::VectorXd & q_start, const Eigen::VectorXd & q_end,
                            const std::vector<int> & actuated, const RowMatrix & profile,
                            const PairPathSettings & settings);
-  // The CLIDM alone at given closed states (samples, N) under ``actuated``: tau (samples, N),
-  // zero off A; a row of NaN where N_A is singular. The study's own torques, for the benchmark
-  // against Pinocchio's floor and the tests against PairDynamics.inverse.
+  // The CLIDM alone at given closed states (samples, N) under ``actuated``, m joints (the
+  // mobility, N - rank J_c): tau (samples, N), zero off A; a row of NaN where N_A is singular or
+  // J_c's rank is not N - m there (a special configuration, or a set of another size). The
+  // study's own torques, for the benchmark against Pinocchio's floor and the tests against
+  // PairDynamics.inverse.
   RowMatrix inverse_path(const RowMatrix & q, const RowMatrix & qd, const RowMatrix & qdd,
                          const std::vector<int> & actuated, const PairPathSettings & settings);
 
