@@ -72,22 +72,30 @@ def test_resume_with_nothing_interrupted_is_one_line(tmp_path):
 
 
 def test_run_kept_gives_the_result_the_exit_code_or_one_line(tmp_path, capsys):
-    from nao_coop_dynamics.cli.study_resume import INTERRUPTED, open_store, run_kept
+    import dataclasses
+
+    from nao_coop_dynamics.cli.study_resume import INTERRUPTED, run_kept
     from nao_coop_kinematics.cli.support import UsageError
 
-    store = open_store(tmp_path, {"study": "test"}, False)
-    assert run_kept(lambda: 41, store, 3, tmp_path, None) == (41, None)
+    @dataclasses.dataclass(frozen=True)
+    class Settings:
+        trajectories: int = 3
+        scheduler: str | None = None
+        workers: int | None = None
 
-    def ctrl_c():
+    kept = run_kept(lambda plan, store: 41, tmp_path, {"study": "test"}, Settings(), False)
+    assert kept.result == 41 and kept.wall >= 0.0 and kept.store is not None
+
+    def ctrl_c(plan, store):
         raise KeyboardInterrupt
 
-    assert run_kept(ctrl_c, store, 3, tmp_path, None) == (None, INTERRUPTED)
+    assert run_kept(ctrl_c, tmp_path, {"study": "test"}, Settings(), True) == INTERRUPTED
     assert "0 of 3 trajectories kept" in capsys.readouterr().err
 
-    def unreachable():
+    def unreachable(plan, store):
         raise OSError("Timed out")
 
     with pytest.raises(UsageError, match="--scheduler tcp://x:1: Timed out"):
-        run_kept(unreachable, store, 3, tmp_path, "tcp://x:1")
+        run_kept(unreachable, tmp_path, {"study": "test"}, Settings(scheduler="tcp://x:1"), True)
     with pytest.raises(OSError):  # no scheduler named: not the user's input, a real failure
-        run_kept(unreachable, store, 3, tmp_path, None)
+        run_kept(unreachable, tmp_path, {"study": "test"}, Settings(), True)

@@ -16,15 +16,13 @@ import io
 import json
 import pathlib
 import sys
-import time
-from dataclasses import asdict
 
 import numpy as np
 
 from nao_coop_dynamics.cli import bag_scene as bag_scene_command
 from nao_coop_dynamics.cli import render as render_command
 from nao_coop_dynamics.cli import report as report_command
-from nao_coop_dynamics.cli.study_resume import open_store, run_kept
+from nao_coop_dynamics.cli.study_resume import run_kept
 from nao_coop_dynamics.model.eta_weights import VARIANTS
 from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_dynamics.tools import commands as tool_commands
@@ -102,7 +100,6 @@ def _cmd_study(args) -> int:
         from nao_coop_dynamics.cli.redundant_study import run_redundant_command
 
         return run_redundant_command(args, config, study)
-    from nao_coop_dynamics.study.study_jobs import WorkerPlan
 
     settings = StudySettings(
         trajectories=args.trajectories,
@@ -113,22 +110,18 @@ def _cmd_study(args) -> int:
         workers=args.workers,
         scheduler=args.scheduler,
     )
-    plan = WorkerPlan()
-    key = {"study": "paper", "robot_config": config.source, "inertia_source": config.inertia_source}
-    key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
-    store = open_store(out, key, args.resume)
-    start = time.perf_counter()
-    result, code = run_kept(
-        lambda: run_study(config, study, table, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store),
-        store,
-        settings.trajectories,
+    progress = sys.stderr.isatty()
+    kept = run_kept(
+        lambda plan, store: run_study(config, study, table, settings, progress=progress, on_plan=plan, store=store),
         out,
-        args.scheduler,
+        {"study": "paper", "robot_config": config.source, "inertia_source": config.inertia_source},
+        settings,
+        args.resume,
     )
-    if code is not None:
-        return code
-    schemes, rows = result
-    wall = time.perf_counter() - start
+    if isinstance(kept, int):
+        return kept  # interrupted
+    schemes, rows = kept.result
+    plan, wall, store = kept.plan, kept.wall, kept.store
     bands = band_counts(rows, schemes, study.bands)
     violations = torque_violations(rows, schemes)
     ranked = ranking(bands, violations)

@@ -5,13 +5,11 @@ from __future__ import annotations
 
 import pathlib
 import sys
-import time
-from dataclasses import asdict
 
 import numpy as np
 
 from nao_coop_dynamics.cli.pair_trajectory import robot_record
-from nao_coop_dynamics.cli.study_resume import open_store, run_kept
+from nao_coop_dynamics.cli.study_resume import run_kept
 from nao_coop_dynamics.model.eta_weights import eta_unit, eta_variant
 from nao_coop_dynamics.study import study_io
 from nao_coop_dynamics.study.pair_redundant_study import (
@@ -20,7 +18,6 @@ from nao_coop_dynamics.study.pair_redundant_study import (
     run_pair_redundant_study,
     set_summary,
 )
-from nao_coop_dynamics.study.study_jobs import WorkerPlan
 from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.model.arm_pair import ArmPair
 from nao_coop_kinematics.schemes import parse_joint_set_text
@@ -50,23 +47,18 @@ def run_pair_redundant_command(args, pair: ArmPair, admissible, out: pathlib.Pat
         eta=args.eta,
     )
     variant = eta_variant(pair, args.eta).text
-    plan = WorkerPlan()
-    key = {"study": "pair-redundant", "robot": robot_record(pair), "name": pair.name}
-    key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
-    store = open_store(out, key, args.resume)
-    start = time.perf_counter()
     progress = sys.stderr.isatty()
-    result, code = run_kept(
-        lambda: run_pair_redundant_study(pair, admissible, settings, progress, on_plan=plan, store=store),
-        store,
-        settings.trajectories,
+    kept = run_kept(
+        lambda plan, store: run_pair_redundant_study(pair, admissible, settings, progress, on_plan=plan, store=store),
         out,
-        args.scheduler,
+        {"study": "pair-redundant", "robot": robot_record(pair), "name": pair.name},
+        settings,
+        args.resume,
     )
-    if code is not None:
-        return code
-    sets, rows = result
-    wall = time.perf_counter() - start
+    if isinstance(kept, int):
+        return kept  # interrupted
+    sets, rows = kept.result
+    plan, wall, store = kept.plan, kept.wall, kept.store
     summary_sets = set_summary(rows)
     for entry in summary_sets:
         joints = parse_joint_set_text(entry["set"], pair.joint_names, pair.n_first)

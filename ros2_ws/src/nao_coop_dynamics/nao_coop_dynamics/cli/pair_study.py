@@ -5,15 +5,12 @@ from __future__ import annotations
 
 import pathlib
 import sys
-import time
-from dataclasses import asdict
 
 from nao_coop_dynamics.cli.pair_trajectory import robot_record
-from nao_coop_dynamics.cli.study_resume import open_store, run_kept
+from nao_coop_dynamics.cli.study_resume import run_kept
 from nao_coop_dynamics.model.eta_weights import eta_unit, eta_variant
 from nao_coop_dynamics.study import pair_study_io, study_io
 from nao_coop_dynamics.study.pair_study import PairStudySettings, choose_mode, run_pair_study, scheme_summary
-from nao_coop_dynamics.study.study_jobs import WorkerPlan
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.model.arm_pair import ArmPair
@@ -56,22 +53,18 @@ def run_pair_study_command(args, pair: ArmPair, out: pathlib.Path) -> int:
         t_final=args.t_final,
         eta=args.eta,
     )
-    plan = WorkerPlan()
-    key = {"study": "pair", "robot": robot_record(pair), "name": pair.name}
-    key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
-    store = open_store(out, key, args.resume)
-    start = time.perf_counter()
-    result, code = run_kept(
-        lambda: run_pair_study(pair, admissible, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store),
-        store,
-        settings.trajectories,
+    progress = sys.stderr.isatty()
+    kept = run_kept(
+        lambda plan, store: run_pair_study(pair, admissible, settings, progress=progress, on_plan=plan, store=store),
         out,
-        args.scheduler,
+        {"study": "pair", "robot": robot_record(pair), "name": pair.name},
+        settings,
+        args.resume,
     )
-    if code is not None:
-        return code
-    rows = result
-    wall = time.perf_counter() - start
+    if isinstance(kept, int):
+        return kept  # interrupted
+    rows = kept.result
+    plan, wall, store = kept.plan, kept.wall, kept.store
     schemes = scheme_summary(rows, draws.eta_bands)
     for entry in schemes:
         actuated = parse_joint_set_text(entry["scheme"], pair.joint_names, pair.n_first)

@@ -8,10 +8,8 @@ from __future__ import annotations
 
 import pathlib
 import sys
-import time
-from dataclasses import asdict
 
-from nao_coop_dynamics.cli.study_resume import open_store, run_kept
+from nao_coop_dynamics.cli.study_resume import run_kept
 from nao_coop_dynamics.study.redundant_study import (
     RedundantStudySettings,
     run_redundant_study,
@@ -26,7 +24,6 @@ def run_redundant_command(args, config, study) -> int:
     write rows.csv, summary.json and fig_redundant_k<K>.png to ``args.out``."""
     from nao_coop_dynamics.study import study_io
     from nao_coop_dynamics.study.redundant_study_io import figure_redundant
-    from nao_coop_dynamics.study.study_jobs import WorkerPlan
 
     if not 5 <= args.actuated <= 10:
         raise UsageError(f"--actuated must be 4 to 10, got {args.actuated}")
@@ -45,22 +42,18 @@ def run_redundant_command(args, config, study) -> int:
         squeeze=2.0 if args.squeeze is None else args.squeeze,
         scheduler=args.scheduler,
     )
-    plan = WorkerPlan()
-    key = {"study": "redundant", "robot_config": config.source, "inertia_source": config.inertia_source}
-    key |= {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
-    store = open_store(out, key, args.resume)
-    start = time.perf_counter()
-    result, code = run_kept(
-        lambda: run_redundant_study(config, study, settings, progress=sys.stderr.isatty(), on_plan=plan, store=store),
-        store,
-        settings.trajectories,
+    progress = sys.stderr.isatty()
+    kept = run_kept(
+        lambda plan, store: run_redundant_study(config, study, settings, progress=progress, on_plan=plan, store=store),
         out,
-        args.scheduler,
+        {"study": "redundant", "robot_config": config.source, "inertia_source": config.inertia_source},
+        settings,
+        args.resume,
     )
-    if code is not None:
-        return code
-    admissible, rows = result
-    wall = time.perf_counter() - start
+    if isinstance(kept, int):
+        return kept  # interrupted
+    admissible, rows = kept.result
+    plan, wall, store = kept.plan, kept.wall, kept.store
     summary = summarize(rows)
     summary.update(
         {

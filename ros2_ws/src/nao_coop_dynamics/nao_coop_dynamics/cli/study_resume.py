@@ -5,14 +5,15 @@ from __future__ import annotations
 
 import pathlib
 import sys
+import time
 from collections.abc import Callable
-from typing import TypeVar
+from dataclasses import asdict, dataclass
 
 from nao_coop_dynamics.study.job_store import PARTIAL, JobStore, StoreError
+from nao_coop_dynamics.study.study_jobs import WorkerPlan
 from nao_coop_kinematics.cli.support import UsageError
 
 INTERRUPTED = 130  # the shell's code for a Ctrl-C
-T = TypeVar("T")
 
 
 def open_store(out: pathlib.Path, settings: dict, resume: bool) -> JobStore:
@@ -34,22 +35,47 @@ def interrupted(store: JobStore, total: int, out: pathlib.Path) -> int:
     return INTERRUPTED
 
 
+@dataclass(frozen=True)
+class KeptRun:
+    """A study that ran to its end: its result, where it ran (the workers and why), its wall
+    time [s] and its store (``finish`` it once the files are written)."""
+
+    result: object
+    plan: WorkerPlan
+    wall: float
+    store: JobStore
+
+
 def run_kept(
-    run: Callable[[], T], store: JobStore, total: int, out: pathlib.Path, scheduler: str | None
-) -> tuple[T | None, int | None]:
-    """``run()``, the study, with its interruptions handled the one way.
+    run: Callable[[WorkerPlan, JobStore], object], out: pathlib.Path, key: dict, settings, resume: bool
+) -> KeptRun | int:
+    """A study run the one way: its store in ``out`` (its key: ``key`` and the ``settings`` that
+    change its rows, i.e. all but the workers and the scheduler), timed, its interruptions handled.
+
+    Args:
+        run: the study, given the plan to tell and the store to keep its trajectories in.
+        out: the results directory.
+        key: what names the study (its kind and robot).
+        settings: the study's settings dataclass (``trajectories``, ``scheduler`` among them).
+        resume: ``--resume``: the trajectories the store kept are not run again.
 
     Returns:
-        (its result, None); or (None, the exit code) after a Ctrl-C, said in one line.
+        The finished run; or the exit code after a Ctrl-C, said in one line.
 
     Raises:
-        UsageError: ``--scheduler`` names a scheduler that cannot be reached.
+        UsageError: a resume that does not match, or ``--scheduler`` naming a scheduler that
+        cannot be reached.
     """
+    plan = WorkerPlan()
+    key = key | {k: v for k, v in asdict(settings).items() if k not in ("workers", "scheduler")}
+    store = open_store(out, key, resume)
+    start = time.perf_counter()
     try:
-        return run(), None
+        result = run(plan, store)
     except KeyboardInterrupt:
-        return None, interrupted(store, total, out)
+        return interrupted(store, settings.trajectories, out)
     except OSError as error:
-        if scheduler is None:
+        if settings.scheduler is None:
             raise
-        raise UsageError(f"--scheduler {scheduler}: {error}") from None
+        raise UsageError(f"--scheduler {settings.scheduler}: {error}") from None
+    return KeptRun(result, plan, time.perf_counter() - start, store)
