@@ -85,7 +85,7 @@ def run_at(
 
     from nao_coop_dynamics.bags.analysis import summarize
     from nao_coop_dynamics.bags.reader import read_messages
-    from nao_coop_dynamics.cli.demo import run_demo
+    from nao_coop_dynamics.cli.demo import run_demo, run_paths
 
     work = pathlib.Path(tempfile.mkdtemp(prefix="nao_coop_loop_"))
     params = work / "rate.yaml"
@@ -113,13 +113,14 @@ def run_at(
             root,
             seconds_before_switch=seconds / 2,
             total=seconds,
-            out=work / "bag",
+            out=work / "run",
             engine=engine,
             watch=watch,
             compose=composed,
         )
-        messages = list(read_messages(work / "bag"))
-        round_trip = command_round_trip(work / "bag_logs" / ("control_loop.log" if composed else "sim_driver.log"))
+        paths = run_paths(work / "run")
+        messages = list(read_messages(paths["bag"]))
+        round_trip = command_round_trip(paths["logs"] / ("control_loop.log" if composed else "sim_driver.log"))
     finally:
         if burner is not None:
             burner.kill()

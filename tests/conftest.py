@@ -89,4 +89,6 @@ def suite(tmp_path):
     s = Suite(tmp_path)
     yield s
     codes = s.close()
-    assert all(code == 0 for code in codes.values()), codes
+    failed = {label: code for label, code in codes.items() if code != 0}
+    # the log of each that failed: a crash at shutdown is otherwise a bare exit code in CI
+    assert not failed, f"{codes}\n" + "\n".join(f"--- {k}\n{s.log(k)[-4000:]}" for k in failed)

@@ -140,8 +140,8 @@ def runs(monkeypatch, tmp_path):
         if record["fail"]:
             raise demo.NodeExited(record["fail"])
         out = kwargs["out"] or tmp_path / "bags" / "demo_now"
-        out.parent.mkdir(parents=True, exist_ok=True)
-        return summary(record["ok"]) | {"bag": str(out), "engine": kwargs["engine"]}
+        out.mkdir(parents=True, exist_ok=True)
+        return summary(record["ok"]) | {"out": str(out), "bag": str(out / "bag"), "engine": kwargs["engine"]}
 
     monkeypatch.setattr(demo, "run_demo", run_demo)
     monkeypatch.setenv("NAO_COOP_ROOT", str(REPO))
@@ -149,24 +149,26 @@ def runs(monkeypatch, tmp_path):
 
 
 def test_main_writes_the_summary_and_its_code_is_the_switch_s(runs, tmp_path, capsys):
-    out = tmp_path / "bag"
+    out = tmp_path / "run"
     assert demo.main(out=str(out)) == 0
     assert runs["calls"] == [
         {"out": out, "lockstep": False, "engine": "mujoco", "scene": True, "compose": True, "faults": []}
     ]
-    assert json.loads((tmp_path / "bag_summary.json").read_text())["bag"] == str(out)
-    assert capsys.readouterr().out.startswith(f"demo: bag {out}")
+    assert json.loads((out / "summary.json").read_text())["bag"] == str(out / "bag")
+    assert capsys.readouterr().out.startswith(f"demo: bag {out / 'bag'}")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # nothing beside it
     runs["ok"] = False
     assert demo.main(out=str(tmp_path / "again")) == 1
 
 
-def test_compare_runs_the_other_engine_in_lock_step_beside(runs, tmp_path, capsys):
-    out = tmp_path / "bag"
+def test_compare_runs_the_other_engine_in_lock_step_inside_the_run(runs, tmp_path, capsys):
+    out = tmp_path / "run"
     assert demo.main(out=str(out), engine="exact", compare=True) == 0
     assert [(c["engine"], c["lockstep"], c["out"]) for c in runs["calls"]] == [
         ("exact", False, out),
-        ("mujoco", True, tmp_path / "bag_mujoco"),
+        ("mujoco", True, out / "mujoco"),
     ]
+    assert (out / "mujoco" / "summary.json").exists() and sorted(p.name for p in tmp_path.iterdir()) == ["run"]
     printed = capsys.readouterr().out
     assert "tracking by engine:" in printed and "  mujoco (lock-step): max 1.0 mrad" in printed
 

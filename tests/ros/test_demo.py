@@ -17,7 +17,7 @@ def demo(tmp_path, *args, extra_params: str | None = None) -> subprocess.Complet
         params.write_text(extra_params)
         env["NAO_COOP_EXTRA_PARAMS"] = str(params)
     return subprocess.run(
-        ["nao-coop", "demo", "--out", str(tmp_path / "bag"), *args],
+        ["nao-coop", "demo", "--out", str(tmp_path / "run"), *args],
         capture_output=True,
         text=True,
         env=env,
@@ -29,7 +29,7 @@ def demo(tmp_path, *args, extra_params: str | None = None) -> subprocess.Complet
 def test_lockstep_demo_switches_and_stops_on_simulated_time(tmp_path):
     result = demo(tmp_path, "--lockstep")
     assert result.returncode == 0, result.stdout + result.stderr
-    summary = json.loads((tmp_path / "bag_summary.json").read_text())
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     # the switch is requested once 2.5 s of simulated time have passed, at the first state after
     # (lock-step runs faster than real time: the demo's probe sees the simulated clock a few steps late)
     assert summary["switch"]["ok"] and 2.5 <= summary["switch"]["requested_at_s"] < 2.5 + 0.15
@@ -50,12 +50,12 @@ def test_a_node_that_exits_stops_the_demo_with_its_log(tmp_path):
 def test_the_composed_demo_runs_the_driver_and_the_controller_in_one_process(tmp_path):
     result = demo(tmp_path, "--engine", "exact", "--no-scene")  # composed by default
     assert result.returncode == 0, result.stdout + result.stderr
-    summary = json.loads((tmp_path / "bag_summary.json").read_text())
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["composed"] and summary["switch"]["ok"]
     assert set(summary["exit_codes"]) == {"recorder", "scheme_manager", "kinematics", "control_loop"}
     assert all(code == 0 for code in summary["exit_codes"].values()), summary["exit_codes"]
     assert summary["run"]["commands"] > 500 and summary["run"]["tracking_error_rms"] < 5e-3
-    log = (tmp_path / "bag_logs" / "control_loop.log").read_text()
+    log = (tmp_path / "run" / "logs" / "control_loop.log").read_text()
     assert "running on the events executor with sim_driver composed" in log
     # in real time each state and each command is handed over in-process, and answered once: a DDS
     # copy taken as a second state would be dropped as out of order, or answered twice

@@ -23,7 +23,7 @@ def assert_switched_around(result, tmp_path, joint: str, number: int, t: float) 
     """The run's one fault: detected, switched within 3 cycles to a scheme leaving it passive,
     tracking back within 0.5 s; the fault's summary object."""
     assert result.returncode == 0, result.stdout + result.stderr
-    summary = json.loads((tmp_path / "bag_summary.json").read_text())
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert all(code == 0 for code in summary["exit_codes"].values()), summary["exit_codes"]
     assert summary["recorded"].get("/motor_health", 0) >= 1  # the detector's report, in the bag
     (fault,) = summary["faults"]
@@ -66,7 +66,7 @@ def test_losing_both_shoulder_pitches_is_reported_fatal(tmp_path):
         "--motor-fault", "RShoulderPitch:2.0", "--motor-fault", "LShoulderPitch:3.0",
     )  # fmt: skip
     assert result.returncode == 0, result.stdout + result.stderr
-    summary = json.loads((tmp_path / "bag_summary.json").read_text())
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert all(code == 0 for code in summary["exit_codes"].values()), summary["exit_codes"]
     first, second = summary["faults"]
     assert first["actuated"] and not first["fatal"], json.dumps(first)

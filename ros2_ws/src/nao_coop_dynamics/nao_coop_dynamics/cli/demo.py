@@ -46,15 +46,14 @@ def log_tail(path: pathlib.Path, lines: int = 15) -> str:
 
 
 def check_out(out: pathlib.Path) -> None:
-    """Refuse at once a bag directory the recorder would refuse after start-up: one that
-    exists and is not empty (or is a file), or one that cannot be created."""
+    """Refuse at once a run directory that cannot be used: one that exists and is not empty (or
+    is a file), or one that cannot be created. The run writes everything inside it
+    (:func:`run_paths`)."""
     if out.exists():
         if not out.is_dir():
             raise UsageError(f"--out {out}: exists and is not a directory")
         if any(out.iterdir()):
-            raise UsageError(
-                f"--out {out}: exists and is not empty (the recorder writes a new bag: give a new directory)"
-            )
+            raise UsageError(f"--out {out}: exists and is not empty (a run writes a new directory: give a new one)")
     parent = out.parent
     try:
         parent.mkdir(parents=True, exist_ok=True)
@@ -63,6 +62,12 @@ def check_out(out: pathlib.Path) -> None:
         probe.unlink()
     except OSError as error:
         raise UsageError(f"--out {out}: cannot write to {parent}: {error.strerror or error}") from None
+
+
+def run_paths(out: pathlib.Path) -> dict[str, pathlib.Path]:
+    """Where a run writes, all inside ``out``: the bag (``bag/``), the nodes' logs and parameter
+    files (``logs/``), the plot (``plot.png``) and the summary (``summary.json``)."""
+    return {"bag": out / "bag", "logs": out / "logs", "plot": out / "plot.png", "summary": out / "summary.json"}
 
 
 def demo_trajectory_end(params: list[pathlib.Path]) -> float:
@@ -181,9 +186,10 @@ def run_demo(
     if total is None:
         total = demo_total(root)
     stamp = datetime.datetime.now().strftime("%Y%m%d_%H%M%S")
-    bag = out or root / "bags" / f"demo_{stamp}"
-    check_out(bag)
-    logs = bag.parent / f"{bag.name}_logs"
+    out = out or root / "bags" / f"demo_{stamp}"
+    check_out(out)
+    paths = run_paths(out)
+    bag, logs = paths["bag"], paths["logs"]
     logs.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     env.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))  # above 101: ephemeral ports
@@ -240,7 +246,7 @@ def run_demo(
     rclpy.init()
     probe = Node("demo_probe")
     probe.create_subscription(JointState, "joint_states", on_joint_states, 100)
-    summary: dict = {"bag": str(bag), "lockstep": lockstep, "engine": engine, "composed": compose}
+    summary: dict = {"out": str(out), "bag": str(bag), "lockstep": lockstep, "engine": engine, "composed": compose}
     driver_log = "control_loop.log" if compose else "sim_driver.log"
     try:
         sim_time = ["-p", "use_sim_time:=true"] if lockstep else []
@@ -298,7 +304,7 @@ def run_demo(
         probe.destroy_node()
         rclpy.try_shutdown()
     summary["exit_codes"] = {name: process.returncode for name, process in processes}
-    summary.update(analyze_bag(bag, root, faults))
+    summary.update(analyze_bag(bag, paths["plot"], faults))
     return summary
 
 
@@ -314,7 +320,8 @@ def admissible_joint_sets() -> list[frozenset[str]]:
     ]
 
 
-def analyze_bag(bag: pathlib.Path, root: pathlib.Path, faults: Sequence[InjectedFault] = ()) -> dict:
+def analyze_bag(bag: pathlib.Path, plot: pathlib.Path, faults: Sequence[InjectedFault] = ()) -> dict:
+    """The run read back from its bag, with its plot written to ``plot``."""
     from dataclasses import asdict
 
     from nao_coop_dynamics.bags.analysis import summarize
@@ -324,7 +331,6 @@ def analyze_bag(bag: pathlib.Path, root: pathlib.Path, faults: Sequence[Injected
     contents = verify(bag)
     messages = list(read_messages(bag))
     run = summarize(messages, rate_hz=100.0)
-    plot = bag.parent / f"{bag.name}.png"
     plot_run(messages, plot)
     result = {"recorded": contents.counts, "run": asdict(run), "plot": str(plot)}
     if faults:
@@ -439,9 +445,11 @@ def main(
     runs = [(engine, lockstep, pathlib.Path(out) if out else None)]
     if compare:
         other = "exact" if engine == "mujoco" else "mujoco"
-        runs.append((other, True, pathlib.Path(f"{out}_{other}") if out else None))
+        runs.append((other, True, None))  # inside the first run's directory, once it is known
     summaries = []
     for run_engine, run_lockstep, run_out in runs:
+        if summaries and run_out is None:
+            run_out = pathlib.Path(summaries[0]["out"]) / run_engine
         try:
             summary = run_demo(
                 root, out=run_out, lockstep=run_lockstep, engine=run_engine, scene=scene, compose=compose, faults=faults
@@ -450,7 +458,7 @@ def main(
             print(f"nao-coop: demo stopped: {error}", file=sys.stderr)
             return 1
         print(format_summary(summary))
-        path = pathlib.Path(summary["bag"]).parent / f"{pathlib.Path(summary['bag']).name}_summary.json"
+        path = run_paths(pathlib.Path(summary["out"]))["summary"]
         path.write_text(json.dumps(summary, indent=1, default=str))
         print(f"  summary: {path}")
         summaries.append(summary)

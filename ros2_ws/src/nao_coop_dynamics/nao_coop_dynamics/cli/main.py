@@ -519,7 +519,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     demo = commands.add_parser("demo", help="the node suite on the demo trajectory, with a scheme switch")
     demo.add_argument("--lockstep", action="store_true", help="on simulated time, deterministic steps")
-    demo.add_argument("--out", help="bag directory (default: bags/demo_<time>)")
+    demo.add_argument(
+        "--out", help="the run's new or empty directory: bag/, logs/, plot.png, summary.json (default bags/demo_<time>)"
+    )
     demo.add_argument(
         "--engine",
         choices=["mujoco", "exact"],
