@@ -41,6 +41,17 @@ def test_the_joints_are_listed_with_their_efforts_and_ages():
     assert "singularity margin  (no kinematics/status yet)" in screen
 
 
+def test_joint_states_awaited_after_the_scheme_say_that_the_driver_waits_for_the_suite():
+    from nao_coop_msgs.msg import ActuationScheme
+
+    state = WatchState()
+    assert "joint_states        (none yet)" in render(state, 0.0)
+    state.note("actuation_scheme", ActuationScheme(mask="10100-10001", paper_number=41), 0.0)
+    assert "(none yet: the driver starts once every node of the suite listens)" in "\n".join(render(state, 1.0))
+    state.note("joint_states", JointState(name=["RShoulderPitch"], position=[0.5]), 1.0)
+    assert "none yet" not in "\n".join(render(state, 1.0))
+
+
 def test_watch_screen_from_messages():
     from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, KinematicsStatus
 

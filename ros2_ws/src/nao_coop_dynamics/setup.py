@@ -16,6 +16,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/launch", ["launch/suite.launch.xml"]),  # ros2 launch, and nao-coop up
     ],
     install_requires=["setuptools"],
     zip_safe=False,

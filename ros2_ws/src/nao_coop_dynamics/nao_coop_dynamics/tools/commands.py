@@ -1,4 +1,4 @@
-"""The argparse wiring of ``nao-coop run``, ``set-scheme`` and ``watch``."""
+"""The argparse wiring of ``nao-coop run``, ``set-scheme``, ``watch`` and ``up``."""
 
 from __future__ import annotations
 
@@ -42,8 +42,34 @@ def _watch(args: argparse.Namespace) -> int:
     return code
 
 
+def _up(args: argparse.Namespace) -> int:
+    import os
+    import pathlib
+
+    from nao_coop_dynamics.tools.launch_file import LaunchFileError, parse_overrides, read_launch
+    from nao_coop_dynamics.tools.launcher import LaunchError
+    from nao_coop_dynamics.tools.up import default_launch_file, package_share, up
+    from nao_coop_kinematics.cli.support import UsageError
+
+    prefix_path = os.environ.get("AMENT_PREFIX_PATH", "")
+    try:
+        path = pathlib.Path(args.launch) if args.launch else default_launch_file(prefix_path)
+        try:
+            text = path.read_text()
+        except OSError as error:
+            raise UsageError(f"--launch {path}: {error.strerror or error}") from None
+        plan = read_launch(text, parse_overrides(args.arguments), os.environ, package_share(prefix_path), path.name)
+        if args.show_args:
+            for arg in plan.args:
+                print(f"{arg.name}:={plan.values[arg.name]}  {arg.description}")
+            return 0
+        return up(plan, prefix_path)
+    except (LaunchFileError, LaunchError) as error:
+        raise UsageError(str(error)) from None
+
+
 def register(subparsers) -> None:
-    """Add the ``run``, ``set-scheme`` and ``watch`` commands."""
+    """Add the ``run``, ``set-scheme``, ``watch`` and ``up`` commands."""
     from nao_coop_dynamics.tools.set_scheme import STRICTNESS
     from nao_coop_kinematics.cli.support import number
 
@@ -80,6 +106,12 @@ def register(subparsers) -> None:
     watch.add_argument("--refresh", type=seconds, default=0.25, help="seconds between redraws")
     watch.add_argument("--plain", action="store_true", help="print screens one after the other (no ANSI)")
     watch.set_defaults(run=_watch)
+
+    up = subparsers.add_parser("up", help="the whole suite in one command (its launch file); Ctrl-C stops it all")
+    up.add_argument("arguments", nargs="*", metavar="NAME:=VALUE", help="launch arguments, e.g. engine:=exact")
+    up.add_argument("--launch", help="another launch file (default: nao_coop_dynamics' suite.launch.xml)")
+    up.add_argument("--show-args", action="store_true", help="list the launch arguments and their values, then exit")
+    up.set_defaults(run=_up)
 
 
 def main(argv: list[str] | None = None) -> int:

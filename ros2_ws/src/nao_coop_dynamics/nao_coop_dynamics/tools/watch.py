@@ -113,12 +113,18 @@ def render(state: WatchState, now: float, margin_warning: float = 1e-2) -> list[
             f"  {name:16s} {position:8.4f} rad  {effort:8.4f} N m"
             for name, position, effort in zip(j.name, j.position, list(j.effort) + [0.0] * len(j.name))
         ]
+    elif state.scheme is not None:
+        # the manager is up, the loop is not: the driver's first step waits until every node of
+        # the suite listens to joint_states (a start-up of about 3 s, bench/bench_watch.py)
+        lines.append("joint_states        (none yet: the driver starts once every node of the suite listens)")
     else:
         lines.append("joint_states        (none yet)")
     return lines
 
 
-def watch(duration: float | None, refresh: float, plain: bool, stream=sys.stdout) -> int:
+def watch(
+    duration: float | None, refresh: float, plain: bool, stream=sys.stdout, state: WatchState | None = None
+) -> int:
     """Subscribe and redraw until Ctrl-C (or ``duration`` seconds).
 
     Args:
@@ -126,6 +132,7 @@ def watch(duration: float | None, refresh: float, plain: bool, stream=sys.stdout
         refresh: seconds between redraws.
         plain: print each screen after the last instead of redrawing in place (for a pipe).
         stream: where to draw.
+        state: what is received goes here (default: a new one; a benchmark reads its arrivals).
 
     Returns:
         0 when something was received, 1 when the suite was silent.
@@ -138,7 +145,7 @@ def watch(duration: float | None, refresh: float, plain: bool, stream=sys.stdout
     from nao_coop_kinematics.ros.qos import LATCHED_IN, STREAM
     from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, KinematicsStatus
 
-    state = WatchState()
+    state = WatchState() if state is None else state
     context = rclpy.Context()
     rclpy.init(context=context)
     node = Node(f"nao_coop_watch_{__import__('os').getpid()}", context=context)

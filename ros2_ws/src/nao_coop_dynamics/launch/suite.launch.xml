@@ -1,0 +1,34 @@
+<?xml version="1.0"?>
+<!--
+  The node suite on the simulated arms, in real time: `ros2 launch nao_coop_dynamics suite.launch.xml`
+  on a full ROS 2 install, or `nao-coop up` here (the launch wheels are not on PyPI: nao-coop up
+  reads this same file, tools/launch_file.py). Ctrl-C stops every node.
+
+  The driver and the controller run in one process (control_loop), as ros2_control runs a
+  controller beside its hardware interface; the recorder is off unless record:=true.
+-->
+<launch>
+  <arg name="params" default="$(env NAO_COOP_CONFIG)/suite.yaml" description="the suite's parameter file"/>
+  <arg name="engine" default="mujoco" description="the simulated arms: mujoco or exact"/>
+  <arg name="scene" default="true" description="the scene node (markers for Foxglove and RViz)"/>
+  <arg name="record" default="false" description="record every topic to a bag"/>
+  <arg name="bag" default="bags/up" description="the recorder's bag directory (new or empty)"/>
+
+  <node pkg="nao_coop_dynamics" exec="recorder" if="$(var record)">
+    <param from="$(var params)"/>
+    <param name="output" value="$(var bag)"/>
+  </node>
+  <node pkg="nao_coop_dynamics" exec="scheme_manager">
+    <param from="$(var params)"/>
+  </node>
+  <node pkg="nao_coop_kinematics" exec="kinematics">
+    <param from="$(var params)"/>
+  </node>
+  <node pkg="nao_coop_kinematics" exec="scene" if="$(var scene)">
+    <param from="$(var params)"/>
+  </node>
+  <node pkg="nao_coop_dynamics" exec="control_loop">
+    <param from="$(var params)"/>
+    <param name="engine" value="$(var engine)"/>
+  </node>
+</launch>
