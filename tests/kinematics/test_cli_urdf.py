@@ -6,6 +6,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import pinocchio as pin
+import pytest
 from cli_runner import runner
 
 from nao_coop_kinematics.cli.main import main
@@ -41,7 +42,9 @@ def test_the_params_file_s_object_is_in_it_and_written_to_out(capsys, tmp_path):
     assert code == 0 and printed == f"wrote {out}\n"
     link = object_link(out.read_text())
     assert float(link.find("inertial/mass").get("value")) == 0.45
-    assert [float(v) for v in link.find("visual/geometry/box").get("size").split()] == [0.2, 0.04, 0.06]
+    assert float(link.find("inertial/inertia").get("ixx")) == pytest.approx(0.45 / 12 * (0.04**2 + 0.06**2))
+    # drawn from hand to hand: the cross-section is the file's two smaller sides
+    assert [float(v) for v in link.find("visual/geometry/box").get("size").split()][1:] == [0.04, 0.06]
     assert out.read_text() == suite_urdf(str(params))
 
 

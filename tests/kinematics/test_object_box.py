@@ -1,4 +1,5 @@
-"""The grasped box (object_box.py): centred between the hands, in frame 5, bad sides refused."""
+"""The grasped box (object_box.py): centred between the hands, in frame 5, drawn from hand to
+hand, bad sides refused."""
 
 from __future__ import annotations
 
@@ -25,6 +26,13 @@ def test_the_box_centre_is_midway_between_the_hands(model, q):
     np.testing.assert_array_equal(box.in_frame_5[:3, :3], np.eye(3))  # the axes of frame 5
     np.testing.assert_array_equal(box.sides, [0.1, 0.2, 0.05])
     assert box.mass == 0.3
+    # drawn from hand to hand: its end faces on the origins of frames 5 and 10
+    visual = right.homogeneous @ box.visual.pose
+    half = 0.5 * box.visual.sides[0] * visual[:3, 0]
+    np.testing.assert_allclose(visual[:3, 3] - half, right.translation, atol=1e-12)
+    np.testing.assert_allclose(visual[:3, 3] + half, left.translation, atol=1e-12)
+    span = np.linalg.norm(left.translation - right.translation)
+    np.testing.assert_allclose(box.visual.sides[1:], [min(0.05, span), min(0.1, span)], rtol=1e-12)  # the smaller two
 
 
 @pytest.mark.parametrize("sides", [[0.1, 0.2], [0.1, -0.2, 0.1], [0.1, np.nan, 0.1]])

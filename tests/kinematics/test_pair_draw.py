@@ -1,6 +1,6 @@
 """viz/pair_draw.py: a described pair drawn where Pinocchio puts it: the arms' polylines through
-the joints' placements, the second tip on the grasp when the loop is closed, the object as the
-box of its inertia, the actuated joints coloured; every shipped robot draws."""
+the joints' placements, the second tip on the grasp when the loop is closed, the object from
+hand to hand, the actuated joints coloured; every shipped robot draws."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import pytest
 from nao_coop_kinematics.closure.pair_closure import closed_initial
 from nao_coop_kinematics.model.robot_description import ObjectSpec
 from nao_coop_kinematics.viz.draw import VIEWS, project
-from nao_coop_kinematics.viz.pair_draw import ARM_GIDS, object_box, pair_points
+from nao_coop_kinematics.viz.pair_draw import ARM_GIDS, inertia_sides, object_span, pair_points
 from nao_coop_kinematics.viz.pair_draw import figure as pair_figure
 from nao_coop_kinematics.viz.scene import ACTUATED
 
@@ -60,21 +60,26 @@ def test_the_second_tip_is_on_the_grasp_when_the_loop_is_closed(so101):
     assert np.linalg.norm(opened.tips[1] - opened.grasp) > 1e-3
 
 
-def test_the_object_is_the_box_of_its_inertia(so101):
+def test_the_cross_section_is_from_the_box_of_the_object_s_inertia(so101):
     spec = ObjectSpec(mass=2.0, com=np.array([0.01, 0.0, 0.02]), inertia=np.diag([0.0125, 0.0085, 0.0050]))
-    placement = pin.SE3(pin.rpy.rpyToMatrix(0.3, -0.2, 0.5), np.array([0.1, 0.2, 0.3]))
-    described = dataclasses.replace(so101, description=dataclasses.replace(so101.description, object=spec))
-    corners = object_box(described, placement)
-    in_object = (corners - placement.translation) @ placement.rotation  # back in the object's frame
-    np.testing.assert_allclose(in_object.mean(axis=0), spec.com, atol=1e-12)
-    sides = in_object.max(axis=0) - in_object.min(axis=0)
-    a, b, c = sides
+    a, b, c = inertia_sides(spec)
     box_inertia = spec.mass / 12 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])
-    np.testing.assert_allclose(box_inertia, np.diag(spec.inertia), rtol=1e-9)
-    point_mass = dataclasses.replace(spec, inertia=np.zeros((3, 3)))
-    for nothing in (point_mass, dataclasses.replace(spec, mass=0.0)):
-        no_box = dataclasses.replace(so101, description=dataclasses.replace(so101.description, object=nothing))
-        assert object_box(no_box, placement) is None
+    # the sides along the principal axes in eigvalsh's order (ascending moments)
+    np.testing.assert_allclose(box_inertia, np.sort(np.diag(spec.inertia)), rtol=1e-9)
+    for nothing in (dataclasses.replace(spec, inertia=np.zeros((3, 3))), dataclasses.replace(spec, mass=0.0)):
+        assert inertia_sides(nothing) is None  # a point mass, no mass: no box
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_the_object_is_drawn_from_the_first_tip_to_the_grasp(name):
+    described = closed_initial(pair(name))
+    points = pair_points(described, described.q_initial)
+    span = object_span(described, points)
+    rotation, centre = span.pose[:3, :3], span.pose[:3, 3]
+    half = 0.5 * span.sides[0] * rotation[:, 0]
+    np.testing.assert_allclose(centre - half, points.tips[0], atol=1e-12)
+    np.testing.assert_allclose(centre + half, points.grasp, atol=1e-12)
+    np.testing.assert_allclose(points.grasp, points.tips[1], atol=1e-8)  # closed: both hands on it
 
 
 def test_the_actuated_joints_are_coloured(so101):

@@ -89,9 +89,13 @@ def test_links_and_object(config, model, scene):
         for point, j in zip(strip.points[1:4], (0, 2, 4)):
             assert np.allclose(point, frames[5 * arm + j][:3, 3], atol=1e-12)
     (box,) = by_namespace(markers, OBJECT_NS)
-    assert np.allclose(box.position, 0.5 * (frames[4][:3, 3] + frames[9][:3, 3]), atol=1e-12)
-    assert np.allclose(rotation_of(box.orientation), frames[4][:3, :3], atol=1e-12)
-    assert np.allclose(box.scale, [0.1, 0.05, 0.05])
+    # drawn from hand to hand: from the origin of frame 5 to that of frame 10
+    right, left = frames[4][:3, 3], frames[9][:3, 3]
+    assert np.allclose(box.position, 0.5 * (right + left), atol=1e-12)
+    along = rotation_of(box.orientation)[:, 0]
+    assert np.allclose(box.position - 0.5 * box.scale[0] * along, right, atol=1e-9)
+    assert np.allclose(box.position + 0.5 * box.scale[0] * along, left, atol=1e-9)
+    assert np.allclose(box.scale[1:], [0.05, 0.05])  # the two smaller sides of config/suite.yaml's box
 
 
 def test_margin_turns_to_a_warning_near_a_singularity():

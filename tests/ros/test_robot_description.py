@@ -57,7 +57,11 @@ def test_the_description_is_latched_with_the_run_s_object(node, config):
     (message,) = received
     link = ET.fromstring(message.data).find("link[@name='object']")
     assert float(link.find("inertial/mass").get("value")) == 0.35
-    assert [float(v) for v in link.find("visual/geometry/box").get("size").split()] == [0.12, 0.04, 0.06]
+    inertia = link.find("inertial/inertia")
+    assert float(inertia.get("ixx")) == pytest.approx(0.35 / 12 * (0.04**2 + 0.06**2))  # the run's sides
+    # drawn from hand to hand, its cross-section the two smaller sides
+    length, *cross = (float(v) for v in link.find("visual/geometry/box").get("size").split())
+    assert cross == [0.04, 0.06] and length > 0.1
 
 
 def test_turned_off_nothing_is_published(node, config):

@@ -184,6 +184,7 @@ def robot_urdf(config: RobotConfig, box: ObjectBox | None = None) -> str:
         _origin(element, in_wrist)
         link = ET.SubElement(robot, "link", name=OBJECT_LINK)
         inertial(link, box.mass, np.zeros(3), np.eye(3), box_inertia(box.mass, box.sides))
-        _visual(link, np.eye(4), "object", "box", size=_numbers(box.sides))
+        # drawn spanning the two grasp frames (the inertia stays the box's): both hands hold it
+        _visual(link, np.linalg.inv(box.in_frame_5) @ box.visual.pose, "object", "box", size=_numbers(box.visual.sides))
     ET.indent(robot)
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"

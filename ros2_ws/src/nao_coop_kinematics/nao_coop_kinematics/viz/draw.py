@@ -3,7 +3,7 @@
 
 :func:`figure` puts three views side by side (from the front, from the robot's right, from
 above), all at one scale, with the torso, the links, the joints coloured by their role under
-the scheme, the object as its box and the grasp frames; a legend below the views says what
+the scheme, the object from hand to hand and the grasp frames; a legend below the views says what
 each colour is. :func:`draw_view` draws one view into given axes (the render of a bag uses
 it frame by frame). Writing the file is the caller's.
 """
@@ -325,7 +325,7 @@ def legend_handles(box: bool = True, forces: bool = False) -> list:
         Patch(facecolor=TORSO, edgecolor="0.35", label="torso"),
     ]
     if box:
-        handles.append(Patch(facecolor=OBJECT, edgecolor=(0.6, 0.45, 0.0), label="object (its box)"))
+        handles.append(Patch(facecolor=OBJECT, edgecolor=(0.6, 0.45, 0.0), label="object, from hand to hand"))
     handles.append(Line2D([], [], color=AXES[0], lw=1.8, label="grasp frames: x, y, z in red, green, blue"))
     if forces:
         handles.append(Line2D([], [], color=FORCE, ls="--", lw=1.3, label="constraint force lines: through B along AB"))
@@ -348,7 +348,7 @@ def figure(
         q: 10 MDH angles [rad].
         title: the figure's title (default: says what is drawn).
         config: the robot (torso, hands, joint names); None: taken from the chain's model.
-        box: the grasped object, drawn as its box; None: no object.
+        box: the grasped object, drawn from hand to hand (its ``visual``); None: no object.
         scheme: colours the actuated joints; None: every joint passive.
         paper_number: Table 2 number of ``scheme``, for the caption.
 

@@ -4,9 +4,11 @@ backend), in the orthographic views of :mod:`nao_coop_kinematics.viz.draw`.
 :func:`pair_points` places everything drawn at a configuration with Pinocchio: each arm's
 joint origins base to tip then its tip, the grasp frame (where the second tip holds the object:
 it coincides with the second tip when the loop is closed) and the object's frame.
-:func:`object_box` is the object as the box of uniform density with its mass and inertia (a
-description gives no shape). :func:`figure` draws the three views side by side at one scale,
-the actuated joints coloured; writing the file is the caller's.
+:func:`object_span` is the object as a viewer draws it: a box from the first tip to the grasp,
+both hands holding its ends, its cross-section from the box of uniform density with the
+object's inertia (:func:`inertia_sides`; a description gives no shape). :func:`figure` draws
+the three views side by side at one scale, the actuated joints coloured; writing the file is
+the caller's.
 """
 
 from __future__ import annotations
@@ -25,6 +27,8 @@ from matplotlib.patches import Patch, Polygon  # noqa: E402
 from matplotlib.ticker import FuncFormatter, MaxNLocator  # noqa: E402
 
 from nao_coop_kinematics.model.arm_pair import ArmPair  # noqa: E402
+from nao_coop_kinematics.model.object_visual import SpanBox, cross_section, span_box  # noqa: E402
+from nao_coop_kinematics.model.robot_description import ObjectSpec  # noqa: E402
 from nao_coop_kinematics.schemes import joint_mask  # noqa: E402
 from nao_coop_kinematics.viz.draw import VIEWS, View, convex_hull, project, set_limits  # noqa: E402
 from nao_coop_kinematics.viz.scene import ACTUATED, LEFT_ARM, OBJECT, PASSIVE, RIGHT_ARM  # noqa: E402
@@ -77,29 +81,27 @@ def pair_points(pair: ArmPair, q: np.ndarray) -> PairPoints:
     )
 
 
-def object_box(pair: ArmPair, placement: pin.SE3) -> np.ndarray | None:
-    """The 8 corners (base frame) of the box of uniform density with the object's mass and
-    inertia, about its centre of mass and along its principal axes.
-
-    Args:
-        pair: the described pair (its description's object).
-        placement: the object's frame in the base's frame.
-
-    Returns:
-        (8, 3) corners [m], or None when no box has that inertia (no mass, or principal moments
-        breaking the triangle inequality, as a point mass's): the caller draws a marker instead.
-    """
-    spec = pair.description.object
+def inertia_sides(spec: ObjectSpec) -> np.ndarray | None:
+    """The sides of the box of uniform density with the object's mass and inertia, along its
+    principal axes [m], or None when no box has that inertia (no mass, or principal moments
+    breaking the triangle inequality, as a point mass's)."""
     if spec.mass <= 0:
         return None
-    moments, axes = np.linalg.eigh(spec.inertia)
+    moments = np.linalg.eigvalsh(spec.inertia)
     # a box of sides a: I_i = m (a_j^2 + a_k^2) / 12, so a_i^2 = 6 (I_j + I_k - I_i) / m
     squares = 6.0 * (moments.sum() - 2.0 * moments) / spec.mass
-    if np.any(squares <= 1e-12):
+    return None if np.any(squares <= 1e-12) else np.sqrt(squares)
+
+
+def object_span(pair: ArmPair, points: PairPoints) -> SpanBox | None:
+    """The object as drawn: the box from the first tip to the grasp frame (both rigid on the
+    object), its cross-section the two smaller sides of :func:`inertia_sides`; None when the
+    two coincide (nothing to span: the caller draws the object's frame)."""
+    length = float(np.linalg.norm(points.grasp - points.tips[0]))
+    try:
+        return span_box(points.tips[0], points.grasp, cross_section(inertia_sides(pair.description.object), length))
+    except ValueError:
         return None
-    signs = np.array([[i, j, k] for i in (-0.5, 0.5) for j in (-0.5, 0.5) for k in (-0.5, 0.5)])
-    in_object = spec.com + (signs * np.sqrt(squares)) @ axes.T
-    return placement.translation + in_object @ placement.rotation.T
 
 
 def _groups(points: np.ndarray) -> list[list[int]]:
@@ -130,7 +132,7 @@ def draw_pair_view(
         points: :func:`pair_points` at the configuration drawn.
         view: one of ``viz.draw.VIEWS``.
         actuated: the actuated joints (description order), drawn in the actuated colour.
-        box: :func:`object_box`'s corners; None: the object's frame as a marker.
+        box: :func:`object_span`'s corners; None: the object's frame as a marker.
         numbers: write the joints' numbers (1-based, description order) beside them.
     """
     chosen = set(actuated)
@@ -195,7 +197,7 @@ def legend_handles(box: bool) -> list:
         Line2D([], [], ls="", marker="o", ms=9, mfc=PASSIVE, mec="0.15", label="passive joint"),
         Line2D([], [], ls="", marker="D", ms=5.5, mfc="white", mec=TIP, label="tips"),
         Line2D([], [], ls="", marker="+", ms=11, mew=1.6, color=GRASP, label="grasp: where the second tip holds"),
-        Patch(facecolor=OBJECT, edgecolor=EDGE, label="object (the box of its inertia)")
+        Patch(facecolor=OBJECT, edgecolor=EDGE, label="object, from hand to hand")
         if box
         else Line2D([], [], ls="", marker="s", ms=8, mfc=OBJECT, mec=EDGE, label="object's frame"),
         Line2D([], [], ls="", marker="s", ms=5, color=BASE, label="base frame's origin"),
@@ -216,7 +218,8 @@ def figure(pair: ArmPair, q: np.ndarray, actuated: Sequence[int] | None = None, 
         The matplotlib figure (the caller saves and closes it).
     """
     points = pair_points(pair, q)
-    box = object_box(pair, points.object)
+    span = object_span(pair, points)
+    box = None if span is None else span.corners()
     everything = np.vstack([*points.arms, points.grasp[None], points.object.translation[None], np.zeros((1, 3))])
     if box is not None:
         everything = np.vstack([everything, box])

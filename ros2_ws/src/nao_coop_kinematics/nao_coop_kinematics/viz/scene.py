@@ -212,11 +212,10 @@ class Scene:
                 )
             )
         if self.box is not None and self.box.mass > 0:
-            pose = frames[ARM_JOINTS - 1].homogeneous @ self.box.in_frame_5
+            visual = self.box.visual  # spanning the two grasp frames: both hands hold it
+            pose = frames[ARM_JOINTS - 1].homogeneous @ visual.pose
             out.append(
-                Marker(
-                    "CUBE", 0, OBJECT_NS, pose[:3, 3].copy(), _quaternion(pose[:3, :3]), self.box.sides.copy(), OBJECT
-                )
+                Marker("CUBE", 0, OBJECT_NS, pose[:3, 3].copy(), _quaternion(pose[:3, :3]), visual.sides.copy(), OBJECT)
             )
         for index, (joint, label) in enumerate(GRASP_FRAMES):
             frame = frames[joint - 1]
