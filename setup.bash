@@ -14,6 +14,16 @@ case ":${AMENT_PREFIX_PATH:-}:" in *":$VIRTUAL_ENV:"*) ;; *)
     export AMENT_PREFIX_PATH="$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}";; esac
 case ":${CMAKE_PREFIX_PATH:-}:" in *":$VIRTUAL_ENV:"*) ;; *)
     export CMAKE_PREFIX_PATH="$VIRTUAL_ENV${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}";; esac
+# The cmeel wheels' prefix (example-robot-data among them) registers its packages in an ament
+# index: a robot's package://example-robot-data/... meshes then resolve as in a ROS install
+# (RViz, ament_index), last so that it never shadows a package of the workspace or the venv.
+for _nao_coop_cmeel in "$VIRTUAL_ENV"/lib/python3*/site-packages/cmeel.prefix; do
+    if [ -d "$_nao_coop_cmeel/share/ament_index" ]; then
+        case ":${AMENT_PREFIX_PATH:-}:" in *":$_nao_coop_cmeel:"*) ;; *)
+            export AMENT_PREFIX_PATH="${AMENT_PREFIX_PATH:+$AMENT_PREFIX_PATH:}$_nao_coop_cmeel";; esac
+    fi
+done
+unset _nao_coop_cmeel
 if [ -f "$_nao_coop_root/ros2_ws/install/setup.bash" ]; then
     # shellcheck disable=SC1091
     . "$_nao_coop_root/ros2_ws/install/setup.bash"

@@ -3,6 +3,10 @@
 
 from __future__ import annotations
 
+import os
+import pathlib
+import xml.etree.ElementTree as ET
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -46,3 +50,25 @@ def test_a_link_named_like_the_object_is_refused():
     clashing = dataclasses.replace(p.reduced, urdf=p.reduced.urdf.replace("left_base_link", OBJECT_LINK))
     with pytest.raises(ValueError, match="already has a link 'held_object'"):
         pair_urdf(dataclasses.replace(p, reduced=clashing))
+
+
+def resolve_package_uri(uri: str, prefix_path: str) -> pathlib.Path | None:
+    """``package://PKG/REST`` as an ament-aware viewer resolves it (RViz: ament_index's
+    share directory of PKG, the first prefix whose index lists it); None when none does."""
+    package, _, rest = uri.removeprefix("package://").partition("/")
+    for prefix in filter(None, prefix_path.split(os.pathsep)):
+        if (pathlib.Path(prefix) / "share" / "ament_index" / "resource_index" / "packages" / package).is_file():
+            return pathlib.Path(prefix) / "share" / package / rest
+    return None
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_every_mesh_of_the_urdf_resolves_through_the_ament_index_setup_bash_makes(name):
+    """setup.bash puts the cmeel wheels' prefix on AMENT_PREFIX_PATH: example-robot-data's
+    package:// meshes resolve to files, as in a ROS install."""
+    meshes = [m.get("filename") for m in ET.fromstring(pair_urdf(pair(name))).iter("mesh")]
+    assert meshes or name == "nao_t14_urdf"  # the NAO URDF has no meshes (their licence)
+    for uri in meshes:
+        assert uri.startswith("package://"), uri
+        path = resolve_package_uri(uri, os.environ["AMENT_PREFIX_PATH"])
+        assert path is not None and path.is_file(), (uri, path)
