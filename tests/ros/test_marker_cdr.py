@@ -34,8 +34,9 @@ def markers(draw):
         orientation=draw(st.lists(finite, min_size=4, max_size=4).map(np.array)),
         scale=draw(vectors),
         colour=draw(colours),
-        points=np.array(draw(st.lists(st.lists(finite, min_size=3, max_size=3), min_size=n_points, max_size=n_points)))
-        .reshape(-1, 3),
+        points=np.array(
+            draw(st.lists(st.lists(finite, min_size=3, max_size=3), min_size=n_points, max_size=n_points))
+        ).reshape(-1, 3),
         colours=tuple(draw(st.lists(colours, max_size=4))),
         text=draw(st.text(max_size=40)),
     )

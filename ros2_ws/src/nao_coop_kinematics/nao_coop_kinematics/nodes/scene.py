@@ -24,11 +24,11 @@ from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.model.object_box import grasped_box
 from nao_coop_kinematics.ros.batched_streams import BatchedStreams
 from nao_coop_kinematics.ros.health import Health
+from nao_coop_kinematics.ros.marker_cdr import marker_array_cdr
 from nao_coop_kinematics.ros.parameters import Parameters
 from nao_coop_kinematics.ros.qos import LATCHED_IN, STREAM
 from nao_coop_kinematics.ros.robot_description import publish_robot_description
 from nao_coop_kinematics.ros.runner import run_node
-from nao_coop_kinematics.ros.marker_cdr import marker_array_cdr
 from nao_coop_kinematics.ros.scene_markers import SCENE_TOPIC, SceneTracker
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
