@@ -89,3 +89,19 @@ def test_a_hold_is_two_samples_at_rest():
     q = np.arange(10.0)
     (t0, (q0, qd0, qdd0)), (t1, (q1, _, _)) = held_reference(2.0, q)
     assert t1 > t0 == 2.0 and np.array_equal(q0, q) and np.array_equal(q1, q) and not qd0.any() and not qdd0.any()
+
+
+def test_stop_waits_for_the_table_under_way_and_says_whether_the_thread_ended():
+    started, release = threading.Event(), threading.Event()
+
+    def slow(req):
+        started.set()
+        release.wait(10.0)
+        return fake(req)
+
+    worker = FallbackWorker(slow, lambda table: None, 1.0)
+    assert worker.request(request(), 0.0) and started.wait(10.0)
+    assert not worker.stop(timeout=0.05)  # still computing: not ended, and said so
+    release.set()
+    assert worker.stop(timeout=10.0) and not worker.thread.is_alive()
+    assert FallbackWorker(fake, lambda table: None, 1.0, threaded=False).stop()  # no thread: ended

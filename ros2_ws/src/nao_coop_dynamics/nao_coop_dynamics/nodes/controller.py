@@ -160,7 +160,8 @@ class Controller(Node):
             self.act(outcome)
 
     def close(self) -> None:
-        self.faults.stop()
+        if not self.faults.stop():
+            print("controller: the fallback table worker did not end within 30 s", flush=True)
 
 
 def main(args=None) -> int:

@@ -130,13 +130,23 @@ class FallbackWorker:
                 request, self.wanted = self.wanted, None
             self.work(request)
 
-    def stop(self) -> None:
-        """End the thread (at the node's shutdown); a table being computed is finished first."""
+    def stop(self, timeout: float = 30.0) -> bool:
+        """End the thread (at the node's shutdown); a table being computed is finished first.
+
+        The wait is long on purpose: a daemon thread still inside the compiled kernel (the GIL
+        released) when the interpreter finalizes is ended by pthread_exit there, through C++
+        frames, which aborts the process (exit -6) instead of a clean exit.
+
+        Returns:
+            True when the thread has ended (or there is none).
+        """
         with self.wake:
             self.stopped = True
             self.wake.notify()
-        if self.thread is not None:
-            self.thread.join(timeout=5.0)
+        if self.thread is None:
+            return True
+        self.thread.join(timeout=timeout)
+        return not self.thread.is_alive()
 
 
 def table_computer(

@@ -139,8 +139,9 @@ class FaultLoop:
         held = Outcome(outcome.actions, outcome.announce, outcome.report, lines, outcome.error)
         return [held, self.response.table_ready(table, current, known)]
 
-    def stop(self) -> None:
-        self.tables.stop()
+    def stop(self) -> bool:
+        """End the table worker's thread; True once it has ended."""
+        return self.tables.stop()
 
 
 def suite_fault_loop(
