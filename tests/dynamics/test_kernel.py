@@ -182,6 +182,19 @@ def test_control_cycle(config, model, seed, scheme):
     close(compiled.tau, reference.tau, scale=float(np.abs(peak).max()))
     np.testing.assert_array_equal(compiled.saturated, reference.saturated)
     close(compiled.tracking_error, reference.tracking_error)
+    # torques added to the tree's (a friction feed-forward): the same projection, and linear in them
+    extra = rng.normal(scale=0.05, size=10)
+    with_extra = computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, 100.0, 20.0, peak, extra)
+    compiled_extra = kernel.control_cycle(q, qd, q_ref, qd_ref, qdd_ref, scheme, 100.0, 20.0, peak, gamma_extra=extra)
+    assert compiled_extra.status == with_extra.status
+    close(compiled_extra.tau, with_extra.tau, scale=float(np.abs(peak).max()))
+    if reference.status != "singular" and not (reference.saturated.any() or with_extra.saturated.any()):
+        w = -np.linalg.solve(
+            dynamics.chain.constraint_jacobian(q)[:, scheme.dependent],
+            dynamics.chain.constraint_jacobian(q)[:, scheme.actuated],
+        )
+        projected = extra[scheme.actuated] + w.T @ extra[scheme.dependent]  # eq. 47 applied to the extra alone
+        close(with_extra.tau[scheme.actuated] - reference.tau[scheme.actuated], projected, scale=1.0)
 
 
 @settings(max_examples=30, deadline=None)

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from kinematics.robots import pair
 
-from nao_coop_dynamics.control.pair_computed_torque import FRICTION_SPEED, PairComputedTorque, joint_friction
+from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque, joint_friction
+from nao_coop_dynamics.control.tracking_terms import FRICTION_SPEED
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
@@ -62,22 +63,22 @@ def test_the_integral_grows_by_the_error_holds_when_clamped_and_resets():
     law = PairComputedTorque(dynamics, closure, 400.0, 40.0, np.full(p.n, 1e6), m, ki=100.0, integral_limit=0.01)
     q_ref = q + 0.001  # every joint 1 mrad behind
     law.command(actuated, q, qd, q_ref, qd, qdd, dt=0.0)
-    assert np.all(law.integral == 0.0)  # no time passed
+    assert np.all(law.integral.z == 0.0)  # no time passed
     law.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)
-    np.testing.assert_allclose(law.integral, 0.0005)  # every joint's, not only the actuated ones'
+    np.testing.assert_allclose(law.integral.z, 0.0005)  # every joint's, not only the actuated ones'
     for _ in range(30):
         law.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)
-    np.testing.assert_allclose(law.integral, 0.01)  # the anti-windup clamp
+    np.testing.assert_allclose(law.integral.z, 0.01)  # the anti-windup clamp
     plain = PairComputedTorque(dynamics, closure, 400.0, 40.0, np.full(p.n, 1e6), m)
     with_integral = law.command(actuated, q, qd, q_ref, qd, qdd, dt=0.0).tau
     assert not np.allclose(with_integral, plain.command(actuated, q, qd, q_ref, qd, qdd).tau)
     law.reset()
-    assert np.all(law.integral == 0.0)
+    assert np.all(law.integral.z == 0.0)
     clamped = PairComputedTorque(dynamics, closure, 400.0, 40.0, np.full(p.n, 1e-3), m, ki=100.0)
     clamped.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)  # saturates: the next step holds
-    before = clamped.integral.copy()
+    before = clamped.integral.z.copy()
     clamped.command(actuated, q, qd, q_ref, qd, qdd, dt=0.5)
-    np.testing.assert_array_equal(clamped.integral, before)
+    np.testing.assert_array_equal(clamped.integral.z, before)
 
 
 def test_a_special_configuration_gives_zero_not_a_traceback(monkeypatch):

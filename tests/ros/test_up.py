@@ -49,7 +49,14 @@ def test_the_installed_launch_file_is_the_source_s():
 
 def test_up_runs_the_loop_and_one_sigint_stops_every_node(suite, tmp_path):
     joints = suite.record(JointState, "joint_states", STREAM)
-    process, log = start_up(tmp_path, "engine:=exact", "scene:=false", "record:=true", f"bag:={tmp_path / 'bag'}")
+    process, log = start_up(
+        tmp_path,
+        "engine:=exact",
+        "friction_feedforward:=false",
+        "scene:=false",
+        "record:=true",
+        f"bag:={tmp_path / 'bag'}",
+    )
     try:
         wait_for(lambda: len(joints) > 100, 120, lambda: f"100 joint_states from up:\n{output(log)[-3000:]}")
         started = children(output(log))

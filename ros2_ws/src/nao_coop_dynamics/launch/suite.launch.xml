@@ -10,6 +10,7 @@
 <launch>
   <arg name="params" default="$(env NAO_COOP_CONFIG)/suite.yaml" description="the suite's parameter file"/>
   <arg name="engine" default="mujoco" description="the simulated arms: mujoco or exact"/>
+  <arg name="friction_feedforward" default="true" description="the controller feeds the joint losses forward: true for mujoco (and the arms), false for exact (it has none)"/>
   <arg name="scene" default="true" description="the scene node (markers for Foxglove and RViz)"/>
   <arg name="record" default="false" description="record every topic to a bag"/>
   <arg name="bag" default="bags/up" description="the recorder's bag directory (new or empty)"/>
@@ -30,5 +31,6 @@
   <node pkg="nao_coop_dynamics" exec="control_loop">
     <param from="$(var params)"/>
     <param name="engine" value="$(var engine)"/>
+    <param name="friction_feedforward" value="$(var friction_feedforward)"/>
   </node>
 </launch>

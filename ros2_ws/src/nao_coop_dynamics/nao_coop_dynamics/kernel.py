@@ -42,6 +42,9 @@ from nao_coop_kinematics.schemes import Scheme
 DYNAMICS_STATUS = status_table(nao_coop_native.DynamicsStatus, DynamicsStatus)
 PATH_STATUS = status_table(nao_coop_native.PathStatus, PathStatus)
 
+ZERO_TORQUES = np.zeros(10)  # no torque added to the tree's (read only)
+ZERO_TORQUES.flags.writeable = False
+
 
 @dataclass(frozen=True)
 class ControlCycle:
@@ -166,6 +169,7 @@ class Kernel(ClosureKernel):
         kd: float,
         peak: np.ndarray,
         near_singular_sigma: float = NEAR_SINGULAR_SIGMA,
+        gamma_extra: np.ndarray | None = None,
     ) -> ControlCycle:
         """The controller's numerics of one cycle (control.computed_torque) in one call.
 
@@ -176,12 +180,15 @@ class Kernel(ClosureKernel):
             scheme: the actuation scheme.
             kp, kd: gains of qdd_cmd = qdd_ref + kd (qd_ref - qd) + kp (q_ref - q).
             peak: torque limits (10).
+            gamma_extra: torques added to the tree's before the projection (10; the joints'
+                friction fed forward); None: none.
 
         Returns:
             A ControlCycle.
         """
+        extra = ZERO_TORQUES if gamma_extra is None else gamma_extra
         out = self._chain.control_cycle(
-            q, qd, q_ref, qd_ref, qdd_ref, scheme.actuated, float(kp), float(kd), peak, near_singular_sigma
+            q, qd, q_ref, qd_ref, qdd_ref, scheme.actuated, float(kp), float(kd), peak, near_singular_sigma, extra
         )
         return ControlCycle(
             tau=out.tau,

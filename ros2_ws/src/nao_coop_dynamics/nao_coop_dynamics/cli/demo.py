@@ -252,8 +252,13 @@ def run_demo(
         sim_time = ["-p", "use_sim_time:=true"] if lockstep else []
         start("nao_coop_dynamics", "recorder", "-p", f"output:={bag}")
         start("nao_coop_dynamics", "scheme_manager", *sim_time)
+        # the joint losses fed forward where the plant has them (MuJoCo): the exact engine has none
+        controller_values = {"friction_feedforward": str(engine == "mujoco").lower()}
+        summary["friction_feedforward"] = engine == "mujoco"
+        if lockstep:
+            controller_values["use_sim_time"] = "true"
         if not compose:
-            start("nao_coop_dynamics", "controller", *sim_time)
+            start("nao_coop_dynamics", "controller", node_params=node_yaml("controller", controller_values))
         start("nao_coop_kinematics", "kinematics", *sim_time)
         if scene:
             start("nao_coop_kinematics", "scene")  # the markers for Foxglove, recorded with the run
@@ -268,7 +273,7 @@ def run_demo(
         if faults:
             driver["motor_faults"] = fault_parameter(faults)
         if compose:
-            controller = node_yaml("controller", {"use_sim_time": "true"}) if lockstep else ""
+            controller = node_yaml("controller", controller_values)
             start("nao_coop_dynamics", "control_loop", node_params=controller + node_yaml("sim_driver", driver))
         else:
             start("nao_coop_dynamics", "sim_driver", node_params=node_yaml("sim_driver", driver))

@@ -3,6 +3,8 @@
 tau_act = CLIDM at the measured state with the commanded actuated acceleration
 qdd_cmd = qdd_ref + Kd (qd_ref - qd) + Kp (q_ref - q) on the actuated joints, the dependent
 accelerations following by closure at the measured state; clamped at the peak torque.
+``gamma_extra`` (the joints' friction fed forward, control/tracking_terms.py) is added to the
+tree's torques before the projection; an integral enters through ``qdd_ref`` (the caller's).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ def computed_torque(
     kp: float,
     kd: float,
     peak: np.ndarray,
+    gamma_extra: np.ndarray | None = None,
 ) -> ControlOutput:
     act = scheme.actuated
     error = q_ref[act] - q[act]
@@ -50,7 +53,7 @@ def computed_torque(
         return ControlOutput(
             tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking, status=DynamicsStatus.SINGULAR
         )
-    result = dynamics.inverse(q, qd_closed, qdd, scheme)
+    result = dynamics.inverse(q, qd_closed, qdd, scheme, gamma_extra)
     if result.status == "singular":
         return ControlOutput(
             tau=np.zeros(10), saturated=np.zeros(10, bool), tracking_error=tracking, status=DynamicsStatus.SINGULAR

@@ -8,15 +8,8 @@ CLIDM there (model/pair_dynamics.py), clamped at the peak torques. A redundant s
 motors takes the least-power distribution (PairDynamics.inverse with m).
 
 The joints' friction, as the URDF gives it (``<dynamics damping friction>``, which Pinocchio and
-MuJoCo both read), is fed forward on every joint, added to Gamma, so that a passive joint's
-friction reaches the motors through the CLIDM's projection: viscous d qd at the measured rate,
-and the dry part f tanh(qd_ref / FRICTION_SPEED) in the reference's direction (the measured
-rate's sign flickers near rest, and a flickering feed-forward shakes the chain: Talos' 1 N m
-on every joint tracked at 202 mrad rms that way, 22 mrad this way). Dry friction at rest cannot
-be fed forward (the tanh is 0 there): the integral is for that. It integrates every joint's
-error, z = integral of (q_ref - q) dt, so that it does not depend on the scheme and carries
-across a switch as it is; it is clamped at ``integral_limit`` (anti-windup), it does not grow
-while a torque is clamped, and ``reset`` empties it (a recovery's new reference).
+MuJoCo both read), is fed forward on every joint, and ``ki`` adds an integral of every joint's
+error (control/tracking_terms.py: why each, the anti-windup, the reset).
 """
 
 from __future__ import annotations
@@ -25,12 +18,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from nao_coop_dynamics.control.tracking_terms import JointIntegral, friction_feedforward
 from nao_coop_dynamics.model.clidm import DynamicsStatus
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_kinematics.closure.pair_closure import PairClosure
 from nao_coop_kinematics.model.arm_pair import ArmPair
-
-FRICTION_SPEED = 0.01  # [rad/s] the dry friction's feed-forward reaches 76 % of f at this speed
 
 
 def joint_friction(pair: ArmPair) -> tuple[np.ndarray, np.ndarray]:
@@ -69,27 +61,22 @@ class PairComputedTorque:
         self.dynamics, self.closure = dynamics, closure
         self.kp, self.kd, self.peaks, self.m = kp, kd, np.asarray(peaks, dtype=float), m
         self.friction = friction
-        self.ki, self.integral_limit = ki, integral_limit
-        self.integral = np.zeros(dynamics.pair.n)
+        self.ki = ki
+        self.integral = JointIntegral(dynamics.pair.n, integral_limit)
         self.saturated = False  # the last command's: the integral holds while a torque is clamped
 
     def reset(self) -> None:
         """Empty the integral (a new reference after a recovery)."""
-        self.integral[:] = 0.0
+        self.integral.reset()
 
     def command(self, actuated: tuple[int, ...], q, qd, q_ref, qd_ref, qdd_ref, dt: float = 0.0) -> PairCommand:
         """The torques at the measured (q, qd) [rad, rad/s] for the reference (description order);
         ``dt`` [s]: the time since the last command, what the integral grows by (0: it holds)."""
         a = list(actuated)
-        if self.ki and dt > 0 and not self.saturated:
-            limit = self.integral_limit
-            self.integral = np.clip(self.integral + (q_ref - q) * dt, -limit, limit)
-        qdd_a = qdd_ref[a] + self.kd * (qd_ref[a] - qd[a]) + self.kp * (q_ref[a] - q[a]) + self.ki * self.integral[a]
+        z = self.integral.grow(q_ref - q, dt, hold=self.saturated or not self.ki)
+        qdd_a = qdd_ref[a] + self.kd * (qd_ref[a] - qd[a]) + self.kp * (q_ref[a] - q[a]) + self.ki * z[a]
         qdd = self.closure.accelerations(q, qd, qdd_a, actuated)
-        extra = None
-        if self.friction is not None:
-            viscous, dry = self.friction
-            extra = viscous * qd + dry * np.tanh(qd_ref / FRICTION_SPEED)
+        extra = None if self.friction is None else friction_feedforward(*self.friction, qd, qd_ref)
         try:
             result = self.dynamics.inverse(q, qd, qdd, actuated, self.m, extra)
         except ValueError:  # J_c's rank is not N - m here: a special configuration, no basis

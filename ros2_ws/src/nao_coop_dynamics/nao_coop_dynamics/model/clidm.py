@@ -111,12 +111,17 @@ class ClosedLoopDynamics:
         """Gamma_tr of eq. 45: the tree's inverse dynamics (RNEA), gravity included."""
         return pin.rnea(self.model, self.data, q, qd, qdd).copy()
 
-    def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, scheme: Scheme) -> ClidmResult:
-        """Eq. 44-47 at a closed state (q, qd, qdd of all 10 joints, consistent with the closure)."""
+    def inverse(
+        self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, scheme: Scheme, extra: np.ndarray | None = None
+    ) -> ClidmResult:
+        """Eq. 44-47 at a closed state (q, qd, qdd of all 10 joints, consistent with the closure);
+        ``extra``: torques added to the tree's before the projection (10; a friction feed-forward)."""
         act, dep = scheme.actuated, scheme.dependent
         constraint = self.chain.constraint_jacobian(q)
         sigma = dependent_sigma(constraint, dep)
         gamma = self.tree_torques(q, qd, qdd)
+        if extra is not None:
+            gamma = gamma + extra
         if sigma < SINGULAR_SIGMA:
             return ClidmResult(
                 tau=np.full(10, np.nan), status=DynamicsStatus.SINGULAR, min_sigma=sigma, gamma_tree=gamma

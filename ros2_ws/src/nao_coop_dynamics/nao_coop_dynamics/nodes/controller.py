@@ -21,6 +21,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from nao_coop_dynamics.control.redundant_control import QP_NOT_USED, redundant_cycle
+from nao_coop_dynamics.control.tracking_terms import IntegralAction, friction_feedforward
 from nao_coop_dynamics.kernel import Kernel
 from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
 from nao_coop_dynamics.nodes.in_process import HANDED, Command, Stamp
@@ -60,6 +61,9 @@ class Controller(Node):
         # the cycle's numerics in one compiled call (control.computed_torque: its reference, test_kernel.py)
         self.kernel = Kernel(self.dynamics.model)
         self.redundant = suite_redundant_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, self.dynamics)
+        # a plant with joint losses: the description's fed forward, an integral for what is not
+        self.friction = (c.damping, c.friction_loss) if v.friction_feedforward else None
+        self.integral = IntegralAction(len(self.names), v.integral_limit, v.stale_cycles / v.rate)
         self.temperatures = MotorTemperatures.of_suite(c, v.thermal_file, v.stale_cycles / v.rate)
         self.health.parts.append(lambda: self.temperatures.status(self.names, p.get("thermal_warning_margin")))
         # the cycle's messages, built once and refilled: the command as bytes, the status as a message
@@ -135,10 +139,13 @@ class Controller(Node):
             self.status_pub.publish(status)
             return core.end(False)
         kp, kd, peak = p.get("kp"), p.get("kd"), self.faults.response.peak  # live; a lost motor's peak 0
+        reference = self.integral.reference(t, q, reference, p.get("ki"))
         if follower.redundant:
             out = redundant_cycle(self.redundant, follower.joint_set, q, qd, reference, kp, kd, peak, p.get)
         else:
-            out = self.kernel.control_cycle(q, qd, *reference, follower.scheme, kp, kd, peak)
+            extra = None if self.friction is None else friction_feedforward(*self.friction, qd, reference[1])
+            out = self.kernel.control_cycle(q, qd, *reference, follower.scheme, kp, kd, peak, gamma_extra=extra)
+        self.integral.saturated = bool(out.saturated.any())
         eta, effort = core.power.add(t, out.tau), self.config.rate_to_nao(out.tau)
         if self.command_sink is not None:  # a copy of the stamp: stamp_in is refilled next cycle
             self.command_sink(Command(self.names, effort, Stamp(stamp_in.sec, stamp_in.nanosec), follower.sequence))

@@ -14,6 +14,24 @@ controller:
     description: "velocity gain [1/s]"
     validation:
       bounds<>: [0.0, 1.0e+4]
+  ki:
+    type: double
+    default_value: 0.0
+    description: "integral gain on every joint's error, added to the actuated joints' commanded accelerations [1/s^3]; 0: none (control/tracking_terms.py)"
+    validation:
+      bounds<>: [0.0, 1.0e+6]
+  integral_limit:
+    type: double
+    default_value: 0.01
+    description: "the clamp of each joint's error integral (anti-windup) [rad s]"
+    read_only: true
+    validation:
+      bounds<>: [0.0, 10.0]
+  friction_feedforward:
+    type: bool
+    default_value: false
+    description: "feed the description's joint losses forward (damping at the measured rate, dry friction in the reference's direction): on for a plant that has them (MuJoCo, the arms)"
+    read_only: true
   rate:
     type: double
     default_value: 100.0

@@ -205,10 +205,10 @@ void bind_chain(py::module_ & m) {
       .def("control_cycle",
            [](Chain & c, const Array & q, const Array & qd, const Array & q_ref, const Array & qd_ref,
               const Array & qdd_ref, const std::vector<int> & act, double kp, double kd, const Array & peak,
-              double near_singular_sigma) {
+              double near_singular_sigma, const Array & gamma_extra) {
              return c.control().cycle(in<10>(q, "q"), in<10>(qd, "qd"), in<10>(q_ref, "q_ref"),
                                       in<10>(qd_ref, "qd_ref"), in<10>(qdd_ref, "qdd_ref"), make_scheme(act), kp, kd,
-                                      in<10>(peak, "peak"), near_singular_sigma);
+                                      in<10>(peak, "peak"), near_singular_sigma, in<10>(gamma_extra, "gamma_extra"));
            })
       .def("kkt",
            [](Chain & c, const Array & q, const Array & qd, const Array & tau, const std::vector<bool> & passive,

@@ -14,7 +14,8 @@ namespace nao_coop {
 
 ControlOutcome ControlCycle::cycle(const Vector10 & q, const Vector10 & qd, const Vector10 & q_ref,
                                    const Vector10 & qd_ref, const Vector10 & qdd_ref, const Scheme & scheme, double kp,
-                                   double kd, const Vector10 & peak, double near_singular_sigma) {
+                                   double kd, const Vector10 & peak, double near_singular_sigma,
+                                   const Vector10 & gamma_extra) {
   ControlOutcome out;
   Vector4 error, qdd_cmd, qd_act;
   for (int i = 0; i < kActuated; ++i) {
@@ -44,7 +45,9 @@ ControlOutcome ControlCycle::cycle(const Vector10 & q, const Vector10 & qd, cons
   const Vector6 qdd_dep = lu.solve(-(act * qdd_cmd + closure_.drift(q, qd_closed)));
   for (int i = 0; i < kActuated; ++i) qdd(scheme.act[i]) = qdd_cmd(i);
   for (int i = 0; i < kDependent; ++i) qdd(scheme.dep[i]) = qdd_dep(i);
-  const Vector10 gamma = pinocchio::rnea(closure_.model(), closure_.data(), VectorRef(q), VectorRef(qd_closed), VectorRef(qdd));
+  const Vector10 gamma =
+      pinocchio::rnea(closure_.model(), closure_.data(), VectorRef(q), VectorRef(qd_closed), VectorRef(qdd)) +
+      gamma_extra;
   Vector10 tau;
   closed_loop_torques(gamma, w, scheme, qd_closed, 0.0, 0.0, tau);
   for (int j = 0; j < kJoints; ++j) {

@@ -25,10 +25,12 @@ class ControlCycle {
   explicit ControlCycle(ClosureModel & closure) : closure_(closure) {}
 
   // qdd_cmd = qdd_ref + kd (qd_ref - qd) + kp (q_ref - q) on the actuated joints; the measured
-  // dependent rates are replaced by those the closure implies.
+  // dependent rates are replaced by those the closure implies. gamma_extra is added to the
+  // tree's torques before the projection (a friction feed-forward: a passive joint's share
+  // reaches the motors through W^T).
   ControlOutcome cycle(const Vector10 & q, const Vector10 & qd, const Vector10 & q_ref, const Vector10 & qd_ref,
                        const Vector10 & qdd_ref, const Scheme & scheme, double kp, double kd, const Vector10 & peak,
-                       double near_singular_sigma);
+                       double near_singular_sigma, const Vector10 & gamma_extra);
 
  private:
   ClosureModel & closure_;
