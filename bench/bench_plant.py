@@ -65,12 +65,18 @@ def main() -> None:
     )
     dynamics = controller_dynamics(config, model)
 
-    def run(number, mass_error, kp, kd, engine="mujoco", controller=dynamics):
+    losses = (config.damping, config.friction_loss)  # what the MuJoCo plant has, fed forward
+
+    def run(number, mass_error, kp, kd, engine="mujoco", controller=dynamics, feedforward=True):
         scheme = table.parse(number)
         mismatch = PlantMismatch(object_mass=nominal.mass * (1.0 + mass_error))
         options = {"settings": settings} if engine == "mujoco" else {}
         plant = make_plant(engine, config, q_grasp, nominal, scheme.actuated, mismatch, **options)
-        result = run_lockstep(plant, controller, timeline, [(0.0, scheme)], kp, kd, config.peak_torque, DURATION, DT)
+        # the controller as the demo runs it: the joint losses fed forward where the plant has them
+        friction = losses if engine == "mujoco" and feedforward else None
+        result = run_lockstep(
+            plant, controller, timeline, [(0.0, scheme)], kp, kd, config.peak_torque, DURATION, DT, friction
+        )
         rms, top = result.tracking()
         ratio = float((np.abs(result.tau_applied) / config.peak_torque).max())
         return {
@@ -87,6 +93,7 @@ def main() -> None:
             "residual_max": float(result.residual.max()),
             "failed": "failed" in result.verdict,
             "saturated_cycles": int(result.saturated.any(axis=1).sum()),
+            "friction_feedforward": friction is not None,
         }
 
     rows = []
@@ -97,6 +104,12 @@ def main() -> None:
                 rows.append(run(number, mass_error, kp, kd))
     exact_rows = [
         run(number, mass_error, 400.0, 40.0, engine="exact") for number in SCHEMES for mass_error in MASS_ERRORS
+    ]
+    # the controller before the feed-forward, in the same run: the table must not get worse
+    plain_rows = [
+        dict(run(number, mass_error, 400.0, 40.0, feedforward=False), case="no friction feed-forward")
+        for number in SCHEMES
+        for mass_error in MASS_ERRORS
     ]
     unmodelled = controller_dynamics(config, model, armature_modelled=False)
     armature_rows = [
@@ -141,6 +154,7 @@ def main() -> None:
         "rows": rows,
         "exact": exact_rows,
         "armature_unmodelled": armature_rows,
+        "no_friction_feedforward": plain_rows,
         "cost": {
             "step_ms": step_ms,
             "substeps": substeps,
@@ -151,7 +165,7 @@ def main() -> None:
             "budget_fraction": (step_ms + control_ms) / (DT * 1e3),
         },
     }
-    table_md = markdown(rows, exact_rows, armature_rows)
+    table_md = markdown(rows, exact_rows, armature_rows, plain_rows)
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "plant.md").write_text(table_md)
     plot(rows, RESULTS / "plant.png")
@@ -161,15 +175,16 @@ def main() -> None:
         f"({substeps} bare mj_step) {floor_ms:.3f} ms, ratio {step_ms / floor_ms:.2f}; controller "
         f"{control_ms:.3f} ms; together {100 * result['cost']['budget_fraction']:.1f} % of the 10 ms budget"
     )
-    print(f"sweep: {len(rows) + len(exact_rows) + len(armature_rows)} runs of {DURATION} s in {sweep_s:.1f} s")
+    runs = len(rows) + len(exact_rows) + len(armature_rows) + len(plain_rows)
+    print(f"sweep: {runs} runs of {DURATION} s in {sweep_s:.1f} s")
     print(f"wrote {write('plant', result)}, {RESULTS / 'plant.md'}, {RESULTS / 'plant.png'}")
 
 
-def markdown(rows, exact_rows, armature_rows) -> str:
+def markdown(rows, exact_rows, armature_rows, plain_rows) -> str:
     lines = [
         "Tracking rms [mrad] (max [mrad]) and eta [N^2 m^2 s] on the MuJoCo plant, object-mass error of the "
-        "plant in columns (the controller is told the nominal mass); peak ratio: the largest applied "
-        "|tau| / peak torque over the run.",
+        "plant in columns (the controller is told the nominal mass, and feeds the joint losses forward); "
+        "peak ratio: the largest applied |tau| / peak torque over the run.",
         "",
     ]
     errors = sorted({r["mass_error"] for r in rows})
@@ -201,6 +216,17 @@ def markdown(rows, exact_rows, armature_rows) -> str:
         text = [("FAILED" if r["failed"] else f"{1e3 * r['rms_rad']:.2f} ({1e3 * r['max_rad']:.2f})") for r in cells]
         eta = [r["eta"] for r in cells if r["mass_error"] == 0.0][0]
         lines.append(f"| {number} | " + " | ".join(text) + f" | {eta:.2f} |")
+    lines += [
+        "",
+        "The same on MuJoCo without the friction feed-forward (the controller before it), kp/kd 400/40.",
+        "",
+        "| scheme | " + " | ".join(f"{100 * e:+.0f} %" for e in errors) + " |",
+        "|---|" + "---|" * len(errors),
+    ]
+    for number in SCHEMES:
+        cells = sorted((r for r in plain_rows if r["scheme"] == int(number)), key=lambda r: r["mass_error"])
+        text = [("FAILED" if r["failed"] else f"{1e3 * r['rms_rad']:.1f} ({1e3 * r['max_rad']:.1f})") for r in cells]
+        lines.append(f"| {number} | " + " | ".join(text) + " |")
     lines += [
         "",
         "Nominal object, kp/kd 400/40, MuJoCo, the controller ignoring the rotor inertia (armature unmodelled).",

@@ -67,7 +67,7 @@ class Setup:
         options = {"settings": self.settings} if engine == "mujoco" else {}
         return make_plant(engine, self.config, self.q_grasp, self.object, self.initial.actuated, mismatch, **options)
 
-    def run(self, plant, duration=6.5, schemes=None, timeline=None):
+    def run(self, plant, duration=6.5, schemes=None, timeline=None, friction=None):
         return run_lockstep(
             plant,
             self.dynamics,
@@ -78,6 +78,7 @@ class Setup:
             self.config.peak_torque,
             duration,
             DT,
+            friction,
         )
 
 
@@ -107,6 +108,15 @@ def test_demo_tracking_on_mujoco_with_the_nominal_object(setup, nominal):
     assert nominal.residual.max() < setup.settings.closure_warn  # measured 1.7e-4
     assert nominal.residual.min() > 0.0  # a soft weld is never exactly closed
     assert not nominal.saturated.any()
+
+
+def test_the_joint_losses_fed_forward_bring_mujoco_within_5_mrad(setup, nominal):
+    """The description's damping and dry friction (what the MuJoCo plant has) fed forward."""
+    fed = setup.run(setup.plant(), duration=8.0, friction=(setup.config.damping, setup.config.friction_loss))
+    rms, top = fed.tracking()
+    assert rms < 5e-3, (rms, top)  # measured 0.9 mrad rms in the lock-step demo
+    assert rms < 0.2 * nominal.tracking()[0]  # a fifth of the error without it, at most
+    assert set(fed.verdict) == {"ok"} and not fed.saturated.any()
 
 
 def test_the_same_demo_on_the_exact_engine_tracks_far_better(setup, nominal):

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from nao_coop_dynamics.control.control import computed_torque
+from nao_coop_dynamics.control.tracking_terms import friction_feedforward
 from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.model.power import power_loss
 from nao_coop_dynamics.sim.plant import Plant, step_verdict
@@ -91,6 +92,7 @@ def run_lockstep(
     peak: np.ndarray,
     duration: float,
     dt: float,
+    friction: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> LoopRun:
     """Run the controller against ``plant`` for ``duration`` in cycles of ``dt``.
 
@@ -103,6 +105,8 @@ def run_lockstep(
         peak: the controller's torque limits (10,).
         duration: s of plant time.
         dt: the control period (the driver's step).
+        friction: (viscous, dry) per joint fed forward (control/tracking_terms.py), as the
+            controller node's ``friction_feedforward``; None: none.
     """
     order = sorted(schemes, key=lambda item: item[0])
     n = int(round(duration / dt))
@@ -131,7 +135,8 @@ def run_lockstep(
             current = scheme
         q, qd = plant.q, plant.qd
         q_ref, qd_ref, qdd_ref = timeline.sample(t)
-        out = computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, kp, kd, peak)
+        extra = None if friction is None else friction_feedforward(*friction, qd, qd_ref)
+        out = computed_torque(dynamics, scheme, q, qd, q_ref, qd_ref, qdd_ref, kp, kd, peak, extra)
         step = plant.step(out.tau, dt)
         for key, value in (
             ("t", t),
