@@ -121,7 +121,9 @@ def results(setting) -> dict[str, object]:
         "kkt": chain.kkt(q, zeros, zeros, [False] * 10, 0.0, 0.0),
         "project": chain.project(q + 1e-3, zeros, 1e-13, 10),
         "step": chain.step(q, zeros, zeros, 0.001, [False] * 10, 0.0, 0.0, 2),
-        "control": chain.control_cycle(q, zeros, q + 0.01, zeros, zeros, act, 100.0, 20.0, config.peak_torque, 1e-3),
+        "control": chain.control_cycle(
+            q, zeros, q + 0.01, zeros, zeros, act, 100.0, 20.0, config.peak_torque, 1e-3, zeros
+        ),
         "path": path,
         "path_failed": chain.evaluate_path(q, q_end, act, 1.0, 20, 0.0, 0.0, 1e-3, 1e-9, *limits, True, True, True),
         "redundant": chain.redundant_path_arrays(states, 0 * states, 0 * states, act, False, None),

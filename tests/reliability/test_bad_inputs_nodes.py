@@ -335,7 +335,10 @@ def test_random_bad_messages_are_dropped_and_counted(suite):
     try:
         suite.wait_for(all_counted, 60, "every bad message counted")
     except AssertionError:
-        raise AssertionError(f"sent {dict(sent)}; counted {counted()}") from None
+        by_kind = {
+            node: {k: v for k, v in diagnostics.get(node, {}).items() if k.startswith("dropped ")} for node in NODES
+        }
+        raise AssertionError(f"sent {dict(sent)}; counted {counted()}; by kind {by_kind}") from None
     assert kinds(diagnostics, "controller") >= {
         "stale",
         "from_the_future",

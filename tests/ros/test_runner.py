@@ -46,6 +46,11 @@ class Probe(Node):
         print("close", self.get_name(), flush=True)
         if self.close_error:
             raise RuntimeError(self.close_error)
+        if self.get_name() == "runner_abandons":  # a worker thread that did not end in time
+            import atexit, threading, time
+            threading.Thread(target=time.sleep, args=(60,), daemon=True).start()
+            atexit.register(lambda: print("finalized", flush=True))  # not reached: os._exit
+            self.abandoned_threads = True
 
 
 class Report:
@@ -65,6 +70,8 @@ if scenario == "one":
     factories = [("", lambda: Probe("runner_one"))]
 elif scenario == "composed":
     factories = [("first", lambda: Probe("runner_first")), ("second", lambda: Probe("runner_second", "events"))]
+elif scenario == "abandons":
+    factories = [("", lambda: Probe("runner_abandons"))]
 else:
     factories = [("a", lambda: Probe("runner_a")), ("b", lambda: Probe("runner_b", close_error="the bag is gone"))]
 sys.exit(run_nodes(factories, args=[], wire=wire))
@@ -124,6 +131,15 @@ def test_a_node_that_fails_to_close_is_one_line_and_the_others_still_close():
     lines = out.splitlines()
     assert "runner_b: could not close cleanly: RuntimeError: the bag is gone" in lines
     assert lines.index("close runner_b") < lines.index("close runner_a") and "Traceback" not in out
+
+
+def test_a_node_with_a_thread_still_in_its_work_ends_the_process_after_the_clean_up():
+    """Not by finalizing the interpreter under the thread (an abort in compiled code): os._exit,
+    after every close, the report and the shutdown, with exit code 0."""
+    code, out = run_child("abandons")
+    assert code == 0, out
+    assert "close runner_abandons" in out and "runner_abandons: published runner_abandons 0" in out
+    assert "finalized" not in out and "Traceback" not in out
 
 
 class Probe(Node):

@@ -168,7 +168,8 @@ class Controller(Node):
 
     def close(self) -> None:
         if not self.faults.stop():
-            print("controller: the fallback table worker did not end within 30 s", flush=True)
+            print("controller: the fallback table worker is still computing: the process ends without it", flush=True)
+            self.abandoned_threads = True  # ros/runner.py: os._exit after the clean-up, not finalization
 
 
 def main(args=None) -> int:

@@ -130,15 +130,16 @@ class FallbackWorker:
                 request, self.wanted = self.wanted, None
             self.work(request)
 
-    def stop(self, timeout: float = 30.0) -> bool:
-        """End the thread (at the node's shutdown); a table being computed is finished first.
-
-        The wait is long on purpose: a daemon thread still inside the compiled kernel (the GIL
-        released) when the interpreter finalizes is ended by pthread_exit there, through C++
-        frames, which aborts the process (exit -6) instead of a clean exit.
+    def stop(self, timeout: float = 5.0) -> bool:
+        """End the thread (at the node's shutdown); a table being computed is finished first,
+        for up to ``timeout`` s (a supervisor escalates to SIGTERM after 5 s: launch does).
 
         Returns:
-            True when the thread has ended (or there is none).
+            True when the thread has ended (or there is none). False: it is still computing,
+            and the process must not finalize the interpreter under it: a daemon thread inside
+            the compiled kernel (the GIL released) is then ended by pthread_exit through C++
+            frames, which aborts the process (exit -6). ros/runner.py ends such a process with
+            os._exit after its clean-up.
         """
         with self.wake:
             self.stopped = True

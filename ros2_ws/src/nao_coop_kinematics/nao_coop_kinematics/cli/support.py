@@ -352,6 +352,10 @@ def run(parser: argparse.ArgumentParser, argv: list[str] | None = None) -> int:
             raise
         where = f" {error.filename}" if error.filename else ""
         _report(f"cannot access{where}: {one_line(error.strerror or error)}")
+        try:  # stdout itself may be what failed (> /dev/full): its unwritten rest must not fail the exit too
+            sys.stdout.flush()
+        except (OSError, ValueError):
+            _quiet_stdout()
         return EXIT_FAILURE
     except Exception as error:  # a failure of ours: one line, the traceback on --debug
         if debug:

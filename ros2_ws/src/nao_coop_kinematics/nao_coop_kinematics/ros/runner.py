@@ -5,7 +5,9 @@ whose messages then never leave the process)."""
 from __future__ import annotations
 
 import gc
+import os
 import signal
+import sys
 import time
 from collections.abc import Callable, Sequence
 
@@ -133,6 +135,12 @@ def run_nodes(
             _destroy(nodes)
         finally:
             _try_shutdown()
+    if any(getattr(node, "abandoned_threads", False) for node in nodes):
+        # a thread still inside compiled code: finalizing the interpreter under it would abort
+        # the process (pthread_exit through C++ frames); everything is closed, so end here
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(0)
     return 0
 
 
