@@ -9,11 +9,7 @@
   - Transports: shared memory (local by nature) and UDPv4 on the loopback interface only; the
     built-in ones (UDPv4 on every interface) are off. No socket binds 0.0.0.0 or a LAN address.
   - Discovery: unicast to 127.0.0.1 (the well-known ports of the first 32 participants of the
-    domain on this host), no multicast. Each participant announces itself every 0.5 s, not
-    Fast DDS's 3 s: a participant that joins a running suite (nao-coop watch from another shell)
-    hears of the others only at their next announcement: its first joint_states came after a
-    median 2.45 s (0.55 to 3.31 s) at 3 s, 0.80 s (0.59 to 1.10 s) at 0.5 s, start-up included
-    (bench/bench_watch.py, 6 runs each, 2026-12-21).
+    domain on this host), no multicast.
 
   To open the suite to the network on purpose, see docs/reliability.md, "Who may command the arms".
 -->
@@ -37,9 +33,6 @@
     <participant profile_name="nao_coop_localhost" is_default_profile="true">
       <rtps>
         <builtin>
-          <discovery_config>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
-          </discovery_config>
           <!-- an explicit unicast locator: Fast DDS then creates no multicast discovery listener.
                The data locators are left to Fast DDS: one per transport (shared memory first,
                then 127.0.0.1); an explicit UDP list there would take shared memory out. -->
