@@ -24,8 +24,8 @@ import sys
 import time
 
 from common import write
+from processes import cpu_seconds
 
-TICKS = os.sysconf("SC_CLK_TCK")
 STREAMS = ("joint_states", "controller/status", "kinematics/status")
 
 
@@ -48,11 +48,6 @@ def holder(reliability: str) -> None:
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
-
-
-def cpu_seconds(pid: int) -> float:
-    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / TICKS
 
 
 def per_cycle_us(pids: dict[str, int], window: float) -> dict[str, float]:

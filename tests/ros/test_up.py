@@ -5,6 +5,7 @@ run on, and nodes never outlive a killed ``up``."""
 from __future__ import annotations
 
 import os
+import pathlib
 import signal
 import subprocess
 
@@ -26,7 +27,7 @@ def start_up(tmp_path, *args: str) -> tuple[subprocess.Popen, object]:
 
 def output(log) -> str:
     log.flush()
-    return (log.name and open(log.name).read()) or ""
+    return pathlib.Path(log.name).read_text()
 
 
 def children(text: str) -> list[int]:
