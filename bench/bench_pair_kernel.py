@@ -6,7 +6,12 @@ as bench_kernel.py does for NAO; the floors are called from Python, as there):
   computeJointJacobians: issue 24's goal for 14 joints is <= 2x (NAO's bench_kernel: 1.6x);
 - the whole study path per sample (closure, rates, accelerations, CLIDM, eta) against the
   Pinocchio calls it cannot do without: two computeJointJacobians (the Newton step and the
-  check at the solution), the second-order forward pass of the drift and the rnea.
+  check at the solution), the second-order forward pass of the drift and the rnea;
+- the controller's cycle (control/pair_computed_torque.py with the friction fed forward and an
+  integral): the readable law against the compiled one (``compiled=True``), both as the node
+  calls them, against computeJointJacobians + forwardKinematics (second order) + rnea, the
+  Pinocchio calls a cycle cannot do without. Issue 25's goal on Baxter: the controller's whole
+  cycle in-process <= 80 us, of which these numerics are a part.
 
     python bench/bench_pair_kernel.py [--quick]
 """
@@ -21,11 +26,13 @@ import numpy as np
 import pinocchio as pin
 from common import timed, write
 
+from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque, joint_friction
+from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
 from nao_coop_dynamics.study.pair_study import peak_torques
 from nao_coop_dynamics.study.pair_trajectory import pair_case
 from nao_coop_kinematics.analysis.pair_census import pair_census
-from nao_coop_kinematics.closure.pair_closure import closed_initial
+from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
 from nao_coop_kinematics.model.arm_pair import build_arm_pair
 from nao_coop_kinematics.model.robot_description import load_description
 
@@ -68,8 +75,24 @@ def measure(name: str) -> dict:
         pin.forwardKinematics(model, data, q, v, zero)
         pin.rnea(model, data, q, v, a)
 
+    def cycle_floor():
+        pin.computeJointJacobians(model, data, q)
+        pin.forwardKinematics(model, data, q, v, zero)
+        pin.rnea(model, data, q, v, a)
+
+    law_args = (PairDynamics(pair, model), PairClosure(pair, model), 400.0, 40.0, peak_torques(pair), len(scheme))
+    friction = joint_friction(pair)
+    reference = PairComputedTorque(*law_args, friction, ki=100.0)
+    compiled = PairComputedTorque(*law_args, friction, ki=100.0, compiled=True)
+    q_ref, qd_ref, qdd_ref = path.q[k + 1], path.qd[k + 1], path.qdd[k + 1]
+    measured = (path.q[k], path.qd[k])
+    cycle = lambda law: law.command(case.end_scheme, *measured, q_ref, qd_ref, qdd_ref, 0.01)  # noqa: E731
+
     us = interleaved(
         {
+            "cycle_floor": cycle_floor,
+            "cycle_reference": lambda: cycle(reference),
+            "cycle_compiled": lambda: cycle(compiled),
             "clidm_floor": clidm_floor,
             "clidm_kernel_path": lambda: kernel.native.inverse_path(path.q, path.qd, path.qdd, scheme),
             "path_floor": path_floor,
@@ -85,6 +108,8 @@ def measure(name: str) -> dict:
         "us": us,
         "clidm_ratio_to_floor": us["clidm_kernel_path"] / us["clidm_floor"],
         "path_ratio_to_floor": us["path_kernel"] / us["path_floor"],
+        "cycle_ratio_to_floor": us["cycle_compiled"] / us["cycle_floor"],
+        "cycle_speedup": us["cycle_reference"] / us["cycle_compiled"],
     }
 
 
@@ -98,6 +123,10 @@ def main() -> None:
             f"floor (rnea + computeJointJacobians) {us['clidm_floor']:.2f} us: {r['clidm_ratio_to_floor']:.2f}x "
             f"(goal for 14 joints <= 2x); study path {us['path_kernel']:.2f} us per sample, floor "
             f"{us['path_floor']:.2f} us: {r['path_ratio_to_floor']:.2f}x"
+        )
+        print(
+            f"    control cycle: compiled {us['cycle_compiled']:.1f} us, readable {us['cycle_reference']:.1f} us "
+            f"({r['cycle_speedup']:.1f}x); floor {us['cycle_floor']:.1f} us: {r['cycle_ratio_to_floor']:.2f}x"
         )
     print(f"wrote {write('pair_kernel', {'quick': QUICK, 'load_average': os.getloadavg(), 'runs': runs})}")
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from kinematics.robots import pair
 
+from nao_coop_dynamics.control.pair_control_kernel import PairControlKernel
 from nao_coop_dynamics.distribution.torque_distribution import BOUNDED, FREE, INFEASIBLE, SKIPPED
 from nao_coop_dynamics.distribution.torque_distribution_kernel import STATUS_NAMES
 from nao_coop_dynamics.kernel import DYNAMICS_STATUS, PATH_STATUS, Kernel
@@ -97,6 +98,15 @@ def pair_path_outcome():
     return kernel.native.evaluate(case.q_start, case.q_end, list(case.end_scheme), profile, 0.2, 1e-6, 1e-9, True)
 
 
+def pair_command_outcome():
+    """A described pair's control cycle (nao_coop_native.PairControlCycle)."""
+    p = pair("so101_pair")
+    kernel = PairControlKernel(p, p.model, peak_torques(p))
+    q, z = p.q_initial, np.zeros(p.n)
+    actuated = list(pair_census(p).admissible[0].actuated)
+    return kernel.native.command(q, z, q + 0.01, z, z, actuated, 100.0, 20.0, z, z)
+
+
 def results(setting) -> dict[str, object]:
     """One native result of each kind, straight from nao_coop_native (the wrappers' inputs)."""
     kernel, scheme, q, q_end, grasped, config = setting
@@ -128,6 +138,7 @@ def results(setting) -> dict[str, object]:
         "path_failed": chain.evaluate_path(q, q_end, act, 1.0, 20, 0.0, 0.0, 1e-3, 1e-9, *limits, True, True, True),
         "redundant": chain.redundant_path_arrays(states, 0 * states, 0 * states, act, False, None),
         "pair_path": pair_path_outcome(),
+        "pair_command": pair_command_outcome(),
         "distribution": nao_coop_native.distribute(
             n_act, np.ones((3, 4)), np.ones(5), None, None, None, None, None, False, 3, True, np.ones(6),
             1e-10, 1e-14, 300, 1e-7, 1e-6,

@@ -47,6 +47,7 @@ set(core_pinocchio  # the chain's mathematics on Pinocchio, no Python
   src/core/model_text.cpp
   src/core/path_evaluation.cpp
   src/core/pair_path.cpp
+  src/core/pair_control.cpp
   src/core/integrator.cpp
   src/core/control_cycle.cpp
   src/core/chain.cpp)

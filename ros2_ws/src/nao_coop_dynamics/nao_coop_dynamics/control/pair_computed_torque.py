@@ -10,6 +10,9 @@ motors takes the least-power distribution (PairDynamics.inverse with m).
 The joints' friction, as the URDF gives it (``<dynamics damping friction>``, which Pinocchio and
 MuJoCo both read), is fed forward on every joint, and ``ki`` adds an integral of every joint's
 error (control/tracking_terms.py: why each, the anti-windup, the reset).
+
+With ``compiled`` a scheme's cycle (m motors) runs in one compiled call
+(control/pair_control_kernel.py), the same numbers; a redundant set stays on this reference.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from nao_coop_dynamics.control.pair_control_kernel import PairControlKernel
 from nao_coop_dynamics.control.tracking_terms import JointIntegral, friction_feedforward
 from nao_coop_dynamics.model.clidm import DynamicsStatus
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
@@ -55,15 +59,18 @@ class PairComputedTorque:
         friction: tuple[np.ndarray, np.ndarray] | None = None,
         ki: float = 0.0,
         integral_limit: float = 0.01,
+        compiled: bool = False,
     ):
         """friction: (viscous, dry) per joint to feed forward (:func:`joint_friction`); None: none.
-        ki [1/s^3], integral_limit [rad s]: the integral (module docstring); ki 0: none."""
+        ki [1/s^3], integral_limit [rad s]: the integral (module docstring); ki 0: none.
+        compiled: a scheme's cycle in the compiled kernel (the module docstring)."""
         self.dynamics, self.closure = dynamics, closure
         self.kp, self.kd, self.peaks, self.m = kp, kd, np.asarray(peaks, dtype=float), m
         self.friction = friction
         self.ki = ki
         self.integral = JointIntegral(dynamics.pair.n, integral_limit)
         self.saturated = False  # the last command's: the integral holds while a torque is clamped
+        self.kernel = PairControlKernel(dynamics.pair, dynamics.model, self.peaks) if compiled else None
 
     def reset(self) -> None:
         """Empty the integral (a new reference after a recovery)."""
@@ -74,9 +81,15 @@ class PairComputedTorque:
         ``dt`` [s]: the time since the last command, what the integral grows by (0: it holds)."""
         a = list(actuated)
         z = self.integral.grow(q_ref - q, dt, hold=self.saturated or not self.ki)
+        extra = None if self.friction is None else friction_feedforward(*self.friction, qd, qd_ref)
+        if self.kernel is not None and len(a) == self.m:
+            integral = self.ki * z if self.ki else None
+            tau, self.saturated, status = self.kernel.command(
+                a, q, qd, q_ref, qd_ref, qdd_ref, self.kp, self.kd, integral, extra
+            )
+            return PairCommand(tau, self.saturated, status)
         qdd_a = qdd_ref[a] + self.kd * (qd_ref[a] - qd[a]) + self.kp * (q_ref[a] - q[a]) + self.ki * z[a]
         qdd = self.closure.accelerations(q, qd, qdd_a, actuated)
-        extra = None if self.friction is None else friction_feedforward(*self.friction, qd, qd_ref)
         try:
             result = self.dynamics.inverse(q, qd, qdd, actuated, self.m, extra)
         except ValueError:  # J_c's rank is not N - m here: a special configuration, no basis

@@ -1,5 +1,7 @@
 // nao_coop_native.PairPath and its outcome (pair_path.hpp): the study's path of any described
-// pair at run-time sizes. Called through nao_coop_dynamics.study.pair_path_kernel, never directly.
+// pair at run-time sizes, called through nao_coop_dynamics.study.pair_path_kernel; and
+// nao_coop_native.PairControlCycle (pair_control.hpp), the controller's cycle, called through
+// nao_coop_dynamics.control.pair_control_kernel. Never directly.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -7,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../core/pair_control.hpp"
 #include "../core/pair_path.hpp"
 #include "../core/scheme_minors.hpp"
 #include "bindings.hpp"
@@ -119,6 +122,34 @@ void bind_pair(py::module_ & m) {
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("actuated"),
           "The CLIDM alone at closed states (samples, N): tau (samples, N), NaN rows where N_A is singular.");
+  Struct<PairCommandOutcome>(m, "PairCommandOutcome", "One cycle of a described pair's controller.")
+      .field("tau", &PairCommandOutcome::tau, "every joint's torque [N m], clamped, zero off the scheme")
+      .field("saturated", &PairCommandOutcome::saturated, "a clamp acted")
+      .field("status", &PairCommandOutcome::status, "a DynamicsStatus (SINGULAR: no torque)")
+      .field("special", &PairCommandOutcome::special, "J_c's rank is not N - m here (no torque)")
+      .field("sigma", &PairCommandOutcome::sigma, "N_A's smallest singular value, 0 where singular")
+      .done();
+  py::class_<PairControlCycle>(m, "PairControlCycle", "The compiled control cycle of a described pair.")
+      .def(py::init([](const std::string & text, const std::vector<int> & q_index, const std::vector<int> & v_index,
+                       int second, int grasp, const Array & neutral, double length_scale, const Array & peak) {
+             return std::make_unique<PairControlCycle>(text, q_index, v_index, second, grasp, vector(neutral, "neutral"),
+                                                       length_scale, vector(peak, "peak"));
+           }),
+           py::arg("model_text"), py::arg("q_index"), py::arg("v_index"), py::arg("second_tip_frame"),
+           py::arg("grasp_frame"), py::arg("neutral"), py::arg("length_scale"), py::arg("peak"))
+      .def_property_readonly("joints", &PairControlCycle::joints)
+      .def(
+          "command",
+          [](PairControlCycle & c, const Array & q, const Array & qd, const Array & q_ref, const Array & qd_ref,
+             const Array & qdd_ref, const std::vector<int> & actuated, double kp, double kd, const Array & accel_extra,
+             const Array & gamma_extra) {
+            return c.command(vector(q, "q"), vector(qd, "qd"), vector(q_ref, "q_ref"), vector(qd_ref, "qd_ref"),
+                             vector(qdd_ref, "qdd_ref"), actuated, kp, kd, vector(accel_extra, "accel_extra"),
+                             vector(gamma_extra, "gamma_extra"));
+          },
+          py::arg("q"), py::arg("qd"), py::arg("q_ref"), py::arg("qd_ref"), py::arg("qdd_ref"), py::arg("actuated"),
+          py::arg("kp"), py::arg("kd"), py::arg("accel_extra"), py::arg("gamma_extra"),
+          "One cycle: the torques at the measured state for the reference (pair_control.hpp).");
 }
 
 }  // namespace nao_coop

@@ -10,16 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "types.hpp"
+#include "pair_types.hpp"
 
 namespace nao_coop {
 
-constexpr int kMaxPairJoints = 16;
-
-using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairJoints, 1>;
-using PairJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxPairJoints>;
-
-struct PairPathSettings {
+struct PairPathSettings : PairClidmSettings {
   double branch_jump = 0.2;      // [rad] a larger step of a joint between samples: another branch
   double end_tolerance = 1e-6;   // [rad] the path's end against q_end
   double range_tolerance = 1e-9;  // [rad] out of range by more than rounding
@@ -27,8 +22,6 @@ struct PairPathSettings {
   int max_iterations = 50;
   double max_step = 0.5;         // [rad] a Newton step's largest joint change
   double regular_sigma = 1e-7;   // J_c,D (scaled) below this is singular (the closure)
-  double admissible_sigma = 1e-6;  // N_A below this is singular (the CLIDM)
-  double rank_tolerance = 1e-9, rank_gap = 1e6;  // pair_census.numeric_rank
   bool keep_samples = false;
 };
 
@@ -41,7 +34,7 @@ struct PairPathOutcome {
   RowMatrix q, qd, qdd, tau;  // (samples, N) when keep_samples (rows past a failure: NaN)
 };
 
-class PairModel;  // Pinocchio's model and data (pair_path.cpp)
+class PairModel;  // Pinocchio's model and data (pair_model.hpp)
 
 class PairPath {
  public:

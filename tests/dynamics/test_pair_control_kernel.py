@@ -1,0 +1,102 @@
+"""control/pair_control_kernel.py: the compiled cycle gives the readable law's torques, clamps
+and statuses (control/pair_computed_torque.py, ``compiled=False``) for every shipped pair, any
+admissible scheme, off the reference, with the friction fed forward and an integral; a singular
+set gives zero torque and says so; a redundant set stays on the reference."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from kinematics.robots import SHIPPED, pair
+
+from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque
+from nao_coop_dynamics.model.pair_dynamics import PairDynamics
+from nao_coop_kinematics.analysis.pair_census import pair_census
+from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
+
+
+@functools.cache
+def setup(name: str):
+    p = closed_initial(pair(name))
+    census = pair_census(p)
+    admissible = [v.actuated for v in census.admissible]
+    singular = [v.actuated for v in census.verdicts if not v.admissible]
+    return p, PairDynamics(p), PairClosure(p), admissible, singular
+
+
+def laws(name: str, peaks=None, friction=None, ki: float = 0.0):
+    p, dynamics, closure, _, _ = setup(name)
+    peaks = np.full(p.n, 1e6) if peaks is None else peaks
+    args = (dynamics, closure, 400.0, 40.0, peaks, p.n - 6, friction)
+    return PairComputedTorque(*args, ki=ki), PairComputedTorque(*args, ki=ki, compiled=True)
+
+
+def state(name: str, seed: int):
+    """A closed measured state and a reference near it (not closed: the law does not need it)."""
+    p, dynamics, _, _, _ = setup(name)
+    rng = np.random.default_rng(seed)
+    m = p.n - 6
+    q = p.q_initial
+    qd = dynamics.basis(q, m) @ rng.normal(size=m)
+    return q, qd, q + 0.01 * rng.normal(size=p.n), qd + 0.1 * rng.normal(size=p.n), rng.normal(size=p.n)
+
+
+def same(reference, compiled):
+    scale = max(1.0, float(np.abs(reference.tau).max()))
+    np.testing.assert_allclose(compiled.tau, reference.tau, rtol=0, atol=1e-9 * scale)
+    assert (compiled.saturated, compiled.status) == (reference.saturated, reference.status)
+
+
+@settings(max_examples=25, deadline=None)
+@given(name=st.sampled_from(SHIPPED), pick=st.integers(0, 10**6), seed=st.integers(0, 10**6))
+def test_the_compiled_cycle_is_the_reference_law(name, pick, seed):
+    _, _, _, admissible, _ = setup(name)
+    scheme = admissible[pick % len(admissible)]
+    q, qd, q_ref, qd_ref, qdd_ref = state(name, seed)
+    p = setup(name)[0]
+    friction = (np.full(p.n, 0.3), np.full(p.n, 0.2))
+    reference, compiled = laws(name, friction=friction, ki=50.0)
+    for dt in (0.0, 0.01, 0.01):  # the integral grows in both alike
+        same(reference.command(scheme, q, qd, q_ref, qd_ref, qdd_ref, dt),
+             compiled.command(scheme, q, qd, q_ref, qd_ref, qdd_ref, dt))  # fmt: skip
+
+
+@pytest.mark.parametrize("name", ["so101_pair", "baxter"])
+def test_the_peaks_clamp_alike(name):
+    p, _, _, admissible, _ = setup(name)
+    q, qd, q_ref, qd_ref, qdd_ref = state(name, 3)
+    reference, compiled = laws(name, peaks=np.full(p.n, 1e-2))
+    a, b = (law.command(admissible[0], q, qd, q_ref, qd_ref, qdd_ref) for law in (reference, compiled))
+    assert b.saturated and np.all(np.abs(b.tau) <= 1e-2)
+    same(a, b)
+
+
+def test_a_singular_set_gives_zero_and_says_so():
+    _, _, _, _, singular = setup("so101_pair")
+    q, qd, q_ref, qd_ref, qdd_ref = state("so101_pair", 4)
+    _, compiled = laws("so101_pair")
+    command = compiled.command(singular[0], q, qd, q_ref, qd_ref, qdd_ref)
+    assert command.status == "singular" and np.all(command.tau == 0.0) and not command.saturated
+
+
+def test_a_redundant_set_stays_on_the_reference():
+    p, dynamics, _, admissible, _ = setup("so101_pair")
+    q, qd, q_ref, qd_ref, qdd_ref = state("so101_pair", 5)
+    extra = next(j for j in range(p.n) if j not in admissible[0])
+    redundant = tuple(sorted((*admissible[0], extra)))
+    reference, compiled = laws("so101_pair")
+    same(reference.command(redundant, q, qd, q_ref, qd_ref, qdd_ref),
+         compiled.command(redundant, q, qd, q_ref, qd_ref, qdd_ref))  # fmt: skip
+
+
+def test_bad_sizes_are_refused_in_one_line():
+    _, compiled = laws("so101_pair")
+    q, qd, q_ref, qd_ref, qdd_ref = state("so101_pair", 6)
+    with pytest.raises(ValueError, match="one value per joint"):
+        compiled.kernel.command([0, 1, 2, 3], q[:-1], qd, q_ref, qd_ref, qdd_ref, 1.0, 1.0)
+    with pytest.raises(ValueError, match="distinct joints"):
+        compiled.kernel.command([3, 1, 2, 0], q, qd, q_ref, qd_ref, qdd_ref, 1.0, 1.0)
