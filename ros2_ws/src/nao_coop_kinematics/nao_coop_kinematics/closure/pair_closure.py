@@ -64,7 +64,7 @@ class PairClosure:
         j_second = frame_jacobian(self.pair, self.data, self.pair.tip_frames[1], self.model)
         return j_second - frame_jacobian(self.pair, self.data, self.pair.grasp_frame, self.model)
 
-    def _local_error(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def local_error(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """log6 of the second tip in the grasp frame, and its exact Jacobian (Newton's steps
         converge quadratically on it): Jlog6(M) (J_second - Ad(M^-1) J_grasp), both local."""
         model, data, pair = self.model, self.data, self.pair
@@ -91,7 +91,7 @@ class PairClosure:
         q[list(actuated)] = q_actuated
         residual = np.inf
         for k in range(iterations):
-            error, error_jacobian = self._local_error(q)
+            error, error_jacobian = self.local_error(q)
             residual = float(np.linalg.norm(error))
             if residual < TOLERANCE:
                 return PairClosureResult(q, PairClosureStatus.OK, residual, k)

@@ -109,7 +109,7 @@ class PairModel {
     return out;
   }
 
-  // Jacobians and placements at q (PairClosure._local_error, .jacobian)
+  // Jacobians and placements at q (PairClosure.local_error, .jacobian)
   void update(const PairVector & q) {
     set_q(q);
     pinocchio::computeJointJacobians(model_, data_, q_);
@@ -130,7 +130,7 @@ class PairModel {
   PairJacobian constraint() {
     return frame_jacobian(second_, pinocchio::LOCAL_WORLD_ALIGNED) - frame_jacobian(grasp_, pinocchio::LOCAL_WORLD_ALIGNED);
   }
-  // log6 of the second tip in the grasp frame (PairClosure._local_error)
+  // log6 of the second tip in the grasp frame (PairClosure.local_error)
   Vector6 local_error() const { return pinocchio::log6(data_.oMf[grasp_].actInv(data_.oMf[second_])).toVector(); }
   // its exact Jacobian, Jlog6(M) (J_second - Ad(M^-1) J_grasp), both local
   void local_error_jacobian(PairJacobian & jacobian) {
