@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import pathlib
 
 import pytest
 from hypothesis import given
@@ -17,9 +18,12 @@ from nao_coop_kinematics.runtime.parameter_schema import (
     ParameterSpec,
     Robot,
     SchemaError,
+    changed_nao_only,
+    described_quantities,
     load_schema,
     parse_schema,
     robot_quantities,
+    suite_quantities,
 )
 from nao_coop_kinematics.schemes import SchemeTable
 
@@ -44,6 +48,32 @@ def test_the_robot_quantities_of_nao(config):
     assert robot.quantities == {"n_joints": 10, "arm_joints": 5, "dof": 4}
     assert robot.check_scheme("4") is None and "Table 2" in robot.check_scheme("999")
     assert robot_quantities(config).check_scheme is None
+
+
+def test_a_described_robot_resolves_its_own_sizes_checks_and_defaults():
+    import importlib.util
+
+    from nao_coop_kinematics.runtime.suite_robot import default_scheme, load_described_robot
+
+    package = importlib.util.find_spec("nao_coop_dynamics").submodule_search_locations[0]
+    driver = pathlib.Path(package) / "nodes" / "sim_driver.yaml"
+    baxter = load_described_robot("baxter")
+    robot = suite_quantities(baxter)
+    assert robot.quantities == {"n_joints": 14, "arm_joints": 7, "dof": 8}
+    assert robot.defaults["initial_scheme"] == default_scheme(baxter)
+    assert robot.check_scheme(robot.defaults["initial_scheme"]) is None
+    assert "Table 2's numbers are NAO's" in robot.check_scheme("4")
+    resolved = load_schema(driver).resolve(robot)
+    assert resolved["initial_scheme"].default == default_scheme(baxter)  # the robot's, over the schema's
+    assert resolved["grasp_nao"].size == 14 and resolved["robot"].default == ""
+    values = resolved.values({"object_mass": 0.7})
+    assert changed_nao_only(resolved, values) == ["object_mass"]
+    assert changed_nao_only(resolved, resolved.defaults()) == []
+    only = load_schema(driver).resolve_one("robot")
+    assert only.type == "string" and only.read_only
+    with pytest.raises(SchemaError, match="has no parameter 'nope'"):
+        load_schema(driver).resolve_one("nope")
+    assert described_quantities(baxter, "x").defaults["initial_scheme"] == "x"
 
 
 def test_sizes_bounds_and_defaults_follow_the_robot():

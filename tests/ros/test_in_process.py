@@ -87,7 +87,7 @@ def test_in_real_time_the_command_is_at_the_driver_when_its_step_returns(nodes):
     # the driver checked each as from DDS: the torque on the scheme's motors only, within the peak
     tau = driver.command[1]
     assert np.all(tau[np.setdiff1d(np.arange(10), driver.protocol.applied.scheme.actuated)] == 0.0)
-    assert np.all(np.abs(tau) <= driver.config.peak_torque)
+    assert np.all(np.abs(tau) <= driver.robot.config.peak_torque)
     assert not any(k.startswith("dropped") for k in controller.health.values())
     assert not any(k.startswith("dropped") for k in driver.health.values())
 
@@ -95,7 +95,7 @@ def test_in_real_time_the_command_is_at_the_driver_when_its_step_returns(nodes):
 def test_a_handed_command_is_still_checked_and_only_its_own_copy_skipped(nodes):
     controller, driver = nodes("realtime")
     stamp = driver.now_stamp()
-    names = list(driver.config.joint_names)
+    names = list(driver.robot.joint_names)
     wrong = Command(names, np.ones(10), Stamp(stamp.sec, stamp.nanosec), driver.protocol.applied.sequence + 5)
     driver.take_local_command(wrong)
     assert driver.command is None  # a scheme the driver does not apply: dropped, as from DDS

@@ -1,4 +1,5 @@
-"""``ros2 run nao_coop_dynamics sim_driver``: the simulated NAO arms.
+"""``ros2 run nao_coop_dynamics sim_driver``: the simulated arms, NAO's or (``robot``) any
+described pair's (sim/pair_stepper.py: its plant from the URDF, its joints on every message).
 
 Steps the arms (sim/stepper.py, exact or MuJoCo) under the commanded torques on the scheme's
 actuated joints, publishes ``joint_states`` at ``rate``. A scheme announced on
@@ -18,20 +19,20 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from nao_coop_dynamics.model.suite import load_suite
 from nao_coop_dynamics.nodes.in_process import HANDED, Command, command_key
 from nao_coop_dynamics.ros.joint_state_cdr import JointStateWriter
 from nao_coop_dynamics.runtime.driver_core import DriverCore, Incoming, Reaction
 from nao_coop_dynamics.runtime.driver_protocol import Announcement, DriverProtocol
+from nao_coop_dynamics.sim.pair_stepper import pair_stepper
 from nao_coop_dynamics.sim.stepper import suite_stepper
-from nao_coop_kinematics.actuation import parse_joint_set, table_number
+from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
 from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
+from nao_coop_kinematics.runtime.parameter_schema import changed_nao_only, suite_quantities
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
 
@@ -39,24 +40,32 @@ class SimDriver(Node):
     def __init__(self):
         super().__init__("sim_driver")
         p = self.params = Parameters(self)
-        self.config, self.table = c, table = load_suite()
+        self.robot = robot = p.declare_robot(__file__)  # NAO's or a described pair (runtime/suite_robot.py)
         # nodes/sim_driver.yaml: the values at start; the live ones (not read-only) through p.get
-        v = self.values = p.declare_node(__file__, robot_quantities(c, table))
+        v = self.values = p.declare_node(__file__, suite_quantities(robot))
         self.rate, self.mode, self.engine, self.start_subscribers = v.rate, v.mode, v.engine, v.start_subscribers
-        scheme = initial_scheme_follower(p, table, c.joint_names).joint_set
-        self.stepper = suite_stepper(c, v, scheme.actuated)
-        names = [c.joint_names[j] for j in scheme.actuated]
+        names = robot.joint_names
+        if isinstance(robot, NaoRobot):
+            scheme = initial_scheme_follower(p, robot.table, names).joint_set
+            self.stepper = suite_stepper(robot.config, v, scheme.actuated)
+        else:
+            if changed := changed_nao_only(p.schema, v):
+                raise ValueError(f"parameter {changed[0]}: NAO's; {robot.name} takes it from its description")
+            scheme = robot.parse(v.initial_scheme)
+            self.stepper = pair_stepper(robot, v, scheme.actuated)
         applied = ActuationScheme(
-            mask=scheme.mask, paper_number=table_number(table, scheme), actuated_joint_names=names
+            mask=scheme.mask,
+            paper_number=robot.paper_number(scheme),
+            actuated_joint_names=[names[j] for j in scheme.actuated],
         )
         self.lockstep = self.mode == "lockstep"
         start = Announcement(0, scheme, applied)
-        self.protocol = DriverProtocol(start, lambda mask: parse_joint_set(table, mask), self.lockstep, 1 / self.rate)
+        self.protocol = DriverProtocol(start, robot.parse, self.lockstep, 1 / self.rate)
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
-        self.core = DriverCore(self.protocol, self.stepper, c.joint_names, p.get, self.log.emit, time.monotonic())
+        self.core = DriverCore(self.protocol, self.stepper, names, p.get, self.log.emit, time.monotonic())
         self.round_trips = self.core.round_trips
-        self.state = JointStateWriter(c.joint_names)  # laid out once, written in place at every step
+        self.state = JointStateWriter(names)  # laid out once, written in place at every step
         self.local_readers: list[Callable[[bytes], None]] = []
         self.joint_pub = self.health.publisher(JointState, "joint_states", STREAM)
         self.applied_pub = self.health.publisher(ActuationScheme, "sim_driver/applied_scheme", LATCHED)
@@ -72,7 +81,7 @@ class SimDriver(Node):
         else:
             self.create_timer(1.0 / self.rate, self.realtime_step)
         mode = f"{self.engine} engine, {self.mode} at {self.rate:g} Hz"
-        self.get_logger().info(f"sim_driver: {mode}, scheme {scheme.mask}")
+        self.get_logger().info(f"sim_driver: {robot.name}, {mode}, scheme {scheme.mask}")
 
     @property
     def command(self):
@@ -136,10 +145,10 @@ class SimDriver(Node):
         return to_stamp(self.stepper.t) if self.lockstep else self.get_clock().now().to_msg()
 
     def publish_state(self, clock: bool = True) -> None:
-        stamp, c, s = self.now_stamp(), self.config, self.stepper
+        stamp, r, s = self.now_stamp(), self.robot, self.stepper
         if self.clock_pub is not None and clock:
             self.clock_pub.publish(Clock(clock=stamp))
-        q, qd, effort = c.to_nao(s.q), c.rate_to_nao(s.qd), c.rate_to_nao(s.last_effort)
+        q, qd, effort = r.to_message(s.q), r.rate_to_message(s.qd), r.rate_to_message(s.last_effort)
         data = self.state.write(stamp.sec, stamp.nanosec, q, qd, effort)
         for reader in self.local_readers:
             reader(data)

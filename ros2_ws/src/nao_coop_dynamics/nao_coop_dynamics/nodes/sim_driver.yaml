@@ -127,6 +127,7 @@ sim_driver:
     description: "motor faults the plant injects (sim/faults.py), each JOINT:T (the motor cut at T s of plant time) or JOINT:T:PEAK (saturating at PEAK N m from T), JOINT a name or 1-based index; empty: none"
     read_only: true
   __include:
+    - robot
     - initial_scheme
     - niceness
     - realtime_priority

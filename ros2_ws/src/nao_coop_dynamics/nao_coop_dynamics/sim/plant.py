@@ -165,7 +165,7 @@ def advance(
     step = plant.step(tau, dt) if tau is not None else plant.step_free(dt, damping, free_substep)
     verdict = step_verdict(plant, step, runaway_speed)
     if verdict == "failed":
-        rest = np.zeros(N_JOINTS)
+        rest = np.zeros(len(q_before))
         plant.set_state(q_before, rest)
         step = PlantStep(q=np.array(q_before, float), qd=rest, tau=step.tau, residual=step.residual)
     return step, verdict

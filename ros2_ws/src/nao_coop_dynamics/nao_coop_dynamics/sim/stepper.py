@@ -45,8 +45,8 @@ class Stepper:
 
     def __init__(self, plant: Plant, chain: ClosedChain, config: RobotConfig, rate: float, q: np.ndarray):
         self.plant, self.chain, self.config, self.rate = plant, chain, config, rate
-        self.q, self.qd = q, np.zeros(N_JOINTS)
-        self.last_effort = np.zeros(N_JOINTS)  # the torque the motors applied at the last step
+        self.q, self.qd = q, np.zeros(len(q))
+        self.last_effort = np.zeros(len(q))  # the torque the motors applied at the last step
         self.step_count = 0
         self.stops = EdgeDetector()
 

@@ -33,7 +33,7 @@ from nao_coop_dynamics.study.pair_trajectory import PairCase, PairPath, pair_cas
 from nao_coop_dynamics.study.study_jobs import run_jobs
 from nao_coop_kinematics.analysis.pair_census import ADMISSIBLE_SIGMA
 from nao_coop_kinematics.closure.pair_closure import closed_initial
-from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair
+from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair, peak_torques
 from nao_coop_kinematics.model.robot_description import RobotDescription
 from nao_coop_kinematics.schemes import joint_mask
 
@@ -73,15 +73,6 @@ def choose_mode(requested: str, trajectories: int, schemes: int) -> tuple[str, s
     if paths > AUTO_PER_SCHEME_PATHS:
         return "shared", f"auto: {paths} per-scheme paths would be more than {AUTO_PER_SCHEME_PATHS}"
     return "per-scheme", f"auto: {paths} per-scheme paths, at most {AUTO_PER_SCHEME_PATHS}"
-
-
-def peak_torques(pair: ArmPair) -> np.ndarray:
-    """Each joint's peak torque [N m]: its motor's, else the URDF's effort limit."""
-    peaks = []
-    for j, name in enumerate(pair.joint_names):
-        motor = pair.description.motor(name)
-        peaks.append(motor.peak_torque if motor is not None else pair.effort[j])
-    return np.array(peaks)
 
 
 @functools.cache

@@ -95,6 +95,15 @@ class ArmPair:
         return model
 
 
+def peak_torques(pair: ArmPair) -> np.ndarray:
+    """Each joint's peak torque [N m]: its motor's, else the URDF's effort limit."""
+    peaks = []
+    for j, name in enumerate(pair.joint_names):
+        motor = pair.description.motor(name)
+        peaks.append(motor.peak_torque if motor is not None else pair.effort[j])
+    return np.array(peaks)
+
+
 def _index(model: pin.Model, names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
     q_index, v_index = [], []
     for name in names:

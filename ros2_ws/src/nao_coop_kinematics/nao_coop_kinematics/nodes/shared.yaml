@@ -3,6 +3,11 @@
 # override a default or a range there; a size or a bound may name a robot quantity (n_joints,
 # arm_joints, dof), resolved from the robot's config when the node declares its parameters.
 shared:
+  robot:
+    type: string
+    default_value: ""
+    description: "the robot: a description's name (config/robots/NAME.yaml, e.g. so101_pair) or file, the URDF's joints on every message; empty: the paper's NAO T14 (config/nao_t14.yaml)"
+    read_only: true
   grasp_nao:
     type: double_array
     default_value: [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]

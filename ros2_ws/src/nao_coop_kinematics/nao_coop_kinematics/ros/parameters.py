@@ -52,6 +52,7 @@ class Parameters:
         # scalar values as last set: a cycle reads its gains without rclpy's lookup (0.9 us each);
         # the suite never undeclares a parameter
         self.scalars: dict[str, Any] = {}
+        self.schema: ResolvedSchema | None = None  # the node's, once declare_node resolved it
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._remember)
 
@@ -98,7 +99,10 @@ class Parameters:
         return self.declare_spec(spec)
 
     def declare_spec(self, spec: ParameterSpec) -> Any:
-        """Declare a parameter of a schema and return its value; ValueError (exit 2) for a bad one."""
+        """Declare a parameter of a schema and return its value; ValueError (exit 2) for a bad one.
+        One declared already (``robot``, by :meth:`declare_robot`) keeps its value."""
+        if spec.name in self.checks and self.node.has_parameter(spec.name):
+            return self.get(spec.name)
         self.checks[spec.name] = spec.check
         try:
             self.node.declare_parameter(spec.name, spec.default, descriptor(spec))
@@ -132,7 +136,24 @@ class Parameters:
         Returns:
             The node's frozen values at start.
         """
-        return self.declare_schema(load_schema(node_schema_file(node_file)).resolve(robot, defaults))
+        self.schema = load_schema(node_schema_file(node_file)).resolve(robot, defaults)
+        return self.declare_schema(self.schema)
+
+    def declare_robot(self, node_file: str | pathlib.Path):
+        """Declare the node's ``robot`` and load it, before the parameters that name its quantities.
+
+        Returns:
+            The robot (runtime/suite_robot.py: NAO's, or a described one); ValueError (exit 2) with
+            one line when the description cannot be loaded.
+        """
+        from nao_coop_kinematics.model.robot_config import ConfigError
+        from nao_coop_kinematics.runtime.suite_robot import load_suite_robot
+
+        name = self.declare_spec(load_schema(node_schema_file(node_file)).resolve_one("robot"))
+        try:
+            return load_suite_robot(name)
+        except ConfigError as error:
+            raise ValueError(f"parameter robot: {error}") from None
 
     def get(self, name: str) -> Any:
         """The current value (a list for array parameters, a new one at each call)."""

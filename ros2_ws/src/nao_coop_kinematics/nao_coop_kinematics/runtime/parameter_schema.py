@@ -55,10 +55,13 @@ class Robot:
     Args:
         quantities: robot quantity -> its value (``n_joints``: 10 for NAO).
         check_scheme: the problem with an actuation scheme's text, or None; None: unchecked.
+        defaults: the robot's own defaults, over the schema's (a described robot's
+            ``initial_scheme``: NAO's mask means nothing to it).
     """
 
     quantities: Mapping[str, int]
     check_scheme: Callable[[str], str | None] | None = None
+    defaults: Mapping[str, Any] = dataclasses.field(default_factory=dict)
 
 
 def robot_quantities(config: RobotConfig, table: SchemeTable | None = None) -> Robot:
@@ -83,6 +86,49 @@ def robot_quantities(config: RobotConfig, table: SchemeTable | None = None) -> R
     return Robot(
         {"n_joints": n_joints, "arm_joints": n_joints // 2, "dof": DOF}, check_scheme if table is not None else None
     )
+
+
+# NAO's own knobs: a described robot takes its grasp and object from its description
+NAO_ONLY = ("grasp_nao", "object_mass", "object_sides", "model_armature", "passive_viscous_friction")
+
+
+def suite_quantities(robot: Any) -> Robot:
+    """The robot quantities of a node's robot (runtime/suite_robot.py): NAO's
+    (:func:`robot_quantities`) or a described one's (:func:`described_quantities`)."""
+    from nao_coop_kinematics.runtime.suite_robot import NaoRobot, default_scheme
+
+    if isinstance(robot, NaoRobot):
+        return robot_quantities(robot.config, robot.table)
+    return described_quantities(robot, default_scheme(robot))
+
+
+def changed_nao_only(schema: ResolvedSchema, values: Any) -> list[str]:
+    """The parameters of :data:`NAO_ONLY` the node has and that were set away from their default."""
+    defaults = schema.defaults()
+    return [n for n in NAO_ONLY if hasattr(values, n) and getattr(values, n) != getattr(defaults, n)]
+
+
+def described_quantities(robot: Any, initial_scheme: str) -> Robot:
+    """The robot quantities of a described robot (runtime/suite_robot.DescribedRobot): its joints,
+    its first arm's, its mobility; its masks checked by its own parse; its defaults: its
+    ``initial_scheme`` and, for the size of ``grasp_nao`` (NAO's, unused here), its initial
+    configuration.
+
+    Args:
+        robot: the described robot.
+        initial_scheme: its default ``initial_scheme`` (e.g. its census' first admissible scheme).
+    """
+
+    def check_scheme(text: str) -> str | None:
+        try:
+            robot.parse(text)
+        except SchemeError as error:
+            return str(error)
+        return None
+
+    quantities = {"n_joints": robot.n, "arm_joints": robot.n_first, "dof": robot.m}
+    defaults = {"initial_scheme": initial_scheme, "grasp_nao": [float(v) for v in robot.pair.q_initial]}
+    return Robot(quantities, check_scheme, defaults)
 
 
 def _g(value: Any) -> str:
@@ -274,6 +320,14 @@ class NodeSchema:
         values_type.__doc__ = f"The {self.node} node's parameters ({pathlib.Path(self.source).name})."
         return ResolvedSchema(self.node, self.source, specs, values_type)
 
+    def resolve_one(self, name: str) -> ParameterSpec:
+        """One parameter that names no robot quantity (``robot`` itself: it is read first, to
+        load the robot the others are resolved for)."""
+        entries = dict(self.entries)
+        if name not in entries:
+            raise SchemaError(f"{self.source}: {self.node} has no parameter {name!r}")
+        return self._spec(name, entries[name], None, {})
+
     def _spec(self, name: str, entry: Mapping[str, Any], robot: Robot | None, defaults: Mapping[str, Any]):
         where = f"{self.source}: {self.node}.{name}"
 
@@ -320,7 +374,9 @@ class NodeSchema:
             else:
                 options["scheme"] = True
                 words.append("a mask or a Table 2 number")
-        if "default_value" in entry:
+        if robot is not None and name in robot.defaults:
+            default = robot.defaults[name]
+        elif "default_value" in entry:
             default = entry["default_value"]
             if isinstance(default, Mapping) and set(default) == {"fill", "size"}:
                 default = [default["fill"]] * quantity(default["size"])[0]

@@ -12,7 +12,9 @@ damping friction>`` (as MuJoCo reads them) act too, which the controller knows o
 its feed-forward; without, none. The joint limits are not walls here: they are the planner's.
 
 A step of dt is cut into equal substeps of at most ``timestep``, the motor torques held over
-them (zero-order hold), applied on the actuated joints as generalized forces.
+them (zero-order hold), applied on the actuated joints as generalized forces. With ``peak`` the
+motors are the driver's (sim/plant.motor_torque: the clamp, the faults); the closure's warning
+and failure levels are NAO's MuJoCo plant's (config/mujoco.yaml).
 """
 
 from __future__ import annotations
@@ -24,10 +26,11 @@ import numpy as np
 import pinocchio as pin
 
 from nao_coop_dynamics.model.pair_internal_wrench import object_inertia
+from nao_coop_dynamics.sim.faults import MotorFault, apply_faults
 from nao_coop_dynamics.sim.mujoco.mujoco_config import MujocoSettings
 from nao_coop_dynamics.sim.mujoco.mujoco_model import INTEGRATORS, SOLVERS
 from nao_coop_dynamics.sim.mujoco.pair_mujoco import TIP_SITES, joint_addresses, pair_spec, parent_body, quaternion
-from nao_coop_dynamics.sim.plant import PlantStep
+from nao_coop_dynamics.sim.plant import PlantStep, motor_torque
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 GRASP_SITE = "grasp"
@@ -40,9 +43,20 @@ class PairMujocoPlant:
     engine = "mujoco"
 
     def __init__(
-        self, pair: ArmPair, model: pin.Model, actuated: Sequence[int], settings: MujocoSettings, losses: bool = False
+        self,
+        pair: ArmPair,
+        model: pin.Model,
+        actuated: Sequence[int],
+        settings: MujocoSettings,
+        losses: bool = False,
+        peak: np.ndarray | None = None,
+        faults: Sequence[MotorFault] = (),
     ):
+        """peak: each motor's peak torque [N m] (None: unclamped); faults: motor faults to inject."""
         self.pair, self.settings = pair, settings
+        self.closure_warn, self.closure_fail = settings.closure_warn, settings.closure_fail
+        self.peak = np.full(pair.n, np.inf) if peak is None else np.asarray(peak, dtype=float)
+        self.faults = tuple(faults)
         joint_frame = pin.SE3.Identity()  # the object's inertia is in the first tip's joint frame, the body's
         spec = pair_spec(pair, (object_inertia(pair, model), joint_frame))
         grasp = model.frames[pair.grasp_frame].placement  # this model's grasp, in the first tip's joint frame
@@ -98,15 +112,29 @@ class PairMujocoPlant:
 
     def step(self, tau: np.ndarray, dt: float) -> PlantStep:
         """Integrate dt under the motor torques ``tau`` (N values; the passive joints' are ignored)."""
+        applied = motor_torque(tau, self.live, self.peak, self.t, self.faults)
+        return self._integrate(dt, self.settings.timestep, lambda: applied)
+
+    def step_free(self, dt: float, damping: float, max_substep: float) -> PlantStep:
+        """Advance dt with no command: every motor applies -damping qd, updated at each substep."""
+        t = self.t
+
+        def control() -> np.ndarray:
+            tau = -damping * self.data.qvel[self.dofs]  # a faulty motor damps within its peak only
+            return apply_faults(tau, self.faults, t) if self.faults else tau
+
+        return self._integrate(dt, min(self.settings.timestep, max_substep), control)
+
+    def _integrate(self, dt: float, substep: float, control) -> PlantStep:
         if not dt > 0:
             raise ValueError(f"dt must be positive, got {dt}")
-        substeps = int(np.ceil(dt / self.settings.timestep - 1e-9))
+        substeps = int(np.ceil(dt / substep - 1e-9))
         self.model.opt.timestep = dt / substeps
-        applied = np.where(self.live, np.asarray(tau, dtype=float), 0.0)
-        self.data.qfrc_applied[:] = 0.0
-        self.data.qfrc_applied[self.dofs] = applied
         unstable = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
         for _ in range(substeps):
+            applied = control()
+            self.data.qfrc_applied[:] = 0.0
+            self.data.qfrc_applied[self.dofs] = applied
             mujoco.mj_step(self.model, self.data)
         self.t += dt
         diverged = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number != unstable
