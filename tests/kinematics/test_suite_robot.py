@@ -23,6 +23,7 @@ from nao_coop_kinematics.runtime.suite_robot import (
     DescribedRobot,
     NaoRobot,
     default_scheme,
+    holding_schemes,
     load_described_robot,
     load_suite_robot,
 )
@@ -86,6 +87,16 @@ def test_the_default_scheme_is_admissible_and_holds_within_the_peaks(name):
     full = np.zeros(r.n)
     full[chosen.actuated] = tau
     np.testing.assert_allclose(basis.T @ (gravity - full), 0.0, atol=1e-9)
+
+
+def test_the_holding_schemes_are_admissible_and_ranked():
+    r = load_described_robot("baxter")
+    ranked = holding_schemes(r)
+    admissible = {v.actuated for v in pair_census(r.pair).admissible}
+    assert {s for s, _ in ranked} <= admissible and len(ranked) > 1000
+    ratios = [ratio for _, ratio in ranked]
+    assert ratios == sorted(ratios) and ratios[0] < 1.0 < ratios[-1]  # some cannot hold Baxter at all
+    assert r.parse(default_scheme(r)).joints == ranked[0][0]
 
 
 def test_nao_parses_as_table_2():

@@ -14,11 +14,9 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
-from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
-from nao_coop_kinematics.model.arm_pair import peak_torques
-from nao_coop_kinematics.runtime.suite_robot import default_scheme, load_described_robot
 from nao_coop_kinematics.ros.qos import LATCHED
+from nao_coop_kinematics.runtime.suite_robot import default_scheme, holding_schemes, load_described_robot
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
 LATCHED_IN = QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -52,7 +50,7 @@ def holding(p, scheme) -> np.ndarray:
     return PairDynamics(p).inverse(p.q_initial, z, z, tuple(scheme)).tau
 
 
-@pytest.mark.parametrize(("name", "engine", "drift"), [("so101_pair", "exact", 1e-9), ("baxter", "mujoco", 1e-2)])
+@pytest.mark.parametrize(("name", "engine", "drift"), [("so101_pair", "exact", 1e-9), ("baxter", "mujoco", 5e-2)])
 def test_the_driver_runs_a_described_robot(suite, name, engine, drift):
     p = closed_initial(pair(name))
     robot = load_described_robot(name)
@@ -74,13 +72,10 @@ def test_the_driver_runs_a_described_robot(suite, name, engine, drift):
     np.testing.assert_allclose(first.position, p.q_initial, atol=1e-9)
     assert applied[0].mask == start.mask and applied[0].paper_number == 0
     assert list(applied[0].actuated_joint_names) == [p.joint_names[j] for j in start.actuated]
-    # another admissible scheme that holds within the peaks (open loop: MuJoCo's soft weld makes
-    # the rest drift slowly, 2e-4 rad in 0.6 s), applied by the first command of its sequence
-    other = next(
-        robot.joint_set(v.actuated)
-        for v in pair_census(p).admissible
-        if v.actuated != start.joints and np.all(np.abs(holding(p, v.actuated)) < 0.8 * peak_torques(p))
-    )
+    # the next easiest scheme to hold, applied by the first command of its sequence (open loop,
+    # MuJoCo's soft weld lets the rest drift: up to 1.5e-2 rad in 1.3 s measured; the closed loop
+    # tracks within 5 mrad, tests/ros/test_described_control.py)
+    other = robot.joint_set(holding_schemes(robot)[1][0])
     announce = suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED)
     answerer.effort, answerer.sequence = list(holding(p, other.joints)), 1
     announce.publish(ActuationScheme(mask=other.mask, sequence=1))

@@ -20,17 +20,18 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from nao_coop_dynamics.control.pair_cycle import PairCycle
 from nao_coop_dynamics.control.redundant_control import QP_NOT_USED, redundant_cycle
 from nao_coop_dynamics.control.tracking_terms import IntegralAction, friction_feedforward
 from nao_coop_dynamics.kernel import Kernel
-from nao_coop_dynamics.model.suite import load_suite, suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.model.suite import suite_dynamics, suite_redundant_dynamics
 from nao_coop_dynamics.nodes.in_process import HANDED, Command, Stamp
 from nao_coop_dynamics.ros.controller_status_cdr import SteadyStatusWriter
 from nao_coop_dynamics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_dynamics.ros.joint_state_intake import JointStateIntake
 from nao_coop_dynamics.ros.motor_health_msgs import health_fields, health_message
 from nao_coop_dynamics.runtime.controller_core import NO_JOINTS, ControllerCore
-from nao_coop_dynamics.runtime.fault_loop import suite_fault_loop
+from nao_coop_dynamics.runtime.fault_loop import NoFaultLoop, suite_fault_loop
 from nao_coop_dynamics.runtime.fault_response import Outcome
 from nao_coop_dynamics.runtime.motor_temperatures import MotorTemperatures
 from nao_coop_kinematics.ros.health import Health
@@ -40,7 +41,9 @@ from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, REFEREN
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.scheme_msgs import scheme_message
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
+from nao_coop_kinematics.runtime.parameter_schema import changed_nao_only, suite_quantities
+from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
+from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, MotorHealth
 
 
@@ -48,28 +51,27 @@ class Controller(Node):
     def __init__(self):
         super().__init__("controller")
         p = self.params = Parameters(self)
-        self.config, self.table = load_suite()
-        c, self.names = self.config, self.config.joint_names
+        self.robot = robot = p.declare_robot(__file__)  # NAO's or a described pair (runtime/suite_robot.py)
+        self.names = robot.joint_names
         # nodes/controller.yaml: the values at start; gains and tolerance are live (p.get, each cycle)
-        v = self.values = p.declare_node(__file__, robot_quantities(c, self.table))
+        v = self.values = p.declare_node(__file__, suite_quantities(robot))
         self.rate, self.stale_cycles = v.rate, v.stale_cycles
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
-        self.follower = initial_scheme_follower(p, self.table, c.joint_names)
-        self.core = ControllerCore(self.follower, self.rate, self.stale_cycles, v.max_input_age, self.log.emit)
-        self.dynamics = suite_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, v.model_armature)
-        # the cycle's numerics in one compiled call (control.computed_torque: its reference, test_kernel.py)
-        self.kernel = Kernel(self.dynamics.model)
-        self.redundant = suite_redundant_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, self.dynamics)
-        # a plant with joint losses: the description's fed forward, an integral for what is not
-        self.friction = (c.damping, c.friction_loss) if v.friction_feedforward else None
         self.integral = IntegralAction(len(self.names), v.integral_limit, v.stale_cycles / v.rate)
-        self.temperatures = MotorTemperatures.of_suite(c, v.thermal_file, v.stale_cycles / v.rate)
-        self.health.parts.append(lambda: self.temperatures.status(self.names, p.get("thermal_warning_margin")))
+        if isinstance(robot, NaoRobot):
+            self.setup_nao(robot, v)
+        else:
+            self.setup_described(robot, v)
+        self.core = ControllerCore(self.follower, self.rate, self.stale_cycles, v.max_input_age, self.log.emit)
+        if self.temperatures is not None:
+            self.health.parts.append(lambda: self.temperatures.status(self.names, p.get("thermal_warning_margin")))
         # the cycle's messages, built once and refilled: the command as bytes, the status as a message
         self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
         self.status, self.steady_status = ControllerStatus(), SteadyStatusWriter(QP_NOT_USED)
-        self.intake = JointStateIntake(c, self.cycle, self.log, HANDED)  # control_loop hands states to it, too
+        self.intake = JointStateIntake(
+            self.config, self.cycle, self.log, HANDED
+        )  # control_loop hands states to it, too
         # control_loop in real time: each command handed to the driver before it is published
         self.command_sink: Callable[[Command], None] | None = None
         self.command_pub = self.health.publisher(EffortCommand, "controller/commands", STREAM)
@@ -77,8 +79,7 @@ class Controller(Node):
         self.create_subscription(JointState, "joint_states", self.intake.delivered, DEEP_INPUT, raw=True)
         self.create_subscription(ClosedChainState, "reference", self.on_reference, REFERENCE_IN)
         self.create_subscription(ActuationScheme, "actuation_scheme", self.on_scheme, LATCHED_IN)
-        margin = lambda: p.get("fallback_margin")  # noqa: E731 - live, read at each table
-        self.faults, self.fault_message = suite_fault_loop(c, self.dynamics, self.redundant, v, margin), ""
+        self.fault_message = ""
         self.faults.start(self.follower.joint_set, self.core.reference, time.monotonic())  # no cycle without one
         self.scheme_pub = self.health.publisher(ActuationScheme, "actuation_scheme", LATCHED)
         self.motor_health_pub = self.health.publisher(MotorHealth, "motor_health", LATCHED)
@@ -87,6 +88,34 @@ class Controller(Node):
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
         self.create_timer(0.1, self.renew_table, clock=self.steady)
+
+    def setup_nao(self, robot: NaoRobot, v) -> None:
+        """The paper's NAO: the compiled kernel, redundant actuation, the fault loop, the motors' heat."""
+        p, c = self.params, robot.config
+        self.config, self.table = c, robot.table
+        self.follower = initial_scheme_follower(p, self.table, c.joint_names)
+        self.dynamics = suite_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, v.model_armature)
+        # the cycle's numerics in one compiled call (control.computed_torque: its reference, test_kernel.py)
+        self.kernel = Kernel(self.dynamics.model)
+        self.redundant = suite_redundant_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, self.dynamics)
+        # a plant with joint losses: the description's fed forward, an integral for what is not
+        self.friction = (c.damping, c.friction_loss) if v.friction_feedforward else None
+        self.temperatures = MotorTemperatures.of_suite(c, v.thermal_file, v.stale_cycles / v.rate)
+        margin = lambda: p.get("fallback_margin")  # noqa: E731 - live, read at each table
+        self.faults = suite_fault_loop(c, self.dynamics, self.redundant, v, margin)
+        self.law = None
+
+    def setup_described(self, robot, v) -> None:
+        """A described pair: its law (control/pair_cycle.py); no fault loop or heat model yet."""
+        if changed := changed_nao_only(self.params.schema, v):
+            raise ValueError(f"parameter {changed[0]}: NAO's; {robot.name} takes it from its description")
+        self.config, self.table = robot, None  # the message adapters take the robot itself
+        initial = robot.parse(v.initial_scheme)
+        self.follower = SchemeFollower(None, initial, parse=robot.parse, m=robot.m)
+        self.law = PairCycle(robot, v.friction_feedforward)
+        self.friction, self.temperatures = None, None  # the law feeds its friction forward itself
+        self.faults = NoFaultLoop(self.law.peak)
+        self.get_logger().info(f"controller: {robot.name} ({robot.fingerprint}): no fault detection or heat model yet")
 
     def renew_table(self) -> None:
         self.faults.renew(self.follower.joint_set, self.core.reference, time.monotonic())
@@ -140,7 +169,9 @@ class Controller(Node):
             return core.end(False)
         kp, kd, peak = p.get("kp"), p.get("kd"), self.faults.response.peak  # live; a lost motor's peak 0
         reference = self.integral.reference(t, q, reference, p.get("ki"))
-        if follower.redundant:
+        if self.law is not None:
+            out = self.law.cycle(q, qd, reference, follower.joint_set, kp, kd)
+        elif follower.redundant:
             out = redundant_cycle(self.redundant, follower.joint_set, q, qd, reference, kp, kd, peak, p.get)
         else:
             extra = None if self.friction is None else friction_feedforward(*self.friction, qd, reference[1])
@@ -161,7 +192,8 @@ class Controller(Node):
         steady = self.steady_status.steady(status)  # the usual status: its bytes written in place
         self.status_pub.publish(self.steady_status.write(status) if steady else status)
         core.end(True, singular, joints)  # the log lines after the cycle's messages
-        self.temperatures.update(t, out.tau)  # off the cycle's path too: its messages are out
+        if self.temperatures is not None:
+            self.temperatures.update(t, out.tau)  # off the cycle's path too: its messages are out
         known, now = core.known_sequence, time.monotonic()
         for outcome in self.faults.after_cycle(t, q, qd, out.tau, follower.joint_set, known, now):
             self.act(outcome)

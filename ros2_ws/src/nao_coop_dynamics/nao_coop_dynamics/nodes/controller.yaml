@@ -115,6 +115,7 @@ controller:
     validation:
       bounds<>: [0.0, 200.0]
   __include:
+    - robot
     - niceness
     - realtime_priority
     - executor

@@ -25,7 +25,6 @@ from nao_coop_dynamics.runtime.driver_core import DriverCore, Incoming, Reaction
 from nao_coop_dynamics.runtime.driver_protocol import Announcement, DriverProtocol
 from nao_coop_dynamics.sim.pair_stepper import pair_stepper
 from nao_coop_dynamics.sim.stepper import suite_stepper
-from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
 from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, STREAM
@@ -33,6 +32,7 @@ from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.runtime.parameter_schema import changed_nao_only, suite_quantities
+from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
 

@@ -144,6 +144,36 @@ class FaultLoop:
         return self.tables.stop()
 
 
+class NoFaultResponse:
+    """What a controller without fault detection keeps of the response: the peaks, none lost."""
+
+    def __init__(self, peak: np.ndarray):
+        self.peak = np.asarray(peak, dtype=float)
+
+
+class NoFaultLoop:
+    """The fault loop of a robot it does not cover yet (a described robot): no detector, no
+    fallback tables, nothing to act on; the controller says so once at its start."""
+
+    def __init__(self, peak: np.ndarray):
+        self.response = NoFaultResponse(peak)
+
+    def start(self, current, reference, now: float) -> None:
+        pass
+
+    def renew(self, current, reference, now: float) -> None:
+        pass
+
+    def after_cycle(self, t, q, qd, tau, current, known: int, now: float) -> list[Outcome]:
+        return []
+
+    def report(self, fields, current, known: int, now: float) -> list[Outcome]:
+        return []
+
+    def stop(self) -> bool:
+        return True
+
+
 def suite_fault_loop(
     config: RobotConfig,
     dynamics: ClosedLoopDynamics,

@@ -47,20 +47,30 @@ class SchemeFollower:
     redundant set the 4-joint scheme ``minimal`` picks among those it contains (the one a
     node solves the closure and plans with), chosen when the set is adopted.
 
+    A described robot (runtime/suite_robot.DescribedRobot) passes its ``parse`` and mobility
+    ``m``: its sets are DescribedJointSets, a redundant one (more than m joints) its own stand-in
+    unless ``minimal`` picks another.
+
     Args:
-        table: Table 2.
+        table: Table 2 (None with ``parse``).
         initial: the scheme at start.
         minimal: picks a redundant set's 4-joint stand-in (default: its first one).
+        parse: a mask to a joint set (default: Table 2's, NAO's masks).
+        m: the closed chain's mobility: a set of more joints is redundant.
     """
 
     def __init__(
         self,
-        table: SchemeTable,
+        table: SchemeTable | None,
         initial: Scheme | ActuatedSet,
         minimal: Callable[[ActuatedSet], Scheme] = first_minimal,
+        parse: Callable[[str], object] | None = None,
+        m: int | None = None,
     ):
-        self.table = table
-        self.minimal = minimal
+        self.table, self.m = table, m
+        self.parse = parse if parse is not None else lambda mask: parse_joint_set(table, mask)
+        described = parse is not None and minimal is first_minimal  # a described set stands for itself
+        self.minimal = (lambda joint_set: joint_set) if described else minimal
         self.joint_set: Scheme | ActuatedSet = initial
         self.scheme = self._stand_in(initial)
         self.sequence = 0
@@ -68,7 +78,10 @@ class SchemeFollower:
         self.fault_floor = 0  # the last fault switch's sequence: nothing announced below it is taken
 
     def _stand_in(self, joint_set: Scheme | ActuatedSet) -> Scheme:
-        return joint_set if isinstance(joint_set, Scheme) else self.minimal(joint_set)
+        return self.minimal(joint_set) if self._redundant(joint_set) else joint_set
+
+    def _redundant(self, joint_set) -> bool:
+        return len(joint_set.joints) > self.m if self.m is not None else not isinstance(joint_set, Scheme)
 
     def choose_with(self, minimal: Callable[[ActuatedSet], Scheme]) -> None:
         """Pick redundant sets' stand-ins with ``minimal`` from now on (the one in force too)."""
@@ -77,8 +90,8 @@ class SchemeFollower:
 
     @property
     def redundant(self) -> bool:
-        """More than 4 joints are actuated."""
-        return not isinstance(self.joint_set, Scheme)
+        """More joints are actuated than the chain has degrees of freedom (NAO: 4)."""
+        return self._redundant(self.joint_set)
 
     def offer(self, mask: str, sequence: int) -> Offer:
         """An announced scheme (4 to 10 joints).
@@ -96,7 +109,7 @@ class SchemeFollower:
         """
         if sequence < self.fault_floor:
             return Offer.SUPERSEDED
-        joint_set = parse_joint_set(self.table, mask)
+        joint_set = self.parse(mask)
         if sequence == self.sequence:
             return Offer.CURRENT
         self.pending = (sequence, joint_set)

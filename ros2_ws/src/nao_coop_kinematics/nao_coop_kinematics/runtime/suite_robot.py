@@ -161,6 +161,9 @@ class DescribedRobot:
         return np.asarray(q, dtype=float)
 
     rate_to_message = rate_from_message = to_message
+    # RobotConfig's names for the same, which the message adapters (ros/joint_state_msgs.py,
+    # ros/joint_state_intake.py) call on the robot they are given
+    to_nao = from_nao = rate_to_nao = rate_from_nao = to_message
 
 
 def load_described_robot(name_or_file: str) -> DescribedRobot:
@@ -195,11 +198,18 @@ def load_suite_robot(value: str):
 
 
 def default_scheme(robot: DescribedRobot) -> str:
-    """A described robot's ``initial_scheme`` by default: of its census' admissible schemes, the
-    one that holds the arms at rest at their initial configuration with the smallest largest
-    torque relative to the peaks (arm_pair.peak_torques): a scheme the driver can start on.
-    Holding at rest, the CLIDM is N_A^T tau_A = N^T g (g: gravity's torques), one m x m solve
-    per scheme, batched.
+    """A described robot's ``initial_scheme`` by default: the first of :func:`holding_schemes`."""
+    return robot.joint_set(holding_schemes(robot)[0][0]).mask
+
+
+def holding_schemes(robot: DescribedRobot) -> list[tuple[tuple[int, ...], float]]:
+    """The census' admissible schemes that are regular at the initial configuration, by how
+    easily they hold the arms at rest there: (scheme, largest |tau_j| / peak_j), smallest first
+    (arm_pair.peak_torques). Holding at rest, the CLIDM is N_A^T tau_A = N^T g (g: gravity's
+    torques), one m x m solve per scheme, batched.
+
+    Raises:
+        ConfigError: no admissible scheme, or none regular there (one line).
     """
     import pinocchio as pin
 
@@ -225,4 +235,5 @@ def default_scheme(robot: DescribedRobot) -> str:
     rhs = np.broadcast_to(basis.T @ gravity, (len(schemes), robot.m))[..., None]
     tau = np.linalg.solve(np.transpose(rows, (0, 2, 1)), rhs)[..., 0]
     ratio = np.abs(tau / peak_torques(pair)[schemes]).max(axis=1)
-    return robot.joint_set(schemes[int(np.argmin(ratio))]).mask
+    order = np.argsort(ratio, kind="stable")
+    return [(tuple(int(j) for j in schemes[k]), float(ratio[k])) for k in order]
