@@ -95,3 +95,14 @@ def test_a_reference_naming_other_joints_is_dropped_with_a_line(suite):
     suite.wait_for(lambda: reference.publish(msg) or "reference dropped" in suite.log("controller"), 30)
     log = suite.log("controller")
     assert "nao_0" in log and "Traceback" not in log
+
+
+@pytest.mark.parametrize(
+    ("package", "node"),
+    [("nao_coop_kinematics", "kinematics"), ("nao_coop_kinematics", "scene"), ("nao_coop_dynamics", "scheme_manager")],
+)
+def test_the_nodes_that_run_nao_only_refuse_a_described_robot_in_one_line(suite, package, node):
+    process = suite.start(package, node, "robot:=so101_pair", label="bad", params_file=False)
+    assert process.wait(60) == 2
+    log = suite.log("bad")
+    assert f"parameter robot: so101_pair: the {node} node runs NAO only so far" in log and "Traceback" not in log

@@ -47,6 +47,7 @@ class SchemeManager(Node):
     def __init__(self):
         super().__init__("scheme_manager")
         p = self.params = Parameters(self)
+        p.declare_nao_only(__file__)  # described robots: the driver and the controller so far
         self.config, self.table = load_suite()
         # nodes/scheme_manager.yaml: the values at start; the live ones (not read-only) through p.get
         v = self.values = p.declare_node(__file__, robot_quantities(self.config, self.table))

@@ -89,6 +89,7 @@ scheme_manager:
     validation:
       bounds<>: [0.0, 3600.0]
   __include:
+    - robot
     - niceness
     - realtime_priority
     - executor

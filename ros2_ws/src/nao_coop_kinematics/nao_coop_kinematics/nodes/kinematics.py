@@ -39,6 +39,7 @@ class Kinematics(Node):
     def __init__(self):
         super().__init__("kinematics")
         p = self.params = Parameters(self)
+        p.declare_nao_only(__file__)  # described robots: the driver and the controller so far
         self.config = c = load_robot_config()
         table = SchemeTable(load_table2())
         # nodes/kinematics.yaml: the values at start; the live ones (not read-only) through p.get

@@ -88,6 +88,7 @@ kinematics:
     validation:
       bounds<>: [0.01, 10.0]
   __include:
+    - robot
     - niceness
     - realtime_priority
     - executor

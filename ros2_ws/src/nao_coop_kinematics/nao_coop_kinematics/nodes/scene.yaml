@@ -21,6 +21,7 @@ scene:
     validation:
       bounds<>: [0.0, 1.0]
   __include:
+    - robot
     - niceness
     - realtime_priority
     - executor

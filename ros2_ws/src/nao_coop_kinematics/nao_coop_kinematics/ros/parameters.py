@@ -155,6 +155,19 @@ class Parameters:
         except ConfigError as error:
             raise ValueError(f"parameter robot: {error}") from None
 
+    def declare_nao_only(self, node_file: str | pathlib.Path) -> None:
+        """Declare ``robot`` for a node that runs NAO only so far: a described robot is refused
+        in one line (ValueError, exit 2) rather than ignored."""
+        from nao_coop_kinematics.runtime.suite_robot import NaoRobot
+
+        robot = self.declare_robot(node_file)
+        if not isinstance(robot, NaoRobot):
+            node = self.node.get_name()
+            raise ValueError(
+                f"parameter robot: {robot.name}: the {node} node runs NAO only so far (the sim_driver and "
+                "the controller take a described robot: docs/nodes.md, \"Other robots\")"
+            )
+
     def get(self, name: str) -> Any:
         """The current value (a list for array parameters, a new one at each call)."""
         try:
