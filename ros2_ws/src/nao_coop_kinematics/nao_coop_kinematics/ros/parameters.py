@@ -165,7 +165,7 @@ class Parameters:
             node = self.node.get_name()
             raise ValueError(
                 f"parameter robot: {robot.name}: the {node} node runs NAO only so far (the sim_driver and "
-                "the controller take a described robot: docs/nodes.md, \"Other robots\")"
+                'the controller take a described robot: docs/nodes.md, "Other robots")'
             )
 
     def get(self, name: str) -> Any:
