@@ -1,5 +1,6 @@
 """The driver and the controller on a described robot (``robot:=NAME``), in lock-step: the
-controller takes a closed reference (here streamed by the test, as the kinematics node would),
+controller takes a closed reference (planning/pair_demo_path.py, streamed by the test as the
+kinematics node would),
 commands the URDF's joints, and the arms track it on the exact engine within issue 25's 5 mrad;
 a switch announced mid-run is adopted by both; a reference naming other joints is dropped with
 a line."""
@@ -11,9 +12,8 @@ import pytest
 from kinematics.robots import pair
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
-from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
-from nao_coop_kinematics.closure.pair_constraint import motion_basis
-from nao_coop_kinematics.planning.reference import quintic
+from nao_coop_kinematics.closure.pair_closure import closed_initial
+from nao_coop_kinematics.planning.pair_demo_path import demo_path
 from nao_coop_kinematics.ros.qos import LATCHED, REFERENCE
 from nao_coop_kinematics.ros.stamps import to_stamp
 from nao_coop_kinematics.runtime.suite_robot import default_scheme, holding_schemes, load_described_robot
@@ -23,35 +23,13 @@ LATCHED_IN = QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 RATE = 100.0
 
 
-def closed_path(p, scheme, seconds: float, delta: float):
-    """A closed motion from the initial configuration, out and back on a quintic: the scheme's
-    joints along a direction the loop allows (the motion basis' first column, its largest
-    actuated step ``delta`` [rad]), the dependent joints by closure (t, q, qd, qdd)."""
-    closure = PairClosure(p)
-    direction = motion_basis(p, p.model.createData(), p.q_initial, p.n - 6)[:, 0][list(scheme)]
-    step = delta * direction / np.abs(direction).max()
-    t = np.arange(0.0, seconds + 1e-9, 1.0 / RATE)
-    half = seconds / 2
-    r, rd, rdd = (np.where(t <= half, a, b) for a, b in zip(quintic(t, half), quintic(seconds - t, half)))
-    rd = np.where(t <= half, rd, -quintic(seconds - t, half)[1])
-    q0, a = p.q_initial, list(scheme)
-    qs, qds, qdds, q = [], [], [], q0.copy()
-    for k in range(len(t)):
-        solved = closure.solve(tuple(a), q0[a] + r[k] * step, q)
-        assert solved.residual < 1e-10, f"the test's path does not close at sample {k}"
-        q = solved.q
-        qd = closure.rates(q, rd[k] * step, tuple(a))
-        qdd = closure.accelerations(q, qd, rdd[k] * step, tuple(a))
-        qs.append(q.copy()), qds.append(qd), qdds.append(qdd)
-    return t, np.array(qs), np.array(qds), np.array(qdds)
-
-
 @pytest.mark.parametrize("name", ["so101_pair", "baxter"])
 def test_a_described_robot_tracks_its_reference_and_switches(suite, name):
     p = closed_initial(pair(name))
     robot = load_described_robot(name)
     start = robot.parse(default_scheme(robot))
-    t, q, qd, qdd = closed_path(p, start.joints, 3.0, 0.1)
+    path = demo_path(p, start.joints, 3.0, 0.1, RATE)
+    t, q, qd, qdd = path.t, path.q, path.qd, path.qdd
     status = suite.record(ControllerStatus, "controller/status", 5000)
     commands = suite.record(EffortCommand, "controller/commands", 5000)
     applied = suite.record(ActuationScheme, "sim_driver/applied_scheme", LATCHED_IN)

@@ -1,0 +1,54 @@
+"""planning/pair_demo_path.py: the demo motion of a described pair is closed at every sample,
+starts and ends at rest at the initial configuration, its rates keep the loop closed and match
+its positions' finite differences (and its accelerations the rates'), on every shipped pair and
+any scheme regular there; one that cannot close is refused in one line."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from kinematics.robots import SHIPPED, pair
+
+from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
+from nao_coop_kinematics.planning.pair_demo_path import demo_path
+from nao_coop_kinematics.planning.reference import PlanningError
+from nao_coop_kinematics.runtime.suite_robot import DescribedRobot, holding_schemes
+
+
+@functools.cache
+def setup(name: str):
+    """The pair and its schemes regular at the initial configuration (a path is parametrized by
+    one; the census' admissible schemes are regular at generic configurations only)."""
+    robot = DescribedRobot(closed_initial(pair(name)), pair(name).n - 6)
+    return robot.pair, [s for s, _ in holding_schemes(robot)]
+
+
+@settings(max_examples=12, deadline=None)
+@given(name=st.sampled_from(SHIPPED), pick=st.integers(0, 10**6))
+def test_the_demo_path_is_closed_and_consistent(name, pick):
+    p, admissible = setup(name)
+    scheme = admissible[pick % len(admissible)]
+    path = demo_path(p, scheme, 2.0, 0.05, 200.0)
+    closure = PairClosure(p)
+    assert path.t[0] == 0.0 and path.t[-1] == pytest.approx(2.0)
+    np.testing.assert_allclose(path.q[0], p.q_initial, atol=1e-12)
+    np.testing.assert_allclose(path.q[-1], p.q_initial, atol=1e-9)
+    assert np.abs(path.qd[[0, -1]]).max() < 1e-12  # at rest at both ends
+    for k in range(0, len(path.t), 40):
+        assert np.linalg.norm(closure.error(path.q[k])) < 1e-10
+        assert np.abs(closure.jacobian(path.q[k]) @ path.qd[k]).max() < 1e-9
+    h = path.t[1] - path.t[0]
+    for x, dx in ((path.q, path.qd), (path.qd, path.qdd)):
+        central = (x[2:] - x[:-2]) / (2 * h)
+        scale = max(1.0, np.abs(dx).max())
+        assert np.abs(central - dx[1:-1]).max() < 2e-2 * scale  # second order in h
+
+
+def test_a_path_that_cannot_close_is_one_line():
+    p, admissible = setup("so101_pair")
+    with pytest.raises(PlanningError, match="the demo path does not close at"):
+        demo_path(p, admissible[0], 2.0, 3.0, 100.0)
