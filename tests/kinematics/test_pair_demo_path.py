@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from kinematics.robots import SHIPPED, pair
 
+from kinematics.robots import SHIPPED, pair
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
 from nao_coop_kinematics.planning.pair_demo_path import demo_path
 from nao_coop_kinematics.planning.reference import PlanningError

@@ -60,7 +60,9 @@ def demo_path(pair: ArmPair, scheme: tuple[int, ...], seconds: float, amplitude:
     for k in range(len(t)):
         solved = closure.solve(tuple(a), pair.q_initial[a] + r[k] * step, q)
         if not solved.residual < CLOSED:
-            raise PlanningError(f"{pair.name}: the demo path does not close at {t[k]:.2f} s (amplitude {amplitude} rad)")
+            raise PlanningError(
+                f"{pair.name}: the demo path does not close at {t[k]:.2f} s (amplitude {amplitude} rad)"
+            )
         q = solved.q
         qd = closure.rates(q, rd[k] * step, tuple(a))
         qs.append(q.copy())
