@@ -29,11 +29,10 @@ from common import timed, write
 from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque, joint_friction
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
-from nao_coop_dynamics.study.pair_study import peak_torques
 from nao_coop_dynamics.study.pair_trajectory import pair_case
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
-from nao_coop_kinematics.model.arm_pair import build_arm_pair
+from nao_coop_kinematics.model.arm_pair import build_arm_pair, peak_torques
 from nao_coop_kinematics.model.robot_description import load_description
 
 QUICK = "--quick" in sys.argv

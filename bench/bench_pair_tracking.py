@@ -17,10 +17,10 @@ from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.sim.mujoco.mujoco_io import load_mujoco_settings
 from nao_coop_dynamics.sim.mujoco.pair_plant import PairMujocoPlant
 from nao_coop_dynamics.sim.pair_tracking import track
-from nao_coop_dynamics.study.pair_study import motion_within_peaks, peak_torques
+from nao_coop_dynamics.study.pair_study import motion_within_peaks
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
-from nao_coop_kinematics.model.arm_pair import build_arm_pair
+from nao_coop_kinematics.model.arm_pair import build_arm_pair, peak_torques
 from nao_coop_kinematics.model.robot_description import load_description
 
 ROBOTS = ["so101_pair", "ur5_pair", "baxter", "g1", "talos"]

@@ -19,12 +19,12 @@ from nao_coop_dynamics.model.clidm import DynamicsStatus
 from nao_coop_dynamics.model.objects import random_object
 from nao_coop_dynamics.model.path_status import PathStatus
 from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
-from nao_coop_dynamics.study.pair_study import peak_torques
 from nao_coop_dynamics.study.pair_trajectory import pair_case
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.closure import ClosureStatus
 from nao_coop_kinematics.closure.closure_kernel import CLOSURE_STATUS, status_table
 from nao_coop_kinematics.closure.sampling import random_grasp
+from nao_coop_kinematics.model.arm_pair import peak_torques
 from nao_coop_kinematics.model.model import with_grasp
 from nao_coop_kinematics.planning.reference import quintic
 from nao_coop_kinematics.schemes import parse_mask

@@ -12,9 +12,10 @@ from kinematics.robots import pair
 
 from nao_coop_dynamics.control.pair_auto_choice import PairAutoChoice
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
-from nao_coop_dynamics.study.pair_study import PairStudySettings, peak_torques, shared_motion
+from nao_coop_dynamics.study.pair_study import PairStudySettings, shared_motion
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import closed_initial
+from nao_coop_kinematics.model.arm_pair import peak_torques
 
 
 @functools.cache

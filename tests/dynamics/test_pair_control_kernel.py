@@ -14,9 +14,12 @@ from hypothesis import strategies as st
 from kinematics.robots import SHIPPED, pair
 
 from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque
+from nao_coop_dynamics.control.pair_control_kernel import PairControlKernel
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
+from nao_coop_kinematics.planning.pair_demo_path import demo_path
+from nao_coop_kinematics.runtime.suite_robot import DescribedRobot, holding_schemes
 
 
 @functools.cache
@@ -35,13 +38,22 @@ def laws(name: str, peaks=None, friction=None, ki: float = 0.0):
     return PairComputedTorque(*args, ki=ki), PairComputedTorque(*args, ki=ki, compiled=True)
 
 
+@functools.cache
+def moving(name: str):
+    """The pair's demo motion (planning/pair_demo_path.py): closed states away from the initial one."""
+    p = setup(name)[0]
+    robot = DescribedRobot(p, p.n - 6)
+    return demo_path(p, holding_schemes(robot)[0][0], 2.0, 0.08, 50.0)
+
+
 def state(name: str, seed: int):
-    """A closed measured state and a reference near it (not closed: the law does not need it)."""
-    p, dynamics, _, _, _ = setup(name)
+    """A closed measured state along the demo motion and a reference near it (not closed: the
+    law does not need it)."""
+    p = setup(name)[0]
     rng = np.random.default_rng(seed)
-    m = p.n - 6
-    q = p.q_initial
-    qd = dynamics.basis(q, m) @ rng.normal(size=m)
+    path = moving(name)
+    k = int(rng.integers(len(path.t)))
+    q, qd = path.q[k], path.qd[k] + PairDynamics(p).basis(path.q[k], p.n - 6) @ rng.normal(size=p.n - 6)
     return q, qd, q + 0.01 * rng.normal(size=p.n), qd + 0.1 * rng.normal(size=p.n), rng.normal(size=p.n)
 
 
@@ -96,7 +108,13 @@ def test_a_redundant_set_stays_on_the_reference():
 def test_bad_sizes_are_refused_in_one_line():
     _, compiled = laws("so101_pair")
     q, qd, q_ref, qd_ref, qdd_ref = state("so101_pair", 6)
-    with pytest.raises(ValueError, match="one value per joint"):
+    with pytest.raises(ValueError, match="^q: one value per joint"):
         compiled.kernel.command([0, 1, 2, 3], q[:-1], qd, q_ref, qd_ref, qdd_ref, 1.0, 1.0)
+    with pytest.raises(ValueError, match="^qdd_ref: one value per joint"):
+        compiled.kernel.command([0, 1, 2, 3], q, qd, q_ref, qd_ref, qdd_ref[:-1], 1.0, 1.0)
+    p, dynamics = setup("so101_pair")[:2]
+    for peaks, words in ((np.full(p.n, -1.0), "peak: finite, >= 0"), (np.full(p.n, np.nan), "peak: finite, >= 0")):
+        with pytest.raises(ValueError, match=words):
+            PairControlKernel(p, dynamics.model, peaks)
     with pytest.raises(ValueError, match="distinct joints"):
         compiled.kernel.command([3, 1, 2, 0], q, qd, q_ref, qd_ref, qdd_ref, 1.0, 1.0)

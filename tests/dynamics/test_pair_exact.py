@@ -18,9 +18,10 @@ from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.sim.faults import MotorFault
 from nao_coop_dynamics.sim.pair_exact import PairExactPlant
 from nao_coop_dynamics.sim.pair_tracking import track
-from nao_coop_dynamics.study.pair_study import motion_within_peaks, peak_torques
+from nao_coop_dynamics.study.pair_study import motion_within_peaks
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import PairClosure, closed_initial
+from nao_coop_kinematics.model.arm_pair import peak_torques
 
 
 def moving(name: str, seed: int):

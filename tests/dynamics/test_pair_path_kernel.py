@@ -13,9 +13,9 @@ from kinematics.robots import SHIPPED, description, pair
 
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.study.pair_path_kernel import PairPathKernel
-from nao_coop_dynamics.study.pair_study import peak_torques
 from nao_coop_dynamics.study.pair_trajectory import evaluate, pair_case
 from nao_coop_kinematics.analysis.pair_census import pair_census
+from nao_coop_kinematics.model.arm_pair import peak_torques
 
 STUDIED = [name for name in SHIPPED if description(name).study is not None]
 SAMPLES = 40

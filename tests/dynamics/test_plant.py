@@ -194,3 +194,14 @@ def test_a_diverged_mujoco_step_is_a_failed_step(config, model, mj_settings, tmp
     plant.data.qvel[:10] = 1e12  # beyond anything the integrator survives
     step = plant.step(np.zeros(10), 0.01)
     assert step.residual == np.inf and step_verdict(plant, step, 20.0) == "failed"
+
+
+def test_the_damping_torque_is_minus_damping_qd_a_faulty_motor_within_its_peak():
+    from nao_coop_dynamics.sim.faults import MotorFault
+    from nao_coop_dynamics.sim.plant import damping_torque
+
+    qd = np.array([1.0, -2.0, 3.0])
+    np.testing.assert_array_equal(damping_torque(0.5, qd, (), 0.0), [-0.5, 1.0, -1.5])
+    faults = (MotorFault(1, 1.0, 0.0), MotorFault(2, 0.0, 0.2))  # joint 1 lost from 1 s, joint 2 weak
+    np.testing.assert_array_equal(damping_torque(0.5, qd, faults, 0.5), [-0.5, 1.0, -0.2])
+    np.testing.assert_array_equal(damping_torque(0.5, qd, faults, 1.5), [-0.5, 0.0, -0.2])

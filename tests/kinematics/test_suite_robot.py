@@ -13,11 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinematics.robots import SHIPPED, description
-from nao_coop_kinematics.actuation import parse_joint_set
 from nao_coop_kinematics.analysis.pair_census import pair_census
 from nao_coop_kinematics.closure.pair_closure import closed_initial
 from nao_coop_kinematics.model.arm_pair import build_arm_pair, peak_torques
-from nao_coop_kinematics.model.config_io import load_table2
 from nao_coop_kinematics.model.robot_config import ConfigError
 from nao_coop_kinematics.runtime.suite_robot import (
     DescribedRobot,
@@ -27,7 +25,7 @@ from nao_coop_kinematics.runtime.suite_robot import (
     load_described_robot,
     load_suite_robot,
 )
-from nao_coop_kinematics.schemes import SchemeError, SchemeTable
+from nao_coop_kinematics.schemes import SchemeError
 
 
 @functools.cache
@@ -58,6 +56,8 @@ def test_a_number_or_too_few_joints_is_one_line():
         r.parse("11100-00000")
     with pytest.raises(SchemeError, match="no joint 'elbow'"):
         r.parse("elbow,left_wrist_flex")
+    with pytest.raises(SchemeError, match="has 9 digits for 10 joints"):  # a mask too short, not a number
+        r.parse("010101010")
 
 
 def test_the_messages_carry_the_urdf_angles_as_they_are():
@@ -102,10 +102,13 @@ def test_the_holding_schemes_are_admissible_and_ranked():
 def test_nao_parses_as_table_2():
     nao = load_suite_robot("")
     assert isinstance(nao, NaoRobot) and nao.joint_names[0] and nao.m == 4
-    table = SchemeTable(load_table2())
-    for text in ("41", "10100-10001", "11111-00000"):
-        assert nao.parse(text) == parse_joint_set(table, text, nao.joint_names)
-    assert nao.paper_number(nao.parse("10100-10001")) == 41
+    assert nao.parse("41").mask == "10100-10001" and nao.parse("4").mask == "11100-00100"  # Table 2
+    assert nao.paper_number(nao.parse("10100-10001")) == 41 == nao.paper_number(nao.parse("41"))
+    assert nao.paper_number(nao.parse("11111-00000")) == 0  # a redundant set: no number
+    names = ",".join(nao.joint_names[j] for j in (0, 2, 5, 9))
+    assert nao.parse(names).mask == "10100-10001"
+    with pytest.raises(SchemeError, match="not in Table 2"):
+        nao.parse("999")
 
 
 def test_a_robot_that_cannot_be_loaded_is_one_line():

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from kinematics.robots import pair
-from rclpy.qos import DurabilityPolicy, QoSProfile
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from nao_coop_kinematics.closure.pair_closure import closed_initial
 from nao_coop_kinematics.planning.pair_demo_path import demo_path
@@ -33,7 +33,10 @@ def test_a_described_robot_tracks_its_reference_and_switches(suite, name):
     status = suite.record(ControllerStatus, "controller/status", 5000)
     commands = suite.record(EffortCommand, "controller/commands", 5000)
     applied = suite.record(ActuationScheme, "sim_driver/applied_scheme", LATCHED_IN)
-    reference = suite.probe.create_publisher(ClosedChainState, "reference", REFERENCE)
+    # the whole path at once: a history as deep as it (the suite's REFERENCE keeps 200, for a
+    # node that streams a lookahead; a burst of 301 would lose its first samples)
+    deep = QoSProfile(depth=len(t), durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+    reference = suite.probe.create_publisher(ClosedChainState, "reference", deep)
     common = (f"robot:={name}",)
     suite.start("nao_coop_dynamics", "controller", "use_sim_time:=true", *common, params_file=False)
     suite.wait_for(lambda: suite.probe.count_subscribers("reference") > 0, 60, "the controller's reference")
@@ -46,12 +49,13 @@ def test_a_described_robot_tracks_its_reference_and_switches(suite, name):
             )
         )  # fmt: skip
     suite.start("nao_coop_dynamics", "sim_driver", *common, "mode:=lockstep", "start_subscribers:=1", params_file=False)
-    suite.wait_for(lambda: len([s for s in status if not s.stale_input]) > 100, 120, "1 s under control")
+    last = lambda: f"1 s under control (last status: {status[-1].message!r})" if status else "a status"  # noqa: E731
+    suite.wait_for(lambda: len([s for s in status if not s.stale_input]) > 100, 120, last)
     # a switch to another admissible scheme, announced as the scheme manager would
     other = robot.joint_set(holding_schemes(robot)[1][0])  # the next easiest to hold
     announce = suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED)
     announce.publish(ActuationScheme(mask=other.mask, sequence=1))
-    suite.wait_for(lambda: applied[-1].mask == other.mask, 60, f"{other.mask} applied")
+    suite.wait_for(lambda: applied and applied[-1].mask == other.mask, 60, f"{other.mask} applied")
     suite.wait_for(lambda: status and status[-1].stamp.sec >= 3, 120, "the reference's end")
     controlled = [s for s in status if not s.stale_input]
     errors = np.array([s.tracking_error for s in controlled])

@@ -50,7 +50,7 @@ def holding(p, scheme) -> np.ndarray:
     return PairDynamics(p).inverse(p.q_initial, z, z, tuple(scheme)).tau
 
 
-@pytest.mark.parametrize(("name", "engine", "drift"), [("so101_pair", "exact", 1e-9), ("baxter", "mujoco", 5e-2)])
+@pytest.mark.parametrize(("name", "engine", "drift"), [("so101_pair", "exact", 1e-9), ("baxter", "mujoco", 1e-3)])
 def test_the_driver_runs_a_described_robot(suite, name, engine, drift):
     p = closed_initial(pair(name))
     robot = load_described_robot(name)
@@ -70,20 +70,24 @@ def test_the_driver_runs_a_described_robot(suite, name, engine, drift):
     first = answerer.states[0]
     assert list(first.name) == list(p.joint_names)
     np.testing.assert_allclose(first.position, p.q_initial, atol=1e-9)
+    suite.wait_for(lambda: applied, 30, "the driver's applied scheme")
     assert applied[0].mask == start.mask and applied[0].paper_number == 0
     assert list(applied[0].actuated_joint_names) == [p.joint_names[j] for j in start.actuated]
-    # the next easiest scheme to hold, applied by the first command of its sequence (open loop,
-    # MuJoCo's soft weld lets the rest drift: up to 1.5e-2 rad in 1.3 s measured; the closed loop
-    # tracks within 5 mrad, tests/ros/test_described_control.py)
+    # the next easiest scheme to hold, applied by the first command of its sequence (the closed
+    # loop tracks within 5 mrad: tests/ros/test_described_control.py)
     other = robot.joint_set(holding_schemes(robot)[1][0])
     announce = suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED)
     answerer.effort, answerer.sequence = list(holding(p, other.joints)), 1
     announce.publish(ActuationScheme(mask=other.mask, sequence=1))
-    suite.wait_for(lambda: applied[-1].mask == other.mask, 60, f"{other.mask} applied")
+    suite.wait_for(lambda: applied and applied[-1].mask == other.mask, 60, f"{other.mask} applied")
     count = len(answerer.states)
     suite.wait_for(lambda: len(answerer.states) > count + 20, 60, "20 steps more")
     q = np.array([s.position for s in answerer.states])
-    assert np.abs(q - p.q_initial).max() < drift  # held at rest: each torque reached its joint
+    # held at rest: each torque reached its joint. Open loop, the rest is an unstable equilibrium
+    # on MuJoCo's soft weld (its drift grows: 2e-4 rad at 0.6 s, 1.4e-1 at 1.5 s), so it is held
+    # to its bound over the first 0.3 s there; the exact plant holds it over the whole run
+    held = q if engine == "exact" else q[:30]
+    assert np.abs(held - p.q_initial).max() < drift
     residual = np.linalg.norm(PairClosure(p).error(q[-1]))
     assert residual < (1e-9 if engine == "exact" else 1e-2), residual
     log = suite.log("sim_driver")

@@ -101,3 +101,36 @@ def test_the_initial_scheme_follower_names_a_bad_scheme(parameters, config):
     other.declare("initial_scheme", "0110-01100", "scheme at start", read_only=True)
     with pytest.raises(ValueError, match="^initial_scheme: "):
         initial_scheme_follower(other, table, config.joint_names)
+
+
+def described_controller_parameters(*overrides: str):
+    """The controller's parameters declared for ``robot:=so101_pair`` on a probe node."""
+    import importlib.util
+
+    from nao_coop_kinematics.runtime.parameter_schema import suite_quantities
+
+    node_file = importlib.util.find_spec("nao_coop_dynamics.nodes.controller").origin
+    rclpy.init(args=["--ros-args", "-p", "robot:=so101_pair", *(f for o in overrides for f in ("-p", o))])
+    node = Node("controller_probe")
+    p = Parameters(node)
+    robot = p.declare_robot(node_file)
+    values = p.declare_node(node_file, suite_quantities(robot))
+    return node, p, robot, values
+
+
+def test_a_described_robot_refuses_nao_only_parameters_at_start_and_live():
+    try:
+        node, p, robot, values = described_controller_parameters()
+        assert values.robot == "so101_pair" and values.initial_scheme.count("1") == robot.m
+        p.refuse_nao_only(values, robot.name)
+        refused = node.set_parameters([Parameter("squeeze", value=5.0)])[0]
+        assert not refused.successful and refused.reason.startswith("squeeze: NAO's; so101_pair takes it")
+        assert node.set_parameters([Parameter("kp", value=100.0)])[0].successful  # its own are live
+    finally:
+        rclpy.try_shutdown()
+    try:
+        node, p, robot, values = described_controller_parameters("fault_detection:=false")
+        with pytest.raises(ValueError, match="^parameter fault_detection: NAO's; so101_pair"):
+            p.refuse_nao_only(values, robot.name)
+    finally:
+        rclpy.try_shutdown()

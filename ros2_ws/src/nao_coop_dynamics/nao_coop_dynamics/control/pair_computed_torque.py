@@ -12,7 +12,10 @@ MuJoCo both read), is fed forward on every joint, and ``ki`` adds an integral of
 error (control/tracking_terms.py: why each, the anti-windup, the reset).
 
 With ``compiled`` a scheme's cycle (m motors) runs in one compiled call
-(control/pair_control_kernel.py), the same numbers; a redundant set stays on this reference.
+(control/pair_control_kernel.py), the same numbers; a redundant set stays on this reference. One
+difference: at a special configuration (J_c below rank N - m) with six dependent joints, the
+compiled square route finds J_c,D singular and says ``singular`` where this says ``special``;
+both command no torque.
 """
 
 from __future__ import annotations
@@ -93,8 +96,10 @@ class PairComputedTorque:
         try:
             result = self.dynamics.inverse(q, qd, qdd, actuated, self.m, extra)
         except ValueError:  # J_c's rank is not N - m here: a special configuration, no basis
+            self.saturated = False  # no torque: nothing clamped (as the compiled cycle says)
             return PairCommand(np.zeros(len(q)), False, "special")
         if result.status == DynamicsStatus.SINGULAR:
+            self.saturated = False
             return PairCommand(np.zeros(len(q)), False, str(result.status))
         tau = np.clip(result.tau, -self.peaks, self.peaks)
         self.saturated = bool(np.any(tau != result.tau))

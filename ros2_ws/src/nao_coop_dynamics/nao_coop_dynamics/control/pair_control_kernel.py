@@ -1,7 +1,8 @@
 """The compiled control cycle of a described pair (``nao_coop_native.PairControlCycle``, C++ at
 run-time sizes: ``src/core/pair_control.hpp``): the numbers of the readable law
 (control/pair_computed_torque.py, ``compiled=False``), which it is tested against
-(tests/dynamics/test_pair_control_kernel.py), in one call per cycle. Its model is the law's
+(tests/dynamics/test_pair_control_kernel.py), in one call per cycle; at a special configuration
+the square route says ``singular`` for the law's ``special`` (pair_computed_torque's docstring). Its model is the law's
 ``pin.Model`` itself, carried across by ``saveToString``.
 """
 
@@ -11,7 +12,8 @@ import nao_coop_native
 import numpy as np
 import pinocchio as pin
 
-from nao_coop_dynamics.model.clidm import DynamicsStatus
+from nao_coop_dynamics.model.clidm import NEAR_SINGULAR_SIGMA, DynamicsStatus
+from nao_coop_kinematics.analysis.pair_census import ADMISSIBLE_SIGMA
 from nao_coop_kinematics.closure.closure_kernel import status_table
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
@@ -31,6 +33,8 @@ class PairControlKernel:
             pin.neutral(model),
             pair.length_scale,
             np.asarray(peaks, dtype=float),
+            ADMISSIBLE_SIGMA,
+            NEAR_SINGULAR_SIGMA,
         )
         self.zeros = np.zeros(pair.n)
 

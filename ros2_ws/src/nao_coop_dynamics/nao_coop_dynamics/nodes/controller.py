@@ -41,7 +41,7 @@ from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, REFEREN
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.scheme_msgs import scheme_message
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.parameter_schema import changed_nao_only, suite_quantities
+from nao_coop_kinematics.runtime.parameter_schema import suite_quantities
 from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
 from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, MotorHealth
@@ -107,8 +107,7 @@ class Controller(Node):
 
     def setup_described(self, robot, v) -> None:
         """A described pair: its law (control/pair_cycle.py); no fault loop or heat model yet."""
-        if changed := changed_nao_only(self.params.schema, v):
-            raise ValueError(f"parameter {changed[0]}: NAO's; {robot.name} takes it from its description")
+        self.params.refuse_nao_only(v, robot.name)
         self.config, self.table = robot, None  # the message adapters take the robot itself
         initial = robot.parse(v.initial_scheme)
         self.follower = SchemeFollower(None, initial, parse=robot.parse, m=robot.m)

@@ -31,7 +31,7 @@ from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds, to_stamp
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.parameter_schema import changed_nao_only, suite_quantities
+from nao_coop_kinematics.runtime.parameter_schema import suite_quantities
 from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_msgs.msg import ActuationScheme, EffortCommand
 
@@ -49,8 +49,7 @@ class SimDriver(Node):
             scheme = initial_scheme_follower(p, robot.table, names).joint_set
             self.stepper = suite_stepper(robot.config, v, scheme.actuated)
         else:
-            if changed := changed_nao_only(p.schema, v):
-                raise ValueError(f"parameter {changed[0]}: NAO's; {robot.name} takes it from its description")
+            self.params.refuse_nao_only(v, robot.name)
             scheme = robot.parse(v.initial_scheme)
             self.stepper = pair_stepper(robot, v, scheme.actuated)
         applied = ActuationScheme(

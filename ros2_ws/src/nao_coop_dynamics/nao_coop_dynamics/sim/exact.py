@@ -11,12 +11,13 @@ import pinocchio as pin
 from nao_coop_dynamics.kernel import Kernel
 from nao_coop_dynamics.model.clidm import PassiveFriction
 from nao_coop_dynamics.model.controller_model import with_armature
-from nao_coop_dynamics.sim.faults import MotorFault, apply_faults
+from nao_coop_dynamics.sim.faults import MotorFault
 from nao_coop_dynamics.sim.plant import (
     EXACT_CLOSURE_FAIL,
     EXACT_CLOSURE_WARN,
     PlantMismatch,
     PlantStep,
+    damping_torque,
     motor_torque,
 )
 from nao_coop_kinematics.model.model import GraspedObject, build_model, with_grasp
@@ -85,9 +86,7 @@ class ExactPlant:
         return PlantStep(q=q, qd=qd, tau=self._damping(damping, qd, t), residual=float(residual))
 
     def _damping(self, damping: float, qd: np.ndarray, t: float) -> np.ndarray:
-        # the motors damp the joints without a command: a faulty motor damps within its peak only
-        tau = -damping * qd
-        return apply_faults(tau, self.faults, t) if self.faults else tau
+        return damping_torque(damping, qd, self.faults, t)
 
 
 def exact_plant(

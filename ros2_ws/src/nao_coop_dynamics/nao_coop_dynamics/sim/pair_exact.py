@@ -18,8 +18,8 @@ import numpy as np
 import pinocchio as pin
 
 from nao_coop_dynamics.model.pair_direct_dynamics import PairDirectDynamics
-from nao_coop_dynamics.sim.faults import MotorFault, apply_faults
-from nao_coop_dynamics.sim.plant import EXACT_CLOSURE_FAIL, EXACT_CLOSURE_WARN, PlantStep, motor_torque
+from nao_coop_dynamics.sim.faults import MotorFault
+from nao_coop_dynamics.sim.plant import EXACT_CLOSURE_FAIL, EXACT_CLOSURE_WARN, PlantStep, damping_torque, motor_torque
 from nao_coop_kinematics.closure.pair_closure import PairClosure
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
@@ -95,8 +95,7 @@ class PairExactPlant:
         return PlantStep(q=q.copy(), qd=qd.copy(), tau=applied, residual=residual)
 
     def _damping(self, damping: float, qd: np.ndarray, t: float) -> np.ndarray:
-        tau = -damping * qd  # a faulty motor damps within its peak only
-        return apply_faults(tau, self.faults, t) if self.faults else tau
+        return damping_torque(damping, qd, self.faults, t)
 
     def _advance(self, q, qd, torque, dt: float, max_substep: float | None = None):
         if not dt > 0:

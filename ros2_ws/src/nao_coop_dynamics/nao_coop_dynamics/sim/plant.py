@@ -122,6 +122,13 @@ class Plant(Protocol):
         updated at substeps of at most ``max_substep``."""
 
 
+def damping_torque(damping: float, qd: np.ndarray, faults: Sequence[MotorFault], t: float) -> np.ndarray:
+    """What the motors apply with no command: -damping qd on every joint, a faulty motor within
+    its peak only (the faults active at ``t``)."""
+    tau = -damping * np.asarray(qd, float)
+    return apply_faults(tau, faults, t) if faults else tau
+
+
 def motor_torque(
     tau: np.ndarray, live: np.ndarray, peak: np.ndarray, t: float, faults: Sequence[MotorFault] = ()
 ) -> np.ndarray:

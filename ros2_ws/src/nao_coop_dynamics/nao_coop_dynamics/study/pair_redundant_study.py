@@ -33,12 +33,12 @@ from nao_coop_dynamics.distribution.torque_distribution import INFEASIBLE, Inter
 from nao_coop_dynamics.model.eta_weights import eta_variant
 from nao_coop_dynamics.model.every_scheme_torques import EverySchemeTorques
 from nao_coop_dynamics.model.pair_internal_wrench import PairInternalWrench
-from nao_coop_dynamics.study.pair_study import peak_torques, scheme_torques, shared_motion
+from nao_coop_dynamics.study.pair_study import scheme_torques, shared_motion
 from nao_coop_dynamics.study.study_jobs import run_jobs
 from nao_coop_kinematics.analysis.fault_census import contains_admissible_table
 from nao_coop_kinematics.analysis.pair_census import ADMISSIBLE_SIGMA
 from nao_coop_kinematics.closure.pair_closure import closed_initial
-from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair
+from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair, peak_torques
 from nao_coop_kinematics.model.robot_description import RobotDescription
 from nao_coop_kinematics.schemes import joint_mask
 

@@ -53,6 +53,7 @@ class Parameters:
         # the suite never undeclares a parameter
         self.scalars: dict[str, Any] = {}
         self.schema: ResolvedSchema | None = None  # the node's, once declare_node resolved it
+        self.early: set[str] = set()  # declared before the node's schema (declare_robot)
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._remember)
 
@@ -100,8 +101,8 @@ class Parameters:
 
     def declare_spec(self, spec: ParameterSpec) -> Any:
         """Declare a parameter of a schema and return its value; ValueError (exit 2) for a bad one.
-        One declared already (``robot``, by :meth:`declare_robot`) keeps its value."""
-        if spec.name in self.checks and self.node.has_parameter(spec.name):
+        ``robot``, declared first by :meth:`declare_robot`, keeps its value."""
+        if spec.name in self.early:
             return self.get(spec.name)
         self.checks[spec.name] = spec.check
         try:
@@ -150,10 +151,24 @@ class Parameters:
         from nao_coop_kinematics.runtime.suite_robot import load_suite_robot
 
         name = self.declare_spec(load_schema(node_schema_file(node_file)).resolve_one("robot"))
+        self.early.add("robot")
         try:
             return load_suite_robot(name)
         except ConfigError as error:
             raise ValueError(f"parameter robot: {error}") from None
+
+    def refuse_nao_only(self, values: Any, robot_name: str) -> None:
+        """For a described robot: NAO's own parameters (parameter_schema.NAO_ONLY) set away from
+        their defaults are refused at start (ValueError, exit 2), and any later change to one in
+        one line, rather than ignored."""
+        from nao_coop_kinematics.runtime.parameter_schema import NAO_ONLY, changed_nao_only
+
+        reason = f"NAO's; {robot_name} takes it from its description (or has none yet: docs/nodes.md)"
+        if changed := changed_nao_only(self.schema, values):
+            raise ValueError(f"parameter {changed[0]}: {reason}")
+        for name in NAO_ONLY:
+            if name in self.checks:
+                self.checks[name] = lambda value, name=name: f"{name}: {reason}"
 
     def declare_nao_only(self, node_file: str | pathlib.Path) -> None:
         """Declare ``robot`` for a node that runs NAO only so far: a described robot is refused

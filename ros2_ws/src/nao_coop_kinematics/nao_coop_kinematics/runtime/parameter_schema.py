@@ -88,8 +88,25 @@ def robot_quantities(config: RobotConfig, table: SchemeTable | None = None) -> R
     )
 
 
-# NAO's own knobs: a described robot takes its grasp and object from its description
-NAO_ONLY = ("grasp_nao", "object_mass", "object_sides", "model_armature", "passive_viscous_friction")
+# NAO's own knobs: a described robot takes its grasp and object from its description, and its
+# controller has no fault loop, heat model or internal-wrench distribution yet
+NAO_ONLY = (
+    "grasp_nao",
+    "object_mass",
+    "object_sides",
+    "model_armature",
+    "passive_viscous_friction",
+    "internal_target",
+    "squeeze",
+    "internal_wrench_target",
+    "motor_weights",
+    "fault_detection",
+    "fault_threshold",
+    "fallback_margin",
+    "fallback_period",
+    "thermal_file",
+    "thermal_warning_margin",
+)
 
 
 def suite_quantities(robot: Any) -> Robot:

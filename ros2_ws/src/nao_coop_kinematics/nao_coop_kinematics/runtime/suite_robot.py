@@ -143,7 +143,7 @@ class DescribedRobot:
     def parse(self, text: str) -> DescribedJointSet:
         """A mask of N_first + N_second digits or joint names naming m to N motors."""
         s = text.strip()
-        if re.fullmatch(r"[0-9]+", s) and not (set(s) <= {"0", "1"} and len(s) == self.n):  # a number
+        if re.fullmatch(r"[0-9]+", s) and not set(s) <= {"0", "1"}:  # a number (0/1 digits: a mask)
             n2 = self.n - self.n_first
             raise SchemeError(
                 f"scheme {text.strip()!r}: Table 2's numbers are NAO's; {self.name} takes a mask of "

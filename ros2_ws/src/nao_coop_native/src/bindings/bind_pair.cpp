@@ -131,12 +131,15 @@ void bind_pair(py::module_ & m) {
       .done();
   py::class_<PairControlCycle>(m, "PairControlCycle", "The compiled control cycle of a described pair.")
       .def(py::init([](const std::string & text, const std::vector<int> & q_index, const std::vector<int> & v_index,
-                       int second, int grasp, const Array & neutral, double length_scale, const Array & peak) {
+                       int second, int grasp, const Array & neutral, double length_scale, const Array & peak,
+                       double admissible_sigma, double near_singular_sigma) {
              return std::make_unique<PairControlCycle>(text, q_index, v_index, second, grasp, vector(neutral, "neutral"),
-                                                       length_scale, vector(peak, "peak"));
+                                                       length_scale, vector(peak, "peak"), admissible_sigma,
+                                                       near_singular_sigma);
            }),
            py::arg("model_text"), py::arg("q_index"), py::arg("v_index"), py::arg("second_tip_frame"),
-           py::arg("grasp_frame"), py::arg("neutral"), py::arg("length_scale"), py::arg("peak"))
+           py::arg("grasp_frame"), py::arg("neutral"), py::arg("length_scale"), py::arg("peak"),
+           py::arg("admissible_sigma"), py::arg("near_singular_sigma"))
       .def_property_readonly("joints", &PairControlCycle::joints)
       .def(
           "command",

@@ -14,8 +14,6 @@ namespace nao_coop {
 
 namespace {
 
-constexpr double kNearSingularSigma = 1e-3;  // clidm.NEAR_SINGULAR_SIGMA
-
 void check(const Eigen::VectorXd & v, int n, const char * name) {
   if (v.size() != n) throw std::invalid_argument(std::string(name) + ": one value per joint expected");
 }
@@ -24,11 +22,18 @@ void check(const Eigen::VectorXd & v, int n, const char * name) {
 
 PairControlCycle::PairControlCycle(const std::string & model_text, const std::vector<int> & q_index,
                                    const std::vector<int> & v_index, int second_tip_frame, int grasp_frame,
-                                   const Eigen::VectorXd & neutral, double length_scale, const Eigen::VectorXd & peak)
-    : n_(static_cast<int>(q_index.size())), length_scale_(length_scale) {
+                                   const Eigen::VectorXd & neutral, double length_scale, const Eigen::VectorXd & peak,
+                                   double admissible_sigma, double near_singular_sigma)
+    : n_(static_cast<int>(q_index.size())), length_scale_(length_scale), near_singular_sigma_(near_singular_sigma) {
   if (n_ < 2 || n_ > kMaxPairJoints) throw std::invalid_argument("a pair has 2 to 16 joints");
   if (static_cast<int>(v_index.size()) != n_) throw std::invalid_argument("q_index and v_index: different lengths");
   check(peak, n_, "peak");
+  if (!(peak.array() >= 0.0).all() || !peak.allFinite()) throw std::invalid_argument("peak: finite, >= 0 expected");
+  if (!(length_scale > 0.0) || !std::isfinite(length_scale)) throw std::invalid_argument("length_scale: > 0 expected");
+  if (!(admissible_sigma > 0.0) || !(near_singular_sigma >= admissible_sigma)) {
+    throw std::invalid_argument("admissible_sigma > 0 and near_singular_sigma >= it expected");
+  }
+  settings_.admissible_sigma = admissible_sigma;
   peak_ = peak;
   model_ = std::make_unique<PairModel>(model_text, q_index, v_index, second_tip_frame, grasp_frame, neutral);
 }
@@ -40,9 +45,13 @@ PairCommandOutcome PairControlCycle::command(const Eigen::VectorXd & q_in, const
                                              const Eigen::VectorXd & qdd_ref, const std::vector<int> & actuated,
                                              double kp, double kd, const Eigen::VectorXd & accel_extra,
                                              const Eigen::VectorXd & gamma_extra) {
-  for (const Eigen::VectorXd * v : {&q_in, &qd_in, &q_ref, &qd_ref, &qdd_ref, &accel_extra, &gamma_extra}) {
-    check(*v, n_, "q, qd, q_ref, qd_ref, qdd_ref, accel_extra, gamma_extra");
-  }
+  check(q_in, n_, "q");
+  check(qd_in, n_, "qd");
+  check(q_ref, n_, "q_ref");
+  check(qd_ref, n_, "qd_ref");
+  check(qdd_ref, n_, "qdd_ref");
+  check(accel_extra, n_, "accel_extra");
+  check(gamma_extra, n_, "gamma_extra");
   const std::vector<int> dependent = dependent_joints(actuated, n_);
   const int m = static_cast<int>(actuated.size());
   PairCommandOutcome out;
@@ -79,23 +88,8 @@ PairCommandOutcome PairControlCycle::command(const Eigen::VectorXd & q_in, const
   } else {
     const PairVector qdd_dep = least_squares(j_dep, rhs);
     for (std::size_t i = 0; i < dependent.size(); ++i) qdd(dependent[i]) = qdd_dep(static_cast<Eigen::Index>(i));
-    PairJacobian scaled = jacobian;
-    scaled.topRows<3>() /= length_scale_;
-    const Eigen::JacobiSVD<PairJacobian> svd(scaled, Eigen::ComputeFullV);
-    if (numeric_rank(svd.singularValues(), settings_.rank_tolerance, settings_.rank_gap) != n_ - m) {
-      out.special = true;
-      return out;
-    }
-    SquareBlock rows(m, m);
-    const SquareBlock basis = svd.matrixV().rightCols(m);
-    for (int i = 0; i < m; ++i) rows.row(i) = basis.row(actuated[i]);
-    out.sigma = Eigen::JacobiSVD<SquareBlock>(rows).singularValues().minCoeff();
-    if (!(out.sigma > settings_.admissible_sigma) ||
-        !basis_torques(jacobian, model.tree_torques(q, qd, qdd) + PairVector(gamma_extra), actuated, settings_,
-                       length_scale_, tau)) {
-      out.sigma = 0.0;
-      return out;
-    }
+    const PairVector gamma = model.tree_torques(q, qd, qdd) + PairVector(gamma_extra);
+    if (!basis_torques(jacobian, gamma, actuated, settings_, length_scale_, tau, &out.sigma, &out.special)) return out;
   }
   if (!tau.allFinite()) return out;
   for (int j = 0; j < n_; ++j) {
@@ -103,7 +97,7 @@ PairCommandOutcome PairControlCycle::command(const Eigen::VectorXd & q_in, const
     out.saturated = out.saturated || clamped != tau(j);
     out.tau(j) = clamped;
   }
-  out.status = out.sigma < kNearSingularSigma ? DynamicsStatus::kNearSingular : DynamicsStatus::kOk;
+  out.status = out.sigma < near_singular_sigma_ ? DynamicsStatus::kNearSingular : DynamicsStatus::kOk;
   return out;
 }
 

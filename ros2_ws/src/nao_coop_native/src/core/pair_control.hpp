@@ -1,8 +1,9 @@
 // The controller's cycle of any described pair, compiled at run-time sizes (reference:
 // nao_coop_dynamics.control.pair_computed_torque.PairComputedTorque.command): the commanded
 // accelerations of the actuated joints, the dependent ones by closure at the measured state, and
-// the CLIDM's torques there, clamped at the peaks. One call per cycle; its vectors have a fixed
-// maximum size, so nothing is allocated on the heap after set-up. No Pinocchio in this header.
+// the CLIDM's torques there, clamped at the peaks. One call per cycle; its workspace has a fixed
+// maximum size (the binding's conversions of the call's arrays and the joint lists allocate).
+// No Pinocchio in this header.
 #pragma once
 
 #include <memory>
@@ -25,10 +26,11 @@ class PairModel;
 
 class PairControlCycle {
  public:
-  // The arguments as PairPath's (pair_path.hpp), and each joint's peak torque.
+  // The arguments as PairPath's (pair_path.hpp), each joint's peak torque, and the CLIDM's sigma
+  // levels (the Python cores': pair_census.ADMISSIBLE_SIGMA, clidm.NEAR_SINGULAR_SIGMA).
   PairControlCycle(const std::string & model_text, const std::vector<int> & q_index, const std::vector<int> & v_index,
                    int second_tip_frame, int grasp_frame, const Eigen::VectorXd & neutral, double length_scale,
-                   const Eigen::VectorXd & peak);
+                   const Eigen::VectorXd & peak, double admissible_sigma, double near_singular_sigma);
   ~PairControlCycle();
 
   int joints() const { return n_; }
@@ -42,7 +44,7 @@ class PairControlCycle {
 
  private:
   int n_;
-  double length_scale_;
+  double length_scale_, near_singular_sigma_;
   PairVector peak_;
   PairClidmSettings settings_;
   std::unique_ptr<PairModel> model_;

@@ -42,8 +42,9 @@ inline DependentBlock columns(const PairJacobian & jacobian, const std::vector<i
   return out;
 }
 
-// numpy's lstsq: the least-squares solution; J_c,D has full column rank wherever it is called
-// (the closure checked its sigma), so a pivoted QR gives the same vector as lstsq's SVD
+// numpy's lstsq: the least-squares solution. Where J_c,D has full column rank (the closure checked
+// its sigma) a pivoted QR gives the same vector as lstsq's SVD; where it has not, N_A is singular
+// too and the control cycle commands no torque, so the vector is not used
 inline PairVector least_squares(const DependentBlock & matrix, const Vector6 & rhs) {
   return Eigen::ColPivHouseholderQR<DependentBlock>(matrix).solve(rhs);
 }
@@ -183,18 +184,26 @@ inline PairVector square_torques(const DependentBlock & w, const PairVector & ga
 }
 
 // The general route: the CLIDM through the SVD's motion basis, N_A^T tau_A = N^T Gamma
-// (PairDynamics.inverse); false at a special configuration or where N_A is singular.
+// (PairDynamics.inverse); false at a special configuration (``special`` set, when given) or where
+// N_A is singular; ``sigma``, when given: N_A's smallest singular value (0 where false).
 inline bool basis_torques(const PairJacobian & jacobian, const PairVector & gamma, const std::vector<int> & actuated,
-                          const PairClidmSettings & s, double length_scale, PairVector & tau) {
+                          const PairClidmSettings & s, double length_scale, PairVector & tau, double * sigma = nullptr,
+                          bool * special = nullptr) {
   const int n = static_cast<int>(gamma.size()), m = static_cast<int>(actuated.size());
   PairJacobian scaled = jacobian;
   scaled.topRows<3>() /= length_scale;
   const Eigen::JacobiSVD<PairJacobian> svd(scaled, Eigen::ComputeFullV);
-  if (numeric_rank(svd.singularValues(), s.rank_tolerance, s.rank_gap) != n - m) return false;  // special
+  if (sigma != nullptr) *sigma = 0.0;
+  if (numeric_rank(svd.singularValues(), s.rank_tolerance, s.rank_gap) != n - m) {
+    if (special != nullptr) *special = true;
+    return false;
+  }
   const SquareBlock basis = svd.matrixV().rightCols(m);
   SquareBlock rows(m, m);
   for (int i = 0; i < m; ++i) rows.row(i) = basis.row(actuated[i]);
-  if (Eigen::JacobiSVD<SquareBlock>(rows).singularValues().minCoeff() <= s.admissible_sigma) return false;
+  const double smallest = Eigen::JacobiSVD<SquareBlock>(rows).singularValues().minCoeff();
+  if (smallest <= s.admissible_sigma) return false;
+  if (sigma != nullptr) *sigma = smallest;
   const PairVector tau_act = Eigen::PartialPivLU<SquareBlock>(rows.transpose()).solve(PairVector(basis.transpose() * gamma));
   tau = PairVector::Zero(n);
   for (int i = 0; i < m; ++i) tau(actuated[i]) = tau_act(i);

@@ -15,7 +15,6 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from nao_coop_dynamics.sim.faults import apply_faults
 from nao_coop_dynamics.sim.mujoco.mujoco_config import MujocoSettings
 from nao_coop_dynamics.sim.mujoco.mujoco_model import (
     OBJECT_BODY,
@@ -24,7 +23,7 @@ from nao_coop_dynamics.sim.mujoco.mujoco_model import (
     hands_residual,
     link_body,
 )
-from nao_coop_dynamics.sim.plant import PlantMismatch, PlantStep, motor_torque
+from nao_coop_dynamics.sim.plant import PlantMismatch, PlantStep, damping_torque, motor_torque
 from nao_coop_kinematics.model.model import RIGHT_HAND_JOINT, GraspedObject, build_model, grasp_placement
 from nao_coop_kinematics.model.robot_config import N_JOINTS, RobotConfig
 
@@ -153,8 +152,7 @@ class MujocoPlant:
         faults, t = self.mismatch.faults, self.t  # a faulty motor damps within its peak only
 
         def control() -> np.ndarray:
-            tau = -damping * self.data.qvel[:N_JOINTS]
-            return apply_faults(tau, faults, t) if faults else tau
+            return damping_torque(damping, self.data.qvel[:N_JOINTS], faults, t)
 
         return self._run(dt, max_substep, control)
 

@@ -26,11 +26,11 @@ import numpy as np
 import pinocchio as pin
 
 from nao_coop_dynamics.model.pair_internal_wrench import object_inertia
-from nao_coop_dynamics.sim.faults import MotorFault, apply_faults
+from nao_coop_dynamics.sim.faults import MotorFault
 from nao_coop_dynamics.sim.mujoco.mujoco_config import MujocoSettings
 from nao_coop_dynamics.sim.mujoco.mujoco_model import INTEGRATORS, SOLVERS
 from nao_coop_dynamics.sim.mujoco.pair_mujoco import TIP_SITES, joint_addresses, pair_spec, parent_body, quaternion
-from nao_coop_dynamics.sim.plant import PlantStep, motor_torque
+from nao_coop_dynamics.sim.plant import PlantStep, damping_torque, motor_torque
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 GRASP_SITE = "grasp"
@@ -119,10 +119,7 @@ class PairMujocoPlant:
         """Advance dt with no command: every motor applies -damping qd, updated at each substep."""
         t = self.t
 
-        def control() -> np.ndarray:
-            tau = -damping * self.data.qvel[self.dofs]  # a faulty motor damps within its peak only
-            return apply_faults(tau, self.faults, t) if self.faults else tau
-
+        control = lambda: damping_torque(damping, self.data.qvel[self.dofs], self.faults, t)  # noqa: E731
         return self._integrate(dt, min(self.settings.timestep, max_substep), control)
 
     def _integrate(self, dt: float, substep: float, control) -> PlantStep:
