@@ -106,7 +106,8 @@ def test_nao_parses_as_table_2():
     assert nao.paper_number(nao.parse("10100-10001")) == 41 == nao.paper_number(nao.parse("41"))
     assert nao.paper_number(nao.parse("11111-00000")) == 0  # a redundant set: no number
     names = ",".join(nao.joint_names[j] for j in (0, 2, 5, 9))
-    assert nao.parse(names).mask == "10100-10001"
+    with pytest.raises(SchemeError, match="is not 5\\+5 bits"):  # announcements: masks and numbers only
+        nao.parse(names)
     with pytest.raises(SchemeError, match="not in Table 2"):
         nao.parse("999")
 

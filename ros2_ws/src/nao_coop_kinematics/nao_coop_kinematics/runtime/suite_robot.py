@@ -103,7 +103,9 @@ class NaoRobot:
         self._parse, self._number = parse_joint_set, table_number
 
     def parse(self, text: str):
-        return self._parse(self.table, text, self.joint_names)
+        """A mask or a Table 2 number, as ``actuation_scheme`` announcements have always been read
+        (joint names are set_scheme's and initial_scheme's, through their own parse)."""
+        return self._parse(self.table, text)
 
     def paper_number(self, joint_set) -> int:
         return self._number(self.table, joint_set)
