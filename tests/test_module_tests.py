@@ -33,7 +33,7 @@ WITHOUT_OWN_TEST = {
     "nao_coop_kinematics.nodes.kinematics": "runs in every suite test (tests/ros/test_suite.py, test_set_scheme.py)",
     "nao_coop_dynamics.nodes.control_loop": "the composed layout: tests/ros/test_in_process.py, test_demo.py",
     "nao_coop_dynamics.nodes.controller": "runs in every suite test (tests/ros/test_suite.py, test_fault_switch.py)",
-    "nao_coop_dynamics.nodes.scheme_manager": "tests/ros/test_set_scheme.py, test_thermal_rotation_node.py",
+    "nao_coop_dynamics.nodes.scheme_manager": "tests/ros/test_suite.py, test_described_scheme_manager.py",
     "nao_coop_dynamics.nodes.sim_driver": "tests/ros/test_suite.py, test_mujoco_driver.py, test_fault_switch.py",
     "nao_coop_dynamics.nodes.recorder": "tests/ros/test_bags.py (recording, a kill -9 and its repair)",
     "nao_coop_dynamics.nodes.replay": "tests/ros/test_bags.py (a bag played back)",

@@ -107,6 +107,32 @@ def test_best_effort_waives_the_torque_check_strict_does_not():
     assert "warning:" in check.message(Strictness.BEST_EFFORT)
 
 
+def test_the_margin_is_the_sigma_of_j_s_dep_at_the_measured_configuration():
+    from nao_coop_kinematics.closure.closure import dependent_sigma
+
+    scheme = TABLE.parse("41")
+    check = check_switch(DYNAMICS, scheme, ADMISSIBLE, Q_GRASP, [], 1e-2, CONFIG.peak_torque)
+    expected = dependent_sigma(DYNAMICS.chain.constraint_jacobian(Q_GRASP), scheme.dependent)
+    assert check.sigma == expected and not check.failures
+
+
+def test_a_robots_own_parse_and_reason_are_the_contexts():
+    """A described robot's requests: its parse read instead of Table 2's, its census' reason said."""
+    seen = []
+
+    def parse(text):
+        seen.append(text)
+        return TABLE.parse("83")  # an inadmissible scheme, whatever the text
+
+    plan = plan_switch("left, right", 0, 0.0, context(parse=parse, why_inadmissible=lambda s: f"{s} rises"), DYNAMICS)
+    mask = TABLE.parse("83").mask
+    assert seen == ["left, right"]
+    assert plan.answer == (
+        False,
+        f"refused: {mask} is inadmissible: {mask} rises, the object would not be controllable",
+    )
+
+
 @pytest.mark.parametrize(
     "text, max_motors, redundant, answer",
     [

@@ -81,7 +81,7 @@ def test_a_reference_naming_other_joints_is_dropped_with_a_line(suite):
 
 @pytest.mark.parametrize(
     ("package", "node"),
-    [("nao_coop_kinematics", "kinematics"), ("nao_coop_kinematics", "scene"), ("nao_coop_dynamics", "scheme_manager")],
+    [("nao_coop_kinematics", "kinematics"), ("nao_coop_kinematics", "scene")],
 )
 def test_the_nodes_that_run_nao_only_refuse_a_described_robot_in_one_line(suite, package, node):
     process = suite.start(package, node, "robot:=so101_pair", label="bad", params_file=False)

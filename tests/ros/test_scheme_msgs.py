@@ -31,3 +31,18 @@ def test_a_redundant_set_has_no_table_number_and_no_stamp_unless_given(config):
     assert msg.paper_number == table_number(TABLE, joint_set) == 0
     assert len(msg.actuated_joint_names) == 5 and msg.sequence == 0
     assert (msg.stamp.sec, msg.stamp.nanosec) == (0, 0)
+
+
+def test_a_described_robots_set_is_announced_by_its_joint_names_with_no_table_number():
+    from nao_coop_kinematics.runtime.suite_robot import load_described_robot
+
+    robot = load_described_robot("baxter")
+    joint_set = robot.parse("1110110-0101010")
+    msg = scheme_message(robot.joint_names, None, joint_set, 3)
+    assert msg.mask == "1110110-0101010" and msg.paper_number == robot.paper_number(joint_set) == 0
+    assert msg.actuated_joint_names == ["right_s0", "right_s1", "right_e0", "right_w0", "right_w1"] + [
+        "left_s1",
+        "left_e1",
+        "left_w1",
+    ]
+    assert msg.sequence == 3

@@ -82,3 +82,44 @@ def test_the_streams_reach_the_inputs(nodes, config, batch_period):
     assert len(inputs.ahead()) == 4  # two streamed, then the plan past them
     streams.close()
     executor.shutdown()
+
+
+def test_a_described_robots_streams_reach_the_inputs_by_its_joint_names(nodes, config):
+    from nao_coop_kinematics.runtime.suite_robot import load_described_robot
+
+    robot = load_described_robot("so101_pair")
+    source, manager = nodes
+    inputs, log = SwitchInputs(), ThrottledLog(manager)
+    streams = SwitchStreams(manager, robot, inputs, 0.5, 0.0, log, Clock(clock_type=ClockType.STEADY_TIME))
+    executor = SingleThreadedExecutor()
+    executor.add_node(manager)
+    reference = source.create_publisher(ClosedChainState, "reference", REFERENCE)
+    states = source.create_publisher(JointState, "joint_states", STREAM)
+    wait_for(lambda: reference.get_subscription_count() and states.get_subscription_count(), 10, "the streams")
+    now, q, zero = manager.get_clock().now().nanoseconds * 1e-9, robot.pair.q_initial, [0.0] * robot.n
+    for k in range(2):
+        reference.publish(
+            reference_msg(robot, now + 0.01 * k, q, np.zeros(10), np.zeros(10), [False] * 10, 0, 0.0, 1.0)
+        )
+
+    def spun(predicate):
+        def step() -> bool:
+            executor.spin_once(timeout_sec=0.01)
+            return predicate()
+
+        return step
+
+    wait_for(spun(lambda: len(inputs.reference) == 2), 10, "the reference", period=0.0)  # before the state passes it
+    nao = JointState(name=list(config.joint_names), position=zero, velocity=zero)  # NAO's names: not this robot's
+    nao.header.stamp = to_stamp(now)
+    states.publish(nao)
+    state = JointState(name=list(robot.joint_names), position=q.tolist(), velocity=zero)
+    state.header.stamp = to_stamp(now + 0.005)
+    states.publish(state)
+    arrived = spun(lambda: inputs.q_measured is not None and sum(log.counts.values()) >= 1)
+    wait_for(arrived, 10, "the state and the drop", period=0.0)
+    np.testing.assert_allclose(inputs.q_measured, q, atol=1e-12)
+    assert len(inputs.reference) == 1  # the sample the state passed dropped
+    assert log.counts == {"joint_states/unknown_names": 1}
+    streams.close()
+    executor.shutdown()

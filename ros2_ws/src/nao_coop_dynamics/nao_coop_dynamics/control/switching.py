@@ -16,11 +16,16 @@ an admissible motion and the actuated joints' space); the torques are the least-
 distribution within the peak torques (:mod:`redundant`), a sample no torques within the
 peaks can serve counting as over the peak. A request with more joints than ``max_motors``
 is refused before anything else is checked.
+
+A described pair (runtime/suite_robot.DescribedRobot) goes through the same screening: its
+requests read by its own parse (``SwitchContext.parse``), its schemes admissible when they are
+among the census' (analysis/pair_census.py), its CLIDM any dynamics with NAO's ``inverse``
+(control/pair_switch_dynamics.py), whose margin is the smallest singular value of N_A.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import IntEnum
 
@@ -36,8 +41,7 @@ from nao_coop_kinematics.actuation import (
     motor_count,
     parse_joint_set,
 )
-from nao_coop_kinematics.closure.closure import dependent_sigma
-from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable
+from nao_coop_kinematics.schemes import JointSet, Scheme, SchemeError, SchemeTable
 
 
 class Strictness(IntEnum):
@@ -68,7 +72,11 @@ class SwitchCheck:
         return "; ".join(f"warning: {w}" for w in self.failures + self.warnings)
 
 
-def inadmissible_message(scheme: Scheme | ActuatedSet) -> str:
+def inadmissible_message(scheme: JointSet, reason: str = "") -> str:
+    """Why a switch to ``scheme`` is refused; ``reason``: the census' words for the motion it leaves
+    free (given for a described pair), empty for NAO's usual wording."""
+    if reason:
+        return f"{scheme} is inadmissible: {reason}, the object would not be controllable"
     if isinstance(scheme, ActuatedSet):
         return (
             f"{scheme} is inadmissible: it contains no admissible 4-joint scheme (rank(N_A) < 4), "
@@ -84,9 +92,12 @@ def too_many_motors_message(scheme: Scheme | ActuatedSet, max_motors: int) -> st
     )
 
 
-def is_admissible(scheme: Scheme | ActuatedSet, admissible: set[Scheme]) -> bool:
-    """A 4-joint scheme of the census' admissible set, or a larger set containing one."""
-    return bool(contained_admissible(scheme, admissible))
+def is_admissible(scheme: JointSet, admissible: set) -> bool:
+    """A scheme of the census' admissible set (NAO's 4-joint ones, or a described pair's
+    m-joint ones), or a NAO set of more joints containing one."""
+    if scheme in admissible:
+        return True
+    return isinstance(scheme, ActuatedSet) and bool(contained_admissible(scheme, admissible))
 
 
 def check_redundant_switch(
@@ -138,8 +149,17 @@ def check_switch(
     peak: np.ndarray,
     redundant: RedundantDynamics | None = None,
 ) -> SwitchCheck:
-    """The checks of a switch to ``scheme`` (the module's list); ``redundant`` (the generalized
-    CLIDM of the same model) is needed for a scheme of more than 4 joints."""
+    """The checks of a switch to ``scheme`` (the module's list).
+
+    Args:
+        dynamics: the CLIDM: NAO's (:class:`ClosedLoopDynamics`) or any with its ``inverse(q, qd,
+            qdd, scheme)`` giving ``tau``, ``status`` and ``min_sigma``, the unit-free margin
+            (control/pair_switch_dynamics.py for a described pair).
+        scheme, admissible: the scheme asked for and the census' admissible ones.
+        q_measured, reference: the measured configuration and the (q, qd, qdd) ahead.
+        margin, peak: the least sigma at the measured configuration, the peak torques [N m].
+        redundant: the generalized CLIDM of the same model, for a NAO set of more than 4 joints.
+    """
     check = SwitchCheck()
     if not is_admissible(scheme, admissible):
         check.fatal.append(inadmissible_message(scheme))
@@ -148,17 +168,19 @@ def check_switch(
         if redundant is None:
             raise ValueError(f"checking a switch to {scheme} ({scheme.k} motors) needs the redundant dynamics")
         return check_redundant_switch(redundant, scheme, q_measured, reference, margin, peak)
-    check.sigma = dependent_sigma(dynamics.chain.constraint_jacobian(q_measured), scheme.dependent)
+    # the pose it is switched at, held, and the remaining reference (which may be empty); the
+    # hold's solve gives the margin there (NAO's: the sigma of J_s,dep at q_measured)
+    at_rest = (q_measured, np.zeros_like(q_measured), np.zeros_like(q_measured))
+    held = dynamics.inverse(*at_rest, scheme)
+    check.sigma = float(held.min_sigma)
     if check.sigma < margin:
         check.failures.append(
             f"the measured configuration is {check.sigma:.3g} from a singularity of {scheme} "
             f"(margin {margin:.3g}, short by {margin - check.sigma:.3g})"
         )
     worst = 0.0
-    # the pose it is switched at, held, and the remaining reference (which may be empty)
-    at_rest = (q_measured, np.zeros_like(q_measured), np.zeros_like(q_measured))
     for k, (q, qd, qdd) in enumerate([at_rest, *reference]):
-        result = dynamics.inverse(q, qd, qdd, scheme)
+        result = held if k == 0 else dynamics.inverse(q, qd, qdd, scheme)
         if result.status == "singular":
             where = "at the measured configuration" if k == 0 else f"at sample {k} of the reference ahead"
             check.fatal.append(
@@ -213,6 +235,9 @@ class SwitchContext:
     default_timeout: float
     max_motors: int = 4  # the most actuated joints a request may name
     redundant: RedundantDynamics | None = None  # the generalized CLIDM, for more than 4 motors
+    # a request's text to its joint set (SchemeError, one line); None: Table 2's, with joint_names
+    parse: Callable[[str], JointSet] | None = None
+    why_inadmissible: Callable[[JointSet], str] | None = None  # the census' reason; None: not said
 
 
 def plan_switch(
@@ -221,11 +246,12 @@ def plan_switch(
     """Screen a set_scheme request, cheapest and measurement-free checks first.
 
     Args:
-        text: the requested scheme (mask, Table 2 number or joint names; 4 to 10 joints).
+        text: the requested scheme (mask, Table 2 number or joint names; 4 to 10 joints; a
+            described pair's as its parse reads it).
         strictness: the request's (0: the default).
         timeout: the request's, s (0: the default; negative is refused).
         context: what the manager knows.
-        dynamics: the CLIDM of the suite's grasped model.
+        dynamics: the CLIDM of the suite's grasped model (or a described pair's: :func:`check_switch`).
 
     Returns:
         The plan: an answer now, or the scheme to switch to.
@@ -236,7 +262,10 @@ def plan_switch(
     if not timeout >= 0:
         return SwitchPlan((False, f"refused: negative timeout {timeout:g} s"))
     try:
-        scheme = parse_joint_set(context.table, text, context.joint_names)
+        if context.parse is not None:
+            scheme = context.parse(text)
+        else:
+            scheme = parse_joint_set(context.table, text, context.joint_names)
     except SchemeError as error:
         return SwitchPlan((False, f"refused: {error}"))
     if motor_count(scheme) > context.max_motors:
@@ -244,7 +273,8 @@ def plan_switch(
     if scheme == context.active:
         return SwitchPlan((True, f"{scheme} is already active"))
     if not is_admissible(scheme, context.admissible):  # known without any measurement: say so first
-        return SwitchPlan((False, f"refused: {inadmissible_message(scheme)}"))
+        reason = context.why_inadmissible(scheme) if context.why_inadmissible is not None else ""
+        return SwitchPlan((False, f"refused: {inadmissible_message(scheme, reason)}"))
     if context.busy:
         return SwitchPlan((False, "refused: another switch is in progress"))
     if context.q_measured is None:

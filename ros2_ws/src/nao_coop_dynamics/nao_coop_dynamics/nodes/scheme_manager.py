@@ -5,7 +5,9 @@ executor; the services, the automatic modes and ``sim_driver/applied_scheme`` on
 callback fails on the EventsExecutor): ``set_scheme`` is a coroutine awaiting the transaction's end,
 one request at a time, while the driver's report and a 5 ms steady tick drive it. A fault switch the
 loop announced on ``actuation_scheme`` is ratified there too, ``motor_health`` followed, and the
-controller's temperatures on /diagnostics handed to the thermal rotation (runtime/hold_rotation.py)."""
+controller's temperatures on /diagnostics handed to the thermal rotation (runtime/hold_rotation.py).
+A described robot (``robot:=NAME``) runs the same switcher on its own census and CLIDM
+(runtime/pair_switcher.py): m motors exactly, no thermal rotation yet."""
 
 from __future__ import annotations
 
@@ -17,10 +19,10 @@ from rclpy.task import Future
 
 from nao_coop_dynamics.control.switch_transaction import Phase, Step, screened_answer
 from nao_coop_dynamics.control.switching import STRICT, auto_report
-from nao_coop_dynamics.model.suite import load_suite
 from nao_coop_dynamics.ros.motor_health_msgs import diagnostics_temperatures, health_fields
 from nao_coop_dynamics.ros.switch_streams import SwitchStreams
 from nao_coop_dynamics.runtime.fault_response import refusal_kind
+from nao_coop_dynamics.runtime.pair_switcher import pair_switcher, refusals
 from nao_coop_dynamics.runtime.scheme_switcher import suite_switcher
 from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
@@ -30,7 +32,8 @@ from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.scheme_msgs import scheme_message
 from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
+from nao_coop_kinematics.runtime.parameter_schema import suite_quantities
+from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_kinematics.schemes import JointSet
 from nao_coop_msgs.msg import ActuationScheme, MotorHealth, SchemeInfo
 from nao_coop_msgs.srv import ListSchemes, SetScheme
@@ -47,12 +50,20 @@ class SchemeManager(Node):
     def __init__(self):
         super().__init__("scheme_manager")
         p = self.params = Parameters(self)
-        p.declare_nao_only(__file__)  # described robots: the driver and the controller so far
-        self.config, self.table = load_suite()
+        robot = p.declare_robot(__file__)  # NAO's or a described pair (runtime/suite_robot.py)
         # nodes/scheme_manager.yaml: the values at start; the live ones (not read-only) through p.get
-        v = self.values = p.declare_node(__file__, robot_quantities(self.config, self.table))
-        scheme = initial_scheme_follower(p, self.table, self.config.joint_names).joint_set
-        self.switch = suite_switcher(self.config, self.table, v, scheme, p.get)  # raises for an inadmissible one
+        v = self.values = p.declare_node(__file__, suite_quantities(robot))
+        if isinstance(robot, NaoRobot):
+            self.config, self.table = robot.config, robot.table
+            scheme = initial_scheme_follower(p, self.table, self.config.joint_names).joint_set
+            self.switch = suite_switcher(self.config, self.table, v, scheme, p.get)  # raises for an inadmissible one
+        else:
+            p.refuse_nao_only(v, robot.name)
+            self.config, self.table = robot, None  # the message adapters take the robot itself
+            scheme = robot.parse(v.initial_scheme)  # checked by the schema already
+            self.switch = pair_switcher(robot, v, scheme, p.get)  # raises: m motors exactly, admissible
+            p.checks.update(refusals(robot))  # a later change refused in the same words
+            self.get_logger().info(f"{robot.name} ({robot.fingerprint}): {robot.m} motors exactly, no heat model yet")
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
         self.controller = f"{self.get_namespace().rstrip('/')}/controller"  # its status on /diagnostics

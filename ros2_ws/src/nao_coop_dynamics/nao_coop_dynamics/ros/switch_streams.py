@@ -16,17 +16,19 @@ from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states, plan
 from nao_coop_kinematics.ros.qos import BATCHED_STREAM, LATCHED_IN, REFERENCE_IN
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.runtime.stamp_gate import StampGate
+from nao_coop_kinematics.runtime.suite_robot import DescribedRobot
 from nao_coop_msgs.msg import ClosedChainState
 
 
 class SwitchStreams:
-    """Args: the node; the robot; the inputs fed; the gate's max_input_age [s]; the batch period
-    [s] (0: a callback per message); the node's log; the clock the batch timer runs on."""
+    """Args: the node; the robot (NAO's RobotConfig, or a DescribedRobot: its joint names and its
+    identity conversions under RobotConfig's names); the inputs fed; the gate's max_input_age [s];
+    the batch period [s] (0: a callback per message); the node's log; the batch timer's clock."""
 
     def __init__(
         self,
         node: Node,
-        config: RobotConfig,
+        config: RobotConfig | DescribedRobot,
         inputs: SwitchInputs,
         max_input_age: float,
         batch_period: float,

@@ -10,6 +10,10 @@ health (``motor_health``) is followed: a scheme that actuates a failed joint is 
 reason, skipped by the automatic mode and marked in ``list_schemes``; a weak motor's peak is the
 one the torque checks use. The thermal rotation (runtime/hold_rotation.py) looks at each
 temperature report during a hold; the power-saving automatic mode yields to it meanwhile.
+
+The same switcher runs a described pair (runtime/pair_switcher.py builds it): its schemes read by
+the robot's parse, its census, CLIDM and automatic choice its own, no Table 2 and no thermal
+rotation; :func:`suite_switcher` builds NAO's.
 """
 
 from __future__ import annotations
@@ -49,7 +53,11 @@ from nao_coop_kinematics.analysis.census import admissibility
 from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.model.robot_config import RobotConfig
 from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes, SchemeRow
-from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable, all_schemes, parse_mask
+from nao_coop_kinematics.schemes import JointSet, Scheme, SchemeError, SchemeTable
+
+# the automatic mode's choice: (current, candidates, reference [(t, (q, qd, qdd))], margin, peak,
+# threshold, max_motors) -> (the scheme to switch to or None, {current_eta, best_eta, saving})
+Choose = Callable[..., tuple[JointSet | None, dict]]
 
 
 class SchemeSwitcher:
@@ -67,6 +75,12 @@ class SchemeSwitcher:
             default_timeout, max_motors, auto, auto_dwell, auto_threshold; with ``rotation``:
             thermal_rotation, thermal_margin, thermal_hysteresis, thermal_dwell).
         rotation: the thermal rotation, or None (no thermal model).
+        parse: a scheme's text (a request's, an announced mask, a listed row's) to its joint set,
+            SchemeError (one line) otherwise; None: Table 2's (parse_joint_set, joint names read
+            in requests only, as ever).
+        choose: the automatic mode's choice (:data:`Choose`); None: NAO's (switching.auto_choice).
+        why_inadmissible: the census' reason an inadmissible scheme is (said in the refusal); None:
+            NAO's usual wording.
     """
 
     def __init__(
@@ -80,8 +94,14 @@ class SchemeSwitcher:
         active: Scheme | ActuatedSet,
         setting: Callable[[str], object],
         rotation: HoldRotation | None = None,
+        parse: Callable[[str], JointSet] | None = None,
+        choose: Choose | None = None,
+        why_inadmissible: Callable[[JointSet], str] | None = None,
     ):
-        self.rotation = rotation
+        self.rotation, self.why_inadmissible = rotation, why_inadmissible
+        self.parse = parse if parse is not None else lambda text: parse_joint_set(table, text, joint_names)
+        self.read = parse if parse is not None else lambda text: parse_joint_set(table, text)  # announced masks
+        self.choose = choose if choose is not None else self._table_choice
         self.table, self.joint_names, self.peak = table, joint_names, peak
         self.dynamics, self.redundant, self.census, self.setting = dynamics, redundant, census, setting
         if not is_admissible(active, census.admissible):
@@ -117,13 +137,15 @@ class SchemeSwitcher:
             s("default_timeout"),
             s("max_motors"),
             self.redundant,
+            self.parse,
+            self.why_inadmissible,
         )
 
     def screen(self, requested: str, strictness: int, timeout: float) -> SwitchPlan:
         """A set_scheme request screened (switching.plan_switch): an answer now, or a switch to begin.
         A scheme that actuates a failed joint is refused first, with the reason."""
         try:
-            scheme = parse_joint_set(self.table, requested, self.joint_names)
+            scheme = self.parse(requested)
         except SchemeError:
             scheme = None  # plan_switch says what is wrong with it
         if scheme is not None and (reason := self.failed_reason(scheme)) is not None:
@@ -155,7 +177,7 @@ class SchemeSwitcher:
         if not is_fault_sequence(sequence) or sequence <= self.transaction.active_sequence:
             return None
         try:
-            scheme = parse_joint_set(self.table, mask)
+            scheme = self.read(mask)
         except SchemeError:
             return None
         step = self.transaction.ratify(sequence, now)
@@ -164,15 +186,16 @@ class SchemeSwitcher:
         self.last_switch = now
         return step
 
-    def scheme_rows(self, table: SchemeTable, distinct: bool, admissible_only: bool) -> list[SchemeRow]:
-        """The list_schemes answer (Table 2's distinct schemes or all of them); a scheme actuating a
-        failed joint is marked in its reason, not dropped."""
-        rows = self.census.rows(table, table.distinct() if distinct else all_schemes(), admissible_only)
+    def scheme_rows(self, table: SchemeTable | None, distinct: bool, admissible_only: bool) -> list[SchemeRow]:
+        """The list_schemes answer (Table 2's distinct schemes or all of them; a described pair's
+        all, ``table`` None: runtime/pair_admissible_schemes.py); a scheme actuating a failed joint
+        is marked in its reason, not dropped."""
+        rows = self.census.rows(table, self.census.listed(table, distinct), admissible_only)
         return [row._replace(reason=self.list_reason(row.mask, row.reason)) for row in rows]
 
     def list_reason(self, mask: str, reason: str) -> str:
         """A list_schemes row's reason, with why it cannot be switched to when it actuates a failed joint."""
-        failed = self.failed_reason(parse_mask(mask))
+        failed = self.failed_reason(self.read(mask))
         return reason if failed is None else f"{reason}; {failed}" if reason else failed
 
     def ratified_line(self, mask: str, sequence: int) -> str:
@@ -247,12 +270,9 @@ class SchemeSwitcher:
         if not auto_due(s("auto"), self.busy, now - self.last_switch, s("auto_dwell"), self.inputs.known):
             return None
         failed = self.health.failed
-        choice, info = auto_choice(
-            self.dynamics,
-            self.redundant,
+        choice, info = self.choose(
             self.active,
             [c for c in self.census.cooperative if not failed & set(c.joints)],
-            self.census.admissible,
             list(self.inputs.reference),
             s("singularity_margin"),
             self.health.peak_torque,
@@ -260,6 +280,11 @@ class SchemeSwitcher:
             s("max_motors"),
         )
         return None if choice is None or failed & set(choice.joints) else (choice, info)
+
+    def _table_choice(self, current, candidates, reference, margin, peak, threshold, max_motors):
+        """NAO's automatic choice (switching.auto_choice), as :data:`Choose`."""
+        args = (self.dynamics, self.redundant, current, candidates, self.census.admissible, reference)
+        return auto_choice(*args, margin, peak, threshold, max_motors)
 
 
 def suite_switcher(

@@ -179,8 +179,8 @@ class Parameters:
         if not isinstance(robot, NaoRobot):
             node = self.node.get_name()
             raise ValueError(
-                f"parameter robot: {robot.name}: the {node} node runs NAO only so far (the sim_driver and "
-                'the controller take a described robot: docs/nodes.md, "Other robots")'
+                f"parameter robot: {robot.name}: the {node} node runs NAO only so far (the sim_driver, the "
+                'controller and the scheme_manager take a described robot: docs/nodes.md, "Other robots")'
             )
 
     def get(self, name: str) -> Any:

@@ -10,7 +10,7 @@ from typing import NamedTuple
 from nao_coop_kinematics.actuation import ActuatedSet, regular_minimal
 from nao_coop_kinematics.analysis.census import SchemeVerdict
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
-from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable
+from nao_coop_kinematics.schemes import Scheme, SchemeError, SchemeTable, all_schemes
 
 
 class SchemeRow(NamedTuple):
@@ -36,6 +36,10 @@ class AdmissibleSchemes:
         self.verdicts = dict(verdicts)
         self.admissible = {s for s, v in self.verdicts.items() if v.admissible}
         self.cooperative = sorted(s for s in self.admissible if s.cooperative)
+
+    def listed(self, table: SchemeTable, distinct: bool) -> list[Scheme]:
+        """The schemes ``list_schemes`` answers about: Table 2's 110 (``distinct``) or all 210."""
+        return table.distinct() if distinct else all_schemes()
 
     def rows(self, table: SchemeTable, schemes: Iterable[Scheme], admissible_only: bool) -> list[SchemeRow]:
         """The ListSchemes answer over ``schemes`` (Table 2's distinct ones or all 210), in their order.
