@@ -10,6 +10,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from nao_coop_dynamics.control.switch_transaction import Phase
 from nao_coop_dynamics.runtime.pair_switcher import PairChoose, minimal_parse, pair_switcher, refusals
@@ -158,3 +160,16 @@ def test_a_later_change_is_refused_in_the_words_of_a_start():
     assert checks["max_motors"](4) is None and checks["thermal_rotation"](False) is None
     assert checks["max_motors"](5) == "max_motors: so101_pair takes 4 motors exactly so far"
     assert checks["thermal_rotation"](True) == "thermal_rotation: so101_pair has no heat model yet"
+
+
+AT_REST = at_rest(switcher())
+
+
+@settings(max_examples=100)
+@given(st.text(alphabet="01-, _LRleftright9", max_size=16) | st.sampled_from(SO101.joint_names))
+def test_any_request_text_is_answered_in_one_line_or_planned(text):
+    plan = AT_REST.screen(text, 0, 0.0)  # screening changes nothing: one switcher for every example
+    if plan.answer is None:  # a scheme of the robot's, checked
+        assert plan.scheme in SO.census.admissible
+    else:
+        assert "\n" not in plan.answer[1] and (plan.answer[0] or plan.answer[1].startswith("refused: "))
