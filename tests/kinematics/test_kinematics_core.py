@@ -11,11 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nao_coop_kinematics.analysis.census import admissibility
 from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
-from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.planning.recovery import TrackingMonitor
-from nao_coop_kinematics.runtime import kinematics_core
+from nao_coop_kinematics.runtime.kinematics_chain import nao_chain
 from nao_coop_kinematics.runtime.kinematics_core import KinematicsCore
 from nao_coop_kinematics.runtime.scheme_follower import Offer, SchemeFollower
 from nao_coop_kinematics.schemes import SchemeTable
@@ -33,13 +31,8 @@ SETTINGS = {
     "recover_speed": 0.5,
 }
 M4, M41 = TABLE.parse("4").mask, TABLE.parse("41").mask
-# the census of the model, the same for every core: computed once (it takes seconds)
-VERDICTS = admissibility(build_model(CONFIG), CONFIG.lower_mdh, CONFIG.upper_mdh)
-
-
-@pytest.fixture(autouse=True)
-def census_once(monkeypatch):
-    monkeypatch.setattr(kinematics_core, "admissibility", lambda *args: VERDICTS)
+# the chain and its census, the same for every core: built once (the census takes seconds)
+CHAIN = nao_chain(CONFIG, GRASP_NAO)
 
 
 def core(scheme: str = "4", passive_rate: float = 0.0, lines: list | None = None) -> KinematicsCore:
@@ -49,7 +42,7 @@ def core(scheme: str = "4", passive_rate: float = 0.0, lines: list | None = None
     return KinematicsCore(
         CONFIG,
         follower,
-        GRASP_NAO,
+        CHAIN,
         100.0,
         2,
         passive_rate,

@@ -24,7 +24,15 @@ def setup(name: str):
     """The pair and its schemes regular at the initial configuration (a path is parametrized by
     one; the census' admissible schemes are regular at generic configurations only)."""
     robot = DescribedRobot(closed_initial(pair(name)), pair(name).n - 6)
-    return robot.pair, [s for s, _ in holding_schemes(robot)]
+    closure = PairClosure(robot.pair)
+    jacobian = closure.jacobian(robot.pair.q_initial)
+
+    def margin(scheme) -> float:
+        return closure.dependent_sigma(jacobian, [j for j in range(robot.n) if j not in scheme])
+
+    # regular with the suite's singularity margin (1e-2): Baxter's (0, 1, 3, 8, 9, 10, 11, 13),
+    # at 6e-4, cannot be followed 0.2 s along its path
+    return robot.pair, [s for s, _ in holding_schemes(robot) if margin(s) > 1e-2]
 
 
 @settings(max_examples=12, deadline=None)

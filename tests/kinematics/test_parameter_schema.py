@@ -7,6 +7,7 @@ import dataclasses
 import math
 import pathlib
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -74,6 +75,8 @@ def test_a_described_robot_resolves_its_own_sizes_checks_and_defaults():
     with pytest.raises(SchemaError, match="has no parameter 'nope'"):
         load_schema(driver).resolve_one("nope")
     assert described_quantities(baxter, "x").defaults["initial_scheme"] == "x"
+    offsets = np.array(robot.defaults["demo_offsets"])  # along its first closed motion, 0.15 rad at most
+    assert offsets.shape == (8,) and np.abs(offsets).max() <= 0.15 + 1e-12
 
 
 def test_sizes_bounds_and_defaults_follow_the_robot():

@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from nao_coop_kinematics.analysis.singularities import analyze
 from nao_coop_kinematics.closure.closure import ClosedChain, ClosureStatus
 from nao_coop_kinematics.closure.closure_kernel import ClosureKernel, ClosureState
 from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
@@ -19,6 +20,7 @@ CONFIG = load_robot_config()
 Q_GRASP = CONFIG.from_nao(GRASP_NAO)
 GRASPED = with_grasp(build_model(CONFIG), Q_GRASP, None)
 KERNEL, CHAIN = ClosureKernel(GRASPED), ClosedChain(GRASPED)
+NEAREST = lambda q, scheme: analyze(CHAIN, q, scheme).kind  # noqa: E731 - as kinematics_chain.nao_chain names it
 SCHEME = SchemeTable(load_table2()).parse("4")
 SINGULARITY_KINDS = {"constraint", "serial", "actuation"}
 
@@ -38,14 +40,14 @@ def test_each_solve_is_judged(name, status, sigma, margin, reason):
 
 
 def test_at_the_grasp_the_passive_joints_are_valid_and_agree():
-    solved = solve_passive(KERNEL, CHAIN, SCHEME, Q_GRASP, np.zeros(10), Q_GRASP, 1e-2)
+    solved = solve_passive(KERNEL, NEAREST, SCHEME, Q_GRASP, np.zeros(10), Q_GRASP, 1e-2)
     assert solved.valid and solved.warning is None and solved.message == ""
     assert solved.nearest_singularity == "none" and solved.disagreement < 1e-9
     assert np.allclose(solved.state.q, Q_GRASP, atol=1e-9) and np.allclose(solved.state.qd, 0.0, atol=1e-9)
 
 
 def test_below_the_margin_nothing_is_valid_and_the_nearest_singularity_is_named():
-    solved = solve_passive(KERNEL, CHAIN, SCHEME, Q_GRASP, np.zeros(10), Q_GRASP, 1e9)
+    solved = solve_passive(KERNEL, NEAREST, SCHEME, Q_GRASP, np.zeros(10), Q_GRASP, 1e9)
     assert not solved.valid and solved.disagreement == 0.0
     assert solved.nearest_singularity in SINGULARITY_KINDS
     assert solved.message.startswith("near a singularity")
@@ -60,7 +62,7 @@ class Unreachable:
 
 
 def test_an_unreachable_solve_names_the_singularity_at_the_measured_pose():
-    solved = solve_passive(Unreachable(), CHAIN, SCHEME, Q_GRASP, np.zeros(10), Q_GRASP, 1e-2)
+    solved = solve_passive(Unreachable(), NEAREST, SCHEME, Q_GRASP, np.zeros(10), Q_GRASP, 1e-2)
     assert not solved.valid and solved.message == "closure unreachable"
     assert solved.nearest_singularity in SINGULARITY_KINDS  # analysed at Q_GRASP, not at NaN
 
@@ -69,6 +71,6 @@ def test_an_unreachable_solve_names_the_singularity_at_the_measured_pose():
 def test_the_disagreement_is_the_largest_passive_joint_offset(offsets):
     q = Q_GRASP.copy()
     q[SCHEME.dependent] += offsets  # the measured passive joints off; the actuated ones as at the grasp
-    solved = solve_passive(KERNEL, CHAIN, SCHEME, q, np.zeros(10), Q_GRASP, 1e-2)
+    solved = solve_passive(KERNEL, NEAREST, SCHEME, q, np.zeros(10), Q_GRASP, 1e-2)
     assert solved.valid
     assert solved.disagreement == pytest.approx(float(np.abs(offsets).max()), abs=1e-9)

@@ -18,6 +18,7 @@ from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.model.model import build_model, with_grasp
 from nao_coop_kinematics.planning.recovery import TrackingMonitor
 from nao_coop_kinematics.planning.reference_streamer import ReferenceStreamer
+from nao_coop_kinematics.runtime.kinematics_chain import KinematicsChain
 from nao_coop_kinematics.runtime.reference_keeper import ReferenceKeeper
 from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
 from nao_coop_kinematics.schemes import SchemeTable
@@ -28,6 +29,10 @@ TABLE = SchemeTable(load_table2())
 Q_GRASP = CONFIG.from_nao(GRASP_NAO)
 GRASPED = with_grasp(build_model(CONFIG), Q_GRASP, None)
 KERNEL, CHAIN = ClosureKernel(GRASPED), ClosedChain(GRASPED)
+# the cooperative candidate: scheme 4 alone (a crossing's search stays short)
+CANDIDATES = KinematicsChain(
+    KERNEL, lambda q, s: "regular", [TABLE.parse("4")], None, Q_GRASP, CONFIG.lower_mdh, CONFIG.upper_mdh
+)
 SETTINGS = {
     "singularity_margin": 1e-2,
     "max_goal_duration": 30.0,
@@ -44,9 +49,7 @@ def keeper(scheme: str = "4", ready: bool = True, moves: int = 0, **settings) ->
     follower, monitor = SchemeFollower(TABLE, TABLE.parse(scheme)), TrackingMonitor(0.1, 3)
     stream = ReferenceStreamer(Q_GRASP, 0.01, 2)
     demo = ([0.1, 0.0, 0.0, 0.0], 0.5, moves)
-    return ReferenceKeeper(
-        CONFIG, KERNEL, stream, follower, monitor, [TABLE.parse("4")], values.get, lambda: 0.0, lambda: ready, demo
-    )
+    return ReferenceKeeper(CONFIG, CANDIDATES, stream, follower, monitor, values.get, lambda: 0.0, lambda: ready, demo)
 
 
 def goal_point(offset: float = 0.05, duration: float = 1.0):

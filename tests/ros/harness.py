@@ -140,16 +140,18 @@ class Suite:
         driver_args: tuple[str, ...] = (),
         node_args: tuple[str, ...] = (),
         composed: bool = False,
+        params_file: bool = True,
     ):
         """The nodes on simulated time, then the driver in lock-step once the probe sees every
         publisher it listens to (a lock-step run is faster than real time: a late match would
         miss its start). ``composed``: the controller and the driver in one process
-        (``control_loop``, label ``sim_driver``)."""
+        (``control_loop``, label ``sim_driver``). ``params_file``: config/suite.yaml first (NAO's;
+        False for a described robot, whose schemes its values do not name)."""
         for name in extra_nodes:
             if composed and name == "controller":
                 continue
             package = "nao_coop_kinematics" if name == "kinematics" else "nao_coop_dynamics"
-            self.start(package, name, "use_sim_time:=true", *node_args)
+            self.start(package, name, "use_sim_time:=true", *node_args, params_file=params_file)
         driven = [t for t in self.recorded_topics if t not in ("joint_states", "/clock", "sim_driver/applied_scheme")]
         if composed:  # the controller starts with the driver
             driven = [t for t in driven if not t.startswith("controller/")]
@@ -159,12 +161,15 @@ class Suite:
         settings = {"mode": "lockstep", "start_subscribers": str(subscribers)}
         settings.update(dict(item.split(":=", 1) for item in driver_args))  # the test's values win
         if not composed:
-            self.start("nao_coop_dynamics", "sim_driver", *(f"{k}:={v}" for k, v in settings.items()))
+            driver = (f"{k}:={v}" for k, v in settings.items())
+            self.start("nao_coop_dynamics", "sim_driver", *driver, params_file=params_file)
             return
         controller = dict(item.split(":=", 1) for item in ("use_sim_time:=true", *node_args))
         both = self.tmp / "control_loop.params.yaml"
         both.write_text(node_yaml("controller", controller) + node_yaml("sim_driver", settings))
-        self.start("nao_coop_dynamics", "control_loop", "--params-file", str(both), label="sim_driver")
+        self.start(
+            "nao_coop_dynamics", "control_loop", "--params-file", str(both), label="sim_driver", params_file=params_file
+        )
         self.node_names["sim_driver"] = "sim_driver"  # and the controller
 
     def automatic_switch(self, applied: list, *manager_args: str) -> None:

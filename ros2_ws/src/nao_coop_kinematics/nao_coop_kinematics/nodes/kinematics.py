@@ -3,7 +3,8 @@
 ``kinematics/status`` on ``joint_states``, publishes the plan ahead on ``kinematics/plan``, takes
 goals on ``kinematics/joint_trajectory`` and holds on ``kinematics/hold``. An adapter of
 runtime/kinematics_core.py (the cycle, the scheme followed) and runtime/reference_keeper.py
-(goals, crossings, holds, recovery): it converts messages and publishes.
+(goals, crossings, holds, recovery): it converts messages and publishes. The robot is NAO's
+or a described pair (``robot``, runtime/suite_robot.py), whose chain runtime/kinematics_chain.py builds.
 """
 
 from __future__ import annotations
@@ -15,22 +16,22 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory
 
-from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.planning.recovery import TrackingMonitor
 from nao_coop_kinematics.ros.chain_msgs import plan_msg, reference_msg
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states
-from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
+from nao_coop_kinematics.ros.parameters import Parameters, robot_scheme_follower
 from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, REFERENCE, SERVICE, STREAM
-from nao_coop_kinematics.ros.robot_description import publish_robot_description
+from nao_coop_kinematics.ros.robot_description import publish_pair_description, publish_robot_description
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.stamps import stamp_seconds
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
+from nao_coop_kinematics.runtime.kinematics_chain import nao_chain, pair_chain
 from nao_coop_kinematics.runtime.kinematics_core import KinematicsCore
-from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
+from nao_coop_kinematics.runtime.parameter_schema import suite_quantities
 from nao_coop_kinematics.runtime.passive_joints import PassiveJoints
 from nao_coop_kinematics.runtime.reference_keeper import Outcome
-from nao_coop_kinematics.schemes import SchemeTable
+from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
 from nao_coop_msgs.srv import SetScheme
 
@@ -39,18 +40,23 @@ class Kinematics(Node):
     def __init__(self):
         super().__init__("kinematics")
         p = self.params = Parameters(self)
-        p.declare_nao_only(__file__)  # described robots: the driver and the controller so far
-        self.config = c = load_robot_config()
-        table = SchemeTable(load_table2())
+        robot = p.declare_robot(__file__)  # NAO's or a described pair (runtime/suite_robot.py)
         # nodes/kinematics.yaml: the values at start; the live ones (not read-only) through p.get
-        v = self.values = p.declare_node(__file__, robot_quantities(c, table))
+        v = self.values = p.declare_node(__file__, suite_quantities(robot))
+        if isinstance(robot, NaoRobot):
+            self.config = c = robot.config
+            chain = nao_chain(c, v.grasp_nao)
+        else:
+            p.refuse_nao_only(v, robot.name)
+            self.config = c = robot  # the message adapters take the robot itself
+            chain = pair_chain(robot)
         self.log = ThrottledLog(self)
         self.health = Health(self, self.log)
         self.set_scheme = self.create_client(SetScheme, "scheme_manager/set_scheme")
         self.core = KinematicsCore(
             c,
-            initial_scheme_follower(p, table, c.joint_names),
-            v.grasp_nao,
+            robot_scheme_follower(p, robot),
+            chain,
             v.rate,
             v.lookahead,
             v.passive_rate,
@@ -67,8 +73,11 @@ class Kinematics(Node):
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
         self.plan_pub = self.health.publisher(JointTrajectory, "kinematics/plan", LATCHED)
-        description = (v.grasp_nao, v.object_mass, v.object_sides)
-        self.description_pub = publish_robot_description(p, self.health, c, *description)
+        if isinstance(robot, NaoRobot):
+            description = (v.grasp_nao, v.object_mass, v.object_sides)
+            self.description_pub = publish_robot_description(p, self.health, c, *description)
+        else:
+            self.description_pub = publish_pair_description(p, self.health, robot.pair)
         self.create_service(Trigger, "kinematics/hold", self.on_hold, qos_profile=SERVICE)
         # deep inputs: a niced node left waiting while others run loses no goal or state unseen
         self.create_subscription(JointState, "joint_states", self.on_joint_states, DEEP_INPUT)

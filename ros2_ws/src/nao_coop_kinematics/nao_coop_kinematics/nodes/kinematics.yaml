@@ -32,7 +32,7 @@ kinematics:
   demo_offsets:
     type: double_array
     default_value: [0.2, 0.1, 0.1, 0.1]
-    description: "demo: moves of the initial scheme's actuated joints, NAO angles [rad]"
+    description: "demo: moves of the initial scheme's actuated joints, the messages' angles [rad] (a described robot's default: along its first closed motion, 0.15 rad at most)"
     read_only: true
     validation:
       fixed_size<>: [dof]

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from nao_coop_kinematics.model.robot_config import N_JOINTS
 from nao_coop_kinematics.schemes import Scheme
 
 
@@ -66,7 +65,7 @@ def parse_goal(
         problems.append("positions not finite")
     if problems:
         raise GoalError("; ".join(problems))
-    q_nao = np.zeros(N_JOINTS)
+    q_nao = np.zeros(len(joint_names))
     for name, value in zip(names, positions):
         q_nao[list(joint_names).index(name)] = value
     return Goal(q_nao=q_nao, given=frozenset(list(joint_names).index(n) for n in names), duration=float(duration))

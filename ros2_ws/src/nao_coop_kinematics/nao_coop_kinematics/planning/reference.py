@@ -44,7 +44,7 @@ class ReferencePath:
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The reference at time t from the start (nearest sample; the end holds at rest)."""
         if t >= self.t[-1]:
-            return self.q[-1], np.zeros(10), np.zeros(10)
+            return self.q[-1], np.zeros_like(self.q[-1]), np.zeros_like(self.q[-1])
         k = int(np.clip(np.searchsorted(self.t, t), 0, len(self.t) - 1))
         return self.q[k], self.qd[k], self.qdd[k]
 

@@ -34,7 +34,7 @@ class Timeline:
         for start, path in reversed(self.segments):
             if t >= start - 1e-12:
                 return path.sample(t - start)
-        return self.q_rest, np.zeros(10), np.zeros(10)
+        return self.q_rest, np.zeros_like(self.q_rest), np.zeros_like(self.q_rest)
 
     def at_rest(self, t: float) -> bool:
         end = self.end_time

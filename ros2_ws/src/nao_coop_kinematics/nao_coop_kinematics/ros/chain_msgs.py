@@ -24,7 +24,7 @@ def reference_msg(
     """One reference sample for time ``t``."""
     return ClosedChainState(
         stamp=to_stamp(t),
-        name=config.joint_names,
+        name=list(config.joint_names),
         position=config.to_nao(q).tolist(),
         velocity=config.rate_to_nao(qd).tolist(),
         acceleration=config.rate_to_nao(qdd).tolist(),

@@ -221,3 +221,18 @@ def initial_scheme_follower(parameters: Parameters, table: SchemeTable, joint_na
         return SchemeFollower(table, parse_joint_set(table, parameters.get("initial_scheme"), joint_names))
     except SchemeError as error:
         raise ValueError(f"initial_scheme: {error}") from None
+
+
+def robot_scheme_follower(parameters: Parameters, robot) -> SchemeFollower:
+    """The scheme follower of a node's robot (runtime/suite_robot.py), from the declared
+    ``initial_scheme``: NAO's (a mask or a Table 2 number, :func:`initial_scheme_follower`) or a
+    described robot's (a mask of its joints or their names, its own sets)."""
+    from nao_coop_kinematics.runtime.suite_robot import NaoRobot
+
+    if isinstance(robot, NaoRobot):
+        return initial_scheme_follower(parameters, robot.table, robot.config.joint_names)
+    try:
+        initial = robot.parse(parameters.get("initial_scheme"))
+    except SchemeError as error:
+        raise ValueError(f"initial_scheme: {error}") from None
+    return SchemeFollower(None, initial, parse=robot.parse, m=robot.m)

@@ -37,3 +37,20 @@ def publish_robot_description(
     publisher = health.publisher(String, DESCRIPTION_TOPIC, LATCHED)
     publisher.publish(String(data=robot_urdf(config, box)))
     return publisher
+
+
+def publish_pair_description(parameters: Parameters, health: Health, pair):
+    """A described pair's ``robot_description`` (model/pair_urdf.py: the reduced tree that its
+    models are built from, with the object held), published once, latched, when the declared
+    ``publish_robot_description`` is true.
+
+    Returns:
+        The publisher, or None when turned off.
+    """
+    from nao_coop_kinematics.model.pair_urdf import pair_urdf
+
+    if not parameters.get("publish_robot_description"):
+        return None
+    publisher = health.publisher(String, DESCRIPTION_TOPIC, LATCHED)
+    publisher.publish(String(data=pair_urdf(pair)))
+    return publisher

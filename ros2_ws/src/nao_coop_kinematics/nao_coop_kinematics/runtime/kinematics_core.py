@@ -18,14 +18,10 @@ from typing import NamedTuple
 import numpy as np
 
 from nao_coop_kinematics.actuation import ActuatedSet
-from nao_coop_kinematics.analysis.census import admissibility
-from nao_coop_kinematics.closure.closure import ClosedChain
-from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
-from nao_coop_kinematics.model.model import build_model, with_grasp
 from nao_coop_kinematics.model.robot_config import RobotConfig
 from nao_coop_kinematics.planning.recovery import TrackingMonitor
 from nao_coop_kinematics.planning.reference_streamer import ReferenceStreamer
-from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
+from nao_coop_kinematics.runtime.kinematics_chain import KinematicsChain
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 from nao_coop_kinematics.runtime.passive_joints import PassiveJoints, solve_passive
 from nao_coop_kinematics.runtime.reference_keeper import Outcome, ReferenceKeeper
@@ -41,9 +37,9 @@ class ReferenceSample(NamedTuple):
 
     Attributes:
         stamp: the time it is for [s].
-        q, qd, qdd: the reference (10 joints each, MDH).
+        q, qd, qdd: the reference (all joints, model angles).
         residual: the closure residual at ``q``.
-        sigma: sigma of J_s,dep at ``q`` under the 4-joint scheme in force.
+        sigma: sigma of J_s,dep at ``q`` under the m-joint scheme in force.
     """
 
     stamp: float
@@ -58,9 +54,10 @@ class KinematicsCore:
     """The kinematics node's decisions, each event's answer returned.
 
     Args:
-        config: the robot (joint names, ranges, NAO <-> MDH).
-        follower: the scheme at start; redundant sets' stand-ins are chosen here (:meth:`stand_in`).
-        grasp_nao: the grasp configuration, NAO angles (where the reference rests).
+        config: the robot as the messages name it (joint names, their angles <-> the model's).
+        follower: the scheme at start; NAO's redundant sets' stand-ins are chosen here (:meth:`stand_in`).
+        chain: the closed chain (runtime/kinematics_chain.py: NAO's at its grasp, or a described
+            pair's); the reference rests at its ``q_rest``.
         rate: the control rate [Hz]: one reference sample per step.
         lookahead: samples streamed ahead of the measured time.
         passive_rate: most passive-joint solves per second of measured time (0: at every state).
@@ -69,7 +66,7 @@ class KinematicsCore:
         setting: a live parameter by name (reference_keeper.py's, and singularity_margin).
         clock: steady time [s] (the crossing search's deadline).
         manager_ready: whether the scheme manager's set_scheme answers.
-        demo: the demo trajectory: NAO offsets, each move's duration [s], moves.
+        demo: the demo trajectory: offsets (the messages' angles), each move's duration [s], moves.
         emit: where a log line goes (the node's ThrottledLog.emit).
     """
 
@@ -77,7 +74,7 @@ class KinematicsCore:
         self,
         config: RobotConfig,
         follower: SchemeFollower,
-        grasp_nao: Sequence[float],
+        chain: KinematicsChain,
         rate: float,
         lookahead: int,
         passive_rate: float,
@@ -91,17 +88,13 @@ class KinematicsCore:
     ):
         self.config, self.follower, self.setting, self.emit = config, follower, setting, emit
         self.gate = StampGate(max_input_age)
-        self.q_grasp = config.from_nao(np.asarray(grasp_nao, float))
-        base = build_model(config)
-        grasped = with_grasp(base, self.q_grasp, None)
-        # the cycle and the planning in compiled code (closure_kernel); the Python chain only
-        # names the nearest singularity, off the regular path
-        self.kernel, self.chain = ClosureKernel(grasped), ClosedChain(grasped)
-        self.census = AdmissibleSchemes(admissibility(base, config.lower_mdh, config.upper_mdh))
+        self.chain, self.kernel, self.census = chain, chain.kernel, chain.census
+        self.q_grasp = chain.q_rest
         self.stream = ReferenceStreamer(self.q_grasp, 1.0 / rate, lookahead, passive_rate)
-        args = (config, self.kernel, self.stream, follower, monitor, self.census.cooperative, setting)
+        args = (config, chain, self.stream, follower, monitor, setting)
         self.keeper = ReferenceKeeper(*args, clock, manager_ready, demo)
-        follower.choose_with(self.stand_in)
+        if self.census is not None:  # a described pair's set stands for itself
+            follower.choose_with(self.stand_in)
         self.q_solved = self.q_grasp.copy()  # the last valid passive solve: the next one's start
         self.switched = False  # a new scheme adopted at this cycle's start: watched at its end
 
@@ -157,7 +150,7 @@ class KinematicsCore:
         if not self.stream.passive_due(t):
             return None
         scheme, margin = self.follower.scheme, self.setting("singularity_margin")
-        solved = solve_passive(self.kernel, self.chain, scheme, q, qd, self.q_solved, margin)
+        solved = solve_passive(self.kernel, self.chain.nearest, scheme, q, qd, self.q_solved, margin)
         if solved.valid:
             self.q_solved = solved.state.q
         else:

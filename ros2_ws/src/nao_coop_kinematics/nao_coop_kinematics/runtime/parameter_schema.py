@@ -125,11 +125,15 @@ def changed_nao_only(schema: ResolvedSchema, values: Any) -> list[str]:
     return [n for n in NAO_ONLY if hasattr(values, n) and getattr(values, n) != getattr(defaults, n)]
 
 
+DEMO_AMPLITUDE = 0.15  # [rad] a described robot's demo: its largest joint's move at the turn
+
+
 def described_quantities(robot: Any, initial_scheme: str) -> Robot:
     """The robot quantities of a described robot (runtime/suite_robot.DescribedRobot): its joints,
     its first arm's, its mobility; its masks checked by its own parse; its defaults: its
-    ``initial_scheme`` and, for the size of ``grasp_nao`` (NAO's, unused here), its initial
-    configuration.
+    ``initial_scheme``, for the size of ``grasp_nao`` (NAO's, unused here) its initial
+    configuration, and ``demo_offsets`` along its first closed motion there, the largest joint
+    moving :data:`DEMO_AMPLITUDE` (planning/pair_demo_path.demo_step).
 
     Args:
         robot: the described robot.
@@ -143,8 +147,18 @@ def described_quantities(robot: Any, initial_scheme: str) -> Robot:
             return str(error)
         return None
 
+    from nao_coop_kinematics.planning.pair_demo_path import demo_step
+
     quantities = {"n_joints": robot.n, "arm_joints": robot.n_first, "dof": robot.m}
-    defaults = {"initial_scheme": initial_scheme, "grasp_nao": [float(v) for v in robot.pair.q_initial]}
+    try:
+        offsets = demo_step(robot.pair, robot.parse(initial_scheme).joints, DEMO_AMPLITUDE)
+    except SchemeError:  # check_scheme refuses it with the reason: no demo to size
+        offsets = [0.0] * robot.m
+    defaults = {
+        "initial_scheme": initial_scheme,
+        "grasp_nao": [float(v) for v in robot.pair.q_initial],
+        "demo_offsets": [float(v) for v in offsets],
+    }
     return Robot(quantities, check_scheme, defaults)
 
 

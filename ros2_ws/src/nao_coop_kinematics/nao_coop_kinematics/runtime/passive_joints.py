@@ -3,12 +3,12 @@ actuated ones, and valid only when the closure converged away from a singularity
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 
-from nao_coop_kinematics.analysis.singularities import analyze
-from nao_coop_kinematics.closure.closure import ClosedChain, ClosureStatus
+from nao_coop_kinematics.closure.closure import ClosureStatus
 from nao_coop_kinematics.closure.closure_kernel import ClosureKernel, ClosureState
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 from nao_coop_kinematics.schemes import Scheme
@@ -45,7 +45,7 @@ def invalid_reason(status: ClosureStatus, sigma: float, margin: float) -> str | 
 
 def solve_passive(
     kernel: ClosureKernel,
-    chain: ClosedChain,
+    nearest: Callable[[np.ndarray, Scheme], str],
     scheme: Scheme,
     q: np.ndarray,
     qd: np.ndarray,
@@ -55,10 +55,12 @@ def solve_passive(
     """The passive joints from the measured actuated ones.
 
     Args:
-        kernel: the compiled closure of the grasped chain (the cycle's solve).
-        chain: the same chain in Python: names the nearest singularity, off the regular path.
-        scheme: the 4-joint scheme solved under.
-        q, qd: the measured joints (10 each, MDH).
+        kernel: the closure of the grasped chain (the cycle's solve: closure_kernel.py, or a
+            described pair's pair_closure_kernel.py).
+        nearest: names the nearest singularity at q under the scheme, off the regular path
+            (runtime/kinematics_chain.py).
+        scheme: the m-joint scheme solved under.
+        q, qd: the measured joints (all, model angles).
         q_warm: the last valid solution, the Newton start.
         margin: the singularity margin on sigma of J_s,dep.
 
@@ -69,7 +71,7 @@ def solve_passive(
     reason = invalid_reason(solved.status, solved.sigma, margin)
     if reason is not None:
         # an unreachable solve has no configuration of its own: the measured one is named
-        kind = analyze(chain, solved.q if solved.status != ClosureStatus.UNREACHABLE else q, scheme).kind
+        kind = nearest(solved.q if solved.status != ClosureStatus.UNREACHABLE else q, scheme)
         warning = LogLine(f"passive joints not valid: {reason}", "singular", Severity.WARN)
         return PassiveJoints(solved, False, kind if kind != "regular" else "actuation", reason, warning=warning)
     disagreement = float(np.abs(solved.q[scheme.dependent] - q[scheme.dependent]).max())

@@ -14,13 +14,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
 from nao_coop_kinematics.model.robot_config import RobotConfig
 from nao_coop_kinematics.planning.goal import GoalError, parse_goal
 from nao_coop_kinematics.planning.recovery import TrackingMonitor, recovery_path
 from nao_coop_kinematics.planning.reference import PlanningError, ReferencePath, plan_path
 from nao_coop_kinematics.planning.reference_streamer import ReferenceStreamer
 from nao_coop_kinematics.planning.scheme_crossing import Crossing, CrossingSearch, CrossingStep, crossing_candidates
+from nao_coop_kinematics.runtime.kinematics_chain import KinematicsChain
 from nao_coop_kinematics.runtime.log_line import LogLine, Severity
 from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
 from nao_coop_kinematics.schemes import Scheme
@@ -67,34 +67,40 @@ class ReferenceKeeper:
     """The kinematics node's reference decisions.
 
     Args:
-        config: the robot (joint names, ranges, NAO <-> MDH).
-        kernel: the compiled closure of the grasped chain (planning).
+        config: the robot as the messages name it (joint names, the messages' angles <-> the model's).
+        chain: the closed chain planned on (its closure, ranges and cooperative schemes: a
+            crossing's candidates).
         stream: the streamed reference.
         follower: the scheme in force.
         monitor: lost tracking.
-        cooperative: the admissible cooperative schemes (a crossing's candidates).
         setting: a live parameter by name (singularity_margin, max_goal_duration, auto_scheme,
             auto_search_time, recover_threshold, recover_speed).
         clock: steady time [s], the crossing search's deadline.
         manager_ready: whether the scheme manager's set_scheme answers.
-        demo: the demo trajectory: NAO offsets of the actuated joints, each move's duration [s], moves.
+        demo: the demo trajectory: offsets of the actuated joints (the messages' angles), each
+            move's duration [s], moves.
     """
 
     def __init__(
         self,
         config: RobotConfig,
-        kernel: ClosureKernel,
+        chain: KinematicsChain,
         stream: ReferenceStreamer,
         follower: SchemeFollower,
         monitor: TrackingMonitor,
-        cooperative: Sequence[Scheme],
         setting: Callable[[str], object],
         clock: Callable[[], float],
         manager_ready: Callable[[], bool],
         demo: tuple[Sequence[float], float, int],
     ):
-        self.config, self.kernel, self.stream, self.follower, self.monitor = config, kernel, stream, follower, monitor
-        self.cooperative, self.setting, self.clock, self.manager_ready = cooperative, setting, clock, manager_ready
+        self.config, self.chain, self.kernel = config, chain, chain.kernel
+        self.stream, self.follower, self.monitor = stream, follower, monitor
+        self.cooperative, self.setting, self.clock, self.manager_ready = (
+            chain.cooperative,
+            setting,
+            clock,
+            manager_ready,
+        )
         self.demo = demo
         self.q_measured: np.ndarray | None = None
 
@@ -107,8 +113,8 @@ class ReferenceKeeper:
             q_act_goal,
             duration,
             self.stream.dt,
-            self.config.lower_mdh,
-            self.config.upper_mdh,
+            self.chain.lower,
+            self.chain.upper,
             self.setting("singularity_margin"),
         )
 
@@ -136,7 +142,9 @@ class ReferenceKeeper:
         """The demo trajectory from ``start``: to the offsets and back, ``moves`` moves."""
         offsets, duration, moves = self.demo
         act = self.follower.scheme.actuated
-        offsets = np.array(offsets) * self.config.nao_sign[act]  # NAO -> MDH
+        moved = np.zeros(len(self.stream.q_rest))
+        moved[act] = offsets
+        offsets = self.config.rate_from_nao(moved)[act]  # the messages' signs -> the model's
         q_rest = self.stream.q_rest[act]
         goals = [q_rest + (offsets if move % 2 == 0 else 0.0) for move in range(moves)]
         try:
@@ -164,8 +172,8 @@ class ReferenceKeeper:
             self.q_measured,
             self.stream.timeline.end_configuration(),
             self.stream.dt,
-            self.config.lower_mdh,
-            self.config.upper_mdh,
+            self.chain.lower,
+            self.chain.upper,
             self.setting("singularity_margin"),
             self.setting("recover_speed"),
         )

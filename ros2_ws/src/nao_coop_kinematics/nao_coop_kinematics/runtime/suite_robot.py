@@ -59,6 +59,11 @@ class DescribedJointSet:
     def joint_numbers(self) -> list[int]:
         return [j + 1 for j in self.joints]
 
+    @property
+    def cooperative(self) -> bool:
+        """Both arms carry at least one motor."""
+        return any(j < self.n_first for j in self.joints) and any(j >= self.n_first for j in self.joints)
+
     def __str__(self) -> str:
         return self.mask
 
