@@ -3,27 +3,10 @@
 from __future__ import annotations
 
 import json
-import os
-import subprocess
 
 import pytest
-from conftest import REPO
 
-
-def demo(tmp_path, *args, extra_params: str | None = None) -> subprocess.CompletedProcess:
-    env = dict(os.environ, NAO_COOP_ROOT=str(REPO))
-    if extra_params is not None:
-        params = tmp_path / "extra.yaml"
-        params.write_text(extra_params)
-        env["NAO_COOP_EXTRA_PARAMS"] = str(params)
-    return subprocess.run(
-        ["nao-coop", "demo", "--out", str(tmp_path / "run"), *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=REPO,
-        timeout=600,
-    )
+from ros.demo_runner import demo
 
 
 def test_lockstep_demo_switches_and_stops_on_simulated_time(tmp_path):

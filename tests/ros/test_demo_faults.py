@@ -9,7 +9,7 @@ import json
 
 import pytest
 
-from .test_demo import demo
+from ros.demo_runner import demo
 
 CYCLE = 0.01  # config/suite.yaml's 100 Hz
 

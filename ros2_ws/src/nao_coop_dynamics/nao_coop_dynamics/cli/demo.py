@@ -6,7 +6,10 @@ switches the scheme mid-run through the service (Table 2 no. 4 -> 41) at 2.5 s o
 with SIGINT, then reads the bag back: tracking error, closure residual, eta per scheme
 segment, switch timing, loop rate and latency, and the demo plot (:mod:`..demo_plot`). With
 ``--motor-fault JOINT:T`` the driver cuts those motors (its ``motor_faults``) and the summary
-says what became of each fault (:mod:`..bags.faults`).
+says what became of each fault (:mod:`..bags.faults`). With ``--robot R`` (a described pair) every
+node runs R (``robot:=R``, the nodes' own defaults: config/suite.yaml is NAO's), the demo moves
+along R's first closed motion and switches to the scheme next easiest to hold (:func:`robot_switch`);
+the scene node runs NAO only so far and is left out.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from collections.abc import Callable, Sequence
 
 from nao_coop_dynamics.bags.faults import InjectedFault
 from nao_coop_kinematics.cli.support import UsageError
+from nao_coop_kinematics.model.robot_config import ConfigError
 
 REPO_MARKERS = ("config", "ros2_ws")
 
@@ -159,6 +163,7 @@ def run_demo(
     watch: Callable[[str, dict[str, int]], None] | None = None,
     compose: bool = False,
     faults: Sequence[InjectedFault] = (),
+    robot: str = "",
 ) -> dict:
     """Run the suite; ``lockstep`` runs it on simulated time (deterministic steps), as the
     committed sample bag was recorded.
@@ -172,7 +177,8 @@ def run_demo(
     joint_states (``"running"``) and before the nodes are stopped (``"stopping"``): the window a
     benchmark measures the nodes' CPU over (bench/bench_loop.py). ``compose`` runs the driver and
     the controller in one process (``control_loop``: their messages never leave it). ``faults``
-    are cut in the plant (the driver's ``motor_faults``) and summarized from the bag.
+    are cut in the plant (the driver's ``motor_faults``) and summarized from the bag. ``robot``:
+    a described pair's name or file ("" for NAO), which every node is given.
     """
     import rclpy
     from rclpy.node import Node
@@ -181,7 +187,6 @@ def run_demo(
     from nao_coop_msgs.srv import SetScheme
 
     install = root / "ros2_ws" / "install"
-    params = root / "config" / "suite.yaml"
     extra_params = os.environ.get("NAO_COOP_EXTRA_PARAMS")  # a second params file, read last (benchmarks)
     if total is None:
         total = demo_total(root)
@@ -191,6 +196,11 @@ def run_demo(
     paths = run_paths(out)
     bag, logs = paths["bag"], paths["logs"]
     logs.mkdir(parents=True, exist_ok=True)
+    params = root / "config" / "suite.yaml"  # NAO's values; a described robot's nodes take their own
+    if robot:
+        params = logs / "robot_params.yaml"
+        params.write_text(f"/**:\n  ros__parameters:\n    robot: {json.dumps(robot)}\n")
+        scene = False  # the scene node draws NAO only so far
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     env.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))  # above 101: ephemeral ports
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -247,6 +257,7 @@ def run_demo(
     probe = Node("demo_probe")
     probe.create_subscription(JointState, "joint_states", on_joint_states, 100)
     summary: dict = {"out": str(out), "bag": str(bag), "lockstep": lockstep, "engine": engine, "composed": compose}
+    summary["robot"] = robot or "nao_t14"
     driver_log = "control_loop.log" if compose else "sim_driver.log"
     try:
         sim_time = ["-p", "use_sim_time:=true"] if lockstep else []
@@ -309,8 +320,17 @@ def run_demo(
         probe.destroy_node()
         rclpy.try_shutdown()
     summary["exit_codes"] = {name: process.returncode for name, process in processes}
-    summary.update(analyze_bag(bag, paths["plot"], faults))
+    summary.update(analyze_bag(bag, paths["plot"], faults, robot))
     return summary
+
+
+def robot_switch(robot: str) -> str:
+    """The demo's switch on a described robot: the admissible scheme next easiest to hold at its
+    initial configuration after the one it starts under (suite_robot.holding_schemes)."""
+    from nao_coop_kinematics.runtime.suite_robot import holding_schemes, load_described_robot
+
+    described = load_described_robot(robot)
+    return described.joint_set(holding_schemes(described)[1][0]).mask
 
 
 def admissible_joint_sets() -> list[frozenset[str]]:
@@ -325,8 +345,8 @@ def admissible_joint_sets() -> list[frozenset[str]]:
     ]
 
 
-def analyze_bag(bag: pathlib.Path, plot: pathlib.Path, faults: Sequence[InjectedFault] = ()) -> dict:
-    """The run read back from its bag, with its plot written to ``plot``."""
+def analyze_bag(bag: pathlib.Path, plot: pathlib.Path, faults: Sequence[InjectedFault] = (), robot: str = "") -> dict:
+    """The run read back from its bag, with its plot written to ``plot`` (``robot``: its joints' names)."""
     from dataclasses import asdict
 
     from nao_coop_dynamics.bags.analysis import summarize
@@ -336,24 +356,24 @@ def analyze_bag(bag: pathlib.Path, plot: pathlib.Path, faults: Sequence[Injected
     contents = verify(bag)
     messages = list(read_messages(bag))
     run = summarize(messages, rate_hz=100.0)
-    plot_run(messages, plot)
+    plot_run(messages, plot, robot)
     result = {"recorded": contents.counts, "run": asdict(run), "plot": str(plot)}
     if faults:
         result["faults"] = fault_summary(messages, faults, admissible_joint_sets())
     return result
 
 
-def plot_run(messages, path: pathlib.Path) -> None:
+def plot_run(messages, path: pathlib.Path, robot: str = "") -> None:
     """The demo plot (:func:`~nao_coop_dynamics.report.demo_plot.figure`) of a run's messages; none without
-    joint_states."""
+    joint_states. ``robot``: a described pair's name or file, whose joints the messages name ("": NAO)."""
     import matplotlib.pyplot as plt
 
     from nao_coop_dynamics.bags.series import run_series
     from nao_coop_dynamics.report.demo_plot import figure
-    from nao_coop_kinematics.model.config_io import load_robot_config
+    from nao_coop_kinematics.runtime.suite_robot import load_suite_robot
 
     try:
-        series = run_series(messages, load_robot_config().joint_names)
+        series = run_series(messages, list(load_suite_robot(robot).joint_names))
     except ValueError:  # no joint_states: nothing ran, nothing to plot
         return
     fig = figure(series)
@@ -431,6 +451,7 @@ def main(
     compare: bool = False,
     compose: bool = True,
     motor_fault: Sequence[str] = (),
+    robot: str = "",
 ) -> int:
     """``nao-coop demo``: bad input (no repository, a bag directory that cannot be used, a bad
     ``--motor-fault``) is a :class:`UsageError` before anything starts; a node that exits stops
@@ -440,7 +461,14 @@ def main(
     root = pathlib.Path(os.environ.get("NAO_COOP_ROOT", pathlib.Path.cwd()))
     if not all((root / marker).exists() for marker in REPO_MARKERS):
         raise UsageError(f"demo: run from the repository (or set NAO_COOP_ROOT); {root} has no config/ and ros2_ws/")
-    faults = []
+    faults, switch_to = [], "41"
+    if robot:
+        if motor_fault:
+            raise UsageError("--motor-fault: the controller detects faults on NAO only so far (not with --robot)")
+        try:
+            switch_to = robot_switch(robot)
+        except ConfigError as error:
+            raise UsageError(f"--robot {robot}: {error}") from None
     if motor_fault:
         from nao_coop_kinematics.model.config_io import load_robot_config
 
@@ -457,7 +485,15 @@ def main(
             run_out = pathlib.Path(summaries[0]["out"]) / run_engine
         try:
             summary = run_demo(
-                root, out=run_out, lockstep=run_lockstep, engine=run_engine, scene=scene, compose=compose, faults=faults
+                root,
+                switch_to=switch_to,
+                out=run_out,
+                lockstep=run_lockstep,
+                engine=run_engine,
+                scene=scene,
+                compose=compose,
+                faults=faults,
+                robot=robot,
             )
         except NodeExited as error:
             print(f"nao-coop: demo stopped: {error}", file=sys.stderr)

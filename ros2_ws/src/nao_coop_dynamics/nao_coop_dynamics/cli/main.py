@@ -279,7 +279,22 @@ def _run_demo(demo_main, args) -> int:
         compare=args.compare_engines,
         compose=not args.separate,
         motor_fault=args.motor_fault,
+        robot=_demo_robot(args),
     )
+
+
+def _demo_robot(args) -> str:
+    """The demo's robot for its nodes: "" for NAO, else the description named by ``--robot``
+    (a quick look has no file the nodes could read)."""
+    from nao_coop_kinematics.cli.robot_options import PAPER_ROBOT, quick_look
+
+    if quick_look(args) is not None:
+        raise UsageError("demo: the nodes read a description: give --robot NAME|FILE, not a quick look")
+    robot = getattr(args, "robot", None)
+    if robot in (None, PAPER_ROBOT):
+        return ""
+    path = pathlib.Path(robot)  # a file: the nodes' working directory may differ
+    return str(path.resolve()) if path.suffix in (".yaml", ".yml") and path.exists() else robot
 
 
 def _suite_parameters(path: str | None) -> dict:
@@ -549,7 +564,7 @@ def build_parser() -> argparse.ArgumentParser:
     layout.add_argument(
         "--separate", action="store_true", help="the driver and the controller in processes of their own"
     )
-    demo.set_defaults(run=_cmd_demo, separate=False)
+    demo.set_defaults(run=_cmd_demo, separate=False, any_robot=True)
 
     hold = commands.add_parser("hold", help="how long each scheme holds the object still before a motor overheats")
     hold.add_argument(
