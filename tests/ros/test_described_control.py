@@ -79,12 +79,9 @@ def test_a_reference_naming_other_joints_is_dropped_with_a_line(suite):
     assert "nao_0" in log and "Traceback" not in log
 
 
-@pytest.mark.parametrize(
-    ("package", "node"),
-    [("nao_coop_kinematics", "kinematics"), ("nao_coop_kinematics", "scene")],
-)
-def test_the_nodes_that_run_nao_only_refuse_a_described_robot_in_one_line(suite, package, node):
-    process = suite.start(package, node, "robot:=so101_pair", label="bad", params_file=False)
+def test_the_node_that_runs_nao_only_refuses_a_described_robot_in_one_line(suite):
+    node = "scene"
+    process = suite.start("nao_coop_kinematics", node, "robot:=so101_pair", label="bad", params_file=False)
     assert process.wait(60) == 2
     log = suite.log("bad")
     assert f"parameter robot: so101_pair: the {node} node runs NAO only so far" in log and "Traceback" not in log

@@ -40,7 +40,7 @@ class SceneNode(Node):
     def __init__(self):
         super().__init__("scene")
         p = self.params = Parameters(self)
-        p.declare_nao_only(__file__)  # described robots: the driver and the controller so far
+        p.declare_nao_only(__file__)  # a described robot's scene: not yet (its meshes, its object)
         config = load_robot_config()
         v = self.values = p.declare_node(__file__, robot_quantities(config))  # nodes/scene.yaml
         rate, batch, margin = v.rate, v.batch_inputs, v.singularity_margin

@@ -180,7 +180,8 @@ class Parameters:
             node = self.node.get_name()
             raise ValueError(
                 f"parameter robot: {robot.name}: the {node} node runs NAO only so far (the sim_driver, the "
-                'controller and the scheme_manager take a described robot: docs/nodes.md, "Other robots")'
+                "controller, the scheme_manager and the kinematics node take a described robot: docs/nodes.md, "
+                '"Other robots")'
             )
 
     def get(self, name: str) -> Any:
