@@ -1,5 +1,7 @@
 """Off the happy path: the loop recovers by itself from wherever the arms were left, and a
-BEST_EFFORT switch never goes into a singularity (issue 13)."""
+BEST_EFFORT switch never goes into a singularity (issue 13). The two recovery routes (a
+saturating BEST_EFFORT switch, a controller outage) run on NAO and on Baxter, 7 joints an arm
+(issue 25)."""
 
 from __future__ import annotations
 
@@ -7,6 +9,7 @@ import signal
 import time
 
 import numpy as np
+import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -15,8 +18,10 @@ from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.model.suite import grasped_suite_model, load_suite
 from nao_coop_kinematics.analysis.census import admissibility
 from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
+from nao_coop_kinematics.closure.pair_constraint import motion_basis
 from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.planning.reference import plan_path
+from nao_coop_kinematics.runtime.suite_robot import default_scheme, holding_schemes, load_described_robot
 from nao_coop_msgs.msg import ActuationScheme, ControllerStatus
 from nao_coop_msgs.srv import SetScheme
 
@@ -24,6 +29,13 @@ GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.
 CONFIG, TABLE = load_suite()
 MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
 LONG_DEMO = ("demo_moves:=40",)  # the reference keeps moving for the whole test
+ROBOTS = ["nao", "baxter"]  # the paper's NAO (config/suite.yaml) and a described pair, 7 joints an arm
+
+
+def robot_args(name: str) -> tuple[str, ...]:
+    """The nodes' arguments for ``name`` (NAO: none; a described robot's nodes start without
+    config/suite.yaml, whose values are NAO's)."""
+    return () if name == "nao" else (f"robot:={name}",)
 
 
 def seconds(stamp) -> float:
@@ -49,9 +61,23 @@ def demo_path():
     return dynamics, path
 
 
-def saturating_scheme():
+def saturating_scheme(name: str = "nao") -> str:
     """The admissible cooperative scheme, regular along the demo (sigma above the margin),
-    that needs the most torque on it: a BEST_EFFORT switch to it saturates the motors."""
+    that needs the most torque on it: a BEST_EFFORT switch to it saturates the motors (its mask).
+    A described robot's (its demo moves 0.15 rad at most from the initial configuration): the
+    most regular one there among those needing 2 to 4 times the peaks to hold the arms."""
+    if name != "nao":
+        robot = load_described_robot(name)
+        pair = robot.pair
+        basis = motion_basis(pair, pair.model.createData(), pair.q_initial, robot.m)
+        candidates = [
+            (float(np.linalg.svd(basis[list(s)], compute_uv=False)[-1]), robot.joint_set(s))
+            for s, ratio in holding_schemes(robot)
+            if 2.0 < ratio < 4.0 and robot.joint_set(s).cooperative
+        ]
+        sigma, best = max(candidates, key=lambda c: c[0])
+        assert sigma > 5e-2, sigma
+        return best.mask
     dynamics, path = demo_path()
     verdicts = admissibility(build_model(CONFIG), CONFIG.lower_mdh, CONFIG.upper_mdh)
     best, best_ratio = None, 1.0
@@ -63,16 +89,23 @@ def saturating_scheme():
         if ratio > best_ratio:
             best, best_ratio = scheme, ratio
     assert best is not None and best_ratio > 2.0, best_ratio
-    return best
+    return best.mask
 
 
-def start_lockstep(suite):
+def regular_scheme(name: str) -> str:
+    """The scheme a switch back goes to: NAO's no. 41, a described robot's easiest to hold."""
+    return "41" if name == "nao" else default_scheme(load_described_robot(name))
+
+
+def start_lockstep(suite, name: str = "nao", driver: tuple[str, ...] = ()):
     status = suite.record(ControllerStatus, "controller/status", 20000)
     suite.record(JointState, "joint_states", 10)  # the lock-step driver waits for every listener, this probe too
     applied = suite.record(
         ActuationScheme, "sim_driver/applied_scheme", QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     )
-    suite.lockstep("kinematics", "controller", "scheme_manager", node_args=LONG_DEMO)
+    args = robot_args(name)
+    nodes = ("kinematics", "controller", "scheme_manager")
+    suite.lockstep(*nodes, node_args=LONG_DEMO + args, driver_args=args + driver, params_file=name == "nao")
     suite.wait_for(lambda: sum(not s.stale_input for s in status) > 30, 90, "the loop under control")
     client = suite.probe.create_client(SetScheme, "scheme_manager/set_scheme")
     return status, applied, client
@@ -100,18 +133,19 @@ def test_best_effort_never_switches_into_a_singularity(suite):
     assert max(s.tracking_error for s in tracking_after(status, t_now)) < 0.02
 
 
-def test_a_saturating_switch_then_a_regular_one_recovers_within_2_s(suite):
+@pytest.mark.parametrize("name", ROBOTS)
+def test_a_saturating_switch_then_a_regular_one_recovers_within_2_s(suite, name):
     """The stuck-switch sequence: a BEST_EFFORT switch to a scheme that saturates mid-move
-    drives the arms off the reference; a switch back to a regular scheme (no. 41) brings the
-    loop back to tracking by itself within 2 s (the reference is re-planned from the
+    drives the arms off the reference; a switch back to a regular scheme (NAO's no. 41)
+    brings the loop back to tracking by itself within 2 s (the reference is re-planned from the
     measured state), with no restart."""
-    scheme = saturating_scheme()
-    status, applied, client = start_lockstep(suite)
-    response = switch(suite, client, scheme.mask, SetScheme.Request.BEST_EFFORT)
+    scheme = saturating_scheme(name)
+    status, applied, client = start_lockstep(suite, name)
+    response = switch(suite, client, scheme, SetScheme.Request.BEST_EFFORT)
     assert response.ok, response.message
     suite.wait_for(lambda: sum(s.saturated for s in status) > 20, 60, "the motors saturating")
     assert "peak torque reached" in suite.log("controller")
-    response = switch(suite, client, "41", SetScheme.Request.BEST_EFFORT)
+    response = switch(suite, client, regular_scheme(name), SetScheme.Request.BEST_EFFORT)
     assert response.ok, response.message
     t_switch = seconds(status[-1].stamp)
     suite.wait_for(lambda: len(tracking_after(status, t_switch + 3.0)) > 10, 120, "3 s after the switch back")
@@ -134,22 +168,23 @@ def test_hold_brings_the_arms_to_rest_at_the_measured_pose(suite):
     assert max(s.tracking_error for s in tracking_after(status, t_hold + 0.5)) < 0.02
 
 
-def test_a_controller_outage_recovers_within_2_s_of_the_restart(suite):
+def test_a_controller_outage_recovers_within_2_s_of_the_restart(suite, name="nao"):
     """Real time: kill -9 the controller, the arms sag under damping; a new controller brings
     the loop back to tracking by itself within 2 s (the kinematics node re-plans from the
     measured state)."""
     status = suite.record(ControllerStatus, "controller/status", 20000)
     suite.record(JointState, "joint_states", 10)  # the third listener the driver waits for
-    suite.start("nao_coop_kinematics", "kinematics", *LONG_DEMO)
-    suite.start("nao_coop_dynamics", "controller")
-    suite.start("nao_coop_dynamics", "sim_driver", "start_subscribers:=3")
+    args, nao = robot_args(name), name == "nao"
+    suite.start("nao_coop_kinematics", "kinematics", *LONG_DEMO, *args, params_file=nao)
+    suite.start("nao_coop_dynamics", "controller", *args, params_file=nao)
+    suite.start("nao_coop_dynamics", "sim_driver", "start_subscribers:=3", *args, params_file=nao)
     suite.wait_for(lambda: sum(not s.stale_input for s in status) > 100, 90, "the loop under control")
     suite.stop("controller", signal.SIGKILL)
     suite.wait_for(lambda: "zero torque with joint damping" in suite.log("sim_driver"), 30, "the driver damping")
     # kept: the outage is the behaviour under test, 2 s of real time in which the arms sag
     time.sleep(2.0)
     count = len(status)
-    suite.start("nao_coop_dynamics", "controller", label="controller_2")
+    suite.start("nao_coop_dynamics", "controller", *args, label="controller_2", params_file=nao)
     suite.wait_for(lambda: any(not s.stale_input for s in status[count:]), 60, "the new controller commanding")
     t_back = next(seconds(s.stamp) for s in status[count:] if not s.stale_input)
     suite.wait_for(lambda: len(tracking_after(status[count:], t_back + 3.0)) > 10, 60, "3 s of the new controller")
@@ -167,3 +202,31 @@ def test_the_driver_holds_the_arms_until_control_is_established(suite):
     positions = np.array([m.position for m in joints])
     assert np.abs(positions - positions[0]).max() == 0.0  # held exactly: nothing integrated
     assert np.abs(np.array([m.velocity for m in joints])).max() == 0.0
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_a_controller_outage_in_lockstep_recovers_within_2_s_of_the_restart(suite, name):
+    """Lock-step: kill -9 the controller; the driver steps on without commands (one step per
+    lockstep_timeout, 20 ms of wall time here), the arms sagging under damping for 1 s of
+    simulated time; a new controller brings the loop back to tracking by itself within 2 s of
+    simulated time (the kinematics node re-plans from the measured state, or holds there)."""
+    status, _, _ = start_lockstep(suite, name, driver=("lockstep_timeout:=0.02",))
+    suite.stop("controller", signal.SIGKILL)
+    joints = suite.record(JointState, "joint_states", 5000)
+    suite.wait_for(lambda: joints, 60, "joint_states after the kill")
+    t_kill = seconds(joints[0].header.stamp)
+    sagging = lambda: seconds(joints[-1].header.stamp) >= t_kill + 1.0  # noqa: E731
+    suite.wait_for(sagging, 120, "1 s of simulated time without a controller")
+    sagged = float(np.abs(np.array(joints[-1].position) - np.array(joints[0].position)).max())
+    count = len(status)
+    nao = name == "nao"
+    suite.start("nao_coop_dynamics", "controller", "use_sim_time:=true", *robot_args(name), label="controller_2",
+                params_file=nao)  # fmt: skip
+    suite.wait_for(lambda: any(not s.stale_input for s in status[count:]), 60, "the new controller commanding")
+    t_back = next(seconds(s.stamp) for s in status[count:] if not s.stale_input)
+    suite.wait_for(lambda: len(tracking_after(status[count:], t_back + 3.0)) > 10, 120, "3 s of the new controller")
+    settled = [s for s in tracking_after(status[count:], t_back + 2.0) if seconds(s.stamp) <= t_back + 3.0]
+    worst = max(s.tracking_error for s in settled)
+    assert sagged > 0.05 and worst < 0.02, (sagged, worst)
+    log = suite.log("kinematics")
+    assert "re-planned from the measured state" in log or "holds at" in log
