@@ -20,30 +20,25 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from nao_coop_dynamics.control.pair_cycle import PairCycle
 from nao_coop_dynamics.control.redundant_control import QP_NOT_USED, redundant_cycle
 from nao_coop_dynamics.control.tracking_terms import IntegralAction, friction_feedforward
-from nao_coop_dynamics.kernel import Kernel
-from nao_coop_dynamics.model.suite import suite_dynamics, suite_redundant_dynamics
+from nao_coop_dynamics.nodes.controller_setup import controller_parts
 from nao_coop_dynamics.nodes.in_process import HANDED, Command, Stamp
 from nao_coop_dynamics.ros.controller_status_cdr import SteadyStatusWriter
 from nao_coop_dynamics.ros.effort_command_cdr import EffortCommandWriter
 from nao_coop_dynamics.ros.joint_state_intake import JointStateIntake
 from nao_coop_dynamics.ros.motor_health_msgs import health_fields, health_message
 from nao_coop_dynamics.runtime.controller_core import NO_JOINTS, ControllerCore
-from nao_coop_dynamics.runtime.fault_loop import NoFaultLoop, suite_fault_loop
 from nao_coop_dynamics.runtime.fault_response import Outcome
-from nao_coop_dynamics.runtime.motor_temperatures import MotorTemperatures
+from nao_coop_kinematics.ros.description_watch import watch_description
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import reference_state
-from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
+from nao_coop_kinematics.ros.parameters import Parameters
 from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, REFERENCE_IN, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.scheme_msgs import scheme_message
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
 from nao_coop_kinematics.runtime.parameter_schema import suite_quantities
-from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
-from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, ControllerStatus, EffortCommand, MotorHealth
 
 
@@ -57,12 +52,11 @@ class Controller(Node):
         v = self.values = p.declare_node(__file__, suite_quantities(robot))
         self.rate, self.stale_cycles = v.rate, v.stale_cycles
         self.log = ThrottledLog(self)
+        watch_description(self, robot, self.log)  # another robot's robot_description, a file changed
         self.health = Health(self, self.log)
         self.integral = IntegralAction(len(self.names), v.integral_limit, v.stale_cycles / v.rate)
-        if isinstance(robot, NaoRobot):
-            self.setup_nao(robot, v)
-        else:
-            self.setup_described(robot, v)
+        for name, value in vars(controller_parts(robot, v, p, self.get_logger().info)).items():
+            setattr(self, name, value)  # the law, its model, the fault loop and heat model (controller_setup.py)
         self.core = ControllerCore(self.follower, self.rate, self.stale_cycles, v.max_input_age, self.log.emit)
         if self.temperatures is not None:
             self.health.parts.append(lambda: self.temperatures.status(self.names, p.get("thermal_warning_margin")))
@@ -88,33 +82,6 @@ class Controller(Node):
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(1.0 / self.rate, self.watch, clock=self.steady)
         self.create_timer(0.1, self.renew_table, clock=self.steady)
-
-    def setup_nao(self, robot: NaoRobot, v) -> None:
-        """The paper's NAO: the compiled kernel, redundant actuation, the fault loop, the motors' heat."""
-        p, c = self.params, robot.config
-        self.config, self.table = c, robot.table
-        self.follower = initial_scheme_follower(p, self.table, c.joint_names)
-        self.dynamics = suite_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, v.model_armature)
-        # the cycle's numerics in one compiled call (control.computed_torque: its reference, test_kernel.py)
-        self.kernel = Kernel(self.dynamics.model)
-        self.redundant = suite_redundant_dynamics(c, v.grasp_nao, v.object_mass, v.object_sides, self.dynamics)
-        # a plant with joint losses: the description's fed forward, an integral for what is not
-        self.friction = (c.damping, c.friction_loss) if v.friction_feedforward else None
-        self.temperatures = MotorTemperatures.of_suite(c, v.thermal_file, v.stale_cycles / v.rate)
-        margin = lambda: p.get("fallback_margin")  # noqa: E731 - live, read at each table
-        self.faults = suite_fault_loop(c, self.dynamics, self.redundant, v, margin)
-        self.law = None
-
-    def setup_described(self, robot, v) -> None:
-        """A described pair: its law (control/pair_cycle.py); no fault loop or heat model yet."""
-        self.params.refuse_nao_only(v, robot.name)
-        self.config, self.table = robot, None  # the message adapters take the robot itself
-        initial = robot.parse(v.initial_scheme)
-        self.follower = SchemeFollower(None, initial, parse=robot.parse, m=robot.m)
-        self.law = PairCycle(robot, v.friction_feedforward)
-        self.friction, self.temperatures = None, None  # the law feeds its friction forward itself
-        self.faults = NoFaultLoop(self.law.peak)
-        self.get_logger().info(f"controller: {robot.name} ({robot.fingerprint}): no fault detection or heat model yet")
 
     def renew_table(self) -> None:
         self.faults.renew(self.follower.joint_set, self.core.reference, time.monotonic())

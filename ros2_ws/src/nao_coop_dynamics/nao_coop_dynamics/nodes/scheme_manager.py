@@ -24,6 +24,7 @@ from nao_coop_dynamics.ros.switch_streams import SwitchStreams
 from nao_coop_dynamics.runtime.fault_response import refusal_kind
 from nao_coop_dynamics.runtime.pair_switcher import pair_switcher, refusals
 from nao_coop_dynamics.runtime.scheme_switcher import suite_switcher
+from nao_coop_kinematics.ros.description_watch import watch_description
 from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
@@ -65,6 +66,7 @@ class SchemeManager(Node):
             p.checks.update(refusals(robot))  # a later change refused in the same words
             self.get_logger().info(f"{robot.name} ({robot.fingerprint}): {robot.m} motors exactly, no heat model yet")
         self.log = ThrottledLog(self)
+        watch_description(self, robot, self.log)  # another robot's robot_description, a file changed
         self.health = Health(self, self.log)
         self.controller = f"{self.get_namespace().rstrip('/')}/controller"  # its status on /diagnostics
         self.active = self._message(scheme, 0)

@@ -25,6 +25,7 @@ from nao_coop_dynamics.runtime.driver_core import DriverCore, Incoming, Reaction
 from nao_coop_dynamics.runtime.driver_protocol import Announcement, DriverProtocol
 from nao_coop_dynamics.sim.pair_stepper import pair_stepper
 from nao_coop_dynamics.sim.stepper import suite_stepper
+from nao_coop_kinematics.ros.description_watch import watch_description
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
 from nao_coop_kinematics.ros.qos import DEEP_INPUT, LATCHED, LATCHED_IN, STREAM
@@ -61,6 +62,7 @@ class SimDriver(Node):
         start = Announcement(0, scheme, applied)
         self.protocol = DriverProtocol(start, robot.parse, self.lockstep, 1 / self.rate)
         self.log = ThrottledLog(self)
+        watch_description(self, robot, self.log)  # another robot's robot_description, a file changed
         self.health = Health(self, self.log)
         self.core = DriverCore(self.protocol, self.stepper, names, p.get, self.log.emit, time.monotonic())
         self.round_trips = self.core.round_trips

@@ -59,3 +59,63 @@ def robot_fingerprint(pair: ArmPair) -> str:
     """A 16-digit label of the robot: the hash of its numbers rounded to ``DECIMALS``."""
     rounded = np.round(fingerprint_numbers(pair), DECIMALS) + 0.0  # + 0.0: no -0
     return hashlib.sha256(rounded.tobytes()).hexdigest()[:16]
+
+
+def urdf_chain_numbers(text: str, joint_names, configurations=CONFIGURATIONS) -> list[np.ndarray]:
+    """A URDF's chain as the numbers that make it one robot, per chain joint: its placement from
+    the first chain joint, its motion axis (local) and its body's inertia (local; fixed children
+    merged), at each configuration of the chain joints (every other joint at its neutral value).
+    Relative to the first joint, so that the links above the base (a pedestal, a world frame)
+    do not enter; the held object (model/pair_urdf.OBJECT_LINK) is left out, so that the
+    description with its object and without compare alike.
+
+    Args:
+        text: the URDF.
+        joint_names: the chain joints, in the description's order.
+
+    Returns:
+        One array per chain joint.
+
+    Raises:
+        ValueError: one line: not a URDF Pinocchio builds, or a chain joint missing.
+    """
+    import xml.etree.ElementTree as ET
+
+    from nao_coop_kinematics.model.pair_urdf import OBJECT_LINK
+
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as error:
+        raise ValueError(f"not XML ({error})") from None
+    for element in list(root):
+        if element.get("name") in (OBJECT_LINK, f"{OBJECT_LINK}_fixed"):
+            root.remove(element)
+    try:
+        model = pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
+    except (RuntimeError, ValueError) as error:
+        raise ValueError(f"not a URDF Pinocchio builds ({str(error).splitlines()[0][:120]})") from None
+    if missing := [name for name in joint_names if not model.existJointName(name)]:
+        raise ValueError(f"it has no joint {missing[0]!r}")
+    data = model.createData()
+    joints = [model.getJointId(name) for name in joint_names]
+    numbers = [[] for _ in joints]
+    for value in configurations:
+        q = pin.neutral(model)
+        for joint in joints:
+            q[model.joints[joint].idx_q] = value
+        pin.computeJointJacobians(model, data, q)
+        first = data.oMi[joints[0]].inverse()
+        for k, joint in enumerate(joints):
+            axis = pin.getJointJacobian(model, data, joint, pin.ReferenceFrame.LOCAL)[:, model.joints[joint].idx_v]
+            placement = (first * data.oMi[joint]).homogeneous.ravel()
+            numbers[k] += [placement, axis, model.inertias[joint].toDynamicParameters()]
+    return [np.concatenate(parts) for parts in numbers]
+
+
+def urdf_difference(ours: list[np.ndarray], theirs: list[np.ndarray], joint_names) -> str | None:
+    """Where two chains' numbers (:func:`urdf_chain_numbers`) differ: the first joint whose
+    placement, axis or inertia is not within ``RTOL``/``ATOL``, in words; None: the same robot."""
+    for name, a, b in zip(joint_names, ours, theirs):
+        if a.shape != b.shape or not np.allclose(a, b, rtol=RTOL, atol=ATOL):
+            return f"joint {name!r}: its placement, axis or body inertia differs"
+    return None

@@ -18,6 +18,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 from nao_coop_kinematics.planning.recovery import TrackingMonitor
 from nao_coop_kinematics.ros.chain_msgs import plan_msg, reference_msg
+from nao_coop_kinematics.ros.description_watch import watch_description
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.joint_state_msgs import measured_joint_states
 from nao_coop_kinematics.ros.parameters import Parameters, robot_scheme_follower
@@ -51,6 +52,7 @@ class Kinematics(Node):
             self.config = c = robot  # the message adapters take the robot itself
             chain = pair_chain(robot)
         self.log = ThrottledLog(self)
+        watch_description(self, robot, self.log)  # another robot's robot_description, a file changed
         self.health = Health(self, self.log)
         self.set_scheme = self.create_client(SetScheme, "scheme_manager/set_scheme")
         self.core = KinematicsCore(
