@@ -152,7 +152,16 @@ def test_main_writes_the_summary_and_its_code_is_the_switch_s(runs, tmp_path, ca
     out = tmp_path / "run"
     assert demo.main(out=str(out)) == 0
     assert runs["calls"] == [
-        {"out": out, "lockstep": False, "engine": "mujoco", "scene": True, "compose": True, "faults": []}
+        {
+            "switch_to": "41",
+            "out": out,
+            "lockstep": False,
+            "engine": "mujoco",
+            "scene": True,
+            "compose": True,
+            "faults": [],
+            "robot": "",
+        }
     ]
     assert json.loads((out / "summary.json").read_text())["bag"] == str(out / "bag")
     assert capsys.readouterr().out.startswith(f"demo: bag {out / 'bag'}")

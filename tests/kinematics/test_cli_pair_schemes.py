@@ -68,7 +68,7 @@ def test_what_it_refuses(capsys, argv, fragment):
 def test_another_command_refuses_another_robot_in_one_line(capsys):
     from nao_coop_dynamics.cli.main import main as nao_coop  # every kinematics command takes any robot now
 
-    code, out, err = runner(nao_coop)(capsys, "--robot", "baxter", "demo")
+    code, out, err = runner(nao_coop)(capsys, "--robot", "baxter", "hold")  # demo takes any robot too
     assert code == 2 and out == "" and "runs the paper's NAO model (nao_t14) only so far" in err
 
 

@@ -82,4 +82,26 @@ def test_paths_that_cannot_be_followed_say_why(config, kernel, grasp):
     with pytest.raises(PlanningError, match="of a singularity of 11100-00100"):
         plan_path(kernel, SCHEME, grasp, goal, 1.0, *args, 1e3)  # any margin is below 1e3
     with pytest.raises(PlanningError, match=r"leaves the joint ranges at t = [0-9.]+ s \(joints \[\d+(, \d+)*\]\)$"):
-        plan_path(kernel, SCHEME, grasp, goal, 1.0, 0.01, grasp - 1e-3, grasp + 1e-3, 1e-3)
+        plan_path(kernel, SCHEME, grasp, goal, 1.0, 0.01, grasp - 1e-3, grasp + 1e-3, 1e-3, stop_margin=0.0)
+
+
+def test_a_path_keeps_off_the_joint_stops_but_may_leave_one(config, kernel, grasp):
+    """A path toward a stop is refused once it comes within the margin; a path from a pose at a
+    stop that leads away from it is planned (the recovery from wherever the arms were left)."""
+    path = plan_path(
+        kernel, SCHEME, grasp, grasp[SCHEME.actuated] + 0.1, 1.0, 0.01, config.lower_mdh, config.upper_mdh, 1e-3
+    )
+    moved = path.q[-1] - grasp  # every joint's move on it
+    j = int(np.argmax(np.abs(moved)))
+    lower, upper = config.lower_mdh.copy(), config.upper_mdh.copy()
+    end = grasp[j] + moved[j]
+    if moved[j] > 0:
+        upper[j] = end + 0.01  # the goal 0.01 rad from the stop
+    else:
+        lower[j] = end - 0.01
+    with pytest.raises(
+        PlanningError, match=rf"comes within 0.02 rad of a joint stop at t = [0-9.]+ s \(joints \[{j + 1}\]\)"
+    ):
+        plan_path(kernel, SCHEME, grasp, grasp[SCHEME.actuated] + 0.1, 1.0, 0.01, lower, upper, 1e-3)
+    back = plan_path(kernel, SCHEME, path.q[-1], grasp[SCHEME.actuated], 1.0, 0.01, lower, upper, 1e-3)
+    np.testing.assert_allclose(back.q[-1], grasp, atol=1e-6)  # from within the margin, away: planned

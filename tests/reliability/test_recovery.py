@@ -211,6 +211,9 @@ def test_a_controller_outage_in_lockstep_recovers_within_2_s_of_the_restart(suit
     simulated time; a new controller brings the loop back to tracking by itself within 2 s of
     simulated time (the kinematics node re-plans from the measured state, or holds there)."""
     status, _, _ = start_lockstep(suite, name, driver=("lockstep_timeout:=0.02",))
+    # stepping: before its first step the driver only offers the state at time 0 again (a kill
+    # then would leave it waiting for every listener, and simulated time at 0)
+    suite.wait_for(lambda: seconds(status[-1].stamp) >= 0.5, 120, "0.5 s of simulated time")
     suite.stop("controller", signal.SIGKILL)
     joints = suite.record(JointState, "joint_states", 5000)
     suite.wait_for(lambda: joints, 60, "joint_states after the kill")

@@ -3,7 +3,8 @@ in lock-step: it streams a closed demo reference of the URDF's joints from the d
 initial configuration (runtime/kinematics_chain.py, closure/pair_closure_kernel.py), publishes
 valid passive joints, and the arms track it within issue 25's 5 mrad; a switch announced
 mid-run is adopted by all three; a goal naming the URDF's joints is planned, one naming NAO's
-refused in one line; its ``robot_description`` is the pair's URDF with the object held."""
+refused in one line; its ``robot_description`` is the pair's URDF with the object held; joint_states
+naming other joints are dropped with a line."""
 
 from __future__ import annotations
 
@@ -63,7 +64,13 @@ def test_the_kinematics_node_drives_a_described_robot(suite, name):
         point = JointTrajectoryPoint(positions=target[: len(names)].tolist(), time_from_start=to_duration(1.0))
         goals.publish(JointTrajectory(joint_names=list(names), points=[point]))
         suite.wait_for(lambda text=text: text in suite.log("kinematics"), 60, text)
-    assert "Traceback" not in suite.log("kinematics")
+    # joint_states naming NAO's joints: dropped with a line, by every node of the robot
+    bad = suite.probe.create_publisher(JointState, "joint_states", 10)
+    nao = JointState(name=[f"nao_{j}" for j in range(robot.n)], position=[0.0] * robot.n)
+    for node in ("kinematics", "controller"):
+        dropped = lambda node=node: bad.publish(nao) or "joint_states dropped: unknown joint names" in suite.log(node)  # noqa: E731
+        suite.wait_for(dropped, 60, f"the {node} dropping joint_states of other joints")
+    assert "Traceback" not in suite.log("kinematics") + suite.log("controller")
 
 
 def moved_direction(reference, actuated) -> list[float]:

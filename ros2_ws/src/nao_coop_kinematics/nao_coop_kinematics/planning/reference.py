@@ -49,6 +49,9 @@ class ReferencePath:
         return self.q[k], self.qd[k], self.qdd[k]
 
 
+STOP_MARGIN = 0.02  # [rad] a path keeps this far from the joint stops (the plant's stops are the ranges' ends)
+
+
 def plan_path(
     kernel: ClosureKernel,
     scheme: Scheme,
@@ -60,6 +63,7 @@ def plan_path(
     upper: np.ndarray,
     min_sigma: float,
     branch_jump: float = 0.2,
+    stop_margin: float = STOP_MARGIN,
 ) -> ReferencePath:
     """Plan the quintic move of the actuated joints from ``q_start`` to ``q_act_goal``.
 
@@ -68,8 +72,10 @@ def plan_path(
     order, so the first reason found is the earliest.
 
     Raises PlanningError when the path cannot be followed: a closure failure, a jump to
-    another closure branch, NAO's joint ranges left, or J_s,dep coming nearer a singularity
-    than ``min_sigma`` (the unit-free measure of ``closure.dependent_sigma``).
+    another closure branch, the joint ranges left, a joint going nearer its stop than
+    ``stop_margin`` (deeper than it starts: a path from a pose at a stop may lead away from it;
+    a passive joint riding along a stop would fight the closure), or J_s,dep coming nearer a
+    singularity than ``min_sigma`` (the unit-free measure of ``closure.dependent_sigma``).
     """
     if duration <= 0 or dt <= 0:
         raise PlanningError(f"duration and dt must be positive (got {duration}, {dt})")
@@ -86,6 +92,9 @@ def plan_path(
     with np.errstate(invalid="ignore"):  # the rows after a failure are NaN
         jumped = np.abs(path.q - previous).max(axis=1) > branch_jump
         outside = (path.q < lower - 1e-9) | (path.q > upper + 1e-9)
+        depth = np.maximum(lower + stop_margin - path.q, path.q - (upper - stop_margin))
+        start_depth = np.maximum(lower + stop_margin - q_start, q_start - (upper - stop_margin))
+        at_stop = depth > np.maximum(start_depth, 0.0) + 1e-9
         near = path.sigma < min_sigma
     for k in range(steps):
         if k == path.solved:
@@ -95,6 +104,11 @@ def plan_path(
         if outside[k].any():
             joints = [int(j) + 1 for j in np.flatnonzero(outside[k])]
             raise PlanningError(f"leaves the joint ranges at t = {t[k]:.3f} s (joints {joints})")
+        if at_stop[k].any():
+            joints = [int(j) + 1 for j in np.flatnonzero(at_stop[k])]
+            raise PlanningError(
+                f"comes within {stop_margin:g} rad of a joint stop at t = {t[k]:.3f} s (joints {joints})"
+            )
         if near[k]:
             raise PlanningError(
                 f"comes within {path.sigma[k]:.2e} of a singularity of {scheme} at "
