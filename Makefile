@@ -31,7 +31,7 @@ lint:
 	@.venv/bin/ruff check . && .venv/bin/ruff format --check .
 
 test: build lint
-	@source setup.bash && python -m pytest tests $(PYTEST_ARGS)
+	@source setup.bash && python -m pytest tests --durations=25 $(PYTEST_ARGS)
 
 # The generator over the command line (tests/reliability/test_cli_generator.py), with more cases
 # than the 2000 of make test; it prints how many it ran.
