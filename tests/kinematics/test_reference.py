@@ -96,11 +96,11 @@ def test_a_path_keeps_off_the_joint_stops_but_may_leave_one(config, kernel, gras
     lower, upper = config.lower_mdh.copy(), config.upper_mdh.copy()
     end = grasp[j] + moved[j]
     if moved[j] > 0:
-        upper[j] = end + 0.01  # the goal 0.01 rad from the stop
+        upper[j] = end + 0.005  # the goal 5 mrad from the stop
     else:
-        lower[j] = end - 0.01
+        lower[j] = end - 0.005
     with pytest.raises(
-        PlanningError, match=rf"comes within 0.02 rad of a joint stop at t = [0-9.]+ s \(joints \[{j + 1}\]\)"
+        PlanningError, match=rf"comes within 0.01 rad of a joint stop at t = [0-9.]+ s \(joints \[{j + 1}\]\)"
     ):
         plan_path(kernel, SCHEME, grasp, grasp[SCHEME.actuated] + 0.1, 1.0, 0.01, lower, upper, 1e-3)
     back = plan_path(kernel, SCHEME, path.q[-1], grasp[SCHEME.actuated], 1.0, 0.01, lower, upper, 1e-3)

@@ -10,6 +10,8 @@ import time
 
 import numpy as np
 import pytest
+from rcl_interfaces.srv import SetParameters
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -223,6 +225,12 @@ def test_a_controller_outage_in_lockstep_recovers_within_2_s_of_the_restart(suit
     sagged = float(np.abs(np.array(joints[-1].position) - np.array(joints[0].position)).max())
     count = len(status)
     nao = name == "nao"
+    # one free step per 0.5 s of wall time from now on: the sag stays near 1 s of simulated time
+    # however long a loaded machine takes to start the new controller (Baxter has no joint stops
+    # to end a fall); the steps go on, with /clock, for the new controller to join
+    waiting = SetParameters.Request(parameters=[Parameter("lockstep_timeout", value=0.5).to_parameter_msg()])
+    answer = suite.call(suite.probe.create_client(SetParameters, "sim_driver/set_parameters"), waiting)
+    assert answer.results[0].successful, answer.results[0].reason
     suite.start("nao_coop_dynamics", "controller", "use_sim_time:=true", *robot_args(name), label="controller_2",
                 params_file=nao)  # fmt: skip
     suite.wait_for(lambda: any(not s.stale_input for s in status[count:]), 60, "the new controller commanding")

@@ -49,7 +49,7 @@ class ReferencePath:
         return self.q[k], self.qd[k], self.qdd[k]
 
 
-STOP_MARGIN = 0.02  # [rad] a path keeps this far from the joint stops (the plant's stops are the ranges' ends)
+STOP_MARGIN = 0.01  # [rad] a path keeps this far from the joint stops (the plant's stops are the ranges' ends)
 
 
 def plan_path(
