@@ -12,9 +12,10 @@ import pinocchio as pin
 import pytest
 
 from nao_coop_kinematics.closure.pair_closure import closed_initial
+from nao_coop_kinematics.model.object_visual import inertia_sides
 from nao_coop_kinematics.model.robot_description import ObjectSpec
 from nao_coop_kinematics.viz.draw import VIEWS, project
-from nao_coop_kinematics.viz.pair_draw import ARM_GIDS, inertia_sides, object_span, pair_points
+from nao_coop_kinematics.viz.pair_draw import ARM_GIDS, object_span, pair_points
 from nao_coop_kinematics.viz.pair_draw import figure as pair_figure
 from nao_coop_kinematics.viz.scene import ACTUATED
 

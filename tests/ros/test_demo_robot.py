@@ -1,7 +1,7 @@
 """``nao-coop demo --robot R`` on two SO-101s and on Baxter, in lock-step: every node runs the
 described robot, the demo moves along its first closed motion, switches live to the scheme next
 easiest to hold, tracks within issue 25's 5 mrad, and the bag, the summary and the plot name
-the URDF's joints; bad robot options are refused in one line before anything starts."""
+the URDF's joints; the bag holds the scene of the robot's own meshes; bad robot options are refused in one line before anything starts."""
 
 from __future__ import annotations
 
@@ -24,15 +24,17 @@ def test_the_demo_runs_a_described_robot(tmp_path, name, engine):
     target = robot_switch(name)
     assert summary["robot"] == name and summary["switch"]["ok"] and summary["switch"]["to"] == target
     assert all(code == 0 for code in summary["exit_codes"].values()), summary["exit_codes"]
-    assert "scene" not in summary["exit_codes"]  # the scene node draws NAO only so far
     assert summary["run"]["tracking_error_rms"] < 5e-3 and summary["run"]["answered_share"] > 0.99
     assert summary["run"]["closure_residual_max"] < 1e-9
     assert [item["mask"] for item in summary["run"]["switches"]] == [target]
-    names = list(load_described_robot(name).joint_names)
-    states = [
-        m for topic, _, m in read_messages(run / "bag") if topic.endswith("joint_states") and "passive" not in topic
-    ]
-    assert states and list(states[-1].name) == names
+    robot = load_described_robot(name)
+    messages = list(read_messages(run / "bag"))
+    states = [m for topic, _, m in messages if topic.endswith("joint_states") and "passive" not in topic]
+    assert states and list(states[-1].name) == list(robot.joint_names)
+    # the scene node drew the robot itself: its URDF's meshes, in its base link
+    scenes = [m for topic, _, m in messages if topic.endswith("nao_coop/scene")]
+    assert scenes and {k.header.frame_id for k in scenes[-1].markers} == {robot.pair.reduced.base}
+    assert any(k.mesh_resource.startswith("package://") for k in scenes[-1].markers)
     assert (run / "plot.png").stat().st_size > 10_000
     assert f"switch to {target} at 2.5" in result.stdout
 

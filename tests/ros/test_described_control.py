@@ -77,11 +77,3 @@ def test_a_reference_naming_other_joints_is_dropped_with_a_line(suite):
     suite.wait_for(lambda: reference.publish(msg) or "reference dropped" in suite.log("controller"), 30)
     log = suite.log("controller")
     assert "nao_0" in log and "Traceback" not in log
-
-
-def test_the_node_that_runs_nao_only_refuses_a_described_robot_in_one_line(suite):
-    node = "scene"
-    process = suite.start("nao_coop_kinematics", node, "robot:=so101_pair", label="bad", params_file=False)
-    assert process.wait(60) == 2
-    log = suite.log("bad")
-    assert f"parameter robot: so101_pair: the {node} node runs NAO only so far" in log and "Traceback" not in log

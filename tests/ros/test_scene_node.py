@@ -127,3 +127,57 @@ def test_the_kinematics_node_publishes_the_description_and_a_parameter_turns_it_
         lambda: suite.probe.count_subscribers("kinematics/joint_trajectory") > 0, 60, "the kinematics node's endpoints"
     )
     assert suite.probe.count_publishers("robot_description") == 0
+
+
+def test_a_described_pair_s_scene_shows_its_meshes_in_the_scheme_s_colours(suite):
+    """robot:=so101_pair: robot_description is the pair's URDF, the markers sit in its base link,
+    its meshes keep their package:// URIs and lie where Pinocchio puts their links, the joints
+    are coloured by the announced scheme, and NAO's joint_states are dropped with a line."""
+    from nao_coop_kinematics.runtime.suite_robot import load_described_robot
+    from nao_coop_kinematics.viz.scene import LINKS
+
+    robot = load_described_robot("so101_pair")
+    p = robot.pair
+    suite.start(
+        "nao_coop_kinematics", "scene", "robot:=so101_pair", "publish_robot_description:=true", params_file=False
+    )
+    suite.wait_for_nodes("scene", timeout=60)
+    descriptions: list = []
+    suite.probe.create_subscription(String, "robot_description", descriptions.append, LATCHED_IN)
+    scenes = suite.record(MarkerArray, "nao_coop/scene")
+    suite.wait_for(lambda: descriptions, 30, "robot_description")
+    assert sorted(pin.buildModelFromXML(descriptions[0].data).names[1:]) == sorted(p.joint_names)
+
+    scheme = robot.joint_set((0, 1, 2, 5, 6, 7))
+    suite.probe.create_publisher(ActuationScheme, "actuation_scheme", LATCHED).publish(
+        ActuationScheme(mask=scheme.mask, sequence=1)
+    )
+    joints_pub = suite.probe.create_publisher(JointState, "joint_states", STREAM)
+    q = p.q_initial + 0.05
+    state = JointState(name=list(p.joint_names), position=q.tolist(), velocity=[0.0] * p.n)
+    state.header.stamp.sec = 42
+    nao = JointState(name=[f"nao_{j}" for j in range(10)], position=[0.0] * 10, velocity=[0.0] * 10)
+
+    def showing_the_state():
+        joints_pub.publish(state)
+        return any(
+            m.markers[0].header.stamp.sec == 42 and any(scheme.mask in k.text for k in m.markers) for m in scenes
+        )
+
+    suite.wait_for(showing_the_state, 30, "markers of the published state")
+    latest = [m for m in scenes if any(scheme.mask in k.text for k in m.markers)][-1]
+    assert {k.header.frame_id for k in latest.markers} == {p.reduced.base}
+    meshes = [k for k in latest.markers if k.ns == LINKS]
+    assert meshes and all(k.type == k.MESH_RESOURCE and k.mesh_resource.startswith("package://") for k in meshes)
+    data = p.model.createData()
+    pin.forwardKinematics(p.model, data, p.to_pinocchio(q))
+    for k in sorted((k for k in latest.markers if k.ns == JOINTS), key=lambda k: k.id):
+        position = np.array([k.pose.position.x, k.pose.position.y, k.pose.position.z])
+        assert np.allclose(position, data.oMi[p.model.getJointId(p.joint_names[k.id])].translation, atol=1e-9)
+        expected = ACTUATED if k.id in scheme.joints else PASSIVE
+        assert np.allclose([k.color.r, k.color.g, k.color.b], expected[:3], atol=1e-6)
+    # the scene takes the newest joint_states when it publishes: NAO's alone from now on
+    suite.wait_for(
+        lambda: joints_pub.publish(nao) or "unknown joint names ['nao_0'" in suite.log("scene"), 30, "a line"
+    )
+    assert "Traceback" not in suite.log("scene")

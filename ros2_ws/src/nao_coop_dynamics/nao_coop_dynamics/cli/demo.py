@@ -9,7 +9,7 @@ segment, switch timing, loop rate and latency, and the demo plot (:mod:`..demo_p
 says what became of each fault (:mod:`..bags.faults`). With ``--robot R`` (a described pair) every
 node runs R (``robot:=R``, the nodes' own defaults: config/suite.yaml is NAO's), the demo moves
 along R's first closed motion and switches to the scheme next easiest to hold (:func:`robot_switch`);
-the scene node runs NAO only so far and is left out.
+the scene node draws R with its URDF's meshes.
 """
 
 from __future__ import annotations
@@ -200,7 +200,6 @@ def run_demo(
     if robot:
         params = logs / "robot_params.yaml"
         params.write_text(f"/**:\n  ros__parameters:\n    robot: {json.dumps(robot)}\n")
-        scene = False  # the scene node draws NAO only so far
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     env.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))  # above 101: ephemeral ports
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")

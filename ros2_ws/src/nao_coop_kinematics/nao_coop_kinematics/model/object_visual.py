@@ -66,3 +66,34 @@ def span_box(a: np.ndarray, b: np.ndarray, cross: tuple[float, float]) -> SpanBo
     pose[:3, :3] = np.column_stack([x, y, np.cross(x, y)])
     pose[:3, 3] = 0.5 * (a + b)
     return SpanBox(pose, np.array([length, float(cross[0]), float(cross[1])]))
+
+
+def inertia_sides(spec) -> np.ndarray | None:
+    """The sides of the box of uniform density with an object's mass and inertia, along its
+    principal axes [m], or None when no box has that inertia (no mass, or principal moments
+    breaking the triangle inequality, as a point mass's).
+
+    Args:
+        spec: the object (``robot_description.ObjectSpec``: ``mass``, ``inertia`` 3x3).
+    """
+    if spec.mass <= 0:
+        return None
+    moments = np.linalg.eigvalsh(spec.inertia)
+    # a box of sides a: I_i = m (a_j^2 + a_k^2) / 12, so a_i^2 = 6 (I_j + I_k - I_i) / m
+    squares = 6.0 * (moments.sum() - 2.0 * moments) / spec.mass
+    return None if np.any(squares <= 1e-12) else np.sqrt(squares)
+
+
+def pair_span(spec, first_tip: np.ndarray, grasp: np.ndarray) -> SpanBox | None:
+    """A described pair's object as drawn: the box from the first tip to the grasp frame (both
+    rigid on the object), its cross-section from :func:`inertia_sides`; None when the two
+    coincide (nothing to span: the caller draws the object's frame).
+
+    Args:
+        spec: the description's object. first_tip, grasp: the two points, in one frame [m].
+    """
+    length = float(np.linalg.norm(np.asarray(grasp, float) - np.asarray(first_tip, float)))
+    try:
+        return span_box(first_tip, grasp, cross_section(inertia_sides(spec), length))
+    except ValueError:
+        return None

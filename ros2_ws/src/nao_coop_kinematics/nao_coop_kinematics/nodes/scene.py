@@ -1,15 +1,18 @@
 """``ros2 run nao_coop_kinematics scene``: the suite as markers, for Foxglove and RViz.
 
-Publishes ``nao_coop/scene`` (visualization_msgs/MarkerArray, NAO's torso frame ``torso``)
-at ``rate`` (steady time, 30 Hz by default) whenever an input changed, from the latest
-``joint_states``, ``actuation_scheme``, ``controller/status`` and ``kinematics/status``
-(:mod:`nao_coop_kinematics.viz.scene`); the markers carry the stamp of the joint_states they
-show. Off the control path: nothing waits for it, and with ``batch_inputs`` (the default) it
-takes its inputs only when it publishes, the newest of each (ros/batched_streams.py), instead
-of waking at every message of every cycle. With ``publish_robot_description: true``
-(false by default: in the suite the kinematics node publishes it) it also publishes
-``robot_description`` (std_msgs/String, the URDF with the run's object, transient local),
-for a scene node run on its own beside a replayed bag.
+Publishes ``nao_coop/scene`` (visualization_msgs/MarkerArray) at ``rate`` (steady time, 30 Hz
+by default) whenever an input changed, from the latest ``joint_states``, ``actuation_scheme``,
+``controller/status`` and ``kinematics/status``: NAO's scene in its torso frame ``torso``
+(:mod:`nao_coop_kinematics.viz.scene`), or a described pair's with its URDF's meshes in its base
+link (``robot``, :mod:`nao_coop_kinematics.viz.pair_scene`); the markers carry the stamp of the
+joint_states they show. Off the control path: nothing waits for it, and with ``batch_inputs``
+(the default) it takes its inputs only when it publishes, the newest of each
+(ros/batched_streams.py), instead of waking at every message of every cycle. With
+``publish_robot_description: true`` (false by default: in the suite the kinematics node
+publishes it) it also publishes ``robot_description`` (std_msgs/String, the URDF with the run's
+object, transient local), for a scene node run on its own beside a replayed bag. A described
+robot's node refuses another robot's ``robot_description`` in one line, and says when its
+description's files change (ros/description_watch.py).
 """
 
 from __future__ import annotations
@@ -19,20 +22,22 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
 
-from nao_coop_kinematics.model.config_io import load_robot_config
 from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.model.object_box import grasped_box
 from nao_coop_kinematics.ros.batched_streams import BatchedStreams
+from nao_coop_kinematics.ros.description_watch import watch_description
 from nao_coop_kinematics.ros.health import Health
 from nao_coop_kinematics.ros.marker_cdr import marker_array_cdr
 from nao_coop_kinematics.ros.parameters import Parameters
 from nao_coop_kinematics.ros.qos import LATCHED_IN, STREAM
-from nao_coop_kinematics.ros.robot_description import publish_robot_description
+from nao_coop_kinematics.ros.robot_description import publish_pair_description, publish_robot_description
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.scene_markers import SCENE_TOPIC, SceneTracker
 from nao_coop_kinematics.ros.throttled_log import ThrottledLog
-from nao_coop_kinematics.runtime.parameter_schema import robot_quantities
-from nao_coop_kinematics.viz.scene import Scene
+from nao_coop_kinematics.runtime.parameter_schema import suite_quantities
+from nao_coop_kinematics.runtime.suite_robot import NaoRobot
+from nao_coop_kinematics.viz.pair_scene import PairScene
+from nao_coop_kinematics.viz.scene import FRAME_ID, Scene
 from nao_coop_msgs.msg import ActuationScheme, ControllerStatus, KinematicsStatus
 
 
@@ -40,22 +45,30 @@ class SceneNode(Node):
     def __init__(self):
         super().__init__("scene")
         p = self.params = Parameters(self)
-        p.declare_nao_only(__file__)  # a described robot's scene: not yet (its meshes, its object)
-        config = load_robot_config()
-        v = self.values = p.declare_node(__file__, robot_quantities(config))  # nodes/scene.yaml
+        robot = p.declare_robot(__file__)  # NAO's or a described pair (runtime/suite_robot.py)
+        v = self.values = p.declare_node(__file__, suite_quantities(robot))  # nodes/scene.yaml
         rate, batch, margin = v.rate, v.batch_inputs, v.singularity_margin
-        grasp, mass, sides = v.grasp_nao, v.object_mass, v.object_sides
-        model = build_model(config)
-        try:
-            box = grasped_box(model, config.from_nao(grasp), sides, mass)
-        except ValueError as error:
-            raise ValueError(f"object_sides: {error}") from None
-        self.tracker = SceneTracker(Scene(config, model, box), config, margin)
         self.log = ThrottledLog(self)
+        watch_description(self, robot, self.log)
         self.health = Health(self, self.log)
         self.scene_pub = self.health.publisher(MarkerArray, SCENE_TOPIC, STREAM)
-        # the kinematics node publishes it in the suite; on its own (a replayed bag) this one can
-        self.description_pub = publish_robot_description(p, self.health, config, grasp, mass, sides)
+        # the kinematics node publishes robot_description in the suite; on its own (a replayed bag) this one can
+        if isinstance(robot, NaoRobot):
+            config, grasp, mass, sides = robot.config, v.grasp_nao, v.object_mass, v.object_sides
+            model = build_model(config)
+            try:
+                box = grasped_box(model, config.from_nao(grasp), sides, mass)
+            except ValueError as error:
+                raise ValueError(f"object_sides: {error}") from None
+            self.tracker = SceneTracker(Scene(config, model, box), config, margin)
+            self.frame_id = FRAME_ID
+            self.description_pub = publish_robot_description(p, self.health, config, grasp, mass, sides)
+        else:
+            p.refuse_nao_only(v, robot.name)
+            scene = PairScene(robot.pair)
+            self.tracker = SceneTracker(scene, robot, margin, robot.parse)
+            self.frame_id = scene.frame_id
+            self.description_pub = publish_pair_description(p, self.health, robot.pair)
         self.streams = BatchedStreams(self, batch, self.log.warn)
         for topic, msg_type, qos in (
             ("joint_states", JointState, STREAM),
@@ -77,7 +90,7 @@ class SceneNode(Node):
             return
         stamp = self.tracker.stamp if self.tracker.stamp is not None else self.get_clock().now().to_msg()
         # the bytes written directly: a tenth of building the messages and serializing them
-        self.scene_pub.publish(marker_array_cdr(self.tracker.markers(), stamp.sec, stamp.nanosec))
+        self.scene_pub.publish(marker_array_cdr(self.tracker.markers(), stamp.sec, stamp.nanosec, self.frame_id))
 
     def close(self) -> None:
         self.streams.close()

@@ -21,7 +21,15 @@ import numpy as np
 from nao_coop_kinematics.viz.scene import FRAME_ID, Marker
 
 CDR_LE = b"\x00\x01\x00\x00"  # the encapsulation: plain CDR, little endian, no options
-KIND_CODES = {"CUBE": 1, "SPHERE": 2, "CYLINDER": 3, "LINE_STRIP": 4, "LINE_LIST": 5, "TEXT_VIEW_FACING": 9}
+KIND_CODES = {
+    "CUBE": 1,
+    "SPHERE": 2,
+    "CYLINDER": 3,
+    "LINE_STRIP": 4,
+    "LINE_LIST": 5,
+    "TEXT_VIEW_FACING": 9,
+    "MESH_RESOURCE": 10,
+}
 ADD = 0
 U32 = struct.Struct("<I")
 STAMP = struct.Struct("<iI")
@@ -50,16 +58,18 @@ def _phased(*fields: bytes) -> list[bytes]:
 
 
 EMPTY, NONE = _string(""), U32.pack(0)
-FRAME = _string(FRAME_ID)
 # texture_resource, texture (header stamp, frame_id, format, data), uv_coordinates
 BEFORE_TEXT = _phased(EMPTY, STAMP.pack(0, 0), EMPTY, EMPTY, NONE, NONE)
 AFTER_TEXT = [chunk + b"\x00" for chunk in _phased(EMPTY, EMPTY, NONE)]  # mesh_resource, mesh_file; the bool
+# after a mesh_resource: mesh_file (filename, data), mesh_use_embedded_materials false (drawn in
+# the marker's colour: the scheme's)
+AFTER_MESH = [chunk + b"\x00" for chunk in _phased(EMPTY, NONE)]
 
 
-def _marker(body: bytearray, marker: Marker, stamp: bytes) -> None:
+def _marker(body: bytearray, marker: Marker, stamp: bytes, frame: bytes) -> None:
     body += ZEROS[-len(body) % 4]
     body += stamp
-    body += FRAME  # 4-aligned after the stamp
+    body += frame  # 4-aligned after the stamp
     body += ZEROS[-len(body) % 4]
     body += _string(marker.namespace)
     body += ZEROS[-len(body) % 4]
@@ -81,21 +91,27 @@ def _marker(body: bytearray, marker: Marker, stamp: bytes) -> None:
     body += BEFORE_TEXT[len(body) % 4]
     body += ZEROS[-len(body) % 4]
     body += _string(marker.text)
-    body += AFTER_TEXT[len(body) % 4]
+    if not marker.mesh_resource:
+        body += AFTER_TEXT[len(body) % 4]
+        return
+    body += ZEROS[-len(body) % 4]
+    body += _string(marker.mesh_resource)
+    body += AFTER_MESH[len(body) % 4]
 
 
-def marker_array_cdr(markers: Sequence[Marker], sec: int, nanosec: int) -> bytes:
-    """The serialized MarkerArray of the scene's markers (action ADD, frame ``torso``).
+def marker_array_cdr(markers: Sequence[Marker], sec: int, nanosec: int, frame_id: str = FRAME_ID) -> bytes:
+    """The serialized MarkerArray of the scene's markers (action ADD).
 
     Args:
-        markers: the scene's markers (:meth:`viz.scene.Scene.markers`).
+        markers: the scene's markers (:meth:`viz.scene.Scene.markers`, :meth:`viz.pair_scene.PairScene.markers`).
         sec, nanosec: every marker's header stamp.
+        frame_id: their frame (NAO's ``torso``; a described pair's base link).
 
     Returns:
         The bytes a publisher of visualization_msgs/MarkerArray sends.
     """
     body = bytearray(U32.pack(len(markers)))
-    stamp = STAMP.pack(sec, nanosec)
+    stamp, frame = STAMP.pack(sec, nanosec), _string(frame_id)
     for marker in markers:
-        _marker(body, marker, stamp)
+        _marker(body, marker, stamp, frame)
     return CDR_LE + bytes(body)

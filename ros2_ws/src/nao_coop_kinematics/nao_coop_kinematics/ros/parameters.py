@@ -170,20 +170,6 @@ class Parameters:
             if name in self.checks:
                 self.checks[name] = lambda value, name=name: f"{name}: {reason}"
 
-    def declare_nao_only(self, node_file: str | pathlib.Path) -> None:
-        """Declare ``robot`` for a node that runs NAO only so far: a described robot is refused
-        in one line (ValueError, exit 2) rather than ignored."""
-        from nao_coop_kinematics.runtime.suite_robot import NaoRobot
-
-        robot = self.declare_robot(node_file)
-        if not isinstance(robot, NaoRobot):
-            node = self.node.get_name()
-            raise ValueError(
-                f"parameter robot: {robot.name}: the {node} node runs NAO only so far (the sim_driver, the "
-                "controller, the scheme_manager and the kinematics node take a described robot: docs/nodes.md, "
-                '"Other robots")'
-            )
-
     def get(self, name: str) -> Any:
         """The current value (a list for array parameters, a new one at each call)."""
         try:

@@ -22,6 +22,7 @@ KINDS = {
     "LINE_STRIP": MarkerMsg.LINE_STRIP,
     "LINE_LIST": MarkerMsg.LINE_LIST,
     "TEXT_VIEW_FACING": MarkerMsg.TEXT_VIEW_FACING,
+    "MESH_RESOURCE": MarkerMsg.MESH_RESOURCE,
 }
 # the suite's topics the scene follows (relative names)
 INPUT_TOPICS = ("joint_states", "actuation_scheme", "controller/status", "kinematics/status")
@@ -34,10 +35,11 @@ def _colour(rgba) -> ColorRGBA:
     return ColorRGBA(r=r, g=g, b=b, a=a)
 
 
-def marker_message(marker: Marker, stamp) -> MarkerMsg:
-    """One scene marker as visualization_msgs/Marker (action ADD, in the torso frame)."""
+def marker_message(marker: Marker, stamp, frame_id: str = FRAME_ID) -> MarkerMsg:
+    """One scene marker as visualization_msgs/Marker (action ADD, in ``frame_id``: NAO's torso
+    frame, or a described pair's base link); a mesh in the marker's colour."""
     msg = MarkerMsg()
-    msg.header.frame_id = FRAME_ID
+    msg.header.frame_id = frame_id
     msg.header.stamp = stamp
     msg.ns, msg.id, msg.type, msg.action = marker.namespace, int(marker.id), KINDS[marker.kind], MarkerMsg.ADD
     msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in marker.position)
@@ -49,21 +51,29 @@ def marker_message(marker: Marker, stamp) -> MarkerMsg:
     msg.points = [Point(x=float(p[0]), y=float(p[1]), z=float(p[2])) for p in marker.points]
     msg.colors = [_colour(c) for c in marker.colours]
     msg.text = marker.text
+    msg.mesh_resource = marker.mesh_resource
     return msg
 
 
-def marker_array(markers: list[Marker], stamp) -> MarkerArray:
-    return MarkerArray(markers=[marker_message(m, stamp) for m in markers])
+def marker_array(markers: list[Marker], stamp, frame_id: str = FRAME_ID) -> MarkerArray:
+    return MarkerArray(markers=[marker_message(m, stamp, frame_id) for m in markers])
 
 
 class SceneTracker:
     """The latest of each input, from the suite's messages; :meth:`markers` draws them.
 
     ``update`` takes a relative topic name (one of INPUT_TOPICS) and its message; it returns
-    None, or the reason a message was not used (the caller logs it)."""
+    None, or the reason a message was not used (the caller logs it).
 
-    def __init__(self, scene: Scene, config: RobotConfig, margin: float):
-        self.scene, self.config = scene, config
+    Args:
+        scene: NAO's :class:`Scene` or a described pair's ``viz.pair_scene.PairScene``.
+        config: what the joint_states are read with (NAO's config, or the described robot).
+        margin: the singularity threshold shown.
+        parse: the actuation_scheme's mask to a scheme (NAO's masks, or the robot's own parse).
+    """
+
+    def __init__(self, scene: Scene, config: RobotConfig, margin: float, parse=parse_mask):
+        self.scene, self.config, self.parse = scene, config, parse
         self.inputs = SceneInputs(margin=margin)
         self.stamp = None  # of the last joint_states used
         self.changed = False
@@ -92,7 +102,7 @@ class SceneTracker:
 
     def on_scheme(self, msg) -> str | None:
         try:
-            self.inputs.scheme = parse_mask(msg.mask)
+            self.inputs.scheme = self.parse(msg.mask)
         except SchemeError as error:
             return f"actuation_scheme: {error}"
         self.inputs.paper_number = int(msg.paper_number) if msg.paper_number > 0 else None

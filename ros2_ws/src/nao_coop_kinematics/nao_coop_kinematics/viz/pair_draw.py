@@ -6,7 +6,7 @@ joint origins base to tip then its tip, the grasp frame (where the second tip ho
 it coincides with the second tip when the loop is closed) and the object's frame.
 :func:`object_span` is the object as a viewer draws it: a box from the first tip to the grasp,
 both hands holding its ends, its cross-section from the box of uniform density with the
-object's inertia (:func:`inertia_sides`; a description gives no shape). :func:`figure` draws
+object's inertia (``object_visual.inertia_sides``; a description gives no shape). :func:`figure` draws
 the three views side by side at one scale, the actuated joints coloured; writing the file is
 the caller's.
 """
@@ -27,8 +27,7 @@ from matplotlib.patches import Patch, Polygon  # noqa: E402
 from matplotlib.ticker import FuncFormatter, MaxNLocator  # noqa: E402
 
 from nao_coop_kinematics.model.arm_pair import ArmPair  # noqa: E402
-from nao_coop_kinematics.model.object_visual import SpanBox, cross_section, span_box  # noqa: E402
-from nao_coop_kinematics.model.robot_description import ObjectSpec  # noqa: E402
+from nao_coop_kinematics.model.object_visual import SpanBox, pair_span  # noqa: E402
 from nao_coop_kinematics.schemes import joint_mask  # noqa: E402
 from nao_coop_kinematics.viz.draw import VIEWS, View, convex_hull, project, set_limits  # noqa: E402
 from nao_coop_kinematics.viz.scene import ACTUATED, LEFT_ARM, OBJECT, PASSIVE, RIGHT_ARM  # noqa: E402
@@ -81,27 +80,10 @@ def pair_points(pair: ArmPair, q: np.ndarray) -> PairPoints:
     )
 
 
-def inertia_sides(spec: ObjectSpec) -> np.ndarray | None:
-    """The sides of the box of uniform density with the object's mass and inertia, along its
-    principal axes [m], or None when no box has that inertia (no mass, or principal moments
-    breaking the triangle inequality, as a point mass's)."""
-    if spec.mass <= 0:
-        return None
-    moments = np.linalg.eigvalsh(spec.inertia)
-    # a box of sides a: I_i = m (a_j^2 + a_k^2) / 12, so a_i^2 = 6 (I_j + I_k - I_i) / m
-    squares = 6.0 * (moments.sum() - 2.0 * moments) / spec.mass
-    return None if np.any(squares <= 1e-12) else np.sqrt(squares)
-
-
 def object_span(pair: ArmPair, points: PairPoints) -> SpanBox | None:
-    """The object as drawn: the box from the first tip to the grasp frame (both rigid on the
-    object), its cross-section the two smaller sides of :func:`inertia_sides`; None when the
-    two coincide (nothing to span: the caller draws the object's frame)."""
-    length = float(np.linalg.norm(points.grasp - points.tips[0]))
-    try:
-        return span_box(points.tips[0], points.grasp, cross_section(inertia_sides(pair.description.object), length))
-    except ValueError:
-        return None
+    """The object as drawn (:func:`object_visual.pair_span`): the box from the first tip to the
+    grasp frame; None when the two coincide."""
+    return pair_span(pair.description.object, points.tips[0], points.grasp)
 
 
 def _groups(points: np.ndarray) -> list[list[int]]:

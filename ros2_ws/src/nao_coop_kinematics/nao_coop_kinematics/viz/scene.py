@@ -56,9 +56,10 @@ LINKS, JOINTS, OBJECT_NS, TORSO_NS, GRASP_NS, STATUS = "links", "joints", "objec
 @dataclass(frozen=True)
 class Marker:
     """One marker, as visualization_msgs/Marker has it (type by name, pose as position and
-    quaternion x, y, z, w), in :data:`FRAME_ID`."""
+    quaternion x, y, z, w), in the scene's frame (NAO's: :data:`FRAME_ID`; a described pair's: its
+    base link). ``mesh_resource``: a MESH_RESOURCE's URI, drawn in ``colour``."""
 
-    kind: str  # CUBE, CYLINDER, LINE_STRIP, LINE_LIST, TEXT_VIEW_FACING
+    kind: str  # CUBE, SPHERE, CYLINDER, LINE_STRIP, LINE_LIST, TEXT_VIEW_FACING, MESH_RESOURCE
     id: int
     namespace: str
     position: np.ndarray
@@ -68,13 +69,15 @@ class Marker:
     points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     colours: tuple[Rgba, ...] = ()
     text: str = ""
+    mesh_resource: str = ""
 
 
 @dataclass
 class SceneInputs:
     """What the scene shows; None where nothing was received yet.
 
-    ``q``: 10 MDH angles [rad]. ``sigma``: smallest singular value of J_s,dep (kinematics
+    ``q``: 10 MDH angles [rad] (a described pair's scene: its N angles, description order).
+    ``sigma``: smallest singular value of J_s,dep (kinematics
     status); ``margin``: the singularity threshold it is compared with. ``eta`` [N^2 m^2 s],
     ``tracking_error`` [rad] and ``saturated_joints`` (NAO names) from the controller.
     """
@@ -249,54 +252,67 @@ class Scene:
         return out
 
     def _texts(self, inputs: SceneInputs) -> list[Marker]:
-        scheme = inputs.scheme
-        if scheme is None:
-            scheme_text = "scheme: none received yet"
-        else:
-            names = ", ".join(self.joint_names[j] for j in scheme.actuated)
-            number = f" (Table 2 no. {inputs.paper_number})" if inputs.paper_number is not None else ""
-            scheme_text = f"scheme {scheme.mask}{number}\nactuated: {names}"
-        eta_text = (
-            "eta so far: no controller status yet" if inputs.eta is None else f"eta so far: {inputs.eta:.4g} N^2 m^2 s"
-        )
-        if inputs.sigma is None:
-            margin_text = "singularity margin: no kinematics status yet"
-        else:
-            near = (
-                f", near a {inputs.nearest_singularity} singularity"
-                if inputs.nearest_singularity not in ("", "none")
-                else ""
-            )
-            margin_text = f"singularity margin: sigma_min {inputs.sigma:.3g} (limit {inputs.margin:g}{near})"
-        if inputs.tracking_error is None:
-            tracking_text, tracking_colour = "tracking error: no controller status yet", TEXT
-        elif inputs.saturated_joints:
-            tracking_text = (
-                f"tracking error {inputs.tracking_error:.2e} rad; SATURATED: {', '.join(inputs.saturated_joints)}"
-            )
-            tracking_colour = DANGER
-        else:
-            tracking_text, tracking_colour = f"tracking error {inputs.tracking_error:.2e} rad; no saturation", GOOD
         top = self.torso_centre[2] + 0.5 * self.torso_sides[2] + 0.2
-        lines = (
-            (scheme_text, TEXT),
-            (eta_text, TEXT),
-            (margin_text, margin_colour(inputs.sigma, inputs.margin)),
-            (tracking_text, tracking_colour),
+        return status_texts(inputs, self.joint_names, np.array([0.0, 0.0, top]))
+
+
+def status_texts(inputs: SceneInputs, joint_names, top: np.ndarray, height: float = TEXT_HEIGHT) -> list[Marker]:
+    """The status lines (the scheme, eta so far, the singularity margin, the tracking error),
+    stacked down from ``top`` (a point in the scene's frame [m]), in the colours of their state.
+
+    Args:
+        inputs: what the scene shows.
+        joint_names: the robot's joints, by index (the scheme's actuated ones are named).
+        top: where the first line goes.
+        height: the letters' height [m].
+    """
+    scheme = inputs.scheme
+    if scheme is None:
+        scheme_text = "scheme: none received yet"
+    else:
+        names = ", ".join(joint_names[j] for j in scheme.actuated)
+        number = f" (Table 2 no. {inputs.paper_number})" if inputs.paper_number is not None else ""
+        scheme_text = f"scheme {scheme.mask}{number}\nactuated: {names}"
+    eta_text = (
+        "eta so far: no controller status yet" if inputs.eta is None else f"eta so far: {inputs.eta:.4g} N^2 m^2 s"
+    )
+    if inputs.sigma is None:
+        margin_text = "singularity margin: no kinematics status yet"
+    else:
+        near = (
+            f", near a {inputs.nearest_singularity} singularity"
+            if inputs.nearest_singularity not in ("", "none")
+            else ""
         )
-        out, z = [], top
-        for index, (text, colour) in enumerate(lines):
-            out.append(
-                Marker(
-                    "TEXT_VIEW_FACING",
-                    index,
-                    STATUS,
-                    np.array([0.0, 0.0, z]),
-                    IDENTITY.copy(),
-                    np.array([0.0, 0.0, TEXT_HEIGHT]),
-                    colour,
-                    text=text,
-                )
+        margin_text = f"singularity margin: sigma_min {inputs.sigma:.3g} (limit {inputs.margin:g}{near})"
+    if inputs.tracking_error is None:
+        tracking_text, tracking_colour = "tracking error: no controller status yet", TEXT
+    elif inputs.saturated_joints:
+        tracking_text = (
+            f"tracking error {inputs.tracking_error:.2e} rad; SATURATED: {', '.join(inputs.saturated_joints)}"
+        )
+        tracking_colour = DANGER
+    else:
+        tracking_text, tracking_colour = f"tracking error {inputs.tracking_error:.2e} rad; no saturation", GOOD
+    lines = (
+        (scheme_text, TEXT),
+        (eta_text, TEXT),
+        (margin_text, margin_colour(inputs.sigma, inputs.margin)),
+        (tracking_text, tracking_colour),
+    )
+    out, z = [], float(top[2])
+    for index, (text, colour) in enumerate(lines):
+        out.append(
+            Marker(
+                "TEXT_VIEW_FACING",
+                index,
+                STATUS,
+                np.array([top[0], top[1], z]),
+                IDENTITY.copy(),
+                np.array([0.0, 0.0, height]),
+                colour,
+                text=text,
             )
-            z -= TEXT_HEIGHT * (1.6 * (text.count("\n") + 1) + 0.4)
-        return out
+        )
+        z -= height * (1.6 * (text.count("\n") + 1) + 0.4)
+    return out
