@@ -9,7 +9,7 @@ help:
 	@echo "make setup   install everything (.venv, ROS 2 wheels, colcon build)"
 	@echo "make lint    ruff: the lint rules and the formatting (pyproject.toml)"
 	@echo "make test    run the whole test suite (and lint)"
-	@echo "make fuzz    the CLI generator with many more cases (NAO_COOP_FUZZ_EXAMPLES, default 20000)"
+	@echo "make fuzz    the CLI generator (NAO_COOP_FUZZ_EXAMPLES, default 20000) and the node fuzzers at full size"
 	@echo "make demo    the main job"
 	@echo "make bench   run the benchmarks (print and write JSON to bench/results/)"
 	@echo "make soak    the 10-minute soak of the whole suite, in both layouts (bench/bench_soak.py)"
@@ -34,10 +34,12 @@ test: build lint
 	@source setup.bash && python -m pytest tests --durations=25 $(PYTEST_ARGS)
 
 # The generator over the command line (tests/reliability/test_cli_generator.py), with more cases
-# than the 2000 of make test; it prints how many it ran.
+# than the 400 of make test (it prints how many it ran), and the node fuzzers of
+# tests/reliability/test_bad_inputs_nodes.py at full size (make test runs a third of each).
 fuzz: build
 	@source setup.bash && NAO_COOP_FUZZ_EXAMPLES=$${NAO_COOP_FUZZ_EXAMPLES:-20000} \
-	    python -m pytest -s -q -p no:cacheprovider tests/reliability/test_cli_generator.py -k generated $(PYTEST_ARGS)
+	    python -m pytest -s -q -p no:cacheprovider tests/reliability/test_cli_generator.py \
+	    tests/reliability/test_bad_inputs_nodes.py -k "generated or random" $(PYTEST_ARGS)
 
 demo:
 	@source setup.bash && tools/demo.sh --compare-engines

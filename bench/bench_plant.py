@@ -22,9 +22,9 @@ import time
 
 import mujoco
 import numpy as np
-import yaml
 from common import RESULTS, timed, write
 
+from nao_coop_dynamics.cli.suite_params import check_suite_file
 from nao_coop_dynamics.control.control import computed_torque
 from nao_coop_dynamics.model.controller_model import controller_dynamics
 from nao_coop_dynamics.model.objects import box_object
@@ -44,24 +44,23 @@ DT, DURATION = 0.01, 6.5
 
 
 def main() -> None:
-    suite = yaml.safe_load((REPO / "config" / "suite.yaml").read_text())
-    common = suite["/**"]["ros__parameters"]
-    kinematics = suite["/**/kinematics"]["ros__parameters"]
     config, table = load_suite()
+    values = check_suite_file(None, config, table)  # config/suite.yaml, the nodes' defaults filled in
+    common, kinematics = values["controller"], values["kinematics"]
     settings = load_mujoco_settings()
-    model, q_grasp = grasped_suite_model(config, common["grasp_nao"], common["object_mass"], common["object_sides"])
-    nominal = box_object(build_model(config), q_grasp, common["object_mass"], np.asarray(common["object_sides"]))
-    demo_scheme = table.parse(common["initial_scheme"])
+    model, q_grasp = grasped_suite_model(config, common.grasp_nao, common.object_mass, common.object_sides)
+    nominal = box_object(build_model(config), q_grasp, common.object_mass, np.asarray(common.object_sides))
+    demo_scheme = table.parse(common.initial_scheme)
     timeline = demo_timeline(
         config,
         ClosureKernel(model),
         demo_scheme,
         q_grasp,
-        kinematics["demo_offsets"],
-        kinematics["demo_duration"],
-        kinematics["demo_moves"],
+        kinematics.demo_offsets,
+        kinematics.demo_duration,
+        kinematics.demo_moves,
         DT,
-        kinematics["singularity_margin"],
+        kinematics.singularity_margin,
     )
     dynamics = controller_dynamics(config, model)
 

@@ -20,7 +20,6 @@ import statistics
 import time
 
 import numpy as np
-import yaml
 from common import timed, write
 
 from nao_coop_dynamics.control.redundant_control import redundant_torque
@@ -35,8 +34,9 @@ from nao_coop_dynamics.study.study import StudySettings, run_study
 from nao_coop_dynamics.study.study_config import load_study_config
 from nao_coop_kinematics.actuation import ActuatedSet, parse_actuated
 from nao_coop_kinematics.closure.sampling import random_grasp
-from nao_coop_kinematics.model.config_io import config_dir, load_robot_config, load_table2
+from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 from nao_coop_kinematics.model.model import build_model, with_grasp
+from nao_coop_kinematics.runtime.params_file import load_suite_object
 from nao_coop_kinematics.schemes import SchemeTable, parse_mask
 
 
@@ -82,8 +82,8 @@ def per_sample(config) -> dict:
 
 def controller_cycle(config, squeeze: float) -> dict:
     """The controller's cycle per number of motors (microseconds, medians of interleaved runs)."""
-    shared = yaml.safe_load((config_dir() / "suite.yaml").read_text())["/**"]["ros__parameters"]
-    grasp, mass, sides = shared["grasp_nao"], shared["object_mass"], shared["object_sides"]
+    shared = load_suite_object()  # config/suite.yaml, the nodes' defaults where it says nothing
+    grasp, mass, sides = shared.grasp_nao, shared.mass, shared.sides
     minimal = suite_dynamics(config, grasp, mass, sides, True)
     redundant = suite_redundant_dynamics(config, grasp, mass, sides, minimal)
     kernel = Kernel(minimal.model)

@@ -1,19 +1,19 @@
-# Parameters of the node suite (ros__parameters). `/**` is shared by every node: the grasp
-# (which defines the object frame 11), the object and the scheme at start. Angles in NAO's
-# convention [rad]. Pass with --ros-args --params-file config/suite.yaml. The node entries
-# are /**/name so that they apply in any namespace (-r __ns:=/x).
-/**:
-  ros__parameters:
-    grasp_nao: [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]
-    object_mass: 0.2            # kg
-    object_sides: [0.1, 0.05, 0.05]   # m, a box between the hands
-    initial_scheme: "4"         # Table 2 no. 4, 11100-00100
-    model_armature: true        # the controller's model includes the rotor inertia (the plant always has it)
+# Parameters of the node suite (ros__parameters), for any robot: NAO (the default) or a described
+# pair (`robot:=so101_pair` on every node, `nao-coop up robot:=so101_pair`). Pass with
+# --ros-args --params-file config/suite.yaml. The node entries are /**/name so that they apply
+# in any namespace (-r __ns:=/x).
+#
+# NAO's own values are the nodes' defaults (nodes/shared.yaml, nodes/kinematics.yaml): the grasp
+# grasp_nao [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0] (NAO's angles, rad), which
+# defines the object frame 11; the box object_mass 0.2 kg, object_sides [0.1, 0.05, 0.05] m;
+# initial_scheme 11100-00100 (Table 2 no. 4); demo_offsets [0.2, 0.1, 0.1, 0.1] rad; max_motors 4.
+# To change one for NAO, give it here, under /**: (or the node's own section). A described robot
+# takes them from its description and refuses them in one line (docs/nodes.md, "Other robots").
 
 /**/sim_driver:
   ros__parameters:
     engine: exact               # exact (KKT, exact closure) or mujoco (independent engine; make demo uses it)
-    rate: 100.0                 # Hz, NAO's own control rate
+    rate: 100.0                 # Hz, NAO's own control rate (and the other robots')
     passive_viscous_friction: 0.0
     stale_damping: 0.05         # N m s / rad when no command arrives
     command_timeout: 0.05       # s
@@ -32,7 +32,6 @@
     rate: 100.0
     lookahead: 10
     singularity_margin: 0.01
-    demo_offsets: [0.2, 0.1, 0.1, 0.1]
     demo_duration: 1.5
     demo_moves: 4
     niceness: 10                # its reference runs lookahead steps ahead: a late cycle delays no command
@@ -43,7 +42,6 @@
     default_timeout: 2.0        # s
     singularity_margin: 0.01
     rest_velocity: 1.0e-6
-    max_motors: 4               # 5-10: set_scheme and the automatic mode may choose redundant schemes
     batch_period: 0.02          # s: joint_states and the reference taken in one batch (0: at each message)
     niceness: 10
 

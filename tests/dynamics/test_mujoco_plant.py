@@ -13,8 +13,8 @@ import pathlib
 
 import numpy as np
 import pytest
-import yaml
 
+from nao_coop_dynamics.cli.suite_params import check_suite_file
 from nao_coop_dynamics.model.controller_model import controller_dynamics
 from nao_coop_dynamics.model.objects import box_object
 from nao_coop_dynamics.model.suite import grasped_suite_model
@@ -34,12 +34,15 @@ DEMO_END = 6.0  # 4 moves of 1.5 s
 
 class Setup:
     def __init__(self, config):
-        suite = yaml.safe_load((REPO / "config" / "suite.yaml").read_text())
-        common = suite["/**"]["ros__parameters"]
-        kinematics = suite["/**/kinematics"]["ros__parameters"]
-        controller = suite["/**/controller"]["ros__parameters"]
         self.config = config
         self.table = SchemeTable(load_table2())
+        values = check_suite_file(None, config, self.table)  # config/suite.yaml, the nodes' defaults filled in
+        controller, kinematics = values["controller"], values["kinematics"]
+        common = {k: getattr(controller, k) for k in ("grasp_nao", "object_mass", "object_sides", "initial_scheme")}
+        controller = {"kp": controller.kp, "kd": controller.kd}
+        kinematics = {
+            k: getattr(kinematics, k) for k in ("demo_offsets", "demo_duration", "demo_moves", "singularity_margin")
+        }
         self.settings = load_mujoco_settings()
         self.model, self.q_grasp = grasped_suite_model(
             config, common["grasp_nao"], common["object_mass"], common["object_sides"]

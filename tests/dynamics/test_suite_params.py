@@ -42,7 +42,9 @@ def test_every_node_has_its_schema_beside_it():
 def test_the_suite_file_is_valid_against_every_schema(suite):
     values = check_suite_file(REPO / "config" / "suite.yaml", *suite)
     assert set(values) == set(SUITE_SCHEMAS)
-    assert values["controller"].initial_scheme == "4" and values["scheme_manager"].max_motors == 4
+    # NAO's own values are the nodes' defaults: the file, for any robot, does not give them
+    assert values["controller"].initial_scheme == "11100-00100" and values["scheme_manager"].max_motors == 4
+    assert values["replay"].loop is False  # no section: the defaults
     assert values["kinematics"].niceness == 10 and values["sim_driver"].engine == "exact"
 
 

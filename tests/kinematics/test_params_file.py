@@ -18,6 +18,7 @@ from nao_coop_kinematics.runtime.params_file import (
     parse_suite_object,
     read_params_file,
     section_node,
+    shared_schema,
 )
 
 ROBOT = Robot({"n_joints": 10})
@@ -109,11 +110,13 @@ def test_reading_a_file(tmp_path):
 
 
 def test_the_committed_suite_object(config):
+    """config/suite.yaml serves every robot: NAO's grasp and object are the shared schema's defaults."""
     suite = load_suite_object()
     file = pathlib.Path(config.source).parent / "suite.yaml"
-    given = yaml.safe_load(file.read_text())["/**"]["ros__parameters"]
-    assert np.allclose(suite.grasp_nao, given["grasp_nao"]) and suite.mass == given["object_mass"]
-    assert np.allclose(suite.sides, given["object_sides"]) and suite.initial_scheme == given["initial_scheme"]
+    assert "/**" not in yaml.safe_load(file.read_text())
+    defaults = shared_schema(config).defaults()
+    assert np.allclose(suite.grasp_nao, defaults.grasp_nao) and suite.mass == defaults.object_mass == 0.2
+    assert np.allclose(suite.sides, defaults.object_sides) and suite.initial_scheme == "11100-00100"
     assert np.array_equal(load_suite_object(file, config).grasp_nao, suite.grasp_nao)
 
 

@@ -102,6 +102,7 @@ def test_the_holding_schemes_are_admissible_and_ranked():
 def test_nao_parses_as_table_2():
     nao = load_suite_robot("")
     assert isinstance(nao, NaoRobot) and nao.joint_names[0] and nao.m == 4
+    assert isinstance(load_suite_robot("nao_t14"), NaoRobot)  # what the launch file passes by default
     assert nao.parse("41").mask == "10100-10001" and nao.parse("4").mask == "11100-00100"  # Table 2
     assert nao.paper_number(nao.parse("10100-10001")) == 41 == nao.paper_number(nao.parse("41"))
     assert nao.paper_number(nao.parse("11111-00000")) == 0  # a redundant set: no number

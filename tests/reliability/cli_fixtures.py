@@ -99,14 +99,16 @@ def make_fixtures(root: pathlib.Path) -> dict[str, pathlib.Path]:
         else suite.replace("kp: 400.0", "kp: -1.0"),
     )
     write("params_string_kd.yaml", suite.replace("kd: 40.0", "kd: fast"))
-    write("params_nan_mass.yaml", suite.replace("object_mass: 0.2", "object_mass: .nan"))
-    write("params_short_grasp.yaml", suite.replace("grasp_nao: [0.2, -0.25,", "grasp_nao: ["))
-    write("params_grasp_strings.yaml", suite.replace("grasp_nao: [0.2,", "grasp_nao: [a,"))
-    write("params_int_scheme.yaml", suite.replace('initial_scheme: "4"', "initial_scheme: 4"))
-    write("params_unknown_scheme.yaml", suite.replace('initial_scheme: "4"', 'initial_scheme: "999"'))
-    write(
-        "params_huge_sides.yaml", suite.replace("object_sides: [0.1, 0.05, 0.05]", "object_sides: [1.0e+300, 1.0, 1.0]")
-    )
+
+    def shared(line: str) -> str:  # the suite file with one shared value (NAO's are its defaults)
+        return f"/**:\n  ros__parameters:\n    {line}\n" + suite
+
+    write("params_nan_mass.yaml", shared("object_mass: .nan"))
+    write("params_short_grasp.yaml", shared("grasp_nao: [1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]"))
+    write("params_grasp_strings.yaml", shared("grasp_nao: [a, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]"))
+    write("params_int_scheme.yaml", shared("initial_scheme: 4"))
+    write("params_unknown_scheme.yaml", shared('initial_scheme: "999"'))
+    write("params_huge_sides.yaml", shared("object_sides: [1.0e+300, 1.0, 1.0]"))
     write("a_file.txt", "not a directory\n")
     return files
 

@@ -5,13 +5,14 @@ generator. Every message must be dropped and counted by kind (the nodes' ``/diag
 every request answered with a reason, every parameter change accepted within its range or
 refused with one; no node may crash, and the loop must still control afterwards.
 
-About 12,000 inputs in all: 7,000 messages, 1,500 requests, 1,500 parameter changes, 2,000
-flooded requests.
+About 12,000 inputs in all under ``make fuzz``: 7,000 messages, 1,500 requests, 1,500 parameter
+changes, 2,000 flooded requests (``make test``: 2,500 messages, 500 requests, 500 changes).
 """
 
 from __future__ import annotations
 
 import math
+import os
 import re
 import time
 from collections import Counter
@@ -36,7 +37,10 @@ from nao_coop_msgs.srv import SetScheme
 
 NAMES = list(load_robot_config().joint_names)  # NAO's names, from config/
 TABLE = SchemeTable(load_table2())
-FLOOD_MESSAGES = 7000  # the flood of test_random_bad_messages_are_dropped_and_counted, over all topics
+# make fuzz (NAO_COOP_FUZZ_EXAMPLES set) runs the node fuzzers at full size; make test at a third
+FUZZING = os.environ.get("NAO_COOP_FUZZ_EXAMPLES") is not None
+FLOOD_MESSAGES = 7000 if FUZZING else 2500  # the flood of test_random_bad_messages_are_dropped_and_counted
+NODE_EXAMPLES = 1500 if FUZZING else 500  # the random set_scheme requests, the random parameter changes
 # The flood's publishers keep all it sends until acknowledged: a reliable KEEP_LAST writer
 # overwrites unacknowledged samples, so on a loaded machine a slow reader would miss the older
 # ones in transport, which no node can count. The latched ones as deep.
@@ -403,7 +407,7 @@ def test_random_set_scheme_requests_are_answered_with_a_reason(suite):
         timeout=st.builds(Duration, sec=st.integers(-5, 0), nanosec=st.integers(0, 300_000_000)),
     )
 
-    @settings(max_examples=1500, **GENERATOR)
+    @settings(max_examples=NODE_EXAMPLES, **GENERATOR)
     @given(request=requests)
     def ask(request):
         response = suite.call(client, request, timeout=10)
@@ -413,7 +417,7 @@ def test_random_set_scheme_requests_are_answered_with_a_reason(suite):
         answers["ok" if response.ok else response.message.split(":")[1].split()[0]] += 1
 
     ask()
-    assert sum(answers.values()) == 1500 and answers["ok"] > 0 and len(answers) > 4, answers
+    assert sum(answers.values()) == NODE_EXAMPLES and answers["ok"] > 0 and len(answers) > 4, answers
     count = len(status)
     suite.wait_for(lambda: sum(not s.stale_input for s in status[count:]) > 20, 30, "control after the requests")
 
@@ -471,7 +475,7 @@ def test_random_parameter_changes_are_validated(suite):
         )
     )
 
-    @settings(max_examples=1500, **GENERATOR)
+    @settings(max_examples=NODE_EXAMPLES, **GENERATOR)
     @given(change=changes)
     def set_parameter(change):
         node, name, value = change
@@ -485,7 +489,7 @@ def test_random_parameter_changes_are_validated(suite):
             assert math.isfinite(value.double_value), (node, name, value)  # never a NaN gain
 
     set_parameter()
-    assert sum(outcomes.values()) == 1500 and outcomes[True] > 0 and outcomes[False] > 0, outcomes
+    assert sum(outcomes.values()) == NODE_EXAMPLES and outcomes[True] > 0 and outcomes[False] > 0, outcomes
     # whatever was accepted, the nodes are up and answer
     for node, client in clients.items():
         assert suite.call(client, SetParameters.Request(parameters=[]), timeout=10) is not None, node

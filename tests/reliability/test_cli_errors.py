@@ -108,7 +108,8 @@ def test_recompute_with_the_suite_parameters_agrees_with_the_recording():
 
 def test_the_suite_parameters_are_the_nodes_values():
     values = controller_parameters(REPO / "config" / "suite.yaml", *load_suite())
-    assert values.kp == 400.0 and values.kd == 40.0 and values.initial_scheme == "4"
+    # NAO's scheme at start is the default (Table 2 no. 4): the file says nothing of it
+    assert values.kp == 400.0 and values.kd == 40.0 and values.initial_scheme == "11100-00100"
     assert len(values.grasp_nao) == 10
     # the controller's own section overrides the shared one, as ROS applies them
     schema = load_schema(SUITE_SCHEMAS["controller"]).resolve(robot_quantities(load_suite()[0]))

@@ -7,7 +7,8 @@ Every case must end with an exit code of 0, 1 or 2 (141 when stdout is a closed 
 traceback, and exactly one line on stderr for 1 and 2 (range warnings aside). Each case also
 knows what it must give: 2 when it holds a bad value the command reads, 0 when all is good.
 
-``NAO_COOP_FUZZ_EXAMPLES`` sets the number of cases (``make test``: 2000; ``make fuzz``: more).
+``NAO_COOP_FUZZ_EXAMPLES`` sets the number of cases (``make test``: 400, about 30 s; ``make fuzz``:
+20000 by default).
 Valid cases are kept cheap: tiny --samples, no study or trajectory that would start its work,
 no demo that would start the node suite (a guard makes sure).
 """
@@ -26,7 +27,7 @@ from hypothesis import strategies as st
 
 from .cli_fixtures import REPO, Q, failure_lines, make_fixtures, run_cli
 
-EXAMPLES = int(os.environ.get("NAO_COOP_FUZZ_EXAMPLES", "2000"))
+EXAMPLES = int(os.environ.get("NAO_COOP_FUZZ_EXAMPLES", "400"))
 COUNTED = {"cases": 0, "codes": {}}
 
 # ---------------------------------------------------------------- the values

@@ -1,7 +1,8 @@
 """``nao-coop demo --robot R`` on two SO-101s and on Baxter, in lock-step: every node runs the
 described robot, the demo moves along its first closed motion, switches live to the scheme next
 easiest to hold, tracks within issue 25's 5 mrad, and the bag, the summary and the plot name
-the URDF's joints; the bag holds the scene of the robot's own meshes; bad robot options are refused in one line before anything starts."""
+the URDF's joints; the bag holds the scene of the robot's own meshes; bad robot options are
+refused in one line before anything starts."""
 
 from __future__ import annotations
 

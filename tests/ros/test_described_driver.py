@@ -135,8 +135,10 @@ def test_nao_only_parameters_are_refused_for_a_described_robot(suite):
 
 
 def test_a_table_2_number_is_refused_for_a_described_robot(suite):
-    """config/suite.yaml's NAO scheme number, given to another robot: one line, exit 2."""
-    process = suite.start("nao_coop_dynamics", "sim_driver", "robot:=so101_pair", label="bad")
+    """A NAO scheme number, given to another robot: one line, exit 2."""
+    process = suite.start(
+        "nao_coop_dynamics", "sim_driver", "robot:=so101_pair", "initial_scheme:='4'", label="bad", params_file=False
+    )
     assert process.wait(60) == 2
     log = suite.log("bad")
     assert "Table 2's numbers are NAO's; so101_pair takes a mask of 5+5 digits or joint names" in log

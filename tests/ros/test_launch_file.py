@@ -28,16 +28,19 @@ def test_the_suite_s_launch_file_starts_installed_nodes_with_the_suite_s_paramet
         find_executable(node.package, node.executable, os.environ["AMENT_PREFIX_PATH"])  # as up finds it
         assert node.params_files == ("/cfg/suite.yaml",)
     assert (REPO / "config" / "suite.yaml").is_file()  # what $(env NAO_COOP_CONFIG) points at
-    assert plan.nodes[-1].params == (("engine", "mujoco"), ("friction_feedforward", "true"))
+    assert all(n.params[0] == ("robot", "nao_t14") for n in plan.nodes)  # the paper's NAO by default
+    assert plan.nodes[-1].params[1:] == (("engine", "mujoco"), ("friction_feedforward", "true"))
     assert plan.nodes[-1].name is None  # a name would rename both of control_loop's nodes
 
 
 def test_arguments_switch_nodes_on_and_off_and_reach_their_parameters():
-    plan = read(SUITE.read_text(), {"record": "true", "scene": "false", "bag": "/tmp/b", "engine": "exact"})
+    given = {"record": "true", "scene": "false", "bag": "/tmp/b", "engine": "exact", "robot": "baxter"}
+    plan = read(SUITE.read_text(), given)
     assert [n.executable for n in plan.nodes] == ["recorder", "scheme_manager", "kinematics", "control_loop"]
-    assert ("output", "/tmp/b") in plan.nodes[0].params and plan.nodes[-1].params[0] == ("engine", "exact")
+    assert ("output", "/tmp/b") in plan.nodes[0].params and plan.nodes[-1].params[1] == ("engine", "exact")
+    assert all(n.params[0] == ("robot", "baxter") for n in plan.nodes)
     assert plan.nodes[0].ros_args() == [
-        "--ros-args", "--params-file", "/cfg/suite.yaml", "-p", "output:=/tmp/b"
+        "--ros-args", "--params-file", "/cfg/suite.yaml", "-p", "robot:=baxter", "-p", "output:=/tmp/b"
     ]  # fmt: skip
 
 

@@ -125,3 +125,41 @@ def test_bad_launch_input_is_one_line_and_starts_nothing(tmp_path):
         result = subprocess.run(["nao-coop", "up", *args], capture_output=True, text=True, timeout=60)
         assert result.returncode == 2 and fragment in result.stderr, result.stderr
         assert "Traceback" not in result.stderr and "started" not in result.stdout
+
+
+def test_up_robot_runs_the_whole_suite_on_a_described_pair(suite, tmp_path):
+    """``nao-coop up --robot so101_pair``: every node on two SO-101s from config/suite.yaml (NAO's
+    own values are the nodes' defaults), the loop on the URDF's joints, the scene with its meshes,
+    the demo tracked; one SIGINT stops it all."""
+    from visualization_msgs.msg import MarkerArray
+
+    from nao_coop_kinematics.runtime.suite_robot import load_described_robot
+    from nao_coop_msgs.msg import ControllerStatus
+
+    names = list(load_described_robot("so101_pair").joint_names)
+    joints = suite.record(JointState, "joint_states", STREAM)
+    status = suite.record(ControllerStatus, "controller/status", STREAM)
+    scenes = suite.record(MarkerArray, "nao_coop/scene", STREAM)
+    process, log = start_up(tmp_path, "--robot", "so101_pair", "engine:=exact", "friction_feedforward:=false")
+    try:
+        wait_for(lambda: len(status) > 200 and scenes, 120, lambda: f"the loop and the scene:\n{output(log)[-3000:]}")
+        assert list(joints[-1].name) == names
+        assert len(children(output(log))) == 4  # the manager, the kinematics node, the scene, control_loop
+        tracked = [s.tracking_error for s in status[-100:] if not s.stale_input]
+        assert tracked and max(tracked) < 5e-3, tracked
+        assert any(k.mesh_resource.startswith("package://") for k in scenes[-1].markers)
+        process.send_signal(signal.SIGINT)
+        assert process.wait(timeout=60) == 0, output(log)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    text = output(log)
+    assert "[up] every node stopped cleanly" in text and "Traceback" not in text, text
+
+
+def test_up_refuses_two_robots_in_one_line(tmp_path):
+    result = subprocess.run(
+        ["nao-coop", "up", "--robot", "baxter", "robot:=so101_pair"], capture_output=True, text=True, timeout=60
+    )
+    assert result.returncode == 2 and "--robot baxter and robot:=so101_pair: give one" in result.stderr
+    assert "Traceback" not in result.stderr

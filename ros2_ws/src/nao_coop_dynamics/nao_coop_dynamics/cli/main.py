@@ -271,6 +271,8 @@ def _cmd_demo(args) -> int:
 
 
 def _run_demo(demo_main, args) -> int:
+    from nao_coop_kinematics.cli.robot_options import nodes_robot
+
     return demo_main(
         lockstep=args.lockstep,
         out=args.out,
@@ -279,22 +281,8 @@ def _run_demo(demo_main, args) -> int:
         compare=args.compare_engines,
         compose=not args.separate,
         motor_fault=args.motor_fault,
-        robot=_demo_robot(args),
+        robot=nodes_robot(args, "demo"),
     )
-
-
-def _demo_robot(args) -> str:
-    """The demo's robot for its nodes: "" for NAO, else the description named by ``--robot``
-    (a quick look has no file the nodes could read)."""
-    from nao_coop_kinematics.cli.robot_options import PAPER_ROBOT, quick_look
-
-    if quick_look(args) is not None:
-        raise UsageError("demo: the nodes read a description: give --robot NAME|FILE, not a quick look")
-    robot = getattr(args, "robot", None)
-    if robot in (None, PAPER_ROBOT):
-        return ""
-    path = pathlib.Path(robot)  # a file: the nodes' working directory may differ
-    return str(path.resolve()) if path.suffix in (".yaml", ".yml") and path.exists() else robot
 
 
 def _suite_parameters(path: str | None) -> dict:

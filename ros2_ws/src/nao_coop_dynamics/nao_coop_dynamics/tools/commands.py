@@ -49,6 +49,7 @@ def _up(args: argparse.Namespace) -> int:
     from nao_coop_dynamics.tools.launch_file import LaunchFileError, parse_overrides, read_launch
     from nao_coop_dynamics.tools.launcher import LaunchError
     from nao_coop_dynamics.tools.up import default_launch_file, package_share, up
+    from nao_coop_kinematics.cli.robot_options import nodes_robot
     from nao_coop_kinematics.cli.support import UsageError
 
     prefix_path = os.environ.get("AMENT_PREFIX_PATH", "")
@@ -58,7 +59,13 @@ def _up(args: argparse.Namespace) -> int:
             text = path.read_text()
         except OSError as error:
             raise UsageError(f"--launch {path}: {error.strerror or error}") from None
-        plan = read_launch(text, parse_overrides(args.arguments), os.environ, package_share(prefix_path), path.name)
+        overrides = parse_overrides(args.arguments)
+        robot = nodes_robot(args, "up") if getattr(args, "robot", None) is not None else None
+        if robot is not None:  # --robot R: the launch file's robot argument
+            if overrides.get("robot", robot) != robot:
+                raise UsageError(f"--robot {args.robot} and robot:={overrides['robot']}: give one")
+            overrides["robot"] = robot or "nao_t14"
+        plan = read_launch(text, overrides, os.environ, package_share(prefix_path), path.name)
         if args.show_args:
             for arg in plan.args:
                 print(f"{arg.name}:={plan.values[arg.name]}  {arg.description}")
@@ -108,10 +115,12 @@ def register(subparsers) -> None:
     watch.set_defaults(run=_watch)
 
     up = subparsers.add_parser("up", help="the whole suite in one command (its launch file); Ctrl-C stops it all")
-    up.add_argument("arguments", nargs="*", metavar="NAME:=VALUE", help="launch arguments, e.g. engine:=exact")
+    up.add_argument(
+        "arguments", nargs="*", metavar="NAME:=VALUE", help="launch arguments, e.g. engine:=exact (--robot R: robot:=R)"
+    )
     up.add_argument("--launch", help="another launch file (default: nao_coop_dynamics' suite.launch.xml)")
     up.add_argument("--show-args", action="store_true", help="list the launch arguments and their values, then exit")
-    up.set_defaults(run=_up)
+    up.set_defaults(run=_up, any_robot=True)
 
 
 def main(argv: list[str] | None = None) -> int:

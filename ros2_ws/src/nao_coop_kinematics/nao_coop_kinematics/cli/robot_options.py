@@ -59,6 +59,24 @@ def add_robot_options(parser) -> None:
     )
 
 
+def nodes_robot(args, command: str) -> str:
+    """The ``robot`` a command gives its nodes: "" for NAO, else the description ``--robot``
+    names, a file made absolute (the nodes' working directory may differ).
+
+    Raises:
+        UsageError: a quick look (``--urdf``, ``--arm-urdf``): it has no file the nodes could read.
+    """
+    import pathlib
+
+    if quick_look(args) is not None:
+        raise UsageError(f"{command}: the nodes read a description: give --robot NAME|FILE, not a quick look")
+    robot = getattr(args, "robot", None)
+    if robot in (None, PAPER_ROBOT):
+        return ""
+    path = pathlib.Path(robot)
+    return str(path.resolve()) if path.suffix in (".yaml", ".yml") and path.exists() else robot
+
+
 def _pose(text: str, which: str) -> list[float]:
     try:
         values = [float(v) for v in text.split()]

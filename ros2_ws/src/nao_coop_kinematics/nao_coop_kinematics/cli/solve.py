@@ -9,15 +9,12 @@ import sys
 
 import numpy as np
 
-SUITE_FILE = "suite.yaml"
-
 
 def default_grasp_nao() -> list[float]:
-    """The suite's grasp (``config/suite.yaml``, NAO's angles)."""
-    from nao_coop_kinematics.model.config_io import config_dir, read_yaml
+    """The suite's grasp (``config/suite.yaml``, else the nodes' default; NAO's angles)."""
+    from nao_coop_kinematics.runtime.params_file import load_suite_object
 
-    data = read_yaml(config_dir() / SUITE_FILE)
-    return list(((data or {}).get("/**") or {}).get("ros__parameters", {})["grasp_nao"])
+    return load_suite_object().grasp_nao.tolist()
 
 
 def run(args: argparse.Namespace) -> int:

@@ -6,7 +6,7 @@ shared:
   robot:
     type: string
     default_value: ""
-    description: "the robot: a description's name (config/robots/NAME.yaml, e.g. so101_pair) or file, the URDF's joints on every message; empty: the paper's NAO T14 (config/nao_t14.yaml)"
+    description: "the robot: a description's name (config/robots/NAME.yaml, e.g. so101_pair) or file, the URDF's joints on every message; empty or nao_t14: the paper's NAO T14 (config/nao_t14.yaml)"
     read_only: true
   grasp_nao:
     type: double_array

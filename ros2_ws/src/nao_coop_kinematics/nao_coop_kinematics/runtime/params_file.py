@@ -115,8 +115,9 @@ def check_params_file(data: Any, source: str, schemas: Mapping[str, ResolvedSche
         schemas: node name -> its resolved schema.
 
     Returns:
-        Node name -> the values it takes from the file. A section for no node, a key no node of
-        its section declares, or a bad value is a :class:`ConfigError`.
+        Node name -> the values it takes from the file (a node the file has no section for:
+        its defaults). A section for no node, a key no node of its section declares, or a bad
+        value is a :class:`ConfigError`.
     """
     for section, values in sections(data, source).items():
         node = section_node(section)
@@ -129,7 +130,14 @@ def check_params_file(data: Any, source: str, schemas: Mapping[str, ResolvedSche
                 raise ConfigError(f"{source}: {section}: {name}: no {node or 'node'} parameter of that name")
             for schema in declaring:
                 _checked(schema, name, value, source, section)
-    return {node: node_parameters(data, source, schema) for node, schema in schemas.items()}
+    present = set(data) if isinstance(data, Mapping) else set()
+
+    def mentioned(node: str) -> bool:
+        return bool(present & {SHARED_SECTION, f"/**/{node}", f"/{node}", node})
+
+    return {
+        node: node_parameters(data, source, schema, shared_only=not mentioned(node)) for node, schema in schemas.items()
+    }
 
 
 def shared_schema(config: RobotConfig | None = None) -> ResolvedSchema:

@@ -191,13 +191,14 @@ def load_described_robot(name_or_file: str) -> DescribedRobot:
 
 
 def load_suite_robot(value: str):
-    """The robot of a node's ``robot`` parameter: :data:`NAO` (empty) for the paper's NAO, else
-    a described robot (:func:`load_described_robot`).
+    """The robot of a node's ``robot`` parameter: :data:`NAO` (empty) or ``nao_t14`` (what a
+    launch file passes by default) for the paper's NAO, else a described robot
+    (:func:`load_described_robot`).
 
     Raises:
         ConfigError: one line naming what is wrong.
     """
-    if value.strip() == NAO:
+    if value.strip() in (NAO, NaoRobot.name):
         from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
 
         return NaoRobot(load_robot_config(), SchemeTable(load_table2()))
