@@ -86,3 +86,17 @@ def test_bad_input_is_one_line_exit_2(capsys, argv, fragment):
     assert main(argv) == 2
     out, err = capsys.readouterr()
     assert out == "" and fragment in err and len(err.strip().splitlines()) == 1
+
+
+def test_set_scheme_with_robot_parses_the_described_robot_s_masks(capsys, calls):
+    """``nao-coop --robot so101_pair set-scheme MASK``: the pair's masks and joint names reach the
+    manager; a mask of Baxter's length or a Table 2 number is one line, exit 2, before any call."""
+    from nao_coop_dynamics.cli.main import main as nao_coop
+
+    assert nao_coop(["--robot", "so101_pair", "set-scheme", "01010-01010"]) == 0
+    assert calls["call"][0] == "01010-01010"
+    del calls["call"]
+    for bad, fragment in (("0110100-1101011", "0110100-1101011"), ("41", "Table 2's numbers are NAO's")):
+        assert nao_coop(["set-scheme", bad, "--robot", "so101_pair"]) == 2
+        err = capsys.readouterr().err
+        assert fragment in err and err.count("\n") == 1 and "call" not in calls, err

@@ -19,13 +19,23 @@ def _run(args: argparse.Namespace) -> int:
 
 def _set_scheme(args: argparse.Namespace) -> int:
     from nao_coop_dynamics.tools.set_scheme import call
-    from nao_coop_kinematics.cli.support import parse_scheme
+    from nao_coop_kinematics.cli.robot_options import nodes_robot
+    from nao_coop_kinematics.cli.support import UsageError, parse_scheme
     from nao_coop_kinematics.model.config_io import load_robot_config, load_table2
-    from nao_coop_kinematics.schemes import SchemeTable
+    from nao_coop_kinematics.schemes import SchemeError, SchemeTable
 
-    config = load_robot_config(args.config, inertia_source=args.inertia_source)
     # the same parse as the manager's: a typo is bad input here, not a refusal there
-    parse_scheme(args.scheme, SchemeTable(load_table2()), config)
+    robot = nodes_robot(args, "set-scheme")
+    if robot:  # --robot R: R's masks and joint names
+        from nao_coop_kinematics.runtime.suite_robot import load_described_robot
+
+        try:
+            load_described_robot(robot).parse(args.scheme)
+        except SchemeError as error:
+            raise UsageError(str(error)) from None
+    else:
+        config = load_robot_config(args.config, inertia_source=args.inertia_source)
+        parse_scheme(args.scheme, SchemeTable(load_table2()), config)
     code, line, answered = call(
         args.scheme, args.strictness, not args.at_rest, args.timeout, args.switch_timeout, args.service
     )
@@ -88,7 +98,9 @@ def register(subparsers) -> None:
     run.set_defaults(run=_run)
 
     set_scheme = subparsers.add_parser("set-scheme", help="switch the running suite's actuation scheme")
-    set_scheme.add_argument("scheme", help="a mask (10100-10001), a Table 2 number or joint names")
+    set_scheme.add_argument(
+        "scheme", help="a mask (10100-10001), a Table 2 number or joint names (--robot R: R's masks or joint names)"
+    )
     set_scheme.add_argument(
         "--strictness",
         choices=list(STRICTNESS),
@@ -106,7 +118,7 @@ def register(subparsers) -> None:
     set_scheme.add_argument(
         "--service", default="scheme_manager/set_scheme", help="the manager's service (default %(default)s)"
     )
-    set_scheme.set_defaults(run=_set_scheme)
+    set_scheme.set_defaults(run=_set_scheme, any_robot=True)
 
     watch = subparsers.add_parser("watch", help="the live suite in the terminal, refreshed in place")
     watch.add_argument("--duration", type=seconds, help="stop after this many seconds (default: Ctrl-C)")
