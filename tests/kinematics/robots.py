@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import pathlib
+import re
 
 from nao_coop_kinematics.model.arm_pair import ArmPair, build_arm_pair
 from nao_coop_kinematics.model.robot_description import RobotDescription, load_description
@@ -20,3 +21,10 @@ def description(name: str) -> RobotDescription:
 @functools.cache
 def pair(name: str) -> ArmPair:
     return build_arm_pair(description(name))
+
+
+def heavier(text: str, factor: float = 1.01) -> str:
+    """A URDF with its last ``<mass value=...>`` times ``factor`` (a link of the second arm; the
+    first may be the base's, which no chain joint moves)."""
+    match = list(re.finditer(r'<mass value="([^"]+)"', text))[-1]
+    return text[: match.start(1)] + repr(float(match.group(1)) * factor) + text[match.end(1) :]

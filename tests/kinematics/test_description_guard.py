@@ -7,7 +7,6 @@ the node is said once, and said again when it comes back."""
 from __future__ import annotations
 
 import functools
-import re
 import shutil
 
 import pytest
@@ -16,6 +15,8 @@ from nao_coop_kinematics.model.pair_urdf import pair_urdf
 from nao_coop_kinematics.runtime.description_guard import DescriptionGuard, description_files
 from nao_coop_kinematics.runtime.log_line import Severity
 from nao_coop_kinematics.runtime.suite_robot import load_described_robot
+
+from .robots import heavier
 
 
 @functools.cache
@@ -29,14 +30,6 @@ def test_its_own_description_is_the_same_robot(name):
     for text in (pair_urdf(robot(name).pair), robot(name).pair.reduced.urdf):
         line = guard.received(text)
         assert line.severity == Severity.INFO and robot(name).fingerprint in line.text
-
-
-def heavier(text: str) -> str:
-    """The URDF with its last ``<mass value=...>`` 1 % heavier (a link of the second arm; the
-    first may be the base's, which no chain joint moves)."""
-    match = list(re.finditer(r'<mass value="([^"]+)"', text))[-1]
-    value = float(match.group(1)) * 1.01
-    return text[: match.start(1)] + repr(value) + text[match.end(1) :]
 
 
 @pytest.mark.parametrize(

@@ -6,9 +6,9 @@ said once, and the node runs on with the robot it loaded."""
 from __future__ import annotations
 
 import pathlib
-import re
 
 import yaml
+from kinematics.robots import heavier
 from std_msgs.msg import String
 
 from nao_coop_kinematics.model.pair_urdf import pair_urdf
@@ -42,8 +42,7 @@ def test_another_robots_description_and_a_changed_file_are_said_in_one_line(suit
     own = f"robot_description: so101_pair ({load_described_robot(str(path)).fingerprint}), the robot this node runs"
     suite.wait_for(lambda: own in suite.log("controller"), 60, "its own taken")
     text = urdf.read_text()
-    mass = list(re.finditer(r'<mass value="([^"]+)"', text))[-1]
-    urdf.write_text(text[: mass.start(1)] + repr(float(mass.group(1)) * 2) + text[mass.end(1) :])
+    urdf.write_text(heavier(text, 2.0))
     suite.wait_for(lambda: "changed under the running node" in suite.log("controller"), 30, "the change said")
     log = suite.log("controller")
     assert log.count("changed under the running node") == 1 and "Traceback" not in log

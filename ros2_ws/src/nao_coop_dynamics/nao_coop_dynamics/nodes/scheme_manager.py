@@ -27,7 +27,7 @@ from nao_coop_dynamics.runtime.scheme_switcher import suite_switcher
 from nao_coop_kinematics.ros.description_watch import watch_description
 from nao_coop_kinematics.ros.executors import SpinThread
 from nao_coop_kinematics.ros.health import Health
-from nao_coop_kinematics.ros.parameters import Parameters, initial_scheme_follower
+from nao_coop_kinematics.ros.parameters import Parameters, robot_scheme_follower
 from nao_coop_kinematics.ros.qos import LATCHED, LATCHED_IN, SERVICE, STREAM
 from nao_coop_kinematics.ros.runner import run_node
 from nao_coop_kinematics.ros.scheme_msgs import scheme_message
@@ -54,14 +54,13 @@ class SchemeManager(Node):
         robot = p.declare_robot(__file__)  # NAO's or a described pair (runtime/suite_robot.py)
         # nodes/scheme_manager.yaml: the values at start; the live ones (not read-only) through p.get
         v = self.values = p.declare_node(__file__, suite_quantities(robot))
+        scheme = robot_scheme_follower(p, robot).joint_set  # NAO's or the robot's own parse
         if isinstance(robot, NaoRobot):
             self.config, self.table = robot.config, robot.table
-            scheme = initial_scheme_follower(p, self.table, self.config.joint_names).joint_set
             self.switch = suite_switcher(self.config, self.table, v, scheme, p.get)  # raises for an inadmissible one
         else:
             p.refuse_nao_only(v, robot.name)
             self.config, self.table = robot, None  # the message adapters take the robot itself
-            scheme = robot.parse(v.initial_scheme)  # checked by the schema already
             self.switch = pair_switcher(robot, v, scheme, p.get)  # raises: m motors exactly, admissible
             p.checks.update(refusals(robot))  # a later change refused in the same words
             self.get_logger().info(f"{robot.name} ({robot.fingerprint}): {robot.m} motors exactly, no heat model yet")

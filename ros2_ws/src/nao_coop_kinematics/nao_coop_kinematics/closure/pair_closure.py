@@ -102,9 +102,13 @@ class PairClosure:
             q[dependent] += step * (MAX_STEP / biggest if biggest > MAX_STEP else 1.0)
         return PairClosureResult(q, PairClosureStatus.UNREACHABLE, residual, iterations)
 
-    def rates(self, q: np.ndarray, qd_actuated: np.ndarray, actuated: tuple[int, ...]) -> np.ndarray:
-        """All joint rates from the actuated ones: J_c,D qd_D = -J_c,A qd_A."""
-        jacobian, dependent = self.jacobian(q), [j for j in range(self.pair.n) if j not in actuated]
+    def rates(
+        self, q: np.ndarray, qd_actuated: np.ndarray, actuated: tuple[int, ...], jacobian: np.ndarray | None = None
+    ) -> np.ndarray:
+        """All joint rates from the actuated ones: J_c,D qd_D = -J_c,A qd_A (``jacobian``: J_c at
+        q when the caller has it)."""
+        jacobian = self.jacobian(q) if jacobian is None else jacobian
+        dependent = [j for j in range(self.pair.n) if j not in actuated]
         qd = np.zeros(self.pair.n)
         qd[list(actuated)] = qd_actuated
         rhs = -jacobian[:, list(actuated)] @ qd_actuated
@@ -123,10 +127,17 @@ class PairClosure:
         return second - grasp
 
     def accelerations(
-        self, q: np.ndarray, qd: np.ndarray, qdd_actuated: np.ndarray, actuated: tuple[int, ...]
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        qdd_actuated: np.ndarray,
+        actuated: tuple[int, ...],
+        jacobian: np.ndarray | None = None,
     ) -> np.ndarray:
-        """All joint accelerations: J_c,D qdd_D = -(J_c,A qdd_A + Jdot qd)."""
-        jacobian, dependent = self.jacobian(q), [j for j in range(self.pair.n) if j not in actuated]
+        """All joint accelerations: J_c,D qdd_D = -(J_c,A qdd_A + Jdot qd) (``jacobian``: J_c at q
+        when the caller has it)."""
+        jacobian = self.jacobian(q) if jacobian is None else jacobian
+        dependent = [j for j in range(self.pair.n) if j not in actuated]
         qdd = np.zeros(self.pair.n)
         qdd[list(actuated)] = qdd_actuated
         rhs = -(jacobian[:, list(actuated)] @ qdd_actuated + self.drift(q, qd))

@@ -48,10 +48,11 @@ class PairClosureKernel:
         """
         solved = self.closure.solve(tuple(scheme.actuated), q_act, q_warm)
         status = STATUS[solved.status]
-        sigma = self.sigma(solved.q, scheme)
+        jacobian = self.closure.jacobian(solved.q)  # once, for the margin and the rates
+        sigma = self.closure.dependent_sigma(jacobian, scheme.dependent)
         qd = np.full(self.pair.n, np.nan)
         if status == ClosureStatus.OK:
-            qd = self.closure.rates(solved.q, np.asarray(qd_act, float), tuple(scheme.actuated))
+            qd = self.closure.rates(solved.q, np.asarray(qd_act, float), tuple(scheme.actuated), jacobian)
         return ClosureState(solved.q, qd, solved.residual, solved.iterations, status, sigma)
 
     def solve_path(
@@ -92,10 +93,11 @@ class PairClosureKernel:
             if status != ClosureStatus.OK:
                 solved = k
                 break
-            q[k], sigma[k] = result.q, self.sigma(result.q, scheme)
+            jacobian = closure.jacobian(result.q)  # once per sample: the margin, the rates, the accelerations
+            q[k], sigma[k] = result.q, closure.dependent_sigma(jacobian, scheme.dependent)
             if qd is not None:
-                qd[k] = closure.rates(result.q, qd_act[k], act)
-                qdd[k] = closure.accelerations(result.q, qd[k], qdd_act[k], act)
+                qd[k] = closure.rates(result.q, qd_act[k], act, jacobian)
+                qdd[k] = closure.accelerations(result.q, qd[k], qdd_act[k], act, jacobian)
             rate = (result.q - warm) / dt
             warm = result.q
         statuses += [ClosureStatus.UNREACHABLE] * (samples - len(statuses))

@@ -28,12 +28,15 @@ class PairPath:
     qdd: np.ndarray
 
 
-def demo_step(pair: ArmPair, scheme: tuple[int, ...], amplitude: float) -> np.ndarray:
+def demo_step(
+    pair: ArmPair, scheme: tuple[int, ...], amplitude: float, closure: PairClosure | None = None
+) -> np.ndarray:
     """The actuated joints' move at the demo's turn: the motion basis' first direction at the
     initial configuration, scaled so that its largest joint moves ``amplitude`` [rad] (on every
     joint: a scheme near its singularity moves no faster), restricted to ``scheme``. Of its two
     senses, the one that keeps further from the scheme's singularities on the way (the smallest
     sigma of J_c,D at a few closed points; SO-101's first sense nears one within 0.15 rad).
+    ``closure``: the pair's, when the caller has one (it keeps Pinocchio's data).
 
     Raises:
         PlanningError: the initial configuration is a special one (J_c loses rank there).
@@ -44,13 +47,15 @@ def demo_step(pair: ArmPair, scheme: tuple[int, ...], amplitude: float) -> np.nd
         raise PlanningError(f"{pair.name}: the initial configuration is a special one: no demo path")
     direction = basis[:, 0]
     step = (amplitude * direction / np.abs(direction).max())[a]
-    return max((step, -step), key=lambda s: _least_sigma(pair, a, s))
+    closure = PairClosure(pair) if closure is None else closure
+    return max((step, -step), key=lambda s: _least_sigma(closure, a, s))
 
 
-def _least_sigma(pair: ArmPair, actuated: list[int], step: np.ndarray, points: int = 8) -> float:
+def _least_sigma(closure: PairClosure, actuated: list[int], step: np.ndarray, points: int = 8) -> float:
     """The smallest sigma of J_c,D along the closed move ``step`` of ``actuated`` (0 where it
     does not close)."""
-    closure, q = PairClosure(pair), pair.q_initial.copy()
+    pair = closure.pair
+    q = pair.q_initial.copy()
     dependent = [j for j in range(pair.n) if j not in actuated]
     least = np.inf
     for r in np.linspace(0.0, 1.0, points)[1:]:
@@ -78,7 +83,7 @@ def demo_path(pair: ArmPair, scheme: tuple[int, ...], seconds: float, amplitude:
         PlanningError: the loop does not close along it (a special configuration, or too far).
     """
     closure, a = PairClosure(pair), list(scheme)
-    step = demo_step(pair, scheme, amplitude)
+    step = demo_step(pair, scheme, amplitude, closure)
     t = np.arange(0.0, seconds + 0.5 / rate, 1.0 / rate)
     half = seconds / 2.0
     out, back = quintic(t, half), quintic(t - half, half)
