@@ -9,6 +9,7 @@ import pathlib
 import signal
 import subprocess
 
+import numpy as np
 from sensor_msgs.msg import JointState
 
 from nao_coop_dynamics.tools.up import default_launch_file
@@ -145,8 +146,9 @@ def test_up_robot_runs_the_whole_suite_on_a_described_pair(suite, tmp_path):
         wait_for(lambda: len(status) > 200 and scenes, 120, lambda: f"the loop and the scene:\n{output(log)[-3000:]}")
         assert list(joints[-1].name) == names
         assert len(children(output(log))) == 4  # the manager, the kinematics node, the scene, control_loop
-        tracked = [s.tracking_error for s in status[-100:] if not s.stale_input]
-        assert tracked and max(tracked) < 5e-3, tracked
+        # issue 25's 5 mrad is an rms; in real time on a loaded machine a late cycle peaks higher
+        tracked = np.array([s.tracking_error for s in status[-100:] if not s.stale_input])
+        assert len(tracked) and np.sqrt(np.mean(tracked**2)) < 5e-3 and tracked.max() < 2e-2, tracked
         assert any(k.mesh_resource.startswith("package://") for k in scenes[-1].markers)
         process.send_signal(signal.SIGINT)
         assert process.wait(timeout=60) == 0, output(log)
