@@ -2,7 +2,8 @@
 of the commands on time at 100 Hz): ``nao-coop demo --robot R`` as cli.demo.run_demo runs it
 (recorder, scheme manager, kinematics node, scene node, and the driver with the controller in one
 process), its live switch included, read back from its bag. Per run: commands on time (out before
-the next step), the joint_states -> command latency p50 / p99, the tracking error, and each
+the next step), the loop's rate (the driver's steps: a plant too slow for the machine steps
+late), the joint_states -> command latency p50 / p99, the tracking error, and each
 node's CPU per cycle (utime + stime over the joint_states recorded between the first state and
 the stop). Several runs: these machines are shared, and one run's figure is noisy.
 
@@ -59,6 +60,8 @@ def one_run(root: pathlib.Path, robot: str, engine: str, seconds: float) -> dict
     cycles = sum(1 for topic, t, _ in messages if topic.endswith("/joint_states") and t0 <= t <= t1)
     return {
         "load_average_1min_at_start": load,
+        "loop_rate_hz": run["loop_rate_hz"],
+        "states": sum(1 for topic, _, _ in messages if topic.endswith("/joint_states") and "passive" not in topic),
         "commands": run["commands"],
         "on_time_share": run["on_time_share"],
         "answered_share": run["answered_share"],
@@ -87,7 +90,8 @@ def main() -> None:
         runs.append(r)
         cpu = ", ".join(f"{name} {us:.0f}" for name, us in r["cpu_us_per_cycle"].items())
         print(
-            f"{args.robot} composed, {args.engine}, run {k + 1}: {r['commands']} commands, "
+            f"{args.robot} composed, {args.engine}, run {k + 1}: loop {r['loop_rate_hz']:.1f} Hz, {r['states']} "
+            f"states, {r['commands']} commands, "
             f"{100 * r['on_time_share']:.2f} % on time (goal >= {100 * GOAL_ON_TIME:.1f} %), latency p50 "
             f"{r['latency_p50_ms']:.2f} ms p99 {r['latency_p99_ms']:.2f} ms, tracking rms "
             f"{1e3 * r['tracking_error_rms_rad']:.2f} mrad max {1e3 * r['tracking_error_max_rad']:.2f} mrad, "
