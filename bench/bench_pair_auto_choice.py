@@ -1,7 +1,8 @@
 """The automatic mode's choice for a described pair over all its admissible schemes
-(control/pair_auto_choice.py), on a reference of 10 closed samples ahead, against the
-scheme-by-scheme way (PairDynamics.inverse per scheme and sample, as control/switching.py
-predicts NAO's), measured in the same run. Issue 25's goal: <= 50 ms for baxter's 3003.
+(control/pair_auto_choice.py), on a reference of 10 closed samples ahead and of 200 (what the
+scheme manager buffers: the ranking on 10 of them, the schemes tried judged on all), against
+the scheme-by-scheme way (PairDynamics.inverse per scheme and sample, as control/switching.py
+predicts NAO's) on the 10, measured in the same run. Issue 25's goal: <= 50 ms for baxter's 3003.
 
     python bench/bench_pair_auto_choice.py
 """
@@ -23,20 +24,23 @@ from nao_coop_kinematics.model.robot_description import load_description
 
 ROBOTS = ["so101_pair", "baxter"]
 SAMPLES = 10
+BUFFERED = 200
 
 
 def measure(name: str) -> dict:
     pair = closed_initial(build_arm_pair(load_description(name)))
     admissible = [v.actuated for v in pair_census(pair).admissible]
-    settings = PairStudySettings(trajectories=1, seed=1, mode="shared", samples=5 * SAMPLES + 1)
+    settings = PairStudySettings(trajectories=1, seed=1, mode="shared", samples=BUFFERED)
     motion = shared_motion(pair, admissible, 0, settings)
     path = motion.path
-    reference = [(path.t[k], path.q[k], path.qd[k], path.qdd[k]) for k in range(0, len(path.t), 5)][:SAMPLES]
+    buffered = [(path.t[k], path.q[k], path.qd[k], path.qdd[k]) for k in range(len(path.t))]
+    reference = buffered[:: BUFFERED // SAMPLES][:SAMPLES]
     dynamics = PairDynamics(pair, motion.case.model)
     chooser = PairAutoChoice(dynamics, admissible, peak_torques(pair))
     current = motion.case.end_scheme
     choice = chooser.choose(current, reference, 0.05, 0.1)
     batched = statistics.median(timed(lambda: chooser.choose(current, reference, 0.05, 0.1), 15))
+    long = statistics.median(timed(lambda: chooser.choose(current, buffered, 0.05, 0.1), 7))
     some = admissible[:: max(1, len(admissible) // 40)]  # the scheme-by-scheme way, on a share, scaled
 
     def one_by_one():
@@ -50,6 +54,8 @@ def measure(name: str) -> dict:
         "schemes": len(admissible),
         "samples": len(reference),
         "choice_s": batched,
+        "buffered_samples": len(buffered),
+        "choice_buffered_s": long,
         "scheme_by_scheme_s": loop,
         "speedup": loop / batched,
         "tried": choice.tried,
@@ -64,7 +70,8 @@ def main() -> None:
         print(
             f"{r['robot']}: the choice among {r['schemes']} schemes over {r['samples']} samples in "
             f"{1e3 * r['choice_s']:.1f} ms (goal <= 50 ms for baxter), scheme by scheme "
-            f"{1e3 * r['scheme_by_scheme_s']:.0f} ms: {r['speedup']:.0f}x; {r['tried']} tried"
+            f"{1e3 * r['scheme_by_scheme_s']:.0f} ms: {r['speedup']:.0f}x; {r['tried']} tried; over "
+            f"{r['buffered_samples']} samples: {1e3 * r['choice_buffered_s']:.1f} ms"
         )
     print(f"wrote {write('pair_auto_choice', {'runs': runs})}")
 

@@ -78,3 +78,36 @@ def test_a_current_scheme_that_is_not_admissible_is_refused():
     (bad,) = [v.actuated for v in pair_census(p).verdicts if not v.admissible]
     with pytest.raises(ValueError, match="is not one of the admissible ones"):
         chooser.choose(bad, reference, 0.0, 0.0)
+
+
+def test_a_long_reference_is_ranked_on_a_few_samples_and_judged_on_all():
+    """200 samples ahead (what the manager buffers): the ranking runs on RANKING_SAMPLES of them,
+    the choice keeps its margin and its peaks, saves, and states its eta and the current one's
+    on the whole reference (each scheme's CLIDM, sample by sample)."""
+    from nao_coop_dynamics.control.pair_auto_choice import RANKING_SAMPLES, thinned
+
+    p = closed_initial(pair("so101_pair"))
+    admissible = [v.actuated for v in pair_census(p).admissible]
+    motion = shared_motion(p, admissible, 0, PairStudySettings(trajectories=1, seed=3, mode="shared", samples=200))
+    path = motion.path
+    reference = [(path.t[k], path.q[k], path.qd[k], path.qdd[k]) for k in range(len(path.t))]
+    dynamics, peaks = PairDynamics(p, motion.case.model), peak_torques(p)
+    current = motion.case.end_scheme
+    choice = PairAutoChoice(dynamics, admissible, peaks).choose(current, reference, 0.05, 0.1)
+    t = np.array([r[0] for r in reference])
+
+    def whole(scheme):
+        results = [dynamics.inverse(q, qd, qdd, scheme) for _, q, qd, qdd in reference]
+        tau = np.array([r.tau for r in results])
+        ratio = float(np.max(np.abs(tau[:, list(scheme)]) / peaks[list(scheme)]))
+        return float(np.trapezoid(np.sum(tau**2, axis=1), t)), ratio, min(r.sigma for r in results)
+
+    current_eta, _, _ = whole(current)
+    assert choice.current_eta == pytest.approx(current_eta, rel=1e-7)
+    assert choice.scheme is not None  # this motion has a better scheme
+    eta, ratio, sigma = whole(choice.scheme)
+    assert choice.best_eta == pytest.approx(eta, rel=1e-7) and ratio <= 1.0 and sigma >= 0.05
+    assert choice.saving > 0.1 and choice.saving == pytest.approx(1.0 - eta / current_eta, rel=1e-9)
+    few = thinned(reference, RANKING_SAMPLES)
+    assert len(few) == RANKING_SAMPLES and few[0] is reference[0] and few[-1] is reference[-1]
+    assert thinned(reference[:3], RANKING_SAMPLES) == reference[:3]

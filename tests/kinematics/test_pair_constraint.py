@@ -67,3 +67,23 @@ def test_the_motion_basis_is_orthonormal_in_the_null_space(name, seed):
     np.testing.assert_allclose(basis.T @ basis, np.eye(m), atol=1e-12)
     np.testing.assert_allclose(constraint_jacobian(p, data, q) @ basis, 0.0, atol=1e-10)
     assert motion_basis(p, data, q, m + 1) is None  # the rank is not N - (m + 1)
+
+
+@settings(max_examples=10)
+@given(st.sampled_from(ROBOTS), st.integers(0, 2**32 - 1), st.integers(1, 6))
+def test_the_batched_bases_span_what_each_basis_spans(name, seed, count):
+    """motion_bases over a few configurations: each the same null space as motion_basis's (the
+    same projector N N^T; a basis is one up to a rotation), None when one of them has another rank."""
+    from nao_coop_kinematics.closure.pair_constraint import motion_bases
+
+    p = pair(name)
+    rng = np.random.default_rng(seed)
+    qs = [rng.uniform(p.lower, p.upper) for _ in range(count)]
+    data = p.with_grasp(qs[0]).createData()
+    m = p.n - 6
+    bases = motion_bases(p, data, qs, m)
+    assert bases is not None and bases.shape == (count, p.n, m)
+    for q, basis in zip(qs, bases):
+        single = motion_basis(p, data, q, m)
+        np.testing.assert_allclose(basis @ basis.T, single @ single.T, atol=1e-10)
+    assert motion_bases(p, data, qs, m + 1) is None

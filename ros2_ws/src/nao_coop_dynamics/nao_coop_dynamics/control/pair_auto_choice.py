@@ -4,11 +4,15 @@
 Over a reference ahead [(t, q, qd, qdd)], the basis N and Gamma are computed once per sample,
 so N^T Gamma is shared, and every scheme's torques come from one expansion of minors
 (model/every_scheme_torques.py): each candidate costs its share of one batched computation,
-not its own m x m solves. The candidates are ranked by predicted eta (eq. 48, the trapezoid);
-the conditions are checked in that order and the first that passes is the choice: its margin
-(the smallest singular value of N_A along the reference) at least ``margin``, its torques
-within the peaks, and a saving of more than ``threshold`` against the current scheme. So the
-SVDs run for the schemes tried, not for the thousands ranked (Baxter: 3003).
+not its own m x m solves. The ranking runs on at most :data:`RANKING_SAMPLES` samples of the
+reference, evenly spaced with both ends (the expansion's cost grows with the samples: Baxter's
+3003 schemes over 200 samples took 0.23 s, over 10 about 12 ms). The candidates are ranked by
+that predicted eta (eq. 48, the trapezoid); each tried in that order is then judged on the
+whole reference, with its own m x m solves per sample (N_A^T tau_A = N^T Gamma): its margin
+(the smallest singular value of N_A) at least ``margin``, its torques within the peaks, and a
+saving of more than ``threshold`` against the current scheme's eta on the whole reference. The
+first that passes is the choice. So the solves and SVDs run for the schemes tried, not for the
+thousands ranked.
 """
 
 from __future__ import annotations
@@ -19,6 +23,8 @@ import numpy as np
 
 from nao_coop_dynamics.model.every_scheme_torques import EverySchemeTorques
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
+
+RANKING_SAMPLES = 10  # of the reference, for the ranking; the choice is judged on all of them
 
 
 @dataclass(frozen=True)
@@ -59,7 +65,7 @@ class PairAutoChoice:
             (eta (S,), peak ratio (S,), N (T, n, m)); eta is inf where det N_A vanishes.
         """
         t = np.array([r[0] for r in reference])
-        basis = np.stack([self.dynamics.basis(q, self.m) for _, q, _, _ in reference])
+        basis = self.dynamics.bases([r[1] for r in reference], self.m)
         gamma = np.stack([self.dynamics.tree_torques(q, qd, qdd) for _, q, qd, qdd in reference])
         tau, _ = self.torques(basis, np.einsum("tnm,tn->tm", basis, gamma))  # (S, m, T)
         with np.errstate(invalid="ignore", over="ignore"):
@@ -82,20 +88,51 @@ class PairAutoChoice:
         """
         if tuple(current) not in self.index:
             raise ValueError(f"the current scheme {tuple(current)} is not one of the admissible ones")
-        eta, ratio, basis = self.predictions(reference)
-        current_eta = float(eta[self.index[tuple(current)]])
+        ranked_eta, _, _ = self.predictions(thinned(reference, RANKING_SAMPLES))
+        whole = _Whole(self, reference)
+        current_eta, _, _ = whole.judge(tuple(current))
         tried = 0
-        for s in np.argsort(eta, kind="stable"):
-            if not eta[s] < current_eta:
+        for s in np.argsort(ranked_eta, kind="stable"):
+            if not ranked_eta[s] < ranked_eta[self.index[tuple(current)]]:
                 break  # ranked: nothing below saves anything
             tried += 1
-            if ratio[s] > 1.0:
+            eta, ratio, sigma = whole.judge(self.schemes[s])
+            if ratio > 1.0 or sigma < margin or not eta < current_eta:
                 continue
-            sigma = np.linalg.svd(basis[:, list(self.schemes[s]), :], compute_uv=False)[:, -1].min()
-            if sigma < margin:
-                continue
-            saving = 1.0 - eta[s] / current_eta if current_eta > 0 else 0.0
+            saving = 1.0 - eta / current_eta if current_eta > 0 else 0.0
             if saving <= threshold:
-                break  # the best feasible one saves too little: so does every one after it
-            return PairChoice(self.schemes[s], current_eta, float(eta[s]), float(saving), tried)
+                continue  # on the whole reference the order may differ from the ranking's
+            return PairChoice(self.schemes[s], current_eta, eta, float(saving), tried)
         return PairChoice(None, current_eta, current_eta, 0.0, tried)
+
+
+def thinned(reference: list, most: int) -> list:
+    """At most ``most`` samples of ``reference``, evenly spaced, the first and the last kept."""
+    if len(reference) <= most:
+        return list(reference)
+    return [reference[int(k)] for k in np.unique(np.linspace(0, len(reference) - 1, most).round())]
+
+
+class _Whole:
+    """A scheme judged on the whole reference: N and N^T Gamma once, then per scheme its torques
+    (one m x m solve per sample), eta, largest |tau| / peak and smallest sigma of N_A."""
+
+    def __init__(self, choice: PairAutoChoice, reference):
+        dynamics, m = choice.dynamics, choice.m
+        self.peaks, self.t = choice.peaks, np.array([r[0] for r in reference])
+        self.basis = dynamics.bases([r[1] for r in reference], m)
+        gamma = np.stack([dynamics.tree_torques(q, qd, qdd) for _, q, qd, qdd in reference])
+        self.projected = np.einsum("tnm,tn->tm", self.basis, gamma)
+
+    def judge(self, scheme: tuple[int, ...]) -> tuple[float, float, float]:
+        """(eta, peak ratio, sigma) of ``scheme``; eta inf where N_A is singular."""
+        rows = self.basis[:, list(scheme), :]  # (T, m, m): N_A
+        sigma = float(np.linalg.svd(rows, compute_uv=False)[:, -1].min())
+        try:
+            tau = np.linalg.solve(np.transpose(rows, (0, 2, 1)), self.projected[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            return np.inf, np.inf, sigma
+        with np.errstate(invalid="ignore", over="ignore"):
+            eta = float(np.trapezoid(np.sum(tau**2, axis=1), self.t))
+            ratio = float((np.abs(tau) / self.peaks[list(scheme)]).max())
+        return (eta if np.isfinite(eta) else np.inf), ratio, sigma

@@ -21,7 +21,7 @@ import pinocchio as pin
 
 from nao_coop_dynamics.model.clidm import NEAR_SINGULAR_SIGMA, DynamicsStatus
 from nao_coop_kinematics.analysis.pair_census import ADMISSIBLE_SIGMA
-from nao_coop_kinematics.closure.pair_constraint import motion_basis
+from nao_coop_kinematics.closure.pair_constraint import motion_bases, motion_basis
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 
@@ -70,6 +70,17 @@ class PairDynamics:
         if basis is None:
             raise ValueError(f"J_c's rank here is not {self.pair.n - m}: a special configuration")
         return basis
+
+    def bases(self, qs, m: int) -> np.ndarray:
+        """N at each configuration of ``qs``, (T, N, m) (:meth:`basis`'s, batched).
+
+        Raises:
+            ValueError: J_c's rank is not N - m at one of them (a special configuration).
+        """
+        bases = motion_bases(self.pair, self.data, qs, m)
+        if bases is None:
+            raise ValueError(f"J_c's rank is not {self.pair.n - m} at every sample: a special configuration")
+        return bases
 
     def inverse(
         self,

@@ -90,3 +90,17 @@ def motion_basis(pair: ArmPair, data: pin.Data, q: np.ndarray, m: int) -> np.nda
     if numeric_rank(sigmas) != pair.n - m:
         return None
     return vt[-m:].T.copy()
+
+
+def motion_bases(pair: ArmPair, data: pin.Data, qs, m: int) -> np.ndarray | None:
+    """:func:`motion_basis` at every configuration of ``qs``, the SVDs in one batched call
+    (a reference ahead: per call, numpy's overhead was most of the cost).
+
+    Returns:
+        N stacked, (T, N, m), or None where J_c's rank is not N - m at one of them.
+    """
+    jacobians = np.stack([scaled(constraint_jacobian(pair, data, q), pair.length_scale) for q in qs])
+    _, sigmas, vt = np.linalg.svd(jacobians)
+    if any(numeric_rank(s) != pair.n - m for s in sigmas):
+        return None
+    return np.transpose(vt[:, -m:, :], (0, 2, 1)).copy()
