@@ -106,11 +106,16 @@ def test_no_joint_states_yet_refuses_an_admissible_request():
 
 
 def test_list_schemes_has_every_scheme_with_its_verdict():
-    for distinct in (True, False):
-        rows = SO.scheme_rows(None, distinct, False)
-        assert len(rows) == math.comb(SO101.n, SO101.m)
-        assert [r.mask for r in rows if not r.admissible] == ["10001-10001"]
+    rows = SO.scheme_rows(None, False, False)
+    assert len(rows) == math.comb(SO101.n, SO101.m)
+    assert [r.mask for r in rows if not r.admissible] == ["10001-10001"]
     assert len(SO.scheme_rows(None, False, True)) == math.comb(SO101.n, SO101.m) - 1
+    # two SO-101s are each other's image: one scheme per image pair, as Table 2 has NAO's 110
+    distinct = SO.scheme_rows(None, True, False)
+    symmetric = [r for r in distinct if r.self_symmetric]
+    assert len(symmetric) == math.comb(5, 2) and len(distinct) == (len(rows) + len(symmetric)) // 2 == 110
+    assert all(r.mirror_mask == r.mask.split("-")[1] + "-" + r.mask.split("-")[0] for r in distinct)
+    assert [r.mask for r in distinct if not r.admissible] == ["10001-10001"]
 
 
 def test_the_automatic_choice_from_the_hardest_hold_is_an_admissible_saving_scheme():

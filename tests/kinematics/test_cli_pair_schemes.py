@@ -55,7 +55,8 @@ def test_the_table_and_the_csv(capsys):
     "argv, fragment",
     [
         (["--robot", "so101_pair", "--actuated", "3"], "--actuated 3: so101_pair has mobility 4 and 10 joints"),
-        (["--robot", "so101_pair", "--distinct"], "--distinct is Table 2's numbering"),
+        (["--robot", "talos", "--distinct"], "--distinct: talos's arms are not each other's image"),
+        (["--robot", "so101_pair", "--distinct", "--actuated", "5"], "--distinct lists schemes of m motors"),
         (["--robot", "no_such"], "no such robot description"),
         (["--robot", "so101_pair", "--urdf", "x.urdf"], "name two robots: give one"),
     ],

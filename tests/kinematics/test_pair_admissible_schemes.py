@@ -1,6 +1,7 @@
 """runtime/pair_admissible_schemes.py: a described pair's census as the scheme manager uses it:
-every C(N, m) scheme listed, distinct or not (no mirror assumed), paper_number 0 and no mirror
-mask; the admissible and cooperative sets; the reason of an inadmissible one."""
+every C(N, m) scheme listed, distinct or not, without the arms' image (paper_number 0, no mirror
+mask), one per image pair with it; the admissible and cooperative sets; the reason of an
+inadmissible one."""
 
 from __future__ import annotations
 
@@ -52,3 +53,14 @@ def test_the_rows_answer_list_schemes(distinct, admissible_only):
         bad = by_mask["10001-10001"]
         assert not bad.admissible and bad.reason.startswith("free translation")
     assert by_mask["10010-00110"].cooperative and not by_mask["11110-00000"].cooperative
+
+
+def test_with_the_arms_image_distinct_lists_one_scheme_per_image_pair():
+    from nao_coop_kinematics.analysis.pair_mirror import pair_mirror
+
+    imaged = PairAdmissibleSchemes(ROBOT, CENSUS, pair_mirror(ROBOT.pair))
+    distinct = imaged.listed(None, True)
+    assert len(distinct) == 110 and len(imaged.listed(None, False)) == 210
+    images = {imaged.images[s] for s in distinct}
+    assert all(s in distinct or s in images for s in imaged.schemes)  # every scheme or its image
+    assert SCHEMES.listed(None, True) == SCHEMES.schemes  # without the image: every one

@@ -33,9 +33,11 @@ def test_list_schemes_and_the_requests_refused_in_one_line(suite):
     inadmissible = [s for s in every.schemes if not s.admissible]
     assert [s.mask for s in inadmissible] == ["10001-10001"]
     assert inadmissible[0].reason == "free translation along [0.0, 0.0, 1.0]"
-    assert all(s.paper_number == 0 and s.mirror_mask == "" for s in every.schemes)
+    assert all(s.paper_number == 0 for s in every.schemes)
+    # two SO-101s are each other's image: each scheme's image is the other arm's same joints
+    assert all(s.mirror_mask == "-".join(s.mask.split("-")[::-1]) for s in every.schemes)
     distinct = suite.call(listing, ListSchemes.Request(distinct=True, admissible_only=True))
-    assert len(distinct.schemes) == SCHEMES - 1  # no mirror assumed: distinct lists them all
+    assert len(distinct.schemes) == 110 - 1  # one per image pair, the inadmissible one left out
 
     suite.wait_for(lambda: announced, 30, "the initial scheme on actuation_scheme")
     start = ROBOT.parse(default_scheme(ROBOT))

@@ -24,6 +24,7 @@ from nao_coop_dynamics.control.pair_switch_dynamics import PairSwitchDynamics
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_dynamics.runtime.scheme_switcher import SchemeSwitcher
 from nao_coop_kinematics.analysis.pair_census import pair_census
+from nao_coop_kinematics.analysis.pair_mirror import pair_mirror
 from nao_coop_kinematics.model.arm_pair import peak_torques
 from nao_coop_kinematics.runtime.pair_admissible_schemes import PairAdmissibleSchemes
 from nao_coop_kinematics.schemes import SchemeError
@@ -113,7 +114,7 @@ def pair_switcher(robot, values, active, setting: Callable[[str], object]) -> Sc
         if (problem := check(getattr(values, name))) is not None:
             raise ValueError(f"parameter {problem}")
     pair = robot.pair
-    census = PairAdmissibleSchemes(robot, pair_census(pair, samples=values.census_samples))
+    census = PairAdmissibleSchemes(robot, pair_census(pair, samples=values.census_samples), pair_mirror(pair))
     peaks, dynamics = peak_torques(pair), PairDynamics(pair)
     if not census.admissible:
         raise ValueError(f"robot {robot.name}: no admissible scheme")

@@ -3,8 +3,10 @@ C(N, m) schemes (analysis/pair_census.py), or with ``--actuated K`` of its sets 
 
 The JSON output is a contract (docs/robots.md): a list with one object per actuated set, each
 with at least ``actuated`` (joint names as in the URDF), ``admissible`` and, when inadmissible,
-``reason``. A set of K > m motors is admissible exactly when it contains an admissible scheme
-(analysis/actuation_census.py); its ``minimal_admissible`` counts them.
+``reason``; with ``--distinct`` (arms that are each other's image: analysis/pair_mirror.py) one
+per image pair, with its image's joints as ``mirror``. A set of K > m motors is admissible
+exactly when it contains an admissible scheme (analysis/actuation_census.py); its
+``minimal_admissible`` counts them.
 """
 
 from __future__ import annotations
@@ -16,23 +18,33 @@ import json
 
 from nao_coop_kinematics.analysis.fault_census import contains_admissible_table
 from nao_coop_kinematics.analysis.pair_census import PairCensus, pair_census
+from nao_coop_kinematics.analysis.pair_mirror import PairMirror, pair_mirror
 from nao_coop_kinematics.cli.support import UsageError
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 NO_SCHEME = "contains no admissible scheme"
 
 
-def scheme_records(pair: ArmPair, census: PairCensus) -> list[dict]:
-    """One record per scheme, in the census's (lexicographic) order."""
-    return [
-        {
+def scheme_records(pair: ArmPair, census: PairCensus, mirror: PairMirror | None = None) -> list[dict]:
+    """One record per scheme, in the census's (lexicographic) order; with ``mirror``, one per
+    image pair (the first of the two), naming its image's joints."""
+    records, seen = [], set()
+    for v in census.verdicts:
+        if mirror is not None:
+            image = mirror.scheme(v.actuated)
+            if tuple(v.actuated) in seen:
+                continue
+            seen.update((tuple(v.actuated), image))
+        record = {
             "actuated": [pair.joint_names[j] for j in v.actuated],
             "admissible": v.admissible,
             **({} if v.admissible else {"reason": v.reason}),
             "min_sigma": v.max_sigma,
         }
-        for v in census.verdicts
-    ]
+        if mirror is not None:
+            record["mirror"] = [pair.joint_names[j] for j in image]
+        records.append(record)
+    return records
 
 
 def actuated_records(pair: ArmPair, census: PairCensus, k: int) -> list[dict]:
@@ -52,16 +64,19 @@ def actuated_records(pair: ArmPair, census: PairCensus, k: int) -> list[dict]:
 
 def run_schemes(args, pair: ArmPair) -> int:
     """The command's output for ``pair`` (``args``: format, samples, seed, actuated, distinct, faults)."""
-    if args.distinct:
-        raise UsageError("--distinct is Table 2's numbering, for the paper's NAO model only")
     if args.faults:
         raise UsageError("--faults runs on the paper's NAO model only so far")
+    mirror = pair_mirror(pair) if args.distinct else None
+    if args.distinct and mirror is None:
+        raise UsageError(f"--distinct: {pair.name}'s arms are not each other's image: every scheme is distinct")
     census = pair_census(pair, args.samples, args.seed)
     m = census.mobility.m
     k = m if args.actuated is None else args.actuated
     if not m <= k <= pair.n:
         raise UsageError(f"--actuated {k}: {pair.name} has mobility {m} and {pair.n} joints: give {m} to {pair.n}")
-    records = scheme_records(pair, census) if k == m else actuated_records(pair, census, k)
+    if mirror is not None and k != m:
+        raise UsageError("--distinct lists schemes of m motors: leave out --actuated")
+    records = scheme_records(pair, census, mirror) if k == m else actuated_records(pair, census, k)
     if args.format == "json":
         print(json.dumps(records, indent=1))
     elif args.format == "csv":
