@@ -156,14 +156,6 @@ CASES = [
             (None, True, True, 2, ("no command from the controller",)),
         ],
     },
-    {
-        # a controller started mid-run (a restart after an outage) learns the time from any offer
-        "name": "lock-step: a state offered again after steps goes on /clock too",
-        "lockstep": True,
-        "events": [("command", 0, 0.0, 0.0, True), ("command", 0, 0.0, 0.0, True), ("watch", 0.2), ("watch", 0.5)],
-        "reactions": [(None, True, True, 0, ()), (None, True, True, 1, ()), (None, True, True, 1, ())]
-        + [(None, True, True, 1, ())],
-    },
 ]
 
 

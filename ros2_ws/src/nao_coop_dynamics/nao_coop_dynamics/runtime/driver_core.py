@@ -54,7 +54,7 @@ class Reaction(NamedTuple):
     Attributes:
         applied: the scheme just applied (announce it), or None.
         publish: publish the state (a step, or the state offered again).
-        clock: publish it on ``/clock`` too (lock-step: a step, or the state offered again).
+        clock: publish it on ``/clock`` too (lock-step; a state offered again only at time 0).
     """
 
     applied: Announcement | None = None
@@ -162,8 +162,7 @@ class DriverCore:
     def _act(self, verdict: StepVerdict, tau: np.ndarray | None, steady: float) -> Reaction:
         """What the protocol says: nothing, the state offered again, or a step (a line when commands stop or resume)."""
         if verdict == StepVerdict.HOLD:
-            # on /clock too: a node that joined late (a controller restarted mid-run) learns the time
-            return Reaction(publish=True, clock=True)
+            return Reaction(publish=True, clock=self.stepper.step_count == 0)  # (a subscriber may have joined late)
         if not verdict.steps:
             return NOTHING
         if (line := self.protocol.step_line(verdict)) is not None:
