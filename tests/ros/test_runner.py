@@ -28,9 +28,9 @@ from nao_coop_kinematics.ros.runner import run_nodes
 
 
 class Probe(Node):
-    def __init__(self, name, executor=None, close_error=None):
+    def __init__(self, name, executor=None, close_error=None, busy=0.0):
         super().__init__(name)
-        self.close_error = close_error
+        self.close_error, self.busy = close_error, busy
         if executor is not None:
             self.declare_parameter("executor", executor)
         self.health = Report(name)
@@ -41,6 +41,11 @@ class Probe(Node):
         self.ticks += 1
         if self.ticks == 3:
             print("spinning", self.get_name(), flush=True)
+        if self.busy:  # a long callback, in Python bytecode (a plant step): where a signal lands
+            import time
+            end = time.perf_counter() + self.busy
+            while time.perf_counter() < end:
+                pass
 
     def close(self):
         print("close", self.get_name(), flush=True)
@@ -70,6 +75,8 @@ if scenario == "one":
     factories = [("", lambda: Probe("runner_one"))]
 elif scenario == "composed":
     factories = [("first", lambda: Probe("runner_first")), ("second", lambda: Probe("runner_second", "events"))]
+elif scenario == "busy":
+    factories = [("", lambda: Probe("runner_busy", "events", busy=0.05))]
 elif scenario == "abandons":
     factories = [("", lambda: Probe("runner_abandons"))]
 else:
@@ -113,6 +120,16 @@ def test_a_node_spins_until_a_signal_then_closes_and_reports(sig):
     assert "close runner_one" in lines and "runner_one: published runner_one 0" in lines
     assert lines.index("close runner_one") < lines.index("runner_one: published runner_one 0")
     assert "running on the single_threaded executor" in out and "Traceback" not in out
+
+
+@pytest.mark.parametrize("attempt", range(3))
+def test_a_sigint_during_a_long_callback_ends_it_quietly(attempt):
+    """Ctrl-C while a callback runs (a 50 ms one, nearly always under way): rclpy's handler stops
+    the spin, and no KeyboardInterrupt cuts the callback (the EventsExecutor logged that FATAL,
+    with a traceback)."""
+    code, out = run_child("busy")
+    assert code == 0, out
+    assert "Traceback" not in out and "FATAL" not in out and "close runner_busy" in out, out
 
 
 def test_composed_nodes_are_wired_spun_by_the_first_s_executor_and_closed_last_first():

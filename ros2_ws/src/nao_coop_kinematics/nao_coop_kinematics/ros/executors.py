@@ -60,6 +60,9 @@ class SpinThread:
             self.executor.spin()
         except ExternalShutdownException:  # rclpy's shutdown (SIGINT, SIGTERM): the end
             pass
+        except Exception:  # the context shut down between two waits (rclpy's RCLError): the end too
+            if rclpy.ok():
+                raise
 
     def stop(self, timeout: float = 2.0) -> None:
         """Stop spinning and wait for the thread (a callback under way ends first)."""

@@ -55,8 +55,16 @@ def run_nodes(
         ask for (a niceness never below the nice value the process was started with; none on
         simulated time: in a lock-step run every node is on the critical path).
     """
+    # SIGINT stops the spin through rclpy's own handler, which shuts the context down and wakes
+    # the executor, then calls the Python handler: that one must not raise KeyboardInterrupt,
+    # which strikes a callback at any bytecode (a plant step cut mid-way: the EventsExecutor
+    # logged it FATAL, with a traceback, at Ctrl-C). A SIGINT before rclpy's handler is in: noted.
+    signalled: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, frame: signalled.append(signum))
     try:
         rclpy.init(args=args)  # rclpy handles SIGINT and SIGTERM: both shut the context down
+        if signalled:
+            rclpy.try_shutdown()
     except rclpy_implementation.RCLError as error:  # e.g. --params-file of a missing file
         # rcl's message ends with its source locations (", at /project/src/...")
         print(f"error: bad ROS arguments: {str(error).split(', at /')[0]}", flush=True)
