@@ -207,8 +207,10 @@ def robot_case(draw, files, tmp):
         case.add("--actuated", draw(slot(["4", "5", "10"], ["3", "11", "0", "17", "x", "nan"])))
         case.add("--format", draw(slot(["table", "json", "csv"], ["yaml"])))
         if draw(st.booleans()):
-            case.argv.append("--distinct")  # Table 2's numbering: NAO's only
-            case.bad = True
+            # two SO-101s are each other's image: one scheme per image pair, of m = 4 motors only
+            case.argv.append("--distinct")
+            if "--actuated" in case.argv and case.argv[case.argv.index("--actuated") + 1] != "4":
+                case.bad = True
     else:
         case.add("--format", draw(slot(["table", "json"], ["xml"])))
     return case, {"config": False, "described": True}
