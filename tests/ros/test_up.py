@@ -36,6 +36,15 @@ def children(text: str) -> list[int]:
     return [int(line.split("(pid ")[1].split(")")[0]) for line in text.splitlines() if "(pid " in line]
 
 
+def stop_up(process, log) -> str:
+    """One SIGINT to ``up``: it exits 0, every node stopped cleanly, no traceback; its output."""
+    process.send_signal(signal.SIGINT)
+    assert process.wait(timeout=60) == 0, output(log)
+    text = output(log)
+    assert "[up] every node stopped cleanly" in text and "Traceback" not in text, text
+    return text
+
+
 def alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -63,13 +72,10 @@ def test_up_runs_the_loop_and_one_sigint_stops_every_node(suite, tmp_path):
         wait_for(lambda: len(joints) > 100, 120, lambda: f"100 joint_states from up:\n{output(log)[-3000:]}")
         started = children(output(log))
         assert len(started) == 4  # the recorder, the manager, the kinematics node, control_loop
-        process.send_signal(signal.SIGINT)  # to up alone: it signals each node once
-        assert process.wait(timeout=60) == 0, output(log)
+        text = stop_up(process, log)  # to up alone: it signals each node once
     finally:
         if process.poll() is None:
             process.kill()
-    text = output(log)
-    assert "[up] every node stopped cleanly" in text and "Traceback" not in text, text
     assert "[control_loop] " in text and "[kinematics] " in text  # each node's lines, prefixed
     # the recorder was stopped last: after every other node had exited
     lines = text.splitlines()
@@ -150,13 +156,10 @@ def test_up_robot_runs_the_whole_suite_on_a_described_pair(suite, tmp_path):
         tracked = np.array([s.tracking_error for s in status[-100:] if not s.stale_input])
         assert len(tracked) and np.sqrt(np.mean(tracked**2)) < 5e-3 and tracked.max() < 2e-2, tracked
         assert any(k.mesh_resource.startswith("package://") for k in scenes[-1].markers)
-        process.send_signal(signal.SIGINT)
-        assert process.wait(timeout=60) == 0, output(log)
+        stop_up(process, log)
     finally:
         if process.poll() is None:
             process.kill()
-    text = output(log)
-    assert "[up] every node stopped cleanly" in text and "Traceback" not in text, text
 
 
 def test_up_refuses_two_robots_in_one_line(tmp_path):

@@ -24,8 +24,6 @@ from nao_coop_kinematics.model.pair_urdf import pair_urdf
 from nao_coop_kinematics.model.urdf_visuals import Visual, urdf_visuals
 from nao_coop_kinematics.viz.scene import (
     ACTUATED,
-    AXES,
-    GRASP_NS,
     IDENTITY,
     JOINTS,
     LINKS,
@@ -36,6 +34,7 @@ from nao_coop_kinematics.viz.scene import (
     TORSO,
     Marker,
     SceneInputs,
+    axes_marker,
     status_texts,
 )
 
@@ -136,21 +135,6 @@ class PairScene:
         if span is not None:
             pose = span.pose
             out.append(Marker("CUBE", 0, OBJECT_NS, pose[:3, 3].copy(), _quaternion(pose[:3, :3]), span.sides, OBJECT))
-        length = 0.5 * self.size
         for index, tip in enumerate(tips):
-            origin = tip.translation
-            points = np.vstack([(origin, origin + length * tip.rotation[:, k]) for k in range(3)])
-            out.append(
-                Marker(
-                    "LINE_LIST",
-                    index,
-                    GRASP_NS,
-                    np.zeros(3),
-                    IDENTITY.copy(),
-                    np.array([0.04 * self.size, 0, 0]),
-                    AXES[0],
-                    points=points,
-                    colours=tuple(c for c in AXES for _ in range(2)),
-                )
-            )
+            out.append(axes_marker(index, tip, 0.5 * self.size, 0.04 * self.size))
         return out

@@ -223,20 +223,7 @@ class Scene:
         for index, (joint, label) in enumerate(GRASP_FRAMES):
             frame = frames[joint - 1]
             origin = frame.translation
-            points = np.vstack([(origin, origin + AXIS_LENGTH * frame.rotation[:, k]) for k in range(3)])
-            out.append(
-                Marker(
-                    "LINE_LIST",
-                    index,
-                    GRASP_NS,
-                    np.zeros(3),
-                    IDENTITY.copy(),
-                    np.array([0.004, 0, 0]),
-                    AXES[0],
-                    points=points,
-                    colours=tuple(c for c in AXES for _ in range(2)),
-                )
-            )
+            out.append(axes_marker(index, frame, AXIS_LENGTH, 0.004))
             out.append(
                 Marker(
                     "TEXT_VIEW_FACING",
@@ -254,6 +241,20 @@ class Scene:
     def _texts(self, inputs: SceneInputs) -> list[Marker]:
         top = self.torso_centre[2] + 0.5 * self.torso_sides[2] + 0.2
         return status_texts(inputs, self.joint_names, np.array([0.0, 0.0, top]))
+
+
+def axes_marker(index: int, frame: pin.SE3, length: float, width: float) -> Marker:
+    """A frame's three axes as one LINE_LIST (x red, y green, z blue) in GRASP_NS.
+
+    Args:
+        index: the marker's id. frame: the frame, in the scene's frame.
+        length, width: the axes' length and line width [m].
+    """
+    origin = frame.translation
+    points = np.vstack([(origin, origin + length * frame.rotation[:, k]) for k in range(3)])
+    colours = tuple(c for c in AXES for _ in range(2))
+    width_scale = np.array([width, 0.0, 0.0])
+    return Marker("LINE_LIST", index, GRASP_NS, np.zeros(3), IDENTITY.copy(), width_scale, AXES[0], points, colours)
 
 
 def status_texts(inputs: SceneInputs, joint_names, top: np.ndarray, height: float = TEXT_HEIGHT) -> list[Marker]:
