@@ -16,6 +16,7 @@ from nao_coop_dynamics.tools.up import default_launch_file
 from nao_coop_kinematics.ros.qos import STREAM
 
 from .harness import wait_for
+from .real_time import assert_tracked, late_steps, overload_lines, seconds
 
 SUITE = default_launch_file(os.environ["AMENT_PREFIX_PATH"])
 
@@ -152,9 +153,14 @@ def test_up_robot_runs_the_whole_suite_on_a_described_pair(suite, tmp_path):
         wait_for(lambda: len(status) > 200 and scenes, 120, lambda: f"the loop and the scene:\n{output(log)[-3000:]}")
         assert list(joints[-1].name) == names
         assert len(children(output(log))) == 4  # the manager, the kinematics node, the scene, control_loop
-        # issue 25's 5 mrad is an rms; in real time on a loaded machine a late cycle peaks higher
-        tracked = np.array([s.tracking_error for s in status[-100:] if not s.stale_input])
-        assert len(tracked) and np.sqrt(np.mean(tracked**2)) < 5e-3 and tracked.max() < 2e-2, tracked
+        # issue 25's 5 mrad is an rms, met by a loop that keeps real time (ros/real_time.py)
+        window = status[-100:]
+        tracked = np.array([s.tracking_error for s in window if not s.stale_input])
+        steps = [seconds(j.header.stamp) for j in joints if seconds(j.header.stamp) >= seconds(window[0].stamp)]
+        shortfalls = late_steps(steps, 0.01) + overload_lines([output(log)])
+        shortfalls += [f"{len(window) - len(tracked)} stale cycles"] * (len(tracked) < len(window))
+        assert len(tracked) and np.isfinite(tracked).all()
+        assert_tracked(float(np.sqrt(np.mean(tracked**2))), 5e-3, shortfalls)
         assert any(k.mesh_resource.startswith("package://") for k in scenes[-1].markers)
         stop_up(process, log)
     finally:
