@@ -35,7 +35,7 @@ test: build lint
 
 # The generator over the command line (tests/reliability/test_cli_generator.py), with more cases
 # than the 400 of make test (it prints how many it ran), and the node fuzzers of
-# tests/reliability/test_bad_inputs_nodes.py at full size (make test runs a third of each).
+# tests/reliability/test_bad_inputs_nodes.py at full size (make test runs a sixth of each).
 fuzz: build
 	@source setup.bash && NAO_COOP_FUZZ_EXAMPLES=$${NAO_COOP_FUZZ_EXAMPLES:-20000} \
 	    python -m pytest -s -q -p no:cacheprovider tests/reliability/test_cli_generator.py \

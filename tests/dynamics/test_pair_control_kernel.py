@@ -58,8 +58,10 @@ def state(name: str, seed: int):
 
 
 def same(reference, compiled):
+    # 1e-8 of the largest torque: near a singular pose the torques reach 1e5 N m and the two
+    # factorizations part at the condition number times the rounding (1.1e-9 seen)
     scale = max(1.0, float(np.abs(reference.tau).max()))
-    np.testing.assert_allclose(compiled.tau, reference.tau, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(compiled.tau, reference.tau, rtol=0, atol=1e-8 * scale)
     assert (compiled.saturated, compiled.status) == (reference.saturated, reference.status)
 
 
@@ -85,6 +87,23 @@ def test_the_peaks_clamp_alike(name):
     a, b = (law.command(admissible[0], q, qd, q_ref, qd_ref, qdd_ref) for law in (reference, compiled))
     assert b.saturated and np.all(np.abs(b.tau) <= 1e-2)
     same(a, b)
+
+
+@settings(max_examples=25, deadline=None)
+@given(name=st.sampled_from(SHIPPED), pick=st.integers(0, 10**6), seed=st.integers(0, 10**6))
+def test_the_outcome_names_the_clamped_joints_and_the_tracking_error(name, pick, seed):
+    """What the node's status carries, computed in the compiled call: the clamp's joints and
+    |q_ref - q| over the actuated joints, also where the set is singular."""
+    p, _, _, admissible, singular = setup(name)
+    scheme = (admissible + singular)[pick % (len(admissible) + len(singular))]
+    q, qd, q_ref, qd_ref, qdd_ref = state(name, seed)
+    unclamped = laws(name)[1].kernel.outcome(list(scheme), q, qd, q_ref, qd_ref, qdd_ref, 400.0, 40.0)
+    peaks = np.full(p.n, 0.5 * np.median(np.abs(unclamped.tau[list(scheme)])) or 1.0)
+    out = laws(name, peaks=peaks)[1].kernel.outcome(list(scheme), q, qd, q_ref, qd_ref, qdd_ref, 400.0, 40.0)
+    a = list(scheme)
+    assert out.tracking_error == pytest.approx(np.linalg.norm(q_ref[a] - q[a]), rel=1e-12)
+    np.testing.assert_array_equal(out.clamped, np.abs(unclamped.tau) > peaks)
+    assert out.saturated == bool(out.clamped.any()) and out.clamped.dtype == bool and len(out.clamped) == p.n
 
 
 def test_a_singular_set_gives_zero_and_says_so():

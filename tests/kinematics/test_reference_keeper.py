@@ -19,7 +19,7 @@ from nao_coop_kinematics.model.model import build_model, with_grasp
 from nao_coop_kinematics.planning.recovery import TrackingMonitor
 from nao_coop_kinematics.planning.reference_streamer import ReferenceStreamer
 from nao_coop_kinematics.runtime.kinematics_chain import KinematicsChain
-from nao_coop_kinematics.runtime.reference_keeper import ReferenceKeeper
+from nao_coop_kinematics.runtime.reference_keeper import NOTHING, ReferenceKeeper
 from nao_coop_kinematics.runtime.scheme_follower import SchemeFollower
 from nao_coop_kinematics.schemes import SchemeTable
 
@@ -31,8 +31,9 @@ GRASPED = with_grasp(build_model(CONFIG), Q_GRASP, None)
 KERNEL, CHAIN = ClosureKernel(GRASPED), ClosedChain(GRASPED)
 # the cooperative candidate: scheme 4 alone (a crossing's search stays short)
 CANDIDATES = KinematicsChain(
-    KERNEL, lambda q, s: "regular", [TABLE.parse("4")], None, Q_GRASP, CONFIG.lower_mdh, CONFIG.upper_mdh
-)
+    KERNEL, lambda q, s: "regular", [TABLE.parse("4")], None, Q_GRASP, CONFIG.lower_mdh, CONFIG.upper_mdh,
+    ClosureKernel(GRASPED),
+)  # fmt: skip
 SETTINGS = {
     "singularity_margin": 1e-2,
     "max_goal_duration": 30.0,
@@ -141,7 +142,12 @@ CASES = [
         "name": "tracking lost for 3 cycles in a row: re-planned from the measured state",
         "keeper": {},
         "events": [("state", 1.0), ("state_at", 1.01, 0.2), ("state_at", 1.02, 0.2), ("state_at", 1.03, 0.2)],
-        "outcomes": [((), True, None), ((), False, None), ((), False, None), (("recovery/replanned",), True, None)],
+        "outcomes": [
+            ((), True, None),
+            ((), False, None),
+            ((), False, None),
+            (("recovery/planning", "recovery/replanned"), True, None),
+        ],
     },
 ]
 
@@ -165,6 +171,14 @@ def state(k: ReferenceKeeper, t: float, offset: float = 0.0, restarted: bool = F
     return outcome.then(k.watch(t, q, switched))
 
 
+def planned(k: ReferenceKeeper, outcome):
+    """The outcome followed by its recovery plan's, computed at once (the node's worker does it
+    off the cycle: runtime/plan_worker.py)."""
+    if outcome.recovery is None:
+        return outcome
+    return outcome.then(k.recovered(outcome.recovery, outcome.recovery.plan()))
+
+
 def run_case(k: ReferenceKeeper, events) -> list:
     """Feed ``events`` to ``k``; each event's outcome (see :func:`summary`)."""
     outcomes, pending = [], None
@@ -186,7 +200,7 @@ def run_case(k: ReferenceKeeper, events) -> list:
         else:
             outcome = k.answered(pending.search, pending.request, args[0], "switched" if args[0] else "refused: no")
         pending = outcome if outcome.request is not None else pending
-        outcomes.append(summary(outcome))
+        outcomes.append(summary(planned(k, outcome)))
     return outcomes
 
 
@@ -234,5 +248,64 @@ def test_recovery_only_after_three_bad_cycles_in_a_row(offsets):
         recovered = bool(outcome.lines)
         assert recovered == (run == 3)
         if recovered:
-            assert outcome.lines[0].kind in ("recovery/replanned", "recovery/hold") and outcome.plan_changed
+            assert outcome.lines[0].kind == "recovery/planning" and outcome.plan_changed and outcome.recovery
             return  # the reference is re-planned: the error is measured against it from now on
+
+
+def lost(k: ReferenceKeeper, offset: float = 0.2):
+    """Tracking lost at 1.03 s (3 cycles ``offset`` off): the outcome, its job not yet planned."""
+    state(k, 1.0)
+    for i in range(3):
+        outcome = state(k, 1.01 + 0.01 * i, offset)
+    assert outcome.recovery is not None, outcome
+    return outcome
+
+
+def test_the_reference_holds_at_the_measured_pose_while_the_way_back_is_planned():
+    k = keeper()
+    outcome = lost(k)
+    job = outcome.recovery
+    q_now = CHAIN.solve_positions(k.follower.scheme, Q_GRASP[k.follower.scheme.actuated] + 0.2, Q_GRASP).q
+    np.testing.assert_allclose(job.q_from, q_now)
+    ahead = k.stream.due(1.1)  # the hold streams from the next sample on
+    assert ahead and all(np.allclose(q, q_now) and not qd.any() for _, (q, qd, _) in ahead)
+    back = k.recovered(job, job.plan())
+    assert summary(back)[:2] == (("recovery/replanned",), True)
+    later = k.stream.due(2.0)
+    assert np.abs(later[-1][1][0] - q_now).max() > 0.05  # the way back moves
+
+
+@pytest.mark.parametrize("event", ["goal", "hold", "recovery"])
+def test_a_plan_whose_reference_changed_meanwhile_is_dropped(event):
+    k = keeper()
+    job = lost(k).recovery
+    if event == "goal":
+        assert k.goal(NAMES, POINT).plan_changed
+    elif event == "hold":
+        assert k.hold()[0]
+    else:
+        k.recover("tracking lost again")
+    timeline = k.stream.timeline
+    assert k.recovered(job, job.plan()) == NOTHING
+    assert k.stream.timeline is timeline  # what came first stands
+
+
+def test_a_scheme_adopted_meanwhile_plans_again_under_it():
+    k = keeper()
+    job = lost(k).recovery
+    k.follower.offer("41", 1)
+    assert k.follower.adopt()
+    again = k.recovered(job, job.plan())
+    assert again.recovery is not None and again.recovery.scheme == TABLE.parse("41")
+    assert "adopted meanwhile" in again.lines[0].text
+
+
+def test_no_way_back_or_a_failed_planner_keeps_the_hold_and_says_why():
+    k = keeper()
+    job = lost(k).recovery
+    timeline = k.stream.timeline
+    none = k.recovered(job, None)
+    assert summary(none) == (("recovery/hold",), False, None) and "no way back can be planned" in none.lines[0].text
+    failed = k.recovered(job, None, "RuntimeError: boom")
+    assert "planning failed (RuntimeError: boom)" in failed.lines[0].text
+    assert k.stream.timeline is timeline

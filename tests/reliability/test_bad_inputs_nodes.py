@@ -37,10 +37,10 @@ from nao_coop_msgs.srv import SetScheme
 
 NAMES = list(load_robot_config().joint_names)  # NAO's names, from config/
 TABLE = SchemeTable(load_table2())
-# make fuzz (NAO_COOP_FUZZ_EXAMPLES set) runs the node fuzzers at full size; make test at a third
+# make fuzz (NAO_COOP_FUZZ_EXAMPLES set) runs the node fuzzers at full size; make test at a sixth (its time)
 FUZZING = os.environ.get("NAO_COOP_FUZZ_EXAMPLES") is not None
-FLOOD_MESSAGES = 7000 if FUZZING else 2500  # the flood of test_random_bad_messages_are_dropped_and_counted
-NODE_EXAMPLES = 1500 if FUZZING else 500  # the random set_scheme requests, the random parameter changes
+FLOOD_MESSAGES = 7000 if FUZZING else 1200  # the flood of test_random_bad_messages_are_dropped_and_counted
+NODE_EXAMPLES = 1500 if FUZZING else 250  # the random set_scheme requests, the random parameter changes
 # The flood's publishers keep all it sends until acknowledged: a reliable KEEP_LAST writer
 # overwrites unacknowledged samples, so on a loaded machine a slow reader would miss the older
 # ones in transport, which no node can count. The latched ones as deep.

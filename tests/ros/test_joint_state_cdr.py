@@ -7,6 +7,7 @@ the frame_id and the values (rclpy leaves padding bytes as it finds them: not co
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message, serialize_message
@@ -72,12 +73,44 @@ def test_any_other_shape_is_left_to_the_normal_deserialization(frame, change, po
     assert LAYOUT.parse(message(frame, 1, 2, names, position, velocity, [])) is None
 
 
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_a_non_finite_value_in_either_array_is_left_to_the_normal_deserialization(bad):
+    """Against the other array's zeros too (the check is one dot product: inf * 0 is NaN)."""
+    for array in ("position", "velocity"):
+        for j in (0, 9):
+            values = {"position": [0.0] * 10, "velocity": [0.0] * 10}
+            values[array][j] = bad
+            assert LAYOUT.parse(message("", 1, 2, NAMES, values["position"], values["velocity"], [])) is None
+    huge = [1e300] * 10  # finite, the products overflow: the normal path judges them
+    assert LAYOUT.parse(message("", 1, 2, NAMES, huge, huge, [])) is None
+
+
 def test_truncated_or_foreign_bytes_are_left_to_the_normal_deserialization():
     data = message("", 1, 2, NAMES, [0.0] * 10, [0.0] * 10, [])
     assert LAYOUT.parse(data) is not None
     for cut in (0, 3, 10, 100, len(data) - 90, len(data) - 1 - 80):
         assert LAYOUT.parse(data[:cut]) is None
     assert LAYOUT.parse(b"\x01\x00" + data[2:]) is None  # big endian
+
+
+@settings(max_examples=100, deadline=None)
+@given(frame=st.text(alphabet="abcdefgh_/", max_size=11), fill=st.integers(1, 255))
+def test_padding_that_is_not_zero_between_the_names_still_parses(frame, fill):
+    """A sender may leave padding as it finds it: only the names' own bytes are compared."""
+    data = bytearray(message(frame, 1, 2, NAMES, [0.5] * 10, [0.25] * 10, []))
+    o = 12 + len(frame) + 1  # the header: the stamp, frame_id's length, its bytes
+    start = 4 + o + (-o % 4)  # the name block, after the encapsulation
+    used = bytearray(LAYOUT.names_length)
+    for at, expected in LAYOUT.names:
+        used[at : at + len(expected)] = b"\x01" * len(expected)
+    padding = [start + i for i, u in enumerate(used) if not u]
+    assert padding  # ten names of odd lengths leave some
+    for i in padding:
+        data[i] = fill
+    parsed = LAYOUT.parse(bytes(data))
+    assert parsed is not None and parsed[:2] == (1, 2) and parsed[2][0] == 0.5 and parsed[3][0] == 0.25
+    data[start + LAYOUT.names[1][0] + 5] ^= 0x20  # a letter of the first name changed: not the usual shape
+    assert LAYOUT.parse(bytes(data)) is None
 
 
 @settings(max_examples=200, deadline=None)

@@ -70,7 +70,8 @@ def test_a_recorded_bag_holds_the_scene_and_the_description(suite, config, tmp_p
         "nao_coop_dynamics",
         "recorder",
         f"output:={bag}",
-        "topics:=['nao_coop/scene', 'robot_description', 'joint_states']",
+        # actuation_scheme too: the replay waits for its two subscribers on each topic it plays
+        "topics:=['nao_coop/scene', 'robot_description', 'joint_states', 'actuation_scheme']",
         params_file=False,
     )
     suite.start("nao_coop_kinematics", "scene", "publish_robot_description:=true")

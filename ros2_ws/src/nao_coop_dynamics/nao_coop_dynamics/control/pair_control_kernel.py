@@ -38,18 +38,25 @@ class PairControlKernel:
         )
         self.zeros = np.zeros(pair.n)
 
+    def outcome(self, actuated, q, qd, q_ref, qd_ref, qdd_ref, kp, kd, accel_extra=None, gamma_extra=None):
+        """One cycle (pair_control.hpp's ``command``) as the compiled code gives it.
+
+        Returns:
+            The ``PairCommandOutcome``: tau, saturated, clamped, tracking_error, status, special, sigma.
+        """
+        z = self.zeros
+        return self.native.command(
+            q, qd, q_ref, qd_ref, qdd_ref, actuated, kp, kd,
+            z if accel_extra is None else accel_extra, z if gamma_extra is None else gamma_extra,
+        )  # fmt: skip
+
     def command(self, actuated, q, qd, q_ref, qd_ref, qdd_ref, kp, kd, accel_extra=None, gamma_extra=None):
-        """One cycle (pair_control.hpp's ``command``).
+        """One cycle (:meth:`outcome`).
 
         Returns:
             (tau, saturated, status): the torques [N m] (zero off the scheme, zero where there is
             none), whether a clamp acted, and the law's status string (``ok``, ``near_singular``,
             ``singular`` or ``special``).
         """
-        z = self.zeros
-        out = self.native.command(
-            q, qd, q_ref, qd_ref, qdd_ref, list(actuated), kp, kd,
-            z if accel_extra is None else accel_extra, z if gamma_extra is None else gamma_extra,
-        )  # fmt: skip
-        status = "special" if out.special else str(STATUS[int(out.status)])
-        return out.tau, out.saturated, status
+        out = self.outcome(list(actuated), q, qd, q_ref, qd_ref, qdd_ref, kp, kd, accel_extra, gamma_extra)
+        return out.tau, out.saturated, "special" if out.special else str(STATUS[int(out.status)])

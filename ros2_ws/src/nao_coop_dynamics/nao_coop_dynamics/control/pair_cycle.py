@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque, joint_friction
+from nao_coop_dynamics.control.pair_control_kernel import STATUS
+from nao_coop_dynamics.control.tracking_terms import friction_feedforward
 from nao_coop_dynamics.kernel import ControlCycle
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
 from nao_coop_kinematics.closure.pair_closure import PairClosure
@@ -30,10 +32,20 @@ class PairCycle:
         friction = joint_friction(pair) if friction_feedforward else None
         dynamics, closure = PairDynamics(pair), PairClosure(pair)
         self.law = PairComputedTorque(dynamics, closure, 0.0, 0.0, self.peak, robot.m, friction, compiled=True)
+        self.m, self.sets = robot.m, {}  # a scheme's joints as the compiled call takes them, per set
 
     def cycle(self, q, qd, reference, joint_set, kp: float, kd: float) -> ControlCycle:
         """One cycle at the measured (q, qd) for ``reference`` (q, qd, qdd) under ``joint_set``."""
         law, actuated = self.law, joint_set.joints
+        if len(actuated) == self.m:  # a scheme: the compiled cycle alone (the law's integral is the node's)
+            if (joints := self.sets.get(actuated)) is None:
+                joints = self.sets[actuated] = list(actuated)
+            q_ref, qd_ref, qdd_ref = reference
+            extra = None if law.friction is None else friction_feedforward(*law.friction, qd, qd_ref)
+            out = law.kernel.outcome(joints, q, qd, q_ref, qd_ref, qdd_ref, kp, kd, None, extra)
+            # the square route's "special" is the law's "singular" (no torque either way)
+            status = "singular" if out.special else str(STATUS[int(out.status)])
+            return ControlCycle(out.tau, out.clamped, out.tracking_error, status, np.nan)
         law.kp, law.kd = kp, kd
         q_ref, qd_ref, qdd_ref = reference
         command = law.command(actuated, q, qd, q_ref, qd_ref, qdd_ref)

@@ -70,6 +70,11 @@ class Replay(Node):
             )
         ):
             time.sleep(0.05)
+        short = [t for t, pub in self.publishers_by_topic.items() if pub.get_subscription_count() < self.wait_for]
+        if short:  # said, not silent: a test or a user waiting 30 s should know what for
+            self.get_logger().warning(
+                f"playing after 30 s with fewer than {self.wait_for} subscribers on {', '.join(sorted(short))}"
+            )
         time.sleep(0.2 if self.wait_for else 0.0)  # matched is not yet reliable delivery: a short grace
         while rclpy.ok():
             if not self.records:

@@ -17,6 +17,7 @@ are compared.
 
 from __future__ import annotations
 
+import math
 import struct
 from collections.abc import Sequence
 
@@ -50,6 +51,13 @@ class JointStateLayout:
             self.names.append((offset, COUNT.pack(len(encoded)) + encoded))
             offset += 4 + len(encoded)
         self.names_length = offset
+        # the name block as one integer, and a mask of the names' own bytes: one comparison
+        # whatever the sender left in the padding (a loop over the names cost 3 us for Baxter)
+        block, used = bytearray(offset), bytearray(offset)
+        for at, expected in self.names:
+            block[at : at + len(expected)] = expected
+            used[at : at + len(expected)] = b"\xff" * len(expected)
+        self.block, self.used = int.from_bytes(block, "little"), int.from_bytes(used, "little")
 
     def parse(self, data: bytes) -> tuple[int, int, np.ndarray, np.ndarray] | None:
         """(sec, nanosec, position, velocity) of a serialized JointState, or None when it is
@@ -60,9 +68,8 @@ class JointStateLayout:
         o = HEADER.size + frame
         o += -o % 4
         start = BODY + o
-        for offset, expected in self.names:
-            if not data.startswith(expected, start + offset):
-                return None
+        if int.from_bytes(data[start : start + self.names_length], "little") & self.used != self.block:
+            return None
         o += self.names_length
         arrays = []
         for _ in range(2):  # position, velocity
@@ -76,7 +83,10 @@ class JointStateLayout:
             arrays.append(np.frombuffer(data, "<f8", self.count, BODY + o))
             o += 8 * self.count
         position, velocity = arrays
-        if not (np.isfinite(position).all() and np.isfinite(velocity).all()):
+        # a NaN or an infinity in either array makes a product, so the dot product, non-finite
+        # (inf * 0 is NaN); an overflow of finite values does too, and the caller's normal path
+        # then judges them: one numpy call instead of two isfinite().all()
+        if not math.isfinite(np.dot(position, velocity)):
             return None
         return sec, nanosec, position, velocity
 

@@ -31,6 +31,7 @@ from nao_coop_kinematics.runtime.kinematics_chain import nao_chain, pair_chain
 from nao_coop_kinematics.runtime.kinematics_core import KinematicsCore
 from nao_coop_kinematics.runtime.parameter_schema import suite_quantities
 from nao_coop_kinematics.runtime.passive_joints import PassiveJoints
+from nao_coop_kinematics.runtime.plan_worker import PlanWorker
 from nao_coop_kinematics.runtime.reference_keeper import Outcome
 from nao_coop_kinematics.runtime.suite_robot import NaoRobot
 from nao_coop_msgs.msg import ActuationScheme, ClosedChainState, KinematicsStatus
@@ -71,6 +72,7 @@ class Kinematics(Node):
             self.log.emit,
         )
         self.keeper, self.stream, self.follower = self.core.keeper, self.core.stream, self.core.follower
+        self.plans = PlanWorker(lambda job: job.plan())  # the ways back, off the callback
         self.reference_pub = self.health.publisher(ClosedChainState, "reference", REFERENCE)
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
@@ -90,6 +92,8 @@ class Kinematics(Node):
         """Publish the plan when it changed, request a switch if asked, log the outcome's lines."""
         if outcome.plan_changed:
             self.plan_pub.publish(plan_msg(self.config, *self.stream.remaining(0.02)))
+        if outcome.recovery is not None:
+            self.plans.submit(outcome.recovery)
         if outcome.request is not None:
             search, step = outcome.search, outcome.request
             request = SetScheme.Request(scheme=step.scheme.mask, strictness=SetScheme.Request.STRICT)
@@ -123,6 +127,8 @@ class Kinematics(Node):
         outcome = core.start(t, self.get_clock().now().nanoseconds * 1e-9)
         if outcome is None:
             return
+        if (planned := self.plans.take()) is not None:  # a way back, streamed from this state on
+            outcome = outcome.then(self.keeper.recovered(*planned))
         self.carry_out(outcome)
         c, actuated, sequence = self.config, core.actuated_flags(), self.follower.sequence
         for s in core.due(t):
@@ -132,6 +138,11 @@ class Kinematics(Node):
         if (solved := core.passive(t, q, qd)) is not None:
             self.publish_passive(msg, solved)
         self.carry_out(core.end(t, q))
+
+    def close(self) -> None:
+        if not self.plans.stop():
+            print("kinematics: a way back is still being planned: the process ends without it", flush=True)
+            self.abandoned_threads = True  # ros/runner.py: os._exit after the clean-up, not finalization
 
     def publish_passive(self, msg: JointState, solved: PassiveJoints) -> None:
         """``kinematics/status`` for a solve, and ``passive_joint_states`` when it is valid."""

@@ -33,6 +33,8 @@ class KinematicsChain:
             described pair, whose sets stand for themselves (runtime/scheme_follower.py).
         q_rest: where the reference rests at start (model angles).
         lower, upper: the joint ranges (model angles) a plan must keep within.
+        planner: a second closure of the same chain, for the recovery plans computed off the
+            cycle (runtime/plan_worker.py): a kernel's workspace is not shared between threads.
     """
 
     kernel: ClosureKernel | PairClosureKernel
@@ -42,6 +44,7 @@ class KinematicsChain:
     q_rest: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    planner: ClosureKernel | PairClosureKernel
 
 
 def nao_chain(config: RobotConfig, grasp_nao: Sequence[float]) -> KinematicsChain:
@@ -55,8 +58,9 @@ def nao_chain(config: RobotConfig, grasp_nao: Sequence[float]) -> KinematicsChai
     census = AdmissibleSchemes(admissibility(base, config.lower_mdh, config.upper_mdh))
     nearest = lambda q, scheme: analyze(chain, q, scheme).kind  # noqa: E731
     return KinematicsChain(
-        ClosureKernel(grasped), nearest, census.cooperative, census, q_grasp, config.lower_mdh, config.upper_mdh
-    )
+        ClosureKernel(grasped), nearest, census.cooperative, census, q_grasp, config.lower_mdh, config.upper_mdh,
+        ClosureKernel(grasped),
+    )  # fmt: skip
 
 
 def pair_chain(robot) -> KinematicsChain:
@@ -71,5 +75,6 @@ def pair_chain(robot) -> KinematicsChain:
     cooperative = [s for s in admissible if s.cooperative]
     nearest = lambda q, scheme: pair_status(pair, q, tuple(scheme.actuated), robot.m).kind  # noqa: E731
     return KinematicsChain(
-        PairClosureKernel(pair), nearest, cooperative, None, pair.q_initial.copy(), pair.lower, pair.upper
-    )
+        PairClosureKernel(pair), nearest, cooperative, None, pair.q_initial.copy(), pair.lower, pair.upper,
+        PairClosureKernel(pair),
+    )  # fmt: skip

@@ -45,6 +45,7 @@ class Outcome:
     plan_changed: bool = False
     request: CrossingStep | None = None
     search: CrossingSearch | None = None
+    recovery: RecoveryJob | None = None
 
     def then(self, other: Outcome) -> Outcome:
         """This outcome followed by ``other``."""
@@ -53,7 +54,30 @@ class Outcome:
             self.plan_changed or other.plan_changed,
             other.request or self.request,
             other.search or self.search,
+            other.recovery or self.recovery,
         )
+
+
+@dataclass(frozen=True)
+class RecoveryJob:
+    """A way back to plan off the cycle (runtime/plan_worker.py), while the reference holds at
+    ``q_from``; its result goes to :meth:`ReferenceKeeper.recovered`.
+
+    Attributes:
+        why: what lost the tracking (the log line's start).
+        scheme: the scheme it is planned under.
+        q_from: the measured, closed configuration the reference holds at.
+        timeline: the hold's timeline, and ``segments`` its count: a result is used only while
+            the reference is still that hold (no goal, hold or other recovery since).
+        plan: computes the path (None: no way back), on the planner's own kernel.
+    """
+
+    why: str
+    scheme: Scheme
+    q_from: np.ndarray
+    timeline: object
+    segments: int
+    plan: Callable[[], ReferencePath | None]
 
 
 NOTHING = Outcome()
@@ -164,23 +188,35 @@ class ReferenceKeeper:
         return NOTHING
 
     def recover(self, why: str) -> Outcome:
-        """Re-plan from the measured state back to where the reference was going (hold when that cannot be planned)."""
+        """Hold at the measured pose, and ask for a way back to where the reference was going
+        (planned off the cycle: :attr:`Outcome.recovery`, then :meth:`recovered`)."""
+        scheme, q, goal = self.follower.scheme, self.q_measured.copy(), self.stream.timeline.end_configuration()
+        dt, lower, upper = self.stream.dt, self.chain.lower, self.chain.upper
+        margin, speed, kernel = self.setting("singularity_margin"), self.setting("recover_speed"), self.chain.planner
+        self.stream.restart(q)
+        timeline = self.stream.timeline
+        job = RecoveryJob(
+            why, scheme, q, timeline, len(timeline.segments),
+            lambda: recovery_path(kernel, scheme, q, goal, dt, lower, upper, margin, speed),
+        )  # fmt: skip
+        text = f"{why}: holding at the measured pose while the way back is planned"
+        return Outcome((LogLine(text, "recovery/planning"),), plan_changed=True, recovery=job)
+
+    def recovered(self, job: RecoveryJob, path: ReferencePath | None, failed: str | None = None) -> Outcome:
+        """A way back planned for ``job``: streamed from the hold on; dropped if the reference
+        changed meanwhile; planned again if the scheme did."""
+        timeline = self.stream.timeline
+        if timeline is not job.timeline or len(timeline.segments) != job.segments:
+            return NOTHING  # a goal, a hold or a newer recovery came first: the reference is theirs
         scheme = self.follower.scheme
-        path = recovery_path(
-            self.kernel,
-            scheme,
-            self.q_measured,
-            self.stream.timeline.end_configuration(),
-            self.stream.dt,
-            self.chain.lower,
-            self.chain.upper,
-            self.setting("singularity_margin"),
-            self.setting("recover_speed"),
-        )
+        if tuple(scheme.actuated) != tuple(job.scheme.actuated):
+            return self.recover(f"{job.why}; {scheme} adopted meanwhile")
         if path is None:
-            return self.hold_at(self.q_measured, f"{why}; no way back can be planned under {scheme}")
-        start = self.stream.restart(self.q_measured, path)
-        text = f"{why}: re-planned from the measured state, back in {path.duration:.2f} s from t = {start:.2f} s"
+            reason = f"planning failed ({failed})" if failed else f"no way back can be planned under {scheme}"
+            line = LogLine(f"{job.why}; {reason}: the reference holds at the measured pose", "recovery/hold")
+            return Outcome((line,))
+        start = self.stream.restart(job.q_from, path)
+        text = f"{job.why}: re-planned from the measured state, back in {path.duration:.2f} s from t = {start:.2f} s"
         return Outcome((LogLine(text, "recovery/replanned"),), plan_changed=True)
 
     def hold_at(self, q: np.ndarray, why: str) -> Outcome:

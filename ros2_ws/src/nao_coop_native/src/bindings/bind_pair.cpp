@@ -125,6 +125,8 @@ void bind_pair(py::module_ & m) {
   Struct<PairCommandOutcome>(m, "PairCommandOutcome", "One cycle of a described pair's controller.")
       .field("tau", &PairCommandOutcome::tau, "every joint's torque [N m], clamped, zero off the scheme")
       .field("saturated", &PairCommandOutcome::saturated, "a clamp acted")
+      .field("clamped", &PairCommandOutcome::clamped, "which joints the clamp cut (booleans)")
+      .field("tracking_error", &PairCommandOutcome::tracking_error, "|q_ref - q| over the actuated joints [rad]")
       .field("status", &PairCommandOutcome::status, "a DynamicsStatus (SINGULAR: no torque)")
       .field("special", &PairCommandOutcome::special, "J_c's rank is not N - m here (no torque)")
       .field("sigma", &PairCommandOutcome::sigma, "N_A's smallest singular value, 0 where singular")

@@ -56,7 +56,11 @@ PairCommandOutcome PairControlCycle::command(const Eigen::VectorXd & q_in, const
   const int m = static_cast<int>(actuated.size());
   PairCommandOutcome out;
   out.tau = PairVector::Zero(n_);
+  out.clamped = PairMask::Constant(n_, false);
   out.status = DynamicsStatus::kSingular;
+  double error = 0.0;  // the node's status carries it at every cycle: computed here, not in Python
+  for (const int j : actuated) error += (q_ref(j) - q_in(j)) * (q_ref(j) - q_in(j));
+  out.tracking_error = std::sqrt(error);
   PairModel & model = *model_;
   const PairVector q = q_in, qd = qd_in;
   PairVector qdd = PairVector::Zero(n_), qdd_act(m);
@@ -94,7 +98,8 @@ PairCommandOutcome PairControlCycle::command(const Eigen::VectorXd & q_in, const
   if (!tau.allFinite()) return out;
   for (int j = 0; j < n_; ++j) {
     const double clamped = std::clamp(tau(j), -peak_(j), peak_(j));
-    out.saturated = out.saturated || clamped != tau(j);
+    out.clamped(j) = clamped != tau(j);
+    out.saturated = out.saturated || out.clamped(j);
     out.tau(j) = clamped;
   }
   out.status = out.sigma < near_singular_sigma_ ? DynamicsStatus::kNearSingular : DynamicsStatus::kOk;

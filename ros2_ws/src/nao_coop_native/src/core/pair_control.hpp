@@ -17,6 +17,8 @@ namespace nao_coop {
 struct PairCommandOutcome {
   PairVector tau;  // every joint's torque [N m], zero off the actuated set, clamped; zero unless finite
   bool saturated = false;  // a clamp acted
+  PairMask clamped;  // which joints the clamp cut
+  double tracking_error = 0.0;  // |q_ref - q| over the actuated joints [rad], whatever the outcome
   DynamicsStatus status = DynamicsStatus::kOk;  // kSingular: N_A (or J_c,D) singular, tau zero
   bool special = false;  // J_c's rank is not N - m here (the general route): tau zero, status kSingular
   double sigma = 0.0;  // N_A's smallest singular value (an orthonormal basis'), 0 where singular

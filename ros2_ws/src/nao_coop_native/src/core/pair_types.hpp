@@ -9,6 +9,7 @@ namespace nao_coop {
 constexpr int kMaxPairJoints = 16;
 
 using PairVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPairJoints, 1>;
+using PairMask = Eigen::Matrix<bool, Eigen::Dynamic, 1, 0, kMaxPairJoints, 1>;
 using PairJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxPairJoints>;
 using DependentBlock = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxPairJoints>;
 using SquareBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPairJoints, kMaxPairJoints>;
