@@ -31,16 +31,11 @@ GRASP = [0.2, -0.25, 1.3, 1.2, 0.0, 0.2, 0.25, -1.3, -1.2, 0.0]  # config/suite.
 CONFIG, TABLE = load_suite()
 MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
 LONG_DEMO = ("demo_moves:=40",)  # the reference keeps moving for the whole test
-# The paper's NAO (config/suite.yaml) and a described pair, 7 joints an arm. Baxter's recovery is
-# a known failure, not a verified result: on 2026-12-21 it failed in 3 of 4 whole-suite runs
-# (the lock-step outage: worst 38, 75 and 346 mrad after the restart against 20, its arms 5.1 rad
-# off; the saturating switch once, 474 mrad), and passed every time alone or with its own file.
-# Its outcomes come in a few discrete values: the kinematics node re-plans in its callback
-# (0.4 s of wall time for Baxter) and the loop does not wait for it. Not fixed; docs/reliability.md.
-BAXTER_RECOVERY = pytest.mark.xfail(
-    reason="Baxter's recovery depends on the kinematics node's planning time (known, not fixed)", strict=False
-)
-ROBOTS = ["nao", pytest.param("baxter", marks=BAXTER_RECOVERY)]
+# The paper's NAO (config/suite.yaml) and a described pair, 7 joints an arm. Baxter's way back
+# takes 0.1 to 0.5 s to plan: planned in the callback, the loop stepped on without a reference
+# (3 of 4 whole-suite runs failed on 2026-12-21); it is planned off the callback now, the
+# reference holding at the measured pose meanwhile (runtime/plan_worker.py).
+ROBOTS = ["nao", "baxter"]
 
 
 def robot_args(name: str) -> tuple[str, ...]:
@@ -247,6 +242,7 @@ def test_a_controller_outage_in_lockstep_recovers_within_2_s_of_the_restart(suit
     suite.wait_for(lambda: len(tracking_after(status[count:], t_back + 3.0)) > 10, 120, "3 s of the new controller")
     settled = [s for s in tracking_after(status[count:], t_back + 2.0) if seconds(s.stamp) <= t_back + 3.0]
     worst = max(s.tracking_error for s in settled)
-    assert sagged > 0.05 and worst < 0.02, (sagged, worst)
     log = suite.log("kinematics")
+    recovery = [line for line in log.splitlines() if "recovery/" in line]
+    assert sagged > 0.05 and worst < 0.02, (sagged, worst, t_back, recovery[-12:])
     assert "re-planned from the measured state" in log or "holds at" in log
