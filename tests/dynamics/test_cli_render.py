@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import pathlib
 
+import numpy as np
 import pytest
 from rclpy.qos import QoSProfile
 from rclpy.serialization import serialize_message
@@ -23,6 +24,7 @@ SAMPLE = pathlib.Path(__file__).resolve().parents[2] / "bags" / "sample_lockstep
 
 def args(tmp_path, **values):
     defaults = {"bag": str(SAMPLE), "out": str(tmp_path / "arms.gif"), "fps": 15.0, "speed": 1.0, "params_file": None}
+    defaults["robot"] = None
     return argparse.Namespace(**{**defaults, **values})
 
 
@@ -104,3 +106,69 @@ def test_a_short_gif_of_the_sample(tmp_path, capsys):
     assert (
         line.startswith(f"wrote {out}: {frames} frames, ") and "s of run at 10x" in line and "scheme segments" in line
     )
+
+
+def described_bag(directory: pathlib.Path, name: str) -> tuple[list[str], list[str]]:
+    """A short run of a described robot as its nodes record it: joint_states naming its URDF's
+    joints along its demo motion, and a switch at 0.5 s. Returns the two masks and the names."""
+    from sensor_msgs.msg import JointState
+
+    from nao_coop_kinematics.planning.pair_demo_path import demo_path
+    from nao_coop_kinematics.ros.scheme_msgs import scheme_message
+    from nao_coop_kinematics.ros.stamps import to_stamp
+    from nao_coop_kinematics.runtime.suite_robot import holding_schemes, load_described_robot
+    from nao_coop_msgs.msg import ActuationScheme
+
+    robot = load_described_robot(name)
+    (first, _), (second, _) = holding_schemes(robot)[:2]
+    path = demo_path(robot.pair, first, 1.0, 0.1, 20.0)
+    bag = BagWriter(directory)
+    for topic, type_name in (("/joint_states", "sensor_msgs/msg/JointState"),
+                             ("/actuation_scheme", "nao_coop_msgs/msg/ActuationScheme")):  # fmt: skip
+        bag.add_topic(topic, type_name, qos_records([QoSProfile(depth=1)]), type_hash(type_name))
+    masks = []
+    for sequence, (joints, at) in enumerate(((first, 0.0), (second, 0.5))):
+        msg = scheme_message(robot.joint_names, None, robot.joint_set(joints), sequence, to_stamp(at))
+        bag.write("/actuation_scheme", int(at * 1e9) + 1, serialize_message(msg))
+        masks.append(msg.mask)
+    assert isinstance(msg, ActuationScheme)
+    for k, t in enumerate(path.t):
+        state = JointState(name=list(robot.joint_names), position=path.q[k].tolist(), velocity=path.qd[k].tolist())
+        state.header.stamp = to_stamp(float(t))
+        bag.write("/joint_states", int(t * 1e9) + 2, serialize_message(state))
+    bag.close()
+    return masks, list(robot.joint_names)
+
+
+def test_a_described_robots_run_is_rendered_with_its_own_joints_and_scheme(tmp_path, capsys):
+    """``render --robot so101_pair``: the bag's joint_states name the URDF's joints; the frames draw
+    the pair (viz/pair_draw.py) and name its scheme."""
+    from PIL import Image
+
+    from nao_coop_dynamics.bags.reader import read_messages
+    from nao_coop_dynamics.bags.series import run_series
+    from nao_coop_dynamics.report.render import inputs_at
+    from nao_coop_dynamics.report.render_arms import PairArms
+    from nao_coop_kinematics.runtime.suite_robot import load_described_robot
+
+    masks, names = described_bag(tmp_path / "so101", "so101_pair")
+    out = tmp_path / "so101.gif"
+    assert main(["--robot", "so101_pair", "render", str(tmp_path / "so101"), "--out", str(out), "--fps", "4"]) == 0
+    assert "2 scheme segments" in capsys.readouterr().out
+    with Image.open(out) as image:
+        assert image.n_frames >= 4
+    arms = PairArms(load_described_robot("so101_pair"))
+    series = run_series(list(read_messages(tmp_path / "so101")), names)
+    assert [s.mask for s in series.segments] == masks
+    late = inputs_at(series, arms, 0.9, 0.01)
+    k = int(np.searchsorted(series.t, 0.9, side="right")) - 1
+    assert late.scheme.mask == masks[1] and np.allclose(late.q, series.q[k])
+    lower, upper = arms.extent(late)
+    assert (upper - lower).max() > 0.1  # the two arms and the object, not a point
+    # NAO's render of the same bag: its joints are not NAO's, one line
+    assert main(["render", str(tmp_path / "so101"), "--out", str(tmp_path / "nao.gif")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert main(["--robot", "so101_pair", "render", str(tmp_path / "so101"), "--out", str(out),
+                 "--params-file", "config/suite.yaml"]) == 2  # fmt: skip
+    assert "its object is its description's" in capsys.readouterr().err

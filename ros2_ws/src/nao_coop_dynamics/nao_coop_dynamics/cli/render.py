@@ -1,4 +1,5 @@
-"""``nao-coop render BAG --out arms.gif|arms.mp4``: an animation of a recorded run.
+"""``nao-coop [--robot R] render BAG --out arms.gif|arms.mp4``: an animation of a recorded run
+(NAO's, or a described robot's: the bag's joint_states name its URDF's joints).
 
 GIF through Pillow; MP4 through the ffmpeg that the ``imageio-ffmpeg`` wheel ships.
 """
@@ -50,14 +51,11 @@ def save(anim, out: pathlib.Path, fps: float, frames: int | None = None, progres
 
 
 def run(args: argparse.Namespace) -> int:
-    """Animate ``args.bag`` into ``args.out``."""
+    """Animate ``args.bag`` into ``args.out``: NAO's run, or a described robot's (``--robot``)."""
     from nao_coop_dynamics.bags.reader import BagFormatError, read_messages
     from nao_coop_dynamics.bags.series import run_series
     from nao_coop_dynamics.report.render import animation
-    from nao_coop_kinematics.model.config_io import load_robot_config
-    from nao_coop_kinematics.model.model import build_model
-    from nao_coop_kinematics.runtime.params_file import load_suite_object
-    from nao_coop_kinematics.viz.scene import Scene
+    from nao_coop_kinematics.cli.robot_options import nodes_robot
 
     out = pathlib.Path(args.out)
     if out.suffix.lower() not in (".gif", ".mp4"):
@@ -66,22 +64,44 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--fps must be in (0, 60], got {args.fps:g}")
     if not args.speed > 0:
         raise UsageError(f"--speed must be positive, got {args.speed:g}")
-    config = load_robot_config(getattr(args, "config", None))
-    model = build_model(config)
-    suite = load_suite_object(args.params_file)
+    robot = nodes_robot(args, "render")  # the bag's robot, as its nodes named it
+    if robot and (args.params_file or getattr(args, "config", None)):
+        raise UsageError(
+            f"render --robot {args.robot}: its object is its description's; --params-file and --config are NAO's"
+        )
+    arms, who = (_pair_arms(robot), f"{robot}'s arms") if robot else (_nao_arms(args), "NAO's arms")
     try:
-        series = run_series(list(read_messages(args.bag)), config.joint_names)
+        series = run_series(list(read_messages(args.bag)), list(arms.joint_names))
     except (BagFormatError, ValueError) as error:
         raise UsageError(naming(args.bag, error)) from None
-    scene = Scene(config, model, suite.box(config, model))
-    title = f"{pathlib.Path(args.bag).name}: NAO's arms and the object, from the front and from above"
-    _, anim, frames = animation(series, config, scene, fps=args.fps, speed=args.speed, title=title)
+    title = f"{pathlib.Path(args.bag).name}: {who} and the object, from the front and from above"
+    _, anim, frames = animation(series, arms, fps=args.fps, speed=args.speed, title=title)
     save(anim, out, args.fps, frames, progress=sys.stderr.isatty())
     print(
         f"wrote {out}: {frames} frames, {series.t[-1]:.2f} s of run at {args.speed:g}x, "
         f"{len(series.segments)} scheme segments"
     )
     return 0
+
+
+def _nao_arms(args):
+    from nao_coop_dynamics.report.render_arms import NaoArms
+    from nao_coop_kinematics.model.config_io import load_robot_config
+    from nao_coop_kinematics.model.model import build_model
+    from nao_coop_kinematics.runtime.params_file import load_suite_object
+    from nao_coop_kinematics.viz.scene import Scene
+
+    config = load_robot_config(getattr(args, "config", None))
+    model = build_model(config)
+    suite = load_suite_object(args.params_file)
+    return NaoArms(config, Scene(config, model, suite.box(config, model)))
+
+
+def _pair_arms(robot: str):
+    from nao_coop_dynamics.report.render_arms import PairArms
+    from nao_coop_kinematics.runtime.suite_robot import load_described_robot
+
+    return PairArms(load_described_robot(robot))
 
 
 def register(subparsers) -> None:
@@ -92,4 +112,4 @@ def register(subparsers) -> None:
     parser.add_argument("--fps", type=float, default=15.0, help="frames per second (default 15)")
     parser.add_argument("--speed", type=float, default=1.0, help="run seconds per video second (default 1)")
     parser.add_argument("--params-file", help="suite parameters the run used (default: config/suite.yaml)")
-    parser.set_defaults(run=run)
+    parser.set_defaults(run=run, any_robot=True)

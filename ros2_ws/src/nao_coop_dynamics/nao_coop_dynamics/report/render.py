@@ -15,10 +15,8 @@ from matplotlib.animation import FuncAnimation  # noqa: E402
 
 from nao_coop_dynamics.report.demo_plot import SEGMENT_COLOURS  # noqa: E402
 from nao_coop_dynamics.report.run_series import RunSeries  # noqa: E402
-from nao_coop_kinematics.model.robot_config import RobotConfig  # noqa: E402
-from nao_coop_kinematics.schemes import parse_mask  # noqa: E402
-from nao_coop_kinematics.viz.draw import VIEWS, draw_view, legend_handles, scene_extent, set_limits  # noqa: E402
-from nao_coop_kinematics.viz.scene import Scene, SceneInputs, margin_colour  # noqa: E402
+from nao_coop_kinematics.viz.draw import VIEWS, set_limits  # noqa: E402
+from nao_coop_kinematics.viz.scene import SceneInputs, margin_colour  # noqa: E402
 
 SWITCH_NOTICE = 0.4  # s of run time the "switched" notice stays up
 
@@ -37,13 +35,13 @@ def frame_times(series: RunSeries, fps: float, speed: float) -> np.ndarray:
     return np.append(np.arange(0.0, end, speed / fps), end)
 
 
-def inputs_at(series: RunSeries, config: RobotConfig, t: float, margin: float) -> SceneInputs:
-    """The scene's inputs at run time ``t``: the latest of each series."""
-    q_nao = _last_at(series.t, series.q, t)
+def inputs_at(series: RunSeries, arms, t: float, margin: float) -> SceneInputs:
+    """The frame's inputs at run time ``t``: the latest of each series (``arms``: report/render_arms.py)."""
+    q_message = _last_at(series.t, series.q, t)
     segment = series.segment_at(t)
     return SceneInputs(
-        q=None if q_nao is None else config.from_nao(q_nao),
-        scheme=None if segment is None else parse_mask(segment.mask),
+        q=None if q_message is None else arms.from_message(q_message),
+        scheme=None if segment is None else arms.parse(segment.mask),
         paper_number=None if segment is None or segment.paper_number <= 0 else segment.paper_number,
         eta=_last_at(series.status_t, series.eta, t),
         sigma=_last_at(series.sigma_t, series.sigma, t),
@@ -55,8 +53,7 @@ def inputs_at(series: RunSeries, config: RobotConfig, t: float, margin: float) -
 
 def animation(
     series: RunSeries,
-    config: RobotConfig,
-    scene: Scene,
+    arms,
     fps: float = 15.0,
     speed: float = 1.0,
     margin: float = 1e-2,
@@ -65,9 +62,8 @@ def animation(
     """The animation of a run.
 
     Args:
-        series: the run (``run_series.run_series``).
-        config: the robot.
-        scene: builds the markers (``scene.Scene`` with the run's object).
+        series: the run (``run_series.run_series``), in the order of ``arms.joint_names``.
+        arms: draws a frame (report/render_arms.py: NAO's ``NaoArms``, a described pair's ``PairArms``).
         fps: frames per second of the video.
         speed: run seconds per video second (< 1: slow motion).
         margin: singularity threshold the margin is shown against.
@@ -85,8 +81,7 @@ def animation(
     status = fig.add_subplot(grid[1, :])
     timeline = fig.add_subplot(grid[2, :])
     # one scale for the whole run: the extent over a few frames
-    samples = [scene.markers(inputs_at(series, config, t, margin)) for t in times[:: max(1, len(times) // 6)]]
-    extents = [scene_extent(m) for m in samples]
+    extents = [arms.extent(inputs_at(series, arms, t, margin)) for t in times[:: max(1, len(times) // 6)]]
     lower = np.min([e[0] for e in extents], axis=0)
     upper = np.max([e[1] for e in extents], axis=0)
     half = 0.5 * float((upper - lower).max())
@@ -127,10 +122,11 @@ def animation(
         weight="bold",
         transform=status.transAxes,
     )
+    handles = arms.legend()
     fig.legend(
-        handles=legend_handles(scene.box is not None and scene.box.mass > 0),
+        handles=handles,
         loc="upper center",
-        ncol=7,
+        ncol=7 if len(handles) <= 7 else (len(handles) + 1) // 2,  # a pair's nine in two rows
         fontsize=7,
         frameon=False,
         bbox_to_anchor=(0.5, 0.965),
@@ -142,14 +138,13 @@ def animation(
 
     def draw(index: int):
         t = float(times[index])
-        inputs = inputs_at(series, config, t, margin)
-        markers = scene.markers(inputs)
+        inputs = inputs_at(series, arms, t, margin)
         for ax, view in zip(views, (VIEWS["front"], VIEWS["top"])):
             ax.cla()
-            draw_view(ax, markers, view, labels=True)
+            arms.draw(ax, inputs, view)
             set_limits(ax, view, lower, upper, half)
         scheme = inputs.scheme
-        names = ", ".join(config.joint_names[j] for j in scheme.actuated) if scheme is not None else "-"
+        names = ", ".join(arms.joint_names[j] for j in scheme.actuated) if scheme is not None else "-"
         number = f" (Table 2 no. {inputs.paper_number})" if inputs.paper_number else ""
         texts[0].set_text(f"t = {t:5.2f} s   scheme {scheme.mask if scheme else '-'}{number}: {names}")
         eta = "-" if inputs.eta is None else f"{inputs.eta:.3f} N^2 m^2 s"
