@@ -64,15 +64,18 @@ class PairAutoChoice:
         Returns:
             (eta (S,), peak ratio (S,), N (T, n, m)); eta is inf where det N_A vanishes.
         """
-        t = np.array([r[0] for r in reference])
-        basis = self.dynamics.bases([r[1] for r in reference], self.m)
-        gamma = np.stack([self.dynamics.tree_torques(q, qd, qdd) for _, q, qd, qdd in reference])
-        tau, _ = self.torques(basis, np.einsum("tnm,tn->tm", basis, gamma))  # (S, m, T)
+        whole = _Whole(self, reference)
+        eta, ratio = self.ranked(whole.t, whole.basis, whole.projected)
+        return eta, ratio, whole.basis
+
+    def ranked(self, t: np.ndarray, basis: np.ndarray, projected: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Every scheme's eta and peak ratio from the samples' N (T, n, m) and N^T Gamma (T, m)."""
+        tau, _ = self.torques(basis, projected)  # (S, m, T)
         with np.errstate(invalid="ignore", over="ignore"):
             eta = np.trapezoid(np.sum(tau**2, axis=1), t, axis=1)
             ratio = (np.max(np.abs(tau), axis=2) / self.peaks[self.torques.schemes]).max(axis=1)
         eta[~np.isfinite(eta)] = np.inf
-        return eta, ratio, basis
+        return eta, ratio
 
     def choose(self, current: tuple[int, ...], reference, margin: float, threshold: float) -> PairChoice:
         """The automatic mode's choice (module docstring).
@@ -88,8 +91,9 @@ class PairAutoChoice:
         """
         if tuple(current) not in self.index:
             raise ValueError(f"the current scheme {tuple(current)} is not one of the admissible ones")
-        ranked_eta, _, _ = self.predictions(thinned(reference, RANKING_SAMPLES))
-        whole = _Whole(self, reference)
+        whole = _Whole(self, reference)  # N and N^T Gamma once: the ranking takes its samples from them
+        keep = thinned(list(range(len(reference))), RANKING_SAMPLES)
+        ranked_eta, _ = self.ranked(whole.t[keep], whole.basis[keep], whole.projected[keep])
         current_eta, _, _ = whole.judge(tuple(current))
         tried = 0
         for s in np.argsort(ranked_eta, kind="stable"):
