@@ -133,8 +133,15 @@ CASES = [
     Case(
         "the applied scheme announced again changes nothing",
         "realtime",
-        [("scheme", 0, "bad", 1.0), ("command", 0, 1.0, 1.0)],
+        [("scheme", 0, "a", 1.0), ("command", 0, 1.0, 1.0)],
         ["current", "taken"],
+        0,
+    ),
+    Case(
+        "a mask that cannot be parsed is bad even under the applied sequence (counted, as the other followers do)",
+        "realtime",
+        [("scheme", 0, "bad", 1.0), ("command", 0, 1.0, 1.0)],
+        ["bad_scheme", "taken"],
         0,
     ),
     Case(

@@ -130,13 +130,13 @@ class DriverProtocol:
     def announce(self, sequence: int, mask: str, message: Any, warn: Callable[[str, str], None]) -> Announced:
         """A scheme announced with its sequence; a held early command for it is released. A bad
         mask is ``warn(kind, message)``-ed."""
-        if sequence == self.applied.sequence:
-            return Announced(SchemeVerdict.CURRENT)
-        try:  # parsed first: a bad one is counted as bad whatever its sequence (as the other followers do)
-            scheme = self.parse(mask)
+        try:  # parsed first: a bad one is counted as bad whatever its sequence (as the other followers do),
+            scheme = self.parse(mask)  # the applied one's too (a flood's 1000 once hit a fault switch's)
         except SchemeError as error:
             warn("actuation_scheme/bad_scheme", f"actuation_scheme ignored: {error}")
             return Announced(SchemeVerdict.BAD_SCHEME)
+        if sequence == self.applied.sequence:
+            return Announced(SchemeVerdict.CURRENT)
         if sequence < self.fault_floor:
             return Announced(SchemeVerdict.SUPERSEDED)
         self.pending = Announcement(sequence, scheme, message)
