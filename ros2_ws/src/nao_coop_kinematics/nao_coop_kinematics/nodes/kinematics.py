@@ -72,7 +72,9 @@ class Kinematics(Node):
             self.log.emit,
         )
         self.keeper, self.stream, self.follower = self.core.keeper, self.core.stream, self.core.follower
-        self.plans = PlanWorker(lambda job: job.plan())  # the ways back, off the callback
+        # a described pair's ways back off the callback (its Python planner takes 0.1-0.5 s); NAO's
+        # compiled one takes milliseconds and stays in it, so that a lock-step run stays deterministic
+        self.plans = PlanWorker(lambda job: job.plan(), threaded=not isinstance(robot, NaoRobot))
         self.reference_pub = self.health.publisher(ClosedChainState, "reference", REFERENCE)
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
@@ -89,11 +91,14 @@ class Kinematics(Node):
         self.create_subscription(JointTrajectory, "kinematics/joint_trajectory", self.on_trajectory, DEEP_INPUT)
 
     def carry_out(self, outcome: Outcome) -> None:
-        """Publish the plan when it changed, request a switch if asked, log the outcome's lines."""
-        if outcome.plan_changed:
-            self.plan_pub.publish(plan_msg(self.config, *self.stream.remaining(0.02)))
+        """Plan a way back if asked, publish the plan when it changed, request a switch if asked,
+        log the outcome's lines."""
         if outcome.recovery is not None:
             self.plans.submit(outcome.recovery)
+            if not self.plans.threaded and (planned := self.plans.take()) is not None:
+                outcome = outcome.then(self.keeper.recovered(*planned))  # planned already: streamed at once
+        if outcome.plan_changed:
+            self.plan_pub.publish(plan_msg(self.config, *self.stream.remaining(0.02)))
         if outcome.request is not None:
             search, step = outcome.search, outcome.request
             request = SetScheme.Request(scheme=step.scheme.mask, strictness=SetScheme.Request.STRICT)
