@@ -69,10 +69,10 @@ def test_the_worker_computes_off_the_callers_thread_and_hands_the_table_over():
         assert threads == [threading.current_thread()]
         done.clear()
         assert worker.request(request(OTHER), 0.1)
-        assert done.wait(10.0) and threads[-1] is worker.thread
+        assert done.wait(10.0) and threads[-1] is worker.worker.thread
     finally:
         worker.stop()
-    assert not worker.thread.is_alive()
+    assert not worker.worker.thread.is_alive()
 
 
 def test_a_failed_table_is_one_line_and_no_table():
@@ -82,7 +82,7 @@ def test_a_failed_table_is_one_line_and_no_table():
     tables = []
     worker = FallbackWorker(compute, tables.append, 1.0, threaded=False)
     worker.request(request(), 0.0)
-    assert tables == [] and worker.failures == 1 and "not computed: a fallback table needs" in worker.error
+    assert tables == [] and worker.failures == 1 and "not computed: ValueError: a fallback table needs" in worker.error
 
 
 def test_a_hold_is_two_samples_at_rest():
@@ -103,5 +103,5 @@ def test_stop_waits_for_the_table_under_way_and_says_whether_the_thread_ended():
     assert worker.request(request(), 0.0) and started.wait(10.0)
     assert not worker.stop(timeout=0.05)  # still computing: not ended, and said so
     release.set()
-    assert worker.stop(timeout=10.0) and not worker.thread.is_alive()
+    assert worker.stop(timeout=10.0) and not worker.worker.thread.is_alive()
     assert FallbackWorker(fake, lambda table: None, 1.0, threaded=False).stop()  # no thread: ended

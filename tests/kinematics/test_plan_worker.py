@@ -1,6 +1,6 @@
 """runtime/plan_worker.py: a job is computed off the caller's thread and taken once; the newest
 job waiting replaces an older one; a planner that raises is one line, and the thread goes on;
-stop ends the thread."""
+stop ends the thread; with ``ready`` each result is handed over instead."""
 
 from __future__ import annotations
 
@@ -45,7 +45,7 @@ def test_the_newest_waiting_job_replaces_an_older_one():
     assert started.wait(10)
     worker.submit("second")  # waits behind the first
     worker.submit("third")  # replaces it
-    assert worker.busy
+    assert worker.wanted == "third"
     gate.set()
     # the first's result may be overwritten by the third's before it is taken: only the newest counts
     while (done := taken(worker))[0] != "third":
@@ -61,6 +61,21 @@ def test_a_planner_that_raises_is_one_line_and_the_thread_goes_on():
     worker.submit(4)
     assert taken(worker) == (4, 0.25, None)
     assert worker.stop()
+
+
+def test_with_ready_each_result_is_handed_over_on_the_worker_thread():
+    handed, event = [], threading.Event()
+
+    def ready(*done):
+        handed.append((*done, threading.current_thread()))
+        event.set()
+
+    worker = PlanWorker(lambda job: 1 / job, ready=ready)
+    worker.submit(0)
+    assert event.wait(10)
+    ((job, result, failed, thread),) = handed
+    assert (job, result, failed) == (0, None, "ZeroDivisionError: division by zero")
+    assert thread is worker.thread and worker.take() is None and worker.stop()
 
 
 def test_unthreaded_it_computes_in_submit_and_stop_needs_no_thread():

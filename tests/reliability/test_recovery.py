@@ -5,6 +5,7 @@ saturating BEST_EFFORT switch, a controller outage) run on NAO and on Baxter, 7 
 
 from __future__ import annotations
 
+import functools
 import signal
 import time
 
@@ -13,6 +14,7 @@ import pytest
 from rcl_interfaces.srv import SetParameters
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile
+from ros.real_time import assert_tracked, late_steps, overload_lines
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
@@ -20,10 +22,11 @@ from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.model.suite import grasped_suite_model, load_suite
 from nao_coop_kinematics.analysis.census import admissibility
 from nao_coop_kinematics.closure.closure_kernel import ClosureKernel
-from nao_coop_kinematics.closure.pair_constraint import motion_basis
+from nao_coop_kinematics.closure.pair_closure import PairClosure
+from nao_coop_kinematics.closure.pair_constraint import motion_basis, scaled
 from nao_coop_kinematics.model.model import build_model
 from nao_coop_kinematics.planning.reference import plan_path
-from nao_coop_kinematics.runtime.suite_robot import default_scheme, holding_schemes, load_described_robot
+from nao_coop_kinematics.runtime.suite_robot import holding_schemes, load_described_robot
 from nao_coop_msgs.msg import ActuationScheme, ControllerStatus
 from nao_coop_msgs.srv import SetScheme
 
@@ -67,23 +70,58 @@ def demo_path():
     return dynamics, path
 
 
+@functools.cache
+def nearby_jacobians(name: str, walks: int = 20, steps: int = 40, step: float = 0.12) -> np.ndarray:
+    """J_c (linear rows scaled by the characteristic length) at closed configurations up to
+    about 0.7 rad from the initial one: random walks along the chain's closed motions, each
+    step closed again by Newton's steps. Seeded: the same every run."""
+    robot = load_described_robot(name)
+    pair, rng = robot.pair, np.random.default_rng(0)
+    closure, data = PairClosure(pair), pair.model.createData()
+    jacobians = []
+    for _ in range(walks):
+        q = pair.q_initial.copy()
+        for _ in range(steps):
+            basis = motion_basis(pair, data, q, robot.m)
+            q = q + basis @ rng.normal(size=basis.shape[1]) * step / np.sqrt(basis.shape[1])
+            for _ in range(10):
+                error, jacobian = closure.local_error(q)
+                if np.linalg.norm(error) < 1e-10:
+                    break
+                q = q + np.linalg.lstsq(jacobian, -error, rcond=None)[0]
+            jacobians.append(scaled(closure.jacobian(q), pair.length_scale))
+    return np.array(jacobians)
+
+
+def regular_nearby(robot, low: float, high: float) -> str:
+    """The cooperative scheme, among those needing ``low`` to ``high`` times the peaks to hold
+    the arms at the initial configuration, that keeps furthest from a singularity near it: the
+    largest smallest sigma of J_c,D over :func:`nearby_jacobians`. Near matters, not at: the
+    easiest scheme to hold Baxter (the default, 0110100-1101011, sigma 0.20 there) comes to
+    sigma 0.002 within 0.7 rad, where a saturating switch can leave the arms, and a way back
+    under it then met singular poses, the driver's runaway guard and no plan (4 of 12 runs on a
+    machine loaded by three busy loops, 2026-12-22); 0110011-1111000 keeps above 0.2."""
+    jacobians, n = nearby_jacobians(robot.name), robot.n
+    best, best_sigma = None, -1.0
+    for scheme, ratio in holding_schemes(robot):
+        if not (low < ratio < high and robot.joint_set(scheme).cooperative):
+            continue
+        dependent = [j for j in range(n) if j not in scheme]
+        sigma = float(np.linalg.svd(jacobians[:, :, dependent], compute_uv=False)[:, -1].min())
+        if sigma > best_sigma:
+            best, best_sigma = robot.joint_set(scheme).mask, sigma
+    assert best is not None and best_sigma > 5e-2, (best, best_sigma)
+    return best
+
+
 def saturating_scheme(name: str = "nao") -> str:
     """The admissible cooperative scheme, regular along the demo (sigma above the margin),
     that needs the most torque on it: a BEST_EFFORT switch to it saturates the motors (its mask).
-    A described robot's (its demo moves 0.15 rad at most from the initial configuration): the
-    most regular one there among those needing 2 to 4 times the peaks to hold the arms."""
+    A described robot's (its demo moves 0.15 rad at most from the initial configuration): of
+    those needing 2 to 4 times the peaks to hold the arms, the one furthest from a singularity
+    near the initial configuration (:func:`regular_nearby`)."""
     if name != "nao":
-        robot = load_described_robot(name)
-        pair = robot.pair
-        basis = motion_basis(pair, pair.model.createData(), pair.q_initial, robot.m)
-        candidates = [
-            (float(np.linalg.svd(basis[list(s)], compute_uv=False)[-1]), robot.joint_set(s))
-            for s, ratio in holding_schemes(robot)
-            if 2.0 < ratio < 4.0 and robot.joint_set(s).cooperative
-        ]
-        sigma, best = max(candidates, key=lambda c: c[0])
-        assert sigma > 5e-2, sigma
-        return best.mask
+        return regular_nearby(load_described_robot(name), 2.0, 4.0)
     dynamics, path = demo_path()
     verdicts = admissibility(build_model(CONFIG), CONFIG.lower_mdh, CONFIG.upper_mdh)
     best, best_ratio = None, 1.0
@@ -99,8 +137,10 @@ def saturating_scheme(name: str = "nao") -> str:
 
 
 def regular_scheme(name: str) -> str:
-    """The scheme a switch back goes to: NAO's no. 41, a described robot's easiest to hold."""
-    return "41" if name == "nao" else default_scheme(load_described_robot(name))
+    """The scheme a switch back goes to: NAO's no. 41; a described robot's, of those holding the
+    arms under 80 % of the peaks, the one furthest from a singularity near the initial
+    configuration (:func:`regular_nearby`)."""
+    return "41" if name == "nao" else regular_nearby(load_described_robot(name), 0.0, 0.8)
 
 
 def start_lockstep(suite, name: str = "nao", driver: tuple[str, ...] = ()):
@@ -196,8 +236,16 @@ def test_a_controller_outage_recovers_within_2_s_of_the_restart(suite, name="nao
     suite.wait_for(lambda: len(tracking_after(status[count:], t_back + 3.0)) > 10, 60, "3 s of the new controller")
     settled = [s for s in tracking_after(status[count:], t_back + 2.0) if seconds(s.stamp) <= t_back + 3.0]
     # real time on a shared machine: a late command lets the arms sag for a step, so the bound is
-    # the demo's on a busy machine (55 mrad), against the 2 rad the arms sagged
-    assert settled and max(s.tracking_error for s in settled) < 0.05, max(s.tracking_error for s in settled)
+    # the demo's on a busy machine (55 mrad), against the 2 rad the arms sagged; judged only
+    # when the loop kept real time from 1 s after the restart on (ros/real_time.py: the outage
+    # itself logs stale inputs by design)
+    window = [s for s in status[count:] if t_back + 1.0 <= seconds(s.stamp) <= t_back + 3.0]
+    shortfalls = late_steps([seconds(s.stamp) for s in window], 0.01)
+    shortfalls += [f"{sum(s.stale_input for s in window)} stale cycles"] * any(s.stale_input for s in window)
+    logs = [suite.log(label) for label in ("kinematics", "controller_2", "sim_driver")]
+    shortfalls += overload_lines(logs, since=t_back + 1.0)
+    assert settled, "no cycle on a fresh input 2 to 3 s after the restart"
+    assert_tracked(max(s.tracking_error for s in settled), 0.05, shortfalls, "worst")
 
 
 def test_the_driver_holds_the_arms_until_control_is_established(suite):

@@ -8,6 +8,7 @@ failed. Tracking itself is held to its bound in lock-step, where load cannot rea
 
 from __future__ import annotations
 
+import re
 import warnings
 from collections.abc import Iterable, Sequence
 
@@ -15,6 +16,7 @@ import numpy as np
 
 # the lines the suite logs when an input came too late to be used
 OVERLOAD_TAGS = ("[joint_states/stale]", "[stale_input]")
+LOGGED_AT = re.compile(r"^\[\w+\] \[(\d+\.\d+)\]")  # rclpy's "[WARN] [1797904172.431655191] [node]: ..."
 
 
 def seconds(stamp) -> float:
@@ -45,25 +47,35 @@ def late_steps(stamps: Sequence[float], period: float, slack: float = 2.0) -> li
     ]
 
 
-def overload_lines(logs: Iterable[str]) -> list[str]:
-    """The log lines naming an input that came too late."""
-    return [line for log in logs for line in log.splitlines() if any(tag in line for tag in OVERLOAD_TAGS)]
+def overload_lines(logs: Iterable[str], since: float | None = None) -> list[str]:
+    """The log lines naming an input that came too late.
+
+    Args:
+        logs: the processes' logs.
+        since: only the lines logged at or after this time [s, the nodes' clock] (an outage
+            under test logs stale inputs by design before it); None: every line.
+    """
+    lines = [line for log in logs for line in log.splitlines() if any(tag in line for tag in OVERLOAD_TAGS)]
+    if since is None:
+        return lines
+    return [line for line in lines if (at := LOGGED_AT.match(line)) is not None and float(at[1]) >= since]
 
 
-def assert_tracked(rms: float, bound: float, shortfalls: Sequence[str]) -> None:
+def assert_tracked(rms: float, bound: float, shortfalls: Sequence[str], what: str = "rms") -> None:
     """The rms tracking error is within ``bound``, or the run measured why it could not be.
 
     Args:
-        rms: the run's rms tracking error [rad].
+        rms: the run's rms tracking error [rad] (or another figure of it, named by ``what``).
         bound: the bound a loop that keeps its period meets [rad].
         shortfalls: what the run itself measured or logged as falling behind real time.
+        what: the figure's name in the messages.
     """
     if rms < bound:
         return
-    assert shortfalls, f"tracking rms {rms * 1e3:.1f} mrad >= {bound * 1e3:.1f} mrad with the loop on time"
+    assert shortfalls, f"tracking {what} {rms * 1e3:.1f} mrad >= {bound * 1e3:.1f} mrad with the loop on time"
     warnings.warn(
         RealTimeShortfall(
-            f"tracking rms {rms * 1e3:.1f} mrad not judged: the machine did not keep real time "
+            f"tracking {what} {rms * 1e3:.1f} mrad not judged: the machine did not keep real time "
             f"({len(shortfalls)} signs, the first: {shortfalls[0]})"
         ),
         stacklevel=2,

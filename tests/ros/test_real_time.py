@@ -30,6 +30,9 @@ def test_late_steps_are_the_gaps_over_two_periods():
 def test_overload_lines_and_summary_shortfalls_name_what_fell_behind():
     logs = ["[INFO] fine", "[WARN] [kinematics]: [joint_states/stale] joint_states dropped: 0.3 s old"]
     assert overload_lines(logs) == [logs[1]]
+    logged = ["[WARN] [100.500000000] [sim_driver]: [stale_input] no command", "[WARN] [102.0] [x]: [stale_input] a"]
+    assert overload_lines(logged, since=101.0) == [logged[1]] and overload_lines(logged) == logged
+    assert overload_lines(logs, since=0.0) == []  # a line without its time is not counted after one
     run = {"stale_cycles": 0, "on_time_share": 1.0, "loop_rate_hz": 99.5}
     assert summary_shortfalls(run, 100.0) == []
     run = {"stale_cycles": 4, "on_time_share": 0.9, "loop_rate_hz": 80.0}

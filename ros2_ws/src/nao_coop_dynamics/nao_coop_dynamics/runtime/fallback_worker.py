@@ -21,6 +21,7 @@ from nao_coop_dynamics.control.fallbacks import FallbackTable, JointSet, Referen
 from nao_coop_dynamics.model.clidm import ClosedLoopDynamics
 from nao_coop_dynamics.model.redundant import RedundantDynamics
 from nao_coop_kinematics.runtime.admissible_schemes import AdmissibleSchemes
+from nao_coop_kinematics.runtime.plan_worker import PlanWorker
 
 
 @dataclass(frozen=True)
@@ -45,7 +46,8 @@ def held_reference(t: float, q: np.ndarray) -> Reference:
 
 
 class FallbackWorker:
-    """Computes tables on a daemon thread, the newest request first, and hands each to ``ready``.
+    """Computes tables on a daemon thread (runtime/plan_worker.py in nao_coop_kinematics), the newest
+    request first, and hands each to ``ready``.
 
     Args:
         compute: a request to its table (control/fallbacks.fallback_table with the suite's model).
@@ -70,14 +72,9 @@ class FallbackWorker:
         self.last_at = -float("inf")
         self.failures = 0
         self.error: str | None = None  # the last computation's failure, one line
-        self.wanted: TableRequest | None = None
-        self.wake = threading.Condition()
         # one computation at a time: a table computed at once (fault_loop) shares the model's data with the thread's
         self.computing = threading.Lock()
-        self.stopped = False
-        self.thread = threading.Thread(target=self.run, name="fallback_tables", daemon=True) if threaded else None
-        if self.thread is not None:
-            self.thread.start()
+        self.worker = PlanWorker(self.locked_compute, threaded, ready=self.finished)
 
     def due(self, request: TableRequest, now: float) -> bool:
         """A new table is due: the scheme, the lost joints or the peaks changed and held ``settle``,
@@ -101,34 +98,24 @@ class FallbackWorker:
         if not self.due(request, now):
             return False
         self.last_key, self.last_at = request.key(), now
-        if self.thread is None:
-            self.work(request)
-            return True
-        with self.wake:
-            self.wanted = request
-            self.wake.notify()
+        self.worker.submit(request)
         return True
 
     def work(self, request: TableRequest) -> None:
-        try:
-            with self.computing:
-                table = self.compute(request)
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as error:
+        self.finished(request, *self.worker.compute(request))
+
+    def locked_compute(self, request: TableRequest) -> FallbackTable:
+        with self.computing:
+            return self.compute(request)
+
+    def finished(self, request: TableRequest, table: FallbackTable | None, failed: str | None) -> None:
+        """A table computed, or its failure (one line, an exception's type and text)."""
+        if failed is not None:
             self.failures += 1
-            self.error = f"fallback table for {request.current} not computed: {error}"
+            self.error = f"fallback table for {request.current} not computed: {failed}"
             return
         self.error = None
         self.ready(table)
-
-    def run(self) -> None:
-        while True:
-            with self.wake:
-                while self.wanted is None and not self.stopped:
-                    self.wake.wait()
-                if self.stopped:
-                    return
-                request, self.wanted = self.wanted, None
-            self.work(request)
 
     def stop(self, timeout: float = 5.0) -> bool:
         """End the thread (at the node's shutdown); a table being computed is finished first,
@@ -141,13 +128,7 @@ class FallbackWorker:
             frames, which aborts the process (exit -6). ros/runner.py ends such a process with
             os._exit after its clean-up.
         """
-        with self.wake:
-            self.stopped = True
-            self.wake.notify()
-        if self.thread is None:
-            return True
-        self.thread.join(timeout=timeout)
-        return not self.thread.is_alive()
+        return self.worker.stop(timeout)
 
 
 def table_computer(

@@ -72,9 +72,12 @@ class Kinematics(Node):
             self.log.emit,
         )
         self.keeper, self.stream, self.follower = self.core.keeper, self.core.stream, self.core.follower
-        # a described pair's ways back off the callback (its Python planner takes 0.1-0.5 s); NAO's
-        # compiled one takes milliseconds and stays in it, so that a lock-step run stays deterministic
-        self.plans = PlanWorker(lambda job: job.plan(), threaded=not isinstance(robot, NaoRobot))
+        # In real time a described pair's ways back are planned off the callback (its Python planner
+        # takes 0.1-0.5 s, the reference holding meanwhile). On simulated time they stay in it, as
+        # NAO's compiled one (milliseconds) does: the controller runs out of reference and the
+        # lock-step loop waits for the plan, so simulated time does not run on while wall time plans.
+        simulated = bool(self.get_parameter("use_sim_time").value)
+        self.plans = PlanWorker(lambda job: job.plan(), threaded=not isinstance(robot, NaoRobot) and not simulated)
         self.reference_pub = self.health.publisher(ClosedChainState, "reference", REFERENCE)
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
