@@ -35,9 +35,9 @@ CONFIG, TABLE = load_suite()
 MODEL, Q_GRASP = grasped_suite_model(CONFIG, GRASP, 0.2, [0.1, 0.05, 0.05])
 LONG_DEMO = ("demo_moves:=40",)  # the reference keeps moving for the whole test
 # The paper's NAO (config/suite.yaml) and a described pair, 7 joints an arm. Baxter's way back
-# takes 0.1 to 0.5 s to plan: planned in the callback, the loop stepped on without a reference
-# (3 of 4 whole-suite runs failed on 2026-12-21); it is planned off the callback now, the
-# reference holding at the measured pose meanwhile (runtime/plan_worker.py).
+# takes 0.1 to 0.5 s to plan: in real time off the callback, the reference holding at the
+# measured pose meanwhile (runtime/plan_worker.py); on simulated time in it, the lock-step loop
+# waiting (docs/reliability.md, "Found and fixed: Baxter's recovery").
 ROBOTS = ["nao", "baxter"]
 
 
