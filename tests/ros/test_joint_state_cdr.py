@@ -2,7 +2,8 @@
 deserialization: the same stamp and values for the usual shape whatever the frame_id (its
 length moves the alignment), None for any other shape (the caller deserializes those); the
 writer against rclpy: bytes it deserializes into the same message, as long as its own, whatever
-the frame_id and the values (rclpy leaves padding bytes as it finds them: not compared)."""
+the frame_id and the values (rclpy leaves padding bytes as it finds them: not compared); the
+places of the arrays kept for a few frame_id lengths only."""
 
 from __future__ import annotations
 
@@ -130,3 +131,12 @@ def test_the_writer_gives_the_message_at_every_call(frame, stamps, arrays):
         assert parsed is not None and parsed[:2] == (sec, nanosec)
         np.testing.assert_array_equal(parsed[2], position)
         np.testing.assert_array_equal(parsed[3], velocity)
+
+
+def test_the_places_are_kept_for_a_few_frame_lengths_and_computed_for_the_rest():
+    layout, position = JointStateLayout(NAMES), np.linspace(-1.0, 1.0, 10)
+    for length in range(20):  # each frame_id length moves the alignment differently
+        data = message("f" * length, 7, 9, NAMES, position, -position, [])
+        sec, nanosec, q, qd = layout.parse(data)
+        assert (sec, nanosec) == (7, 9) and np.array_equal(q, position) and np.array_equal(qd, -position)
+    assert len(layout.offsets) == 8  # a flood of odd frame_ids grows nothing past that

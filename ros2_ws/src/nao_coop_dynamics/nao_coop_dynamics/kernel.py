@@ -26,6 +26,7 @@ thresholds).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import nao_coop_native
 import numpy as np
@@ -46,11 +47,11 @@ ZERO_TORQUES = np.zeros(10)  # no torque added to the tree's (read only)
 ZERO_TORQUES.flags.writeable = False
 
 
-@dataclass(frozen=True)
-class ControlCycle:
+class ControlCycle(NamedTuple):
     """One control cycle: tau (10, zero on passive joints, clamped at the peak torque),
     which joints saturated, |q_ref - q| over the actuated joints (rad), status ("ok",
-    "near_singular", "singular": then tau is zero) and sigma of J_s,dep."""
+    "near_singular", "singular": then tau is zero) and sigma of J_s,dep. A NamedTuple: built at
+    every cycle, a third of a frozen dataclass's cost."""
 
     tau: np.ndarray
     saturated: np.ndarray

@@ -33,6 +33,10 @@ class PairCycle:
         dynamics, closure = PairDynamics(pair), PairClosure(pair)
         self.law = PairComputedTorque(dynamics, closure, 0.0, 0.0, self.peak, robot.m, friction, compiled=True)
         self.m, self.sets = robot.m, {}  # a scheme's joints as the compiled call takes them, per set
+        # the compiled call itself, with the status names by code: the wrapper's call and the
+        # enum's conversions cost a tenth of the cycle in Python
+        self.native, self.zeros = self.law.kernel.native, self.law.kernel.zeros
+        self.status_names = tuple(str(status) for status in STATUS)
 
     def cycle(self, q, qd, reference, joint_set, kp: float, kd: float) -> ControlCycle:
         """One cycle at the measured (q, qd) for ``reference`` (q, qd, qdd) under ``joint_set``."""
@@ -41,10 +45,11 @@ class PairCycle:
             if (joints := self.sets.get(actuated)) is None:
                 joints = self.sets[actuated] = list(actuated)
             q_ref, qd_ref, qdd_ref = reference
-            extra = None if law.friction is None else friction_feedforward(*law.friction, qd, qd_ref)
-            out = law.kernel.outcome(joints, q, qd, q_ref, qd_ref, qdd_ref, kp, kd, None, extra)
+            zeros = self.zeros
+            extra = zeros if law.friction is None else friction_feedforward(*law.friction, qd, qd_ref)
+            out = self.native.command(q, qd, q_ref, qd_ref, qdd_ref, joints, kp, kd, zeros, extra)  # kernel.outcome
             # the square route's "special" is the law's "singular" (no torque either way)
-            status = "singular" if out.special else str(STATUS[int(out.status)])
+            status = "singular" if out.special else self.status_names[int(out.status)]
             return ControlCycle(out.tau, out.clamped, out.tracking_error, status, np.nan)
         law.kp, law.kd = kp, kd
         q_ref, qd_ref, qdd_ref = reference

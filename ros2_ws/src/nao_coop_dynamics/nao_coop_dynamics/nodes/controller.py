@@ -63,6 +63,7 @@ class Controller(Node):
         # the cycle's messages, built once and refilled: the command as bytes, the status as a message
         self.command = EffortCommandWriter(self.names)  # laid out once: each cycle writes its bytes
         self.status, self.steady_status = ControllerStatus(), SteadyStatusWriter(QP_NOT_USED)
+        self.stamp, self.clock_handle = Time(), self.get_clock().handle  # the cycle's stamp, refilled
         self.intake = JointStateIntake(
             self.config, self.cycle, self.log, HANDED
         )  # control_loop hands states to it, too
@@ -123,10 +124,13 @@ class Controller(Node):
 
     def cycle(self, t: float, stamp_in: Time, q: np.ndarray, qd: np.ndarray) -> None:
         """One control cycle on the joint state of stamp ``stamp_in`` (``t`` s): q, qd in MDH angles."""
-        clock_now, core, p = self.get_clock().now(), self.core, self.params  # the one clock read of the cycle
-        if not core.begin(t, clock_now.nanoseconds * 1e-9, time.monotonic(), p.get("reference_tolerance")):
+        # the one clock read of the cycle: rclpy's Clock.now() does the same read, then builds a Time
+        # and its message (5 to 10 us a cycle); the handle follows simulated time as the clock does
+        now, core, p = self.clock_handle.get_now().nanoseconds, self.core, self.params
+        if not core.begin(t, now * 1e-9, time.monotonic(), p.get("reference_tolerance")):
             return  # dropped
-        follower, status, reference, stamp = self.follower, self.status, core.sample, clock_now.to_msg()
+        follower, status, reference, stamp = self.follower, self.status, core.sample, self.stamp
+        stamp.sec, stamp.nanosec = divmod(now, 1_000_000_000)  # reused: the cycle's messages are out before the next
         self.steady_status.begin(status, stamp, follower.sequence)  # status is reused: refilled at every cycle
         if reference is None:
             status.stale_input, status.message, status.eta = True, "no reference for this time", core.power.eta
@@ -142,7 +146,7 @@ class Controller(Node):
         else:
             extra = None if self.friction is None else friction_feedforward(*self.friction, qd, reference[1])
             out = self.kernel.control_cycle(q, qd, *reference, follower.scheme, kp, kd, peak, gamma_extra=extra)
-        self.integral.saturated = bool(out.saturated.any())
+        self.integral.saturated = saturated = bool(out.saturated.any())
         eta, effort = core.power.add(t, out.tau), self.config.rate_to_nao(out.tau)
         if self.command_sink is not None:  # a copy of the stamp: stamp_in is refilled next cycle
             self.command_sink(Command(self.names, effort, Stamp(stamp_in.sec, stamp_in.nanosec), follower.sequence))
@@ -151,7 +155,7 @@ class Controller(Node):
         singular, joints = out.status == "singular", NO_JOINTS
         if singular or self.fault_message:
             status.message = core.singular_text if singular else self.fault_message
-        if out.saturated.any():
+        if saturated:
             joints = status.saturated_joints = [n for n, s in zip(self.names, out.saturated) if s]
             status.saturated = True
         self.steady_status.fill_redundant(status, out)

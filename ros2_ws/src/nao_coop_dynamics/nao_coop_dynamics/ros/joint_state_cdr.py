@@ -58,6 +58,7 @@ class JointStateLayout:
             block[at : at + len(expected)] = expected
             used[at : at + len(expected)] = b"\xff" * len(expected)
         self.block, self.used = int.from_bytes(block, "little"), int.from_bytes(used, "little")
+        self.offsets: dict[int, tuple[int, ...]] = {}  # by frame_id's length: place()
 
     def parse(self, data: bytes) -> tuple[int, int, np.ndarray, np.ndarray] | None:
         """(sec, nanosec, position, velocity) of a serialized JointState, or None when it is
@@ -65,30 +66,44 @@ class JointStateLayout:
         if len(data) < BODY + HEADER.size or data[:2] != CDR_LE:
             return None
         sec, nanosec, frame = HEADER.unpack_from(data, BODY)
-        o = HEADER.size + frame
-        o += -o % 4
-        start = BODY + o
-        if int.from_bytes(data[start : start + self.names_length], "little") & self.used != self.block:
+        if (at := self.offsets.get(frame)) is None:
+            at = self.place(frame)
+            if len(self.offsets) < 8:  # a few frame_ids at most: a flood of odd ones grows nothing
+                self.offsets[frame] = at
+        names, position_count, positions, velocity_count, velocities, end = at
+        if len(data) < end:
             return None
-        o += self.names_length
-        arrays = []
-        for _ in range(2):  # position, velocity
-            o += -o % 4
-            if BODY + o + 4 > len(data) or COUNT.unpack_from(data, BODY + o)[0] != self.count:
-                return None
-            o += 4
-            o += -o % 8
-            if BODY + o + 8 * self.count > len(data):
-                return None
-            arrays.append(np.frombuffer(data, "<f8", self.count, BODY + o))
-            o += 8 * self.count
-        position, velocity = arrays
+        if int.from_bytes(data[names : names + self.names_length], "little") & self.used != self.block:
+            return None
+        count = self.count
+        if COUNT.unpack_from(data, position_count)[0] != count or COUNT.unpack_from(data, velocity_count)[0] != count:
+            return None
+        position = np.frombuffer(data, "<f8", count, positions)
+        velocity = np.frombuffer(data, "<f8", count, velocities)
         # a NaN or an infinity in either array makes a product, so the dot product, non-finite
         # (inf * 0 is NaN); an overflow of finite values does too, and the caller's normal path
         # then judges them: one numpy call instead of two isfinite().all()
         if not math.isfinite(np.dot(position, velocity)):
             return None
         return sec, nanosec, position, velocity
+
+    def place(self, frame: int) -> tuple[int, ...]:
+        """Where the name block, the position count and doubles and the velocity count and
+        doubles start in the bytes of a usual message whose frame_id takes ``frame`` bytes,
+        and the length it needs at least: the same for every such message, so computed once
+        per frame length (the parse then does no alignment arithmetic)."""
+        o = HEADER.size + frame
+        o += -o % 4
+        places = [BODY + o]
+        o += self.names_length
+        for _ in range(2):  # position, velocity: a count, then the 8-byte aligned doubles
+            o += -o % 4
+            places.append(BODY + o)
+            o += 4
+            o += -o % 8
+            places.append(BODY + o)
+            o += 8 * self.count
+        return (*places, BODY + o)
 
 
 class JointStateWriter:
