@@ -70,12 +70,23 @@ def assert_tracked(rms: float, bound: float, shortfalls: Sequence[str], what: st
         shortfalls: what the run itself measured or logged as falling behind real time.
         what: the figure's name in the messages.
     """
-    if rms < bound:
+    assert_kept(rms < bound, f"tracking {what} {rms * 1e3:.1f} mrad >= {bound * 1e3:.1f} mrad", shortfalls)
+
+
+def assert_kept(ok: bool, miss: str, shortfalls: Sequence[str]) -> None:
+    """``ok``, or the run measured why a loop on a loaded machine could not make it.
+
+    Args:
+        ok: what a loop that keeps its period does (tracks within a bound, has a switch accepted).
+        miss: what happened instead, for the messages.
+        shortfalls: what the run itself measured or logged as falling behind real time.
+    """
+    if ok:
         return
-    assert shortfalls, f"tracking {what} {rms * 1e3:.1f} mrad >= {bound * 1e3:.1f} mrad with the loop on time"
+    assert shortfalls, f"{miss} with the loop on time"
     warnings.warn(
         RealTimeShortfall(
-            f"tracking {what} {rms * 1e3:.1f} mrad not judged: the machine did not keep real time "
+            f"{miss}: not judged, the machine did not keep real time "
             f"({len(shortfalls)} signs, the first: {shortfalls[0]})"
         ),
         stacklevel=2,

@@ -1,11 +1,11 @@
 """The real-time judge (ros/real_time.py): a miss with the loop on time fails, a miss the run
-explains is reported, a late step is seen."""
+explains is reported (a tracking bound or any other miss), a late step is seen."""
 
 from __future__ import annotations
 
 import pytest
 
-from .real_time import RealTimeShortfall, assert_tracked, late_steps, overload_lines, summary_shortfalls
+from .real_time import RealTimeShortfall, assert_kept, assert_tracked, late_steps, overload_lines, summary_shortfalls
 
 
 def test_a_miss_with_the_loop_on_time_fails():
@@ -14,12 +14,20 @@ def test_a_miss_with_the_loop_on_time_fails():
 
 
 def test_a_miss_the_run_explains_is_reported_not_failed():
-    with pytest.warns(RealTimeShortfall, match="12.0 mrad not judged"):
+    with pytest.warns(RealTimeShortfall, match="12.0 mrad >= 5.0 mrad: not judged"):
         assert_tracked(12e-3, 5e-3, ["a step 40 ms after the one before (period 10 ms)"])
 
 
 def test_tracking_within_the_bound_passes_whatever_the_machine_did():
     assert_tracked(1e-3, 5e-3, ["3 cycles on a stale input"])
+
+
+def test_any_other_miss_is_judged_the_same_way():
+    assert_kept(True, "the live switch refused", [])
+    with pytest.raises(AssertionError, match="the live switch refused with the loop on time"):
+        assert_kept(False, "the live switch refused", [])
+    with pytest.warns(RealTimeShortfall, match="the live switch refused: not judged.*1 signs, the first: 4 stale"):
+        assert_kept(False, "the live switch refused", ["4 stale cycles"])
 
 
 def test_late_steps_are_the_gaps_over_two_periods():
