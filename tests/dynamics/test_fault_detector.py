@@ -107,6 +107,16 @@ def test_a_residual_no_single_motor_explains_is_said_so():
     assert verdict == Verdict.UNEXPLAINED and max(fractions) == pytest.approx(1 / 3)
 
 
+def test_a_motor_commanded_no_torque_is_never_the_one_found_missing_it():
+    window, column = (), np.array([0.0, 1.0])
+    tau = np.full(10, 1.0)
+    tau[4] = 0.0  # the joint the residual points at was commanded nothing
+    for _ in range(3):
+        window, detection = assess(window, spike(column, 1.0), tau, SETTINGS)
+    assert detection.verdict == Verdict.UNEXPLAINED and detection.joint is None and detection.alarm
+    assert "no single motor explains (best: joint 4 100 %)" in detection.message
+
+
 def spike(column, size):
     return Residual(-column * size, column[:, None], (4,))
 

@@ -27,6 +27,7 @@ Works for any n joints and m degrees of freedom: the sizes come from the model.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
@@ -341,6 +342,11 @@ def assess(
         if joint is not None
         else float("nan")
     )
+    if joint is not None and not math.isfinite(missing):
+        # the motor was commanded no torque in those cycles: it cannot be the one that failed to
+        # apply it (reported weak, its peak estimated from nothing would have been 0, and the
+        # loop answered a fault that is not there: seen under a flood of bad messages)
+        verdict, joint = Verdict.UNEXPLAINED, None
     message = alarm_message(verdict, candidates, fractions, missing, len(abnormal), s)
     return window, Detection(
         verdict, joint, tuple(candidates), tuple(fractions), missing, res.norm, len(abnormal), message
