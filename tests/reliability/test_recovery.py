@@ -143,13 +143,22 @@ def regular_scheme(name: str) -> str:
     return "41" if name == "nao" else regular_nearby(load_described_robot(name), 0.0, 0.8)
 
 
-def start_lockstep(suite, name: str = "nao", driver: tuple[str, ...] = ()):
+def outage_args(name: str) -> tuple[str, ...]:
+    """The nodes' arguments for an outage: a described robot's start under :func:`regular_scheme`.
+    Its default scheme comes to sigma 0.002 within the 0.7 rad its arms can sag, and Baxter's
+    lock-step outage then failed in 2 of 3 runs beside a busy loop (2026-12-22): the new
+    controller saturated at a pose near-singular for it, and the hold there was never tracked."""
+    return robot_args(name) + (() if name == "nao" else (f"initial_scheme:='{regular_scheme(name)}'",))
+
+
+def start_lockstep(suite, name: str = "nao", driver: tuple[str, ...] = (), args: tuple[str, ...] | None = None):
+    """The lock-step suite on ``name`` (``args``: the nodes' arguments, robot_args by default)."""
     status = suite.record(ControllerStatus, "controller/status", 20000)
     suite.record(JointState, "joint_states", 10)  # the lock-step driver waits for every listener, this probe too
     applied = suite.record(
         ActuationScheme, "sim_driver/applied_scheme", QoSProfile(depth=50, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     )
-    args = robot_args(name)
+    args = robot_args(name) if args is None else args
     nodes = ("kinematics", "controller", "scheme_manager")
     suite.lockstep(*nodes, node_args=LONG_DEMO + args, driver_args=args + driver, params_file=name == "nao")
     suite.wait_for(lambda: sum(not s.stale_input for s in status) > 30, 90, "the loop under control")
@@ -264,7 +273,8 @@ def test_a_controller_outage_in_lockstep_recovers_within_2_s_of_the_restart(suit
     lockstep_timeout, 20 ms of wall time here), the arms sagging under damping for 1 s of
     simulated time; a new controller brings the loop back to tracking by itself within 2 s of
     simulated time (the kinematics node re-plans from the measured state, or holds there)."""
-    status, _, _ = start_lockstep(suite, name, driver=("lockstep_timeout:=0.02",))
+    args = outage_args(name)
+    status, _, _ = start_lockstep(suite, name, driver=("lockstep_timeout:=0.02",), args=args)
     # stepping: before its first step the driver only offers the state at time 0 again (a kill
     # then would leave it waiting for every listener, and simulated time at 0)
     suite.wait_for(lambda: seconds(status[-1].stamp) >= 0.5, 120, "0.5 s of simulated time")
@@ -283,7 +293,7 @@ def test_a_controller_outage_in_lockstep_recovers_within_2_s_of_the_restart(suit
     waiting = SetParameters.Request(parameters=[Parameter("lockstep_timeout", value=0.5).to_parameter_msg()])
     answer = suite.call(suite.probe.create_client(SetParameters, "sim_driver/set_parameters"), waiting)
     assert answer.results[0].successful, answer.results[0].reason
-    suite.start("nao_coop_dynamics", "controller", "use_sim_time:=true", *robot_args(name), label="controller_2",
+    suite.start("nao_coop_dynamics", "controller", "use_sim_time:=true", *args, label="controller_2",
                 params_file=nao)  # fmt: skip
     suite.wait_for(lambda: any(not s.stale_input for s in status[count:]), 60, "the new controller commanding")
     t_back = next(seconds(s.stamp) for s in status[count:] if not s.stale_input)

@@ -72,12 +72,13 @@ class Kinematics(Node):
             self.log.emit,
         )
         self.keeper, self.stream, self.follower = self.core.keeper, self.core.stream, self.core.follower
-        # In real time a described pair's ways back are planned off the callback (its Python planner
-        # takes 0.1-0.5 s, the reference holding meanwhile). On simulated time they stay in it, as
-        # NAO's compiled one (milliseconds) does: the controller runs out of reference and the
-        # lock-step loop waits for the plan, so simulated time does not run on while wall time plans.
-        simulated = bool(self.get_parameter("use_sim_time").value)
-        self.plans = PlanWorker(lambda job: job.plan(), threaded=not isinstance(robot, NaoRobot) and not simulated)
+        # a described pair's ways back off the callback (its Python planner takes 0.1-0.5 s), the
+        # reference holding at the measured pose meanwhile, on simulated time too: planned in the
+        # callback, the controller ran out of reference and the lock-step driver stepped the arms
+        # without torque after each lockstep_timeout, so a long plan let them fall further each
+        # time (Baxter's lock-step outage, 5.1 rad, 2026-12-22); NAO's compiled planner takes
+        # milliseconds and stays in the callback, so that NAO's lock-step runs stay deterministic
+        self.plans = PlanWorker(lambda job: job.plan(), threaded=not isinstance(robot, NaoRobot))
         self.reference_pub = self.health.publisher(ClosedChainState, "reference", REFERENCE)
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
         self.status_pub = self.health.publisher(KinematicsStatus, "kinematics/status", STREAM)
