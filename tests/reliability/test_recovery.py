@@ -93,7 +93,8 @@ def nearby_jacobians(name: str, walks: int = 20, steps: int = 40, step: float = 
     return np.array(jacobians)
 
 
-def regular_nearby(robot, low: float, high: float) -> str:
+@functools.cache
+def regular_nearby(name: str, low: float, high: float) -> str:
     """The cooperative scheme, among those needing ``low`` to ``high`` times the peaks to hold
     the arms at the initial configuration, that keeps furthest from a singularity near it: the
     largest smallest sigma of J_c,D over :func:`nearby_jacobians`. Near matters, not at: the
@@ -101,7 +102,8 @@ def regular_nearby(robot, low: float, high: float) -> str:
     sigma 0.002 within 0.7 rad, where a saturating switch can leave the arms, and a way back
     under it then met singular poses, the driver's runaway guard and no plan (4 of 12 runs on a
     machine loaded by three busy loops, 2026-12-22); 0110011-1111000 keeps above 0.2."""
-    jacobians, n = nearby_jacobians(robot.name), robot.n
+    robot = load_described_robot(name)
+    jacobians, n = nearby_jacobians(name), robot.n
     best, best_sigma = None, -1.0
     for scheme, ratio in holding_schemes(robot):
         if not (low < ratio < high and robot.joint_set(scheme).cooperative):
@@ -121,7 +123,7 @@ def saturating_scheme(name: str = "nao") -> str:
     those needing 2 to 4 times the peaks to hold the arms, the one furthest from a singularity
     near the initial configuration (:func:`regular_nearby`)."""
     if name != "nao":
-        return regular_nearby(load_described_robot(name), 2.0, 4.0)
+        return regular_nearby(name, 2.0, 4.0)
     dynamics, path = demo_path()
     verdicts = admissibility(build_model(CONFIG), CONFIG.lower_mdh, CONFIG.upper_mdh)
     best, best_ratio = None, 1.0
@@ -140,7 +142,7 @@ def regular_scheme(name: str) -> str:
     """The scheme a switch back goes to: NAO's no. 41; a described robot's, of those holding the
     arms under 80 % of the peaks, the one furthest from a singularity near the initial
     configuration (:func:`regular_nearby`)."""
-    return "41" if name == "nao" else regular_nearby(load_described_robot(name), 0.0, 0.8)
+    return "41" if name == "nao" else regular_nearby(name, 0.0, 0.8)
 
 
 def outage_args(name: str) -> tuple[str, ...]:

@@ -18,6 +18,7 @@ from nao_coop_kinematics.closure.closure_kernel import status_table
 from nao_coop_kinematics.model.arm_pair import ArmPair
 
 STATUS = status_table(nao_coop_native.DynamicsStatus, DynamicsStatus)
+STATUS_NAMES = tuple(str(status) for status in STATUS)  # by code: no enum conversion per cycle
 
 
 class PairControlKernel:
@@ -59,4 +60,4 @@ class PairControlKernel:
             ``singular`` or ``special``).
         """
         out = self.outcome(list(actuated), q, qd, q_ref, qd_ref, qdd_ref, kp, kd, accel_extra, gamma_extra)
-        return out.tau, out.saturated, "special" if out.special else str(STATUS[int(out.status)])
+        return out.tau, out.saturated, "special" if out.special else STATUS_NAMES[int(out.status)]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from nao_coop_dynamics.control.pair_computed_torque import PairComputedTorque, joint_friction
-from nao_coop_dynamics.control.pair_control_kernel import STATUS
+from nao_coop_dynamics.control.pair_control_kernel import STATUS_NAMES
 from nao_coop_dynamics.control.tracking_terms import friction_feedforward
 from nao_coop_dynamics.kernel import ControlCycle
 from nao_coop_dynamics.model.pair_dynamics import PairDynamics
@@ -33,10 +33,6 @@ class PairCycle:
         dynamics, closure = PairDynamics(pair), PairClosure(pair)
         self.law = PairComputedTorque(dynamics, closure, 0.0, 0.0, self.peak, robot.m, friction, compiled=True)
         self.m, self.sets = robot.m, {}  # a scheme's joints as the compiled call takes them, per set
-        # the compiled call itself, with the status names by code: the wrapper's call and the
-        # enum's conversions cost a tenth of the cycle in Python
-        self.native, self.zeros = self.law.kernel.native, self.law.kernel.zeros
-        self.status_names = tuple(str(status) for status in STATUS)
 
     def cycle(self, q, qd, reference, joint_set, kp: float, kd: float) -> ControlCycle:
         """One cycle at the measured (q, qd) for ``reference`` (q, qd, qdd) under ``joint_set``."""
@@ -45,11 +41,10 @@ class PairCycle:
             if (joints := self.sets.get(actuated)) is None:
                 joints = self.sets[actuated] = list(actuated)
             q_ref, qd_ref, qdd_ref = reference
-            zeros = self.zeros
-            extra = zeros if law.friction is None else friction_feedforward(*law.friction, qd, qd_ref)
-            out = self.native.command(q, qd, q_ref, qd_ref, qdd_ref, joints, kp, kd, zeros, extra)  # kernel.outcome
+            extra = None if law.friction is None else friction_feedforward(*law.friction, qd, qd_ref)
+            out = law.kernel.outcome(joints, q, qd, q_ref, qd_ref, qdd_ref, kp, kd, None, extra)
             # the square route's "special" is the law's "singular" (no torque either way)
-            status = "singular" if out.special else self.status_names[int(out.status)]
+            status = "singular" if out.special else STATUS_NAMES[int(out.status)]
             return ControlCycle(out.tau, out.clamped, out.tracking_error, status, np.nan)
         law.kp, law.kd = kp, kd
         q_ref, qd_ref, qdd_ref = reference

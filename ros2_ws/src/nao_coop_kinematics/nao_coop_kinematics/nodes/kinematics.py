@@ -72,12 +72,10 @@ class Kinematics(Node):
             self.log.emit,
         )
         self.keeper, self.stream, self.follower = self.core.keeper, self.core.stream, self.core.follower
-        # a described pair's ways back off the callback (its Python planner takes 0.1-0.5 s), the
-        # reference holding at the measured pose meanwhile, on simulated time too: planned in the
-        # callback, the controller ran out of reference and the lock-step driver stepped the arms
-        # without torque after each lockstep_timeout, so a long plan let them fall further each
-        # time (Baxter's lock-step outage, 5.1 rad, 2026-12-22); NAO's compiled planner takes
-        # milliseconds and stays in the callback, so that NAO's lock-step runs stay deterministic
+        # a described pair's ways back off the callback, on simulated time too (its Python planner
+        # takes 0.1-0.5 s: in the callback the controller ran out of reference and the lock-step
+        # driver stepped the arms without torque); NAO's compiled one takes milliseconds and stays
+        # in it, so that NAO's lock-step runs stay deterministic (docs/reliability.md)
         self.plans = PlanWorker(lambda job: job.plan(), threaded=not isinstance(robot, NaoRobot))
         self.reference_pub = self.health.publisher(ClosedChainState, "reference", REFERENCE)
         self.passive_pub = self.health.publisher(JointState, "passive_joint_states", STREAM)
@@ -99,8 +97,8 @@ class Kinematics(Node):
         log the outcome's lines."""
         if outcome.recovery is not None:
             self.plans.submit(outcome.recovery)
-            if not self.plans.threaded and (planned := self.plans.take()) is not None:
-                outcome = outcome.then(self.keeper.recovered(*planned))  # planned already: streamed at once
+            if (planned := self.plans.take()) is not None:  # planned in submit (unthreaded): streamed at once
+                outcome = outcome.then(self.keeper.recovered(*planned))
         if outcome.plan_changed:
             self.plan_pub.publish(plan_msg(self.config, *self.stream.remaining(0.02)))
         if outcome.request is not None:
